@@ -1,0 +1,34 @@
+# scenery — `make` runs the main job, `make test` the tests.
+# Both build the virtual environment from requirements.txt on first use.
+SHELL := /bin/bash
+PYTHON_BOOT ?= $(shell command -v python3.11 || command -v python3)
+VENV := .venv
+PY := $(VENV)/bin/python
+READY := $(VENV)/.ready
+
+.PHONY: all test tangle check-tangle example clean-venv help
+
+all: tangle example ## the main job: tangle the spec, then everything below
+
+help: ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
+
+$(READY): requirements.txt
+	$(PYTHON_BOOT) -m venv $(VENV)
+	$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+	touch $(READY)
+
+tangle: $(READY) ## write reference/ from the code blocks in spec/
+	$(PY) tools/tangle.py
+
+check-tangle: $(READY) ## fail if reference/ differs from spec/
+	$(PY) tools/tangle.py --check
+
+example: $(READY) ## print the lab's worked example
+	$(PY) -m reference
+
+test: $(READY) ## run the test suite (pytest)
+	$(PY) -m pytest -q
+
+clean-venv: ## remove the virtual environment
+	rm -rf $(VENV)
