@@ -1,0 +1,1 @@
+"""scenery's conformance suite: exact vectors, their oracles, and the runner."""
