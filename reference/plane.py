@@ -4,7 +4,7 @@ import math
 
 from .constants import NO_HIT
 from .scene_object import SceneObject, require_ray
-from .vector import normalized, real, split_exponent, unscale, vector
+from .vector import normalized, real, vector
 
 
 class Plane(SceneObject):
@@ -27,11 +27,10 @@ class Plane(SceneObject):
     def intersection(self, ray):
         """t = -(P.N + d) / (D.N), a hit when t >= 0; NO_HIT when D.N = 0."""
         P, N, d = require_ray(ray).origin, self._normal, self._distance
-        D, e = split_exponent(ray.direction)
-        m = D.dot(N)
+        m = ray.direction.dot(N)
         if m == 0:
             return NO_HIT
-        t = unscale(-(P.dot(N) + d) / m, e)
+        t = -(P.dot(N) + d) / m
         # t is never NaN (m != 0, finite numerator).  A t past the largest
         # binary64 has no name, so it is no hit (decision 10); + 0.0 turns
         # -0.0 into 0.0.

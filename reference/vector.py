@@ -81,8 +81,9 @@ def vector(value, name):
 def split_exponent(v):
     """(v', e) with v = v' * 2**e exactly and max |v'_i| in [1/2, 1); v != 0."""
     e = math.frexp(max(abs(v[0]), abs(v[1]), abs(v[2])))[1]
-    # Scaling down may flush a component that is 2**-1075 times smaller than
-    # the largest to zero; its share of any dot product is below one ulp.
+    # Scaling down can flush to zero a component below 2**-1075 times the
+    # largest: a normwise perturbation of v far below one ulp.  Harmless for
+    # the sphere and for lengths; not for a plane's D.N (chapter 4).
     return Vec3(math.ldexp(v[0], -e), math.ldexp(v[1], -e), math.ldexp(v[2], -e)), e
 
 

@@ -1,0 +1,75 @@
+"""The spec and the reference cannot drift apart."""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
+import tangle  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_committed_reference_is_what_the_spec_says():
+    assert tangle.drift(ROOT / "spec", ROOT) == []
+
+
+def test_editing_a_spec_block_without_retangling_is_caught(tmp_path):
+    spec = tmp_path / "spec"
+    shutil.copytree(ROOT / "spec", spec)
+    chapter = spec / "05-sphere.md"
+    text = chapter.read_text()
+    assert "discrim = 4 * a * (r + l_len) * (r - l_len)" in text
+    chapter.write_text(text.replace("discrim = 4 * a * (r + l_len) * (r - l_len)",
+                                    "discrim = 4 * a * (r * r - l_len * l_len)"))
+    assert tangle.drift(spec, ROOT) == ["reference/sphere.py"]
+    # And the command-line check fails, as `make test` relies on.
+    result = subprocess.run([sys.executable, str(ROOT / "tools" / "tangle.py"), "--check",
+                             "--spec", str(spec), "--root", str(ROOT)],
+                            capture_output=True, text=True)
+    assert result.returncode == 1 and "reference/sphere.py" in result.stderr
+
+
+def test_every_reference_file_comes_from_the_spec():
+    tangled = set(tangle.tangle(ROOT / "spec"))
+    on_disk = {str(p.relative_to(ROOT)) for p in (ROOT / "reference").glob("*.py")}
+    assert on_disk == tangled
+
+
+def test_reference_imports_nothing_but_the_standard_library():
+    code = ("import sys, reference;"
+            "print('\\n'.join(sorted(m for m in sys.modules)))")
+    # -S: no site-packages at all, so a third-party import would fail outright.
+    out = subprocess.run([sys.executable, "-S", "-E", "-c", code], cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout.split()
+    foreign = [m for m in out if m.split(".")[0] not in sys.stdlib_module_names
+               and m.split(".")[0] != "reference"]
+    assert foreign == []
+
+
+def write_spec(tmp_path, text):
+    spec = tmp_path / "spec"
+    spec.mkdir()
+    (spec / "01.md").write_text(text)
+    return spec
+
+
+def test_fragments_are_spliced_with_their_indentation(tmp_path):
+    spec = write_spec(tmp_path, (
+        "```python file=out.py\ndef f():\n    # <<Body>>\n```\n"
+        "```python fragment=\"Body\"\nx = 1\nreturn x\n```\n"))
+    assert tangle.tangle(spec)["out.py"].splitlines()[1:] == [
+        "def f():", "    # <<Body>>", "    x = 1", "    return x"]
+
+
+@pytest.mark.parametrize("text, message", [
+    ("```python file=a.py\n# <<Missing>>\n```\n", "never defined"),
+    ("```python file=a.py\nx = 1\n```\n```python fragment=\"Spare\"\ny = 2\n```\n", "never used"),
+    ("```python file=a.py\n# <<Loop>>\n```\n```python fragment=\"Loop\"\n# <<Loop>>\n```\n",
+     "refers to itself"),
+])
+def test_inconsistent_specs_are_refused(tmp_path, text, message):
+    with pytest.raises(tangle.TangleError, match=message):
+        tangle.tangle(write_spec(tmp_path, text))
