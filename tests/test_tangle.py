@@ -45,7 +45,7 @@ def test_reference_imports_nothing_but_the_standard_library():
     out = subprocess.run([sys.executable, "-S", "-E", "-c", code], cwd=ROOT,
                          capture_output=True, text=True, check=True).stdout.split()
     foreign = [m for m in out if m.split(".")[0] not in sys.stdlib_module_names
-               and m.split(".")[0] != "reference"]
+               and m.split(".")[0] not in ("reference", "__main__")]
     assert foreign == []
 
 
