@@ -1,0 +1,122 @@
+"""Ray/sphere intersections over arrays of rays: the lab's quadratic and the stable one.
+
+Both functions mirror reference/sphere.py (spec/05-sphere.md) operation by
+operation — the same products and sums in the same order, the same branch
+points turned into masks — so that at binary64 they return the very bits of
+`Sphere.intersections_naive` and `Sphere.intersections`; at binary32 every
+operation is a binary32 operation.  Results follow the lab's conventions:
+(count, t1, t2), t1 < t2 when count is 2, NO_HIT (-1) in place of an absent
+root, a tangent ray one root, t = 0 a hit, -0.0 returned as +0.0, and a root
+beyond the dtype's largest finite value no hit.
+"""
+import numpy as np
+
+from .vector import components, dot, hypot3, resolve_dtype, scalars, split_exponent, \
+    unscale, vectors
+
+NO_HIT = -1.0
+
+
+def rays(P, D, dtype):
+    """(P, D, N): origins and directions as (N, 3) arrays of `dtype`, checked."""
+    P = vectors(P, "P", dtype)
+    D = vectors(D, "D", dtype)
+    P, D = np.atleast_2d(P), np.atleast_2d(D)
+    if P.shape != D.shape:
+        raise ValueError(f"P and D must have the same shape, got {P.shape} and {D.shape}")
+    if not (D != 0).any(axis=1).all():
+        row = int(np.argmin((D != 0).any(axis=1)))
+        raise ValueError(f"D must not be the zero vector (row {row})")
+    return P, D, P.shape[0]
+
+
+def spheres(C, r, dtype, n):
+    """(C, r) as arrays of `dtype` broadcastable to N rays, r > 0, checked."""
+    C = vectors(C, "C", dtype, n)
+    r = scalars(r, "r", dtype, n)
+    if not (r > 0).all():
+        raise ValueError(f"r must be > 0, got {r[r <= 0].flat[0]!r}")
+    return C, r
+
+
+def lab_convention(first, second, has_first, has_second):
+    """(count, t1, t2) from up to two roots in increasing order, keeping 0 <= t < inf.
+
+    As reference.sphere.lab_convention: a NaN fails both comparisons and is
+    dropped; + 0.0 turns a root of -0.0 into 0.0.
+    """
+    with np.errstate(invalid="ignore"):
+        valid1 = has_first & (first >= 0) & (first < np.inf)
+        valid2 = has_second & (second >= 0) & (second < np.inf)
+    dtype = first.dtype.type
+    no_hit = dtype(NO_HIT)
+    count = valid1.astype(np.int8) + valid2.astype(np.int8)
+    t1 = np.where(valid1, first + 0.0, np.where(valid2, second + 0.0, no_hit))
+    t2 = np.where(valid1 & valid2, second + 0.0, no_hit)
+    return count, t1, t2
+
+
+def intersections_naive(P, D, C, r, dtype=np.float64):
+    """The lab's a, b, c and (-b -+ sqrt(b^2 - 4ac)) / 2a, exactly as given.
+
+    P, D: (N, 3) origins and directions (D as the ray holds it: normalize it
+    first with batch.vector.normalized for a normalize=True ray); C: (3,) or
+    (N, 3) centers; r: scalar or (N,) radii.  Returns (count, t1, t2).
+    """
+    dtype = resolve_dtype(dtype)
+    P, D, n = rays(P, D, dtype)
+    C, r = spheres(C, r, dtype, n)
+    return _naive(components(P), components(D), components(C), r)
+
+
+def _naive(P, D, C, r):
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        a = dot(D, D)
+        b = 2 * (dot(P, D) - dot(D, C))
+        c = dot(P, P) + dot(C, C) - 2 * dot(P, C) - r * r
+        disc = b * b - 4 * a * c
+        # disc may be inf or NaN once b*b overflows; so are the roots then,
+        # and lab_convention drops them, as the reference does.
+        hit = ~(disc < 0)
+        tangent = disc == 0
+        root = np.sqrt(np.where(hit, disc, 0))
+        near = np.where(tangent, -b / (2 * a), (-b - root) / (2 * a))
+        far = (-b + root) / (2 * a)
+    return lab_convention(near, far, hit, hit & ~tangent)
+
+
+def intersections_stable(P, D, C, r, dtype=np.float64):
+    """(count, t1, t2) by the stable formulation of spec/05-sphere.md.
+
+    Arguments as for intersections_naive.  At binary64 the result is, bit
+    for bit, reference.sphere.intersections_stable's.
+    """
+    dtype = resolve_dtype(dtype)
+    P, D, n = rays(P, D, dtype)
+    C, r = spheres(C, r, dtype, n)
+    return _stable(components(P), components(D), components(C), r)
+
+
+def _stable(P, D, C, r):
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        # <<Scale the direction by a power of two>>
+        D, e = split_exponent(D)
+        # <<Compute the quadratic's coefficients about the center>>
+        f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+        a = dot(D, D)
+        b = 2 * dot(f, D)
+        c = dot(f, f) - r * r
+        # <<Compute the discriminant without cancellation>>
+        s = b / (2 * a)
+        l_len = hypot3(f[0] - D[0] * s, f[1] - D[1] * s, f[2] - D[2] * s)
+        discrim = 4 * a * (r + l_len) * (r - l_len)
+        hit = ~(discrim < 0)
+        # <<Compute the roots without cancellation>>
+        tangent = discrim == 0
+        q = -0.5 * (b + np.copysign(np.sqrt(np.where(hit, discrim, 0)), b))
+        t0, t1 = q / a, c / q
+        # sorted((t0, t1)) puts t1 first only if t1 < t0 (so never for a NaN).
+        swap = t1 < t0
+        near = np.where(tangent, -b / (2 * a), np.where(swap, t1, t0))
+        far = np.where(swap, t0, t1)
+    return lab_convention(unscale(near, e), unscale(far, e), hit, hit & ~tangent)

@@ -1,0 +1,185 @@
+"""Arrays of vectors: the checks, the power-of-two scaling and the norm, per dtype.
+
+Each function mirrors one of reference/vector.py operation by operation, so
+that at binary64 the results are the same bits; at binary32 every operation
+runs in binary32 (constants are 0-d arrays of the dtype or Python scalars,
+which numpy 2 treats as "weak" and never lets widen an array).
+"""
+import numpy as np
+
+PRECISIONS = {"binary32": np.float32, "binary64": np.float64}
+
+
+def resolve_dtype(dtype):
+    """np.float32 or np.float64, from a dtype or a precision name."""
+    dtype = PRECISIONS.get(dtype, dtype)
+    try:
+        dtype = np.dtype(dtype).type
+    except TypeError:
+        dtype = None
+    if dtype not in (np.float32, np.float64):
+        raise TypeError("dtype must be np.float32, np.float64, 'binary32' or "
+                        f"'binary64', not {dtype!r}")
+    return dtype
+
+
+def vectors(value, name, dtype, n=None):
+    """`value` as an (N, 3) or (3,) array of `dtype`, finite, or an error naming `name`.
+
+    Converting binary64 input to binary32 rounds it: pass binary32 numbers to
+    evaluate exactly the inputs you mean.
+    """
+    with np.errstate(over="ignore"):
+        array = np.asarray(value, dtype=dtype)
+    if array.ndim not in (1, 2) or array.shape[-1] != 3:
+        raise ValueError(f"{name} must have shape (N, 3) or (3,), got {array.shape}")
+    if n is not None and array.ndim == 2 and array.shape[0] not in (1, n):
+        raise ValueError(f"{name} has {array.shape[0]} rows, the rays {n}")
+    if not np.isfinite(array).all():
+        bad = np.argwhere(~np.isfinite(array))[0]
+        raise ValueError(f"{name} must be finite (in {np.dtype(dtype).name}); "
+                         f"{name}{list(bad)} is {array[tuple(bad)]!r}")
+    return array
+
+
+def scalars(value, name, dtype, n):
+    """`value` as a scalar or (N,) array of `dtype`, finite and > 0 (a radius)."""
+    with np.errstate(over="ignore"):
+        array = np.asarray(value, dtype=dtype)
+    if array.ndim > 1 or (array.ndim == 1 and array.shape[0] not in (1, n)):
+        raise ValueError(f"{name} must be a scalar or have shape ({n},), got {array.shape}")
+    if not np.isfinite(array).all():
+        raise ValueError(f"{name} must be finite (in {np.dtype(dtype).name})")
+    return array
+
+
+def components(v):
+    """The three component arrays of an (N, 3) or (3,) array."""
+    return v[..., 0], v[..., 1], v[..., 2]
+
+
+def dot(u, w):
+    """u.w summed left to right, as Vec3.dot: (u0 w0 + u1 w1) + u2 w2."""
+    return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
+
+
+def split_exponent(v):
+    """(v', e) with v = v' 2**e exactly and max |v'_i| in [1/2, 1), per row.
+
+    As reference.vector.split_exponent: e from frexp of the largest
+    magnitude, then ldexp of each component (exact, short of underflow).
+    """
+    big = np.maximum(np.maximum(np.abs(v[0]), np.abs(v[1])), np.abs(v[2]))
+    e = np.frexp(big)[1]
+    return (np.ldexp(v[0], -e), np.ldexp(v[1], -e), np.ldexp(v[2], -e)), e
+
+
+def unscale(t, e):
+    """t 2**-e: exact unless it leaves the dtype's range (then +-inf or 0)."""
+    with np.errstate(over="ignore", under="ignore"):
+        return np.ldexp(t, -e)
+
+
+def _veltkamp(dtype):
+    """2**ceil(p/2) + 1: splits a p-bit significand into two halves."""
+    p = np.finfo(dtype).nmant + 1
+    return dtype(2.0 ** ((p + 1) // 2) + 1)
+
+
+def hypot3(x, y, z):
+    """|(x, y, z)| as CPython 3.11's math.hypot computes it (vector_norm).
+
+    Python's hypot is correctly rounded but for rare cases; numpy's is a
+    chain of two-argument hypots, which is not the same function.  This is
+    CPython's algorithm, step for step: scale by a power of two, square each
+    component exactly (Veltkamp-Dekker split), sum with compensation, take
+    the root and correct it once.  At binary32 the same steps with binary32's
+    split constant give a norm accurate to about half an ulp.
+    """
+    dtype = x.dtype.type
+    one = dtype(1.0)
+    split = _veltkamp(dtype)
+    vec = (np.abs(x), np.abs(y), np.abs(z))
+    # fmax, not maximum: C's `if (x > max)` skips a NaN.
+    big = np.fmax(np.fmax(vec[0], vec[1]), vec[2])
+    found_nan = np.isnan(vec[0]) | np.isnan(vec[1]) | np.isnan(vec[2])
+    max_e = np.frexp(big)[1]
+    # CPython's threshold: ldexp(1.0, -max_e) must not overflow.
+    tiny = max_e < -(np.finfo(dtype).maxexp - 1)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        scale = np.ldexp(one, -max_e)
+        csum = np.ones_like(big)
+        frac1 = np.zeros_like(big)
+        frac2 = np.zeros_like(big)
+        frac3 = np.zeros_like(big)
+        for value in vec:
+            v = value * scale
+            t = v * split
+            hi = t - (t - v)
+            lo = v - hi
+            v = hi * hi
+            oldcsum = csum
+            csum = csum + v
+            frac1 = frac1 + ((oldcsum - csum) + v)
+            v = 2.0 * hi * lo
+            oldcsum = csum
+            csum = csum + v
+            frac2 = frac2 + ((oldcsum - csum) + v)
+            frac3 = frac3 + lo * lo
+        h = np.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+        t = h * split
+        hi = t - (t - h)
+        lo = h - hi
+        v = -hi * hi
+        oldcsum = csum
+        csum = csum + v
+        frac1 = frac1 + ((oldcsum - csum) + v)
+        v = -2.0 * hi * lo
+        oldcsum = csum
+        csum = csum + v
+        frac2 = frac2 + ((oldcsum - csum) + v)
+        v = -lo * lo
+        oldcsum = csum
+        csum = csum + v
+        frac3 = frac3 + ((oldcsum - csum) + v)
+        v = csum - 1.0 + (frac1 + frac2 + frac3)
+        norm = (h + v / (2.0 * h)) / scale
+    if tiny.any():
+        norm[tiny] = _hypot3_tiny([c[tiny] for c in vec], big[tiny])
+    norm = np.where(big == 0, big, norm)
+    norm = np.where(found_nan, dtype(np.nan), norm)
+    return np.where(np.isinf(big), big, norm)
+
+
+def _hypot3_tiny(vec, big):
+    """CPython's path for a largest component below 2**-1023: divide by it."""
+    csum = np.ones_like(big)
+    frac = np.zeros_like(big)
+    for value in vec:
+        v = value / big
+        v = v * v
+        oldcsum = csum
+        csum = csum + v
+        frac = frac + ((oldcsum - csum) + v)
+    return big * np.sqrt(csum - 1.0 + frac)
+
+
+def normalized(v):
+    """v/|v| per row, as reference.vector.normalized: scale, then divide by hypot."""
+    w, _ = split_exponent(v)
+    length = hypot3(*w)
+    return w[0] / length, w[1] / length, w[2] / length
+
+
+def normalize(D, dtype=np.float64):
+    """Directions D (N, 3) made unit as Ray(P, D, normalize=True) does, in `dtype`.
+
+    The reference's steps — split off a power of two, then divide by the
+    correctly rounded hypot — so at binary64 the bits of Ray(...).direction.
+    """
+    dtype = resolve_dtype(dtype)
+    D = np.atleast_2d(vectors(D, "D", dtype))
+    if not (D != 0).any(axis=1).all():
+        row = int(np.argmin((D != 0).any(axis=1)))
+        raise ValueError(f"D must not be the zero vector (row {row})")
+    return np.stack(normalized(components(D)), axis=-1)
