@@ -1,0 +1,1 @@
+"""Implementations that speak the runner's answer protocol (spec/09, spec/11)."""

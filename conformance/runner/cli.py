@@ -1,0 +1,225 @@
+"""python -m conformance run|grade|list: check an implementation against the vectors."""
+import argparse
+import json
+import os
+import shlex
+import sys
+import tempfile
+from pathlib import Path
+
+from . import answers as answer_protocol
+from . import process, vectors
+from .grading import grade
+from .report import Report
+
+EPILOG = """\
+examples:
+  python -m conformance run --precision binary32 -- build/cpp/stable/driver
+  python -m conformance run --precision binary64 --family far-sphere -- python my_tracer.py
+  my_tracer < conformance/vectors/cases.txt > answers.txt
+  python -m conformance grade --precision binary64 answers.txt
+  python -m conformance list
+
+The implementation reads case lines (conformance/vectors/cases.txt's form) on
+its standard input and writes one answer line per case on its standard output:
+  ID COUNT T1 T2        sphere   (absent roots as -1)
+  ID T                  plane    (-1: no hit)
+  ID INDEX T [NX NY NZ] scene    (-1 -1: no hit; the normal at the hit optional)
+  ID X Y Z              point_at
+  ID error              any case whose inputs it refused
+The whole protocol, with a worked example: spec/09-conformance.md and
+spec/11-checking-an-implementation.md.
+
+exit status: 0 every case passed or was acceptable and the run was clean;
+1 some case failed or the implementation misbehaved (crash, timeout,
+malformed, missing, extra or duplicate answers); 2 bad usage or vectors.
+"""
+
+
+def parser():
+    top = argparse.ArgumentParser(
+        prog="python -m conformance",
+        description="Check a ray/scene intersection implementation against scenery's conformance vectors.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    commands = top.add_subparsers(dest="command", required=True, metavar="{run,grade,list}")
+
+    def common(sub):
+        sub.add_argument("--precision", required=True, choices=vectors.PRECISIONS,
+                         help="the floating-point format the implementation computes in "
+                              "(the lab's float is binary32); only cases that apply there are graded")
+        sub.add_argument("--family", action="append", default=[], metavar="F",
+                         help="grade only family F ('far-sphere' or 'sphere/far-sphere'); repeatable")
+        sub.add_argument("--flag", action="append", default=[], metavar="F",
+                         help="grade only cases carrying flag F; repeatable")
+        sub.add_argument("--vectors", type=Path, default=vectors.DEFAULT_DIR, metavar="DIR",
+                         help="the vector directory (default: %(default)s)")
+        sub.add_argument("--worst", type=int, default=3, metavar="N",
+                         help="failed cases shown per family, worst first (default: %(default)s)")
+        sub.add_argument("--json", type=Path, metavar="FILE",
+                         help="also write the report, every failure included, as JSON")
+
+    run = commands.add_parser("run", help="feed the cases to a command and grade its answers",
+                              description="Feed the applicable cases to CMD's standard input, "
+                                          "grade the answers on its standard output.",
+                              epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    common(run)
+    run.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
+                     help="kill the command after this long; answers so far are graded (default: %(default)s)")
+    run.add_argument("--save-answers", type=Path, metavar="FILE",
+                     help="keep the command's standard output, for 'grade' later")
+    run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
+                     help="the implementation under test, after '--'")
+
+    offline = commands.add_parser("grade", help="grade a results file written offline",
+                                  description="Grade RESULTS_FILE, the answers an implementation "
+                                              "wrote for conformance/vectors/cases.txt ('-': standard input).",
+                                  epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    common(offline)
+    offline.add_argument("results", metavar="RESULTS_FILE")
+
+    listing = commands.add_parser("list", help="list the families and flags, with their case counts")
+    listing.add_argument("--vectors", type=Path, default=vectors.DEFAULT_DIR, metavar="DIR")
+    return top
+
+
+def main(argv=None):
+    args = parser().parse_args(argv)
+    try:
+        suite = vectors.load(args.vectors)
+    except vectors.VectorError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.command == "list":
+        return list_suite(suite)
+    unknown = [f for f in args.family if f not in {c.family for c in suite.cases.values()}
+               and f not in suite.known_families()]
+    unknown_flags = [f for f in args.flag if f not in suite.known_flags()]
+    if unknown or unknown_flags:
+        what = ", ".join([f"family '{f}'" for f in unknown] + [f"flag '{f}'" for f in unknown_flags])
+        print(f"error: no such {what}; 'python -m conformance list' shows them", file=sys.stderr)
+        return 2
+    cases = suite.select(args.precision, args.family, args.flag)
+    if not cases:
+        print(f"error: no case applies at {args.precision} with these options", file=sys.stderr)
+        return 2
+    if args.command == "run":
+        command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
+        if not command:
+            print("error: give the command to test after '--'", file=sys.stderr)
+            return 2
+        report = check_command(suite, cases, args.precision, command, args.timeout, args.save_answers)
+    else:
+        try:
+            text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
+        except OSError as exc:
+            print(f"error: cannot read {args.results}: {exc}", file=sys.stderr)
+            return 2
+        report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True)
+    sys.stdout.write(report.render(worst=args.worst))
+    if args.json:
+        write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+    return 0 if report.ok else 1
+
+
+def feed_text(cases):
+    """What the implementation reads: the flat header, then one line per case."""
+    return "\n".join([vectors.FLAT_HEADER] + [c.line for c in cases]) + "\n"
+
+
+def check_command(suite, cases, precision, command, timeout, save_answers=None):
+    """Run `command` on `cases` and grade it: the Report."""
+    cap = max(16 << 20, 1000 * len(cases))
+    outcome = process.run(command, feed_text(cases), timeout, cap)
+    if save_answers:
+        write_atomically(save_answers, outcome.stdout)
+    source = f"command: {shlex.join(command)}"
+    report = check_text(suite, cases, precision, outcome.stdout, source, offline=False)
+    report.stderr = outcome.stderr
+    answered = len(cases) - sum("unanswered" in v.tags for v in report.verdicts)
+    progress = f"after answering {answered} of {len(cases)} cases"
+    run_problems = []
+    if outcome.start_error:
+        run_problems.append(f"could not start {command[0]!r}: {outcome.start_error}")
+    if outcome.timed_out:
+        run_problems.append(f"timed out after {timeout:g} s and was killed, {progress} (--timeout SECONDS)")
+    elif outcome.truncated:
+        run_problems.append(f"printed more than {cap} bytes and was stopped, {progress}")
+    elif process.describe_status(outcome.status):
+        run_problems.append(f"{process.describe_status(outcome.status)} {progress}")
+    if outcome.stopped_reading and answered < len(cases):
+        run_problems.append("stopped reading its standard input before the last case")
+    report.problems[:0] = run_problems
+    report.source += f" ({outcome.seconds:.2f} s)"
+    return report
+
+
+def check_text(suite, cases, precision, text, source, offline):
+    """Grade answer `text` for `cases`: the Report (protocol problems included)."""
+    operations = {c.id: c.operation for c in cases}
+    everything = {c.id: c.operation for c in suite.cases.values()}
+    answers = answer_protocol.read(text, everything)
+    verdicts = [grade(c, answers.by_id.get(c.id), precision) for c in cases]
+    report = Report(precision, source, verdicts, generator_version=suite.generator_version)
+    problems = report.problems
+
+    def examples(items, show):
+        return "; ".join(show(x) for x in items[:3]) + (" ..." if len(items) > 3 else "")
+
+    not_asked = [i for i in answers.by_id if i not in operations]
+    if not_asked and not offline:
+        problems.append(f"{len(not_asked)} answers for cases that were not asked: "
+                        f"{examples(not_asked, str)}")
+    unanswered = [v.case.id for v in verdicts if "unanswered" in v.tags]
+    if unanswered:
+        problems.append(f"{len(unanswered)} cases got no answer: {examples(unanswered, str)}")
+    malformed = [v.answer for v in verdicts if "malformed" in v.tags]
+    if malformed:
+        problems.append(f"{len(malformed)} malformed answers (graded as failures): "
+                        + examples(malformed, lambda a: f"line {a.line_number} '{_short(a.text)}': {a.problem}"))
+    if answers.unknown:
+        problems.append(f"{len(answers.unknown)} answers for ids that are no case: "
+                        + examples(answers.unknown, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+    if answers.garbage:
+        problems.append(f"{len(answers.garbage)} lines that are no answer (no case id first): "
+                        + examples(answers.garbage, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+    duplicated = [i for i in answers.duplicates if i in operations]
+    if duplicated:
+        problems.append(f"{len(duplicated)} cases answered more than once (the first answer is graded): "
+                        f"{examples(duplicated, str)}")
+    nans = [v.case.id for v in verdicts if "nan" in v.tags]
+    if nans:
+        problems.append(f"{len(nans)} answers contain NaN: {examples(nans, str)}")
+    return report
+
+
+def list_suite(suite):
+    rows = {}
+    for case in suite.cases.values():
+        row = rows.setdefault(case.group, {p: 0 for p in vectors.PRECISIONS})
+        for precision in case.results:
+            if precision in row:
+                row[precision] += 1
+    print(f"{'family':<40} {'binary32':>9} {'binary64':>9}")
+    for group, row in sorted(rows.items()):
+        print(f"{group:<40} {row['binary32']:>9} {row['binary64']:>9}")
+    print("\nflags:")
+    for flag in suite.known_flags():
+        print(f"  {flag}: {suite.flag_meaning(flag) or '(not defined in any header)'}")
+    return 0
+
+
+def _short(text, limit=60):
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def write_atomically(path, text):
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise

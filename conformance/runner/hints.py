@@ -1,0 +1,111 @@
+"""Where the spec explains a failure: one table from families, flags and failure patterns to sections.
+
+A key is `family:NAME` (a vector family), `flag:NAME` (a case flag),
+`tag:NAME` (a pattern the grader saw in the answers, conformance/runner/
+grading.py) or `operation:NAME` (the fallback for an operation).  The report
+prints, for each failing family, the hint of the family, of the patterns its
+failures show, and — if neither says anything — of its flags or operation.
+"""
+from typing import NamedTuple
+
+
+class Hint(NamedTuple):
+    key: str
+    where: str        # spec file, section
+    text: str
+
+
+SPHERE_LOSES = "spec/05-sphere.md, 'Where the lab's formulas lose accuracy'"
+SPHERE_STABLE = "spec/05-sphere.md, 'A formulation that keeps its accuracy'"
+
+TABLE = [
+    # families and flags: what the cases stress, and what goes wrong there
+    Hint("family:far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+         "far-sphere failures with well-conditioned inputs: b² − 4ac cancels when the sphere is "
+         "far away or small (relative error ~ u·(L/r)², all digits gone at L/r ≈ 4·10³ in binary32); "
+         "compute the discriminant as 4a(r − |l|)(r + |l|) with l = f − (b/2a)D"),
+    Hint("family:far-from-origin", f"{SPHERE_LOSES} (problem 2); the cure: {SPHERE_STABLE}, 'Work relative to the center'",
+         "ray origin and sphere far from the world origin: c = P·P + C·C − 2P·C − r² and "
+         "P·D − D·C cancel; form f = P − C first"),
+    Hint("family:near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+         "origin close to the surface: −b + √(b² − 4ac) cancels for the small root; "
+         "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
+    Hint("family:origin-on-surface", f"{SPHERE_LOSES} (problem 3), and spec/08-decisions.md, decision 2",
+         "origin on the surface: the small root is t = 0 or nearly, lost to −b + √· cancellation; "
+         "t = 0 is a hit"),
+    Hint("family:huge-direction", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
+         "|D| large with normalize=False: a = D·D overflows (binary32: |D| ≳ 10¹⁹) although the roots "
+         "are representable; scale D by a power of two first"),
+    Hint("family:tiny-direction", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
+         "|D| small with normalize=False: D·D underflows (binary32: |D| ≲ 10⁻²³); scale D by a power of two first"),
+    Hint("flag:near-tangent", "spec/05-sphere.md, 'How accurate is it?'",
+         "near tangency the count itself is not determined by the inputs; the case lists every "
+         "acceptable count — a failure here means a count or a t that no nearby input gives"),
+    Hint("family:tangent", "spec/08-decisions.md, decision 1",
+         "an exactly tangent ray is one intersection, (1, t, NO_HIT)"),
+    Hint("family:near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+         "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
+         "the conditioning, so a failure is a real error in D·N or the division"),
+    Hint("family:in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
+    Hint("family:ties", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+         "equal t: the object added first wins (compare with a strict <)"),
+    Hint("operation:errors", "spec/08-decisions.md, decision 9, and spec/01-conventions.md",
+         "bad input (NaN, ±inf, a zero direction or normal, radius ≤ 0, t < 0 in point_at) must be "
+         "refused with an error naming the argument — never NaN or a silent NO_HIT"),
+    Hint("operation:point_at", "spec/02-ray.md, 'The point at t'", "P + D t, each coordinate rounded twice"),
+    Hint("operation:scene", "spec/07-scene.md, 'The closest hit'",
+         "the closest hit is the smallest valid t over the objects, NO_HIT skipped"),
+    Hint("operation:plane", "spec/04-plane.md, 'Intersection'", "t = −(P·N + d)/(D·N), a hit when t ≥ 0"),
+    Hint("operation:sphere", "spec/05-sphere.md", "the lab's quadratic and its stable form"),
+    # patterns in the answers
+    Hint("tag:negative-t", "spec/05-sphere.md, 'The lab's quadratic', and spec/04-plane.md, 'Intersection'",
+         "a negative t was reported as a hit: only t ≥ 0 count"),
+    Hint("tag:tangent-twice", "spec/08-decisions.md, decision 1",
+         "a tangent ray was counted as two intersections; it is one: (1, t, NO_HIT)"),
+    Hint("tag:unnormalized", "spec/02-ray.md, 'What t measures'",
+         "t is off by the factor |D|: the direction was not normalized although normalize was 1"),
+    Hint("tag:normalized-anyway", "spec/02-ray.md, 'What t measures'",
+         "t is off by the factor |D|: the direction was normalized although normalize was 0"),
+    Hint("tag:parallel-hit", "spec/04-plane.md, 'Intersection', and spec/08-decisions.md, decision 8",
+         "a hit was reported where D·N = 0: a ray parallel to the plane (or in it) has no intersection"),
+    Hint("tag:no-hit-as-t", "spec/01-conventions.md, 'NO_HIT', and spec/07-scene.md, 'The closest hit'",
+         "NO_HIT (−1) was taken for the closest t: the minimum must skip misses, not compare them"),
+    Hint("tag:tie", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+         "the right t from the wrong object: on ties the object added first wins (strict <)"),
+    Hint("tag:normal", "spec/05-sphere.md, 'The normal', and spec/08-decisions.md, decision 3",
+         "the normal points inward: it is (X − C)/|X − C|, outward"),
+    Hint("tag:t-order", "spec/05-sphere.md, 'The lab's quadratic'",
+         "with two roots the smaller is t1, the larger t2"),
+    Hint("tag:absent-not-no-hit", "spec/05-sphere.md, 'The lab's quadratic'",
+         "a root that is not there is written as NO_HIT (−1)"),
+    Hint("tag:refused-valid-input", "spec/08-decisions.md, decision 9",
+         "valid inputs were refused; only NaN, ±inf, zero vectors, radius ≤ 0 and t < 0 are errors"),
+    Hint("tag:accepted-bad-input", "spec/08-decisions.md, decision 9",
+         "bad input was accepted: answer 'ID error' (in C++, throw std::invalid_argument naming the argument)"),
+    Hint("tag:nan", "spec/01-conventions.md, 'Numbers'", "NaN was answered: nothing may return NaN"),
+    Hint("tag:malformed", "spec/09-conformance.md, 'The answer protocol'",
+         "answer lines must have the documented shape"),
+    Hint("tag:unanswered", "spec/09-conformance.md, 'The answer protocol'",
+         "every case line needs one answer line"),
+]
+
+BY_KEY = {hint.key: hint for hint in TABLE}
+
+
+def for_family(group, failures):
+    """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts."""
+    file, family = group.split("/", 1)
+    chosen = []
+    if f"family:{family}" in BY_KEY:
+        chosen.append(BY_KEY[f"family:{family}"])
+    tags = sorted({tag for v in failures for tag in v.tags}, key=lambda t: -sum(t in v.tags for v in failures))
+    chosen += [BY_KEY[f"tag:{t}"] for t in tags if f"tag:{t}" in BY_KEY]
+    if not chosen:
+        flags = sorted({f for v in failures for f in v.case.flags})
+        chosen += [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
+    if not chosen:
+        for key in (f"operation:{file}", f"operation:{failures[0].case.operation}"):
+            if key in BY_KEY:
+                chosen.append(BY_KEY[key])
+                break
+    return chosen

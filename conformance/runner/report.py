@@ -1,0 +1,172 @@
+"""The report a person reads: counts per family, the worst cases, and where the spec explains them."""
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field
+
+from . import hints
+from .grading import ACCEPTABLE, FAIL, PASS
+
+STDERR_TAIL = 12
+
+
+@dataclass
+class Report:
+    precision: str
+    source: str                                      # what was graded
+    verdicts: list
+    problems: list = field(default_factory=list)     # protocol and process problems, one line each
+    stderr: str = ""
+    generator_version: str = "?"
+
+    @property
+    def failed(self):
+        return [v for v in self.verdicts if v.status == FAIL]
+
+    @property
+    def ok(self):
+        return not self.failed and not self.problems
+
+    def rows(self):
+        """group -> {'cases', 'pass', 'acceptable', 'fail', 'unanswered', 'worst'}."""
+        rows = defaultdict(lambda: {"cases": 0, PASS: 0, ACCEPTABLE: 0, FAIL: 0,
+                                    "unanswered": 0, "worst": 0.0})
+        for v in self.verdicts:
+            row = rows[v.case.group]
+            row["cases"] += 1
+            row[v.status] += 1
+            if "unanswered" in v.tags:
+                row["unanswered"] += 1
+            if v.status != FAIL and v.multiple is not None:
+                row["worst"] = max(row["worst"], v.multiple)
+        return dict(sorted(rows.items()))
+
+    def as_dict(self):
+        """The report as plain data (for --json)."""
+        return {
+            "precision": self.precision, "source": self.source, "ok": self.ok,
+            "generator_version": self.generator_version,
+            "families": self.rows(), "problems": self.problems,
+            "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
+                          "multiple": v.multiple if v.multiple is None or math.isfinite(v.multiple) else "inf",
+                          "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags)}
+                         for v in self.failed],
+        }
+
+    def render(self, worst=3):
+        out = [f"scenery conformance at {self.precision}: {len(self.verdicts)} cases "
+               f"(vectors {self.generator_version}), {self.source}", ""]
+        out += self._table()
+        if self.problems:
+            out += ["", "Problems with the implementation's run or output:"]
+            out += [f"  ! {p}" for p in self.problems]
+            if self.stderr.strip():
+                tail = self.stderr.rstrip().splitlines()[-STDERR_TAIL:]
+                out += [f"  its standard error, last {len(tail)} lines:"] + [f"    | {l}" for l in tail]
+        out += self._failures(worst)
+        out += ["", self._verdict()]
+        return "\n".join(out) + "\n"
+
+    def _table(self):
+        rows = self.rows()
+        width = max([len(g) for g in rows] + [len("family")])
+        head = f"{'family':<{width}}  {'cases':>6} {'pass':>6} {'accept':>6} {'fail':>6}  worst pass"
+        out = [head, "-" * len(head)]
+        total = defaultdict(int)
+        for group, row in rows.items():
+            mark = "  <-- FAIL" if row[FAIL] else ""
+            unanswered = f" ({row['unanswered']} unanswered)" if row["unanswered"] else ""
+            out.append(f"{group:<{width}}  {row['cases']:>6} {row[PASS]:>6} {row[ACCEPTABLE]:>6} "
+                       f"{row[FAIL]:>6}  {row['worst']:>6.2f} × tol{mark}{unanswered}")
+            for key in ("cases", PASS, ACCEPTABLE, FAIL):
+                total[key] += row[key]
+        out.append("-" * len(head))
+        out.append(f"{'total':<{width}}  {total['cases']:>6} {total[PASS]:>6} {total[ACCEPTABLE]:>6} {total[FAIL]:>6}")
+        out.append("('worst pass': the largest |error|/tolerance among the answers that passed; "
+                   "1 is the edge of the tolerance)")
+        return out
+
+    def _failures(self, worst):
+        by_group = defaultdict(list)
+        for v in self.failed:
+            by_group[v.case.group].append(v)
+        out = []
+        for group, failures in sorted(by_group.items()):
+            out += ["", f"{group}: {len(failures)} failed"]
+            for hint in hints.for_family(group, failures):
+                out.append(f"  hint: {hint.text}")
+                out.append(f"        see {hint.where}")
+            ranked = sorted(failures, key=_severity, reverse=True)
+            for v in ranked[:worst]:
+                out += _case_lines(v)
+            if len(failures) > worst:
+                out.append(f"  ... and {len(failures) - worst} more (--worst N shows more; --json FILE lists all)")
+        return out
+
+    def _verdict(self):
+        rows = self.rows()
+        failing = [g for g, r in rows.items() if r[FAIL]]
+        counts = (f"{sum(r[PASS] for r in rows.values())} passed, "
+                  f"{sum(r[ACCEPTABLE] for r in rows.values())} acceptable, "
+                  f"{sum(r[FAIL] for r in rows.values())} failed")
+        if self.ok:
+            return f"PASS: {counts}."
+        where = f" in {len(failing)} families ({', '.join(failing)})" if failing else ""
+        problems = f"; {len(self.problems)} problems with the run" if self.problems else ""
+        return f"FAIL: {counts}{where}{problems}."
+
+
+def _severity(v):
+    return math.inf if v.multiple is None else v.multiple
+
+
+def _case_lines(v):
+    case = v.case
+    lines = [f"  {case.id}: {v.reason}"]
+    if case.comment:
+        lines.append(f"      case:     {case.comment}")
+    lines.append(f"      input:    {_clip(show_tree(case.input))}")
+    lines.append(f"      expected: {_clip(show_expected(case))}")
+    lines.append(f"      answer:   {v.answer.text if v.answer else '(none)'}")
+    if case.flags:
+        lines.append(f"      flags:    {', '.join(case.flags)}")
+    return lines
+
+
+def _clip(text, limit=400):
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def show_tree(tree):
+    """A dict of inputs as one line: 'ray origin=(0, 0, 0) ...; sphere center=(...) radius=1'."""
+    if isinstance(tree, dict):
+        parts = []
+        for key, value in tree.items():
+            if isinstance(value, dict):
+                parts.append(f"{key} {show_tree(value)}")
+            else:
+                parts.append(f"{key}={show_tree(value)}")
+        return "; ".join(parts) if all(isinstance(v, dict) for v in tree.values()) else " ".join(parts)
+    if isinstance(tree, list):
+        if all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in tree):
+            return "(" + ", ".join(f"{x:.9g}" for x in tree) + ")"
+        return "[" + " | ".join(show_tree(x) for x in tree) + "]"
+    if isinstance(tree, bool):
+        return "true" if tree else "false"
+    if isinstance(tree, float):
+        return f"{tree:.9g}"
+    return str(tree)
+
+
+def show_expected(case):
+    e = case.expected
+    if "error" in e:
+        return f"error ({e.get('error')}, argument '{e.get('argument', '?')}')"
+    if case.operation == "scene":
+        if e.get("index", -1) == -1:
+            return "no hit (index -1)"
+        normal = f", normal {show_tree(e['normal'])}" if e.get("normal") else ""
+        return f"object {e.get('index')} at t = {e.get('t'):.17g}{normal}"
+    if case.operation == "point_at":
+        return f"point {show_tree(e.get('point', []))}"
+    ts = e.get("t", [])
+    return f"count {e.get('count')}" + (", t = " + ", ".join(f"{t:.17g}" for t in ts) if ts else "")

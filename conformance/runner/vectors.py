@@ -1,0 +1,136 @@
+"""The vector files as the runner needs them: each case's flat line, family, flags and outcomes.
+
+The JSON files (spec/09, "The JSON form") say what is expected; cases.txt
+("The flat form") is what the implementation under test reads.  A case is
+joined across the two by its id.
+"""
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+FORMAT = "scenery-vectors"
+FORMAT_VERSION = 1
+FLAT_HEADER = "# scenery-cases 1"
+PRECISIONS = ("binary32", "binary64")
+DEFAULT_DIR = Path(__file__).resolve().parent.parent / "vectors"
+
+
+class VectorError(Exception):
+    """The vector files are missing or do not have the documented form."""
+
+
+@dataclass
+class Case:
+    id: str
+    file: str              # the JSON file's operation ("errors" for errors.json)
+    operation: str         # the flat line's first word: sphere, plane, point_at, scene
+    family: str
+    flags: list
+    comment: str
+    input: dict
+    expected: dict
+    results: dict          # precision -> list of outcomes, the valid one first
+    line: str = ""         # the case's line in cases.txt
+
+    @property
+    def group(self):
+        """The row of the report this case is counted in: 'file/family'."""
+        return f"{self.file}/{self.family}"
+
+
+@dataclass
+class Suite:
+    directory: Path
+    cases: dict = field(default_factory=dict)        # id -> Case, in file order
+    headers: dict = field(default_factory=dict)      # file operation -> header
+    generator_version: str = "?"
+
+    def flag_meaning(self, flag):
+        for header in self.headers.values():
+            if flag in header.get("flags", {}):
+                return header["flags"][flag]
+        return None
+
+    def select(self, precision, families=(), flags=()):
+        """The cases that apply at `precision`, narrowed to `families` / `flags` if given.
+
+        A family may be named alone ('far-sphere') or with its file
+        ('sphere/far-sphere').  Several --family or --flag options widen the
+        selection; giving both keeps the cases that match each.
+        """
+        chosen = []
+        for case in self.cases.values():
+            if precision not in case.results:
+                continue
+            if families and case.family not in families and case.group not in families:
+                continue
+            if flags and not set(case.flags) & set(flags):
+                continue
+            chosen.append(case)
+        return chosen
+
+    def known_families(self):
+        return sorted({c.group for c in self.cases.values()})
+
+    def known_flags(self):
+        return sorted({f for c in self.cases.values() for f in c.flags})
+
+
+def load(directory=DEFAULT_DIR):
+    """The suite in `directory`: every scenery-vectors JSON file and cases.txt."""
+    directory = Path(directory)
+    if not directory.is_dir():
+        raise VectorError(f"no vector directory {directory} (pass --vectors DIR)")
+    suite = Suite(directory)
+    for path in sorted(directory.glob("*.json")):
+        try:
+            document = json.loads(path.read_text())
+        except (OSError, ValueError) as exc:
+            raise VectorError(f"{path}: cannot read it as JSON: {exc}") from None
+        if not isinstance(document, dict) or document.get("format") != FORMAT:
+            continue  # the schema, or some other file: not vectors
+        if document.get("format_version") != FORMAT_VERSION:
+            raise VectorError(f"{path}: format_version {document.get('format_version')!r}; "
+                              f"this runner reads version {FORMAT_VERSION}")
+        _add_file(suite, path, document)
+    if not suite.cases:
+        raise VectorError(f"{directory} holds no {FORMAT} JSON files")
+    _attach_lines(suite, directory / "cases.txt")
+    return suite
+
+
+def _add_file(suite, path, document):
+    operation = document.get("operation", path.stem)
+    suite.headers[operation] = document
+    suite.generator_version = document.get("generator_version", suite.generator_version)
+    for raw in document.get("cases", []):
+        try:
+            case = Case(id=raw["id"], file=operation, operation=operation,
+                        family=raw["family"], flags=list(raw.get("flags", [])),
+                        comment=raw.get("comment", ""), input=raw["input"],
+                        expected=raw["expected"], results=raw["results"])
+        except (KeyError, TypeError) as exc:
+            raise VectorError(f"{path}: a case lacks {exc}") from None
+        if case.id in suite.cases:
+            raise VectorError(f"{path}: id {case.id} appears twice")
+        suite.cases[case.id] = case
+
+
+def _attach_lines(suite, path):
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        raise VectorError(f"cannot read the flat cases: {exc}") from None
+    if not lines or not lines[0].startswith(FLAT_HEADER):
+        raise VectorError(f"{path}: the first line must be '{FLAT_HEADER}'")
+    for number, line in enumerate(lines, 1):
+        if not line.strip() or line.startswith("#"):
+            continue
+        words = line.split()
+        if len(words) < 2 or words[1] not in suite.cases:
+            raise VectorError(f"{path}:{number}: no JSON case for this line: {line[:80]}")
+        case = suite.cases[words[1]]
+        case.operation, case.line = words[0], line
+    missing = [c.id for c in suite.cases.values() if not c.line]
+    if missing:
+        raise VectorError(f"{path}: no flat line for {len(missing)} cases, e.g. {missing[0]}")

@@ -1,0 +1,154 @@
+"""Hand-made vectors in the spec/09 format, for testing the runner without the generated suite.
+
+The expected values are worked out by hand (simple axis-aligned cases, whose
+roots are exact small numbers); the tolerances are a plain relative width,
+enough to test grading, not the suite's derived tolerances.
+"""
+import json
+from pathlib import Path
+
+WIDTH = {"binary32": 1e-5, "binary64": 1e-12}
+
+
+def interval(t, precision):
+    w = WIDTH[precision] * max(abs(t), 1.0)
+    return [t - w, t + w]
+
+
+def hits(count, ts, precisions=("binary32", "binary64"), acceptable=()):
+    """results for a sphere or plane case: valid, then (count, ts, flags) acceptables."""
+    out = {}
+    for p in precisions:
+        out[p] = [{"result": "valid", "count": count, "t": [interval(t, p) for t in ts]}]
+        for c, extra, flags in acceptable:
+            out[p].append({"result": "acceptable", "count": c,
+                           "t": [interval(t, p) for t in extra], "flags": flags})
+    return out
+
+
+def ray(P, D, normalize=True):
+    return {"origin": list(map(float, P)), "direction": list(map(float, D)), "normalize": normalize}
+
+
+def hexes(tree):
+    if isinstance(tree, dict):
+        return {k: hexes(v) for k, v in tree.items()}
+    if isinstance(tree, list):
+        return [hexes(v) for v in tree]
+    if isinstance(tree, bool) or not isinstance(tree, (int, float)):
+        return tree
+    return float(tree).hex()
+
+
+def sphere_case(id_, family, P, D, C, r, count, ts, normalize=True, flags=(), **kw):
+    case = {"id": id_, "family": family, "flags": list(flags), "comment": kw.get("comment", ""),
+            "input": {"ray": ray(P, D, normalize), "sphere": {"center": list(map(float, C)), "radius": float(r)}},
+            "expected": {"count": count, "t": [float(t) for t in ts]},
+            "results": kw.get("results") or hits(count, ts, kw.get("precisions", ("binary32", "binary64")),
+                                                  kw.get("acceptable", ()))}
+    line = ["sphere", id_, "1" if normalize else "0", *[float(x).hex() for x in (*P, *D, *C, r)]]
+    return case, line
+
+
+def plane_case(id_, family, P, D, N, d, count, ts, normalize=True):
+    case = {"id": id_, "family": family, "flags": [], "comment": "",
+            "input": {"ray": ray(P, D, normalize), "plane": {"normal": list(map(float, N)), "distance": float(d)}},
+            "expected": {"count": count, "t": [float(t) for t in ts]}, "results": hits(count, ts)}
+    line = ["plane", id_, "1" if normalize else "0", *[float(x).hex() for x in (*P, *D, *N, d)]]
+    return case, line
+
+
+def scene_case(id_, family, P, D, objects, index, t, normal):
+    results = {p: [{"result": "valid", "index": index, "t": interval(t, p) if index >= 0 else []}]
+               for p in ("binary32", "binary64")}
+    expected = {"index": index} if index < 0 else {"index": index, "t": float(t), "normal": normal}
+    case = {"id": id_, "family": family, "flags": [], "comment": "",
+            "input": {"ray": ray(P, D), "objects": [{kind: dict(zip(("a", "b"), v))} for kind, *v in objects]},
+            "expected": expected, "results": results}
+    line = ["scene", id_, "1", *[float(x).hex() for x in (*P, *D)], str(len(objects))]
+    for kind, vec, scalar in objects:
+        line += [kind, *[float(x).hex() for x in (*vec, scalar)]]
+    return case, line
+
+
+def error_case(id_, operation, words, argument):
+    case = {"id": id_, "family": argument, "flags": [], "comment": "",
+            "input": {"line": " ".join(words)},
+            "expected": {"error": "invalid-argument", "argument": argument},
+            "results": {p: [{"result": "valid", "error": True}] for p in ("binary32", "binary64")}}
+    return case, [operation, id_, *words]
+
+
+def build():
+    """{operation: [(case, flat words)]}."""
+    o, x, y, z = (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)
+    near = [("acceptable", 0, [], ["near-tangent"])]
+    return {
+        "sphere": [
+            sphere_case("sphere/lab-example/0000", "lab-example", o, x, (2, 0, 0), 1, 2, [1, 3]),
+            sphere_case("sphere/tangent/0000", "tangent", y, x, (5, 0, 0), 1, 1, [5],
+                        acceptable=[(0, [], ["near-tangent"])]),
+            sphere_case("sphere/behind/0000", "behind", o, x, (-5, 0, 0), 1, 0, []),
+            sphere_case("sphere/inside/0000", "inside", (2, 0, 0), x, (2, 0, 0), 1, 1, [1]),
+            sphere_case("sphere/normalize/0000", "normalize", o, (2, 0, 0), (4, 0, 0), 1, 2, [3, 5]),
+            sphere_case("sphere/normalize/0001", "normalize", o, (2, 0, 0), (4, 0, 0), 1, 2, [1.5, 2.5],
+                        normalize=False),
+            # t = 65536 -+ sqrt(7/16); binary32's lab formula sees a tangent ray here.
+            sphere_case("sphere/far-sphere/0000", "far-sphere", o, x, (65536, 0.75, 0), 1, 2,
+                        [65535.338562172234, 65536.661437827766],
+                        results={p: [{"result": "valid", "count": 2,
+                                      "t": [[65535.33, 65535.35], [65536.65, 65536.67]]}]
+                                 for p in ("binary32", "binary64")}),
+            sphere_case("sphere/binary64-range/0000", "binary64-range", o, x, (1e100, 0, 0), 1e99, 2,
+                        [9e99, 1.1e100], flags=["binary64-range"], precisions=("binary64",)),
+        ],
+        "plane": [
+            plane_case("plane/lab/0000", "lab", o, z, z, -2, 1, [2]),
+            plane_case("plane/parallel/0000", "parallel", o, x, z, -2, 0, []),
+            plane_case("plane/in-plane/0000", "in-plane", (0, 0, 2), x, z, -2, 0, []),
+            plane_case("plane/behind/0000", "behind", (0, 0, 5), z, z, -2, 0, []),
+        ],
+        "point_at": [
+            ({"id": "point_at/basic/0000", "family": "basic", "flags": [], "comment": "",
+              "input": {"ray": ray((1, 2, 3), (0, 3, 4)), "t": 5.0},
+              "expected": {"point": [1.0, 5.0, 7.0]},
+              "results": {p: [{"result": "valid", "point": [interval(v, p) for v in (1, 5, 7)]}]
+                          for p in ("binary32", "binary64")}},
+             ["point_at", "point_at/basic/0000", "1", *[float(v).hex() for v in (1, 2, 3, 0, 3, 4, 5)]]),
+        ],
+        "scene": [
+            scene_case("scene/basic/0000", "basic", o, z, [("sphere", (0, 0, 5), 1), ("plane", z, -10)],
+                       0, 4, [0.0, 0.0, -1.0]),
+            scene_case("scene/miss-first/0000", "miss-first", o, z,
+                       [("sphere", (0, 5, 0), 1), ("sphere", (0, 0, 5), 1)], 1, 4, [0.0, 0.0, -1.0]),
+            scene_case("scene/ties/0000", "ties", (0, 0, -5), z, [("plane", z, 0), ("sphere", (0, 0, 1), 1)],
+                       0, 5, [0.0, 0.0, 1.0]),
+            scene_case("scene/miss/0000", "miss", o, z, [("sphere", (0, 5, 0), 1)], -1, 0, None),
+        ],
+        "errors": [
+            error_case("errors/radius/0000", "sphere", ["1", *["0x0p+0"] * 3, "0x1p+0", "0x0p+0", "0x0p+0",
+                                                        "0x1p+1", "0x0p+0", "0x0p+0", "0x0p+0"], "radius"),
+            error_case("errors/nan/0000", "sphere", ["1", "nan", *["0x0p+0"] * 2, "0x1p+0", "0x0p+0", "0x0p+0",
+                                                     "0x1p+1", "0x0p+0", "0x0p+0", "0x1p+0"], "origin"),
+            error_case("errors/t/0000", "point_at", ["1", *["0x0p+0"] * 3, "0x1p+0", "0x0p+0", "0x0p+0",
+                                                     "-0x1p+0"], "t"),
+        ],
+    }
+
+
+def write(directory):
+    """Write the fixture suite (JSON files and cases.txt) into `directory`; return it."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    lines = ["# scenery-cases 1", "# hand-made fixture for tests/test_runner*.py"]
+    for operation, cases in build().items():
+        for case, _ in cases:
+            case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
+        document = {"format": "scenery-vectors", "format_version": 1, "generator_version": "fixture",
+                    "operation": operation, "tolerance_model": {}, "families": {},
+                    "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only"},
+                    "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
+        (directory / f"{operation}.json").write_text(json.dumps(document, indent=1))
+        lines += [" ".join(words) for _, words in cases]
+    (directory / "cases.txt").write_text("\n".join(lines) + "\n")
+    return directory
