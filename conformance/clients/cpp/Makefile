@@ -1,0 +1,35 @@
+# The lab's classes in C++17, in two builds (spec/11-checking-an-implementation.md):
+#   lab:    the lab's formulas exactly          (SCENERY_STABLE=0)
+#   stable: spec/05's stable formulation         (SCENERY_STABLE=1)
+# Outputs go under BUILD (default: the repository's build/cpp, git-ignored).
+#
+# -ffp-contract=off: GCC's default in GNU mode lets a*b + c become one fused
+#   multiply-add, rounded once instead of twice; that changes results (often for
+#   the better, but not the roundings the lab's formulas and the vectors'
+#   tolerances describe) and differs between machines with and without FMA.
+# -fno-fast-math (GCC's default, said explicitly): no reassociation, no
+#   "finite math only" — the NaN and infinity checks must stay.
+# float is really float: x86-64 evaluates float in SSE registers in float
+#   (FLT_EVAL_METHOD == 0, checked by a static_assert in vector3f.h).
+CXX ?= g++
+CXXFLAGS ?= -O2
+WARNINGS := -Wall -Wextra -Wdouble-promotion -Wfloat-conversion -Werror
+FPFLAGS := -std=c++17 -ffp-contract=off -fno-fast-math
+HERE := $(dir $(lastword $(MAKEFILE_LIST)))
+BUILD ?= $(abspath $(HERE)../../../build/cpp)
+SOURCES := $(addprefix $(HERE),ray.cc plane.cc sphere.cc scene.cc driver.cc)
+HEADERS := $(wildcard $(HERE)*.h)
+
+.PHONY: all clean
+all: $(BUILD)/lab/driver $(BUILD)/stable/driver
+
+$(BUILD)/lab/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
+	@mkdir -p $(@D)
+	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=0 -o $@ $(SOURCES)
+
+$(BUILD)/stable/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
+	@mkdir -p $(@D)
+	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=1 -o $@ $(SOURCES)
+
+clean:
+	rm -rf $(BUILD)/lab $(BUILD)/stable

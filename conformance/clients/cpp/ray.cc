@@ -1,0 +1,15 @@
+#include "ray.h"
+
+Ray::Ray(const Vector3F &o, const Vector3F &d, bool normalize)
+    : orig(requireFinite(o, "origin")), dir(requireFinite(d, "direction")) {
+    if (dir.isZero()) throw std::invalid_argument("direction must not be the zero vector");
+    if (normalize) dir = normalized(dir);
+}
+
+Vector3F Ray::getPointAtT(float t) const {
+    requireFinite(t, "t");
+    if (t < 0) throw std::invalid_argument("t must be >= 0");
+    Vector3F X(orig.x + dir.x * t, orig.y + dir.y * t, orig.z + dir.z * t);
+    if (!X.isFinite()) throw std::invalid_argument("getPointAtT(t) overflows float");
+    return X;
+}

@@ -1,0 +1,87 @@
+#include "sphere.h"
+
+#include <algorithm>
+
+Sphere::Sphere(const Vector3F &c, float r)
+    : center(requireFinite(c, "center")), radius(requireFinite(r, "radius")) {
+    if (radius <= 0) throw std::invalid_argument("radius must be > 0");
+}
+
+namespace {
+
+// The lab's convention applied to the real roots, given in increasing order.
+int labConvention(const float *roots, int n, float &t1, float &t2) {
+    float valid[2];
+    int count = 0;
+    for (int i = 0; i < n; ++i)
+        if (validT(roots[i])) valid[count++] = roots[i] + 0.0f;
+    t1 = count > 0 ? valid[0] : NO_INTERSECTION;
+    t2 = count > 1 ? valid[1] : NO_INTERSECTION;
+    return count;
+}
+
+}  // namespace
+
+int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
+    const Vector3F &P = r.getOrigin();
+    float roots[2];
+    int n;
+#if SCENERY_STABLE
+    // spec/05, 'A formulation that keeps its accuracy'.
+    int e;                                          // D = 2^e D', tau = 2^e t
+    Vector3F D = splitExponent(r.getDirection(), e);
+    Vector3F f = P - center;                        // relative to the center
+    float a = D.dot(D);
+    float b = 2 * f.dot(D);
+    float c = f.dot(f) - radius * radius;
+    Vector3F l = f - D * (b / (2 * a));             // center to the line's closest point
+    float lLen = scaledLength(l);
+    float discrim = 4 * a * (radius + lLen) * (radius - lLen);   // = b^2 - 4ac, no cancellation
+    if (discrim < 0) return labConvention(roots, 0, t1, t2);
+    if (discrim == 0) {
+        roots[0] = -b / (2 * a);
+        n = 1;
+    } else {
+        float q = -0.5f * (b + std::copysign(std::sqrt(discrim), b));
+        roots[0] = q / a;
+        roots[1] = c / q;
+        if (roots[0] > roots[1]) std::swap(roots[0], roots[1]);
+        n = 2;
+    }
+    for (int i = 0; i < n; ++i) roots[i] = std::ldexp(roots[i], -e);
+#else
+    // The lab's a, b, c and (-b -+ sqrt(b^2 - 4ac)) / 2a, exactly as the lab gives them.
+    const Vector3F &D = r.getDirection();
+    const Vector3F &C = center;
+    float a = D.dot(D);
+    float b = 2 * (P.dot(D) - D.dot(C));
+    float c = P.dot(P) + C.dot(C) - 2 * (P.dot(C)) - radius * radius;
+    float disc = b * b - 4 * a * c;
+    if (disc < 0) return labConvention(roots, 0, t1, t2);
+    if (disc == 0) {
+        roots[0] = -b / (2 * a);
+        n = 1;
+    } else {
+        // An overflowed b*b makes disc inf or NaN; so are the roots, and validT drops them.
+        float root = std::sqrt(disc);
+        roots[0] = (-b - root) / (2 * a);
+        roots[1] = (-b + root) / (2 * a);
+        n = 2;
+    }
+#endif
+    return labConvention(roots, n, t1, t2);
+}
+
+float Sphere::intersection(const Ray &r) const {
+    // t1 is either the closest intersection point or NO_INTERSECTION.
+    float t1, t2;
+    getIntersections(r, t1, t2);
+    return t1;
+}
+
+// (X - C)/|X - C|, the outward normal (decision 3); the center has none.
+Vector3F Sphere::getSurfaceNormal(const Vector3F &point) const {
+    requireFinite(point, "point");
+    if (point == center) throw std::invalid_argument("point is the sphere's center, where no normal is defined");
+    return normalized(point - center);
+}
