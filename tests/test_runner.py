@@ -1,0 +1,262 @@
+"""The runner: grading, the answer protocol, and robustness against the implementation under test.
+
+Runs against hand-made vectors (tests/runner_vectors.py) so that every
+expected verdict here is worked out by hand, not taken from the code.
+"""
+import json
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import runner_vectors
+from conformance.runner import answers, cli, vectors
+from conformance.runner.grading import ACCEPTABLE, FAIL, PASS, excess, grade
+from conformance.runner.numbers import parse_number
+
+PY = sys.executable
+REFERENCE = [PY, "-m", "conformance.clients.python"]
+
+
+@pytest.fixture(scope="module")
+def vector_dir(tmp_path_factory):
+    return runner_vectors.write(tmp_path_factory.mktemp("vectors"))
+
+
+@pytest.fixture(scope="module")
+def suite(vector_dir):
+    return vectors.load(vector_dir)
+
+
+def run_cli(*args):
+    """(exit status, stdout, stderr) of python -m conformance ARGS, in a subprocess."""
+    done = subprocess.run([PY, "-m", "conformance", *args], capture_output=True, text=True, timeout=120)
+    return done.returncode, done.stdout, done.stderr
+
+
+def fake(tmp_path, body):
+    """A command running `body` as a Python script: a misbehaving implementation."""
+    script = tmp_path / "fake.py"
+    script.write_text(textwrap.dedent(body))
+    return [PY, str(script)]
+
+
+def reference_answers(vector_dir):
+    """The reference's answers to every fixture case, by id (run once, through the real client)."""
+    text = (vector_dir / "cases.txt").read_text()
+    done = subprocess.run(REFERENCE, input=text, capture_output=True, text=True, timeout=60, check=True)
+    return dict(line.split(" ", 1) for line in done.stdout.splitlines())
+
+
+# -- numbers and answer lines ---------------------------------------------------
+
+@pytest.mark.parametrize("token, value", [
+    ("1", 1.0), ("-1", -1.0), ("2.5e3", 2500.0), (".5", 0.5), ("0x1.8p+1", 3.0),
+    ("-0x1p-149", -2.0 ** -149), ("1e-45", 1e-45), ("inf", float("inf")), ("-Infinity", float("-inf"))])
+def test_numbers_are_read_as_strtod_reads_them(token, value):
+    assert parse_number(token) == value
+
+
+@pytest.mark.parametrize("token", ["1_000", "1,5", "0x", "e5", "1e", "--1", "nanx", ""])
+def test_what_strtod_would_not_read_is_not_a_number(token):
+    assert parse_number(token) is None
+
+
+def test_nan_is_a_number_but_never_inside_an_interval():
+    from conformance.runner.grading import inside
+    x = parse_number("nan")
+    assert x != x and not inside(x, [None, None])
+
+
+def test_answer_shapes():
+    ops = {"s": "sphere", "p": "plane", "c": "scene", "x": "point_at"}
+    read = answers.read("s 2 1 3\np -1\nc 1 4 0 0 -1\nx 1 2 3\n# comment\n\ns error\n", ops)
+    assert read.by_id["s"].count == 2 and read.by_id["s"].t == (1.0, 3.0)
+    assert read.by_id["p"].count == 0
+    assert read.by_id["c"].index == 1 and read.by_id["c"].normal == (0.0, 0.0, -1.0)
+    assert read.by_id["x"].point == (1.0, 2.0, 3.0)
+    assert read.duplicates == {"s": 1}
+
+
+@pytest.mark.parametrize("text, problem", [
+    ("s 3 1 2", "count '3'"), ("s 1 1", "2 fields"), ("s 2 one 2", "'one' is not a number"),
+    ("s 1.0 1 -1", "count '1.0'"), ("c -1 4", "needs t = -1"), ("c 1.5 4", "not an integer"),
+    ("c -2 -1", "neither an object"), ("p", "0 fields")])
+def test_malformed_answers_say_what_is_wrong(text, problem):
+    ops = {"s": "sphere", "c": "scene", "p": "plane"}
+    answer = answers.read(text, ops).by_id[text.split()[0]]
+    assert answer.kind == "malformed" and problem in answer.problem
+
+
+# -- grading against outcomes ---------------------------------------------------------
+
+def test_excess_is_the_error_over_the_tolerance_on_its_side():
+    assert excess(11.0, 10.0, [9.0, 12.0]) == 0.5
+    assert excess(8.0, 10.0, [9.0, 12.0]) == 2.0
+    assert excess(10.0, 10.0, [10.0, 10.0]) == 0.0
+    assert excess(10.5, 10.0, [10.0, 10.0]) == float("inf")
+    assert excess(1e9, 10.0, [None, None]) == 0.0
+
+
+def one(suite, case_id, text, precision="binary64"):
+    case = suite.cases[case_id]
+    answer = answers.read(f"{case_id} {text}", {case_id: case.operation}).by_id[case_id]
+    return grade(case, answer, precision)
+
+
+@pytest.mark.parametrize("case_id, text, status, tag", [
+    ("sphere/lab-example/0000", "2 1 3", PASS, None),
+    ("sphere/lab-example/0000", "2 1 3.0000001", FAIL, None),        # outside [3 - 3e-12, 3 + 3e-12]
+    ("sphere/lab-example/0000", "2 3 1", FAIL, "t-order"),
+    ("sphere/lab-example/0000", "2 nan 3", FAIL, "nan"),
+    ("sphere/tangent/0000", "1 5 -1", PASS, None),
+    ("sphere/tangent/0000", "0 -1 -1", ACCEPTABLE, None),          # the listed acceptable outcome
+    ("sphere/tangent/0000", "2 5 5", FAIL, "tangent-twice"),
+    ("sphere/tangent/0000", "1 5 5", FAIL, "absent-not-no-hit"),
+    ("sphere/inside/0000", "2 -1 1", FAIL, "negative-t"),
+    ("sphere/normalize/0000", "2 1.5 2.5", FAIL, "unnormalized"),
+    ("sphere/normalize/0001", "2 3 5", FAIL, "normalized-anyway"),
+    ("plane/parallel/0000", "inf", FAIL, "parallel-hit"),
+    ("plane/lab/0000", "error", FAIL, "refused-valid-input"),
+    ("scene/miss-first/0000", "0 -1", FAIL, "no-hit-as-t"),
+    ("scene/ties/0000", "1 5", FAIL, "tie"),
+    ("scene/basic/0000", "0 4 0 0 1", FAIL, "normal"),
+    ("scene/basic/0000", "0 4 0 0 -1", PASS, None),
+    ("scene/basic/0000", "0 4", PASS, None),                     # the normal is optional
+    ("scene/miss/0000", "-1 -1", PASS, None),
+    ("point_at/basic/0000", "1 5 7", PASS, None),
+    ("errors/radius/0000", "error", PASS, None),
+    ("errors/radius/0000", "0 -1 -1", FAIL, "accepted-bad-input"),
+])
+def test_grading(suite, case_id, text, status, tag):
+    verdict = one(suite, case_id, text)
+    assert verdict.status == status, verdict.reason
+    if tag:
+        assert tag in verdict.tags, (verdict.reason, verdict.tags)
+
+
+def test_a_failure_reports_its_error_as_a_multiple_of_the_tolerance(suite):
+    verdict = one(suite, "sphere/lab-example/0000", "2 1 3.000000000009")
+    assert verdict.status == FAIL and 2.9 < verdict.multiple < 3.1
+    assert "× tolerance" in verdict.reason
+
+
+def test_selection_by_precision_family_and_flag(suite):
+    everything = suite.select("binary64")
+    assert len(suite.select("binary32")) == len(everything) - 1      # binary64-range is binary64 only
+    assert {c.family for c in suite.select("binary64", ["tangent"])} == {"tangent"}
+    assert {c.id for c in suite.select("binary64", ["sphere/far-sphere"])} == {"sphere/far-sphere/0000"}
+    assert [c.id for c in suite.select("binary64", flags=["binary64-range"])] == ["sphere/binary64-range/0000"]
+
+
+# -- whole runs through the command line -----------------------------------------------
+
+def test_the_reference_passes_every_fixture_case(vector_dir):
+    status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *REFERENCE)
+    assert status == 0, out + err
+    assert "PASS: 20 passed, 0 acceptable, 0 failed." in out
+
+
+def test_help_explains_the_protocol():
+    status, out, _ = run_cli("run", "--help")
+    assert status == 0 and "ID COUNT T1 T2" in out and "--timeout" in out and "exit status" in out
+
+
+def test_grade_reads_an_offline_results_file_and_json_report(vector_dir, tmp_path):
+    good = reference_answers(vector_dir)
+    good["sphere/lab-example/0000"] = "2 1 4"
+    results = tmp_path / "answers.txt"
+    results.write_text("".join(f"{k} {v}\n" for k, v in good.items()))
+    status, out, _ = run_cli("grade", "--precision", "binary64", "--vectors", str(vector_dir),
+                             "--json", str(tmp_path / "r.json"), str(results))
+    assert status == 1
+    assert "sphere/lab-example/0000: t2 = 4 outside" in out
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert [f["id"] for f in report["failures"]] == ["sphere/lab-example/0000"]
+    assert report["families"]["sphere/lab-example"]["fail"] == 1
+
+
+def test_usage_errors_exit_2(vector_dir):
+    assert run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--family", "nope",
+                   "--", "true")[0] == 2
+    assert run_cli("run", "--precision", "binary64", "--vectors", "/nonexistent", "--", "true")[0] == 2
+    assert run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir))[0] == 2
+
+
+MISBEHAVIOUR = {
+    # name: (script, what the report must say)
+    "crash": ("""
+        import os, signal, sys
+        lines = [l for l in sys.stdin if not l.startswith('#')]
+        print(lines[0].split()[1], '2 1 3', flush=True)
+        os.kill(os.getpid(), signal.SIGSEGV)
+        """, ["killed by SIGSEGV after answering 1 of 20 cases", "19 cases got no answer"]),
+    "exit-status": ("""
+        import sys
+        sys.stdin.read()
+        sys.stderr.write('out of cheese\\n')
+        sys.exit(3)
+        """, ["exited with status 3 after answering 0 of 20 cases", "| out of cheese"]),
+    "hang": ("""
+        import sys, time
+        print('sphere/lab-example/0000 2 1 3', flush=True)
+        time.sleep(60)
+        """, ["timed out after 2 s and was killed, after answering 1 of 20 cases"]),
+    "garbage": ("""
+        import sys
+        sys.stdin.read()
+        print('hello world')
+        print('sphere/lab-example/0000 two 1 3')
+        print('sphere/nope/0000 0 -1 -1')
+        print('sphere/tangent/0000 1 5 -1')
+        print('sphere/tangent/0000 1 5 -1')
+        print('sphere/behind/0000 0 nan -1')
+        print('plane/lab/0000 nan')
+        """, ["1 lines that are no answer (no case id first): line 1 'hello world'",
+              "malformed answers (graded as failures): line 2", "'two' is not a number",
+              "1 answers for ids that are no case: line 3 'sphere/nope/0000 0 -1 -1'",
+              "1 cases answered more than once (the first answer is graded): sphere/tangent/0000",
+              "1 answers contain NaN: plane/lab/0000", "an absent root is NaN"]),
+    "no-such-command": (None, ["could not start"]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(MISBEHAVIOUR))
+def test_a_misbehaving_implementation_gets_clear_lines_and_no_traceback(name, vector_dir, tmp_path):
+    script, expected = MISBEHAVIOUR[name]
+    command = fake(tmp_path, script) if script else [str(tmp_path / "no-such-program")]
+    status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
+                               "--timeout", "2", "--", *command)
+    assert status == 1
+    assert "Traceback" not in out + err
+    for text in expected:
+        assert text in out, f"missing {text!r} in\n{out}"
+    assert "FAIL:" in out
+
+
+def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
+    good = reference_answers(vector_dir)
+    command = fake(tmp_path, f"""
+        import sys
+        sys.stdin.read()
+        answers = {json.dumps(good)}
+        for i, (k, v) in enumerate(answers.items()):
+            if i < 10:
+                print(k, v)
+        sys.stdout.flush()
+        raise SystemExit(-11 % 256)
+        """)
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
+    assert status == 1
+    assert "FAIL: 10 passed, 0 acceptable, 10 failed" in out
+    assert "10 cases got no answer" in out
+
+
+def test_an_implementation_that_never_reads_its_input(suite):
+    """A megabyte of case lines to a command that reads none: no deadlock, no traceback."""
+    case = suite.cases["sphere/lab-example/0000"]
+    command = [PY, "-c", "print('sphere/lab-example/0000 2 1 3')"]
+    report = cli.check_command(suite, [case] * 20000, "binary64", command, timeout=20)
+    assert report.verdicts[0].status == PASS
+    assert not any("timed out" in p for p in report.problems)
