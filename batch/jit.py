@@ -1,0 +1,231 @@
+"""The same evaluators as batch.sphere, compiled: one fused Dr.Jit LLVM kernel per call.
+
+numpy runs each operation of the formula as its own pass over memory, so
+its cost grows with the number of operations (the stable formula has about
+three times the lab's) and it runs on one core.  Dr.Jit, which Mitsuba
+already brings, traces the same operations and compiles them into a single
+vectorized kernel over both cores: a ray's inputs are read once, its
+results written once, and everything between stays in registers.  The
+operations are those of batch.sphere in the same order — fast-math is off,
+so LLVM neither fuses a*b + c into an fma nor reorders — and the functions
+return the same bits (tests/test_batch_jit.py checks it).
+
+Dr.Jit has no frexp or ldexp; they are built here from the bits of the
+floats, rounding exactly as the C functions do.
+"""
+import drjit as dr
+import numpy as np
+from drjit import llvm
+
+from .sphere import NO_HIT
+from .vector import resolve_dtype
+
+
+class Types:
+    """The Dr.Jit array types, bit layout and constants of one precision."""
+
+    def __init__(self, dtype):
+        self.dtype = dtype
+        info = np.finfo(dtype)
+        self.mant = info.nmant                      # stored significand bits
+        self.bias = info.maxexp - 1                 # exponent bias
+        self.split = 2.0 ** ((info.nmant + 2) // 2) + 1   # Veltkamp's constant
+        wide = dtype == np.float64
+        self.Float = llvm.Float64 if wide else llvm.Float
+        self.UInt = llvm.UInt64 if wide else llvm.UInt
+        self.Int = llvm.Int64 if wide else llvm.Int
+        self.Bool = llvm.Bool
+
+    def frexp_exponent(self, x):
+        """frexp(x)[1] for finite x >= 0 (0 for x = 0)."""
+        lift = 64 if self.dtype == np.float64 else 32
+        sub = x < float(np.finfo(self.dtype).tiny)
+        y = dr.select(sub, x * float(2.0 ** lift), x)
+        biased = self.Int(dr.reinterpret_array(self.UInt, y) >> self.mant)
+        e = biased - (self.bias - 1) - dr.select(sub, lift, 0)
+        return llvm.Int(dr.select(x == 0, 0, e))
+
+    def pow2(self, k):
+        """2**k for integer k from the smallest subnormal to the largest normal power."""
+        k = self.Int(k)
+        normal = self.UInt(dr.clip(k + self.bias, 1, 2 * self.bias)) << self.mant
+        subnormal = self.UInt(1) << self.UInt(dr.clip(k + self.bias - 1 + self.mant, 0, self.mant))
+        return dr.reinterpret_array(self.Float, dr.select(k >= 1 - self.bias, normal, subnormal))
+
+    def ldexp(self, v, k):
+        """v * 2**k rounded once, as C's ldexp: scaling down is one multiplication
+        by a (possibly subnormal) power of two; scaling up is exact in two steps."""
+        k = self.Int(k)
+        k1 = k >> 1
+        up = v * self.pow2(k1) * self.pow2(k - k1)
+        down = v * self.pow2(k)
+        return dr.select(k < 0, down, up)
+
+
+def _dot(u, w):
+    return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
+
+
+def _largest(values):
+    """C's `m = 0; if (x > m) m = x;` over the values: skips NaNs.  (Not
+    dr.maximum: LLVM 14's x86 backend cannot select its fmaximum.)"""
+    m = 0.0
+    for x in values:
+        m = dr.select(x > m, x, m)
+    return m
+
+
+def _split_exponent(T, v):
+    big = _largest([dr.abs(c) for c in v])
+    e = T.frexp_exponent(big)
+    return tuple(T.ldexp(c, -e) for c in v), e
+
+
+def _hypot3(T, x, y, z):
+    """batch.vector.hypot3 (CPython's vector_norm), both of its paths computed."""
+    vec = (dr.abs(x), dr.abs(y), dr.abs(z))
+    big = _largest(vec)
+    found_nan = dr.isnan(vec[0]) | dr.isnan(vec[1]) | dr.isnan(vec[2])
+    max_e = T.frexp_exponent(dr.select(dr.isfinite(big), big, 1.0))
+    tiny = max_e < -(T.bias)
+    scale = T.pow2(-max_e)
+    csum, frac1, frac2, frac3 = T.Float(1.0), T.Float(0.0), T.Float(0.0), T.Float(0.0)
+    for value in vec:
+        v = value * scale
+        t = v * T.split
+        hi = t - (t - v)
+        lo = v - hi
+        v = hi * hi
+        oldcsum = csum
+        csum = csum + v
+        frac1 = frac1 + ((oldcsum - csum) + v)
+        v = 2.0 * hi * lo
+        oldcsum = csum
+        csum = csum + v
+        frac2 = frac2 + ((oldcsum - csum) + v)
+        frac3 = frac3 + lo * lo
+    h = dr.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+    t = h * T.split
+    hi = t - (t - h)
+    lo = h - hi
+    v = -hi * hi
+    oldcsum = csum
+    csum = csum + v
+    frac1 = frac1 + ((oldcsum - csum) + v)
+    v = -2.0 * hi * lo
+    oldcsum = csum
+    csum = csum + v
+    frac2 = frac2 + ((oldcsum - csum) + v)
+    v = -lo * lo
+    oldcsum = csum
+    csum = csum + v
+    frac3 = frac3 + ((oldcsum - csum) + v)
+    v = csum - 1.0 + (frac1 + frac2 + frac3)
+    # / scale, a power of two, as the exact multiplication by its inverse
+    norm = T.ldexp(h + v / (2.0 * h), max_e)
+    # CPython's path below 2**-1023 (binary32: 2**-127): divide by the largest.
+    csum, frac = T.Float(1.0), T.Float(0.0)
+    for value in vec:
+        v = value / big
+        v = v * v
+        oldcsum = csum
+        csum = csum + v
+        frac = frac + ((oldcsum - csum) + v)
+    norm = dr.select(tiny, big * dr.sqrt(csum - 1.0 + frac), norm)
+    norm = dr.select(big == 0, big, norm)
+    norm = dr.select(found_nan, T.Float(np.nan), norm)
+    return dr.select(dr.isinf(big), big, norm)
+
+
+def _plus_zero(t):
+    """t + 0.0, which turns -0.0 into +0.0; Dr.Jit folds `t + 0.0` to t."""
+    return dr.select(t == 0, 0.0, t)
+
+
+def _lab_convention(T, first, second, has_first, has_second):
+    valid1 = has_first & (first >= 0) & (first < np.inf)
+    valid2 = has_second & (second >= 0) & (second < np.inf)
+    count = llvm.Int(valid1) + llvm.Int(valid2)
+    first, second = _plus_zero(first), _plus_zero(second)
+    t1 = dr.select(valid1, first, dr.select(valid2, second, NO_HIT))
+    t2 = dr.select(valid1 & valid2, second, NO_HIT)
+    return count, T.Float(t1), T.Float(t2)
+
+
+def _naive(T, P, D, C, r):
+    a = _dot(D, D)
+    b = 2.0 * (_dot(P, D) - _dot(D, C))
+    c = _dot(P, P) + _dot(C, C) - 2.0 * _dot(P, C) - r * r
+    disc = b * b - 4.0 * a * c
+    hit = ~(disc < 0)
+    tangent = disc == 0
+    root = dr.sqrt(dr.select(hit, disc, 0.0))
+    # One division for the near root, whichever branch: (-b)/(2a) and
+    # (-b - root)/(2a) share their divisor, so selecting the dividend first
+    # gives the same bits with one division less.
+    near = dr.select(tangent, -b, -b - root) / (2.0 * a)
+    far = (-b + root) / (2.0 * a)
+    return _lab_convention(T, near, far, hit, hit & ~tangent)
+
+
+def _stable(T, P, D, C, r):
+    D, e = _split_exponent(T, D)
+    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+    a = _dot(D, D)
+    b = 2.0 * _dot(f, D)
+    c = _dot(f, f) - r * r
+    s = b / (2.0 * a)
+    l_len = _hypot3(T, f[0] - D[0] * s, f[1] - D[1] * s, f[2] - D[2] * s)
+    discrim = 4.0 * a * (r + l_len) * (r - l_len)
+    hit = ~(discrim < 0)
+    tangent = discrim == 0
+    q = -0.5 * (b + dr.copysign(dr.sqrt(dr.select(hit, discrim, 0.0)), b))
+    t0, t1 = q / a, c / q
+    swap = t1 < t0
+    # -b/(2a) is -s exactly: negation commutes with correctly rounded division.
+    near = dr.select(tangent, -s, dr.select(swap, t1, t0))
+    far = dr.select(swap, t0, t1)
+    return _lab_convention(T, T.ldexp(near, -e), T.ldexp(far, -e), hit, hit & ~tangent)
+
+
+KERNELS = {"naive": _naive, "stable": _stable}
+_TYPES = {}
+
+
+def types(dtype):
+    dtype = resolve_dtype(dtype)
+    if dtype not in _TYPES:
+        _TYPES[dtype] = Types(dtype)
+    return _TYPES[dtype]
+
+
+def to_jit(P, D, C, r, dtype):
+    """numpy inputs (already checked, e.g. by batch.sphere.rays/spheres) as Dr.Jit arrays."""
+    T = types(dtype)
+    P, D, C = (np.asarray(x, dtype=T.dtype) for x in (P, D, C))
+    C = np.broadcast_to(C, (1, 3)) if C.ndim == 1 else C
+    def columns(v):
+        return tuple(T.Float(np.ascontiguousarray(v[:, i])) for i in range(3))
+    return columns(P), columns(D), columns(C), T.Float(np.atleast_1d(np.asarray(r, T.dtype)))
+
+
+def intersections(formula, P, D, C, r, dtype):
+    """(count, t1, t2) as Dr.Jit arrays for Dr.Jit inputs (see to_jit), evaluated."""
+    T = types(dtype)
+    with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
+        result = KERNELS[formula](T, P, D, C, r)
+        dr.eval(*result)
+    return result
+
+
+def intersections_numpy(formula, P, D, C, r, dtype=np.float64):
+    """The compiled evaluator on numpy inputs, returning numpy (count, t1, t2)."""
+    from .sphere import rays, spheres
+    dtype = resolve_dtype(dtype)
+    P, D, n = rays(P, D, dtype)
+    C, r = spheres(C, r, dtype, n)
+    if n == 0:
+        return np.zeros(0, np.int8), np.zeros(0, dtype), np.zeros(0, dtype)
+    count, t1, t2 = intersections(formula, *to_jit(P, D, C, r, dtype), dtype)
+    return (np.array(count, dtype=np.int8), np.array(t1, dtype=dtype),
+            np.array(t2, dtype=dtype))

@@ -1,0 +1,63 @@
+"""The compiled (Dr.Jit) evaluators return the numpy evaluators' bits.
+
+Dr.Jit's worker threads flush subnormal numbers to zero (FTZ/DAZ); on the
+calling thread alone (thread count 0) arithmetic is IEEE, and the kernels
+must then agree with batch.sphere bit for bit on every family, subnormal
+directions included.  With the worker threads they must still agree
+wherever no intermediate value is subnormal.
+"""
+import drjit as dr
+import numpy as np
+import pytest
+
+import batch
+from batch import jit
+from test_batch import FAMILIES, RNG_SEED, bits, family_range
+
+EVALUATORS = {"naive": batch.intersections_naive, "stable": batch.intersections_stable}
+
+
+@pytest.fixture
+def ieee_threads():
+    count = dr.thread_count()
+    dr.set_thread_count(0)
+    yield
+    dr.set_thread_count(count)
+
+
+def inputs(family, dtype, n=4000):
+    rng = np.random.default_rng([RNG_SEED, FAMILIES.index(family), 7])
+    P, D, C, r = family(rng, n)
+    with np.errstate(all="ignore"):
+        P, D, C, r = (x.astype(dtype) for x in (P, D, C, r))
+    ok = (np.isfinite(P).all(1) & np.isfinite(C).all(1) & np.isfinite(r) & (r > 0)
+          & np.isfinite(D).all(1) & (D != 0).any(1))
+    return P[ok], D[ok], C[ok], r[ok]
+
+
+def same(a, b):
+    return (a[0] == b[0]).all() and all((bits(x) == bits(y)).all() for x, y in zip(a[1:], b[1:]))
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("formula", ["naive", "stable"])
+def test_jit_agrees_with_numpy_bit_for_bit(formula, dtype, ieee_threads):
+    for family in FAMILIES:
+        P, D, C, r = inputs(family, dtype)
+        if len(P) == 0:
+            continue
+        want = EVALUATORS[formula](P, D, C, r, dtype)
+        got = jit.intersections_numpy(formula, P, D, C, r, dtype)
+        assert got[1].dtype == dtype
+        assert same(want, got), family.__name__
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_jit_worker_threads_agree_without_subnormals(dtype):
+    for family in FAMILIES:
+        if family is family_range:
+            continue
+        P, D, C, r = inputs(family, dtype)
+        for formula, evaluate in EVALUATORS.items():
+            assert same(evaluate(P, D, C, r, dtype),
+                        jit.intersections_numpy(formula, P, D, C, r, dtype)), family.__name__
