@@ -1,0 +1,66 @@
+"""python -m conformance.generator: write the conformance vectors, or soak-test the reference.
+
+  python -m conformance.generator            regenerate conformance/vectors/ (atomically)
+  python -m conformance.generator --check    regenerate in memory; exit 1 if a file differs
+  python -m conformance.generator --soak N   stream N random sphere cases, checked against
+                                             the reference's stable formulation (nothing written)
+"""
+import argparse
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from . import catalog, suite
+from .families import REGISTRY
+from .writer import flat_text, json_text, write_all
+
+VECTORS = Path(__file__).resolve().parent.parent / "vectors"
+
+
+def texts(progress=True):
+    """{file name: text} for the whole suite."""
+    total = sum(1 for op in suite.OPERATIONS for _ in suite.specs(op))
+    files, out = [], {}
+    with tqdm(total=total, desc="vectors", unit="case", disable=not progress,
+              file=sys.stderr) as bar:
+        for operation in suite.OPERATIONS:
+            cases = suite.build(operation, bar)
+            header = catalog.header(operation, REGISTRY[operation], cases)
+            out[suite.FILES[operation]] = json_text(operation, header, cases)
+            files.append((operation, cases))
+    out["cases.txt"] = flat_text(files)
+    return out
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(
+        prog="python -m conformance.generator",
+        description="Write scenery's conformance vectors (exact expected values, derived "
+                    "tolerances) to conformance/vectors/, byte for byte the same on every run.")
+    parser.add_argument("--out", type=Path, default=VECTORS, help="directory to write (default: %(default)s)")
+    parser.add_argument("--check", action="store_true",
+                        help="write nothing; exit 1 if any file in --out differs from a fresh generation")
+    parser.add_argument("--soak", type=int, metavar="N",
+                        help="stream N random sphere cases and check the reference against each")
+    parser.add_argument("--seed", type=int, default=0, help="seed for --soak (default 0)")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    args = parser.parse_args(argv)
+    if args.soak is not None:
+        from .soak import soak
+        return soak(args.soak, args.seed, progress=not args.quiet)
+    generated = texts(progress=not args.quiet)
+    if args.check:
+        stale = [name for name, text in generated.items()
+                 if not (args.out / name).is_file() or (args.out / name).read_text() != text]
+        for name in stale:
+            print(f"{args.out / name} differs from a fresh generation (run `make vectors`)")
+        return 1 if stale else 0
+    write_all(args.out, generated)
+    n = sum(text.count("\n{\"id\"") for text in generated.values())
+    print(f"wrote {len(generated)} files to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

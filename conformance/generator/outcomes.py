@@ -1,0 +1,75 @@
+"""The outcomes a grader accepts, per precision: the valid one, then the acceptable ones.
+
+A case's *valid* outcome is its exact result with an interval around each t.
+Where an input perturbation of the tolerance's size can change the outcome
+itself — a root crossing t = 0, the count at tangency, a t crossing the
+largest finite number of the precision — every other result a correct
+implementation may return is listed as `acceptable`, with the flags saying
+why (Wycheproof's `acceptable`).
+"""
+import math
+from itertools import product
+
+IN, OUT, EITHER = "in", "out", "either"
+
+
+def clip(interval, precision):
+    lo, hi = interval
+    return [max(lo, 0.0), min(hi, precision.max)]
+
+
+def status(interval, precision):
+    """Whether a root in `interval` is certainly valid, certainly not, or may be either."""
+    lo, hi = interval
+    if lo >= 0 and hi <= precision.max:
+        return IN
+    if hi < 0 or lo > precision.max:
+        return OUT
+    return EITHER
+
+
+def flip_flag(interval, precision):
+    lo, hi = interval
+    if lo < 0 <= hi:
+        return "root-near-zero"
+    return "binary32-overflow" if precision.name == "binary32" else "t-overflow"
+
+
+def root_outcomes(exact, configurations, precision):
+    """The outcomes list from real-root configurations.
+
+    `exact` is [(valid, interval)] for the exact roots, `valid` meaning
+    t* >= 0 and t* within the precision's range; `configurations` is a
+    list of (flags, [interval, ...]) — every arrangement of real roots that
+    inputs within the tolerance may have, the exact one included.
+    """
+    valid_roots = [clip(iv, precision) for ok, iv in exact if ok]
+    valid = {"result": "valid", "count": len(valid_roots), "t": valid_roots}
+    seen = {_key(valid): None}
+    outcomes = [valid]
+    for flags, roots in configurations:
+        choices = []
+        for iv in roots:
+            s = status(iv, precision)
+            choices.append([True] if s == IN else [False] if s == OUT else [True, False])
+        for pick in product(*choices):
+            kept = sorted((clip(iv, precision) for iv, keep in zip(roots, pick) if keep),
+                          key=lambda iv: iv[0])
+            why = set(flags)
+            why.update(flip_flag(iv, precision) for iv in roots if status(iv, precision) == EITHER)
+            outcome = {"result": "acceptable", "count": len(kept), "t": kept}
+            key = _key(outcome)
+            if key in seen:
+                if seen[key] is not None:
+                    seen[key]["flags"] = sorted(set(seen[key]["flags"]) | why)
+                continue
+            if not why:
+                continue
+            outcome["flags"] = sorted(why)
+            seen[key] = outcome
+            outcomes.append(outcome)
+    return outcomes
+
+
+def _key(outcome):
+    return (outcome["count"], tuple(tuple(iv) for iv in outcome["t"]))

@@ -1,0 +1,90 @@
+"""Writing the vector files: deterministic bytes, all files replaced together.
+
+Each JSON file is a header and one case per line, so a regenerated file
+diffs case by case.  Keys keep a fixed order (the order the cases are built
+in) and floats are Python's repr, so the same inputs give the same bytes on
+any machine.  Every file is first written in full to a temporary file in the
+target directory; only when all are written are they renamed over the old
+ones (os.replace, atomic per file), with SIGINT and SIGTERM held back for
+those few renames, so an interrupted run leaves the old set intact.
+"""
+import json
+import os
+import signal
+import tempfile
+from pathlib import Path
+
+from . import FORMAT_VERSION, GENERATOR_VERSION
+from .flat import HEADER, line
+from .trees import decimal_tree, hex_tree
+
+HEADER_KEYS = ("format", "format_version", "generator_version", "operation",
+               "tolerance_model", "families", "flags", "number_of_cases")
+
+
+def case_document(case):
+    """The case as written: decimal trees, then their hex mirrors beside them."""
+    out = {}
+    for key in ("id", "family", "flags", "comment", "operation"):
+        if key in case:
+            out[key] = case[key]
+    out["input"] = decimal_tree(case["input"])
+    out["input_hex"] = hex_tree(case["input"])
+    out["expected"] = decimal_tree(case["expected"])
+    out["expected_hex"] = hex_tree(case["expected"])
+    out["results"] = case["results"]
+    return out
+
+
+def _dumps(value):
+    return json.dumps(value, ensure_ascii=False, allow_nan=False)
+
+
+def json_text(operation, header, cases):
+    """The file's text: the header keys one per line, then the cases one per line."""
+    head = {"format": "scenery-vectors", "format_version": FORMAT_VERSION,
+            "generator_version": GENERATOR_VERSION, "operation": operation,
+            **header, "number_of_cases": len(cases)}
+    parts = [f"{_dumps(k)}: {_dumps(head[k])}" for k in HEADER_KEYS]
+    body = ",\n".join(_dumps(case_document(c)) for c in cases)
+    return "{" + ",\n".join(parts) + ',\n"cases": [\n' + body + "\n]}\n"
+
+
+def flat_text(files):
+    """cases.txt: every case of every file, in file order."""
+    lines = [HEADER,
+             "# one case per line: OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz ..., numbers as hex floats",
+             "# the layout of each operation's line, and the answer protocol: spec/09-conformance.md"]
+    for operation, cases in files:
+        for case in cases:
+            lines.append(line(case.get("operation", operation), case))
+    return "\n".join(lines) + "\n"
+
+
+def write_all(directory, texts):
+    """Write {name: text} into `directory`: all files or, if interrupted, none."""
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    temps = []
+    try:
+        for name, text in texts.items():
+            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=directory)
+            temps.append((tmp, directory / name))
+            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
+                f.write(text)
+                f.flush()
+                os.fsync(f.fileno())
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+        try:
+            for tmp, final in temps:
+                os.chmod(tmp, 0o644)
+                os.replace(tmp, final)
+            temps = []
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+    finally:
+        for tmp, _ in temps:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:
+                pass
