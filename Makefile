@@ -32,3 +32,14 @@ test: $(READY) ## run the test suite (pytest)
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)
+
+# -- the lab's C++ classes through the runner (spec/11-checking-an-implementation.md) --
+CPP_BUILD := build/cpp
+.PHONY: check-cpp
+check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade both at binary32
+	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
+	@echo "== stable build: must pass every binary32 case =="
+	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/stable-report.json -- $(CPP_BUILD)/stable/driver
+	@echo "== lab build: must fail exactly in the families spec/05 predicts =="
+	-$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json -- $(CPP_BUILD)/lab/driver
+	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json
