@@ -97,6 +97,7 @@ def test_excess_is_the_error_over_the_tolerance_on_its_side():
     assert excess(10.0, 10.0, [10.0, 10.0]) == 0.0
     assert excess(10.5, 10.0, [10.0, 10.0]) == float("inf")
     assert excess(1e9, 10.0, [None, None]) == 0.0
+    assert excess(0.0, 1e-8, [0.0, 2e-6]) == pytest.approx(1e-8 / (2e-6 - 1e-8))   # clipped at 0
 
 
 def one(suite, case_id, text, precision="binary64"):

@@ -60,13 +60,21 @@ def scene_interval(outcome):
 
 
 def excess(x, exact, interval):
-    """|x - exact| as a multiple of the tolerance on that side (inf if none is allowed)."""
+    """|x - exact| as a multiple of the tolerance on that side (inf if none is allowed).
+
+    The generator clips a root's interval at t = 0 (spec/09): a lower bound
+    of 0 below a positive root is the clip, not the tolerance, so the upper
+    side's width measures the error there (an answer of 0 for a root of
+    1e-8 with tolerance 2e-6 is 0.005 × tolerance, not 1).
+    """
     if x != x or exact is None:
         return math.inf
     lo, hi = interval
     bound = hi if x > exact else lo
     if x == exact or bound is None:
         return 0.0
+    if bound == lo == 0 and exact > 0 and hi is not None:
+        bound = exact + max(exact, hi - exact)
     room = abs(bound - exact)
     return abs(x - exact) / room if room else math.inf
 
