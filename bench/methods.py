@@ -1,0 +1,257 @@
+"""Every way this project can compute a ray's closest hit on a sphere, behind one interface.
+
+A method prepares a group (bench/cases.py) once — building its scene and
+converting the rays to its own arrays, which is not timed — and then `run`s
+the closest-hit query, which is timed, and `fetch`es the answer as a numpy
+array of t (NaN for a miss).  Vectorized methods take every ray of a group;
+per-ray methods (plain Python loops) take at most `sample` of them.
+
+The scene-based oracles here are deliberately minimal and independent of
+the project's intersection code: Mitsuba's own analytic sphere, and a
+trimesh icosphere traced by Embree (float32) or by trimesh's numpy
+ray/triangle test (float64).
+"""
+import numpy as np
+
+import batch
+from batch import jit
+from reference import Ray, Sphere
+
+
+class Method:
+    name = ""            # short id, used in tables and figures
+    engine = ""          # what computes it
+    formula = ""         # "stable", "lab", or what the oracle does
+    precision = ""       # "binary32" or "binary64"
+    sample = None        # at most this many rays per group (None: all)
+    vectorized = True
+
+    def prepare(self, group):
+        raise NotImplementedError
+
+    def run(self, state):
+        raise NotImplementedError
+
+    def fetch(self, state, result):
+        return result
+
+    def rays(self, group):
+        """The rays of the group this method evaluates: all, or the first `sample`."""
+        n = len(group.P) if self.sample is None else min(self.sample, len(group.P))
+        return group.P[:n], group.D[:n]
+
+
+def _closest(count, t1):
+    return np.where(count > 0, np.asarray(t1, dtype=np.float64), np.nan)
+
+
+class Reference(Method):
+    engine, precision, sample, vectorized = "reference (plain Python)", "binary64", 2000, False
+
+    def __init__(self, formula):
+        self.formula = formula
+        self.name = f"reference-{formula}"
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        sphere = Sphere(group.center.tolist(), group.radius)
+        rays = [Ray(p, d, normalize=False) for p, d in zip(P.tolist(), D.tolist())]
+        method = sphere.intersections if self.formula == "stable" else sphere.intersections_naive
+        return method, rays
+
+    def run(self, state):
+        method, rays = state
+        out = []
+        for ray in rays:
+            try:
+                out.append(method(ray))
+            except ZeroDivisionError:      # the lab's formula with a = D.D underflowed to 0
+                out.append((0, -1.0, -1.0))
+        return out
+
+    def fetch(self, state, result):
+        count, t1 = np.array([o[0] for o in result]), np.array([o[1] for o in result])
+        return _closest(count, t1)
+
+
+class Numpy(Method):
+    engine = "numpy (batch.sphere)"
+
+    def __init__(self, formula, precision):
+        self.formula, self.precision = formula, precision
+        self.dtype = np.float32 if precision == "binary32" else np.float64
+        self.name = f"numpy-{formula}-{precision[-2:]}"
+        self.evaluate = (batch.intersections_stable if formula == "stable"
+                         else batch.intersections_naive)
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        return (P.astype(self.dtype), D.astype(self.dtype),
+                group.center.astype(self.dtype), self.dtype(group.radius))
+
+    def run(self, state):
+        return self.evaluate(*state, self.dtype)
+
+    def fetch(self, state, result):
+        return _closest(result[0], result[1])
+
+
+class Jit(Method):
+    engine = "Dr.Jit LLVM (batch.jit)"
+
+    def __init__(self, formula, precision):
+        self.formula, self.precision = formula, precision
+        self.dtype = np.float32 if precision == "binary32" else np.float64
+        self.name = f"jit-{formula}-{precision[-2:]}"
+        self.kernel = formula
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        return jit.to_jit(P, D, group.center, group.radius, self.dtype)
+
+    def run(self, state):
+        import drjit as dr
+        result = jit.intersections(self.kernel, *state, self.dtype)
+        dr.sync_thread()
+        return result
+
+    def fetch(self, state, result):
+        return _closest(np.array(result[0]), np.array(result[1]))
+
+
+def _mitsuba(variant):
+    import mitsuba as mi
+    mi.set_variant(variant)
+    # a far sphere's float32 to_world is not exactly uniform: Mitsuba warns, harmlessly
+    mi.set_log_level(mi.LogLevel.Error)
+    return mi
+
+
+def _mitsuba_scene(mi, group):
+    return mi.load_dict({"type": "scene",
+                         "sphere": {"type": "sphere", "center": group.center.tolist(),
+                                    "radius": group.radius}})
+
+
+class MitsubaScalar(Method):
+    name, engine, formula = "mitsuba-scalar", "Mitsuba 3 scalar_rgb", "Mitsuba's sphere"
+    precision, sample, vectorized = "binary32", 2000, False
+
+    def prepare(self, group):
+        mi = _mitsuba("scalar_rgb")
+        P, D = self.rays(group)
+        rays = [mi.Ray3f(mi.Point3f(*p), mi.Vector3f(*d)) for p, d in zip(P.tolist(), D.tolist())]
+        return _mitsuba_scene(mi, group), rays
+
+    def run(self, state):
+        _mitsuba("scalar_rgb")
+        scene, rays = state
+        return [scene.ray_intersect(ray).t for ray in rays]
+
+    def fetch(self, state, result):
+        t = np.array(result, dtype=np.float64)
+        return np.where(np.isfinite(t), t, np.nan)
+
+
+class MitsubaLLVM(Method):
+    name, engine, formula = "mitsuba-llvm", "Mitsuba 3 llvm_ad_rgb", "Mitsuba's sphere"
+    precision = "binary32"
+
+    def prepare(self, group):
+        mi = _mitsuba("llvm_ad_rgb")
+        P, D = self.rays(group)
+        def cols(v):
+            return [mi.Float(np.ascontiguousarray(v[:, i], dtype=np.float32)) for i in range(3)]
+        ray = mi.Ray3f(mi.Point3f(*cols(P)), mi.Vector3f(*cols(D)))
+        return _mitsuba_scene(mi, group), ray
+
+    def run(self, state):
+        import drjit as dr
+        _mitsuba("llvm_ad_rgb")
+        scene, ray = state
+        # Only t is evaluated: the rest of the SurfaceInteraction is dead code
+        # to Dr.Jit, so Mitsuba is timed on the same work as the evaluators.
+        t = scene.ray_intersect(ray).t
+        dr.eval(t)
+        dr.sync_thread()
+        return t
+
+    def fetch(self, state, result):
+        t = np.array(result, dtype=np.float64)
+        return np.where(np.isfinite(t), t, np.nan)
+
+
+def icosphere(group, subdivisions):
+    import trimesh
+    mesh = trimesh.creation.icosphere(subdivisions=subdivisions, radius=group.radius)
+    mesh.apply_translation(group.center)
+    return mesh
+
+
+class Embree(Method):
+    engine, formula, precision = "trimesh + Embree (embreex)", "icosphere mesh", "binary32"
+
+    def __init__(self, subdivisions=5):
+        self.subdivisions = subdivisions
+        self.name = "embree"
+
+    def prepare(self, group):
+        from embreex import rtcore_scene
+        from embreex.mesh_construction import TriangleMesh
+        mesh = icosphere(group, self.subdivisions)
+        scene = rtcore_scene.EmbreeScene()
+        TriangleMesh(scene=scene, vertices=mesh.vertices.astype(np.float32),
+                     indices=mesh.faces.astype(np.int32))
+        P, D = self.rays(group)
+        return scene, P.astype(np.float32), D.astype(np.float32)
+
+    def run(self, state):
+        scene, P, D = state
+        return scene.run(P, D, output=1)
+
+    def fetch(self, state, result):
+        t = result["tfar"].astype(np.float64)
+        return np.where(result["geomID"] >= 0, t, np.nan)
+
+
+class TrimeshNumpy(Method):
+    engine, formula, precision = "trimesh ray_triangle (numpy)", "icosphere mesh", "binary64"
+    sample, vectorized = 300, False
+
+    def __init__(self, subdivisions=5):
+        self.subdivisions = subdivisions
+        self.name = "trimesh-numpy"
+
+    def prepare(self, group):
+        from trimesh.ray.ray_triangle import RayMeshIntersector
+        P, D = self.rays(group)
+        return RayMeshIntersector(icosphere(group, self.subdivisions)), P, D
+
+    def run(self, state):
+        intersector, P, D = state
+        return intersector.intersects_location(P, D, multiple_hits=False)
+
+    def fetch(self, state, result):
+        _, P, D = state
+        locations, index_ray, _ = result
+        t = np.full(len(P), np.nan)
+        if len(index_ray) == 0:
+            return t
+        locations = np.asarray(locations).reshape(-1, 3)
+        # t from the hit point: |X - P| / |D|, one more binary64 rounding or two
+        t[index_ray] = (np.linalg.norm(locations - P[index_ray], axis=1)
+                        / np.linalg.norm(D[index_ray], axis=1))
+        return t
+
+
+def all_methods():
+    methods = [Reference("stable"), Reference("lab")]
+    for precision in ("binary32", "binary64"):
+        for formula in ("stable", "lab"):
+            methods.append(Numpy("naive" if formula == "lab" else "stable", precision))
+            methods.append(Jit("naive" if formula == "lab" else "stable", precision))
+    methods += [MitsubaScalar(), MitsubaLLVM(), Embree(), TrimeshNumpy()]
+    for m in methods:                      # one name for the lab's formula everywhere
+        m.formula = {"naive": "lab"}.get(m.formula, m.formula)
+        m.name = m.name.replace("naive", "lab")
+    return methods

@@ -1,0 +1,173 @@
+"""The benchmark: every method's throughput and error, side by side in one run.
+
+    python -m bench.run [--rays 1000000] [--rounds 7] [--family-rays 4000]
+
+Throughput: the same `--rays` well-conditioned rays at one unit sphere for
+every vectorized method (per-ray methods on a sample), the median of
+`--rounds` interleaved repeats.  Error: against exact expected values
+(bench/exact.py) on each family of bench/cases.py.  Prints a table and the
+goals' ratios; writes build/bench/results.json for `make report`.
+"""
+import argparse
+import json
+import os
+import platform
+import subprocess
+import time
+from datetime import datetime, timezone
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from . import cases, measure
+from .methods import all_methods
+
+OUT = Path("build/bench/results.json")
+
+
+def machine():
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    import drjit
+    import mitsuba
+    return {"cpu": cpu, "cores": os.cpu_count(), "python": platform.python_version(),
+            "numpy": np.__version__, "drjit": drjit.__version__, "mitsuba": mitsuba.__version__,
+            "date": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "commit": _commit()}
+
+
+def _commit():
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                              text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def throughput(methods, n_rays, rounds):
+    """rays/s of each method on the same well-conditioned rays."""
+    [group] = cases.family("well-conditioned", n_rays)
+    states, counts = {}, {}
+    for m in tqdm(methods, desc="prepare (throughput)", leave=False):
+        states[m.name] = m.prepare(group)
+        counts[m.name] = len(m.rays(group)[0])
+    with tqdm(total=rounds, desc=f"time {len(methods)} methods", leave=False) as bar:
+        seconds = measure.time_rounds(methods, states, rounds, bar)
+    return {name: counts[name] / s for name, s in seconds.items()}, counts
+
+
+def accuracy(methods, family_rays):
+    """Error statistics per method and family."""
+    out = {m.name: {} for m in methods}
+    for name in tqdm(cases.FAMILIES, desc="families (exact values, then every method)",
+                     leave=False):
+        groups = cases.family(name, family_rays)
+        truth = [measure.expected(g) for g in groups]
+        for m in methods:
+            t_hat, t, kappa = [], [], []
+            for g, (tg, kg) in zip(groups, truth):
+                state = m.prepare(g)
+                t_hat.append(m.fetch(state, m.run(state)))
+                n = len(t_hat[-1])
+                t.append(tg[:n])
+                kappa.append(kg[:n])
+            out[m.name][name] = measure.errors(np.concatenate(t_hat), np.concatenate(t),
+                                               np.concatenate(kappa), m.precision)
+    return out
+
+
+def goals(rate, err):
+    """The issue's four goals, each as measured ratio(s)."""
+    def ratio(a, b):
+        return rate[a] / rate[b]
+    stable64 = err["jit-stable-64"]
+    worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
+    wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
+    return {
+        "stable binary64 max ulps, not ill-conditioned (goal <= 1)": worst,
+        "stable binary64 wrong verdicts, not ill-conditioned (goal 0)": wrong,
+        "lab/stable throughput, numpy binary32 (goal stable cost <= 1.25x: ratio <= 1.25)":
+            ratio("numpy-lab-32", "numpy-stable-32"),
+        "lab/stable throughput, numpy binary64 (goal <= 1.25)": ratio("numpy-lab-64", "numpy-stable-64"),
+        "lab/stable throughput, Dr.Jit binary32 (goal <= 1.25)": ratio("jit-lab-32", "jit-stable-32"),
+        "lab/stable throughput, Dr.Jit binary64 (goal <= 1.25)": ratio("jit-lab-64", "jit-stable-64"),
+        "lab/stable throughput, reference (goal <= 1.25)": ratio("reference-lab", "reference-stable"),
+        "stable binary32 / Mitsuba llvm, Dr.Jit (goal >= 1.0)": ratio("jit-stable-32", "mitsuba-llvm"),
+        "stable binary64 / Mitsuba llvm, Dr.Jit (goal >= 0.5)": ratio("jit-stable-64", "mitsuba-llvm"),
+        "stable binary32 / Mitsuba llvm, numpy (goal >= 1.0)": ratio("numpy-stable-32", "mitsuba-llvm"),
+        "stable binary64 / Mitsuba llvm, numpy (goal >= 0.5)": ratio("numpy-stable-64", "mitsuba-llvm"),
+    }
+
+
+def print_table(methods, rate, counts, err):
+    fams = list(cases.FAMILIES)
+    print(f"\n{'method':18} {'prec':8} {'rays/s':>10} {'(rays)':>9}  "
+          + "  ".join(f"{f[:14]:>14}" for f in fams))
+    print(f"{'':18} {'':8} {'':>10} {'':>9}  "
+          + "  ".join(f"{'max/p99 ulp':>14}" for _ in fams))
+    for m in methods:
+        cells = []
+        for f in fams:
+            s = err[m.name][f]
+            if s["max_ulps"] is None:
+                cells.append(f"{'all wrong*' if s['wrong_verdict'] else '-':>14}")
+            else:
+                flag = "*" if s["wrong_verdict"] else " "
+                cells.append(f"{_short(s['max_ulps']):>6}/{_short(s['p99_ulps']):<6}{flag}")
+        print(f"{m.name:18} {m.precision:8} {rate[m.name]:10.3g} {counts[m.name]:9d}  "
+              + "  ".join(cells))
+    print("  * some verdicts (hit or miss) wrong; ulps are over the rays both call a hit")
+
+
+def _short(x):
+    return f"{x:.0f}" if x < 1e4 else f"{x:.0e}"
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m bench.run", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--rays", type=int, default=10 ** 6,
+                        help="rays per vectorized throughput run (default 10^6)")
+    parser.add_argument("--rounds", type=int, default=7, help="timed repeats (median)")
+    parser.add_argument("--family-rays", type=int, default=4000,
+                        help="rays per family for the error measurement")
+    parser.add_argument("--only", nargs="*", help="only these methods (by name)")
+    parser.add_argument("--out", type=Path, default=OUT, help=f"results file (default {OUT})")
+    args = parser.parse_args(argv)
+
+    methods = [m for m in all_methods() if not args.only or m.name in args.only]
+    start = time.time()
+    rate, counts = throughput(methods, args.rays, args.rounds)
+    err = accuracy(methods, args.family_rays)
+    result = {
+        "machine": machine(), "rays": args.rays, "rounds": args.rounds,
+        "family_rays": args.family_rays, "seconds": time.time() - start,
+        "tolerance": {"K": measure.K_TOLERANCE, "kappa_ill": measure.KAPPA_ILL},
+        "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
+                     "precision": m.precision, "vectorized": m.vectorized,
+                     "rays_per_second": rate[m.name], "timed_rays": counts[m.name],
+                     "errors": err[m.name]} for m in methods],
+    }
+    print_table(methods, rate, counts, err)
+    if not args.only:
+        result["goals"] = goals(rate, err)
+        print("\ngoals (ratios measured in this run):")
+        for k, v in result["goals"].items():
+            print(f"  {k}: {v:.3g}")
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = args.out.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=1))
+    os.replace(tmp, args.out)                 # atomically: an interrupted run keeps the old file
+    print(f"\nwrote {args.out} ({result['seconds']:.0f} s)")
+    return result
+
+
+if __name__ == "__main__":
+    main()
