@@ -172,3 +172,11 @@ def _round_between(v, lo, hi):
 def _even(x):
     """True if the last bit of x's significand is 0 (the ties-to-even winner)."""
     return unpack("<q", pack("<d", x))[0] & 1 == 0
+
+
+def compare(v, w):
+    """The sign of v - w for two Values, exactly (at most two square roots in all)."""
+    shift = min(v.shift, w.shift)
+    terms = ([(c * w.delta << (v.shift - shift), R) for c, R in v.terms]
+             + [(-c * v.delta << (w.shift - shift), R) for c, R in w.terms])
+    return Value(terms, v.delta * w.delta, shift).sign()

@@ -14,7 +14,7 @@ rounded once (exact.Value).
 """
 from dataclasses import dataclass, field
 
-from .exact import Value, common_scale, sign1
+from .exact import Value, common_scale
 
 MAX64 = 1.7976931348623157e308
 
@@ -23,6 +23,7 @@ MAX64 = 1.7976931348623157e308
 class Root:
     """One real root of the quadratic, exact sign and rounded values."""
     t: float                 # the root, rounded once (t of the ray as given)
+    raw: object              # the exact root for the raw direction (exact.Value), for ties
     valid: bool              # t >= 0 exactly and finite in binary64
     point: tuple = ()        # P + D t, rounded once per coordinate
     normal: tuple = ()       # (X - C) / r, likewise
@@ -60,13 +61,14 @@ def solve_sphere(P, D, C, r, normalize, with_points=True):
     branches = (0,) if discrim == 0 else (-1, 1)
     for s in branches:
         # t_raw = (-b + s sqrt(discrim)) / a; its sign is that of the numerator.
-        nonneg = sign1(-b, s, discrim) >= 0
+        raw = Value([(-b, 1), (s, discrim)], a)
+        nonneg = raw.sign() >= 0
         if normalize:
             t = Value([(-b, a), (s, discrim * a)], a, E).to_float()
         else:
-            t = Value([(-b, 1), (s, discrim)], a).to_float()
+            t = raw.to_float()
         valid = nonneg and t < float("inf")
-        root = Root(t, valid)
+        root = Root(t, raw, valid)
         if with_points:
             # X = P + D t_raw = (p a - d b + s d sqrt(discrim)) / a * 2**E
             root.point = tuple(Value([(p[i] * a - d[i] * b, 1), (s * d[i], discrim)], a, E).to_float()

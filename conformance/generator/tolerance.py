@@ -15,12 +15,16 @@ import math
 
 from .exact import Value, _divide
 
-K = 16
+K = 8
 """The tolerance constant (spec/09, "The value of K")."""
 
 
 def widen(t, half):
-    """The interval [t - half, t + half], rounded outward, bounds as floats."""
+    """The interval [t - half, t + half], rounded outward, bounds as floats.
+
+    A t past the largest binary64 (inf: no hit, decision 10) stays [inf, inf]."""
+    if not math.isfinite(t):
+        return [t, t]
     lo, hi = t - half, t + half
     return [math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)]
 

@@ -32,7 +32,7 @@ def lab_examples():
         "r log-uniform in [0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50")
 def random_cases():
     rand = rng("sphere/random")
-    for i in range(2000):
+    for i in range(3500):
         P = v32(rand.uniform(-10, 10) for _ in range(3))
         C = v32(rand.uniform(-10, 10) for _ in range(3))
         r = f32(10 ** rand.uniform(-1, 1))
@@ -62,7 +62,7 @@ def far_sphere():
         for gx in grid:
             yield case(f"unit sphere at 1e{k} on +z, raw direction through ({gx}, 0)",
                        (0.0, 0.0, 0.0), v32((gx, 0.0, L)), C, 1.0, False)
-        for j in range(12):
+        for j in range(20):
             u = unit(rand)
             e = perpendicular(u, rand)
             C = v32(scale(u, L))

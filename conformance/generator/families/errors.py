@@ -1,0 +1,77 @@
+"""Bad inputs: each case expects an error that names the argument (decision 9)."""
+from . import Spec, family
+
+NAN, INF = float("nan"), float("inf")
+P0, D0, C0 = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)
+
+
+def sphere(comment, argument, P=P0, D=D0, C=C0, r=1.0, normalize=True, exception="ValueError"):
+    return Spec(comment, {"operation": "sphere", "P": P, "D": D, "normalize": normalize, "C": C,
+                          "r": r, "argument": argument, "exception": exception})
+
+
+def plane(comment, argument, P=(0.0, 2.0, 0.0), D=(0.0, -1.0, 0.0), N=(0.0, 1.0, 0.0), d=0.0,
+          normalize=True):
+    return Spec(comment, {"operation": "plane", "P": P, "D": D, "normalize": normalize, "N": N,
+                          "d": d, "argument": argument, "exception": "ValueError"})
+
+
+def point(comment, argument, t, P=P0, D=D0, normalize=True):
+    return Spec(comment, {"operation": "point_at", "P": P, "D": D, "normalize": normalize,
+                          "t": t, "argument": argument, "exception": "ValueError"})
+
+
+@family("errors", "non-finite", "NaN or an infinity in any number: an error naming the "
+        "argument, never a NaN or a silent NO_HIT")
+def non_finite():
+    for bad, label in ((NAN, "NaN"), (INF, "+inf"), (-INF, "-inf")):
+        yield sphere(f"origin x is {label}", "origin", P=(bad, 0.0, 0.0))
+        yield sphere(f"direction z is {label}", "direction", D=(1.0, 0.0, bad))
+        yield sphere(f"direction y is {label}, normalize=False", "direction", D=(1.0, bad, 0.0),
+                     normalize=False)
+        yield sphere(f"center y is {label}", "center", C=(2.0, bad, 0.0))
+        yield sphere(f"radius is {label}", "radius", r=bad)
+        yield plane(f"plane normal x is {label}", "normal", N=(bad, 1.0, 0.0))
+        yield plane(f"plane distance is {label}", "distance", d=bad)
+        yield plane(f"origin z is {label} (plane)", "origin", P=(0.0, 2.0, bad))
+        yield point(f"t is {label}", "t", bad)
+        yield point(f"origin y is {label} (point_at)", "origin", 1.0, P=(0.0, bad, 0.0))
+
+
+@family("errors", "zero-direction", "a zero direction, with or without normalization: a "
+        "ray that does not move is an error")
+def zero_direction():
+    for normalize in (True, False):
+        yield sphere("zero direction (sphere)", "direction", D=(0.0, 0.0, 0.0), normalize=normalize)
+        yield sphere("negative-zero direction (sphere)", "direction", D=(-0.0, 0.0, -0.0),
+                     normalize=normalize)
+        yield plane("zero direction (plane)", "direction", D=(0.0, 0.0, 0.0), normalize=normalize)
+        yield point("zero direction (point_at)", "direction", 1.0, D=(0.0, 0.0, 0.0),
+                    normalize=normalize)
+
+
+@family("errors", "bad-radius", "a radius <= 0 (decision 5)")
+def bad_radius():
+    for r in (0.0, -0.0, -1.0, -1e-30, float.fromhex("-0x1p-149")):
+        yield sphere(f"radius {r!r}", "radius", r=r)
+
+
+@family("errors", "zero-normal", "a plane normal of zero length")
+def zero_normal():
+    yield plane("zero normal", "normal", N=(0.0, 0.0, 0.0))
+    yield plane("negative-zero normal", "normal", N=(-0.0, 0.0, 0.0), d=1.0)
+
+
+@family("errors", "negative-t", "point_at with t < 0, NO_HIT (-1) included: the lab's assertion")
+def negative_t():
+    for t in (-1.0, -0.5, -1e-30, -1e30, float.fromhex("-0x1p-149")):
+        yield point(f"point_at({t!r})", "t", t)
+        yield point(f"point_at({t!r}), normalize=False", "t", t, normalize=False)
+
+
+@family("errors", "point-overflow", "point_at whose exact point is beyond the largest "
+        "binary64: an error, not an infinity")
+def point_overflow():
+    yield point("P + D t past 1.8e308", "t", 1e308, P=(1.5e308, 0.0, 0.0))
+    yield point("D t past 1.8e308 (normalize=False)", "t", 1e300, D=(0.0, -1e10, 0.0),
+                normalize=False)
