@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example clean-venv help
 
-all: tangle example ## the main job: tangle the spec, then everything below
+all: tangle vectors example ## the main job: tangle the spec, then everything below
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -43,3 +43,18 @@ check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade 
 	@echo "== lab build: must fail exactly in the families spec/05 predicts =="
 	-$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json -- $(CPP_BUILD)/lab/driver
 	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json
+
+# -- the conformance vectors (spec/09-conformance.md) --
+.PHONY: vectors check-vectors soak calibrate
+SOAK ?= 1000000
+vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
+	$(PY) -m conformance.generator
+
+check-vectors: $(READY) ## fail if the committed vectors differ from a fresh generation
+	$(PY) -m conformance.generator --check --quiet
+
+soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothing written)
+	$(PY) -m conformance.generator --soak $(SOAK)
+
+calibrate: $(READY) ## stable and lab formulas against the vectors, in units of u*kappa
+	$(PY) -m conformance.generator.calibrate --json build/calibration.json

@@ -6,6 +6,7 @@
                                              the reference's stable formulation (nothing written)
 """
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -13,9 +14,11 @@ from tqdm import tqdm
 
 from . import catalog, suite
 from .families import REGISTRY
+from .schema import schema
 from .writer import flat_text, json_text, write_all
 
 VECTORS = Path(__file__).resolve().parent.parent / "vectors"
+SCHEMA = Path(__file__).resolve().parent.parent / "schema"
 
 
 def texts(progress=True):
@@ -33,12 +36,19 @@ def texts(progress=True):
     return out
 
 
+def schema_text():
+    return json.dumps(schema(), indent=1) + "\n"
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m conformance.generator",
         description="Write scenery's conformance vectors (exact expected values, derived "
                     "tolerances) to conformance/vectors/, byte for byte the same on every run.")
-    parser.add_argument("--out", type=Path, default=VECTORS, help="directory to write (default: %(default)s)")
+    parser.add_argument("--out", type=Path, default=VECTORS,
+                        help="directory to write the vectors to (default: %(default)s)")
+    parser.add_argument("--schema-out", type=Path, default=SCHEMA,
+                        help="directory to write vectors.schema.json to (default: %(default)s)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if any file in --out differs from a fresh generation")
     parser.add_argument("--soak", type=int, metavar="N",
@@ -49,16 +59,16 @@ def main(argv=None):
     if args.soak is not None:
         from .soak import soak
         return soak(args.soak, args.seed, progress=not args.quiet)
-    generated = texts(progress=not args.quiet)
+    generated = {args.out / name: text for name, text in texts(progress=not args.quiet).items()}
+    generated[args.schema_out / "vectors.schema.json"] = schema_text()
     if args.check:
-        stale = [name for name, text in generated.items()
-                 if not (args.out / name).is_file() or (args.out / name).read_text() != text]
-        for name in stale:
-            print(f"{args.out / name} differs from a fresh generation (run `make vectors`)")
+        stale = [path for path, text in generated.items()
+                 if not path.is_file() or path.read_text() != text]
+        for path in stale:
+            print(f"{path} differs from a fresh generation (run `make vectors`)")
         return 1 if stale else 0
-    write_all(args.out, generated)
-    n = sum(text.count("\n{\"id\"") for text in generated.values())
-    print(f"wrote {len(generated)} files to {args.out}")
+    write_all(generated)
+    print(f"wrote {len(generated)} files: {args.out}, {args.schema_out}")
     return 0
 
 

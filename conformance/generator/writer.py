@@ -61,15 +61,15 @@ def flat_text(files):
     return "\n".join(lines) + "\n"
 
 
-def write_all(directory, texts):
-    """Write {name: text} into `directory`: all files or, if interrupted, none."""
-    directory = Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+def write_all(texts):
+    """Write {path: text}: all files or, if interrupted, none of them."""
     temps = []
     try:
-        for name, text in texts.items():
-            fd, tmp = tempfile.mkstemp(prefix=f".{name}.", suffix=".tmp", dir=directory)
-            temps.append((tmp, directory / name))
+        for path, text in texts.items():
+            path = Path(path)
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+            temps.append((tmp, path))
             with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
                 f.write(text)
                 f.flush()
