@@ -38,11 +38,15 @@ CPP_BUILD := build/cpp
 .PHONY: check-cpp
 check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade both at binary32
 	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
-	@echo "== stable build: must pass every binary32 case =="
-	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/stable-report.json -- $(CPP_BUILD)/stable/driver
-	@echo "== lab build: must fail exactly in the families spec/05 predicts =="
-	-$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json -- $(CPP_BUILD)/lab/driver
-	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json
+	@status=0; \
+	echo "== stable build: must pass every binary32 case =="; \
+	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/stable-report.json \
+	    -- $(CPP_BUILD)/stable/driver || status=1; \
+	echo "== lab build: must fail where spec/05 predicts, and nowhere else =="; \
+	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
+	    -- $(CPP_BUILD)/lab/driver; \
+	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json || status=1; \
+	exit $$status
 
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors soak calibrate

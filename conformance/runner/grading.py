@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from . import diagnose
 from .answers import NO_HIT
 
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
@@ -43,6 +44,7 @@ def grade(case, answer, precision):
             flags = ", ".join(outcome.get("flags", [])) or "no flags given"
             return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple)
     reason, tags = _explain(case, valid, answer, multiple)
+    tags |= diagnose.problems(case, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)
 
 

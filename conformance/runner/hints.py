@@ -18,31 +18,52 @@ class Hint(NamedTuple):
 SPHERE_LOSES = "spec/05-sphere.md, 'Where the lab's formulas lose accuracy'"
 SPHERE_STABLE = "spec/05-sphere.md, 'A formulation that keeps its accuracy'"
 
+RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01, "
+              "'Scaling by a power of two'), and f = P − C with r together, since t scales with them")
+
 TABLE = [
-    # families and flags: what the cases stress, and what goes wrong there
-    Hint("family:far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
-         "far-sphere failures with well-conditioned inputs: b² − 4ac cancels when the sphere is "
-         "far away or small (relative error ~ u·(L/r)², all digits gone at L/r ≈ 4·10³ in binary32); "
-         "compute the discriminant as 4a(r − |l|)(r + |l|) with l = f − (b/2a)D"),
-    Hint("family:far-from-origin", f"{SPHERE_LOSES} (problem 2); the cure: {SPHERE_STABLE}, 'Work relative to the center'",
-         "ray origin and sphere far from the world origin: c = P·P + C·C − 2P·C − r² and "
+    # what the inputs of a failing sphere case provoke (conformance/runner/diagnose.py)
+    Hint("tag:discriminant-cancels", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+         "the sphere is far away or small (L/r ≥ 5): b² − 4ac cancels, its relative error grows "
+         "like u·(L/r)² (all digits gone at L/r ≈ 4·10³ in binary32, 10⁸ in binary64); compute it as "
+         "4a(r − |l|)(r + |l|) with l = f − (b/2a)D"),
+    Hint("tag:far-from-origin", f"{SPHERE_LOSES} (problem 2); the cure: {SPHERE_STABLE}, 'Work relative to the center'",
+         "the ray origin and the sphere are far from the world origin: c = P·P + C·C − 2P·C − r² and "
          "P·D − D·C cancel; form f = P − C first"),
-    Hint("family:near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+    Hint("tag:near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+         "the origin is near the surface: −b + √(b² − 4ac) cancels for the small root; "
+         "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
+    Hint("tag:out-of-range", f"{SPHERE_LOSES} ('A fourth problem is range')",
+         "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision: " + RANGE_CURE),
+    # families and flags: what the cases stress
+    Hint("family:far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+         "a unit sphere far away: b² − 4ac cancels"),
+    Hint("family:far-from-origin", f"{SPHERE_LOSES} (problem 2)", "the scene far from the world origin"),
+    Hint("family:origin-near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
          "origin close to the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
-    Hint("family:origin-on-surface", f"{SPHERE_LOSES} (problem 3), and spec/08-decisions.md, decision 2",
-         "origin on the surface: the small root is t = 0 or nearly, lost to −b + √· cancellation; "
-         "t = 0 is a hit"),
-    Hint("family:huge-direction", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
-         "|D| large with normalize=False: a = D·D overflows (binary32: |D| ≳ 10¹⁹) although the roots "
+    Hint("family:origin-on-surface", "spec/08-decisions.md, decision 2, and spec/05-sphere.md, 'The lab's quadratic'",
+         "origin on the surface: one root is t = 0 (a hit) or within its tolerance of it"),
+    Hint("family:direction-scale", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
+         "normalize=False with |D| huge or tiny: a = D·D overflows or underflows although the roots "
          "are representable; scale D by a power of two first"),
-    Hint("family:tiny-direction", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
-         "|D| small with normalize=False: D·D underflows (binary32: |D| ≲ 10⁻²³); scale D by a power of two first"),
+    Hint("family:huge-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+         "the whole scene scaled up: f·f and r² overflow past |f| ≈ 1.8·10¹⁹ in binary32; " + RANGE_CURE),
+    Hint("family:tiny-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+         "the whole scene scaled down: f·f and r² underflow below about 10⁻¹⁹ in binary32; " + RANGE_CURE),
+    Hint("family:origin-inside", "spec/05-sphere.md, 'The lab's quadratic'",
+         "origin inside: one root behind the origin (dropped), one ahead"),
+    Hint("family:sphere-behind", "spec/05-sphere.md, 'The lab's quadratic'",
+         "the sphere behind the ray: two negative roots, no intersection"),
     Hint("flag:near-tangent", "spec/05-sphere.md, 'How accurate is it?'",
          "near tangency the count itself is not determined by the inputs; the case lists every "
          "acceptable count — a failure here means a count or a t that no nearby input gives"),
     Hint("family:tangent", "spec/08-decisions.md, decision 1",
          "an exactly tangent ray is one intersection, (1, t, NO_HIT)"),
+    Hint("family:grazing", "spec/05-sphere.md, 'How accurate is it?'",
+         "a nearly tangent chord: t is ill-conditioned and the count may flip; the outcomes list what is acceptable"),
+    Hint("family:just-missing", "spec/05-sphere.md, 'How accurate is it?'",
+         "a miss by a hair: near tangency the count may flip; the outcomes list what is acceptable"),
     Hint("family:near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
          "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
          "the conditioning, so a failure is a real error in D·N or the division"),
@@ -93,13 +114,20 @@ BY_KEY = {hint.key: hint for hint in TABLE}
 
 
 def for_family(group, failures):
-    """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts."""
+    """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts.
+
+    The patterns the failures show, most frequent first; else the family's
+    own hint; else its flags'; else the operation's.
+    """
     file, family = group.split("/", 1)
-    chosen = []
-    if f"family:{family}" in BY_KEY:
+    counts = {}
+    for v in failures:
+        for tag in v.tags:
+            counts[tag] = counts.get(tag, 0) + 1
+    tags = sorted(counts, key=lambda t: (-counts[t], t))
+    chosen = [BY_KEY[f"tag:{t}"] for t in tags if f"tag:{t}" in BY_KEY]
+    if not chosen and f"family:{family}" in BY_KEY:
         chosen.append(BY_KEY[f"family:{family}"])
-    tags = sorted({tag for v in failures for tag in v.tags}, key=lambda t: -sum(t in v.tags for v in failures))
-    chosen += [BY_KEY[f"tag:{t}"] for t in tags if f"tag:{t}" in BY_KEY]
     if not chosen:
         flags = sorted({f for v in failures for f in v.case.flags})
         chosen += [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
@@ -108,4 +136,4 @@ def for_family(group, failures):
             if key in BY_KEY:
                 chosen.append(BY_KEY[key])
                 break
-    return chosen
+    return [(hint, counts.get(hint.key[4:])) for hint in chosen]

@@ -92,8 +92,9 @@ class Report:
         out = []
         for group, failures in sorted(by_group.items()):
             out += ["", f"{group}: {len(failures)} failed"]
-            for hint in hints.for_family(group, failures):
-                out.append(f"  hint: {hint.text}")
+            for hint, count in hints.for_family(group, failures):
+                share = f" [{count} of {len(failures)}]" if count is not None else ""
+                out.append(f"  hint{share}: {hint.text}")
                 out.append(f"        see {hint.where}")
             ranked = sorted(failures, key=_severity, reverse=True)
             for v in ranked[:worst]:

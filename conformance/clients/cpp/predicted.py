@@ -1,54 +1,150 @@
 """Did the lab's C++ build fail exactly where spec/05 predicts?  python predicted.py LAB_REPORT.json
 
-spec/05-sphere.md, 'Where the lab's formulas lose accuracy', names three
-cancellations and one range problem.  Each maps to vector families below.
-The lab's build must fail in every one of them (otherwise the tolerances do
-not discriminate) and nowhere else (otherwise either the build or a
-tolerance is wrong).  Exit status 0 when both hold.
+spec/05-sphere.md, 'Where the lab's formulas lose accuracy', explains the
+lab's errors by rounding in a, b, c and b^2 - 4ac.  This script turns that
+into a per-case prediction at binary32: a first-order bound on the error of
+the lab's roots (each dot product and sum rounded, as the C++ computes them,
+from the inputs as given), compared with the case's tolerance.
+
+* A case *may* fail when the bound reaches the tolerance (R >= 1), or the
+  bound exceeds |b^2 - 4ac| (the count itself is undetermined), or one of
+  a = D.D, b^2, 4ac, f.f, P.P, C.C, r^2 leaves binary32's range (problem 4).
+  A failure anywhere else is UNEXPECTED: the build or a tolerance is wrong.
+* Every family generated to provoke one of spec/05's problems (MUST_FAIL)
+  must fail somewhere, or the tolerances do not discriminate.
+Plane, point_at and error cases use the same formulas in both builds and
+must not fail at all.  The report also labels each failure with the
+problems of spec/05 its inputs meet (conformance/runner/diagnose.py):
+1 discriminant cancels (L/r >= 5), 2 far from the world origin, 3 origin
+near the surface, 4 range.  Exit status 0 when the prediction holds.
 """
 import json
+import math
 import sys
+from collections import Counter, defaultdict
+from pathlib import Path
 
-PREDICTED = {
-    # family (file/family, as the report's rows): the spec's reason
-    "sphere/far-sphere": "problem 1: b^2 - 4ac cancels for a far sphere",
-    "sphere/far-from-origin": "problem 2: c and P.D - D.C cancel far from the world origin",
-    "sphere/near-surface": "problem 3: -b + sqrt(disc) cancels for an origin near the surface",
-    "sphere/huge-direction": "range: a = D.D overflows",
-    "sphere/tiny-direction": "range: a = D.D underflows",
+sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
+from conformance.runner import diagnose, vectors  # noqa: E402
+from conformance.runner.grading import scene_interval  # noqa: E402
+
+U = 2.0 ** -24
+MUST_FAIL = {   # families generated to provoke one of spec/05's problems (see the vectors' headers)
+    "sphere/far-sphere": 1, "sphere/far-from-origin": 2, "sphere/direction-scale": 4,
+    "sphere/huge-radius": 4, "sphere/tiny-radius": 4, "scene/far-room": 2,
 }
+NUMBER = {diagnose.DISCRIMINANT: 1, diagnose.FAR_FROM_ORIGIN: 2, diagnose.NEAR_SURFACE: 3, diagnose.RANGE_TAG: 4}
 
 
-def check(report):
-    """(ok, lines): the comparison of the report's failing families with PREDICTED."""
-    rows = report["families"]
-    failing = {group for group, row in rows.items() if row["fail"]}
-    unexpected = sorted(failing - set(PREDICTED))
-    missing = sorted(g for g in PREDICTED if g in rows and g not in failing)
-    absent = sorted(g for g in PREDICTED if g not in rows)
-    lines = []
-    for group in sorted(PREDICTED):
-        row = rows.get(group)
-        state = "no such family in the vectors" if row is None else \
-            f"{row['fail']} of {row['cases']} failed" + ("" if row["fail"] else "  <-- predicted, but passed")
-        lines.append(f"  predicted  {group:<28} {state}   ({PREDICTED[group]})")
-    for group in unexpected:
-        lines.append(f"  UNEXPECTED {group:<28} {rows[group]['fail']} of {rows[group]['cases']} failed")
-    ok = not unexpected and not missing and not absent
-    return ok, lines
+def _dot(x, y):
+    return math.fsum(a * b for a, b in zip(x, y))
+
+
+def _adot(x, y):
+    return math.fsum(abs(a * b) for a, b in zip(x, y))
+
+
+def lab_bound(ray, sphere):
+    """(bound ratio per root, count undetermined): the lab formulas' first-order error at binary32.
+
+    Returns (roots, undetermined) with roots = [(t, error bound)] for the
+    real roots of the lab's quadratic, computed in binary64 from the inputs.
+    """
+    P, D, C, r = ray["origin"], ray["direction"], sphere["center"], sphere["radius"]
+    if ray["normalize"]:
+        D = [x / math.sqrt(_dot(D, D)) for x in D]
+    a, ea = _dot(D, D), 3 * U * _dot(D, D)
+    b = 2 * (_dot(P, D) - _dot(D, C))
+    eb = 6 * U * (_adot(P, D) + _adot(D, C)) + U * abs(b)
+    c = _dot(P, P) + _dot(C, C) - 2 * _dot(P, C) - r * r
+    ec = 5 * U * (_dot(P, P) + _dot(C, C) + 2 * _adot(P, C) + r * r)
+    disc = b * b - 4 * a * c
+    ed = 2 * abs(b) * eb + 4 * (a * ec + abs(c) * ea) + 2 * U * (b * b + 4 * abs(a * c))
+    roots = []
+    if disc > 0:
+        sq = math.sqrt(disc)
+        es = ed / (2 * sq) + U * sq
+        for sign in (-1, 1):
+            t = (-b + sign * sq) / (2 * a)
+            roots.append((t, (eb + es + U * abs(-b + sign * sq)) / (2 * a) + abs(t) * (ea / a + 2 * U)))
+    return roots, ed >= abs(disc)
+
+
+def _ratio(roots, intervals):
+    """The largest bound / tolerance half-width over the roots that fall in the case's intervals."""
+    worst = 0.0
+    for t, error in roots:
+        for lo, hi in intervals:
+            if lo is not None and hi is not None and lo <= t <= hi:
+                width = (hi - lo) / 2
+                worst = max(worst, error / width if width else math.inf)
+    return worst
+
+
+def may_fail(case, precision):
+    """Whether spec/05's analysis allows the lab's formulas to fail this case."""
+    if diagnose.RANGE_TAG in diagnose.problems(case, precision):
+        return True
+    valid = case.results[precision][0]
+    if case.operation == "sphere":
+        spheres, intervals = [case.input["sphere"]], valid.get("t", [])
+    else:
+        spheres = [o["sphere"] for o in case.input["scene"]["objects"] if "sphere" in o]
+        intervals = [scene_interval(valid)] if valid.get("index", -1) >= 0 else []
+    for sphere in spheres:
+        roots, undetermined = lab_bound(case.input["ray"], sphere)
+        if undetermined or _ratio(roots, intervals) >= 1:
+            return True
+    return False
+
+
+def check(report, suite):
+    """(ok, lines): the lab build's failures against the prediction."""
+    precision = report["precision"]
+    failed = {f["id"] for f in report["failures"]}
+    rows = defaultdict(lambda: {"cases": 0, "failed": 0, "may": 0, "why": Counter()})
+    unexpected = []
+    for case in suite.select(precision):
+        row = rows[case.group]
+        row["cases"] += 1
+        if case.operation not in ("sphere", "scene") or case.file == "errors":
+            if case.id in failed:
+                unexpected.append((case.id, "the lab's sphere formulas are not involved"))
+            continue
+        possible = may_fail(case, precision)
+        row["may"] += possible
+        if case.id in failed:
+            row["failed"] += 1
+            row["why"].update(NUMBER[t] for t in diagnose.problems(case, precision))
+            if not possible:
+                unexpected.append((case.id, "the error bound of the lab's formulas is below the tolerance"))
+    lines = [f"  {'family':<28} {'cases':>6} {'failed':>7} {'may fail':>9}  spec/05 problems of the failures"]
+    for group, row in sorted(rows.items()):
+        why = ", ".join(f"{p}: {n}" for p, n in sorted(row["why"].items())) or "-"
+        lines.append(f"  {group:<28} {row['cases']:>6} {row['failed']:>7} {row['may']:>9}  {why}")
+    lines.append("  ('may fail': the first-order error bound of the lab's formulas reaches the tolerance, "
+                 "or a range problem; problems: 1 discriminant cancels, 2 far from the world origin, "
+                 "3 origin near the surface, 4 range)")
+    must_fail = [g for g in MUST_FAIL if not rows.get(g, {}).get("failed")]
+    for case_id, why in unexpected[:20]:
+        lines.append(f"  UNEXPECTED failure {case_id}: {why}")
+    if len(unexpected) > 20:
+        lines.append(f"  ... and {len(unexpected) - 20} more unexpected failures")
+    for group in must_fail:
+        lines.append(f"  NOT CAUGHT: {group} was built to provoke problem {MUST_FAIL[group]}, and no case failed")
+    return not unexpected and not must_fail, lines
 
 
 def main(argv):
     if len(argv) != 1:
         print(__doc__, file=sys.stderr)
         return 2
-    with open(argv[0]) as f:
-        report = json.load(f)
-    ok, lines = check(report)
+    report = json.loads(Path(argv[0]).read_text())
+    ok, lines = check(report, vectors.load())
     print("The lab's formulas against spec/05's prediction:")
     print("\n".join(lines))
-    print("AS PREDICTED: the lab's build fails in every predicted family and nowhere else." if ok else
-          "NOT AS PREDICTED (see above).")
+    print("AS PREDICTED: every failure is one spec/05's error analysis allows, and every family built to "
+          "provoke one of its problems fails." if ok else "NOT AS PREDICTED (see above).")
     return 0 if ok else 1
 
 

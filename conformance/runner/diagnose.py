@@ -1,0 +1,67 @@
+"""Which of spec/05's accuracy problems a sphere case's inputs provoke.
+
+spec/05-sphere.md, 'Where the lab's formulas lose accuracy', names three
+cancellations and a range problem; each is a property of the inputs alone,
+so the report can say of a failing case which one it meets, and the C++
+check (conformance/clients/cpp/predicted.py) can say whether the lab's
+formulas fail only there.  Magnitudes are estimated in binary64 from the
+JSON inputs; the thresholds are orders of magnitude, not tolerances.
+"""
+import math
+
+FACTOR = 5          # "far": a ratio of at least 5 (an amplification u*25 or more)
+RANGE = {           # the normal range of each precision: (smallest normal, largest finite)
+    "binary32": (1.1754943508222875e-38, 3.4028234663852886e38),
+    "binary64": (2.2250738585072014e-308, 1.7976931348623157e308),
+}
+
+DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG = (
+    "discriminant-cancels", "far-from-origin", "near-surface", "out-of-range")
+
+
+def _norm(v):
+    return math.sqrt(math.fsum(x * x for x in v))
+
+
+def problems(case, precision):
+    """The problem tags a sphere or scene case's inputs meet at `precision` (a scene: any of its spheres)."""
+    try:
+        if case.operation == "sphere":
+            return sphere_problems(case.input["ray"], case.input["sphere"], precision)
+        if case.operation == "scene":
+            found = set()
+            for obj in case.input["scene"]["objects"]:
+                if "sphere" in obj:
+                    found |= sphere_problems(case.input["ray"], obj["sphere"], precision)
+            return found
+    except (KeyError, TypeError):
+        pass
+    return set()
+
+
+def sphere_problems(ray, sphere, precision):
+    """The set of problem tags (above) that a ray and a sphere (their JSON inputs) meet at `precision`."""
+    try:
+        P, D, C, r = ray["origin"], ray["direction"], sphere["center"], sphere["radius"]
+        if not all(isinstance(x, (int, float)) and math.isfinite(x) for x in (*P, *D, *C, r)):
+            return set()
+        if ray["normalize"]:
+            D = [x / _norm(D) for x in D]
+    except (KeyError, TypeError, ZeroDivisionError, OverflowError):
+        return set()
+    f = [p - c for p, c in zip(P, C)]
+    L = _norm(f)
+    found = set()
+    if L >= FACTOR * r:                                    # problem 1: u (L/r)^2
+        found.add(DISCRIMINANT)
+    if max(_norm(P), _norm(C)) >= FACTOR * max(L, r):      # problem 2: c's terms ~ |P|^2
+        found.add(FAR_FROM_ORIGIN)
+    if abs(L - r) <= r / 1000:                             # problem 3: c ~ 0
+        found.add(NEAR_SURFACE)
+    smallest, largest = RANGE[precision]
+    a = math.fsum(x * x for x in D)
+    b = 2 * abs(math.fsum(x * y for x, y in zip(P, D)) - math.fsum(x * y for x, y in zip(D, C)))
+    terms = [a, b * b, 4 * a * L * L, L * L, r * r, math.fsum(x * x for x in P), math.fsum(x * x for x in C)]
+    if any(t > largest or 0 < t < smallest for t in terms):   # problem 4: range
+        found.add(RANGE_TAG)
+    return found

@@ -1,0 +1,92 @@
+"""The lab's C++ classes through the runner: the stable build passes, the lab's fails as spec/05 predicts.
+
+The two builds are compiled once per session into a temporary directory
+(skipped, with the reason, where g++ is missing).  Against the hand-made
+fixture the expectations are worked out by hand; against the committed
+vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
+"""
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import runner_vectors
+from conformance.runner import cli, vectors
+
+ROOT = Path(__file__).resolve().parent.parent
+CPP = ROOT / "conformance" / "clients" / "cpp"
+sys.path.insert(0, str(CPP))
+import predicted  # noqa: E402
+
+COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
+
+
+@pytest.fixture(scope="session")
+def drivers(tmp_path_factory):
+    if shutil.which("g++") is None:
+        pytest.skip("g++ is not installed: the C++ client cannot be built")
+    build = tmp_path_factory.mktemp("cpp")
+    done = subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return {name: [str(build / name / "driver")] for name in ("lab", "stable")}
+
+
+@pytest.fixture(scope="module")
+def fixture_suite(tmp_path_factory):
+    return vectors.load(runner_vectors.write(tmp_path_factory.mktemp("vectors")))
+
+
+def graded(suite, command, precision="binary32"):
+    return cli.check_command(suite, suite.select(precision), precision, command, timeout=120)
+
+
+def test_stable_build_passes_the_fixture(drivers, fixture_suite):
+    report = graded(fixture_suite, drivers["stable"])
+    assert report.ok, report.render()
+
+
+def test_lab_build_fails_the_fixture_only_where_the_discriminant_cancels(drivers, fixture_suite):
+    report = graded(fixture_suite, drivers["lab"])
+    assert not report.problems, report.problems
+    assert [v.case.id for v in report.failed] == ["sphere/far-sphere/0000"]
+    # 65536 +- 0.66 at binary32: b*b and 4ac round to the same float, so the ray looks tangent
+    assert report.failed[0].answer.text.split()[1:] == ["1", "65536", "-1"]
+
+
+def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(drivers):
+    lines = ("# scenery-cases 1\n"
+             "sphere a 1 0 0 0 1 0 0 2 0 0 -1\n"          # radius < 0: the class throws
+             "plane b 1 0 0 0 1 0 0 0 0 0 1\n"            # zero normal
+             "point_at c 1 0 0 0 1 0 0 -0x1p+0\n"         # t < 0
+             "sphere d 1 0 0 0 0 0 0 2 0 0 1\n"           # zero direction
+             "sphere e 1 0 0 0 1 0 0 2 0 0 zero\n"        # not a number: no answer
+             "scene f 1 0 0 0 0 0 1 2 sphere 0 5 0 1 sphere 0 0 5 1\n")
+    for command in drivers.values():
+        done = subprocess.run(command, input=lines, capture_output=True, text=True, timeout=30)
+        assert done.returncode == 0
+        assert done.stdout.splitlines() == ["a error", "b error", "c error", "d error", "f 1 4 0 0 -1"]
+        assert "'zero' is not a number" in done.stderr
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+@pytest.mark.xfail(strict=True, reason=(
+    "FINDING (spec/11, 'What the two builds show'): spec/05's stable formulation scales D but not "
+    "f = P - C and r, so f.f and r*r overflow binary32 for scenes scaled past 1e19 and underflow below "
+    "1e-20: 108 sphere/huge-radius and 120 sphere/tiny-radius cases fail. Scaling f and r by a power "
+    "of two as well passes all of them. Not loosened; for the spec and tolerance owners."))
+def test_stable_build_passes_every_binary32_case(drivers):
+    report = graded(vectors.load(), drivers["stable"])
+    failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
+    # A failure here is a finding about the formulas or the tolerances: never loosen to pass.
+    assert not report.problems and not failed, (report.problems, len(report.failed), failed)
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_lab_build_fails_exactly_in_the_predicted_families(drivers):
+    suite = vectors.load()
+    report = graded(suite, drivers["lab"])
+    assert not report.problems, report.problems
+    ok, lines = predicted.check(report.as_dict(), suite)
+    assert ok, "\n".join(lines)
