@@ -220,10 +220,12 @@ def intersections(formula, P, D, C, r, dtype):
 
 def intersections_numpy(formula, P, D, C, r, dtype=np.float64):
     """The compiled evaluator on numpy inputs, returning numpy (count, t1, t2)."""
-    from .sphere import rays, spheres
+    from .sphere import check_rays, check_spheres, rays, spheres
     dtype = resolve_dtype(dtype)
     P, D, n = rays(P, D, dtype)
     C, r = spheres(C, r, dtype, n)
+    check_rays(P, D)
+    check_spheres(C, r)
     if n == 0:
         return np.zeros(0, np.int8), np.zeros(0, dtype), np.zeros(0, dtype)
     count, t1, t2 = intersections(formula, *to_jit(P, D, C, r, dtype), dtype)

@@ -11,17 +11,22 @@ largest finite value; -0.0 is returned as +0.0.
 """
 import numpy as np
 
-from .sphere import NO_HIT, rays
-from .vector import components, dot, resolve_dtype, scalars, vectors
+from . import chunks
+from .sphere import NO_HIT, check_rays, rays
+from .vector import components, dot, require_finite, require_nonzero_rows, resolve_dtype, \
+    scalars, vectors
 
 
 def planes(N, d, dtype, n):
-    """(N, d) as arrays of `dtype` broadcastable to n rays, N != 0, checked."""
-    N = vectors(N, "N", dtype, n)
-    d = scalars(d, "d", dtype, n)
-    if not (N != 0).any(axis=-1).all():
-        raise ValueError("N must not be the zero vector")
-    return N, d
+    """(N, d) as arrays of `dtype` broadcastable to n rays (shapes checked)."""
+    return vectors(N, "N", dtype, n), scalars(d, "d", dtype, n)
+
+
+def check_planes(N, d, offset=0):
+    """Errors naming the argument for a non-finite N or d, or a zero N."""
+    require_finite(N, "N", offset)
+    require_finite(d, "d", offset)
+    require_nonzero_rows(N, "N", offset)
 
 
 def intersection(P, D, N, d, dtype=np.float64):
@@ -34,7 +39,12 @@ def intersection(P, D, N, d, dtype=np.float64):
     dtype = resolve_dtype(dtype)
     P, D, n = rays(P, D, dtype)
     N, d = planes(N, d, dtype, n)
-    return _lab(components(P), components(D), components(N), d)
+
+    def work(P, D, N, d, offset):
+        check_rays(P, D, offset)
+        check_planes(N, d, offset)
+        return (_lab(components(P), components(D), components(N), d),)
+    return chunks.evaluate(work, n, (P, D, N, d), (), (dtype,))[0]
 
 
 def _lab(P, D, N, d):

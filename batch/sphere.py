@@ -11,32 +11,40 @@ beyond the dtype's largest finite value no hit.
 """
 import numpy as np
 
-from .vector import components, dot, hypot3, resolve_dtype, scalars, split_exponent, \
-    unscale, vectors
+from . import chunks
+from .vector import components, dot, hypot3, require_finite, require_nonzero_rows, \
+    resolve_dtype, scalars, split_exponent, unscale, vectors
 
 NO_HIT = -1.0
 
 
 def rays(P, D, dtype):
-    """(P, D, N): origins and directions as (N, 3) arrays of `dtype`, checked."""
-    P = vectors(P, "P", dtype)
-    D = vectors(D, "D", dtype)
-    P, D = np.atleast_2d(P), np.atleast_2d(D)
+    """(P, D, N): origins and directions as (N, 3) arrays of `dtype` (shapes checked)."""
+    P = np.atleast_2d(vectors(P, "P", dtype))
+    D = np.atleast_2d(vectors(D, "D", dtype))
     if P.shape != D.shape:
         raise ValueError(f"P and D must have the same shape, got {P.shape} and {D.shape}")
-    if not (D != 0).any(axis=1).all():
-        row = int(np.argmin((D != 0).any(axis=1)))
-        raise ValueError(f"D must not be the zero vector (row {row})")
     return P, D, P.shape[0]
 
 
+def check_rays(P, D, offset=0):
+    """Errors naming the argument for a non-finite P or D, or a zero D."""
+    require_finite(P, "P", offset)
+    require_finite(D, "D", offset)
+    require_nonzero_rows(D, "D", offset)
+
+
 def spheres(C, r, dtype, n):
-    """(C, r) as arrays of `dtype` broadcastable to N rays, r > 0, checked."""
-    C = vectors(C, "C", dtype, n)
-    r = scalars(r, "r", dtype, n)
+    """(C, r) as arrays of `dtype` broadcastable to N rays (shapes checked)."""
+    return vectors(C, "C", dtype, n), scalars(r, "r", dtype, n)
+
+
+def check_spheres(C, r, offset=0):
+    """Errors naming the argument for a non-finite C or r, or r <= 0."""
+    require_finite(C, "C", offset)
+    require_finite(r, "r", offset)
     if not (r > 0).all():
         raise ValueError(f"r must be > 0, got {r[r <= 0].flat[0]!r}")
-    return C, r
 
 
 def lab_convention(first, second, has_first, has_second):
@@ -63,10 +71,7 @@ def intersections_naive(P, D, C, r, dtype=np.float64):
     first with batch.vector.normalized for a normalize=True ray); C: (3,) or
     (N, 3) centers; r: scalar or (N,) radii.  Returns (count, t1, t2).
     """
-    dtype = resolve_dtype(dtype)
-    P, D, n = rays(P, D, dtype)
-    C, r = spheres(C, r, dtype, n)
-    return _naive(components(P), components(D), components(C), r)
+    return _evaluate(_naive, P, D, C, r, dtype)
 
 
 def _naive(P, D, C, r):
@@ -91,10 +96,20 @@ def intersections_stable(P, D, C, r, dtype=np.float64):
     Arguments as for intersections_naive.  At binary64 the result is, bit
     for bit, reference.sphere.intersections_stable's.
     """
+    return _evaluate(_stable, P, D, C, r, dtype)
+
+
+def _evaluate(kernel, P, D, C, r, dtype):
+    """The kernel over slices of the rays (batch.chunks), each checked first."""
     dtype = resolve_dtype(dtype)
     P, D, n = rays(P, D, dtype)
     C, r = spheres(C, r, dtype, n)
-    return _stable(components(P), components(D), components(C), r)
+
+    def work(P, D, C, r, offset):
+        check_rays(P, D, offset)
+        check_spheres(C, r, offset)
+        return kernel(components(P), components(D), components(C), r)
+    return chunks.evaluate(work, n, (P, D, C, r), (), (np.int8, dtype, dtype))
 
 
 def _stable(P, D, C, r):

@@ -24,10 +24,10 @@ def resolve_dtype(dtype):
 
 
 def vectors(value, name, dtype, n=None):
-    """`value` as an (N, 3) or (3,) array of `dtype`, finite, or an error naming `name`.
+    """`value` as an (N, 3) or (3,) array of `dtype`, or an error naming `name`.
 
     Converting binary64 input to binary32 rounds it: pass binary32 numbers to
-    evaluate exactly the inputs you mean.
+    evaluate exactly the inputs you mean.  `require_finite` checks the values.
     """
     with np.errstate(over="ignore"):
         array = np.asarray(value, dtype=dtype)
@@ -35,22 +35,37 @@ def vectors(value, name, dtype, n=None):
         raise ValueError(f"{name} must have shape (N, 3) or (3,), got {array.shape}")
     if n is not None and array.ndim == 2 and array.shape[0] not in (1, n):
         raise ValueError(f"{name} has {array.shape[0]} rows, the rays {n}")
-    if not np.isfinite(array).all():
-        bad = np.argwhere(~np.isfinite(array))[0]
-        raise ValueError(f"{name} must be finite (in {np.dtype(dtype).name}); "
-                         f"{name}{list(bad)} is {array[tuple(bad)]!r}")
     return array
 
 
 def scalars(value, name, dtype, n):
-    """`value` as a scalar or (N,) array of `dtype`, finite and > 0 (a radius)."""
+    """`value` as a scalar or (N,) array of `dtype`, or an error naming `name`."""
     with np.errstate(over="ignore"):
         array = np.asarray(value, dtype=dtype)
     if array.ndim > 1 or (array.ndim == 1 and array.shape[0] not in (1, n)):
         raise ValueError(f"{name} must be a scalar or have shape ({n},), got {array.shape}")
-    if not np.isfinite(array).all():
-        raise ValueError(f"{name} must be finite (in {np.dtype(dtype).name})")
     return array
+
+
+def require_finite(array, name, offset=0):
+    """An error naming `name` and the first bad element if `array` is not all finite.
+
+    `offset` is the row of array[0] in the caller's array (arrays are checked
+    a slice at a time)."""
+    if not np.isfinite(array).all():
+        bad = tuple(int(i) for i in np.argwhere(~np.isfinite(array))[0])
+        where = (bad[0] + offset,) + bad[1:] if array.ndim == 2 else bad
+        index = f"[{', '.join(map(str, where))}]" if where else ""
+        raise ValueError(f"{name} must be finite (in {array.dtype.name}); "
+                         f"{name}{index} is {float(array[bad])!r}")
+
+
+def require_nonzero_rows(v, name, offset=0):
+    """An error naming `name` and the row if a row of (N, 3) `v` is the zero vector."""
+    zero = (v[..., 0] == 0) & (v[..., 1] == 0) & (v[..., 2] == 0)
+    if zero.any():
+        row = int(np.argmax(zero)) + offset if v.ndim == 2 else ""
+        raise ValueError(f"{name} must not be the zero vector (row {row})")
 
 
 def components(v):
@@ -179,7 +194,6 @@ def normalize(D, dtype=np.float64):
     """
     dtype = resolve_dtype(dtype)
     D = np.atleast_2d(vectors(D, "D", dtype))
-    if not (D != 0).any(axis=1).all():
-        row = int(np.argmin((D != 0).any(axis=1)))
-        raise ValueError(f"D must not be the zero vector (row {row})")
+    require_finite(D, "D")
+    require_nonzero_rows(D, "D")
     return np.stack(normalized(components(D)), axis=-1)

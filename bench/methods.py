@@ -144,7 +144,8 @@ class MitsubaScalar(Method):
         return _mitsuba_scene(mi, group), rays
 
     def run(self, state):
-        _mitsuba("scalar_rgb")
+        # No set_variant here: switching variants between runs makes Mitsuba's
+        # llvm_ad_rgb re-trace its kernels (16 M rays/s instead of 300 M).
         scene, rays = state
         return [scene.ray_intersect(ray).t for ray in rays]
 
@@ -167,7 +168,6 @@ class MitsubaLLVM(Method):
 
     def run(self, state):
         import drjit as dr
-        _mitsuba("llvm_ad_rgb")
         scene, ray = state
         # Only t is evaluated: the rest of the SurfaceInteraction is dead code
         # to Dr.Jit, so Mitsuba is timed on the same work as the evaluators.

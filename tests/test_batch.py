@@ -334,3 +334,21 @@ def test_bad_input_names_the_argument(bad, message):
 def test_bad_dtype():
     with pytest.raises(TypeError, match="dtype"):
         batch.intersections_stable([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, np.float16)
+
+
+def test_slices_and_threads_change_nothing():
+    """Over more rays than one slice (batch.chunks), on all threads, the result is
+    the whole-array kernel's, and a bad row deep in is reported by its own index."""
+    from batch import chunks
+    n = 3 * chunks.CHUNK + 123
+    rng = np.random.default_rng(RNG_SEED)
+    P, D, C, r = family_aimed(rng, n)
+    got = batch.intersections_stable(P, D, C, r)
+    want = bsphere._stable(*(bvector.components(x) for x in (P, D, C)), r)
+    assert all((bits(g) == bits(w)).all() for g, w in zip(got, want))
+    D[n - 5] = 0.0
+    with pytest.raises(ValueError, match=f"row {n - 5}"):
+        batch.intersections_stable(P, D, C, r)
+    P[2 * chunks.CHUNK + 7, 1] = np.nan
+    with pytest.raises(ValueError, match=rf"P\[{2 * chunks.CHUNK + 7}, 1\]"):
+        batch.intersections_naive(P, D, C, r)
