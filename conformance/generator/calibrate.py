@@ -28,6 +28,8 @@ from .tolerance import K
 
 VECTORS = Path(__file__).resolve().parent.parent / "vectors"
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
+RANGE_FAMILIES = {"huge-radius", "tiny-radius"}
+"""Families whose scale takes f.f out of binary32's range (spec/09, findings)."""
 
 
 def matches(outcome, count, ts):
@@ -128,14 +130,17 @@ def calibrate(directory=VECTORS):
             precision = BINARY64 if pname == "binary64" else BINARY32
             graded = cases if pname == "binary64" else narrow
             fams = collections.defaultdict(collections.Counter)
-            worst, where = 0.0, None
+            worst, where, in_range = 0.0, None, 0.0
             for case, (count, ts) in zip(graded, rows):
                 verdict = grade(case["results"][pname], count, ts)
                 fams[case["family"]][verdict] += 1
                 for m in multiples(case, precision, count, ts):
-                    if m > worst and verdict != FAIL or (name == "stable" and m > worst):
+                    if m > worst:
                         worst, where = m, case["id"]
+                    if case["family"] not in RANGE_FAMILIES:
+                        in_range = max(in_range, m)
             report[(stem, name, pname)] = {"worst": worst, "worst_case": where,
+                                           "worst_in_range": in_range,
                                            "families": {f: dict(v) for f, v in fams.items()}}
     return report
 
@@ -152,7 +157,8 @@ def main(argv=None):
         for counts in row["families"].values():
             total.update(counts)
         print(f"{stem:6} {name:6} {pname}: worst |t - t*| = {row['worst']:.3g} u kappa "
-              f"({row['worst_case']}); pass {total[PASS]}, acceptable {total[ACCEPTABLE]}, "
+              f"({row['worst_case']}), {row['worst_in_range']:.3g} outside the range "
+              f"families; pass {total[PASS]}, acceptable {total[ACCEPTABLE]}, "
               f"fail {total[FAIL]}")
         for fam, counts in sorted(row["families"].items()):
             if counts.get(FAIL):

@@ -13,7 +13,7 @@ never an acceptable winner.
 from .exact import compare
 from .plane_cases import plane_case
 from .planes import solve_plane
-from .precision import PRECISIONS
+from .precision import PRECISIONS, is_binary32
 from .sphere_cases import sphere_case
 from .spheres import solve_sphere
 
@@ -60,7 +60,8 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
     repeats = {i for i in range(len(objects))
                if any(_geometry(objects[j]) == _geometry(objects[i]) for j in range(i))}
     results = {}
-    narrow = all("binary32" in sub["results"] for _, sub in parts)
+    narrow = (all("binary32" in sub["results"] for _, sub in parts)
+              and all(is_binary32(float(x)) for x in _numbers(objects, lights)))
     for precision in PRECISIONS:
         if precision.name == "binary32" and not narrow:
             continue
@@ -78,6 +79,17 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
         "expected": expected,
         "results": results,
     }
+
+
+def _numbers(objects, lights):
+    for obj in objects:
+        kind = obj["sphere"] if "sphere" in obj else obj["plane"]
+        for value in kind.values():
+            yield from value if isinstance(value, list) else (value,)
+        yield from obj["color"]
+    for light in lights:
+        yield from light["position"]
+        yield from light["color"]
 
 
 def _options(outcomes):

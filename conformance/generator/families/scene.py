@@ -2,7 +2,8 @@
 
 Each scene is shot with rays from one origin along a grid of directions.
 Colors and lights do not change which object is hit; they are carried so
-that the expected color at the hit can be checked.
+that the expected color at the hit can be checked.  They are binary32
+numbers like every other input.
 """
 from . import Spec, f32, family, v32
 
@@ -11,16 +12,16 @@ GRID = [x / 7 for x in range(-7, 8)]        # 15 x 15 directions
 
 def sphere(C, r, color):
     return {"sphere": {"center": list(map(float, C)), "radius": float(r)},
-            "color": list(map(float, color))}
+            "color": list(v32(color))}
 
 
 def plane(N, d, color):
     return {"plane": {"normal": list(map(float, N)), "distance": float(d)},
-            "color": list(map(float, color))}
+            "color": list(v32(color))}
 
 
 def light(X, color):
-    return {"position": list(map(float, X)), "color": list(map(float, color))}
+    return {"position": list(v32(X)), "color": list(v32(color))}
 
 
 def case(comment, P, D, objects, lights, normalize=True):

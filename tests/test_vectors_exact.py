@@ -1,0 +1,174 @@
+"""The expected values re-derived independently: mpmath, high precision, its own rounding.
+
+Nothing here uses the generator's integer arithmetic or its rounding: the
+inputs are read from the JSON, the equations are evaluated with mpmath at a
+precision wide enough to hold every product of the inputs exactly (at least
+256 bits), and the result is rounded to binary64 by mpmath's nint (ties to
+even) on the scaled value, subnormals and overflow included.
+"""
+import json
+import math
+import random
+from pathlib import Path
+
+import mpmath
+import pytest
+
+from conformance.generator.exact import Value
+
+VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"
+SAMPLE = 3000          # per file for sphere and plane; all point_at cases
+
+
+def round64(x):
+    """The binary64 nearest to the mpf x, ties to even, by mpmath alone."""
+    if x == 0:
+        return 0.0
+    _, e = mpmath.frexp(x)                       # |x| = m 2^e, 1/2 <= m < 1
+    q = max(int(e) - 53, -1074)
+    n = int(mpmath.nint(mpmath.ldexp(x, -q)))
+    if abs(n) >= 2 ** 53 and q >= 1024 - 53:
+        return math.inf if n > 0 else -math.inf
+    try:
+        return math.ldexp(n, q)
+    except OverflowError:
+        return math.inf if n > 0 else -math.inf
+
+
+def precision_for(values):
+    """Bits that hold every sum of products of up to four of these values exactly."""
+    exps = [math.frexp(v)[1] for v in values if v]
+    spread = max(exps) - min(exps) if exps else 0
+    return max(256, 4 * spread + 4 * 53 + 128)
+
+
+def mp(v):
+    return mpmath.mpf(v)
+
+
+def sample(name, k):
+    cases = json.loads((VECTORS / f"{name}.json").read_text())["cases"]
+    return cases if len(cases) <= k else random.Random(f"exact/{name}").sample(cases, k)
+
+
+# Each value is formed as (numerator) / (denominator) with one division last:
+# the numerators are sums of exact products, and of square roots that mpmath
+# computes exactly when they are rational, so a value that is exactly zero,
+# or exactly halfway between two floats, is computed as exactly that.
+
+def sphere_expected(case):
+    i = case["input"]
+    P, D, C = i["ray"]["origin"], i["ray"]["direction"], i["sphere"]["center"]
+    r, normalize = i["sphere"]["radius"], i["ray"]["normalize"]
+    with mpmath.workprec(2 * precision_for(P + D + C + [r])):
+        P, D, C, r = [mp(x) for x in P], [mp(x) for x in D], [mp(x) for x in C], mp(r)
+        f = [P[k] - C[k] for k in range(3)]
+        a = sum(d * d for d in D)
+        b = sum(f[k] * D[k] for k in range(3))
+        c = sum(x * x for x in f) - r * r
+        disc = b * b - a * c                     # exact at this precision
+        out = {"count": 0, "t": [], "points": [], "normals": []}
+        if disc < 0:
+            return out
+        root = mpmath.sqrt(disc)
+        for s in ((0,) if disc == 0 else (-1, 1)):
+            num = -b + s * root                  # t_raw = num / a
+            tn = num * mpmath.sqrt(a) / a if normalize else num / a
+            if num < 0 or math.isinf(round64(tn)):
+                continue
+            out["count"] += 1
+            out["t"].append(round64(tn))
+            out["points"].append([round64((P[k] * a + D[k] * num) / a) for k in range(3)])
+            out["normals"].append([round64((f[k] * a + D[k] * num) / (a * r)) for k in range(3)])
+        return out
+
+
+def plane_expected(case):
+    i = case["input"]
+    P, D, N, d = i["ray"]["origin"], i["ray"]["direction"], i["plane"]["normal"], i["plane"]["distance"]
+    normalize = i["ray"]["normalize"]
+    with mpmath.workprec(2 * precision_for(P + D + N + [d])):
+        P, D, N, d = [mp(x) for x in P], [mp(x) for x in D], [mp(x) for x in N], mp(d)
+        m = sum(D[k] * N[k] for k in range(3))
+        n = sum(P[k] * N[k] for k in range(3)) + d            # t_raw = -n / m
+        nn = sum(x * x for x in N)
+        miss = {"count": 0, "t": [], "points": [], "normals": []}
+        if m == 0 or -n / m < 0:
+            return miss
+        tn = -n * mpmath.sqrt(sum(x * x for x in D)) / m if normalize else -n / m
+        if math.isinf(round64(tn)):
+            return miss
+        return {"count": 1, "t": [round64(tn)],
+                "points": [[round64((P[k] * m - D[k] * n) / m) for k in range(3)]],
+                "normals": [[round64(x * mpmath.sqrt(nn) / nn) for x in N]]}
+
+
+def point_expected(case):
+    i = case["input"]
+    P, D, t = i["ray"]["origin"], i["ray"]["direction"], i["t"]
+    with mpmath.workprec(2 * precision_for(P + D + [t])):
+        P, D, t = [mp(x) for x in P], [mp(x) for x in D], mp(t)
+        if not i["ray"]["normalize"]:
+            return {"point": [round64(P[k] + D[k] * t) for k in range(3)]}
+        a = sum(x * x for x in D)
+        return {"point": [round64((P[k] * a + D[k] * t * mpmath.sqrt(a)) / a) for k in range(3)]}
+
+
+def _bits(tree):
+    """Floats compared by their bits (so 0.0 and -0.0 differ)."""
+    if isinstance(tree, float):
+        return tree.hex()
+    if isinstance(tree, dict):
+        return {k: _bits(v) for k, v in tree.items()}
+    if isinstance(tree, list):
+        return [_bits(v) for v in tree]
+    return tree
+
+
+@pytest.mark.parametrize("name, derive, k", [("sphere", sphere_expected, SAMPLE),
+                                             ("plane", plane_expected, SAMPLE),
+                                             ("point_at", point_expected, 10 ** 9)])
+def test_expected_values_agree_to_the_bit(name, derive, k):
+    cases = sample(name, k)
+    for case in cases:
+        assert _bits(derive(case)) == _bits(case["expected"]), case["id"]
+
+
+def test_hard_families_are_in_the_sample():
+    """The random sample reaches the families where rounding is delicate."""
+    families = {c["family"] for c in sample("sphere", SAMPLE)}
+    assert {"tangent", "origin-on-surface", "grazing", "direction-scale", "far-sphere"} <= families
+
+
+# -- the rounding core itself, against the same independent rounding --------------
+
+def test_value_rounding_on_random_surds():
+    rand = random.Random("exact/surds")
+    with mpmath.workprec(1200):
+        for _ in range(3000):
+            R = rand.getrandbits(rand.randint(1, 300))
+            c1 = rand.getrandbits(rand.randint(1, 200)) * rand.choice((-1, 1))
+            if rand.random() < 0.3:                      # near-total cancellation
+                c1 = -rand.randint(1, 7)
+                c0 = -c1 * math.isqrt(R) + rand.randint(-3, 3)
+            else:
+                c0 = rand.getrandbits(rand.randint(1, 200)) * rand.choice((-1, 1))
+            delta = rand.getrandbits(rand.randint(1, 250)) + 1
+            shift = rand.randint(-1300, 1100)
+            exact = (mp(c0) + c1 * mpmath.sqrt(R)) / delta * mpmath.ldexp(1, shift)
+            assert Value([(c0, 1), (c1, R)], delta, shift).to_float() == round64(exact)
+
+
+def test_value_rounding_ties_go_to_even():
+    # 1 + 2^-53 is halfway between 1 and its successor: even is 1.
+    assert Value([((1 << 53) + 1, 1)], 1 << 53).to_float() == 1.0
+    assert Value([((1 << 53) + 3, 1)], 1 << 53).to_float() == 1.0 + 2 ** -51
+    # A tie reached through a square root: (2^53 + 1 + sqrt(0)) / 2^53 and
+    # sqrt(R) exactly a midpoint: sqrt((2^53+1)^2) / 2^53.
+    assert Value([(1, ((1 << 53) + 1) ** 2)], 1 << 53).to_float() == 1.0
+    # Halfway between 0 and the smallest subnormal rounds to 0; above it, up.
+    assert Value([(1, 1)], 1 << 1075).to_float() == 0.0
+    assert Value([(3, 1)], 1 << 1076).to_float() == 5e-324
+    # The overflow threshold: MAX + half an ulp is a tie, and goes to "2^1024" = inf.
+    assert Value([((1 << 54) - 1, 1)], 1, 970).to_float() == math.inf
+    assert Value([((1 << 54) - 2, 1)], 1, 970).to_float() == 1.7976931348623157e308
