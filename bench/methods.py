@@ -19,6 +19,7 @@ from reference import Ray, Sphere
 
 
 class Method:
+    per_ray_spheres = True   # can take a different sphere for every ray in one call
     name = ""            # short id, used in tables and figures
     engine = ""          # what computes it
     formula = ""         # "stable", "lab", or what the oracle does
@@ -54,15 +55,19 @@ class Reference(Method):
 
     def prepare(self, group):
         P, D = self.rays(group)
-        sphere = Sphere(group.center.tolist(), group.radius)
+        n = len(P)
+        C = np.broadcast_to(group.center, (n, 3)).tolist()
+        r = np.broadcast_to(group.radius, (n,)).tolist()
         rays = [Ray(p, d, normalize=False) for p, d in zip(P.tolist(), D.tolist())]
-        method = sphere.intersections if self.formula == "stable" else sphere.intersections_naive
-        return method, rays
+        name = "intersections" if self.formula == "stable" else "intersections_naive"
+        if np.ndim(group.radius) == 0:          # one sphere: one object, as a scene holds it
+            sphere = Sphere(C[0], r[0]) if n else None
+            return [(getattr(sphere, name), ray) for ray in rays]
+        return [(getattr(Sphere(c, rr), name), ray) for c, rr, ray in zip(C, r, rays)]
 
     def run(self, state):
-        method, rays = state
         out = []
-        for ray in rays:
+        for method, ray in state:
             try:
                 out.append(method(ray))
             except ZeroDivisionError:      # the lab's formula with a = D.D underflowed to 0
@@ -87,7 +92,7 @@ class Numpy(Method):
     def prepare(self, group):
         P, D = self.rays(group)
         return (P.astype(self.dtype), D.astype(self.dtype),
-                group.center.astype(self.dtype), self.dtype(group.radius))
+                np.asarray(group.center, self.dtype), np.asarray(group.radius, self.dtype))
 
     def run(self, state):
         return self.evaluate(*state, self.dtype)
@@ -134,6 +139,7 @@ def _mitsuba_scene(mi, group):
 
 
 class MitsubaScalar(Method):
+    per_ray_spheres = False
     name, engine, formula = "mitsuba-scalar", "Mitsuba 3 scalar_rgb", "Mitsuba's sphere"
     precision, sample, vectorized = "binary32", 2000, False
 
@@ -155,6 +161,7 @@ class MitsubaScalar(Method):
 
 
 class MitsubaLLVM(Method):
+    per_ray_spheres = False
     name, engine, formula = "mitsuba-llvm", "Mitsuba 3 llvm_ad_rgb", "Mitsuba's sphere"
     precision = "binary32"
 
@@ -189,6 +196,7 @@ def icosphere(group, subdivisions):
 
 
 class Embree(Method):
+    per_ray_spheres = False
     engine, formula, precision = "trimesh + Embree (embreex)", "icosphere mesh", "binary32"
 
     def __init__(self, subdivisions=5):
@@ -215,6 +223,7 @@ class Embree(Method):
 
 
 class TrimeshNumpy(Method):
+    per_ray_spheres = False
     engine, formula, precision = "trimesh ray_triangle (numpy)", "icosphere mesh", "binary64"
     sample, vectorized = 300, False
 

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from . import cases, measure
+from . import cases, measure, vectors
 from .methods import all_methods
 
 OUT = Path("build/bench/results.json")
@@ -83,16 +83,74 @@ def accuracy(methods, family_rays):
     return out
 
 
-def goals(rate, err):
+def accuracy_vectors(methods, per_family):
+    """Grades per method on the committed sphere vectors (None if there are none).
+    Scene-based methods build one scene per case, so they take `per_family`
+    cases of each family; the others take every case."""
+    if not vectors.SPHERE_VECTORS.exists():
+        return None
+    loaded = {p: vectors.load(p) for p in ("binary32", "binary64")}
+    out = {}
+    for m in tqdm(methods, desc="conformance vectors", leave=False):
+        cs = loaded[m.precision]
+        if not m.per_ray_spheres:
+            cs = vectors.sample(cs, per_family)
+        D = vectors.directions(cs, m.precision)
+        if m.per_ray_spheres:
+            sample, m.sample = m.sample, None
+            state = m.prepare(cases.Group(cs.C, cs.r, cs.P, D, "vectors"))
+            t_hat = m.fetch(state, m.run(state))
+            m.sample = sample
+        else:
+            t_hat = np.full(len(cs), np.nan)
+            for i in range(len(cs)):
+                g = cases.Group(cs.C[i], float(cs.r[i]), cs.P[i:i + 1], D[i:i + 1])
+                try:
+                    state = m.prepare(g)
+                    t_hat[i] = m.fetch(state, m.run(state))[0]
+                except Exception:          # an oracle that cannot take the case misses it
+                    t_hat[i] = np.nan
+        out[m.name] = vectors.statistics(cs, t_hat, m.precision)
+    return out
+
+
+def print_vectors(methods, graded):
+    fams = sorted(k for k in next(iter(graded.values())) if k != "all")
+    print(f"\nconformance vectors ({vectors.SPHERE_VECTORS}), closest hit graded; "
+          "per family: % failing (valid+acceptable = the rest)")
+    print(f"{'method':18} {'pass':>6} {'accept':>6} {'fail':>6} {'max ulp*':>9} {'p99 ulp':>8}  "
+          + " ".join(f"{f[:9]:>9}" for f in fams))
+    for m in methods:
+        a = graded[m.name]["all"]
+        cells = [f"{100 * graded[m.name][f]['fail']:9.1f}" if f in graded[m.name] else f"{'':9}"
+                 for f in fams]
+        print(f"{m.name:18} {100 * a['valid']:6.1f} {100 * a['acceptable']:6.1f} "
+              f"{100 * a['fail']:6.1f} {_short(a['max_ulps_unflagged'] or 0):>9} "
+              f"{_short(a['p99_ulps'] or 0):>8}  " + " ".join(cells))
+    print("  * over the cases not flagged near-tangent or root-near-zero")
+
+
+def goals(rate, err, graded):
     """The issue's four goals, each as measured ratio(s)."""
     def ratio(a, b):
         return rate[a] / rate[b]
     stable64 = err["jit-stable-64"]
     worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
     wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
-    return {
-        "stable binary64 max ulps, not ill-conditioned (goal <= 1)": worst,
-        "stable binary64 wrong verdicts, not ill-conditioned (goal 0)": wrong,
+    out = {}
+    if graded:
+        v = graded["jit-stable-64"]["all"]
+        out["stable binary64 max ulps on vectors not flagged ill-conditioned (goal <= 1)"] = \
+            v["max_ulps_unflagged"]
+        out["stable binary64 wrong verdicts on vectors not flagged (goal 0)"] = \
+            v["wrong_verdict_unflagged"]
+        out["stable binary64 share within 1 ulp on vectors not flagged"] = \
+            v["share_unflagged_within_1_ulp"]
+        out[f"stable binary64 max ulps on vectors with kappa <= {vectors.WELL_CONDITIONED}"] = \
+            v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]
+    return out | {
+        "stable binary64 max ulps, bench rays with kappa <= 100 (goal <= 1)": worst,
+        "stable binary64 wrong verdicts, bench rays with kappa <= 100 (goal 0)": wrong,
         "lab/stable throughput, numpy binary32 (goal stable cost <= 1.25x: ratio <= 1.25)":
             ratio("numpy-lab-32", "numpy-stable-32"),
         "lab/stable throughput, numpy binary64 (goal <= 1.25)": ratio("numpy-lab-64", "numpy-stable-64"),
@@ -138,6 +196,8 @@ def main(argv=None):
     parser.add_argument("--rounds", type=int, default=7, help="timed repeats (median)")
     parser.add_argument("--family-rays", type=int, default=4000,
                         help="rays per family for the error measurement")
+    parser.add_argument("--vector-sample", type=int, default=40,
+                        help="conformance cases per family for the scene-based oracles")
     parser.add_argument("--only", nargs="*", help="only these methods (by name)")
     parser.add_argument("--out", type=Path, default=OUT, help=f"results file (default {OUT})")
     args = parser.parse_args(argv)
@@ -146,6 +206,7 @@ def main(argv=None):
     start = time.time()
     rate, counts = throughput(methods, args.rays, args.rounds)
     err = accuracy(methods, args.family_rays)
+    graded = accuracy_vectors(methods, args.vector_sample)
     result = {
         "machine": machine(), "rays": args.rays, "rounds": args.rounds,
         "family_rays": args.family_rays, "seconds": time.time() - start,
@@ -153,11 +214,14 @@ def main(argv=None):
         "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
                      "precision": m.precision, "vectorized": m.vectorized,
                      "rays_per_second": rate[m.name], "timed_rays": counts[m.name],
-                     "errors": err[m.name]} for m in methods],
+                     "errors": err[m.name],
+                     "vectors": graded[m.name] if graded else None} for m in methods],
     }
     print_table(methods, rate, counts, err)
+    if graded:
+        print_vectors(methods, graded)
     if not args.only:
-        result["goals"] = goals(rate, err)
+        result["goals"] = goals(rate, err, graded)
         print("\ngoals (ratios measured in this run):")
         for k, v in result["goals"].items():
             print(f"  {k}: {v:.3g}")
