@@ -261,3 +261,16 @@ def test_an_implementation_that_never_reads_its_input(suite):
     report = cli.check_command(suite, [case] * 20000, "binary64", command, timeout=20)
     assert report.verdicts[0].status == PASS
     assert not any("timed out" in p for p in report.problems)
+
+
+@pytest.mark.skipif(not (vectors.DEFAULT_DIR / "cases.txt").exists(), reason="no committed vectors yet")
+def test_every_family_hint_names_a_family_of_the_vectors():
+    """The hint table (families and flags to spec sections) has no stale entries."""
+    from conformance.runner import hints
+    suite = vectors.load()
+    families = set(suite.known_families())
+    stale = [h.key for h in hints.TABLE if h.key.startswith("family:") and h.key[len("family:"):] not in families]
+    stale += [h.key for h in hints.TABLE if h.key.startswith("flag:") and h.key[len("flag:"):] not in suite.known_flags()]
+    assert not stale, stale
+    for hint in hints.TABLE:
+        assert hint.where.startswith("spec/"), hint

@@ -18,7 +18,7 @@ def main(argv=None):
     top.add_argument("--show", type=int, default=3, metavar="N", help="catching case ids shown per mutant")
     args = top.parse_args(argv)
     suite = vectors.load(args.vectors)
-    reference, caught = catches(suite, args.precision)
+    reference, caught = catches(suite, args.precision, progress=True)
     print(f"reference: {len(reference.verdicts)} cases at {args.precision}, {len(reference.failed)} failed")
     for v in reference.failed[: args.show]:
         print(f"  ! {v.case.id}: {v.reason}")

@@ -22,13 +22,17 @@ def report_for(kit, suite, cases, precision, label):
     return cli.check_text(suite, cases, precision, "\n".join(lines) + "\n", label, offline=False)
 
 
-def catches(suite, precision="binary64"):
+def catches(suite, precision="binary64", progress=False):
     """(reference Report, {mutant name: [ids of the cases it fails and the reference passes]})."""
     cases = suite.select(precision)
     reference = report_for(REFERENCE, suite, cases, precision, "the reference")
     reference_failed = {v.case.id for v in reference.failed}
     caught = {}
-    for mutant in MUTANTS.values():
+    variants = MUTANTS.values()
+    if progress:
+        from tqdm import tqdm
+        variants = tqdm(variants, desc="mutants", unit="mutant")
+    for mutant in variants:
         report = report_for(mutant.kit(), suite, cases, precision, f"mutant {mutant.name}")
         caught[mutant.name] = [v.case.id for v in report.failed if v.case.id not in reference_failed]
     return reference, caught

@@ -1,6 +1,6 @@
 """Where the spec explains a failure: one table from families, flags and failure patterns to sections.
 
-A key is `family:NAME` (a vector family), `flag:NAME` (a case flag),
+A key is `family:FILE/NAME` (a vector family), `flag:NAME` (a case flag),
 `tag:NAME` (a pattern the grader saw in the answers, conformance/runner/
 grading.py) or `operation:NAME` (the fallback for an operation).  The report
 prints, for each failing family, the hint of the family, of the patterns its
@@ -36,40 +36,58 @@ TABLE = [
     Hint("tag:out-of-range", f"{SPHERE_LOSES} ('A fourth problem is range')",
          "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision: " + RANGE_CURE),
     # families and flags: what the cases stress
-    Hint("family:far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+    Hint("family:sphere/far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
          "a unit sphere far away: b² − 4ac cancels"),
-    Hint("family:far-from-origin", f"{SPHERE_LOSES} (problem 2)", "the scene far from the world origin"),
-    Hint("family:origin-near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+    Hint("family:sphere/far-from-origin", f"{SPHERE_LOSES} (problem 2)", "the scene far from the world origin"),
+    Hint("family:sphere/origin-near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
          "origin close to the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
-    Hint("family:origin-on-surface", "spec/08-decisions.md, decision 2, and spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/origin-on-surface", "spec/08-decisions.md, decision 2, and spec/05-sphere.md, 'The lab's quadratic'",
          "origin on the surface: one root is t = 0 (a hit) or within its tolerance of it"),
-    Hint("family:direction-scale", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
+    Hint("family:sphere/direction-scale", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
          "normalize=False with |D| huge or tiny: a = D·D overflows or underflows although the roots "
          "are representable; scale D by a power of two first"),
-    Hint("family:huge-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+    Hint("family:sphere/huge-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
          "the whole scene scaled up: f·f and r² overflow past |f| ≈ 1.8·10¹⁹ in binary32; " + RANGE_CURE),
-    Hint("family:tiny-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+    Hint("family:sphere/tiny-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
          "the whole scene scaled down: f·f and r² underflow below about 10⁻¹⁹ in binary32; " + RANGE_CURE),
-    Hint("family:origin-inside", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/origin-inside", "spec/05-sphere.md, 'The lab's quadratic'",
          "origin inside: one root behind the origin (dropped), one ahead"),
-    Hint("family:sphere-behind", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/sphere-behind", "spec/05-sphere.md, 'The lab's quadratic'",
          "the sphere behind the ray: two negative roots, no intersection"),
     Hint("flag:near-tangent", "spec/05-sphere.md, 'How accurate is it?'",
          "near tangency the count itself is not determined by the inputs; the case lists every "
          "acceptable count — a failure here means a count or a t that no nearby input gives"),
-    Hint("family:tangent", "spec/08-decisions.md, decision 1",
+    Hint("family:sphere/tangent", "spec/08-decisions.md, decision 1",
          "an exactly tangent ray is one intersection, (1, t, NO_HIT)"),
-    Hint("family:grazing", "spec/05-sphere.md, 'How accurate is it?'",
+    Hint("family:sphere/grazing", "spec/05-sphere.md, 'How accurate is it?'",
          "a nearly tangent chord: t is ill-conditioned and the count may flip; the outcomes list what is acceptable"),
-    Hint("family:just-missing", "spec/05-sphere.md, 'How accurate is it?'",
+    Hint("family:sphere/just-missing", "spec/05-sphere.md, 'How accurate is it?'",
          "a miss by a hair: near tangency the count may flip; the outcomes list what is acceptable"),
-    Hint("family:near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
          "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
          "the conditioning, so a failure is a real error in D·N or the division"),
-    Hint("family:in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
-    Hint("family:ties", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
-         "equal t: the object added first wins (compare with a strict <)"),
+    Hint("family:plane/ray-in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
+    Hint("family:plane/parallel", "spec/04-plane.md, 'Intersection', and spec/08-decisions.md, decision 8",
+         "D·N = 0: no intersection, whichever side the origin is on (test D·N before dividing)"),
+    Hint("family:plane/direction-scale", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+         "normalize=False with |D| huge or tiny: D·N overflows or loses digits to underflow; scale D by a power of two"),
+    Hint("family:plane/far-plane", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+         "a far plane: t is large but well conditioned; the formula is backward stable"),
+    Hint("family:plane/non-unit-normal", "spec/04-plane.md and spec/08-decisions.md, decision 4",
+         "N need not be unit: X·N + d = 0 as given; do not normalize N (it moves the plane)"),
+    Hint("family:plane/origin-on-plane", "spec/08-decisions.md, decision 2", "origin on the plane: t = 0 is a hit"),
+    Hint("family:scene/sphere-on-plane", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+         "the contact point: both objects at the same t; the first added wins"),
+    Hint("family:scene/coincident-spheres", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+         "identical spheres: the first added wins every tie"),
+    Hint("family:scene/far-room", f"{SPHERE_LOSES} (problem 2)",
+         "the room far from the world origin: the lab's sphere coefficients cancel"),
+    Hint("family:scene/nested-spheres", "spec/07-scene.md, 'The closest hit'",
+         "a sphere inside another: from inside, the first hit is the far root of the outer one"),
+    Hint("family:point_at/far", "spec/02-ray.md, 'The point at t'", "P + D t far away: each coordinate rounded twice"),
+    Hint("family:errors/point-overflow", "spec/02-ray.md, 'The point at t'",
+         "a point past the largest finite number is an error, not an infinity"),
     Hint("operation:errors", "spec/08-decisions.md, decision 9, and spec/01-conventions.md",
          "bad input (NaN, ±inf, a zero direction or normal, radius ≤ 0, t < 0 in point_at) must be "
          "refused with an error naming the argument — never NaN or a silent NO_HIT"),
@@ -126,8 +144,8 @@ def for_family(group, failures):
             counts[tag] = counts.get(tag, 0) + 1
     tags = sorted(counts, key=lambda t: (-counts[t], t))
     chosen = [BY_KEY[f"tag:{t}"] for t in tags if f"tag:{t}" in BY_KEY]
-    if not chosen and f"family:{family}" in BY_KEY:
-        chosen.append(BY_KEY[f"family:{family}"])
+    if not chosen and f"family:{group}" in BY_KEY:
+        chosen.append(BY_KEY[f"family:{group}"])
     if not chosen:
         flags = sorted({f for v in failures for f in v.case.flags})
         chosen += [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
