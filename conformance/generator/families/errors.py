@@ -1,5 +1,5 @@
 """Bad inputs: each case expects an error that names the argument (decision 9)."""
-from . import Spec, family
+from . import Spec, f32, family
 
 NAN, INF = float("nan"), float("inf")
 P0, D0, C0 = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)
@@ -52,7 +52,7 @@ def zero_direction():
 
 @family("errors", "bad-radius", "a radius <= 0 (decision 5)")
 def bad_radius():
-    for r in (0.0, -0.0, -1.0, -1e-30, float.fromhex("-0x1p-149")):
+    for r in (0.0, -0.0, -1.0, f32(-1e-30), float.fromhex("-0x1p-149")):
         yield sphere(f"radius {r!r}", "radius", r=r)
 
 
@@ -64,7 +64,7 @@ def zero_normal():
 
 @family("errors", "negative-t", "point_at with t < 0, NO_HIT (-1) included: the lab's assertion")
 def negative_t():
-    for t in (-1.0, -0.5, -1e-30, -1e30, float.fromhex("-0x1p-149")):
+    for t in (-1.0, -0.5, f32(-1e-30), f32(-1e30), float.fromhex("-0x1p-149")):
         yield point(f"point_at({t!r})", "t", t)
         yield point(f"point_at({t!r}), normalize=False", "t", t, normalize=False)
 

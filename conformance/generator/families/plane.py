@@ -34,21 +34,19 @@ def random_cases():
 
 
 @family("plane", "near-parallel", "D.N = 1e-k (k = 1 ... 40 in binary32), the ray almost "
-        "parallel to the plane: t grows as 1e+k until the ray is judged parallel")
+        "parallel to the plane: on an axis (D.N one exact product) and across Pythagorean "
+        "normals, where D.N is a cancelling sum (12 - 12 + 12 e)")
 def near_parallel():
-    rand = rng("plane/near-parallel")
     for k in range(1, 41):
         e = f32(10.0 ** -k)
-        yield case(f"axis plane z = 0, D.N = 1e-{k}, origin above", (0.0, 0.0, 1.0),
+        yield case(f"axis plane z = 0, D.N = -1e-{k}, origin above", (0.0, 0.0, 1.0),
                    (1.0, 0.0, -e), (0.0, 0.0, 1.0), 0.0, False)
-        yield case(f"axis plane z = 0, D.N = 1e-{k}, normalized", (0.0, 0.0, 1.0),
+        yield case(f"axis plane z = 0, D.N = -1e-{k}, normalized", (0.0, 0.0, 1.0),
                    (1.0, 0.0, -e), (0.0, 0.0, 1.0), 0.0, True)
-        u = unit(rand)
-        w = perpendicular(u, rand)
-        N = v32(u)
-        D = v32(add(w, u, -10.0 ** -k))
-        yield case(f"random plane, D.N about -1e-{k}", v32(scale(u, 2.0)), D, N, 0.0,
-                   k % 2 == 0)
+        # N = (3, 4, 12), D = (4, -3, -e): D.N = 12 - 12 - 12 e, a sum that cancels.
+        for normalize in (False, True):
+            yield case(f"plane 3x + 4y + 12z = 13, D.N = -12e-{k}, normalize={normalize}",
+                       (1.0, 0.0, 1.0), (4.0, -3.0, -e), (3.0, 4.0, 12.0), -13.0, normalize)
 
 
 @family("plane", "ray-in-plane", "the ray lies in the plane (D.N = 0 exactly, origin on "
