@@ -1,0 +1,379 @@
+"""Cross-validate vector files against the oracles, and the reference too.
+
+For every case the oracle's answer is graded against the vector's expected
+value with the oracle's own tolerance (conformance/oracles); the reference
+implementation's answer (binary64) is graded against the same oracle with
+that tolerance plus the case's own binary64 tolerance.  Mitsuba's hit point
+and normal are checked beside t.
+"""
+import math
+from collections import defaultdict
+
+import numpy as np
+
+from ..oracles import cases as casesmod
+from ..oracles import geometry, outcomes, scenes
+from ..oracles.mitsuba_oracle import MitsubaOracle
+from ..oracles.precision import K, U32, U64, rounding_error32, to_f32
+from ..oracles.trimesh_oracle import TrimeshOracle
+from .tally import Tally
+
+AGREED, AMBIGUOUS, DISAGREED = outcomes.AGREED, outcomes.AMBIGUOUS, outcomes.DISAGREED
+
+
+def _progress(iterable, desc, total=None, quiet=False):
+    if quiet:
+        return iterable
+    from tqdm import tqdm
+    return tqdm(iterable, desc=desc, total=total, leave=False, dynamic_ncols=True)
+
+
+# ---------------------------------------------------------------------------
+# the reference: the thing being checked, in binary64
+
+
+def reference_answer(case):
+    """The reference's answer: (unit hits, [(point, normal)]) or scene (index, t, p, n)."""
+    import reference as ref
+    ray = ref.Ray(case.origin, case.direction, normalize=case.normalize)
+    if case.operation == "sphere":
+        obj = case.objects[0]
+        count, t1, t2 = ref.Sphere(obj.center, obj.radius).intersections(ray)
+        ts = [t1, t2][:count]
+        sph = ref.Sphere(obj.center, obj.radius)
+        return ts, [(ray.point_at(t), sph.normal_at(ray.point_at(t))) for t in ts]
+    if case.operation == "plane":
+        obj = case.objects[0]
+        plane = ref.Plane(obj.distance, obj.normal)
+        t = plane.intersection(ray)
+        return ([t], [(ray.point_at(t), plane.normal_at(ray.point_at(t)))]) if t >= 0 else ([], [])
+    if case.operation == "scene":
+        scene = ref.Scene()
+        for obj in case.objects:
+            scene.add_object(ref.Sphere(obj.center, obj.radius) if obj.kind == "sphere"
+                             else ref.Plane(obj.distance, obj.normal))
+        hit = scene.closest_hit(ray)
+        if hit is None:
+            return -1, None, None, None
+        X = ray.point_at(hit.t)
+        return hit.index, hit.t, X, hit.object.normal_at(X)
+    raise ValueError(case.operation)
+
+
+def _b64_halfwidths(case):
+    """The case's binary64 tolerance on each t (case units): (below, above)."""
+    outs = case.results.get("binary64") or []
+    if not outs:
+        return None
+    valid = outs[0]
+    ts = casesmod.expected_hits(case) if case.operation != "scene" else \
+        [casesmod.expected_scene(case)[1]]
+    ivs = valid.get("t", [])
+    if case.operation == "scene":
+        ivs = [valid["t"]] if valid.get("index", -1) >= 0 else []
+    out = []
+    for e, iv in zip(ts, ivs):
+        lo = casesmod.number(iv[0]) if iv[0] is not None else -math.inf
+        hi = casesmod.number(iv[1]) if iv[1] is not None else math.inf
+        out.append((e - lo, hi - e))
+    return out
+
+
+def _reference_prediction(pred, ref_ts, widths):
+    """`pred` moved onto the reference's values, widened by binary64 tolerance."""
+    if len(ref_ts) != len(pred.expected):
+        # the reference's count differs from the vector's: grade it against
+        # the alternatives and an exact-count outcome centred on its values
+        expected = tuple((t, t) for t in ref_ts)
+    else:
+        expected = tuple((r - (e - lo) - wb, r + (hi - e) + wa) for r, e, (lo, hi), (wb, wa)
+                         in zip(ref_ts, pred.expected_ts, pred.expected, widths))
+    return outcomes.Prediction(expected, tuple(ref_ts), pred.alternatives, pred.causes)
+
+
+# ---------------------------------------------------------------------------
+# one check
+
+
+class CrossValidation:
+    def __init__(self, oracles, numpy_every=1, quiet=False):
+        """oracles: names among trimesh-embree, trimesh-numpy, mitsuba-scalar_rgb,
+        mitsuba-llvm_ad_rgb; numpy_every: run trimesh's numpy intersector on
+        every n-th case of a file (it is the slow one)."""
+        self.oracles = list(oracles)
+        self.numpy_every = numpy_every
+        self.quiet = quiet
+        self.tally = Tally()
+        self.not_applicable = {}
+        self.ran = defaultdict(int)
+
+    # ---- per file ------------------------------------------------------
+
+    def run_file(self, operation, cases):
+        if operation in ("errors", "error"):
+            self.not_applicable["errors"] = {
+                "cases": len(cases),
+                "why": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
+                       "t < 0) are refused by the implementation before any geometry "
+                       "exists; neither library validates them, so there is nothing to witness"}
+            return
+        for name in self.oracles:
+            if name.startswith("trimesh"):
+                if operation == "point_at":
+                    self.not_applicable.setdefault(f"point_at/{name}", {
+                        "cases": len(cases),
+                        "why": "trimesh has no ray evaluation P + D t to witness"})
+                    continue
+                mode = name.split("-")[1]
+                selected = cases if mode == "embree" else cases[::self.numpy_every]
+                self._run_trimesh(TrimeshOracle(mode), name, operation, selected)
+            else:
+                self._run_mitsuba(MitsubaOracle(name.split("-", 1)[1]), name, operation, cases)
+
+    # ---- Mitsuba ---------------------------------------------------------
+
+    def _run_mitsuba(self, oracle, name, operation, cases):
+        if operation == "point_at":
+            return self._mitsuba_point_at(oracle, name, cases)
+        groups = defaultdict(list)
+        for case in cases:
+            ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
+            key = case.objects
+            if oracle.diff and operation == "scene":
+                key = (case.objects, _extent_bin(ray, case.objects))
+            groups[key if oracle.diff else id(case)].append((case, ray))
+        for items in _progress(list(groups.values()), f"{name} {operation}", quiet=self.quiet):
+            objects = items[0][0].objects
+            hits, quads = oracle.trace(objects, [ray for _, ray in items])
+            for (case, ray), hit in zip(items, hits):
+                self.ran[name] += 1
+                self._grade_mitsuba(oracle, name, case, ray, hit, quads)
+
+    def _budgets_mitsuba(self, oracle, case, ray, quads):
+        q = iter(quads)
+        geoms, budgets, objs = [], [], []
+        for obj in case.objects:
+            if obj.kind == "sphere":
+                g = geometry.sphere_geom(ray, obj)
+                budgets.append(oracle.sphere_budget(ray, obj, g))
+            else:
+                g = geometry.plane_geom(ray, obj)
+                budgets.append(oracle.plane_budget(ray, obj, g, next(q)))
+            geoms.append(g)
+        return geoms, budgets
+
+    def _grade_mitsuba(self, oracle, name, case, ray, hit, quads):
+        geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
+        family = f"{case.operation}/{case.family}"
+        observed = (hit.t,) if math.isfinite(hit.t) else ()
+        if case.operation in ("sphere", "plane"):
+            g, b = geoms[0], budgets[0]
+            exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
+            pred = outcomes.sphere_prediction(g, b, exp, True) if case.operation == "sphere" \
+                else outcomes.plane_prediction(g, b, exp)
+            v, mult = outcomes.verdict(pred, observed)
+            self.tally.add(family, name, case.id, v, mult, pred.causes)
+            self._reference_single(family, name, case, ray, pred, observed, True)
+            if v == AGREED and observed:
+                self._points(family, name, oracle, case, ray, case.objects[0], quads, pred,
+                             hit, _expected_point(case, 0))
+        else:
+            preds = [scenes.sphere_object(g, b) if o.kind == "sphere" else scenes.plane_object(g, b)
+                     for o, g, b in zip(case.objects, geoms, budgets)]
+            index, t_case = casesmod.expected_scene(case)
+            t_exp = ray.to_unit_t(t_case) if index >= 0 else None
+            pred = scenes.scene_prediction(preds, index, t_exp)
+            v, mult = scenes.scene_verdict(pred, hit.index, hit.t)
+            self.tally.add(family, name, case.id, v, mult, pred.causes)
+            self._reference_scene(family, name, case, ray, pred, hit.index, hit.t)
+            if v == AGREED and hit.index >= 0:
+                planes_before = sum(1 for o in case.objects[:hit.index] if o.kind == "plane")
+                sub = quads[planes_before:planes_before + 1]
+                fake = outcomes.Prediction((pred.expected[1],), (t_exp,), {}, [])
+                self._points(family, name, oracle, case, ray, case.objects[hit.index], sub, fake,
+                             hit, _expected_point(case, None))
+
+    def _points(self, family, name, oracle, case, ray, obj, quads, pred, hit, expected):
+        """si.p and si.n against the exact point and normal, and the reference's."""
+        lo, hi = pred.expected[0]
+        e = pred.expected_ts[0]
+        t_half = max(e - lo, hi - e)
+        X = np.array(expected[0]) if expected else ray.P + ray.d * e
+        if obj.kind == "sphere":
+            pb, nb = oracle.sphere_point_bound(ray, obj, t_half, X)
+        else:
+            pb, nb = oracle.rect_point_bound(ray, quads[0], t_half, X)
+        p, n = np.array(hit.p), np.array(hit.n)
+        if expected:
+            for what, got, want, bound in (("point", p, expected[0], pb), ("normal", n, expected[1], nb)):
+                err = float(np.linalg.norm(got - np.array(want)))
+                self.tally.add(family, f"{name}:{what}", case.id,
+                               AGREED if err <= bound else DISAGREED, err / bound)
+        # the reference's point and normal against Mitsuba's
+        try:
+            ref = reference_answer(case)
+        except Exception as exc:                                     # reported, not hidden
+            self.tally.add(family, f"reference~{name}:point", case.id, DISAGREED, None,
+                           [f"reference raised {type(exc).__name__}: {exc}"])
+            return
+        if case.operation == "scene":
+            rp, rn = (ref[2], ref[3]) if ref[0] == hit.index else (None, None)
+        else:
+            rp, rn = ref[1][0] if ref[1] else (None, None)
+        if rp is None:
+            return          # the reference's verdict differs: graded on t already
+        widths = _b64_halfwidths(case) or [(0.0, 0.0)]
+        dt = max(widths[0]) * (1.0 if case.normalize else ray.length) if widths else 0.0
+        r_err = dt + 4 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(rp)))
+        r_nerr = 4 * U64 + (2 * r_err / obj.radius if obj.kind == "sphere" else 0.0)
+        for what, got, mine, bound in (("point", p, rp, pb + r_err), ("normal", n, rn, nb + r_nerr)):
+            err = float(np.linalg.norm(got - np.array(mine)))
+            self.tally.add(family, f"reference~{name}:{what}", case.id,
+                           AGREED if err <= bound else DISAGREED, err / bound)
+
+    def _mitsuba_point_at(self, oracle, name, cases):
+        """Ray3f(o, d)(t) = fmadd(d, t, o) in binary32, against the exact point."""
+        mi = oracle.mi
+        for case in _progress(cases, f"{name} point_at", quiet=self.quiet):
+            self.ran[name] += 1
+            ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
+            dvec = ray.d if case.normalize else ray.D
+            o, d, t = to_f32(ray.P), to_f32(dvec), to_f32(case.t)
+            family = f"point_at/{case.family}"
+            X = np.array([casesmod.number(x) for x in case.expected["point"]])
+            if not (np.all(np.isfinite(o)) and np.all(np.isfinite(d)) and np.isfinite(t)):
+                self.tally.add(family, name, case.id, AMBIGUOUS, None,
+                               ["not witnessable: an input overflows binary32"])
+                continue
+            with np.errstate(all="ignore"):
+                prod = np.abs(d.astype(np.float64) * float(t))
+            bound = K * (rounding_error32(ray.P) + np.abs(dvec) * abs(case.t - float(t))
+                         + rounding_error32(dvec) * abs(case.t) + U32 * (prod + np.abs(X))
+                         + 2 * U32 * np.abs(dvec) * abs(case.t) * (1 if case.normalize else 0)) \
+                + 2.0 ** -149
+            if oracle.diff:
+                r = mi.Ray3f(mi.Point3f(*[mi.Float([float(x)]) for x in o]),
+                             mi.Vector3f(*[mi.Float([float(x)]) for x in d]))
+                got = np.array(r(mi.Float([float(t)])).numpy()).reshape(3)
+            else:
+                r = mi.Ray3f(mi.Point3f(*map(float, o)), mi.Vector3f(*map(float, d)))
+                got = np.array(r(float(t)), dtype=np.float64)
+            if not np.all(np.isfinite(got)) or not np.all(np.isfinite(bound)):
+                self.tally.add(family, name, case.id, AMBIGUOUS, None,
+                               ["not witnessable: the point overflows binary32"])
+                continue
+            err = np.abs(got - X)
+            mult = float(np.max(np.where(bound > 0, err / bound, 0.0)))
+            self.tally.add(family, name, case.id, AGREED if np.all(err <= bound) else DISAGREED, mult)
+
+    # ---- trimesh ---------------------------------------------------------
+
+    def _run_trimesh(self, oracle, name, operation, cases):
+        for case in _progress(cases, f"{name} {operation}", quiet=self.quiet):
+            self.ran[name] += 1
+            ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
+            family = f"{operation}/{case.family}"
+            if not (np.all(np.isfinite(ray.d)) and math.isfinite(ray.length)):
+                self.tally.add(family, name, case.id, AMBIGUOUS, None,
+                               ["not witnessable: the direction's length overflows binary64"])
+                continue
+            objects, ray = oracle.exact_shift(case.objects, ray)
+            hits, standins, frame = oracle.trace(objects, ray)
+            geoms, budgets = [], []
+            for obj, st in zip(objects, standins):
+                if obj.kind == "sphere":
+                    g = geometry.sphere_geom(ray, obj)
+                    budgets.append(oracle.sphere_budget(ray, obj, g, st, frame))
+                else:
+                    g = geometry.plane_geom(ray, obj)
+                    budgets.append(oracle.plane_budget(ray, obj, g, st, frame))
+                geoms.append(g)
+            if operation in ("sphere", "plane"):
+                b = budgets[0]
+                ts = tuple(t for t, _ in hits)
+                exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
+                if operation == "sphere":
+                    pred = outcomes.sphere_prediction(geoms[0], b, exp, first_hit=False)
+                else:
+                    pred = outcomes.plane_prediction(geoms[0], b, exp)
+                v, mult = outcomes.verdict(pred, ts, repeats=True)
+                self.tally.add(family, name, case.id, v, mult, pred.causes)
+                self._reference_single(family, name, case, ray, pred, ts,
+                                       operation == "plane", repeats=True)
+            else:
+                preds = [scenes.sphere_object(g, b) if o.kind == "sphere" else scenes.plane_object(g, b)
+                         for o, g, b in zip(case.objects, geoms, budgets)]
+                index, t_case = casesmod.expected_scene(case)
+                t_exp = ray.to_unit_t(t_case) if index >= 0 else None
+                pred = scenes.scene_prediction(preds, index, t_exp)
+                first = min(hits) if hits else (math.inf, -1)
+                v, mult = scenes.scene_verdict(pred, first[1], first[0])
+                self.tally.add(family, name, case.id, v, mult, pred.causes)
+                self._reference_scene(family, name, case, ray, pred, first[1], first[0])
+
+    # ---- the reference against an oracle ---------------------------------
+
+    def _reference_single(self, family, name, case, ray, pred, observed, first_hit,
+                          repeats=False):
+        try:
+            ref_ts, _ = reference_answer(case)
+        except Exception as exc:
+            self.tally.add(family, f"reference~{name}", case.id, DISAGREED, None,
+                           [f"reference raised {type(exc).__name__}: {exc}"])
+            return
+        ref_unit = [ray.to_unit_t(t) for t in ref_ts]
+        widths = [(ray.to_unit_t(a), ray.to_unit_t(b)) for a, b in (_b64_halfwidths(case) or [])]
+        widths += [(0.0, 0.0)] * (len(ref_unit) - len(widths))
+        if first_hit:
+            ref_unit, widths = ref_unit[:1], widths[:1]
+        rp = _reference_prediction(pred, ref_unit, widths)
+        v, mult = outcomes.verdict(rp, observed, repeats)
+        self.tally.add(family, f"reference~{name}", case.id, v, mult, rp.causes)
+
+    def _reference_scene(self, family, name, case, ray, pred, index, t):
+        try:
+            ref_index, ref_t, _, _ = reference_answer(case)
+        except Exception as exc:
+            self.tally.add(family, f"reference~{name}", case.id, DISAGREED, None,
+                           [f"reference raised {type(exc).__name__}: {exc}"])
+            return
+        k, iv = pred.expected
+        if ref_index >= 0 and k == ref_index:
+            e = pred.expected_t
+            w = _b64_halfwidths(case) or [(0.0, 0.0)]
+            wb, wa = (ray.to_unit_t(w[0][0]), ray.to_unit_t(w[0][1])) if w else (0.0, 0.0)
+            r = ray.to_unit_t(ref_t)
+            expected = (k, (r - (e - iv[0]) - wb, r + (iv[1] - e) + wa))
+        elif ref_index >= 0:
+            r = ray.to_unit_t(ref_t)
+            expected = (ref_index, (r, r))
+        else:
+            expected, r = (-1, None), None
+        rp = scenes.ScenePrediction(expected, r, pred.alternatives, pred.causes)
+        v, mult = scenes.scene_verdict(rp, index, t)
+        self.tally.add(family, f"reference~{name}", case.id, v, mult, rp.causes)
+
+
+def _expected_point(case, k):
+    e = case.expected
+    if case.operation == "scene":
+        if "point" not in e:
+            return None
+        return ([casesmod.number(x) for x in e["point"]], [casesmod.number(x) for x in e["normal"]])
+    if "points" not in e or not e["points"]:
+        return None
+    return ([casesmod.number(x) for x in e["points"][k]], [casesmod.number(x) for x in e["normals"][k]])
+
+
+def _extent_bin(ray, objects):
+    """log2 of the farthest plane crossing of a ray: rays in one bin share quads."""
+    far = 1.0
+    for obj in objects:
+        if obj.kind == "plane":
+            N = np.asarray(obj.normal)
+            n_len = float(np.linalg.norm(N))
+            s = float(ray.P @ N + obj.distance) / n_len
+            m = -float(ray.d @ N) / n_len
+            if m != 0 and abs(s / m) < 1e30:
+                far = max(far, abs(s / m))
+    return math.frexp(far)[1] // 2

@@ -1,0 +1,45 @@
+"""Counting verdicts per family and per check, deterministically."""
+from collections import Counter, defaultdict
+
+from ..oracles.outcomes import AGREED, AMBIGUOUS, DISAGREED
+
+
+class Tally:
+    """verdicts[(family, check)] -> counts, worst multiple, causes, disagreements."""
+
+    def __init__(self):
+        self.rows = defaultdict(lambda: {"checked": 0, AGREED: 0, AMBIGUOUS: 0, DISAGREED: 0,
+                                         "worst_multiple": 0.0, "worst_case": None,
+                                         "causes": Counter(), "disagreements": []})
+
+    def add(self, family, check, case_id, verdict, multiple=None, causes=()):
+        row = self.rows[(family, check)]
+        row["checked"] += 1
+        row[verdict] += 1
+        if verdict == AGREED and multiple is not None and multiple > row["worst_multiple"]:
+            row["worst_multiple"], row["worst_case"] = multiple, case_id
+        if verdict == AMBIGUOUS:
+            for cause in (causes or ["(no cause recorded)"]):
+                row["causes"][cause] += 1
+        if verdict == DISAGREED:
+            row["disagreements"].append({"id": case_id, "multiple": multiple,
+                                         "causes": list(causes)})
+
+    def as_dict(self):
+        out = {}
+        for (family, check), row in sorted(self.rows.items()):
+            out.setdefault(family, {})[check] = {
+                "checked": row["checked"], AGREED: row[AGREED], AMBIGUOUS: row[AMBIGUOUS],
+                DISAGREED: row[DISAGREED],
+                "worst_multiple": _sig(row["worst_multiple"]), "worst_case": row["worst_case"],
+                "ambiguous_causes": dict(sorted(row["causes"].items())),
+                "disagreements": sorted(row["disagreements"], key=lambda d: d["id"]),
+            }
+        return out
+
+
+def _sig(x, digits=3):
+    """x to `digits` significant digits: stable across machines and runs."""
+    if x is None:
+        return None
+    return float(f"{x:.{digits}g}")

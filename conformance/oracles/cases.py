@@ -1,0 +1,124 @@
+"""Vector-file cases as plain inputs for the oracles (spec/09-conformance.md).
+
+Every binary value is read from the hex mirror trees (``input_hex``,
+``expected_hex``) when they are present, so that no decimal parser stands
+between the file and the bits.
+"""
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+OPERATIONS = ("sphere", "plane", "scene", "point_at", "errors")
+
+
+def number(value):
+    """A float from a JSON number or a hex-float string ("inf", "nan" too)."""
+    if isinstance(value, str):
+        return float.fromhex(value) if value not in ("inf", "-inf", "nan") else float(value)
+    return float(value)
+
+
+def triple(values):
+    return tuple(number(v) for v in values)
+
+
+@dataclass(frozen=True)
+class Sphere:
+    center: tuple
+    radius: float
+    kind: str = "sphere"
+
+
+@dataclass(frozen=True)
+class Plane:
+    normal: tuple
+    distance: float
+    kind: str = "plane"
+
+
+@dataclass
+class Case:
+    """One case: a ray, the objects it is cast at, and the exact expectation."""
+    id: str
+    operation: str
+    family: str
+    flags: tuple
+    origin: tuple
+    direction: tuple
+    normalize: bool
+    objects: tuple                   # Sphere / Plane, in insertion order
+    expected: dict                   # the exact result (hex tree if present)
+    results: dict = field(default_factory=dict)
+    t: float = None                  # point_at's argument
+
+    @property
+    def binary32_inputs(self):
+        """True if every input is a binary32 number (what float32 oracles see)."""
+        values = list(self.origin) + list(self.direction)
+        for obj in self.objects:
+            values += list(obj.center) + [obj.radius] if obj.kind == "sphere" \
+                else list(obj.normal) + [obj.distance]
+        if self.t is not None:
+            values.append(self.t)
+        return all(_is_binary32(v) for v in values)
+
+
+def _is_binary32(x):
+    import numpy as np
+    return math.isfinite(x) and float(np.float32(x)) == x
+
+
+def _object(kind, spec):
+    if kind == "sphere":
+        return Sphere(triple(spec["center"]), number(spec["radius"]))
+    return Plane(triple(spec["normal"]), number(spec["distance"]))
+
+
+def _objects(inputs, operation):
+    """The objects of a case: a scene's are {"sphere": {...}} or {"plane": {...}}."""
+    if operation in ("sphere", "plane"):
+        return (_object(operation, inputs[operation]),)
+    if operation == "scene":
+        return tuple(_object(kind, o[kind]) for o in inputs["scene"]["objects"]
+                     for kind in ("sphere", "plane") if kind in o)
+    return ()
+
+
+def parse_case(raw, operation):
+    """A Case from one JSON case of a vector file of `operation`."""
+    inputs = raw.get("input_hex") or raw["input"]
+    ray = inputs["ray"]
+    t = number(inputs["t"]) if operation == "point_at" else None
+    expected = raw.get("expected_hex") or raw["expected"]
+    # expected_hex may omit non-numeric fields; fill them from the decimal tree
+    expected = {**raw.get("expected", {}), **expected}
+    return Case(id=raw["id"], operation=operation, family=raw["family"],
+                flags=tuple(raw.get("flags", ())),
+                origin=triple(ray["origin"]), direction=triple(ray["direction"]),
+                normalize=bool(ray.get("normalize", True)),
+                objects=_objects(inputs, operation), expected=expected,
+                results=raw.get("results", {}), t=t)
+
+
+def load_file(path):
+    """(header, [Case]) from a vector file; error files give no Cases."""
+    document = json.loads(Path(path).read_text())
+    operation = document.get("operation", Path(path).stem)
+    header = {k: v for k, v in document.items() if k != "cases"}
+    if operation in ("errors", "error"):
+        return header, document["cases"]          # raw: reported as not applicable
+    return header, [parse_case(raw, operation) for raw in document["cases"]]
+
+
+def expected_hits(case):
+    """The expected valid t's of a sphere/plane case, as floats, increasing."""
+    e = case.expected
+    return [number(t) for t in e.get("t", [])][: int(number(e.get("count", len(e.get("t", [])))))]
+
+
+def expected_scene(case):
+    """(index, t) expected for a scene case; (-1, None) on a miss."""
+    e = case.expected
+    index = int(number(e["index"]))
+    return (index, number(e["t"])) if index >= 0 else (-1, None)

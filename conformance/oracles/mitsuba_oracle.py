@@ -1,0 +1,235 @@
+"""Mitsuba 3 as an oracle: `sphere` and `rectangle` shapes, scene.ray_intersect.
+
+A scene is ``mi.load_dict`` of the case's shapes and nothing else — no
+emitter, sensor or integrator; Mitsuba needs none to trace rays.  Shape ids
+are ``obj_<index>``, which is how a hit is mapped back to the case's object.
+A plane is a `rectangle` (since Mitsuba 3.7 a two-triangle mesh traced by
+Embree in binary32), sized by standins.plane_quad.
+
+What Mitsuba computes in, read in its source (spec/10 has the details and the
+files): rays, shape parameters and transforms are binary32 (Ray3f, Point3f);
+`sphere` solves its quadratic in binary64 in the scalar variants and binary32
+in the *_ad_* variants (``Value`` in Sphere::ray_intersect_preliminary_impl),
+after moving the ray's origin to the plane through the centre perpendicular
+to the ray — a point it computes as ``ray(plane_t)``, in binary32 in every
+variant; the rectangle's triangles are Embree's binary32 test.  The budgets
+below are built from exactly those steps.
+"""
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import geometry, outcomes
+from .precision import (EMBREE_LARGE, FLUSH32, K, U32, U64, rounding_error32, sideways,
+                        to_f32)
+from .standins import plane_quad, quad_corners
+
+VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
+
+
+def llvm_available():
+    """(True, '') if the llvm_ad_rgb variant can run here, else (False, why)."""
+    import mitsuba as mi
+    if "llvm_ad_rgb" not in mi.variants():
+        return False, "the installed Mitsuba has no llvm_ad_rgb variant"
+    try:
+        mi.set_variant("llvm_ad_rgb")
+        import drjit as dr
+        dr.eval(mi.Float([1.0]) + 1)
+        return True, ""
+    except Exception as exc:                         # no libLLVM on this machine
+        return False, f"llvm_ad_rgb could not start: {exc}"
+
+
+@dataclass
+class Hit:
+    """What Mitsuba reported for one ray (t along Mitsuba's binary32 direction)."""
+    t: float            # inf on a miss
+    index: int          # the case's object index, -1 on a miss
+    p: tuple
+    n: tuple
+
+
+class MitsubaOracle:
+    def __init__(self, variant):
+        import mitsuba as mi
+        self.variant = variant
+        self.mi = mi
+        mi.set_variant(variant)
+        # Mitsuba warns about the transform of huge and tiny spheres; the
+        # budgets say what that costs, so the warnings would only be noise
+        mi.set_log_level(mi.LogLevel.Error)
+        self.diff = "_ad_" in variant
+        self.u_c = U32 if self.diff else U64     # the precision of `sphere`'s quadratic
+
+    # ---- building -----------------------------------------------------
+
+    def quads(self, rays, planes):
+        """One quad per plane, containing every crossing and foot of `rays`."""
+        out = []
+        for plane in planes:
+            N = np.array(plane.normal, dtype=np.float64)
+            n_len = float(np.linalg.norm(N))
+            n_hat, offset = N / n_len, plane.distance / n_len
+            pts, scale = [], 0.0
+            for ray in rays:
+                s = float(ray.P @ n_hat + offset)
+                m = -float(ray.d @ n_hat)
+                pts.append(ray.P)
+                scale = max(scale, abs(s), float(np.max(np.abs(ray.P))) * 2 ** -20)
+                if m != 0 and abs(s / m) < 1e30:
+                    pts.append(ray.P + ray.d * (s / m))
+            floor = max(scale * 1e-3, 1e-30)
+            out.append(plane_quad(n_hat, offset, pts, floor))
+        return out
+
+    def scene(self, objects, quads):
+        mi = self.mi
+        shapes, q = {"type": "scene"}, iter(quads)
+        for i, obj in enumerate(objects):
+            if obj.kind == "sphere":
+                shapes[f"obj_{i}"] = {"type": "sphere", "center": [float(c) for c in obj.center],
+                                      "radius": float(obj.radius)}
+            else:
+                Q, a, b, W = next(q)
+                n_hat = np.cross(a, b)
+                M = np.eye(4)
+                M[:3, 0], M[:3, 1], M[:3, 2], M[:3, 3] = W * a, W * b, n_hat, Q
+                shapes[f"obj_{i}"] = {"type": "rectangle",
+                                      "to_world": mi.ScalarTransform4f(M.tolist())}
+        return mi.load_dict(shapes)
+
+    # ---- tracing ------------------------------------------------------
+
+    def trace(self, objects, rays):
+        """[Hit] for `rays` (RayGeom) cast at a scene of `objects`, and the quads."""
+        planes = [o for o in objects if o.kind == "plane"]
+        quads = self.quads(rays, planes)
+        scene = self.scene(objects, quads)
+        o = to_f32([r.P for r in rays])
+        d = to_f32([r.d for r in rays])
+        if self.diff:
+            hits = self._trace_vector(scene, o, d)
+        else:
+            hits = [self._trace_one(scene, oi, di) for oi, di in zip(o, d)]
+        return hits, quads
+
+    def _index(self, shape_id):
+        return int(shape_id.split("_")[1])
+
+    def _trace_one(self, scene, o, d):
+        mi = self.mi
+        si = scene.ray_intersect(mi.Ray3f(mi.Point3f(*map(float, o)), mi.Vector3f(*map(float, d))))
+        if not si.is_valid():
+            return Hit(math.inf, -1, (), ())
+        return Hit(float(si.t), self._index(si.shape.id()), tuple(map(float, si.p)),
+                   tuple(map(float, si.n)))
+
+    def _trace_vector(self, scene, o, d):
+        mi, dr = self.mi, __import__("drjit")
+        ray = mi.Ray3f(mi.Point3f(o[:, 0], o[:, 1], o[:, 2]), mi.Vector3f(d[:, 0], d[:, 1], d[:, 2]))
+        si = scene.ray_intersect(ray)
+        valid = si.is_valid().numpy()
+        t = si.t.numpy()
+        p, n = np.array(si.p.numpy()).T, np.array(si.n.numpy()).T
+        reg = dr.reinterpret_array(mi.UInt32, si.shape).numpy()
+        ids = {int(dr.reinterpret_array(mi.UInt32, mi.ShapePtr(s)).numpy()[0]): self._index(s.id())
+               for s in scene.shapes()}
+        return [Hit(float(t[k]), ids[int(reg[k])], tuple(map(float, p[k])), tuple(map(float, n[k])))
+                if valid[k] else Hit(math.inf, -1, (), ()) for k in range(len(t))]
+
+    # ---- error budgets ------------------------------------------------
+
+    def _ray_errors(self, ray):
+        """Per-component error of the origin Mitsuba receives, and |delta d|."""
+        e_o = rounding_error32(ray.P)
+        dd = rounding_error32(ray.d) + 2 * U64 * np.abs(ray.d)
+        return e_o, float(np.linalg.norm(dd)), dd
+
+    def sphere_budget(self, ray, sphere, g):
+        """The SphereBudget of Mitsuba's `sphere` for this ray (spec/10)."""
+        u, uc, causes = U32, self.u_c, []
+        e_o, dd, _ = self._ray_errors(ray)
+        C = np.asarray(sphere.center, dtype=np.float64)
+        e_c = rounding_error32(C)
+        r = sphere.radius
+        # Mitsuba's radius: |to_world (1, 0, 0)| = sqrt(fl32(r*r)) in binary32,
+        # with r*r flushed to zero below binary32's normal range
+        with np.errstate(over="ignore", under="ignore"):
+            r2 = np.float32(r) * np.float32(r)
+            r32 = float(np.sqrt(r2)) if r2 >= FLUSH32 else 0.0
+        l = ray.P - C
+        F = ray.P + ray.d * g.t_mid                     # the foot: Mitsuba's new origin
+        # plane_p = ray(plane_t) is rounded to binary32 in every variant
+        e = e_o + e_c + u * np.abs(F) + FLUSH32
+        along_extra = 2 * u * r + 4 * uc * (float(np.linalg.norm(l)) + r)
+        if self.diff:
+            e = e + u * np.abs(l) + u * np.abs(F - C)   # l and o' in binary32
+            along_extra += 4 * u * (g.b + r)
+        else:
+            along_extra += u * abs(g.t_mid)             # ray(FloatP(plane_t)) vs plane_t
+        lat, along = sideways(e, ray.d)
+        l_norm = float(np.linalg.norm(l))
+        lat = K * (lat + l_norm * dd)
+        along = K * (along + l_norm * dd + along_extra)
+        h2_err = K * 8 * uc * (1 + g.bn ** 2)
+        if self.diff:
+            h2_err += K * 4 * FLUSH32 / (r * r)
+        limit = 1.8e19 if self.diff else 1.3e154        # |l|^2, r^2 must not overflow
+        if not math.isfinite(r32) or r32 == 0 or l_norm > limit or r > limit:
+            causes.append("not witnessable: the sphere overflows or underflows Mitsuba's precision")
+            lat = along = math.inf
+        elif float(np.max(np.abs(C))) + r >= EMBREE_LARGE:
+            causes.append("not witnessable: Embree drops primitives beyond 1.844e18")
+            lat = along = math.inf
+        elif float(np.max(np.abs(ray.P))) >= EMBREE_LARGE:
+            causes.append("not witnessable: Embree refuses rays with origins beyond 1.844e18")
+            lat = along = math.inf
+        if lat >= r:
+            causes.append("not witnessable at this precision: the sideways error exceeds the radius")
+        dr_ = abs(r32 - r) if math.isfinite(r32) else math.inf
+        return outcomes.SphereBudget(lat=lat, along=along, r_lo=r - dr_, r_hi=r + dr_,
+                                     rel_t=K * (3 * u if self.diff else 2 * u),
+                                     h2_err=h2_err, causes=causes)
+
+    def plane_budget(self, ray, plane, g, quad):
+        u, causes = U32, []
+        Q, a, b, W = quad
+        e_o, _, dd_vec = self._ray_errors(ray)
+        e_v = 3 * u * (np.abs(Q) + W * (np.abs(a) + np.abs(b)))       # fl32 matrix, transform
+        n_hat = g.n_hat
+        V_far = float(np.max(np.linalg.norm(quad_corners(*quad) - ray.P, axis=1)))
+        dn = K * (float(np.sum(e_v * np.abs(n_hat))) + float(np.sum(e_o * np.abs(n_hat)))
+                  + 4 * u * V_far + 6 * u * W + 4 * U64 * float(np.linalg.norm(Q)))
+        dm = K * (float(np.sum(dd_vec * np.abs(n_hat))) + 6 * u)
+        if float(np.max(np.abs(quad_corners(*quad)))) >= EMBREE_LARGE:
+            causes.append("not witnessable: Embree drops primitives beyond 1.844e18")
+            dn = dm = math.inf
+        elif float(np.max(np.abs(ray.P))) >= EMBREE_LARGE:
+            causes.append("not witnessable: Embree refuses rays with origins beyond 1.844e18")
+            dn = dm = math.inf
+        budget = outcomes.PlaneBudget(dn=dn, dm=dm, rel_t=K * 2 * u, causes=causes)
+        budget.may_escape = outcomes.may_escape(ray, g, quad, dn, dm)
+        return budget
+
+    @staticmethod
+    def sphere_point_bound(ray, obj, t_half, X):
+        """Bounds on |si.p - X*| and |si.n - n*| given the t error t_half."""
+        # Y = ray(t) in binary32 is within Y_err of X*; si.n = normalize(Y - C)
+        # and (scalar variants) si.p = C + r si.n re-project it; both move at
+        # most twice as far as Y does, plus their own binary32 rounding.
+        u = U32
+        C, r = np.asarray(obj.center), obj.radius
+        Y_err = t_half + u * float(np.sum(np.abs(X))) + u * float(np.linalg.norm(X - ray.P))
+        spread = 3 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(C)) + r)
+        return K * (2 * Y_err + spread), K * ((2 * Y_err + spread) / r + 3 * u)
+
+    @staticmethod
+    def rect_point_bound(ray, quad, t_half, X):
+        u = U32
+        Q, a, b, W = quad
+        e_v = float(np.sum(3 * u * (np.abs(Q) + W * (np.abs(a) + np.abs(b)))))
+        p = K * (t_half + e_v + 4 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(X - ray.P)) + W))
+        n = K * (8 * e_v / W + 4 * u)
+        return p, n

@@ -1,0 +1,50 @@
+"""Unit roundoffs, and the error a ray picks up on its way into an oracle."""
+import math
+
+import numpy as np
+
+U32 = 2.0 ** -24           # binary32 unit roundoff
+U64 = 2.0 ** -53           # binary64 unit roundoff
+TINY32 = 2.0 ** -149       # the smallest binary32 step (subnormal quantum)
+TINY64 = 2.0 ** -1074
+FLUSH32 = 2.0 ** -126      # Mitsuba and Embree run with flush-to-zero: below this, 0
+EMBREE_LARGE = 1.844e18    # Embree drops primitives with coordinates beyond this
+"""Embree 3 API, rtcCommitScene(3): "Embree silently ignores primitives during
+spatial acceleration structure construction that would cause numerical
+issues, e.g. primitives containing NaNs, INFs, or values greater than
+1.844E18f"."""
+K = 2.0
+"""Safety factor on every budget: each budget is a first-order sum of
+worst-case rounding bounds (spec/10); K covers the second-order terms and
+the few operations whose exact count inside the library is not visible.
+The report's "worst multiple" shows how much of it was used."""
+
+
+def to_f32(values):
+    """The float32 numbers a float32 API receives (round to nearest)."""
+    with np.errstate(over="ignore"):
+        return np.asarray(values, dtype=np.float64).astype(np.float32)
+
+
+def rounding_error32(values):
+    """|fl32(x) - x| per component (inf where fl32 overflows)."""
+    x = np.asarray(values, dtype=np.float64)
+    y = to_f32(x).astype(np.float64)
+    err = np.abs(y - x)
+    return np.where(np.isfinite(y), err, np.inf)
+
+
+def sideways(e, d):
+    """How far a per-component displacement bound e moves a point off the
+    line of unit direction d, and along it: (sum e_i sqrt(1-d_i^2), sum e_i |d_i|)."""
+    e = np.asarray(e, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        lat = e * np.sqrt(np.maximum(0.0, 1.0 - d * d))
+        along = e * np.abs(d)
+    # an infinite bound times a zero factor is still no bound at all
+    lat, along = (np.where(np.isnan(v), np.inf, v) for v in (lat, along))
+    return float(np.sum(lat)), float(np.sum(along))
+
+
+def finite(x):
+    return math.isfinite(x)
