@@ -127,6 +127,7 @@ def one(suite, case_id, text, precision="binary64"):
     ("scene/basic/0000", "0 4", PASS, None),                     # the normal is optional
     ("scene/miss/0000", "-1 -1", PASS, None),
     ("point_at/basic/0000", "1 5 7", PASS, None),
+    ("point_at/basic/0000", "1 17 23", FAIL, "unnormalized"),           # P + D t with the raw D
     ("errors/radius/0000", "error", PASS, None),
     ("errors/radius/0000", "0 -1 -1", FAIL, "accepted-bad-input"),
 ])
@@ -274,3 +275,14 @@ def test_every_family_hint_names_a_family_of_the_vectors():
     assert not stale, stale
     for hint in hints.TABLE:
         assert hint.where.startswith("spec/"), hint
+
+
+def test_hints_put_what_the_answers_show_before_what_the_inputs_provoke(suite):
+    """A far-sphere case answered with a negative t: the pattern is the hint, not the cancellation."""
+    from conformance.runner import hints
+    verdict = one(suite, "sphere/far-sphere/0000", "2 -5 65536.66", precision="binary32")
+    assert {"negative-t", "discriminant-cancels"} <= verdict.tags
+    chosen = [hint.key for hint, _ in hints.for_family("sphere/far-sphere", [verdict])]
+    assert chosen == ["tag:negative-t"]
+    bare = one(suite, "sphere/far-sphere/0000", "1 65536 -1", precision="binary32")
+    assert [hint.key for hint, _ in hints.for_family("sphere/far-sphere", [bare])] == ["tag:discriminant-cancels"]

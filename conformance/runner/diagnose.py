@@ -17,6 +17,7 @@ RANGE = {           # the normal range of each precision: (smallest normal, larg
 
 DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG = (
     "discriminant-cancels", "far-from-origin", "near-surface", "out-of-range")
+TAGS = {DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG}
 
 
 def _norm(v):

@@ -207,6 +207,7 @@ def _explain(case, valid, answer, multiple):
     if answer.kind == "point":
         if any(x != x for x in answer.point):
             tags.add("nan")
+        tags |= _point_scaling_tags(case, answer.point)
         return _outside("coordinate", answer.point, valid.get("point", []), multiple, names="xyz"), tags
     return f"unexpected answer '{_rest(answer)}'", tags
 
@@ -243,7 +244,11 @@ def _parallel(case):
 
 
 def _scaling_tags(case, answered):
-    """'unnormalized' when t is off by the factor |D| that normalization introduces."""
+    """'unnormalized' when t is off by the factor |D| that normalization introduces.
+
+    The answer must be much closer to t*·(1/|D|) (or t*·|D| when normalize
+    was 0) than to t* itself; a direction of length 1 + 1e-8 is caught too.
+    """
     ray = _ray(case)
     D = ray.get("direction")
     exact = [e for e in _expected_values(case) if isinstance(e, (int, float))]
@@ -253,10 +258,22 @@ def _scaling_tags(case, answered):
         length = math.hypot(*D)
     except TypeError:
         return set()
-    if not (0 < length < math.inf) or abs(length - 1) < 1e-6:
+    if not 0 < length < math.inf or length == 1:
         return set()
     factor = 1 / length if ray.get("normalize", True) else length
     for x, e in zip(answered, exact):
-        if e and x == x and abs(x - e * factor) <= 1e-6 * abs(e * factor):
+        if e and x == x and abs(x - e * factor) <= 0.01 * abs(x - e):
             return {"unnormalized" if ray.get("normalize", True) else "normalized-anyway"}
+    return set()
+
+
+def _point_scaling_tags(case, answered):
+    """'unnormalized' when the point is P + D t with the raw D although normalize was 1."""
+    ray, t = _ray(case), case.input.get("t")
+    P, D, exact = ray.get("origin"), ray.get("direction"), case.expected.get("point")
+    if not (ray.get("normalize") and P and D and exact and isinstance(t, (int, float))):
+        return set()
+    raw = [p + d * t for p, d in zip(P, D)]
+    if raw != exact and math.dist(answered, raw) <= 0.01 * math.dist(answered, exact):
+        return {"unnormalized"}
     return set()

@@ -8,6 +8,8 @@ failures show, and — if neither says anything — of its flags or operation.
 """
 from typing import NamedTuple
 
+from . import diagnose
+
 
 class Hint(NamedTuple):
     key: str
@@ -142,8 +144,13 @@ def for_family(group, failures):
     for v in failures:
         for tag in v.tags:
             counts[tag] = counts.get(tag, 0) + 1
-    tags = sorted(counts, key=lambda t: (-counts[t], t))
-    chosen = [BY_KEY[f"tag:{t}"] for t in tags if f"tag:{t}" in BY_KEY]
+    # What the answers show comes first; what the inputs provoke (diagnose.py) is
+    # shown only if no pattern in the answers explains half of the failures.
+    patterns = sorted((t for t in counts if t not in diagnose.TAGS), key=lambda t: (-counts[t], t))
+    provoked = sorted((t for t in counts if t in diagnose.TAGS), key=lambda t: (-counts[t], t))
+    if patterns and counts[patterns[0]] * 2 >= len(failures):
+        provoked = []
+    chosen = [BY_KEY[f"tag:{t}"] for t in patterns + provoked if f"tag:{t}" in BY_KEY]
     if not chosen and f"family:{group}" in BY_KEY:
         chosen.append(BY_KEY[f"family:{group}"])
     if not chosen:
