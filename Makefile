@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example clean-venv help
 
-all: tangle vectors example ## the main job: tangle the spec, then everything below
+all: tangle vectors example report ## the main job: tangle the spec, then everything below
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -62,3 +62,19 @@ soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothin
 
 calibrate: $(READY) ## stable and lab formulas against the vectors, in units of u*kappa
 	$(PY) -m conformance.generator.calibrate --json build/calibration.json
+
+# -- speed against error (spec/12-numerics.md) --
+# Timings differ from run to run, so these write build/ (git-ignored) only;
+# the committed snapshot in spec/figures/numerics/ changes only by publish-report.
+.PHONY: bench sweeps report publish-report
+bench: $(READY) ## time and grade every method side by side; prints the goals' ratios
+	$(PY) -m bench.run
+
+sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
+	$(PY) -m bench.sweeps
+
+report: bench sweeps ## the speed-against-error figures and tables, in build/report/
+	$(PY) -m conformance.report
+
+publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)
+	$(PY) -m conformance.report --publish

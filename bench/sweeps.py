@@ -213,7 +213,8 @@ def main(argv=None):
                                 2 ** 10 if q else 2 ** 17, 1 if q else 3),
         "generation": generation_time([3, 10] if q else [10, 30, 100, 300, 1000, 3000]),
     }
-    images = picture(16 if q else 160, 2e3)
+    result["picture_distance"] = 2e3
+    images = picture(16 if q else 160, result["picture_distance"])
     args.out.mkdir(parents=True, exist_ok=True)
     for name, data in (("sweeps.json", json.dumps(result, indent=1)),):
         tmp = args.out / (name + ".tmp")

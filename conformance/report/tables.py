@@ -1,0 +1,76 @@
+"""The report's tables, as Markdown."""
+
+
+def _n(x, digits=3):
+    if x is None:
+        return "–"
+    if x == 0:
+        return "0"
+    if abs(x) >= 1e4 or abs(x) < 1e-2:
+        return f"{x:.1e}"
+    return f"{x:.{digits}g}"
+
+
+def _rate(x):
+    return f"{x / 1e6:.3g} M" if x >= 1e6 else f"{x / 1e3:.3g} k"
+
+
+def main_table(results):
+    fams = list(next(iter(results["methods"]))["errors"])
+    head = ("| method | engine | precision | rays/s | "
+            + " | ".join(f"{f}<br>max / p99 ulp" for f in fams) + " |")
+    rows = [head, "|" + "---|" * (4 + len(fams))]
+    for m in results["methods"]:
+        cells = []
+        for f in fams:
+            s = m["errors"][f]
+            mark = " ✗" if s["wrong_verdict"] else ""
+            cells.append("all wrong ✗" if s["max_ulps"] is None and s["wrong_verdict"]
+                         else f"{_n(s['max_ulps'])} / {_n(s['p99_ulps'])}{mark}")
+        rows.append(f"| `{m['name']}` | {m['engine']} | {m['precision']} | "
+                    f"{_rate(m['rays_per_second'])} | " + " | ".join(cells) + " |")
+    return "\n".join(rows) + ("\n\n✗: some hit/miss verdicts wrong; ulps are over the rays "
+                              "both the method and the exact roots call a hit.\n")
+
+
+def vectors_table(results):
+    graded = [m for m in results["methods"] if m.get("vectors")]
+    if not graded:
+        return "(no conformance vectors were found)\n"
+    fams = sorted(k for k in graded[0]["vectors"] if k != "all")
+    rows = ["| method | cases | valid | acceptable | fail | max ulp (unflagged) | "
+            + " | ".join(fams) + " |", "|" + "---|" * (6 + len(fams))]
+    for m in graded:
+        a = m["vectors"]["all"]
+        cells = [f"{100 * m['vectors'][f]['fail']:.3g}" if f in m["vectors"] else ""
+                 for f in fams]
+        rows.append(f"| `{m['name']}` | {a['n']} | {100 * a['valid']:.1f}% | "
+                    f"{100 * a['acceptable']:.1f}% | {100 * a['fail']:.1f}% | "
+                    f"{_n(a['max_ulps_unflagged'])} | " + " | ".join(cells) + " |")
+    return ("Per family: % of cases failing.\n\n" + "\n".join(rows) + "\n")
+
+
+def goals_table(results):
+    rows = ["| measured | value |", "|---|---|"]
+    for k, v in results.get("goals", {}).items():
+        rows.append(f"| {k} | {_n(v)} |")
+    return "\n".join(rows) + "\n"
+
+
+def machine(results):
+    m = results["machine"]
+    return (f"{m['cpu']}, {m['cores']} cores; Python {m['python']}, numpy {m['numpy']}, "
+            f"Dr.Jit {m['drjit']}, Mitsuba {m['mitsuba']}; {m['date']}, commit {m['commit']}; "
+            f"{results['rays']:,} rays per throughput run, median of {results['rounds']} "
+            f"interleaved repeats; {results['family_rays']:,} rays per error family.")
+
+
+def document(results):
+    return "\n".join([
+        "# Benchmark tables", "",
+        "Written by `make report` (`python -m conformance.report`) from "
+        "`build/bench/results.json`.", "",
+        f"Machine: {machine(results)}", "",
+        "## Throughput and error on the benchmark's rays", "", main_table(results),
+        "## Closest hit graded against the conformance vectors", "", vectors_table(results),
+        "## Goals", "", goals_table(results)])
