@@ -286,3 +286,12 @@ def test_hints_put_what_the_answers_show_before_what_the_inputs_provoke(suite):
     assert chosen == ["tag:negative-t"]
     bare = one(suite, "sphere/far-sphere/0000", "1 65536 -1", precision="binary32")
     assert [hint.key for hint, _ in hints.for_family("sphere/far-sphere", [bare])] == ["tag:discriminant-cancels"]
+
+
+def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
+    saved = tmp_path / "saved.txt"
+    status, out, _ = run_cli("run", "--precision", "binary32", "--vectors", str(vector_dir),
+                             "--save-answers", str(saved), "--", *REFERENCE)
+    status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
+    assert status == status2 == 0
+    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 19 passed, 0 acceptable, 0 failed."

@@ -117,7 +117,11 @@ def main(argv=None):
         report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True)
     sys.stdout.write(report.render(worst=args.worst))
     if args.json:
-        write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+        try:
+            write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+        except OSError as exc:
+            print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
+            return 2
     return 0 if report.ok else 1
 
 
@@ -131,7 +135,10 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None):
     cap = max(16 << 20, 1000 * len(cases))
     outcome = process.run(command, feed_text(cases), timeout, cap)
     if save_answers:
-        write_atomically(save_answers, outcome.stdout)
+        try:
+            write_atomically(save_answers, outcome.stdout)
+        except OSError as exc:
+            print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
     source = f"command: {shlex.join(command)}"
     report = check_text(suite, cases, precision, outcome.stdout, source, offline=False)
     report.stderr = outcome.stderr
