@@ -27,9 +27,10 @@ def split(x):
 
 def common_scale(values):
     """(ints, E): the floats `values` as integers times 2**E, E <= 0 the smallest exponent."""
-    parts = [split(x) for x in values]
-    E = min([e for m, e in parts if m] + [0])
-    return [m << (e - E) for m, e in parts], E
+    ratios = [x.as_integer_ratio() for x in values]
+    # Every denominator is a power of two; the largest gives the common scale.
+    den = max(d for n, d in ratios)
+    return [n * (den // d) for n, d in ratios], 1 - den.bit_length()
 
 
 def sign(x):

@@ -14,7 +14,9 @@ rounded once (exact.Value).
 """
 from dataclasses import dataclass, field
 
-from .exact import Value, common_scale
+from math import isqrt
+
+from .exact import Value, _divide, common_scale
 
 MAX64 = 1.7976931348623157e308
 
@@ -23,10 +25,16 @@ MAX64 = 1.7976931348623157e308
 class Root:
     """One real root of the quadratic, exact sign and rounded values."""
     t: float                 # the root, rounded once (t of the ray as given)
-    raw: object              # the exact root for the raw direction (exact.Value), for ties
+    exact: tuple             # (b, s, discrim, a): t_raw = (-b + s sqrt(discrim)) / a
     valid: bool              # t >= 0 exactly and finite in binary64
     point: tuple = ()        # P + D t, rounded once per coordinate
     normal: tuple = ()       # (X - C) / r, likewise
+
+    @property
+    def raw(self):
+        """The exact root for the raw direction, as an exact.Value (scene ties)."""
+        b, s, discrim, a = self.exact
+        return Value([(-b, 1), (s, discrim)], a)
 
 
 @dataclass
@@ -59,16 +67,16 @@ def solve_sphere(P, D, C, r, normalize, with_points=True):
     if discrim < 0:
         return solution
     branches = (0,) if discrim == 0 else (-1, 1)
-    for s in branches:
-        # t_raw = (-b + s sqrt(discrim)) / a; its sign is that of the numerator.
-        raw = Value([(-b, 1), (s, discrim)], a)
-        nonneg = raw.sign() >= 0
-        if normalize:
-            t = Value([(-b, a), (s, discrim * a)], a, E).to_float()
+    fast = _fast_roots(a, b, c, discrim, normalize, E) if discrim > 0 else (None,)
+    for s, quick in zip(branches, fast):
+        root = Root(0.0, (b, s, discrim, a), False)
+        if quick is not None:
+            t, nonneg = quick
         else:
-            t = raw.to_float()
-        valid = nonneg and t < float("inf")
-        root = Root(t, raw, valid)
+            raw = root.raw
+            nonneg = raw.sign() >= 0
+            t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize else raw).to_float()
+        root.t, root.valid = t, nonneg and t < float("inf")
         if with_points:
             # X = P + D t_raw = (p a - d b + s d sqrt(discrim)) / a * 2**E
             root.point = tuple(Value([(p[i] * a - d[i] * b, 1), (s * d[i], discrim)], a, E).to_float()
@@ -77,3 +85,71 @@ def solve_sphere(P, D, C, r, normalize, with_points=True):
                                 for i in range(3))
         solution.roots.append(root)
     return solution
+
+
+def _fast_roots(a, b, c, discrim, normalize, E):
+    """[(t, t >= 0) or None for the smaller and the larger root], without cancellation.
+
+    q = -(b + sign(b) sqrt(discrim)) never cancels; the roots are q/a and c/q
+    (Vieta), times sqrt(a) 2**E for the unit direction.  With
+    S = isqrt(discrim 4**k), |q| 2**k lies in [|b| 2**k + S, |b| 2**k + S + 1]
+    and sqrt(a) 2**k in [A, A + 1], A = isqrt(a 4**k), so each root lies in an
+    interval whose ends are quotients of integers.  If both ends round to the
+    same float, so does the root (rounding is monotone); otherwise that root is
+    left to the general path (exact.Value), which settles ties exactly.  The
+    signs are exact: q has the sign of -b (negative when b = 0), c/q that of c q.
+    """
+    k = max(0, 66 - max(abs(b).bit_length(), (discrim.bit_length() + 1) // 2))
+    if normalize:
+        k = max(k, 66 - (a.bit_length() + 1) // 2)
+    S = isqrt(discrim << 2 * k)
+    q_lo = (abs(b) << k) + S
+    q_hi = q_lo + (S * S != discrim << 2 * k)
+    q_sign = -1 if b >= 0 else 1
+    c_abs = abs(c)
+    if normalize:
+        A = isqrt(a << 2 * k)
+        A_hi = A + (A * A != a << 2 * k)
+        big = _same(q_lo * A, a << 2 * k, q_hi * A_hi, a << 2 * k, E)
+        small = _same(c_abs * A, q_hi, c_abs * A_hi, q_lo, E) if c else 0.0
+    else:
+        big = _same(q_lo, a << k, q_hi, a << k, 0)
+        small = _same(c_abs << k, q_hi, c_abs << k, q_lo, 0) if c else 0.0
+    s_small = q_sign * ((c > 0) - (c < 0))
+    big = None if big is None else (q_sign * big + 0.0, q_sign > 0)
+    small = None if small is None else (s_small * small + 0.0, s_small >= 0)
+    # q/a is (-b - sqrt(discrim))/a, the smaller root, exactly when b >= 0.
+    return [big, small] if b >= 0 else [small, big]
+
+
+def _same(n_lo, d_lo, n_hi, d_hi, shift):
+    """The float both n_lo/d_lo and n_hi/d_hi (times 2**shift) round to, or None."""
+    lo = _divide(n_lo, d_lo, shift)
+    return lo if lo == _divide(n_hi, d_hi, shift) else None
+
+
+def sphere_roots(P, D, C, r, normalize):
+    """(count, t1, t2) with the lab's conventions, exact and rounded once: the
+    expected answer alone, without points, normals or tolerances (the soak
+    mode and the benchmark's hot path).  The same arithmetic as solve_sphere."""
+    ints, E = common_scale((*P, *D, *C, r))
+    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = ints
+    f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
+    a = d0 * d0 + d1 * d1 + d2 * d2
+    b = f0 * d0 + f1 * d1 + f2 * d2
+    c = f0 * f0 + f1 * f1 + f2 * f2 - rr * rr
+    discrim = b * b - a * c
+    if discrim < 0:
+        return 0, -1.0, -1.0
+    if discrim == 0:
+        raw = Value([(-b, 1)], a)
+        found = [((Value([(-b, a)], a, E) if normalize else raw).to_float(), raw.sign() >= 0)]
+    else:
+        found = _fast_roots(a, b, c, discrim, normalize, E)
+        for j, s in enumerate((-1, 1)):
+            if found[j] is None:
+                raw = Value([(-b, 1), (s, discrim)], a)
+                t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize else raw).to_float()
+                found[j] = (t, raw.sign() >= 0)
+    valid = [t for t, nonneg in found if nonneg and t < float("inf")]
+    return len(valid), valid[0] if valid else -1.0, valid[1] if len(valid) > 1 else -1.0
