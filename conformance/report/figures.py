@@ -112,8 +112,7 @@ def picture(images, distance, path):
     order = ["lab binary32", "stable binary32", "lab binary64", "stable binary64"]
     fig, axes = plt.subplots(2, 2, figsize=(8, 8.4))
     norm = LogNorm(vmin=0.1, vmax=1e6)
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("#f2f2f2")                       # exact miss: background
+    cmap = plt.get_cmap("viridis").with_extremes(bad="#f2f2f2")   # exact miss: background
     for ax, name in zip(axes.ravel(), order):
         e = np.array(images[name], dtype=float)
         wrong = np.isinf(e)
