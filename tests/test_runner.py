@@ -221,6 +221,12 @@ MISBEHAVIOUR = {
               "1 cases answered more than once (the first answer is graded): sphere/tangent/0000",
               "1 answers contain NaN: plane/lab/0000", "an absent root is NaN"]),
     "no-such-command": (None, ["could not start"]),
+    "endless-output": ("""
+        import sys
+        line = 'sphere/lab-example/0000 2 1 3\\n' * 10000
+        while True:
+            sys.stdout.write(line)
+        """, ["bytes and was stopped", "cases answered more than once"]),
 }
 
 
