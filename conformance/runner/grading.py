@@ -25,7 +25,7 @@ class Verdict:
     answer: object = None
     reason: str = ""              # why it failed, or which flags made it acceptable
     multiple: float = None        # |error| / tolerance against the valid outcome, when comparable
-    tags: set = field(default_factory=set)
+    tags: set = field(default_factory=set)   # a failure's patterns; an acceptable answer's flags
 
 
 def grade(case, answer, precision):
@@ -42,7 +42,8 @@ def grade(case, answer, precision):
     for outcome in outcomes[1:]:
         if _matches(case, outcome, answer):
             flags = ", ".join(outcome.get("flags", [])) or "no flags given"
-            return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple)
+            return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
+                           set(outcome.get("flags", [])))
     reason, tags = _explain(case, valid, answer, multiple)
     tags |= diagnose.problems(case, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)

@@ -1,6 +1,6 @@
 """The report a person reads: counts per family, the worst cases, and where the spec explains them."""
 import math
-from collections import defaultdict
+from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
 from . import hints
@@ -83,6 +83,10 @@ class Report:
         out.append(f"{'total':<{width}}  {total['cases']:>6} {total[PASS]:>6} {total[ACCEPTABLE]:>6} {total[FAIL]:>6}")
         out.append("('worst pass': the largest |error|/tolerance among the answers that passed; "
                    "1 is the edge of the tolerance)")
+        allowed = Counter(flag for v in self.verdicts if v.status == ACCEPTABLE for flag in v.tags)
+        if allowed:
+            out.append("acceptable answers, by the flag that allows them: "
+                       + ", ".join(f"{flag} {n}" for flag, n in sorted(allowed.items(), key=lambda x: -x[1])))
         return out
 
     def _failures(self, worst):
