@@ -15,6 +15,7 @@ import mpmath
 import pytest
 
 from conformance.generator.exact import Value
+from conformance.generator.spheres import solve_sphere
 
 VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"
 SAMPLE = 3000          # per file for sphere and plane; all point_at cases
@@ -172,3 +173,17 @@ def test_value_rounding_ties_go_to_even():
     # The overflow threshold: MAX + half an ulp is a tie, and goes to "2^1024" = inf.
     assert Value([((1 << 54) - 1, 1)], 1, 970).to_float() == math.inf
     assert Value([((1 << 54) - 2, 1)], 1, 970).to_float() == 1.7976931348623157e308
+
+
+def test_fast_path_agrees_with_the_general_path():
+    """Every committed sphere root, rounded by exact.Value alone, has the same bits."""
+    cases = json.loads((VECTORS / "sphere.json").read_text())["cases"]
+    for case in cases:
+        i = case["input"]
+        args = (i["ray"]["origin"], i["ray"]["direction"], i["sphere"]["center"],
+                i["sphere"]["radius"], i["ray"]["normalize"])
+        slow = solve_sphere(*args, with_points=False, fast=False)
+        fast = solve_sphere(*args, with_points=False)
+        assert [(x.t.hex(), x.valid) for x in slow.roots] == \
+            [(x.t.hex(), x.valid) for x in fast.roots], case["id"]
+        assert [x.t for x in slow.valid] == case["expected"]["t"], case["id"]

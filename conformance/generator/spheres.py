@@ -53,8 +53,11 @@ class SphereSolution:
         return [root for root in self.roots if root.valid]
 
 
-def solve_sphere(P, D, C, r, normalize, with_points=True):
-    """The exact SphereSolution of the ray P + D t and the sphere (C, r)."""
+def solve_sphere(P, D, C, r, normalize, with_points=True, fast=True):
+    """The exact SphereSolution of the ray P + D t and the sphere (C, r).
+
+    fast=False rounds every root by the general path alone (exact.Value), so
+    the tests can check the two paths against each other."""
     ints, E = common_scale((*P, *D, *C, r))
     p, d, cc, rr = ints[0:3], ints[3:6], ints[6:9], ints[9]
     f = [p[i] - cc[i] for i in range(3)]
@@ -67,8 +70,9 @@ def solve_sphere(P, D, C, r, normalize, with_points=True):
     if discrim < 0:
         return solution
     branches = (0,) if discrim == 0 else (-1, 1)
-    fast = _fast_roots(a, b, c, discrim, normalize, E) if discrim > 0 else (None,)
-    for s, quick in zip(branches, fast):
+    quick_roots = _fast_roots(a, b, c, discrim, normalize, E) if discrim > 0 and fast \
+        else (None, None)
+    for s, quick in zip(branches, quick_roots):
         root = Root(0.0, (b, s, discrim, a), False)
         if quick is not None:
             t, nonneg = quick
