@@ -55,13 +55,18 @@ def well_conditioned(rng, n):
 
 
 def far_sphere(rng, n, exponents=range(0, 16)):
-    """A unit sphere 10^k away (k = 0 ... 15), rays from near the origin into its disc."""
+    """A unit sphere 10^k away along a coordinate axis (k = 0 ... 15), rays from
+    near the world origin across its silhouette: aimed within 1.3 r of the
+    center, so that 4 in 10 miss (Ray Tracing Gems ch. 7).  On an axis, because
+    a binary32 direction in general position resolves only 6e-8 radians: a unit
+    sphere past 1e8 would be hit by no rounded ray, and missed by all."""
     groups = []
     for k in exponents:
-        C = unit(rng, 1)[0] * 10.0 ** k
-        C = C + np.sign(C) * 2.0      # at least 2 away at k = 0
+        axis = rng.integers(3)
+        C = np.zeros(3)
+        C[axis] = rng.choice([-1, 1]) * max(10.0 ** k, 2.0)
         P = rng.uniform(-0.5, 0.5, (n, 3))
-        groups.append(group(C, 1.0, P, aimed(rng, C, 1.0, P, 0.7), f"1e{k}"))
+        groups.append(group(C, 1.0, P, aimed(rng, C, 1.0, P, 1.3), f"1e{k:g}"))
     return groups
 
 
