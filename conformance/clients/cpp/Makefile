@@ -3,10 +3,12 @@
 #   stable: spec/05's stable formulation         (SCENERY_STABLE=1)
 # Outputs go under BUILD (default: the repository's build/cpp, git-ignored).
 #
-# -ffp-contract=off: GCC's default in GNU mode lets a*b + c become one fused
-#   multiply-add, rounded once instead of twice; that changes results (often for
-#   the better, but not the roundings the lab's formulas and the vectors'
-#   tolerances describe) and differs between machines with and without FMA.
+# -ffp-contract=off: by default GCC 12 turns a*b + c into one fused multiply-add,
+#   rounded once instead of twice, whenever the target has FMA (any ARM64; x86-64
+#   with -march=haswell or -march=native) — in C++ even with -std=c++17
+#   (float f(float a, float b, float c) { return a*b + c; } compiles to vfmadd).
+#   That changes results, not into the roundings the lab's formulas describe, and
+#   makes them depend on the machine and on CXXFLAGS.
 # -fno-fast-math (GCC's default, said explicitly): no reassociation, no
 #   "finite math only" — the NaN and infinity checks must stay.
 # float is really float: x86-64 evaluates float in SSE registers in float
