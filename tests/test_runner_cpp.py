@@ -90,3 +90,20 @@ def test_lab_build_fails_exactly_in_the_predicted_families(drivers):
     assert not report.problems, report.problems
     ok, lines = predicted.check(report.as_dict(), suite)
     assert ok, "\n".join(lines)
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_the_prediction_check_can_fail():
+    """A failure where the lab's formulas are not involved, or a provoking family that passes, is caught."""
+    suite = vectors.load()
+    quiet = {"precision": "binary32", "failures": []}
+    ok, lines = predicted.check(quiet, suite)
+    assert not ok and any("NOT CAUGHT: sphere/far-sphere" in line for line in lines)
+    plane = next(c.id for c in suite.select("binary32") if c.file == "plane")
+    far = [c.id for c in suite.select("binary32") if c.group in predicted.MUST_FAIL]
+    wrong = {"precision": "binary32", "failures": [{"id": i} for i in far + [plane]]}
+    ok, lines = predicted.check(wrong, suite)
+    assert not ok and any(f"UNEXPECTED failure {plane}" in line for line in lines)
+    # and the bound does not allow everything: most well-conditioned random spheres cannot fail
+    random = [c for c in suite.select("binary32") if c.group == "sphere/random"]
+    assert sum(not predicted.may_fail(c, "binary32") for c in random) > len(random) // 4
