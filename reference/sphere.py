@@ -4,7 +4,7 @@ import math
 
 from .constants import NO_HIT
 from .scene_object import SceneObject, require_ray
-from .vector import normalized, real, split_exponent, unscale, vector
+from .vector import exponent, normalized, real, scaled, split_exponent, unscale, vector
 
 
 
@@ -12,9 +12,12 @@ def lab_convention(roots):
     """(count, t1, t2) from the real roots in increasing order, keeping t >= 0.
 
     A root past the largest binary64 (inf, after unscaling) has no name and
-    does not count; + 0.0 turns a root of -0.0 into 0.0.
+    does not count; + 0.0 turns a root of -0.0 into 0.0; two roots that
+    round to the same t are one intersection.
     """
     valid = [t + 0.0 for t in roots if 0 <= t < math.inf]
+    if len(valid) == 2 and valid[0] == valid[1]:
+        del valid[1]  # two equal t are one point: one intersection (decision 1)
     return (len(valid),
             valid[0] if valid else NO_HIT,
             valid[1] if len(valid) > 1 else NO_HIT)
@@ -44,8 +47,11 @@ def intersections_stable(ray, C, r):
     P = ray.origin
     # <<Scale the direction by a power of two>>
     D, e = split_exponent(ray.direction)
-    # <<Compute the quadratic's coefficients about the center>>
+    # <<Scale the sphere relative to its center by a power of two>>
     f = P - C
+    s = exponent(f[0], f[1], f[2], r)
+    f, r = scaled(f, -s), math.ldexp(r, -s)
+    # <<Compute the quadratic's coefficients about the center>>
     a = D.dot(D)
     b = 2 * f.dot(D)
     c = f.dot(f) - r * r
@@ -61,7 +67,7 @@ def intersections_stable(ray, C, r):
     else:
         q = -0.5 * (b + math.copysign(math.sqrt(discrim), b))
         roots = tuple(sorted((q / a, c / q)))
-    return lab_convention(tuple(unscale(t, e) for t in roots))
+    return lab_convention(tuple(unscale(t, e - s) for t in roots))
 
 
 

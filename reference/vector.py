@@ -78,13 +78,23 @@ def vector(value, name):
 
 
 
+def exponent(*xs):
+    """The e with max |x| in [2**(e-1), 2**e); the xs are finite, not all zero."""
+    return math.frexp(max(abs(x) for x in xs))[1]
+
+
+def scaled(v, k):
+    """v * 2**k, exact unless a component leaves binary64's normal range."""
+    return Vec3(math.ldexp(v[0], k), math.ldexp(v[1], k), math.ldexp(v[2], k))
+
+
 def split_exponent(v):
     """(v', e) with v = v' * 2**e exactly and max |v'_i| in [1/2, 1); v != 0."""
-    e = math.frexp(max(abs(v[0]), abs(v[1]), abs(v[2])))[1]
     # Scaling down can flush to zero a component below 2**-1075 times the
     # largest: a normwise perturbation of v far below one ulp.  Harmless for
     # the sphere and for lengths; not for a plane's D.N (chapter 4).
-    return Vec3(math.ldexp(v[0], -e), math.ldexp(v[1], -e), math.ldexp(v[2], -e)), e
+    e = exponent(*v)
+    return scaled(v, -e), e
 
 
 def unscale(t, e):

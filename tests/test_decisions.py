@@ -111,3 +111,13 @@ def test_plane_keeps_a_tiny_direction_component_that_meets_a_large_normal():
     # D.N = 2**-100 exactly, although D's largest component is 2**1000.
     ray = Ray((0, 0, -1), (2.0**1000, 0, 2.0**-100), normalize=False)
     assert Plane(0, (0, 0, 1)).intersection(ray) == 2.0**100
+
+
+def test_1_two_roots_that_round_to_the_same_t_are_one_intersection():
+    # A sphere of radius 2**-30 seen from 2**20 away, aimed 2**-60 inside its
+    # rim: the exact roots are 2**20 -+ about 2**-44.5, distinct, and both
+    # round to 2**20 (the doubles near 2**20 are 2**-33 apart).
+    r = 2.0 ** -30
+    ray = Ray((-(2.0 ** 20), r * (1 - 2.0 ** -30), 0), (1, 0, 0))
+    count, t1, t2 = Sphere((0, 0, 0), r).intersections(ray)
+    assert (count, t1, t2) == (1, 2.0 ** 20, NO_HIT)
