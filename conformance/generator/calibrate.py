@@ -59,7 +59,7 @@ def multiples(case, precision, count, ts):
     return out
 
 
-def _arrays(cases, key_ray, key_obj):
+def _rays(cases):
     P = np.array([c["input"]["ray"]["origin"] for c in cases], dtype=np.float64)
     D = np.array([c["input"]["ray"]["direction"] for c in cases], dtype=np.float64)
     norm = np.array([c["input"]["ray"]["normalize"] for c in cases])
@@ -81,7 +81,7 @@ def sphere_answers(cases):
             out[(name, "binary64")].append((n, [t1, t2][:max(n, 0)]))
     narrow = [c for c in cases if "binary32" in c["results"]]
     if narrow:
-        P, D, norm = _arrays(narrow, "ray", "sphere")
+        P, D, norm = _rays(narrow)
         C = np.array([c["input"]["sphere"]["center"] for c in narrow])
         r = np.array([c["input"]["sphere"]["radius"] for c in narrow])
         with np.errstate(all="ignore"):
@@ -105,7 +105,7 @@ def plane_answers(cases):
         out[("lab", "binary64")].append((0, []) if t < 0 else (1, [t]))
     narrow = [c for c in cases if "binary32" in c["results"]]
     if narrow:
-        P, D, norm = _arrays(narrow, "ray", "plane")
+        P, D, norm = _rays(narrow)
         N = np.array([c["input"]["plane"]["normal"] for c in narrow]).astype(np.float32)
         d = np.array([c["input"]["plane"]["distance"] for c in narrow]).astype(np.float32)
         with np.errstate(all="ignore"):

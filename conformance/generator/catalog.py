@@ -16,7 +16,6 @@ FLAGS = {
                      "parallel (no hit) or hitting at any t beyond the bound given",
     "near-tie": "two objects' t intervals overlap: either may be reported as the closest hit",
     "exact-tie": "two objects have exactly the same t: the first added wins (decision 6)",
-    "point-overflow": "the exact point is beyond the largest binary64 number: point_at is an error",
 }
 
 TOLERANCE_MODEL = {

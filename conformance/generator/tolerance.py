@@ -29,11 +29,6 @@ def widen(t, half):
     return [math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)]
 
 
-def approx_ratio(n, d, shift=0):
-    """n / d * 2**shift as a float, for integers (no overflow in between)."""
-    return _divide(n, d, shift)
-
-
 def approx_unit(ints):
     """The unit vector along an integer vector, in floats (zero vector: zeros)."""
     big = max(abs(x) for x in ints).bit_length()
@@ -60,7 +55,7 @@ class SphereConditioning:
     """
 
     def __init__(self, P, D, C, r, normalize, sol):
-        self.P, self.C, self.r, self.normalize = P, C, r, normalize
+        self.r, self.normalize = r, normalize
         self.sol = sol
         a, b, E = sol.a, sol.b, sol.E
         self.length = length = _scaled_length(D)
@@ -72,7 +67,7 @@ class SphereConditioning:
         # l = f - (b/a) d: from the center to the line's closest point; a l as integers.
         la = [f[i] * a - b * d[i] for i in range(3)]
         self.lhat = approx_unit(la)
-        h2a = a * ff - b * b                      # a^2 h^2 / a = a h^2 (int units)
+        h2a = a * ff - b * b                      # a h^2, h^2 = f.f - b^2 / a
         self.h_rel = Value([(1, h2a * a)], a * rr).to_float()                 # h / r
         self.gap_rel = _gap_rel(sol.discrim, a, rr, self.h_rel)                # (r - h) / r
         self.fD = Value([(b, a)], a, E).to_float()                            # f . Dhat

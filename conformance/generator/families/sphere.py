@@ -148,7 +148,7 @@ def _impact(name, side):
             yield case(f"axis ray at impact parameter {r} (1 {'+-'[side < 0]} 1e-{k})",
                        (-4.0 * r, h, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r)
         for j in range(4):
-            u, e = unit(rand), None
+            u = unit(rand)
             e = perpendicular(u, rand)
             C = tuple(map(rnd, scale(unit(rand), 5)))
             r = rnd(rand.uniform(0.5, 2))
