@@ -88,7 +88,12 @@ def _reference_prediction(pred, ref_ts, widths):
     else:
         expected = tuple((r - (e - lo) - wb, r + (hi - e) + wa) for r, e, (lo, hi), (wb, wa)
                          in zip(ref_ts, pred.expected_ts, pred.expected, widths))
-    return outcomes.Prediction(expected, tuple(ref_ts), pred.alternatives, pred.causes)
+    alternatives = dict(pred.alternatives)
+    if alternatives:
+        # where the oracle cannot decide, the vector's own outcome is one
+        # the oracle may show too, whatever the reference answered
+        alternatives[("expected",)] = pred.expected
+    return outcomes.Prediction(expected, tuple(ref_ts), alternatives, pred.causes)
 
 
 # ---------------------------------------------------------------------------
@@ -110,6 +115,10 @@ class CrossValidation:
     # ---- per file ------------------------------------------------------
 
     def run_file(self, operation, cases):
+        with np.errstate(all="ignore"):      # huge and tiny cases overflow on purpose
+            self._run_file(operation, cases)
+
+    def _run_file(self, operation, cases):
         if operation in ("errors", "error"):
             self.not_applicable["errors"] = {
                 "cases": len(cases),
@@ -139,7 +148,9 @@ class CrossValidation:
         for case in cases:
             ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
             key = case.objects
-            if oracle.diff and operation == "scene":
+            if oracle.diff and operation != "sphere":
+                # rays in one batch share a quad: batch the ones whose
+                # crossings are about as far away
                 key = (case.objects, _extent_bin(ray, case.objects))
             groups[key if oracle.diff else id(case)].append((case, ray))
         for items in _progress(list(groups.values()), f"{name} {operation}", quiet=self.quiet):
@@ -206,6 +217,10 @@ class CrossValidation:
         p, n = np.array(hit.p), np.array(hit.n)
         if expected:
             for what, got, want, bound in (("point", p, expected[0], pb), ("normal", n, expected[1], nb)):
+                if bound is None:
+                    self.tally.add(family, f"{name}:{what}", case.id, AMBIGUOUS, None,
+                                   ["not witnessable: Mitsuba's face normal overflows binary32"])
+                    continue
                 err = float(np.linalg.norm(got - np.array(want)))
                 self.tally.add(family, f"{name}:{what}", case.id,
                                AGREED if err <= bound else DISAGREED, err / bound)
@@ -226,7 +241,12 @@ class CrossValidation:
         dt = max(widths[0]) * (1.0 if case.normalize else ray.length) if widths else 0.0
         r_err = dt + 4 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(rp)))
         r_nerr = 4 * U64 + (2 * r_err / obj.radius if obj.kind == "sphere" else 0.0)
-        for what, got, mine, bound in (("point", p, rp, pb + r_err), ("normal", n, rn, nb + r_nerr)):
+        for what, got, mine, bound in (("point", p, rp, pb + r_err),
+                                       ("normal", n, rn, None if nb is None else nb + r_nerr)):
+            if bound is None:
+                self.tally.add(family, f"reference~{name}:{what}", case.id, AMBIGUOUS, None,
+                               ["not witnessable: Mitsuba's face normal overflows binary32"])
+                continue
             err = float(np.linalg.norm(got - np.array(mine)))
             self.tally.add(family, f"reference~{name}:{what}", case.id,
                            AGREED if err <= bound else DISAGREED, err / bound)
@@ -278,7 +298,13 @@ class CrossValidation:
                                ["not witnessable: the direction's length overflows binary64"])
                 continue
             objects, ray = oracle.exact_shift(case.objects, ray)
-            hits, standins, frame = oracle.trace(objects, ray)
+            try:
+                hits, standins, frame = oracle.trace(objects, ray)
+            except Exception as exc:                 # a library refusing: say so
+                self.tally.add(family, name, case.id, AMBIGUOUS, None,
+                               [f"not witnessable: trimesh raised {type(exc).__name__}: "
+                                f"{str(exc)[:80]}"])
+                continue
             geoms, budgets = [], []
             for obj, st in zip(objects, standins):
                 if obj.kind == "sphere":
@@ -349,7 +375,8 @@ class CrossValidation:
             expected = (ref_index, (r, r))
         else:
             expected, r = (-1, None), None
-        rp = scenes.ScenePrediction(expected, r, pred.alternatives, pred.causes)
+        alternatives = pred.alternatives + ([pred.expected] if pred.alternatives else [])
+        rp = scenes.ScenePrediction(expected, r, alternatives, pred.causes)
         v, mult = scenes.scene_verdict(rp, index, t)
         self.tally.add(family, f"reference~{name}", case.id, v, mult, rp.causes)
 

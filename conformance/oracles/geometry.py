@@ -146,5 +146,5 @@ def plane_geom(ray, plane):
         -float(np.dot(ray.d, n_hat))
     if den == 0:
         return PlaneGeom(n_hat, n, 0.0, math.inf, False, True)
-    t_case = -num / den
-    return PlaneGeom(n_hat, n, m, ray.to_unit_t(_to_float(t_case)), t_case >= 0, False)
+    t_raw = -num / den                      # along D as given: unit t = t_raw |D|
+    return PlaneGeom(n_hat, n, m, _to_float(t_raw) * ray.length, t_raw >= 0, False)

@@ -21,9 +21,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import geometry, outcomes
+from .outcomes import FLOAT32_MAX
 from .precision import (EMBREE_LARGE, FLUSH32, K, U32, U64, rounding_error32, sideways,
                         to_f32)
-from .standins import plane_quad, quad_corners
+from .standins import plane_quad, quad_corners, quad_floor
 
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
 
@@ -66,22 +67,20 @@ class MitsubaOracle:
     # ---- building -----------------------------------------------------
 
     def quads(self, rays, planes):
-        """One quad per plane, containing every crossing and foot of `rays`."""
+        """One quad per plane, containing every ray's crossing (standins.plane_quad)."""
         out = []
         for plane in planes:
             N = np.array(plane.normal, dtype=np.float64)
             n_len = float(np.linalg.norm(N))
             n_hat, offset = N / n_len, plane.distance / n_len
-            pts, scale = [], 0.0
+            pts = []
             for ray in rays:
+                # the crossing; the foot of the origin where there is none
                 s = float(ray.P @ n_hat + offset)
                 m = -float(ray.d @ n_hat)
-                pts.append(ray.P)
-                scale = max(scale, abs(s), float(np.max(np.abs(ray.P))) * 2 ** -20)
-                if m != 0 and abs(s / m) < 1e30:
-                    pts.append(ray.P + ray.d * (s / m))
-            floor = max(scale * 1e-3, 1e-30)
-            out.append(plane_quad(n_hat, offset, pts, floor))
+                crosses = m != 0 and math.isfinite(s / m)
+                pts.append(ray.P + ray.d * (s / m) if crosses else ray.P - s * n_hat)
+            out.append(plane_quad(n_hat, offset, pts, quad_floor(pts)))
         return out
 
     def scene(self, objects, quads):
@@ -189,7 +188,7 @@ class MitsubaOracle:
         if lat >= r:
             causes.append("not witnessable at this precision: the sideways error exceeds the radius")
         dr_ = abs(r32 - r) if math.isfinite(r32) else math.inf
-        return outcomes.SphereBudget(lat=lat, along=along, r_lo=r - dr_, r_hi=r + dr_,
+        return outcomes.SphereBudget(lat=lat, along=along, r_lo=max(0.0, r - dr_), r_hi=r + dr_,
                                      rel_t=K * (3 * u if self.diff else 2 * u),
                                      h2_err=h2_err, causes=causes)
 
@@ -209,6 +208,11 @@ class MitsubaOracle:
         elif float(np.max(np.abs(ray.P))) >= EMBREE_LARGE:
             causes.append("not witnessable: Embree refuses rays with origins beyond 1.844e18")
             dn = dm = math.inf
+        elif V_far * 4 * W * W >= FLOAT32_MAX / 2:
+            # Embree's t = (v0 - o).Ng / d.Ng with the unnormalised Ng = e1 x e2
+            causes.append("not witnessable: Embree's binary32 triangle test overflows "
+                          "(|v0 - o| |e1 x e2| beyond binary32) for a plane this far")
+            dn = dm = math.inf
         budget = outcomes.PlaneBudget(dn=dn, dm=dm, rel_t=K * 2 * u, causes=causes)
         budget.may_escape = outcomes.may_escape(ray, g, quad, dn, dm)
         return budget
@@ -227,9 +231,11 @@ class MitsubaOracle:
 
     @staticmethod
     def rect_point_bound(ray, quad, t_half, X):
+        """Bounds on |si.p - X*| and |si.n - n*|; the normal's is None where
+        Mitsuba's face normal normalize(e1 x e2) overflows binary32."""
         u = U32
         Q, a, b, W = quad
         e_v = float(np.sum(3 * u * (np.abs(Q) + W * (np.abs(a) + np.abs(b)))))
         p = K * (t_half + e_v + 4 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(X - ray.P)) + W))
-        n = K * (8 * e_v / W + 4 * u)
+        n = K * (8 * e_v / W + 4 * u) if 16 * W ** 4 < FLOAT32_MAX else None
         return p, n

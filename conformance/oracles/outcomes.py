@@ -38,8 +38,10 @@ class SphereBudget:
     along_verdict: float = None
     r_hi_verdict: float = None  # outer shell for deciding hit/miss (default: r_hi)
     h2_err: float = 0.0         # absolute error of h^2 / r^2 inside the oracle
-    t_min: float = 0.0          # the oracle counts hits with t >= t_min
+    t_min: float = 0.0          # the oracle may count hits with t >= t_min ...
+    t_must: float = None        # ... and counts every hit with t >= t_must (default t_min)
     merge: float = 0.0          # hits closer than this may be reported as one
+    drop_cos: float = 0.0       # crossings at |cos(incidence)| below this may be dropped
     causes: list = field(default_factory=list)   # why the budget is what it is
 
     def __post_init__(self):
@@ -49,6 +51,8 @@ class SphereBudget:
             self.along_verdict = self.along
         if self.r_hi_verdict is None:
             self.r_hi_verdict = self.r_hi
+        if self.t_must is None:
+            self.t_must = self.t_min
 
 
 @dataclass
@@ -59,8 +63,10 @@ class PlaneBudget:
     dn_verdict: float = None
     dm_verdict: float = None
     t_min: float = 0.0
+    t_must: float = None
     t_max: float = FLOAT32_MAX  # a t beyond this is reported as a miss
     may_escape: bool = False    # the hit may land outside the stand-in quad
+    drop_cos: float = 0.0       # a crossing at |cos(incidence)| below this may be dropped
     causes: list = field(default_factory=list)
 
     def __post_init__(self):
@@ -68,6 +74,8 @@ class PlaneBudget:
             self.dn_verdict = self.dn
         if self.dm_verdict is None:
             self.dm_verdict = self.dm
+        if self.t_must is None:
+            self.t_must = self.t_min
 
 
 def _widen(lo, hi, rel):
@@ -89,7 +97,8 @@ def _h_range(g, lat, budget, r_hi):
     db_down = 2 * g.bn * down - down * down                # (b^2 - (b-lat)^2) / r^2
     lo = g.h2n - db_up - (1 - (budget.r_lo / r) ** 2) - budget.h2_err
     hi = g.h2n + db_down + ((r_hi / r) ** 2 - 1) + budget.h2_err
-    return lo, hi
+    # an unbounded error (inf - inf) bounds nothing
+    return (lo if math.isfinite(lo) else -math.inf), (hi if math.isfinite(hi) else math.inf)
 
 
 def _root_intervals(g, lat, along, budget, r_hi):
@@ -114,9 +123,9 @@ def sphere_alternatives(g, budget, first_hit):
         outs[()] = ()
     if hi_v >= 0:
         near_can = iv_v["near"][1] >= budget.t_min
-        near_must = iv_v["near"][0] >= budget.t_min and lo_v > 0
+        near_must = iv_v["near"][0] >= budget.t_must and lo_v > 0
         far_can = iv_v["far"][1] >= budget.t_min and iv_v["far"][0] <= FLOAT32_MAX
-        far_must = iv_v["far"][0] >= budget.t_min
+        far_must = iv_v["far"][0] >= budget.t_must
         for nv in {near_must, near_can}:
             for fv in {far_must, far_can}:
                 if nv and not fv:
@@ -134,11 +143,17 @@ def sphere_alternatives(g, budget, first_hit):
                 # each triangle (or root) is tested on its own: with the
                 # existence in doubt, the entry may be seen and the exit not
                 outs[("near",)] = (iv["near"],)
+    if hi_v >= 0 and math.sqrt(max(hi_v, 0.0)) <= budget.drop_cos:
+        # every crossing is nearly parallel to its facet: any may be dropped
+        outs[()] = ()
+        for w in ("near", "far"):
+            if iv_v[w][1] >= budget.t_min:
+                outs[(w,)] = (iv[w],)
     exact = tuple("merged" if w == "tangent" else w for w in g.exact_labels())
     if first_hit:
         outs = {k[:1]: v[:1] for k, v in outs.items()}
         exact = exact[:1]
-    return exact, outs, iv
+    return exact, outs, iv, iv_v
 
 
 def expected_sphere_labels(g, count):
@@ -154,14 +169,23 @@ def expected_sphere_labels(g, count):
 def sphere_prediction(g, budget, expected_unit_ts, first_hit):
     """A Prediction for a sphere: the expected outcome and the alternatives."""
     labels = expected_sphere_labels(g, len(expected_unit_ts))
-    exact, outs, iv = sphere_alternatives(g, budget, first_hit)
+    exact, outs, iv, _ = sphere_alternatives(g, budget, first_hit)
     centres = {"near": g.t_mid - g.h, "far": g.t_mid + g.h, "merged": g.t_mid}
     expected = tuple(_recentre(iv[w], centres[w], e) for w, e in zip(labels, expected_unit_ts))
     exp_ts = tuple(expected_unit_ts)
     if first_hit:
         expected, exp_ts, labels = expected[:1], exp_ts[:1], labels[:1]
-    alternatives = {k: v for k, v in outs.items() if k != exact and k != labels}
+    alternatives = _alternatives(outs, labels)
     return Prediction(expected, exp_ts, alternatives, _sphere_causes(alternatives, budget))
+
+
+def _alternatives(outs, labels):
+    """The outcomes other than the expected one, if the oracle's error leaves
+    more than one possible; none if it leaves only one (which the
+    observation must then match — the oracle witnesses the expected value)."""
+    if len(outs) <= 1:
+        return {}
+    return {k: v for k, v in outs.items() if k != labels}
 
 
 def _sphere_causes(alternatives, budget):
@@ -216,21 +240,23 @@ def plane_alternatives(g, budget):
         lo, hi = _widen(*q_v, budget.rel_t)
         if hi >= budget.t_min and lo <= budget.t_max:
             outs[("hit",)] = (interval,)
-        if lo < budget.t_min or hi > budget.t_max or budget.may_escape:
+        if lo < budget.t_must or hi > budget.t_max or budget.may_escape or \
+                abs(g.m) - budget.dm_verdict <= budget.drop_cos:
             outs[()] = ()
     exact = ("hit",) if g.valid else ()
-    return exact, outs, interval
+    verdict_interval = _widen(*q_v, budget.rel_t) if q_v else (-math.inf, math.inf)
+    return exact, outs, interval, verdict_interval
 
 
 def plane_prediction(g, budget, expected_unit_ts):
-    exact, outs, interval = plane_alternatives(g, budget)
+    exact, outs, interval, _ = plane_alternatives(g, budget)
     if expected_unit_ts:
         labels = ("hit",)
         expected = (_recentre(interval, g.t if math.isfinite(g.t) else expected_unit_ts[0],
                               expected_unit_ts[0]),)
     else:
         labels, expected = (), ()
-    alternatives = {k: v for k, v in outs.items() if k != exact and k != labels}
+    alternatives = _alternatives(outs, labels)
     causes = []
     if alternatives:
         if g.parallel or abs(g.m) <= budget.dm_verdict:

@@ -18,6 +18,7 @@ class ObjectOutcomes:
     outs: dict              # label tuple -> intervals (first-hit form)
     centre: dict            # label -> where the geometry puts that t
     causes: list
+    verdict: dict = None    # label -> the interval that decides which hit is first
 
 
 @dataclass
@@ -33,22 +34,25 @@ class ScenePrediction:
 
 
 def sphere_object(g, budget):
-    exact, outs, _ = outcomes.sphere_alternatives(g, budget, first_hit=True)
+    exact, outs, _, iv_v = outcomes.sphere_alternatives(g, budget, first_hit=True)
     centre = {("near",): g.t_mid - g.h, ("far",): g.t_mid + g.h, ("merged",): g.t_mid}
-    return ObjectOutcomes(exact, outs, centre, list(budget.causes))
+    verdict = {k: (iv_v[k[0]],) for k in outs if k}
+    return ObjectOutcomes(exact, outs, centre, list(budget.causes), verdict)
 
 
 def plane_object(g, budget):
-    exact, outs, _ = outcomes.plane_alternatives(g, budget)
-    return ObjectOutcomes(exact, outs, {("hit",): g.t}, list(budget.causes))
+    exact, outs, _, iv_v = outcomes.plane_alternatives(g, budget)
+    return ObjectOutcomes(exact, outs, {("hit",): g.t}, list(budget.causes),
+                          {k: (iv_v,) for k in outs if k})
 
 
 def _beaten_for_sure(interval, others):
-    """True if some object in `others` is sure to be hit before `interval` starts."""
+    """True if some object in `others` is sure to be hit before `interval`
+    starts, at the precision that decides which hit the oracle reports first."""
     for obj in others:
         if () in obj.outs:
             continue
-        if all(iv[0][1] < interval[0] for iv in obj.outs.values()):
+        if all(iv[0][1] < interval[0] for iv in obj.verdict.values()):
             return True
     return False
 
@@ -58,16 +62,9 @@ def scene_prediction(objects, expected_index, expected_t):
     for k, obj in enumerate(objects):
         others = objects[:k] + objects[k + 1:]
         for labels, iv in obj.outs.items():
-            if labels and not _beaten_for_sure(iv[0], others):
+            if labels and not _beaten_for_sure(obj.verdict[labels][0], others):
                 possible.append((k, labels, iv[0]))
     miss_possible = all(() in obj.outs for obj in objects)
-    # the exact outcome: the smallest exact first hit, the first object on ties
-    exact = None
-    for k, obj in enumerate(objects):
-        if obj.exact:
-            t = obj.centre[obj.exact]
-            if exact is None or t < exact[2]:
-                exact = (k, obj.exact, t)
     if expected_index >= 0:
         obj = objects[expected_index]
         label = obj.exact if obj.exact else min(
@@ -81,11 +78,13 @@ def scene_prediction(objects, expected_index, expected_t):
         expected_key = (expected_index, label)
     else:
         expected, expected_key = (-1, None), (-1, ())
-    exact_key = (exact[0], exact[1]) if exact else (-1, ())
-    alternatives = [(k, iv) for k, labels, iv in possible
-                    if (k, labels) not in (exact_key, expected_key)]
-    if miss_possible and exact_key != (-1, ()) and expected_key != (-1, ()):
-        alternatives.append((-1, None))
+    # as for one object: alternatives exist only if the oracle's error
+    # leaves more than one outcome possible
+    alternatives = []
+    if len(possible) + miss_possible > 1:
+        alternatives = [(k, iv) for k, labels, iv in possible if (k, labels) != expected_key]
+        if miss_possible and expected_key != (-1, ()):
+            alternatives.append((-1, None))
     causes = []
     if alternatives:
         indices = {k for k, _ in alternatives}

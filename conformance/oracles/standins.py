@@ -129,6 +129,14 @@ def plane_quad(n_hat, offset, points, floor):
     return Q, a, b, 2 * w
 
 
+def quad_floor(points):
+    """The smallest half-size worth building: 2^12 binary32 steps of the
+    largest coordinate involved.  A quad no larger than needed also keeps
+    Embree's unnormalised binary32 edge products (|e1 x e2|, and t times it)
+    inside binary32's range for planes far from the origin."""
+    return max(2.0 ** 12 * 2.0 ** -24 * float(np.max(np.abs(np.asarray(points)))), 1e-30)
+
+
 def quad_corners(Q, a, b, W):
     return np.array([Q - W * a - W * b, Q + W * a - W * b, Q - W * a + W * b, Q + W * a + W * b])
 

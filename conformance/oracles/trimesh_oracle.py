@@ -28,9 +28,14 @@ from .precision import K, U32, U64, sideways
 from .standins import plane_quad, quad_corners, quad_triangles, sphere_patch
 
 MODES = ("embree", "numpy")
-FORWARD_SLACK = 1e-6        # ray_triangle keeps hits with distance > -1e-6
+FORWARD_SLACK = 1e-6        # ray_triangle keeps hits with distance > -1e-6, but its
+                            # rtree broad phase may already have dropped them
 BARYCENTRIC_TOL = 1e-13     # ray_triangle's tol.zero
 EMBREE_OFFSET = 1e-6        # ray_pyembree's step past a hit, times mesh.scale
+PARALLEL = 1e-5             # intersections.planes_lines drops |d.n| <= 1e-5
+MIN_FACE = 2.0 ** -16       # trimesh calls a triangle degenerate when |edge x edge|
+                            # < 1e-13 (tol.zero); in units where r is in [1/2, 1),
+                            # faces of 2^-16 radians stay a factor 40 above that
 
 
 @dataclass
@@ -60,8 +65,8 @@ class TrimeshOracle:
         than the binary64 error of the t trimesh reports (finer would not
         show); never to faces smaller than the sideways error that decides
         which face is hit (finer faces would only be picked at random), nor
-        than 2^10 units of the precision the vertices are held in (they
-        would be degenerate).  Keep every face within that sideways error of
+        than 2^10 units of the precision the vertices are held in, nor than
+        MIN_FACE (they would be degenerate).  Keep every face within that sideways error of
         the line, so that the perturbed ray finds the faces the whole
         icosphere would offer it."""
         r = sphere.radius
@@ -69,7 +74,7 @@ class TrimeshOracle:
         l = float(np.linalg.norm(ray.P - C))
         goal = 16 * U64 * (1 + l / r)
         lat_v = self._verdict_lateral(ray, C, r, C - r)
-        min_face = max(2 ** 10 * self.u * extent / r,
+        min_face = max(MIN_FACE, 2 ** 10 * self.u * extent / r,
                        2 ** 10 * U64 * float(np.max(np.abs(C))) / r, lat_v / r)
         return goal, min_face, lat_v / r
 
@@ -96,9 +101,16 @@ class TrimeshOracle:
                 n_len = float(np.linalg.norm(N))
                 n_hat, offset = N / n_len, obj.distance / n_len
                 s, m = float(ray.P @ n_hat + offset), -float(ray.d @ n_hat)
-                pts = [ray.P] + ([ray.P + ray.d * (s / m)] if m != 0 and abs(s / m) < 1e30 else [])
-                scale = max(abs(s), float(np.max(np.abs(ray.P))) * 2 ** -20)
-                quad = plane_quad(n_hat, offset, pts, max(scale * 1e-3, 1e-30))
+                # the crossing; the foot of the origin where there is none
+                X = ray.P + ray.d * (s / m) if m != 0 and math.isfinite(s / m) else \
+                    ray.P - s * n_hat
+                # trimesh frames the quad itself (binary32 relative to its
+                # size), so its size follows the ray's length: an eighth of
+                # it keeps Embree's sideways error (u32 t) far inside the quad
+                # and the tilt of its binary64 corners (u64 |X| / W) small
+                floor = max(float(np.max(np.abs(X - ray.P))) / 8,
+                            2.0 ** 20 * U64 * float(np.max(np.abs(X))), 1e-300)
+                quad = plane_quad(n_hat, offset, [X], floor)
                 world = quad_triangles(*quad)
                 standins.append(Standin("plane", quad=quad, faces=2))
             tris.append(world)
@@ -209,7 +221,7 @@ class TrimeshOracle:
             lat=lat, along=along, r_lo=r * (1 - standin.depth) * (1 - 8 * U64),
             r_hi=r * (1 + 8 * U64) + ext, r_hi_verdict=r * (1 + 8 * U64),
             rel_t=0.0, lat_verdict=lat_v, along_verdict=along_v,
-            t_min=t_min, merge=merge, causes=causes)
+            t_min=t_min, t_must=0.0, merge=merge, drop_cos=PARALLEL + 2 * standin.face, causes=causes)
 
     def plane_budget(self, ray, plane, g, standin, frame):
         Q, a, b, W = standin.quad
@@ -217,9 +229,12 @@ class TrimeshOracle:
         V = np.max(np.abs(corners), axis=0)
         ev = self._verdict_errors(ray, V, frame)
         n_hat = g.n_hat
+        # the quad's own corners, rounded in trimesh's frame, tilt it by
+        # their error over its size
+        e_vert = self.u * 4 * W if self.mode == "embree" else 4 * U64 * float(np.max(V))
         dn_v = K * float(np.sum(ev * np.abs(n_hat)))
         dm_v = K * (float(np.sum(self.u * np.abs(ray.d) * np.abs(n_hat))) + 6 * self.u
-                    + float(np.max(ev)) / W)
+                    + e_vert / W)
         dn = K * 8 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(Q)) + 2 * W)
         dm = K * 8 * U64 * (1 + float(np.linalg.norm(Q)) / W)
         if self.mode == "numpy":
@@ -228,6 +243,6 @@ class TrimeshOracle:
         budget = outcomes.PlaneBudget(dn=dn, dm=dm, rel_t=0.0, dn_verdict=dn_v, dm_verdict=dm_v,
                                       t_min=0.0 if self.mode == "embree"
                                       else -math.ldexp(FORWARD_SLACK, frame[2]),
-                                      t_max=math.inf)
+                                      t_must=0.0, t_max=math.inf, drop_cos=PARALLEL)
         budget.may_escape = outcomes.may_escape(ray, g, standin.quad, dn_v, dm_v)
         return budget
