@@ -17,8 +17,9 @@ DTYPES = {"binary32": np.float32, "binary64": np.float64}
 
 
 def time_rounds(methods, states, rounds, progress=None):
-    """Median seconds per run for each method, the runs interleaved round-robin so
-    that a noisy stretch of the machine slows every method alike."""
+    """Seconds of each run of each method ({name: [s, ...]}), the runs interleaved
+    round-robin so that a noisy stretch of the machine slows every method alike
+    (ratios are then taken round by round: see `ratio`)."""
     for m in methods:                              # warm-up: JIT compilation, caches
         m.run(states[m.name])
     seconds = {m.name: [] for m in methods}
@@ -29,7 +30,14 @@ def time_rounds(methods, states, rounds, progress=None):
             seconds[m.name].append(time.perf_counter() - start)
         if progress:
             progress.update(1)
-    return {name: float(np.median(s)) for name, s in seconds.items()}
+    return seconds
+
+
+def ratio(seconds, counts, a, b):
+    """Throughput of a over throughput of b: the median, and the range, of the
+    per-round ratios (a round times every method once, close together)."""
+    r = [(counts[a] / sa) / (counts[b] / sb) for sa, sb in zip(seconds[a], seconds[b])]
+    return {"median": float(np.median(r)), "min": float(min(r)), "max": float(max(r))}
 
 
 def expected(group):

@@ -243,8 +243,11 @@ class TrimeshNumpy(Method):
         return RayMeshIntersector(icosphere(group, self.subdivisions)), P, D
 
     def run(self, state):
+        import warnings
         intersector, P, D = state
-        return intersector.intersects_location(P, D, multiple_hits=False)
+        with warnings.catch_warnings():       # huge or tiny conformance spheres
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return intersector.intersects_location(P, D, multiple_hits=False)
 
     def fetch(self, state, result):
         _, P, D = state

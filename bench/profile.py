@@ -72,9 +72,13 @@ def main(argv=None):
         methods.append(lab)
     states = {m.name: m.prepare(group) for m in methods}
     seconds = measure.time_rounds(methods, states, args.rounds)
-    rate = {name: args.rays / s for name, s in seconds.items()}
+    rate = {name: args.rays / float(np.median(s)) for name, s in seconds.items()}
+    counts = {m.name: args.rays for m in methods}
+    lab = {p: f"lab, {p}" for p in ("binary32", "binary64")}
     for m in methods:
-        print(f"{m.name:40} {rate[m.name] / 1e6:8.1f} M rays/s")
+        r = measure.ratio(seconds, counts, lab[m.precision], m.name)
+        print(f"{m.name:40} {rate[m.name] / 1e6:8.1f} M rays/s   lab / this: "
+              f"{r['median']:.2f} [{r['min']:.2f} ... {r['max']:.2f}]")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.out.with_suffix(".tmp")
     tmp.write_text(json.dumps({"rays": args.rays, "rays_per_second": rate}, indent=1))

@@ -60,7 +60,8 @@ def throughput(methods, n_rays, rounds):
         counts[m.name] = len(m.rays(group)[0])
     with tqdm(total=rounds, desc=f"time {len(methods)} methods", leave=False) as bar:
         seconds = measure.time_rounds(methods, states, rounds, bar)
-    return {name: counts[name] / s for name, s in seconds.items()}, counts
+    rate = {name: counts[name] / float(np.median(s)) for name, s in seconds.items()}
+    return rate, counts, seconds
 
 
 def accuracy(methods, family_rays):
@@ -130,10 +131,11 @@ def print_vectors(methods, graded):
     print("  * over the cases not flagged near-tangent or root-near-zero")
 
 
-def goals(rate, err, graded):
-    """The issue's four goals, each as measured ratio(s)."""
+def goals(seconds, counts, err, graded):
+    """The issue's four goals, each as measured ratio(s): speed ratios are the
+    median over the rounds of each round's ratio (see measure.ratio)."""
     def ratio(a, b):
-        return rate[a] / rate[b]
+        return measure.ratio(seconds, counts, a, b)
     stable64 = err["jit-stable-64"]
     worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
     wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
@@ -204,7 +206,7 @@ def main(argv=None):
 
     methods = [m for m in all_methods() if not args.only or m.name in args.only]
     start = time.time()
-    rate, counts = throughput(methods, args.rays, args.rounds)
+    rate, counts, seconds = throughput(methods, args.rays, args.rounds)
     err = accuracy(methods, args.family_rays)
     graded = accuracy_vectors(methods, args.vector_sample)
     result = {
@@ -214,6 +216,7 @@ def main(argv=None):
         "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
                      "precision": m.precision, "vectorized": m.vectorized,
                      "rays_per_second": rate[m.name], "timed_rays": counts[m.name],
+                     "seconds_per_round": seconds[m.name],
                      "errors": err[m.name],
                      "vectors": graded[m.name] if graded else None} for m in methods],
     }
@@ -221,10 +224,13 @@ def main(argv=None):
     if graded:
         print_vectors(methods, graded)
     if not args.only:
-        result["goals"] = goals(rate, err, graded)
-        print("\ngoals (ratios measured in this run):")
+        result["goals"] = goals(seconds, counts, err, graded)
+        print("\ngoals (ratios measured in this run: median of the per-round ratios [range]):")
         for k, v in result["goals"].items():
-            print(f"  {k}: {v:.3g}")
+            if isinstance(v, dict):
+                print(f"  {k}: {v['median']:.3g}  [{v['min']:.3g} ... {v['max']:.3g}]")
+            else:
+                print(f"  {k}: {v:.3g}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.out.with_suffix(".tmp")
     tmp.write_text(json.dumps(result, indent=1))

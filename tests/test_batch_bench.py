@@ -61,7 +61,7 @@ def test_benchmark_smoke(tmp_path, capsys):
     assert by["jit-stable-64"]["errors"] == by["numpy-stable-64"]["errors"]
     assert all(m["rays_per_second"] > 0 for m in result["methods"])
     out = capsys.readouterr().out
-    assert "goals (ratios measured in this run)" in out and "Mitsuba llvm" in out
+    assert "goals (ratios measured in this run" in out and "Mitsuba llvm" in out
     assert json.loads((tmp_path / "r.json").read_text())["methods"]
 
 

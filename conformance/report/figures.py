@@ -50,7 +50,7 @@ def speed_error(results, path):
         ("conformance cases failing (%)",
          lambda m: 100 * m["vectors"]["all"]["fail"] if m.get("vectors") else None),
     ]
-    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.4))
+    fig, axes = plt.subplots(1, 2, figsize=(12, 5))
     for ax, (label, error) in zip(axes, panels):
         pts, names = [], []
         for m in methods:
@@ -99,8 +99,8 @@ def distance(sweeps, path):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("distance to a unit sphere")
-    a1.set_ylabel("median error of the closest hit (ulps)")
-    a2.set_ylabel("rays with the wrong hit/miss verdict (%)")
+    a1.set_ylabel(f"median error of the closest hit (ulps; 0 drawn at {FLOOR:g})")
+    a2.set_ylabel(f"rays with the wrong hit/miss verdict (%; 0 drawn at {FLOOR:g})")
     a1.legend(fontsize=7)
     fig.suptitle("Error against distance (Ray Tracing Gems ch. 7, measured against exact roots)",
                  fontsize=9)
@@ -123,14 +123,14 @@ def picture(images, distance, path):
             overlay[wrong] = (0.85, 0.1, 0.1, 1.0)
             ax.imshow(overlay, interpolation="nearest")
         hit = ~np.isnan(e) & ~wrong
-        ax.set_title(f"{name}: median {np.median(e[hit]) if hit.any() else 0:.3g} ulp, "
+        ax.set_title(f"{name}\nmedian {np.median(e[hit]) if hit.any() else 0:.3g} ulp, "
                      f"{wrong.sum()} wrong verdicts", fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
         ax.grid(False)
     fig.colorbar(im, ax=axes, shrink=0.6, label="error of the closest hit (ulps, log scale)")
     fig.suptitle(f"A unit sphere {distance:g} away through {e.shape[0]}x{e.shape[1]} rays "
-                 "(red: hit reported as miss or miss as hit)", fontsize=9)
+                 "(red: hit reported as miss or miss as hit)", fontsize=9, y=0.93)
     save(fig, path)
 
 

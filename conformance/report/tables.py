@@ -53,7 +53,10 @@ def vectors_table(results):
 def goals_table(results):
     rows = ["| measured | value |", "|---|---|"]
     for k, v in results.get("goals", {}).items():
-        rows.append(f"| {k} | {_n(v)} |")
+        if isinstance(v, dict):
+            rows.append(f"| {k} | {_n(v['median'])} (rounds: {_n(v['min'])} … {_n(v['max'])}) |")
+        else:
+            rows.append(f"| {k} | {_n(v)} |")
     return "\n".join(rows) + "\n"
 
 
