@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example clean-venv help
 
-all: tangle vectors example report ## the main job: tangle the spec, then everything below
+all: tangle vectors crossval example report ## the main job: tangle the spec, then everything below
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -78,3 +78,8 @@ report: bench sweeps ## the speed-against-error figures and tables, in build/rep
 
 publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)
 	$(PY) -m conformance.report --publish
+
+# -- cross-validation against trimesh and Mitsuba 3 (spec/10-cross-validation.md) --
+.PHONY: crossval
+crossval: $(READY) ## check every vector against trimesh and Mitsuba; writes conformance/crossval/report.{md,json}
+	$(PY) -m conformance.crossval
