@@ -13,6 +13,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
+from conformance.generator.catalog import FLAGS
 from conformance.generator.precision import is_binary32
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -139,6 +140,8 @@ def _same(a, b):
 
 def test_header_defines_every_flag_and_family(documents):
     for name, doc in documents.items():
+        # A family named like a flag would hide the flag's meaning in the header.
+        assert set(doc["families"]).isdisjoint(FLAGS)
         assert doc["number_of_cases"] == len(doc["cases"])
         for case in doc["cases"]:
             assert case["family"] in doc["families"]

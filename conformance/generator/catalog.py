@@ -12,8 +12,8 @@ FLAGS = {
     "binary32-overflow": "a t is within its tolerance of the largest binary32 number: a "
                          "binary32 implementation may find it, or (decision 10) report no hit",
     "t-overflow": "a t is within its tolerance of the largest finite number of the precision",
-    "near-parallel": "D.N is within its rounding error of 0: the ray may be reported "
-                     "parallel (no hit) or hitting at any t beyond the bound given",
+    "parallel-undecided": "D.N is within its rounding error of 0: the ray may be reported "
+                          "parallel (no hit) or hitting at any t beyond the bound given",
     "near-tie": "two objects' t intervals overlap: either may be reported as the closest hit",
     "exact-tie": "two objects have exactly the same t: the first added wins (decision 6)",
 }

@@ -72,7 +72,7 @@ def _outcomes(sol, P, D, N, d, normalize, precision):
         t_min = max(0.0, (abs(n) - dn) / (abs(m) + dm)) if abs(n) > dn else 0.0
         far = [t_min * (1 - Ku) - precision.ulp(t_min), math.inf]
         exact = [(sol.valid and sol.t <= precision.max, far)] if sol.t is not None else []
-        configs = [(("near-parallel",), []), (("near-parallel",), [far])]
+        configs = [(("parallel-undecided",), []), (("parallel-undecided",), [far])]
         return root_outcomes(exact, configs, precision)
     t, X = sol.t, sol.point
     if math.isfinite(t):
