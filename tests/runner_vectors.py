@@ -82,12 +82,11 @@ def error_case(id_, operation, words, argument):
 def build():
     """{operation: [(case, flat words)]}."""
     o, x, y, z = (0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)
-    near = [("acceptable", 0, [], ["near-tangent"])]
     return {
         "sphere": [
             sphere_case("sphere/lab-example/0000", "lab-example", o, x, (2, 0, 0), 1, 2, [1, 3]),
             sphere_case("sphere/tangent/0000", "tangent", y, x, (5, 0, 0), 1, 1, [5],
-                        acceptable=[(0, [], ["near-tangent"])]),
+                        acceptable=[(0, [], ["near-tangent"]), (2, [5, 5], ["near-tangent"])]),
             sphere_case("sphere/behind/0000", "behind", o, x, (-5, 0, 0), 1, 0, []),
             sphere_case("sphere/inside/0000", "inside", (2, 0, 0), x, (2, 0, 0), 1, 1, [1]),
             sphere_case("sphere/normalize/0000", "normalize", o, (2, 0, 0), (4, 0, 0), 1, 2, [3, 5]),

@@ -35,7 +35,6 @@ def test_the_reference_passes_every_binary64_case(graded):
 # Mutants the committed vectors do not catch: findings about the vectors, reported in spec/11,
 # 'The mutation check'.  strict: the test fails as soon as a vector catches them, so the entry goes.
 NOT_CAUGHT_YET = {
-    "tangent-twice": "every exactly tangent case accepts count 2 (near-tangent), so (2, t, t) is acceptable",
     "parallel-hit": "every plane/parallel case has P.N + d > 0, where -n/0 = -inf is no hit anyway",
     "tie-last-wins": "every exact-tie scene case also accepts the other object (near-tie)",
 }

@@ -113,7 +113,8 @@ def one(suite, case_id, text, precision="binary64"):
     ("sphere/lab-example/0000", "2 nan 3", FAIL, "nan"),
     ("sphere/tangent/0000", "1 5 -1", PASS, None),
     ("sphere/tangent/0000", "0 -1 -1", ACCEPTABLE, None),          # the listed acceptable outcome
-    ("sphere/tangent/0000", "2 5 5", FAIL, "tangent-twice"),
+    ("sphere/tangent/0000", "2 5 5", FAIL, "tangent-twice"),          # even though count 2 is listed
+    ("sphere/tangent/0000", "2 5 5.000000000001", ACCEPTABLE, None),  # two roots, near tangency
     ("sphere/tangent/0000", "1 5 5", FAIL, "absent-not-no-hit"),
     ("sphere/inside/0000", "2 -1 1", FAIL, "negative-t"),
     ("sphere/normalize/0000", "2 1.5 2.5", FAIL, "unnormalized"),

@@ -57,8 +57,11 @@ class Mutant(NamedTuple):
 
 
 def _tangent_twice():
+    # Both halves of decision 1 undone: the double root returned twice, and kept twice.
+    convention = patched(sphere.lab_convention, "if len(valid) == 2 and valid[0] == valid[1]:", "if False:")
     stable = patched(sphere.intersections_stable,
-                     "roots = (-b / (2 * a),)", "roots = (-b / (2 * a), -b / (2 * a))")
+                     "roots = (-b / (2 * a),)", "roots = (-b / (2 * a), -b / (2 * a))",
+                     lab_convention=convention)
     return Kit(Sphere=subclass(reference.Sphere,
                                intersections=lambda self, r: stable(r, self.center, self.radius)))
 

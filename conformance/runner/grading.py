@@ -90,6 +90,8 @@ def _matches(case, outcome, answer):
     if answer.kind == "error":
         return False
     if answer.kind == "hits":
+        if answer.count == 2 and answer.t[0] == answer.t[1]:
+            return False   # two equal t are one intersection: (2, t, t) never matches (decision 1)
         intervals = outcome.get("t", [])
         return (answer.count == outcome.get("count")
                 and all(inside(t, iv) for t, iv in zip(answer.t, intervals))
@@ -173,9 +175,11 @@ def _explain(case, valid, answer, multiple):
             tags.add("nan")
         if case.operation == "plane" and answer.count == 1 and _parallel(case):
             tags.add("parallel-hit")
+        if answer.count == 2 and answer.t[0] == answer.t[1]:
+            tags.add("tangent-twice")
+            return (f"count 2 with t1 = t2 = {_show(answer.t[0])}: two equal t are one intersection, "
+                    f"(1, t, -1) (decision 1)"), tags
         if answer.count != valid.get("count"):
-            if answer.count == 2 and valid.get("count") == 1 and answer.t[0] == answer.t[1]:
-                tags.add("tangent-twice")
             tags |= _scaling_tags(case, answer.t)
             return f"count {answer.count} ({_list(answer.t)}), expected {valid.get('count')}", tags
         if list(answer.t) != sorted(answer.t):

@@ -66,7 +66,7 @@ TABLE = [
          "a nearly tangent chord: t is ill-conditioned and the count may flip; the outcomes list what is acceptable"),
     Hint("family:sphere/just-missing", "spec/05-sphere.md, 'How accurate is it?'",
          "a miss by a hair: near tangency the count may flip; the outcomes list what is acceptable"),
-    Hint("family:plane/near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/almost-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
          "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
          "the conditioning, so a failure is a real error in D·N or the division"),
     Hint("family:plane/ray-in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
@@ -102,7 +102,8 @@ TABLE = [
     Hint("tag:negative-t", "spec/05-sphere.md, 'The lab's quadratic', and spec/04-plane.md, 'Intersection'",
          "a negative t was reported as a hit: only t ≥ 0 count"),
     Hint("tag:tangent-twice", "spec/08-decisions.md, decision 1",
-         "a tangent ray was counted as two intersections; it is one: (1, t, NO_HIT)"),
+         "two equal t were counted as two intersections; a tangent ray, or two roots that round "
+         "to the same t, is one: (1, t, NO_HIT)"),
     Hint("tag:unnormalized", "spec/02-ray.md, 'What t measures'",
          "t is off by the factor |D|: the direction was not normalized although normalize was 1"),
     Hint("tag:normalized-anyway", "spec/02-ray.md, 'What t measures'",

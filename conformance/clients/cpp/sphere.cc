@@ -15,6 +15,7 @@ int labConvention(const float *roots, int n, float &t1, float &t2) {
     int count = 0;
     for (int i = 0; i < n; ++i)
         if (validT(roots[i])) valid[count++] = roots[i] + 0.0f;
+    if (count == 2 && valid[0] == valid[1]) count = 1;   // two equal t are one point (decision 1)
     t1 = count > 0 ? valid[0] : NO_INTERSECTION;
     t2 = count > 1 ? valid[1] : NO_INTERSECTION;
     return count;
@@ -28,15 +29,19 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
     int n;
 #if SCENERY_STABLE
     // spec/05, 'A formulation that keeps its accuracy'.
-    int e;                                          // D = 2^e D', tau = 2^e t
+    int e;                                          // D = 2^e D'
     Vector3F D = splitExponent(r.getDirection(), e);
-    Vector3F f = P - center;                        // relative to the center
+    Vector3F f0 = P - center;                       // relative to the center
+    int s;                                          // f = 2^s f', rho = 2^s rho': no square over- or underflows
+    std::frexp(std::fmax(std::fmax(std::fabs(f0.x), std::fabs(f0.y)), std::fmax(std::fabs(f0.z), radius)), &s);
+    Vector3F f(std::ldexp(f0.x, -s), std::ldexp(f0.y, -s), std::ldexp(f0.z, -s));
+    float rho = std::ldexp(radius, -s);
     float a = D.dot(D);
     float b = 2 * f.dot(D);
-    float c = f.dot(f) - radius * radius;
+    float c = f.dot(f) - rho * rho;
     Vector3F l = f - D * (b / (2 * a));             // center to the line's closest point
     float lLen = scaledLength(l);
-    float discrim = 4 * a * (radius + lLen) * (radius - lLen);   // = b^2 - 4ac, no cancellation
+    float discrim = 4 * a * (rho + lLen) * (rho - lLen);   // = b^2 - 4ac, no cancellation
     if (discrim < 0) return labConvention(roots, 0, t1, t2);
     if (discrim == 0) {
         roots[0] = -b / (2 * a);
@@ -48,7 +53,7 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
         if (roots[0] > roots[1]) std::swap(roots[0], roots[1]);
         n = 2;
     }
-    for (int i = 0; i < n; ++i) roots[i] = std::ldexp(roots[i], -e);
+    for (int i = 0; i < n; ++i) roots[i] = std::ldexp(roots[i], s - e);   // tau = 2^(e-s) t
 #else
     // The lab's a, b, c and (-b -+ sqrt(b^2 - 4ac)) / 2a, exactly as the lab gives them.
     const Vector3F &D = r.getDirection();
