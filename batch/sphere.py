@@ -12,8 +12,8 @@ beyond the dtype's largest finite value no hit.
 import numpy as np
 
 from . import chunks
-from .vector import components, dot, hypot3, require_finite, require_nonzero_rows, \
-    resolve_dtype, scalars, split_exponent, unscale, vectors
+from .vector import components, dot, exponent, hypot3, require_finite, \
+    require_nonzero_rows, resolve_dtype, scalars, scaled, split_exponent, unscale, vectors
 
 NO_HIT = -1.0
 
@@ -51,11 +51,13 @@ def lab_convention(first, second, has_first, has_second):
     """(count, t1, t2) from up to two roots in increasing order, keeping 0 <= t < inf.
 
     As reference.sphere.lab_convention: a NaN fails both comparisons and is
-    dropped; + 0.0 turns a root of -0.0 into 0.0.
+    dropped; + 0.0 turns a root of -0.0 into 0.0; two equal roots count once.
     """
     with np.errstate(invalid="ignore"):
         valid1 = has_first & (first >= 0) & (first < np.inf)
         valid2 = has_second & (second >= 0) & (second < np.inf)
+    # two roots that round to the same t are one intersection (decision 1)
+    valid2 = valid2 & ~(valid1 & (second == first))
     dtype = first.dtype.type
     no_hit = dtype(NO_HIT)
     count = valid1.astype(np.int8) + valid2.astype(np.int8)
@@ -116,14 +118,17 @@ def _stable(P, D, C, r):
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         # <<Scale the direction by a power of two>>
         D, e = split_exponent(D)
-        # <<Compute the quadratic's coefficients about the center>>
+        # <<Scale the sphere relative to its center by a power of two>>
         f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+        s = exponent(*f, r)
+        f, r = scaled(f, -s), np.ldexp(r, -s)
+        # <<Compute the quadratic's coefficients about the center>>
         a = dot(D, D)
         b = 2 * dot(f, D)
         c = dot(f, f) - r * r
         # <<Compute the discriminant without cancellation>>
-        s = b / (2 * a)
-        l_len = hypot3(f[0] - D[0] * s, f[1] - D[1] * s, f[2] - D[2] * s)
+        h = b / (2 * a)
+        l_len = hypot3(f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
         discrim = 4 * a * (r + l_len) * (r - l_len)
         hit = ~(discrim < 0)
         # <<Compute the roots without cancellation>>
@@ -134,4 +139,4 @@ def _stable(P, D, C, r):
         swap = t1 < t0
         near = np.where(tangent, -b / (2 * a), np.where(swap, t1, t0))
         far = np.where(swap, t0, t1)
-    return lab_convention(unscale(near, e), unscale(far, e), hit, hit & ~tangent)
+    return lab_convention(unscale(near, e - s), unscale(far, e - s), hit, hit & ~tangent)

@@ -78,15 +78,25 @@ def dot(u, w):
     return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
 
 
-def split_exponent(v):
-    """(v', e) with v = v' 2**e exactly and max |v'_i| in [1/2, 1), per row.
+def exponent(*xs):
+    """e with max |x| in [2**(e-1), 2**e), per row, as reference.vector.exponent
+    (frexp's exponent of the largest magnitude; 0 for an infinite one, as C's)."""
+    big = np.abs(xs[0])
+    for x in xs[1:]:
+        big = np.maximum(big, np.abs(x))
+    return np.frexp(big)[1]
 
-    As reference.vector.split_exponent: e from frexp of the largest
-    magnitude, then ldexp of each component (exact, short of underflow).
-    """
-    big = np.maximum(np.maximum(np.abs(v[0]), np.abs(v[1])), np.abs(v[2]))
-    e = np.frexp(big)[1]
-    return (np.ldexp(v[0], -e), np.ldexp(v[1], -e), np.ldexp(v[2], -e)), e
+
+def scaled(v, k):
+    """v * 2**k per row, as reference.vector.scaled (ldexp of each component)."""
+    return tuple(np.ldexp(c, k) for c in v)
+
+
+def split_exponent(v):
+    """(v', e) with v = v' 2**e exactly and max |v'_i| in [1/2, 1), per row,
+    as reference.vector.split_exponent."""
+    e = exponent(*v)
+    return scaled(v, -e), e
 
 
 def unscale(t, e):

@@ -210,6 +210,8 @@ class Tracked(np.ndarray):
 
     def __array_ufunc__(self, ufunc, method, *inputs, **kwargs):
         inputs = self._plain(inputs)
+        if "out" in kwargs:
+            kwargs["out"] = self._plain(kwargs["out"])
         result = getattr(ufunc, method)(*inputs, **kwargs)
         self._record(ufunc.__name__, inputs, result)
         return self._wrap(result)
