@@ -176,14 +176,16 @@ def test_value_rounding_ties_go_to_even():
 
 
 def test_fast_path_agrees_with_the_general_path():
-    """Every committed sphere root, rounded by exact.Value alone, has the same bits."""
+    """Every committed sphere root, point and normal, rounded by exact.Value alone,
+    has the same bits as by the fast brackets."""
     cases = json.loads((VECTORS / "sphere.json").read_text())["cases"]
     for case in cases:
         i = case["input"]
         args = (i["ray"]["origin"], i["ray"]["direction"], i["sphere"]["center"],
                 i["sphere"]["radius"], i["ray"]["normalize"])
-        slow = solve_sphere(*args, with_points=False, fast=False)
-        fast = solve_sphere(*args, with_points=False)
-        assert [(x.t.hex(), x.valid) for x in slow.roots] == \
-            [(x.t.hex(), x.valid) for x in fast.roots], case["id"]
+        slow = solve_sphere(*args, fast=False)
+        fast = solve_sphere(*args)
+        assert [(x.t.hex(), x.valid, _bits(list(x.point)), _bits(list(x.normal))) for x in slow.roots] \
+            == [(x.t.hex(), x.valid, _bits(list(x.point)), _bits(list(x.normal))) for x in fast.roots], \
+            case["id"]
         assert [x.t for x in slow.valid] == case["expected"]["t"], case["id"]

@@ -56,7 +56,7 @@ class SphereSolution:
 def solve_sphere(P, D, C, r, normalize, with_points=True, fast=True):
     """The exact SphereSolution of the ray P + D t and the sphere (C, r).
 
-    fast=False rounds every root by the general path alone (exact.Value), so
+    fast=False rounds every value by the general path alone (exact.Value), so
     the tests can check the two paths against each other."""
     ints, E = common_scale((*P, *D, *C, r))
     p, d, cc, rr = ints[0:3], ints[3:6], ints[6:9], ints[9]
@@ -70,6 +70,7 @@ def solve_sphere(P, D, C, r, normalize, with_points=True, fast=True):
     if discrim < 0:
         return solution
     branches = (0,) if discrim == 0 else (-1, 1)
+    bracket = _sqrt_bracket(discrim) if with_points and discrim > 0 and fast else None
     quick_roots = _fast_roots(a, b, c, discrim, normalize, E) if discrim > 0 and fast \
         else (None, None)
     for s, quick in zip(branches, quick_roots):
@@ -82,13 +83,39 @@ def solve_sphere(P, D, C, r, normalize, with_points=True, fast=True):
             t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize else raw).to_float()
         root.t, root.valid = t, nonneg and t < float("inf")
         if with_points:
-            # X = P + D t_raw = (p a - d b + s d sqrt(discrim)) / a * 2**E
-            root.point = tuple(Value([(p[i] * a - d[i] * b, 1), (s * d[i], discrim)], a, E).to_float()
+            # X = P + D t_raw = (p a - d b + s d sqrt(discrim)) / a * 2**E, and
+            # the normal (X - C)/r = (f a - d b + s d sqrt(discrim)) / (a r).
+            root.point = tuple(_linear(p[i] * a - d[i] * b, s * d[i], bracket, a, E, discrim)
                                for i in range(3))
-            root.normal = tuple(Value([(f[i] * a - d[i] * b, 1), (s * d[i], discrim)], a * rr).to_float()
+            root.normal = tuple(_linear(f[i] * a - d[i] * b, s * d[i], bracket, a * rr, 0, discrim)
                                 for i in range(3))
         solution.roots.append(root)
     return solution
+
+
+def _sqrt_bracket(discrim):
+    """(k, S, S_hi): S <= sqrt(discrim) 2**k <= S_hi, S_hi - S <= 1, about 2**64 <= S."""
+    k = max(0, 64 - discrim.bit_length() // 2)
+    S = isqrt(discrim << 2 * k)
+    return k, S, S + (S * S != discrim << 2 * k)
+
+
+def _linear(alpha, beta, bracket, delta, shift, discrim):
+    """(alpha + beta sqrt(discrim)) / delta * 2**shift, rounded once.
+
+    The bracket gives the value within |beta| / (delta 2**k); if both ends
+    round alike that is the answer, otherwise (a coordinate that nearly
+    cancels to 0, or a rounding boundary inside) exact.Value decides.
+    """
+    if bracket is not None and beta:
+        k, S, S_hi = bracket
+        lo, hi = (alpha << k) + beta * S, (alpha << k) + beta * S_hi
+        if lo > hi:
+            lo, hi = hi, lo
+        x = _divide(lo, delta << k, shift)
+        if x == _divide(hi, delta << k, shift):
+            return x
+    return Value([(alpha, 1), (beta, discrim)], delta, shift).to_float()
 
 
 def _fast_roots(a, b, c, discrim, normalize, E):
