@@ -37,13 +37,13 @@ class Types:
         self.Bool = llvm.Bool
 
     def frexp_exponent(self, x):
-        """frexp(x)[1] for finite x >= 0 (0 for x = 0)."""
+        """frexp(x)[1] for x >= 0 (0 for x = 0 and for inf, as C's frexp)."""
         lift = 64 if self.dtype == np.float64 else 32
         sub = x < float(np.finfo(self.dtype).tiny)
         y = dr.select(sub, x * float(2.0 ** lift), x)
         biased = self.Int(dr.reinterpret_array(self.UInt, y) >> self.mant)
         e = biased - (self.bias - 1) - dr.select(sub, lift, 0)
-        return llvm.Int(dr.select(x == 0, 0, e))
+        return llvm.Int(dr.select((x == 0) | dr.isinf(x), 0, e))
 
     def pow2(self, k):
         """2**k for integer k from the smallest subnormal to the largest normal power."""
@@ -53,13 +53,26 @@ class Types:
         return dr.reinterpret_array(self.Float, dr.select(k >= 1 - self.bias, normal, subnormal))
 
     def ldexp(self, v, k):
-        """v * 2**k rounded once, as C's ldexp: scaling down is one multiplication
-        by a (possibly subnormal) power of two; scaling up is exact in two steps."""
+        """v * 2**k rounded once, as C's ldexp, for k down to -(bias + mant + 1):
+        scaling down is one multiplication by a (possibly subnormal) power of
+        two; scaling up is exact in two steps."""
         k = self.Int(k)
         k1 = k >> 1
         up = v * self.pow2(k1) * self.pow2(k - k1)
         down = v * self.pow2(k)
         return dr.select(k < 0, down, up)
+
+    def ldexp_any(self, v, k):
+        """v * 2**k rounded once for any integer k (unscaling a root, where k
+        spans twice the exponent range): v = m 2**E exactly with m in [1/2, 1),
+        then m 2**(E + k), which rounds once or is below half the smallest
+        subnormal (then +-0)."""
+        E = self.frexp_exponent(dr.abs(v))
+        m = self.ldexp(v, -E)
+        j = self.Int(E) + self.Int(k)
+        low = -(self.bias + self.mant)             # the smallest subnormal's exponent
+        result = dr.select(j < low, v * 0.0, self.ldexp(m, dr.maximum(j, low)))
+        return dr.select(dr.isfinite(v), result, v)
 
 
 def _dot(u, w):
@@ -145,6 +158,7 @@ def _plus_zero(t):
 def _lab_convention(T, first, second, has_first, has_second):
     valid1 = has_first & (first >= 0) & (first < np.inf)
     valid2 = has_second & (second >= 0) & (second < np.inf)
+    valid2 = valid2 & ~(valid1 & (second == first))   # equal roots: one intersection
     count = llvm.Int(valid1) + llvm.Int(valid2)
     first, second = _plus_zero(first), _plus_zero(second)
     t1 = dr.select(valid1, first, dr.select(valid2, second, NO_HIT))
@@ -171,21 +185,24 @@ def _naive(T, P, D, C, r):
 def _stable(T, P, D, C, r):
     D, e = _split_exponent(T, D)
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+    s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
+    f, r = tuple(T.ldexp(x, -s) for x in f), T.ldexp(r, -s)
     a = _dot(D, D)
     b = 2.0 * _dot(f, D)
     c = _dot(f, f) - r * r
-    s = b / (2.0 * a)
-    l_len = _hypot3(T, f[0] - D[0] * s, f[1] - D[1] * s, f[2] - D[2] * s)
+    h = b / (2.0 * a)
+    l_len = _hypot3(T, f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
     discrim = 4.0 * a * (r + l_len) * (r - l_len)
     hit = ~(discrim < 0)
     tangent = discrim == 0
     q = -0.5 * (b + dr.copysign(dr.sqrt(dr.select(hit, discrim, 0.0)), b))
     t0, t1 = q / a, c / q
     swap = t1 < t0
-    # -b/(2a) is -s exactly: negation commutes with correctly rounded division.
-    near = dr.select(tangent, -s, dr.select(swap, t1, t0))
+    # -b/(2a) is -h exactly: negation commutes with correctly rounded division.
+    near = dr.select(tangent, -h, dr.select(swap, t1, t0))
     far = dr.select(swap, t0, t1)
-    return _lab_convention(T, T.ldexp(near, -e), T.ldexp(far, -e), hit, hit & ~tangent)
+    return _lab_convention(T, T.ldexp_any(near, s - e), T.ldexp_any(far, s - e), hit,
+                           hit & ~tangent)
 
 
 KERNELS = {"naive": _naive, "stable": _stable}
