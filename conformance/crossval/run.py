@@ -215,11 +215,17 @@ class CrossValidation:
         else:
             pb, nb = oracle.rect_point_bound(ray, quads[0], t_half, X)
         p, n = np.array(hit.p), np.array(hit.n)
+        if obj.kind == "sphere" and nb is not None and nb >= 2:
+            nb = None       # unit normals differ by at most 2: nothing to witness
+            why_n = "not witnessable: the hit point's error exceeds the radius"
+            if not oracle.diff:
+                pb = None   # scalar variants re-project: si.p = C + r si.n
+        else:
+            why_n = "not witnessable: Mitsuba's face normal overflows binary32"
         if expected:
             for what, got, want, bound in (("point", p, expected[0], pb), ("normal", n, expected[1], nb)):
                 if bound is None:
-                    self.tally.add(family, f"{name}:{what}", case.id, AMBIGUOUS, None,
-                                   ["not witnessable: Mitsuba's face normal overflows binary32"])
+                    self.tally.add(family, f"{name}:{what}", case.id, AMBIGUOUS, None, [why_n])
                     continue
                 err = float(np.linalg.norm(got - np.array(want)))
                 self.tally.add(family, f"{name}:{what}", case.id,
@@ -241,11 +247,11 @@ class CrossValidation:
         dt = max(widths[0]) * (1.0 if case.normalize else ray.length) if widths else 0.0
         r_err = dt + 4 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(rp)))
         r_nerr = 4 * U64 + (2 * r_err / obj.radius if obj.kind == "sphere" else 0.0)
-        for what, got, mine, bound in (("point", p, rp, pb + r_err),
+        for what, got, mine, bound in (("point", p, rp, None if pb is None else pb + r_err),
                                        ("normal", n, rn, None if nb is None else nb + r_nerr)):
             if bound is None:
                 self.tally.add(family, f"reference~{name}:{what}", case.id, AMBIGUOUS, None,
-                               ["not witnessable: Mitsuba's face normal overflows binary32"])
+                               [why_n])
                 continue
             err = float(np.linalg.norm(got - np.array(mine)))
             self.tally.add(family, f"reference~{name}:{what}", case.id,

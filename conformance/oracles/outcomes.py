@@ -106,7 +106,7 @@ def _root_intervals(g, lat, along, budget, r_hi):
     h_min = g.r * math.sqrt(max(lo, 0.0))
     h_max = g.r * math.sqrt(max(hi, 0.0))
     t, rel = g.t_mid, budget.rel_t
-    return lo, hi, {
+    return lo, hi, h_min, {
         "near": _widen(t - along - h_max, t + along - h_min, rel),
         "far": _widen(t - along + h_min, t + along + h_max, rel),
         "merged": _widen(t - along - h_max, t + along + h_max, rel),
@@ -115,9 +115,9 @@ def _root_intervals(g, lat, along, budget, r_hi):
 
 def sphere_alternatives(g, budget, first_hit):
     """(exact labels, {labels: intervals}) of every outcome the oracle may report."""
-    lo_v, hi_v, iv_v = _root_intervals(g, budget.lat_verdict, budget.along_verdict, budget,
-                                       budget.r_hi_verdict)
-    _, _, iv = _root_intervals(g, budget.lat, budget.along, budget, budget.r_hi)
+    lo_v, hi_v, h_min_v, iv_v = _root_intervals(g, budget.lat_verdict, budget.along_verdict,
+                                                budget, budget.r_hi_verdict)
+    _, _, _, iv = _root_intervals(g, budget.lat, budget.along, budget, budget.r_hi)
     outs = {}
     if lo_v <= 0:
         outs[()] = ()
@@ -132,7 +132,8 @@ def sphere_alternatives(g, budget, first_hit):
                     continue
                 labels = (("near",) if nv else ()) + (("far",) if fv else ())
                 outs[labels] = tuple(iv[w] for w in labels)
-                close = iv["far"][0] - iv["near"][1] <= budget.merge or lo_v <= 0
+                # two crossings closer than the oracle separates them
+                close = 2 * h_min_v <= budget.merge or lo_v <= 0
                 if nv and fv and close:
                     outs[("merged",)] = (iv["merged"],)
                 if not nv and not fv and () not in outs:
