@@ -8,8 +8,7 @@ import pytest
 
 from conformance.oracles import cases as casesmod
 from conformance.oracles import geometry, outcomes
-from conformance.oracles.mitsuba_oracle import MitsubaOracle, llvm_available
-from conformance.oracles.trimesh_oracle import TrimeshOracle
+from conformance.oracles.mitsuba_oracle import llvm_available
 from conformance.crossval.run import CrossValidation
 
 VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"

@@ -1,4 +1,5 @@
 """Counting verdicts per family and per check, deterministically."""
+import math
 from collections import Counter, defaultdict
 
 from ..oracles.outcomes import AGREED, AMBIGUOUS, DISAGREED
@@ -22,7 +23,7 @@ class Tally:
             for cause in (causes or ["(no cause recorded)"]):
                 row["causes"][cause] += 1
         if verdict == DISAGREED:
-            row["disagreements"].append({"id": case_id, "multiple": multiple,
+            row["disagreements"].append({"id": case_id, "multiple": _sig(multiple),
                                          "causes": list(causes)})
 
     def as_dict(self):
@@ -40,6 +41,6 @@ class Tally:
 
 def _sig(x, digits=3):
     """x to `digits` significant digits: stable across machines and runs."""
-    if x is None:
-        return None
+    if x is None or not math.isfinite(x):
+        return None if x is None else str(float(x))
     return float(f"{x:.{digits}g}")

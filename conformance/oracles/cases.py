@@ -5,7 +5,6 @@ Every binary value is read from the hex mirror trees (``input_hex``,
 between the file and the bits.
 """
 import json
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -51,22 +50,6 @@ class Case:
     expected: dict                   # the exact result (hex tree if present)
     results: dict = field(default_factory=dict)
     t: float = None                  # point_at's argument
-
-    @property
-    def binary32_inputs(self):
-        """True if every input is a binary32 number (what float32 oracles see)."""
-        values = list(self.origin) + list(self.direction)
-        for obj in self.objects:
-            values += list(obj.center) + [obj.radius] if obj.kind == "sphere" \
-                else list(obj.normal) + [obj.distance]
-        if self.t is not None:
-            values.append(self.t)
-        return all(_is_binary32(v) for v in values)
-
-
-def _is_binary32(x):
-    import numpy as np
-    return math.isfinite(x) and float(np.float32(x)) == x
 
 
 def _object(kind, spec):

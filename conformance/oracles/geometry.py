@@ -110,18 +110,12 @@ def sphere_geom(ray, sphere):
     # signs of (-bq -+ sqrt(disc)): near >= 0 iff bq <= 0 and c >= 0; far >= 0 iff bq <= 0 or c <= 0
     near_valid = disc >= 0 and bq <= 0 and c >= 0
     far_valid = disc >= 0 and (bq <= 0 or c <= 0)
-    t_mid_case = -bq / a
-    t_mid = _to_float(t_mid_case) * ray.length if not math.isinf(ray.length) else \
-        _to_float(-bq / fsqrt_fraction(a))
+    t_mid = _to_float(-bq / a) * ray.length      # along D as given, times |D|
     return SphereGeom(C=np.array(sphere.center, dtype=np.float64), r=float(sphere.radius),
                       t_mid=t_mid, b=fsqrt(ff - bq * bq / a), h2=_to_float(h2),
                       h=fsqrt(h2) if h2 > 0 else 0.0, near_valid=near_valid,
                       far_valid=far_valid, f_norm=fsqrt(ff),
                       h2n=_to_float(h2 / (r * r)), bn=fsqrt((ff - bq * bq / a) / (r * r)))
-
-
-def fsqrt_fraction(q):
-    return Fraction(fsqrt(q))
 
 
 @dataclass

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import geometry, outcomes
+from . import outcomes
 from .outcomes import FLOAT32_MAX
 from .precision import (EMBREE_LARGE, FLUSH32, K, U32, U64, rounding_error32, sideways,
                         to_f32)

@@ -1,12 +1,9 @@
 """Unit roundoffs, and the error a ray picks up on its way into an oracle."""
-import math
 
 import numpy as np
 
 U32 = 2.0 ** -24           # binary32 unit roundoff
 U64 = 2.0 ** -53           # binary64 unit roundoff
-TINY32 = 2.0 ** -149       # the smallest binary32 step (subnormal quantum)
-TINY64 = 2.0 ** -1074
 FLUSH32 = 2.0 ** -126      # Mitsuba and Embree run with flush-to-zero: below this, 0
 EMBREE_LARGE = 1.844e18    # Embree drops primitives with coordinates beyond this
 """Embree 3 API, rtcCommitScene(3): "Embree silently ignores primitives during
@@ -45,6 +42,3 @@ def sideways(e, d):
     lat, along = (np.where(np.isnan(v), np.inf, v) for v in (lat, along))
     return float(np.sum(lat)), float(np.sum(along))
 
-
-def finite(x):
-    return math.isfinite(x)

@@ -46,7 +46,6 @@ class Standin:
     depth: float = 0.0      # 1 - inscribed radius / r
     face: float = 0.0       # face size, radians (spheres)
     quad: tuple = None      # (Q, a, b, W) in world units (planes)
-    faces: int = 0
 
 
 class TrimeshOracle:
@@ -95,7 +94,7 @@ class TrimeshOracle:
                 goal, min_face, margin = self._levels(ray, obj, extent)
                 world, level, depth, face = sphere_patch(
                     obj.center, obj.radius, [ray.P], [ray.d], goal, 60, min_face, margin)
-                standins.append(Standin("sphere", level, depth, face, faces=len(world)))
+                standins.append(Standin("sphere", level, depth, face))
             else:
                 N = np.asarray(obj.normal, dtype=np.float64)
                 n_len = float(np.linalg.norm(N))
@@ -112,7 +111,7 @@ class TrimeshOracle:
                             2.0 ** 20 * U64 * float(np.max(np.abs(X))), 1e-300)
                 quad = plane_quad(n_hat, offset, [X], floor)
                 world = quad_triangles(*quad)
-                standins.append(Standin("plane", quad=quad, faces=2))
+                standins.append(Standin("plane", quad=quad))
             tris.append(world)
             owner += [i] * len(world)
         return (np.concatenate(tris) if tris else np.zeros((0, 3, 3)),
