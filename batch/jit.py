@@ -182,11 +182,15 @@ def _naive(T, P, D, C, r):
     return _lab_convention(T, near, far, hit, hit & ~tangent)
 
 
+def _scale_sphere(T, f, r):
+    """(f 2**-s, r 2**-s, s) with the largest of |f_i|, r in [1/2, 1)."""
+    s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
+    return tuple(T.ldexp(x, -s) for x in f), T.ldexp(r, -s), s
+
+
 def _stable(T, P, D, C, r):
     D, e = _split_exponent(T, D)
-    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
-    s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
-    f, r = tuple(T.ldexp(x, -s) for x in f), T.ldexp(r, -s)
+    f, r, s = _scale_sphere(T, (P[0] - C[0], P[1] - C[1], P[2] - C[2]), r)
     a = _dot(D, D)
     b = 2.0 * _dot(f, D)
     c = _dot(f, f) - r * r

@@ -4,8 +4,9 @@
 
 Not an evaluator: each variant replaces one step of batch.jit's stable
 kernel by a cheaper one that gives different bits — CPython's correctly
-rounded hypot by sqrt(l.l), the power-of-two split of D by nothing — to
-measure how much of the cost each step is, beside the lab's kernel.  Writes
+rounded hypot by sqrt(l.l), the power-of-two scalings of D and of (f, r)
+by nothing, the full-range unscaling by a plain ldexp — to measure how much
+of the cost each step is, beside the lab's kernel.  Writes
 build/bench/profile.json.
 """
 import argparse
@@ -32,11 +33,23 @@ def _no_split(T, v):
     return v, jit.llvm.Int(0)
 
 
+def _no_sphere_scaling(T, f, r):
+    return f, r, jit.llvm.Int(0)
+
+
+def _plain_ldexp(self, v, k):
+    return self.ldexp(v, k)
+
+
+CHEAP = {"_hypot3": _sqrt_dot, "_split_exponent": _no_split,
+         "_scale_sphere": _no_sphere_scaling, "Types.ldexp_any": _plain_ldexp}
 VARIANTS = {
     "stable (as shipped)": {},
     "stable, hypot -> sqrt(l.l)": {"_hypot3": _sqrt_dot},
     "stable, no split of D": {"_split_exponent": _no_split},
-    "stable, both": {"_hypot3": _sqrt_dot, "_split_exponent": _no_split},
+    "stable, no scaling of f and r": {"_scale_sphere": _no_sphere_scaling},
+    "stable, unscale by a plain ldexp": {"Types.ldexp_any": _plain_ldexp},
+    "stable, all four": CHEAP,
 }
 
 
@@ -46,14 +59,16 @@ class Variant(Jit):
         self.name, self.patch = f"{name}, {precision}", patch
 
     def run(self, state):
-        saved = {k: getattr(jit, k) for k in self.patch}
+        def target(name):
+            return (jit.Types, name[6:]) if name.startswith("Types.") else (jit, name)
+        saved = {k: getattr(*target(k)) for k in self.patch}
         for k, f in self.patch.items():
-            setattr(jit, k, f)
+            setattr(*target(k), f)
         try:
             return super().run(state)
         finally:
             for k, f in saved.items():
-                setattr(jit, k, f)
+                setattr(*target(k), f)
 
 
 def main(argv=None):
