@@ -7,12 +7,6 @@ import pytest
 from conformance.generator.calibrate import FAIL, calibrate
 from conformance.generator.tolerance import K
 
-# The stable formulation of spec/05 scales D but not f = P - C, so at binary32
-# f.f overflows past |f| ~ 1.8e19 and underflows into subnormals below ~1e-19:
-# a range limit of that formulation (a finding, reported in spec/09), not of K.
-BINARY32_RANGE_FAMILIES = {"huge-radius", "tiny-radius"}
-
-
 @pytest.fixture(scope="module")
 def report():
     return calibrate()
@@ -31,15 +25,12 @@ def test_stable_binary64_passes_every_case_with_margin(report):
         assert row["worst"] < K / 2
 
 
-def test_stable_binary32_fails_only_past_its_range(report):
-    row = report[("sphere", "stable", "binary32")]
-    assert set(fails(row)) <= BINARY32_RANGE_FAMILIES
-    assert not fails(report[("plane", "lab", "binary32")])
-    assert report[("plane", "lab", "binary32")]["worst"] < K / 2
-
-
-def test_stable_binary32_error_within_half_of_k_elsewhere(report):
-    assert report[("sphere", "stable", "binary32")]["worst_in_range"] < K / 2
+def test_stable_binary32_passes_every_case_with_margin(report):
+    for stem in ("sphere", "plane"):
+        name = "stable" if stem == "sphere" else "lab"
+        row = report[(stem, name, "binary32")]
+        assert not fails(row)
+        assert row["worst"] < K / 2
 
 
 @pytest.mark.parametrize("precision", ["binary64", "binary32"])

@@ -28,8 +28,6 @@ from .tolerance import K
 
 VECTORS = Path(__file__).resolve().parent.parent / "vectors"
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
-RANGE_FAMILIES = {"huge-radius", "tiny-radius"}
-"""Families whose scale takes f.f out of binary32's range (spec/09, findings)."""
 
 
 def matches(outcome, count, ts):
@@ -44,7 +42,11 @@ def grade(outcomes, count, ts):
 
 
 def multiples(case, precision, count, ts):
-    """Each root's |t_hat - t*| / (u kappa), when the count is the exact one."""
+    """Each root's |t_hat - t*| / (u kappa), when the count is the exact one.
+
+    Only roots whose tolerance is set by K u kappa count here, not those
+    where the one-ulp floor is larger (subnormal results, t* = 0): K is
+    measured where it matters."""
     valid = case["results"][precision.name][0]
     if count != valid["count"] or count != case["expected"]["count"]:
         return []
@@ -54,7 +56,7 @@ def multiples(case, precision, count, ts):
             continue
         half = max(exact - lo, hi - exact)
         ukappa = (half - precision.ulp(exact)) / K
-        if ukappa > 0 and math.isfinite(ukappa):
+        if ukappa > precision.ulp(exact) and math.isfinite(ukappa):
             out.append(abs(t - exact) / ukappa)
     return out
 
@@ -130,17 +132,14 @@ def calibrate(directory=VECTORS):
             precision = BINARY64 if pname == "binary64" else BINARY32
             graded = cases if pname == "binary64" else narrow
             fams = collections.defaultdict(collections.Counter)
-            worst, where, in_range = 0.0, None, 0.0
+            worst, where = 0.0, None
             for case, (count, ts) in zip(graded, rows):
                 verdict = grade(case["results"][pname], count, ts)
                 fams[case["family"]][verdict] += 1
                 for m in multiples(case, precision, count, ts):
                     if m > worst:
                         worst, where = m, case["id"]
-                    if case["family"] not in RANGE_FAMILIES:
-                        in_range = max(in_range, m)
             report[(stem, name, pname)] = {"worst": worst, "worst_case": where,
-                                           "worst_in_range": in_range,
                                            "families": {f: dict(v) for f, v in fams.items()}}
     return report
 
@@ -157,8 +156,7 @@ def main(argv=None):
         for counts in row["families"].values():
             total.update(counts)
         print(f"{stem:6} {name:6} {pname}: worst |t - t*| = {row['worst']:.3g} u kappa "
-              f"({row['worst_case']}), {row['worst_in_range']:.3g} outside the range "
-              f"families; pass {total[PASS]}, acceptable {total[ACCEPTABLE]}, "
+              f"({row['worst_case']}); pass {total[PASS]}, acceptable {total[ACCEPTABLE]}, "
               f"fail {total[FAIL]}")
         for fam, counts in sorted(row["families"].items()):
             if counts.get(FAIL):

@@ -7,6 +7,8 @@ FLAGS = {
     "near-tangent": "the ray is within the tolerance of tangency: inputs perturbed by K u "
                     "may give 0, 1 or 2 intersections; every count is acceptable, with t in "
                     "an interval widened by the perturbed discriminant",
+    "close-roots": "the two roots are within each other's tolerance: an implementation may "
+                   "compute them equal, which is one intersection (decision 1), or distinct",
     "root-near-zero": "a root is within its tolerance of t = 0: whether it counts "
                       "(t >= 0) may flip under a perturbation of the inputs by K u",
     "binary32-overflow": "a t is within its tolerance of the largest binary32 number: a "

@@ -35,15 +35,23 @@ def flip_flag(interval, precision):
     return "binary32-overflow" if precision.name == "binary32" else "t-overflow"
 
 
-def root_outcomes(exact, configurations, precision):
+def root_outcomes(exact, configurations, precision, merged=False):
     """The outcomes list from real-root configurations.
 
     `exact` is [(valid, interval)] for the exact roots, `valid` meaning
-    t* >= 0 and t* within the precision's range; `configurations` is a
-    list of (flags, [interval, ...]) — every arrangement of real roots that
-    inputs within the tolerance may have, the exact one included.
+    t* >= 0 and t* within the precision's range; `merged` says that the two
+    valid roots round to the same number at this precision, which is one
+    intersection (decision 1).  `configurations` is a list of
+    (flags, [interval, ...]) — every arrangement of real roots that inputs
+    within the tolerance may have, the exact one included.
+
+    Two valid roots whose intervals overlap may be computed equal, and then
+    are one intersection, or distinct: both counts are listed (`close-roots`).
     """
     valid_roots = [clip(iv, precision) for ok, iv in exact if ok]
+    if merged and len(valid_roots) == 2:
+        configurations = [((), [iv for ok, iv in exact])] + configurations
+        valid_roots = [_hull(valid_roots)]
     valid = {"result": "valid", "count": len(valid_roots), "t": valid_roots}
     seen = {_key(valid): None}
     outcomes = [valid]
@@ -57,18 +65,30 @@ def root_outcomes(exact, configurations, precision):
                           key=lambda iv: iv[0])
             why = set(flags)
             why.update(flip_flag(iv, precision) for iv in roots if status(iv, precision) == EITHER)
-            outcome = {"result": "acceptable", "count": len(kept), "t": kept}
-            key = _key(outcome)
-            if key in seen:
-                if seen[key] is not None:
-                    seen[key]["flags"] = sorted(set(seen[key]["flags"]) | why)
-                continue
-            if not why:
-                continue
-            outcome["flags"] = sorted(why)
-            seen[key] = outcome
-            outcomes.append(outcome)
+            variants = [(kept, why)]
+            if len(kept) == 2 and kept[0][1] >= kept[1][0]:
+                variants += [([_hull(kept)], why | {"close-roots"}), (kept, why | {"close-roots"})]
+            for roots_kept, reasons in variants:
+                _add(outcomes, seen, roots_kept, reasons)
     return outcomes
+
+
+def _add(outcomes, seen, kept, why):
+    outcome = {"result": "acceptable", "count": len(kept), "t": kept}
+    key = _key(outcome)
+    if key in seen:
+        if seen[key] is not None and why:
+            seen[key]["flags"] = sorted(set(seen[key]["flags"]) | why)
+        return
+    if not why:
+        return
+    outcome["flags"] = sorted(why)
+    seen[key] = outcome
+    outcomes.append(outcome)
+
+
+def _hull(intervals):
+    return [min(iv[0] for iv in intervals), max(iv[1] for iv in intervals)]
 
 
 def _key(outcome):

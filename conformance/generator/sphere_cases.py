@@ -1,6 +1,6 @@
 """Sphere cases: inputs -> exact expected result and per-precision outcomes."""
 from .outcomes import root_outcomes
-from .precision import PRECISIONS, BINARY32, is_binary32
+from .precision import PRECISIONS, BINARY32, is_binary32, to_binary32
 from .spheres import solve_sphere
 from .tolerance import K, SphereConditioning, widen
 
@@ -22,6 +22,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
                          - set(case_flags))
     valid = sol.valid
+    if len(valid) == 2 and valid[0].t == valid[1].t:
+        valid = valid[:1]              # one point: one intersection (decision 1)
     return {
         "family": family,
         "flags": case_flags,
@@ -49,4 +51,12 @@ def _outcomes(sol, cond, precision):
     configurations = [((), intervals)]
     if near:
         configurations += [(("near-tangent",), roots) for roots in ([], [W], [W, W])]
-    return root_outcomes(exact, configurations, precision)
+    valid = [root.t for root, (ok, _) in zip(sol.roots, exact) if ok]
+    merged = len(valid) == 2 and _rounded(valid[0], precision) == _rounded(valid[1], precision)
+    return root_outcomes(exact, configurations, precision, merged)
+
+
+def _rounded(t, precision):
+    """t at the precision graded (binary32 via binary64: a double rounding that can
+    only matter within an ulp, where `close-roots` accepts both counts anyway)."""
+    return to_binary32(t) if precision is BINARY32 else t

@@ -287,3 +287,10 @@ def direction_scale():
         D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
         if D != (0.0, 0.0, 0.0):
             yield case(f"random sphere, |D| about 1e{k:.1f}", P, D, C, rr, False)
+    # Subnormal directions put t past the largest binary64: no hit (decision 10).
+    for k in (-310, -315, -320):
+        D = scale(u, 10.0 ** k)
+        yield case(f"|D| about 1e{k} (binary64 only): t beyond the largest binary64", P, D,
+                   (0.0, 0.0, 5.0), 1.0, False)
+        yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
+                   (0.0, 0.0, 5.0), 1.0, True)
