@@ -71,11 +71,6 @@ def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(d
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-@pytest.mark.xfail(strict=True, reason=(
-    "FINDING (spec/11, 'What the two builds show'): decision 1 now makes two roots that round to "
-    "the same t one intersection, and the stable build answers (1, t, -1) there; the binary32 "
-    "outcomes of 128 sphere/far-sphere and 25 sphere/tiny-radius cases, generated before that "
-    "rule, still accept only count 2. Not loosened; for the vectors' owner."))
 def test_stable_build_passes_every_binary32_case(drivers):
     report = graded(vectors.load(), drivers["stable"])
     failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]

@@ -66,7 +66,7 @@ TABLE = [
          "a nearly tangent chord: t is ill-conditioned and the count may flip; the outcomes list what is acceptable"),
     Hint("family:sphere/just-missing", "spec/05-sphere.md, 'How accurate is it?'",
          "a miss by a hair: near tangency the count may flip; the outcomes list what is acceptable"),
-    Hint("family:plane/almost-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
          "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
          "the conditioning, so a failure is a real error in D·N or the division"),
     Hint("family:plane/ray-in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
