@@ -7,7 +7,6 @@ largest finite number of the precision — every other result a correct
 implementation may return is listed as `acceptable`, with the flags saying
 why (Wycheproof's `acceptable`).
 """
-import math
 from itertools import product
 
 IN, OUT, EITHER = "in", "out", "either"

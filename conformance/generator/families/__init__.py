@@ -8,7 +8,7 @@ Inputs are rounded to binary32 unless the family needs binary64 range.
 """
 import math
 import random
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..precision import to_binary32
 

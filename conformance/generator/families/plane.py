@@ -1,7 +1,6 @@
 """The plane families: Plane(d, N).intersection(Ray(P, D, normalize)), X.N + d = 0."""
-import math
 
-from . import Spec, add, f32, family, perpendicular, rng, scale, unit, v32
+from . import Spec, add, f32, family, rng, scale, unit, v32
 
 
 def case(comment, P, D, N, d, normalize=True, flags=()):
