@@ -52,15 +52,22 @@ class Types:
         subnormal = self.UInt(1) << self.UInt(dr.clip(k + self.bias - 1 + self.mant, 0, self.mant))
         return dr.reinterpret_array(self.Float, dr.select(k >= 1 - self.bias, normal, subnormal))
 
-    def ldexp(self, v, k):
+    def scaler(self, k):
+        """The powers of two that `scale` multiplies by, computed once for every
+        value scaled by the same k."""
+        k = self.Int(k)
+        k1 = k >> 1
+        return k < 0, self.pow2(k), self.pow2(k1), self.pow2(k - k1)
+
+    def scale(self, v, scaler):
         """v * 2**k rounded once, as C's ldexp, for k down to -(bias + mant + 1):
         scaling down is one multiplication by a (possibly subnormal) power of
         two; scaling up is exact in two steps."""
-        k = self.Int(k)
-        k1 = k >> 1
-        up = v * self.pow2(k1) * self.pow2(k - k1)
-        down = v * self.pow2(k)
-        return dr.select(k < 0, down, up)
+        down, p, p1, p2 = scaler
+        return dr.select(down, v * p, v * p1 * p2)
+
+    def ldexp(self, v, k):
+        return self.scale(v, self.scaler(k))
 
     def ldexp_any(self, v, k):
         """v * 2**k rounded once for any integer k (unscaling a root, where k
@@ -91,7 +98,8 @@ def _largest(values):
 def _split_exponent(T, v):
     big = _largest([dr.abs(c) for c in v])
     e = T.frexp_exponent(big)
-    return tuple(T.ldexp(c, -e) for c in v), e
+    by = T.scaler(-e)
+    return tuple(T.scale(c, by) for c in v), e
 
 
 def _hypot3(T, x, y, z):
@@ -185,7 +193,8 @@ def _naive(T, P, D, C, r):
 def _scale_sphere(T, f, r):
     """(f 2**-s, r 2**-s, s) with the largest of |f_i|, r in [1/2, 1)."""
     s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
-    return tuple(T.ldexp(x, -s) for x in f), T.ldexp(r, -s), s
+    by = T.scaler(-s)
+    return tuple(T.scale(x, by) for x in f), T.scale(r, by), s
 
 
 def _stable(T, P, D, C, r):
