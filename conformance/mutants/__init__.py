@@ -122,16 +122,21 @@ def _point_at_negative_t():
         ray.Ray.point_at, "if t < 0:", "if False:")))
 
 
+SPHERE, PLANE, SCENE, ERRORS = ("sphere",), ("plane",), ("scene",), ("errors",)
 MUTANTS = {m.name: m for m in [
-    Mutant("tangent-twice", "a tangent ray counted as two intersections (2, t, t)", _tangent_twice, ("sphere",)),
-    Mutant("sphere-negative-t", "sphere roots with t < 0 accepted", _sphere_negative_t, ("sphere",)),
-    Mutant("plane-negative-t", "plane hits with t < 0 accepted", _plane_negative_t, ("plane",)),
-    Mutant("inward-normal", "sphere normal C - X instead of X - C", _inward_normal, ("scene",)),
-    Mutant("unnormalized", "the direction not normalized when normalize is true", _unnormalized, ("sphere", "plane", "point_at", "scene")),
-    Mutant("t2-for-t1", "Sphere.intersection returns t2 instead of t1", _t2_for_t1, ("scene",)),
-    Mutant("parallel-hit", "no D.N = 0 test: -n/0 = +inf reported as a hit", _parallel_hit, ("plane",)),
-    Mutant("no-hit-as-t", "closest hit takes the min over t with NO_HIT (-1) included", _no_hit_as_t, ("scene",)),
-    Mutant("tie-last-wins", "closest-hit ties go to the object added last (<= for <)", _tie_last_wins, ("scene",)),
-    Mutant("zero-radius", "a sphere of radius 0 accepted", _zero_radius, ("errors",)),
-    Mutant("point-at-negative-t", "point_at accepts t < 0", _point_at_negative_t, ("errors",)),
+    Mutant("tangent-twice", "a tangent ray (or two equal roots) counted as (2, t, t)",
+           _tangent_twice, SPHERE),
+    Mutant("sphere-negative-t", "sphere roots with t < 0 accepted", _sphere_negative_t, SPHERE),
+    Mutant("plane-negative-t", "plane hits with t < 0 accepted", _plane_negative_t, PLANE),
+    Mutant("inward-normal", "sphere normal C - X instead of X - C", _inward_normal, SCENE),
+    Mutant("unnormalized", "the direction not normalized when normalize is true", _unnormalized,
+           ("sphere", "plane", "point_at", "scene")),
+    Mutant("t2-for-t1", "Sphere.intersection returns t2 instead of t1", _t2_for_t1, SCENE),
+    Mutant("parallel-hit", "no D.N = 0 test: -n/0 = +inf reported as a hit", _parallel_hit, PLANE),
+    Mutant("no-hit-as-t", "closest hit takes the min over t with NO_HIT (-1) included",
+           _no_hit_as_t, SCENE),
+    Mutant("tie-last-wins", "closest-hit ties go to the object added last (<= for <)",
+           _tie_last_wins, SCENE),
+    Mutant("zero-radius", "a sphere of radius 0 accepted", _zero_radius, ERRORS),
+    Mutant("point-at-negative-t", "point_at accepts t < 0", _point_at_negative_t, ERRORS),
 ]}
