@@ -133,7 +133,15 @@ def feed_text(cases):
 def check_command(suite, cases, precision, command, timeout, save_answers=None):
     """Run `command` on `cases` and grade it: the Report."""
     cap = max(16 << 20, 1000 * len(cases))
-    outcome = process.run(command, feed_text(cases), timeout, cap)
+    bar = None
+    if sys.stderr.isatty():   # a progress bar for a person watching, nothing in logs
+        from tqdm import tqdm
+        bar = tqdm(total=len(cases), unit="answer", desc=command[0], leave=False)
+    try:
+        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update if bar else None)
+    finally:
+        if bar:
+            bar.close()
     if save_answers:
         try:
             write_atomically(save_answers, outcome.stdout)

@@ -25,8 +25,11 @@ class Run:
     seconds: float = 0.0
 
 
-def run(command, text, timeout, output_cap):
-    """Run `command` with `text` on its stdin; never raises for the command's sake."""
+def run(command, text, timeout, output_cap, on_lines=None):
+    """Run `command` with `text` on its stdin; never raises for the command's sake.
+
+    `on_lines(n)`, if given, is called from the reading thread as answer lines arrive.
+    """
     result = Run()
     started = time.monotonic()
     try:
@@ -45,12 +48,14 @@ def run(command, text, timeout, output_cap):
         except (BrokenPipeError, OSError, ValueError):
             result.stopped_reading = True
 
-    def collect(stream, into, cap):
+    def collect(stream, into, cap, on_lines=None):
         size = 0
         while True:
             block = stream.read1(65536)
             if not block:
                 return
+            if on_lines:
+                on_lines(block.count(b"\n"))
             size += len(block)
             if size > cap:
                 cap_hit.set()
@@ -60,7 +65,7 @@ def run(command, text, timeout, output_cap):
             into.append(block)
 
     threads = [threading.Thread(target=feed, daemon=True),
-               threading.Thread(target=collect, args=(process.stdout, chunks, output_cap), daemon=True),
+               threading.Thread(target=collect, args=(process.stdout, chunks, output_cap, on_lines), daemon=True),
                threading.Thread(target=collect, args=(process.stderr, errors, 1 << 20), daemon=True)]
     for thread in threads:
         thread.start()
