@@ -30,7 +30,9 @@ def intersections_naive(P, D, C, r):
     b = 2 * (P.dot(D) - D.dot(C))
     c = P.dot(P) + C.dot(C) - 2 * (P.dot(C)) - r * r
     disc = b * b - 4 * a * c
-    if disc < 0:
+    if disc < 0 or a == 0:
+        # a = 0 when D.D underflows: IEEE division by it gives inf or NaN
+        # roots, which lab_convention would drop; Python would raise instead.
         return lab_convention(())
     if disc == 0:
         return lab_convention((-b / (2 * a),))

@@ -75,3 +75,12 @@ def test_default_color_is_gray_and_can_be_set():
     s.color = (1, 0, 0)
     assert s.color == (1.0, 0.0, 0.0) and s.color_at((1, 0, 0)) == (1.0, 0.0, 0.0)
     assert Plane(0, (0, 1, 0), color=(0, 0, 1)).color_at((3, 0, 3)) == (0.0, 0.0, 1.0)
+
+
+def test_lab_formula_with_an_underflowing_direction_reports_a_miss_not_a_traceback():
+    # D.D = 2**-1400 underflows to 0: the lab's roots are -b/0, which IEEE
+    # arithmetic makes infinite, so the lab's formula finds no valid root.
+    ray = Ray((0, 0, 0), (2.0 ** -700, 0, 0), normalize=False)
+    assert Sphere((2, 0, 0), 1).intersections_naive(ray) == (0, NO_HIT, NO_HIT)
+    # The stable formulation scales D first and finds the hits at 2**700 and 3 * 2**700.
+    assert Sphere((2, 0, 0), 1).intersections(ray) == (2, 2.0 ** 700, 3 * 2.0 ** 700)
