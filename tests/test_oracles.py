@@ -220,3 +220,35 @@ def test_repeated_crossing_counts_once():
     assert outcomes.matches((1.05, 1.06, 3.05), iv, repeats=True)
     assert not outcomes.matches((1.05, 1.06, 3.05), iv, repeats=False)
     assert not outcomes.matches((1.05, 2.0, 3.05), iv, repeats=True)
+
+
+# ---------------------------------------------------------------------------
+# the report
+
+
+def test_report_is_deterministic_and_says_what_ran(tmp_path, vectors):
+    from conformance.crossval import report
+    cv = CrossValidation(["mitsuba-scalar_rgb"], quiet=True)
+    cv.run_file("plane", vectors["plane"][:40])
+    cv.run_file("errors", [{}] * 3)
+    meta = {"oracles": {"mitsuba-scalar_rgb": {"what": "Mitsuba", "ran": True, "why": ""},
+                        "mitsuba-llvm_ad_rgb": {"what": "Mitsuba llvm", "ran": False,
+                                                "why": "no libLLVM"}},
+            "files": {"plane.json": 40}, "not_applicable": cv.not_applicable, "numpy_every": 1}
+    texts = []
+    for run in ("a", "b"):
+        (tmp_path / run).mkdir()
+        report.write(report.build(cv.tally.as_dict(), meta), tmp_path / run / "report.md",
+                     tmp_path / run / "report.json")
+        texts.append(((tmp_path / run / "report.md").read_text(),
+                      (tmp_path / run / "report.json").read_text()))
+    assert texts[0] == texts[1]
+    md = texts[0][0]
+    assert "**skipped**: no libLLVM" in md and "`errors`: 3 cases" in md
+
+
+def test_cli_help():
+    from conformance.crossval.__main__ import main
+    with pytest.raises(SystemExit) as exit_:
+        main(["--help"])
+    assert exit_.value.code == 0

@@ -15,7 +15,8 @@ FILES = ("sphere", "plane", "scene", "point_at", "errors")
 WHAT = {
     "trimesh-embree": "trimesh.ray.ray_pyembree (embreex, binary32 triangle test, binary64 "
                       "hit location) on icosphere patches and quads; every case",
-    "trimesh-numpy": "trimesh.ray.ray_triangle (pure numpy, binary64) on the same stand-ins",
+    "trimesh-numpy": "trimesh.ray.ray_triangle (pure numpy, binary64) on the same stand-ins; "
+                     "every case unless --numpy-every samples it",
     "mitsuba-scalar_rgb": "Mitsuba 3 scalar_rgb: `sphere` (binary64 quadratic) and `rectangle` "
                           "(Embree, binary32) via scene.ray_intersect, one ray at a time",
     "mitsuba-llvm_ad_rgb": "Mitsuba 3 llvm_ad_rgb: `sphere` (binary32 quadratic) and `rectangle` "
@@ -67,7 +68,10 @@ def main(argv=None):
             cases = cases[::args.sample]
         cv.run_file(header.get("operation", name), cases)
 
-    meta = {"oracles": {name: {"what": WHAT[name], "ran": name in oracles,
+    what = dict(WHAT)
+    if args.numpy_every > 1:
+        what["trimesh-numpy"] += f" (this run: every {args.numpy_every}-th case)"
+    meta = {"oracles": {name: {"what": what[name], "ran": name in oracles,
                                "why": skipped.get(name, "")}
                         for name in WHAT if name in args.oracles},
             "files": files, "not_applicable": cv.not_applicable,

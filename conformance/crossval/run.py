@@ -176,7 +176,7 @@ class CrossValidation:
     def _grade_mitsuba(self, oracle, name, case, ray, hit, quads):
         geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
         family = f"{case.operation}/{case.family}"
-        observed = (hit.t,) if math.isfinite(hit.t) else ()
+        observed = ray.representable((hit.t,) if math.isfinite(hit.t) else ())
         if case.operation in ("sphere", "plane"):
             g, b = geoms[0], budgets[0]
             exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
@@ -194,9 +194,10 @@ class CrossValidation:
             index, t_case = casesmod.expected_scene(case)
             t_exp = ray.to_unit_t(t_case) if index >= 0 else None
             pred = scenes.scene_prediction(preds, index, t_exp)
-            v, mult = scenes.scene_verdict(pred, hit.index, hit.t)
+            index = hit.index if ray.representable((hit.t,)) else -1
+            v, mult = scenes.scene_verdict(pred, index, hit.t)
             self.tally.add(family, name, case.id, v, mult, pred.causes)
-            self._reference_scene(family, name, case, ray, pred, hit.index, hit.t)
+            self._reference_scene(family, name, case, ray, pred, index, hit.t)
             if v == AGREED and hit.index >= 0:
                 planes_before = sum(1 for o in case.objects[:hit.index] if o.kind == "plane")
                 sub = quads[planes_before:planes_before + 1]
@@ -322,7 +323,7 @@ class CrossValidation:
                 geoms.append(g)
             if operation in ("sphere", "plane"):
                 b = budgets[0]
-                ts = tuple(t for t, _ in hits)
+                ts = ray.representable(t for t, _ in hits)
                 exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
                 if operation == "sphere":
                     pred = outcomes.sphere_prediction(geoms[0], b, exp, first_hit=False)
@@ -338,6 +339,7 @@ class CrossValidation:
                 index, t_case = casesmod.expected_scene(case)
                 t_exp = ray.to_unit_t(t_case) if index >= 0 else None
                 pred = scenes.scene_prediction(preds, index, t_exp)
+                hits = [h for h in hits if ray.representable((h[0],))]
                 first = min(hits) if hits else (math.inf, -1)
                 v, mult = scenes.scene_verdict(pred, first[1], first[0])
                 self.tally.add(family, name, case.id, v, mult, pred.causes)

@@ -36,7 +36,7 @@ def _to_float(q):
     try:
         return float(q)
     except OverflowError:
-        return math.copysign(math.inf, q)
+        return math.inf if q > 0 else -math.inf
 
 
 def dot(u, v):
@@ -54,7 +54,13 @@ class RayGeom:
 
     def to_case_t(self, t_unit):
         """t along the unit direction -> t in the case's units."""
-        return t_unit if self.normalize else t_unit / self.length
+        with np.errstate(over="ignore"):
+            return t_unit if self.normalize else float(np.float64(t_unit) / self.length)
+
+    def representable(self, ts):
+        """The hits whose t in the case's units is a finite binary64 number: a
+        hit past the largest binary64 is no hit (chapter 8, decision 10)."""
+        return tuple(t for t in ts if math.isfinite(self.to_case_t(t)))
 
     def to_unit_t(self, t_case):
         return t_case if self.normalize else t_case * self.length
@@ -110,7 +116,8 @@ def sphere_geom(ray, sphere):
     # signs of (-bq -+ sqrt(disc)): near >= 0 iff bq <= 0 and c >= 0; far >= 0 iff bq <= 0 or c <= 0
     near_valid = disc >= 0 and bq <= 0 and c >= 0
     far_valid = disc >= 0 and (bq <= 0 or c <= 0)
-    t_mid = _to_float(-bq / a) * ray.length      # along D as given, times |D|
+    # along D as given, times |D|, in one rounding (D may be subnormal)
+    t_mid = _to_float(-bq / a * Fraction(ray.length))
     return SphereGeom(C=np.array(sphere.center, dtype=np.float64), r=float(sphere.radius),
                       t_mid=t_mid, b=fsqrt(ff - bq * bq / a), h2=_to_float(h2),
                       h=fsqrt(h2) if h2 > 0 else 0.0, near_valid=near_valid,
@@ -136,9 +143,9 @@ def plane_geom(ray, plane):
     N_len = fsqrt(dot(N, N))
     n_hat = np.array(plane.normal, dtype=np.float64) / N_len
     n = _to_float(num) / N_len if abs(num) < 2 ** 1000 else _to_float(num / Fraction(N_len))
-    m = -_to_float(den / Fraction(N_len)) / ray.length if math.isfinite(ray.length) else \
-        -float(np.dot(ray.d, n_hat))
+    m = -_to_float(den / (Fraction(N_len) * Fraction(ray.length))) \
+        if math.isfinite(ray.length) else -float(np.dot(ray.d, n_hat))
     if den == 0:
         return PlaneGeom(n_hat, n, 0.0, math.inf, False, True)
     t_raw = -num / den                      # along D as given: unit t = t_raw |D|
-    return PlaneGeom(n_hat, n, m, _to_float(t_raw) * ray.length, t_raw >= 0, False)
+    return PlaneGeom(n_hat, n, m, _to_float(t_raw * Fraction(ray.length)), t_raw >= 0, False)

@@ -162,7 +162,8 @@ def expected_sphere_labels(g, count):
         return ()
     if count == 2:
         return ("near", "far")
-    if g.h2 == 0:
+    if g.h2 == 0 or (g.near_valid and g.far_valid):
+        # tangent, or two roots equal after rounding (chapter 8, decision 1)
         return ("merged",)
     return ("far",) if not g.near_valid else ("near",)
 

@@ -215,7 +215,9 @@ class TrimeshOracle:
             t_min = -math.ldexp(FORWARD_SLACK, frame[2])     # in the scaled units
         if lat_v >= r:
             causes.append("not witnessable at this precision: the sideways error exceeds the radius")
-        causes.append(f"icosphere level {standin.level}: depth {standin.depth:.1e} r")
+        if standin.depth > 1e-3:
+            causes.append("coarse stand-in: the icosphere stops above depth 1e-3 r (finer faces "
+                          "would be below the oracle's sideways error or its vertex grid)")
         return outcomes.SphereBudget(
             lat=lat, along=along, r_lo=r * (1 - standin.depth) * (1 - 8 * U64),
             r_hi=r * (1 + 8 * U64) + ext, r_hi_verdict=r * (1 + 8 * U64),
