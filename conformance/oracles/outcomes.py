@@ -113,19 +113,32 @@ def _root_intervals(g, lat, along, budget, r_hi):
     }
 
 
-def sphere_alternatives(g, budget, first_hit):
-    """(exact labels, {labels: intervals}) of every outcome the oracle may report."""
+MISS = "the oracle may miss (near tangency at its precision)"
+ZERO = "a root within the oracle's error of t = 0"
+MERGE = "two roots closer than the oracle can separate"
+DROP = "a crossing nearly parallel to its facet (trimesh drops |d.n| <= 1e-5)"
+
+
+def sphere_alternatives(g, budget, first_hit, reasons=None):
+    """(exact labels, {labels: intervals}, value and verdict intervals) of every
+    outcome the oracle may report; `reasons`, a set, collects why there are
+    several."""
+    reasons = set() if reasons is None else reasons
     lo_v, hi_v, h_min_v, iv_v = _root_intervals(g, budget.lat_verdict, budget.along_verdict,
                                                 budget, budget.r_hi_verdict)
     _, _, _, iv = _root_intervals(g, budget.lat, budget.along, budget, budget.r_hi)
     outs = {}
     if lo_v <= 0:
         outs[()] = ()
+        if hi_v >= 0:
+            reasons.add(MISS)
     if hi_v >= 0:
         near_can = iv_v["near"][1] >= budget.t_min
         near_must = iv_v["near"][0] >= budget.t_must and lo_v > 0
         far_can = iv_v["far"][1] >= budget.t_min and iv_v["far"][0] <= FLOAT32_MAX
         far_must = iv_v["far"][0] >= budget.t_must
+        if (near_can and not near_must and lo_v > 0) or (far_can and not far_must):
+            reasons.add(ZERO)
         for nv in {near_must, near_can}:
             for fv in {far_must, far_can}:
                 if nv and not fv:
@@ -136,6 +149,8 @@ def sphere_alternatives(g, budget, first_hit):
                 close = 2 * h_min_v <= budget.merge or lo_v <= 0
                 if nv and fv and close:
                     outs[("merged",)] = (iv["merged"],)
+                    if not first_hit:
+                        reasons.add(MERGE)
                 if not nv and not fv and () not in outs:
                     outs[()] = ()
         if lo_v <= 0 and (iv_v["merged"][1] >= budget.t_min):
@@ -147,6 +162,7 @@ def sphere_alternatives(g, budget, first_hit):
     if hi_v >= 0 and math.sqrt(max(hi_v, 0.0)) <= budget.drop_cos:
         # every crossing is nearly parallel to its facet: any may be dropped
         outs[()] = ()
+        reasons.add(DROP)
         for w in ("near", "far"):
             if iv_v[w][1] >= budget.t_min:
                 outs[(w,)] = (iv[w],)
@@ -171,14 +187,16 @@ def expected_sphere_labels(g, count):
 def sphere_prediction(g, budget, expected_unit_ts, first_hit):
     """A Prediction for a sphere: the expected outcome and the alternatives."""
     labels = expected_sphere_labels(g, len(expected_unit_ts))
-    exact, outs, iv, _ = sphere_alternatives(g, budget, first_hit)
+    reasons = set()
+    exact, outs, iv, _ = sphere_alternatives(g, budget, first_hit, reasons)
     centres = {"near": g.t_mid - g.h, "far": g.t_mid + g.h, "merged": g.t_mid}
     expected = tuple(_recentre(iv[w], centres[w], e) for w, e in zip(labels, expected_unit_ts))
     exp_ts = tuple(expected_unit_ts)
     if first_hit:
         expected, exp_ts, labels = expected[:1], exp_ts[:1], labels[:1]
     alternatives = _alternatives(outs, labels)
-    return Prediction(expected, exp_ts, alternatives, _sphere_causes(alternatives, budget))
+    causes = sorted(reasons) + list(budget.causes) if alternatives else []
+    return Prediction(expected, exp_ts, alternatives, causes)
 
 
 def _alternatives(outs, labels):
@@ -188,17 +206,6 @@ def _alternatives(outs, labels):
     if len(outs) <= 1:
         return {}
     return {k: v for k, v in outs.items() if k != labels}
-
-
-def _sphere_causes(alternatives, budget):
-    causes = []
-    if () in alternatives:
-        causes.append("the oracle may miss (near tangency at its precision)")
-    if any(len(k) == 1 and k[0] == "merged" for k in alternatives):
-        causes.append("two roots closer than the oracle can separate")
-    if any(k and k[0] == "near" for k in alternatives) or any(k == ("far",) for k in alternatives):
-        causes.append("a root within the oracle's error of t = 0")
-    return causes + list(budget.causes) if alternatives else []
 
 
 def _recentre(interval, centre, expected):

@@ -34,10 +34,12 @@ class ScenePrediction:
 
 
 def sphere_object(g, budget):
-    exact, outs, _, iv_v = outcomes.sphere_alternatives(g, budget, first_hit=True)
+    reasons = set()
+    exact, outs, _, iv_v = outcomes.sphere_alternatives(g, budget, True, reasons)
     centre = {("near",): g.t_mid - g.h, ("far",): g.t_mid + g.h, ("merged",): g.t_mid}
     verdict = {k: (iv_v[k[0]],) for k in outs if k}
-    return ObjectOutcomes(exact, outs, centre, list(budget.causes), verdict)
+    causes = sorted(reasons) + list(budget.causes) if len(outs) > 1 else list(budget.causes)
+    return ObjectOutcomes(exact, outs, centre, causes, verdict)
 
 
 def plane_object(g, budget):
