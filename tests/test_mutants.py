@@ -32,19 +32,9 @@ def test_the_reference_passes_every_binary64_case(graded):
     assert not failed, f"the reference fails {len(reference.failed)} {name} cases: {failed}"
 
 
-# Mutants the committed vectors do not catch: findings about the vectors, reported in spec/11,
-# 'The mutation check'.  strict: the test fails as soon as a vector catches them, so the entry goes.
-NOT_CAUGHT_YET = {
-    "parallel-hit": "every plane/parallel case has P.N + d > 0, where -n/0 = -inf is no hit anyway",
-    "tie-last-wins": "every exact-tie scene case also accepts the other object (near-tie)",
-}
-
-
 @pytest.mark.parametrize("mutant", sorted(mutants.MUTANTS))
-def test_every_mutant_is_caught(graded, mutant, request):
+def test_every_mutant_is_caught(graded, mutant):
     name, reference, caught = graded
-    if name == "committed" and mutant in NOT_CAUGHT_YET:
-        request.applymarker(pytest.mark.xfail(strict=True, reason=f"FINDING: {NOT_CAUGHT_YET[mutant]}"))
     targets = mutants.MUTANTS[mutant].targets
     if not {v.case.file for v in reference.verdicts} & set(targets):
         pytest.skip(f"no {'/'.join(targets)} vectors in the {name} suite yet")

@@ -4,5 +4,5 @@ named families of hard cases, and the writers for the JSON and flat forms.
 `python -m conformance.generator --help` says how to run it.
 """
 
-GENERATOR_VERSION = "1.0.0"
+GENERATOR_VERSION = "1.1.0"
 FORMAT_VERSION = 1

@@ -61,11 +61,15 @@ def ray_in_plane():
             yield case("ray in the plane", P, v32(D), N, d, normalize)
 
 
-@family("plane", "parallel", "D.N = 0 exactly with the origin off the plane: no hit")
+@family("plane", "parallel", "D.N = 0 exactly with the origin off the plane, on either side "
+        "(P.N + d of either sign, so that -(P.N + d)/0 is -inf or +inf): no hit")
 def parallel():
     for N, D, P, d in (((0.0, 0.0, 1.0), (1.0, 2.0, 0.0), (3.0, 4.0, 1.0), 0.0),
                        ((3.0, 4.0, 0.0), (4.0, -3.0, 1.0), (0.0, 0.0, 0.0), 5.0),
-                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (7.0, 0.0, 0.0), 1.0)):
+                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (7.0, 0.0, 0.0), 1.0),
+                       ((0.0, 0.0, 1.0), (1.0, 2.0, 0.0), (3.0, 4.0, -1.0), 0.0),
+                       ((3.0, 4.0, 0.0), (4.0, -3.0, 1.0), (0.0, 0.0, 0.0), -5.0),
+                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (-7.0, 0.0, 0.0), 1.0)):
         for normalize in (True, False):
             yield case("parallel, off the plane", P, D, N, d, normalize)
 

@@ -72,14 +72,17 @@ def sphere_on_plane():
 
 
 @family("scene", "coincident-spheres", "two identical spheres (the first added wins every "
-        "tie) and a third larger by one binary32 ulp of its radius")
+        "tie) and a third larger, then smaller, by one binary32 ulp of its radius; with the "
+        "smaller third, the identical pair is hit first, so only the tie rule decides")
 def coincident_spheres():
     r = 2.0
-    objects = [sphere((0.0, 0.0, -6.0), r, (1.0, 0.0, 0.0)),
-               sphere((0.0, 0.0, -6.0), r, (0.0, 1.0, 0.0)),
-               sphere((0.0, 0.0, -6.0), f32(r * (1 + 2.0 ** -23)), (0.0, 0.0, 1.0))]
-    yield from _grid("coincident spheres", (0.0, 0.0, 0.0), objects, LIGHTS[:1],
-                     (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
+    for name, third in (("coincident spheres", f32(r * (1 + 2.0 ** -23))),
+                        ("coincident spheres, the third smaller", f32(r * (1 - 2.0 ** -24)))):
+        objects = [sphere((0.0, 0.0, -6.0), r, (1.0, 0.0, 0.0)),
+                   sphere((0.0, 0.0, -6.0), r, (0.0, 1.0, 0.0)),
+                   sphere((0.0, 0.0, -6.0), third, (0.0, 0.0, 1.0))]
+        yield from _grid(name, (0.0, 0.0, 0.0), objects, LIGHTS[:1],
+                         (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
 
 
 @family("scene", "far-room", "the room moved 1e4 from the world origin (camera too): the same "
