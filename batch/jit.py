@@ -145,14 +145,8 @@ def _hypot3(T, x, y, z):
     # / scale, a power of two, as the exact multiplication by its inverse
     norm = T.ldexp(h + v / (2.0 * h), max_e)
     # CPython's path below 2**-1023 (binary32: 2**-127): divide by the largest.
-    csum, frac = T.Float(1.0), T.Float(0.0)
-    for value in vec:
-        v = value / big
-        v = v * v
-        oldcsum = csum
-        csum = csum + v
-        frac = frac + ((oldcsum - csum) + v)
-    norm = dr.select(tiny, big * dr.sqrt(csum - 1.0 + frac), norm)
+    # A branch, not a select: a packet of rays none of which needs it skips it.
+    norm = _branch(tiny, lambda *a: (_hypot3_tiny(T, *a),), (*vec, big), norm)
     norm = dr.select(big == 0, big, norm)
     norm = dr.select(found_nan, T.Float(np.nan), norm)
     return dr.select(dr.isinf(big), big, norm)
@@ -161,6 +155,35 @@ def _hypot3(T, x, y, z):
 def _plus_zero(t):
     """t + 0.0, which turns -0.0 into +0.0; Dr.Jit folds `t + 0.0` to t."""
     return dr.select(t == 0, 0.0, t)
+
+
+def _hypot3_tiny(T, x, y, z, big):
+    csum, frac = T.Float(1.0), T.Float(0.0)
+    for value in (x, y, z):
+        v = value / big
+        v = v * v
+        oldcsum = csum
+        csum = csum + v
+        frac = frac + ((oldcsum - csum) + v)
+    return big * dr.sqrt(csum - 1.0 + frac)
+
+
+def _branch(cond, compute, args, otherwise):
+    """compute(*args)[0] where cond holds, else `otherwise`: a symbolic
+    conditional, which Dr.Jit's LLVM backend compiles to a branch taken only by
+    packets with a lane that needs it (a select would compute it everywhere).
+    Every lane computes exactly what it would without the branch."""
+    result = dr.if_stmt(args + (otherwise,), cond,
+                        lambda *a: compute(*a[:-1]), lambda *a: (a[-1],))
+    return result[0] if isinstance(result, tuple) else result
+
+
+def _unscale(T, t, k):
+    """t * 2**k, rounded once: one multiplication (or two exact ones) while
+    2**k is a binary number; the full-range path only for the rare rays past it."""
+    plain = T.ldexp(t, k)
+    return _branch(T.Int(k) < -(T.bias + T.mant), lambda t, k: (T.ldexp_any(t, k),),
+                   (t, llvm.Int(k)), plain)
 
 
 def _lab_convention(T, first, second, has_first, has_second):
@@ -214,7 +237,7 @@ def _stable(T, P, D, C, r):
     # -b/(2a) is -h exactly: negation commutes with correctly rounded division.
     near = dr.select(tangent, -h, dr.select(swap, t1, t0))
     far = dr.select(swap, t0, t1)
-    return _lab_convention(T, T.ldexp_any(near, s - e), T.ldexp_any(far, s - e), hit,
+    return _lab_convention(T, _unscale(T, near, s - e), _unscale(T, far, s - e), hit,
                            hit & ~tangent)
 
 

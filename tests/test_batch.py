@@ -91,8 +91,20 @@ def family_overflow(rng, n):
     return P, D, C, r
 
 
+def family_tiny_scene_long_direction(rng, n):
+    """A tiny scene seen along a long direction (normalize=False): the roots are
+    unscaled by 2**(s - e) far below the smallest power of two the format has
+    (binary64 rows: scene 1e-300, |D| 2^100; binary32 rows: 1e-30 and 2^60)."""
+    P, D, C, r = family_aimed(rng, n)
+    wide = rng.random(n) < 0.5
+    scene = np.where(wide, 1e-300, 1e-30) / np.maximum(1.0, np.abs(C).max(axis=1))
+    P, C, r = P * scene[:, None], C * scene[:, None], r * scene
+    D = np.ldexp(D / np.abs(D).max(axis=1, keepdims=True), np.where(wide, 100, 60)[:, None])
+    return P, D, C, r
+
+
 FAMILIES = [family_random, family_aimed, family_grazing, family_on_surface,
-            family_range, family_grid, family_overflow]
+            family_range, family_grid, family_overflow, family_tiny_scene_long_direction]
 
 
 def reference_rays(P, D, normalize):
