@@ -155,7 +155,14 @@ class CrossValidation:
             groups[key if oracle.diff else id(case)].append((case, ray))
         for items in _progress(list(groups.values()), f"{name} {operation}", quiet=self.quiet):
             objects = items[0][0].objects
-            hits, quads = oracle.trace(objects, [ray for _, ray in items])
+            try:
+                hits, quads = oracle.trace(objects, [ray for _, ray in items])
+            except Exception as exc:                 # a library refusing: say so
+                for case, _ in items:
+                    self.tally.add(f"{operation}/{case.family}", name, case.id, AMBIGUOUS, None,
+                                   [f"not witnessable: Mitsuba raised {type(exc).__name__}: "
+                                    f"{str(exc)[:80]}"])
+                continue
             for (case, ray), hit in zip(items, hits):
                 self.ran[name] += 1
                 self._grade_mitsuba(oracle, name, case, ray, hit, quads)
