@@ -45,8 +45,9 @@ def sphere_roots(P, D, C, r):
     """The real roots of the ray P + D t against the sphere (C, r), t >= 0, exact,
     each rounded once to binary64, in increasing order: a tuple of 0, 1 or 2.
 
-    A tangent ray has one root; a root that rounds beyond the largest binary64
-    is dropped (the lab's convention).
+    A tangent ray has one root, and so do two roots that round to the same
+    binary64 (decision 1); a root that rounds beyond the largest binary64 is
+    dropped (the lab's convention).
     """
     ints, _ = _ints([*P, *D, *C, r])
     p, d, c, R = ints[0:3], ints[3:6], ints[6:9], ints[9]
@@ -67,7 +68,7 @@ def sphere_roots(P, D, C, r):
         if not _nonnegative(rational, s, delta):
             continue
         t = _root(rational, s, delta, alpha)
-        if t < INF:
+        if t < INF and t not in out:      # two roots that round alike are one (decision 1)
             out.append(t)
     return tuple(out)
 
