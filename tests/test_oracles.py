@@ -252,3 +252,30 @@ def test_cli_help():
     with pytest.raises(SystemExit) as exit_:
         main(["--help"])
     assert exit_.value.code == 0
+
+
+def test_mitsuba_sphere_precision_is_what_its_source_says():
+    """Mitsuba's `sphere` solves its quadratic in binary64 in scalar_rgb and in
+    binary32 in llvm_ad_rgb (sphere.cpp, `Value`).  A near-grazing ray whose
+    impact vector has full binary32 mantissas shows it: |o'|^2 - r^2 rounds
+    in binary32 to a few per cent of h^2.  Each variant stays inside its own
+    budget, and only the scalar one inside the other's."""
+    import numpy as np
+    from fractions import Fraction
+    y = float(np.float32(0.6))
+    z = float(np.float32(np.sqrt(1 - 1e-6 - y * y)))
+    near = 5 - float(1 - Fraction(y) ** 2 - Fraction(z) ** 2) ** 0.5
+    case = _hand_case("sphere", {
+        "ray": {"origin": [-5.0, y, z], "direction": [1.0, 0.0, 0.0], "normalize": True},
+        "sphere": {"center": [0.0, 0.0, 0.0], "radius": 1.0}},
+        {"count": 2, "t": [near, 5 + (5 - near)]})
+    from conformance.oracles.mitsuba_oracle import MitsubaOracle
+    ray = geometry.ray_geom(case.origin, case.direction, True)
+    errors = {}
+    for variant in ("scalar_rgb", "llvm_ad_rgb") if LLVM else ("scalar_rgb",):
+        hit = MitsubaOracle(variant).trace(case.objects, [ray])[0][0]
+        errors[variant] = abs(hit.t - near)
+        assert _grade_single(case, f"mitsuba-{variant}") == "agreed", variant
+    assert errors["scalar_rgb"] < 2.5e-7           # the binary32 rounding of t alone
+    if LLVM:
+        assert errors["llvm_ad_rgb"] > 10 * errors["scalar_rgb"]

@@ -160,11 +160,18 @@ class MitsubaOracle:
             r32 = float(np.sqrt(r2)) if r2 >= FLUSH32 else 0.0
         l = ray.P - C
         F = ray.P + ray.d * g.t_mid                     # the foot: Mitsuba's new origin
-        # plane_p = ray(plane_t) is rounded to binary32 in every variant
-        e = e_o + e_c + u * np.abs(F) + FLUSH32
+        # plane_p = fmadd(d, plane_t, o) is rounded to binary32 in every
+        # variant, except where d_i = 0: there it is o_i, exactly
+        moving = to_f32(ray.d) != 0
+        e = e_o + e_c + np.where(moving, u * np.abs(F), 0.0) + FLUSH32
         along_extra = 2 * u * r + 4 * uc * (float(np.linalg.norm(l)) + r)
         if self.diff:
-            e = e + u * np.abs(l) + u * np.abs(F - C)   # l and o' in binary32
+            # l = o - c and o' = plane_p - c in binary32: the first exactly as
+            # numpy's binary32 rounds it, the second bounded (it is o_i - c_i
+            # again where d_i = 0)
+            o32, c32 = to_f32(ray.P), to_f32(C)
+            e_l = np.abs((o32 - c32).astype(np.float64) - (o32.astype(np.float64) - c32))
+            e = e + e_l + np.where(moving, u * np.abs(F - C), e_l)
             along_extra += 4 * u * (g.b + r)
         else:
             along_extra += u * abs(g.t_mid)             # ray(FloatP(plane_t)) vs plane_t
@@ -172,7 +179,9 @@ class MitsubaOracle:
         l_norm = float(np.linalg.norm(l))
         lat = K * (lat + l_norm * dd)
         along = K * (along + l_norm * dd + along_extra)
-        h2_err = K * 8 * uc * (1 + g.bn ** 2)
+        # h^2 / r^2 from C = |o'|^2 - r^2 (three squares, r^2, a subtraction
+        # that is exact near tangency) and discrim = fmsub(B, B, 4 A C)
+        h2_err = K * uc * (3 * g.bn ** 2 + 1 + 3 * abs(g.h2n))
         if self.diff:
             h2_err += K * 4 * FLUSH32 / (r * r)
         limit = 1.8e19 if self.diff else 1.3e154        # |l|^2, r^2 must not overflow
