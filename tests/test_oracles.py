@@ -279,3 +279,22 @@ def test_mitsuba_sphere_precision_is_what_its_source_says():
     assert errors["scalar_rgb"] < 2.5e-7           # the binary32 rounding of t alone
     if LLVM:
         assert errors["llvm_ad_rgb"] > 10 * errors["scalar_rgb"]
+
+
+def test_a_wrong_reference_is_caught(decided, monkeypatch):
+    """The reference's check against an oracle can fail: a reference whose t
+    is off by one part in 10^4 disagrees with Mitsuba and trimesh."""
+    from conformance.crossval import run
+    real = run.reference_answer
+
+    def off(case):
+        ts, points = real(case)
+        return [t * (1 + 1e-4) for t in ts], points
+
+    monkeypatch.setattr(run, "reference_answer", off)
+    for oracle in ("trimesh-embree", "mitsuba-scalar_rgb"):
+        case = decided["sphere"][0]
+        cv = CrossValidation([oracle], quiet=True)
+        cv.run_file("sphere", [case])
+        row = cv.tally.as_dict()[f"sphere/{case.family}"]
+        assert row[oracle]["agreed"] == 1 and row[f"reference~{oracle}"]["disagreed"] == 1
