@@ -52,22 +52,25 @@ class Types:
         subnormal = self.UInt(1) << self.UInt(dr.clip(k + self.bias - 1 + self.mant, 0, self.mant))
         return dr.reinterpret_array(self.Float, dr.select(k >= 1 - self.bias, normal, subnormal))
 
-    def scaler(self, k):
-        """The powers of two that `scale` multiplies by, computed once for every
-        value scaled by the same k."""
-        k = self.Int(k)
-        k1 = k >> 1
-        return k < 0, self.pow2(k), self.pow2(k1), self.pow2(k - k1)
-
-    def scale(self, v, scaler):
+    def ldexp(self, v, k):
         """v * 2**k rounded once, as C's ldexp, for k down to -(bias + mant + 1):
         scaling down is one multiplication by a (possibly subnormal) power of
         two; scaling up is exact in two steps."""
-        down, p, p1, p2 = scaler
-        return dr.select(down, v * p, v * p1 * p2)
+        k = self.Int(k)
+        k1 = k >> 1
+        return dr.select(k < 0, v * self.pow2(k), v * self.pow2(k1) * self.pow2(k - k1))
 
-    def ldexp(self, v, k):
-        return self.scale(v, self.scaler(k))
+    def ldexp_many(self, values, k):
+        """ldexp(v, k) for each value, all by the same k.  While 2**k is a binary
+        number (normal or subnormal) one multiplication by it is C's ldexp —
+        it rounds once, or is exact going up; the other k, rare, take a
+        branch (see _branch) to `ldexp_any`."""
+        k = self.Int(k)
+        p = self.pow2(k)
+        fast = tuple(v * p for v in values)
+        rare = (k > self.bias) | (k < -(self.bias + self.mant))
+        return _branch(rare, lambda k, *vs: tuple(self.ldexp_any(v, k) for v in vs),
+                       (llvm.Int(k), *values), fast)
 
     def ldexp_any(self, v, k):
         """v * 2**k rounded once for any integer k (unscaling a root, where k
@@ -98,8 +101,7 @@ def _largest(values):
 def _split_exponent(T, v):
     big = _largest([dr.abs(c) for c in v])
     e = T.frexp_exponent(big)
-    by = T.scaler(-e)
-    return tuple(T.scale(c, by) for c in v), e
+    return T.ldexp_many(v, -e), e
 
 
 def _hypot3(T, x, y, z):
@@ -143,7 +145,10 @@ def _hypot3(T, x, y, z):
     frac3 = frac3 + ((oldcsum - csum) + v)
     v = csum - 1.0 + (frac1 + frac2 + frac3)
     # / scale, a power of two, as the exact multiplication by its inverse
-    norm = T.ldexp(h + v / (2.0 * h), max_e)
+    # / scale, that is * 2**max_e, as (2x) * 2**(max_e - 1): 2x is exact and
+    # 2**(max_e - 1) a normal number for every max_e off the tiny path, so
+    # this rounds once, where and as CPython's division does.
+    norm = (2.0 * (h + v / (2.0 * h))) * T.pow2(max_e - 1)
     # CPython's path below 2**-1023 (binary32: 2**-127): divide by the largest.
     # A branch, not a select: a packet of rays none of which needs it skips it.
     norm = _branch(tiny, lambda *a: (_hypot3_tiny(T, *a),), (*vec, big), norm)
@@ -169,21 +174,18 @@ def _hypot3_tiny(T, x, y, z, big):
 
 
 def _branch(cond, compute, args, otherwise):
-    """compute(*args)[0] where cond holds, else `otherwise`: a symbolic
-    conditional, which Dr.Jit's LLVM backend compiles to a branch taken only by
-    packets with a lane that needs it (a select would compute it everywhere).
-    Every lane computes exactly what it would without the branch."""
-    result = dr.if_stmt(args + (otherwise,), cond,
-                        lambda *a: compute(*a[:-1]), lambda *a: (a[-1],))
-    return result[0] if isinstance(result, tuple) else result
-
-
-def _unscale(T, t, k):
-    """t * 2**k, rounded once: one multiplication (or two exact ones) while
-    2**k is a binary number; the full-range path only for the rare rays past it."""
-    plain = T.ldexp(t, k)
-    return _branch(T.Int(k) < -(T.bias + T.mant), lambda t, k: (T.ldexp_any(t, k),),
-                   (t, llvm.Int(k)), plain)
+    """compute(*args) where cond holds, else `otherwise` (a value or a tuple of
+    them, like compute's result): a symbolic conditional, which Dr.Jit's LLVM
+    backend compiles to a branch taken only by packets with a lane that needs
+    it (a select would compute it everywhere).  Every lane computes exactly
+    what it would without the branch."""
+    many = isinstance(otherwise, tuple)
+    rest = otherwise if many else (otherwise,)
+    n = len(rest)
+    result = dr.if_stmt(args + rest, cond,
+                        lambda *a: tuple(compute(*a[:-n])), lambda *a: a[-n:])
+    result = tuple(result) if isinstance(result, (tuple, list)) else (result,)
+    return result if many else result[0]
 
 
 def _lab_convention(T, first, second, has_first, has_second):
@@ -216,8 +218,8 @@ def _naive(T, P, D, C, r):
 def _scale_sphere(T, f, r):
     """(f 2**-s, r 2**-s, s) with the largest of |f_i|, r in [1/2, 1)."""
     s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
-    by = T.scaler(-s)
-    return tuple(T.scale(x, by) for x in f), T.scale(r, by), s
+    *f, r = T.ldexp_many((*f, r), -s)
+    return tuple(f), r, s
 
 
 def _stable(T, P, D, C, r):
@@ -237,8 +239,8 @@ def _stable(T, P, D, C, r):
     # -b/(2a) is -h exactly: negation commutes with correctly rounded division.
     near = dr.select(tangent, -h, dr.select(swap, t1, t0))
     far = dr.select(swap, t0, t1)
-    return _lab_convention(T, _unscale(T, near, s - e), _unscale(T, far, s - e), hit,
-                           hit & ~tangent)
+    near, far = T.ldexp_many((near, far), s - e)
+    return _lab_convention(T, near, far, hit, hit & ~tangent)
 
 
 KERNELS = {"naive": _naive, "stable": _stable}
