@@ -6,9 +6,9 @@ VENV := .venv
 PY := $(VENV)/bin/python
 READY := $(VENV)/.ready
 
-.PHONY: all test tangle check-tangle example clean-venv help
+.PHONY: all test tangle check-tangle example summary clean-venv help
 
-all: tangle vectors crossval example report ## the main job: tangle the spec, then everything below
+all: tangle example vectors crossval check-cpp report summary ## the main job: spec to reference, vectors, cross-validation, C++ check, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -29,6 +29,9 @@ example: $(READY) ## print the lab's worked example
 
 test: $(READY) ## run the test suite (pytest)
 	$(PY) -m pytest -q
+
+summary: $(READY) ## one screen on what the main job produced
+	$(PY) tools/summary.py
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)
