@@ -1,12 +1,13 @@
 """The benchmark: every method's throughput and error, side by side in one run.
 
-    python -m bench.run [--rays 1000000] [--rounds 7] [--family-rays 4000]
+    python -m bench.run [--rays 1000000] [--rounds 9] [--family-rays 4000]
 
 Throughput: the same `--rays` well-conditioned rays at one unit sphere for
 every vectorized method (per-ray methods on a sample), the median of
 `--rounds` interleaved repeats.  Error: against exact expected values
-(bench/exact.py) on each family of bench/cases.py.  Prints a table and the
-goals' ratios; writes build/bench/results.json for `make report`.
+(bench/exact.py) on each family of bench/cases.py, and the closest hit
+graded against the committed conformance vectors.  Prints the tables and
+the goals' ratios; writes build/bench/results.json for `make report`.
 """
 import argparse
 import json
@@ -195,7 +196,7 @@ def main(argv=None):
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--rays", type=int, default=10 ** 6,
                         help="rays per vectorized throughput run (default 10^6)")
-    parser.add_argument("--rounds", type=int, default=7, help="timed repeats (median)")
+    parser.add_argument("--rounds", type=int, default=9, help="timed repeats (median)")
     parser.add_argument("--family-rays", type=int, default=4000,
                         help="rays per family for the error measurement")
     parser.add_argument("--vector-sample", type=int, default=40,
@@ -204,6 +205,10 @@ def main(argv=None):
     parser.add_argument("--out", type=Path, default=OUT, help=f"results file (default {OUT})")
     args = parser.parse_args(argv)
 
+    known = [m.name for m in all_methods()]
+    unknown = sorted(set(args.only or ()) - set(known))
+    if unknown:
+        parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(known)}")
     methods = [m for m in all_methods() if not args.only or m.name in args.only]
     start = time.time()
     rate, counts, seconds = throughput(methods, args.rays, args.rounds)
