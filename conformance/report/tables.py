@@ -18,19 +18,24 @@ def _rate(x):
 def main_table(results):
     fams = list(next(iter(results["methods"]))["errors"])
     head = ("| method | engine | precision | rays/s | "
-            + " | ".join(f"{f}<br>max / p99 ulp" for f in fams) + " |")
+            + " | ".join(f"{f}<br>max / median / p99 ulp, within tol." for f in fams) + " |")
     rows = [head, "|" + "---|" * (4 + len(fams))]
     for m in results["methods"]:
         cells = []
         for f in fams:
             s = m["errors"][f]
             mark = " ✗" if s["wrong_verdict"] else ""
-            cells.append("all wrong ✗" if s["max_ulps"] is None and s["wrong_verdict"]
-                         else f"{_n(s['max_ulps'])} / {_n(s['p99_ulps'])}{mark}")
+            within = f"{100 * s['within_tolerance']:.3g} %"
+            cells.append(f"all wrong ✗, {within}" if s["max_ulps"] is None and s["wrong_verdict"]
+                         else f"{_n(s['max_ulps'])} / {_n(s['median_ulps'])} / "
+                              f"{_n(s['p99_ulps'])}{mark}, {within}")
         rows.append(f"| `{m['name']}` | {m['engine']} | {m['precision']} | "
                     f"{_rate(m['rays_per_second'])} | " + " | ".join(cells) + " |")
-    return "\n".join(rows) + ("\n\n✗: some hit/miss verdicts wrong; ulps are over the rays "
-                              "both the method and the exact roots call a hit.\n")
+    return "\n".join(rows) + (
+        "\n\n✗: some hit/miss verdicts wrong; ulps are over the rays both the method and "
+        "the exact roots call a hit.  Within tolerance: |t̂ − t| ≤ "
+        f"({results['tolerance']['K']} κ + 1) u |t| with κ the root's condition number, "
+        "or both miss.\n")
 
 
 def vectors_table(results):
