@@ -59,7 +59,7 @@ def intersections_stable(ray, C, r):
     c = f.dot(f) - r * r
     # <<Compute the discriminant without cancellation>>
     l = f - D * (b / (2 * a))
-    l_len = l.length()
+    l_len = math.sqrt(l.dot(l))
     discrim = 4 * a * (r + l_len) * (r - l_len)
     if discrim < 0:
         return lab_convention(())
