@@ -29,7 +29,6 @@ class Types:
         info = np.finfo(dtype)
         self.mant = info.nmant                      # stored significand bits
         self.bias = info.maxexp - 1                 # exponent bias
-        self.split = 2.0 ** ((info.nmant + 2) // 2) + 1   # Veltkamp's constant
         wide = dtype == np.float64
         self.Float = llvm.Float64 if wide else llvm.Float
         self.UInt = llvm.UInt64 if wide else llvm.UInt
@@ -104,73 +103,9 @@ def _split_exponent(T, v):
     return T.ldexp_many(v, -e), e
 
 
-def _hypot3(T, x, y, z):
-    """batch.vector.hypot3 (CPython's vector_norm), both of its paths computed."""
-    vec = (dr.abs(x), dr.abs(y), dr.abs(z))
-    big = _largest(vec)
-    found_nan = dr.isnan(vec[0]) | dr.isnan(vec[1]) | dr.isnan(vec[2])
-    max_e = T.frexp_exponent(dr.select(dr.isfinite(big), big, 1.0))
-    tiny = max_e < -(T.bias)
-    scale = T.pow2(-max_e)
-    csum, frac1, frac2, frac3 = T.Float(1.0), T.Float(0.0), T.Float(0.0), T.Float(0.0)
-    for value in vec:
-        v = value * scale
-        t = v * T.split
-        hi = t - (t - v)
-        lo = v - hi
-        v = hi * hi
-        oldcsum = csum
-        csum = csum + v
-        frac1 = frac1 + ((oldcsum - csum) + v)
-        v = 2.0 * hi * lo
-        oldcsum = csum
-        csum = csum + v
-        frac2 = frac2 + ((oldcsum - csum) + v)
-        frac3 = frac3 + lo * lo
-    h = dr.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
-    t = h * T.split
-    hi = t - (t - h)
-    lo = h - hi
-    v = -hi * hi
-    oldcsum = csum
-    csum = csum + v
-    frac1 = frac1 + ((oldcsum - csum) + v)
-    v = -2.0 * hi * lo
-    oldcsum = csum
-    csum = csum + v
-    frac2 = frac2 + ((oldcsum - csum) + v)
-    v = -lo * lo
-    oldcsum = csum
-    csum = csum + v
-    frac3 = frac3 + ((oldcsum - csum) + v)
-    v = csum - 1.0 + (frac1 + frac2 + frac3)
-    # / scale, a power of two, as the exact multiplication by its inverse
-    # / scale, that is * 2**max_e, as (2x) * 2**(max_e - 1): 2x is exact and
-    # 2**(max_e - 1) a normal number for every max_e off the tiny path, so
-    # this rounds once, where and as CPython's division does.
-    norm = (2.0 * (h + v / (2.0 * h))) * T.pow2(max_e - 1)
-    # CPython's path below 2**-1023 (binary32: 2**-127): divide by the largest.
-    # A branch, not a select: a packet of rays none of which needs it skips it.
-    norm = _branch(tiny, lambda *a: (_hypot3_tiny(T, *a),), (*vec, big), norm)
-    norm = dr.select(big == 0, big, norm)
-    norm = dr.select(found_nan, T.Float(np.nan), norm)
-    return dr.select(dr.isinf(big), big, norm)
-
-
 def _plus_zero(t):
     """t + 0.0, which turns -0.0 into +0.0; Dr.Jit folds `t + 0.0` to t."""
     return dr.select(t == 0, 0.0, t)
-
-
-def _hypot3_tiny(T, x, y, z, big):
-    csum, frac = T.Float(1.0), T.Float(0.0)
-    for value in (x, y, z):
-        v = value / big
-        v = v * v
-        oldcsum = csum
-        csum = csum + v
-        frac = frac + ((oldcsum - csum) + v)
-    return big * dr.sqrt(csum - 1.0 + frac)
 
 
 def _branch(cond, compute, args, otherwise):
@@ -229,7 +164,8 @@ def _stable(T, P, D, C, r):
     b = 2.0 * _dot(f, D)
     c = _dot(f, f) - r * r
     h = b / (2.0 * a)
-    l_len = _hypot3(T, f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+    l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+    l_len = dr.sqrt(_dot(l, l))
     discrim = 4.0 * a * (r + l_len) * (r - l_len)
     hit = ~(discrim < 0)
     tangent = discrim == 0

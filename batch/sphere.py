@@ -12,7 +12,7 @@ beyond the dtype's largest finite value no hit.
 import numpy as np
 
 from . import chunks
-from .vector import components, dot, exponent, hypot3, require_finite, \
+from .vector import components, dot, exponent, require_finite, \
     require_nonzero_rows, resolve_dtype, scalars, scaled, split_exponent, unscale, vectors
 
 NO_HIT = -1.0
@@ -128,7 +128,8 @@ def _stable(P, D, C, r):
         c = dot(f, f) - r * r
         # <<Compute the discriminant without cancellation>>
         h = b / (2 * a)
-        l_len = hypot3(f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+        l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+        l_len = np.sqrt(dot(l, l))
         discrim = 4 * a * (r + l_len) * (r - l_len)
         hit = ~(discrim < 0)
         # <<Compute the roots without cancellation>>

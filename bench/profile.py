@@ -3,9 +3,9 @@
     python -m bench.profile [--rays 1000000] [--rounds 7]
 
 Not an evaluator: each variant replaces one step of batch.jit's stable
-kernel by a cheaper one that gives different bits — CPython's correctly
-rounded hypot by sqrt(l.l), the power-of-two scalings of D and of (f, r)
-by nothing, the full-range unscaling by a plain ldexp — to measure how much
+kernel by a cheaper one that gives different bits — the power-of-two
+scalings of D and of (f, r) by nothing, the full-range unscaling by a plain
+ldexp — to measure how much
 of the cost each step is, beside the lab's kernel.  Writes
 build/bench/profile.json.
 """
@@ -14,7 +14,6 @@ import json
 import os
 from pathlib import Path
 
-import drjit as dr
 import numpy as np
 
 from batch import jit
@@ -23,10 +22,6 @@ from . import cases, measure
 from .methods import Jit
 
 OUT = Path("build/bench/profile.json")
-
-
-def _sqrt_dot(T, x, y, z):
-    return dr.sqrt(x * x + y * y + z * z)
 
 
 def _no_split(T, v):
@@ -41,15 +36,14 @@ def _plain_ldexp(self, v, k):
     return self.ldexp(v, k)
 
 
-CHEAP = {"_hypot3": _sqrt_dot, "_split_exponent": _no_split,
+CHEAP = {"_split_exponent": _no_split,
          "_scale_sphere": _no_sphere_scaling, "Types.ldexp_any": _plain_ldexp}
 VARIANTS = {
     "stable (as shipped)": {},
-    "stable, hypot -> sqrt(l.l)": {"_hypot3": _sqrt_dot},
     "stable, no split of D": {"_split_exponent": _no_split},
     "stable, no scaling of f and r": {"_scale_sphere": _no_sphere_scaling},
     "stable, unscale by a plain ldexp": {"Types.ldexp_any": _plain_ldexp},
-    "stable, all four": CHEAP,
+    "stable, all three": CHEAP,
 }
 
 
