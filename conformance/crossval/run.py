@@ -196,11 +196,7 @@ class CrossValidation:
                 self._points(family, name, oracle, case, ray, case.objects[0], quads, pred,
                              hit, _expected_point(case, 0))
         else:
-            preds = [scenes.sphere_object(g, b) if o.kind == "sphere" else scenes.plane_object(g, b)
-                     for o, g, b in zip(case.objects, geoms, budgets)]
-            index, t_case = casesmod.expected_scene(case)
-            t_exp = ray.to_unit_t(t_case) if index >= 0 else None
-            pred = scenes.scene_prediction(preds, index, t_exp)
+            pred, t_exp = _scene_prediction(case, ray, geoms, budgets)
             index = hit.index if ray.representable((hit.t,)) else -1
             v, mult = scenes.scene_verdict(pred, index, hit.t)
             self.tally.add(family, name, case.id, v, mult, pred.causes)
@@ -341,11 +337,7 @@ class CrossValidation:
                 self._reference_single(family, name, case, ray, pred, ts,
                                        operation == "plane", repeats=True)
             else:
-                preds = [scenes.sphere_object(g, b) if o.kind == "sphere" else scenes.plane_object(g, b)
-                         for o, g, b in zip(case.objects, geoms, budgets)]
-                index, t_case = casesmod.expected_scene(case)
-                t_exp = ray.to_unit_t(t_case) if index >= 0 else None
-                pred = scenes.scene_prediction(preds, index, t_exp)
+                pred, _ = _scene_prediction(case, ray, geoms, budgets)
                 hits = [h for h in hits if ray.representable((h[0],))]
                 first = min(hits) if hits else (math.inf, -1)
                 v, mult = scenes.scene_verdict(pred, first[1], first[0])
@@ -394,6 +386,16 @@ class CrossValidation:
         rp = scenes.ScenePrediction(expected, r, alternatives, pred.causes)
         v, mult = scenes.scene_verdict(rp, index, t)
         self.tally.add(family, f"reference~{name}", case.id, v, mult, rp.causes)
+
+
+def _scene_prediction(case, ray, geoms, budgets):
+    """(what an oracle of these per-object error budgets may answer for a scene
+    case, the expected t in the oracle's unit-direction units or None)."""
+    preds = [scenes.sphere_object(g, b) if o.kind == "sphere" else scenes.plane_object(g, b)
+             for o, g, b in zip(case.objects, geoms, budgets)]
+    index, t_case = casesmod.expected_scene(case)
+    t_exp = ray.to_unit_t(t_case) if index >= 0 else None
+    return scenes.scene_prediction(preds, index, t_exp), t_exp
 
 
 def _expected_point(case, k):
