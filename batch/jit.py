@@ -44,6 +44,16 @@ class Types:
         e = biased - (self.bias - 1) - dr.select(sub, lift, 0)
         return llvm.Int(dr.select((x == 0) | dr.isinf(x), 0, e))
 
+    def exponent_of_normal(self, x):
+        """frexp(x)[1] for a normal x > 0: the exponent field, unbiased.  (For
+        a subnormal x it gives 1 - bias, for inf bias + 2: callers test it.)"""
+        return llvm.Int(self.Int(dr.reinterpret_array(self.UInt, x) >> self.mant)) \
+            - (self.bias - 1)
+
+    def pow2_normal(self, k):
+        """2**k for 1 - bias <= k <= bias: the exponent field k + bias."""
+        return dr.reinterpret_array(self.Float, self.UInt(self.Int(k) + self.bias) << self.mant)
+
     def pow2(self, k):
         """2**k for integer k from the smallest subnormal to the largest normal power."""
         k = self.Int(k)
@@ -157,9 +167,8 @@ def _scale_sphere(T, f, r):
     return tuple(f), r, s
 
 
-def _stable(T, P, D, C, r):
-    D, e = _split_exponent(T, D)
-    f, r, s = _scale_sphere(T, (P[0] - C[0], P[1] - C[1], P[2] - C[2]), r)
+def _roots(T, D, f, r):
+    """Chapter 5's roots of the scaled problem: (near, far, hit, tangent)."""
     a = _dot(D, D)
     b = 2.0 * _dot(f, D)
     c = _dot(f, f) - r * r
@@ -175,7 +184,41 @@ def _stable(T, P, D, C, r):
     # -b/(2a) is -h exactly: negation commutes with correctly rounded division.
     near = dr.select(tangent, -h, dr.select(swap, t1, t0))
     far = dr.select(swap, t0, t1)
+    return near, far, hit, tangent
+
+
+def _stable_any(T, D, f, r):
+    """The roots with frexp and ldexp as C's at every magnitude: subnormal or
+    infinite largest components, scale factors beyond the normal powers."""
+    D, e = _split_exponent(T, D)
+    f, r, s = _scale_sphere(T, f, r)
+    near, far, hit, tangent = _roots(T, D, f, r)
     near, far = T.ldexp_many((near, far), s - e)
+    return near, far, hit, tangent
+
+
+def _stable(T, P, D, C, r):
+    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+    D_big = _largest([dr.abs(c) for c in D])
+    f_big = _largest([dr.abs(c) for c in f] + [r])
+    e, s = T.exponent_of_normal(D_big), T.exponent_of_normal(f_big)
+    # <<The common case>>: both largest magnitudes normal numbers and every
+    # scale factor (2**-e, 2**-s, 2**(s - e)) a normal power of two.  Then
+    # frexp's exponent is the exponent field, and C's ldexp is one product
+    # with the power built from its bits: the very operations of _stable_any,
+    # without its selects for subnormals and infinities.  The other lanes
+    # take a branch that packets without such a lane skip.
+    lo, hi = 2 - T.bias, T.bias - 1
+    common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= 1 - T.bias) \
+        & (s - e <= T.bias)
+    to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
+    near, far, hit, tangent = _roots(T, tuple(c * to_D for c in D),
+                                     tuple(c * to_f for c in f), r * to_f)
+    back = T.pow2_normal(s - e)
+    near, far = near * back, far * back
+    near, far, hit, tangent = _branch(
+        ~common, lambda *v: _stable_any(T, v[0:3], v[3:6], v[6]), (*D, *f, r),
+        (near, far, hit, tangent))
     return _lab_convention(T, near, far, hit, hit & ~tangent)
 
 

@@ -121,7 +121,7 @@ def _stable(P, D, C, r):
         # <<Scale the sphere relative to its center by a power of two>>
         f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
         s = exponent(*f, r)
-        f, r = scaled(f, -s), np.ldexp(r, -s)
+        *f, r = scaled((*f, r), -s)
         # <<Compute the quadratic's coefficients about the center>>
         a = dot(D, D)
         b = 2 * dot(f, D)

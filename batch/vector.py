@@ -87,8 +87,37 @@ def exponent(*xs):
     return np.frexp(big)[1]
 
 
+def pow2(k, dtype):
+    """2**k as `dtype` for integers k with 2**k a normal number: the exponent
+    field k + bias, shifted into place (no multiplication, no libm)."""
+    info = np.finfo(dtype)
+    bits = np.uint64 if info.bits == 64 else np.uint32
+    return ((np.asarray(k) + (info.maxexp - 1)).astype(bits) << bits(info.nmant)).view(dtype)
+
+
+def ldexp(x, k):
+    """x * 2**k rounded once, as C's ldexp.
+
+    While every 2**k is a normal number that is one multiplication by it: a
+    product with a power of two is exact, or rounds once (overflow, or a
+    subnormal result) exactly as ldexp does.  np.ldexp, a libm call per
+    element, is about ten times dearer; it is left for slices with a 2**k
+    beyond the normal range (a subnormal or infinite scale factor).
+    """
+    k = np.asarray(k)
+    info = np.finfo(x.dtype)
+    if k.size and k.min() >= info.minexp and k.max() <= info.maxexp - 1:
+        return x * pow2(k, x.dtype.type)
+    return np.ldexp(x, k)
+
+
 def scaled(v, k):
     """v * 2**k per row, as reference.vector.scaled (ldexp of each component)."""
+    k = np.asarray(k)
+    info = np.finfo(v[0].dtype)
+    if k.size and k.min() >= info.minexp and k.max() <= info.maxexp - 1:
+        p = pow2(k, v[0].dtype.type)    # built once for the three components
+        return tuple(c * p for c in v)
     return tuple(np.ldexp(c, k) for c in v)
 
 
@@ -102,7 +131,7 @@ def split_exponent(v):
 def unscale(t, e):
     """t 2**-e: exact unless it leaves the dtype's range (then +-inf or 0)."""
     with np.errstate(over="ignore", under="ignore"):
-        return np.ldexp(t, -e)
+        return ldexp(t, -e)
 
 
 def _veltkamp(dtype):
