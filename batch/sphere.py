@@ -114,14 +114,49 @@ def _evaluate(kernel, P, D, C, r, dtype):
     return chunks.evaluate(work, n, (P, D, C, r), (), (np.int8, dtype, dtype))
 
 
+# <<A range where the scalings change nothing>>: scaling by a power of two
+# commutes with every sum, and with every product, quotient and square root
+# whose exact result is a normal number (sums whose result is subnormal are
+# exact).  If every nonzero |D_i|, |f_i| and r lies in [2**-k, 2**k], both
+# the scaled problem (inputs in [2**(-2k-1), 1)) and the unscaled one keep
+# every such result normal.  The tightest link: b = 2 f.D is 0 or at least
+# 2**(-2m-p+2) (a sum of products of size >= 2**-2m), so h = b/2a, D_i h and
+# l_i = f_i - D_i h are 0 or at least 2**(-3m-2p), and l_i**2 >= 2**(-6m-4p),
+# with m = 2k + 1 in the scaled problem and p the precision: normal for
+# k <= 67 at binary64 (the others — 4a(r + |l|)(r - |l|) >= 2**(-6m-3p+3),
+# the roots, overflow at 2**(12k+12) — allow more).  So a slice inside
+# [2**-60, 2**60] skips the scalings with the same bits.  At binary32 the
+# same bound gives k <= 2, a range typical rays leave: no skip there.
+SAFE_EXPONENT = {np.float64: 60}
+
+
+def _in_safe_range(k, *arrays):
+    """Every nonzero |x| of the arrays in [2**-k, 2**k]."""
+    lo, hi = 2.0 ** -k, 2.0 ** k
+    for x in arrays:
+        a = np.abs(x)
+        if not ((a <= hi).all() and ((a >= lo) | (a == 0)).all()):
+            return False
+    return True
+
+
 def _stable(P, D, C, r):
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+        k = SAFE_EXPONENT.get(r.dtype.type)
+        if k is not None and _in_safe_range(k, *D, *f, r):
+            return _stable_scaled(D, f, r, None)
         # <<Scale the direction by a power of two>>
         D, e = split_exponent(D)
         # <<Scale the sphere relative to its center by a power of two>>
-        f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
         s = exponent(*f, r)
         *f, r = scaled((*f, r), -s)
+        return _stable_scaled(D, f, r, e - s)
+
+
+def _stable_scaled(D, f, r, e):
+    """The stable roots of the scaled problem, unscaled by 2**-e (e None: not scaled)."""
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         # <<Compute the quadratic's coefficients about the center>>
         a = dot(D, D)
         b = 2 * dot(f, D)
@@ -140,4 +175,6 @@ def _stable(P, D, C, r):
         swap = t1 < t0
         near = np.where(tangent, -b / (2 * a), np.where(swap, t1, t0))
         far = np.where(swap, t0, t1)
-    return lab_convention(unscale(near, e - s), unscale(far, e - s), hit, hit & ~tangent)
+    if e is not None:
+        near, far = unscale(near, e), unscale(far, e)
+    return lab_convention(near, far, hit, hit & ~tangent)

@@ -366,3 +366,58 @@ def test_slices_and_threads_change_nothing():
     P[2 * chunks.CHUNK + 7, 1] = np.nan
     with pytest.raises(ValueError, match=rf"P\[{2 * chunks.CHUNK + 7}, 1\]"):
         batch.intersections_naive(P, D, C, r)
+
+
+# -- The binary64 slices that skip the scalings (batch.sphere.SAFE_EXPONENT) --
+
+def family_safe_edge(rng, n):
+    """Inputs spread over the whole safe range [2**-60, 2**60], with zero
+    components, grazing rays and origins on the surface: the cancellations
+    that make the smallest intermediates (l_i, r - |l|, c)."""
+    k = bsphere.SAFE_EXPONENT[np.float64]
+    scale = np.ldexp(1.0, rng.integers(-k + 2, k - 2, n))
+    P, D, C, r = family_grazing(rng, n)
+    P2, D2, C2, r2 = family_on_surface(rng, n)
+    half = rng.random(n) < 0.5
+    P, D, C, r = (np.where(half[:, None] if x.ndim == 2 else half, x, y)
+                  for x, y in ((P, P2), (D, D2), (C, C2), (r, r2)))
+    D = D * np.ldexp(1.0, rng.integers(-k + 2, k - 2, (n, 1)))
+    D[rng.random((n, 3)) < 0.2] = 0.0
+    D[(D == 0).all(axis=1), 1] = 1.0
+    P, C, r = P * scale[:, None], C * scale[:, None], r * scale
+    a = np.abs(np.concatenate([D, P - C, r[:, None]], axis=1))
+    inside = ((a <= 2.0 ** k) & ((a >= 2.0 ** -k) | (a == 0))).all(axis=1)
+    return P[inside], D[inside], C[inside], r[inside]
+
+
+def family_tiny_scene(rng, n):
+    """A scene 2**-530 across: f.f and r*r are subnormal unless scaled."""
+    P, D, C, r = family_aimed(rng, n)
+    s = np.ldexp(1.0, -530) / np.abs(C).max(axis=1)
+    return P * s[:, None], D, C * s[:, None], r * s
+
+
+def stable_matches_reference(P, D, C, r):
+    want = reference_sphere(reference_rays(P, D, False), C, r, "intersections")
+    got = batch.intersections_stable(P, D, C, r, np.float64)
+    return ((got[0] == want[0]).all() and (bits(got[1]) == bits(want[1])).all()
+            and (bits(got[2]) == bits(want[2])).all())
+
+
+def test_safe_range_skips_the_scalings_with_the_same_bits():
+    rng = np.random.default_rng([RNG_SEED, 60])
+    P, D, C, r = family_safe_edge(rng, 3000)
+    k = bsphere.SAFE_EXPONENT[np.float64]
+    assert bsphere._in_safe_range(k, *D.T, *(P - C).T, r)     # the skip is taken
+    assert stable_matches_reference(P, D, C, r)
+
+
+def test_skipping_outside_the_safe_range_would_change_bits(monkeypatch):
+    """The range check is what keeps the bits: skip on a scene 2**-530 across
+    and they differ; with the check, that slice is scaled and they agree."""
+    rng = np.random.default_rng([RNG_SEED, 530])
+    P, D, C, r = family_tiny_scene(rng, 2000)
+    assert not bsphere._in_safe_range(bsphere.SAFE_EXPONENT[np.float64], *D.T, *(P - C).T, r)
+    assert stable_matches_reference(P, D, C, r)
+    monkeypatch.setitem(bsphere.SAFE_EXPONENT, np.float64, 600)
+    assert not stable_matches_reference(P, D, C, r)
