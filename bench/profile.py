@@ -2,12 +2,12 @@
 
     python -m bench.profile [--rays 1000000] [--rounds 7]
 
-Not an evaluator: each variant replaces one step of batch.jit's stable
+Not an evaluator: each variant replaces one part of batch.jit's stable
 kernel by a cheaper one that gives different bits — the power-of-two
-scalings of D and of (f, r) by nothing, the full-range unscaling by a plain
-ldexp — to measure how much
-of the cost each step is, beside the lab's kernel.  Writes
-build/bench/profile.json.
+scalings by nothing, the branch to the rare path (subnormal or infinite
+magnitudes) by nothing, the division h = b/2a and the square root of l.l by
+products — to measure how much of the cost each part is, beside the lab's
+kernel.  Writes build/bench/profile.json.
 """
 import argparse
 import json
@@ -24,25 +24,37 @@ from .methods import Jit
 OUT = Path("build/bench/profile.json")
 
 
-def _no_split(T, v):
-    return v, jit.llvm.Int(0)
+def _one(self, k):
+    return self.Float(1.0)
 
 
-def _no_sphere_scaling(T, f, r):
-    return f, r, jit.llvm.Int(0)
+def _no_branch(cond, compute, args, otherwise):
+    return otherwise
 
 
-def _plain_ldexp(self, v, k):
-    return self.ldexp(v, k)
+def _roots_fewer_divisions(T, D, f, r):
+    a = jit._dot(D, D)
+    b = 2.0 * jit._dot(f, D)
+    c = jit._dot(f, f) - r * r
+    h = b * a                              # in place of b / (2a)
+    l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+    l_len = jit._dot(l, l)                 # in place of its square root
+    discrim = 4.0 * a * (r + l_len) * (r - l_len)
+    hit = ~(discrim < 0)
+    tangent = discrim == 0
+    q = -0.5 * (b + jit.dr.copysign(jit.dr.sqrt(jit.dr.select(hit, discrim, 0.0)), b))
+    t0, t1 = q / a, c / q
+    swap = t1 < t0
+    near = jit.dr.select(tangent, -h, jit.dr.select(swap, t1, t0))
+    return near, jit.dr.select(swap, t0, t1), hit, tangent
 
 
-CHEAP = {"_split_exponent": _no_split,
-         "_scale_sphere": _no_sphere_scaling, "Types.ldexp_any": _plain_ldexp}
+CHEAP = {"Types.pow2_normal": _one, "_branch": _no_branch, "_roots": _roots_fewer_divisions}
 VARIANTS = {
     "stable (as shipped)": {},
-    "stable, no split of D": {"_split_exponent": _no_split},
-    "stable, no scaling of f and r": {"_scale_sphere": _no_sphere_scaling},
-    "stable, unscale by a plain ldexp": {"Types.ldexp_any": _plain_ldexp},
+    "stable, no scaling products": {"Types.pow2_normal": _one},
+    "stable, no branch to the rare path": {"_branch": _no_branch},
+    "stable, one division and one sqrt fewer": {"_roots": _roots_fewer_divisions},
     "stable, all three": CHEAP,
 }
 

@@ -130,6 +130,21 @@ def print_vectors(methods, graded):
               f"{100 * a['fail']:6.1f} {_short(a['max_ulps_unflagged'] or 0):>9} "
               f"{_short(a['p99_ulps'] or 0):>8}  " + " ".join(cells))
     print("  * over the cases not flagged near-tangent or root-near-zero")
+    print("\nerror of the closest root by its relative condition number kappa/|t| "
+          "(vectors; max / p99 ulp, share within 1 ulp)")
+    bins = next(iter(graded.values()))["all"]["by_condition"]
+    print(f"{'method':18} " + " ".join(
+        f"{_kappa_bin(b):>20}" for b in bins))
+    for m in methods:
+        if m.formula != "stable":
+            continue
+        print(f"{m.name:18} " + " ".join(
+            f"{_short(b['max_ulps']):>6} /{_short(b['p99_ulps']):>5} {100 * b['within_1_ulp']:5.1f}%"
+            if b["n"] else f"{'-':>20}" for b in graded[m.name]["all"]["by_condition"]))
+
+
+def _kappa_bin(b):
+    return f"{b['kappa_from']}-{b['kappa_to']}" if b["kappa_to"] else f">{b['kappa_from']}"
 
 
 def goals(seconds, counts, err, graded):

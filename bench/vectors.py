@@ -23,6 +23,9 @@ ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
 """Flags that mark a case ill-conditioned (the 1-ulp goal leaves these out)."""
 WELL_CONDITIONED = 10
 """Also reported: the error over the cases whose closest root has kappa <= this."""
+CONDITION_BINS = [(0, 2), (2, 4), (4, 16), (16, 256), (256, np.inf)]
+"""Bins of the closest root's relative condition number kappa / |t| (the
+vectors' tolerance model, read back below) for the error-by-conditioning table."""
 
 
 @dataclass
@@ -149,7 +152,22 @@ def statistics(cases, t_hat, precision):
             "wrong_verdict_unflagged": int(((hit != hit_hat) & m & unflagged).sum()),
             "failed_ids": [cases.ids[i] for i in np.nonzero(m & (verdict == "fail"))[0][:5]],
         }
+    out["all"]["by_condition"] = by_condition(cases.kappa, e, both)
     return out
+
+
+def by_condition(kappa, e, both):
+    """Max, p99 and share within 1 ulp of the closest root's error per bin of
+    kappa / |t| (the first bin takes the read-back kappa below 1 too)."""
+    rows = []
+    for lo, hi in CONDITION_BINS:
+        m = both & (kappa >= lo) & (kappa < hi)
+        ee = e[m]
+        rows.append({"kappa_from": lo, "kappa_to": None if np.isinf(hi) else hi, "n": int(m.sum()),
+                     "max_ulps": float(ee.max()) if len(ee) else None,
+                     "p99_ulps": float(np.percentile(ee, 99)) if len(ee) else None,
+                     "within_1_ulp": float((ee <= 1).mean()) if len(ee) else None})
+    return rows
 
 
 def sample(cases, per_family, seed=7):

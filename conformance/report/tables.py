@@ -55,6 +55,26 @@ def vectors_table(results):
     return ("Per family: % of cases failing.\n\n" + "\n".join(rows) + "\n")
 
 
+def conditioning_table(results):
+    stable = [m for m in results["methods"] if m.get("vectors") and m["formula"] == "stable"]
+    if not stable or "by_condition" not in stable[0]["vectors"]["all"]:
+        return "(no conformance vectors were found)\n"
+    bins = stable[0]["vectors"]["all"]["by_condition"]
+    label = [f"{b['kappa_from']}–{b['kappa_to']}" if b["kappa_to"] else f"> {b['kappa_from']}"
+             for b in bins]
+    rows = ["| method | " + " | ".join(f"κ/\\|t\\| {x}" for x in label) + " |",
+            "|" + "---|" * (1 + len(bins))]
+    for m in stable:
+        cells = [f"{_n(b['max_ulps'])} / {_n(b['p99_ulps'])} ({b['n']}; "
+                 f"{100 * b['within_1_ulp']:.3g} % ≤ 1 ulp)" if b["n"] else "–"
+                 for b in m["vectors"]["all"]["by_condition"]]
+        rows.append(f"| `{m['name']}` | " + " | ".join(cells) + " |")
+    return ("Error of the closest root against the exact one, by its relative condition "
+            "number κ/|t| (read back from each case's tolerance, K u κ + one ulp): "
+            "max / p99 ulp (cases; share within 1 ulp).  Every case that both the "
+            "method and the exact root call a hit, flagged or not.\n\n" + "\n".join(rows) + "\n")
+
+
 def goals_table(results):
     rows = ["| measured | value |", "|---|---|"]
     for k, v in results.get("goals", {}).items():
@@ -81,4 +101,5 @@ def document(results):
         f"Machine: {machine(results)}", "",
         "## Throughput and error on the benchmark's rays", "", main_table(results),
         "## Closest hit graded against the conformance vectors", "", vectors_table(results),
+        "## Error by conditioning (the 1-ulp goal)", "", conditioning_table(results),
         "## Goals", "", goals_table(results)])
