@@ -206,8 +206,8 @@ def _stable(T, P, D, C, r):
     # scale factor (2**-e, 2**-s, 2**(s - e)) a normal power of two.  Then
     # frexp's exponent is the exponent field, and C's ldexp is one product
     # with the power built from its bits: the very operations of _stable_any,
-    # without its selects for subnormals and infinities.  The other lanes
-    # take a branch that packets without such a lane skip.
+    # without its selects for subnormals and infinities.  The other rays are
+    # marked `rare` and recomputed by _redo_rare.
     lo, hi = 2 - T.bias, T.bias - 1
     common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= 1 - T.bias) \
         & (s - e <= T.bias)
@@ -215,11 +215,30 @@ def _stable(T, P, D, C, r):
     near, far, hit, tangent = _roots(T, tuple(c * to_D for c in D),
                                      tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
-    near, far = near * back, far * back
-    near, far, hit, tangent = _branch(
-        ~common, lambda *v: _stable_any(T, v[0:3], v[3:6], v[6]), (*D, *f, r),
-        (near, far, hit, tangent))
+    return _lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~common
+
+
+def _stable_rare(T, P, D, C, r):
+    """The rays off the common path, by _stable_any, in a kernel of their own."""
+    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
+    near, far, hit, tangent = _stable_any(T, D, f, r)
     return _lab_convention(T, near, far, hit, hit & ~tangent)
+
+
+def _redo_rare(T, result, rare, P, D, C, r):
+    """result with the rare rays recomputed by _stable_rare.  Not a branch
+    inside the kernel: Dr.Jit's symbolic conditional, even when no packet
+    takes it, cost a third of the kernel's throughput (bench.profile); a
+    second kernel over the compressed rare rays costs nothing without them."""
+    if not dr.any(rare):
+        return result
+    index = dr.compress(rare)
+    def take(x):
+        return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
+    sub = _stable_rare(T, tuple(map(take, P)), tuple(map(take, D)), tuple(map(take, C)), take(r))
+    for target, value in zip(result, sub):
+        dr.scatter(target, value, index)
+    return result
 
 
 KERNELS = {"naive": _naive, "stable": _stable}
@@ -247,7 +266,12 @@ def intersections(formula, P, D, C, r, dtype):
     """(count, t1, t2) as Dr.Jit arrays for Dr.Jit inputs (see to_jit), evaluated."""
     T = types(dtype)
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
-        result = KERNELS[formula](T, P, D, C, r)
+        if formula == "stable":
+            result, rare = _stable(T, P, D, C, r)
+            dr.eval(*result, rare)
+            result = _redo_rare(T, result, rare, P, D, C, r)
+        else:
+            result = KERNELS[formula](T, P, D, C, r)
         dr.eval(*result)
     return result
 

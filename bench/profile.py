@@ -4,8 +4,7 @@
 
 Not an evaluator: each variant replaces one part of batch.jit's stable
 kernel by a cheaper one that gives different bits — the power-of-two
-scalings by nothing, the branch to the rare path (subnormal or infinite
-magnitudes) by nothing, the division h = b/2a and the square root of l.l by
+scalings by nothing, the division h = b/2a and the square root of l.l by
 products — to measure how much of the cost each part is, beside the lab's
 kernel.  Writes build/bench/profile.json.
 """
@@ -28,10 +27,6 @@ def _one(self, k):
     return self.Float(1.0)
 
 
-def _no_branch(cond, compute, args, otherwise):
-    return otherwise
-
-
 def _roots_fewer_divisions(T, D, f, r):
     a = jit._dot(D, D)
     b = 2.0 * jit._dot(f, D)
@@ -49,13 +44,12 @@ def _roots_fewer_divisions(T, D, f, r):
     return near, jit.dr.select(swap, t0, t1), hit, tangent
 
 
-CHEAP = {"Types.pow2_normal": _one, "_branch": _no_branch, "_roots": _roots_fewer_divisions}
+CHEAP = {"Types.pow2_normal": _one, "_roots": _roots_fewer_divisions}
 VARIANTS = {
     "stable (as shipped)": {},
     "stable, no scaling products": {"Types.pow2_normal": _one},
-    "stable, no branch to the rare path": {"_branch": _no_branch},
     "stable, one division and one sqrt fewer": {"_roots": _roots_fewer_divisions},
-    "stable, all three": CHEAP,
+    "stable, both": CHEAP,
 }
 
 
