@@ -131,7 +131,7 @@ def print_vectors(methods, graded):
               f"{_short(a['p99_ulps'] or 0):>8}  " + " ".join(cells))
     print("  * over the cases not flagged near-tangent or root-near-zero")
     print("\nerror of the closest root by its relative condition number kappa/|t| "
-          "(vectors; max / p99 ulp, share within 1 ulp)")
+          "(unflagged vectors; max / p99 ulp, share within 1 ulp)")
     bins = next(iter(graded.values()))["all"]["by_condition"]
     print(f"{'method':18} " + " ".join(
         f"{_kappa_bin(b):>20}" for b in bins))
@@ -166,6 +166,10 @@ def goals(seconds, counts, err, graded):
             v["share_unflagged_within_1_ulp"]
         out[f"stable binary64 max ulps on vectors with kappa <= {vectors.WELL_CONDITIONED}"] = \
             v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]
+        for b in v["by_condition"]:
+            if b["n"]:
+                out[f"stable binary64 max / p99 ulps, unflagged vectors with kappa/|t| in "
+                    f"{_kappa_bin(b)} ({b['n']} cases)"] = f"{b['max_ulps']:.3g} / {b['p99_ulps']:.3g}"
     return out | {
         "stable binary64 max ulps, bench rays with kappa <= 100 (goal <= 1)": worst,
         "stable binary64 wrong verdicts, bench rays with kappa <= 100 (goal 0)": wrong,
@@ -250,7 +254,7 @@ def main(argv=None):
             if isinstance(v, dict):
                 print(f"  {k}: {v['median']:.3g}  [{v['min']:.3g} ... {v['max']:.3g}]")
             else:
-                print(f"  {k}: {v:.3g}")
+                print(f"  {k}: {v if isinstance(v, str) else format(v, '.3g')}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.out.with_suffix(".tmp")
     tmp.write_text(json.dumps(result, indent=1))

@@ -152,13 +152,15 @@ def statistics(cases, t_hat, precision):
             "wrong_verdict_unflagged": int(((hit != hit_hat) & m & unflagged).sum()),
             "failed_ids": [cases.ids[i] for i in np.nonzero(m & (verdict == "fail"))[0][:5]],
         }
-    out["all"]["by_condition"] = by_condition(cases.kappa, e, both)
+    out["all"]["by_condition"] = by_condition(cases.kappa, e, both & unflagged)
     return out
 
 
 def by_condition(kappa, e, both):
     """Max, p99 and share within 1 ulp of the closest root's error per bin of
-    kappa / |t| (the first bin takes the read-back kappa below 1 too)."""
+    kappa / |t| over the cases `both` (the first bin takes a read-back kappa
+    below 1 too).  The caller leaves out the flagged cases: where the count
+    or the root near 0 is uncertain, another outcome may be the one given."""
     rows = []
     for lo, hi in CONDITION_BINS:
         m = both & (kappa >= lo) & (kappa < hi)

@@ -71,8 +71,9 @@ def conditioning_table(results):
         rows.append(f"| `{m['name']}` | " + " | ".join(cells) + " |")
     return ("Error of the closest root against the exact one, by its relative condition "
             "number κ/|t| (read back from each case's tolerance, K u κ + one ulp): "
-            "max / p99 ulp (cases; share within 1 ulp).  Every case that both the "
-            "method and the exact root call a hit, flagged or not.\n\n" + "\n".join(rows) + "\n")
+            "max / p99 ulp (cases; share within 1 ulp), over the cases not flagged "
+            "near-tangent or root-near-zero that both the method and the exact root "
+            "call a hit.\n\n" + "\n".join(rows) + "\n")
 
 
 def goals_table(results):
@@ -81,7 +82,7 @@ def goals_table(results):
         if isinstance(v, dict):
             rows.append(f"| {k} | {_n(v['median'])} (rounds: {_n(v['min'])} … {_n(v['max'])}) |")
         else:
-            rows.append(f"| {k} | {_n(v)} |")
+            rows.append(f"| {k} | {v if isinstance(v, str) else _n(v)} |")
     return "\n".join(rows) + "\n"
 
 
