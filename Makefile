@@ -51,6 +51,17 @@ check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade 
 	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json || status=1; \
 	exit $$status
 
+# -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --
+# std only, so it builds offline; cargo's output goes to build/rust (git-ignored).
+RUST_BUILD := build/rust
+RUST_MANIFEST := conformance/clients/rust/Cargo.toml
+.PHONY: check-rust
+check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tests, grade it at binary64
+	CARGO_TARGET_DIR=$(RUST_BUILD) cargo build --release --offline --quiet --manifest-path $(RUST_MANIFEST)
+	CARGO_TARGET_DIR=$(RUST_BUILD) cargo test --release --offline --quiet --manifest-path $(RUST_MANIFEST)
+	$(PY) -m conformance run --precision binary64 --json $(RUST_BUILD)/report.json \
+	    -- $(RUST_BUILD)/release/scenery-driver
+
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors soak calibrate
 SOAK ?= 1000000
