@@ -1,0 +1,115 @@
+"""The lab's classes in Rust (conformance/clients/rust) through the runner, at binary64.
+
+The crate is built once per session, offline, into a temporary target
+directory (skipped, with the reason, where cargo is missing); its own unit
+tests — the hex-float parser, the exact power-of-two scalings, the length —
+run from here too.  Against the committed vectors it must pass every
+binary64 case, and answer exactly what the reference answers: the two share
+no code, so agreement bit for bit checks both.
+"""
+import math
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import runner_vectors
+from conformance.clients.python import adapter
+from conformance.runner import cli, vectors
+from conformance.runner.numbers import parse_number
+
+ROOT = Path(__file__).resolve().parent.parent
+MANIFEST = ROOT / "conformance" / "clients" / "rust" / "Cargo.toml"
+COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
+
+
+def cargo(target, *args):
+    env = dict(os.environ, CARGO_TARGET_DIR=str(target))
+    return subprocess.run(["cargo", *args, "--release", "--offline", "--manifest-path", str(MANIFEST)],
+                          capture_output=True, text=True, env=env, timeout=600)
+
+
+@pytest.fixture(scope="session")
+def target(tmp_path_factory):
+    if shutil.which("cargo") is None:
+        pytest.skip("cargo is not installed: the Rust client cannot be built (https://rustup.rs)")
+    target = tmp_path_factory.mktemp("rust")
+    done = cargo(target, "build")
+    assert done.returncode == 0, done.stdout + done.stderr
+    return target
+
+
+@pytest.fixture(scope="session")
+def driver(target):
+    return [str(target / "release" / "scenery-driver")]
+
+
+def graded(suite, command, precision="binary64"):
+    return cli.check_command(suite, suite.select(precision), precision, command, timeout=120)
+
+
+def test_the_crates_unit_tests_pass(target):
+    done = cargo(target, "test")
+    assert done.returncode == 0, done.stdout + done.stderr
+    ran = sum(int(n) for n in re.findall(r"test result: ok\. (\d+) passed", done.stdout))
+    assert ran >= 10, done.stdout   # the parser's tests really ran, not zero of them
+    assert "hexfloat::tests::rounds_into_the_subnormals_once ... ok" in done.stdout
+
+
+def test_the_driver_passes_the_hand_made_fixture(driver, tmp_path):
+    suite = vectors.load(runner_vectors.write(tmp_path))
+    report = graded(suite, driver)
+    assert report.ok, report.render()
+
+
+def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(driver):
+    lines = ("# scenery-cases 1\n"
+             "sphere a 1 0 0 0 1 0 0 2 0 0 -1\n"          # radius < 0: Sphere::new refuses it
+             "plane b 1 0 0 0 1 0 0 0 0 0 1\n"            # zero normal
+             "point_at c 1 0 0 0 1 0 0 -0x1p+0\n"         # t < 0
+             "sphere d 1 0 0 0 0 0 0 2 0 0 1\n"           # zero direction
+             "sphere e 1 0 0 0 1 0 0 2 0 0 zero\n"        # not a number: no answer
+             "sphere f 1 0 0 0 1 0 0 2 0 0 inf\n"         # infinite radius
+             "scene g 1 0 0 0 0 0 1 2 sphere 0 5 0 1 sphere 0 0 5 1\n"
+             "scene h 1 0 0 0 1 0 0 1 cone 0 0 0 1\n")    # unknown object: no answer
+    done = subprocess.run(driver, input=lines, capture_output=True, text=True, timeout=30)
+    assert done.returncode == 0
+    assert done.stdout.splitlines() == ["a error", "b error", "c error", "d error", "f error",
+                                        "g 1 4e0 0e0 0e0 -1e0"]
+    assert "'zero' is not a number" in done.stderr and "unknown object 'cone'" in done.stderr
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_the_driver_passes_every_binary64_case(driver):
+    report = graded(vectors.load(), driver)
+    failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
+    # A failure here is a finding about the formulas or the tolerances: never loosen to pass.
+    assert not report.problems and not failed, (report.problems, len(report.failed), failed)
+
+
+def _bits(word):
+    x = parse_number(word)
+    return "nan" if x is None or math.isnan(x) else x.hex()   # hex keeps the sign of zero
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_the_answers_are_the_references_bit_for_bit(driver):
+    cases = [c for c in vectors.load().select("binary64")]
+    text = cli.feed_text(cases)
+    done = subprocess.run(driver, input=text, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    rust = {words[0]: [_bits(w) if w != "error" else w for w in words[1:]]
+            for words in map(str.split, done.stdout.splitlines())}
+    differ = []
+    for line in text.splitlines()[1:]:
+        words = adapter.answer(line).split()
+        expected = [_bits(w) if w != "error" else w for w in words[1:]]
+        if rust.get(words[0]) != expected:
+            differ.append(f"{words[0]}: rust {rust.get(words[0])}, reference {expected}")
+    # Rounding differences (a length by sqrt(v.v) instead of hypot, a fused
+    # multiply-add, another order of a sum) show up here first, well inside
+    # the tolerances: see spec/11, 'A Rust client'.
+    assert len(rust) == len(cases) and not differ, (len(differ), differ[:10])
