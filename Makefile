@@ -55,12 +55,23 @@ check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade 
 # std only, so it builds offline; cargo's output goes to build/rust (git-ignored).
 RUST_BUILD := build/rust
 RUST_MANIFEST := conformance/clients/rust/Cargo.toml
+# The binary32 build (--features binary32) has its own target directory, so
+# that the two builds do not rebuild each other.
+CARGO := cargo --quiet
 .PHONY: check-rust
-check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tests, grade it at binary64
-	CARGO_TARGET_DIR=$(RUST_BUILD) cargo build --release --offline --quiet --manifest-path $(RUST_MANIFEST)
-	CARGO_TARGET_DIR=$(RUST_BUILD) cargo test --release --offline --quiet --manifest-path $(RUST_MANIFEST)
+check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tests, grade it at binary64 and binary32
+	CARGO_TARGET_DIR=$(RUST_BUILD) $(CARGO) build --release --offline --manifest-path $(RUST_MANIFEST)
+	CARGO_TARGET_DIR=$(RUST_BUILD) $(CARGO) test --release --offline --manifest-path $(RUST_MANIFEST)
+	CARGO_TARGET_DIR=$(RUST_BUILD)/binary32 $(CARGO) build --release --offline --features binary32 --manifest-path $(RUST_MANIFEST)
+	CARGO_TARGET_DIR=$(RUST_BUILD)/binary32 $(CARGO) test --release --offline --features binary32 --manifest-path $(RUST_MANIFEST)
+	@status=0; \
+	echo "== binary64 build: must pass every binary64 case =="; \
 	$(PY) -m conformance run --precision binary64 --json $(RUST_BUILD)/report.json \
-	    -- $(RUST_BUILD)/release/scenery-driver
+	    -- $(RUST_BUILD)/release/scenery-driver || status=1; \
+	echo "== binary32 build: must pass every binary32 case =="; \
+	$(PY) -m conformance run --precision binary32 --json $(RUST_BUILD)/binary32/report.json \
+	    -- $(RUST_BUILD)/binary32/release/scenery-driver || status=1; \
+	exit $$status
 
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors soak calibrate

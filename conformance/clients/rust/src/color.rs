@@ -1,11 +1,12 @@
 //! Colors: three channels, finite and >= 0 (a light may exceed 1).
 use crate::error::{require_finite, InvalidArgument, Result};
+use crate::real::Real;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Color {
-    pub r: f64,
-    pub g: f64,
-    pub b: f64,
+    pub r: Real,
+    pub g: Real,
+    pub b: Real,
 }
 
 impl Color {
@@ -16,7 +17,7 @@ impl Color {
         b: 0.5,
     };
 
-    pub fn new(r: f64, g: f64, b: f64, name: &str) -> Result<Color> {
+    pub fn new(r: Real, g: Real, b: Real, name: &str) -> Result<Color> {
         for (i, value) in [r, g, b].into_iter().enumerate() {
             let channel = format!("{name}[{i}]");
             if require_finite(value, &channel)? < 0.0 {

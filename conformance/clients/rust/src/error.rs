@@ -1,4 +1,5 @@
 //! The one error every constructor and query returns: which argument, and why.
+use crate::real::Real;
 use std::fmt;
 
 #[derive(Debug, Clone, PartialEq)]
@@ -28,7 +29,7 @@ pub type Result<T> = std::result::Result<T, InvalidArgument>;
 
 /// `value` itself if finite, or an error naming it (a NaN or an infinity
 /// would otherwise travel silently into every formula).
-pub fn require_finite(value: f64, name: &str) -> Result<f64> {
+pub fn require_finite(value: Real, name: &str) -> Result<Real> {
     if value.is_finite() {
         Ok(value)
     } else {

@@ -2,25 +2,58 @@
 //! floats (`%a`, Python's `float.hex()`), `inf`, `-inf`, `nan`, and plain
 //! decimals.  Rust's std parses decimals correctly rounded but has no hex
 //! float parser, so this one rounds to nearest-even itself, exactly, for
-//! any number of digits and into the subnormal range.
+//! any number of digits and into the subnormal range — in binary64 or
+//! directly in binary32 (parsing to f64 and then casting would round twice).
 
-/// The binary64 value of `text`, or None if it is not a number in full.
-pub fn parse_number(text: &str) -> Option<f64> {
+/// An IEEE binary format: what rounding a hex float into it needs.
+pub trait Binary: Copy + std::ops::Neg<Output = Self> + std::str::FromStr {
+    /// Significand bits, the implicit one included.
+    const PRECISION: i64;
+    /// The exponent of the largest binade, and of the smallest normal one.
+    const MAX_EXP: i64;
+    const MIN_EXP: i64 = 1 - Self::MAX_EXP;
+    const INFINITY: Self;
+    const NAN: Self;
+    fn from_bits64(bits: u64) -> Self;
+}
+
+impl Binary for f64 {
+    const PRECISION: i64 = 53;
+    const MAX_EXP: i64 = 1023;
+    const INFINITY: f64 = f64::INFINITY;
+    const NAN: f64 = f64::NAN;
+    fn from_bits64(bits: u64) -> f64 {
+        f64::from_bits(bits)
+    }
+}
+
+impl Binary for f32 {
+    const PRECISION: i64 = 24;
+    const MAX_EXP: i64 = 127;
+    const INFINITY: f32 = f32::INFINITY;
+    const NAN: f32 = f32::NAN;
+    fn from_bits64(bits: u64) -> f32 {
+        f32::from_bits(bits as u32) // compose never sets bits above the format's
+    }
+}
+
+/// The value of `text` in the format F, or None if it is not a number in full.
+pub fn parse_number<F: Binary>(text: &str) -> Option<F> {
     let (negative, body) = match text.as_bytes().first() {
         Some(b'-') => (true, &text[1..]),
         Some(b'+') => (false, &text[1..]),
         _ => (false, text),
     };
     let magnitude = if body.eq_ignore_ascii_case("inf") || body.eq_ignore_ascii_case("infinity") {
-        f64::INFINITY
+        F::INFINITY
     } else if body.eq_ignore_ascii_case("nan") {
-        f64::NAN
+        F::NAN
     } else if let Some(hex) = body.strip_prefix("0x").or_else(|| body.strip_prefix("0X")) {
-        parse_hex(hex)?
+        parse_hex::<F>(hex)?
     } else if body.starts_with(|c: char| c.is_ascii_digit() || c == '.') {
         // A decimal (std rounds it correctly); the sign is taken already, and
         // std's own spellings of inf and nan are covered above.
-        body.parse::<f64>().ok()?
+        body.parse::<F>().ok()?
     } else {
         return None;
     };
@@ -28,7 +61,7 @@ pub fn parse_number(text: &str) -> Option<f64> {
 }
 
 /// HEXDIGITS[.HEXDIGITS][p[+-]DIGITS] after the "0x", as a non-negative value.
-fn parse_hex(text: &str) -> Option<f64> {
+fn parse_hex<F: Binary>(text: &str) -> Option<F> {
     let (digits, exponent) = match text.find(['p', 'P']) {
         Some(i) => (&text[..i], parse_exponent(&text[i + 1..])?),
         None => (text, 0),
@@ -41,11 +74,11 @@ fn parse_hex(text: &str) -> Option<f64> {
     // mantissa keeps the leading 60 bits' worth of digits; the rest only
     // matter through whether any is non-zero (the sticky bit).
     let (mut mantissa, mut sticky, mut shift) = (0u64, false, exponent);
-    for (c, after_point) in whole
+    let digits = whole
         .chars()
         .map(|c| (c, false))
-        .chain(fraction.chars().map(|c| (c, true)))
-    {
+        .chain(fraction.chars().map(|c| (c, true)));
+    for (c, after_point) in digits {
         let digit = c.to_digit(16)? as u64;
         if mantissa >> 56 == 0 {
             mantissa = mantissa << 4 | digit;
@@ -59,7 +92,7 @@ fn parse_hex(text: &str) -> Option<f64> {
             }
         }
     }
-    Some(compose(mantissa, sticky, shift))
+    Some(F::from_bits64(compose::<F>(mantissa, sticky, shift)))
 }
 
 /// The decimal exponent of a 'p', saturated: beyond ±10^6 every value is 0 or inf anyway.
@@ -78,52 +111,63 @@ fn parse_exponent(text: &str) -> Option<i64> {
     Some(if negative { -value } else { value })
 }
 
-/// (mantissa + sticky) * 2^shift rounded to the nearest binary64, ties to even.
-fn compose(mantissa: u64, sticky: bool, shift: i64) -> f64 {
+/// The bits of (mantissa + sticky) * 2^shift rounded to the nearest F, ties to even.
+fn compose<F: Binary>(mantissa: u64, sticky: bool, shift: i64) -> u64 {
+    let fraction_bits = F::PRECISION - 1;
+    let infinity = ((2 * F::MAX_EXP + 1) as u64) << fraction_bits;
     if mantissa == 0 {
-        return 0.0; // no digit was non-zero, so the dropped ones were zero too
+        return 0; // no digit was non-zero, so the dropped ones were zero too
     }
     // Normalize: m in [2^63, 2^64), value in [2^top, 2^(top+1)).
     let zeros = mantissa.leading_zeros();
     let m = mantissa << zeros;
     let top = shift + 63 - zeros as i64;
-    if top > 1023 {
-        return f64::INFINITY;
+    if top > F::MAX_EXP {
+        return infinity;
     }
-    // Bits of the result's significand: 53, fewer for a subnormal.
-    let keep = if top >= -1022 { 53 } else { 53 + (top + 1022) };
+    // Bits of the result's significand: PRECISION, fewer for a subnormal.
+    let keep = F::PRECISION + (top - F::MIN_EXP).min(0);
     if keep <= 0 {
-        // Below 2^-1074: only [2^-1075, 2^-1074) can round up, and its
-        // lower end is a tie that goes to even, i.e. to zero.
+        // Below the smallest subnormal: only [half of it, all of it) can
+        // round up, and its lower end is a tie that goes to even, to zero.
         let above_tie = keep == 0 && (m != 1 << 63 || sticky);
-        return if above_tie { f64::from_bits(1) } else { 0.0 };
+        return above_tie as u64;
     }
-    let dropped = (64 - keep) as u32; // 11 ..= 63
+    let dropped = (64 - keep) as u32; // 64 - PRECISION ..= 63
     let mut kept = m >> dropped;
     let rest = m & ((1u64 << dropped) - 1);
     let half = 1u64 << (dropped - 1);
     if rest > half || (rest == half && (sticky || kept & 1 == 1)) {
         kept += 1;
     }
-    if keep < 53 {
-        // A subnormal is kept * 2^-1074, whose bits are kept itself (a carry
-        // into bit 52 makes it the smallest normal, correctly).
-        return f64::from_bits(kept);
+    if keep < F::PRECISION {
+        // A subnormal's bits are its significand in units of the smallest
+        // one (a carry into the exponent field makes it the smallest normal,
+        // correctly).
+        return kept;
     }
-    let (kept, top) = if kept >> 53 == 1 {
+    let (kept, top) = if kept >> F::PRECISION == 1 {
         (kept >> 1, top + 1)
     } else {
         (kept, top)
     };
-    if top > 1023 {
-        return f64::INFINITY;
+    if top > F::MAX_EXP {
+        return infinity;
     }
-    f64::from_bits(((top + 1023) as u64) << 52 | (kept & ((1u64 << 52) - 1)))
+    ((top + F::MAX_EXP) as u64) << fraction_bits | (kept & ((1u64 << fraction_bits) - 1))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::parse_number;
+    use super::parse_number as parse;
+
+    fn parse_number(text: &str) -> Option<f64> {
+        parse::<f64>(text)
+    }
+
+    fn parse32(text: &str) -> Option<f32> {
+        parse::<f32>(text)
+    }
 
     fn bits(text: &str) -> u64 {
         parse_number(text)
@@ -264,6 +308,48 @@ mod tests {
             "--1",
         ] {
             assert_eq!(parse_number(text), None, "{text:?}");
+        }
+    }
+
+    #[test]
+    fn binary32_is_rounded_once_not_through_binary64() {
+        assert_eq!(parse32("0x1.3333340000000p-1"), Some(0.6f32));
+        assert_eq!(parse32("0x1.000001p0"), Some(1.0)); // tie, to even (down)
+        assert_eq!(parse32("0x1.000003p0"), Some(1.0 + 2.0 * f32::EPSILON)); // tie, to even (up)
+                                                                             // Just above the tie by 2^-60: binary64 would round it to the tie,
+                                                                             // and a second rounding to binary32 would then go down.
+        assert_eq!(parse32("0x1.000001000000001p0"), Some(1.0 + f32::EPSILON));
+        assert_eq!(parse32("0x1.fffffep127"), Some(f32::MAX));
+        assert_eq!(parse32("0x1.ffffffp127"), Some(f32::INFINITY));
+        assert_eq!(parse32("0x1p-149").map(f32::to_bits), Some(1));
+        assert_eq!(parse32("0x1p-150").map(f32::to_bits), Some(0)); // tie, to even: zero
+        assert_eq!(parse32("0x1.8p-149").map(f32::to_bits), Some(2));
+        assert_eq!(parse32("0x1.fffffep-127").map(f32::to_bits), Some(1 << 23)); // the smallest normal
+        assert_eq!(parse32("-0x0.0p+0").map(f32::to_bits), Some(1 << 31));
+        assert_eq!(parse32("1e-45").map(f32::to_bits), Some(1));
+    }
+
+    #[test]
+    fn binary32_round_trips_as_float_hex_writes_it() {
+        // Every binary32 number, subnormals included, is a normal binary64:
+        // float.hex() writes it in binary64's form.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        for i in 0..100_000u32 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let r = state as u32;
+            let field = match i % 4 {
+                0 => 0,
+                1 => 1 + i % 3,
+                _ => (r >> 23) % 0xff,
+            };
+            let x = f32::from_bits((r & (1 << 31)) | field << 23 | (r & ((1 << 23) - 1)));
+            assert_eq!(
+                parse32(&float_hex(x as f64)).map(f32::to_bits),
+                Some(x.to_bits()),
+                "{x:e}"
+            );
         }
     }
 }

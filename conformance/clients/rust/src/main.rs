@@ -1,13 +1,14 @@
 //! The runner's answer protocol (spec/09-conformance.md, 'The answer
-//! protocol', version 1) in front of the scenery crate, at binary64.
+//! protocol', version 1) in front of the scenery crate, at binary64 (binary32
+//! with `--features binary32`).
 //!
 //! Reads case lines on stdin, writes one answer per case on stdout.  Numbers
-//! are read exactly (hexfloat) and written with `{:e}`, the shortest decimal
-//! that reads back to the same binary64.  An input the classes refuse is
+//! are read exactly (hexfloat) and written with `{:e}` of their binary64
+//! value, the shortest decimal that strtod reads back to the same number.  An input the classes refuse is
 //! answered `ID error`; a line the driver cannot read goes to stderr,
 //! unanswered, so that the runner reports it.
 use scenery::hexfloat::parse_number;
-use scenery::{Plane, Ray, Scene, SceneObject, Sphere, Vec3};
+use scenery::{Plane, Ray, Real, Scene, SceneObject, Sphere, Vec3};
 use std::io::{self, BufRead, BufWriter, Write};
 
 /// Why a line could not be read (as opposed to inputs the classes refuse).
@@ -25,9 +26,9 @@ impl<'a> Fields<'a> {
             .ok_or_else(|| Unreadable("line ends early".into()))
     }
 
-    fn number(&mut self) -> Result<f64, Unreadable> {
+    fn number(&mut self) -> Result<Real, Unreadable> {
         let w = self.word()?;
-        parse_number(w).ok_or_else(|| Unreadable(format!("'{w}' is not a number")))
+        parse_number::<Real>(w).ok_or_else(|| Unreadable(format!("'{w}' is not a number")))
     }
 
     fn vector(&mut self) -> Result<Vec3, Unreadable> {
@@ -58,8 +59,17 @@ fn ray((p, d, normalize): (Vec3, Vec3, bool)) -> Option<Ray> {
     Ray::new(p, d, normalize).ok()
 }
 
+/// x as the runner reads it back exactly: the runner parses with strtod, in
+/// binary64, so a binary32 x is written as its (exact) binary64 value.  An
+/// f32's own shortest form reads back exactly only in binary32, and would be
+/// graded up to half an ulp away from the answer computed.
+#[allow(clippy::useless_conversion)] // a no-op in the binary64 build
+fn show(x: Real) -> String {
+    format!("{:e}", f64::from(x))
+}
+
 fn vec(v: Vec3) -> String {
-    format!("{:e} {:e} {:e}", v.x, v.y, v.z)
+    format!("{} {} {}", show(v.x), show(v.y), show(v.z))
 }
 
 fn sphere_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
@@ -68,7 +78,7 @@ fn sphere_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
     fields.finish()?;
     Ok((|| {
         let (count, t1, t2) = Sphere::new(center, radius).ok()?.intersections(&ray(r)?);
-        Some(format!("{count} {t1:e} {t2:e}"))
+        Some(format!("{count} {} {}", show(t1), show(t2)))
     })())
 }
 
@@ -78,7 +88,7 @@ fn plane_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
     fields.finish()?;
     Ok((|| {
         let t = Plane::new(distance, normal).ok()?.intersection(&ray(r)?);
-        Some(format!("{:e}", t.unwrap_or(scenery::NO_HIT)))
+        Some(show(t.unwrap_or(scenery::NO_HIT)))
     })())
 }
 
@@ -123,8 +133,8 @@ fn scene_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
             .point_at(hit.t)
             .and_then(|x| scene.objects()[hit.index].normal_at(x));
         Some(match normal {
-            Ok(n) => format!("{} {:e} {}", hit.index, hit.t, vec(n)),
-            Err(_) => format!("{} {:e}", hit.index, hit.t),
+            Ok(n) => format!("{} {} {}", hit.index, show(hit.t), vec(n)),
+            Err(_) => format!("{} {}", hit.index, show(hit.t)),
         })
     })())
 }

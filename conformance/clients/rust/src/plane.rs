@@ -2,19 +2,21 @@
 use crate::color::Color;
 use crate::error::{require_finite, Result};
 use crate::object::{valid_t, SceneObject};
+use crate::pow2::ldexp;
 use crate::ray::Ray;
+use crate::real::Real;
 use crate::vec3::Vec3;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plane {
-    distance: f64,
+    distance: Real,
     normal: Vec3, // as given, not normalized: rounding N/|N| would move the plane (decision 4)
     unit_normal: Vec3,
     color: Color,
 }
 
 impl Plane {
-    pub fn new(distance: f64, normal: Vec3) -> Result<Plane> {
+    pub fn new(distance: Real, normal: Vec3) -> Result<Plane> {
         let distance = require_finite(distance, "distance")?;
         let normal = normal.require_finite("normal")?;
         let unit_normal = normal.normalized("normal")?;
@@ -30,7 +32,7 @@ impl Plane {
         Plane { color, ..self }
     }
 
-    pub fn distance(&self) -> f64 {
+    pub fn distance(&self) -> Real {
         self.distance
     }
 
@@ -41,15 +43,26 @@ impl Plane {
 
 impl SceneObject for Plane {
     /// t = -(P.N + d) / (D.N); none when D.N = 0, the ray in the plane
-    /// included (decision 8).  D is not scaled: chapter 4 shows binary64
-    /// needs no guard here, and scaling could flush a component of D that
-    /// is all of D.N.
-    fn intersection(&self, ray: &Ray) -> Option<f64> {
-        let m = ray.direction().dot(self.normal);
+    /// included (decision 8).
+    fn intersection(&self, ray: &Ray) -> Option<Real> {
+        // binary64 uses D as given: chapter 4 shows it needs no guard for
+        // these inputs, and scaling could flush a component of D that is all
+        // of D.N.  binary32 has no such margin (D.N overflows, or loses its
+        // digits to underflow, for |D| near 1e19 or 1e-19 unnormalized), so
+        // there D = 2^e D' as in the sphere, and t = 2^-e t'.
+        let (d, e) = if cfg!(feature = "binary32") {
+            ray.direction().split_exponent()
+        } else {
+            (ray.direction(), 0)
+        };
+        let m = d.dot(self.normal);
         if m == 0.0 {
             return None;
         }
-        valid_t(-(ray.origin().dot(self.normal) + self.distance) / m)
+        valid_t(ldexp(
+            -(ray.origin().dot(self.normal) + self.distance) / m,
+            -e,
+        ))
     }
 
     /// N/|N| at every point, on the plane or not (decision 7).

@@ -1,5 +1,6 @@
 //! Rays P + D t, t >= 0 (spec/02-ray.md).
 use crate::error::{require_finite, InvalidArgument, Result};
+use crate::real::{Real, PRECISION};
 use crate::vec3::Vec3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,7 +38,7 @@ impl Ray {
     }
 
     /// P + D t; t must be finite and >= 0 (NO_HIT is not a place on the ray).
-    pub fn point_at(&self, t: f64) -> Result<Vec3> {
+    pub fn point_at(&self, t: Real) -> Result<Vec3> {
         let t = require_finite(t, "t")?;
         if t < 0.0 {
             return Err(InvalidArgument::new("t", format!("must be >= 0, got {t}")));
@@ -47,7 +48,7 @@ impl Ray {
         if !x.is_finite() {
             return Err(InvalidArgument::new(
                 "t",
-                format!("point_at({t}) overflows binary64"),
+                format!("point_at({t}) overflows {PRECISION}"),
             ));
         }
         Ok(x)

@@ -2,12 +2,13 @@
 use crate::light::PointLight;
 use crate::object::SceneObject;
 use crate::ray::Ray;
+use crate::real::Real;
 
 /// Where a ray first meets a scene.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hit {
     pub index: usize, // the object's position in insertion order
-    pub t: f64,
+    pub t: Real,
 }
 
 /// The scene owns its objects (a Box cannot be null, so the lab's

@@ -5,18 +5,19 @@ use crate::error::{require_finite, InvalidArgument, Result};
 use crate::object::{valid_t, SceneObject, NO_HIT};
 use crate::pow2::{exponent, ldexp};
 use crate::ray::Ray;
+use crate::real::Real;
 use crate::vec3::Vec3;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sphere {
     center: Vec3,
-    radius: f64,
+    radius: Real,
     color: Color,
 }
 
 impl Sphere {
     /// radius must be > 0 (decision 5): a point has no normal.
-    pub fn new(center: Vec3, radius: f64) -> Result<Sphere> {
+    pub fn new(center: Vec3, radius: Real) -> Result<Sphere> {
         let center = center.require_finite("center")?;
         let radius = require_finite(radius, "radius")?;
         if radius <= 0.0 {
@@ -40,13 +41,13 @@ impl Sphere {
         self.center
     }
 
-    pub fn radius(&self) -> f64 {
+    pub fn radius(&self) -> Real {
         self.radius
     }
 
     /// (count, t1, t2) with the lab's conventions: t1 < t2 when two,
     /// t2 = NO_HIT when one, both NO_HIT when none.
-    pub fn intersections(&self, ray: &Ray) -> (usize, f64, f64) {
+    pub fn intersections(&self, ray: &Ray) -> (usize, Real, Real) {
         // Scale the direction by a power of two: D = 2^e D', a = D'.D' in [1/4, 3).
         let (d, e) = ray.direction().split_exponent();
         // Scale the sphere about its center by 2^-s, and t with it: no square
@@ -88,8 +89,8 @@ impl Sphere {
 
 /// (count, t1, t2) from the real roots in increasing order: only valid t
 /// count, and two that round to the same t are one point (decision 1).
-fn lab_convention(roots: &[f64]) -> (usize, f64, f64) {
-    let mut valid: Vec<f64> = roots.iter().filter_map(|&t| valid_t(t)).collect();
+fn lab_convention(roots: &[Real]) -> (usize, Real, Real) {
+    let mut valid: Vec<Real> = roots.iter().filter_map(|&t| valid_t(t)).collect();
     valid.dedup();
     (
         valid.len(),
@@ -99,7 +100,7 @@ fn lab_convention(roots: &[f64]) -> (usize, f64, f64) {
 }
 
 impl SceneObject for Sphere {
-    fn intersection(&self, ray: &Ray) -> Option<f64> {
+    fn intersection(&self, ray: &Ray) -> Option<Real> {
         match self.intersections(ray) {
             (0, _, _) => None,
             (_, t1, _) => Some(t1),

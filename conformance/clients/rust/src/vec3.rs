@@ -1,13 +1,14 @@
 //! Triples of binary64 with the arithmetic the intersection equations need.
 use crate::error::{require_finite, InvalidArgument, Result};
 use crate::pow2::{exponent, ldexp};
+use crate::real::Real;
 use std::ops::{Add, Div, Mul, Sub};
 
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Vec3 {
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
+    pub x: Real,
+    pub y: Real,
+    pub z: Real,
 }
 
 impl Vec3 {
@@ -17,12 +18,12 @@ impl Vec3 {
         z: 0.0,
     };
 
-    pub const fn new(x: f64, y: f64, z: f64) -> Self {
+    pub const fn new(x: Real, y: Real, z: Real) -> Self {
         Vec3 { x, y, z }
     }
 
     /// Left to right, as spec/01's Vec3.dot: the roundings the tolerances assume.
-    pub fn dot(self, v: Vec3) -> f64 {
+    pub fn dot(self, v: Vec3) -> Real {
         self.x * v.x + self.y * v.y + self.z * v.z
     }
 
@@ -31,7 +32,7 @@ impl Vec3 {
     }
 
     /// max |v_i|: the magnitude the power-of-two scalings are chosen from.
-    pub fn max_abs(self) -> f64 {
+    pub fn max_abs(self) -> Real {
         self.x.abs().max(self.y.abs()).max(self.z.abs())
     }
 
@@ -52,7 +53,7 @@ impl Vec3 {
     /// instead of not at all.  v.v is summed in double-double (exact products
     /// by fused multiply-add), and one Newton step corrects the square root.
     /// The squares must not overflow or underflow: call it on a scaled v.
-    pub fn length(self) -> f64 {
+    pub fn length(self) -> Real {
         let (mut hi, mut lo) = (0.0, 0.0);
         for x in [self.x, self.y, self.z] {
             let square = x * x;
@@ -92,7 +93,7 @@ impl Vec3 {
 }
 
 /// (s, e) with s = fl(a + b) and a + b = s + e exactly (Knuth's TwoSum).
-fn two_sum(a: f64, b: f64) -> (f64, f64) {
+fn two_sum(a: Real, b: Real) -> (Real, Real) {
     let s = a + b;
     let b_virtual = s - a;
     (s, (a - (s - b_virtual)) + (b - b_virtual))
@@ -112,21 +113,21 @@ impl Sub for Vec3 {
     }
 }
 
-impl Mul<f64> for Vec3 {
+impl Mul<Real> for Vec3 {
     type Output = Vec3;
-    fn mul(self, s: f64) -> Vec3 {
+    fn mul(self, s: Real) -> Vec3 {
         Vec3::new(self.x * s, self.y * s, self.z * s)
     }
 }
 
-impl Div<f64> for Vec3 {
+impl Div<Real> for Vec3 {
     type Output = Vec3;
-    fn div(self, s: f64) -> Vec3 {
+    fn div(self, s: Real) -> Vec3 {
         Vec3::new(self.x / s, self.y / s, self.z / s)
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(feature = "binary32")))]
 mod tests {
     use super::Vec3;
 
