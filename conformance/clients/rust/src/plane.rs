@@ -46,10 +46,11 @@ impl SceneObject for Plane {
     /// included (decision 8).
     fn intersection(&self, ray: &Ray) -> Option<Real> {
         // binary64 uses D as given: chapter 4 shows it needs no guard for
-        // these inputs, and scaling could flush a component of D that is all
-        // of D.N.  binary32 has no such margin (D.N overflows, or loses its
-        // digits to underflow, for |D| near 1e19 or 1e-19 unnormalized), so
-        // there D = 2^e D' as in the sphere, and t = 2^-e t'.
+        // binary32 inputs, and scaling could flush a component of D that is
+        // all of D.N.  Computed in binary32 there is no such margin: an
+        // unnormalized |D| of 1e-40 puts D.N among the subnormals, with few
+        // digits left, and |D| near 1e38 can overflow it.  So there, as in
+        // the C++ stable build, D = 2^e D' and t = 2^-e t'.
         let (d, e) = if cfg!(feature = "binary32") {
             ray.direction().split_exponent()
         } else {
