@@ -8,7 +8,7 @@
 //! answered `ID error`; a line the driver cannot read goes to stderr,
 //! unanswered, so that the runner reports it.
 use scenery::hexfloat::parse_number;
-use scenery::{Plane, Ray, Real, Scene, SceneObject, Sphere, Vec3};
+use scenery::{Plane, Ray, Real, Scene, SceneObject, Sphere, Vec3, NO_HIT};
 use std::io::{self, BufRead, BufWriter, Write};
 
 /// Why a line could not be read (as opposed to inputs the classes refuse).
@@ -43,10 +43,23 @@ impl<'a> Fields<'a> {
     }
 }
 
-/// A case's answer: its fields, or None when the classes refused an input.
-type Answer = Option<String>;
+/// A case line's inputs, read but not yet checked by the classes.
+enum Case {
+    Sphere(RayInput, Vec3, Real),
+    Plane(RayInput, Vec3, Real),
+    PointAt(RayInput, Real),
+    Scene(RayInput, Vec<Object>),
+}
 
-fn read_ray(fields: &mut Fields) -> Result<(Vec3, Vec3, bool), Unreadable> {
+/// P, D and NORMALIZE.
+type RayInput = (Vec3, Vec3, bool);
+
+enum Object {
+    Sphere(Vec3, Real),
+    Plane(Vec3, Real),
+}
+
+fn read_ray(fields: &mut Fields) -> Result<RayInput, Unreadable> {
     let normalize = match fields.word()? {
         "1" => true,
         "0" => false,
@@ -55,8 +68,35 @@ fn read_ray(fields: &mut Fields) -> Result<(Vec3, Vec3, bool), Unreadable> {
     Ok((fields.vector()?, fields.vector()?, normalize))
 }
 
-fn ray((p, d, normalize): (Vec3, Vec3, bool)) -> Option<Ray> {
-    Ray::new(p, d, normalize).ok()
+/// The whole line is read first, so that a refused input cannot hide an
+/// unreadable one.
+fn read_case(operation: &str, fields: &mut Fields) -> Result<Case, Unreadable> {
+    let case = match operation {
+        "sphere" => Case::Sphere(read_ray(fields)?, fields.vector()?, fields.number()?),
+        "plane" => Case::Plane(read_ray(fields)?, fields.vector()?, fields.number()?),
+        "point_at" => Case::PointAt(read_ray(fields)?, fields.number()?),
+        "scene" => {
+            let ray = read_ray(fields)?;
+            let n = fields.word()?;
+            let n: usize = n
+                .parse()
+                .map_err(|_| Unreadable(format!("N must be a count, got '{n}'")))?;
+            let mut objects = Vec::with_capacity(n);
+            for _ in 0..n {
+                let kind = fields.word()?;
+                let (v, s) = (fields.vector()?, fields.number()?);
+                objects.push(match kind {
+                    "sphere" => Object::Sphere(v, s),
+                    "plane" => Object::Plane(v, s),
+                    _ => return Err(Unreadable(format!("unknown object '{kind}'"))),
+                });
+            }
+            Case::Scene(ray, objects)
+        }
+        _ => return Err(Unreadable(format!("unknown operation '{operation}'"))),
+    };
+    fields.finish()?;
+    Ok(case)
 }
 
 /// x as the runner reads it back exactly: the runner parses with strtod, in
@@ -68,77 +108,51 @@ fn show(x: Real) -> String {
     format!("{:e}", f64::from(x))
 }
 
-fn vec(v: Vec3) -> String {
+fn show_vec(v: Vec3) -> String {
     format!("{} {} {}", show(v.x), show(v.y), show(v.z))
 }
 
-fn sphere_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
-    let r = read_ray(fields)?;
-    let (center, radius) = (fields.vector()?, fields.number()?);
-    fields.finish()?;
-    Ok((|| {
-        let (count, t1, t2) = Sphere::new(center, radius).ok()?.intersections(&ray(r)?);
-        Some(format!("{count} {} {}", show(t1), show(t2)))
-    })())
-}
-
-fn plane_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
-    let r = read_ray(fields)?;
-    let (normal, distance) = (fields.vector()?, fields.number()?);
-    fields.finish()?;
-    Ok((|| {
-        let t = Plane::new(distance, normal).ok()?.intersection(&ray(r)?);
-        Some(show(t.unwrap_or(scenery::NO_HIT)))
-    })())
-}
-
-fn point_at_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
-    let r = read_ray(fields)?;
-    let t = fields.number()?;
-    fields.finish()?;
-    Ok((|| Some(vec(ray(r)?.point_at(t).ok()?)))())
-}
-
-fn scene_case(fields: &mut Fields) -> Result<Answer, Unreadable> {
-    let r = read_ray(fields)?;
-    let n = fields.word()?;
-    let n: usize = n
-        .parse()
-        .map_err(|_| Unreadable(format!("N must be a count, got '{n}'")))?;
-    // Read every object before building any: a refused object must not hide
-    // an unreadable line.
-    let mut objects = Vec::with_capacity(n);
-    for _ in 0..n {
-        let kind = fields.word()?;
-        let (v, s) = (fields.vector()?, fields.number()?);
-        objects.push(match kind {
-            "sphere" => Sphere::new(v, s).map(|o| Box::new(o) as Box<dyn SceneObject>),
-            "plane" => Plane::new(s, v).map(|o| Box::new(o) as Box<dyn SceneObject>),
-            _ => return Err(Unreadable(format!("unknown object '{kind}'"))),
-        });
-    }
-    fields.finish()?;
-    Ok((|| {
-        let ray = ray(r)?;
-        let mut scene = Scene::new();
-        for object in objects {
-            scene.add_object(object.ok()?);
+/// The answer's fields after the id, or the error of the input refused.
+fn solve(case: Case) -> scenery::error::Result<String> {
+    let ray = |(p, d, normalize): RayInput| Ray::new(p, d, normalize);
+    Ok(match case {
+        Case::Sphere(r, center, radius) => {
+            let (count, t1, t2) = Sphere::new(center, radius)?.intersections(&ray(r)?);
+            format!("{count} {} {}", show(t1), show(t2))
         }
-        let Some(hit) = scene.closest_hit(&ray) else {
-            return Some("-1 -1".to_string());
-        };
-        // The normal at the hit, left out where the point (a t too far) or
-        // the normal (a sphere's center) is undefined.
-        let normal = ray
-            .point_at(hit.t)
-            .and_then(|x| scene.objects()[hit.index].normal_at(x));
-        Some(match normal {
-            Ok(n) => format!("{} {} {}", hit.index, show(hit.t), vec(n)),
-            Err(_) => format!("{} {}", hit.index, show(hit.t)),
-        })
-    })())
+        Case::Plane(r, normal, distance) => show(
+            Plane::new(distance, normal)?
+                .intersection(&ray(r)?)
+                .unwrap_or(NO_HIT),
+        ),
+        Case::PointAt(r, t) => show_vec(ray(r)?.point_at(t)?),
+        Case::Scene(r, objects) => {
+            let ray = ray(r)?;
+            let mut scene = Scene::new();
+            for object in objects {
+                scene.add_object(match object {
+                    Object::Sphere(center, radius) => Box::new(Sphere::new(center, radius)?),
+                    Object::Plane(normal, distance) => Box::new(Plane::new(distance, normal)?),
+                });
+            }
+            let Some(hit) = scene.closest_hit(&ray) else {
+                return Ok("-1 -1".into());
+            };
+            // The normal at the hit, left out where the point (a t too far)
+            // or the normal (a sphere's center) is undefined.
+            let normal = ray
+                .point_at(hit.t)
+                .and_then(|x| scene.objects()[hit.index].normal_at(x));
+            match normal {
+                Ok(n) => format!("{} {} {}", hit.index, show(hit.t), show_vec(n)),
+                Err(_) => format!("{} {}", hit.index, show(hit.t)),
+            }
+        }
+    })
 }
 
+/// The answer line for a case line, None for a comment or a blank line, or
+/// the id and why the line could not be read.
 fn answer(line: &str) -> Result<Option<String>, (String, Unreadable)> {
     let mut fields = Fields {
         words: line.split_whitespace(),
@@ -150,17 +164,11 @@ fn answer(line: &str) -> Result<Option<String>, (String, Unreadable)> {
         return Ok(None);
     }
     let id = fields.word().map_err(|e| (String::new(), e))?;
-    let answer = match operation {
-        "sphere" => sphere_case(&mut fields),
-        "plane" => plane_case(&mut fields),
-        "point_at" => point_at_case(&mut fields),
-        "scene" => scene_case(&mut fields),
-        _ => Err(Unreadable(format!("unknown operation '{operation}'"))),
-    }
-    .map_err(|e| (id.to_string(), e))?;
+    let case = read_case(operation, &mut fields).map_err(|e| (id.to_string(), e))?;
+    // A refused input is answered with 'error' alone: no reason, no number.
     Ok(Some(format!(
         "{id} {}",
-        answer.as_deref().unwrap_or("error")
+        solve(case).unwrap_or_else(|_| "error".into())
     )))
 }
 

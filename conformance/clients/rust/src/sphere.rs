@@ -65,38 +65,34 @@ impl Sphere {
         let l_len = l.dot(l).sqrt();
         let discrim = 4.0 * a * (r + l_len) * (r - l_len);
         if discrim < 0.0 {
-            return lab_convention(&[]);
+            return (0, NO_HIT, NO_HIT);
         }
         // The roots without -b + sqrt(.): q never cancels, and the small root
         // comes from c by Vieta (problem 3).
-        let mut roots = if discrim == 0.0 {
-            vec![-b / (2.0 * a)]
+        let (mut roots, n) = if discrim == 0.0 {
+            ([-b / (2.0 * a), 0.0], 1)
         } else {
             let q = -0.5 * (b + discrim.sqrt().copysign(b));
             let (t0, t1) = (q / a, c / q);
-            if t0 <= t1 {
-                vec![t0, t1]
-            } else {
-                vec![t1, t0]
-            }
+            (if t0 <= t1 { [t0, t1] } else { [t1, t0] }, 2)
         };
-        for t in roots.iter_mut() {
+        for t in &mut roots[..n] {
             *t = ldexp(*t, s - e); // t = 2^(s-e) tau, exact or inf (then no hit)
         }
-        lab_convention(&roots)
+        lab_convention(&roots[..n])
     }
 }
 
 /// (count, t1, t2) from the real roots in increasing order: only valid t
 /// count, and two that round to the same t are one point (decision 1).
 fn lab_convention(roots: &[Real]) -> (usize, Real, Real) {
-    let mut valid: Vec<Real> = roots.iter().filter_map(|&t| valid_t(t)).collect();
-    valid.dedup();
-    (
-        valid.len(),
-        valid.first().copied().unwrap_or(NO_HIT),
-        valid.get(1).copied().unwrap_or(NO_HIT),
-    )
+    let mut valid = roots.iter().filter_map(|&t| valid_t(t));
+    let t1 = valid.next();
+    match (t1, valid.next().filter(|&t2| Some(t2) != t1)) {
+        (None, _) => (0, NO_HIT, NO_HIT),
+        (Some(t1), None) => (1, t1, NO_HIT),
+        (Some(t1), Some(t2)) => (2, t1, t2),
+    }
 }
 
 impl SceneObject for Sphere {
