@@ -63,13 +63,15 @@ def graded(suite, command, precision="binary64"):
 
 
 @pytest.mark.parametrize("precision", FEATURES)
-def test_the_crates_unit_tests_pass(target, precision):
+def test_the_crates_own_tests_pass(target, precision):
+    """The hex-float parser, frexp/ldexp, the length, and the classes' contracts (tests/classes.rs)."""
     done = cargo(target, precision, "test")
     assert done.returncode == 0, done.stdout + done.stderr
     ran = sum(int(n) for n in re.findall(r"test result: ok\. (\d+) passed", done.stdout))
     assert ran >= 10, done.stdout   # the parser's tests really ran, not zero of them
     assert "hexfloat::tests::rounds_into_the_subnormals_once ... ok" in done.stdout
     assert "hexfloat::tests::binary32_is_rounded_once_not_through_binary64 ... ok" in done.stdout
+    assert "errors_name_the_argument ... ok" in done.stdout
 
 
 @pytest.mark.parametrize("precision", FEATURES)
