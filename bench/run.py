@@ -168,8 +168,8 @@ def goals(seconds, counts, err, graded):
             v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]
         for b in v["by_condition"]:
             if b["n"]:
-                out[f"stable binary64 max / p99 ulps, unflagged vectors with kappa/|t| in "
-                    f"{_kappa_bin(b)} ({b['n']} cases)"] = f"{b['max_ulps']:.3g} / {b['p99_ulps']:.3g}"
+                out[f"stable binary64 max ulps, unflagged vectors with kappa/|t| in "
+                    f"{_kappa_bin(b)} ({b['n']} cases)"] = b["max_ulps"]
     return out | {
         "stable binary64 max ulps, bench rays with kappa <= 100 (goal <= 1)": worst,
         "stable binary64 wrong verdicts, bench rays with kappa <= 100 (goal 0)": wrong,
@@ -254,7 +254,7 @@ def main(argv=None):
             if isinstance(v, dict):
                 print(f"  {k}: {v['median']:.3g}  [{v['min']:.3g} ... {v['max']:.3g}]")
             else:
-                print(f"  {k}: {v if isinstance(v, str) else format(v, '.3g')}")
+                print(f"  {k}: {v:.3g}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     tmp = args.out.with_suffix(".tmp")
     tmp.write_text(json.dumps(result, indent=1))

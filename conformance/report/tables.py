@@ -82,7 +82,7 @@ def goals_table(results):
         if isinstance(v, dict):
             rows.append(f"| {k} | {_n(v['median'])} (rounds: {_n(v['min'])} … {_n(v['max'])}) |")
         else:
-            rows.append(f"| {k} | {v if isinstance(v, str) else _n(v)} |")
+            rows.append(f"| {k} | {_n(v)} |")
     return "\n".join(rows) + "\n"
 
 
