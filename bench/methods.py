@@ -66,13 +66,7 @@ class Reference(Method):
         return [(getattr(Sphere(c, rr), name), ray) for c, rr, ray in zip(C, r, rays)]
 
     def run(self, state):
-        out = []
-        for method, ray in state:
-            try:
-                out.append(method(ray))
-            except ZeroDivisionError:      # the lab's formula with a = D.D underflowed to 0
-                out.append((0, -1.0, -1.0))
-        return out
+        return [method(ray) for method, ray in state]
 
     def fetch(self, state, result):
         count, t1 = np.array([o[0] for o in result]), np.array([o[1] for o in result])

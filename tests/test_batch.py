@@ -112,21 +112,10 @@ def reference_rays(P, D, normalize):
 
 
 def reference_sphere(rays, C, r, method):
-    out = [reference_call(getattr(Sphere(c, rr), method), ray)
+    out = [getattr(Sphere(c, rr), method)(ray)
            for ray, c, rr in zip(rays, C.tolist(), r.tolist())]
     count, t1, t2 = (np.array(column) for column in zip(*out))
     return count, t1, t2
-
-
-def reference_call(method, ray):
-    """The reference's result; where its lab formula divides by an a = D.D that
-    underflowed to 0 (a ZeroDivisionError in Python, a finding reported to the
-    spec), IEEE arithmetic gives infinite or NaN roots, which are no hit."""
-    try:
-        return method(ray)
-    except ZeroDivisionError:
-        assert method.__name__ == "intersections_naive"
-        return 0, NO_HIT, NO_HIT
 
 
 @pytest.mark.parametrize("normalize", [True, False])
