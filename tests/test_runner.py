@@ -302,3 +302,20 @@ def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
     status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
     assert status == status2 == 0
     assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 19 passed, 0 acceptable, 0 failed."
+
+
+def test_a_reader_that_stops_early_gets_no_traceback():
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    # `python -m conformance list | head -1`, without a shell.
+    import fcntl
+    runner = subprocess.Popen([sys.executable, "-m", "conformance", "list"], cwd=root,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # A one-page pipe, smaller than the listing, so the runner's writes outlive the reader.
+    fcntl.fcntl(runner.stdout.fileno(), fcntl.F_SETPIPE_SZ, 4096)
+    runner.stdout.readline()
+    runner.stdout.close()
+    assert runner.wait(timeout=60) == 0
+    assert b"Traceback" not in runner.stderr.read()
