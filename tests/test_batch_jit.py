@@ -63,3 +63,27 @@ def test_jit_worker_threads_agree_without_subnormals(dtype):
         for formula, evaluate in EVALUATORS.items():
             assert same(evaluate(P, D, C, r, dtype),
                         jit.intersections_numpy(formula, P, D, C, r, dtype)), family.__name__
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_jit_common_path_is_the_exact_path(dtype, ieee_threads):
+    """On every ray the kernel keeps (not marked rare), its cheap frexp and
+    ldexp give the bits of the exact path that the rare rays take."""
+    T = jit.types(dtype)
+    kept = 0
+    for family in FAMILIES:
+        P, D, C, r = inputs(family, dtype)
+        if len(P) == 0:
+            continue
+        args = jit.to_jit(P, D, C, r, dtype)
+        with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
+            (count, t1, t2), rare = jit._stable(T, *args)
+            want = jit._stable_rare(T, *args)
+            dr.eval(count, t1, t2, rare, *want)
+        keep = ~np.array(rare, dtype=bool)
+        kept += keep.sum()
+        got = (np.array(count)[keep], np.array(t1, dtype=dtype)[keep], np.array(t2, dtype=dtype)[keep])
+        exact = (np.array(want[0])[keep], np.array(want[1], dtype=dtype)[keep],
+                 np.array(want[2], dtype=dtype)[keep])
+        assert same(exact, got), family.__name__
+    assert kept > 10000
