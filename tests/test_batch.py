@@ -410,3 +410,30 @@ def test_skipping_outside_the_safe_range_would_change_bits(monkeypatch):
     assert stable_matches_reference(P, D, C, r)
     monkeypatch.setitem(bsphere.SAFE_EXPONENT, np.float64, 600)
     assert not stable_matches_reference(P, D, C, r)
+
+
+def test_sphere_committed_vectors_bit_for_bit():
+    """Every committed sphere case (the range families included: directions
+    of length 1e-44 ... 1e38, huge and tiny radii) gives the reference's bits,
+    whether its slice skips the scalings or not."""
+    from bench import vectors
+    if not vectors.SPHERE_VECTORS.exists():
+        pytest.skip("no committed sphere vectors")
+    cases = vectors.load("binary64")
+    D = vectors.directions(cases, "binary64")
+    rays = [Ray(p, d, normalize=bool(n))
+            for p, d, n in zip(cases.P.tolist(), cases.D.tolist(), cases.normalize)]
+    assert all(np.array_equal(ray.direction, d) for ray, d in zip(rays, D.tolist()))
+    want = reference_sphere(rays, cases.C, cases.r, "intersections")
+    k = bsphere.SAFE_EXPONENT[np.float64]
+    skipped = set()
+    for family in sorted(set(cases.family)):   # a slice per family: some skip the scalings
+        m = cases.family == family
+        P, C, r = cases.P[m], cases.C[m], cases.r[m]
+        got = batch.intersections_stable(P, D[m], C, r, np.float64)
+        assert (got[0] == want[0][m]).all(), family
+        assert (bits(got[1]) == bits(want[1][m])).all(), family
+        assert (bits(got[2]) == bits(want[2][m])).all(), family
+        if bsphere._in_safe_range(k, *D[m].T, *(P - C).T, r):
+            skipped.add(family)
+    assert "random" in skipped and "direction-scale" not in skipped

@@ -87,3 +87,17 @@ def test_jit_common_path_is_the_exact_path(dtype, ieee_threads):
                  np.array(want[2], dtype=dtype)[keep])
         assert same(exact, got), family.__name__
     assert kept > 10000
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_jit_committed_vectors_bit_for_bit(dtype, ieee_threads):
+    from bench import vectors
+    if not vectors.SPHERE_VECTORS.exists():
+        pytest.skip("no committed sphere vectors")
+    precision = "binary32" if dtype == np.float32 else "binary64"
+    cases = vectors.load(precision)
+    D = vectors.directions(cases, precision).astype(dtype)
+    P, C, r = cases.P.astype(dtype), cases.C.astype(dtype), cases.r.astype(dtype)
+    for formula in ("naive", "stable"):
+        want = EVALUATORS[formula](P, D, C, r, dtype)
+        assert same(want, jit.intersections_numpy(formula, P, D, C, r, dtype)), formula
