@@ -10,12 +10,12 @@ kernel.  Writes build/bench/profile.json.
 """
 import argparse
 import json
-import os
 from pathlib import Path
 
 import numpy as np
 
 from batch import jit
+from conformance.files import write_atomically
 
 from . import cases, measure
 from .methods import Jit
@@ -94,10 +94,7 @@ def main(argv=None):
         r = measure.ratio(seconds, counts, lab[m.precision], m.name)
         print(f"{m.name:40} {rate[m.name] / 1e6:8.1f} M rays/s   lab / this: "
               f"{r['median']:.2f} [{r['min']:.2f} ... {r['max']:.2f}]")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = args.out.with_suffix(".tmp")
-    tmp.write_text(json.dumps({"rays": args.rays, "rays_per_second": rate}, indent=1))
-    os.replace(tmp, args.out)
+    write_atomically(args.out, json.dumps({"rays": args.rays, "rays_per_second": rate}, indent=1))
     return rate
 
 

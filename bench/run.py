@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from conformance.files import write_atomically
+
 from . import cases, measure, vectors
 from .methods import all_methods
 
@@ -255,10 +257,7 @@ def main(argv=None):
                 print(f"  {k}: {v['median']:.3g}  [{v['min']:.3g} ... {v['max']:.3g}]")
             else:
                 print(f"  {k}: {v:.3g}")
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = args.out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=1))
-    os.replace(tmp, args.out)                 # atomically: an interrupted run keeps the old file
+    write_atomically(args.out, json.dumps(result, indent=1))
     print(f"\nwrote {args.out} ({result['seconds']:.0f} s)")
     return result
 

@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from conformance.files import write_atomically
+
 from . import cases, measure
 from .methods import Embree, Jit, MitsubaLLVM, Numpy
 
@@ -216,10 +218,7 @@ def main(argv=None):
     result["picture_distance"] = 2e3
     images = picture(16 if q else 160, result["picture_distance"])
     args.out.mkdir(parents=True, exist_ok=True)
-    for name, data in (("sweeps.json", json.dumps(result, indent=1)),):
-        tmp = args.out / (name + ".tmp")
-        tmp.write_text(data)
-        os.replace(tmp, args.out / name)
+    write_atomically(args.out / "sweeps.json", json.dumps(result, indent=1))
     np.savez_compressed(args.out / "picture.tmp.npz", **images)
     os.replace(args.out / "picture.tmp.npz", args.out / "picture.npz")
     print(f"wrote {args.out / 'sweeps.json'} and {args.out / 'picture.npz'}")

@@ -4,26 +4,12 @@ Both are committed, so both are deterministic: no timings, no dates, no
 paths of the machine; error multiples are rounded to three digits.
 """
 import json
-import os
-import tempfile
 from pathlib import Path
 
+from ..files import write_atomically
 from .explanations import EXPLAINED, REGRESSIONS
 
 ORACLE_ORDER = ("trimesh-embree", "trimesh-numpy", "mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb")
-
-
-def atomic_write(path, text):
-    """Write `text` to `path` so that an interrupted run leaves the old file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
 
 
 def build(families, meta):
@@ -132,5 +118,5 @@ def markdown(doc):
 
 
 def write(doc, md_path, json_path):
-    atomic_write(json_path, json.dumps(doc, indent=1, sort_keys=True) + "\n")
-    atomic_write(md_path, markdown(doc))
+    write_atomically(json_path, json.dumps(doc, indent=1, sort_keys=True) + "\n")
+    write_atomically(md_path, markdown(doc))

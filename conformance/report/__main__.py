@@ -1,25 +1,19 @@
 """python -m conformance.report [--publish]: figures and tables from build/bench/."""
 import argparse
 import json
-import os
 import shutil
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from ..files import write_atomically
 from . import figures, tables
 
 BENCH = Path("build/bench")
 OUT = Path("build/report")
 PUBLISHED = Path("spec/figures/numerics")
 FILES = ["speed_error.svg", "distance.svg", "picture.svg", "growth.svg", "tables.md"]
-
-
-def write(path, text):
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def main(argv=None):
@@ -45,7 +39,7 @@ def main(argv=None):
     figures.distance(sweeps, args.out / "distance.svg")
     figures.picture(images, sweeps.get("picture_distance", 2e3), args.out / "picture.svg")
     figures.growth(sweeps, args.out / "growth.svg")
-    write(args.out / "tables.md", tables.document(results))
+    write_atomically(args.out / "tables.md", tables.document(results))
     print(f"wrote {', '.join(FILES)} to {args.out}/")
     if args.publish:
         PUBLISHED.mkdir(parents=True, exist_ok=True)

@@ -1,12 +1,11 @@
 """python -m conformance run|grade|list: check an implementation against the vectors."""
 import argparse
 import json
-import os
 import shlex
 import sys
-import tempfile
 from pathlib import Path
 
+from ..files import write_atomically
 from . import answers as answer_protocol
 from . import process, vectors
 from .grading import grade
@@ -225,16 +224,3 @@ def list_suite(suite):
 
 def _short(text, limit=60):
     return text if len(text) <= limit else text[:limit - 3] + "..."
-
-
-def write_atomically(path, text):
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
