@@ -73,13 +73,22 @@ class Reference(Method):
         return _closest(count, t1)
 
 
-class Numpy(Method):
-    engine = "numpy (batch.sphere)"
+class BatchMethod(Method):
+    """A batch evaluator of one formula at one precision, named prefix-formula-32|64."""
+    prefix = None
 
     def __init__(self, formula, precision):
         self.formula, self.precision = formula, precision
         self.dtype = np.float32 if precision == "binary32" else np.float64
-        self.name = f"numpy-{formula}-{precision[-2:]}"
+        self.name = f"{self.prefix}-{formula}-{precision[-2:]}"
+
+
+class Numpy(BatchMethod):
+    engine = "numpy (batch.sphere)"
+    prefix = "numpy"
+
+    def __init__(self, formula, precision):
+        super().__init__(formula, precision)
         self.evaluate = (batch.intersections_stable if formula == "stable"
                          else batch.intersections_naive)
 
@@ -95,13 +104,12 @@ class Numpy(Method):
         return _closest(result[0], result[1])
 
 
-class Jit(Method):
+class Jit(BatchMethod):
     engine = "Dr.Jit LLVM (batch.jit)"
+    prefix = "jit"
 
     def __init__(self, formula, precision):
-        self.formula, self.precision = formula, precision
-        self.dtype = np.float32 if precision == "binary32" else np.float64
-        self.name = f"jit-{formula}-{precision[-2:]}"
+        super().__init__(formula, precision)
         self.kernel = formula
 
     def prepare(self, group):
