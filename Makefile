@@ -13,10 +13,14 @@ all: tangle example vectors crossval check-cpp report summary ## the main job: s
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
 
+# The first run downloads and installs the pinned packages; say so before
+# pip starts, and let pip show what it fetches.
 $(READY): requirements.txt
+	@echo "== first run: building $(VENV)/ from requirements.txt (about 500 MB: numpy, Mitsuba, Dr.Jit, trimesh, matplotlib, ...) =="
 	$(PYTHON_BOOT) -m venv $(VENV)
-	$(VENV)/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
-	touch $(READY)
+	$(VENV)/bin/python -m pip install --disable-pip-version-check --progress-bar on -r requirements.txt
+	@touch $(READY)
+	@echo "== $(VENV)/ is ready; later runs reuse it =="
 
 tangle: $(READY) ## write reference/ from the code blocks in spec/
 	$(PY) tools/tangle.py

@@ -27,7 +27,6 @@ class Ray:
     def direction(self):
         return self._direction
 
-
     def point_at(self, t):
         """The point P + D t; t must be finite and >= 0."""
         t = real(t, "t")

@@ -7,7 +7,6 @@ from .scene_object import SceneObject, require_ray
 from .vector import exponent, normalized, real, scaled, split_exponent, unscale, vector
 
 
-
 def lab_convention(roots):
     """(count, t1, t2) from the real roots in increasing order, keeping t >= 0.
 
@@ -21,7 +20,6 @@ def lab_convention(roots):
     return (len(valid),
             valid[0] if valid else NO_HIT,
             valid[1] if len(valid) > 1 else NO_HIT)
-
 
 
 def intersections_naive(P, D, C, r):
@@ -40,7 +38,6 @@ def intersections_naive(P, D, C, r):
     # and lab_convention drops them: the lab's formula reports a miss.
     root = math.sqrt(disc)
     return lab_convention(((-b - root) / (2 * a), (-b + root) / (2 * a)))
-
 
 
 def intersections_stable(ray, C, r):
@@ -70,7 +67,6 @@ def intersections_stable(ray, C, r):
         q = -0.5 * (b + math.copysign(math.sqrt(discrim), b))
         roots = tuple(sorted((q / a, c / q)))
     return lab_convention(tuple(unscale(t, e - s) for t in roots))
-
 
 
 class Sphere(SceneObject):

@@ -17,7 +17,6 @@ def real(value, name):
     return x
 
 
-
 class Vec3(tuple):
     """A triple of floats with the arithmetic the intersection equations need."""
     __slots__ = ()
@@ -75,7 +74,6 @@ def triple(value, name, part="component"):
 def vector(value, name):
     """`value` — three finite reals — as a Vec3, or an error naming `name`."""
     return Vec3(*triple(value, name))
-
 
 
 def exponent(*xs):

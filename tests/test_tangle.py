@@ -6,8 +6,7 @@ from pathlib import Path
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tools"))
-import tangle  # noqa: E402
+from tools import tangle
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -62,6 +61,18 @@ def test_fragments_are_spliced_with_their_indentation(tmp_path):
         "```python fragment=\"Body\"\nx = 1\nreturn x\n```\n"))
     assert tangle.tangle(spec)["out.py"].splitlines()[1:] == [
         "def f():", "    # <<Body>>", "    x = 1", "    return x"]
+
+
+def test_blank_lines_where_blocks_meet_are_pep8s(tmp_path):
+    # Blocks end and begin with blank lines of their own; joined, they must
+    # come out as one blank line inside a class and two before a top-level def.
+    spec = write_spec(tmp_path, (
+        "```python file=out.py\nclass A:\n    x = 1\n\n\n```\n"
+        "```python file=out.py\n\n    def f(self):\n        pass\n\n\n```\n"
+        "```python file=out.py\n\n\ndef g():\n    pass\n```\n"))
+    assert tangle.tangle(spec)["out.py"].splitlines()[1:] == [
+        "class A:", "    x = 1", "", "    def f(self):", "        pass", "", "", "def g():",
+        "    pass"]
 
 
 @pytest.mark.parametrize("text, message", [

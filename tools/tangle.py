@@ -23,6 +23,8 @@ The syntax lives in ordinary fenced blocks, so GitHub still renders the spec:
   ``# <<NAME>>`` is replaced by that piece, indented like the line.  Several
   blocks with the same name are concatenated, as in noweb.
 * Blocks with neither attribute are illustration and are not tangled.
+* Blank lines where blocks meet are evened out as PEP 8 has them: at most
+  two before a top-level line, at most one before an indented one.
 
 ``python tools/tangle.py`` writes the files; ``--check`` writes nothing and
 exits 1, listing the files, if any committed file differs from what the spec
@@ -42,6 +44,8 @@ FENCE = re.compile(r"^```python(?P<attrs>[^\n`]*)\n(?P<body>.*?)^```\s*$", re.M 
 FILE_ATTR = re.compile(r'\bfile=(?P<path>\S+)')
 FRAGMENT_ATTR = re.compile(r'\bfragment="(?P<name>[^"]+)"')
 REFERENCE = re.compile(r"^(?P<indent>[ \t]*)# <<(?P<name>[^>]+)>>[ \t]*$", re.M)
+# A run of blank lines, and the indentation of the line that follows it.
+BLANK_RUN = re.compile(r"\n(?:[ \t]*\n){2,}(?=(?P<indent>[ \t]*))")
 
 
 class TangleError(Exception):
@@ -94,11 +98,17 @@ def tangle(spec_dir: Path) -> dict[str, str]:
     for path, bodies in files.items():
         header = (f"# Tangled from spec/{', spec/'.join(sources[path])} by tools/tangle.py."
                   " Do not edit: edit the spec and run `make tangle`.\n")
-        out[path] = header + expand("\n".join(bodies), ())
+        out[path] = header + even_blank_lines(expand("\n".join(bodies), ()))
     unused = set(fragments) - used
     if unused:
         raise TangleError(f"fragments defined but never used: {sorted(unused)}")
     return out
+
+
+def even_blank_lines(text: str) -> str:
+    """Blocks end and begin with blank lines of their own; where two meet, keep
+    PEP 8's count: two blank lines before a top-level line, one inside a body."""
+    return BLANK_RUN.sub(lambda m: "\n\n" if m.group("indent") else "\n\n\n", text)
 
 
 def write_atomically(path: Path, text: str) -> None:
@@ -129,12 +139,18 @@ def main(argv=None) -> int:
             stale = drift(args.spec, args.root)
             for path in stale:
                 print(f"out of date: {path} (edit spec/, then run `make tangle`)", file=sys.stderr)
+            if not stale:
+                print(f"checked {len(tangle(args.spec))} tangled files: each is what spec/ says")
             return 1 if stale else 0
-        for path, text in tangle(args.spec).items():
+        files = tangle(args.spec)
+        written = 0
+        for path, text in files.items():
             target = args.root / path
             if not target.exists() or target.read_text(encoding="utf-8") != text:
                 write_atomically(target, text)
                 print(f"tangled {path}")
+                written += 1
+        print(f"{len(files)} tangled files, {written} rewritten")
         return 0
     except TangleError as e:
         print(f"tangle: {e}", file=sys.stderr)
