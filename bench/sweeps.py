@@ -187,7 +187,7 @@ def generation_time(counts):
     (conformance.generator: soak's random draws, each made a full case)."""
     try:
         from conformance.generator.soak import draw
-        from conformance.generator.sphere_cases import sphere_case
+        from conformance.generator.sphere import sphere_case
     except ImportError:
         return None
     out = {"cases": list(counts), "seconds": []}

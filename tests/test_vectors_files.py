@@ -14,7 +14,7 @@ import jsonschema
 import pytest
 
 from conformance.generator.catalog import FLAGS
-from conformance.generator.precision import is_binary32
+from conformance.precision import is_binary32
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "conformance" / "vectors"

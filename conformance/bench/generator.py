@@ -4,7 +4,7 @@
 
 One run, one core, every method on the same cases, side by side:
 
-* exact (count, t1, t2) — conformance.generator.spheres.sphere_roots, the
+* exact (count, t1, t2) — conformance.generator.sphere.sphere_roots, the
   integer path: an isqrt bracket rounded by two integer divisions per root,
   exact.Value when a bracket straddles a rounding boundary;
 * + points and normals — solve_sphere, six more roundings per root;
@@ -31,8 +31,8 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from conformance.generator.soak import draw  # noqa: E402
-from conformance.generator.sphere_cases import sphere_case  # noqa: E402
-from conformance.generator.spheres import solve_sphere, sphere_roots  # noqa: E402
+from conformance.generator.sphere import sphere_case  # noqa: E402
+from conformance.generator.sphere import solve_sphere, sphere_roots  # noqa: E402
 
 
 def fraction_mpmath(P, D, C, r, normalize):

@@ -12,8 +12,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from . import catalog, suite
-from .families import REGISTRY
+from ..operations import OPERATIONS
+from . import catalog
+from .build import build, families, specs
 from .schema import schema
 from .writer import flat_text, json_text, write_all
 
@@ -23,15 +24,15 @@ SCHEMA = Path(__file__).resolve().parent.parent / "schema"
 
 def texts(progress=True):
     """{file name: text} for the whole suite."""
-    total = sum(1 for op in suite.OPERATIONS for _ in suite.specs(op))
+    total = sum(1 for op in OPERATIONS for _ in specs(op))
     files, out = [], {}
     with tqdm(total=total, desc="vectors", unit="case", disable=not progress,
               file=sys.stderr) as bar:
-        for operation in suite.OPERATIONS:
-            cases = suite.build(operation, bar)
-            header = catalog.header(operation, REGISTRY[operation], cases)
-            out[suite.FILES[operation]] = json_text(operation, header, cases)
-            files.append((operation, cases))
+        for operation in OPERATIONS.values():
+            cases = build(operation.name, bar)
+            header = catalog.header(families(operation.name), cases)
+            out[operation.file] = json_text(operation.name, header, cases)
+            files.append((operation.name, cases))
     out["cases.txt"] = flat_text(files)
     return out
 
@@ -66,6 +67,10 @@ def main(argv=None):
                  if not path.is_file() or path.read_text() != text]
         for path in stale:
             print(f"{path} differs from a fresh generation (run `make vectors`)")
+        if not stale:
+            cases = sum(1 for op in OPERATIONS for _ in specs(op))
+            print(f"checked {len(generated)} files, {cases} cases: byte-identical to a fresh "
+                  f"generation ({args.out}, {args.schema_out})")
         return 1 if stale else 0
     write_all(generated)
     print(f"wrote {len(generated)} files: {args.out}, {args.schema_out}")

@@ -23,7 +23,7 @@ from batch import intersections_naive, intersections_stable, normalize
 from batch import plane_intersection
 from reference import Plane, Ray, Sphere
 
-from .precision import BINARY32, BINARY64
+from ..precision import BINARY32, BINARY64
 from .tolerance import K
 
 VECTORS = Path(__file__).resolve().parent.parent / "vectors"

@@ -35,7 +35,7 @@ TOLERANCE_MODEL = {
 }
 
 
-def header(operation, families, cases):
+def header(families, cases):
     """The header fields: tolerance model, the families in this file, the flags used."""
     used = sorted({f for c in cases for f in c["flags"]} - set(families))
     return {"tolerance_model": TOLERANCE_MODEL,

@@ -112,7 +112,7 @@ class Value:
         """v rounded once to the nearest binary64, ties to even (inf past the range)."""
         rational = self.terms[0][0]
         if len(self.terms) == 1:
-            return _divide(rational, self.delta, self.shift)
+            return divide(rational, self.delta, self.shift)
         # Bracket v: isqrt(R 4**k) <= sqrt(R) 2**k < isqrt(R 4**k) + 1, so the
         # numerator scaled by 2**k lies within sum |c_j| of the integer sum.
         size = max(max(abs(c).bit_length() + R.bit_length() // 2 for c, R in self.terms),
@@ -125,8 +125,8 @@ class Value:
                 num += c * isqrt(R << 2 * k)
                 err += abs(c)
             # Each isqrt is a floor, so the truth lies in [num - err, num + err].
-            lo = _divide(num - err, self.delta << k, self.shift)
-            hi = _divide(num + err, self.delta << k, self.shift)
+            lo = divide(num - err, self.delta << k, self.shift)
+            hi = divide(num + err, self.delta << k, self.shift)
             if lo == hi:
                 return lo          # rounding is monotone: v rounds there too
             if nextafter(lo, hi) == hi:
@@ -134,7 +134,7 @@ class Value:
             k = 2 * k + 64
 
 
-def _divide(n, d, shift):
+def divide(n, d, shift):
     """n / d * 2**shift rounded once to binary64 (d > 0)."""
     if n == 0:
         return 0.0

@@ -1,15 +1,18 @@
 """The JSON Schema (draft 2020-12) of the vector files, written beside them.
 
 It is built here rather than by hand because every input and expected tree
-comes twice — decimal and hex — with the same shape: `tree(number)` makes
+comes twice — decimal and hex — with the same shape: `Blocks(number)` makes
 one shape for either spelling.  Every object is closed
-(additionalProperties: false) and lists its required fields.
+(additionalProperties: false) and lists its required fields.  Each
+operation's part — its input, expected and outcome trees — is in its record
+(conformance/operations.py).
 """
+from ..operations import OPERATIONS
+from ..precision import NAMES as PRECISION_NAMES
 
 NAMES = ["inf", "-inf", "nan"]
 DECIMAL = {"anyOf": [{"type": "number"}, {"enum": NAMES}]}
 HEX = {"type": "string", "pattern": r"^(-?0x[01]\.[0-9a-f]+p[+-][0-9]+|inf|-inf|nan)$"}
-PRECISION_NAMES = ["binary32", "binary64"]
 
 
 def obj(properties, required=None):
@@ -25,78 +28,53 @@ def array(items, n=None):
     return out
 
 
-def trees(num):
-    """The input and expected shapes with numbers spelled as `num`."""
-    vec = array(num, 3)
-    ray = obj({"origin": vec, "direction": vec, "normalize": {"type": "boolean"}})
-    sphere = obj({"center": vec, "radius": num})
-    plane = obj({"normal": vec, "distance": num})
-    scene_object = {"oneOf": [obj({"sphere": sphere, "color": vec}),
-                              obj({"plane": plane, "color": vec})]}
-    light = obj({"position": vec, "color": vec})
-    inputs = {
-        "sphere": obj({"ray": ray, "sphere": sphere}),
-        "plane": obj({"ray": ray, "plane": plane}),
-        "point_at": obj({"ray": ray, "t": num}),
-        "scene": obj({"ray": ray, "scene": obj({"objects": array(scene_object),
-                                                "lights": array(light)})}),
-    }
-    count = {"type": "integer", "minimum": 0, "maximum": 2}
-    hits = obj({"count": count, "t": array(num), "points": array(vec), "normals": array(vec)})
-    expected = {
-        "sphere": hits, "plane": hits,
-        "point_at": obj({"point": vec}),
-        "scene": {"oneOf": [obj({"index": {"type": "integer", "minimum": 0}, "t": num,
-                                 "point": vec, "normal": vec, "color": vec}),
-                            obj({"index": {"const": -1}})]},
-        "errors": obj({"error": {"const": "invalid-argument"}, "argument": {"type": "string"},
-                       "exception": {"enum": ["ValueError", "TypeError"]}}),
-    }
-    return inputs, expected
+class Blocks:
+    """The building blocks of the trees, with numbers spelled as `num`; the
+    operations' records (conformance/operations.py) compose their parts of them."""
 
+    obj = staticmethod(obj)
+    array = staticmethod(array)
 
-def outcome_schemas():
-    bound = {"type": ["number", "null"]}
-    interval = array(bound, 2)
-    flags = array({"type": "string"})
-    result = {"enum": ["valid", "acceptable"]}
-    return {
-        "hits": obj({"result": result, "count": {"type": "integer", "minimum": 0, "maximum": 2},
-                     "t": array(interval), "flags": flags}, ["result", "count", "t"]),
-        "point_at": obj({"result": result, "point": array(interval, 3), "flags": flags},
-                        ["result", "point"]),
-        "scene": obj({"result": result, "index": {"type": "integer", "minimum": -1},
-                      "t": interval, "flags": flags}, ["result", "index"]),
-        "errors": obj({"result": {"const": "valid"}, "error": {"const": True}}),
-    }
+    def __init__(self, num):
+        self.num = num
+        self.vec = vec = array(num, 3)
+        self.ray = obj({"origin": vec, "direction": vec, "normalize": {"type": "boolean"}})
+        self.sphere = obj({"center": vec, "radius": num})
+        self.plane = obj({"normal": vec, "distance": num})
+        self.scene_object = {"oneOf": [obj({"sphere": self.sphere, "color": vec}),
+                                       obj({"plane": self.plane, "color": vec})]}
+        self.light = obj({"position": vec, "color": vec})
+        self.count = {"type": "integer", "minimum": 0, "maximum": 2}
+        self.interval = array({"type": ["number", "null"]}, 2)
+        self.flags = array({"type": "string"})
+        self.result = {"enum": ["valid", "acceptable"]}
 
 
 def case_schema(operation):
-    dec_in, dec_ex = trees(DECIMAL)
-    hex_in, hex_ex = trees(HEX)
-    outcomes = outcome_schemas()
-    kind = {"sphere": "hits", "plane": "hits"}.get(operation, operation)
-    outcome_list = {"type": "array", "minItems": 1, "items": outcomes[kind]}
+    op = OPERATIONS[operation]
+    dec, hexed = Blocks(DECIMAL), Blocks(HEX)
+    outcome_list = {"type": "array", "minItems": 1, "items": op.outcome_schema(dec)}
     results = {"type": "object", "minProperties": 1, "additionalProperties": False,
                "properties": {p: outcome_list for p in PRECISION_NAMES}}
     common = {"id": {"type": "string", "pattern": f"^{operation}/[a-z0-9-]+/[0-9]{{4}}$"},
               "family": {"type": "string"}, "flags": array({"type": "string"}),
               "comment": {"type": "string"}}
-    if operation == "errors":
-        variants = []
-        for op in ("sphere", "plane", "point_at"):
-            variants.append(obj({**common, "operation": {"const": op}, "input": dec_in[op],
-                                 "input_hex": hex_in[op], "expected": dec_ex["errors"],
-                                 "expected_hex": hex_ex["errors"], "results": results}))
-        return {"oneOf": variants}
-    return obj({**common, "input": dec_in[operation], "input_hex": hex_in[operation],
-                "expected": dec_ex[operation], "expected_hex": hex_ex[operation],
+    if op.errors_only:
+        # each case carries its own operation, whose input it has, and expects an error
+        return {"oneOf": [obj({**common, "operation": {"const": name},
+                               "input": OPERATIONS[name].input_schema(dec),
+                               "input_hex": OPERATIONS[name].input_schema(hexed),
+                               "expected": op.expected_schema(dec),
+                               "expected_hex": op.expected_schema(hexed), "results": results})
+                          for name in op.operations]}
+    return obj({**common, "input": op.input_schema(dec), "input_hex": op.input_schema(hexed),
+                "expected": op.expected_schema(dec), "expected_hex": op.expected_schema(hexed),
                 "results": results})
 
 
 def schema():
     files = []
-    for operation in ("sphere", "plane", "point_at", "scene", "errors"):
+    for operation in OPERATIONS:
         files.append(obj({
             "format": {"const": "scenery-vectors"},
             "format_version": {"const": 1},

@@ -14,8 +14,8 @@ from tqdm import tqdm
 
 from reference import Ray, Sphere
 
-from .families import add, f32, perpendicular, scale, unit, v32
-from .sphere_cases import sphere_case
+from .family import add, f32, perpendicular, scale, unit, v32
+from .sphere import sphere_case
 
 
 def draw(rand):

@@ -1,4 +1,9 @@
-"""The two precisions a case is graded at, and what the tolerances need of them."""
+"""The two precisions a case is graded at: each one's unit roundoff, range and ulp.
+
+The one definition of u per precision: the generator's tolerances, the
+headers' tolerance model, the runner's diagnosis, the oracles' budgets and
+the benchmark all read it here.  Standard library only.
+"""
 import math
 import struct
 from dataclasses import dataclass
@@ -15,12 +20,15 @@ class Precision:
     name: str
     u: float          # unit roundoff
     max: float        # the largest finite number
+    tiny: float       # the smallest normal number
     ulp: object       # x -> one ulp of x at this precision
 
 
-BINARY64 = Precision("binary64", 2.0 ** -53, 1.7976931348623157e308, math.ulp)
-BINARY32 = Precision("binary32", 2.0 ** -24, float.fromhex("0x1.fffffep+127"), ulp32)
+BINARY64 = Precision("binary64", 2.0 ** -53, 1.7976931348623157e308, 2.0 ** -1022, math.ulp)
+BINARY32 = Precision("binary32", 2.0 ** -24, float.fromhex("0x1.fffffep+127"), 2.0 ** -126, ulp32)
 PRECISIONS = (BINARY32, BINARY64)
+BY_NAME = {p.name: p for p in PRECISIONS}
+NAMES = tuple(BY_NAME)
 
 
 def is_binary32(x):

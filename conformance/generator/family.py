@@ -1,7 +1,8 @@
-"""Named families of cases: each module yields the inputs of one operation's families.
+"""Named families of cases, and the helpers their inputs are drawn with.
 
-A family is a generator function registered with its name and its one-line
-description; it yields `Spec`s (inputs plus a comment and any extra flags).
+A family is a generator function registered, in its operation's module
+(sphere.py, plane.py, ...), with its name and its one-line description; it
+yields `Spec`s (inputs plus a comment and any extra flags).
 Every family draws its random numbers from its own seeded generator
 (`rng(name)`), so adding or changing one family never moves another's cases.
 Inputs are rounded to binary32 unless the family needs binary64 range.
@@ -25,18 +26,20 @@ class Family:
     name: str
     description: str
     build: object          # () -> iterable of Spec
-    operation: str = ""
 
 
-REGISTRY = {}
+def registrar(families):
+    """The decorator `family(name, description)` that registers a build in `families`.
 
-
-def family(operation, name, description):
-    """Register `build` as the family `name` of `operation`."""
-    def register(build):
-        REGISTRY.setdefault(operation, {})[name] = Family(name, description, build, operation)
-        return build
-    return register
+    Each operation's module keeps its own {name: Family}; registration order
+    is generation order, so the ids stay stable.
+    """
+    def family(name, description):
+        def register(build):
+            families[name] = Family(name, description, build)
+            return build
+        return register
+    return family
 
 
 def rng(name):

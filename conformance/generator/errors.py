@@ -1,5 +1,14 @@
-"""Bad inputs: each case expects an error that names the argument (decision 9)."""
-from . import Spec, f32, family
+"""Bad inputs: each case expects an error that names the argument (decision 9) — families, cases."""
+import math
+
+from ..precision import is_binary32
+from .family import Spec, f32, registrar
+
+FAMILIES = {}
+family = registrar(FAMILIES)
+
+
+# ---- the families ----------------------------------------------------------
 
 NAN, INF = float("nan"), float("inf")
 P0, D0, C0 = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)
@@ -21,7 +30,7 @@ def point(comment, argument, t, P=P0, D=D0, normalize=True):
                           "t": t, "argument": argument, "exception": "ValueError"})
 
 
-@family("errors", "non-finite", "NaN or an infinity in any number: an error naming the "
+@family("non-finite", "NaN or an infinity in any number: an error naming the "
         "argument, never a NaN or a silent NO_HIT")
 def non_finite():
     for bad, label in ((NAN, "NaN"), (INF, "+inf"), (-INF, "-inf")):
@@ -38,7 +47,7 @@ def non_finite():
         yield point(f"origin y is {label} (point_at)", "origin", 1.0, P=(0.0, bad, 0.0))
 
 
-@family("errors", "zero-direction", "a zero direction, with or without normalization: a "
+@family("zero-direction", "a zero direction, with or without normalization: a "
         "ray that does not move is an error")
 def zero_direction():
     for normalize in (True, False):
@@ -50,28 +59,69 @@ def zero_direction():
                     normalize=normalize)
 
 
-@family("errors", "bad-radius", "a radius <= 0 (decision 5)")
+@family("bad-radius", "a radius <= 0 (decision 5)")
 def bad_radius():
     for r in (0.0, -0.0, -1.0, f32(-1e-30), float.fromhex("-0x1p-149")):
         yield sphere(f"radius {r!r}", "radius", r=r)
 
 
-@family("errors", "zero-normal", "a plane normal of zero length")
+@family("zero-normal", "a plane normal of zero length")
 def zero_normal():
     yield plane("zero normal", "normal", N=(0.0, 0.0, 0.0))
     yield plane("negative-zero normal", "normal", N=(-0.0, 0.0, 0.0), d=1.0)
 
 
-@family("errors", "negative-t", "point_at with t < 0, NO_HIT (-1) included: the lab's assertion")
+@family("negative-t", "point_at with t < 0, NO_HIT (-1) included: the lab's assertion")
 def negative_t():
     for t in (-1.0, -0.5, f32(-1e-30), f32(-1e30), float.fromhex("-0x1p-149")):
         yield point(f"point_at({t!r})", "t", t)
         yield point(f"point_at({t!r}), normalize=False", "t", t, normalize=False)
 
 
-@family("errors", "point-overflow", "point_at whose exact point is beyond the largest "
+@family("point-overflow", "point_at whose exact point is beyond the largest "
         "binary64: an error, not an infinity")
 def point_overflow():
     yield point("P + D t past 1.8e308", "t", 1e308, P=(1.5e308, 0.0, 0.0))
     yield point("D t past 1.8e308 (normalize=False)", "t", 1e300, D=(0.0, -1e10, 0.0),
                 normalize=False)
+
+
+# ---- the case --------------------------------------------------------------
+
+def error_case(family, comment, inputs, flags=()):
+    op = inputs["operation"]
+    ray = {"origin": list(inputs["P"]), "direction": list(inputs["D"]),
+           "normalize": inputs["normalize"]}
+    if op == "sphere":
+        inp = {"ray": ray, "sphere": {"center": list(inputs["C"]), "radius": inputs["r"]}}
+    elif op == "plane":
+        inp = {"ray": ray, "plane": {"normal": list(inputs["N"]), "distance": inputs["d"]}}
+    else:
+        inp = {"ray": ray, "t": inputs["t"]}
+    numbers = [x for x in _numbers(inp) if math.isfinite(x)]
+    narrow = all(is_binary32(x) for x in numbers)
+    outcome = [{"result": "valid", "error": True}]
+    results = {"binary32": outcome, "binary64": outcome} if narrow else {"binary64": outcome}
+    return {
+        "family": family, "flags": [family, *flags] + ([] if narrow else ["binary64-range"]),
+        "comment": comment, "operation": op, "input": inp,
+        "expected": {"error": "invalid-argument", "argument": inputs["argument"],
+                     "exception": inputs["exception"]},
+        "results": results,
+    }
+
+
+def _numbers(tree):
+    if isinstance(tree, float):
+        yield tree
+    elif isinstance(tree, dict):
+        for v in tree.values():
+            yield from _numbers(v)
+    elif isinstance(tree, list):
+        for v in tree:
+            yield from _numbers(v)
+
+
+def build(family, spec):
+    """The case of one Spec of an error family."""
+    return error_case(family, spec.comment, spec.inputs, spec.flags)

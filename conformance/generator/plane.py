@@ -1,0 +1,265 @@
+"""The plane: Plane(d, N).intersection(Ray(P, D, normalize)), X.N + d = 0 — families, exact t, cases.
+
+The exact intersection: with the inputs as integers at a common exponent
+E <= 0, P.N + d and D.N carry the factor 2**(2E) once d is scaled up by
+2**-E, so
+
+    t_raw = -(p.n + d 2**-E) / (dv.n),     t = t_raw |D| for a unit direction,
+
+a rational, or a rational times sqrt(D.D).  D.N = 0 is no hit (decisions 8
+and the lab), even when the ray lies in the plane.
+
+The tolerance: g(t) = (P + D t).N + d, so dg/dt = D.N, dg/dP_i = N_i,
+dg/dD_i = t N_i, dg/dN_i = X_i and dg/dd = 1:
+
+    kappa = (sum_i |N_i| (|P_i| + |t D_i|) + sum_i |X_i N_i| + |d|) / |D.N|.
+
+When |D.N| is within its own perturbation K u sum_i |D_i N_i| (both factors
+move) the ray may be judged parallel or not, and a hit anywhere beyond
+(|n| - dn)/(|m| + dm) is acceptable (n = P.N + d, m = D.N).
+"""
+import math
+from dataclasses import dataclass
+
+from ..precision import BINARY32, PRECISIONS, is_binary32
+from .exact import Value, common_scale
+from .family import Spec, add, f32, registrar, rng, scale, unit, v32
+from .outcomes import root_outcomes
+from .tolerance import K, direction_used, widen
+
+FAMILIES = {}
+family = registrar(FAMILIES)
+
+
+# ---- the families ----------------------------------------------------------
+
+def case(comment, P, D, N, d, normalize=True, flags=()):
+    return Spec(comment, {"P": P, "D": D, "normalize": normalize, "N": N, "d": d}, tuple(flags))
+
+
+@family("lab-examples", "the floor y = 0 hit from above, missed from below, and "
+        "the lab's 'D.N = 0 is no intersection'")
+def lab_examples():
+    N = (0.0, 1.0, 0.0)
+    yield case("straight down onto the floor y = 0", (0.0, 2.0, 0.0), (0.0, -1.0, 0.0), N, 0.0)
+    yield case("down at 45 degrees onto y = 0", (0.0, 2.0, 0.0), (1.0, -1.0, 0.0), N, 0.0)
+    yield case("away from the floor", (0.0, 2.0, 0.0), (0.0, 1.0, 0.0), N, 0.0)
+    yield case("parallel to the floor (D.N = 0)", (0.0, 2.0, 0.0), (1.0, 0.0, 0.0), N, 0.0)
+    yield case("the plane y = -1 written with d = 1", (0.0, 2.0, 0.0), (0.0, -1.0, 0.0), N, 1.0)
+    yield case("from below, upward", (0.0, -3.0, 0.0), (0.0, 1.0, 0.0), N, 0.0)
+    yield case("not normalized, |D| = 4", (0.0, 2.0, 0.0), (0.0, -4.0, 0.0), N, 0.0, False)
+
+
+@family("random", "well-conditioned random cases: unit-ish N, d in [-10, 10], P in "
+        "[-10, 10]^3, D uniform, normalize 50/50")
+def random_cases():
+    rand = rng("plane/random")
+    for i in range(1500):
+        N = v32(scale(unit(rand), 10 ** rand.uniform(-1, 1)))
+        d = f32(rand.uniform(-10, 10))
+        P = v32(rand.uniform(-10, 10) for _ in range(3))
+        D = v32(unit(rand))
+        yield case(f"random case {i}", P, D, N, d, rand.random() < 0.5)
+
+
+@family("near-parallel", "D.N = 1e-k (k = 1 ... 40 in binary32), the ray almost "
+        "parallel to the plane: on an axis (D.N one exact product) and across Pythagorean "
+        "normals, where D.N is a cancelling sum (12 - 12 + 12 e)")
+def near_parallel():
+    for k in range(1, 41):
+        e = f32(10.0 ** -k)
+        yield case(f"axis plane z = 0, D.N = -1e-{k}, origin above", (0.0, 0.0, 1.0),
+                   (1.0, 0.0, -e), (0.0, 0.0, 1.0), 0.0, False)
+        yield case(f"axis plane z = 0, D.N = -1e-{k}, normalized", (0.0, 0.0, 1.0),
+                   (1.0, 0.0, -e), (0.0, 0.0, 1.0), 0.0, True)
+        # N = (3, 4, 12), D = (4, -3, -e): D.N = 12 - 12 - 12 e, a sum that cancels.
+        for normalize in (False, True):
+            yield case(f"plane 3x + 4y + 12z = 13, D.N = -12e-{k}, normalize={normalize}",
+                       (1.0, 0.0, 1.0), (4.0, -3.0, -e), (3.0, 4.0, 12.0), -13.0, normalize)
+
+
+@family("ray-in-plane", "the ray lies in the plane (D.N = 0 exactly, origin on "
+        "it): no hit (decision 8)")
+def ray_in_plane():
+    for N, D, P, d in (((0.0, 0.0, 1.0), (1.0, 2.0, 0.0), (3.0, 4.0, 0.0), 0.0),
+                       ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), (0.0, 0.0, -2.0), 2.0),
+                       ((3.0, 4.0, 0.0), (4.0, -3.0, 0.0), (-4.0, 3.0, 0.0), 0.0),
+                       ((3.0, 4.0, 0.0), (-4.0, 3.0, 5.0), (3.0, 4.0, 1.0), -25.0),
+                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (1.0, 2.0, 2.0), -9.0),
+                       ((0.5, 0.0, 0.0), (0.0, 1e-3, 7.0), (4.0, 0.0, 0.0), -2.0)):
+        for normalize in (True, False):
+            yield case("ray in the plane", P, v32(D), N, d, normalize)
+
+
+@family("parallel", "D.N = 0 exactly with the origin off the plane, on either side "
+        "(P.N + d of either sign, so that -(P.N + d)/0 is -inf or +inf): no hit")
+def parallel():
+    for N, D, P, d in (((0.0, 0.0, 1.0), (1.0, 2.0, 0.0), (3.0, 4.0, 1.0), 0.0),
+                       ((3.0, 4.0, 0.0), (4.0, -3.0, 1.0), (0.0, 0.0, 0.0), 5.0),
+                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (7.0, 0.0, 0.0), 1.0),
+                       ((0.0, 0.0, 1.0), (1.0, 2.0, 0.0), (3.0, 4.0, -1.0), 0.0),
+                       ((3.0, 4.0, 0.0), (4.0, -3.0, 1.0), (0.0, 0.0, 0.0), -5.0),
+                       ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), (-7.0, 0.0, 0.0), 1.0)):
+        for normalize in (True, False):
+            yield case("parallel, off the plane", P, D, N, d, normalize)
+
+
+@family("origin-on-plane", "the ray origin exactly on the plane: t = 0 is a hit "
+        "(decision 2), whichever way the ray points")
+def origin_on_plane():
+    rand = rng("plane/origin-on-plane")
+    planes = (((0.0, 1.0, 0.0), 1.0, (2.0, -1.0, 3.0)), ((3.0, 4.0, 0.0), -10.0, (2.0, 1.0, 5.0)),
+              ((1.0, 2.0, 2.0), 0.0, (2.0, -1.0, 0.0)), ((0.0, 0.0, 1e-3), 0.0, (5.0, -7.0, 0.0)))
+    for N, d, P in planes:
+        for label, D in (("into N", N), ("against N", scale(N, -1)), ("random", unit(rand)),
+                         ("random", unit(rand))):
+            for normalize in (True, False):
+                yield case(f"origin on the plane, {label}", P, v32(D), N, d, normalize)
+
+
+@family("far-plane", "the plane 1e0 ... 1e38 away (binary32), 1e40 ... 1e300 "
+        "(binary64-range)")
+def far_plane():
+    rand = rng("plane/far-plane")
+    for k in range(0, 39):
+        d = f32(10.0 ** k)
+        yield case(f"plane z = -1e{k}, straight at it", (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
+                   (0.0, 0.0, 1.0), d)
+        u = unit(rand)
+        yield case(f"random plane 1e{k} away, oblique ray", (1.0, 2.0, 3.0),
+                   v32(add(scale(u, -1.0), unit(rand), 0.5)), v32(u), d, k % 2 == 0)
+    for k in range(40, 301, 20):
+        yield case(f"plane z = -1e{k} (binary64 only)", (0.0, 0.0, 0.0), (0.0, 0.3, -1.0),
+                   (0.0, 0.0, 1.0), 10.0 ** k)
+
+
+@family("non-unit-normal", "N of length 1e-18 ... 1e18 with d scaled alike: the same "
+        "plane, the same t (decision 4)")
+def non_unit_normal():
+    rand = rng("plane/non-unit-normal")
+    for k in range(-18, 19, 2):
+        s = 10.0 ** k
+        u = v32(unit(rand))
+        N = v32(scale(u, s))
+        d = f32(-3.0 * s)
+        P = v32(scale(unit(rand), 1.0))
+        for normalize in (True, False):
+            yield case(f"|N| about 1e{k}, d = -3 |N|", P, v32(add(scale(u, -1), unit(rand), 0.3)),
+                       N, d, normalize)
+
+
+@family("direction-scale", "normalize=False with |D| = 1e-40 ... 1e38: t scales as "
+        "1/|D| (and past binary32 range)")
+def direction_scale():
+    for k in range(-40, 39, 2):
+        D = v32(scale((0.25, 0.5, -1.0), 10.0 ** k))
+        if D != (0.0, 0.0, 0.0):
+            yield case(f"|D| about 1e{k}", (0.0, 0.0, 3.0), D, (0.0, 0.0, 1.0), 0.0, False)
+
+
+# ---- the exact t -----------------------------------------------------------
+
+@dataclass
+class PlaneSolution:
+    t: float = None          # the rounded root (None when D.N = 0)
+    raw: object = None       # exact t for the raw direction (exact.Value)
+    valid: bool = False
+    point: tuple = ()
+    normal: tuple = ()
+    num: int = 0             # p.n + d 2**-E  (scale 2**(2E))
+    m: int = 0               # dv.n           (scale 2**(2E))
+    a: int = 0               # dv.dv
+    E: int = 0
+
+
+def unit_normal(N):
+    """N/|N|, each component rounded once."""
+    ints, _ = common_scale(N)
+    NN = sum(x * x for x in ints)
+    return tuple(Value([(x, NN)], NN).to_float() for x in ints)
+
+
+def solve_plane(P, D, N, d, normalize):
+    ints, E = common_scale((*P, *D, *N, d))
+    p, dv, nn, d0 = ints[0:3], ints[3:6], ints[6:9], ints[9]
+    num = sum(p[i] * nn[i] for i in range(3)) + (d0 << -E)
+    m = sum(dv[i] * nn[i] for i in range(3))
+    a = sum(x * x for x in dv)
+    sol = PlaneSolution(num=num, m=m, a=a, E=E, normal=unit_normal(N))
+    if m == 0:
+        return sol
+    sol.raw = Value([(-num, 1)], m)
+    if normalize:
+        sol.t = Value([(-num, a)], m, E).to_float()
+    else:
+        sol.t = sol.raw.to_float()
+    sol.valid = sol.raw.sign() >= 0 and sol.t < float("inf")
+    # X = P + D t_raw = (p m - dv num) / m * 2**E
+    sol.point = tuple(Value([(p[i] * m - dv[i] * num, 1)], m, E).to_float() for i in range(3))
+    return sol
+
+
+# ---- the case --------------------------------------------------------------
+
+def plane_case(family, comment, P, D, normalize, N, d, flags=()):
+    P, D, N, d = tuple(map(float, P)), tuple(map(float, D)), tuple(map(float, N)), float(d)
+    sol = solve_plane(P, D, N, d, normalize)
+    narrow = all(is_binary32(x) for x in (*P, *D, *N, d))
+    Du = direction_used(D, normalize)
+    results = {}
+    for precision in PRECISIONS:
+        if precision is BINARY32 and not narrow:
+            continue
+        results[precision.name] = _outcomes(sol, P, Du, N, d, normalize, precision)
+    case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
+    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
+                         - set(case_flags))
+    hit = sol.valid
+    return {
+        "family": family, "flags": case_flags, "comment": comment,
+        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
+                  "plane": {"normal": list(N), "distance": d}},
+        "expected": {"count": 1 if hit else 0, "t": [sol.t] if hit else [],
+                     "points": [list(sol.point)] if hit else [],
+                     "normals": [list(sol.normal)] if hit else []},
+        "results": results,
+    }
+
+
+def _outcomes(sol, P, D, N, d, normalize, precision):
+    Ku = K * precision.u
+    DN = sum(abs(D[i] * N[i]) for i in range(3))
+    PN = sum(abs(P[i] * N[i]) for i in range(3))
+    if sol.m == 0:
+        m = 0.0
+    elif normalize:
+        m = Value([(sol.m, sol.a)], sol.a, sol.E).to_float()      # D.N for the unit D
+    else:
+        m = Value([(sol.m, 1)], 1, 2 * sol.E).to_float()
+    n = Value([(sol.num, 1)], 1, 2 * sol.E).to_float()            # P.N + d
+    dm, dn = Ku * 2 * DN, Ku * (2 * PN + abs(d))
+    near_parallel = abs(m) <= dm and dm > 0
+    if sol.t is None and not near_parallel:
+        # D_i N_i = 0 for every i: parallel under any componentwise perturbation.
+        return root_outcomes([], [], precision)
+    if near_parallel:
+        t_min = max(0.0, (abs(n) - dn) / (abs(m) + dm)) if abs(n) > dn else 0.0
+        far = [t_min * (1 - Ku) - precision.ulp(t_min), math.inf]
+        exact = [(sol.valid and sol.t <= precision.max, far)] if sol.t is not None else []
+        configs = [(("parallel-undecided",), []), (("parallel-undecided",), [far])]
+        return root_outcomes(exact, configs, precision)
+    t, X = sol.t, sol.point
+    if math.isfinite(t):
+        kappa = (sum(abs(N[i]) * (abs(P[i]) + abs(t * D[i])) for i in range(3))
+                 + sum(abs(X[i] * N[i]) for i in range(3)) + abs(d)) / abs(m)
+        iv = widen(t, Ku * kappa + precision.ulp(t))
+    else:
+        iv = [t, t]
+    exact = [(sol.valid and t <= precision.max, iv)]
+    return root_outcomes(exact, [((), [iv])], precision)
+
+
+def build(family, spec):
+    """The case of one Spec of a plane family."""
+    i = spec.inputs
+    return plane_case(family, spec.comment, i["P"], i["D"], i["normalize"], i["N"], i["d"], spec.flags)

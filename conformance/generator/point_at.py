@@ -1,0 +1,97 @@
+"""point_at: Ray(P, D, normalize).point_at(t) — families, the exact point, cases.
+
+The exact point, D exactly normalized when asked: with integers at a common
+exponent E <= 0 and a = dv.dv, X_i = (p_i a + dv_i tt sqrt(a)) / a * 2**E for
+a unit direction and X_i = (p_i 2**-E + dv_i tt) * 2**(2E) for the raw one.
+
+The tolerance, per coordinate: dX_i/dP_i = 1, dX_i/dD_i = t, dX_i/dt = D_i:
+kappa_i = |P_i| + 2 |D_i t| (the factor 2 counts t and D_i, each perturbed;
+a unit direction is itself computed with error of a few u per component,
+which the same term covers).
+"""
+from ..precision import BINARY32, PRECISIONS, is_binary32
+from .exact import Value, common_scale
+from .family import Spec, f32, registrar, rng, scale, unit, v32
+from .tolerance import K, direction_used, widen
+
+FAMILIES = {}
+family = registrar(FAMILIES)
+
+
+# ---- the families ----------------------------------------------------------
+
+def case(comment, P, D, t, normalize=True):
+    return Spec(comment, {"P": P, "D": D, "normalize": normalize, "t": t})
+
+
+@family("lab-examples", "the lab's hit points (1,0,0) and (3,0,0)")
+def lab_examples():
+    yield case("the lab's first hit", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), 1.0)
+    yield case("the lab's second hit", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), 3.0)
+    yield case("t = 0 is the origin", (1.0, 2.0, 3.0), (0.0, 1.0, 0.0), 0.0)
+    yield case("a direction of length 2, normalized", (0.0, 0.0, 0.0), (2.0, 0.0, 0.0), 3.0)
+    yield case("a direction of length 2, not normalized", (0.0, 0.0, 0.0), (2.0, 0.0, 0.0), 3.0,
+               False)
+
+
+@family("random", "P in [-10, 10]^3, D uniform times 10^[-2, 2], t log-uniform "
+        "in [1e-3, 1e3], normalize 50/50")
+def random_cases():
+    rand = rng("point_at/random")
+    for i in range(800):
+        P = v32(rand.uniform(-10, 10) for _ in range(3))
+        D = v32(scale(unit(rand), 10 ** rand.uniform(-2, 2)))
+        t = f32(10 ** rand.uniform(-3, 3))
+        yield case(f"random case {i}", P, D, t, rand.random() < 0.5)
+
+
+@family("far", "origin 1e5 ... 1e30 from the world origin, t from 1e-3 to 1e30")
+def far():
+    rand = rng("point_at/far")
+    for k in range(5, 31, 5):
+        for j in range(10):
+            P = v32(scale(unit(rand), 10.0 ** k))
+            t = f32(10 ** rand.uniform(-3, k))
+            yield case(f"origin 1e{k} away", P, v32(unit(rand)), t, j % 2 == 0)
+
+
+# ---- the exact point -------------------------------------------------------
+
+def point_at(P, D, t, normalize):
+    ints, E = common_scale((*P, *D, t))
+    p, dv, tt = ints[0:3], ints[3:6], ints[6]
+    if normalize:
+        a = sum(x * x for x in dv)
+        return tuple(Value([(p[i] * a, 1), (dv[i] * tt, a)], a, E).to_float() for i in range(3))
+    return tuple(Value([((p[i] << -E) + dv[i] * tt, 1)], 1, 2 * E).to_float() for i in range(3))
+
+
+# ---- the case --------------------------------------------------------------
+
+def point_case(family, comment, P, D, normalize, t, flags=()):
+    P, D, t = tuple(map(float, P)), tuple(map(float, D)), float(t)
+    X = point_at(P, D, t, normalize)
+    narrow = all(is_binary32(x) for x in (*P, *D, t))
+    Du = direction_used(D, normalize)
+    results = {}
+    for precision in PRECISIONS:
+        if precision is BINARY32 and not narrow:
+            continue
+        Ku = K * precision.u
+        results[precision.name] = [{"result": "valid", "point": [
+            widen(X[i], Ku * (abs(P[i]) + 2 * abs(Du[i] * t)) + precision.ulp(X[i]))
+            for i in range(3)]}]
+    return {
+        "family": family, "flags": [family, *flags] + ([] if narrow else ["binary64-range"]),
+        "comment": comment,
+        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
+                  "t": t},
+        "expected": {"point": list(X)},
+        "results": results,
+    }
+
+
+def build(family, spec):
+    """The case of one Spec of a point_at family."""
+    i = spec.inputs
+    return point_case(family, spec.comment, i["P"], i["D"], i["normalize"], i["t"], spec.flags)

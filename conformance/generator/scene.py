@@ -1,0 +1,267 @@
+"""The scene: Scene.closest_hit(Ray(P, D, normalize)) over a few objects — families, cases.
+
+Each scene is shot with rays from one origin along a grid of directions.
+Colors and lights do not change which object is hit; they are carried so
+that the expected color at the hit can be checked.  They are binary32
+numbers like every other input.
+
+The exact winner is found by comparing the objects' exact first roots
+(exact.compare on the raw-direction t, which orders them as the unit one
+does); a later object replaces the best only when strictly closer
+(decision 6).  At each precision every object contributes the first-hit
+intervals and misses its own outcomes allow (sphere_case, plane_case); an
+object is an acceptable winner if each other object can miss or can be hit
+no closer (`near-tie`).  An object that repeats an earlier one's geometry
+exactly computes the same t, so the tie rule, not rounding, decides: it is
+never an acceptable winner.
+"""
+from ..precision import PRECISIONS, is_binary32
+from .exact import compare
+from .family import Spec, f32, registrar, v32
+from .plane import plane_case, solve_plane
+from .sphere import solve_sphere, sphere_case
+
+FAMILIES = {}
+family = registrar(FAMILIES)
+
+
+# ---- the families ----------------------------------------------------------
+
+GRID = [x / 7 for x in range(-7, 8)]        # 15 x 15 directions
+
+
+def sphere(C, r, color):
+    return {"sphere": {"center": list(map(float, C)), "radius": float(r)},
+            "color": list(v32(color))}
+
+
+def plane(N, d, color):
+    return {"plane": {"normal": list(map(float, N)), "distance": float(d)},
+            "color": list(v32(color))}
+
+
+def light(X, color):
+    return {"position": list(v32(X)), "color": list(v32(color))}
+
+
+def case(comment, P, D, objects, lights, normalize=True):
+    return Spec(comment, {"P": P, "D": D, "normalize": normalize, "objects": objects,
+                          "lights": lights})
+
+
+def _grid(name, P, objects, lights, forward, right, up, spread):
+    for i, gx in enumerate(GRID):
+        for j, gy in enumerate(GRID):
+            D = v32(forward[k] + spread * (gx * right[k] + gy * up[k]) for k in range(3))
+            yield case(f"{name}, grid direction ({i}, {j})", P, D, objects, lights, (i + j) % 4 != 0)
+
+
+ROOM = [plane((0.0, 1.0, 0.0), 1.0, (0.8, 0.8, 0.8)),           # floor y = -1
+        plane((0.0, 0.0, 1.0), 20.0, (0.2, 0.3, 0.9)),          # back wall z = -20
+        plane((1.0, 0.0, 0.0), 10.0, (0.9, 0.2, 0.2)),          # left wall x = -10
+        sphere((0.0, 0.0, -8.0), 1.0, (1.0, 0.0, 0.0)),
+        sphere((2.5, 0.5, -10.0), 1.5, (0.0, 1.0, 0.0)),
+        sphere((-3.0, -0.25, -6.0), 0.75, (0.0, 0.0, 1.0))]
+LIGHTS = [light((-5.0, 10.0, 5.0), (1.0, 1.0, 1.0)), light((5.0, 3.0, 0.0), (0.3, 0.3, 2.5))]
+
+
+@family("room", "three spheres in front of a floor and two walls, two point lights, "
+        "rays from (0, 1, 2) on a 15 x 15 grid")
+def room():
+    yield from _grid("room", (0.0, 1.0, 2.0), ROOM, LIGHTS, (0.0, -0.1, -1.0),
+                     (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.6)
+
+
+@family("sphere-on-plane", "a unit sphere resting on the floor y = -1; rays from "
+        "below through the contact point hit both at the same t (the first added wins)")
+def sphere_on_plane():
+    objects = [plane((0.0, 1.0, 0.0), 1.0, (0.5, 0.5, 0.5)),
+               sphere((0.0, 0.0, -5.0), 1.0, (1.0, 0.5, 0.0))]
+    flipped = objects[::-1]
+    contact = (0.0, -1.0, -5.0)
+    # Rays through the contact point from below: rational directions, exact ties.
+    for D in ((0.0, 1.0, 0.0), (3.0, 4.0, 0.0), (0.0, 4.0, 3.0), (1.0, 2.0, 2.0), (-2.0, 1.0, 2.0)):
+        for s in (1.0, 0.5, 3.0):
+            P = tuple(contact[k] - s * D[k] for k in range(3))
+            for normalize in (True, False):
+                yield case(f"from below through the contact point along {D}", P, D, objects,
+                           LIGHTS[:1], normalize)
+                yield case(f"the same, sphere added first", P, D, flipped, LIGHTS[:1], normalize)
+    yield from _grid("sphere on the floor from above", (0.0, 2.0, 0.0), objects, LIGHTS[:1],
+                     (0.0, -0.6, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.3)
+
+
+@family("coincident-spheres", "two identical spheres (the first added wins every "
+        "tie) and a third larger, then smaller, by one binary32 ulp of its radius; with the "
+        "smaller third, the identical pair is hit first, so only the tie rule decides")
+def coincident_spheres():
+    r = 2.0
+    for name, third in (("coincident spheres", f32(r * (1 + 2.0 ** -23))),
+                        ("coincident spheres, the third smaller", f32(r * (1 - 2.0 ** -24)))):
+        objects = [sphere((0.0, 0.0, -6.0), r, (1.0, 0.0, 0.0)),
+                   sphere((0.0, 0.0, -6.0), r, (0.0, 1.0, 0.0)),
+                   sphere((0.0, 0.0, -6.0), third, (0.0, 0.0, 1.0))]
+        yield from _grid(name, (0.0, 0.0, 0.0), objects, LIGHTS[:1],
+                         (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
+
+
+@family("far-room", "the room moved 1e4 from the world origin (camera too): the same "
+        "picture, with the precision of coordinates near 1e4")
+def far_room():
+    O = (1e4, -2e4, 3e4)
+
+    def moved(obj):
+        if "sphere" in obj:
+            s = obj["sphere"]
+            return sphere(v32(s["center"][k] + O[k] for k in range(3)), s["radius"], obj["color"])
+        p = obj["plane"]
+        N = p["normal"]
+        return plane(N, f32(p["distance"] - sum(N[k] * O[k] for k in range(3))), obj["color"])
+
+    objects = [moved(o) for o in ROOM]
+    P = v32((O[0], O[1] + 1.0, O[2] + 2.0))
+    yield from _grid("far room", P, objects, LIGHTS, (0.0, -0.1, -1.0), (1.0, 0.0, 0.0),
+                     (0.0, 1.0, 0.0), 0.6)
+
+
+@family("nested-spheres", "a small sphere inside a large one, seen from outside and "
+        "from inside the large one")
+def nested_spheres():
+    objects = [sphere((0.0, 0.0, -10.0), 4.0, (0.3, 0.3, 0.3)),
+               sphere((1.0, 0.0, -10.0), 1.0, (1.0, 1.0, 0.0))]
+    yield from _grid("nested, from outside", (0.0, 0.0, 0.0), objects, LIGHTS[:1],
+                     (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
+    yield from _grid("nested, from inside the large sphere", (-2.0, 0.0, -10.0), objects,
+                     LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)
+
+
+# ---- the case --------------------------------------------------------------
+
+def _object_parts(P, D, normalize, obj):
+    """(exact first root Value or None, sub-case dict) for one object."""
+    if "sphere" in obj:
+        s = obj["sphere"]
+        sol = solve_sphere(P, D, s["center"], s["radius"], normalize)
+        valid = sol.valid
+        first = valid[0].raw if valid else None
+        sub = sphere_case("scene", "", P, D, normalize, s["center"], s["radius"])
+    else:
+        p = obj["plane"]
+        sol = solve_plane(P, D, p["normal"], p["distance"], normalize)
+        first = sol.raw if sol.valid else None
+        sub = plane_case("scene", "", P, D, normalize, p["normal"], p["distance"])
+    return first, sub
+
+
+def _geometry(obj):
+    kind = "sphere" if "sphere" in obj else "plane"
+    return kind, repr(obj[kind])
+
+
+def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
+    P, D = tuple(map(float, P)), tuple(map(float, D))
+    parts = [_object_parts(P, D, normalize, obj) for obj in objects]
+    winner, tied = -1, False
+    for i, (first, _) in enumerate(parts):
+        if first is None:
+            continue
+        if winner < 0 or compare(first, parts[winner][0]) < 0:
+            winner = i
+    if winner >= 0:
+        tied = any(j != winner and f is not None and compare(f, parts[winner][0]) == 0
+                   for j, (f, _) in enumerate(parts))
+    if winner >= 0:
+        sub = parts[winner][1]["expected"]
+        expected = {"index": winner, "t": sub["t"][0], "point": sub["points"][0],
+                    "normal": sub["normals"][0], "color": list(map(float, objects[winner]["color"]))}
+    else:
+        expected = {"index": -1}
+    repeats = {i for i in range(len(objects))
+               if any(_geometry(objects[j]) == _geometry(objects[i]) for j in range(i))}
+    results = {}
+    narrow = (all("binary32" in sub["results"] for _, sub in parts)
+              and all(is_binary32(float(x)) for x in _numbers(objects, lights)))
+    for precision in PRECISIONS:
+        if precision.name == "binary32" and not narrow:
+            continue
+        results[precision.name] = _outcomes([sub["results"][precision.name] for _, sub in parts],
+                                            winner, repeats)
+    case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
+    if tied:
+        case_flags.append("exact-tie")
+    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
+                         - set(case_flags))
+    return {
+        "family": family, "flags": case_flags, "comment": comment,
+        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
+                  "scene": {"objects": objects, "lights": lights}},
+        "expected": expected,
+        "results": results,
+    }
+
+
+def _numbers(objects, lights):
+    for obj in objects:
+        kind = obj["sphere"] if "sphere" in obj else obj["plane"]
+        for value in kind.values():
+            yield from value if isinstance(value, list) else (value,)
+        yield from obj["color"]
+    for light in lights:
+        yield from light["position"]
+        yield from light["color"]
+
+
+def _options(outcomes):
+    """[(hit interval or None for a miss, flags, from the valid outcome)] of one object."""
+    return [(o["t"][0] if o["count"] else None, tuple(o.get("flags", ())), o["result"] == "valid")
+            for o in outcomes]
+
+
+def _outcomes(per_object, winner, repeats):
+    options = [_options(outs) for outs in per_object]
+    if winner >= 0:
+        valid_iv = next(iv for iv, _, v in options[winner] if v)
+        valid = {"result": "valid", "index": winner, "t": valid_iv}
+    else:
+        valid = {"result": "valid", "index": -1}
+    outcomes, seen = [valid], {(valid["index"], tuple(valid.get("t", ())))}
+    for i, opts in enumerate(options):
+        if i in repeats:
+            continue
+        for iv, flags, _ in opts:
+            if iv is None:
+                continue
+            why = set(flags)
+            feasible = True
+            for j, other in enumerate(options):
+                if j == i:
+                    continue
+                allow = [(o_iv, o_flags) for o_iv, o_flags, _ in other
+                         if o_iv is None or (o_iv[1] > iv[0] if j < i else o_iv[1] >= iv[0])]
+                if not allow:
+                    feasible = False
+                    break
+                if not any(o_iv is None and not o_flags for o_iv, o_flags in allow):
+                    # j must be judged a miss by a flagged outcome, or hit no closer.
+                    misses = [o_flags for o_iv, o_flags in allow if o_iv is None]
+                    why |= set(misses[0]) if misses else {"near-tie"}
+            key = (i, tuple(iv))
+            if feasible and key not in seen and why:
+                seen.add(key)
+                outcomes.append({"result": "acceptable", "index": i, "t": iv, "flags": sorted(why)})
+    if winner >= 0 and all(any(iv is None for iv, _, _ in opts) for opts in options):
+        why = set()
+        for opts in options:
+            miss = [flags for iv, flags, _ in opts if iv is None]
+            if miss and miss[0]:
+                why |= set(miss[0])
+        if why:
+            outcomes.append({"result": "acceptable", "index": -1, "flags": sorted(why)})
+    return outcomes
+
+
+def build(family, spec):
+    """The case of one Spec of a scene family."""
+    i = spec.inputs
+    return scene_case(family, spec.comment, i["P"], i["D"], i["normalize"], i["objects"], i["lights"],
+                      spec.flags)

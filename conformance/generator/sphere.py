@@ -1,0 +1,656 @@
+"""The sphere: Sphere(C, r).intersections(Ray(P, D, normalize)) — families, exact roots, cases.
+
+Families (the inputs), the exact solver, the conditioning that sets each
+root's tolerance, and the case builder.
+
+The exact intersections: with the inputs as integers at a common exponent E
+(exact.common_scale), f = P - C, and the quarter-discriminant form of the
+lab's quadratic,
+
+    a t^2 + 2 b t + c = 0,   a = D.D,  b = f.D,  c = f.f - r^2,
+    discrim = b^2 - a c,     t = (-b -+ sqrt(discrim)) / a,
+
+every quantity is an integer (all three coefficients carry the same factor
+2**(2E), which cancels in t).  The hit points and normals are linear in t,
+so each is (alpha + beta sqrt(discrim)) / delta; the t of the normalized
+direction is t |D| = (-b sqrt(a) -+ sqrt(discrim a)) / a * 2**E.  Each is
+rounded once (exact.Value).
+"""
+import math
+from dataclasses import dataclass, field
+from math import isqrt
+
+from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
+from .exact import Value, common_scale, divide
+from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
+from .outcomes import root_outcomes
+from .tolerance import K, scaled_length, widen
+
+FAMILIES = {}
+family = registrar(FAMILIES)
+
+
+# ---- the families ----------------------------------------------------------
+
+def case(comment, P, D, C, r, normalize=True, flags=()):
+    return Spec(comment, {"P": P, "D": D, "normalize": normalize, "C": C, "r": r}, tuple(flags))
+
+
+@family("lab-examples", "the lab's own test and its direct variants")
+def lab_examples():
+    yield case("the lab's test: from the origin along +x at the unit sphere about (2,0,0)",
+               (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0), 1.0)
+    yield case("the lab's test without normalization", (0.0, 0.0, 0.0), (1.0, 0.0, 0.0),
+               (2.0, 0.0, 0.0), 1.0, False)
+    yield case("the lab's test, direction of length 2, normalized", (0.0, 0.0, 0.0),
+               (2.0, 0.0, 0.0), (2.0, 0.0, 0.0), 1.0)
+    yield case("the lab's test, direction of length 2, not normalized: t halves",
+               (0.0, 0.0, 0.0), (2.0, 0.0, 0.0), (2.0, 0.0, 0.0), 1.0, False)
+    yield case("the lab's sphere behind the ray", (0.0, 0.0, 0.0), (-1.0, 0.0, 0.0),
+               (2.0, 0.0, 0.0), 1.0)
+    yield case("the lab's sphere, ray passing above it", (0.0, 0.0, 0.0), (1.0, 1.0, 0.0),
+               (2.0, 0.0, 0.0), 1.0)
+    yield case("the lab's sphere, ray from its center", (2.0, 0.0, 0.0), (0.0, 1.0, 0.0),
+               (2.0, 0.0, 0.0), 1.0)
+    yield case("the lab's sphere, ray along a diagonal through the center",
+               (0.0, -2.0, 0.0), (1.0, 1.0, 0.0), (2.0, 0.0, 0.0), 1.0)
+
+
+@family("random", "well-conditioned random cases: P, C uniform in [-10, 10]^3, "
+        "r log-uniform in [0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50")
+def random_cases():
+    rand = rng("sphere/random")
+    for i in range(3500):
+        P = v32(rand.uniform(-10, 10) for _ in range(3))
+        C = v32(rand.uniform(-10, 10) for _ in range(3))
+        r = f32(10 ** rand.uniform(-1, 1))
+        if rand.random() < 0.8:
+            target = add(C, scale(unit(rand), 1.5 * r * rand.random()))
+            D = v32(add(target, P, -1.0))
+        else:
+            D = v32(unit(rand))
+        if D == (0.0, 0.0, 0.0):
+            continue
+        yield case(f"random case {i}", P, D, C, r, rand.random() < 0.5)
+
+
+@family("far-sphere", "a unit sphere at distance 1e0 ... 1e15 from a ray origin at "
+        "the world origin, rays on a grid across its silhouette (Ray Tracing Gems ch. 7)")
+def far_sphere():
+    rand = rng("sphere/far-sphere")
+    grid = [-1.25, -1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0, 1.25]
+    for k in range(16):
+        L = 10.0 ** k
+        C = (0.0, 0.0, f32(L))
+        for gx in grid[::2]:
+            for gy in grid[::2]:
+                D = v32((gx, gy, L))
+                yield case(f"unit sphere at 1e{k} on +z, ray through ({gx}, {gy}) of the "
+                           f"silhouette", (0.0, 0.0, 0.0), D, C, 1.0)
+        for gx in grid:
+            yield case(f"unit sphere at 1e{k} on +z, raw direction through ({gx}, 0)",
+                       (0.0, 0.0, 0.0), v32((gx, 0.0, L)), C, 1.0, False)
+        for j in range(20):
+            u = unit(rand)
+            e = perpendicular(u, rand)
+            C = v32(scale(u, L))
+            target = add(C, scale(e, rand.uniform(-1.25, 1.25)))
+            yield case(f"unit sphere at 1e{k} in a random direction, ray across it",
+                       (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
+
+
+@family("far-from-origin", "ray origin and sphere close to each other (distance "
+        "< 20) but both 1e1 ... 1e15 from the world origin")
+def far_from_origin():
+    rand = rng("sphere/far-from-origin")
+    for k in range(1, 16):
+        for j in range(30):
+            O = scale(unit(rand), 10.0 ** k)
+            C = v32(add(O, scale(unit(rand), rand.uniform(0, 5))))
+            P = v32(add(C, scale(unit(rand), rand.uniform(5, 20))))
+            r = f32(rand.uniform(0.5, 4))
+            aim = add(C, scale(unit(rand), 1.25 * r * rand.random()))
+            D = v32(add(aim, P, -1.0))
+            if D == (0.0, 0.0, 0.0):
+                continue
+            yield case(f"origin and sphere near each other, 1e{k} from the world origin",
+                       P, D, C, r, rand.random() < 0.7)
+
+
+def _scaled_scene(rand, s):
+    """A sphere of radius s, origin 3 to 6 radii away, ray aimed within 1.25 radii."""
+    C = v32(scale(unit(rand), s * rand.uniform(0, 2)))
+    P = v32(add(C, scale(unit(rand), s * rand.uniform(3, 6))))
+    r = f32(s * rand.uniform(0.5, 1.5))
+    D = v32(add(add(C, scale(unit(rand), 1.25 * r * rand.random())), P, -1.0))
+    return P, D, C, r
+
+
+@family("tiny-radius", "the whole scene scaled by 1e-1 ... 1e-40 (radius, "
+        "distances; binary32 subnormals at the end), and unit-distance tiny spheres")
+def tiny_radius():
+    rand = rng("sphere/tiny-radius")
+    for k in range(1, 41):
+        for j in range(6):
+            P, D, C, r = _scaled_scene(rand, 10.0 ** -k)
+            if D != (0.0, 0.0, 0.0) and r > 0:
+                yield case(f"scene scaled by 1e-{k}", P, D, C, r, rand.random() < 0.5)
+    for k in range(1, 16):
+        r = f32(10.0 ** -k)
+        for gx in (0.0, 0.5, 0.99, 1.5):
+            D = v32((1.0, gx * r, 0.0))
+            yield case(f"sphere of radius 1e-{k} at distance 1, ray at {gx} radii",
+                       (0.0, 0.0, 0.0), D, (1.0, 0.0, 0.0), r)
+
+
+@family("huge-radius", "the whole scene scaled by 1e1 ... 1e38 (f.f overflows "
+        "binary32 past about 1e19)")
+def huge_radius():
+    rand = rng("sphere/huge-radius")
+    for k in range(1, 39):
+        for j in range(6):
+            P, D, C, r = _scaled_scene(rand, 10.0 ** k / 8)
+            if math.isfinite(r) and D != (0.0, 0.0, 0.0):
+                yield case(f"scene scaled by 1e{k}/8", P, D, C, r, rand.random() < 0.5)
+
+
+@family("grazing", "impact parameter r (1 - 1e-k), k = 1 ... 15: a chord that "
+        "shrinks to a point (binary64 inputs past k = 7)")
+def grazing():
+    yield from _impact("grazing", -1)
+
+
+@family("just-missing", "impact parameter r (1 + 1e-k), k = 1 ... 15: a miss by a "
+        "hair (binary64 inputs past k = 7)")
+def just_missing():
+    yield from _impact("just-missing", +1)
+
+
+def _impact(name, side):
+    rand = rng(f"sphere/{name}")
+    for k in range(1, 16):
+        narrow = k <= 7
+        rnd = f32 if narrow else float
+        for r in (1.0, 3.0, 0.375):
+            h = rnd(r * (1 + side * 10.0 ** -k))
+            yield case(f"axis ray at impact parameter {r} (1 {'+-'[side < 0]} 1e-{k})",
+                       (-4.0 * r, h, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r)
+        for j in range(4):
+            u = unit(rand)
+            e = perpendicular(u, rand)
+            C = tuple(map(rnd, scale(unit(rand), 5)))
+            r = rnd(rand.uniform(0.5, 2))
+            h = r * (1 + side * 10.0 ** -k)
+            P = tuple(map(rnd, add(add(C, scale(e, h)), scale(u, -6 * r))))
+            D = tuple(map(rnd, u))
+            yield case(f"random ray at impact parameter r (1 {'+-'[side < 0]} 1e-{k}) "
+                       f"(before rounding)", P, D, C, r, j % 2 == 0)
+
+
+# Pythagorean unit vectors: (n, m, r0) with n, m perpendicular and |n| = |m| = r0,
+# so r = r0 2^j puts C + (r/r0) n exactly on the sphere and m along its tangent.
+PYTHAGOREAN = (((3.0, 4.0, 0.0), (4.0, -3.0, 0.0), 5.0),
+               ((1.0, 2.0, 2.0), (2.0, 1.0, -2.0), 3.0),
+               ((2.0, 3.0, 6.0), (3.0, -6.0, 2.0), 7.0),
+               ((0.0, 0.0, 1.0), (1.0, 0.0, 0.0), 1.0),
+               ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 1.0))
+
+
+@family("tangent", "rays exactly tangent in binary arithmetic (axis and "
+        "Pythagorean constructions scaled by powers of two): one intersection")
+def tangent():
+    rand = rng("sphere/tangent")
+    for n, m, r0 in PYTHAGOREAN:
+        for j in (-20, -6, -1, 0, 1, 3, 10, 20):
+            s = 2.0 ** j
+            r = r0 * s
+            C = (3.0 * s, -1.0 * s, 2.0 * s) if j % 2 else (0.0, 0.0, 0.0)
+            T = add(C, scale(n, s))                 # the tangent point
+            for back, normalize in ((8.0, True), (8.0, False), (0.25, True)):
+                P = add(T, scale(m, -back * s))
+                yield case(f"tangent at C + {n} 2^{j}, along {m}", P, m, C, r, normalize)
+    for j in range(6):
+        r = 2.0 ** rand.randint(-3, 3)
+        yield case("axis ray tangent to the top of the sphere", (-10.0 * r, r, 0.0),
+                   (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, j % 2 == 0)
+
+
+def _on_surface():
+    """(comment, point on the sphere, outward normal direction, tangent, C, r)."""
+    for n, m, r0 in PYTHAGOREAN:
+        for j, C in ((0, (0.0, 0.0, 0.0)), (-3, (1.0, 2.0, 3.0)), (4, (-5.0, 7.0, 0.5))):
+            s = 2.0 ** j
+            yield n, m, C, r0 * s, add(C, scale(n, s))
+
+
+@family("origin-on-surface", "the ray origin exactly on the sphere (Pythagorean "
+        "points), pointing inward, outward and along the tangent")
+def origin_on_surface():
+    rand = rng("sphere/origin-on-surface")
+    for n, m, C, r, P in _on_surface():
+        for label, D in (("inward", scale(n, -1)), ("outward", n), ("tangent", m),
+                         ("inward, oblique", add(scale(n, -1), m, 0.5)),
+                         ("outward, oblique", add(n, m, 0.5))):
+            for normalize in (True, False):
+                yield case(f"origin on the surface, {label}", P, v32(D), C, r, normalize)
+        for j in range(2):
+            yield case("origin on the surface, random direction", P, v32(unit(rand)), C, r)
+
+
+@family("origin-near-surface", "the ray origin one binary32 ulp inside or "
+        "outside the sphere, pointing inward, outward and along the tangent")
+def origin_near_surface():
+    for n, m, C, r, X in _on_surface():
+        for side in ("inside", "outside"):
+            # Move the largest coordinate of X - C by one ulp toward or away from C.
+            i = max(range(3), key=lambda i: abs(X[i] - C[i]))
+            away = math.copysign(1.0, X[i] - C[i]) * (1 if side == "outside" else -1)
+            P = list(X)
+            P[i] = math.nextafter(X[i], math.copysign(math.inf, away))
+            P[i] = f32(P[i]) if f32(P[i]) != X[i] else _step32(X[i], away)
+            P = tuple(P)
+            for label, D in (("inward", scale(n, -1)), ("outward", n), ("tangent", m)):
+                yield case(f"origin one ulp {side}, {label}", P, v32(D), C, r)
+
+
+def _step32(x, direction):
+    """The binary32 neighbour of the binary32 number x in `direction`."""
+    import struct
+    bits = struct.unpack("<i", struct.pack("<f", x))[0]
+    up = (direction > 0) == (x >= 0)
+    if x == 0:
+        return math.copysign(float.fromhex("0x1p-149"), direction)
+    bits += 1 if up else -1
+    return struct.unpack("<f", struct.pack("<i", bits))[0]
+
+
+@family("origin-inside", "the ray origin strictly inside the sphere (one root "
+        "behind, one ahead), including at the exact center")
+def origin_inside():
+    rand = rng("sphere/origin-inside")
+    for i in range(60):
+        C = v32(scale(unit(rand), rand.uniform(0, 10)))
+        r = f32(rand.uniform(0.5, 5))
+        P = v32(add(C, scale(unit(rand), r * rand.uniform(0, 0.95))))
+        yield case("origin inside", P, v32(unit(rand)), C, r, i % 3 != 0)
+    for i in range(20):
+        C = v32(scale(unit(rand), rand.uniform(0, 10)))
+        r = f32(rand.uniform(0.5, 5))
+        yield case("origin at the center", C, v32(unit(rand)), C, r, i % 2 == 0)
+
+
+@family("sphere-behind", "the whole sphere behind the ray origin: two negative "
+        "roots, no intersection")
+def sphere_behind():
+    rand = rng("sphere/sphere-behind")
+    for i in range(60):
+        P = v32(scale(unit(rand), rand.uniform(0, 10)))
+        r = f32(rand.uniform(0.5, 3))
+        u = unit(rand)
+        C = v32(add(P, scale(u, -rand.uniform(1.5 * r, 30))))
+        D = v32(add(u, scale(unit(rand), 0.2 * r / 30)))
+        yield case("sphere behind the origin", P, D, C, r, i % 2 == 0)
+
+
+@family("direction-scale", "normalize=False with |D| = 1e-44 ... 1e38 (binary32) "
+        "and 1e-300 ... 1e300 (binary64-range): D.D overflows or underflows unless scaled")
+def direction_scale():
+    rand = rng("sphere/direction-scale")
+    C, r, P = (0.0, 0.0, 5.0), 1.0, (0.0, 0.0, 0.0)
+    u = (0.125, -0.0625, 1.0)
+    for k in range(-44, 39):
+        for normalize in (False, True):
+            D = v32(scale(u, 10.0 ** k))
+            if D == (0.0, 0.0, 0.0):
+                continue
+            yield case(f"|D| about 1e{k}, normalize={normalize}", P, D, C, r, normalize)
+    for k in range(-300, 301, 20):
+        D = scale(u, 10.0 ** k)
+        yield case(f"|D| about 1e{k} (binary64 only)", P, D, C, r, False)
+        yield case(f"|D| about 1e{k} (binary64 only), normalized", P, D, C, r, True)
+    for i in range(40):
+        k = rand.uniform(-40, 38)
+        C = v32(scale(unit(rand), rand.uniform(2, 10)))
+        rr = f32(rand.uniform(0.5, 2))
+        D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
+        if D != (0.0, 0.0, 0.0):
+            yield case(f"random sphere, |D| about 1e{k:.1f}", P, D, C, rr, False)
+    # Subnormal directions put t past the largest binary64: no hit (decision 10).
+    for k in (-310, -315, -320):
+        D = scale(u, 10.0 ** k)
+        yield case(f"|D| about 1e{k} (binary64 only): t beyond the largest binary64", P, D,
+                   (0.0, 0.0, 5.0), 1.0, False)
+        yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
+                   (0.0, 0.0, 5.0), 1.0, True)
+
+# ---- the exact roots -------------------------------------------------------
+
+MAX64 = 1.7976931348623157e308
+
+
+@dataclass
+class Root:
+    """One real root of the quadratic, exact sign and rounded values."""
+    t: float                 # the root, rounded once (t of the ray as given)
+    exact: tuple             # (b, s, discrim, a): t_raw = (-b + s sqrt(discrim)) / a
+    valid: bool              # t >= 0 exactly and finite in binary64
+    point: tuple = ()        # P + D t, rounded once per coordinate
+    normal: tuple = ()       # (X - C) / r, likewise
+
+    @property
+    def raw(self):
+        """The exact root for the raw direction, as an exact.Value (scene ties)."""
+        b, s, discrim, a = self.exact
+        return Value([(-b, 1), (s, discrim)], a)
+
+
+@dataclass
+class SphereSolution:
+    roots: list              # the real roots in increasing order (0, 1 or 2)
+    discrim_sign: int
+    # Integers kept for the tolerance model (tolerance.py):
+    a: int = 0
+    b: int = 0
+    discrim: int = 0
+    E: int = 0
+    scaled: dict = field(default_factory=dict)
+
+    @property
+    def valid(self):
+        return [root for root in self.roots if root.valid]
+
+
+def solve_sphere(P, D, C, r, normalize, with_points=True, fast=True):
+    """The exact SphereSolution of the ray P + D t and the sphere (C, r).
+
+    fast=False rounds every value by the general path alone (exact.Value), so
+    the tests can check the two paths against each other."""
+    ints, E = common_scale((*P, *D, *C, r))
+    p, d, cc, rr = ints[0:3], ints[3:6], ints[6:9], ints[9]
+    f = [p[i] - cc[i] for i in range(3)]
+    a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+    b = f[0] * d[0] + f[1] * d[1] + f[2] * d[2]
+    c = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - rr * rr
+    discrim = b * b - a * c
+    solution = SphereSolution([], (discrim > 0) - (discrim < 0), a, b, discrim, E,
+                              {"p": p, "d": d, "f": f, "r": rr})
+    if discrim < 0:
+        return solution
+    branches = (0,) if discrim == 0 else (-1, 1)
+    bracket = _sqrt_bracket(discrim) if with_points and discrim > 0 and fast else None
+    quick_roots = _fast_roots(a, b, c, discrim, normalize, E) if discrim > 0 and fast \
+        else (None, None)
+    for s, quick in zip(branches, quick_roots):
+        root = Root(0.0, (b, s, discrim, a), False)
+        if quick is not None:
+            t, nonneg = quick
+        else:
+            raw = root.raw
+            nonneg = raw.sign() >= 0
+            t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize else raw).to_float()
+        root.t, root.valid = t, nonneg and t < float("inf")
+        if with_points:
+            # X = P + D t_raw = (p a - d b + s d sqrt(discrim)) / a * 2**E, and
+            # the normal (X - C)/r = (f a - d b + s d sqrt(discrim)) / (a r).
+            root.point = tuple(_linear(p[i] * a - d[i] * b, s * d[i], bracket, a, E, discrim)
+                               for i in range(3))
+            root.normal = tuple(_linear(f[i] * a - d[i] * b, s * d[i], bracket, a * rr, 0, discrim)
+                                for i in range(3))
+        solution.roots.append(root)
+    return solution
+
+
+def _sqrt_bracket(discrim):
+    """(k, S, S_hi): S <= sqrt(discrim) 2**k <= S_hi, S_hi - S <= 1, about 2**64 <= S."""
+    k = max(0, 64 - discrim.bit_length() // 2)
+    S = isqrt(discrim << 2 * k)
+    return k, S, S + (S * S != discrim << 2 * k)
+
+
+def _linear(alpha, beta, bracket, delta, shift, discrim):
+    """(alpha + beta sqrt(discrim)) / delta * 2**shift, rounded once.
+
+    The bracket gives the value within |beta| / (delta 2**k); if both ends
+    round alike that is the answer, otherwise (a coordinate that nearly
+    cancels to 0, or a rounding boundary inside) exact.Value decides.
+    """
+    if bracket is not None and beta:
+        k, S, S_hi = bracket
+        lo, hi = (alpha << k) + beta * S, (alpha << k) + beta * S_hi
+        if lo > hi:
+            lo, hi = hi, lo
+        x = divide(lo, delta << k, shift)
+        if x == divide(hi, delta << k, shift):
+            return x
+    return Value([(alpha, 1), (beta, discrim)], delta, shift).to_float()
+
+
+def _fast_roots(a, b, c, discrim, normalize, E):
+    """[(t, t >= 0) or None for the smaller and the larger root], without cancellation.
+
+    q = -(b + sign(b) sqrt(discrim)) never cancels; the roots are q/a and c/q
+    (Vieta), times sqrt(a) 2**E for the unit direction.  With
+    S = isqrt(discrim 4**k), |q| 2**k lies in [|b| 2**k + S, |b| 2**k + S + 1]
+    and sqrt(a) 2**k in [A, A + 1], A = isqrt(a 4**k), so each root lies in an
+    interval whose ends are quotients of integers.  If both ends round to the
+    same float, so does the root (rounding is monotone); otherwise that root is
+    left to the general path (exact.Value), which settles ties exactly.  The
+    signs are exact: q has the sign of -b (negative when b = 0), c/q that of c q.
+    """
+    k = max(0, 66 - max(abs(b).bit_length(), (discrim.bit_length() + 1) // 2))
+    if normalize:
+        k = max(k, 66 - (a.bit_length() + 1) // 2)
+    S = isqrt(discrim << 2 * k)
+    q_lo = (abs(b) << k) + S
+    q_hi = q_lo + (S * S != discrim << 2 * k)
+    q_sign = -1 if b >= 0 else 1
+    c_abs = abs(c)
+    if normalize:
+        A = isqrt(a << 2 * k)
+        A_hi = A + (A * A != a << 2 * k)
+        big = _same(q_lo * A, a << 2 * k, q_hi * A_hi, a << 2 * k, E)
+        small = _same(c_abs * A, q_hi, c_abs * A_hi, q_lo, E) if c else 0.0
+    else:
+        big = _same(q_lo, a << k, q_hi, a << k, 0)
+        small = _same(c_abs << k, q_hi, c_abs << k, q_lo, 0) if c else 0.0
+    s_small = q_sign * ((c > 0) - (c < 0))
+    big = None if big is None else (q_sign * big + 0.0, q_sign > 0)
+    small = None if small is None else (s_small * small + 0.0, s_small >= 0)
+    # q/a is (-b - sqrt(discrim))/a, the smaller root, exactly when b >= 0.
+    return [big, small] if b >= 0 else [small, big]
+
+
+def _same(n_lo, d_lo, n_hi, d_hi, shift):
+    """The float both n_lo/d_lo and n_hi/d_hi (times 2**shift) round to, or None."""
+    lo = divide(n_lo, d_lo, shift)
+    return lo if lo == divide(n_hi, d_hi, shift) else None
+
+
+def sphere_roots(P, D, C, r, normalize):
+    """(count, t1, t2) with the lab's conventions, exact and rounded once: the
+    expected answer alone, without points, normals or tolerances (the soak
+    mode and the benchmark's hot path).  The same arithmetic as solve_sphere."""
+    ints, E = common_scale((*P, *D, *C, r))
+    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = ints
+    f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
+    a = d0 * d0 + d1 * d1 + d2 * d2
+    b = f0 * d0 + f1 * d1 + f2 * d2
+    c = f0 * f0 + f1 * f1 + f2 * f2 - rr * rr
+    discrim = b * b - a * c
+    if discrim < 0:
+        return 0, -1.0, -1.0
+    if discrim == 0:
+        raw = Value([(-b, 1)], a)
+        found = [((Value([(-b, a)], a, E) if normalize else raw).to_float(), raw.sign() >= 0)]
+    else:
+        found = _fast_roots(a, b, c, discrim, normalize, E)
+        for j, s in enumerate((-1, 1)):
+            if found[j] is None:
+                raw = Value([(-b, 1), (s, discrim)], a)
+                t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize else raw).to_float()
+                found[j] = (t, raw.sign() >= 0)
+    valid = [t for t, nonneg in found if nonneg and t < float("inf")]
+    return len(valid), valid[0] if valid else -1.0, valid[1] if len(valid) > 1 else -1.0
+
+# ---- the conditioning: each root's tolerance (tolerance.py's model) --------
+
+def approx_unit(ints):
+    """The unit vector along an integer vector, in floats (zero vector: zeros)."""
+    big = max(abs(x) for x in ints).bit_length()
+    if big == 0:
+        return (0.0, 0.0, 0.0)
+    v = [divide(x, 1, 60 - big) for x in ints]
+    n = math.hypot(*v)
+    return tuple(x / n for x in v)
+
+
+class SphereConditioning:
+    """The closed-form condition numbers of one sphere case.
+
+    In the scene's units, with w = X - C = r n at the hit and D the direction
+    as the implementation uses it (unit when normalize=True),
+
+        dg/dt = 2 w.D,  dg/dP_i = 2 w_i,  dg/dC_i = -2 w_i,
+        dg/dD_i = 2 t w_i,  dg/dr = -2 r,
+
+    so kappa = r (sum_i |n_i| (|P_i| + |C_i| + |t D_i|) + r) / |w.D|.  Exactly,
+    w.D = -+ sqrt(discrim) 2**(2E) for the raw direction and
+    -+ sqrt(discrim / a) 2**E for the unit one, so r/|w.D| is formed from
+    integers and stays finite right up to tangency.
+    """
+
+    def __init__(self, P, D, C, r, normalize, sol):
+        self.r, self.normalize = r, normalize
+        self.sol = sol
+        a, b, E = sol.a, sol.b, sol.E
+        self.length = length = scaled_length(D)
+        self.Du = tuple(x / length for x in D) if normalize else tuple(D)
+        self.Dhat = tuple(x / length for x in D)
+        sc = sol.scaled
+        f, d, rr = sc["f"], sc["d"], sc["r"]
+        ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2]
+        # l = f - (b/a) d: from the center to the line's closest point; a l as integers.
+        la = [f[i] * a - b * d[i] for i in range(3)]
+        self.lhat = approx_unit(la)
+        h2a = a * ff - b * b                      # a h^2, h^2 = f.f - b^2 / a
+        self.h_rel = Value([(1, h2a * a)], a * rr).to_float()                 # h / r
+        self.gap_rel = _gap_rel(sol.discrim, a, rr, self.h_rel)                # (r - h) / r
+        self.fD = Value([(b, a)], a, E).to_float()                            # f . Dhat
+        self.PC = tuple(abs(P[i]) + abs(C[i]) for i in range(3))
+
+    def kappa(self, root):
+        sol = self.sol
+        if sol.discrim == 0:
+            return math.inf
+        if self.normalize:
+            ratio = Value([(sol.scaled["r"], sol.a * sol.discrim)], sol.discrim).to_float()
+        else:
+            ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, -sol.E).to_float()
+        t = abs(root.t)
+        s = sum(abs(root.normal[i]) * (self.PC[i] + t * abs(self.Du[i])) for i in range(3)) + self.r
+        return ratio * s
+
+    def tangency_slack(self, Ku):
+        """(near, delta): whether the count may flip at K u, and by how much
+        r - h may move, h = |l| the impact parameter.
+
+        Moving P_i, C_i by at most K u |P_i|, K u |C_i| moves l by the part of
+        that change across the ray, at most sum_i (|P_i| + |C_i|) sqrt(1 - Dhat_i^2);
+        moving D_i by K u |D_i| turns the ray by at most
+        sum_i |Dhat_i| sqrt(1 - Dhat_i^2) radians about P, which moves the
+        closest point by that times |t_c|.  (These bounds hold for every h,
+        0 included, where h is not differentiable.)  The radius moves by K u r.
+        """
+        across = [math.sqrt(max(0.0, 1.0 - x * x)) for x in self.Dhat]
+        cond = (self.r + sum(self.PC[i] * across[i] for i in range(3))
+                + abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3)))
+        delta = Ku * cond
+        return abs(self.gap_rel) * self.r <= delta, delta
+
+    def widened_roots(self, Ku, delta):
+        """An interval holding every root of every input within K u, near tangency.
+
+        The roots are t_c -+ sqrt(r^2 - h^2), t_c = -f.Dhat the closest point.
+        dt_c/df_i = -Dhat_i and dt_c/dD_i = -l_i/|D| bound t_c's move; the
+        half-chord is at most sqrt((r + h + delta)(max(r - h, 0) + delta)).
+        """
+        r, h = self.r, self.h_rel * self.r
+        chord = math.sqrt((r + h + delta) * (max(r - h, 0.0) + delta))
+        tc = -self.fD
+        cond_tc = (sum(abs(self.Dhat[i]) * self.PC[i] for i in range(3))
+                   + h * sum(abs(self.lhat[i]) * abs(self.Dhat[i]) for i in range(3)))
+        lo, hi = tc - chord - Ku * cond_tc, tc + chord + Ku * cond_tc
+        if not self.normalize:
+            # t of the raw direction is t / |D|; |D| itself moves by K u |D|.
+            lo, hi = lo / self.length, hi / self.length
+            lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
+        return lo, hi
+
+
+def _gap_rel(discrim, a, rr, h_rel):
+    """(r - h) / r = (r^2 - h^2) / (r (r + h)), r^2 - h^2 = discrim / a."""
+    return Value([(discrim, 1)], a * rr * rr).to_float() / (1.0 + h_rel)
+
+# ---- the case --------------------------------------------------------------
+
+def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
+    """The case dict (without its id) for Sphere(C, r).intersections(Ray(P, D, normalize))."""
+    P, D, C, r = tuple(map(float, P)), tuple(map(float, D)), tuple(map(float, C)), float(r)
+    sol = solve_sphere(P, D, C, r, normalize)
+    cond = SphereConditioning(P, D, C, r, normalize, sol)
+    narrow = all(is_binary32(x) for x in (*P, *D, *C, r))
+    results = {}
+    for precision in PRECISIONS:
+        if precision is BINARY32 and not narrow:
+            continue
+        results[precision.name] = _outcomes(sol, cond, precision)
+    case_flags = [family, *flags]
+    if not narrow:
+        case_flags.append("binary64-range")
+    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
+                         - set(case_flags))
+    valid = sol.valid
+    if len(valid) == 2 and valid[0].t == valid[1].t:
+        valid = valid[:1]              # one point: one intersection (decision 1)
+    return {
+        "family": family,
+        "flags": case_flags,
+        "comment": comment,
+        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
+                  "sphere": {"center": list(C), "radius": r}},
+        "expected": {"count": len(valid), "t": [x.t for x in valid],
+                     "points": [list(x.point) for x in valid],
+                     "normals": [list(x.normal) for x in valid]},
+        "results": results,
+    }
+
+
+def _outcomes(sol, cond, precision):
+    Ku = K * precision.u
+    near, delta = cond.tangency_slack(Ku)
+    if near:
+        lo, hi = cond.widened_roots(Ku, delta)
+        W = [lo - precision.ulp(lo), hi + precision.ulp(hi)]
+        intervals = [W for _ in sol.roots]
+    else:
+        intervals = [widen(root.t, Ku * cond.kappa(root) + precision.ulp(root.t))
+                     for root in sol.roots]
+    exact = [(root.valid and root.t <= precision.max, iv) for root, iv in zip(sol.roots, intervals)]
+    configurations = [((), intervals)]
+    if near:
+        configurations += [(("near-tangent",), roots) for roots in ([], [W], [W, W])]
+    valid = [root.t for root, (ok, _) in zip(sol.roots, exact) if ok]
+    merged = len(valid) == 2 and _rounded(valid[0], precision) == _rounded(valid[1], precision)
+    return root_outcomes(exact, configurations, precision, merged)
+
+
+def _rounded(t, precision):
+    """t at the precision graded (binary32 via binary64: a double rounding that can
+    only matter within an ulp, where `close-roots` accepts both counts anyway)."""
+    return to_binary32(t) if precision is BINARY32 else t
+
+
+def build(family, spec):
+    """The case of one Spec of a sphere family."""
+    i = spec.inputs
+    return sphere_case(family, spec.comment, i["P"], i["D"], i["normalize"], i["C"], i["r"], spec.flags)

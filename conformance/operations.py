@@ -1,0 +1,306 @@
+"""The table of operations: one record per operation the vectors check, as TestFloat's functionInfos[].
+
+Each record names what the rest of the tooling needs of its operation — its
+vector file, the layout of its flat line and of its answer line, how an
+answer is parsed and matched against an outcome, its part of the JSON
+schema, the generator module that builds its cases, and how the oracles
+witness it — so that the writer, the flat form, the schema, the runner and
+the cross-validation look the operation up here instead of testing its name.
+Adding an operation is adding a record (and its generator module).
+
+Standard library only: the runner and the generator import it.  The
+generator and the oracle adapters are named by module path and imported
+only when asked for (`Operation.generator_module`, `oracle_adapter`).
+"""
+import importlib
+import re
+from dataclasses import dataclass, field
+
+NO_HIT = -1.0
+"""What the lab returns for no intersection, and what an absent root is answered as."""
+
+
+@dataclass
+class Answer:
+    """One parsed answer line.  kind: hits, scene, point, error or malformed."""
+    kind: str
+    line_number: int
+    text: str
+    count: int = 0
+    t: tuple = ()            # hits: the count valid roots; scene: (t,) or ()
+    absent: tuple = ()       # hits: the values given for the absent roots (must be NO_HIT)
+    index: int = -1
+    normal: tuple = None     # scene: the hit's normal, if the implementation gave one
+    point: tuple = ()
+    problem: str = ""        # malformed: what is wrong
+
+
+def inside(x, interval):
+    """x in [lo, hi], a bound of None being unbounded; NaN is inside nothing."""
+    lo, hi = interval
+    return x == x and (lo is None or lo <= x) and (hi is None or x <= hi)
+
+
+def scene_interval(outcome):
+    """A scene outcome's t interval, written [lo, hi] or [[lo, hi]]."""
+    t = outcome.get("t") or [None, None]
+    return t[0] if t and isinstance(t[0], list) else t
+
+
+# ---- the flat line: the words after "OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz" -----
+# Each returns the items of the rest of the line: floats (written as hex
+# floats), ints and words (written as they are).
+
+def _sphere_items(inp):
+    s = inp["sphere"]
+    return [*s["center"], s["radius"]]
+
+
+def _plane_items(inp):
+    p = inp["plane"]
+    return [*p["normal"], p["distance"]]
+
+
+def _point_items(inp):
+    return [inp["t"]]
+
+
+def _scene_items(inp):
+    objects = inp["scene"]["objects"]
+    items = [len(objects)]
+    for obj in objects:
+        kind = "sphere" if "sphere" in obj else "plane"
+        items += [kind, *(_sphere_items if kind == "sphere" else _plane_items)(obj)]
+    return items
+
+
+# ---- the answer line: parsing the fields after the id ------------------------------
+# Each gets the words and their values (parse_number'd, none None) and
+# returns an Answer, or the text of what is wrong.
+
+_INTEGER = re.compile(r"[+-]?\d+")
+
+
+def _sphere_answer(fields, values, number, text):
+    if len(values) != 3:
+        return f"{len(values)} fields after the id, expected 3"
+    if fields[0] not in ("0", "1", "2"):
+        return f"count '{fields[0]}' is not 0, 1 or 2"
+    count = int(fields[0])
+    return Answer("hits", number, text, count=count,
+                  t=tuple(values[1:1 + count]), absent=tuple(values[1 + count:]))
+
+
+def _plane_answer(fields, values, number, text):
+    if len(values) != 1:
+        return f"{len(values)} fields after the id, expected 1"
+    t = values[0]
+    if t == NO_HIT:
+        return Answer("hits", number, text, count=0, absent=(t,))
+    return Answer("hits", number, text, count=1, t=(t,))
+
+
+def _scene_answer(fields, values, number, text):
+    if len(values) not in (2, 5):
+        return f"{len(values)} fields after the id, expected 2 or 5"
+    if not _INTEGER.fullmatch(fields[0]):
+        return f"index '{fields[0]}' is not an integer"
+    index = int(fields[0])
+    if index == -1:
+        if values[1] != NO_HIT:
+            return f"index -1 (no hit) needs t = -1, got '{fields[1]}'"
+        return Answer("scene", number, text, index=-1)
+    if index < 0:
+        return f"index {index} is neither an object nor -1"
+    normal = tuple(values[2:]) if len(values) == 5 else None
+    return Answer("scene", number, text, index=index, t=(values[1],), normal=normal)
+
+
+def _point_answer(fields, values, number, text):
+    if len(values) != 3:
+        return f"{len(values)} fields after the id, expected 3"
+    return Answer("point", number, text, point=tuple(values))
+
+
+# ---- matching an answer against one outcome (an error outcome is matched before) -----
+
+def _hits_match(outcome, answer, case):
+    if answer.kind != "hits":
+        return False
+    if answer.count == 2 and answer.t[0] == answer.t[1]:
+        return False   # two equal t are one intersection: (2, t, t) never matches (decision 1)
+    intervals = outcome.get("t", [])
+    return (answer.count == outcome.get("count")
+            and all(inside(t, iv) for t, iv in zip(answer.t, intervals))
+            and list(answer.t) == sorted(answer.t)
+            and all(t == NO_HIT for t in answer.absent))
+
+
+def _scene_match(outcome, answer, case):
+    if answer.kind != "scene":
+        return False
+    index = outcome.get("index")
+    if answer.index != index:
+        return False
+    if index == -1:
+        return True
+    if not inside(answer.t[0], scene_interval(outcome)):
+        return False
+    return _normal_ok(case, outcome, answer)
+
+
+def _normal_ok(case, outcome, answer):
+    """The scene hit's normal, if one was answered.
+
+    With per-coordinate intervals in the outcome, each coordinate must be
+    inside.  Without them only the side is checked — the answered normal
+    must point into the same half-space as the exact one — which needs no
+    tolerance: an accurate hit point's normal is within a few ulps of the
+    exact one, and the exact and inward normals are opposite.
+    """
+    if answer.normal is None:
+        return True
+    if "normal" in outcome:
+        return all(inside(n, iv) for n, iv in zip(answer.normal, outcome["normal"]))
+    exact = case.expected.get("normal")
+    if outcome.get("index") != case.expected.get("index") or not exact:
+        return True
+    return sum(n * m for n, m in zip(answer.normal, exact)) > 0
+
+
+def _point_match(outcome, answer, case):
+    return answer.kind == "point" and all(
+        inside(x, iv) for x, iv in zip(answer.point, outcome.get("point", [])))
+
+
+# ---- the expected values an answer's error is measured against ----------------------
+
+def _hits_expected(expected):
+    return list(expected.get("t", []))
+
+
+def _scene_expected(expected):
+    return [expected.get("t")]
+
+
+def _point_expected(expected):
+    return list(expected.get("point", []))
+
+
+# ---- the schema's parts: `s` holds the building blocks (generator/schema.py) ---------
+
+def _hits_schema(s):
+    return s.obj({"count": s.count, "t": s.array(s.num), "points": s.array(s.vec),
+                  "normals": s.array(s.vec)})
+
+
+def _scene_expected_schema(s):
+    return {"oneOf": [s.obj({"index": {"type": "integer", "minimum": 0}, "t": s.num,
+                             "point": s.vec, "normal": s.vec, "color": s.vec}),
+                      s.obj({"index": {"const": -1}})]}
+
+
+def _error_expected_schema(s):
+    return s.obj({"error": {"const": "invalid-argument"}, "argument": {"type": "string"},
+                  "exception": {"enum": ["ValueError", "TypeError"]}})
+
+
+def _hits_outcome_schema(s):
+    return s.obj({"result": s.result, "count": s.count, "t": s.array(s.interval),
+                  "flags": s.flags}, ["result", "count", "t"])
+
+
+# ---- the table ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Operation:
+    name: str                 # the JSON file's "operation", the ids' first part, the flat line's first word
+    file: str                 # its vector file in conformance/vectors/
+    call: str                 # what it checks, in the lab's terms
+    generator: str            # the module with its FAMILIES and build(family, spec)
+    flat: str = ""            # the flat line after "NAME ID NORMALIZE P D": its layout (spec/09)
+    flat_items: object = None     # input tree -> the items of that rest of the line
+    answer: str = ""          # the answer line's layout, spec/09's words
+    parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
+    match: object = None      # (outcome, answer, case) -> bool, for an outcome that is no error
+    expected_values: object = None    # expected tree -> the values an answer's error is measured on
+    input_schema: object = None       # schema blocks -> the input tree's schema
+    expected_schema: object = None    # schema blocks -> the expected tree's schema
+    outcome_schema: object = None     # schema blocks -> one outcome's schema
+    operations: tuple = ()    # a file of cases of other operations (errors): theirs
+    oracles: tuple = ()       # the oracle adapters that witness it, "module:Class"
+    unwitnessed: dict = field(default_factory=dict)   # oracle family -> why it cannot witness
+
+    @property
+    def errors_only(self):
+        """Its cases are bad inputs of other operations, each carrying its own `operation`."""
+        return bool(self.operations)
+
+    def generator_module(self):
+        """The generator module, imported now (it is not needed to read or grade)."""
+        return importlib.import_module(self.generator)
+
+
+def oracle_adapter(path):
+    """The oracle adapter class named "module:Class", imported now (numpy, trimesh, Mitsuba)."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+TRIMESH = "conformance.oracles.trimesh_oracle:TrimeshOracle"
+MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
+
+OPERATIONS = {op.name: op for op in [
+    Operation("sphere", "sphere.json", "Sphere(C, r).intersections(Ray(P, D, normalize))",
+              "conformance.generator.sphere",
+              flat="Cx Cy Cz R", flat_items=_sphere_items,
+              answer="COUNT T1 T2", parse=_sphere_answer, match=_hits_match,
+              expected_values=_hits_expected,
+              input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}),
+              expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
+              oracles=(TRIMESH, MITSUBA)),
+    Operation("plane", "plane.json", "Plane(d, N).intersection(Ray(P, D, normalize))",
+              "conformance.generator.plane",
+              flat="Nx Ny Nz D", flat_items=_plane_items,
+              answer="T", parse=_plane_answer, match=_hits_match,
+              expected_values=_hits_expected,
+              input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}),
+              expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
+              oracles=(TRIMESH, MITSUBA)),
+    Operation("point_at", "point_at.json", "Ray(P, D, normalize).point_at(t)",
+              "conformance.generator.point_at",
+              flat="T", flat_items=_point_items,
+              answer="X Y Z", parse=_point_answer, match=_point_match,
+              expected_values=_point_expected,
+              input_schema=lambda s: s.obj({"ray": s.ray, "t": s.num}),
+              expected_schema=lambda s: s.obj({"point": s.vec}),
+              outcome_schema=lambda s: s.obj({"result": s.result, "point": s.array(s.interval, 3),
+                                              "flags": s.flags}, ["result", "point"]),
+              oracles=(MITSUBA,),
+              unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
+    Operation("scene", "scene.json", "Scene.closest_hit(Ray(P, D, normalize))",
+              "conformance.generator.scene",
+              flat="COUNT then per object: sphere Cx Cy Cz R | plane Nx Ny Nz D",
+              flat_items=_scene_items,
+              answer="INDEX T [NX NY NZ]", parse=_scene_answer, match=_scene_match,
+              expected_values=_scene_expected,
+              input_schema=lambda s: s.obj({"ray": s.ray, "scene": s.obj({
+                  "objects": s.array(s.scene_object), "lights": s.array(s.light)})}),
+              expected_schema=_scene_expected_schema,
+              outcome_schema=lambda s: s.obj({"result": s.result,
+                                              "index": {"type": "integer", "minimum": -1},
+                                              "t": s.interval, "flags": s.flags},
+                                             ["result", "index"]),
+              oracles=(TRIMESH, MITSUBA)),
+    Operation("errors", "errors.json", "any of the above with inputs it must refuse",
+              "conformance.generator.errors",
+              expected_schema=_error_expected_schema,
+              outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
+              operations=("sphere", "plane", "point_at"),
+              unwitnessed={"*": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
+                                "t < 0) are refused by the implementation before any geometry "
+                                "exists; neither library validates them, so there is nothing to witness"}),
+]}
+"""Every operation, in the order the suite is generated and written."""
+
+FILES = tuple(op.file for op in OPERATIONS.values())
