@@ -10,7 +10,7 @@ import pytest
 import runner_vectors
 from conformance import mutants
 from conformance.mutants.check import catches
-from conformance.runner import vectors
+from conformance import suite as vectors
 
 SUITES = ["fixture"] + (["committed"] if (vectors.DEFAULT_DIR / "cases.txt").exists() else [])
 

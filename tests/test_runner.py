@@ -11,8 +11,10 @@ import textwrap
 import pytest
 
 import runner_vectors
-from conformance.runner import answers, cli, vectors
-from conformance.runner.grading import ACCEPTABLE, FAIL, PASS, excess, grade
+from conformance import suite as vectors
+from conformance.runner import answers, cli
+from conformance.runner.grading import excess, grade
+from conformance.suite import ACCEPTABLE, FAIL, PASS
 from conformance.runner.numbers import parse_number
 
 PY = sys.executable
@@ -64,7 +66,7 @@ def test_what_strtod_would_not_read_is_not_a_number(token):
 
 
 def test_nan_is_a_number_but_never_inside_an_interval():
-    from conformance.runner.grading import inside
+    from conformance.operations import inside
     x = parse_number("nan")
     assert x != x and not inside(x, [None, None])
 

@@ -13,7 +13,8 @@ from pathlib import Path
 import pytest
 
 import runner_vectors
-from conformance.runner import cli, vectors
+from conformance import suite as vectors
+from conformance.runner import cli
 
 ROOT = Path(__file__).resolve().parent.parent
 CPP = ROOT / "conformance" / "clients" / "cpp"

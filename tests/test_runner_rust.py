@@ -20,7 +20,8 @@ import pytest
 
 import runner_vectors
 from conformance.clients.python import adapter
-from conformance.runner import cli, vectors
+from conformance import suite as vectors
+from conformance.runner import cli
 from conformance.runner.numbers import parse_number
 
 ROOT = Path(__file__).resolve().parent.parent

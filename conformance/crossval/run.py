@@ -14,7 +14,7 @@ import numpy as np
 from ..oracles import cases as casesmod
 from ..oracles import geometry, outcomes, scenes
 from ..oracles.mitsuba_oracle import MitsubaOracle
-from ..oracles.precision import K, U32, U64, rounding_error32, to_f32
+from ..oracles.precision import BUDGET_SAFETY, U32, U64, rounding_error32, to_f32
 from ..oracles.trimesh_oracle import TrimeshOracle
 from .tally import Tally
 
@@ -277,7 +277,7 @@ class CrossValidation:
                 continue
             with np.errstate(all="ignore"):
                 prod = np.abs(d.astype(np.float64) * float(t))
-            bound = K * (rounding_error32(ray.P) + np.abs(dvec) * abs(case.t - float(t))
+            bound = BUDGET_SAFETY * (rounding_error32(ray.P) + np.abs(dvec) * abs(case.t - float(t))
                          + rounding_error32(dvec) * abs(case.t) + U32 * (prod + np.abs(X))
                          + 2 * U32 * np.abs(dvec) * abs(case.t) * (1 if case.normalize else 0)) \
                 + 2.0 ** -149

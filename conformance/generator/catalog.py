@@ -1,4 +1,5 @@
 """What the headers say: the tolerance model and every flag's meaning."""
+from ..precision import PRECISIONS
 from .tolerance import K
 
 FLAGS = {
@@ -25,7 +26,7 @@ TOLERANCE_MODEL = {
                "sum_i |dt/dx_i| |x_i| is the componentwise condition number of the root t* "
                "of g(t; x) = 0, dt/dx_i = -(dg/dx_i)/(dg/dt), over every input x_i",
     "K": K,
-    "u": {"binary32": 2.0 ** -24, "binary64": 2.0 ** -53},
+    "u": {p.name: p.u for p in PRECISIONS},
     "ulp": "one unit in the last place of t* at the precision graded (2^-149 or 2^-1074 at 0)",
     "intervals": "the bounds of each [lo, hi] are rounded outward to binary64; null means "
                  "unbounded; a valid root's interval is clipped to [0, largest finite]",

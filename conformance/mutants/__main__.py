@@ -3,7 +3,7 @@ import argparse
 import sys
 from collections import Counter
 
-from ..runner import vectors
+from .. import suite as vectors
 from . import MUTANTS
 from .check import catches
 

@@ -2,7 +2,7 @@
 
 The answers come from the same adapter the protocol client uses
 (conformance/clients/python), line by line, so this is `python -m conformance
-run -- python -m conformance.clients.python [--mutant NAME]` without a
+run -- python -m conformance.mutants.client NAME` without a
 subprocess per variant.
 """
 from ..clients.python.adapter import REFERENCE, answer

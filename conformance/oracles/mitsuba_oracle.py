@@ -22,8 +22,8 @@ import numpy as np
 
 from . import outcomes
 from .outcomes import FLOAT32_MAX
-from .precision import (EMBREE_LARGE, FLUSH32, K, U32, U64, rounding_error32, sideways,
-                        to_f32)
+from .precision import (BUDGET_SAFETY, EMBREE_LARGE, FLUSH32, U32, U64, rounding_error32,
+                        sideways, to_f32)
 from .standins import plane_quad, quad_corners, quad_floor
 
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
@@ -177,13 +177,13 @@ class MitsubaOracle:
             along_extra += u * abs(g.t_mid)             # ray(FloatP(plane_t)) vs plane_t
         lat, along = sideways(e, ray.d)
         l_norm = float(np.linalg.norm(l))
-        lat = K * (lat + l_norm * dd)
-        along = K * (along + l_norm * dd + along_extra)
+        lat = BUDGET_SAFETY * (lat + l_norm * dd)
+        along = BUDGET_SAFETY * (along + l_norm * dd + along_extra)
         # h^2 / r^2 from C = |o'|^2 - r^2 (three squares, r^2, a subtraction
         # that is exact near tangency) and discrim = fmsub(B, B, 4 A C)
-        h2_err = K * uc * (3 * g.bn ** 2 + 1 + 3 * abs(g.h2n))
+        h2_err = BUDGET_SAFETY * uc * (3 * g.bn ** 2 + 1 + 3 * abs(g.h2n))
         if self.diff:
-            h2_err += K * 4 * FLUSH32 / (r * r)
+            h2_err += BUDGET_SAFETY * 4 * FLUSH32 / (r * r)
         limit = 1.8e19 if self.diff else 1.3e154        # |l|^2, r^2 must not overflow
         if not math.isfinite(r32) or r32 == 0 or l_norm > limit or r > limit:
             causes.append("not witnessable: the sphere overflows or underflows Mitsuba's precision")
@@ -198,7 +198,7 @@ class MitsubaOracle:
             causes.append("not witnessable at this precision: the sideways error exceeds the radius")
         dr_ = abs(r32 - r) if math.isfinite(r32) else math.inf
         return outcomes.SphereBudget(lat=lat, along=along, r_lo=max(0.0, r - dr_), r_hi=r + dr_,
-                                     rel_t=K * (3 * u if self.diff else 2 * u),
+                                     rel_t=BUDGET_SAFETY * (3 * u if self.diff else 2 * u),
                                      h2_err=h2_err, causes=causes)
 
     def plane_budget(self, ray, plane, g, quad):
@@ -208,9 +208,9 @@ class MitsubaOracle:
         e_v = 3 * u * (np.abs(Q) + W * (np.abs(a) + np.abs(b)))       # fl32 matrix, transform
         n_hat = g.n_hat
         V_far = float(np.max(np.linalg.norm(quad_corners(*quad) - ray.P, axis=1)))
-        dn = K * (float(np.sum(e_v * np.abs(n_hat))) + float(np.sum(e_o * np.abs(n_hat)))
+        dn = BUDGET_SAFETY * (float(np.sum(e_v * np.abs(n_hat))) + float(np.sum(e_o * np.abs(n_hat)))
                   + 4 * u * V_far + 6 * u * W + 4 * U64 * float(np.linalg.norm(Q)))
-        dm = K * (float(np.sum(dd_vec * np.abs(n_hat))) + 6 * u)
+        dm = BUDGET_SAFETY * (float(np.sum(dd_vec * np.abs(n_hat))) + 6 * u)
         if float(np.max(np.abs(quad_corners(*quad)))) >= EMBREE_LARGE:
             causes.append("not witnessable: Embree drops primitives beyond 1.844e18")
             dn = dm = math.inf
@@ -222,7 +222,7 @@ class MitsubaOracle:
             causes.append("not witnessable: Embree's binary32 triangle test overflows "
                           "(|v0 - o| |e1 x e2| beyond binary32) for a plane this far")
             dn = dm = math.inf
-        budget = outcomes.PlaneBudget(dn=dn, dm=dm, rel_t=K * 2 * u, causes=causes)
+        budget = outcomes.PlaneBudget(dn=dn, dm=dm, rel_t=BUDGET_SAFETY * 2 * u, causes=causes)
         budget.may_escape = outcomes.may_escape(ray, g, quad, dn, dm)
         return budget
 
@@ -236,7 +236,7 @@ class MitsubaOracle:
         C, r = np.asarray(obj.center), obj.radius
         Y_err = t_half + u * float(np.sum(np.abs(X))) + u * float(np.linalg.norm(X - ray.P))
         spread = 3 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(C)) + r)
-        return K * (2 * Y_err + spread), K * ((2 * Y_err + spread) / r + 3 * u)
+        return BUDGET_SAFETY * (2 * Y_err + spread), BUDGET_SAFETY * ((2 * Y_err + spread) / r + 3 * u)
 
     @staticmethod
     def rect_point_bound(ray, quad, t_half, X):
@@ -245,6 +245,6 @@ class MitsubaOracle:
         u = U32
         Q, a, b, W = quad
         e_v = float(np.sum(3 * u * (np.abs(Q) + W * (np.abs(a) + np.abs(b)))))
-        p = K * (t_half + e_v + 4 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(X - ray.P)) + W))
-        n = K * (8 * e_v / W + 4 * u) if 16 * W ** 4 < FLOAT32_MAX else None
+        p = BUDGET_SAFETY * (t_half + e_v + 4 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(X - ray.P)) + W))
+        n = BUDGET_SAFETY * (8 * e_v / W + 4 * u) if 16 * W ** 4 < FLOAT32_MAX else None
         return p, n

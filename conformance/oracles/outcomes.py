@@ -190,7 +190,7 @@ def sphere_prediction(g, budget, expected_unit_ts, first_hit):
     reasons = set()
     exact, outs, iv, _ = sphere_alternatives(g, budget, first_hit, reasons)
     centres = {"near": g.t_mid - g.h, "far": g.t_mid + g.h, "merged": g.t_mid}
-    expected = tuple(_recentre(iv[w], centres[w], e) for w, e in zip(labels, expected_unit_ts))
+    expected = tuple(recentre(iv[w], centres[w], e) for w, e in zip(labels, expected_unit_ts))
     exp_ts = tuple(expected_unit_ts)
     if first_hit:
         expected, exp_ts, labels = expected[:1], exp_ts[:1], labels[:1]
@@ -208,7 +208,7 @@ def _alternatives(outs, labels):
     return {k: v for k, v in outs.items() if k != labels}
 
 
-def _recentre(interval, centre, expected):
+def recentre(interval, centre, expected):
     lo, hi = interval
     return (expected - (centre - lo), expected + (hi - centre))
 
@@ -261,7 +261,7 @@ def plane_prediction(g, budget, expected_unit_ts):
     exact, outs, interval, _ = plane_alternatives(g, budget)
     if expected_unit_ts:
         labels = ("hit",)
-        expected = (_recentre(interval, g.t if math.isfinite(g.t) else expected_unit_ts[0],
+        expected = (recentre(interval, g.t if math.isfinite(g.t) else expected_unit_ts[0],
                               expected_unit_ts[0]),)
     else:
         labels, expected = (), ()

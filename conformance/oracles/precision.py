@@ -1,18 +1,21 @@
-"""Unit roundoffs, and the error a ray picks up on its way into an oracle."""
+"""The oracles' rounding constants, and the error a ray picks up on its way into an oracle."""
 
 import numpy as np
 
-U32 = 2.0 ** -24           # binary32 unit roundoff
-U64 = 2.0 ** -53           # binary64 unit roundoff
-FLUSH32 = 2.0 ** -126      # Mitsuba and Embree run with flush-to-zero: below this, 0
+from ..precision import BINARY32, BINARY64
+
+U32 = BINARY32.u           # binary32 unit roundoff (conformance/precision.py)
+U64 = BINARY64.u           # binary64 unit roundoff
+FLUSH32 = BINARY32.tiny    # Mitsuba and Embree run with flush-to-zero: below the smallest normal, 0
 EMBREE_LARGE = 1.844e18    # Embree drops primitives with coordinates beyond this
 """Embree 3 API, rtcCommitScene(3): "Embree silently ignores primitives during
 spatial acceleration structure construction that would cause numerical
 issues, e.g. primitives containing NaNs, INFs, or values greater than
 1.844E18f"."""
-K = 2.0
-"""Safety factor on every budget: each budget is a first-order sum of
-worst-case rounding bounds (spec/10); K covers the second-order terms and
+BUDGET_SAFETY = 2.0
+"""Safety factor on every oracle's error budget (not the vectors' tolerance
+constant K): each budget is a first-order sum of worst-case rounding bounds
+(spec/10); the factor covers the second-order terms and
 the few operations whose exact count inside the library is not visible.
 The report's "worst multiple" shows how much of it was used."""
 

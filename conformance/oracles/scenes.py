@@ -76,7 +76,7 @@ def scene_prediction(objects, expected_index, expected_t):
         centre = obj.centre.get(label, expected_t) if label else expected_t
         if not math.isfinite(centre):
             centre = expected_t
-        expected = (expected_index, outcomes._recentre(iv, centre, expected_t))
+        expected = (expected_index, outcomes.recentre(iv, centre, expected_t))
         expected_key = (expected_index, label)
     else:
         expected, expected_key = (-1, None), (-1, ())

@@ -17,7 +17,7 @@ import math
 import numpy as np
 import trimesh
 
-from .precision import U64
+from .precision import U32, U64
 
 # A fixed rotation (axis and angle chosen once, generic): no symmetry axis of
 # the icosahedron or the quad is aligned with a coordinate axis.
@@ -134,7 +134,7 @@ def quad_floor(points):
     largest coordinate involved.  A quad no larger than needed also keeps
     Embree's unnormalised binary32 edge products (|e1 x e2|, and t times it)
     inside binary32's range for planes far from the origin."""
-    return max(2.0 ** 12 * 2.0 ** -24 * float(np.max(np.abs(np.asarray(points)))), 1e-30)
+    return max(2.0 ** 12 * U32 * float(np.max(np.abs(np.asarray(points)))), 1e-30)
 
 
 def quad_corners(Q, a, b, W):

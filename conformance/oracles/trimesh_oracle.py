@@ -24,7 +24,7 @@ import trimesh
 from trimesh.ray import ray_pyembree, ray_triangle
 
 from . import outcomes
-from .precision import K, U32, U64, sideways
+from .precision import BUDGET_SAFETY, U32, U64, sideways
 from .standins import plane_quad, quad_corners, quad_triangles, sphere_patch
 
 MODES = ("embree", "numpy")
@@ -83,7 +83,7 @@ class TrimeshOracle:
         F = ray.P + ray.d * t_mid
         ev = self._verdict_errors(ray, np.abs(F - C) + r + np.abs(C), (corner,))
         lat_v, _ = sideways(ev, ray.d)
-        return K * (lat_v + self.u * (abs(t_mid) + r))
+        return BUDGET_SAFETY * (lat_v + self.u * (abs(t_mid) + r))
 
     def build(self, objects, ray):
         """(triangles (n,3,3) world, face -> object index, [Standin])."""
@@ -193,9 +193,9 @@ class TrimeshOracle:
         ev = self._verdict_errors(ray, np.abs(F - C) + r + np.abs(C), frame)
         _, along_v = sideways(ev, ray.d)
         lat_v = self._verdict_lateral(ray, C, r, frame[0])
-        along_v = K * (along_v + self.u * (abs(g.t_mid) + r))
-        lat = K * 4 * U64 * (l + r)
-        along = K * 8 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(X)))
+        along_v = BUDGET_SAFETY * (along_v + self.u * (abs(g.t_mid) + r))
+        lat = BUDGET_SAFETY * 4 * U64 * (l + r)
+        along = BUDGET_SAFETY * 8 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(X)))
         if self.mode == "embree":
             # Embree (binary32) may pick a facet the line misses by up to lat_v;
             # trimesh then crosses that facet's binary64 plane, up to
@@ -233,11 +233,11 @@ class TrimeshOracle:
         # the quad's own corners, rounded in trimesh's frame, tilt it by
         # their error over its size
         e_vert = self.u * 4 * W if self.mode == "embree" else 4 * U64 * float(np.max(V))
-        dn_v = K * float(np.sum(ev * np.abs(n_hat)))
-        dm_v = K * (float(np.sum(self.u * np.abs(ray.d) * np.abs(n_hat))) + 6 * self.u
+        dn_v = BUDGET_SAFETY * float(np.sum(ev * np.abs(n_hat)))
+        dm_v = BUDGET_SAFETY * (float(np.sum(self.u * np.abs(ray.d) * np.abs(n_hat))) + 6 * self.u
                     + e_vert / W)
-        dn = K * 8 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(Q)) + 2 * W)
-        dm = K * 8 * U64 * (1 + float(np.linalg.norm(Q)) / W)
+        dn = BUDGET_SAFETY * 8 * U64 * (float(np.linalg.norm(ray.P)) + float(np.linalg.norm(Q)) + 2 * W)
+        dm = BUDGET_SAFETY * 8 * U64 * (1 + float(np.linalg.norm(Q)) / W)
         if self.mode == "numpy":
             dn += BARYCENTRIC_TOL * W
             dn_v, dm_v = max(dn_v, dn), max(dm_v, dm)

@@ -6,8 +6,9 @@ import sys
 from pathlib import Path
 
 from ..files import write_atomically
+from ..suite import DEFAULT_DIR, FLAT_HEADER, PRECISIONS, VectorError, load
 from . import answers as answer_protocol
-from . import process, vectors
+from . import process
 from .grading import grade
 from .report import Report
 
@@ -43,14 +44,14 @@ def parser():
     commands = top.add_subparsers(dest="command", required=True, metavar="{run,grade,list}")
 
     def common(sub):
-        sub.add_argument("--precision", required=True, choices=vectors.PRECISIONS,
+        sub.add_argument("--precision", required=True, choices=PRECISIONS,
                          help="the floating-point format the implementation computes in "
                               "(the lab's float is binary32); only cases that apply there are graded")
         sub.add_argument("--family", action="append", default=[], metavar="F",
                          help="grade only family F ('far-sphere' or 'sphere/far-sphere'); repeatable")
         sub.add_argument("--flag", action="append", default=[], metavar="F",
                          help="grade only cases carrying flag F; repeatable")
-        sub.add_argument("--vectors", type=Path, default=vectors.DEFAULT_DIR, metavar="DIR",
+        sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
         sub.add_argument("--worst", type=int, default=3, metavar="N",
                          help="failed cases shown per family, worst first (default: %(default)s)")
@@ -77,15 +78,15 @@ def parser():
     offline.add_argument("results", metavar="RESULTS_FILE")
 
     listing = commands.add_parser("list", help="list the families and flags, with their case counts")
-    listing.add_argument("--vectors", type=Path, default=vectors.DEFAULT_DIR, metavar="DIR")
+    listing.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
     return top
 
 
 def main(argv=None):
     args = parser().parse_args(argv)
     try:
-        suite = vectors.load(args.vectors)
-    except vectors.VectorError as exc:
+        suite = load(args.vectors)
+    except VectorError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     if args.command == "list":
@@ -126,7 +127,7 @@ def main(argv=None):
 
 def feed_text(cases):
     """What the implementation reads: the flat header, then one line per case."""
-    return "\n".join([vectors.FLAT_HEADER] + [c.line for c in cases]) + "\n"
+    return "\n".join([FLAT_HEADER] + [c.line for c in cases]) + "\n"
 
 
 def check_command(suite, cases, precision, command, timeout, save_answers=None):
@@ -209,7 +210,7 @@ def check_text(suite, cases, precision, text, source, offline):
 def list_suite(suite):
     rows = {}
     for case in suite.cases.values():
-        row = rows.setdefault(case.group, {p: 0 for p in vectors.PRECISIONS})
+        row = rows.setdefault(case.group, {p: 0 for p in PRECISIONS})
         for precision in case.results:
             if precision in row:
                 row[precision] += 1

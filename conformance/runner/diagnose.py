@@ -9,11 +9,9 @@ JSON inputs; the thresholds are orders of magnitude, not tolerances.
 """
 import math
 
+from ..precision import BY_NAME
+
 FACTOR = 5          # "far": a ratio of at least 5 (an amplification u*25 or more)
-RANGE = {           # the normal range of each precision: (smallest normal, largest finite)
-    "binary32": (1.1754943508222875e-38, 3.4028234663852886e38),
-    "binary64": (2.2250738585072014e-308, 1.7976931348623157e308),
-}
 
 DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG = (
     "discriminant-cancels", "far-from-origin", "near-surface", "out-of-range")
@@ -59,7 +57,7 @@ def sphere_problems(ray, sphere, precision):
         found.add(FAR_FROM_ORIGIN)
     if abs(L - r) <= r / 1000:                             # problem 3: c ~ 0
         found.add(NEAR_SURFACE)
-    smallest, largest = RANGE[precision]
+    smallest, largest = BY_NAME[precision].tiny, BY_NAME[precision].max   # the normal range
     a = math.fsum(x * x for x in D)
     b = 2 * abs(math.fsum(x * y for x, y in zip(P, D)) - math.fsum(x * y for x, y in zip(D, C)))
     terms = [a, b * b, 4 * a * L * L, L * L, r * r, math.fsum(x * x for x in P), math.fsum(x * x for x in C)]

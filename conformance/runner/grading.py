@@ -1,21 +1,19 @@
-"""Grading one answer against a case's outcomes (spec/09, "The JSON form").
+"""The runner's verdict on one answer: graded (conformance/suite.py), measured and explained.
 
-An answer passes if it matches the case's first, `valid`, outcome; it is
-acceptable if it matches a later one; otherwise it fails.  Matching means
-the same count (or index, or error) and every value inside its interval.
-A failure is also measured against the valid outcome — the error as a
-multiple of the tolerance on the side the answer errs — and tagged with the
-pattern it shows (a negative t, a tangent counted twice, ...), which the
-report turns into a pointer to the spec.
+Pass, acceptable and fail are suite.grade's.  An answer is also measured
+against the valid outcome — the error as a multiple of the tolerance on
+the side the answer errs — and a failure is tagged with the pattern it
+shows (a negative t, a tangent counted twice, ...), which the report turns
+into a pointer to the spec.
 """
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
+from ..operations import NO_HIT, OPERATIONS, inside, scene_interval
+from ..suite import ACCEPTABLE, FAIL, PASS
+from ..suite import grade as grade_answer
 from . import diagnose
-from .answers import NO_HIT
-
-PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
 
 
 @dataclass
@@ -37,30 +35,19 @@ def grade(case, answer, precision):
     if answer.kind == "malformed":
         return Verdict(case, FAIL, answer, f"malformed answer: {answer.problem}", tags={"malformed"})
     multiple = _multiple(case, valid, answer)
-    if _matches(case, valid, answer):
+    status, outcome = grade_answer(answer, outcomes, case)
+    if status == PASS:
         return Verdict(case, PASS, answer, multiple=multiple)
-    for outcome in outcomes[1:]:
-        if _matches(case, outcome, answer):
-            flags = ", ".join(outcome.get("flags", [])) or "no flags given"
-            return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
-                           set(outcome.get("flags", [])))
+    if status == ACCEPTABLE:
+        flags = ", ".join(outcome.get("flags", [])) or "no flags given"
+        return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
+                       set(outcome.get("flags", [])))
     reason, tags = _explain(case, valid, answer, multiple)
     tags |= diagnose.problems(case, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)
 
 
-# -- intervals ---------------------------------------------------------------
-
-def inside(x, interval):
-    lo, hi = interval
-    return x == x and (lo is None or lo <= x) and (hi is None or x <= hi)
-
-
-def scene_interval(outcome):
-    """A scene outcome's t interval, written [lo, hi] or [[lo, hi]]."""
-    t = outcome.get("t") or [None, None]
-    return t[0] if t and isinstance(t[0], list) else t
-
+# -- measuring ----------------------------------------------------------------
 
 def excess(x, exact, interval):
     """|x - exact| as a multiple of the tolerance on that side (inf if none is allowed).
@@ -82,63 +69,10 @@ def excess(x, exact, interval):
     return abs(x - exact) / room if room else math.inf
 
 
-# -- matching ----------------------------------------------------------------
-
-def _matches(case, outcome, answer):
-    if outcome.get("error"):
-        return answer.kind == "error"
-    if answer.kind == "error":
-        return False
-    if answer.kind == "hits":
-        if answer.count == 2 and answer.t[0] == answer.t[1]:
-            return False   # two equal t are one intersection: (2, t, t) never matches (decision 1)
-        intervals = outcome.get("t", [])
-        return (answer.count == outcome.get("count")
-                and all(inside(t, iv) for t, iv in zip(answer.t, intervals))
-                and list(answer.t) == sorted(answer.t)
-                and all(t == NO_HIT for t in answer.absent))
-    if answer.kind == "scene":
-        index = outcome.get("index")
-        if answer.index != index:
-            return False
-        if index == -1:
-            return True
-        if not inside(answer.t[0], scene_interval(outcome)):
-            return False
-        return _normal_ok(case, outcome, answer)
-    if answer.kind == "point":
-        return all(inside(x, iv) for x, iv in zip(answer.point, outcome.get("point", [])))
-    return False
-
-
-def _normal_ok(case, outcome, answer):
-    """The scene hit's normal, if one was answered.
-
-    With per-coordinate intervals in the outcome, each coordinate must be
-    inside.  Without them only the side is checked — the answered normal
-    must point into the same half-space as the exact one — which needs no
-    tolerance: an accurate hit point's normal is within a few ulps of the
-    exact one, and the exact and inward normals are opposite.
-    """
-    if answer.normal is None:
-        return True
-    if "normal" in outcome:
-        return all(inside(n, iv) for n, iv in zip(answer.normal, outcome["normal"]))
-    exact = case.expected.get("normal")
-    if outcome.get("index") != case.expected.get("index") or not exact:
-        return True
-    return sum(n * m for n, m in zip(answer.normal, exact)) > 0
-
-
 # -- measuring and explaining a failure ----------------------------------------
 
 def _expected_values(case):
-    expected = case.expected
-    if case.operation == "scene":
-        return [expected.get("t")]
-    if case.operation == "point_at":
-        return list(expected.get("point", []))
-    return list(expected.get("t", []))
+    return OPERATIONS[case.operation].expected_values(case.expected)
 
 
 def _multiple(case, valid, answer):
@@ -173,7 +107,7 @@ def _explain(case, valid, answer, multiple):
             tags.add("negative-t")
         if any(t != t for t in answer.t):
             tags.add("nan")
-        if case.operation == "plane" and answer.count == 1 and _parallel(case):
+        if answer.count == 1 and _parallel(case):
             tags.add("parallel-hit")
         if answer.count == 2 and answer.t[0] == answer.t[1]:
             tags.add("tangent-twice")

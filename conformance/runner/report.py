@@ -3,8 +3,8 @@ import math
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
+from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints
-from .grading import ACCEPTABLE, FAIL, PASS
 
 STDERR_TAIL = 12
 

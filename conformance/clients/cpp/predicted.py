@@ -25,10 +25,12 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
-from conformance.runner import diagnose, vectors  # noqa: E402
-from conformance.runner.grading import scene_interval  # noqa: E402
+from conformance import suite as vectors  # noqa: E402
+from conformance.operations import scene_interval  # noqa: E402
+from conformance.precision import BINARY32  # noqa: E402
+from conformance.runner import diagnose  # noqa: E402
 
-U = 2.0 ** -24
+U = BINARY32.u      # the lab's float
 MUST_FAIL = {   # families generated to provoke one of spec/05's problems (see the vectors' headers)
     "sphere/far-sphere": 1, "sphere/far-from-origin": 2, "sphere/direction-scale": 4,
     "sphere/huge-radius": 4, "sphere/tiny-radius": 4, "scene/far-room": 2,

@@ -1,18 +1,53 @@
-"""The vector files as the runner needs them: each case's flat line, family, flags and outcomes.
+"""Reading and grading the vector files: load them, the Case type, and `grade` — the one
+definition of pass, acceptable and fail.
 
 The JSON files (spec/09, "The JSON form") say what is expected; cases.txt
 ("The flat form") is what the implementation under test reads.  A case is
-joined across the two by its id.
+joined across the two by its id.  An answer passes if it matches the case's
+first, `valid`, outcome; it is acceptable if it matches a later one;
+otherwise it fails.  The runner, the calibration, the benchmark and the
+tests all grade through `grade`.  Standard library only.
 """
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .operations import OPERATIONS
+from .precision import NAMES as PRECISIONS
+
 FORMAT = "scenery-vectors"
 FORMAT_VERSION = 1
 FLAT_HEADER = "# scenery-cases 1"
-PRECISIONS = ("binary32", "binary64")
-DEFAULT_DIR = Path(__file__).resolve().parent.parent / "vectors"
+DEFAULT_DIR = Path(__file__).resolve().parent / "vectors"
+PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
+
+
+def matches(outcome, answer, case):
+    """Whether `answer` (operations.Answer) matches one `outcome` of `case`.
+
+    An error outcome is matched by an error answer alone, whatever the
+    operation; any other by the operation's own rule (its record's `match`).
+    """
+    if outcome.get("error"):
+        return answer.kind == "error"
+    if answer.kind == "error":
+        return False
+    return OPERATIONS[case.operation].match(outcome, answer, case)
+
+
+def grade(answer, outcomes, case=None, match=matches):
+    """(PASS, ACCEPTABLE or FAIL, the outcome matched or None) of `answer`.
+
+    `match(outcome, answer, case)` says whether one outcome is matched; the
+    default is the runner's rule for a whole answer line.  The benchmark,
+    which grades the closest hit alone, passes its own.
+    """
+    if match(outcomes[0], answer, case):
+        return PASS, outcomes[0]
+    for outcome in outcomes[1:]:
+        if match(outcome, answer, case):
+            return ACCEPTABLE, outcome
+    return FAIL, None
 
 
 class VectorError(Exception):
