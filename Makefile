@@ -79,8 +79,9 @@ SOAK ?= 1000000
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
 	$(PY) -m conformance.generator
 
-check-vectors: $(READY) ## fail if the committed vectors differ from a fresh generation
+check-vectors: $(READY) ## fail if the committed vectors differ from a fresh generation or the schema rejects a file
 	$(PY) -m conformance.generator --check --quiet
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py
 
 soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothing written)
 	$(PY) -m conformance.generator --soak $(SOAK)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 import batch
+from conformance import suite
 
 from . import measure
 
@@ -108,17 +109,15 @@ def directions(cases, precision):
     return D.astype(np.float64)
 
 
+def _closest_hit_matches(outcome, t, case):
+    hit, lo, hi, _ = outcome
+    return (not np.isnan(t)) == hit and (not hit or lo <= t <= hi)
+
+
 def grade(cases, t_hat):
-    """'valid', 'acceptable' or 'fail' for each case's closest hit t_hat (NaN: miss)."""
-    out = []
-    for outcomes, t in zip(cases.outcomes, t_hat):
-        verdict = "fail"
-        for hit, lo, hi, result in outcomes:
-            if (not np.isnan(t)) == hit and (not hit or lo <= t <= hi):
-                verdict = result
-                break
-        out.append(verdict)
-    return np.array(out)
+    """PASS, ACCEPTABLE or FAIL (conformance/suite.py) for each case's closest hit t_hat (NaN: miss)."""
+    return np.array([suite.grade(t, outcomes, match=_closest_hit_matches)[0]
+                     for outcomes, t in zip(cases.outcomes, t_hat)])
 
 
 def statistics(cases, t_hat, precision):
@@ -137,10 +136,10 @@ def statistics(cases, t_hat, precision):
         ew = e[m & both & unflagged]
         out[name] = {
             "n": int(m.sum()),
-            "valid": float((verdict[m] == "valid").mean()),
-            "acceptable": float((verdict[m] == "acceptable").mean()),
-            "fail": float((verdict[m] == "fail").mean()),
-            "within_tolerance": float((verdict[m] != "fail").mean()),
+            "valid": float((verdict[m] == suite.PASS).mean()),
+            "acceptable": float((verdict[m] == suite.ACCEPTABLE).mean()),
+            "fail": float((verdict[m] == suite.FAIL).mean()),
+            "within_tolerance": float((verdict[m] != suite.FAIL).mean()),
             "wrong_verdict": int((hit[m] != hit_hat[m]).sum()),
             "max_ulps": float(ee.max()) if len(ee) else None,
             "median_ulps": float(np.median(ee)) if len(ee) else None,
@@ -150,7 +149,7 @@ def statistics(cases, t_hat, precision):
             "max_ulps_kappa_le_%d" % WELL_CONDITIONED:
                 float(e[m & both & calm].max()) if (m & both & calm).any() else None,
             "wrong_verdict_unflagged": int(((hit != hit_hat) & m & unflagged).sum()),
-            "failed_ids": [cases.ids[i] for i in np.nonzero(m & (verdict == "fail"))[0][:5]],
+            "failed_ids": [cases.ids[i] for i in np.nonzero(m & (verdict == suite.FAIL))[0][:5]],
         }
     out["all"]["by_condition"] = by_condition(cases.kappa, e, both & unflagged)
     return out

@@ -35,6 +35,13 @@ class Answer:
     problem: str = ""        # malformed: what is wrong
 
 
+def hits_answer(count, roots):
+    """The Answer (count, t1, t2, ...) of a sphere or plane, as the runner reads it: the
+    first `count` roots are the hits, the rest must be NO_HIT."""
+    n = max(count, 0)
+    return Answer("hits", 0, "", count=count, t=tuple(roots[:n]), absent=tuple(roots[n:]))
+
+
 def inside(x, interval):
     """x in [lo, hi], a bound of None being unbounded; NaN is inside nothing."""
     lo, hi = interval

@@ -67,6 +67,14 @@ class Case:
     results: dict          # precision -> list of outcomes, the valid one first
     line: str = ""         # the case's line in cases.txt
 
+    @classmethod
+    def from_document(cls, raw, file):
+        """The Case of one JSON case `raw` of the file of operation `file`."""
+        return cls(id=raw["id"], file=file, operation=raw.get("operation", file),
+                   family=raw["family"], flags=list(raw.get("flags", [])),
+                   comment=raw.get("comment", ""), input=raw["input"],
+                   expected=raw["expected"], results=raw["results"])
+
     @property
     def group(self):
         """The row of the report this case is counted in: 'file/family'."""
@@ -140,10 +148,7 @@ def _add_file(suite, path, document):
     suite.generator_version = document.get("generator_version", suite.generator_version)
     for raw in document.get("cases", []):
         try:
-            case = Case(id=raw["id"], file=operation, operation=operation,
-                        family=raw["family"], flags=list(raw.get("flags", [])),
-                        comment=raw.get("comment", ""), input=raw["input"],
-                        expected=raw["expected"], results=raw["results"])
+            case = Case.from_document(raw, operation)
         except (KeyError, TypeError) as exc:
             raise VectorError(f"{path}: a case lacks {exc}") from None
         if case.id in suite.cases:

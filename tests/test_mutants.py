@@ -19,9 +19,11 @@ SUITES = ["fixture"] + (["committed"] if (vectors.DEFAULT_DIR / "cases.txt").exi
 def graded(request, tmp_path_factory):
     if request.param == "fixture":
         suite = vectors.load(runner_vectors.write(tmp_path_factory.mktemp("vectors")))
-    else:
-        suite = vectors.load()
-    reference, caught = catches(suite, "binary64")
+        reference = None
+    else:   # the reference's grading on the committed vectors is shared (conftest.py)
+        suite = request.getfixturevalue("committed_suite")
+        reference = request.getfixturevalue("reference_report")
+    reference, caught = catches(suite, "binary64", reference=reference)
     return request.param, reference, caught
 
 

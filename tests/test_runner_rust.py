@@ -19,7 +19,6 @@ from pathlib import Path
 import pytest
 
 import runner_vectors
-from conformance.clients.python import adapter
 from conformance import suite as vectors
 from conformance.runner import cli
 from conformance.runner.numbers import parse_number
@@ -115,16 +114,16 @@ def _bits(word):
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_the_answers_are_the_references_bit_for_bit(driver):
-    cases = [c for c in vectors.load().select("binary64")]
+def test_the_answers_are_the_references_bit_for_bit(driver, committed_suite, reference_answers):
+    cases = committed_suite.select("binary64")
     text = cli.feed_text(cases)
     done = subprocess.run(driver, input=text, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     rust = {words[0]: [_bits(w) if w != "error" else w for w in words[1:]]
             for words in map(str.split, done.stdout.splitlines())}
     differ = []
-    for line in text.splitlines()[1:]:
-        words = adapter.answer(line).split()
+    for case in cases:
+        words = reference_answers[case.id].split()
         expected = [_bits(w) if w != "error" else w for w in words[1:]]
         if rust.get(words[0]) != expected:
             differ.append(f"{words[0]}: rust {rust.get(words[0])}, reference {expected}")

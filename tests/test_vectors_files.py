@@ -41,6 +41,26 @@ def test_regeneration_is_byte_identical():
     assert run.returncode == 0, run.stdout + run.stderr
 
 
+def sample(document, every=25):
+    """The file with a deterministic sample of its cases: the first and last of each
+    family, and every `every`-th case."""
+    cases = document["cases"]
+    edges = {}
+    for i, case in enumerate(cases):
+        edges.setdefault(case["family"], [i, i])[1] = i
+    keep = sorted({i for pair in edges.values() for i in pair} | set(range(0, len(cases), every)))
+    return {**document, "cases": [cases[i] for i in keep]}
+
+
+@pytest.mark.parametrize("name", FILES)
+def test_schema_accepts_a_sample_of_the_file(documents, validator, name):
+    doc = sample(documents[name])
+    assert len(doc["cases"]) >= len(documents[name]["families"])
+    errors = list(validator.iter_errors(doc))
+    assert not errors, errors[0].message
+
+
+@pytest.mark.slow    # about 20 s: run by `make check-vectors` (pytest -m slow), not `make test`
 @pytest.mark.parametrize("name", FILES)
 def test_schema_accepts_the_file(documents, validator, name):
     errors = list(validator.iter_errors(documents[name]))

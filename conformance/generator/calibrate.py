@@ -23,22 +23,13 @@ from batch import intersections_naive, intersections_stable, normalize
 from batch import plane_intersection
 from reference import Plane, Ray, Sphere
 
-from ..precision import BINARY32, BINARY64
+from .. import suite
+from ..operations import hits_answer as hits
+from ..precision import BY_NAME
+from ..suite import ACCEPTABLE, FAIL, PASS
 from .tolerance import K
 
-VECTORS = Path(__file__).resolve().parent.parent / "vectors"
-PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
-
-
-def matches(outcome, count, ts):
-    return outcome["count"] == count and all(
-        (lo is None or lo <= t) and (hi is None or t <= hi) for t, (lo, hi) in zip(ts, outcome["t"]))
-
-
-def grade(outcomes, count, ts):
-    if matches(outcomes[0], count, ts):
-        return PASS
-    return ACCEPTABLE if any(matches(o, count, ts) for o in outcomes[1:]) else FAIL
+VECTORS = suite.DEFAULT_DIR
 
 
 def multiples(case, precision, count, ts):
@@ -47,11 +38,11 @@ def multiples(case, precision, count, ts):
     Only roots whose tolerance is set by K u kappa count here, not those
     where the one-ulp floor is larger (subnormal results, t* = 0): K is
     measured where it matters."""
-    valid = case["results"][precision.name][0]
-    if count != valid["count"] or count != case["expected"]["count"]:
+    valid = case.results[precision.name][0]
+    if count != valid["count"] or count != case.expected["count"]:
         return []
     out = []
-    for t, exact, (lo, hi) in zip(ts, case["expected"]["t"], valid["t"]):
+    for t, exact, (lo, hi) in zip(ts, case.expected["t"], valid["t"]):
         if lo is None or hi is None:
             continue
         half = max(exact - lo, hi - exact)
@@ -62,17 +53,17 @@ def multiples(case, precision, count, ts):
 
 
 def _rays(cases):
-    P = np.array([c["input"]["ray"]["origin"] for c in cases], dtype=np.float64)
-    D = np.array([c["input"]["ray"]["direction"] for c in cases], dtype=np.float64)
-    norm = np.array([c["input"]["ray"]["normalize"] for c in cases])
+    P = np.array([c.input["ray"]["origin"] for c in cases], dtype=np.float64)
+    D = np.array([c.input["ray"]["direction"] for c in cases], dtype=np.float64)
+    norm = np.array([c.input["ray"]["normalize"] for c in cases])
     return P, D, norm
 
 
 def sphere_answers(cases):
-    """{implementation: [(precision, count, [t...]) per case]}."""
+    """{(implementation, precision): [Answer per case]}, and the binary32 cases."""
     out = collections.defaultdict(list)
     for c in cases:
-        i = c["input"]
+        i = c.input
         ray = Ray(i["ray"]["origin"], i["ray"]["direction"], i["ray"]["normalize"])
         s = Sphere(i["sphere"]["center"], i["sphere"]["radius"])
         for name, fn in (("stable", s.intersections), ("lab", s.intersections_naive)):
@@ -80,12 +71,12 @@ def sphere_answers(cases):
                 n, t1, t2 = fn(ray)
             except ArithmeticError:        # the lab's formulas may divide by an underflowed a
                 n, t1, t2 = -1, -1.0, -1.0
-            out[(name, "binary64")].append((n, [t1, t2][:max(n, 0)]))
-    narrow = [c for c in cases if "binary32" in c["results"]]
+            out[(name, "binary64")].append(hits(n, [t1, t2]))
+    narrow = [c for c in cases if "binary32" in c.results]
     if narrow:
         P, D, norm = _rays(narrow)
-        C = np.array([c["input"]["sphere"]["center"] for c in narrow])
-        r = np.array([c["input"]["sphere"]["radius"] for c in narrow])
+        C = np.array([c.input["sphere"]["center"] for c in narrow])
+        r = np.array([c.input["sphere"]["radius"] for c in narrow])
         with np.errstate(all="ignore"):
             P32, C32, r32 = P.astype(np.float32), C.astype(np.float32), r.astype(np.float32)
             D32 = D.astype(np.float32)
@@ -93,52 +84,51 @@ def sphere_answers(cases):
             for name, fn in (("stable", intersections_stable), ("lab", intersections_naive)):
                 n, t1, t2 = fn(P32, Dn, C32, r32, np.float32)
                 for k in range(len(narrow)):
-                    out[(name, "binary32")].append(
-                        (int(n[k]), [float(t1[k]), float(t2[k])][:int(n[k])]))
+                    out[(name, "binary32")].append(hits(int(n[k]), [float(t1[k]), float(t2[k])]))
     return out, narrow
 
 
 def plane_answers(cases):
     out = collections.defaultdict(list)
     for c in cases:
-        i = c["input"]
+        i = c.input
         ray = Ray(i["ray"]["origin"], i["ray"]["direction"], i["ray"]["normalize"])
         t = Plane(i["plane"]["distance"], i["plane"]["normal"]).intersection(ray)
-        out[("lab", "binary64")].append((0, []) if t < 0 else (1, [t]))
-    narrow = [c for c in cases if "binary32" in c["results"]]
+        out[("lab", "binary64")].append(hits(0, [t]) if t < 0 else hits(1, [t]))
+    narrow = [c for c in cases if "binary32" in c.results]
     if narrow:
         P, D, norm = _rays(narrow)
-        N = np.array([c["input"]["plane"]["normal"] for c in narrow]).astype(np.float32)
-        d = np.array([c["input"]["plane"]["distance"] for c in narrow]).astype(np.float32)
+        N = np.array([c.input["plane"]["normal"] for c in narrow]).astype(np.float32)
+        d = np.array([c.input["plane"]["distance"] for c in narrow]).astype(np.float32)
         with np.errstate(all="ignore"):
             D32 = D.astype(np.float32)
             Dn = np.where(norm[:, None], normalize(D32, np.float32), D32)
             t = plane_intersection(P.astype(np.float32), Dn, N, d, np.float32)
         for k in range(len(narrow)):
-            out[("lab", "binary32")].append((0, []) if t[k] < 0 else (1, [float(t[k])]))
+            out[("lab", "binary32")].append(hits(0, [float(t[k])]) if t[k] < 0 else hits(1, [float(t[k])]))
     return out, narrow
 
 
 def calibrate(directory=VECTORS):
     """{(file, implementation, precision): {"worst": multiple, "families": {family: Counter}}}."""
     report = {}
+    everything = suite.load(directory).cases.values()
     for stem, answers_of in (("sphere", sphere_answers), ("plane", plane_answers)):
-        path = Path(directory) / f"{stem}.json"
-        if not path.is_file():
+        cases = [c for c in everything if c.file == stem]
+        if not cases:
             continue
-        cases = json.loads(path.read_text())["cases"]
         answers, narrow = answers_of(cases)
         for (name, pname), rows in answers.items():
-            precision = BINARY64 if pname == "binary64" else BINARY32
+            precision = BY_NAME[pname]
             graded = cases if pname == "binary64" else narrow
             fams = collections.defaultdict(collections.Counter)
             worst, where = 0.0, None
-            for case, (count, ts) in zip(graded, rows):
-                verdict = grade(case["results"][pname], count, ts)
-                fams[case["family"]][verdict] += 1
-                for m in multiples(case, precision, count, ts):
+            for case, answer in zip(graded, rows):
+                verdict, _ = suite.grade(answer, case.results[pname], case)
+                fams[case.family][verdict] += 1
+                for m in multiples(case, precision, answer.count, answer.t):
                     if m > worst:
-                        worst, where = m, case["id"]
+                        worst, where = m, case.id
             report[(stem, name, pname)] = {"worst": worst, "worst_case": where,
                                            "families": {f: dict(v) for f, v in fams.items()}}
     return report

@@ -14,6 +14,8 @@ from tqdm import tqdm
 
 from reference import Ray, Sphere
 
+from ..operations import hits_answer
+from ..suite import ACCEPTABLE, FAIL, PASS, Case, grade
 from .family import add, f32, perpendicular, scale, unit, v32
 from .sphere import sphere_case
 
@@ -45,30 +47,22 @@ def draw(rand):
     return kind, P, D, C, r, rand.random() < 0.5
 
 
-def matches(outcome, count, ts):
-    return outcome["count"] == count and all(lo <= t <= hi for t, (lo, hi) in zip(ts, outcome["t"]))
-
-
 def soak(n, seed=0, progress=True, out=sys.stdout):
     """Check the reference against n fresh exact cases; 0 if it passed them all."""
     rand = random.Random(f"scenery/soak/{seed}")
     failures = []
-    tally = {"pass": 0, "acceptable": 0, "fail": 0}
+    tally = {PASS: 0, ACCEPTABLE: 0, FAIL: 0}
     for serial in tqdm(range(n), desc="soak", unit="case", disable=not progress, file=sys.stderr):
         kind, P, D, C, r, normalize = draw(rand)
-        case = sphere_case(kind, "", P, D, normalize, C, r)
+        case = Case.from_document({"id": f"soak/{kind}/{serial}",
+                                   **sphere_case(kind, "", P, D, normalize, C, r)}, "sphere")
         count, t1, t2 = Sphere(C, r).intersections(Ray(P, D, normalize))
-        ts = [t1, t2][:count]
-        outcomes = case["results"]["binary64"]
-        if matches(outcomes[0], count, ts):
-            tally["pass"] += 1
-        elif any(matches(o, count, ts) for o in outcomes[1:]):
-            tally["acceptable"] += 1
-        else:
-            tally["fail"] += 1
-            failures.append((serial, kind, P, D, C, r, normalize, (count, *ts), case["expected"]))
-    print(f"soak: {n} cases (seed {seed}): {tally['pass']} pass, {tally['acceptable']} "
-          f"acceptable, {tally['fail']} fail", file=out)
+        verdict, _ = grade(hits_answer(count, [t1, t2]), case.results["binary64"], case)
+        tally[verdict] += 1
+        if verdict == FAIL:
+            failures.append((serial, kind, P, D, C, r, normalize, (count, t1, t2), case.expected))
+    print(f"soak: {n} cases (seed {seed}): {tally[PASS]} pass, {tally[ACCEPTABLE]} "
+          f"acceptable, {tally[FAIL]} fail", file=out)
     for f in failures[:10]:
         print("  fail:", *f, file=out)
     return 1 if failures else 0

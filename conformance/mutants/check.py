@@ -10,22 +10,31 @@ from ..runner import cli
 from . import MUTANTS
 
 
-def report_for(kit, suite, cases, precision, label):
-    """The runner's Report for `kit` answering `cases`."""
-    lines = []
+def answer_lines(kit, cases):
+    """{case id: the answer line `kit` gives}, as the protocol client would print them."""
+    lines = {}
     for case in cases:
         try:
-            reply = answer(case.line, kit)
+            lines[case.id] = answer(case.line, kit)
         except Exception as exc:   # a mutant may break deeper than a ValueError: that case fails
-            reply = f"{case.id} crashed:{type(exc).__name__}"
-        lines.append(reply)
-    return cli.check_text(suite, cases, precision, "\n".join(lines) + "\n", label, offline=False)
+            lines[case.id] = f"{case.id} crashed:{type(exc).__name__}"
+    return lines
 
 
-def catches(suite, precision="binary64", progress=False):
-    """(reference Report, {mutant name: [ids of the cases it fails and the reference passes]})."""
+def report_for(kit, suite, cases, precision, label, lines=None):
+    """The runner's Report for `kit` answering `cases` (or for its answer `lines`, given)."""
+    lines = answer_lines(kit, cases) if lines is None else lines
+    return cli.check_text(suite, cases, precision, "\n".join(lines.values()) + "\n", label,
+                          offline=False)
+
+
+def catches(suite, precision="binary64", progress=False, reference=None):
+    """(reference Report, {mutant name: [ids of the cases it fails and the reference passes]}).
+
+    `reference`, if given, is the reference's Report on these cases, graded already."""
     cases = suite.select(precision)
-    reference = report_for(REFERENCE, suite, cases, precision, "the reference")
+    if reference is None:
+        reference = report_for(REFERENCE, suite, cases, precision, "the reference")
     reference_failed = {v.case.id for v in reference.failed}
     caught = {}
     variants = MUTANTS.values()
