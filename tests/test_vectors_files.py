@@ -13,7 +13,7 @@ from pathlib import Path
 import jsonschema
 import pytest
 
-from conformance.generator.catalog import FLAGS
+from conformance.flags import FLAGS
 from conformance.precision import is_binary32
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -1,25 +1,7 @@
-"""What the headers say: the tolerance model and every flag's meaning."""
+"""What the headers say: the tolerance model, and the meaning of every family and flag used."""
+from ..flags import FLAGS
 from ..precision import PRECISIONS
 from .tolerance import K
-
-FLAGS = {
-    "binary64-range": "an input is not a binary32 number (on purpose: the family needs "
-                      "binary64 range or resolution); the case has no binary32 results",
-    "near-tangent": "the ray is within the tolerance of tangency: inputs perturbed by K u "
-                    "may give 0, 1 or 2 intersections; every count is acceptable, with t in "
-                    "an interval widened by the perturbed discriminant",
-    "close-roots": "the two roots are within each other's tolerance: an implementation may "
-                   "compute them equal, which is one intersection (decision 1), or distinct",
-    "root-near-zero": "a root is within its tolerance of t = 0: whether it counts "
-                      "(t >= 0) may flip under a perturbation of the inputs by K u",
-    "binary32-overflow": "a t is within its tolerance of the largest binary32 number: a "
-                         "binary32 implementation may find it, or (decision 10) report no hit",
-    "t-overflow": "a t is within its tolerance of the largest finite number of the precision",
-    "parallel-undecided": "D.N is within its rounding error of 0: the ray may be reported "
-                          "parallel (no hit) or hitting at any t beyond the bound given",
-    "near-tie": "two objects' t intervals overlap: either may be reported as the closest hit",
-    "exact-tie": "two objects have exactly the same t: the first added wins (decision 6)",
-}
 
 TOLERANCE_MODEL = {
     "formula": "accept |t_hat - t*| <= K * u * kappa + ulp(t*) for each t, where kappa = "
@@ -32,6 +14,9 @@ TOLERANCE_MODEL = {
                  "unbounded; a valid root's interval is clipped to [0, largest finite]",
     "outcomes": "results.<precision>[0] is the valid outcome; later ones are acceptable, "
                 "each with the flags that say why",
+    # The committed headers carry this text byte for byte; the section moves to
+    # spec/13-exact-values-and-tolerances.md, and the next change of the vectors
+    # (issue 10) says so here.
     "reference": "spec/09-conformance.md, 'Tolerances'",
 }
 
@@ -42,4 +27,4 @@ def header(families, cases):
     return {"tolerance_model": TOLERANCE_MODEL,
             "families": {name: fam.description for name, fam in families.items()},
             "flags": {**{name: f"family: {fam.description}" for name, fam in families.items()},
-                      **{f: FLAGS[f] for f in used}}}
+                      **{f: FLAGS[f].description for f in used}}}

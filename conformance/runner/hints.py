@@ -1,135 +1,164 @@
 """Where the spec explains a failure: one table from families, flags and failure patterns to sections.
 
-A key is `family:FILE/NAME` (a vector family), `flag:NAME` (a case flag),
-`tag:NAME` (a pattern the grader saw in the answers, conformance/runner/
-grading.py) or `operation:NAME` (the fallback for an operation).  The report
-prints, for each failing family, the hint of the family, of the patterns its
-failures show, and — if neither says anything — of its flags or operation.
+A key is `family:FILE/NAME` (a vector family), `flag:NAME` (a case flag,
+its hint built from its record in conformance/flags.py), `tag:NAME` (a
+pattern the grader saw in the answers, conformance/runner/grading.py) or
+`operation:NAME` (the fallback for an operation).  The report prints, for
+each failing family, the hint of the family, of the patterns its failures
+show, and — if neither says anything — of its flags or operation.  Every
+place is a Section (conformance/sections.py): a heading that exists.
 """
 from typing import NamedTuple
 
+from ..flags import FLAGS
+from ..sections import Section, cite
 from . import diagnose
 
 
 class Hint(NamedTuple):
     key: str
-    where: str        # spec file, section
+    sections: tuple   # the Sections of the spec that explain it
     text: str
 
+    @property
+    def where(self):
+        return cite(*self.sections)
 
-SPHERE_LOSES = "spec/05-sphere.md, 'Where the lab's formulas lose accuracy'"
-SPHERE_STABLE = "spec/05-sphere.md, 'A formulation that keeps its accuracy'"
 
-RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01, "
-              "'Scaling by a power of two'), and f = P − C with r together, since t scales with them")
+def _loses(problem):
+    return Section("spec/05-sphere.md", "Where the lab's formulas lose accuracy", problem)
+
+
+def _stable(part=""):
+    return Section("spec/05-sphere.md", "A formulation that keeps its accuracy", part, lead="the cure")
+
+
+def _decision(n):
+    return Section("spec/08-decisions.md", detail=f"decision {n}")
+
+
+QUADRATIC = Section("spec/05-sphere.md", "The lab's quadratic")
+PLANE_ACCURACY = Section("spec/04-plane.md", "Where it loses accuracy, and where it does not")
+PLANE_INTERSECTION = Section("spec/04-plane.md", "Intersection")
+CLOSEST_HIT = Section("spec/07-scene.md", "The closest hit")
+TIES = Section("spec/07-scene.md", "The closest hit", "ties")
+POINT_AT = Section("spec/02-ray.md", "The point at t")
+T_MEASURES = Section("spec/02-ray.md", "What t measures")
+ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
+PROTOCOL = Section("spec/09-conformance.md", "The answer protocol")
+SCALING = Section("spec/01-conventions.md", "Scaling by a power of two")
+
+RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01-"
+              "conventions.md, 'Scaling by a power of two'), and f = P − C with r together, since t "
+              "scales with them")
 
 TABLE = [
     # what the inputs of a failing sphere case provoke (conformance/runner/diagnose.py)
-    Hint("tag:discriminant-cancels", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+    Hint("tag:discriminant-cancels", (_loses("problem 1"), _stable()),
          "the sphere is far away or small (L/r ≥ 5): b² − 4ac cancels, its relative error grows "
          "like u·(L/r)² (all digits gone at L/r ≈ 4·10³ in binary32, 10⁸ in binary64); compute it as "
          "4a(r − |l|)(r + |l|) with l = f − (b/2a)D"),
-    Hint("tag:far-from-origin", f"{SPHERE_LOSES} (problem 2); the cure: {SPHERE_STABLE}, 'Work relative to the center'",
+    Hint("tag:far-from-origin", (_loses("problem 2"), _stable("work relative to the center")),
          "the ray origin and the sphere are far from the world origin: c = P·P + C·C − 2P·C − r² and "
          "P·D − D·C cancel; form f = P − C first"),
-    Hint("tag:near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+    Hint("tag:near-surface", (_loses("problem 3"), _stable("the roots without −b + √·")),
          "the origin is near the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
-    Hint("tag:out-of-range", f"{SPHERE_LOSES} ('A fourth problem is range')",
+    Hint("tag:out-of-range", (_loses("problem 4, range"),),
          "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision: " + RANGE_CURE),
     # families and flags: what the cases stress
-    Hint("family:sphere/far-sphere", f"{SPHERE_LOSES} (problem 1); the cure: {SPHERE_STABLE}",
+    Hint("family:sphere/far-sphere", (_loses("problem 1"), _stable()),
          "a unit sphere far away: b² − 4ac cancels"),
-    Hint("family:sphere/far-from-origin", f"{SPHERE_LOSES} (problem 2)", "the scene far from the world origin"),
-    Hint("family:sphere/origin-near-surface", f"{SPHERE_LOSES} (problem 3); the cure: {SPHERE_STABLE}, 'The roots without −b + √·'",
+    Hint("family:sphere/far-from-origin", (_loses("problem 2"),), "the scene far from the world origin"),
+    Hint("family:sphere/origin-near-surface", (_loses("problem 3"), _stable("the roots without −b + √·")),
          "origin close to the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
-    Hint("family:sphere/origin-on-surface", "spec/08-decisions.md, decision 2, and spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/origin-on-surface", (_decision(2), QUADRATIC),
          "origin on the surface: one root is t = 0 (a hit) or within its tolerance of it"),
-    Hint("family:sphere/direction-scale", f"{SPHERE_LOSES} ('A fourth problem is range'), and spec/01-conventions.md, 'Scaling by a power of two'",
+    Hint("family:sphere/direction-scale", (_loses("problem 4, range"), SCALING),
          "normalize=False with |D| huge or tiny: a = D·D overflows or underflows although the roots "
          "are representable; scale D by a power of two first"),
-    Hint("family:sphere/huge-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+    Hint("family:sphere/huge-radius", (_loses("problem 4, range"),),
          "the whole scene scaled up: f·f and r² overflow past |f| ≈ 1.8·10¹⁹ in binary32; " + RANGE_CURE),
-    Hint("family:sphere/tiny-radius", f"{SPHERE_LOSES} ('A fourth problem is range')",
+    Hint("family:sphere/tiny-radius", (_loses("problem 4, range"),),
          "the whole scene scaled down: f·f and r² underflow below about 10⁻¹⁹ in binary32; " + RANGE_CURE),
-    Hint("family:sphere/origin-inside", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/origin-inside", (QUADRATIC,),
          "origin inside: one root behind the origin (dropped), one ahead"),
-    Hint("family:sphere/sphere-behind", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("family:sphere/sphere-behind", (QUADRATIC,),
          "the sphere behind the ray: two negative roots, no intersection"),
-    Hint("flag:near-tangent", "spec/05-sphere.md, 'How accurate is it?'",
-         "near tangency the count itself is not determined by the inputs; the case lists every "
-         "acceptable count — a failure here means a count or a t that no nearby input gives"),
-    Hint("family:sphere/tangent", "spec/08-decisions.md, decision 1",
+    Hint("family:sphere/tangent", (_decision(1),),
          "an exactly tangent ray is one intersection, (1, t, NO_HIT)"),
-    Hint("family:sphere/grazing", "spec/05-sphere.md, 'How accurate is it?'",
+    Hint("family:sphere/grazing", (ACCURACY,),
          "a nearly tangent chord: t is ill-conditioned and the count may flip; the outcomes list what is acceptable"),
-    Hint("family:sphere/just-missing", "spec/05-sphere.md, 'How accurate is it?'",
+    Hint("family:sphere/just-missing", (ACCURACY,),
          "a miss by a hair: near tangency the count may flip; the outcomes list what is acceptable"),
-    Hint("family:plane/near-parallel", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/near-parallel", (PLANE_ACCURACY,),
          "a ray nearly parallel to the plane: t is large and ill-conditioned; the tolerance follows "
          "the conditioning, so a failure is a real error in D·N or the division"),
-    Hint("family:plane/ray-in-plane", "spec/08-decisions.md, decision 8", "a ray lying in the plane does not hit it"),
-    Hint("family:plane/parallel", "spec/04-plane.md, 'Intersection', and spec/08-decisions.md, decision 8",
+    Hint("family:plane/ray-in-plane", (_decision(8),), "a ray lying in the plane does not hit it"),
+    Hint("family:plane/parallel", (PLANE_INTERSECTION, _decision(8)),
          "D·N = 0: no intersection, whichever side the origin is on (test D·N before dividing)"),
-    Hint("family:plane/direction-scale", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/direction-scale", (PLANE_ACCURACY,),
          "normalize=False with |D| huge or tiny: D·N overflows or loses digits to underflow; scale D by a power of two"),
-    Hint("family:plane/far-plane", "spec/04-plane.md, 'Where it loses accuracy, and where it does not'",
+    Hint("family:plane/far-plane", (PLANE_ACCURACY,),
          "a far plane: t is large but well conditioned; the formula is backward stable"),
-    Hint("family:plane/non-unit-normal", "spec/04-plane.md and spec/08-decisions.md, decision 4",
+    Hint("family:plane/non-unit-normal", (Section("spec/04-plane.md"), _decision(4)),
          "N need not be unit: X·N + d = 0 as given; do not normalize N (it moves the plane)"),
-    Hint("family:plane/origin-on-plane", "spec/08-decisions.md, decision 2", "origin on the plane: t = 0 is a hit"),
-    Hint("family:scene/sphere-on-plane", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+    Hint("family:plane/origin-on-plane", (_decision(2),), "origin on the plane: t = 0 is a hit"),
+    Hint("family:scene/sphere-on-plane", (TIES, _decision(6)),
          "the contact point: both objects at the same t; the first added wins"),
-    Hint("family:scene/coincident-spheres", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+    Hint("family:scene/coincident-spheres", (TIES, _decision(6)),
          "identical spheres: the first added wins every tie"),
-    Hint("family:scene/far-room", f"{SPHERE_LOSES} (problem 2)",
+    Hint("family:scene/far-room", (_loses("problem 2"),),
          "the room far from the world origin: the lab's sphere coefficients cancel"),
-    Hint("family:scene/nested-spheres", "spec/07-scene.md, 'The closest hit'",
+    Hint("family:scene/nested-spheres", (CLOSEST_HIT,),
          "a sphere inside another: from inside, the first hit is the far root of the outer one"),
-    Hint("family:point_at/far", "spec/02-ray.md, 'The point at t'", "P + D t far away: each coordinate rounded twice"),
-    Hint("family:errors/point-overflow", "spec/02-ray.md, 'The point at t'",
+    Hint("family:point_at/far", (POINT_AT,), "P + D t far away: each coordinate rounded twice"),
+    Hint("family:errors/point-overflow", (POINT_AT,),
          "a point past the largest finite number is an error, not an infinity"),
-    Hint("operation:errors", "spec/08-decisions.md, decision 9, and spec/01-conventions.md",
+    Hint("operation:errors", (_decision(9), Section("spec/01-conventions.md")),
          "bad input (NaN, ±inf, a zero direction or normal, radius ≤ 0, t < 0 in point_at) must be "
          "refused with an error naming the argument — never NaN or a silent NO_HIT"),
-    Hint("operation:point_at", "spec/02-ray.md, 'The point at t'", "P + D t, each coordinate rounded twice"),
-    Hint("operation:scene", "spec/07-scene.md, 'The closest hit'",
+    Hint("operation:point_at", (POINT_AT,), "P + D t, each coordinate rounded twice"),
+    Hint("operation:scene", (CLOSEST_HIT,),
          "the closest hit is the smallest valid t over the objects, NO_HIT skipped"),
-    Hint("operation:plane", "spec/04-plane.md, 'Intersection'", "t = −(P·N + d)/(D·N), a hit when t ≥ 0"),
-    Hint("operation:sphere", "spec/05-sphere.md", "the lab's quadratic and its stable form"),
+    Hint("operation:plane", (PLANE_INTERSECTION,), "t = −(P·N + d)/(D·N), a hit when t ≥ 0"),
+    Hint("operation:sphere", (Section("spec/05-sphere.md"),), "the lab's quadratic and its stable form"),
     # patterns in the answers
-    Hint("tag:negative-t", "spec/05-sphere.md, 'The lab's quadratic', and spec/04-plane.md, 'Intersection'",
+    Hint("tag:negative-t", (QUADRATIC, PLANE_INTERSECTION),
          "a negative t was reported as a hit: only t ≥ 0 count"),
-    Hint("tag:tangent-twice", "spec/08-decisions.md, decision 1",
+    Hint("tag:tangent-twice", (_decision(1),),
          "two equal t were counted as two intersections; a tangent ray, or two roots that round "
          "to the same t, is one: (1, t, NO_HIT)"),
-    Hint("tag:unnormalized", "spec/02-ray.md, 'What t measures'",
+    Hint("tag:unnormalized", (T_MEASURES,),
          "t is off by the factor |D|: the direction was not normalized although normalize was 1"),
-    Hint("tag:normalized-anyway", "spec/02-ray.md, 'What t measures'",
+    Hint("tag:normalized-anyway", (T_MEASURES,),
          "t is off by the factor |D|: the direction was normalized although normalize was 0"),
-    Hint("tag:parallel-hit", "spec/04-plane.md, 'Intersection', and spec/08-decisions.md, decision 8",
+    Hint("tag:parallel-hit", (PLANE_INTERSECTION, _decision(8)),
          "a hit was reported where D·N = 0: a ray parallel to the plane (or in it) has no intersection"),
-    Hint("tag:no-hit-as-t", "spec/01-conventions.md, 'NO_HIT', and spec/07-scene.md, 'The closest hit'",
+    Hint("tag:no-hit-as-t", (Section("spec/01-conventions.md", "NO_HIT"), CLOSEST_HIT),
          "NO_HIT (−1) was taken for the closest t: the minimum must skip misses, not compare them"),
-    Hint("tag:tie", "spec/07-scene.md, 'Ties', and spec/08-decisions.md, decision 6",
+    Hint("tag:tie", (TIES, _decision(6)),
          "the right t from the wrong object: on ties the object added first wins (strict <)"),
-    Hint("tag:normal", "spec/05-sphere.md, 'The normal', and spec/08-decisions.md, decision 3",
+    Hint("tag:normal", (Section("spec/05-sphere.md", "The normal"), _decision(3)),
          "the normal points inward: it is (X − C)/|X − C|, outward"),
-    Hint("tag:t-order", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("tag:t-order", (QUADRATIC,),
          "with two roots the smaller is t1, the larger t2"),
-    Hint("tag:absent-not-no-hit", "spec/05-sphere.md, 'The lab's quadratic'",
+    Hint("tag:absent-not-no-hit", (QUADRATIC,),
          "a root that is not there is written as NO_HIT (−1)"),
-    Hint("tag:refused-valid-input", "spec/08-decisions.md, decision 9",
+    Hint("tag:refused-valid-input", (_decision(9),),
          "valid inputs were refused; only NaN, ±inf, zero vectors, radius ≤ 0 and t < 0 are errors"),
-    Hint("tag:accepted-bad-input", "spec/08-decisions.md, decision 9",
+    Hint("tag:accepted-bad-input", (_decision(9),),
          "bad input was accepted: answer 'ID error' (in C++, throw std::invalid_argument naming the argument)"),
-    Hint("tag:nan", "spec/01-conventions.md, 'Numbers'", "NaN was answered: nothing may return NaN"),
-    Hint("tag:malformed", "spec/09-conformance.md, 'The answer protocol'",
+    Hint("tag:nan", (Section("spec/01-conventions.md", "Numbers"),), "NaN was answered: nothing may return NaN"),
+    Hint("tag:malformed", (PROTOCOL,),
          "answer lines must have the documented shape"),
-    Hint("tag:unanswered", "spec/09-conformance.md, 'The answer protocol'",
+    Hint("tag:unanswered", (PROTOCOL,),
          "every case line needs one answer line"),
 ]
+
+# the flags' hints: what each does to grading, and where the spec explains it
+TABLE += [Hint(f"flag:{flag.name}", (flag.section,), flag.effect) for flag in FLAGS.values()]
 
 BY_KEY = {hint.key: hint for hint in TABLE}
 

@@ -1,0 +1,62 @@
+"""The flags a case carries, one record each (as Wycheproof writes them): what it means,
+what it does to grading, and the spec section that explains it.
+
+The vector headers' `flags` take their text from `description` (the
+generator's catalog.py), and the runner's hint for a failing flagged case
+is built from `effect` and `section` (runner/hints.py).  Each family is a
+flag of its cases too; its text is the family's description.  Standard
+library only.
+"""
+from typing import NamedTuple
+
+from .sections import Section
+
+TOLERANCES = Section("spec/13-exact-values-and-tolerances.md", "Tolerances")
+FAMILIES = Section("spec/13-exact-values-and-tolerances.md", "The families")
+
+
+class Flag(NamedTuple):
+    name: str
+    description: str      # what the case is: the header's text (the vectors' bytes: keep it)
+    effect: str           # what the flag does to grading
+    section: Section      # where the spec explains it
+
+
+FLAGS = {flag.name: flag for flag in [
+    Flag("binary64-range",
+         "an input is not a binary32 number (on purpose: the family needs binary64 range or "
+         "resolution); the case has no binary32 results",
+         "graded at binary64 only: a binary32 implementation is not given the case", FAMILIES),
+    Flag("near-tangent",
+         "the ray is within the tolerance of tangency: inputs perturbed by K u may give 0, 1 or "
+         "2 intersections; every count is acceptable, with t in an interval widened by the "
+         "perturbed discriminant",
+         "near tangency the count itself is not determined by the inputs; the case lists every "
+         "acceptable count — a failure here means a count or a t that no nearby input gives",
+         TOLERANCES),
+    Flag("close-roots",
+         "the two roots are within each other's tolerance: an implementation may compute them "
+         "equal, which is one intersection (decision 1), or distinct",
+         "one intersection and two are both acceptable, each t inside its interval", TOLERANCES),
+    Flag("root-near-zero",
+         "a root is within its tolerance of t = 0: whether it counts (t >= 0) may flip under a "
+         "perturbation of the inputs by K u",
+         "the root may be counted or dropped: both counts are acceptable", TOLERANCES),
+    Flag("binary32-overflow",
+         "a t is within its tolerance of the largest binary32 number: a binary32 implementation "
+         "may find it, or (decision 10) report no hit",
+         "at binary32 the far hit and no hit are both acceptable", TOLERANCES),
+    Flag("t-overflow",
+         "a t is within its tolerance of the largest finite number of the precision",
+         "the far hit and no hit (decision 10) are both acceptable", TOLERANCES),
+    Flag("parallel-undecided",
+         "D.N is within its rounding error of 0: the ray may be reported parallel (no hit) or "
+         "hitting at any t beyond the bound given",
+         "no hit, or a hit at any t beyond the bound, is acceptable", TOLERANCES),
+    Flag("near-tie",
+         "two objects' t intervals overlap: either may be reported as the closest hit",
+         "either object is an acceptable closest hit, at a t inside its own interval", TOLERANCES),
+    Flag("exact-tie",
+         "two objects have exactly the same t: the first added wins (decision 6)",
+         "only the object added first passes: the tie rule decides, not rounding", TOLERANCES),
+]}

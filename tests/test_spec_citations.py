@@ -1,0 +1,141 @@
+"""Every spec section cited is a heading that exists.
+
+Cited by the flag records (conformance/flags.py) and the runner's hints
+(conformance/runner/hints.py) as Sections; by README.md and the chapters as
+links (`[..](05-sphere.md#the-normal)`) or as text: `spec/07-scene.md,
+'The closest hit'`, `spec/05, "The normal"`, `chapter 9 ("The answer
+protocol")`.  A bold paragraph lead is not a heading: cite the heading above it.
+"""
+import re
+from pathlib import Path
+
+import pytest
+
+from conformance.flags import FLAGS
+from conformance.runner.hints import TABLE
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "spec"
+HEADING = re.compile(r"^#{1,6} +(.+?) *#*$")
+FENCE = re.compile(r"^(```|~~~)")
+
+
+def plain(text):
+    """A heading or a citation as a reader sees it: no backticks, no $, one space."""
+    return " ".join(text.replace("`", "").replace("$", "").split())
+
+
+def slug(heading):
+    """GitHub's anchor of a heading: lower case, punctuation dropped, spaces to hyphens."""
+    text = heading.replace("`", "").strip().lower()
+    return re.sub(r"[^\w\- ]", "", text).replace(" ", "-")
+
+
+def headings(path):
+    """The headings of a Markdown file, outside code blocks."""
+    out, fenced = [], False
+    for line in path.read_text().splitlines():
+        if FENCE.match(line):
+            fenced = not fenced
+        elif not fenced and (m := HEADING.match(line)):
+            out.append(m.group(1))
+    return out
+
+
+def chapters():
+    return {p.name: p for p in sorted(SPEC.glob("[0-9][0-9]-*.md"))}
+
+
+def chapter(ref):
+    """The chapter file a citation names: '05-sphere.md', 'spec/05', '5'."""
+    number = re.match(r"(?:spec/)?0?(\d+)", ref)
+    if not number:
+        return None
+    for name, path in chapters().items():
+        if int(name[:2]) == int(number.group(1)):
+            return path
+    return None
+
+
+def cited_heading(path, text_after_quote, close):
+    """The heading of `path` the citation starting at `text_after_quote` names, or None.
+
+    A heading may hold the quote character itself ('The lab's quadratic'),
+    so the citation is the longest heading followed by the closing quote."""
+    names = sorted((plain(h) for h in headings(path)), key=len, reverse=True)
+    text = plain(text_after_quote)
+    return next((h for h in names if text.startswith(h + close)), None)
+
+
+QUOTES = {"'": "'", '"': '"', "“": "”", "‘": "’"}
+TEXT_CITATION = re.compile(
+    r"(?P<ref>spec/\d{2}(?:-[a-z0-9-]+\.md)?|\b\d{2}-[a-z0-9-]+\.md|\bchapter \d+)"
+    r"(?:[,:] +|[^()]{0,80}?\()(?P<quote>['\"“‘])")
+LINK = re.compile(r"\]\((?:\.\./|\./)?(?:spec/)?(?P<file>\d{2}-[a-z0-9-]+\.md)(?:#(?P<anchor>[^)\s]+))?\)")
+
+
+def citations_in(text):
+    """(chapter path or None, what is cited, the problem or '') for each citation in `text`."""
+    for m in TEXT_CITATION.finditer(text):
+        path = chapter(m.group("ref").removeprefix("chapter "))
+        rest = text[m.end():m.end() + 200]
+        close = QUOTES[m.group("quote")]
+        shown = rest.split(close)[0][:80]
+        if path is None:
+            yield m.group("ref"), shown, "no such chapter"
+        elif cited_heading(path, rest, close) is None:
+            yield f"{path.relative_to(ROOT)}", shown, "not a heading"
+    for m in LINK.finditer(text):
+        path = SPEC / m.group("file")
+        if not path.exists():
+            yield m.group("file"), "", "no such chapter"
+        elif m.group("anchor") and m.group("anchor") not in {slug(h) for h in headings(path)}:
+            yield f"spec/{m.group('file')}", "#" + m.group("anchor"), "no heading with this anchor"
+
+
+def prose(path):
+    """A Markdown file without its code blocks (code quotes strings, not sections)."""
+    lines, fenced = [], False
+    for line in path.read_text().splitlines():
+        if FENCE.match(line):
+            fenced = not fenced
+        elif not fenced:
+            lines.append(line)
+    return "\n".join(lines)
+
+
+def record_sections():
+    """(who cites, Section) for every flag record and hint."""
+    for flag in FLAGS.values():
+        yield f"flag {flag.name}", flag.section
+    for hint in TABLE:
+        for section in hint.sections:
+            yield f"hint {hint.key}", section
+
+
+def test_headings_are_found():
+    """The test can fail: it finds the headings it checks against."""
+    assert "The lab's quadratic" in headings(SPEC / "05-sphere.md")
+    assert slug("What `t` measures") == "what-t-measures"
+    assert list(citations_in("spec/07-scene.md, 'Ties'"))                   # a bold lead
+    assert not list(citations_in("spec/05-sphere.md, 'The lab's quadratic'"))
+
+
+@pytest.mark.parametrize("who,section", list(record_sections()), ids=lambda x: str(x)[:60])
+def test_records_cite_headings_that_exist(who, section):
+    path = ROOT / section.file
+    assert path.is_file(), f"{who}: no chapter {section.file}"
+    if section.heading:
+        assert plain(section.heading) in {plain(h) for h in headings(path)}, \
+            f"{who}: {section} is not a heading"
+
+
+def test_hint_texts_cite_headings_that_exist():
+    bad = [(hint.key, *c) for hint in TABLE for c in citations_in(hint.text)]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("path", [ROOT / "README.md", *chapters().values()], ids=lambda p: p.name)
+def test_prose_cites_headings_that_exist(path):
+    bad = list(citations_in(prose(path)))
+    assert not bad, bad
