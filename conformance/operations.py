@@ -225,6 +225,7 @@ class Operation:
     file: str                 # its vector file in conformance/vectors/
     call: str                 # what it checks, in the lab's terms
     generator: str            # the module with its FAMILIES and build(family, spec)
+    kind: str                 # what an answer is (Answer.kind): hits, point, scene or error
     flat: str = ""            # the flat line after "NAME ID NORMALIZE P D": its layout (spec/09)
     flat_items: object = None     # input tree -> the items of that rest of the line
     answer: str = ""          # the answer line's layout, spec/09's words
@@ -259,7 +260,7 @@ MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
 
 OPERATIONS = {op.name: op for op in [
     Operation("sphere", "sphere.json", "Sphere(C, r).intersections(Ray(P, D, normalize))",
-              "conformance.generator.sphere",
+              "conformance.generator.sphere", "hits",
               flat="Cx Cy Cz R", flat_items=_sphere_items,
               answer="COUNT T1 T2", parse=_sphere_answer, match=_hits_match,
               expected_values=_hits_expected,
@@ -267,7 +268,7 @@ OPERATIONS = {op.name: op for op in [
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
               oracles=(TRIMESH, MITSUBA)),
     Operation("plane", "plane.json", "Plane(d, N).intersection(Ray(P, D, normalize))",
-              "conformance.generator.plane",
+              "conformance.generator.plane", "hits",
               flat="Nx Ny Nz D", flat_items=_plane_items,
               answer="T", parse=_plane_answer, match=_hits_match,
               expected_values=_hits_expected,
@@ -275,7 +276,7 @@ OPERATIONS = {op.name: op for op in [
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
               oracles=(TRIMESH, MITSUBA)),
     Operation("point_at", "point_at.json", "Ray(P, D, normalize).point_at(t)",
-              "conformance.generator.point_at",
+              "conformance.generator.point_at", "point",
               flat="T", flat_items=_point_items,
               answer="X Y Z", parse=_point_answer, match=_point_match,
               expected_values=_point_expected,
@@ -286,7 +287,7 @@ OPERATIONS = {op.name: op for op in [
               oracles=(MITSUBA,),
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
     Operation("scene", "scene.json", "Scene.closest_hit(Ray(P, D, normalize))",
-              "conformance.generator.scene",
+              "conformance.generator.scene", "scene",
               flat="COUNT then per object: sphere Cx Cy Cz R | plane Nx Ny Nz D",
               flat_items=_scene_items,
               answer="INDEX T [NX NY NZ]", parse=_scene_answer, match=_scene_match,
@@ -300,7 +301,7 @@ OPERATIONS = {op.name: op for op in [
                                              ["result", "index"]),
               oracles=(TRIMESH, MITSUBA)),
     Operation("errors", "errors.json", "any of the above with inputs it must refuse",
-              "conformance.generator.errors",
+              "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,
               outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
               operations=("sphere", "plane", "point_at"),

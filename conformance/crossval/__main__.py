@@ -3,6 +3,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..operations import OPERATIONS
 from ..oracles import cases as casesmod
 from ..oracles.mitsuba_oracle import llvm_available
 from . import report
@@ -10,6 +11,7 @@ from .run import CrossValidation
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
+# the order the report lists the files in (its committed bytes)
 FILES = ("sphere", "plane", "scene", "point_at", "errors")
 
 WHAT = {
@@ -58,7 +60,7 @@ def main(argv=None):
     cv = CrossValidation(oracles, numpy_every=args.numpy_every, quiet=args.quiet)
     files = {}
     for name in FILES:
-        path = args.vectors / f"{name}.json"
+        path = args.vectors / OPERATIONS[name].file
         if not path.exists():
             print(f"crossval: {path} does not exist (run `make vectors`)", file=sys.stderr)
             return 2

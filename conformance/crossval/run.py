@@ -11,6 +11,7 @@ from collections import defaultdict
 
 import numpy as np
 
+from ..operations import OPERATIONS
 from ..oracles import cases as casesmod
 from ..oracles import geometry, outcomes, scenes
 from ..oracles.mitsuba_oracle import MitsubaOracle
@@ -36,18 +37,19 @@ def reference_answer(case):
     """The reference's answer: (unit hits, [(point, normal)]) or scene (index, t, p, n)."""
     import reference as ref
     ray = ref.Ray(case.origin, case.direction, normalize=case.normalize)
-    if case.operation == "sphere":
+    kind = OPERATIONS[case.operation].kind
+    if kind == "hits" and case.objects[0].kind == "sphere":
         obj = case.objects[0]
         count, t1, t2 = ref.Sphere(obj.center, obj.radius).intersections(ray)
         ts = [t1, t2][:count]
         sph = ref.Sphere(obj.center, obj.radius)
         return ts, [(ray.point_at(t), sph.normal_at(ray.point_at(t))) for t in ts]
-    if case.operation == "plane":
+    if kind == "hits":
         obj = case.objects[0]
         plane = ref.Plane(obj.distance, obj.normal)
         t = plane.intersection(ray)
         return ([t], [(ray.point_at(t), plane.normal_at(ray.point_at(t)))]) if t >= 0 else ([], [])
-    if case.operation == "scene":
+    if kind == "scene":
         scene = ref.Scene()
         for obj in case.objects:
             scene.add_object(ref.Sphere(obj.center, obj.radius) if obj.kind == "sphere"
@@ -66,11 +68,11 @@ def _b64_halfwidths(case):
     if not outs:
         return None
     valid = outs[0]
-    ts = casesmod.expected_hits(case) if case.operation != "scene" else \
-        [casesmod.expected_scene(case)[1]]
-    ivs = valid.get("t", [])
-    if case.operation == "scene":
+    if OPERATIONS[case.operation].kind == "scene":
+        ts = [casesmod.expected_scene(case)[1]]
         ivs = [valid["t"]] if valid.get("index", -1) >= 0 else []
+    else:
+        ts, ivs = casesmod.expected_hits(case), valid.get("t", [])
     out = []
     for e, iv in zip(ts, ivs):
         lo = casesmod.number(iv[0]) if iv[0] is not None else -math.inf
@@ -119,20 +121,17 @@ class CrossValidation:
             self._run_file(operation, cases)
 
     def _run_file(self, operation, cases):
-        if operation in ("errors", "error"):
-            self.not_applicable["errors"] = {
-                "cases": len(cases),
-                "why": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
-                       "t < 0) are refused by the implementation before any geometry "
-                       "exists; neither library validates them, so there is nothing to witness"}
+        unwitnessed = OPERATIONS[operation].unwitnessed
+        if "*" in unwitnessed:
+            self.not_applicable[operation] = {"cases": len(cases), "why": unwitnessed["*"]}
             return
         for name in self.oracles:
-            if name.startswith("trimesh"):
-                if operation == "point_at":
-                    self.not_applicable.setdefault(f"point_at/{name}", {
-                        "cases": len(cases),
-                        "why": "trimesh has no ray evaluation P + D t to witness"})
-                    continue
+            library = name.split("-", 1)[0]
+            if library in unwitnessed:
+                self.not_applicable.setdefault(f"{operation}/{name}", {
+                    "cases": len(cases), "why": unwitnessed[library]})
+                continue
+            if library == "trimesh":
                 mode = name.split("-")[1]
                 selected = cases if mode == "embree" else cases[::self.numpy_every]
                 self._run_trimesh(TrimeshOracle(mode), name, operation, selected)
@@ -142,13 +141,13 @@ class CrossValidation:
     # ---- Mitsuba ---------------------------------------------------------
 
     def _run_mitsuba(self, oracle, name, operation, cases):
-        if operation == "point_at":
+        if OPERATIONS[operation].kind == "point":
             return self._mitsuba_point_at(oracle, name, cases)
         groups = defaultdict(list)
         for case in cases:
             ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
             key = case.objects
-            if oracle.diff and operation != "sphere":
+            if oracle.diff and any(o.kind == "plane" for o in case.objects):
                 # rays in one batch share a quad: batch the ones whose
                 # crossings are about as far away
                 key = (case.objects, _extent_bin(ray, case.objects))
@@ -184,10 +183,10 @@ class CrossValidation:
         geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
         family = f"{case.operation}/{case.family}"
         observed = ray.representable((hit.t,) if math.isfinite(hit.t) else ())
-        if case.operation in ("sphere", "plane"):
+        if OPERATIONS[case.operation].kind == "hits":
             g, b = geoms[0], budgets[0]
             exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
-            pred = outcomes.sphere_prediction(g, b, exp, True) if case.operation == "sphere" \
+            pred = outcomes.sphere_prediction(g, b, exp, True) if case.objects[0].kind == "sphere" \
                 else outcomes.plane_prediction(g, b, exp)
             v, mult = outcomes.verdict(pred, observed)
             self.tally.add(family, name, case.id, v, mult, pred.causes)
@@ -241,7 +240,7 @@ class CrossValidation:
             self.tally.add(family, f"reference~{name}:point", case.id, DISAGREED, None,
                            [f"reference raised {type(exc).__name__}: {exc}"])
             return
-        if case.operation == "scene":
+        if OPERATIONS[case.operation].kind == "scene":
             rp, rn = (ref[2], ref[3]) if ref[0] == hit.index else (None, None)
         else:
             rp, rn = ref[1][0] if ref[1] else (None, None)
@@ -324,18 +323,19 @@ class CrossValidation:
                     g = geometry.plane_geom(ray, obj)
                     budgets.append(oracle.plane_budget(ray, obj, g, st, frame))
                 geoms.append(g)
-            if operation in ("sphere", "plane"):
+            if OPERATIONS[operation].kind == "hits":
                 b = budgets[0]
                 ts = ray.representable(t for t, _ in hits)
                 exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
-                if operation == "sphere":
+                sphere = objects[0].kind == "sphere"
+                if sphere:
                     pred = outcomes.sphere_prediction(geoms[0], b, exp, first_hit=False)
                 else:
                     pred = outcomes.plane_prediction(geoms[0], b, exp)
                 v, mult = outcomes.verdict(pred, ts, repeats=True)
                 self.tally.add(family, name, case.id, v, mult, pred.causes)
-                self._reference_single(family, name, case, ray, pred, ts,
-                                       operation == "plane", repeats=True)
+                # a plane has one crossing: the reference's first hit is all it reports
+                self._reference_single(family, name, case, ray, pred, ts, not sphere, repeats=True)
             else:
                 pred, _ = _scene_prediction(case, ray, geoms, budgets)
                 hits = [h for h in hits if ray.representable((h[0],))]
@@ -400,7 +400,7 @@ def _scene_prediction(case, ray, geoms, budgets):
 
 def _expected_point(case, k):
     e = case.expected
-    if case.operation == "scene":
+    if OPERATIONS[case.operation].kind == "scene":
         if "point" not in e:
             return None
         return ([casesmod.number(x) for x in e["point"]], [casesmod.number(x) for x in e["normal"]])

@@ -8,7 +8,7 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-OPERATIONS = ("sphere", "plane", "scene", "point_at", "errors")
+from ..operations import OPERATIONS
 
 
 def number(value):
@@ -58,21 +58,18 @@ def _object(kind, spec):
     return Plane(triple(spec["normal"]), number(spec["distance"]))
 
 
-def _objects(inputs, operation):
-    """The objects of a case: a scene's are {"sphere": {...}} or {"plane": {...}}."""
-    if operation in ("sphere", "plane"):
-        return (_object(operation, inputs[operation]),)
-    if operation == "scene":
-        return tuple(_object(kind, o[kind]) for o in inputs["scene"]["objects"]
-                     for kind in ("sphere", "plane") if kind in o)
-    return ()
+def _objects(inputs):
+    """The objects of a case: its one sphere or plane, or a scene's, each {"sphere": {...}}
+    or {"plane": {...}}."""
+    listed = inputs["scene"]["objects"] if "scene" in inputs else [inputs]
+    return tuple(_object(kind, o[kind]) for o in listed for kind in ("sphere", "plane") if kind in o)
 
 
 def parse_case(raw, operation):
     """A Case from one JSON case of a vector file of `operation`."""
     inputs = raw.get("input_hex") or raw["input"]
     ray = inputs["ray"]
-    t = number(inputs["t"]) if operation == "point_at" else None
+    t = number(inputs["t"]) if "t" in inputs else None
     expected = raw.get("expected_hex") or raw["expected"]
     # expected_hex may omit non-numeric fields; fill them from the decimal tree
     expected = {**raw.get("expected", {}), **expected}
@@ -80,7 +77,7 @@ def parse_case(raw, operation):
                 flags=tuple(raw.get("flags", ())),
                 origin=triple(ray["origin"]), direction=triple(ray["direction"]),
                 normalize=bool(ray.get("normalize", True)),
-                objects=_objects(inputs, operation), expected=expected,
+                objects=_objects(inputs), expected=expected,
                 results=raw.get("results", {}), t=t)
 
 
@@ -89,7 +86,7 @@ def load_file(path):
     document = json.loads(Path(path).read_text())
     operation = document.get("operation", Path(path).stem)
     header = {k: v for k, v in document.items() if k != "cases"}
-    if operation in ("errors", "error"):
+    if OPERATIONS[operation].errors_only:
         return header, document["cases"]          # raw: reported as not applicable
     return header, [parse_case(raw, operation) for raw in document["cases"]]
 
