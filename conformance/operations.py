@@ -42,6 +42,13 @@ def hits_answer(count, roots):
     return Answer("hits", 0, "", count=count, t=tuple(roots[:n]), absent=tuple(roots[n:]))
 
 
+def spheres_of(inputs):
+    """The spheres in a case's input tree: its sphere, or a scene's (the others have none)."""
+    if "sphere" in inputs:
+        return [inputs["sphere"]]
+    return [o["sphere"] for o in inputs.get("scene", {}).get("objects", []) if "sphere" in o]
+
+
 def inside(x, interval):
     """x in [lo, hi], a bound of None being unbounded; NaN is inside nothing."""
     lo, hi = interval

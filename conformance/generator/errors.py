@@ -14,20 +14,26 @@ NAN, INF = float("nan"), float("inf")
 P0, D0, C0 = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (2.0, 0.0, 0.0)
 
 
+def _spec(comment, operation, P, D, normalize, rest, argument, exception="ValueError"):
+    """A bad input of `operation`: its input tree (the ray, then `rest`) and the error expected."""
+    ray = {"origin": list(P), "direction": list(D), "normalize": normalize}
+    return Spec(comment, {"operation": operation, "input": {"ray": ray, **rest},
+                          "argument": argument, "exception": exception})
+
+
 def sphere(comment, argument, P=P0, D=D0, C=C0, r=1.0, normalize=True, exception="ValueError"):
-    return Spec(comment, {"operation": "sphere", "P": P, "D": D, "normalize": normalize, "C": C,
-                          "r": r, "argument": argument, "exception": exception})
+    return _spec(comment, "sphere", P, D, normalize, {"sphere": {"center": list(C), "radius": r}},
+                 argument, exception)
 
 
 def plane(comment, argument, P=(0.0, 2.0, 0.0), D=(0.0, -1.0, 0.0), N=(0.0, 1.0, 0.0), d=0.0,
           normalize=True):
-    return Spec(comment, {"operation": "plane", "P": P, "D": D, "normalize": normalize, "N": N,
-                          "d": d, "argument": argument, "exception": "ValueError"})
+    return _spec(comment, "plane", P, D, normalize, {"plane": {"normal": list(N), "distance": d}},
+                 argument)
 
 
 def point(comment, argument, t, P=P0, D=D0, normalize=True):
-    return Spec(comment, {"operation": "point_at", "P": P, "D": D, "normalize": normalize,
-                          "t": t, "argument": argument, "exception": "ValueError"})
+    return _spec(comment, "point_at", P, D, normalize, {"t": t}, argument)
 
 
 @family("non-finite", "NaN or an infinity in any number: an error naming the "
@@ -89,15 +95,7 @@ def point_overflow():
 # ---- the case --------------------------------------------------------------
 
 def error_case(family, comment, inputs, flags=()):
-    op = inputs["operation"]
-    ray = {"origin": list(inputs["P"]), "direction": list(inputs["D"]),
-           "normalize": inputs["normalize"]}
-    if op == "sphere":
-        inp = {"ray": ray, "sphere": {"center": list(inputs["C"]), "radius": inputs["r"]}}
-    elif op == "plane":
-        inp = {"ray": ray, "plane": {"normal": list(inputs["N"]), "distance": inputs["d"]}}
-    else:
-        inp = {"ray": ray, "t": inputs["t"]}
+    op, inp = inputs["operation"], inputs["input"]
     numbers = [x for x in _numbers(inp) if math.isfinite(x)]
     narrow = all(is_binary32(x) for x in numbers)
     outcome = [{"result": "valid", "error": True}]

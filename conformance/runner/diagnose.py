@@ -9,6 +9,7 @@ JSON inputs; the thresholds are orders of magnitude, not tolerances.
 """
 import math
 
+from ..operations import spheres_of
 from ..precision import BY_NAME
 
 FACTOR = 5          # "far": a ratio of at least 5 (an amplification u*25 or more)
@@ -24,18 +25,13 @@ def _norm(v):
 
 def problems(case, precision):
     """The problem tags a sphere or scene case's inputs meet at `precision` (a scene: any of its spheres)."""
+    found = set()
     try:
-        if case.operation == "sphere":
-            return sphere_problems(case.input["ray"], case.input["sphere"], precision)
-        if case.operation == "scene":
-            found = set()
-            for obj in case.input["scene"]["objects"]:
-                if "sphere" in obj:
-                    found |= sphere_problems(case.input["ray"], obj["sphere"], precision)
-            return found
-    except (KeyError, TypeError):
-        pass
-    return set()
+        for sphere in spheres_of(case.input):
+            found |= sphere_problems(case.input["ray"], sphere, precision)
+    except (KeyError, TypeError, AttributeError):
+        return set()
+    return found
 
 
 def sphere_problems(ray, sphere, precision):

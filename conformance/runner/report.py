@@ -3,6 +3,7 @@ import math
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
+from ..operations import OPERATIONS
 from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints
 
@@ -166,12 +167,13 @@ def show_expected(case):
     e = case.expected
     if "error" in e:
         return f"error ({e.get('error')}, argument '{e.get('argument', '?')}')"
-    if case.operation == "scene":
+    kind = OPERATIONS[case.operation].kind
+    if kind == "scene":
         if e.get("index", -1) == -1:
             return "no hit (index -1)"
         normal = f", normal {show_tree(e['normal'])}" if e.get("normal") else ""
         return f"object {e.get('index')} at t = {e.get('t'):.17g}{normal}"
-    if case.operation == "point_at":
+    if kind == "point":
         return f"point {show_tree(e.get('point', []))}"
     ts = e.get("t", [])
     return f"count {e.get('count')}" + (", t = " + ", ".join(f"{t:.17g}" for t in ts) if ts else "")

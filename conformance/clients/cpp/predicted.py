@@ -26,7 +26,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
 from conformance import suite as vectors  # noqa: E402
-from conformance.operations import scene_interval  # noqa: E402
+from conformance.operations import OPERATIONS, scene_interval, spheres_of  # noqa: E402
 from conformance.precision import BINARY32  # noqa: E402
 from conformance.runner import diagnose  # noqa: E402
 
@@ -88,12 +88,11 @@ def may_fail(case, precision):
     if diagnose.RANGE_TAG in diagnose.problems(case, precision):
         return True
     valid = case.results[precision][0]
-    if case.operation == "sphere":
-        spheres, intervals = [case.input["sphere"]], valid.get("t", [])
+    if OPERATIONS[case.operation].kind == "hits":
+        intervals = valid.get("t", [])
     else:
-        spheres = [o["sphere"] for o in case.input["scene"]["objects"] if "sphere" in o]
         intervals = [scene_interval(valid)] if valid.get("index", -1) >= 0 else []
-    for sphere in spheres:
+    for sphere in spheres_of(case.input):
         roots, undetermined = lab_bound(case.input["ray"], sphere)
         if undetermined or _ratio(roots, intervals) >= 1:
             return True
@@ -109,7 +108,7 @@ def check(report, suite):
     for case in suite.select(precision):
         row = rows[case.group]
         row["cases"] += 1
-        if case.operation not in ("sphere", "scene") or case.file == "errors":
+        if not spheres_of(case.input) or OPERATIONS[case.file].errors_only:
             if case.id in failed:
                 unexpected.append((case.id, "the lab's sphere formulas are not involved"))
             continue
