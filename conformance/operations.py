@@ -243,8 +243,8 @@ class Operation:
     expected_schema: object = None    # schema blocks -> the expected tree's schema
     outcome_schema: object = None     # schema blocks -> one outcome's schema
     operations: tuple = ()    # a file of cases of other operations (errors): theirs
-    oracles: tuple = ()       # the oracle adapters that witness it, "module:Class"
-    unwitnessed: dict = field(default_factory=dict)   # oracle family -> why it cannot witness
+    oracles: dict = field(default_factory=dict)       # library -> its adapter, "module:Class"
+    unwitnessed: dict = field(default_factory=dict)   # library ("*": every one) -> why it cannot witness
 
     @property
     def errors_only(self):
@@ -273,7 +273,7 @@ OPERATIONS = {op.name: op for op in [
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
-              oracles=(TRIMESH, MITSUBA)),
+              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
     Operation("plane", "plane.json", "Plane(d, N).intersection(Ray(P, D, normalize))",
               "conformance.generator.plane", "hits",
               flat="Nx Ny Nz D", flat_items=_plane_items,
@@ -281,7 +281,7 @@ OPERATIONS = {op.name: op for op in [
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
-              oracles=(TRIMESH, MITSUBA)),
+              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
     Operation("point_at", "point_at.json", "Ray(P, D, normalize).point_at(t)",
               "conformance.generator.point_at", "point",
               flat="T", flat_items=_point_items,
@@ -291,7 +291,7 @@ OPERATIONS = {op.name: op for op in [
               expected_schema=lambda s: s.obj({"point": s.vec}),
               outcome_schema=lambda s: s.obj({"result": s.result, "point": s.array(s.interval, 3),
                                               "flags": s.flags}, ["result", "point"]),
-              oracles=(MITSUBA,),
+              oracles={"mitsuba": MITSUBA},
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
     Operation("scene", "scene.json", "Scene.closest_hit(Ray(P, D, normalize))",
               "conformance.generator.scene", "scene",
@@ -306,7 +306,7 @@ OPERATIONS = {op.name: op for op in [
                                               "index": {"type": "integer", "minimum": -1},
                                               "t": s.interval, "flags": s.flags},
                                              ["result", "index"]),
-              oracles=(TRIMESH, MITSUBA)),
+              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
     Operation("errors", "errors.json", "any of the above with inputs it must refuse",
               "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,

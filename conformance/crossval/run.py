@@ -11,12 +11,10 @@ from collections import defaultdict
 
 import numpy as np
 
-from ..operations import OPERATIONS
+from ..operations import OPERATIONS, oracle_adapter
 from ..oracles import cases as casesmod
 from ..oracles import geometry, outcomes, scenes
-from ..oracles.mitsuba_oracle import MitsubaOracle
 from ..oracles.precision import BUDGET_SAFETY, U32, U64, rounding_error32, to_f32
-from ..oracles.trimesh_oracle import TrimeshOracle
 from .tally import Tally
 
 AGREED, AMBIGUOUS, DISAGREED = outcomes.AGREED, outcomes.AMBIGUOUS, outcomes.DISAGREED
@@ -125,18 +123,19 @@ class CrossValidation:
         if "*" in unwitnessed:
             self.not_applicable[operation] = {"cases": len(cases), "why": unwitnessed["*"]}
             return
+        adapters = OPERATIONS[operation].oracles
         for name in self.oracles:
-            library = name.split("-", 1)[0]
-            if library in unwitnessed:
+            library, variant = name.split("-", 1)
+            if library not in adapters:
                 self.not_applicable.setdefault(f"{operation}/{name}", {
                     "cases": len(cases), "why": unwitnessed[library]})
                 continue
+            oracle = oracle_adapter(adapters[library])(variant)
             if library == "trimesh":
-                mode = name.split("-")[1]
-                selected = cases if mode == "embree" else cases[::self.numpy_every]
-                self._run_trimesh(TrimeshOracle(mode), name, operation, selected)
+                selected = cases if variant == "embree" else cases[::self.numpy_every]
+                self._run_trimesh(oracle, name, operation, selected)
             else:
-                self._run_mitsuba(MitsubaOracle(name.split("-", 1)[1]), name, operation, cases)
+                self._run_mitsuba(oracle, name, operation, cases)
 
     # ---- Mitsuba ---------------------------------------------------------
 
