@@ -230,11 +230,9 @@ def _hits_outcome_schema(s):
 class Operation:
     name: str                 # the JSON file's "operation", the ids' first part, the flat line's first word
     file: str                 # its vector file in conformance/vectors/
-    call: str                 # what it checks, in the lab's terms
     generator: str            # the module with its FAMILIES and build(family, spec)
     kind: str                 # what an answer is (Answer.kind): hits, point, scene or error
-    flat: str = ""            # the flat line after "NAME ID NORMALIZE P D": its layout (spec/09)
-    flat_items: object = None     # input tree -> the items of that rest of the line
+    flat_items: object = None     # input tree -> the flat line's items after "NAME ID NORMALIZE P D"
     answer: str = ""          # the answer line's layout, spec/09's words
     parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
     match: object = None      # (outcome, answer, case) -> bool, for an outcome that is no error
@@ -266,25 +264,25 @@ TRIMESH = "conformance.oracles.trimesh_oracle:TrimeshOracle"
 MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
 
 OPERATIONS = {op.name: op for op in [
-    Operation("sphere", "sphere.json", "Sphere(C, r).intersections(Ray(P, D, normalize))",
-              "conformance.generator.sphere", "hits",
-              flat="Cx Cy Cz R", flat_items=_sphere_items,
+    # Sphere(C, r).intersections(Ray(P, D, normalize))
+    Operation("sphere", "sphere.json", "conformance.generator.sphere", "hits",
+              flat_items=_sphere_items,
               answer="COUNT T1 T2", parse=_sphere_answer, match=_hits_match,
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
               oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
-    Operation("plane", "plane.json", "Plane(d, N).intersection(Ray(P, D, normalize))",
-              "conformance.generator.plane", "hits",
-              flat="Nx Ny Nz D", flat_items=_plane_items,
+    # Plane(d, N).intersection(Ray(P, D, normalize))
+    Operation("plane", "plane.json", "conformance.generator.plane", "hits",
+              flat_items=_plane_items,
               answer="T", parse=_plane_answer, match=_hits_match,
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
               oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
-    Operation("point_at", "point_at.json", "Ray(P, D, normalize).point_at(t)",
-              "conformance.generator.point_at", "point",
-              flat="T", flat_items=_point_items,
+    # Ray(P, D, normalize).point_at(t)
+    Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
+              flat_items=_point_items,
               answer="X Y Z", parse=_point_answer, match=_point_match,
               expected_values=_point_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "t": s.num}),
@@ -293,9 +291,8 @@ OPERATIONS = {op.name: op for op in [
                                               "flags": s.flags}, ["result", "point"]),
               oracles={"mitsuba": MITSUBA},
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
-    Operation("scene", "scene.json", "Scene.closest_hit(Ray(P, D, normalize))",
-              "conformance.generator.scene", "scene",
-              flat="COUNT then per object: sphere Cx Cy Cz R | plane Nx Ny Nz D",
+    # Scene.closest_hit(Ray(P, D, normalize))
+    Operation("scene", "scene.json", "conformance.generator.scene", "scene",
               flat_items=_scene_items,
               answer="INDEX T [NX NY NZ]", parse=_scene_answer, match=_scene_match,
               expected_values=_scene_expected,
@@ -307,8 +304,8 @@ OPERATIONS = {op.name: op for op in [
                                               "t": s.interval, "flags": s.flags},
                                              ["result", "index"]),
               oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
-    Operation("errors", "errors.json", "any of the above with inputs it must refuse",
-              "conformance.generator.errors", "error",
+    # any of the above with inputs it must refuse
+    Operation("errors", "errors.json", "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,
               outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
               operations=("sphere", "plane", "point_at"),
@@ -317,5 +314,3 @@ OPERATIONS = {op.name: op for op in [
                                 "exists; neither library validates them, so there is nothing to witness"}),
 ]}
 """Every operation, in the order the suite is generated and written."""
-
-FILES = tuple(op.file for op in OPERATIONS.values())
