@@ -4,7 +4,6 @@ Both are committed, so both are deterministic: no timings, no dates, no
 paths of the machine; error multiples are rounded to three digits.
 """
 import json
-from pathlib import Path
 
 from ..files import write_atomically
 from .explanations import EXPLAINED, REGRESSIONS
