@@ -233,7 +233,8 @@ class Operation:
     generator: str            # the module with its FAMILIES and build(family, spec)
     kind: str                 # what an answer is (Answer.kind): hits, point, scene or error
     flat_items: object = None     # input tree -> the flat line's items after "NAME ID NORMALIZE P D"
-    answer: str = ""          # the answer line's layout, spec/09's words
+    answer: str = ""          # the answer line's layout after the id, spec/09's words
+    answer_note: str = ""     # what the layout leaves unsaid
     parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
     match: object = None      # (outcome, answer, case) -> bool, for an outcome that is no error
     expected_values: object = None    # expected tree -> the values an answer's error is measured on
@@ -267,7 +268,7 @@ OPERATIONS = {op.name: op for op in [
     # Sphere(C, r).intersections(Ray(P, D, normalize))
     Operation("sphere", "sphere.json", "conformance.generator.sphere", "hits",
               flat_items=_sphere_items,
-              answer="COUNT T1 T2", parse=_sphere_answer, match=_hits_match,
+              answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer, match=_hits_match,
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
@@ -275,7 +276,7 @@ OPERATIONS = {op.name: op for op in [
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
-              answer="T", parse=_plane_answer, match=_hits_match,
+              answer="T", answer_note="(-1: no hit)", parse=_plane_answer, match=_hits_match,
               expected_values=_hits_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}),
               expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
@@ -294,7 +295,8 @@ OPERATIONS = {op.name: op for op in [
     # Scene.closest_hit(Ray(P, D, normalize))
     Operation("scene", "scene.json", "conformance.generator.scene", "scene",
               flat_items=_scene_items,
-              answer="INDEX T [NX NY NZ]", parse=_scene_answer, match=_scene_match,
+              answer="INDEX T [NX NY NZ]",
+              answer_note="(-1 -1: no hit; the normal at the hit optional)", parse=_scene_answer, match=_scene_match,
               expected_values=_scene_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "scene": s.obj({
                   "objects": s.array(s.scene_object), "lights": s.array(s.light)})}),

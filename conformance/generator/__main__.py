@@ -68,7 +68,8 @@ def main(argv=None):
         for path in stale:
             print(f"{path} differs from a fresh generation (run `make vectors`)")
         if not stale:
-            cases = sum(1 for op in OPERATIONS for _ in specs(op))
+            flat = generated[args.out / "cases.txt"].splitlines()
+            cases = sum(1 for line in flat if not line.startswith("#"))
             print(f"checked {len(generated)} files, {cases} cases: byte-identical to a fresh "
                   f"generation ({args.out}, {args.schema_out})")
         return 1 if stale else 0

@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from ..files import write_atomically
+from ..operations import OPERATIONS
 from ..suite import DEFAULT_DIR, FLAT_HEADER, PRECISIONS, VectorError, load
 from . import answers as answer_protocol
 from . import process
@@ -22,10 +23,8 @@ examples:
 
 The implementation reads case lines (conformance/vectors/cases.txt's form) on
 its standard input and writes one answer line per case on its standard output:
-  ID COUNT T1 T2        sphere   (absent roots as -1)
-  ID T                  plane    (-1: no hit)
-  ID INDEX T [NX NY NZ] scene    (-1 -1: no hit; the normal at the hit optional)
-  ID X Y Z              point_at
+""" + "".join(f"  ID {op.answer:<18} {op.name:<8} {op.answer_note}".rstrip() + "\n"
+              for op in OPERATIONS.values() if op.answer) + """\
   ID error              any case whose inputs it refused
 The whole protocol, with a worked example: spec/09-conformance.md and
 spec/11-checking-an-implementation.md.
