@@ -1,1 +1,1 @@
-"""The reference (or a mutant of it) behind the answer protocol: python -m conformance.clients.python."""
+"""The reference behind the answer protocol: python -m conformance.clients.python (a mutant of it: python -m conformance.mutants.client)."""
