@@ -264,23 +264,21 @@ def oracle_adapter(path):
 TRIMESH = "conformance.oracles.trimesh_oracle:TrimeshOracle"
 MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
 
+HITS = dict(match=_hits_match, expected_values=_hits_expected, expected_schema=_hits_schema,
+            outcome_schema=_hits_outcome_schema, oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA})
+"""What the two operations answered by hits (count and t's) share."""
+
 OPERATIONS = {op.name: op for op in [
     # Sphere(C, r).intersections(Ray(P, D, normalize))
     Operation("sphere", "sphere.json", "conformance.generator.sphere", "hits",
               flat_items=_sphere_items,
-              answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer, match=_hits_match,
-              expected_values=_hits_expected,
-              input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}),
-              expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
-              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
+              answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer,
+              input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS),
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
-              answer="T", answer_note="(-1: no hit)", parse=_plane_answer, match=_hits_match,
-              expected_values=_hits_expected,
-              input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}),
-              expected_schema=_hits_schema, outcome_schema=_hits_outcome_schema,
-              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
+              answer="T", answer_note="(-1: no hit)", parse=_plane_answer,
+              input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS),
     # Ray(P, D, normalize).point_at(t)
     Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
               flat_items=_point_items,
