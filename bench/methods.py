@@ -13,9 +13,10 @@ ray/triangle test (float64).
 """
 import numpy as np
 
-import batch
-from batch import jit
 from reference import Ray, Sphere
+
+from . import batch
+from .batch import jit
 
 
 class Method:
@@ -84,7 +85,7 @@ class BatchMethod(Method):
 
 
 class Numpy(BatchMethod):
-    engine = "numpy (batch.sphere)"
+    engine = "numpy (bench.batch.sphere)"
     prefix = "numpy"
 
     def __init__(self, formula, precision):
@@ -105,7 +106,7 @@ class Numpy(BatchMethod):
 
 
 class Jit(BatchMethod):
-    engine = "Dr.Jit LLVM (batch.jit)"
+    engine = "Dr.Jit LLVM (bench.batch.jit)"
     prefix = "jit"
 
     def __init__(self, formula, precision):
@@ -126,7 +127,8 @@ class Jit(BatchMethod):
         return _closest(np.array(result[0]), np.array(result[1]))
 
 
-def _mitsuba(variant):
+def load_mitsuba(variant):
+    """The mitsuba module, set to `variant`, logging errors only."""
     import mitsuba as mi
     mi.set_variant(variant)
     # a far sphere's float32 to_world is not exactly uniform: Mitsuba warns, harmlessly
@@ -146,7 +148,7 @@ class MitsubaScalar(Method):
     precision, sample, vectorized = "binary32", 2000, False
 
     def prepare(self, group):
-        mi = _mitsuba("scalar_rgb")
+        mi = load_mitsuba("scalar_rgb")
         P, D = self.rays(group)
         rays = [mi.Ray3f(mi.Point3f(*p), mi.Vector3f(*d)) for p, d in zip(P.tolist(), D.tolist())]
         return _mitsuba_scene(mi, group), rays
@@ -168,7 +170,7 @@ class MitsubaLLVM(Method):
     precision = "binary32"
 
     def prepare(self, group):
-        mi = _mitsuba("llvm_ad_rgb")
+        mi = load_mitsuba("llvm_ad_rgb")
         P, D = self.rays(group)
         def cols(v):
             return [mi.Float(np.ascontiguousarray(v[:, i], dtype=np.float32)) for i in range(3)]

@@ -12,12 +12,13 @@ import argparse
 import json
 from pathlib import Path
 
+import drjit as dr
 import numpy as np
 
-from batch import jit
 from conformance.files import write_atomically
 
 from . import cases, measure
+from .batch import jit
 from .methods import Jit
 
 OUT = Path("build/bench/profile.json")
@@ -28,27 +29,27 @@ def _one(self, k):
 
 
 def _roots_fewer_divisions(T, D, f, r):
-    a = jit._dot(D, D)
-    b = 2.0 * jit._dot(f, D)
-    c = jit._dot(f, f) - r * r
+    a = jit.dot(D, D)
+    b = 2.0 * jit.dot(f, D)
+    c = jit.dot(f, f) - r * r
     h = b * a                              # in place of b / (2a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    l_len = jit._dot(l, l)                 # in place of its square root
+    l_len = jit.dot(l, l)                  # in place of its square root
     discrim = 4.0 * a * (r + l_len) * (r - l_len)
     hit = ~(discrim < 0)
     tangent = discrim == 0
-    q = -0.5 * (b + jit.dr.copysign(jit.dr.sqrt(jit.dr.select(hit, discrim, 0.0)), b))
+    q = -0.5 * (b + dr.copysign(dr.sqrt(dr.select(hit, discrim, 0.0)), b))
     t0, t1 = q / a, c / q
     swap = t1 < t0
-    near = jit.dr.select(tangent, -h, jit.dr.select(swap, t1, t0))
-    return near, jit.dr.select(swap, t0, t1), hit, tangent
+    near = dr.select(tangent, -h, dr.select(swap, t1, t0))
+    return near, dr.select(swap, t0, t1), hit, tangent
 
 
-CHEAP = {"Types.pow2_normal": _one, "_roots": _roots_fewer_divisions}
+CHEAP = {"Types.pow2_normal": _one, "roots": _roots_fewer_divisions}
 VARIANTS = {
     "stable (as shipped)": {},
     "stable, no scaling products": {"Types.pow2_normal": _one},
-    "stable, one division and one sqrt fewer": {"_roots": _roots_fewer_divisions},
+    "stable, one division and one sqrt fewer": {"roots": _roots_fewer_divisions},
     "stable, both": CHEAP,
 }
 

@@ -115,7 +115,7 @@ class JitCloud:
 
     def __init__(self, P, D, C, r):
         import drjit as dr
-        from batch import jit
+        from .batch import jit
         self.dr, self.jit = dr, jit
         self.T = jit.types(np.float32)
         self.rays = jit.to_jit(P, D, C[0], r[0], np.float32)[:2]
@@ -135,7 +135,7 @@ class JitCloud:
 def object_growth(counts, n_rays, rounds):
     """Closest-hit rays/s against the number of spheres, per method."""
     import drjit as dr
-    from .methods import _mitsuba, icosphere
+    from .methods import icosphere, load_mitsuba
     rng = np.random.default_rng(5)
     P, D = cloud_rays(n_rays, rng)
     out = {"objects": list(counts), "rays": n_rays, "methods": {}}
@@ -148,7 +148,7 @@ def object_growth(counts, n_rays, rounds):
         npm = Numpy("stable", "binary32")
         runs["numpy-stable-32 (loop over spheres)"] = (
             lambda: closest_loop(npm, P[:few], D[:few], C, r), few)
-        mi = _mitsuba("llvm_ad_rgb")
+        mi = load_mitsuba("llvm_ad_rgb")
         scene = mi.load_dict({"type": "scene", **{
             f"s{i}": {"type": "sphere", "center": c.tolist(), "radius": float(rr)}
             for i, (c, rr) in enumerate(zip(C, r))}})

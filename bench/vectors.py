@@ -14,9 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-import batch
-
-from . import measure
+from . import batch, measure
 
 SPHERE_VECTORS = Path("conformance/vectors/sphere.json")
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-import batch
-from batch import plane as bplane
-from batch import sphere as bsphere
-from batch import vector as bvector
+from bench import batch
+from bench.batch import plane as bplane
+from bench.batch import sphere as bsphere
+from bench.batch import vector as bvector
 from reference import NO_HIT, Plane, Ray, Sphere
 
 RNG_SEED = 20261213
@@ -228,7 +228,7 @@ def floats_seen():
     return {dtype for _, dtype in Tracked.log if dtype.kind == "f"}
 
 
-@pytest.mark.parametrize("kernel", [bsphere._stable, bsphere._naive])
+@pytest.mark.parametrize("kernel", [bsphere.kernel_stable, bsphere.kernel_naive])
 def test_sphere_binary32_never_widens(kernel):
     rng = np.random.default_rng(RNG_SEED)
     P, D, C, r = (np.asarray(x, dtype=np.float32) for x in family_aimed(rng, 500))
@@ -246,7 +246,7 @@ def test_plane_binary32_never_widens():
     P, D, N, d = (np.asarray(x, dtype=np.float32)
                   for x in plane_family(rng, 500, exponents=(0, -140, 100)))
     Tracked.log = []
-    result = bplane._lab(*[bvector.components(x.view(Tracked)) for x in (P, D, N)],
+    result = bplane.kernel(*[bvector.components(x.view(Tracked)) for x in (P, D, N)],
                     d.view(Tracked))
     assert floats_seen() == {np.dtype(np.float32)}
     assert result.dtype == np.float32
@@ -342,12 +342,12 @@ def test_bad_dtype():
 def test_slices_and_threads_change_nothing():
     """Over more rays than one slice (batch.chunks), on all threads, the result is
     the whole-array kernel's, and a bad row deep in is reported by its own index."""
-    from batch import chunks
+    from bench.batch import chunks
     n = 3 * chunks.CHUNK + 123
     rng = np.random.default_rng(RNG_SEED)
     P, D, C, r = family_aimed(rng, n)
     got = batch.intersections_stable(P, D, C, r)
-    want = bsphere._stable(*(bvector.components(x) for x in (P, D, C)), r)
+    want = bsphere.kernel_stable(*(bvector.components(x) for x in (P, D, C)), r)
     assert all((bits(g) == bits(w)).all() for g, w in zip(got, want))
     D[n - 5] = 0.0
     with pytest.raises(ValueError, match=f"row {n - 5}"):
@@ -397,7 +397,7 @@ def test_safe_range_skips_the_scalings_with_the_same_bits():
     rng = np.random.default_rng([RNG_SEED, 60])
     P, D, C, r = family_safe_edge(rng, 3000)
     k = bsphere.SAFE_EXPONENT[np.float64]
-    assert bsphere._in_safe_range(k, *D.T, *(P - C).T, r)     # the skip is taken
+    assert bsphere.in_safe_range(k, *D.T, *(P - C).T, r)     # the skip is taken
     assert stable_matches_reference(P, D, C, r)
 
 
@@ -406,7 +406,7 @@ def test_skipping_outside_the_safe_range_would_change_bits(monkeypatch):
     and they differ; with the check, that slice is scaled and they agree."""
     rng = np.random.default_rng([RNG_SEED, 530])
     P, D, C, r = family_tiny_scene(rng, 2000)
-    assert not bsphere._in_safe_range(bsphere.SAFE_EXPONENT[np.float64], *D.T, *(P - C).T, r)
+    assert not bsphere.in_safe_range(bsphere.SAFE_EXPONENT[np.float64], *D.T, *(P - C).T, r)
     assert stable_matches_reference(P, D, C, r)
     monkeypatch.setitem(bsphere.SAFE_EXPONENT, np.float64, 600)
     assert not stable_matches_reference(P, D, C, r)
@@ -434,6 +434,6 @@ def test_sphere_committed_vectors_bit_for_bit():
         assert (got[0] == want[0][m]).all(), family
         assert (bits(got[1]) == bits(want[1][m])).all(), family
         assert (bits(got[2]) == bits(want[2][m])).all(), family
-        if bsphere._in_safe_range(k, *D[m].T, *(P - C).T, r):
+        if bsphere.in_safe_range(k, *D[m].T, *(P - C).T, r):
             skipped.add(family)
     assert "random" in skipped and "direction-scale" not in skipped

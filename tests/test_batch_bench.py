@@ -66,7 +66,7 @@ def test_benchmark_smoke(tmp_path, capsys):
 
 
 def test_report_renders_from_a_smoke_run(tmp_path):
-    from conformance.report.__main__ import main as report
+    from bench.report.__main__ import main as report
     bench_run.main(["--rays", "200", "--rounds", "1", "--family-rays", "30",
                     "--vector-sample", "1", "--out", str(tmp_path / "results.json"),
                     "--only", "numpy-stable-32", "numpy-lab-64", "embree"])

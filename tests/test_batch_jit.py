@@ -10,8 +10,8 @@ import drjit as dr
 import numpy as np
 import pytest
 
-import batch
-from batch import jit
+from bench import batch
+from bench.batch import jit
 from test_batch import FAMILIES, RNG_SEED, bits, family_overflow, family_range, \
     family_tiny_scene_long_direction
 
@@ -77,8 +77,8 @@ def test_jit_common_path_is_the_exact_path(dtype, ieee_threads):
             continue
         args = jit.to_jit(P, D, C, r, dtype)
         with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
-            (count, t1, t2), rare = jit._stable(T, *args)
-            want = jit._stable_rare(T, *args)
+            (count, t1, t2), rare = jit.kernel_stable(T, *args)
+            want = jit.kernel_stable_rare(T, *args)
             dr.eval(count, t1, t2, rare, *want)
         keep = ~np.array(rare, dtype=bool)
         kept += keep.sum()

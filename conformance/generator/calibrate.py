@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from batch import intersections_naive, intersections_stable, normalize
-from batch import plane_intersection
+from bench.batch import intersections_naive, intersections_stable, normalize
+from bench.batch import plane_intersection
 from reference import Plane, Ray, Sphere
 
 from .precision import BINARY32, BINARY64

@@ -73,10 +73,11 @@ def intersections_naive(P, D, C, r, dtype=np.float64):
     first with batch.vector.normalized for a normalize=True ray); C: (3,) or
     (N, 3) centers; r: scalar or (N,) radii.  Returns (count, t1, t2).
     """
-    return _evaluate(_naive, P, D, C, r, dtype)
+    return _evaluate(kernel_naive, P, D, C, r, dtype)
 
 
-def _naive(P, D, C, r):
+def kernel_naive(P, D, C, r):
+    """intersections_naive on one slice, P, D, C as component triples."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         a = dot(D, D)
         b = 2 * (dot(P, D) - dot(D, C))
@@ -98,7 +99,7 @@ def intersections_stable(P, D, C, r, dtype=np.float64):
     Arguments as for intersections_naive.  At binary64 the result is, bit
     for bit, reference.sphere.intersections_stable's.
     """
-    return _evaluate(_stable, P, D, C, r, dtype)
+    return _evaluate(kernel_stable, P, D, C, r, dtype)
 
 
 def _evaluate(kernel, P, D, C, r, dtype):
@@ -130,7 +131,7 @@ def _evaluate(kernel, P, D, C, r, dtype):
 SAFE_EXPONENT = {np.float64: 60}
 
 
-def _in_safe_range(k, *arrays):
+def in_safe_range(k, *arrays):
     """Every nonzero |x| of the arrays in [2**-k, 2**k]."""
     lo, hi = 2.0 ** -k, 2.0 ** k
     for x in arrays:
@@ -140,11 +141,12 @@ def _in_safe_range(k, *arrays):
     return True
 
 
-def _stable(P, D, C, r):
+def kernel_stable(P, D, C, r):
+    """intersections_stable on one slice, P, D, C as component triples."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
         k = SAFE_EXPONENT.get(r.dtype.type)
-        if k is not None and _in_safe_range(k, *D, *f, r):
+        if k is not None and in_safe_range(k, *D, *f, r):
             return _stable_scaled(D, f, r, None)
         # <<Scale the direction by a power of two>>
         D, e = split_exponent(D)

@@ -94,7 +94,8 @@ class Types:
         return dr.select(dr.isfinite(v), result, v)
 
 
-def _dot(u, w):
+def dot(u, w):
+    """u.w of two triples of Dr.Jit arrays, summed left to right."""
     return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
 
 
@@ -144,10 +145,11 @@ def _lab_convention(T, first, second, has_first, has_second):
     return count, T.Float(t1), T.Float(t2)
 
 
-def _naive(T, P, D, C, r):
-    a = _dot(D, D)
-    b = 2.0 * (_dot(P, D) - _dot(D, C))
-    c = _dot(P, P) + _dot(C, C) - 2.0 * _dot(P, C) - r * r
+def kernel_naive(T, P, D, C, r):
+    """The lab's formula on triples of Dr.Jit arrays: (count, t1, t2)."""
+    a = dot(D, D)
+    b = 2.0 * (dot(P, D) - dot(D, C))
+    c = dot(P, P) + dot(C, C) - 2.0 * dot(P, C) - r * r
     disc = b * b - 4.0 * a * c
     hit = ~(disc < 0)
     tangent = disc == 0
@@ -167,14 +169,14 @@ def _scale_sphere(T, f, r):
     return tuple(f), r, s
 
 
-def _roots(T, D, f, r):
+def roots(T, D, f, r):
     """Chapter 5's roots of the scaled problem: (near, far, hit, tangent)."""
-    a = _dot(D, D)
-    b = 2.0 * _dot(f, D)
-    c = _dot(f, f) - r * r
+    a = dot(D, D)
+    b = 2.0 * dot(f, D)
+    c = dot(f, f) - r * r
     h = b / (2.0 * a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    l_len = dr.sqrt(_dot(l, l))
+    l_len = dr.sqrt(dot(l, l))
     discrim = 4.0 * a * (r + l_len) * (r - l_len)
     hit = ~(discrim < 0)
     tangent = discrim == 0
@@ -192,12 +194,14 @@ def _stable_any(T, D, f, r):
     infinite largest components, scale factors beyond the normal powers."""
     D, e = _split_exponent(T, D)
     f, r, s = _scale_sphere(T, f, r)
-    near, far, hit, tangent = _roots(T, D, f, r)
+    near, far, hit, tangent = roots(T, D, f, r)
     near, far = T.ldexp_many((near, far), s - e)
     return near, far, hit, tangent
 
 
-def _stable(T, P, D, C, r):
+def kernel_stable(T, P, D, C, r):
+    """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
+    rays it does not cover, which kernel_stable_rare must recompute."""
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
     D_big = _largest([dr.abs(c) for c in D])
     f_big = _largest([dr.abs(c) for c in f] + [r])
@@ -212,13 +216,13 @@ def _stable(T, P, D, C, r):
     common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= 1 - T.bias) \
         & (s - e <= T.bias)
     to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
-    near, far, hit, tangent = _roots(T, tuple(c * to_D for c in D),
+    near, far, hit, tangent = roots(T, tuple(c * to_D for c in D),
                                      tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
     return _lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~common
 
 
-def _stable_rare(T, P, D, C, r):
+def kernel_stable_rare(T, P, D, C, r):
     """The rays off the common path, by _stable_any, in a kernel of their own."""
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
     near, far, hit, tangent = _stable_any(T, D, f, r)
@@ -226,7 +230,7 @@ def _stable_rare(T, P, D, C, r):
 
 
 def _redo_rare(T, result, rare, P, D, C, r):
-    """result with the rare rays recomputed by _stable_rare.  Not a branch
+    """result with the rare rays recomputed by kernel_stable_rare.  Not a branch
     inside the kernel: Dr.Jit's symbolic conditional, even when no packet
     takes it, cost a third of the kernel's throughput (bench.profile); a
     second kernel over the compressed rare rays costs nothing without them."""
@@ -235,13 +239,14 @@ def _redo_rare(T, result, rare, P, D, C, r):
     index = dr.compress(rare)
     def take(x):
         return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
-    sub = _stable_rare(T, tuple(map(take, P)), tuple(map(take, D)), tuple(map(take, C)), take(r))
+    sub = kernel_stable_rare(T, tuple(map(take, P)), tuple(map(take, D)), tuple(map(take, C)),
+                             take(r))
     for target, value in zip(result, sub):
         dr.scatter(target, value, index)
     return result
 
 
-KERNELS = {"naive": _naive, "stable": _stable}
+KERNELS = {"naive": kernel_naive, "stable": kernel_stable}
 _TYPES = {}
 
 
@@ -267,7 +272,7 @@ def intersections(formula, P, D, C, r, dtype):
     T = types(dtype)
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
         if formula == "stable":
-            result, rare = _stable(T, P, D, C, r)
+            result, rare = kernel_stable(T, P, D, C, r)
             dr.eval(*result, rare)
             result = _redo_rare(T, result, rare, P, D, C, r)
         else:

@@ -43,11 +43,12 @@ def intersection(P, D, N, d, dtype=np.float64):
     def work(P, D, N, d, offset):
         check_rays(P, D, offset)
         check_planes(N, d, offset)
-        return (_lab(components(P), components(D), components(N), d),)
+        return (kernel(components(P), components(D), components(N), d),)
     return chunks.evaluate(work, n, (P, D, N, d), (), (dtype,))[0]
 
 
-def _lab(P, D, N, d):
+def kernel(P, D, N, d):
+    """intersection on one slice, P, D, N as component triples."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         m = dot(D, N)
         t = -(dot(P, N) + d) / m

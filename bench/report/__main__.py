@@ -1,4 +1,4 @@
-"""python -m conformance.report [--publish]: figures and tables from build/bench/."""
+"""python -m bench.report [--publish]: figures and tables from build/bench/."""
 import argparse
 import json
 import shutil
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..files import write_atomically
+from conformance.files import write_atomically
 from . import figures, tables
 
 BENCH = Path("build/bench")
@@ -17,7 +17,7 @@ FILES = ["speed_error.svg", "distance.svg", "picture.svg", "growth.svg", "tables
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m conformance.report", description=(
+    parser = argparse.ArgumentParser(prog="python -m bench.report", description=(
         "Write the speed-against-error figures and tables to build/report/ from "
         "build/bench/ (run `python -m bench.run` and `python -m bench.sweeps` first, or "
         "`make report`, which does all three)."))

@@ -97,7 +97,7 @@ def machine(results):
 def document(results):
     return "\n".join([
         "# Benchmark tables", "",
-        "Written by `make report` (`python -m conformance.report`) from "
+        "Written by `make report` (`python -m bench.report`) from "
         "`build/bench/results.json`.", "",
         f"Machine: {machine(results)}", "",
         "## Throughput and error on the benchmark's rays", "", main_table(results),
