@@ -35,7 +35,7 @@ test: $(READY) ## run the test suite (pytest)
 	$(PY) -m pytest -q
 
 summary: $(READY) ## one screen on what the main job produced
-	$(PY) tools/summary.py
+	$(PY) -m tools.summary
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)
@@ -95,18 +95,21 @@ calibrate: $(READY) ## stable and lab formulas against the vectors, in units of 
 # -- speed against error (spec/12-numerics.md) --
 # Timings differ from run to run, so these write build/ (git-ignored) only;
 # the committed snapshot in spec/figures/numerics/ changes only by publish-report.
-.PHONY: bench sweeps report publish-report
-bench: $(READY) ## time and grade every method side by side; prints the goals' ratios
+.PHONY: bench sweeps report publish-report generator-speed
+bench: $(READY) ## time and grade every method side by side; prints each goal, met or missed
 	$(PY) -m bench.run
 
 sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
 	$(PY) -m bench.sweeps
 
 report: bench sweeps ## the speed-against-error figures and tables, in build/report/
-	$(PY) -m conformance.report
+	$(PY) -m bench.report
 
 publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)
-	$(PY) -m conformance.report --publish
+	$(PY) -m bench.report --publish
+
+generator-speed: $(READY) ## the generator's exact values per second, one core (build/bench/generator.json)
+	$(PY) -m bench.generator
 
 # -- cross-validation against trimesh and Mitsuba 3 (spec/10-cross-validation.md) --
 .PHONY: crossval

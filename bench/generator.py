@@ -1,6 +1,6 @@
 """How fast the generator computes exact expected values, and how that scales with N.
 
-    .venv/bin/python conformance/bench/generator.py [--sizes 1000 10000 100000] [--json PATH]
+    python -m bench.generator [--sizes 1000 10000 100000] [--json PATH]
 
 One run, one core, every method on the same cases, side by side:
 
@@ -15,24 +15,25 @@ One run, one core, every method on the same cases, side by side:
 Cases are drawn as the soak mode draws them (random, far spheres, both far
 from the origin, grazing), inputs built before any timing starts.  Rates are
 cases per second of wall time (time.perf_counter); the JSON goes under
-build/, never to a committed path.
+build/, never to a committed path.  The cost-growth figure's generation
+curve (bench.sweeps) is `growth` here: the generator is timed in this
+module only.
 """
 import argparse
 import json
 import random
-import sys
 import time
 from fractions import Fraction
 from pathlib import Path
 
 import mpmath
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+from conformance.files import write_atomically
+from conformance.generator.soak import draw
+from conformance.generator.sphere_cases import sphere_case
+from conformance.generator.spheres import solve_sphere, sphere_roots
 
-from conformance.generator.soak import draw  # noqa: E402
-from conformance.generator.sphere_cases import sphere_case  # noqa: E402
-from conformance.generator.spheres import solve_sphere, sphere_roots  # noqa: E402
+OUT = Path("build/bench/generator.json")
 
 
 def fraction_mpmath(P, D, C, r, normalize):
@@ -54,14 +55,18 @@ def fraction_mpmath(P, D, C, r, normalize):
     return len(valid), (valid + [-1.0, -1.0])[0], (valid + [-1.0, -1.0])[1]
 
 
+def whole_case(c):
+    return sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3])
+
+
 METHODS = [("exact (count, t1, t2)", lambda c: sphere_roots(*c), None),
            ("+ points and normals", lambda c: solve_sphere(*c), None),
-           ("whole case (tolerances, outcomes)",
-            lambda c: sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3]), 10_000),
+           ("whole case (tolerances, outcomes)", whole_case, 10_000),
            ("Fraction + mpmath (baseline)", lambda c: fraction_mpmath(*c), 10_000)]
 
 
 def cases(n, seed=0):
+    """n sphere inputs (P, D, C, r, normalize), drawn as the soak mode draws them."""
     rand = random.Random(f"scenery/bench/{seed}")
     out = []
     for _ in range(n):
@@ -70,17 +75,26 @@ def cases(n, seed=0):
     return out
 
 
-def rate(fn, batch):
+def seconds(fn, batch):
+    """Wall seconds of fn over every case of the batch, on one core."""
     start = time.perf_counter()
     for c in batch:
         fn(c)
-    return len(batch) / (time.perf_counter() - start)
+    return time.perf_counter() - start
+
+
+def growth(counts):
+    """Seconds to build n whole sphere cases, for each n of counts (the cost-growth
+    figure of bench.sweeps: linear in n if every case costs the same)."""
+    drawn = cases(max(counts))
+    return {"cases": list(counts), "seconds": [seconds(whole_case, drawn[:n]) for n in counts]}
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m bench.generator",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=[1000, 10_000, 100_000])
-    parser.add_argument("--json", type=Path, default=ROOT / "build" / "bench" / "generator.json")
+    parser.add_argument("--json", type=Path, default=OUT, help=f"results file (default {OUT})")
     args = parser.parse_args(argv)
     rows = []
     all_cases = cases(max(args.sizes))
@@ -88,7 +102,7 @@ def main(argv=None):
         for n in args.sizes:
             if limit is not None and n > limit:
                 continue
-            rows.append({"method": name, "cases": n, "rate": rate(fn, all_cases[:n])})
+            rows.append({"method": name, "cases": n, "rate": n / seconds(fn, all_cases[:n])})
     base = {r["cases"]: r["rate"] for r in rows if r["method"].startswith("Fraction")}
     print(f"{'method':36} {'cases':>8} {'cases/s':>10}  vs baseline")
     for r in rows:
@@ -97,10 +111,10 @@ def main(argv=None):
     goal = [r for r in rows if r["method"].startswith("exact")]
     print(f"exact expected values: {min(r['rate'] for r in goal):.0f} ... "
           f"{max(r['rate'] for r in goal):.0f} cases/s on one core (goal 100000)")
-    args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps({"rows": rows}, indent=1) + "\n")
-    return 0
+    write_atomically(args.json, json.dumps({"rows": rows}, indent=1) + "\n")
+    print(f"wrote {args.json}")
+    return rows
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()

@@ -3,17 +3,23 @@ import time
 
 import numpy as np
 
-from . import exact
+from conformance.generator import precision
 
-K_TOLERANCE = 4
-"""Accept |t_hat - t| <= (K kappa + 1) u |t|: kappa the root's condition number,
-u the unit roundoff of the method's precision (bench/exact.py, `condition`)."""
+from . import exact
+from .batch.vector import PRECISIONS
+
+FORWARD_BOUND_FACTOR = 4
+"""A benchmark ray's answer is within tolerance if |t_hat - t| <=
+(FORWARD_BOUND_FACTOR kappa + 1) u |t|: kappa the root's condition number
+(bench/exact.py, `condition`), u the unit roundoff of the method's precision.
+A forward-error bound for the tables' share "within tolerance" only — not
+the vectors' tolerance constant K (conformance/generator/tolerance.py),
+which sizes their intervals as K u kappa + ulp(t) and grades them."""
 
 KAPPA_ILL = 100
 """A root with kappa above this is flagged ill-conditioned (the 1-ulp goal skips it)."""
 
-UNIT_ROUNDOFF = {"binary32": 2.0 ** -24, "binary64": 2.0 ** -53}
-DTYPES = {"binary32": np.float32, "binary64": np.float64}
+UNIT_ROUNDOFF = {p.name: p.u for p in precision.PRECISIONS}
 
 
 def time_rounds(methods, states, rounds, progress=None):
@@ -56,8 +62,13 @@ def expected(group):
 def ulps(t_hat, t, precision):
     """|t_hat - t| in units of the last place of t at `precision` (t exact, rounded
     once to binary64: at binary32 that adds at most 2**-29 ulp)."""
-    spacing = np.spacing(np.abs(t).astype(DTYPES[precision])).astype(np.float64)
-    return np.abs(t_hat - t) / spacing
+    spacing = np.spacing(np.abs(t).astype(PRECISIONS[precision])).astype(np.float64)
+    # A root at 0 (or a subnormal one) has the smallest subnormal for its ulp:
+    # at binary64 an error above 1e-15 there is more ulps than binary64 holds,
+    # and inf is the right count.  (Error statistics in ulps leave such roots
+    # out: the vectors flag them root-near-zero.)
+    with np.errstate(over="ignore"):
+        return np.abs(t_hat - t) / spacing
 
 
 def errors(t_hat, t, kappa, precision):
@@ -66,7 +77,7 @@ def errors(t_hat, t, kappa, precision):
     both = hit & hit_hat
     e = ulps(t_hat[both], t[both], precision)
     u = UNIT_ROUNDOFF[precision]
-    bound = (K_TOLERANCE * kappa[both] + 1) * u * np.abs(t[both])
+    bound = (FORWARD_BOUND_FACTOR * kappa[both] + 1) * u * np.abs(t[both])
     inside = np.zeros(len(t), bool)
     inside[both] = np.abs(t_hat[both] - t[both]) <= bound
     inside[~hit & ~hit_hat] = True
@@ -86,3 +97,21 @@ def errors(t_hat, t, kappa, precision):
     else:
         stats.update(max_ulps=None, median_ulps=None, p99_ulps=None)
     return stats
+
+
+def number(x):
+    """A measured number as every table of the benchmark writes it (console,
+    report, summary): three digits, in exponent form beyond 10^4 or below
+    10^-2; '–' for None (nothing to measure it on)."""
+    if x is None:
+        return "–"
+    if x == 0:
+        return "0"
+    if abs(x) >= 1e4 or abs(x) < 1e-2:
+        return f"{x:.1e}"
+    return f"{x:.3g}"
+
+
+def per_second(x):
+    """A rate as the tables write it: 17.9 M, 437 k."""
+    return f"{x / 1e6:.3g} M" if x >= 1e6 else f"{x / 1e3:.3g} k"

@@ -192,6 +192,10 @@ class MitsubaLLVM(Method):
         return np.where(np.isfinite(t), t, np.nan)
 
 
+MESH_SUBDIVISIONS = 5
+"""The icosphere of the mesh methods: 20,480 triangles, a mesh a renderer might use."""
+
+
 def icosphere(group, subdivisions):
     import warnings
 
@@ -209,7 +213,7 @@ class Embree(Method):
     per_ray_spheres = False
     engine, formula, precision = "trimesh + Embree (embreex)", "icosphere mesh", "binary32"
 
-    def __init__(self, subdivisions=5):
+    def __init__(self, subdivisions=MESH_SUBDIVISIONS):
         self.subdivisions = subdivisions
         self.name = "embree"
 
@@ -237,7 +241,7 @@ class TrimeshNumpy(Method):
     engine, formula, precision = "trimesh ray_triangle (numpy)", "icosphere mesh", "binary64"
     sample, vectorized = 300, False
 
-    def __init__(self, subdivisions=5):
+    def __init__(self, subdivisions=MESH_SUBDIVISIONS):
         self.subdivisions = subdivisions
         self.name = "trimesh-numpy"
 
@@ -266,13 +270,15 @@ class TrimeshNumpy(Method):
         return t
 
 
-def all_methods():
+def all_methods(subdivisions=MESH_SUBDIVISIONS):
+    """Every method, the mesh ones over icospheres of `subdivisions`."""
     methods = [Reference("stable"), Reference("lab")]
     for precision in ("binary32", "binary64"):
         for formula in ("stable", "lab"):
             methods.append(Numpy("naive" if formula == "lab" else "stable", precision))
             methods.append(Jit("naive" if formula == "lab" else "stable", precision))
-    methods += [MitsubaScalar(), MitsubaLLVM(), Embree(), TrimeshNumpy()]
+    methods += [MitsubaScalar(), MitsubaLLVM(), Embree(subdivisions),
+                TrimeshNumpy(subdivisions)]
     for m in methods:                      # one name for the lab's formula everywhere
         m.formula = {"naive": "lab"}.get(m.formula, m.formula)
         m.name = m.name.replace("naive", "lab")

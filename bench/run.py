@@ -23,8 +23,8 @@ from tqdm import tqdm
 
 from conformance.files import write_atomically
 
-from . import cases, measure, vectors
-from .methods import all_methods
+from . import cases, goals, measure, vectors
+from .methods import MESH_SUBDIVISIONS, all_methods
 
 OUT = Path("build/bench/results.json")
 
@@ -119,97 +119,52 @@ def accuracy_vectors(methods, per_family):
 
 
 def print_vectors(methods, graded):
+    """The report's vectors and conditioning tables (bench/report/tables.py), as text."""
+    number = measure.number
     fams = sorted(k for k in next(iter(graded.values())) if k != "all")
     print(f"\nconformance vectors ({vectors.SPHERE_VECTORS}), closest hit graded; "
-          "per family: % failing (valid+acceptable = the rest)")
-    print(f"{'method':18} {'pass':>6} {'accept':>6} {'fail':>6} {'max ulp*':>9} {'p99 ulp':>8}  "
+          "per family: % failing")
+    print(f"{'method':18} {'cases':>6} {'valid':>6} {'accept':>6} {'fail':>6} {'max ulp*':>9}  "
           + " ".join(f"{f[:9]:>9}" for f in fams))
     for m in methods:
         a = graded[m.name]["all"]
-        cells = [f"{100 * graded[m.name][f]['fail']:9.1f}" if f in graded[m.name] else f"{'':9}"
+        cells = [f"{100 * graded[m.name][f]['fail']:9.3g}" if f in graded[m.name] else f"{'':9}"
                  for f in fams]
-        print(f"{m.name:18} {100 * a['valid']:6.1f} {100 * a['acceptable']:6.1f} "
-              f"{100 * a['fail']:6.1f} {_short(a['max_ulps_unflagged'] or 0):>9} "
-              f"{_short(a['p99_ulps'] or 0):>8}  " + " ".join(cells))
+        print(f"{m.name:18} {a['n']:6d} {100 * a['valid']:6.1f} {100 * a['acceptable']:6.1f} "
+              f"{100 * a['fail']:6.1f} {number(a['max_ulps_unflagged']):>9}  " + " ".join(cells))
     print("  * over the cases not flagged near-tangent or root-near-zero")
     print("\nerror of the closest root by its relative condition number kappa/|t| "
           "(unflagged vectors; max / p99 ulp, share within 1 ulp)")
     bins = next(iter(graded.values()))["all"]["by_condition"]
-    print(f"{'method':18} " + " ".join(
-        f"{_kappa_bin(b):>20}" for b in bins))
+    print(f"{'method':18} " + " ".join(f"{vectors.bin_label(b):>24}" for b in bins))
     for m in methods:
         if m.formula != "stable":
             continue
         print(f"{m.name:18} " + " ".join(
-            f"{_short(b['max_ulps']):>6} /{_short(b['p99_ulps']):>5} {100 * b['within_1_ulp']:5.1f}%"
-            if b["n"] else f"{'-':>20}" for b in graded[m.name]["all"]["by_condition"]))
-
-
-def _kappa_bin(b):
-    return f"{b['kappa_from']}-{b['kappa_to']}" if b["kappa_to"] else f">{b['kappa_from']}"
-
-
-def goals(seconds, counts, err, graded):
-    """The issue's four goals, each as measured ratio(s): speed ratios are the
-    median over the rounds of each round's ratio (see measure.ratio)."""
-    def ratio(a, b):
-        return measure.ratio(seconds, counts, a, b)
-    stable64 = err["jit-stable-64"]
-    worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
-    wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
-    out = {}
-    if graded:
-        v = graded["jit-stable-64"]["all"]
-        out["stable binary64 max ulps on vectors not flagged ill-conditioned (goal <= 1)"] = \
-            v["max_ulps_unflagged"]
-        out["stable binary64 wrong verdicts on vectors not flagged (goal 0)"] = \
-            v["wrong_verdict_unflagged"]
-        out["stable binary64 share within 1 ulp on vectors not flagged"] = \
-            v["share_unflagged_within_1_ulp"]
-        out[f"stable binary64 max ulps on vectors with kappa <= {vectors.WELL_CONDITIONED}"] = \
-            v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]
-        for b in v["by_condition"]:
-            if b["n"]:
-                out[f"stable binary64 max ulps, unflagged vectors with kappa/|t| in "
-                    f"{_kappa_bin(b)} ({b['n']} cases)"] = b["max_ulps"]
-    return out | {
-        "stable binary64 max ulps, bench rays with kappa <= 100 (goal <= 1)": worst,
-        "stable binary64 wrong verdicts, bench rays with kappa <= 100 (goal 0)": wrong,
-        "lab/stable throughput, numpy binary32 (goal stable cost <= 1.25x: ratio <= 1.25)":
-            ratio("numpy-lab-32", "numpy-stable-32"),
-        "lab/stable throughput, numpy binary64 (goal <= 1.25)": ratio("numpy-lab-64", "numpy-stable-64"),
-        "lab/stable throughput, Dr.Jit binary32 (goal <= 1.25)": ratio("jit-lab-32", "jit-stable-32"),
-        "lab/stable throughput, Dr.Jit binary64 (goal <= 1.25)": ratio("jit-lab-64", "jit-stable-64"),
-        "lab/stable throughput, reference (goal <= 1.25)": ratio("reference-lab", "reference-stable"),
-        "stable binary32 / Mitsuba llvm, Dr.Jit (goal >= 1.0)": ratio("jit-stable-32", "mitsuba-llvm"),
-        "stable binary64 / Mitsuba llvm, Dr.Jit (goal >= 0.5)": ratio("jit-stable-64", "mitsuba-llvm"),
-        "stable binary32 / Mitsuba llvm, numpy (goal >= 1.0)": ratio("numpy-stable-32", "mitsuba-llvm"),
-        "stable binary64 / Mitsuba llvm, numpy (goal >= 0.5)": ratio("numpy-stable-64", "mitsuba-llvm"),
-    }
+            f"{number(b['max_ulps']):>8} / {number(b['p99_ulps']):>7} "
+            f"{100 * b['within_1_ulp']:5.1f}%" if b["n"] else f"{'–':>24}"
+            for b in graded[m.name]["all"]["by_condition"]))
 
 
 def print_table(methods, rate, counts, err):
+    """The report's main table (bench/report/tables.py), max and p99 ulp only, as text."""
+    number = measure.number
     fams = list(cases.FAMILIES)
-    print(f"\n{'method':18} {'prec':8} {'rays/s':>10} {'(rays)':>9}  "
-          + "  ".join(f"{f[:14]:>14}" for f in fams))
-    print(f"{'':18} {'':8} {'':>10} {'':>9}  "
-          + "  ".join(f"{'max/p99 ulp':>14}" for _ in fams))
+    print(f"\n{'method':18} {'prec':8} {'rays/s':>8} {'(rays)':>9}  "
+          + " ".join(f"{f[:18]:>18}" for f in fams))
+    print(f"{'':18} {'':8} {'':>8} {'':>9}  " + " ".join(f"{'max / p99 ulp':>18}" for _ in fams))
     for m in methods:
         cells = []
         for f in fams:
             s = err[m.name][f]
+            flag = "*" if s["wrong_verdict"] else " "
             if s["max_ulps"] is None:
-                cells.append(f"{'all wrong*' if s['wrong_verdict'] else '-':>14}")
+                cells.append(f"{'all wrong' if s['wrong_verdict'] else '–':>17}{flag}")
             else:
-                flag = "*" if s["wrong_verdict"] else " "
-                cells.append(f"{_short(s['max_ulps']):>6}/{_short(s['p99_ulps']):<6}{flag}")
-        print(f"{m.name:18} {m.precision:8} {rate[m.name]:10.3g} {counts[m.name]:9d}  "
-              + "  ".join(cells))
+                cells.append(f"{number(s['max_ulps']) + ' / ' + number(s['p99_ulps']):>17}{flag}")
+        print(f"{m.name:18} {m.precision:8} {measure.per_second(rate[m.name]):>8} "
+              f"{counts[m.name]:9d}  " + " ".join(cells))
     print("  * some verdicts (hit or miss) wrong; ulps are over the rays both call a hit")
-
-
-def _short(x):
-    return f"{x:.0f}" if x < 1e4 else f"{x:.0e}"
 
 
 def main(argv=None):
@@ -223,14 +178,18 @@ def main(argv=None):
     parser.add_argument("--vector-sample", type=int, default=40,
                         help="conformance cases per family for the scene-based oracles")
     parser.add_argument("--only", nargs="*", help="only these methods (by name)")
+    parser.add_argument("--mesh-subdivisions", type=int, default=MESH_SUBDIVISIONS,
+                        help="icosphere subdivisions of embree and trimesh-numpy "
+                             f"(default {MESH_SUBDIVISIONS})")
     parser.add_argument("--out", type=Path, default=OUT, help=f"results file (default {OUT})")
     args = parser.parse_args(argv)
 
-    known = [m.name for m in all_methods()]
+    every = all_methods(args.mesh_subdivisions)
+    known = [m.name for m in every]
     unknown = sorted(set(args.only or ()) - set(known))
     if unknown:
         parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(known)}")
-    methods = [m for m in all_methods() if not args.only or m.name in args.only]
+    methods = [m for m in every if not args.only or m.name in args.only]
     start = time.time()
     rate, counts, seconds = throughput(methods, args.rays, args.rounds)
     err = accuracy(methods, args.family_rays)
@@ -238,7 +197,8 @@ def main(argv=None):
     result = {
         "machine": machine(), "rays": args.rays, "rounds": args.rounds,
         "family_rays": args.family_rays, "seconds": time.time() - start,
-        "tolerance": {"K": measure.K_TOLERANCE, "kappa_ill": measure.KAPPA_ILL},
+        "tolerance": {"forward_bound_factor": measure.FORWARD_BOUND_FACTOR,
+                      "kappa_ill": measure.KAPPA_ILL},
         "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
                      "precision": m.precision, "vectorized": m.vectorized,
                      "rays_per_second": rate[m.name], "timed_rays": counts[m.name],
@@ -250,13 +210,10 @@ def main(argv=None):
     if graded:
         print_vectors(methods, graded)
     if not args.only:
-        result["goals"] = goals(seconds, counts, err, graded)
+        result["goals"] = goals.measured(seconds, counts, err, graded)
         print("\ngoals (ratios measured in this run: median of the per-round ratios [range]):")
-        for k, v in result["goals"].items():
-            if isinstance(v, dict):
-                print(f"  {k}: {v['median']:.3g}  [{v['min']:.3g} ... {v['max']:.3g}]")
-            else:
-                print(f"  {k}: {v:.3g}")
+        for line in goals.lines(result["goals"]):
+            print(f"  {line}")
     write_atomically(args.out, json.dumps(result, indent=1))
     print(f"\nwrote {args.out} ({result['seconds']:.0f} s)")
     return result

@@ -6,14 +6,14 @@
   (Ray Tracing Gems ch. 7, measured against exact roots);
 * picture: a far sphere through a grid of rays, each pixel's error in ulps;
 * growth: closest-hit throughput against the number of spheres in a scene
-  (1 ... 1000), and the generator's time against the number of cases.
+  (1 ... 1000), and the generator's time against the number of cases
+  (bench.generator.growth).
 
 Writes build/bench/sweeps.json (and picture.npz) for `make report`.
 """
 import argparse
 import json
 import os
-import random
 import time
 from pathlib import Path
 
@@ -22,7 +22,7 @@ from tqdm import tqdm
 
 from conformance.files import write_atomically
 
-from . import cases, measure
+from . import cases, generator, measure
 from .methods import Embree, Jit, MitsubaLLVM, Numpy
 
 OUT = Path("build/bench")
@@ -182,25 +182,6 @@ def object_growth(counts, n_rays, rounds):
     return out
 
 
-def generation_time(counts):
-    """Seconds to generate n sphere cases with the generator's exact solver
-    (conformance.generator: soak's random draws, each made a full case)."""
-    try:
-        from conformance.generator.soak import draw
-        from conformance.generator.sphere_cases import sphere_case
-    except ImportError:
-        return None
-    out = {"cases": list(counts), "seconds": []}
-    for n in tqdm(counts, desc="generator", leave=False):
-        rand = random.Random(f"bench/{n}")
-        start = time.perf_counter()
-        for _ in range(n):
-            kind, P, D, C, r, normalize = draw(rand)
-            sphere_case(kind, "", P, D, normalize, C, r)
-        out["seconds"].append(time.perf_counter() - start)
-    return out
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m bench.sweeps", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -213,7 +194,7 @@ def main(argv=None):
                                    [0, 5, 10, 15] if q else [k / 2 for k in range(31)]),
         "growth": object_growth([1, 3] if q else [1, 3, 10, 30, 100, 300, 1000],
                                 2 ** 10 if q else 2 ** 17, 1 if q else 3),
-        "generation": generation_time([3, 10] if q else [10, 30, 100, 300, 1000, 3000]),
+        "generation": generator.growth([3, 10] if q else [10, 30, 100, 300, 1000, 3000]),
     }
     result["picture_distance"] = 2e3
     images = picture(16 if q else 160, result["picture_distance"])

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from . import batch, measure
+from .batch.vector import PRECISIONS
 
 SPHERE_VECTORS = Path("conformance/vectors/sphere.json")
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
@@ -85,7 +86,7 @@ def _kappa(t, outcomes, model, precision):
     the half-width is K u kappa + ulp(t) (spec/09, 'Tolerances'), up to the
     outward rounding of the bounds and the clip at t = 0 (so: a lower bound)."""
     K, u = model["K"], model["u"][precision]
-    dtype = measure.DTYPES[precision]
+    dtype = PRECISIONS[precision]
     kappa = np.full(len(t), np.nan)
     for i, (ti, outs) in enumerate(zip(t, outcomes)):
         hit, lo, hi, _ = outs[0]
@@ -99,7 +100,7 @@ def _kappa(t, outcomes, model, precision):
 def directions(cases, precision):
     """Each case's direction as a ray of that precision holds it: normalized
     (batch.normalize, the reference's steps) where the case says so."""
-    dtype = measure.DTYPES[precision]
+    dtype = PRECISIONS[precision]
     D = cases.D.astype(dtype)
     if cases.normalize.any():
         D[cases.normalize] = batch.normalize(D[cases.normalize], dtype)
@@ -120,7 +121,10 @@ def grade(cases, t_hat):
 
 
 def statistics(cases, t_hat, precision):
-    """Per family and in all: shares passing / acceptable / failing, and ulps."""
+    """Per family and in all: shares passing / acceptable / failing, and ulps over
+    the cases not flagged ill-conditioned (a root flagged root-near-zero may be
+    exactly 0, whose ulp is the smallest subnormal: an error in its ulps says
+    nothing)."""
     verdict = grade(cases, t_hat)
     hit, hit_hat = ~np.isnan(cases.t), ~np.isnan(t_hat)
     both = hit & hit_hat
@@ -131,7 +135,6 @@ def statistics(cases, t_hat, precision):
     out = {}
     for name in ["all"] + sorted(set(cases.family)):
         m = np.ones(len(cases), bool) if name == "all" else cases.family == name
-        ee = e[m & both]
         ew = e[m & both & unflagged]
         out[name] = {
             "n": int(m.sum()),
@@ -140,9 +143,6 @@ def statistics(cases, t_hat, precision):
             "fail": float((verdict[m] == "fail").mean()),
             "within_tolerance": float((verdict[m] != "fail").mean()),
             "wrong_verdict": int((hit[m] != hit_hat[m]).sum()),
-            "max_ulps": float(ee.max()) if len(ee) else None,
-            "median_ulps": float(np.median(ee)) if len(ee) else None,
-            "p99_ulps": float(np.percentile(ee, 99)) if len(ee) else None,
             "max_ulps_unflagged": float(ew.max()) if len(ew) else None,
             "share_unflagged_within_1_ulp": float((ew <= 1).mean()) if len(ew) else None,
             "max_ulps_kappa_le_%d" % WELL_CONDITIONED:
@@ -168,6 +168,11 @@ def by_condition(kappa, e, both):
                      "p99_ulps": float(np.percentile(ee, 99)) if len(ee) else None,
                      "within_1_ulp": float((ee <= 1).mean()) if len(ee) else None})
     return rows
+
+
+def bin_label(b):
+    """A by_condition row's bin of kappa / |t|, as "2-4" or ">256"."""
+    return f"{b['kappa_from']}-{b['kappa_to']}" if b["kappa_to"] else f">{b['kappa_from']}"
 
 
 def sample(cases, per_family, seed=7):

@@ -1,11 +1,15 @@
 """The benchmark's code path on a few hundred rays (no timing is asserted), and
 its exact roots against the generator's."""
+import contextlib
+import io
 import json
+import re
+import warnings
 
 import numpy as np
 import pytest
 
-from bench import exact, vectors
+from bench import exact, goals, measure, vectors
 from bench import run as bench_run
 from bench import sweeps as bench_sweeps
 
@@ -47,9 +51,21 @@ def test_exact_roots_small_cases():
         (float(mpmath.sqrt(mpmath.mpf(2.0 ** 0.5) ** 2 - 1)),)
 
 
-def test_benchmark_smoke(tmp_path, capsys):
-    result = bench_run.main(["--rays", "300", "--rounds", "1", "--family-rays", "60",
-                             "--vector-sample", "2", "--out", str(tmp_path / "r.json")])
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    """One tiny run of the benchmark (every method, meshes of 80 triangles) and of
+    the sweeps, shared by the tests below: its console output and its directory."""
+    out = tmp_path_factory.mktemp("bench")
+    with contextlib.redirect_stdout(io.StringIO()) as console:
+        result = bench_run.main(["--rays", "300", "--rounds", "1", "--family-rays", "60",
+                                 "--vector-sample", "2", "--mesh-subdivisions", "1",
+                                 "--out", str(out / "results.json")])
+        bench_sweeps.main(["--quick", "--out", str(out)])
+    return result, console.getvalue(), out
+
+
+def test_benchmark_smoke(smoke):
+    result, console, out = smoke
     names = {m["name"] for m in result["methods"]}
     assert {"reference-stable", "jit-stable-32", "numpy-lab-64", "mitsuba-llvm",
             "embree", "trimesh-numpy"} <= names
@@ -60,20 +76,59 @@ def test_benchmark_smoke(tmp_path, capsys):
     assert by["numpy-lab-64"]["errors"]["far-sphere"]["wrong_verdict"] > 0
     assert by["jit-stable-64"]["errors"] == by["numpy-stable-64"]["errors"]
     assert all(m["rays_per_second"] > 0 for m in result["methods"])
-    out = capsys.readouterr().out
-    assert "goals (ratios measured in this run" in out and "Mitsuba llvm" in out
-    assert json.loads((tmp_path / "r.json").read_text())["methods"]
+    assert "goals (ratios measured in this run" in console and "Mitsuba llvm" in console
+    assert json.loads((out / "results.json").read_text())["methods"]
 
 
-def test_report_renders_from_a_smoke_run(tmp_path):
+def test_goals_are_marked_met_or_missed(smoke):
+    """Every goal with a bound is met or missed by the number printed beside it,
+    in the console as in the summary of `make` (one definition: bench.goals)."""
+    result, console, out = smoke
+    bounded = [g for g in result["goals"] if g["op"]]
+    assert len(bounded) >= 10
+    for g, line in zip(result["goals"], goals.lines(result["goals"])):
+        assert line.split()[0] == goals.verdict(g) if g["op"] else line.startswith(" ")
+        assert line in console
+    wrong = next(g for g in bounded if "wrong verdicts, bench rays" in g["measured"])
+    assert goals.verdict(dict(wrong, value=0)) == "met"
+    assert goals.verdict(dict(wrong, value=1)) == "missed"
+    assert goals.verdict(dict(wrong, value=None)) == "missed"
+
+
+def test_console_shows_no_nonsense(smoke):
+    """No nan or inf in the console's tables."""
+    _, console, _ = smoke
+    assert not re.search(r"\b(nan|inf)\b", console)
+
+
+def test_a_root_at_zero_is_no_infinite_error():
+    """An exact root at t = 0 has the smallest subnormal for its ulp, so an
+    answer of 1e-3 there is an error beyond binary64's range in ulps: inf,
+    without a warning, and left out of the error statistics (the vectors flag
+    such a root root-near-zero), which stay finite."""
+    cases = vectors.load("binary64")
+    zero = cases.t == 0
+    assert zero.sum() > 10
+    t_hat = cases.t.copy()
+    t_hat[zero] = 1e-3
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert np.isinf(measure.ulps(t_hat[zero], cases.t[zero], "binary64")).all()
+        stats = vectors.statistics(cases, t_hat, "binary64")
+    numbers = [v for s in stats.values() for v in s.values() if isinstance(v, float)]
+    numbers += [v for b in stats["all"]["by_condition"] for v in b.values()
+                if isinstance(v, float)]
+    assert numbers and all(np.isfinite(numbers))
+
+
+def test_report_renders_from_a_smoke_run(smoke, tmp_path):
+    from bench.report import figures
     from bench.report.__main__ import main as report
-    bench_run.main(["--rays", "200", "--rounds", "1", "--family-rays", "30",
-                    "--vector-sample", "1", "--out", str(tmp_path / "results.json"),
-                    "--only", "numpy-stable-32", "numpy-lab-64", "embree"])
-    bench_sweeps.main(["--quick", "--out", str(tmp_path)])
-    report(["--bench", str(tmp_path), "--out", str(tmp_path / "report")])
+    _, _, out = smoke
+    report(["--bench", str(out), "--out", str(tmp_path / "report")])
     for name in ("speed_error.svg", "distance.svg", "picture.svg", "growth.svg", "tables.md"):
         assert (tmp_path / "report" / name).stat().st_size > 1000
-    first = (tmp_path / "report" / "picture.svg").read_bytes()
-    report(["--bench", str(tmp_path), "--out", str(tmp_path / "again")])
-    assert (tmp_path / "again" / "picture.svg").read_bytes() == first   # deterministic
+    sweeps = json.loads((out / "sweeps.json").read_text())
+    again = tmp_path / "again.svg"                                     # deterministic
+    figures.picture(dict(np.load(out / "picture.npz")), sweeps["picture_distance"], again)
+    assert again.read_bytes() == (tmp_path / "report" / "picture.svg").read_bytes()

@@ -1,4 +1,4 @@
-"""The last step of `make`: one screen on what the main job produced.
+"""The last step of `make`: one screen on what the main job produced (python -m tools.summary).
 
 Reads only what the earlier steps wrote — the vector headers, the
 cross-validation report, the C++ clients' grades and the benchmark's goal
@@ -8,6 +8,8 @@ not guessed.
 import json
 import sys
 from pathlib import Path
+
+from bench import goals
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "conformance" / "vectors"
@@ -69,10 +71,10 @@ def bench():
     if results is None:
         print("speed       no benchmark results (run `make report`)")
         return
-    print("speed       goal ratios measured in one run (build/report/, spec/12-numerics.md):")
-    for goal, value in results["goals"].items():
-        shown = value["median"] if isinstance(value, dict) else value
-        print(f"              {goal}: {shown:.3g}")
+    print("speed       the benchmark's goals, measured in one run (build/report/, "
+          "spec/12-numerics.md):")
+    for line in goals.lines(results["goals"]):
+        print(f"              {line}")
 
 
 def main():

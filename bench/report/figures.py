@@ -136,7 +136,7 @@ def picture(images, distance, path):
 
 def growth(sweeps, path):
     """Closest-hit throughput against scene size, and generation time against cases."""
-    g, gen = sweeps["growth"], sweeps.get("generation")
+    g, gen = sweeps["growth"], sweeps["generation"]
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10.5, 4))
     for name, rates in g["methods"].items():
         a1.plot(g["objects"], rates, marker="o", label=name)
@@ -145,14 +145,13 @@ def growth(sweeps, path):
     a1.set_xlabel("spheres in the scene")
     a1.set_ylabel("closest-hit throughput (rays/s)")
     a1.legend(fontsize=7)
-    if gen:
-        a2.plot(gen["cases"], gen["seconds"], marker="o", label="generator (exact, per case)")
-        n = np.array(gen["cases"], dtype=float)
-        per = gen["seconds"][-1] / gen["cases"][-1]
-        a2.plot(n, n * per, "k:", lw=0.8, label=f"linear, {per * 1e3:.2g} ms/case")
-        a2.set_xscale("log")
-        a2.set_yscale("log")
-        a2.legend(fontsize=7)
+    a2.plot(gen["cases"], gen["seconds"], marker="o", label="generator (exact, per case)")
+    n = np.array(gen["cases"], dtype=float)
+    per = gen["seconds"][-1] / gen["cases"][-1]
+    a2.plot(n, n * per, "k:", lw=0.8, label=f"linear, {per * 1e3:.2g} ms/case")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.legend(fontsize=7)
     a2.set_xlabel("sphere cases generated")
     a2.set_ylabel("seconds")
     fig.suptitle("Cost growth", fontsize=9)

@@ -1,18 +1,6 @@
 """The report's tables, as Markdown."""
-
-
-def _n(x, digits=3):
-    if x is None:
-        return "–"
-    if x == 0:
-        return "0"
-    if abs(x) >= 1e4 or abs(x) < 1e-2:
-        return f"{x:.1e}"
-    return f"{x:.{digits}g}"
-
-
-def _rate(x):
-    return f"{x / 1e6:.3g} M" if x >= 1e6 else f"{x / 1e3:.3g} k"
+from .. import goals
+from ..measure import number, per_second
 
 
 def main_table(results):
@@ -27,14 +15,15 @@ def main_table(results):
             mark = " ✗" if s["wrong_verdict"] else ""
             within = f"{100 * s['within_tolerance']:.3g} %"
             cells.append(f"all wrong ✗, {within}" if s["max_ulps"] is None and s["wrong_verdict"]
-                         else f"{_n(s['max_ulps'])} / {_n(s['median_ulps'])} / "
-                              f"{_n(s['p99_ulps'])}{mark}, {within}")
+                         else f"{number(s['max_ulps'])} / {number(s['median_ulps'])} / "
+                              f"{number(s['p99_ulps'])}{mark}, {within}")
         rows.append(f"| `{m['name']}` | {m['engine']} | {m['precision']} | "
-                    f"{_rate(m['rays_per_second'])} | " + " | ".join(cells) + " |")
+                    f"{per_second(m['rays_per_second'])} | " + " | ".join(cells) + " |")
     return "\n".join(rows) + (
         "\n\n✗: some hit/miss verdicts wrong; ulps are over the rays both the method and "
         "the exact roots call a hit.  Within tolerance: |t̂ − t| ≤ "
-        f"({results['tolerance']['K']} κ + 1) u |t| with κ the root's condition number, "
+        f"({results['tolerance']['forward_bound_factor']} κ + 1) u |t| with κ the root's "
+        "condition number, "
         "or both miss.\n")
 
 
@@ -51,7 +40,7 @@ def vectors_table(results):
                  for f in fams]
         rows.append(f"| `{m['name']}` | {a['n']} | {100 * a['valid']:.1f}% | "
                     f"{100 * a['acceptable']:.1f}% | {100 * a['fail']:.1f}% | "
-                    f"{_n(a['max_ulps_unflagged'])} | " + " | ".join(cells) + " |")
+                    f"{number(a['max_ulps_unflagged'])} | " + " | ".join(cells) + " |")
     return ("Per family: % of cases failing.\n\n" + "\n".join(rows) + "\n")
 
 
@@ -65,7 +54,7 @@ def conditioning_table(results):
     rows = ["| method | " + " | ".join(f"κ/\\|t\\| {x}" for x in label) + " |",
             "|" + "---|" * (1 + len(bins))]
     for m in stable:
-        cells = [f"{_n(b['max_ulps'])} / {_n(b['p99_ulps'])} ({b['n']}; "
+        cells = [f"{number(b['max_ulps'])} / {number(b['p99_ulps'])} ({b['n']}; "
                  f"{100 * b['within_1_ulp']:.3g} % ≤ 1 ulp)" if b["n"] else "–"
                  for b in m["vectors"]["all"]["by_condition"]]
         rows.append(f"| `{m['name']}` | " + " | ".join(cells) + " |")
@@ -77,12 +66,13 @@ def conditioning_table(results):
 
 
 def goals_table(results):
-    rows = ["| measured | value |", "|---|---|"]
-    for k, v in results.get("goals", {}).items():
-        if isinstance(v, dict):
-            rows.append(f"| {k} | {_n(v['median'])} (rounds: {_n(v['min'])} … {_n(v['max'])}) |")
-        else:
-            rows.append(f"| {k} | {_n(v)} |")
+    rows = ["| measured | value | goal | met? |", "|---|---|---|---|"]
+    for g in results.get("goals", []):
+        value = number(g["value"])
+        if g["range"]:
+            value += f" (rounds: {number(g['range'][0])} … {number(g['range'][1])})"
+        measured = g["measured"].replace("|", r"\|")      # |t| inside a table cell
+        rows.append(f"| {measured} | {value} | {goals.bound(g)} | {goals.verdict(g) or ''} |")
     return "\n".join(rows) + "\n"
 
 

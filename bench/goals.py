@@ -1,0 +1,101 @@
+"""The benchmark's goals, each defined once: what is measured, its bound, met or missed.
+
+`bench.run` measures them (`measured`) into build/bench/results.json; the
+benchmark's console, the report's goals table and the closing summary of
+`make` (tools/summary.py) all say met or missed through `verdict`, and the
+two plain-text ones print through `lines`.  A goal is decided by one number:
+a count or an error as measured, or a speed ratio's median over the rounds
+(each round times every method once, close together: see measure.ratio);
+the range over the rounds is printed beside it.  Figures without a bound
+(shares, error by conditioning) are reported with the goals, unmarked.
+"""
+import operator
+
+from . import measure, vectors
+
+OPS = {"<=": operator.le, ">=": operator.ge, "==": operator.eq}
+
+
+def _record(measured, value, op=None, bound=None):
+    """One row of results.json's "goals": a number, or a ratio (median and range)."""
+    ratio = isinstance(value, dict)
+    return {"measured": measured, "op": op, "bound": bound,
+            "value": value["median"] if ratio else value,
+            "range": [value["min"], value["max"]] if ratio else None}
+
+
+def measured(seconds, counts, err, graded):
+    """The goals as measured in one run: the error goals on the vectors (if
+    graded) and on the benchmark's rays, then the speed ratios."""
+    def ratio(a, b):
+        return measure.ratio(seconds, counts, a, b)
+    stable64 = err["jit-stable-64"]
+    rows = []
+    if graded:
+        v = graded["jit-stable-64"]["all"]
+        rows += [
+            _record("stable binary64 max ulps on vectors not flagged ill-conditioned",
+                    v["max_ulps_unflagged"], "<=", 1),
+            _record("stable binary64 wrong verdicts on vectors not flagged",
+                    v["wrong_verdict_unflagged"], "==", 0),
+            _record("stable binary64 share within 1 ulp on vectors not flagged",
+                    v["share_unflagged_within_1_ulp"]),
+            _record(f"stable binary64 max ulps on vectors with kappa <= {vectors.WELL_CONDITIONED}",
+                    v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]),
+        ]
+        rows += [_record(f"stable binary64 max ulps, unflagged vectors with kappa/|t| in "
+                         f"{vectors.bin_label(b)} ({b['n']} cases)", b["max_ulps"])
+                 for b in v["by_condition"] if b["n"]]
+    worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
+    wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
+    lab_stable = "lab/stable throughput (the stable formula's relative cost)"
+    return rows + [
+        _record(f"stable binary64 max ulps, bench rays with kappa <= {measure.KAPPA_ILL}",
+                worst, "<=", 1),
+        _record(f"stable binary64 wrong verdicts, bench rays with kappa <= {measure.KAPPA_ILL}",
+                wrong, "==", 0),
+        _record(f"{lab_stable}, numpy binary32", ratio("numpy-lab-32", "numpy-stable-32"),
+                "<=", 1.25),
+        _record(f"{lab_stable}, numpy binary64", ratio("numpy-lab-64", "numpy-stable-64"),
+                "<=", 1.25),
+        _record(f"{lab_stable}, Dr.Jit binary32", ratio("jit-lab-32", "jit-stable-32"),
+                "<=", 1.25),
+        _record(f"{lab_stable}, Dr.Jit binary64", ratio("jit-lab-64", "jit-stable-64"),
+                "<=", 1.25),
+        _record(f"{lab_stable}, reference", ratio("reference-lab", "reference-stable"),
+                "<=", 1.25),
+        _record("stable binary32 / Mitsuba llvm throughput, Dr.Jit",
+                ratio("jit-stable-32", "mitsuba-llvm"), ">=", 1.0),
+        _record("stable binary64 / Mitsuba llvm throughput, Dr.Jit",
+                ratio("jit-stable-64", "mitsuba-llvm"), ">=", 0.5),
+        _record("stable binary32 / Mitsuba llvm throughput, numpy",
+                ratio("numpy-stable-32", "mitsuba-llvm"), ">=", 1.0),
+        _record("stable binary64 / Mitsuba llvm throughput, numpy",
+                ratio("numpy-stable-64", "mitsuba-llvm"), ">=", 0.5),
+    ]
+
+
+def verdict(goal):
+    """'met' or 'missed' for a goal with a bound, None for a figure without one.
+    A value of None (nothing to measure it on) misses."""
+    if goal["op"] is None:
+        return None
+    value = goal["value"]
+    return "met" if value is not None and OPS[goal["op"]](value, goal["bound"]) else "missed"
+
+
+def bound(goal):
+    return f"goal {goal['op']} {goal['bound']:g}" if goal["op"] else ""
+
+
+def lines(goals):
+    """One line per goal: met / missed (blank without a bound), what, the value
+    that decides it (and a ratio's range over the rounds), the bound."""
+    out = []
+    for g in goals:
+        value = measure.number(g["value"])
+        if g["range"]:
+            value += f"  [{measure.number(g['range'][0])} ... {measure.number(g['range'][1])}]"
+        out.append(f"{verdict(g) or '':7} {g['measured']}: {value}"
+                   + (f"  ({bound(g)})" if g["op"] else ""))
+    return out
