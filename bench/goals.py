@@ -48,7 +48,7 @@ def measured(seconds, counts, err, graded):
                  for b in v["by_condition"] if b["n"]]
     worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
     wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
-    lab_stable = "lab/stable throughput (the stable formula's relative cost)"
+    lab_stable = "lab/stable throughput = stable/lab cost"
     return rows + [
         _record(f"stable binary64 max ulps, bench rays with kappa <= {measure.KAPPA_ILL}",
                 worst, "<=", 1),
@@ -85,7 +85,8 @@ def verdict(goal):
 
 
 def bound(goal):
-    return f"goal {goal['op']} {goal['bound']:g}" if goal["op"] else ""
+    """The goal's bound as written: '<= 1.25' ('' for a figure without one)."""
+    return f"{goal['op']} {goal['bound']:g}" if goal["op"] else ""
 
 
 def lines(goals):
@@ -97,5 +98,5 @@ def lines(goals):
         if g["range"]:
             value += f"  [{measure.number(g['range'][0])} ... {measure.number(g['range'][1])}]"
         out.append(f"{verdict(g) or '':7} {g['measured']}: {value}"
-                   + (f"  ({bound(g)})" if g["op"] else ""))
+                   + (f"  (goal {bound(g)})" if g["op"] else ""))
     return out

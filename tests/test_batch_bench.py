@@ -87,12 +87,25 @@ def test_goals_are_marked_met_or_missed(smoke):
     bounded = [g for g in result["goals"] if g["op"]]
     assert len(bounded) >= 10
     for g, line in zip(result["goals"], goals.lines(result["goals"])):
-        assert line.split()[0] == goals.verdict(g) if g["op"] else line.startswith(" ")
+        if g["op"]:
+            assert line.split()[0] == goals.verdict(g) in ("met", "missed")
+        else:
+            assert line.startswith(" ")
         assert line in console
     wrong = next(g for g in bounded if "wrong verdicts, bench rays" in g["measured"])
     assert goals.verdict(dict(wrong, value=0)) == "met"
     assert goals.verdict(dict(wrong, value=1)) == "missed"
     assert goals.verdict(dict(wrong, value=None)) == "missed"
+
+
+def test_summary_marks_the_same_goals(smoke, monkeypatch, capsys):
+    from tools import summary
+    result, _, out = smoke
+    monkeypatch.setattr(summary, "BENCH", out / "results.json")
+    summary.bench()
+    printed = capsys.readouterr().out
+    for line in goals.lines(result["goals"]):
+        assert line in printed
 
 
 def test_console_shows_no_nonsense(smoke):

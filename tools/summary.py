@@ -68,8 +68,8 @@ def cpp():
 
 def bench():
     results = load(BENCH)
-    if results is None:
-        print("speed       no benchmark results (run `make report`)")
+    if results is None or "goals" not in results:
+        print("speed       no benchmark results of every method (run `make report`)")
         return
     print("speed       the benchmark's goals, measured in one run (build/report/, "
           "spec/12-numerics.md):")
