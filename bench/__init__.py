@@ -1,1 +1,15 @@
-"""The benchmark: throughput and error of every method, side by side (python -m bench.run)."""
+"""Chapter 12's code (spec/12-numerics.md): speed against error, in one package.
+
+    python -m bench.run         every method's throughput and error, side by side; the goals
+    python -m bench.sweeps      error against distance, the far-sphere picture, cost growth
+    python -m bench.profile     where the stable Dr.Jit kernel's time goes
+    python -m bench.generator   the generator's exact values per second
+    python -m bench.report      figures and tables from build/bench/ [--publish]
+
+batch/ holds the batch evaluators (numpy and Dr.Jit) that the benchmark
+times and the calibration of the vectors' tolerances uses; methods.py puts
+them and the peers (the reference, Mitsuba, Embree, trimesh) behind one
+interface; cases.py and exact.py are the benchmark's own rays and their
+exact roots, vectors.py grades against the committed conformance vectors,
+measure.py times and measures errors, goals.py says which goals are met.
+"""

@@ -2,7 +2,7 @@
 
 For every sphere and plane case and each precision this evaluates four
 implementations — the stable formulation and the lab's formulas, each at
-binary64 (the reference, one ray at a time) and binary32 (batch/, every
+binary64 (the reference, one ray at a time) and binary32 (bench/batch/, every
 operation a binary32 operation) — and measures each root's error as a
 multiple of u kappa, kappa recovered from the valid interval
 (half-width = K u kappa + ulp).  `python -m conformance.generator.calibrate`
