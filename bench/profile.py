@@ -12,7 +12,6 @@ import argparse
 import json
 from pathlib import Path
 
-import drjit as dr
 import numpy as np
 
 from conformance.files import write_atomically
@@ -34,15 +33,7 @@ def _roots_fewer_divisions(T, D, f, r):
     c = jit.dot(f, f) - r * r
     h = b * a                              # in place of b / (2a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    l_len = jit.dot(l, l)                  # in place of its square root
-    discrim = 4.0 * a * (r + l_len) * (r - l_len)
-    hit = ~(discrim < 0)
-    tangent = discrim == 0
-    q = -0.5 * (b + dr.copysign(dr.sqrt(dr.select(hit, discrim, 0.0)), b))
-    t0, t1 = q / a, c / q
-    swap = t1 < t0
-    near = dr.select(tangent, -h, dr.select(swap, t1, t0))
-    return near, dr.select(swap, t0, t1), hit, tangent
+    return jit.finish_roots(a, b, c, h, r, jit.dot(l, l))   # l.l in place of |l|
 
 
 CHEAP = {"Types.pow2_normal": _one, "roots": _roots_fewer_divisions}

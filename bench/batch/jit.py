@@ -176,7 +176,13 @@ def roots(T, D, f, r):
     c = dot(f, f) - r * r
     h = b / (2.0 * a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    l_len = dr.sqrt(dot(l, l))
+    return finish_roots(a, b, c, h, r, dr.sqrt(dot(l, l)))
+
+
+def finish_roots(a, b, c, h, r, l_len):
+    """The roots from the coefficients, h = b/2a and |l| (l the vector from the
+    center to the ray's closest point): the discriminant 4a(r + |l|)(r - |l|),
+    then q and the two quotients.  bench.profile calls it with cheaper h, |l|."""
     discrim = 4.0 * a * (r + l_len) * (r - l_len)
     hit = ~(discrim < 0)
     tangent = discrim == 0
