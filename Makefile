@@ -95,7 +95,7 @@ calibrate: $(READY) ## stable and lab formulas against the vectors, in units of 
 # -- speed against error (spec/12-numerics.md) --
 # Timings differ from run to run, so these write build/ (git-ignored) only;
 # the committed snapshot in spec/figures/numerics/ changes only by publish-report.
-.PHONY: bench sweeps report publish-report generator-speed
+.PHONY: bench sweeps report publish-report
 bench: $(READY) ## time and grade every method side by side; prints each goal, met or missed
 	$(PY) -m bench.run
 
@@ -107,9 +107,6 @@ report: bench sweeps ## the speed-against-error figures and tables, in build/rep
 
 publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)
 	$(PY) -m bench.report --publish
-
-generator-speed: $(READY) ## the generator's exact values per second, one core (build/bench/generator.json)
-	$(PY) -m bench.generator
 
 # -- cross-validation against trimesh and Mitsuba 3 (spec/10-cross-validation.md) --
 .PHONY: crossval
