@@ -83,7 +83,7 @@ def load(precision, path=SPHERE_VECTORS):
 
 def _kappa(t, outcomes, model, precision):
     """kappa of each expected closest root, read back from its valid interval:
-    the half-width is K u kappa + ulp(t) (spec/09, 'Tolerances'), up to the
+    the half-width is K u kappa + ulp(t) (the header's tolerance_model), up to the
     outward rounding of the bounds and the clip at t = 0 (so: a lower bound)."""
     K, u = model["K"], model["u"][precision]
     dtype = PRECISIONS[precision]
