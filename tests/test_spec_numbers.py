@@ -1,0 +1,366 @@
+"""Every number the spec quotes from a run is the number a fresh run gives.
+
+Each test here reads a table or a sentence of a chapter and recomputes it:
+the family counts from the committed vectors, K from their headers, the
+calibration of K and the lab formulas' failures from the committed vectors
+(as `make calibrate` does), the C++ client's report by building and
+grading it (as `make check-cpp` does), the reference's summary line by
+running the runner, and the snapshot tables of chapters 10 and 12 against
+the generated reports they copy (`conformance/crossval/report.json`,
+`spec/figures/numerics/tables.md`).  A number that drifts fails here, with
+the section it is in.
+"""
+import collections
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "spec"
+VECTORS = ROOT / "conformance" / "vectors"
+STEMS = ("sphere", "plane", "point_at", "scene", "errors")
+
+
+# -- reading the chapters -----------------------------------------------------
+
+def section(chapter, heading):
+    """The text under `heading` in spec/<chapter>*.md, up to the next heading of its level or above."""
+    text = next(SPEC.glob(f"{chapter}-*.md")).read_text()
+    m = re.search(rf"^(#+) {re.escape(heading)}\n", text, re.M)
+    assert m, f"spec/{chapter}: no heading {heading!r}"
+    end = re.compile(rf"^#{{1,{len(m.group(1))}}} ", re.M).search(text, m.end())
+    return text[m.end():end.start() if end else len(text)]
+
+
+def table(text, first_cell=None):
+    """The body rows of the first Markdown table in `text` (optionally: whose header starts so)."""
+    rows, inside = [], False
+    for line in text.split("\n"):
+        if line.startswith("|"):
+            cells = [c.strip() for c in re.split(r"(?<!\\)\|", line.strip())[1:-1]]
+            if not inside:
+                if first_cell is None or cells[0] == first_cell:
+                    inside, header = True, cells
+                continue
+            if not set("".join(cells)) <= set("-: "):
+                rows.append(cells)
+        elif inside:
+            break
+    assert rows, f"no table{' ' + repr(first_cell) if first_cell else ''} in the section"
+    return rows
+
+
+def plain(cell):
+    return re.sub(r"[`*]", "", cell)
+
+
+def number(text):
+    """A printed number ('1,893', '6.3e5', '162 k', '1.5e+12') and half a unit of its last digit."""
+    m = re.fullmatch(r"\s*([-+]?[\d,]*\.?\d+)(?:e([-+]?\d+))?\s*([kM])?\s*%?\s*", text)
+    assert m, f"not a number: {text!r}"
+    mantissa, exp, unit = m.group(1).replace(",", ""), int(m.group(2) or 0), m.group(3)
+    scale = 10.0 ** exp * {"k": 1e3, "M": 1e6, None: 1}[unit]
+    decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0
+    return float(mantissa) * scale, 0.5 * 10.0 ** -decimals * scale
+
+
+def same(quoted, value, value_half_unit=0.0):
+    """The quoted number is `value` to the digits printed (both sides may be rounded)."""
+    q, half = number(quoted)
+    return abs(q - value) <= half + value_half_unit + 1e-12 * abs(value)
+
+
+# -- the vectors: chapter 13, "The families" and "The value of K" --------------
+
+@pytest.fixture(scope="module")
+def files():
+    return {stem: json.loads((VECTORS / f"{stem}.json").read_text()) for stem in STEMS}
+
+
+def test_the_family_table_is_the_vectors(files):
+    rows = table(section(13, "The families"), "file")
+    quoted = {(plain(r[0]), plain(r[1])): r[2:] for r in rows}
+    actual = {}
+    for stem, data in files.items():
+        by_family = collections.defaultdict(list)
+        for case in data["cases"]:
+            by_family[case["family"]].append(case)
+        for family, cases in by_family.items():
+            narrow = sum("binary32" in c["results"] for c in cases)
+            if stem == "errors":
+                acceptable = "—"
+            else:
+                acceptable = " / ".join(str(sum(len(c["results"].get(p, [])) > 1 for c in cases))
+                                        for p in ("binary64", "binary32"))
+            actual[(stem, family)] = [str(len(cases)), str(narrow), acceptable]
+    assert quoted == actual
+
+
+def test_the_total_and_the_version_are_the_vectors(files):
+    total = sum(len(d["cases"]) for d in files.values())
+    versions = {d["generator_version"] for d in files.values()}
+    assert len(versions) == 1
+    assert f"{total:,} cases in all (generator {versions.pop()})" in section(13, "The families")
+    assert f"holds {total:,} cases" in (ROOT / "README.md").read_text()
+
+
+def test_k_is_the_k_of_the_vectors(files):
+    ks = {d["tolerance_model"]["K"] for d in files.values()}
+    assert len(ks) == 1
+    k = ks.pop()
+    text = section(13, "The value of K")
+    assert text.lstrip().startswith(f"$`K = {k}`$."), text[:40]
+    assert f"failures at $`K = {k}`$" in text
+
+
+# -- the calibration: chapter 13, "The value of K"; chapter 14's first table ---
+
+@pytest.fixture(scope="module")
+def calibration():
+    from conformance.generator import calibrate
+    report = calibrate.calibrate()
+    cases = json.loads((VECTORS / "sphere.json").read_text())["cases"]
+    answers, narrow = calibrate.sphere_answers(cases)
+    return calibrate, report, cases, answers, narrow
+
+
+def test_the_calibration_table_is_a_fresh_calibration(calibration):
+    calibrate, report, *_ = calibration
+    rows = {(r[0], r[1]): r[2:] for r in table(section(13, "The value of K"))}
+    expected = {
+        ("stable sphere (reference)", "binary64"): ("sphere", "stable", "binary64"),
+        ("stable sphere (`batch`, float32)", "binary32"): ("sphere", "stable", "binary32"),
+        ("plane (reference)", "binary64"): ("plane", "lab", "binary64"),
+        ("plane (`batch`, float32)", "binary32"): ("plane", "lab", "binary32"),
+    }
+    assert set(rows) == set(expected)
+    for key, which in expected.items():
+        row = report[which]
+        fails = sum(c.get(calibrate.FAIL, 0) for c in row["families"].values())
+        cases = sum(sum(c.values()) for c in row["families"].values())
+        assert rows[key] == [f"{row['worst']:.2f}", f"{fails} of {cases:,}"], key
+
+
+def test_the_largest_stable_multiple_is_quoted_as_measured(calibration):
+    _, report, *_ = calibration
+    worst = f"{report[('sphere', 'stable', 'binary64')]['worst']:.2f}"
+    assert f"with $`c = {worst}`$ at binary64" in section(12, "Error by conditioning")
+
+
+def test_the_lab_formulas_spread_is_a_fresh_calibration(calibration):
+    calibrate, _, cases, answers, narrow = calibration
+    from conformance.generator.precision import BINARY32, BINARY64
+    words = []
+    for name, precision, graded in (("binary64", BINARY64, cases), ("binary32", BINARY32, narrow)):
+        worst = []
+        for case, (count, ts) in zip(graded, answers[("lab", name)]):
+            multiples = calibrate.multiples(case, precision, count, ts)
+            if multiples:
+                worst.append(max(multiples))
+        words.append(([sum(m > x for m in worst) for x in (2, 8, 64, 1000)], len(worst)))
+    (a, n64), (b, n32) = words
+    sentence = (f"exceeds $`2u\\kappa`$ in {a[0]:,} of {n64:,} at binary64, $`8u\\kappa`$ in {a[1]:,},\n"
+                f"$`64u\\kappa`$ in {a[2]:,} and $`1000u\\kappa`$ in {a[3]:,}; at binary32, in "
+                f"{b[0]:,}, {b[1]:,},\n{b[2]:,} and {b[3]:,} of {n32:,}.")
+    assert sentence in section(13, "The value of K")
+
+
+def test_the_lab_formulas_failures_are_a_fresh_grading(calibration):
+    calibrate, _, cases, answers, narrow = calibration
+    rows = table(section(14, "The lab's formulas against the vectors"), "family")
+    columns = (("lab", "binary64", cases), ("lab", "binary32", narrow), ("stable", "binary32", narrow))
+    counts = collections.defaultdict(lambda: [[0, 0, 0, 0] for _ in columns])   # cases, fail, wrong count
+    for j, (name, precision, graded) in enumerate(columns):
+        for case, (count, ts) in zip(graded, answers[(name, precision)]):
+            outcomes = case["results"][precision]
+            cell = counts[case["family"]][j]
+            cell[0] += 1
+            if calibrate.grade(outcomes, count, ts) == calibrate.FAIL:
+                cell[1] += 1
+                cell[2] += count != outcomes[0]["count"]
+
+    def shown(fail, wrong, with_count):
+        return str(fail) if not fail or not with_count else f"{fail} ({wrong})"
+
+    def row(name, cells):
+        return [name, f"{cells[0][0]} / {cells[1][0]}"] + [
+            shown(c[1], c[2], j < 2) for j, c in enumerate(cells)]
+
+    total = [[sum(counts[f][j][i] for f in counts) for i in range(4)] for j in range(len(columns))]
+    expected = [row(f"`{f}`", counts[f]) for f in counts] + [row("all", total)]
+    assert sorted(rows) == sorted(expected)
+
+
+# -- the C++ client: chapter 14, "The two C++ builds"; chapter 11's excerpts --
+
+@pytest.fixture(scope="module")
+def cpp(tmp_path_factory):
+    if not shutil.which("g++") or not shutil.which("make"):
+        pytest.skip("needs g++ and make")
+    build = tmp_path_factory.mktemp("cpp")
+    subprocess.run(["make", "--no-print-directory", "-s", "-C", str(ROOT / "conformance/clients/cpp"),
+                    f"BUILD={build}"], check=True, capture_output=True)
+    out = {}
+    for name in ("stable", "lab"):
+        report = build / f"{name}.json"
+        run = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", "binary32",
+                              "--json", str(report), "--", str(build / name / "driver")],
+                             cwd=ROOT, capture_output=True, text=True)
+        out[name] = json.loads(report.read_text()), run.stdout
+    return out
+
+
+def test_the_cpp_table_is_a_fresh_grading(cpp):
+    rows = table(section(14, "The two C++ builds"), "family")
+    stable, lab = cpp["stable"][0]["families"], cpp["lab"][0]["families"]
+
+    def cells(s, l, bold_zero=False):      # failures in bold where there are any, and in the total
+        bold = lambda n: f"**{n}**" if n or bold_zero else "0"
+        return [str(s["cases"]), str(s["pass"]), str(s["acceptable"]), bold(s["fail"]),
+                str(l["pass"]), str(l["acceptable"]), bold(l["fail"])]
+
+    def total(fams):
+        return {k: sum(f[k] for f in fams.values()) for k in ("cases", "pass", "acceptable", "fail")}
+
+    expected = [[f] + cells(stable[f], lab[f]) for f in sorted(stable)]
+    expected.append(["**total**"] + cells(total(stable), total(lab), bold_zero=True))
+    assert rows == expected
+    assert f"binary32 ({total(stable)['cases']} cases apply)" in section(14, "The two C++ builds")
+
+
+def test_the_stable_builds_worst_answer_is_quoted_as_measured(cpp):
+    fams = cpp["stable"][0]["families"]
+    family = max(fams, key=lambda f: fams[f]["worst"])
+    worst = f"{fams[family]['worst']:.2f}"
+    assert f"its worst\nanswer is {worst} × tolerance (in `{family}`)" in section(14, "The two C++ builds")
+    assert f"the stable C++ build's worst\nis {worst})" in section(11, "Reading the report")
+
+
+def test_the_report_excerpts_are_what_the_runner_prints(cpp):
+    printed = " ".join(cpp["lab"][1].split())
+    blocks = re.findall(r"```text\n(.*?)```", section(11, "Reading the report"), re.S)[:2]
+    for line in "".join(blocks).splitlines():
+        if line.strip() and "..." not in line:
+            assert " ".join(line.split()) in printed, line
+
+
+# -- the reference through the runner: chapter 11, "One command" --------------
+
+def test_the_references_summary_line_is_what_the_runner_prints():
+    run = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", "binary64", "--",
+                          sys.executable, "-m", "conformance.clients.python"],
+                         cwd=ROOT, capture_output=True, text=True)
+    line = next(l for l in run.stdout.splitlines() if l.startswith(("PASS:", "FAIL:")))
+    cases = sum(int(n) for n in re.findall(r"(\d+) (?:passed|acceptable|failed)", line))
+    assert f"ends in `{line}` ({cases} cases;" in section(11, "One command")
+
+
+# -- snapshots of generated reports: chapters 10 and 12 ------------------------
+
+def test_the_cross_validation_table_is_the_committed_report():
+    report = json.loads((ROOT / "conformance/crossval/report.json").read_text())
+    sums = collections.defaultdict(collections.Counter)
+    for family, oracles in report["families"].items():
+        for oracle, cell in oracles.items():
+            sums[(family.split("/")[0], oracle)].update(agreed=cell["agreed"], ambiguous=cell["ambiguous"])
+    oracles = ["trimesh-embree", "trimesh-numpy", "mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb"]
+    for row in table(section(10, "Results"), "file"):
+        stem = row[0]
+        assert row[1] == str(report["files"][f"{stem}.json"]), row
+        for oracle, cell in zip(oracles, row[2:]):
+            if (stem, oracle) not in sums:
+                assert cell == "not applicable", row
+            else:
+                s = sums[(stem, oracle)]
+                assert cell == f"{s['agreed']} / {s['ambiguous']}", (row, oracle)
+
+
+def test_the_cross_validation_sentences_are_the_committed_report():
+    report = json.loads((ROOT / "conformance/crossval/report.json").read_text())
+    cells = [(family.split("/")[0], oracle, cell) for family, oracles in report["families"].items()
+             for oracle, cell in oracles.items() if not oracle.startswith("reference~")]
+
+    def total(key, oracle):
+        return sum(c[key] for _, o, c in cells if o == oracle)
+
+    def worst(stems, oracles):
+        return max(c["worst_multiple"] or 0 for s, o, c in cells if s in stems and o in oracles)
+
+    mitsuba = ("mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb")
+    trimesh = ("trimesh-embree", "trimesh-numpy")
+    text = " ".join(section(10, "Results").split())
+    m = re.search(r"\(([\d,]+) points and normals in `scalar_rgb`; (\d+) normals", text)
+    assert m and number(m.group(1))[0] == total("checked", "mitsuba-scalar_rgb:point"), m
+    assert int(m.group(2)) == total("ambiguous", "mitsuba-scalar_rgb:normal")
+    m = re.search(r"Mitsuba (\S+) \(t\), (\S+) \(`point_at`\), (\S+) \(points\); "
+                  r"trimesh (\S+) for spheres \(the shell bound, attained\) and (\S+) for planes", text)
+    assert m, "the sentence on the worst multiples is not there"
+    measured = [worst({"sphere", "plane", "scene"}, mitsuba), worst({"point_at"}, mitsuba),
+                worst(set(STEMS), tuple(o + ":point" for o in mitsuba)),
+                worst({"sphere"}, trimesh), worst({"plane"}, trimesh)]
+    for quoted, value in zip(m.groups(), measured):
+        assert same(quoted, value), (m.group(0), measured)
+
+
+def tables_md():
+    """{method: cells} of each table in spec/figures/numerics/tables.md, by its heading."""
+    text = (SPEC / "figures/numerics/tables.md").read_text()
+    out = {}
+    for part in re.split(r"^## ", text, flags=re.M)[1:]:
+        heading = part.split("\n", 1)[0]
+        out[heading] = {plain(r[0]): r for r in table(part)}
+    return text, out
+
+
+def test_the_snapshot_is_the_published_one():
+    text, _ = tables_md()
+    m = re.search(r"(\d{4})-(\d\d)-(\d\d) (\d\d:\d\d) UTC, commit (\w+)", text)
+    import calendar
+    year, month, day, time, commit = m.groups()
+    quoted = f"on {int(day)} {calendar.month_name[int(month)]} {year} at\n> {time} UTC, commit `{commit}`"
+    assert quoted in (SPEC / "12-numerics.md").read_text()
+
+
+def test_the_speed_table_is_the_published_one():
+    _, tables = tables_md()
+    speed = tables["Throughput and error on the benchmark's rays"]
+    vectors = tables["Closest hit graded against the conformance vectors"]
+    for row in table(section(12, "Speed against error"), "method"):
+        method = plain(row[0])
+        published = speed[method]
+        value, half = number(published[3])
+        assert same(row[1], value, half), (method, row[1], published[3])
+        mx, _, p99 = [s.strip() for s in published[4].split(",")[0].split("/")]
+        q_max, q_p99 = [s.strip() for s in row[2].split("/")]
+        assert same(q_max, *number(mx)) and same(q_p99, *number(p99)), (method, row[2], published[4])
+        shares = re.match(r"([\d.]+) / ([\d.]+) / ([\d.]+) %(?: \((\d+) sampled\))?$", row[3])
+        assert shares, row[3]
+        graded = vectors[method]
+        for quoted, cell in zip(shares.groups()[:3], graded[2:5]):
+            assert same(quoted, *number(cell)), (method, row[3], graded[1:5])
+        assert shares.group(4) in (None, graded[1]), (method, row[3], graded[1])
+
+
+def test_the_conditioning_table_is_the_published_one():
+    _, tables = tables_md()
+    published = tables["Error by conditioning (the 1-ulp goal)"]
+    for row in table(section(12, "Error by conditioning"), "method"):
+        methods = re.findall(r"`([^`]+)`", row[0])
+        counts = re.search(r"\(([\d / ]+) cases\)", row[0])
+        for method in methods:
+            cells = published[method]
+            assert (row[1] == "none") == (cells[1] == "–"), (method, row[1], cells[1])
+            for quoted, cell in zip(row[2:], cells[2:]):
+                mx, p99, n, share = re.match(r"(\S+) / (\S+) \((\d+); ([\d.]+) % ≤ 1 ulp\)", cell).groups()
+                q = re.match(r"(\S+) / (\S+), ([\d.]+) %", quoted).groups()
+                assert same(q[0], *number(mx)) and same(q[1], *number(p99)), (method, quoted, cell)
+                assert same(q[2], *number(share)), (method, quoted, cell)
+            if counts:
+                assert counts.group(1).split(" / ") == [
+                    re.search(r"\((\d+);", c).group(1) for c in cells[2:]], (method, counts.group(1))
