@@ -364,3 +364,12 @@ def test_the_conditioning_table_is_the_published_one():
             if counts:
                 assert counts.group(1).split(" / ") == [
                     re.search(r"\((\d+);", c).group(1) for c in cells[2:]], (method, counts.group(1))
+
+
+def test_the_goal_ratios_are_the_published_ones():
+    text, _ = tables_md()
+    published = re.findall(r"([\d.]+) \(rounds: ([\d.]+) … ([\d.]+)\)", text.split("\n## Goals\n")[1])
+    quoted = re.findall(r"([\d.]+) \[([\d.]+) … ([\d.]+)\]", section(12, "The goals, and how far we got"))
+    assert quoted
+    for triple in quoted:
+        assert any(all(same(q, *number(p)) for q, p in zip(triple, row)) for row in published), triple
