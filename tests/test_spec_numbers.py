@@ -31,7 +31,7 @@ STEMS = ("sphere", "plane", "point_at", "scene", "errors")
 
 def section(chapter, heading):
     """The text under `heading` in spec/<chapter>*.md, up to the next heading of its level or above."""
-    text = next(SPEC.glob(f"{chapter}-*.md")).read_text()
+    text = next(SPEC.glob(f"{chapter:02d}-*.md")).read_text()
     m = re.search(rf"^(#+) {re.escape(heading)}\n", text, re.M)
     assert m, f"spec/{chapter}: no heading {heading!r}"
     end = re.compile(rf"^#{{1,{len(m.group(1))}}} ", re.M).search(text, m.end())
@@ -117,6 +117,9 @@ def test_k_is_the_k_of_the_vectors(files):
     text = section(13, "The value of K")
     assert text.lstrip().startswith(f"$`K = {k}`$."), text[:40]
     assert f"failures at $`K = {k}`$" in text
+    assert f"where $`K = {k}`$ (the header's `K`)" in section(9, "Tolerances")
+    cited = {d["tolerance_model"]["reference"] for d in files.values()}
+    assert cited == {"spec/09-conformance.md, 'Tolerances'"}   # the section above exists: section() found it
 
 
 # -- the calibration: chapter 13, "The value of K"; chapter 14's first table ---
