@@ -237,6 +237,21 @@ def test_the_cpp_table_is_a_fresh_grading(cpp):
     assert f"binary32 ({total(stable)['cases']} cases apply)" in section(14, "The two C++ builds")
 
 
+def test_the_cpp_lab_build_fails_as_the_numpy_lab_formulas_do(cpp, calibration):
+    calibrate, _, _, answers, narrow = calibration
+    numpy = collections.Counter(
+        case["family"] for case, (count, ts) in zip(narrow, answers[("lab", "binary32")])
+        if calibrate.grade(case["results"]["binary32"], count, ts) == calibrate.FAIL)
+    lab = {f.split("/", 1)[1]: c for f, c in cpp["lab"][0]["families"].items() if f.startswith("sphere/")}
+    assert {f for f, c in lab.items() if c["fail"]} == set(numpy)
+    for family, c in lab.items():
+        if family == "direction-scale":
+            assert 1.5 * numpy[family] < c["fail"] < 2 * numpy[family], (c["fail"], numpy[family])
+        else:
+            assert abs(c["fail"] - numpy[family]) <= 0.03 * c["cases"], (family, c["fail"], numpy[family])
+    assert "as often to within 3 % of each family's cases" in section(14, "The two C++ builds")
+
+
 def test_the_stable_builds_worst_answer_is_quoted_as_measured(cpp):
     fams = cpp["stable"][0]["families"]
     family = max(fams, key=lambda f: fams[f]["worst"])
