@@ -91,7 +91,7 @@ soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothin
 	$(PY) -m conformance.generator --soak $(SOAK)
 
 calibrate: $(READY) ## stable and lab formulas against the vectors, in units of u*kappa
-	$(PY) -m conformance.generator.calibrate --json build/calibration.json
+	$(PY) -m bench.calibrate --json build/calibration.json
 
 # -- speed against error (spec/12-numerics.md) --
 # Timings differ from run to run, so these write build/ (git-ignored) only;

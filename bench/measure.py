@@ -3,7 +3,7 @@ import time
 
 import numpy as np
 
-from conformance.generator import precision
+from conformance import precision
 
 from . import exact
 from .batch.vector import PRECISIONS

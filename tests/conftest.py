@@ -1,4 +1,5 @@
-"""Fixtures shared by the test files: the committed vectors, and the reference graded on them once.
+"""Fixtures shared by the test files: the committed vectors, the reference graded on them once,
+and the calibration of K (bench/calibrate.py) run once.
 
 Loading the suite and grading the reference against every binary64 case
 takes seconds; test_vectors_reference.py, test_mutants.py and
@@ -31,3 +32,10 @@ def reference_report(committed_suite, reference_answers):
     """The runner's Report on the reference's answers to every binary64 case."""
     return report_for(REFERENCE, committed_suite, committed_suite.select("binary64"), "binary64",
                       "the reference", reference_answers)
+
+
+@pytest.fixture(scope="session")
+def calibration_report(committed_suite):
+    """bench.calibrate's table: the stable and lab formulas graded against the vectors."""
+    from bench import calibrate
+    return calibrate.calibrate()

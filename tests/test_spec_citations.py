@@ -117,7 +117,8 @@ def test_headings_are_found():
     """The test can fail: it finds the headings it checks against."""
     assert "The lab's quadratic" in headings(SPEC / "05-sphere.md")
     assert slug("What `t` measures") == "what-t-measures"
-    assert list(citations_in("spec/07-scene.md, 'Ties'"))                   # a bold lead
+    assert list(citations_in("spec/07-scene.md, 'The first added wins'"))   # no such heading
+    assert list(citations_in("spec/14-findings.md, 'Tolerances'"))          # another chapter's
     assert not list(citations_in("spec/05-sphere.md, 'The lab's quadratic'"))
 
 

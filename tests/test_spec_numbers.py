@@ -125,12 +125,16 @@ def test_k_is_the_k_of_the_vectors(files):
 # -- the calibration: chapter 13, "The value of K"; chapter 14's first table ---
 
 @pytest.fixture(scope="module")
-def calibration():
-    from conformance.generator import calibrate
-    report = calibrate.calibrate()
-    cases = json.loads((VECTORS / "sphere.json").read_text())["cases"]
+def calibration(calibration_report, committed_suite):
+    from bench import calibrate
+    cases = [c for c in committed_suite.cases.values() if c.file == "sphere"]
     answers, narrow = calibrate.sphere_answers(cases)
-    return calibrate, report, cases, answers, narrow
+    return calibrate, calibration_report, cases, answers, narrow
+
+
+def failed(answer, case, precision):
+    from conformance import suite
+    return suite.grade(answer, case.results[precision], case)[0] == suite.FAIL
 
 
 def test_the_calibration_table_is_a_fresh_calibration(calibration):
@@ -158,12 +162,12 @@ def test_the_largest_stable_multiple_is_quoted_as_measured(calibration):
 
 def test_the_lab_formulas_spread_is_a_fresh_calibration(calibration):
     calibrate, _, cases, answers, narrow = calibration
-    from conformance.generator.precision import BINARY32, BINARY64
+    from conformance.precision import BINARY32, BINARY64
     words = []
     for name, precision, graded in (("binary64", BINARY64, cases), ("binary32", BINARY32, narrow)):
         worst = []
-        for case, (count, ts) in zip(graded, answers[("lab", name)]):
-            multiples = calibrate.multiples(case, precision, count, ts)
+        for case, answer in zip(graded, answers[("lab", name)]):
+            multiples = calibrate.multiples(case, precision, answer.count, answer.t)
             if multiples:
                 worst.append(max(multiples))
         words.append(([sum(m > x for m in worst) for x in (2, 8, 64, 1000)], len(worst)))
@@ -180,13 +184,12 @@ def test_the_lab_formulas_failures_are_a_fresh_grading(calibration):
     columns = (("lab", "binary64", cases), ("lab", "binary32", narrow), ("stable", "binary32", narrow))
     counts = collections.defaultdict(lambda: [[0, 0, 0, 0] for _ in columns])   # cases, fail, wrong count
     for j, (name, precision, graded) in enumerate(columns):
-        for case, (count, ts) in zip(graded, answers[(name, precision)]):
-            outcomes = case["results"][precision]
-            cell = counts[case["family"]][j]
+        for case, answer in zip(graded, answers[(name, precision)]):
+            cell = counts[case.family][j]
             cell[0] += 1
-            if calibrate.grade(outcomes, count, ts) == calibrate.FAIL:
+            if failed(answer, case, precision):
                 cell[1] += 1
-                cell[2] += count != outcomes[0]["count"]
+                cell[2] += answer.count != case.results[precision][0]["count"]
 
     def shown(fail, wrong, with_count):
         return str(fail) if not fail or not with_count else f"{fail} ({wrong})"
@@ -240,8 +243,8 @@ def test_the_cpp_table_is_a_fresh_grading(cpp):
 def test_the_cpp_lab_build_fails_as_the_numpy_lab_formulas_do(cpp, calibration):
     calibrate, _, _, answers, narrow = calibration
     numpy = collections.Counter(
-        case["family"] for case, (count, ts) in zip(narrow, answers[("lab", "binary32")])
-        if calibrate.grade(case["results"]["binary32"], count, ts) == calibrate.FAIL)
+        case.family for case, answer in zip(narrow, answers[("lab", "binary32")])
+        if failed(answer, case, "binary32"))
     lab = {f.split("/", 1)[1]: c for f, c in cpp["lab"][0]["families"].items() if f.startswith("sphere/")}
     assert {f for f, c in lab.items() if c["fail"]} == set(numpy)
     for family, c in lab.items():

@@ -1,15 +1,17 @@
 """K is right: the stable formulation passes with margin, the lab's formulas fail where predicted.
 
-spec/09 ("The value of K") quotes these numbers; this test keeps them true.
+The margins spec/13 ("The value of K") argues from; tests/test_spec_numbers.py
+checks the numbers it quotes.
 """
 import pytest
 
-from conformance.generator.calibrate import FAIL, calibrate
 from conformance.generator.tolerance import K
+from conformance.suite import FAIL
+
 
 @pytest.fixture(scope="module")
-def report():
-    return calibrate()
+def report(calibration_report):
+    return calibration_report
 
 
 def fails(row):

@@ -29,8 +29,8 @@ def _loses(problem):
     return Section("spec/05-sphere.md", "Where the lab's formulas lose accuracy", problem)
 
 
-def _stable(part=""):
-    return Section("spec/05-sphere.md", "A formulation that keeps its accuracy", part, lead="the cure")
+def _stable(step="A formulation that keeps its accuracy"):
+    return Section("spec/05-sphere.md", step, lead="the cure")
 
 
 def _decision(n):
@@ -41,7 +41,7 @@ QUADRATIC = Section("spec/05-sphere.md", "The lab's quadratic")
 PLANE_ACCURACY = Section("spec/04-plane.md", "Where it loses accuracy, and where it does not")
 PLANE_INTERSECTION = Section("spec/04-plane.md", "Intersection")
 CLOSEST_HIT = Section("spec/07-scene.md", "The closest hit")
-TIES = Section("spec/07-scene.md", "The closest hit", "ties")
+TIES = Section("spec/07-scene.md", "Ties")
 POINT_AT = Section("spec/02-ray.md", "The point at t")
 T_MEASURES = Section("spec/02-ray.md", "What t measures")
 ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
@@ -58,10 +58,10 @@ TABLE = [
          "the sphere is far away or small (L/r ≥ 5): b² − 4ac cancels, its relative error grows "
          "like u·(L/r)² (all digits gone at L/r ≈ 4·10³ in binary32, 10⁸ in binary64); compute it as "
          "4a(r − |l|)(r + |l|) with l = f − (b/2a)D"),
-    Hint("tag:far-from-origin", (_loses("problem 2"), _stable("work relative to the center")),
+    Hint("tag:far-from-origin", (_loses("problem 2"), _stable("Work relative to the center")),
          "the ray origin and the sphere are far from the world origin: c = P·P + C·C − 2P·C − r² and "
          "P·D − D·C cancel; form f = P − C first"),
-    Hint("tag:near-surface", (_loses("problem 3"), _stable("the roots without −b + √·")),
+    Hint("tag:near-surface", (_loses("problem 3"), _stable("The roots without −b + √·")),
          "the origin is near the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
     Hint("tag:out-of-range", (_loses("problem 4, range"),),
@@ -70,7 +70,7 @@ TABLE = [
     Hint("family:sphere/far-sphere", (_loses("problem 1"), _stable()),
          "a unit sphere far away: b² − 4ac cancels"),
     Hint("family:sphere/far-from-origin", (_loses("problem 2"),), "the scene far from the world origin"),
-    Hint("family:sphere/origin-near-surface", (_loses("problem 3"), _stable("the roots without −b + √·")),
+    Hint("family:sphere/origin-near-surface", (_loses("problem 3"), _stable("The roots without −b + √·")),
          "origin close to the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
     Hint("family:sphere/origin-on-surface", (_decision(2), QUADRATIC),

@@ -5,8 +5,8 @@ implementations — the stable formulation and the lab's formulas, each at
 binary64 (the reference, one ray at a time) and binary32 (bench/batch/, every
 operation a binary32 operation) — and measures each root's error as a
 multiple of u kappa, kappa recovered from the valid interval
-(half-width = K u kappa + ulp).  `python -m conformance.generator.calibrate`
-prints the table spec/09 quotes: the largest multiple a stable
+(half-width = K u kappa + ulp).  `python -m bench.calibrate`
+prints the table spec/13 quotes ("The value of K"): the largest multiple a stable
 implementation reaches (K must exceed it with margin) and, per family, how
 many cases the lab's formulas fail.
 """
@@ -19,15 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.batch import intersections_naive, intersections_stable, normalize
-from bench.batch import plane_intersection
+from conformance import suite
+from conformance.files import write_atomically
+from conformance.generator.tolerance import K
+from conformance.operations import hits_answer as hits
+from conformance.precision import BY_NAME
+from conformance.suite import ACCEPTABLE, FAIL, PASS
 from reference import Plane, Ray, Sphere
 
-from .. import suite
-from ..operations import hits_answer as hits
-from ..precision import BY_NAME
-from ..suite import ACCEPTABLE, FAIL, PASS
-from .tolerance import K
+from .batch import intersections_naive, intersections_stable, normalize, plane_intersection
 
 VECTORS = suite.DEFAULT_DIR
 
@@ -135,7 +135,7 @@ def calibrate(directory=VECTORS):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m conformance.generator.calibrate",
+    parser = argparse.ArgumentParser(prog="python -m bench.calibrate",
                                      description=__doc__.split("\n\n")[0])
     parser.add_argument("--vectors", type=Path, default=VECTORS)
     parser.add_argument("--json", type=Path, help="also write the table as JSON here")
@@ -152,8 +152,7 @@ def main(argv=None):
             if counts.get(FAIL):
                 print(f"    {fam:22} fail {counts[FAIL]:5} of {sum(counts.values())}")
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps({"K": K, "rows": [
+        write_atomically(args.json, json.dumps({"K": K, "rows": [
             {"file": s, "implementation": n, "precision": p, **row}
             for (s, n, p), row in report.items()]}, indent=1) + "\n")
     return 0
