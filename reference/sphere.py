@@ -42,7 +42,7 @@ def intersections_naive(P, D, C, r):
 
 def intersections_stable(ray, C, r):
     """(count, t1, t2) for the sphere (C, r), accurate to a few ulps of the
-    problem's conditioning (chapter 9 measures it)."""
+    problem's conditioning (chapter 13 measures it)."""
     P = ray.origin
     # <<Scale the direction by a power of two>>
     D, e = split_exponent(ray.direction)

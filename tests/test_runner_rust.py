@@ -129,7 +129,7 @@ def test_the_answers_are_the_references_bit_for_bit(driver, committed_suite, ref
             differ.append(f"{words[0]}: rust {rust.get(words[0])}, reference {expected}")
     # Rounding differences (a length by sqrt(v.v) instead of hypot, a fused
     # multiply-add, another order of a sum) show up here first, well inside
-    # the tolerances: see spec/11, 'A Rust client'.
+    # the tolerances: see spec/14, 'The Rust client'.
     assert len(rust) == len(cases) and not differ, (len(differ), differ[:10])
 
 

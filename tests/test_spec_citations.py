@@ -1,7 +1,8 @@
 """Every spec section cited is a heading that exists.
 
 Cited by the flag records (conformance/flags.py) and the runner's hints
-(conformance/runner/hints.py) as Sections; by README.md and the chapters as
+(conformance/runner/hints.py) as Sections; by README.md, the chapters and
+the code's comments and docstrings as
 links (`[..](05-sphere.md#the-normal)`) or as text: `spec/07-scene.md,
 'The closest hit'`, `spec/05, "The normal"`, `chapter 9 ("The answer
 protocol")`.  A bold paragraph lead is not a heading: cite the heading above it.
@@ -139,4 +140,25 @@ def test_hint_texts_cite_headings_that_exist():
 @pytest.mark.parametrize("path", [ROOT / "README.md", *chapters().values()], ids=lambda p: p.name)
 def test_prose_cites_headings_that_exist(path):
     bad = list(citations_in(prose(path)))
+    assert not bad, bad
+
+
+def source_files():
+    """The project's code (not the virtual environment, build output or this file)."""
+    for path in sorted(ROOT.rglob("*")):
+        parts = set(path.relative_to(ROOT).parts)
+        if (path.suffix in (".py", ".rs", ".cc", ".h") and not parts & {".venv", "build", "target"}
+                and path != Path(__file__).resolve()):
+            yield path
+
+
+def uncommented(text):
+    """Source text with each line's comment marker dropped, so that a citation
+    wrapped over two comment lines reads as one."""
+    return re.sub(r"^[ \t]*(?://[!/]?|#|\*)[ \t]?", "", text, flags=re.M)
+
+
+def test_code_cites_headings_that_exist():
+    bad = [(str(path.relative_to(ROOT)), *c) for path in source_files()
+           for c in citations_in(uncommented(path.read_text()))]
     assert not bad, bad
