@@ -65,8 +65,8 @@ def ulps(t_hat, t, precision):
     spacing = np.spacing(np.abs(t).astype(PRECISIONS[precision])).astype(np.float64)
     # A root at 0 (or a subnormal one) has the smallest subnormal for its ulp:
     # at binary64 an error above 1e-15 there is more ulps than binary64 holds,
-    # and inf is the right count.  (Error statistics in ulps leave such roots
-    # out: the vectors flag them root-near-zero.)
+    # and inf is the right count.  (`errors` leaves such roots out of its
+    # statistics: the vectors flag them root-near-zero.)
     with np.errstate(over="ignore"):
         return np.abs(t_hat - t) / spacing
 
@@ -75,13 +75,17 @@ def errors(t_hat, t, kappa, precision):
     """Error statistics of one method on one set of rays."""
     hit, hit_hat = ~np.isnan(t), ~np.isnan(t_hat)
     both = hit & hit_hat
-    e = ulps(t_hat[both], t[both], precision)
+    # Ulps are measured on roots of normal magnitude: a root at 0 (or a
+    # subnormal one) has no relative error to speak of, and its ulp, the
+    # smallest subnormal, would make any honest error look infinite.
+    measured = both & (np.abs(t) >= np.finfo(PRECISIONS[precision]).tiny)
+    e = ulps(t_hat[measured], t[measured], precision)
     u = UNIT_ROUNDOFF[precision]
     bound = (FORWARD_BOUND_FACTOR * kappa[both] + 1) * u * np.abs(t[both])
     inside = np.zeros(len(t), bool)
     inside[both] = np.abs(t_hat[both] - t[both]) <= bound
     inside[~hit & ~hit_hat] = True
-    well = both & (kappa <= KAPPA_ILL)
+    well = measured & (kappa <= KAPPA_ILL)
     e_well = ulps(t_hat[well], t[well], precision)
     stats = {
         "n": int(len(t)),

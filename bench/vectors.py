@@ -15,11 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from conformance import suite
+from conformance.operations import OPERATIONS
 
 from . import batch, measure
 from .batch.vector import PRECISIONS
 
-SPHERE_VECTORS = Path("conformance/vectors/sphere.json")
+SPHERE_VECTORS = suite.DEFAULT_DIR / OPERATIONS["sphere"].file
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
 """Flags that mark a case ill-conditioned (the 1-ulp goal leaves these out)."""
 WELL_CONDITIONED = 10

@@ -1,15 +1,22 @@
 """Fixtures shared by the test files: the committed vectors, the reference graded on them once,
-and the calibration of K (bench/calibrate.py) run once.
+the calibration of K (bench/calibrate.py) run once, and the C++ client built and graded once.
 
 Loading the suite and grading the reference against every binary64 case
 takes seconds; test_vectors_reference.py, test_mutants.py and
 test_runner_rust.py all need it, so it is done once per session.
 """
+import shutil
+import subprocess
+from pathlib import Path
+
 import pytest
 
 from conformance import suite as vectors
 from conformance.clients.python.adapter import REFERENCE
 from conformance.mutants.check import answer_lines, report_for
+from conformance.runner import cli
+
+CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 
@@ -39,3 +46,22 @@ def calibration_report(committed_suite):
     """bench.calibrate's table: the stable and lab formulas graded against the vectors."""
     from bench import calibrate
     return calibrate.calibrate()
+
+
+@pytest.fixture(scope="session")
+def cpp_drivers(tmp_path_factory):
+    """{build: command} for the C++ client's two builds, compiled once into a temporary directory."""
+    if shutil.which("g++") is None or shutil.which("make") is None:
+        pytest.skip("g++ and make are needed to build the C++ client")
+    build = tmp_path_factory.mktemp("cpp")
+    done = subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
+    return {name: [str(build / name / "driver")] for name in ("lab", "stable")}
+
+
+@pytest.fixture(scope="session")
+def cpp_reports(cpp_drivers, committed_suite):
+    """{build: the runner's Report on every committed binary32 case}, as `make check-cpp` grades them."""
+    cases = committed_suite.select("binary32")
+    return {name: cli.check_command(committed_suite, cases, "binary32", command, timeout=300)
+            for name, command in cpp_drivers.items()}

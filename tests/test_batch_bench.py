@@ -56,7 +56,9 @@ def smoke(tmp_path_factory):
     """One tiny run of the benchmark (every method, meshes of 80 triangles) and of
     the sweeps, shared by the tests below: its console output and its directory."""
     out = tmp_path_factory.mktemp("bench")
-    with contextlib.redirect_stdout(io.StringIO()) as console:
+    # make's benchmark must print no warning: any warning raised here fails the run.
+    with contextlib.redirect_stdout(io.StringIO()) as console, warnings.catch_warnings():
+        warnings.simplefilter("error")
         result = bench_run.main(["--rays", "300", "--rounds", "1", "--family-rays", "60",
                                  "--vector-sample", "2", "--mesh-subdivisions", "1",
                                  "--out", str(out / "results.json")])

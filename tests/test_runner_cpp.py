@@ -25,13 +25,8 @@ COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 
 
 @pytest.fixture(scope="session")
-def drivers(tmp_path_factory):
-    if shutil.which("g++") is None:
-        pytest.skip("g++ is not installed: the C++ client cannot be built")
-    build = tmp_path_factory.mktemp("cpp")
-    done = subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
-    return {name: [str(build / name / "driver")] for name in ("lab", "stable")}
+def drivers(cpp_drivers):
+    return cpp_drivers
 
 
 @pytest.fixture(scope="module")
@@ -72,26 +67,26 @@ def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(d
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_stable_build_passes_every_binary32_case(drivers):
-    report = graded(vectors.load(), drivers["stable"])
+def test_stable_build_passes_every_binary32_case(cpp_reports):
+    report = cpp_reports["stable"]
     failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
     # A failure here is a finding about the formulas or the tolerances: never loosen to pass.
     assert not report.problems and not failed, (report.problems, len(report.failed), failed)
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_lab_build_fails_exactly_in_the_predicted_families(drivers):
-    suite = vectors.load()
-    report = graded(suite, drivers["lab"])
+def test_lab_build_fails_exactly_in_the_predicted_families(cpp_reports, committed_suite):
+    suite = committed_suite
+    report = cpp_reports["lab"]
     assert not report.problems, report.problems
     ok, lines = predicted.check(report.as_dict(), suite)
     assert ok, "\n".join(lines)
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_the_prediction_check_can_fail():
+def test_the_prediction_check_can_fail(committed_suite):
     """A failure where the lab's formulas are not involved, or a provoking family that passes, is caught."""
-    suite = vectors.load()
+    suite = committed_suite
     quiet = {"precision": "binary32", "failures": []}
     ok, lines = predicted.check(quiet, suite)
     assert not ok and any("NOT CAUGHT: sphere/far-sphere" in line for line in lines)

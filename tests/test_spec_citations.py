@@ -70,15 +70,15 @@ def cited_heading(path, text_after_quote, close):
 
 QUOTES = {"'": "'", '"': '"', "“": "”", "‘": "’"}
 TEXT_CITATION = re.compile(
-    r"(?P<ref>spec/\d{2}(?:-[a-z0-9-]+\.md)?|\b\d{2}-[a-z0-9-]+\.md|\bchapter \d+)"
-    r"(?:[,:] +|[^()]{0,80}?\()(?P<quote>['\"“‘])")
+    r"(?P<ref>spec/\d{2}(?:-[a-z0-9-]+\.md)?|\b\d{2}-[a-z0-9-]+\.md|\b(?i:chapter) \d+)"
+    r"(?:[,:]\s+|[^()]{0,80}?\()(?P<quote>['\"“‘])")
 LINK = re.compile(r"\]\((?:\.\./|\./)?(?:spec/)?(?P<file>\d{2}-[a-z0-9-]+\.md)(?:#(?P<anchor>[^)\s]+))?\)")
 
 
 def citations_in(text):
     """(chapter path or None, what is cited, the problem or '') for each citation in `text`."""
     for m in TEXT_CITATION.finditer(text):
-        path = chapter(m.group("ref").removeprefix("chapter "))
+        path = chapter(re.sub(r"(?i)^chapter ", "", m.group("ref")))
         rest = text[m.end():m.end() + 200]
         close = QUOTES[m.group("quote")]
         shown = rest.split(close)[0][:80]
@@ -120,6 +120,7 @@ def test_headings_are_found():
     assert slug("What `t` measures") == "what-t-measures"
     assert list(citations_in("spec/07-scene.md, 'The first added wins'"))   # no such heading
     assert list(citations_in("spec/14-findings.md, 'Tolerances'"))          # another chapter's
+    assert list(citations_in("Chapter 11,\n  'No such heading'"))             # wrapped, capital
     assert not list(citations_in("spec/05-sphere.md, 'The lab's quadratic'"))
 
 
@@ -137,7 +138,14 @@ def test_hint_texts_cite_headings_that_exist():
     assert not bad, bad
 
 
-@pytest.mark.parametrize("path", [ROOT / "README.md", *chapters().values()], ids=lambda p: p.name)
+def markdown_files():
+    """README.md, the chapters and every other Markdown file of the project (clients' READMEs...)."""
+    others = [p for p in sorted(ROOT.rglob("*.md")) if SPEC not in p.parents
+              and not set(p.relative_to(ROOT).parts) & {".venv", "build", "target", ".pytest_cache"}]
+    return [*others, *chapters().values()]
+
+
+@pytest.mark.parametrize("path", markdown_files(), ids=lambda p: str(p.relative_to(ROOT)))
 def test_prose_cites_headings_that_exist(path):
     bad = list(citations_in(prose(path)))
     assert not bad, bad

@@ -206,20 +206,9 @@ def test_the_lab_formulas_failures_are_a_fresh_grading(calibration):
 # -- the C++ client: chapter 14, "The two C++ builds"; chapter 11's excerpts --
 
 @pytest.fixture(scope="module")
-def cpp(tmp_path_factory):
-    if not shutil.which("g++") or not shutil.which("make"):
-        pytest.skip("needs g++ and make")
-    build = tmp_path_factory.mktemp("cpp")
-    subprocess.run(["make", "--no-print-directory", "-s", "-C", str(ROOT / "conformance/clients/cpp"),
-                    f"BUILD={build}"], check=True, capture_output=True)
-    out = {}
-    for name in ("stable", "lab"):
-        report = build / f"{name}.json"
-        run = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", "binary32",
-                              "--json", str(report), "--", str(build / name / "driver")],
-                             cwd=ROOT, capture_output=True, text=True)
-        out[name] = json.loads(report.read_text()), run.stdout
-    return out
+def cpp(cpp_reports):
+    """{build: (the JSON report, the printed report)} as `make check-cpp` writes and prints them."""
+    return {name: (report.as_dict(), report.render()) for name, report in cpp_reports.items()}
 
 
 def test_the_cpp_table_is_a_fresh_grading(cpp):
@@ -273,11 +262,8 @@ def test_the_report_excerpts_are_what_the_runner_prints(cpp):
 
 # -- the reference through the runner: chapter 11, "One command" --------------
 
-def test_the_references_summary_line_is_what_the_runner_prints():
-    run = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", "binary64", "--",
-                          sys.executable, "-m", "conformance.clients.python"],
-                         cwd=ROOT, capture_output=True, text=True)
-    line = next(l for l in run.stdout.splitlines() if l.startswith(("PASS:", "FAIL:")))
+def test_the_references_summary_line_is_what_the_runner_prints(reference_report):
+    line = next(l for l in reference_report.render().splitlines() if l.startswith(("PASS:", "FAIL:")))
     cases = sum(int(n) for n in re.findall(r"(\d+) (?:passed|acceptable|failed)", line))
     assert f"ends in `{line}` ({cases} cases;" in section(11, "One command")
 
