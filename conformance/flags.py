@@ -13,6 +13,7 @@ from .sections import Section
 
 TOLERANCES = Section("spec/13-exact-values-and-tolerances.md", "Tolerances")
 FAMILIES = Section("spec/13-exact-values-and-tolerances.md", "The families")
+ONE_ANSWER = Section("spec/13-exact-values-and-tolerances.md", "Cases with one right answer")
 
 
 class Flag(NamedTuple):
@@ -27,6 +28,13 @@ FLAGS = {flag.name: flag for flag in [
          "an input is not a binary32 number (on purpose: the family needs binary64 range or "
          "resolution); the case has no binary32 results",
          "graded at binary64 only: a binary32 implementation is not given the case", FAMILIES),
+    Flag("exact",
+         "every intermediate of the lab's formulas and of the stable formulation is exactly "
+         "a number of this precision: the outcome has no rounding in it, so it is the only "
+         "right one (set on the valid outcome of each precision where it holds)",
+         "no acceptable outcome at this precision: the exact count, index and t are the one "
+         "right answer — a failure is a wrong rule (t >= 0, tangency, ties, parallel rays), "
+         "not rounding", ONE_ANSWER),
     Flag("near-tangent",
          "the ray is within the tolerance of tangency: inputs perturbed by K u may give 0, 1 or "
          "2 intersections; every count is acceptable, with t in an interval widened by the "

@@ -92,3 +92,9 @@ def _hull(intervals):
 
 def _key(outcome):
     return (outcome["count"], tuple(tuple(iv) for iv in outcome["t"]))
+
+
+def exact_only(outcomes):
+    """The valid outcome alone, flagged `exact`: every intermediate is exact at the
+    precision (exactness.py), so a correct implementation has one answer."""
+    return [{**outcomes[0], "flags": ["exact"]}]

@@ -24,7 +24,8 @@ from dataclasses import dataclass
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
 from .family import Spec, add, f32, registrar, rng, scale, unit, v32
-from .outcomes import root_outcomes
+from .exactness import plane_exact
+from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
 
 FAMILIES = {}
@@ -210,7 +211,8 @@ def plane_case(family, comment, P, D, normalize, N, d, flags=()):
     for precision in PRECISIONS:
         if precision is BINARY32 and not narrow:
             continue
-        results[precision.name] = _outcomes(sol, P, Du, N, d, normalize, precision)
+        exact = plane_exact(P, D, N, d, normalize, precision)
+        results[precision.name] = _outcomes(sol, P, Du, N, d, normalize, precision, exact)
     case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
     case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
                          - set(case_flags))
@@ -226,7 +228,14 @@ def plane_case(family, comment, P, D, normalize, N, d, flags=()):
     }
 
 
-def _outcomes(sol, P, D, N, d, normalize, precision):
+def _outcomes(sol, P, D, N, d, normalize, precision, exact_arithmetic=False):
+    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid one."""
+    if exact_arithmetic:
+        return exact_only(_rounded_outcomes(sol, P, D, N, d, normalize, precision, False))
+    return _rounded_outcomes(sol, P, D, N, d, normalize, precision, True)
+
+
+def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
     Ku = K * precision.u
     DN = sum(abs(D[i] * N[i]) for i in range(3))
     PN = sum(abs(P[i] * N[i]) for i in range(3))
@@ -238,7 +247,8 @@ def _outcomes(sol, P, D, N, d, normalize, precision):
         m = Value([(sol.m, 1)], 1, 2 * sol.E).to_float()
     n = Value([(sol.num, 1)], 1, 2 * sol.E).to_float()            # P.N + d
     dm, dn = Ku * 2 * DN, Ku * (2 * PN + abs(d))
-    near_parallel = abs(m) <= dm and dm > 0
+    # Exact arithmetic computes the sign of D.N exactly: never near parallel then.
+    near_parallel = rounding and abs(m) <= dm and dm > 0
     if sol.t is None and not near_parallel:
         # D_i N_i = 0 for every i: parallel under any componentwise perturbation.
         return root_outcomes([], [], precision)

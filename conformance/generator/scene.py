@@ -18,6 +18,7 @@ never an acceptable winner.
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
 from .family import Spec, f32, registrar, v32
+from .outcomes import exact_only
 from .plane import plane_case, solve_plane
 from .sphere import solve_sphere, sphere_case
 
@@ -184,8 +185,11 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
     for precision in PRECISIONS:
         if precision.name == "binary32" and not narrow:
             continue
-        results[precision.name] = _outcomes([sub["results"][precision.name] for _, sub in parts],
-                                            winner, repeats)
+        per_object = [sub["results"][precision.name] for _, sub in parts]
+        outcomes = _outcomes(per_object, winner, repeats)
+        # Every object's t exact: the comparisons are exact too, one right answer.
+        exact = all("exact" in outs[0].get("flags", ()) for outs in per_object)
+        results[precision.name] = exact_only(outcomes) if exact else outcomes
     case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
     if tied:
         case_flags.append("exact-tie")

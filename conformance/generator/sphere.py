@@ -23,7 +23,8 @@ from math import isqrt
 from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
 from .exact import Value, common_scale, divide
 from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
-from .outcomes import root_outcomes
+from .exactness import sphere_exact
+from .outcomes import exact_only, root_outcomes
 from .tolerance import K, scaled_length, widen
 
 FAMILIES = {}
@@ -603,7 +604,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     for precision in PRECISIONS:
         if precision is BINARY32 and not narrow:
             continue
-        results[precision.name] = _outcomes(sol, cond, precision)
+        exact = sphere_exact(P, D, C, r, normalize, precision)
+        results[precision.name] = _outcomes(sol, cond, precision, exact)
     case_flags = [family, *flags]
     if not narrow:
         case_flags.append("binary64-range")
@@ -625,7 +627,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     }
 
 
-def _outcomes(sol, cond, precision):
+def _outcomes(sol, cond, precision, exact_arithmetic=False):
+    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid one."""
     Ku = K * precision.u
     near, delta = cond.tangency_slack(Ku)
     if near:
@@ -641,7 +644,8 @@ def _outcomes(sol, cond, precision):
         configurations += [(("near-tangent",), roots) for roots in ([], [W], [W, W])]
     valid = [root.t for root, (ok, _) in zip(sol.roots, exact) if ok]
     merged = len(valid) == 2 and _rounded(valid[0], precision) == _rounded(valid[1], precision)
-    return root_outcomes(exact, configurations, precision, merged)
+    outcomes = root_outcomes(exact, configurations, precision, merged)
+    return exact_only(outcomes) if exact_arithmetic else outcomes
 
 
 def _rounded(t, precision):

@@ -1,0 +1,178 @@
+"""Which cases have exactly one right answer at a precision: the `exact` flag.
+
+A case is *exact* at a precision when every intermediate of the lab's
+formulas (spec/05 "The lab's quadratic", spec/04 "Intersection") and of the
+stable formulation (spec/05 "A formulation that keeps its accuracy"),
+evaluated in exact rationals, is a number of that precision (a square root
+must be exact too).  Then every one of those computations, in any order of
+its sums, gives the exact result with no rounding at all, so the outcome is
+the exact one and no perturbation argument applies: the case gets no
+acceptable outcome at that precision (spec/13 "Cases with one right
+answer").  Each step below is one operation of those formulations; a sum of
+three terms is checked in every order (each pair and the whole).
+
+Nothing is hand-labelled: `sphere_exact` and `plane_exact` decide from the
+inputs.  Standard library only (fractions).
+"""
+from fractions import Fraction
+from math import frexp, isqrt
+
+
+class Inexact(Exception):
+    """An intermediate is not a number of the precision."""
+
+
+class Arithmetic:
+    """Exact operations that raise Inexact when a result is not representable."""
+
+    def __init__(self, precision):
+        bits = 24 if precision.name == "binary32" else 53
+        self.bits = bits
+        self.min_exp = -149 if bits == 24 else -1074      # the smallest subnormal's exponent
+        self.max_exp = 127 if bits == 24 else 1023        # the largest finite's top bit
+
+    def check(self, x):
+        x = Fraction(x)
+        n, d = x.numerator, x.denominator
+        if n == 0:
+            return x
+        if d & (d - 1):
+            raise Inexact                       # not a dyadic rational
+        m = abs(n)
+        low = (m & -m).bit_length() - 1         # trailing zero bits of the numerator
+        m >>= low
+        e = low - (d.bit_length() - 1)          # x = +- m 2**e, m odd
+        if m.bit_length() > self.bits or e < self.min_exp or e + m.bit_length() - 1 > self.max_exp:
+            raise Inexact
+        return x
+
+    def mul(self, a, b):
+        return self.check(Fraction(a) * b)
+
+    def div(self, a, b):
+        return self.check(Fraction(a) / b)
+
+    def add(self, a, b):
+        return self.check(Fraction(a) + b)
+
+    def sub(self, a, b):
+        return self.check(Fraction(a) - b)
+
+    def sqrt(self, x):
+        x = Fraction(x)
+        if x < 0:
+            raise Inexact
+        n, d = x.numerator, x.denominator
+        s = isqrt(n * d)
+        if s * s != n * d:
+            raise Inexact
+        return self.check(Fraction(s, d))
+
+    def total(self, terms):
+        """The sum of up to three representable terms, every partial sum checked."""
+        terms = [self.check(t) for t in terms]
+        for i in range(len(terms)):
+            for j in range(i + 1, len(terms)):
+                self.add(terms[i], terms[j])
+        return self.check(sum(terms, Fraction(0)))
+
+    def dot(self, u, v):
+        return self.total([self.mul(x, y) for x, y in zip(u, v)])
+
+    def scale2(self, v, k):
+        """v * 2**k (a power-of-two scaling: exact unless it leaves the range)."""
+        return [self.check(Fraction(x) * Fraction(2) ** k) for x in v]
+
+    def unit(self, v):
+        """v / |v|, both as given (D.D, sqrt, divide) and scaled first (spec/02)."""
+        length = self.sqrt(self.dot(v, v))
+        out = [self.div(x, length) for x in v]
+        w = self.scale2(v, -_exponent(v))
+        wl = self.sqrt(self.dot(w, w))
+        for x in w:
+            self.div(x, wl)
+        return out
+
+
+def _exponent(values):
+    return frexp(max(abs(float(x)) for x in values))[1]
+
+
+def _exact(compute):
+    try:
+        compute()
+        return True
+    except Inexact:
+        return False
+
+
+def direction(arith, D, normalize):
+    D = [arith.check(x) for x in D]
+    return arith.unit(D) if normalize else D
+
+
+def sphere_exact(P, D, C, r, normalize, precision):
+    """True if every intermediate of both sphere formulations is exact at `precision`."""
+    arith = Arithmetic(precision)
+
+    def compute():
+        P_, C_ = [arith.check(x) for x in P], [arith.check(x) for x in C]
+        D_ = direction(arith, D, normalize)
+        r_ = arith.check(r)
+        _lab_sphere(arith, P_, D_, C_, r_)
+        _stable_sphere(arith, P_, D_, C_, r_)
+    return _exact(compute)
+
+
+def _lab_sphere(A, P, D, C, r):
+    a = A.dot(D, D)
+    b = A.mul(2, A.sub(A.dot(P, D), A.dot(D, C)))
+    c = A.sub(A.sub(A.add(A.dot(P, P), A.dot(C, C)), A.mul(2, A.dot(P, C))), A.mul(r, r))
+    disc = A.sub(A.mul(b, b), A.mul(A.mul(4, a), c))
+    A.mul(a, c)
+    if disc < 0:
+        return
+    root = A.sqrt(disc)
+    two_a = A.mul(2, a)
+    for s in (-1, 1):
+        A.div(A.add(-b, s * root), two_a)
+
+
+def _stable_sphere(A, P, D, C, r):
+    e = _exponent(D)
+    D = A.scale2(D, -e)
+    f = [A.sub(p, c) for p, c in zip(P, C)]
+    s = _exponent([*f, r])
+    f, r = A.scale2(f, -s), A.scale2([r], -s)[0]
+    a = A.dot(D, D)
+    b = A.mul(2, A.dot(f, D))
+    c = A.sub(A.dot(f, f), A.mul(r, r))
+    k = A.div(b, A.mul(2, a))
+    l = [A.sub(f[i], A.mul(D[i], k)) for i in range(3)]
+    l_len = A.sqrt(A.dot(l, l))
+    discrim = A.mul(A.mul(A.mul(4, a), A.add(r, l_len)), A.sub(r, l_len))
+    if discrim < 0:
+        return
+    if discrim == 0:
+        taus = [A.div(-b, A.mul(2, a))]
+    else:
+        root = A.sqrt(discrim)
+        q = A.mul(Fraction(-1, 2), A.add(b, root if b >= 0 else -root))
+        taus = [A.div(q, a), A.div(c, q)]
+    for tau in taus:
+        A.scale2([tau], s - e)
+
+
+def plane_exact(P, D, N, d, normalize, precision):
+    """True if P.N, P.N + d, D.N and their quotient (and D/|D|) are exact at `precision`."""
+    arith = Arithmetic(precision)
+
+    def compute():
+        P_, N_ = [arith.check(x) for x in P], [arith.check(x) for x in N]
+        D_ = direction(arith, D, normalize)
+        n = arith.total([*(arith.mul(p, x) for p, x in zip(P_, N_)), arith.check(d)])
+        arith.add(arith.dot(P_, N_), d)
+        m = arith.dot(D_, N_)
+        if m != 0:
+            arith.div(-n, m)
+    return _exact(compute)
