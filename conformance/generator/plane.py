@@ -158,6 +158,48 @@ def direction_scale():
             yield case(f"|D| about 1e{k}", (0.0, 0.0, 3.0), D, (0.0, 0.0, 1.0), 0.0, False)
 
 
+EXACT_PLANES = (((0.0, 1.0, 0.0), 1.0), ((0.0, 0.0, -2.0), 6.0), ((4.0, 0.0, 0.0), -0.5),
+                ((0.0, 0.125, 0.0), 2.0 ** 40), ((3.0, 4.0, 0.0), -10.0))
+"""(N, d) with small integer or power-of-two parts: every product and sum below is exact."""
+
+
+def _on_exact_plane(N, d):
+    """A point of the plane X.N + d = 0: along the axis of N's largest component."""
+    i = max(range(3), key=lambda i: abs(N[i]))
+    X = [2.0, -1.0, 3.0]
+    X[i] = 0.0
+    X[i] = -(d + sum(X[j] * N[j] for j in range(3))) / N[i]
+    return tuple(X)
+
+
+@family("exact-origin-on-plane", "the origin exactly on the plane (integer and "
+        "power-of-two N and d), every intermediate exact: t = 0 is a hit (decision 2), "
+        "whichever way the ray points")
+def exact_origin_on_plane():
+    for N, d in EXACT_PLANES:
+        P = _on_exact_plane(N, d)
+        for label, D in (("into N", N), ("against N", scale(N, -1)),
+                         ("oblique", add(scale(N, -1), (1.0, 1.0, 1.0))), ("along z", (0.0, 0.0, 1.0))):
+            # A unit direction is exact (dyadic) only along an axis: others stay raw.
+            for normalize in (False, True) if sum(x != 0 for x in D) == 1 else (False,):
+                yield case(f"origin on the plane, {label}", P, D, N, d, normalize)
+
+
+@family("exact-tiny-t", "the plane exactly 2^-k (k = 14 ... 60) ahead along an axis, "
+        "every intermediate exact: a tiny t is a hit — no epsilon cut-off such as t > 1e-4")
+def exact_tiny_t():
+    for k in (14, 17, 20, 30, 60):
+        t = 2.0 ** -k
+        for axis in range(3):
+            N = tuple(1.0 if i == axis else 0.0 for i in range(3))
+            for sgn in (1.0, -1.0):
+                # P on the side N points to, t above the plane X_axis = -d (d = 16 t or 0).
+                d = 0.0 if sgn > 0 else 16 * t
+                P = tuple((t - d) if i == axis else 0.5 for i in range(3))
+                D = scale(N, -1.0)
+                yield case(f"plane 2^-{k} ahead, axis {axis}, d = {d!r}", P, D, N, d, sgn > 0)
+
+
 # ---- the exact t -----------------------------------------------------------
 
 @dataclass

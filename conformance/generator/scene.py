@@ -17,7 +17,7 @@ never an acceptable winner.
 """
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
-from .family import Spec, f32, registrar, v32
+from .family import Spec, f32, registrar, scale, v32
 from .outcomes import exact_only
 from .plane import plane_case, solve_plane
 from .sphere import solve_sphere, sphere_case
@@ -134,6 +134,40 @@ def nested_spheres():
                      (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
     yield from _grid("nested, from inside the large sphere", (-2.0, 0.0, -10.0), objects,
                      LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)
+
+
+@family("exact-ties", "axis rays at scenes whose every t is exact at both precisions: "
+        "equal t (one plane written twice, three copies of a sphere, a sphere on a plane "
+        "at the contact point) won by the object added first (decision 6); a miss (t < 0 "
+        "or parallel) never taken into the minimum; the origin on an object hit at t = 0")
+def exact_ties():
+    red, green, blue = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+    floor, floor2 = plane((0.0, 1.0, 0.0), 1.0, red), plane((0.0, 2.0, 0.0), 2.0, green)
+    ball = sphere((0.0, 2.0, 0.0), 1.0, blue)                # its bottom at y = 1
+    balls = [sphere((0.0, -4.0, 0.0), 2.0, c) for c in (red, green, blue)]
+    resting = sphere((0.0, 0.0, 0.0), 1.0, blue)            # resting on the floor y = -1
+    behind = plane((0.0, 1.0, 0.0), -8.0, green)            # y = 8, behind a downward ray
+    wall = plane((1.0, 0.0, 0.0), 4.0, red)                 # x = -4, parallel to y rays
+    scenes = (("one floor written twice", [floor, floor2, ball], (0.0, -8.0, 0.0), (0.0, 1.0, 0.0)),
+              ("one floor written twice, the other first", [floor2, floor, ball], (0.0, -8.0, 0.0),
+               (0.0, 1.0, 0.0)),
+              ("the floor from above, both copies", [floor2, floor], (0.0, 4.0, 0.0),
+               (0.0, -1.0, 0.0)),
+              ("three copies of one sphere", balls, (0.0, 4.0, 0.0), (0.0, -1.0, 0.0)),
+              ("a sphere on the floor, through the contact point", [floor, resting],
+               (0.0, -5.0, 0.0), (0.0, 1.0, 0.0)),
+              ("the same, sphere added first", [resting, floor], (0.0, -5.0, 0.0), (0.0, 1.0, 0.0)),
+              ("a plane behind and a parallel wall before the hit", [behind, wall, ball],
+               (0.0, 6.0, 0.0), (0.0, -1.0, 0.0)),
+              ("every object missed", [behind, wall], (0.0, 6.0, 0.0), (0.0, -1.0, 0.0)),
+              ("the origin on the floor: t = 0 first", [ball, floor], (0.0, -1.0, 0.0),
+               (0.0, 1.0, 0.0)),
+              ("the origin on the sphere's bottom, the floor behind", [floor, ball],
+               (0.0, 1.0, 0.0), (0.0, 1.0, 0.0)))
+    for comment, objects, P, D in scenes:
+        for normalize, length in ((True, 1.0), (False, 1.0), (False, 4.0)):
+            yield case(f"{comment}, |D| = {length:g}, normalize={normalize}", P, scale(D, length),
+                       objects, LIGHTS[:1], normalize)
 
 
 # ---- the case --------------------------------------------------------------

@@ -324,6 +324,60 @@ def direction_scale():
         yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
                    (0.0, 0.0, 5.0), 1.0, True)
 
+AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def _axis_frames():
+    """(axis, its sign, a perpendicular axis) for every signed axis."""
+    for i, e in enumerate(AXES):
+        for sgn in (1.0, -1.0):
+            yield scale(e, sgn), AXES[(i + 1) % 3]
+
+
+@family("exact-origin-inside", "the origin inside the sphere, axis rays, radii 2^-40 ... "
+        "2^40, every intermediate exact: one root behind, one ahead, only the positive one "
+        "reported (count 1)")
+def exact_origin_inside():
+    for j in (-40, 0, 40):
+        s = 2.0 ** j
+        for D, side in _axis_frames():
+            C = scale(add(D, side, 2.0), 3 * s)
+            for label, P in (("at the center", C), ("halfway to the surface ahead",
+                                                    add(C, D, 2 * s)),
+                             ("halfway to the surface behind", add(C, D, -2 * s))):
+                for normalize in (True, False):
+                    yield case(f"origin {label}, r = 4 2^{j}", P, scale(D, 2.0), C, 4 * s,
+                               normalize)
+
+
+@family("exact-tiny-t", "the near root exactly 2^-k (k = 14 ... 40) ahead, every "
+        "intermediate exact: a tiny t is a hit — no epsilon cut-off such as t > 1e-4")
+def exact_tiny_t():
+    for k in (14, 17, 20, 27, 40):
+        t = 2.0 ** -k
+        for D, side in _axis_frames():
+            # The sphere of radius 3t whose near surface is t ahead of P: roots t and 7t.
+            P = scale(side, 5 * t)
+            C = add(P, D, 4 * t)
+            for normalize in (True, False):
+                yield case(f"near root 2^-{k} along {D}", P, D, C, 3 * t, normalize)
+
+
+@family("exact-small-discriminant", "two roots 2^-k apart (k = 6 ... 40) on a ray "
+        "through the center of a sphere of radius 2^-(k+1), 1 or 3 radii away: the "
+        "discriminant is tiny but exactly positive — two intersections, none lost to a "
+        "'discriminant < epsilon' test")
+def exact_small_discriminant():
+    # At distance 1, c = 1 - r^2 needs 2k + 2 bits: binary32 holds k <= 11.
+    for k, distance in ((6, 1.0), (8, 1.0), (11, 1.0), (16, 3.0), (24, 3.0), (40, 3.0)):
+        r = 2.0 ** -(k + 1)
+        for D, side in _axis_frames():
+            C = scale(D, distance if distance == 1.0 else distance * r)
+            for normalize in (True, False):
+                yield case(f"chord 2^-{k} through the center along {D}", (0.0, 0.0, 0.0), D,
+                           C, r, normalize)
+
+
 # ---- the exact roots -------------------------------------------------------
 
 MAX64 = 1.7976931348623157e308
