@@ -79,6 +79,12 @@ def _point_items(inp):
     return [inp["t"]]
 
 
+def _normal_items(inp):
+    obj = inp["object"]
+    kind = "sphere" if "sphere" in obj else "plane"
+    return [kind, *(_sphere_items if kind == "sphere" else _plane_items)(obj), *inp["point"]]
+
+
 def _scene_items(inp):
     objects = inp["scene"]["objects"]
     items = [len(objects)]
@@ -136,6 +142,12 @@ def _point_answer(fields, values, number, text):
     return Answer("point", number, text, point=tuple(values))
 
 
+def _normal_answer(fields, values, number, text):
+    if len(values) != 3:
+        return f"{len(values)} fields after the id, expected 3"
+    return Answer("normal", number, text, normal=tuple(values))
+
+
 # ---- matching an answer against one outcome (an error outcome is matched before) -----
 
 def _hits_match(outcome, answer, case):
@@ -187,6 +199,11 @@ def _point_match(outcome, answer, case):
         inside(x, iv) for x, iv in zip(answer.point, outcome.get("point", [])))
 
 
+def _normal_match(outcome, answer, case):
+    return answer.kind == "normal" and all(
+        inside(x, iv) for x, iv in zip(answer.normal, outcome.get("normal", [])))
+
+
 # ---- the expected values an answer's error is measured against ----------------------
 
 def _hits_expected(expected):
@@ -199,6 +216,10 @@ def _scene_expected(expected):
 
 def _point_expected(expected):
     return list(expected.get("point", []))
+
+
+def _normal_expected(expected):
+    return list(expected.get("normal", []))
 
 
 # ---- the schema's parts: `s` holds the building blocks (generator/schema.py) ---------
@@ -219,6 +240,26 @@ def _error_expected_schema(s):
                   "exception": {"enum": ["ValueError", "TypeError"]}})
 
 
+def _normal_input_schema(s):
+    return s.obj({"object": {"oneOf": [s.obj({"sphere": s.sphere}), s.obj({"plane": s.plane})]},
+                  "point": s.vec})
+
+
+def _normal_expected_schema(s):
+    return {"oneOf": [s.obj({"normal": s.vec}), _error_expected_schema(s)]}
+
+
+def _error_outcome_schema(s):
+    """An outcome that is an error answer (`ID error`)."""
+    return s.obj({"result": s.result, "error": {"const": True}, "flags": s.flags},
+                 ["result", "error"])
+
+
+def _normal_outcome_schema(s):
+    return {"oneOf": [s.obj({"result": s.result, "normal": s.array(s.interval, 3),
+                             "flags": s.flags}, ["result", "normal"]), _error_outcome_schema(s)]}
+
+
 def _hits_outcome_schema(s):
     return s.obj({"result": s.result, "count": s.count, "t": s.array(s.interval),
                   "flags": s.flags}, ["result", "count", "t"])
@@ -231,8 +272,9 @@ class Operation:
     name: str                 # the JSON file's "operation", the ids' first part, the flat line's first word
     file: str                 # its vector file in conformance/vectors/
     generator: str            # the module with its FAMILIES and build(family, spec)
-    kind: str                 # what an answer is (Answer.kind): hits, point, scene or error
+    kind: str                 # what an answer is (Answer.kind): hits, point, scene, normal or error
     flat_items: object = None     # input tree -> the flat line's items after "NAME ID NORMALIZE P D"
+    ray: bool = True          # its flat line has the ray "NORMALIZE P D" after the id (normal_at: no)
     answer: str = ""          # the answer line's layout after the id, spec/09's words
     answer_note: str = ""     # what the layout leaves unsaid
     parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
@@ -286,8 +328,9 @@ OPERATIONS = {op.name: op for op in [
               expected_values=_point_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "t": s.num}),
               expected_schema=lambda s: s.obj({"point": s.vec}),
-              outcome_schema=lambda s: s.obj({"result": s.result, "point": s.array(s.interval, 3),
-                                              "flags": s.flags}, ["result", "point"]),
+              outcome_schema=lambda s: {"oneOf": [
+                  s.obj({"result": s.result, "point": s.array(s.interval, 3), "flags": s.flags},
+                        ["result", "point"]), _error_outcome_schema(s)]},
               oracles={"mitsuba": MITSUBA},
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
     # Scene.closest_hit(Ray(P, D, normalize))
@@ -301,14 +344,25 @@ OPERATIONS = {op.name: op for op in [
               expected_schema=_scene_expected_schema,
               outcome_schema=lambda s: s.obj({"result": s.result,
                                               "index": {"type": "integer", "minimum": -1},
-                                              "t": s.interval, "flags": s.flags},
+                                              "t": s.interval, "normal": s.array(s.interval, 3),
+                                              "flags": s.flags},
                                              ["result", "index"]),
               oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
+    # SceneObject.normal_at(X): a sphere's (X - C)/|X - C|, a plane's N/|N|
+    Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
+              flat_items=_normal_items, ray=False,
+              answer="NX NY NZ", answer_note="(error: the point is a sphere's center)",
+              parse=_normal_answer, match=_normal_match, expected_values=_normal_expected,
+              input_schema=_normal_input_schema, expected_schema=_normal_expected_schema,
+              outcome_schema=_normal_outcome_schema,
+              unwitnessed={"*": "normal_at takes a point, not a ray: neither library evaluates "
+                                "a surface normal at a given point (their normals are those "
+                                "of ray hits, which the scene cases compare)"}),
     # any of the above with inputs it must refuse
     Operation("errors", "errors.json", "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,
               outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
-              operations=("sphere", "plane", "point_at"),
+              operations=("sphere", "plane", "point_at", "normal_at"),
               unwitnessed={"*": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
                                 "t < 0) are refused by the implementation before any geometry "
                                 "exists; neither library validates them, so there is nothing to witness"}),

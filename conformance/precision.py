@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 def ulp32(x):
     """One unit in the last place of x in binary32 (x finite)."""
+    if x == 0:
+        return 2.0 ** -149       # one ulp of 0: the smallest subnormal (spec/09)
     m, e = math.frexp(abs(x))
     return math.ldexp(1.0, max(e - 24, -149))
 

@@ -16,8 +16,11 @@ from .operations import OPERATIONS
 from .precision import NAMES as PRECISIONS
 
 FORMAT = "scenery-vectors"
-FORMAT_VERSION = 1
-FLAT_HEADER = "# scenery-cases 1"
+FORMAT_VERSION = 2
+FLAT_HEADER = "# scenery-cases 2"
+BINARY64_ONLY = "# binary64 only"
+"""cases.txt's marker line (spec/09, "The flat form"): every case line after the line that
+begins with it is graded at binary64 alone; every line before it applies at both precisions."""
 DEFAULT_DIR = Path(__file__).resolve().parent / "vectors"
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
 

@@ -14,12 +14,14 @@ import jsonschema
 import pytest
 
 from conformance.flags import FLAGS
+from conformance.operations import OPERATIONS
+from conformance.suite import BINARY64_ONLY, FLAT_HEADER
 from conformance.precision import is_binary32
 
 ROOT = Path(__file__).resolve().parent.parent
 VECTORS = ROOT / "conformance" / "vectors"
 SCHEMA = ROOT / "conformance" / "schema" / "vectors.schema.json"
-FILES = ("sphere", "plane", "point_at", "scene", "errors")
+FILES = tuple(OPERATIONS)
 
 
 @pytest.fixture(scope="session")
@@ -125,7 +127,7 @@ def _flat_numbers(words):
 
 def test_flat_form_matches_json(documents):
     lines = (VECTORS / "cases.txt").read_text().splitlines()
-    assert lines[0] == "# scenery-cases 1"
+    assert lines[0] == FLAT_HEADER == "# scenery-cases 2"
     by_id = {line.split()[1]: line.split() for line in lines if not line.startswith("#")}
     cases = [c for doc in documents.values() for c in doc["cases"]]
     assert len(by_id) == len(cases)
@@ -133,6 +135,16 @@ def test_flat_form_matches_json(documents):
         words = by_id[case["id"]]
         op = case.get("operation", case["id"].split("/")[0])
         assert words[0] == op
+        if op == "normal_at":
+            obj = case["input"]["object"]
+            kind = "sphere" if "sphere" in obj else "plane"
+            shape = obj[kind]
+            numbers = (shape["center"] + [shape["radius"]] if kind == "sphere"
+                       else shape["normal"] + [shape["distance"]])
+            assert words[2] == kind
+            assert _same(_flat_numbers(words[3:]),
+                         [_value(x) for x in numbers + case["input"]["point"]]), case["id"]
+            continue
         ray = case["input"]["ray"]
         assert words[2] == str(int(ray["normalize"]))
         got = _flat_numbers(words[3:9])
@@ -152,6 +164,18 @@ def test_flat_form_matches_json(documents):
             assert int(rest[0]) == len(objects)
             assert [w for w in rest[1:] if w in ("sphere", "plane")] == \
                 ["sphere" if "sphere" in o else "plane" for o in objects]
+
+
+def test_flat_form_marks_the_binary64_only_cases(documents):
+    """cases.txt alone says which lines apply at binary32: those before the marker line."""
+    lines = (VECTORS / "cases.txt").read_text().splitlines()
+    markers = [i for i, line in enumerate(lines) if line.startswith(BINARY64_ONLY)]
+    assert len(markers) == 1
+    wide = {c["id"] for doc in documents.values() for c in doc["cases"]
+            if "binary32" not in c["results"]}
+    for i, line in enumerate(lines):
+        if not line.startswith("#"):
+            assert (line.split()[1] in wide) == (i > markers[0]), line[:60]
 
 
 def _same(a, b):

@@ -11,10 +11,11 @@ from pathlib import Path
 
 import pytest
 
+from conformance.operations import OPERATIONS
 from reference import Plane, Ray, Scene, Sphere
 
 VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"
-FILES = ("sphere", "plane", "point_at", "scene", "errors")
+FILES = tuple(OPERATIONS)
 
 
 def cases(name):
@@ -51,6 +52,16 @@ def test_scene_hits_carry_their_objects_color():
 def _call(case):
     i = case["input"]
     number = lambda x: float(x)                           # "nan", "inf" are names
+    if case["operation"] == "normal_at":
+        obj = i["object"]
+        if "sphere" in obj:
+            s = obj["sphere"]
+            shape = Sphere([number(x) for x in s["center"]], number(s["radius"]))
+        else:
+            p = obj["plane"]
+            shape = Plane(number(p["distance"]), [number(x) for x in p["normal"]])
+        shape.normal_at([number(x) for x in i["point"]])
+        return
     r = i["ray"]
     ray = Ray([number(x) for x in r["origin"]], [number(x) for x in r["direction"]], r["normalize"])
     if case["operation"] == "sphere":

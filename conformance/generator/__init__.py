@@ -4,5 +4,7 @@ named families of hard cases, and the writers for the JSON and flat forms.
 `python -m conformance.generator --help` says how to run it.
 """
 
-GENERATOR_VERSION = "1.1.0"
-FORMAT_VERSION = 1
+from ..suite import FORMAT_VERSION
+
+GENERATOR_VERSION = "2.0.0"
+__all__ = ["FORMAT_VERSION", "GENERATOR_VERSION"]

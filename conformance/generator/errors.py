@@ -92,6 +92,24 @@ def point_overflow():
                 normalize=False)
 
 
+@family("normal-at", "normal_at with a point that is not a finite vector, or a "
+        "sphere's or plane's own bad input: an error naming the argument")
+def normal_at_errors():
+    sphere_obj = {"sphere": {"center": [1.0, 0.0, 0.0], "radius": 1.0}}
+    plane_obj = {"plane": {"normal": [0.0, 1.0, 0.0], "distance": 0.0}}
+    for bad, label in ((NAN, "NaN"), (INF, "+inf"), (-INF, "-inf")):
+        for name, obj in (("sphere", sphere_obj), ("plane", plane_obj)):
+            yield Spec(f"{name} normal at a point with y = {label}",
+                       {"operation": "normal_at", "input": {"object": obj, "point": [2.0, bad, 0.0]},
+                        "argument": "point", "exception": "ValueError"})
+    yield Spec("normal of a sphere of radius 0", {"operation": "normal_at", "input": {
+        "object": {"sphere": {"center": [0.0, 0.0, 0.0], "radius": 0.0}}, "point": [1.0, 0.0, 0.0]},
+        "argument": "radius", "exception": "ValueError"})
+    yield Spec("normal of a plane with a zero normal", {"operation": "normal_at", "input": {
+        "object": {"plane": {"normal": [0.0, 0.0, 0.0], "distance": 1.0}}, "point": [1.0, 0.0, 0.0]},
+        "argument": "normal", "exception": "ValueError"})
+
+
 # ---- the case --------------------------------------------------------------
 
 def error_case(family, comment, inputs, flags=()):

@@ -4,9 +4,10 @@ The words after the ray are the operation's (conformance/operations.py,
 `flat_items`); floats are written as hex floats.
 """
 from ..operations import OPERATIONS
+from ..suite import BINARY64_ONLY, FLAT_HEADER as HEADER
 from .trees import hex_word
 
-HEADER = "# scenery-cases 1"
+__all__ = ["BINARY64_ONLY", "HEADER", "line"]
 
 
 def _word(item):
@@ -17,7 +18,9 @@ def _word(item):
 def line(operation, case):
     """The case's line; `operation` is the first word (an error case's own operation)."""
     inp, cid = case["input"], case["id"]
-    ray = inp["ray"]
-    items = [int(ray["normalize"]), *ray["origin"], *ray["direction"],
-             *OPERATIONS[operation].flat_items(inp)]
+    op = OPERATIONS[operation]
+    items = op.flat_items(inp)
+    if op.ray:
+        ray = inp["ray"]
+        items = [int(ray["normalize"]), *ray["origin"], *ray["direction"], *items]
     return " ".join([operation, cid, *map(_word, items)])

@@ -55,6 +55,22 @@ def far():
             yield case(f"origin 1e{k} away", P, v32(unit(rand)), t, j % 2 == 0)
 
 
+@family("zero-and-range", "t = -0 (the point at t = 0, like t = 0), coordinates that "
+        "are exactly 0 (one ulp of 0: the smallest subnormal), and points past the largest "
+        "binary32 (an error at binary32, a point at binary64)")
+def zero_and_range():
+    for normalize in (True, False):
+        yield case("t = -0 is t = 0", (1.0, -2.0, 3.0), (0.0, 2.0, 0.0), -0.0, normalize)
+        yield case("coordinates exactly 0", (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), 1.0, normalize)
+        yield case("x exactly 0 from a cancelling sum", (3.0, 0.0, 0.0), (-3.0, 4.0, 0.0), 5.0,
+                   normalize)
+    yield case("P + D t past 3.4e38", (f32(3e38), 0.0, 0.0), (1.0, 0.0, 0.0), f32(1e38))
+    yield case("D t past 3.4e38 (normalize=False)", (0.0, 0.0, 0.0), (0.0, f32(-1e30), 0.0),
+               f32(1e10), False)
+    yield case("t itself 3e38, the point at -3e38 - 3e38", (f32(-3e38), 0.0, 0.0),
+               (-1.0, 0.0, 0.0), f32(3e38))
+
+
 # ---- the exact point -------------------------------------------------------
 
 def point_at(P, D, t, normalize):
@@ -78,9 +94,9 @@ def point_case(family, comment, P, D, normalize, t, flags=()):
         if precision is BINARY32 and not narrow:
             continue
         Ku = K * precision.u
-        results[precision.name] = [{"result": "valid", "point": [
-            widen(X[i], Ku * (abs(P[i]) + 2 * abs(Du[i] * t)) + precision.ulp(X[i]))
-            for i in range(3)]}]
+        point = [widen(X[i], Ku * (abs(P[i]) + 2 * abs(Du[i] * t)) + precision.ulp(X[i]))
+                 for i in range(3)]
+        results[precision.name] = _outcomes(point, precision)
     return {
         "family": family, "flags": [family, *flags] + ([] if narrow else ["binary64-range"]),
         "comment": comment,
@@ -89,6 +105,21 @@ def point_case(family, comment, P, D, normalize, t, flags=()):
         "expected": {"point": list(X)},
         "results": results,
     }
+
+
+def _outcomes(point, precision):
+    """The point, or an error where a coordinate is past the largest finite number of the
+    precision (spec/09); both where the interval straddles it (`binary32-overflow`)."""
+    beyond = [max(-iv[1], iv[0]) > precision.max for iv in point]
+    straddles = [not b and max(abs(iv[0]), abs(iv[1])) > precision.max for iv, b in zip(point, beyond)]
+    if any(beyond):
+        return [{"result": "valid", "error": True}]
+    clipped = [[max(iv[0], -precision.max), min(iv[1], precision.max)] for iv in point]
+    valid = {"result": "valid", "point": clipped}
+    if any(straddles):
+        flag = "binary32-overflow" if precision is BINARY32 else "t-overflow"
+        return [valid, {"result": "acceptable", "error": True, "flags": [flag]}]
+    return [valid]
 
 
 def build(family, spec):

@@ -18,7 +18,9 @@ never an acceptable winner.
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
 from .family import Spec, f32, registrar, scale, v32
+from .normal_at import hit_normal_intervals
 from .outcomes import exact_only
+from .tolerance import direction_used
 from .plane import plane_case, solve_plane
 from .sphere import solve_sphere, sphere_case
 
@@ -195,6 +197,7 @@ def _geometry(obj):
 
 def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
     P, D = tuple(map(float, P)), tuple(map(float, D))
+    Du = direction_used(D, normalize)
     parts = [_object_parts(P, D, normalize, obj) for obj in objects]
     winner, tied = -1, False
     for i, (first, _) in enumerate(parts):
@@ -221,6 +224,8 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
             continue
         per_object = [sub["results"][precision.name] for _, sub in parts]
         outcomes = _outcomes(per_object, winner, repeats)
+        _add_normals(outcomes, objects, P, Du, precision,
+                     expected.get("normal") if winner >= 0 else None)
         # Every object's t exact: the comparisons are exact too, one right answer.
         exact = all("exact" in outs[0].get("flags", ()) for outs in per_object)
         results[precision.name] = exact_only(outcomes) if exact else outcomes
@@ -296,6 +301,17 @@ def _outcomes(per_object, winner, repeats):
         if why:
             outcomes.append({"result": "acceptable", "index": -1, "flags": sorted(why)})
     return outcomes
+
+
+def _add_normals(outcomes, objects, P, Du, precision, exact):
+    """Each hit outcome's "normal": per-coordinate intervals of its object's unit normal
+    at a hit within its t interval (normal_at.hit_normal_intervals); the valid one is
+    centered on the exact normal at the exact hit."""
+    for k, outcome in enumerate(outcomes):
+        if outcome["index"] >= 0:
+            outcome["normal"] = hit_normal_intervals(objects[outcome["index"]], P, Du,
+                                                     outcome["t"], exact if k == 0 else None,
+                                                     precision)
 
 
 def build(family, spec):

@@ -8,6 +8,7 @@ operation's part — its input, expected and outcome trees — is in its record
 (conformance/operations.py).
 """
 from ..operations import OPERATIONS
+from ..suite import FORMAT_VERSION
 from ..precision import NAMES as PRECISION_NAMES
 
 NAMES = ["inf", "-inf", "nan"]
@@ -77,7 +78,7 @@ def schema():
     for operation in OPERATIONS:
         files.append(obj({
             "format": {"const": "scenery-vectors"},
-            "format_version": {"const": 1},
+            "format_version": {"const": FORMAT_VERSION},
             "generator_version": {"type": "string"},
             "operation": {"const": operation},
             "tolerance_model": {"type": "object"},

@@ -23,6 +23,8 @@ def widen(t, half):
     A t past the largest binary64 (inf: no hit, decision 10) stays [inf, inf]."""
     if not math.isfinite(t):
         return [t, t]
+    if t == 0:
+        return [-half, half]      # exact: no rounding to widen (one ulp of 0 stays one ulp)
     lo, hi = t - half, t + half
     return [math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)]
 

@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 from . import FORMAT_VERSION, GENERATOR_VERSION
-from .flat import HEADER, line
+from .flat import BINARY64_ONLY, HEADER, line
 from .trees import decimal_tree, hex_tree
 
 HEADER_KEYS = ("format", "format_version", "generator_version", "operation",
@@ -51,14 +51,21 @@ def json_text(operation, header, cases):
 
 
 def flat_text(files):
-    """cases.txt: every case of every file, in file order."""
+    """cases.txt: every case of every file, in file order — first those graded at both
+    precisions, then the marker line, then those graded at binary64 alone."""
     lines = [HEADER,
-             "# one case per line: OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz ..., numbers as hex floats",
-             "# the layout of each operation's line, and the answer protocol: spec/09-conformance.md"]
+             "# one case per line: OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz ..., numbers as hex "
+             "floats, NORMALIZE and counts decimal (normal_at: OPERATION ID KIND ..., no ray)",
+             "# the layout of each operation's line, and the answer protocol: spec/09-conformance.md",
+             "# every case up to the line '# binary64 only' applies at binary32 and at binary64"]
+    wide = []
     for operation, cases in files:
         for case in cases:
-            lines.append(line(case.get("operation", operation), case))
-    return "\n".join(lines) + "\n"
+            text = line(case.get("operation", operation), case)
+            (lines if "binary32" in case["results"] else wide).append(text)
+    lines.append(f"{BINARY64_ONLY}: every case below has an input that is not a binary32 "
+                 "number; a binary32 implementation skips them")
+    return "\n".join(lines + wide) + "\n"
 
 
 def write_all(texts):

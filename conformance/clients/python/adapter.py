@@ -26,10 +26,11 @@ def answer(line, kit=REFERENCE):
     words = line.split()
     if not words or words[0].startswith("#"):
         return None
-    operation, case_id, normalize = words[0], words[1], words[2]
-    numbers = words[3:]
+    operation, case_id = words[0], words[1]
     try:
-        return f"{case_id} {SOLVERS[operation](kit, normalize == '1', numbers)}"
+        if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
+            return f"{case_id} {_normal_at(kit, words[2:])}"
+        return f"{case_id} {SOLVERS[operation](kit, words[2] == '1', words[3:])}"
     except (ValueError, TypeError):
         return f"{case_id} error"
 
@@ -59,6 +60,13 @@ def _plane(kit, normalize, words):
 def _point_at(kit, normalize, words):
     ray = _ray(kit, normalize, words)
     x, y, z = ray.point_at(float.fromhex(words[6]))
+    return f"{x!r} {y!r} {z!r}"
+
+
+def _normal_at(kit, words):
+    kind, values = words[0], _floats(words[1:8])
+    obj = kit.Sphere(values[0:3], values[3]) if kind == "sphere" else kit.Plane(values[3], values[0:3])
+    x, y, z = obj.normal_at(values[4:7])
     return f"{x!r} {y!r} {z!r}"
 
 
