@@ -200,6 +200,57 @@ def exact_tiny_t():
                 yield case(f"plane 2^-{k} ahead, axis {axis}, d = {d!r}", P, D, N, d, sgn > 0)
 
 
+@family("range-binary32", "binary32 planes whose D.N overflows binary32 (normalize = 0 "
+        "with |D| and |N| near 1e20 ... 1e30) or is an inexact binary32 subnormal (|D| |N| "
+        "near 1e-40 ... 1e-45), and P.N past binary32's range: a binary32 implementation "
+        "must scale (spec/04)")
+def range_binary32():
+    rand = rng("plane/range-binary32")
+    for k in (20, 22, 25, 30):
+        for j in range(4):
+            u, w = unit(rand), unit(rand)
+            N = v32(scale(u, 10.0 ** k))
+            D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** k))
+            P = v32(scale(unit(rand), 10.0 ** (36 - k)))
+            yield case(f"|D|, |N| about 1e{k}: D.N about -1e{2 * k}", P, D, N,
+                       f32(10.0 ** (36 - k + k) * rand.uniform(-1, 1) / 10), False)
+    for k in (20, 22, 23):
+        for j in range(4):
+            u, w = unit(rand), unit(rand)
+            N = v32(scale(u, 10.0 ** -k))
+            D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** -(45 - 2 * k) / 10 ** (-k)))
+            D = v32(scale(D, 10.0 ** -k))
+            P = v32(scale(unit(rand), 1.0))
+            yield case(f"|N| about 1e-{k}, D.N about 1e-{45 - k + k}: a subnormal D.N", P, D, N,
+                       f32(10.0 ** -k * rand.uniform(-3, 3)), False)
+    for k in (25, 30, 35):
+        u = unit(rand)
+        N = v32(scale(u, 10.0 ** k))
+        P = v32(scale(u, 10.0 ** k))
+        yield case(f"P.N about 1e{2 * k} (past binary32), d = 0", P, v32(scale(u, -1.0)), N, 0.0)
+
+
+@family("range-binary64", "binary64 planes past 1e154: P.N and D.N overflow or "
+        "underflow binary64 (|P|, |N|, |D| up to 1e300 and down to 1e-300), with the "
+        "issue's example Plane(0, (1e200, 0, 0)) hit at t = 1e200")
+def range_binary64():
+    rand = rng("plane/range-binary64")
+    for normalize in (True, False):
+        yield case("Plane(0, (1e200, 0, 0)) from (1e200, 0, 0) along -x: t = 1e200",
+                   (1e200, 0.0, 0.0), (-1.0, 0.0, 0.0), (1e200, 0.0, 0.0), 0.0, normalize)
+    for k in (160, 200, 250, 300, -160, -200, -250, -300):
+        for j in range(4):
+            u, w = unit(rand), unit(rand)
+            N = scale(u, 10.0 ** k)
+            P = scale(unit(rand), 10.0 ** k)
+            D = add(scale(u, -1.0), w, 0.4)
+            normalize = j % 2 == 0
+            if not normalize:
+                D = scale(D, 10.0 ** k)
+            yield case(f"|P|, |N| about 1e{k}, normalize={normalize}", P, D, N,
+                       10.0 ** k * rand.uniform(-1, 1), normalize)
+
+
 # ---- the exact t -----------------------------------------------------------
 
 @dataclass
@@ -277,18 +328,39 @@ def _outcomes(sol, P, D, N, d, normalize, precision, exact_arithmetic=False):
     return _rounded_outcomes(sol, P, D, N, d, normalize, precision, True)
 
 
+def _exponent(values):
+    """The e with the largest finite |x| in [2**(e-1), 2**e); 0 if all are 0."""
+    finite = [abs(x) for x in values if math.isfinite(x)]
+    return math.frexp(max(finite))[1] if finite and max(finite) > 0 else 0
+
+
+def _ldexp(x, e):
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.inf
+
+
 def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
+    """The outcomes, with the tolerance formed in scaled units so that no product
+    leaves binary64's range: N by 2**-eN, D by 2**-eD, lengths (P, X, d/2**eN)
+    by 2**-eL, each sum then the exact scaled sum (within the normal range the
+    scaling changes no bit of the result)."""
     Ku = K * precision.u
-    DN = sum(abs(D[i] * N[i]) for i in range(3))
-    PN = sum(abs(P[i] * N[i]) for i in range(3))
+    eN, eD = _exponent(N), _exponent(D)
+    eL = _exponent([*P, *sol.point, _ldexp(d, -eN)])
+    Ns, Ds, Ps = ([math.ldexp(x, -e) for x in v] for v, e in ((N, eN), (D, eD), (P, eL)))
+    ds = math.ldexp(d, -eN - eL)
+    DN = sum(abs(Ds[i] * Ns[i]) for i in range(3))
+    PN = sum(abs(Ps[i] * Ns[i]) for i in range(3))
     if sol.m == 0:
         m = 0.0
     elif normalize:
-        m = Value([(sol.m, sol.a)], sol.a, sol.E).to_float()      # D.N for the unit D
+        m = Value([(sol.m, sol.a)], sol.a, sol.E - eN - eD).to_float()   # D.N, unit D, scaled
     else:
-        m = Value([(sol.m, 1)], 1, 2 * sol.E).to_float()
-    n = Value([(sol.num, 1)], 1, 2 * sol.E).to_float()            # P.N + d
-    dm, dn = Ku * 2 * DN, Ku * (2 * PN + abs(d))
+        m = Value([(sol.m, 1)], 1, 2 * sol.E - eN - eD).to_float()
+    n = Value([(sol.num, 1)], 1, 2 * sol.E - eN - eL).to_float()       # P.N + d, scaled
+    dm, dn = Ku * 2 * DN, Ku * (2 * PN + abs(ds))
     # Exact arithmetic computes the sign of D.N exactly: never near parallel then.
     near_parallel = rounding and abs(m) <= dm and dm > 0
     if sol.t is None and not near_parallel:
@@ -296,15 +368,18 @@ def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
         return root_outcomes([], [], precision)
     if near_parallel:
         t_min = max(0.0, (abs(n) - dn) / (abs(m) + dm)) if abs(n) > dn else 0.0
+        t_min = _ldexp(t_min, eL - eD)
         far = [t_min * (1 - Ku) - precision.ulp(t_min), math.inf]
         exact = [(sol.valid and sol.t <= precision.max, far)] if sol.t is not None else []
         configs = [(("parallel-undecided",), []), (("parallel-undecided",), [far])]
         return root_outcomes(exact, configs, precision)
-    t, X = sol.t, sol.point
+    t = sol.t
     if math.isfinite(t):
-        kappa = (sum(abs(N[i]) * (abs(P[i]) + abs(t * D[i])) for i in range(3))
-                 + sum(abs(X[i] * N[i]) for i in range(3)) + abs(d)) / abs(m)
-        iv = widen(t, Ku * kappa + precision.ulp(t))
+        ts = math.ldexp(t, eD - eL)
+        Xs = [math.ldexp(x, -eL) for x in sol.point]
+        kappa = (sum(abs(Ns[i]) * (abs(Ps[i]) + abs(ts * Ds[i])) for i in range(3))
+                 + sum(abs(Xs[i] * Ns[i]) for i in range(3)) + abs(ds)) / abs(m)
+        iv = widen(t, _ldexp(Ku * kappa, eL - eD) + precision.ulp(t))
     else:
         iv = [t, t]
     exact = [(sol.valid and t <= precision.max, iv)]

@@ -172,6 +172,27 @@ def exact_ties():
                        objects, LIGHTS[:1], normalize)
 
 
+@family("range-binary64", "the room scaled by 2^-1000 ... 2^1000 (binary64-range): "
+        "every sphere's f.f and r^2 and every plane's P.N leave binary64's range unless "
+        "scaled; rays from the scaled camera on a 5 x 5 grid")
+def range_binary64():
+    for k in (-1000, -600, 600, 1000):
+        s = 2.0 ** k
+
+        def scaled(obj):
+            if "sphere" in obj:
+                o = obj["sphere"]
+                return sphere(scale(o["center"], s), o["radius"] * s, obj["color"])
+            return plane(obj["plane"]["normal"], obj["plane"]["distance"] * s, obj["color"])
+
+        objects = [scaled(o) for o in ROOM]
+        for i, gx in enumerate(GRID[::3] + GRID[-1:]):
+            for j, gy in enumerate(GRID[::3] + GRID[-1:]):
+                D = (0.6 * gx, -0.1 + 0.6 * gy, -1.0)
+                yield case(f"the room scaled by 2^{k}, grid direction ({i}, {j})",
+                           scale((0.0, 1.0, 2.0), s), D, objects, LIGHTS, (i + j) % 2 == 0)
+
+
 # ---- the case --------------------------------------------------------------
 
 def _object_parts(P, D, normalize, obj):

@@ -378,6 +378,43 @@ def exact_small_discriminant():
                            C, r, normalize)
 
 
+def _scaled_scene64(rand, s):
+    """_scaled_scene's construction in binary64 (no binary32 rounding): radius s."""
+    C = scale(unit(rand), s * rand.uniform(0, 2))
+    P = add(C, scale(unit(rand), s * rand.uniform(3, 6)))
+    r = s * rand.uniform(0.5, 1.5)
+    D = add(add(C, scale(unit(rand), 1.25 * r * rand.random())), P, -1.0)
+    return P, D, C, r
+
+
+@family("range-binary64", "binary64 scenes scaled by 1e160 ... 1e307 and 1e-160 ... "
+        "1e-310 (f.f and r^2 leave binary64's range unless f and r are scaled), P - C "
+        "itself overflowing, subnormal radii, and a far root past the largest binary64 "
+        "(count 1, decision 10)")
+def range_binary64():
+    rand = rng("sphere/range-binary64")
+    for k in (160, 200, 250, 300, 305, 307, -160, -200, -250, -300, -305, -310):
+        for j in range(8):
+            s = 10.0 ** k
+            P, D, C, r = _scaled_scene64(rand, s / 8 if k > 0 else s)
+            if math.isfinite(r) and r > 0 and any(D) and all(map(math.isfinite, (*P, *C, *D))):
+                yield case(f"scene scaled by 1e{k}", P, D, C, r, j % 2 == 0)
+    # The issue's example: P - C = -2e308 overflows; the near root is 1e308, the far 3e308.
+    for normalize in (True, False):
+        yield case("sphere (1e308, 0, 0) of radius 1e308 from (-1e308, 0, 0): one hit at 1e308",
+                   (-1e308, 0.0, 0.0), (1.0, 0.0, 0.0), (1e308, 0.0, 0.0), 1e308, normalize)
+        yield case("origin inside a sphere of radius 1.5e308 at its center's far side",
+                   (-1e308, 0.0, 0.0), (0.0, 1.0, 0.0), (5e307, 0.0, 0.0), 1.5e308, normalize)
+        yield case("P - C overflows along a diagonal", (-1e308, -1e308, 0.0),
+                   (1.0, 1.0, 0.0), (8e307, 8e307, 0.0), 1e308, normalize)
+    for r in (5e-324, 1e-320, 2.0 ** -1022, 1e-310):
+        for normalize in (True, False):
+            yield case(f"subnormal-range radius {r!r} at the origin, ray from 3r away",
+                       (3 * r, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, normalize)
+        yield case(f"radius {r!r} 1 away, hit head-on (its chord below one ulp of 1)",
+                   (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), r)
+
+
 # ---- the exact roots -------------------------------------------------------
 
 MAX64 = 1.7976931348623157e308
@@ -572,6 +609,11 @@ class SphereConditioning:
     w.D = -+ sqrt(discrim) 2**(2E) for the raw direction and
     -+ sqrt(discrim / a) 2**E for the unit one, so r/|w.D| is formed from
     integers and stays finite right up to tangency.
+
+    Lengths are kept in units of 2**eS (eS the exponent of the largest of
+    |P_i|, |C_i| and r), so that no sum overflows or underflows binary64 at
+    the edges of its range; within the normal range the scaling changes no
+    bit of any bound.
     """
 
     def __init__(self, P, D, C, r, normalize, sol):
@@ -590,10 +632,14 @@ class SphereConditioning:
         h2a = a * ff - b * b                      # a h^2, h^2 = f.f - b^2 / a
         self.h_rel = Value([(1, h2a * a)], a * rr).to_float()                 # h / r
         self.gap_rel = _gap_rel(sol.discrim, a, rr, self.h_rel)                # (r - h) / r
-        self.fD = Value([(b, a)], a, E).to_float()                            # f . Dhat
-        self.PC = tuple(abs(P[i]) + abs(C[i]) for i in range(3))
+        self.eS = eS = math.frexp(max(*map(abs, P), *map(abs, C), r))[1]
+        self.rs = math.ldexp(r, -eS)
+        self.fD = Value([(b, a)], a, E - eS).to_float()                       # f . Dhat, scaled
+        self.PC = tuple(math.ldexp(abs(P[i]), -eS) + math.ldexp(abs(C[i]), -eS)
+                        for i in range(3))                                    # scaled
 
-    def kappa(self, root):
+    def half_width(self, root, Ku):
+        """K u kappa of the root (unscaled; inf where it passes binary64's range)."""
         sol = self.sol
         if sol.discrim == 0:
             return math.inf
@@ -602,8 +648,14 @@ class SphereConditioning:
         else:
             ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, -sol.E).to_float()
         t = abs(root.t)
-        s = sum(abs(root.normal[i]) * (self.PC[i] + t * abs(self.Du[i])) for i in range(3)) + self.r
-        return ratio * s
+        s = sum(abs(root.normal[i]) * (self.PC[i] + self._scaled_product(t, abs(self.Du[i])))
+                for i in range(3)) + self.rs
+        return _ldexp(Ku * (ratio * s), self.eS)
+
+    def _scaled_product(self, t, x):
+        """t x 2**-eS, the product formed first where it is finite (then exactly scaled)."""
+        p = t * x
+        return math.ldexp(p, -self.eS) if math.isfinite(p) else math.ldexp(t, -self.eS) * x
 
     def tangency_slack(self, Ku):
         """(near, delta): whether the count may flip at K u, and by how much
@@ -617,10 +669,10 @@ class SphereConditioning:
         0 included, where h is not differentiable.)  The radius moves by K u r.
         """
         across = [math.sqrt(max(0.0, 1.0 - x * x)) for x in self.Dhat]
-        cond = (self.r + sum(self.PC[i] * across[i] for i in range(3))
+        cond = (self.rs + sum(self.PC[i] * across[i] for i in range(3))
                 + abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3)))
-        delta = Ku * cond
-        return abs(self.gap_rel) * self.r <= delta, delta
+        delta = Ku * cond                                   # scaled by 2**-eS
+        return abs(self.gap_rel) * self.rs <= delta, delta
 
     def widened_roots(self, Ku, delta):
         """An interval holding every root of every input within K u, near tangency.
@@ -629,17 +681,26 @@ class SphereConditioning:
         dt_c/df_i = -Dhat_i and dt_c/dD_i = -l_i/|D| bound t_c's move; the
         half-chord is at most sqrt((r + h + delta)(max(r - h, 0) + delta)).
         """
-        r, h = self.r, self.h_rel * self.r
+        r, h = self.rs, self.h_rel * self.rs                # scaled by 2**-eS, as delta
         chord = math.sqrt((r + h + delta) * (max(r - h, 0.0) + delta))
         tc = -self.fD
         cond_tc = (sum(abs(self.Dhat[i]) * self.PC[i] for i in range(3))
                    + h * sum(abs(self.lhat[i]) * abs(self.Dhat[i]) for i in range(3)))
-        lo, hi = tc - chord - Ku * cond_tc, tc + chord + Ku * cond_tc
+        lo = _ldexp(tc - chord - Ku * cond_tc, self.eS)
+        hi = _ldexp(tc + chord + Ku * cond_tc, self.eS)
         if not self.normalize:
             # t of the raw direction is t / |D|; |D| itself moves by K u |D|.
             lo, hi = lo / self.length, hi / self.length
             lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
         return lo, hi
+
+
+def _ldexp(x, e):
+    """x 2**e, +-inf past binary64's range."""
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.copysign(math.inf, x)
 
 
 def _gap_rel(discrim, a, rr, h_rel):
@@ -690,7 +751,7 @@ def _outcomes(sol, cond, precision, exact_arithmetic=False):
         W = [lo - precision.ulp(lo), hi + precision.ulp(hi)]
         intervals = [W for _ in sol.roots]
     else:
-        intervals = [widen(root.t, Ku * cond.kappa(root) + precision.ulp(root.t))
+        intervals = [widen(root.t, cond.half_width(root, Ku) + precision.ulp(root.t))
                      for root in sol.roots]
     exact = [(root.valid and root.t <= precision.max, iv) for root, iv in zip(sol.roots, intervals)]
     configurations = [((), intervals)]
