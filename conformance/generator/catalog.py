@@ -13,10 +13,11 @@ TOLERANCE_MODEL = {
     "intervals": "the bounds of each [lo, hi] are rounded outward to binary64; null means "
                  "unbounded; a valid root's interval is clipped to [0, largest finite]",
     "outcomes": "results.<precision>[0] is the valid outcome; later ones are acceptable, "
-                "each with the flags that say why",
-    # The committed headers carry this text byte for byte; the section moves to
-    # spec/13-exact-values-and-tolerances.md, and the next change of the vectors
-    # (issue 10) says so here.
+                "each with the flags that say why; a valid outcome flagged exact has none",
+    "normals": "per coordinate: the exact unit normal rounded once, +- (K * u * kappa_i + "
+               "ulp), kappa_i = sum_j |delta_ij - n_i n_j| (|X_j| + |C_j|) / |X - C| + |n_i|; "
+               "at a scene hit, the hull over the outcome's t interval",
+    # spec/09's section states the model and cites chapter 13 for its derivation.
     "reference": "spec/09-conformance.md, 'Tolerances'",
 }
 

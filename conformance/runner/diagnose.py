@@ -54,9 +54,13 @@ def sphere_problems(ray, sphere, precision):
     if abs(L - r) <= r / 1000:                             # problem 3: c ~ 0
         found.add(NEAR_SURFACE)
     smallest, largest = BY_NAME[precision].tiny, BY_NAME[precision].max   # the normal range
-    a = math.fsum(x * x for x in D)
-    b = 2 * abs(math.fsum(x * y for x, y in zip(P, D)) - math.fsum(x * y for x, y in zip(D, C)))
-    terms = [a, b * b, 4 * a * L * L, L * L, r * r, math.fsum(x * x for x in P), math.fsum(x * x for x in C)]
+    try:
+        a = math.fsum(x * x for x in D)
+        b = 2 * abs(math.fsum(x * y for x, y in zip(P, D)) - math.fsum(x * y for x, y in zip(D, C)))
+        terms = [a, b * b, 4 * a * L * L, L * L, r * r, math.fsum(x * x for x in P),
+                 math.fsum(x * x for x in C)]
+    except OverflowError:      # a product past binary64 itself (fsum refuses inf terms)
+        terms = [math.inf]
     if any(t > largest or 0 < t < smallest for t in terms):   # problem 4: range
         found.add(RANGE_TAG)
     return found
