@@ -48,8 +48,13 @@ def mp(v):
 
 
 def sample(name, k):
+    """k random cases of the file, and every case of its range families (the edges of
+    binary64, where scaling mistakes would show)."""
     cases = json.loads((VECTORS / f"{name}.json").read_text())["cases"]
-    return cases if len(cases) <= k else random.Random(f"exact/{name}").sample(cases, k)
+    if len(cases) <= k:
+        return cases
+    edges = [c for c in cases if c["family"].startswith("range-")]
+    return random.Random(f"exact/{name}").sample(cases, k) + edges
 
 
 # Each value is formed as (numerator) / (denominator) with one division last:
@@ -118,6 +123,24 @@ def point_expected(case):
         return {"point": [round64((P[k] * a + D[k] * t * mpmath.sqrt(a)) / a) for k in range(3)]}
 
 
+def normal_expected(case):
+    i = case["input"]
+    obj, X = i["object"], i["point"]
+    if "plane" in obj:
+        N = obj["plane"]["normal"]
+        with mpmath.workprec(2 * precision_for(N)):
+            N = [mp(x) for x in N]
+            nn = sum(x * x for x in N)
+            return {"normal": [round64(x * mpmath.sqrt(nn) / nn) for x in N]}
+    C = obj["sphere"]["center"]
+    with mpmath.workprec(2 * precision_for(X + C)):
+        w = [mp(X[k]) - mp(C[k]) for k in range(3)]
+        ww = sum(x * x for x in w)
+        if ww == 0:
+            return {"error": "invalid-argument", "argument": "point", "exception": "ValueError"}
+        return {"normal": [round64(x * mpmath.sqrt(ww) / ww) for x in w]}
+
+
 def _bits(tree):
     """Floats compared by their bits (so 0.0 and -0.0 differ)."""
     if isinstance(tree, float):
@@ -131,7 +154,8 @@ def _bits(tree):
 
 @pytest.mark.parametrize("name, derive, k", [("sphere", sphere_expected, SAMPLE),
                                              ("plane", plane_expected, SAMPLE),
-                                             ("point_at", point_expected, 10 ** 9)])
+                                             ("point_at", point_expected, 10 ** 9),
+                                             ("normal_at", normal_expected, 10 ** 9)])
 def test_expected_values_agree_to_the_bit(name, derive, k):
     cases = sample(name, k)
     for case in cases:
@@ -141,7 +165,8 @@ def test_expected_values_agree_to_the_bit(name, derive, k):
 def test_hard_families_are_in_the_sample():
     """The random sample reaches the families where rounding is delicate."""
     families = {c["family"] for c in sample("sphere", SAMPLE)}
-    assert {"tangent", "origin-on-surface", "grazing", "direction-scale", "far-sphere"} <= families
+    assert {"tangent", "origin-on-surface", "grazing", "direction-scale", "far-sphere",
+            "range-binary64"} <= families
 
 
 # -- the rounding core itself, against the same independent rounding --------------
@@ -193,3 +218,35 @@ def test_fast_path_agrees_with_the_general_path():
             case["id"]
         ts = [x.t for x in slow.valid]
         assert (ts[:1] if len(ts) == 2 and ts[0] == ts[1] else ts) == case["expected"]["t"], case["id"]
+
+
+# -- the exact flag: one right answer where every intermediate is exact ------------
+
+def test_the_exact_flag_follows_the_arithmetic():
+    from conformance.generator.exactness import plane_exact, sphere_exact
+    from conformance.precision import BINARY32, BINARY64
+    both = (BINARY32, BINARY64)
+    # The issue's plane: P.N + d is exactly 0 in any arithmetic.
+    assert all(plane_exact((2.0, -1.0, 3.0), (0.0, 1.0, 0.0), (0.0, 1.0, 0.0), 1.0, True, p)
+               for p in both)
+    # A unit diagonal direction is irrational: never exact.
+    assert not any(plane_exact((2.0, -1.0, 3.0), (1.0, 1.0, 1.0), (0.0, 1.0, 0.0), 1.0, True, p)
+                   for p in both)
+    # An axis tangent with small integers: the discriminant is exactly 0 everywhere.
+    assert all(sphere_exact((-10.0, 1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1.0, True, p)
+               for p in both)
+    # r^2 needs 41 bits: exact at binary64, not at binary32.
+    r = 1 + 2.0 ** -20
+    assert sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, False, BINARY64)
+    assert not sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, False, BINARY32)
+
+
+def test_exact_families_have_one_answer_at_both_precisions():
+    for name in ("sphere", "plane", "scene"):
+        cases = json.loads((VECTORS / f"{name}.json").read_text())["cases"]
+        exact = [c for c in cases if c["family"].startswith("exact-")]
+        assert exact, name
+        for case in exact:
+            assert set(case["results"]) == {"binary32", "binary64"}, case["id"]
+            for outcomes in case["results"].values():
+                assert len(outcomes) == 1 and outcomes[0]["flags"] == ["exact"], case["id"]
