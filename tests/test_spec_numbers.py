@@ -21,10 +21,12 @@ from pathlib import Path
 
 import pytest
 
+from conformance.operations import OPERATIONS
+
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "spec"
 VECTORS = ROOT / "conformance" / "vectors"
-STEMS = ("sphere", "plane", "point_at", "scene", "errors")
+STEMS = tuple(OPERATIONS)
 
 
 # -- reading the chapters -----------------------------------------------------

@@ -12,7 +12,7 @@ from .run import CrossValidation
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
 # the order the report lists the files in (its committed bytes)
-FILES = ("sphere", "plane", "scene", "point_at", "errors")
+FILES = ("sphere", "plane", "scene", "point_at", "normal_at", "errors")
 
 WHAT = {
     "trimesh-embree": "trimesh.ray.ray_pyembree (embreex, binary32 triangle test, binary64 "

@@ -97,6 +97,11 @@ def _reference_prediction(pred, ref_ts, widths):
 
 
 # ---------------------------------------------------------------------------
+def library_of(oracle):
+    """The library of an oracle name: trimesh-embree -> trimesh."""
+    return oracle.split("-", 1)[0]
+
+
 # one check
 
 
@@ -124,6 +129,13 @@ class CrossValidation:
             self.not_applicable[operation] = {"cases": len(cases), "why": unwitnessed["*"]}
             return
         adapters = OPERATIONS[operation].oracles
+        beyond = [c for c in cases if casesmod.squares_out_of_range(c)]
+        cases = [c for c in cases if not casesmod.squares_out_of_range(c)]
+        for name in self.oracles:
+            if library_of(name) in adapters:
+                for case in beyond:
+                    self.tally.add(f"{operation}/{case.family}", name, case.id, AMBIGUOUS, None,
+                                   [casesmod.SQUARES_OUT_OF_RANGE])
         for name in self.oracles:
             library, variant = name.split("-", 1)
             if library not in adapters:

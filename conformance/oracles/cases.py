@@ -86,7 +86,7 @@ def load_file(path):
     document = json.loads(Path(path).read_text())
     operation = document.get("operation", Path(path).stem)
     header = {k: v for k, v in document.items() if k != "cases"}
-    if OPERATIONS[operation].errors_only:
+    if OPERATIONS[operation].errors_only or "*" in OPERATIONS[operation].unwitnessed:
         return header, document["cases"]          # raw: reported as not applicable
     return header, [parse_case(raw, operation) for raw in document["cases"]]
 
@@ -102,3 +102,28 @@ def expected_scene(case):
     e = case.expected
     index = int(number(e["index"]))
     return (index, number(e["t"])) if index >= 0 else (-1, None)
+
+
+BINARY64_RANGE = (2.0 ** -1022, 1.7976931348623157e308)
+SQUARES_OUT_OF_RANGE = ("not witnessable: a square or dot product of the inputs (|P - C|^2, "
+                        "r^2, P.N, N.N) leaves binary64's normal range, and the oracles' "
+                        "binary64 geometry forms them unscaled")
+
+
+def squares_out_of_range(case):
+    """SQUARES_OUT_OF_RANGE if one of the products the oracles form in binary64 is past
+    binary64's normal range (computed exactly), else None: the range families'
+    cases, which only the scaled formulations of chapters 4 and 5 handle."""
+    from fractions import Fraction
+    P = [Fraction(x) for x in case.origin]
+    lo, hi = BINARY64_RANGE
+    for obj in case.objects:
+        if obj.kind == "sphere":
+            f = [p - Fraction(c) for p, c in zip(P, obj.center)]
+            terms = [sum(x * x for x in f), Fraction(obj.radius) ** 2]
+        else:
+            N = [Fraction(x) for x in obj.normal]
+            terms = [sum(p * n for p, n in zip(P, N)), sum(n * n for n in N)]
+        if any(t and not lo <= abs(t) <= hi for t in terms):
+            return SQUARES_OUT_OF_RANGE
+    return None

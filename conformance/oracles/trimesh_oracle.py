@@ -139,7 +139,10 @@ class TrimeshOracle:
             return objects, ray
         sphere = objects[0]
         P = [Fraction(p) - Fraction(c) for p, c in zip(ray.P, sphere.center)]
-        shifted = np.array([float(p) for p in P])
+        try:
+            shifted = np.array([float(p) for p in P])
+        except OverflowError:        # P - C past binary64: no exact shift
+            return objects, ray
         if any(Fraction(float(p)) != p for p in P):
             return objects, ray
         return ((type(sphere)((0.0, 0.0, 0.0), sphere.radius),),
