@@ -7,6 +7,8 @@ enough to test grading, not the suite's derived tolerances.
 import json
 from pathlib import Path
 
+from conformance import suite
+
 WIDTH = {"binary32": 1e-5, "binary64": 1e-12}
 
 
@@ -139,11 +141,12 @@ def write(directory):
     """Write the fixture suite (JSON files and cases.txt) into `directory`; return it."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    lines = ["# scenery-cases 1", "# hand-made fixture for tests/test_runner*.py"]
+    lines = [suite.FLAT_HEADER, "# hand-made fixture for tests/test_runner*.py"]
     for operation, cases in build().items():
         for case, _ in cases:
             case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
-        document = {"format": "scenery-vectors", "format_version": 1, "generator_version": "fixture",
+        document = {"format": "scenery-vectors", "format_version": suite.FORMAT_VERSION,
+                    "generator_version": "fixture",
                     "operation": operation, "tolerance_model": {}, "families": {},
                     "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only"},
                     "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
