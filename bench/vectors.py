@@ -95,7 +95,10 @@ def _kappa(t, outcomes, model, precision):
         if hit and not np.isnan(ti) and np.isfinite(hi) and ti > 0:
             half = max(hi - ti, ti - lo)
             ulp = float(np.spacing(dtype(ti)))
-            kappa[i] = max(0.0, half - ulp) / (K * u * ti)
+            den = K * u * ti
+            # a subnormal t (the range families) would underflow K u t: divide in turn
+            kappa[i] = max(0.0, half - ulp) / (den if den >= 2.0 ** -1022 else ti) \
+                / (1.0 if den >= 2.0 ** -1022 else K * u)
     return kappa
 
 
@@ -130,7 +133,9 @@ def statistics(cases, t_hat, precision):
     both = hit & hit_hat
     e = np.full(len(cases), np.nan)
     e[both] = measure.ulps(t_hat[both], cases.t[both], precision)
-    unflagged = np.array([not (f & ILL_CONDITIONED) for f in cases.flags])
+    # A root exactly at 0 (an `exact` case carries no root-near-zero flag) has the
+    # smallest subnormal for its ulp: its ulps say nothing either.
+    unflagged = np.array([not (f & ILL_CONDITIONED) for f in cases.flags]) & (cases.t != 0)
     calm = np.nan_to_num(cases.kappa, nan=np.inf) <= WELL_CONDITIONED
     out = {}
     for name in ["all"] + sorted(set(cases.family)):

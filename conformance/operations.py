@@ -362,7 +362,7 @@ OPERATIONS = {op.name: op for op in [
     Operation("errors", "errors.json", "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,
               outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
-              operations=("sphere", "plane", "point_at", "normal_at"),
+              operations=("sphere", "plane", "point_at", "scene", "normal_at"),
               unwitnessed={"*": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
                                 "t < 0) are refused by the implementation before any geometry "
                                 "exists; neither library validates them, so there is nothing to witness"}),

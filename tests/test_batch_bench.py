@@ -117,8 +117,8 @@ def test_console_shows_no_nonsense(smoke):
 def test_a_root_at_zero_is_no_infinite_error():
     """An exact root at t = 0 has the smallest subnormal for its ulp, so an
     answer of 1e-3 there is an error beyond binary64's range in ulps: inf,
-    without a warning, and left out of the error statistics (the vectors flag
-    such a root root-near-zero), which stay finite."""
+    without a warning, and left out of the error statistics (flagged
+    root-near-zero, or exactly 0 in an `exact` case), which stay finite."""
     cases = vectors.load("binary64")
     zero = cases.t == 0
     assert zero.sum() > 10

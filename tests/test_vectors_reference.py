@@ -70,6 +70,16 @@ def _call(case):
     elif case["operation"] == "plane":
         p = i["plane"]
         Plane(number(p["distance"]), [number(x) for x in p["normal"]]).intersection(ray)
+    elif case["operation"] == "scene":
+        scene = Scene()
+        for obj in i["scene"]["objects"]:
+            if "sphere" in obj:
+                s = obj["sphere"]
+                scene.add_object(Sphere([number(x) for x in s["center"]], number(s["radius"])))
+            else:
+                p = obj["plane"]
+                scene.add_object(Plane(number(p["distance"]), [number(x) for x in p["normal"]]))
+        scene.closest_hit(ray)
     else:
         ray.point_at(number(i["t"]))
 

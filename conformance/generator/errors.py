@@ -110,6 +110,22 @@ def normal_at_errors():
         "argument": "normal", "exception": "ValueError"})
 
 
+@family("bad-scene-object", "a scene with one bad object among good ones (a radius "
+        "0, a zero normal, a NaN center): the whole scene is refused, never the closest "
+        "hit among the others (spec/09)")
+def bad_scene_object():
+    good = [{"sphere": {"center": [0.0, 0.0, -5.0], "radius": 1.0}, "color": [1.0, 0.0, 0.0]},
+            {"plane": {"normal": [0.0, 1.0, 0.0], "distance": 1.0}, "color": [0.0, 1.0, 0.0]}]
+    light = [{"position": [0.0, 5.0, 0.0], "color": [1.0, 1.0, 1.0]}]
+    for bad, argument in (({"sphere": {"center": [2.0, 0.0, -5.0], "radius": 0.0}}, "radius"),
+                          ({"plane": {"normal": [0.0, 0.0, 0.0], "distance": 3.0}}, "normal"),
+                          ({"sphere": {"center": [NAN, 0.0, -5.0], "radius": 1.0}}, "center")):
+        objects = [good[0], {**bad, "color": [0.0, 0.0, 1.0]}, good[1]]
+        yield _spec(f"scene whose second object has a bad {argument}", "scene", P0,
+                    (0.0, 0.0, -1.0), True, {"scene": {"objects": objects, "lights": light}},
+                    argument)
+
+
 # ---- the case --------------------------------------------------------------
 
 def error_case(family, comment, inputs, flags=()):

@@ -403,8 +403,8 @@ def range_binary64():
     for normalize in (True, False):
         yield case("sphere (1e308, 0, 0) of radius 1e308 from (-1e308, 0, 0): one hit at 1e308",
                    (-1e308, 0.0, 0.0), (1.0, 0.0, 0.0), (1e308, 0.0, 0.0), 1e308, normalize)
-        yield case("origin inside a sphere of radius 1.5e308 at its center's far side",
-                   (-1e308, 0.0, 0.0), (0.0, 1.0, 0.0), (5e307, 0.0, 0.0), 1.5e308, normalize)
+        yield case("origin inside a sphere of radius 1.5e308, 1.2e308 from its center",
+                   (-1e308, 0.0, 0.0), (0.0, 1.0, 0.0), (2e307, 0.0, 0.0), 1.5e308, normalize)
         yield case("P - C overflows along a diagonal", (-1e308, -1e308, 0.0),
                    (1.0, 1.0, 0.0), (8e307, 8e307, 0.0), 1e308, normalize)
     for r in (5e-324, 1e-320, 2.0 ** -1022, 1e-310):
@@ -643,14 +643,15 @@ class SphereConditioning:
         sol = self.sol
         if sol.discrim == 0:
             return math.inf
-        if self.normalize:
-            ratio = Value([(sol.scaled["r"], sol.a * sol.discrim)], sol.discrim).to_float()
-        else:
-            ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, -sol.E).to_float()
         t = abs(root.t)
         s = sum(abs(root.normal[i]) * (self.PC[i] + self._scaled_product(t, abs(self.Du[i])))
                 for i in range(3)) + self.rs
-        return _ldexp(Ku * (ratio * s), self.eS)
+        if self.normalize:
+            ratio = Value([(sol.scaled["r"], sol.a * sol.discrim)], sol.discrim).to_float()
+            return _ldexp(Ku * (ratio * s), self.eS)
+        # r / |w.D| has the units of t / length: scaled by 2**eS it stays in range
+        ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, self.eS - sol.E).to_float()
+        return Ku * (ratio * s)
 
     def _scaled_product(self, t, x):
         """t x 2**-eS, the product formed first where it is finite (then exactly scaled)."""
