@@ -46,6 +46,11 @@ PYTHAGOREAN = ((3.0, 4.0, 0.0, 5.0), (0.0, -3.0, 4.0, 5.0), (1.0, 2.0, 2.0, 3.0)
                (2.0, -3.0, 6.0, 7.0), (-12.0, 0.0, 5.0, 13.0))
 
 
+def _around(C, rand, length):
+    """A point at `length` from C in a random direction (binary64)."""
+    return tuple(C[i] + u for i, u in enumerate(scale(unit(rand), length)))
+
+
 @family("axis", "points on the sphere along each signed axis (exact normals +-e_i, "
         "every other coordinate 0) and axis planes, at scales 2^-30 ... 2^30")
 def axis():
@@ -90,18 +95,15 @@ def non_unit_plane():
         "1e38 and 1e-40 (binary32, w.w leaves the range), 1e300 and 1e-300 (binary64-range)")
 def magnitude():
     rand = rng("normal_at/magnitude")
-    for k in (-44, -40, -30, 20, 30, 37):
-        for _ in range(3):
-            C = v32(scale(unit(rand), 10.0 ** k))
-            X = v32(tuple(C[i] + u for i, u in enumerate(scale(unit(rand), 10.0 ** k))))
-            if X != C:
-                yield on_sphere(f"|X - C| about 1e{k}", C, f32(10.0 ** k), X)
-    for k in (-320, -310, -300, -200, 200, 300, 307):
-        for _ in range(2):
-            C = scale(unit(rand), 10.0 ** k)
-            X = tuple(C[i] + u for i, u in enumerate(scale(unit(rand), 10.0 ** k)))
-            if X != C:
-                yield on_sphere(f"|X - C| about 1e{k} (binary64 only)", C, 10.0 ** k, X)
+    for ks, repeats, vec, num, label in (((-44, -40, -30, 20, 30, 37), 3, v32, f32, ""),
+                                         ((-320, -310, -300, -200, 200, 300, 307), 2, tuple,
+                                          float, " (binary64 only)")):
+        for k in ks:
+            for _ in range(repeats):
+                C = vec(scale(unit(rand), 10.0 ** k))
+                X = vec(_around(C, rand, 10.0 ** k))
+                if X != C:
+                    yield on_sphere(f"|X - C| about 1e{k}{label}", C, num(10.0 ** k), X)
 
 
 @family("off-surface", "points far outside (100 ... 1e6 radii) or deep inside "
@@ -112,7 +114,7 @@ def off_surface():
         for _ in range(4):
             C = v32(scale(unit(rand), rand.uniform(0, 10)))
             r = f32(rand.uniform(0.5, 2))
-            X = v32(tuple(C[i] + u for i, u in enumerate(scale(unit(rand), r * 10.0 ** k))))
+            X = v32(_around(C, rand, r * 10.0 ** k))
             yield on_sphere(f"X at 1e{k} radii from the center", C, r, X)
 
 
@@ -122,7 +124,7 @@ def random_cases():
     for i in range(150):
         C = v32(rand.uniform(-10, 10) for _ in range(3))
         r = f32(10 ** rand.uniform(-1, 1))
-        X = v32(tuple(C[k] + u for k, u in enumerate(scale(unit(rand), r))))
+        X = v32(_around(C, rand, r))
         yield on_sphere(f"random sphere {i}", C, r, X)
         yield on_plane(f"random plane {i}", v32(scale(unit(rand), 10 ** rand.uniform(-1, 1))),
                        f32(rand.uniform(-10, 10)), v32(rand.uniform(-10, 10) for _ in range(3)))
