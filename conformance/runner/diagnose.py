@@ -59,7 +59,7 @@ def sphere_problems(ray, sphere, precision):
         b = 2 * abs(math.fsum(x * y for x, y in zip(P, D)) - math.fsum(x * y for x, y in zip(D, C)))
         terms = [a, b * b, 4 * a * L * L, L * L, r * r, math.fsum(x * x for x in P),
                  math.fsum(x * x for x in C)]
-    except OverflowError:      # a product past binary64 itself (fsum refuses inf terms)
+    except (OverflowError, ValueError):   # a product past binary64 (fsum refuses inf terms)
         terms = [math.inf]
     if any(t > largest or 0 < t < smallest for t in terms):   # problem 4: range
         found.add(RANGE_TAG)
