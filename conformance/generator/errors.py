@@ -92,6 +92,40 @@ def point_overflow():
                 normalize=False)
 
 
+@family("normal-at", "normal_at with a point that is not a finite vector, or a "
+        "sphere's or plane's own bad input: an error naming the argument")
+def normal_at_errors():
+    sphere_obj = {"sphere": {"center": [1.0, 0.0, 0.0], "radius": 1.0}}
+    plane_obj = {"plane": {"normal": [0.0, 1.0, 0.0], "distance": 0.0}}
+    for bad, label in ((NAN, "NaN"), (INF, "+inf"), (-INF, "-inf")):
+        for name, obj in (("sphere", sphere_obj), ("plane", plane_obj)):
+            yield Spec(f"{name} normal at a point with y = {label}",
+                       {"operation": "normal_at", "input": {"object": obj, "point": [2.0, bad, 0.0]},
+                        "argument": "point", "exception": "ValueError"})
+    yield Spec("normal of a sphere of radius 0", {"operation": "normal_at", "input": {
+        "object": {"sphere": {"center": [0.0, 0.0, 0.0], "radius": 0.0}}, "point": [1.0, 0.0, 0.0]},
+        "argument": "radius", "exception": "ValueError"})
+    yield Spec("normal of a plane with a zero normal", {"operation": "normal_at", "input": {
+        "object": {"plane": {"normal": [0.0, 0.0, 0.0], "distance": 1.0}}, "point": [1.0, 0.0, 0.0]},
+        "argument": "normal", "exception": "ValueError"})
+
+
+@family("bad-scene-object", "a scene with one bad object among good ones (a radius "
+        "0, a zero normal, a NaN center): the whole scene is refused, never the closest "
+        "hit among the others (spec/09)")
+def bad_scene_object():
+    good = [{"sphere": {"center": [0.0, 0.0, -5.0], "radius": 1.0}, "color": [1.0, 0.0, 0.0]},
+            {"plane": {"normal": [0.0, 1.0, 0.0], "distance": 1.0}, "color": [0.0, 1.0, 0.0]}]
+    light = [{"position": [0.0, 5.0, 0.0], "color": [1.0, 1.0, 1.0]}]
+    for bad, argument in (({"sphere": {"center": [2.0, 0.0, -5.0], "radius": 0.0}}, "radius"),
+                          ({"plane": {"normal": [0.0, 0.0, 0.0], "distance": 3.0}}, "normal"),
+                          ({"sphere": {"center": [NAN, 0.0, -5.0], "radius": 1.0}}, "center")):
+        objects = [good[0], {**bad, "color": [0.0, 0.0, 1.0]}, good[1]]
+        yield _spec(f"scene whose second object has a bad {argument}", "scene", P0,
+                    (0.0, 0.0, -1.0), True, {"scene": {"objects": objects, "lights": light}},
+                    argument)
+
+
 # ---- the case --------------------------------------------------------------
 
 def error_case(family, comment, inputs, flags=()):

@@ -23,7 +23,8 @@ from math import isqrt
 from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
 from .exact import Value, common_scale, divide
 from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
-from .outcomes import root_outcomes
+from .exactness import sphere_exact
+from .outcomes import exact_only, root_outcomes
 from .tolerance import K, scaled_length, widen
 
 FAMILIES = {}
@@ -323,6 +324,97 @@ def direction_scale():
         yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
                    (0.0, 0.0, 5.0), 1.0, True)
 
+AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def _axis_frames():
+    """(axis, its sign, a perpendicular axis) for every signed axis."""
+    for i, e in enumerate(AXES):
+        for sgn in (1.0, -1.0):
+            yield scale(e, sgn), AXES[(i + 1) % 3]
+
+
+@family("exact-origin-inside", "the origin inside the sphere, axis rays, radii 2^-40 ... "
+        "2^40, every intermediate exact: one root behind, one ahead, only the positive one "
+        "reported (count 1)")
+def exact_origin_inside():
+    for j in (-40, 0, 40):
+        s = 2.0 ** j
+        for D, side in _axis_frames():
+            C = scale(add(D, side, 2.0), 3 * s)
+            for label, P in (("at the center", C), ("halfway to the surface ahead",
+                                                    add(C, D, 2 * s)),
+                             ("halfway to the surface behind", add(C, D, -2 * s))):
+                for normalize in (True, False):
+                    yield case(f"origin {label}, r = 4 2^{j}", P, scale(D, 2.0), C, 4 * s,
+                               normalize)
+
+
+@family("exact-tiny-t", "the near root exactly 2^-k (k = 14 ... 40) ahead, every "
+        "intermediate exact: a tiny t is a hit — no epsilon cut-off such as t > 1e-4")
+def exact_tiny_t():
+    for k in (14, 17, 20, 27, 40):
+        t = 2.0 ** -k
+        for D, side in _axis_frames():
+            # The sphere of radius 3t whose near surface is t ahead of P: roots t and 7t.
+            P = scale(side, 5 * t)
+            C = add(P, D, 4 * t)
+            for normalize in (True, False):
+                yield case(f"near root 2^-{k} along {D}", P, D, C, 3 * t, normalize)
+
+
+@family("exact-small-discriminant", "two roots 2^-k apart (k = 6 ... 40) on a ray "
+        "through the center of a sphere of radius 2^-(k+1), 1 or 3 radii away: the "
+        "discriminant is tiny but exactly positive — two intersections, none lost to a "
+        "'discriminant < epsilon' test")
+def exact_small_discriminant():
+    # At distance 1, c = 1 - r^2 needs 2k + 2 bits: binary32 holds k <= 11.
+    for k, distance in ((6, 1.0), (8, 1.0), (11, 1.0), (16, 3.0), (24, 3.0), (40, 3.0)):
+        r = 2.0 ** -(k + 1)
+        for D, side in _axis_frames():
+            C = scale(D, distance if distance == 1.0 else distance * r)
+            for normalize in (True, False):
+                yield case(f"chord 2^-{k} through the center along {D}", (0.0, 0.0, 0.0), D,
+                           C, r, normalize)
+
+
+def _scaled_scene64(rand, s):
+    """_scaled_scene's construction in binary64 (no binary32 rounding): radius s."""
+    C = scale(unit(rand), s * rand.uniform(0, 2))
+    P = add(C, scale(unit(rand), s * rand.uniform(3, 6)))
+    r = s * rand.uniform(0.5, 1.5)
+    D = add(add(C, scale(unit(rand), 1.25 * r * rand.random())), P, -1.0)
+    return P, D, C, r
+
+
+@family("range-binary64", "binary64 scenes scaled by 1e160 ... 1e307 and 1e-160 ... "
+        "1e-310 (f.f and r^2 leave binary64's range unless f and r are scaled), P - C "
+        "itself overflowing, subnormal radii, and a far root past the largest binary64 "
+        "(count 1, decision 10)")
+def range_binary64():
+    rand = rng("sphere/range-binary64")
+    for k in (160, 200, 250, 300, 305, 307, -160, -200, -250, -300, -305, -310):
+        for j in range(8):
+            s = 10.0 ** k
+            P, D, C, r = _scaled_scene64(rand, s / 8 if k > 0 else s)
+            if math.isfinite(r) and r > 0 and any(D) and all(map(math.isfinite, (*P, *C, *D))):
+                yield case(f"scene scaled by 1e{k}", P, D, C, r, j % 2 == 0)
+    # The issue's example: P - C = -2e308 overflows; the near root is 1e308, the far 3e308.
+    for normalize in (True, False):
+        yield case("sphere (1e308, 0, 0) of radius 1e308 from (-1e308, 0, 0): one hit at 1e308",
+                   (-1e308, 0.0, 0.0), (1.0, 0.0, 0.0), (1e308, 0.0, 0.0), 1e308, normalize)
+        yield case("origin inside a sphere of radius 1.5e308, 1.2e308 from its center",
+                   (-1e308, 0.0, 0.0), (0.0, 1.0, 0.0), (2e307, 0.0, 0.0), 1.5e308, normalize)
+        yield case("P - C overflows along a diagonal", (-1e308, -1e308, 0.0),
+                   (1.0, 1.0, 0.0), (8e307, 8e307, 0.0), 1e308, normalize)
+    for r in (5e-324, 1e-320, 2.0 ** -1022, 1e-310):
+        for normalize in (True, False):
+            yield case(f"subnormal-range radius {r!r} at the origin, ray from 3r away",
+                       (3 * r, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, normalize)
+        yield case(f"radius {r!r} 1 away, hit head-on (its chord below one ulp of 1)",
+                   (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), r)
+
+
 # ---- the exact roots -------------------------------------------------------
 
 MAX64 = 1.7976931348623157e308
@@ -517,6 +609,11 @@ class SphereConditioning:
     w.D = -+ sqrt(discrim) 2**(2E) for the raw direction and
     -+ sqrt(discrim / a) 2**E for the unit one, so r/|w.D| is formed from
     integers and stays finite right up to tangency.
+
+    Lengths are kept in units of 2**eS (eS the exponent of the largest of
+    |P_i|, |C_i| and r), so that no sum overflows or underflows binary64 at
+    the edges of its range; within the normal range the scaling changes no
+    bit of any bound.
     """
 
     def __init__(self, P, D, C, r, normalize, sol):
@@ -535,20 +632,31 @@ class SphereConditioning:
         h2a = a * ff - b * b                      # a h^2, h^2 = f.f - b^2 / a
         self.h_rel = Value([(1, h2a * a)], a * rr).to_float()                 # h / r
         self.gap_rel = _gap_rel(sol.discrim, a, rr, self.h_rel)                # (r - h) / r
-        self.fD = Value([(b, a)], a, E).to_float()                            # f . Dhat
-        self.PC = tuple(abs(P[i]) + abs(C[i]) for i in range(3))
+        self.eS = eS = math.frexp(max(*map(abs, P), *map(abs, C), r))[1]
+        self.rs = math.ldexp(r, -eS)
+        self.fD = Value([(b, a)], a, E - eS).to_float()                       # f . Dhat, scaled
+        self.PC = tuple(math.ldexp(abs(P[i]), -eS) + math.ldexp(abs(C[i]), -eS)
+                        for i in range(3))                                    # scaled
 
-    def kappa(self, root):
+    def half_width(self, root, Ku):
+        """K u kappa of the root (unscaled; inf where it passes binary64's range)."""
         sol = self.sol
         if sol.discrim == 0:
             return math.inf
+        t = abs(root.t)
+        s = sum(abs(root.normal[i]) * (self.PC[i] + self._scaled_product(t, abs(self.Du[i])))
+                for i in range(3)) + self.rs
         if self.normalize:
             ratio = Value([(sol.scaled["r"], sol.a * sol.discrim)], sol.discrim).to_float()
-        else:
-            ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, -sol.E).to_float()
-        t = abs(root.t)
-        s = sum(abs(root.normal[i]) * (self.PC[i] + t * abs(self.Du[i])) for i in range(3)) + self.r
-        return ratio * s
+            return _ldexp(Ku * (ratio * s), self.eS)
+        # r / |w.D| has the units of t / length: scaled by 2**eS it stays in range
+        ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, self.eS - sol.E).to_float()
+        return Ku * (ratio * s)
+
+    def _scaled_product(self, t, x):
+        """t x 2**-eS, the product formed first where it is finite (then exactly scaled)."""
+        p = t * x
+        return math.ldexp(p, -self.eS) if math.isfinite(p) else math.ldexp(t, -self.eS) * x
 
     def tangency_slack(self, Ku):
         """(near, delta): whether the count may flip at K u, and by how much
@@ -562,10 +670,10 @@ class SphereConditioning:
         0 included, where h is not differentiable.)  The radius moves by K u r.
         """
         across = [math.sqrt(max(0.0, 1.0 - x * x)) for x in self.Dhat]
-        cond = (self.r + sum(self.PC[i] * across[i] for i in range(3))
+        cond = (self.rs + sum(self.PC[i] * across[i] for i in range(3))
                 + abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3)))
-        delta = Ku * cond
-        return abs(self.gap_rel) * self.r <= delta, delta
+        delta = Ku * cond                                   # scaled by 2**-eS
+        return abs(self.gap_rel) * self.rs <= delta, delta
 
     def widened_roots(self, Ku, delta):
         """An interval holding every root of every input within K u, near tangency.
@@ -574,17 +682,26 @@ class SphereConditioning:
         dt_c/df_i = -Dhat_i and dt_c/dD_i = -l_i/|D| bound t_c's move; the
         half-chord is at most sqrt((r + h + delta)(max(r - h, 0) + delta)).
         """
-        r, h = self.r, self.h_rel * self.r
+        r, h = self.rs, self.h_rel * self.rs                # scaled by 2**-eS, as delta
         chord = math.sqrt((r + h + delta) * (max(r - h, 0.0) + delta))
         tc = -self.fD
         cond_tc = (sum(abs(self.Dhat[i]) * self.PC[i] for i in range(3))
                    + h * sum(abs(self.lhat[i]) * abs(self.Dhat[i]) for i in range(3)))
-        lo, hi = tc - chord - Ku * cond_tc, tc + chord + Ku * cond_tc
+        lo = _ldexp(tc - chord - Ku * cond_tc, self.eS)
+        hi = _ldexp(tc + chord + Ku * cond_tc, self.eS)
         if not self.normalize:
             # t of the raw direction is t / |D|; |D| itself moves by K u |D|.
             lo, hi = lo / self.length, hi / self.length
             lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
         return lo, hi
+
+
+def _ldexp(x, e):
+    """x 2**e, +-inf past binary64's range."""
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.copysign(math.inf, x)
 
 
 def _gap_rel(discrim, a, rr, h_rel):
@@ -603,7 +720,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     for precision in PRECISIONS:
         if precision is BINARY32 and not narrow:
             continue
-        results[precision.name] = _outcomes(sol, cond, precision)
+        exact = sphere_exact(P, D, C, r, normalize, precision)
+        results[precision.name] = _outcomes(sol, cond, precision, exact)
     case_flags = [family, *flags]
     if not narrow:
         case_flags.append("binary64-range")
@@ -625,7 +743,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     }
 
 
-def _outcomes(sol, cond, precision):
+def _outcomes(sol, cond, precision, exact_arithmetic=False):
+    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid one."""
     Ku = K * precision.u
     near, delta = cond.tangency_slack(Ku)
     if near:
@@ -633,7 +752,7 @@ def _outcomes(sol, cond, precision):
         W = [lo - precision.ulp(lo), hi + precision.ulp(hi)]
         intervals = [W for _ in sol.roots]
     else:
-        intervals = [widen(root.t, Ku * cond.kappa(root) + precision.ulp(root.t))
+        intervals = [widen(root.t, cond.half_width(root, Ku) + precision.ulp(root.t))
                      for root in sol.roots]
     exact = [(root.valid and root.t <= precision.max, iv) for root, iv in zip(sol.roots, intervals)]
     configurations = [((), intervals)]
@@ -641,7 +760,8 @@ def _outcomes(sol, cond, precision):
         configurations += [(("near-tangent",), roots) for roots in ([], [W], [W, W])]
     valid = [root.t for root, (ok, _) in zip(sol.roots, exact) if ok]
     merged = len(valid) == 2 and _rounded(valid[0], precision) == _rounded(valid[1], precision)
-    return root_outcomes(exact, configurations, precision, merged)
+    outcomes = root_outcomes(exact, configurations, precision, merged)
+    return exact_only(outcomes) if exact_arithmetic else outcomes
 
 
 def _rounded(t, precision):
