@@ -4,7 +4,24 @@ import math
 
 from .constants import NO_HIT
 from .scene_object import SceneObject, require_ray
-from .vector import normalized, real, vector
+from .vector import normalized, real, unscale, vector
+
+
+def scaled_dot(u, v, extra=0.0):
+    """(s, E) with u.v + extra = s * 2**E, summed left to right as Vec3.dot;
+    each product is formed from frexp mantissas, so none overflows or
+    underflows (chapter 4, 'Range')."""
+    terms = []
+    for x, y in zip(u, v):
+        (mx, ex), (my, ey) = math.frexp(x), math.frexp(y)
+        terms.append((mx * my, ex + ey))
+    terms.append(math.frexp(extra))
+    # a zero term has mantissa 0 and no exponent worth scaling to
+    E = max((e for m, e in terms if m != 0), default=0)
+    total = 0.0
+    for m, e in terms:
+        total += math.ldexp(m, e - E)
+    return total, E
 
 
 class Plane(SceneObject):
@@ -27,10 +44,12 @@ class Plane(SceneObject):
     def intersection(self, ray):
         """t = -(P.N + d) / (D.N), a hit when t >= 0; NO_HIT when D.N = 0."""
         P, N, d = require_ray(ray).origin, self._normal, self._distance
-        m = ray.direction.dot(N)
+        m, e_m = scaled_dot(ray.direction, N)
         if m == 0:
             return NO_HIT
-        t = -(P.dot(N) + d) / m
+        n, e_n = scaled_dot(P, N, d)
+        (n, h), (m, g) = math.frexp(n), math.frexp(m)
+        t = unscale(-n / m, e_m + g - e_n - h)
         # t is never NaN (m != 0, finite numerator).  A t past the largest
         # binary64 has no name, so it is no hit (decision 10); + 0.0 turns
         # -0.0 into 0.0.

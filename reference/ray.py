@@ -29,7 +29,7 @@ class Ray:
 
     def point_at(self, t):
         """The point P + D t; t must be finite and >= 0."""
-        t = real(t, "t")
+        t = real(t, "t") + 0.0   # -0.0 is t = 0: the origin (decision 12)
         if t < 0:
             hint = " (that is NO_HIT: the ray missed)" if t == NO_HIT else ""
             raise ValueError(f"t must be >= 0, got {t!r}{hint}")

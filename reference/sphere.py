@@ -40,6 +40,16 @@ def intersections_naive(P, D, C, r):
     return lab_convention(((-b - root) / (2 * a), (-b + root) / (2 * a)))
 
 
+# <<Compute P - C in range>>
+def difference(P, C):
+    """(f, p) with f = (P - C) * 2**-p, p = 0 unless P - C overflows, then 1."""
+    f = P - C
+    if all(math.isfinite(x) for x in f):
+        return f, 0
+    # |P_i/2 - C_i/2| <= the largest float: halved, the difference fits
+    return scaled(P, -1) - scaled(C, -1), 1
+
+
 def intersections_stable(ray, C, r):
     """(count, t1, t2) for the sphere (C, r), accurate to a few ulps of the
     problem's conditioning (chapter 13 measures it)."""
@@ -47,9 +57,9 @@ def intersections_stable(ray, C, r):
     # <<Scale the direction by a power of two>>
     D, e = split_exponent(ray.direction)
     # <<Scale the sphere relative to its center by a power of two>>
-    f = P - C
-    s = exponent(f[0], f[1], f[2], r)
-    f, r = scaled(f, -s), math.ldexp(r, -s)
+    f, p = difference(P, C)
+    s = exponent(f[0], f[1], f[2], math.ldexp(r, -p))
+    f, r = scaled(f, -s), math.ldexp(r, -p - s)
     # <<Compute the quadratic's coefficients about the center>>
     a = D.dot(D)
     b = 2 * f.dot(D)
@@ -66,7 +76,7 @@ def intersections_stable(ray, C, r):
     else:
         q = -0.5 * (b + math.copysign(math.sqrt(discrim), b))
         roots = tuple(sorted((q / a, c / q)))
-    return lab_convention(tuple(unscale(t, e - s) for t in roots))
+    return lab_convention(tuple(unscale(t, e - s - p) for t in roots))
 
 
 class Sphere(SceneObject):
@@ -105,7 +115,7 @@ class Sphere(SceneObject):
         X = vector(point, "point")
         if X == self._center:
             raise ValueError("point is the sphere's center, where no normal is defined")
-        return normalized(X - self._center, "point - center")
+        return normalized(difference(X, self._center)[0], "point - center")
 
     def __repr__(self):
         return f"Sphere({self._center!r}, {self._radius!r}, color={self.color!r})"

@@ -1,6 +1,7 @@
 # Tangled from spec/01-conventions.md by tools/tangle.py. Do not edit: edit the spec and run `make tangle`.
 """Vectors: triples of binary64, and the checks that turn arguments into them."""
 import math
+from collections.abc import Mapping, Sequence, Set
 from numbers import Real
 
 
@@ -58,14 +59,17 @@ class Vec3(tuple):
 
 
 def triple(value, name, part="component"):
-    """`value` — a sequence of three finite reals — as a list of floats."""
+    """`value` — an ordered sequence of three finite reals — as a list of floats."""
     if isinstance(value, (str, bytes)):
         raise TypeError(f"{name} must be a sequence of three numbers, not a string")
-    try:
-        items = list(value)
-    except TypeError:
+    if isinstance(value, (Set, Mapping)):
+        # a set's order is an accident of hashing, a mapping iterates its keys
+        raise TypeError(f"{name} must be an ordered sequence of three numbers, "
+                        f"not an unordered {type(value).__name__}")
+    if not (isinstance(value, Sequence) or hasattr(value, "__array__")):
         raise TypeError(f"{name} must be a sequence of three numbers, "
-                        f"not {type(value).__name__}") from None
+                        f"not {type(value).__name__}")
+    items = list(value)
     if len(items) != 3:
         raise ValueError(f"{name} must have three {part}s, got {len(items)}")
     return [real(v, f"{name}[{i}]") for i, v in enumerate(items)]
