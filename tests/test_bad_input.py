@@ -87,7 +87,8 @@ def test_intersection_refuses_what_is_not_a_ray():
 @pytest.mark.parametrize("value, error", [
     ("abc", TypeError), ((1, 2), ValueError), ((1, 2, 3, 4), ValueError),
     (5, TypeError), ((1, "2", 3), TypeError), ((True, 0, 0), TypeError),
-    ((10**400, 0, 0), ValueError),
+    ((10**400, 0, 0), ValueError), ({1, 2, 3}, TypeError), (frozenset((1, 2, 3)), TypeError),
+    ({0: 1, 1: 2, 2: 3}, TypeError), ((x for x in (1, 2, 3)), TypeError),
 ])
 def test_vectors_must_be_three_real_numbers(value, error):
     with pytest.raises(error, match="center"):
@@ -126,3 +127,15 @@ def test_accessors_have_no_setters():
     r = Ray((0, 0, 0), (1, 0, 0))
     with pytest.raises(AttributeError):
         r.origin = (1, 1, 1)
+
+
+def test_unordered_collections_are_refused_as_unordered():
+    with pytest.raises(TypeError, match=r"direction must be an ordered .* not an unordered set"):
+        Ray((0, 0, 0), {1, 2, 3})
+
+
+def test_ordered_sequences_are_accepted():
+    import numpy as np
+    from reference import Vec3
+    for v in [(1, 2, 3), [1, 2, 3], Vec3(1, 2, 3), range(1, 4), np.array([1, 2, 3])]:
+        assert Sphere(v, 1).center == (1.0, 2.0, 3.0)

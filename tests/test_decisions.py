@@ -1,4 +1,6 @@
 """Every decision of spec/08-decisions.md, in its order."""
+import math
+
 import pytest
 
 from reference import NO_HIT, Plane, PointLight, Ray, Scene, Sphere
@@ -121,3 +123,57 @@ def test_1_two_roots_that_round_to_the_same_t_are_one_intersection():
     ray = Ray((-(2.0 ** 20), r * (1 - 2.0 ** -30), 0), (1, 0, 0))
     count, t1, t2 = Sphere((0, 0, 0), r).intersections(ray)
     assert (count, t1, t2) == (1, 2.0 ** 20, NO_HIT)
+
+
+def test_10_a_far_root_past_binary64_leaves_one_intersection():
+    # P - C = -2e308 overflows; the near root 1e308 is representable, the far
+    # root 3e308 is not (the example of spec/05, 'The top of the range').
+    ray = Ray((-1e308, 0, 0), (1, 0, 0))
+    assert Sphere((1e308, 0, 0), 1e308).intersections(ray) == (1, 1e308, NO_HIT)
+
+
+def test_12_point_at_negative_zero_is_the_origin():
+    X = Ray((1, -2, 3), (0, -1, 0)).point_at(-0.0)
+    assert X == (1.0, -2.0, 3.0) and all(math.copysign(1, c) == math.copysign(1, o)
+                                          for c, o in zip(X, (1, -2, 3)))
+
+
+def test_13_a_point_past_binary64_is_an_error():
+    with pytest.raises(ValueError, match="overflows"):
+        Ray((-1e308, 0, 0), (-1, 0, 0)).point_at(1e308)
+
+
+def test_14_a_bad_object_is_refused_before_it_reaches_a_scene():
+    scene = Scene()
+    scene.add_object(Sphere((0, 0, 5), 1))
+    with pytest.raises(ValueError, match="radius"):
+        scene.add_object(Sphere((0, 0, 9), 0))
+    with pytest.raises(ValueError, match="normal"):
+        scene.add_object(Plane(1, (0, 0, 0)))
+    assert len(scene.objects) == 1
+
+
+def test_1_merged_roots_have_the_smaller_roots_point_and_normal():
+    # As above: both roots round to 2**20, and the point and normal are those at t1.
+    r = 2.0 ** -30
+    ray = Ray((-(2.0 ** 20), r * (1 - 2.0 ** -30), 0), (1, 0, 0))
+    sphere = Sphere((0, 0, 0), r)
+    count, t1, _ = sphere.intersections(ray)
+    X = ray.point_at(t1)
+    assert count == 1 and X == (0.0, ray.origin.y, 0.0)
+    assert sphere.normal_at(X) == (0.0, 1.0, 0.0)
+
+
+def test_plane_far_from_the_origin_gives_the_same_t_as_its_unit_twin():
+    # P.N = 1e400 overflows in the plain formula (spec/04, 'Range').
+    ray = Ray((1e200, 0, 0), (-1, 0, 0))
+    assert Plane(0, (1e200, 0, 0)).intersection(ray) == 1e200
+    assert Plane(0, (1, 0, 0)).intersection(ray) == 1e200
+    # ... and at the bottom: P.N = 1e-400 underflows in the plain formula.
+    ray = Ray((1e-200, 0, 0), (-1, 0, 0))
+    assert Plane(0, (1e-200, 0, 0)).intersection(ray) == 1e-200
+
+
+def test_sphere_normal_between_the_ends_of_the_range():
+    assert Sphere((1e308, 0, 0), 1e308).normal_at((-1e308, 0, 0)) == (-1.0, 0.0, 0.0)
+    assert Sphere((0, 0, 0), 5e-324).normal_at((0, -5e-324, 0)) == (0.0, -1.0, 0.0)
