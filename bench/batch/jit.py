@@ -195,13 +195,24 @@ def finish_roots(a, b, c, h, r, l_len):
     return near, far, hit, tangent
 
 
-def _stable_any(T, D, f, r):
+def _difference(T, P, C, r):
+    """(f, r 2**-p, p) as batch.sphere.difference: P/2 - C/2, r/2 and p = 1
+    where P - C overflows.  (Halving r first, then scaling it by 2**-s, rounds
+    once as ldexp(r, -1 - s) does: r/2 is inexact only for a subnormal r, and
+    then, beside an |f| above 2**1022, r 2**-(1+s) is 0 either way.)"""
+    f = [P[i] - C[i] for i in range(3)]
+    over = ~(dr.isfinite(f[0]) & dr.isfinite(f[1]) & dr.isfinite(f[2]))
+    f = tuple(dr.select(over, P[i] * 0.5 - C[i] * 0.5, f[i]) for i in range(3))
+    return f, dr.select(over, r * 0.5, r), llvm.Int(dr.select(over, 1, 0))
+
+
+def _stable_any(T, D, f, r, p):
     """The roots with frexp and ldexp as C's at every magnitude: subnormal or
     infinite largest components, scale factors beyond the normal powers."""
     D, e = _split_exponent(T, D)
     f, r, s = _scale_sphere(T, f, r)
     near, far, hit, tangent = roots(T, D, f, r)
-    near, far = T.ldexp_many((near, far), s - e)
+    near, far = T.ldexp_many((near, far), s + p - e)
     return near, far, hit, tangent
 
 
@@ -230,8 +241,8 @@ def kernel_stable(T, P, D, C, r):
 
 def kernel_stable_rare(T, P, D, C, r):
     """The rays off the common path, by _stable_any, in a kernel of their own."""
-    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
-    near, far, hit, tangent = _stable_any(T, D, f, r)
+    f, r, p = _difference(T, P, C, r)
+    near, far, hit, tangent = _stable_any(T, D, f, r, p)
     return _lab_convention(T, near, far, hit, hit & ~tangent)
 
 

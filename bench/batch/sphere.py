@@ -12,7 +12,7 @@ beyond the dtype's largest finite value no hit.
 import numpy as np
 
 from . import chunks
-from .vector import components, dot, exponent, require_finite, \
+from .vector import components, dot, exponent, ldexp, require_finite, \
     require_nonzero_rows, resolve_dtype, scalars, scaled, split_exponent, unscale, vectors
 
 NO_HIT = -1.0
@@ -151,9 +151,22 @@ def kernel_stable(P, D, C, r):
         # <<Scale the direction by a power of two>>
         D, e = split_exponent(D)
         # <<Scale the sphere relative to its center by a power of two>>
-        s = exponent(*f, r)
-        *f, r = scaled((*f, r), -s)
-        return _stable_scaled(D, f, r, e - s)
+        f, p = difference(P, C, f)
+        s = exponent(*f, ldexp(r, -p))
+        f, r = scaled(f, -s), ldexp(r, -p - s)
+        return _stable_scaled(D, f, r, e - s - p)
+
+
+def difference(P, C, f):
+    """(f, p) per row as reference.sphere.difference, given f = P - C: where a
+    component of f overflowed, P/2 - C/2 and p = 1; elsewhere f and p = 0."""
+    with np.errstate(over="ignore"):
+        over = ~(np.isfinite(f[0]) & np.isfinite(f[1]) & np.isfinite(f[2]))
+        p = over.astype(np.int32)
+        if not over.any():
+            return f, p
+        half = tuple(P[i] * 0.5 - C[i] * 0.5 for i in range(3))
+        return tuple(np.where(over, half[i], f[i]) for i in range(3)), p
 
 
 def _stable_scaled(D, f, r, e):
