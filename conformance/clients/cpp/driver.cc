@@ -127,6 +127,23 @@ std::string sceneCase(Fields &in) {
     return answer;
 }
 
+// normal_at ID sphere Cx Cy Cz r Xx Xy Xz | normal_at ID plane Nx Ny Nz d Xx Xy Xz
+std::string normalAtCase(Fields &in) {
+    std::string kind = in.word();
+    Vector3F v = in.vector();
+    float s = in.number();
+    Vector3F X = in.vector();
+    in.finish();
+    Vector3F n;
+    if (kind == "sphere")
+        n = Sphere(v, s).getSurfaceNormal(X);
+    else if (kind == "plane")
+        n = Plane(s, v).getSurfaceNormal(X);
+    else
+        throw ParseError{"unknown object '" + kind + "'"};
+    return show(n.x) + " " + show(n.y) + " " + show(n.z);
+}
+
 }  // namespace
 
 int main() {
@@ -151,6 +168,8 @@ int main() {
                     answer = pointAtCase(in);
                 else if (operation == "scene")
                     answer = sceneCase(in);
+                else if (operation == "normal_at")
+                    answer = normalAtCase(in);
                 else
                     throw ParseError{"unknown operation '" + operation + "'"};
             } catch (const std::invalid_argument &) {

@@ -12,8 +12,12 @@ from the inputs as given), compared with the case's tolerance.
   A failure anywhere else is UNEXPECTED: the build or a tolerance is wrong.
 * Every family generated to provoke one of spec/05's problems (MUST_FAIL)
   must fail somewhere, or the tolerances do not discriminate.
-Plane, point_at and error cases use the same formulas in both builds and
-must not fail at all.  The report also labels each failure with the
+Point_at and error cases use the same formulas in both builds and must not
+fail at all.  Planes and normals differ: the stable build forms the plane's
+products from frexp mantissas and scales a normal's vector before its length
+(spec/04 and spec/01), the lab's build does not, so a plane or normal case
+may fail in the lab's build exactly when one of its products, sums or squares
+leaves binary32's range — problem 4, range, as for the sphere (lab_range).  The report also labels each failure with the
 problems of spec/05 its inputs meet (conformance/runner/diagnose.py):
 1 discriminant cancels (L/r >= 5), 2 far from the world origin, 3 origin
 near the surface, 4 range.  Exit status 0 when the prediction holds.
@@ -72,6 +76,38 @@ def lab_bound(ray, sphere):
     return roots, ed >= abs(disc)
 
 
+FLT_MAX, FLT_TINY = float.fromhex("0x1.fffffep127"), 2.0 ** -126
+
+
+def _leaves_range(*values):
+    return any(abs(x) > FLT_MAX or 0 < abs(x) < FLT_TINY for x in values)
+
+
+def lab_range(inputs):
+    """Whether the lab's plane formula, or its normal v/|v| (v = N, or X - C),
+    meets a product, sum or square outside binary32's normal range."""
+    planes = [inputs["plane"]] if "plane" in inputs else [
+        o["plane"] for o in inputs.get("scene", {}).get("objects", []) if "plane" in o]
+    ray = inputs.get("ray")
+    for plane in planes:
+        N, d = plane["normal"], plane["distance"]
+        if _leaves_range(*(x * x for x in N), _dot(N, N)):
+            return True
+        if ray is not None:
+            P, D = ray["origin"], ray["direction"]
+            if ray["normalize"]:
+                D = [x / math.sqrt(_dot(D, D)) for x in D]
+            if _leaves_range(*(a * b for a, b in zip(P, N)), *(a * b for a, b in zip(D, N)),
+                             _dot(P, N), _dot(P, N) + d, _dot(D, N)):
+                return True
+    point = inputs.get("point")
+    for sphere in spheres_of(inputs) if point is not None else []:
+        v = [x - c for x, c in zip(point, sphere["center"])]
+        if _leaves_range(*v, *(x * x for x in v), _dot(v, v)):
+            return True
+    return False
+
+
 def _ratio(roots, intervals):
     """The largest bound / tolerance half-width over the roots that fall in the case's intervals."""
     worst = 0.0
@@ -85,7 +121,7 @@ def _ratio(roots, intervals):
 
 def may_fail(case, precision):
     """Whether spec/05's analysis allows the lab's formulas to fail this case."""
-    if diagnose.RANGE_TAG in diagnose.problems(case, precision):
+    if diagnose.RANGE_TAG in diagnose.problems(case, precision) or lab_range(case.input):
         return True
     valid = case.results[precision][0]
     if OPERATIONS[case.operation].kind == "hits":
@@ -108,7 +144,7 @@ def check(report, suite):
     for case in suite.select(precision):
         row = rows[case.group]
         row["cases"] += 1
-        if not spheres_of(case.input) or OPERATIONS[case.file].errors_only:
+        if OPERATIONS[case.file].errors_only or not (spheres_of(case.input) or lab_range(case.input)):
             if case.id in failed:
                 unexpected.append((case.id, "the lab's sphere formulas are not involved"))
             continue

@@ -21,6 +21,18 @@ int labConvention(const float *roots, int n, float &t1, float &t2) {
     return count;
 }
 
+#if SCENERY_STABLE
+// (P - C) 2^-p: p = 0 unless a component of P - C overflows; then P/2 - C/2
+// (which fits: spec/05, 'The top of the range') and p = 1.
+Vector3F difference(const Vector3F &P, const Vector3F &C, int &p) {
+    Vector3F f = P - C;
+    p = 0;
+    if (std::isfinite(f.x) && std::isfinite(f.y) && std::isfinite(f.z)) return f;
+    p = 1;
+    return P * 0.5f - C * 0.5f;
+}
+#endif
+
 }  // namespace
 
 int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
@@ -31,11 +43,13 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
     // spec/05, 'A formulation that keeps its accuracy'.
     int e;                                          // D = 2^e D'
     Vector3F D = splitExponent(r.getDirection(), e);
-    Vector3F f0 = P - center;                       // relative to the center
+    int p;                                          // f0 = (P - C) 2^-p, in range
+    Vector3F f0 = difference(P, center, p);         // relative to the center
     int s;                                          // f = 2^s f', rho = 2^s rho': no square over- or underflows
-    std::frexp(std::fmax(std::fmax(std::fabs(f0.x), std::fabs(f0.y)), std::fmax(std::fabs(f0.z), radius)), &s);
+    std::frexp(std::fmax(std::fmax(std::fabs(f0.x), std::fabs(f0.y)),
+                         std::fmax(std::fabs(f0.z), std::ldexp(radius, -p))), &s);
     Vector3F f(std::ldexp(f0.x, -s), std::ldexp(f0.y, -s), std::ldexp(f0.z, -s));
-    float rho = std::ldexp(radius, -s);
+    float rho = std::ldexp(radius, -p - s);
     float a = D.dot(D);
     float b = 2 * f.dot(D);
     float c = f.dot(f) - rho * rho;
@@ -53,7 +67,7 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
         if (roots[0] > roots[1]) std::swap(roots[0], roots[1]);
         n = 2;
     }
-    for (int i = 0; i < n; ++i) roots[i] = std::ldexp(roots[i], s - e);   // tau = 2^(e-s) t
+    for (int i = 0; i < n; ++i) roots[i] = std::ldexp(roots[i], s + p - e);   // tau = 2^(e-s-p) t
 #else
     // The lab's a, b, c and (-b -+ sqrt(b^2 - 4ac)) / 2a, exactly as the lab gives them.
     const Vector3F &D = r.getDirection();
@@ -88,5 +102,10 @@ float Sphere::intersection(const Ray &r) const {
 Vector3F Sphere::getSurfaceNormal(const Vector3F &point) const {
     requireFinite(point, "point");
     if (point == center) throw std::invalid_argument("point is the sphere's center, where no normal is defined");
+#if SCENERY_STABLE
+    int p;
+    return normalized(difference(point, center, p));
+#else
     return normalized(point - center);
+#endif
 }
