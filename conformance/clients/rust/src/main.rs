@@ -1,5 +1,5 @@
 //! The runner's answer protocol (spec/09-conformance.md, 'The answer
-//! protocol', version 1) in front of the scenery crate, at binary64 (binary32
+//! protocol', version 2) in front of the scenery crate, at binary64 (binary32
 //! with `--features binary32`).
 //!
 //! Reads case lines on stdin, writes one answer per case on stdout.  Numbers
@@ -48,6 +48,7 @@ enum Case {
     Sphere(RayInput, Vec3, Real),
     Plane(RayInput, Vec3, Real),
     PointAt(RayInput, Real),
+    NormalAt(Object, Vec3),
     Scene(RayInput, Vec<Object>),
 }
 
@@ -75,6 +76,16 @@ fn read_case(operation: &str, fields: &mut Fields) -> Result<Case, Unreadable> {
         "sphere" => Case::Sphere(read_ray(fields)?, fields.vector()?, fields.number()?),
         "plane" => Case::Plane(read_ray(fields)?, fields.vector()?, fields.number()?),
         "point_at" => Case::PointAt(read_ray(fields)?, fields.number()?),
+        "normal_at" => {
+            let kind = fields.word()?;
+            let (v, s) = (fields.vector()?, fields.number()?);
+            let object = match kind {
+                "sphere" => Object::Sphere(v, s),
+                "plane" => Object::Plane(v, s),
+                _ => return Err(Unreadable(format!("unknown object '{kind}'"))),
+            };
+            Case::NormalAt(object, fields.vector()?)
+        }
         "scene" => {
             let ray = read_ray(fields)?;
             let n = fields.word()?;
@@ -126,6 +137,10 @@ fn solve(case: Case) -> scenery::error::Result<String> {
                 .unwrap_or(NO_HIT),
         ),
         Case::PointAt(r, t) => show_vec(ray(r)?.point_at(t)?),
+        Case::NormalAt(object, point) => show_vec(match object {
+            Object::Sphere(center, radius) => Sphere::new(center, radius)?.normal_at(point)?,
+            Object::Plane(normal, distance) => Plane::new(distance, normal)?.normal_at(point)?,
+        }),
         Case::Scene(r, objects) => {
             let ray = ray(r)?;
             let mut scene = Scene::new();

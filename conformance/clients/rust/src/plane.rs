@@ -2,7 +2,7 @@
 use crate::color::Color;
 use crate::error::{require_finite, Result};
 use crate::object::{valid_t, SceneObject};
-use crate::pow2::ldexp;
+use crate::pow2::{exponent, ldexp};
 use crate::ray::Ray;
 use crate::real::Real;
 use crate::vec3::Vec3;
@@ -45,25 +45,16 @@ impl SceneObject for Plane {
     /// t = -(P.N + d) / (D.N); none when D.N = 0, the ray in the plane
     /// included (decision 8).
     fn intersection(&self, ray: &Ray) -> Option<Real> {
-        // binary64 uses D as given: chapter 4 shows it needs no guard for
-        // binary32 inputs, and scaling could flush a component of D that is
-        // all of D.N.  Computed in binary32 there is no such margin: an
-        // unnormalized |D| of 1e-40 puts D.N among the subnormals, with few
-        // digits left, and |D| near 1e38 can overflow it.  So there, as in
-        // the C++ stable build, D = 2^e D' and t = 2^-e t'.
-        let (d, e) = if cfg!(feature = "binary32") {
-            ray.direction().split_exponent()
-        } else {
-            (ray.direction(), 0)
-        };
-        let m = d.dot(self.normal);
+        // spec/04, 'Range': n = P.N + d and m = D.N from frexp mantissas,
+        // so that no product or sum leaves the range, at either precision.
+        let (m, e_m) = scaled_dot(ray.direction(), self.normal, 0.0);
         if m == 0.0 {
             return None;
         }
-        valid_t(ldexp(
-            -(ray.origin().dot(self.normal) + self.distance) / m,
-            -e,
-        ))
+        let (n, e_n) = scaled_dot(ray.origin(), self.normal, self.distance);
+        let (h, g) = (exponent(n), exponent(m));
+        let (n, m) = (ldexp(n, -h), ldexp(m, -g));
+        valid_t(ldexp(-n / m, e_n + h - e_m - g))
     }
 
     /// N/|N| at every point, on the plane or not (decision 7).
@@ -75,4 +66,21 @@ impl SceneObject for Plane {
     fn color(&self) -> Color {
         self.color
     }
+}
+
+/// (s, E) with u.v + extra = s 2^E: each product formed from frexp mantissas
+/// (in [1/4, 1), no overflow or underflow), the terms scaled by 2^(e_i - E)
+/// and summed left to right (spec/04, 'Range').
+fn scaled_dot(u: Vec3, v: Vec3, extra: Real) -> (Real, i32) {
+    let mantissa = |x: Real| (ldexp(x, -exponent(x)), exponent(x));
+    let mut terms = [(0.0, 0); 4];
+    for (i, (x, y)) in [(u.x, v.x), (u.y, v.y), (u.z, v.z)].into_iter().enumerate() {
+        let ((mx, ex), (my, ey)) = (mantissa(x), mantissa(y));
+        terms[i] = (mx * my, ex + ey);
+    }
+    terms[3] = mantissa(extra);
+    // a zero term has no exponent worth scaling to
+    let big = terms.iter().filter(|t| t.0 != 0.0).map(|t| t.1).max().unwrap_or(0);
+    let total = terms.iter().fold(0.0, |sum, &(m, e)| sum + ldexp(m, e - big));
+    (total, big)
 }

@@ -52,9 +52,9 @@ impl Sphere {
         let (d, e) = ray.direction().split_exponent();
         // Scale the sphere about its center by 2^-s, and t with it: no square
         // below can overflow or underflow, whatever the scene's size.
-        let f = ray.origin() - self.center;
-        let s = exponent(f.max_abs().max(self.radius));
-        let (f, r) = (f.scaled(-s), ldexp(self.radius, -s));
+        let (f, p) = difference(ray.origin(), self.center);
+        let s = exponent(f.max_abs().max(ldexp(self.radius, -p)));
+        let (f, r) = (f.scaled(-s), ldexp(self.radius, -p - s));
         // The quadratic's coefficients about the center.
         let a = d.dot(d);
         let b = 2.0 * f.dot(d);
@@ -77,9 +77,20 @@ impl Sphere {
             (if t0 <= t1 { [t0, t1] } else { [t1, t0] }, 2)
         };
         for t in &mut roots[..n] {
-            *t = ldexp(*t, s - e); // t = 2^(s-e) tau, exact or inf (then no hit)
+            *t = ldexp(*t, s + p - e); // t = 2^(s+p-e) tau, exact or inf (then no hit)
         }
         lab_convention(&roots[..n])
+    }
+}
+
+/// ((P - C) 2^-p, p): p = 0 unless a component of P - C overflows; then
+/// P/2 - C/2, which fits (spec/05, 'The top of the range'), and p = 1.
+fn difference(p: Vec3, c: Vec3) -> (Vec3, i32) {
+    let f = p - c;
+    if f.is_finite() {
+        (f, 0)
+    } else {
+        (p * 0.5 - c * 0.5, 1)
     }
 }
 
@@ -112,7 +123,7 @@ impl SceneObject for Sphere {
                 "is the sphere's center, where no normal is defined",
             ));
         }
-        (x - self.center).normalized("point - center")
+        difference(x, self.center).0.normalized("point - center")
     }
 
     fn color(&self) -> Color {
