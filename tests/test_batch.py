@@ -103,8 +103,19 @@ def family_tiny_scene_long_direction(rng, n):
     return P, D, C, r
 
 
+def family_opposite_ends(rng, n):
+    """P and C near the opposite ends of binary64, aimed at each other: P - C
+    overflows, the near root is representable (spec/05, 'The top of the range')."""
+    C = rng.choice([-1, 1], (n, 3)) * 10.0 ** rng.uniform(307, 308.25, (n, 3))
+    P = -C * rng.uniform(0.5, 1, (n, 1))
+    D = np.sign(C) + rng.standard_normal((n, 3)) * 0.01
+    r = 10.0 ** rng.uniform(306, 308.2, n)
+    return P, D, C, r
+
+
 FAMILIES = [family_random, family_aimed, family_grazing, family_on_surface,
-            family_range, family_grid, family_overflow, family_tiny_scene_long_direction]
+            family_range, family_grid, family_overflow, family_tiny_scene_long_direction,
+            family_opposite_ends]
 
 
 def reference_rays(P, D, normalize):
@@ -134,8 +145,9 @@ def test_sphere_binary64_agrees_bit_for_bit(family, normalize):
         assert (got[0] == want[0]).all(), method
         assert (bits(got[1]) == bits(want[1])).all(), method
         assert (bits(got[2]) == bits(want[2])).all(), method
+        if method == "intersections":
+            counts = want[0]
     # the families must reach the branches they are there for
-    counts = want[0]
     assert family in (family_overflow, family_range) or (counts > 0).any()
 
 
@@ -167,6 +179,47 @@ def test_plane_binary64_agrees_bit_for_bit(normalize):
     got = batch.plane_intersection(P, Dr, N, d, np.float64)
     assert (bits(got) == bits(want)).all()
     assert (want == NO_HIT).any() and (want == 0).any() and (want > 0).any()
+
+
+def plane_range_family(rng, n):
+    """plane_family with P (and d) and N scaled by powers of two across binary64's
+    range, so that P.N and D.N overflow or underflow in the plain formula."""
+    P, D, N, d = plane_family(rng, n, exponents=(0, -500, 500))
+    k = rng.choice([-1000, -700, -400, 0, 400, 700, 1000], (n, 1))
+    j = rng.choice([-1000, -600, 0, 600, 1000], (n, 1))
+    return np.ldexp(P, k), D, np.ldexp(N, j), np.ldexp(d, (k + j)[:, 0])
+
+
+@pytest.mark.parametrize("normalize", [True, False])
+def test_plane_binary64_agrees_bit_for_bit_across_the_range(normalize):
+    rng = np.random.default_rng([RNG_SEED, 98, normalize])
+    with np.errstate(all="ignore"):
+        P, D, N, d = plane_range_family(rng, 5000)
+    ok = np.isfinite(P).all(1) & np.isfinite(d) & (N != 0).any(1)
+    P, D, N, d = P[ok], D[ok], N[ok], d[ok]
+    rays = reference_rays(P, D, normalize)
+    Dr = np.array([ray.direction for ray in rays])
+    want = np.array([Plane(dd, nn).intersection(ray)
+                     for ray, nn, dd in zip(rays, N.tolist(), d.tolist())])
+    got = batch.plane_intersection(P, Dr, N, d, np.float64)
+    assert (bits(got) == bits(want)).all()
+    assert (want > 1e200).any() and ((want > 0) & (want < 1e-200)).any()
+
+
+def test_plane_binary32_keeps_dn_in_range():
+    """D.N past binary32's largest, or an inexact subnormal: the binary32 answer
+    is the binary64 one rounded, to a few ulps (spec/04, 'Range')."""
+    f32 = np.float32
+    P = np.array([[0, 0, -2.0 ** -130], [0, 0, -1], [0, 0, -2.0 ** -120], [3, 0, -2]], f32)
+    D = np.array([[0, 0, 2.0 ** -140 * 1.7], [0, 0, 2.0 ** 100], [0, 0, 2.0 ** -149 * 3],
+                  [1, 0, 2.0 ** 120 * 1.3]], f32)
+    N = np.array([[0, 0, 1], [0, 0, 2.0 ** 100], [0, 0, 1.3 * 2.0 ** 20], [0, 0, 2.0 ** 30]], f32)
+    d = np.array([0, 0, 0, 0], f32)
+    got = batch.plane_intersection(P, D, N, d, f32)
+    want = np.array([Plane(float(dd), nn.tolist()).intersection(
+        Ray(p.tolist(), dv.tolist(), normalize=False)) for p, dv, nn, dd in zip(P, D, N, d)])
+    assert np.isfinite(want).all() and (want > 0).all()
+    assert (np.abs(got - want) <= 4 * 2.0 ** -24 * want).all()
 
 
 def test_hypot3_is_cpython_hypot():
