@@ -12,8 +12,8 @@ import pytest
 
 from bench import batch
 from bench.batch import jit
-from test_batch import FAMILIES, RNG_SEED, bits, family_overflow, family_range, \
-    family_tiny_scene_long_direction
+from test_batch import FAMILIES, RNG_SEED, bits, family_opposite_ends, family_overflow, \
+    family_range, family_tiny_scene_long_direction
 
 EVALUATORS = {"naive": batch.intersections_naive, "stable": batch.intersections_stable}
 
@@ -56,8 +56,9 @@ def test_jit_agrees_with_numpy_bit_for_bit(formula, dtype, ieee_threads):
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_jit_worker_threads_agree_without_subnormals(dtype):
     for family in FAMILIES:
-        if family in (family_range, family_overflow, family_tiny_scene_long_direction):
-            # subnormal D.D, r*r, roots, ...
+        if family in (family_range, family_overflow, family_tiny_scene_long_direction,
+                      family_opposite_ends):
+            # subnormal D.D, r*r, roots, scale factors 2**-1024, ...
             continue
         P, D, C, r = inputs(family, dtype)
         for formula, evaluate in EVALUATORS.items():

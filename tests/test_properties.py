@@ -92,8 +92,8 @@ def test_closest_hit_is_the_smallest_valid_t(spheres, P, D):
 # -- the whole binary64 range: a well-conditioned case scaled by 2**k -----------
 # The sphere's and the plane's equations are unchanged when every length
 # (P, C, r; or P and d/|N|) is multiplied by 2**k, and t is multiplied by it
-# too.  Both formulations work on power-of-two-scaled numbers (spec/04 and
-# spec/05, 'Range', 'The top of the range'), so the computed t scales exactly
+# too.  Both formulations work on power-of-two-scaled numbers (spec/04,
+# 'Range'; spec/05, 'The top of the range'), so the computed t scales exactly
 # while it stays a normal number, and the count never changes.
 small = st.integers(-64, 64).map(lambda i: i / 8)
 small_point = st.tuples(small, small, small)
