@@ -86,8 +86,8 @@ def _leaves_range(*values):
 def lab_range(inputs):
     """Whether the lab's plane formula, or its normal v/|v| (v = N, or X - C),
     meets a product, sum or square outside binary32's normal range."""
-    planes = [inputs["plane"]] if "plane" in inputs else [
-        o["plane"] for o in inputs.get("scene", {}).get("objects", []) if "plane" in o]
+    objects = [inputs, inputs.get("object", {})] + inputs.get("scene", {}).get("objects", [])
+    planes = [o["plane"] for o in objects if "plane" in o]
     ray = inputs.get("ray")
     for plane in planes:
         N, d = plane["normal"], plane["distance"]
@@ -101,7 +101,7 @@ def lab_range(inputs):
                              _dot(P, N), _dot(P, N) + d, _dot(D, N)):
                 return True
     point = inputs.get("point")
-    for sphere in spheres_of(inputs) if point is not None else []:
+    for sphere in [o["sphere"] for o in objects if "sphere" in o] if point is not None else []:
         v = [x - c for x, c in zip(point, sphere["center"])]
         if _leaves_range(*v, *(x * x for x in v), _dot(v, v)):
             return True
@@ -152,7 +152,8 @@ def check(report, suite):
         row["may"] += possible
         if case.id in failed:
             row["failed"] += 1
-            row["why"].update(NUMBER[t] for t in diagnose.problems(case, precision))
+            why = {NUMBER[t] for t in diagnose.problems(case, precision)}
+            row["why"].update(why | ({4} if lab_range(case.input) else set()))
             if not possible:
                 unexpected.append((case.id, "the error bound of the lab's formulas is below the tolerance"))
     lines = [f"  {'family':<28} {'cases':>6} {'failed':>7} {'may fail':>9}  spec/05 problems of the failures"]
