@@ -80,7 +80,14 @@ fn scaled_dot(u: Vec3, v: Vec3, extra: Real) -> (Real, i32) {
     }
     terms[3] = mantissa(extra);
     // a zero term has no exponent worth scaling to
-    let big = terms.iter().filter(|t| t.0 != 0.0).map(|t| t.1).max().unwrap_or(0);
-    let total = terms.iter().fold(0.0, |sum, &(m, e)| sum + ldexp(m, e - big));
+    let big = terms
+        .iter()
+        .filter(|t| t.0 != 0.0)
+        .map(|t| t.1)
+        .max()
+        .unwrap_or(0);
+    let total = terms
+        .iter()
+        .fold(0.0, |sum, &(m, e)| sum + ldexp(m, e - big));
     (total, big)
 }

@@ -101,3 +101,41 @@ fn the_scene_owns_trait_objects_and_ties_go_to_the_first_added() {
     let away = Ray::new(Vec3::ZERO, Vec3::new(-1.0, 0.0, 0.0), true).unwrap();
     assert_eq!(scene.closest_hit(&away), None); // misses are not t = -1
 }
+
+/// The largest finite Real: 3.4e38 in binary32, 1.8e308 in binary64.
+const BIG: Real = Real::MAX;
+
+#[test]
+fn a_sphere_between_the_ends_of_the_range_keeps_its_near_root() {
+    // P - C overflows; the near root is representable, the far one is not
+    // (decision 10): spec/05, 'The top of the range', at either precision.
+    let c = BIG * 0.55;
+    let sphere = Sphere::new(Vec3::new(c, 0.0, 0.0), c).unwrap();
+    let ray = Ray::new(Vec3::new(-c, 0.0, 0.0), X, true).unwrap();
+    assert_eq!(sphere.intersections(&ray), (1, c, NO_HIT));
+    assert_eq!(
+        sphere.normal_at(Vec3::new(-c, 0.0, 0.0)).unwrap(),
+        Vec3::new(-1.0, 0.0, 0.0)
+    );
+}
+
+#[test]
+fn a_plane_keeps_p_dot_n_and_d_dot_n_in_range() {
+    // P.N = c^2 overflows, the plane is that of N = (1, 0, 0): t = c.
+    let c = (2.0 as Real).powi(Real::MAX_EXP / 2 + 2);
+    assert!(!(c * c).is_finite());
+    let ray = Ray::new(Vec3::new(c, 0.0, 0.0), Vec3::new(-1.0, 0.0, 0.0), true).unwrap();
+    let plane = Plane::new(0.0, Vec3::new(c, 0.0, 0.0)).unwrap();
+    assert_eq!(plane.intersection(&ray), Some(c));
+    // D.N = 1.25 tiny/2, in binary32 3.75 times the smallest subnormal (an
+    // inexact subnormal; in binary64 a subnormal too), and P.N twice it: t = 2.
+    let tiny = Real::MIN_POSITIVE * (0.75 as Real) * (2.0 as Real).powi(-20);
+    let slow = Ray::new(
+        Vec3::new(0.0, 0.0, -tiny),
+        Vec3::new(0.0, 0.0, tiny / 2.0),
+        false,
+    )
+    .unwrap();
+    let plane = Plane::new(0.0, Vec3::new(0.0, 0.0, 1.25)).unwrap();
+    assert_eq!(plane.intersection(&slow), Some(2.0));
+}
