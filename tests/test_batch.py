@@ -168,16 +168,21 @@ def plane_family(rng, n, exponents=(0, 0, -1070, -600, 600, 1000)):
     return P, D, N, d
 
 
-@pytest.mark.parametrize("normalize", [True, False])
-def test_plane_binary64_agrees_bit_for_bit(normalize):
-    rng = np.random.default_rng([RNG_SEED, 99, normalize])
-    P, D, N, d = plane_family(rng, 10000)
+def plane_bits_agree(P, D, N, d, normalize):
+    """The reference's t for each row, after checking the batch gives its bits."""
     rays = reference_rays(P, D, normalize)
     Dr = np.array([ray.direction for ray in rays])
     want = np.array([Plane(dd, nn).intersection(ray)
                      for ray, nn, dd in zip(rays, N.tolist(), d.tolist())])
     got = batch.plane_intersection(P, Dr, N, d, np.float64)
     assert (bits(got) == bits(want)).all()
+    return want
+
+
+@pytest.mark.parametrize("normalize", [True, False])
+def test_plane_binary64_agrees_bit_for_bit(normalize):
+    rng = np.random.default_rng([RNG_SEED, 99, normalize])
+    want = plane_bits_agree(*plane_family(rng, 10000), normalize)
     assert (want == NO_HIT).any() and (want == 0).any() and (want > 0).any()
 
 
@@ -196,13 +201,7 @@ def test_plane_binary64_agrees_bit_for_bit_across_the_range(normalize):
     with np.errstate(all="ignore"):
         P, D, N, d = plane_range_family(rng, 5000)
     ok = np.isfinite(P).all(1) & np.isfinite(d) & (N != 0).any(1)
-    P, D, N, d = P[ok], D[ok], N[ok], d[ok]
-    rays = reference_rays(P, D, normalize)
-    Dr = np.array([ray.direction for ray in rays])
-    want = np.array([Plane(dd, nn).intersection(ray)
-                     for ray, nn, dd in zip(rays, N.tolist(), d.tolist())])
-    got = batch.plane_intersection(P, Dr, N, d, np.float64)
-    assert (bits(got) == bits(want)).all()
+    want = plane_bits_agree(P[ok], D[ok], N[ok], d[ok], normalize)
     assert (want > 1e200).any() and ((want > 0) & (want < 1e-200)).any()
 
 
