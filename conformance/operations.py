@@ -22,7 +22,7 @@ NO_HIT = -1.0
 
 @dataclass
 class Answer:
-    """One parsed answer line.  kind: hits, scene, point, error or malformed."""
+    """One parsed answer line.  kind: hits, scene, point, normal, error or malformed."""
     kind: str
     line_number: int
     text: str
@@ -30,7 +30,7 @@ class Answer:
     t: tuple = ()            # hits: the count valid roots; scene: (t,) or ()
     absent: tuple = ()       # hits: the values given for the absent roots (must be NO_HIT)
     index: int = -1
-    normal: tuple = None     # scene: the hit's normal, if the implementation gave one
+    normal: tuple = None     # scene: the hit's normal, if the implementation gave one; normal: the normal
     point: tuple = ()
     problem: str = ""        # malformed: what is wrong
 
@@ -87,7 +87,6 @@ def _scene_items(inp):
         items += [kind, *(_sphere_items if kind == "sphere" else _plane_items)(obj)]
     return items
 
-
 # ---- the answer line: parsing the fields after the id ------------------------------
 # Each gets the words and their values (parse_number'd, none None) and
 # returns an Answer, or the text of what is wrong.
@@ -136,6 +135,13 @@ def _point_answer(fields, values, number, text):
     return Answer("point", number, text, point=tuple(values))
 
 
+def normal_answer(fields, values, number, text):
+    """normal_at's answer 'ID NX NY NZ' (its record's `parse`)."""
+    if len(values) != 3:
+        return f"{len(values)} fields after the id, expected 3"
+    return Answer("normal", number, text, normal=tuple(values))
+
+
 # ---- matching an answer against one outcome (an error outcome is matched before) -----
 
 def _hits_match(outcome, answer, case):
@@ -163,19 +169,26 @@ def _scene_match(outcome, answer, case):
     return _normal_ok(case, outcome, answer)
 
 
+def normal_inside(normal, intervals):
+    """Every coordinate of `normal` inside its interval: the direction and the length both right."""
+    return len(normal) == len(intervals) and all(inside(n, iv) for n, iv in zip(normal, intervals))
+
+
 def _normal_ok(case, outcome, answer):
     """The scene hit's normal, if one was answered.
 
-    With per-coordinate intervals in the outcome, each coordinate must be
-    inside.  Without them only the side is checked — the answered normal
-    must point into the same half-space as the exact one — which needs no
-    tolerance: an accurate hit point's normal is within a few ulps of the
-    exact one, and the exact and inward normals are opposite.
+    With per-coordinate intervals in the outcome (the exact unit normal's),
+    each coordinate must be inside: a normal that is not unit, or flipped,
+    fails.  Outcomes without them (vectors older than format version 2)
+    only have the side checked — the answered normal must point into the
+    same half-space as the exact one — which needs no tolerance: an
+    accurate hit point's normal is within a few ulps of the exact one, and
+    the exact and inward normals are opposite.
     """
     if answer.normal is None:
         return True
     if "normal" in outcome:
-        return all(inside(n, iv) for n, iv in zip(answer.normal, outcome["normal"]))
+        return normal_inside(answer.normal, outcome["normal"])
     exact = case.expected.get("normal")
     if outcome.get("index") != case.expected.get("index") or not exact:
         return True
@@ -185,6 +198,11 @@ def _normal_ok(case, outcome, answer):
 def _point_match(outcome, answer, case):
     return answer.kind == "point" and all(
         inside(x, iv) for x, iv in zip(answer.point, outcome.get("point", [])))
+
+
+def normal_match(outcome, answer, case):
+    """normal_at's rule (its record's `match`): every coordinate inside the exact unit normal's interval."""
+    return answer.kind == "normal" and normal_inside(answer.normal, outcome.get("normal", []))
 
 
 # ---- the expected values an answer's error is measured against ----------------------
@@ -199,6 +217,11 @@ def _scene_expected(expected):
 
 def _point_expected(expected):
     return list(expected.get("point", []))
+
+
+def normal_expected(expected):
+    """normal_at's expected values (its record's `expected_values`): the exact unit normal."""
+    return list(expected.get("normal", []))
 
 
 # ---- the schema's parts: `s` holds the building blocks (generator/schema.py) ---------
