@@ -87,6 +87,7 @@ def _scene_items(inp):
         items += [kind, *(_sphere_items if kind == "sphere" else _plane_items)(obj)]
     return items
 
+
 # ---- the answer line: parsing the fields after the id ------------------------------
 # Each gets the words and their values (parse_number'd, none None) and
 # returns an Answer, or the text of what is wrong.
