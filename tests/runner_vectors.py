@@ -5,25 +5,38 @@ roots are exact small numbers); the tolerances are a plain relative width,
 enough to test grading, not the suite's derived tolerances.
 """
 import json
+from decimal import Decimal, getcontext
 from pathlib import Path
 
+from conformance.suite import FLAT_HEADER, FORMAT_VERSION
+
 WIDTH = {"binary32": 1e-5, "binary64": 1e-12}
+TIGHT = {"binary32": 4 * 2.0 ** -24, "binary64": 4 * 2.0 ** -53}
+"""Four units of roundoff: a tolerance as narrow as the suite's well-conditioned cases'."""
 
 
-def interval(t, precision):
-    w = WIDTH[precision] * max(abs(t), 1.0)
+def interval(t, precision, width=WIDTH):
+    w = width[precision] * max(abs(t), 1.0)
     return [t - w, t + w]
 
 
-def hits(count, ts, precisions=("binary32", "binary64"), acceptable=()):
+def hits(count, ts, precisions=("binary32", "binary64"), acceptable=(), width=WIDTH):
     """results for a sphere or plane case: valid, then (count, ts, flags) acceptables."""
     out = {}
     for p in precisions:
-        out[p] = [{"result": "valid", "count": count, "t": [interval(t, p) for t in ts]}]
+        out[p] = [{"result": "valid", "count": count, "t": [interval(t, p, width) for t in ts]}]
         for c, extra, flags in acceptable:
             out[p].append({"result": "acceptable", "count": c,
-                           "t": [interval(t, p) for t in extra], "flags": flags})
+                           "t": [interval(t, p, width) for t in extra], "flags": flags})
     return out
+
+
+def chord(cx, cy):
+    """The roots cx -+ sqrt(1 - cy^2) of the ray from the origin along +x and the unit sphere at
+    (cx, cy, 0), each rounded once to binary64 (worked out in 40 decimal digits)."""
+    getcontext().prec = 40
+    half = (1 - Decimal(cy) ** 2).sqrt()
+    return [float(Decimal(cx) - half), float(Decimal(cx) + half)]
 
 
 def ray(P, D, normalize=True):
@@ -45,30 +58,54 @@ def sphere_case(id_, family, P, D, C, r, count, ts, normalize=True, flags=(), **
             "input": {"ray": ray(P, D, normalize), "sphere": {"center": list(map(float, C)), "radius": float(r)}},
             "expected": {"count": count, "t": [float(t) for t in ts]},
             "results": kw.get("results") or hits(count, ts, kw.get("precisions", ("binary32", "binary64")),
-                                                  kw.get("acceptable", ()))}
+                                                  kw.get("acceptable", ()), kw.get("width", WIDTH))}
     line = ["sphere", id_, "1" if normalize else "0", *[float(x).hex() for x in (*P, *D, *C, r)]]
     return case, line
 
 
-def plane_case(id_, family, P, D, N, d, count, ts, normalize=True):
-    case = {"id": id_, "family": family, "flags": [], "comment": "",
+def plane_case(id_, family, P, D, N, d, count, ts, normalize=True, flags=(), precisions=("binary32", "binary64")):
+    case = {"id": id_, "family": family, "flags": list(flags), "comment": "",
             "input": {"ray": ray(P, D, normalize), "plane": {"normal": list(map(float, N)), "distance": float(d)}},
-            "expected": {"count": count, "t": [float(t) for t in ts]}, "results": hits(count, ts)}
+            "expected": {"count": count, "t": [float(t) for t in ts]}, "results": hits(count, ts, precisions)}
     line = ["plane", id_, "1" if normalize else "0", *[float(x).hex() for x in (*P, *D, *N, d)]]
     return case, line
 
 
-def scene_case(id_, family, P, D, objects, index, t, normal):
+def _object(kind, vec, scalar):
+    if kind == "sphere":
+        return {"sphere": {"center": list(map(float, vec)), "radius": float(scalar)}}
+    return {"plane": {"normal": list(map(float, vec)), "distance": float(scalar)}}
+
+
+def scene_case(id_, family, P, D, objects, index, t, normal, flags=()):
+    """A scene case; the outcome carries the exact unit normal's intervals (format version 2)."""
     results = {p: [{"result": "valid", "index": index, "t": interval(t, p) if index >= 0 else []}]
                for p in ("binary32", "binary64")}
+    if index >= 0:
+        for p, outcomes in results.items():
+            outcomes[0]["normal"] = [interval(n, p) for n in normal]
     expected = {"index": index} if index < 0 else {"index": index, "t": float(t), "normal": normal}
-    case = {"id": id_, "family": family, "flags": [], "comment": "",
-            "input": {"ray": ray(P, D), "objects": [{kind: dict(zip(("a", "b"), v))} for kind, *v in objects]},
+    case = {"id": id_, "family": family, "flags": list(flags), "comment": "",
+            "input": {"ray": ray(P, D), "scene": {"objects": [_object(*o) for o in objects], "lights": []}},
             "expected": expected, "results": results}
     line = ["scene", id_, "1", *[float(x).hex() for x in (*P, *D)], str(len(objects))]
     for kind, vec, scalar in objects:
         line += [kind, *[float(x).hex() for x in (*vec, scalar)]]
     return case, line
+
+
+def normal_case(id_, family, obj, X, normal):
+    """A normal_at case of `obj` (kind, vector, scalar) at the point X; normal None: an error."""
+    results = {p: [{"result": "valid", "error": True} if normal is None else
+                   {"result": "valid", "normal": [interval(n, p) for n in normal]}]
+               for p in ("binary32", "binary64")}
+    expected = ({"error": "invalid-argument", "argument": "point"} if normal is None
+                else {"normal": [float(n) for n in normal]})
+    case = {"id": id_, "family": family, "flags": [], "comment": "",
+            "input": {"object": _object(*obj), "point": list(map(float, X))},
+            "expected": expected, "results": results}
+    kind, vec, scalar = obj
+    return case, ["normal_at", id_, kind, *[float(x).hex() for x in (*vec, scalar, *X)]]
 
 
 def error_case(id_, operation, words, argument):
@@ -100,12 +137,22 @@ def build():
                                  for p in ("binary32", "binary64")}),
             sphere_case("sphere/binary64-range/0000", "binary64-range", o, x, (1e100, 0, 0), 1e99, 2,
                         [9e99, 1.1e100], flags=["binary64-range"], precisions=("binary64",)),
+            # D·D = 2^-1340 underflows to 0 in binary64; L/r = 10 (the cancellation is no excuse)
+            sphere_case("sphere/binary64-range/0001", "binary64-range", o, (2.0 ** -670, 0, 0), (10, 0, 0), 1,
+                        2, [9 * 2.0 ** 670, 11 * 2.0 ** 670], normalize=False, flags=["binary64-range"],
+                        precisions=("binary64",)),
+            # roots that need every digit: a tolerance of four units of roundoff
+            *[sphere_case(f"sphere/chord/{i:04d}", "chord", o, x, (cx, cy, 0), 1, 2, chord(cx, cy), width=TIGHT)
+              for i, (cx, cy) in enumerate([(3, 0.5), (4, 0.25), (5, 0.75), (6, 0.375), (7, 0.625)])],
         ],
         "plane": [
             plane_case("plane/lab/0000", "lab", o, z, z, -2, 1, [2]),
             plane_case("plane/parallel/0000", "parallel", o, x, z, -2, 0, []),
             plane_case("plane/in-plane/0000", "in-plane", (0, 0, 2), x, z, -2, 0, []),
             plane_case("plane/behind/0000", "behind", (0, 0, 5), z, z, -2, 0, []),
+            # N·N = 2^2000 would overflow binary64; D·N = 2^1001 and t = 10 do not
+            plane_case("plane/binary64-range/0000", "binary64-range", o, (2, 0, 0), (2.0 ** 1000, 0, 0),
+                       -10 * 2.0 ** 1000, 1, [10], flags=["binary64-range"], precisions=("binary64",)),
         ],
         "point_at": [
             ({"id": "point_at/basic/0000", "family": "basic", "flags": [], "comment": "",
@@ -121,7 +168,10 @@ def build():
             scene_case("scene/miss-first/0000", "miss-first", o, z,
                        [("sphere", (0, 5, 0), 1), ("sphere", (0, 0, 5), 1)], 1, 4, [0.0, 0.0, -1.0]),
             scene_case("scene/ties/0000", "ties", (0, 0, -5), z, [("plane", z, 0), ("sphere", (0, 0, 1), 1)],
-                       0, 5, [0.0, 0.0, 1.0]),
+                       0, 5, [0.0, 0.0, 1.0], flags=["exact-tie"]),
+            # the plane 2z - 20 = 0 from below: its normal is N/|N| = (0, 0, 1), away from the ray
+            scene_case("scene/plane-normal/0000", "plane-normal", o, z,
+                       [("plane", (0, 0, 2), -20), ("sphere", (0, 5, 0), 1)], 0, 10, [0.0, 0.0, 1.0]),
             scene_case("scene/miss/0000", "miss", o, z, [("sphere", (0, 5, 0), 1)], -1, 0, None),
         ],
         "errors": [
@@ -135,17 +185,28 @@ def build():
     }
 
 
+def normal_cases():
+    """normal_at cases, [(case, flat words)]: a sphere's outward normal, a plane's N/|N| (N not
+    unit), and a sphere's center, which has no normal."""
+    return [
+        normal_case("normal_at/sphere/0000", "sphere", ("sphere", (1, 2, 3), 5), (4, 6, 3), [0.6, 0.8, 0.0]),
+        normal_case("normal_at/plane/0000", "plane", ("plane", (0, 3, 4), -1), (7, 0, 0.25), [0.0, 0.6, 0.8]),
+        normal_case("normal_at/center/0000", "center", ("sphere", (1, 2, 3), 5), (1, 2, 3), None),
+    ]
+
+
 def write(directory):
     """Write the fixture suite (JSON files and cases.txt) into `directory`; return it."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    lines = ["# scenery-cases 1", "# hand-made fixture for tests/test_runner*.py"]
+    lines = [FLAT_HEADER, "# hand-made fixture for tests/test_runner*.py"]
     for operation, cases in build().items():
         for case, _ in cases:
             case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
-        document = {"format": "scenery-vectors", "format_version": 1, "generator_version": "fixture",
+        document = {"format": "scenery-vectors", "format_version": FORMAT_VERSION, "generator_version": "fixture",
                     "operation": operation, "tolerance_model": {}, "families": {},
-                    "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only"},
+                    "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only",
+                              "exact-tie": "two objects at exactly the same t"},
                     "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
         (directory / f"{operation}.json").write_text(json.dumps(document, indent=1))
         lines += [" ".join(words) for _, words in cases]

@@ -9,7 +9,7 @@ from ..files import write_atomically
 from ..operations import OPERATIONS
 from ..suite import DEFAULT_DIR, FLAT_HEADER, PRECISIONS, VectorError, load
 from . import answers as answer_protocol
-from . import process
+from . import digits, process
 from .grading import grade
 from .report import Report
 
@@ -173,7 +173,8 @@ def check_text(suite, cases, precision, text, source, offline):
     everything = {c.id: c.operation for c in suite.cases.values()}
     answers = answer_protocol.read(text, everything)
     verdicts = [grade(c, answers.by_id.get(c.id), precision) for c in cases]
-    report = Report(precision, source, verdicts, generator_version=suite.generator_version)
+    report = Report(precision, source, verdicts, generator_version=suite.generator_version,
+                    printing=digits.check(text, verdicts, precision))
     problems = report.problems
 
     def examples(items, show):

@@ -10,10 +10,15 @@ import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from ..operations import NO_HIT, OPERATIONS, inside, scene_interval
+from ..operations import NO_HIT, OPERATIONS, inside, normal_inside, scene_interval
+from ..precision import BY_NAME
 from ..suite import ACCEPTABLE, FAIL, PASS
 from ..suite import grade as grade_answer
 from . import diagnose
+from .numbers import show, show_apart
+
+TIE_FLAGS = {"near-tie", "exact-tie"}
+"""The flags of a case whose objects tie: only there is the right t from another object a tie."""
 
 
 @dataclass
@@ -42,8 +47,8 @@ def grade(case, answer, precision):
         flags = ", ".join(outcome.get("flags", [])) or "no flags given"
         return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
                        set(outcome.get("flags", [])))
-    reason, tags = _explain(case, valid, answer, multiple)
-    tags |= diagnose.problems(case, precision)
+    reason, tags = _explain(case, valid, answer, multiple, precision)
+    tags |= diagnose.problems(case, precision) | diagnose.plane_problems(case, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)
 
 
@@ -82,20 +87,21 @@ def _multiple(case, valid, answer):
         pairs = zip(answer.t, exact, valid.get("t", []))
     elif answer.kind == "scene" and answer.index == valid.get("index") and answer.index >= 0:
         pairs = [(answer.t[0], exact[0], scene_interval(valid))]
+        if answer.normal is not None and "normal" in valid and case.expected.get("normal"):
+            pairs += zip(answer.normal, case.expected["normal"], valid["normal"])
     elif answer.kind == "point" and "point" in valid:
         pairs = zip(answer.point, exact, valid["point"])
+    elif answer.kind == "normal" and "normal" in valid:
+        pairs = zip(answer.normal, exact, valid["normal"])
     else:
         return None
     return max((excess(x, e, iv) for x, e, iv in pairs), default=0.0)
 
 
-def _show(x):
-    return f"{x:.9g}" if x == x else "NaN"
-
-
-def _explain(case, valid, answer, multiple):
+def _explain(case, valid, answer, multiple, precision):
     """(reason, tags) for an answer that matched no outcome."""
     tags = set()
+    shown = lambda x: show(x, precision)
     if valid.get("error"):
         argument = case.expected.get("argument", "?")
         return (f"accepted bad input: expected an error naming '{argument}', got '{_rest(answer)}'",
@@ -111,58 +117,121 @@ def _explain(case, valid, answer, multiple):
             tags.add("parallel-hit")
         if answer.count == 2 and answer.t[0] == answer.t[1]:
             tags.add("tangent-twice")
-            return (f"count 2 with t1 = t2 = {_show(answer.t[0])}: two equal t are one intersection, "
+            return (f"count 2 with t1 = t2 = {shown(answer.t[0])}: two equal t are one intersection, "
                     f"(1, t, -1) (decision 1)"), tags
+        overflow = _overflow(case, answer.t, precision)
         if answer.count != valid.get("count"):
-            tags |= _scaling_tags(case, answer.t)
-            return f"count {answer.count} ({_list(answer.t)}), expected {valid.get('count')}", tags
+            tags |= overflow or _scaling_tags(case, answer.t)
+            return (f"count {answer.count} ({_list(answer.t, precision)}), expected "
+                    f"{valid.get('count')}{_overflow_note(overflow, case, precision)}"), tags
         if list(answer.t) != sorted(answer.t):
             tags.add("t-order")
             return "t1 > t2: the lab stores the smaller root in t1", tags
         bad_absent = [t for t in answer.absent if t != NO_HIT]
         if bad_absent:
             tags.add("absent-not-no-hit")
-            return f"count {answer.count} but an absent root is {_show(bad_absent[0])}, not NO_HIT (-1)", tags
-        tags |= _scaling_tags(case, answer.t)
-        return _outside("t", answer.t, valid.get("t", []), multiple), tags
+            return f"count {answer.count} but an absent root is {shown(bad_absent[0])}, not NO_HIT (-1)", tags
+        tags |= overflow or _scaling_tags(case, answer.t)
+        return (_outside("t", answer.t, valid.get("t", []), multiple, precision)
+                + _overflow_note(overflow, case, precision)), tags
     if answer.kind == "scene":
         if answer.index != valid.get("index"):
+            overflow = _overflow(case, answer.t, precision) if answer.index >= 0 else set()
             if answer.index >= 0 and answer.t[0] == NO_HIT:
                 tags.add("no-hit-as-t")
-            elif answer.index >= 0 and valid.get("index", -1) >= 0 and inside(answer.t[0], scene_interval(valid)):
+            elif (answer.index >= 0 and valid.get("index", -1) >= 0 and TIE_FLAGS & set(case.flags)
+                  and inside(answer.t[0], scene_interval(valid))):
                 tags.add("tie")
             else:
-                tags |= _scaling_tags(case, answer.t)
-            t_text = f" at t = {_show(answer.t[0])}" if answer.t else ""
-            return f"object {answer.index}{t_text}, expected object {valid.get('index')}", tags
+                tags |= overflow or _scaling_tags(case, answer.t)
+            t_text = f" at t = {shown(answer.t[0])}" if answer.t else ""
+            return (f"object {answer.index}{t_text}, expected object {valid.get('index')}"
+                    + _overflow_note(overflow, case, precision)), tags
         if not inside(answer.t[0], scene_interval(valid)):
             if answer.t[0] < 0:
                 tags.add("negative-t")
-            tags |= _scaling_tags(case, answer.t)
-            return _outside("t", answer.t, [scene_interval(valid)], multiple), tags
-        tags.add("normal")
-        return (f"normal ({', '.join(_show(n) for n in answer.normal)}) points away from the exact "
-                f"({', '.join(_show(n) for n in case.expected.get('normal', []))})"), tags
+            overflow = _overflow(case, answer.t, precision)
+            tags |= overflow or _scaling_tags(case, answer.t)
+            return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
+                    + _overflow_note(overflow, case, precision)), tags
+        return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
+                              multiple, precision)
+    if answer.kind == "normal":
+        return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
+                              multiple, precision)
     if answer.kind == "point":
         if any(x != x for x in answer.point):
             tags.add("nan")
-        tags |= _point_scaling_tags(case, answer.point)
-        return _outside("coordinate", answer.point, valid.get("point", []), multiple, names="xyz"), tags
+        overflow = _overflow(case, answer.point, precision)
+        tags |= overflow or _point_scaling_tags(case, answer.point)
+        return (_outside("coordinate", answer.point, valid.get("point", []), multiple, precision, names="xyz")
+                + _overflow_note(overflow, case, precision)), tags
     return f"unexpected answer '{_rest(answer)}'", tags
 
 
-def _outside(what, values, intervals, multiple, names=None):
+def _outside(what, values, intervals, multiple, precision, names=None):
     for i, (x, iv) in enumerate(zip(values, intervals)):
         if not inside(x, iv):
             label = f"{what} {names[i]}" if names else f"{what}{i + 1 if len(values) > 1 else ''}"
-            lo, hi = (_show(b) if b is not None else "unbounded" for b in iv)
+            x_text, lo, hi = show_apart([x, *iv], precision)
             times = f", {multiple:.3g} × tolerance" if multiple is not None and math.isfinite(multiple) else ""
-            return f"{label} = {_show(x)} outside [{lo}, {hi}]{times}"
+            return f"{label} = {x_text} outside [{lo}, {hi}]{times}"
     return "matched no outcome"
 
 
-def _list(ts):
-    return ", ".join(_show(t) for t in ts) if ts else "no t"
+def _overflow(case, answered, precision):
+    """{'overflow'} if an answered value is infinite, or huge (within 16× of the largest finite
+    number and 16× past the exact one), where the exact value is finite."""
+    largest = BY_NAME[precision].max
+    for x, e in zip(answered, _expected_values(case)):
+        if not isinstance(e, (int, float)) or not math.isfinite(e) or x != x:
+            continue
+        if math.isinf(x) or abs(x) > largest or (abs(x) >= largest / 16 and abs(x) > 16 * abs(e)):
+            return {"overflow"}
+    return set()
+
+
+def _overflow_note(overflow, case, precision):
+    if not overflow:
+        return ""
+    exact = [e for e in _expected_values(case) if isinstance(e, (int, float))]
+    return (f": overflow (the exact value{'s are' if len(exact) > 1 else ' is'} "
+            f"{', '.join(show(e, precision) for e in exact)}, finite)")
+
+
+def _normal_reason(normal, intervals, exact, multiple, precision):
+    """(reason, tags) for a normal outside its intervals: flipped, not unit, or off in direction."""
+    shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
+    text, exact_text = f"normal {shown(normal)}", shown(exact)
+    if not intervals:      # vectors older than format version 2: only the side is graded
+        return f"{text} points away from the exact {exact_text}", {"normal-flipped"}
+    length = math.hypot(*normal)
+    if not math.isfinite(length) or not length:
+        return f"{text} is no direction (the exact normal is {exact_text})", {"normal-off"}
+    unit = [x / length for x in normal]
+    room = max((hi - lo) / 2 for lo, hi in intervals)    # the widest tolerance, as a length
+    tags, notes = set(), []
+    if abs(length - 1) > room:
+        tags.add("normal-not-unit")
+        notes.append(f"not unit: |n| = {show(length, 'binary64')}")
+    if sum(x * y for x, y in zip(unit, exact)) < 0:
+        tags.add("normal-flipped")
+        notes.insert(0, f"flipped: the exact normal is {exact_text}")
+    elif not normal_inside(unit, intervals):
+        tags.add("normal-off")
+        cross = math.hypot(*(unit[i] * exact[j] - unit[j] * exact[i] for i, j in ((1, 2), (2, 0), (0, 1))))
+        times = f", {multiple:.3g} × tolerance" if multiple is not None and math.isfinite(multiple) else ""
+        notes.insert(0, f"off by {math.asin(min(cross, 1.0)):.3g} rad from the exact {exact_text} "
+                        f"({_outside('n', unit, intervals, None, precision, names='xyz')} "
+                        f"for n/|n|{times})")
+    if not notes:          # the direction and |n| are each within the tolerance, the coordinates not
+        return f"{text}: " + _outside("coordinate", normal, intervals, multiple, precision, names="xyz"), {
+            "normal-off"}
+    return f"{text} is " + "; and ".join(notes), tags
+
+
+def _list(ts, precision):
+    return ", ".join(show(t, precision) for t in ts) if ts else "no t"
 
 
 def _rest(answer):
@@ -201,7 +270,7 @@ def _scaling_tags(case, answered):
         return set()
     factor = 1 / length if ray.get("normalize", True) else length
     for x, e in zip(answered, exact):
-        if e and x == x and abs(x - e * factor) <= 0.01 * abs(x - e):
+        if e and math.isfinite(x) and abs(x - e * factor) <= 0.01 * abs(x - e):
             return {"unnormalized" if ray.get("normalize", True) else "normalized-anyway"}
     return set()
 
@@ -213,6 +282,8 @@ def _point_scaling_tags(case, answered):
     if not (ray.get("normalize") and P and D and exact and isinstance(t, (int, float))):
         return set()
     raw = [p + d * t for p, d in zip(P, D)]
+    if not all(math.isfinite(x) for x in [*raw, *answered]):
+        return set()
     if raw != exact and math.dist(answered, raw) <= 0.01 * math.dist(answered, exact):
         return {"unnormalized"}
     return set()

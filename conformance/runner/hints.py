@@ -47,6 +47,7 @@ T_MEASURES = Section("spec/02-ray.md", "What t measures")
 ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
 PROTOCOL = Section("spec/09-conformance.md", "The answer protocol")
 SCALING = Section("spec/01-conventions.md", "Scaling by a power of two")
+DIGITS = Section("spec/11-checking-an-implementation.md", "Digits, overflow and normals")
 
 RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01-"
               "conventions.md, 'Scaling by a power of two'), and f = P − C with r together, since t "
@@ -139,9 +140,25 @@ TABLE = [
     Hint("tag:no-hit-as-t", (Section("spec/01-conventions.md", "NO_HIT"), CLOSEST_HIT),
          "NO_HIT (−1) was taken for the closest t: the minimum must skip misses, not compare them"),
     Hint("tag:tie", (TIES, _decision(6)),
-         "the right t from the wrong object: on ties the object added first wins (strict <)"),
-    Hint("tag:normal", (Section("spec/05-sphere.md", "The normal"), _decision(3)),
-         "the normal points inward: it is (X − C)/|X − C|, outward"),
+         "the right t from the wrong object of a tie: on ties the object added first wins (strict <)"),
+    Hint("tag:normal-flipped", (Section("spec/05-sphere.md", "The normal"), _decision(3), _decision(4)),
+         "the normal is flipped: the sphere's is (X − C)/|X − C|, outward; the plane's N/|N| as "
+         "given, never turned toward the ray"),
+    Hint("tag:normal-not-unit", (Section("spec/05-sphere.md", "The normal"), _decision(4)),
+         "the normal is not unit length: divide by its length — the sphere's X − C by |X − C|, "
+         "the plane's N by |N|"),
+    Hint("tag:normal-off", (Section("spec/05-sphere.md", "The normal"),),
+         "the normal's direction is off by more than its tolerance: it is the exact one at the hit "
+         "point, rounded; an inaccurate t or hit point moves it"),
+    Hint("tag:overflow", (SCALING, _loses("problem 4, range"), PLANE_ACCURACY),
+         "an infinity (or a number at the edge of the range) where the exact value is finite: an "
+         "intermediate overflowed; scale by a power of two, which is exact"),
+    Hint("tag:plane-out-of-range", (PLANE_ACCURACY, SCALING),
+         "D·N or P·N + d overflows or is subnormal at this precision: scale D (and N) by powers of "
+         "two before the products"),
+    Hint("tag:digits", (DIGITS,),
+         "answers printed with too few significant digits (the digit count above): an outcome "
+         "matches within the rounding of the printed digits"),
     Hint("tag:t-order", (QUADRATIC,),
          "with two roots the smaller is t1, the larger t2"),
     Hint("tag:absent-not-no-hit", (QUADRATIC,),
@@ -166,29 +183,37 @@ BY_KEY = {hint.key: hint for hint in TABLE}
 def for_family(group, failures):
     """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts.
 
-    The patterns the failures show, most frequent first; else the family's
-    own hint; else its flags'; else the operation's.
+    Each as (Hint, how many of the failures it explains), most first.  A
+    failure the digit count explains counts for that alone.  What the
+    answers show comes before what the inputs provoke (diagnose.py), which
+    is left out when one pattern in the answers explains half of the
+    failures: a negative t in a far-sphere case is a logic error first,
+    whatever the distance.  The failures no tag's hint explains get the
+    family's hint, else their flags', else the operation's.
     """
     file, family = group.split("/", 1)
     counts = {}
+    unexplained = []
     for v in failures:
-        for tag in v.tags:
+        tags = {"digits"} if "digits" in v.tags else v.tags
+        for tag in tags:
             counts[tag] = counts.get(tag, 0) + 1
-    # What the answers show comes first; what the inputs provoke (diagnose.py) is
-    # shown only if no pattern in the answers explains half of the failures.
-    patterns = sorted((t for t in counts if t not in diagnose.TAGS), key=lambda t: (-counts[t], t))
-    provoked = sorted((t for t in counts if t in diagnose.TAGS), key=lambda t: (-counts[t], t))
-    if patterns and counts[patterns[0]] * 2 >= len(failures):
+        if not any(f"tag:{t}" in BY_KEY for t in tags):
+            unexplained.append(v)
+    patterns = [t for t in counts if t not in diagnose.TAGS and f"tag:{t}" in BY_KEY]
+    provoked = [t for t in counts if t in diagnose.TAGS and f"tag:{t}" in BY_KEY]
+    if patterns and max(counts[t] for t in patterns) * 2 >= len(failures):
         provoked = []
-    chosen = [BY_KEY[f"tag:{t}"] for t in patterns + provoked if f"tag:{t}" in BY_KEY]
-    if not chosen and f"family:{group}" in BY_KEY:
-        chosen.append(BY_KEY[f"family:{group}"])
-    if not chosen:
-        flags = sorted({f for v in failures for f in v.case.flags})
-        chosen += [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
-    if not chosen:
-        for key in (f"operation:{file}", f"operation:{failures[0].case.operation}"):
-            if key in BY_KEY:
-                chosen.append(BY_KEY[key])
-                break
-    return [(hint, counts.get(hint.key[4:])) for hint in chosen]
+    chosen = [(BY_KEY[f"tag:{t}"], counts[t]) for t in
+              sorted(patterns + provoked, key=lambda t: (-counts[t], t in diagnose.TAGS, t))]
+    if unexplained:
+        share = len(unexplained) if chosen else None
+        fallback = [BY_KEY[f"family:{group}"]] if f"family:{group}" in BY_KEY else []
+        if not fallback:
+            flags = sorted({f for v in unexplained for f in v.case.flags})
+            fallback = [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
+        if not fallback:
+            keys = (f"operation:{file}", f"operation:{unexplained[0].case.operation}")
+            fallback = [BY_KEY[k] for k in keys if k in BY_KEY][:1]
+        chosen += [(hint, share) for hint in fallback]
+    return chosen

@@ -3,9 +3,10 @@ import math
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
 
-from ..operations import OPERATIONS
+from ..operations import OPERATIONS, scene_interval
 from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints
+from .numbers import show
 
 STDERR_TAIL = 12
 
@@ -18,6 +19,7 @@ class Report:
     problems: list = field(default_factory=list)     # protocol and process problems, one line each
     stderr: str = ""
     generator_version: str = "?"
+    printing: object = None      # digits.Printing when the answers carry too few digits
 
     @property
     def failed(self):
@@ -47,9 +49,12 @@ class Report:
             "precision": self.precision, "source": self.source, "ok": self.ok,
             "generator_version": self.generator_version,
             "families": self.rows(), "problems": self.problems,
+            "digits": self.printing.as_dict() if self.printing else None,
             "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
                           "multiple": v.multiple if v.multiple is None or math.isfinite(v.multiple) else "inf",
-                          "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags)}
+                          "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags),
+                          "input": v.case.input, "line": v.case.line,
+                          "outcomes": v.case.results[self.precision]}
                          for v in self.failed],
         }
 
@@ -57,6 +62,11 @@ class Report:
         out = [f"scenery conformance at {self.precision}: {len(self.verdicts)} cases "
                f"(vectors {self.generator_version}), {self.source}", ""]
         out += self._table()
+        if self.printing:
+            p = self.printing
+            out += ["", f"Digits: {p.message}",
+                    f"  {p.explained} of the {p.failures} failures are within the rounding of "
+                    f"{p.carried} printed digits; their other hints are left out below"]
         if self.problems:
             out += ["", "Problems with the implementation's run or output:"]
             out += [f"  ! {p}" for p in self.problems]
@@ -103,7 +113,7 @@ class Report:
                 out.append(f"        see {hint.where}")
             ranked = sorted(failures, key=_severity, reverse=True)
             for v in ranked[:worst]:
-                out += _case_lines(v)
+                out += _case_lines(v, self.precision)
             if len(failures) > worst:
                 out.append(f"  ... and {len(failures) - worst} more (--worst N shows more; --json FILE lists all)")
         return out
@@ -125,55 +135,111 @@ def _severity(v):
     return math.inf if v.multiple is None else v.multiple
 
 
-def _case_lines(v):
+def _case_lines(v, precision):
     case = v.case
     lines = [f"  {case.id}: {v.reason}"]
     if case.comment:
         lines.append(f"      case:     {case.comment}")
-    lines.append(f"      input:    {_clip(show_tree(case.input))}")
-    lines.append(f"      expected: {_clip(show_expected(case))}")
+    first, *more = show_input(case.input, precision)
+    lines.append(f"      input:    {first}")
+    lines += [f"                {line}" for line in more]
+    lines.append(f"      expected: {show_expected(case, precision)}")
+    others = case.results[precision][1:]
+    if others:
+        lines.append("      or:       " + "; ".join(
+            f"{show_outcome(o, case, precision)} ({', '.join(o.get('flags', [])) or 'acceptable'})"
+            for o in others))
     lines.append(f"      answer:   {v.answer.text if v.answer else '(none)'}")
     if case.flags:
         lines.append(f"      flags:    {', '.join(case.flags)}")
     return lines
 
 
-def _clip(text, limit=400):
-    return text if len(text) <= limit else text[: limit - 3] + "..."
+def show_input(inputs, precision):
+    """A case's inputs, whole, as lines: one, or a scene's ray and then its objects one per line."""
+    scene = inputs.get("scene")
+    if not isinstance(scene, dict):
+        return [show_tree(inputs, precision)]
+    rest = {k: v for k, v in inputs.items() if k != "scene"}
+    lines = [show_tree(rest, precision)] if rest else []
+    for i, obj in enumerate(scene.get("objects", [])):
+        lines.append(f"object {i}: {show_tree(obj, precision)}")
+    for i, light in enumerate(scene.get("lights", [])):
+        lines.append(f"light {i}: {show_tree(light, precision)}")
+    return lines or ["(none)"]
 
 
-def show_tree(tree):
+def show_tree(tree, precision="binary64"):
     """A dict of inputs as one line: 'ray origin=(0, 0, 0) ...; sphere center=(...) radius=1'."""
     if isinstance(tree, dict):
         parts = []
         for key, value in tree.items():
             if isinstance(value, dict):
-                parts.append(f"{key} {show_tree(value)}")
+                parts.append(f"{key} {show_tree(value, precision)}")
             else:
-                parts.append(f"{key}={show_tree(value)}")
+                parts.append(f"{key}={show_tree(value, precision)}")
         return "; ".join(parts) if all(isinstance(v, dict) for v in tree.values()) else " ".join(parts)
     if isinstance(tree, list):
         if all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in tree):
-            return "(" + ", ".join(f"{x:.9g}" for x in tree) + ")"
-        return "[" + " | ".join(show_tree(x) for x in tree) + "]"
+            return "(" + ", ".join(show(x, precision) for x in tree) + ")"
+        return "[" + " | ".join(show_tree(x, precision) for x in tree) + "]"
     if isinstance(tree, bool):
         return "true" if tree else "false"
     if isinstance(tree, float):
-        return f"{tree:.9g}"
+        return show(tree, precision)
     return str(tree)
 
 
-def show_expected(case):
+def _within(value, interval, precision):
+    """'v ∈ [lo, hi]' (the exact value and its tolerance), or the interval alone."""
+    lo, hi = (show(b, precision) for b in interval)
+    return (f"{show(value, precision)} " if value is not None else "") + f"∈ [{lo}, {hi}]"
+
+
+def show_outcome(outcome, case, precision, exact=None):
+    """One outcome as the report prints it, with the exact values beside the intervals if given."""
+    if outcome.get("error"):
+        return "error"
+    kind = OPERATIONS[case.operation].kind
+    exact = exact or {}
+    if kind == "scene":
+        if outcome.get("index", -1) == -1:
+            return "no hit (index -1)"
+        text = f"object {outcome['index']} at t {_within(exact.get('t'), scene_interval(outcome), precision)}"
+        if "normal" in outcome:
+            values = exact.get("normal") or [None] * 3
+            text += ", normal " + ", ".join(f"{c} {_within(e, iv, precision)}"
+                                            for c, e, iv in zip("xyz", values, outcome["normal"]))
+        return text
+    if kind in ("point", "normal"):
+        key = "point" if kind == "point" else "normal"
+        values = exact.get(key) or [None] * 3
+        return f"{key} " + ", ".join(f"{c} {_within(e, iv, precision)}"
+                                     for c, e, iv in zip("xyz", values, outcome.get(key, [])))
+    ts, values = outcome.get("t", []), exact.get("t") or [None] * len(outcome.get("t", []))
+    names = [f"t{i + 1}" if len(ts) > 1 else "t" for i in range(len(ts))]
+    return f"count {outcome.get('count')}" + "".join(
+        f", {n} {_within(e, iv, precision)}" for n, e, iv in zip(names, values, ts))
+
+
+def show_expected(case, precision):
+    """The valid outcome at `precision` — what the reason line compares with — and the exact
+    values beside it; the exact answer apart when it differs (two roots merged at the precision)."""
     e = case.expected
     if "error" in e:
         return f"error ({e.get('error')}, argument '{e.get('argument', '?')}')"
+    valid = case.results[precision][0]
     kind = OPERATIONS[case.operation].kind
-    if kind == "scene":
-        if e.get("index", -1) == -1:
-            return "no hit (index -1)"
-        normal = f", normal {show_tree(e['normal'])}" if e.get("normal") else ""
-        return f"object {e.get('index')} at t = {e.get('t'):.17g}{normal}"
-    if kind == "point":
-        return f"point {show_tree(e.get('point', []))}"
-    ts = e.get("t", [])
-    return f"count {e.get('count')}" + (", t = " + ", ".join(f"{t:.17g}" for t in ts) if ts else "")
+    same = (valid.get("count") == e.get("count") if kind == "hits"
+            else valid.get("index") == e.get("index") if kind == "scene" else True)
+    if kind == "scene" and e.get("index", -1) >= 0:
+        exact = {"t": e.get("t"), "normal": e.get("normal")}
+    else:
+        exact = e
+    if same:
+        return show_outcome(valid, case, precision, exact)
+    if kind == "hits":
+        apart = f"count {e.get('count')}" + "".join(f", {show(t, precision)}" for t in e.get("t", []))
+    else:
+        apart = f"object {e.get('index')}" + (f" at t = {show(e['t'], precision)}" if "t" in e else "")
+    return f"{show_outcome(valid, case, precision)} (the exact answer: {apart})"
