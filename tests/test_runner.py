@@ -125,7 +125,7 @@ def one(suite, case_id, text, precision="binary64"):
     ("plane/lab/0000", "error", FAIL, "refused-valid-input"),
     ("scene/miss-first/0000", "0 -1", FAIL, "no-hit-as-t"),
     ("scene/ties/0000", "1 5", FAIL, "tie"),
-    ("scene/basic/0000", "0 4 0 0 1", FAIL, "normal"),
+    ("scene/basic/0000", "0 4 0 0 1", FAIL, "normal-flipped"),
     ("scene/basic/0000", "0 4 0 0 -1", PASS, None),
     ("scene/basic/0000", "0 4", PASS, None),                     # the normal is optional
     ("scene/miss/0000", "-1 -1", PASS, None),
@@ -149,10 +149,11 @@ def test_a_failure_reports_its_error_as_a_multiple_of_the_tolerance(suite):
 
 def test_selection_by_precision_family_and_flag(suite):
     everything = suite.select("binary64")
-    assert len(suite.select("binary32")) == len(everything) - 1      # binary64-range is binary64 only
+    assert len(suite.select("binary32")) == len(everything) - 3      # binary64-range is binary64 only
     assert {c.family for c in suite.select("binary64", ["tangent"])} == {"tangent"}
     assert {c.id for c in suite.select("binary64", ["sphere/far-sphere"])} == {"sphere/far-sphere/0000"}
-    assert [c.id for c in suite.select("binary64", flags=["binary64-range"])] == ["sphere/binary64-range/0000"]
+    assert [c.id for c in suite.select("binary64", flags=["binary64-range"])] == [
+        "plane/binary64-range/0000", "sphere/binary64-range/0000", "sphere/binary64-range/0001"]
 
 
 # -- whole runs through the command line -----------------------------------------------
@@ -160,7 +161,7 @@ def test_selection_by_precision_family_and_flag(suite):
 def test_the_reference_passes_every_fixture_case(vector_dir):
     status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *REFERENCE)
     assert status == 0, out + err
-    assert "PASS: 20 passed, 0 acceptable, 0 failed." in out
+    assert "PASS: 28 passed, 0 acceptable, 0 failed." in out
 
 
 def test_help_explains_the_protocol():
@@ -196,18 +197,18 @@ MISBEHAVIOUR = {
         lines = [l for l in sys.stdin if not l.startswith('#')]
         print(lines[0].split()[1], '2 1 3', flush=True)
         os.kill(os.getpid(), signal.SIGSEGV)
-        """, ["killed by SIGSEGV after answering 1 of 20 cases", "19 cases got no answer"]),
+        """, ["killed by SIGSEGV after answering 1 of 28 cases", "27 cases got no answer"]),
     "exit-status": ("""
         import sys
         sys.stdin.read()
         sys.stderr.write('out of cheese\\n')
         sys.exit(3)
-        """, ["exited with status 3 after answering 0 of 20 cases", "| out of cheese"]),
+        """, ["exited with status 3 after answering 0 of 28 cases", "| out of cheese"]),
     "hang": ("""
         import sys, time
         print('sphere/lab-example/0000 2 1 3', flush=True)
         time.sleep(60)
-        """, ["timed out after 2 s and was killed, after answering 1 of 20 cases"]),
+        """, ["timed out after 2 s and was killed, after answering 1 of 28 cases"]),
     "garbage": ("""
         import sys
         sys.stdin.read()
@@ -222,7 +223,7 @@ MISBEHAVIOUR = {
               "malformed answers (graded as failures): line 2", "'two' is not a number",
               "1 answers for ids that are no case: line 3 'sphere/nope/0000 0 -1 -1'",
               "1 cases answered more than once (the first answer is graded): sphere/tangent/0000",
-              "1 answers contain NaN: plane/lab/0000", "an absent root is NaN"]),
+              "1 answers contain NaN: plane/lab/0000", "an absent root is nan"]),
     "no-such-command": (None, ["could not start"]),
     "endless-output": ("""
         import sys
@@ -260,8 +261,8 @@ def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
         """)
     status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
     assert status == 1
-    assert "FAIL: 10 passed, 0 acceptable, 10 failed" in out
-    assert "10 cases got no answer" in out
+    assert "FAIL: 10 passed, 0 acceptable, 18 failed" in out
+    assert "18 cases got no answer" in out
 
 
 def test_an_implementation_that_never_reads_its_input(suite):
@@ -303,7 +304,7 @@ def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
                              "--save-answers", str(saved), "--", *REFERENCE)
     status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
     assert status == status2 == 0
-    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 19 passed, 0 acceptable, 0 failed."
+    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 25 passed, 0 acceptable, 0 failed."
 
 
 def test_a_reader_that_stops_early_gets_no_traceback():

@@ -191,9 +191,9 @@ def show_tree(tree, precision="binary64"):
 
 
 def _within(value, interval, precision):
-    """'v ∈ [lo, hi]' (the exact value and its tolerance), or the interval alone."""
+    """'= v ∈ [lo, hi]' (the exact value and its tolerance), or '∈ [lo, hi]' alone."""
     lo, hi = (show(b, precision) for b in interval)
-    return (f"{show(value, precision)} " if value is not None else "") + f"∈ [{lo}, {hi}]"
+    return (f"= {show(value, precision)} " if value is not None else "") + f"∈ [{lo}, {hi}]"
 
 
 def show_outcome(outcome, case, precision, exact=None):
