@@ -141,6 +141,12 @@ def build():
             sphere_case("sphere/binary64-range/0001", "binary64-range", o, (2.0 ** -670, 0, 0), (10, 0, 0), 1,
                         2, [9 * 2.0 ** 670, 11 * 2.0 ** 670], normalize=False, flags=["binary64-range"],
                         precisions=("binary64",)),
+            # roots 2.7e-6 apart: one intersection at binary32 (the valid outcome), two exactly
+            sphere_case("sphere/merged/0000", "merged", o, x, (5, 1 - 2.0 ** -40, 0), 1, 2, chord(5, 1 - 2.0 ** -40),
+                        results={"binary32": [{"result": "valid", "count": 1, "t": [interval(5, "binary32")]},
+                                              {"result": "acceptable", "count": 2, "flags": ["close-roots"],
+                                               "t": [interval(t, "binary32") for t in chord(5, 1 - 2.0 ** -40)]}],
+                                 "binary64": hits(2, chord(5, 1 - 2.0 ** -40), ("binary64",))["binary64"]}),
             # roots that need every digit: a tolerance of four units of roundoff
             *[sphere_case(f"sphere/chord/{i:04d}", "chord", o, x, (cx, cy, 0), 1, 2, chord(cx, cy), width=TIGHT)
               for i, (cx, cy) in enumerate([(3, 0.5), (4, 0.25), (5, 0.75), (6, 0.375), (7, 0.625)])],
@@ -206,7 +212,8 @@ def write(directory):
         document = {"format": "scenery-vectors", "format_version": FORMAT_VERSION, "generator_version": "fixture",
                     "operation": operation, "tolerance_model": {}, "families": {},
                     "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only",
-                              "exact-tie": "two objects at exactly the same t"},
+                              "exact-tie": "two objects at exactly the same t",
+                              "close-roots": "one intersection or two"},
                     "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
         (directory / f"{operation}.json").write_text(json.dumps(document, indent=1))
         lines += [" ".join(words) for _, words in cases]

@@ -4,6 +4,7 @@ Runs against hand-made vectors (tests/runner_vectors.py) so that every
 expected verdict here is worked out by hand, not taken from the code.
 """
 import json
+import re
 import subprocess
 import sys
 import textwrap
@@ -161,7 +162,7 @@ def test_selection_by_precision_family_and_flag(suite):
 def test_the_reference_passes_every_fixture_case(vector_dir):
     status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *REFERENCE)
     assert status == 0, out + err
-    assert "PASS: 28 passed, 0 acceptable, 0 failed." in out
+    assert "PASS: 29 passed, 0 acceptable, 0 failed." in out
 
 
 def test_help_explains_the_protocol():
@@ -197,18 +198,18 @@ MISBEHAVIOUR = {
         lines = [l for l in sys.stdin if not l.startswith('#')]
         print(lines[0].split()[1], '2 1 3', flush=True)
         os.kill(os.getpid(), signal.SIGSEGV)
-        """, ["killed by SIGSEGV after answering 1 of 28 cases", "27 cases got no answer"]),
+        """, ["killed by SIGSEGV after answering 1 of 29 cases", "28 cases got no answer"]),
     "exit-status": ("""
         import sys
         sys.stdin.read()
         sys.stderr.write('out of cheese\\n')
         sys.exit(3)
-        """, ["exited with status 3 after answering 0 of 28 cases", "| out of cheese"]),
+        """, ["exited with status 3 after answering 0 of 29 cases", "| out of cheese"]),
     "hang": ("""
         import sys, time
         print('sphere/lab-example/0000 2 1 3', flush=True)
         time.sleep(60)
-        """, ["timed out after 2 s and was killed, after answering 1 of 28 cases"]),
+        """, ["timed out after 2 s and was killed, after answering 1 of 29 cases"]),
     "garbage": ("""
         import sys
         sys.stdin.read()
@@ -261,8 +262,8 @@ def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
         """)
     status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
     assert status == 1
-    assert "FAIL: 10 passed, 0 acceptable, 18 failed" in out
-    assert "18 cases got no answer" in out
+    assert "FAIL: 10 passed, 0 acceptable, 19 failed" in out
+    assert "19 cases got no answer" in out
 
 
 def test_an_implementation_that_never_reads_its_input(suite):
@@ -304,7 +305,7 @@ def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
                              "--save-answers", str(saved), "--", *REFERENCE)
     status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
     assert status == status2 == 0
-    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 25 passed, 0 acceptable, 0 failed."
+    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 25 passed, 1 acceptable, 0 failed."
 
 
 def test_a_reader_that_stops_early_gets_no_traceback():
@@ -322,3 +323,211 @@ def test_a_reader_that_stops_early_gets_no_traceback():
     runner.stdout.close()
     assert runner.wait(timeout=60) == 0
     assert b"Traceback" not in runner.stderr.read()
+
+
+# -- the report as a user meets it: drivers that get one thing wrong -------------------
+
+ROOT = vectors.DEFAULT_DIR.parent.parent
+
+
+def driver(tmp_path, transform):
+    """The reference behind the protocol, each answer's words passed through `transform`
+    (Python source of a function of the case's words and the answer's words)."""
+    return fake(tmp_path, f"""
+        import math
+        import sys
+        sys.path.insert(0, {str(ROOT)!r})
+        from conformance.clients.python.adapter import answer
+        {textwrap.indent(textwrap.dedent(transform), ' ' * 8).strip()}
+        for line in sys.stdin:
+            reply = answer(line)
+            if reply is not None:
+                print(' '.join(transform(line.split(), reply.split())))
+        """)
+
+
+def printed_with(fmt):
+    return f"""
+        def transform(case, words):
+            return words[:1] + [w if w == 'error' else {fmt!r} % float(w) for w in words[1:]]
+        """
+
+
+def report_of(vector_dir, tmp_path, precision, transform, *options):
+    status, out, err = run_cli("run", "--precision", precision, "--vectors", str(vector_dir), *options,
+                               "--", *driver(tmp_path, transform))
+    assert "Traceback" not in out + err, out + err
+    return status, out
+
+
+def after_table(out):
+    """The report's lines after the table of families (and its footnotes)."""
+    lines = out.splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("('worst pass'"))
+    return [l for l in lines[start + 1:] if l.strip() and not l.startswith("acceptable answers")]
+
+
+@pytest.mark.parametrize("precision, fmt, carried", [("binary32", "%g", 6), ("binary64", "%.9g", 9)])
+def test_too_few_digits_is_said_first_and_once(vector_dir, tmp_path, precision, fmt, carried):
+    status, out = report_of(vector_dir, tmp_path, precision, printed_with(fmt))
+    needed = {"binary32": 9, "binary64": 17}[precision]
+    assert status == 1
+    first = after_table(out)[0]
+    assert first == (f"Digits: your answers carry {carried} significant digits; {precision} needs "
+                     f"{needed}: print with %.{needed}g or %a"), out
+    assert out.count("significant digits;") == 1
+    chord = out[out.index("sphere/chord: 5 failed"):]
+    assert chord.splitlines()[1].startswith("  hint [5 of 5]: answers printed with too few significant digits")
+    assert f"(within the rounding of {carried} printed digits)" in chord
+    hints = [line for line in out.splitlines() if line.startswith(("  hint", "        "))]
+    assert not [h for h in hints if "b² − 4ac" in h or "decision 1" in h]   # no blame on formulas or ties
+
+
+def test_enough_digits_say_nothing_about_digits(vector_dir, tmp_path):
+    status, out = report_of(vector_dir, tmp_path, "binary64", printed_with("%.17g"))
+    assert status == 0 and "Digits:" not in out
+
+
+def test_an_infinity_is_an_overflow_not_a_missing_normalization(vector_dir, tmp_path):
+    status, out = report_of(vector_dir, tmp_path, "binary64", """
+        def transform(case, words):
+            return [words[0], 'inf'] if words[0] == 'plane/binary64-range/0000' else words
+        """)
+    block = out[out.index("plane/binary64-range: 1 failed"):].splitlines()
+    assert block[1].startswith("  hint [1 of 1]: an infinity (or a number at the edge of the range)")
+    assert "  plane/binary64-range/0000: t = inf outside [9.99999999999, 10.00000000001]: overflow " \
+           "(the exact value is 10, finite)" in block
+    assert "not normalized" not in out
+
+
+def test_an_underflow_to_zero_is_a_range_problem_not_a_cancellation(suite):
+    from conformance.runner import hints
+    verdict = one(suite, "sphere/binary64-range/0001", "0 -1 -1")      # D·D = 0: no real roots
+    assert "out-of-range" in verdict.tags and "discriminant-cancels" not in verdict.tags
+    assert [h.key for h, _ in hints.for_family("sphere/binary64-range", [verdict])] == ["tag:out-of-range"]
+
+
+NORMALS = {
+    # what the driver does to the scene's normal: (case, transform of the normal, reason, hint)
+    "flipped": ("scene/basic/0000", "[-n for n in normal]",
+                "normal (-0, -0, 1) is flipped: the exact normal is (0, 0, -1)", "the normal is flipped"),
+    "toward the ray": ("scene/plane-normal/0000", "[-n for n in normal]",
+                       "normal (-0, -0, -1) is flipped: the exact normal is (0, 0, 1)", "the normal is flipped"),
+    "as given": ("scene/plane-normal/0000", "[0, 0, 2]", "normal (0, 0, 2) is not unit: |n| = 2",
+                 "the normal is not unit length"),
+    "X - C": ("scene/basic/0000", "[0, 0, -1.5]", "normal (0, 0, -1.5) is not unit: |n| = 1.5",
+              "the normal is not unit length"),
+    "off": ("scene/basic/0000", "[math.sin(1e-3), 0, -math.cos(1e-3)]",
+            "is off by 0.001 rad from the exact (0, 0, -1)",
+            "the normal's direction is off"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(NORMALS))
+def test_a_wrong_normal_says_what_is_wrong(vector_dir, tmp_path, name):
+    case_id, change, reason, hint = NORMALS[name]
+    status, out = report_of(vector_dir, tmp_path, "binary64", f"""
+        def transform(case, words):
+            if words[0] != {case_id!r}:
+                return words
+            normal = [float(w) for w in words[3:]]
+            return words[:3] + [repr(float(n)) for n in {change}]
+        """)
+    assert status == 1
+    group = case_id.rsplit("/", 1)[0]
+    block = out[out.index(f"{group}: 1 failed"):].splitlines()
+    assert block[1].startswith(f"  hint [1 of 1]: {hint}"), block
+    assert any(reason in line for line in block), (reason, block)
+
+
+def test_a_tie_hint_only_for_a_tie(vector_dir, tmp_path):
+    status, out = report_of(vector_dir, tmp_path, "binary64", """
+        def transform(case, words):
+            return {'scene/ties/0000': [words[0], '1', '5'],
+                    'scene/miss-first/0000': [words[0], '0', '4']}.get(words[0], words)
+        """)
+    ties = out[out.index("scene/ties: 1 failed"):].splitlines()
+    assert ties[1].startswith("  hint [1 of 1]: the right t from the wrong object of a tie")
+    miss = out[out.index("scene/miss-first: 1 failed"):].splitlines()
+    assert "tie" not in miss[1] and "  scene/miss-first/0000: object 0 at t = 4, expected object 1" in miss
+
+
+def test_hints_are_ordered_by_how_many_failures_they_explain(suite):
+    from conformance.runner import hints
+    chords = sorted(c for c in suite.cases if c.startswith("sphere/chord/"))
+    t = {c: suite.cases[c].expected["t"] for c in chords}
+    verdicts = [one(suite, c, f"2 {t[c][1]!r} {t[c][0]!r}") for c in chords[:2]]       # t1 > t2
+    verdicts += [one(suite, c, f"2 -1 {t[c][1]!r}") for c in chords[2:]]              # a negative t
+    assert [(h.key, n) for h, n in hints.for_family("sphere/chord", verdicts)] == [
+        ("tag:negative-t", 3), ("tag:t-order", 2)]
+
+
+def test_numbers_are_printed_with_the_digits_of_their_precision(suite):
+    import math
+    case = suite.cases["sphere/chord/0000"]
+    for precision in ("binary64", "binary32"):
+        hi = case.results[precision][0]["t"][0][1]
+        verdict = one(suite, case.id, f"2 {math.nextafter(hi, 9)!r} {case.expected['t'][1]!r}", precision)
+        x, lo, top = re.match(r"t1 = (\S+) outside \[(\S+), (\S+)\]", verdict.reason).groups()
+        assert len({x, lo, top}) == 3, verdict.reason        # different numbers print apart
+        assert float(x) == math.nextafter(hi, 9) and float(top) == hi
+
+
+def test_the_reason_and_the_expected_line_name_the_same_outcome(vector_dir, tmp_path):
+    """At binary32 the close roots of sphere/merged/0000 are one intersection: the valid outcome is
+    count 1, whatever the exact count; both lines say 1."""
+    status, out = report_of(vector_dir, tmp_path, "binary32", """
+        def transform(case, words):
+            return [words[0], '0', '-1', '-1'] if words[0] == 'sphere/merged/0000' else words
+        """)
+    block = out[out.index("sphere/merged: 1 failed"):].splitlines()
+    reason = next(l for l in block if l.startswith("  sphere/merged/0000:"))
+    expected = next(l for l in block if l.strip().startswith("expected:"))
+    assert reason.endswith("count 0 (no t), expected 1")
+    assert expected.strip().startswith("expected: count 1, t ∈ [") and "(the exact answer: count 2," in expected
+
+
+def test_scene_inputs_are_printed_whole_and_kept_in_the_json(vector_dir, tmp_path):
+    report = tmp_path / "r.json"
+    status, out = report_of(vector_dir, tmp_path, "binary64", """
+        def transform(case, words):
+            return [words[0], '1', '4'] if words[0] == 'scene/basic/0000' else words
+        """, "--json", str(report))
+    block = out[out.index("scene/basic: 1 failed"):].splitlines()
+    start = next(i for i, l in enumerate(block) if l.strip().startswith("input:"))
+    assert block[start].strip() == "input:    ray origin=(0, 0, 0) direction=(0, 0, 1) normalize=true"
+    assert block[start + 1].strip() == "object 0: sphere center=(0, 0, 5) radius=1"
+    assert block[start + 2].strip() == "object 1: plane normal=(0, 0, 1) distance=-10"
+    assert "…" not in out and "..." not in "\n".join(block[:start + 4])
+    failure, = json.loads(report.read_text())["failures"]
+    assert failure["input"]["scene"]["objects"][1] == {"plane": {"normal": [0.0, 0.0, 1.0], "distance": -10.0}}
+    assert failure["line"].startswith("scene scene/basic/0000 1 ")
+
+
+def test_normal_at_answers_are_graded_like_point_at(suite, monkeypatch):
+    """normal_at's answer 'ID NX NY NZ', or 'ID error' at a sphere's center (hand-made cases)."""
+    from conformance import operations
+    if "normal_at" not in operations.OPERATIONS:     # until the generator's record lands
+        record = operations.Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
+                                      answer="NX NY NZ", parse=operations.normal_answer,
+                                      match=operations.normal_match, expected_values=operations.normal_expected)
+        monkeypatch.setitem(operations.OPERATIONS, "normal_at", record)
+    record = operations.OPERATIONS["normal_at"]
+    assert (record.parse, record.match, record.expected_values) == (
+        operations.normal_answer, operations.normal_match, operations.normal_expected)
+    cases = {case["id"]: vectors.Case.from_document(case, "normal_at") for case, _ in runner_vectors.normal_cases()}
+
+    def graded(case_id, text):
+        answer = answers.read(f"{case_id} {text}", {case_id: "normal_at"}).by_id[case_id]
+        return grade(cases[case_id], answer, "binary64")
+
+    assert graded("normal_at/sphere/0000", "0.6 0.8 0").status == PASS
+    assert graded("normal_at/plane/0000", "0 0.6 0.8").status == PASS
+    assert graded("normal_at/center/0000", "error").status == PASS
+    flipped = graded("normal_at/sphere/0000", "-0.6 -0.8 0")
+    assert flipped.status == FAIL and "normal-flipped" in flipped.tags and "is flipped" in flipped.reason
+    as_given = graded("normal_at/plane/0000", "0 3 4")          # N, not N/|N|
+    assert as_given.status == FAIL and as_given.reason == "normal (0, 3, 4) is not unit: |n| = 5"
+    assert graded("normal_at/sphere/0000", "3 4 0").reason == "normal (3, 4, 0) is not unit: |n| = 5"
+    assert graded("normal_at/center/0000", "0 0 1").tags == {"accepted-bad-input"}
+    assert answers.parse("normal_at", ["0.6", "0.8"], 1, "x 0.6 0.8").problem.startswith("2 fields after the id")

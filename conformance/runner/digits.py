@@ -12,7 +12,7 @@ blame the formulas for it.
 import math
 from dataclasses import dataclass, replace
 
-from ..operations import scene_interval
+from ..operations import inside, scene_interval
 from ..suite import FAIL, matches
 from .numbers import DIGITS, significant_digits
 
@@ -74,12 +74,15 @@ def _rounding(x, digits):
 
 
 def _nudged(x, interval, digits):
-    """x moved into `interval` if its printing could have moved it out, else x."""
+    """x moved as far toward the middle of `interval` as its printing could have moved it (so
+    that two roots printed alike come apart), if that lands inside; else x."""
     lo, hi = interval if interval else (None, None)
-    if x != x:
+    if x != x or (lo is None and hi is None):
         return x
-    inner = min(max(x, lo if lo is not None else x), hi if hi is not None else x)
-    return inner if abs(inner - x) <= _rounding(x, digits) else x
+    middle = (lo + hi) / 2 if lo is not None and hi is not None else lo if lo is not None else hi
+    h = _rounding(x, digits)
+    moved = min(max(middle, x - h), x + h)
+    return moved if inside(moved, interval) else x
 
 
 def _nudge_all(values, intervals, digits):
