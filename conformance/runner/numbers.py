@@ -7,8 +7,6 @@ blanks) and stricter (no hex floats), so answers go through this instead.
 import math
 import re
 
-from ..precision import is_binary32
-
 _DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
 _HEX = re.compile(r"[+-]?0[xX](?:[0-9a-fA-F]+\.?[0-9a-fA-F]*|\.[0-9a-fA-F]+)(?:[pP][+-]?\d+)?")
 _SPECIAL = re.compile(r"([+-]?)(inf|infinity|nan)", re.IGNORECASE)
@@ -43,16 +41,17 @@ def significant_digits(token):
 
 
 def show(x, precision):
-    """`x` for the report: a binary32 number at binary32 in %.9g, any other in the shortest
-    form that reads back to the same binary64 (at most 17 digits); integers without '.0'."""
+    """`x` for the report: at binary32 in %.9g (which tells every binary32 number from the
+    next), at binary64 in the shortest form that reads back to the same binary64 (at most 17
+    digits, as %.17g); integers without '.0'."""
     if x is None:
         return "unbounded"
     if x != x:
         return "nan"
     if math.isinf(x):
         return "inf" if x > 0 else "-inf"
-    if precision == "binary32" and is_binary32(x):
-        return f"{x:.9g}"
+    if precision == "binary32":
+        return f"{x:.{DIGITS[precision]}g}"
     text = repr(float(x))
     return text[:-2] if text.endswith(".0") else text
 
