@@ -89,6 +89,16 @@ def _nudge_all(values, intervals, digits):
     return tuple(_nudged(x, iv, digits) for x, iv in zip(values, intervals)) + tuple(values[len(intervals):])
 
 
+def _apart(ts, intervals, digits):
+    """Two roots printed alike, moved apart within their rounding (t1 down, t2 up), each kept
+    inside its interval."""
+    (t1, t2), ((lo1, hi1), (lo2, hi2)) = ts, intervals
+    h1, h2 = _rounding(t1, digits), _rounding(t2, digits)
+    down = max(t1 - h1, lo1 if lo1 is not None else t1 - h1)
+    up = min(t2 + h2, hi2 if hi2 is not None else t2 + h2)
+    return (min(down, hi1) if hi1 is not None else down, max(up, lo2) if lo2 is not None else up)
+
+
 def explained_by_digits(case, answer, precision, digits):
     """Whether some outcome of `case` matches `answer` with each answered number moved within the
     rounding of `digits` significant digits."""
@@ -97,6 +107,9 @@ def explained_by_digits(case, answer, precision, digits):
             continue
         if answer.kind == "hits" and answer.count == outcome.get("count"):
             candidate = replace(answer, t=_nudge_all(answer.t, outcome.get("t", []), digits))
+            if len(set(candidate.t)) < len(candidate.t) or list(candidate.t) != sorted(candidate.t):
+                # two roots printed alike: moved toward their intervals' middles they may cross
+                candidate = replace(answer, t=_apart(answer.t, outcome.get("t", []), digits))
         elif answer.kind == "scene" and answer.index == outcome.get("index") and answer.index >= 0:
             normal = answer.normal
             if normal is not None and "normal" in outcome:

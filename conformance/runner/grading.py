@@ -181,17 +181,24 @@ def _outside(what, values, intervals, multiple, precision, names=None):
 
 def _overflow(case, answered, precision):
     """{'overflow'} if an answered value is infinite, or huge (within 16× of the largest finite
-    number and 16× past the exact one), where the exact value is finite."""
+    number and 16× past the exact one), where the exact value is finite at `precision`;
+    {'beyond-range'} if it is past the largest finite number as the exact value is (no hit,
+    decision 10)."""
     largest = BY_NAME[precision].max
     for x, e in zip(answered, _expected_values(case)):
-        if not isinstance(e, (int, float)) or not math.isfinite(e) or x != x:
+        if not isinstance(e, (int, float)) or x != x:
             continue
-        if math.isinf(x) or abs(x) > largest or (abs(x) >= largest / 16 and abs(x) > 16 * abs(e)):
+        if abs(e) > largest and abs(x) > largest:
+            return {"beyond-range"}
+        if abs(e) <= largest and (math.isinf(x) or abs(x) > largest
+                                  or (abs(x) >= largest / 16 and abs(x) > 16 * abs(e))):
             return {"overflow"}
     return set()
 
 
 def _overflow_note(overflow, case, precision):
+    if "beyond-range" in overflow:
+        return f": a t past the largest {precision} number is no hit (decision 10)"
     if not overflow:
         return ""
     exact = [e for e in _expected_values(case) if isinstance(e, (int, float))]

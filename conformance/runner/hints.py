@@ -153,6 +153,8 @@ TABLE = [
     Hint("tag:overflow", (SCALING, _loses("problem 4, range"), PLANE_ACCURACY),
          "an infinity (or a number at the edge of the range) where the exact value is finite: an "
          "intermediate overflowed; scale by a power of two, which is exact"),
+    Hint("tag:beyond-range", (_decision(10),),
+         "a hit past the largest finite number of the precision was reported: it is no hit"),
     Hint("tag:plane-out-of-range", (PLANE_ACCURACY, SCALING),
          "D·N or P·N + d overflows or is subnormal at this precision: scale D (and N) by powers of "
          "two before the products"),
