@@ -5,6 +5,7 @@ roots are exact small numbers); the tolerances are a plain relative width,
 enough to test grading, not the suite's derived tolerances.
 """
 import json
+import textwrap
 from decimal import Decimal, getcontext
 from pathlib import Path
 
@@ -199,6 +200,50 @@ def normal_cases():
         normal_case("normal_at/plane/0000", "plane", ("plane", (0, 3, 4), -1), (7, 0, 0.25), [0.0, 0.6, 0.8]),
         normal_case("normal_at/center/0000", "center", ("sphere", (1, 2, 3), 5), (1, 2, 3), None),
     ]
+
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def driver_script(transform):
+    """A driver: the reference behind the protocol, each answer's words passed through
+    `transform` — Python source defining transform(case words, answer words) -> answer words."""
+    return textwrap.dedent(f"""\
+        import math
+        import sys
+        sys.path.insert(0, {str(ROOT)!r})
+        from conformance.clients.python.adapter import answer
+        """) + textwrap.dedent(transform).strip() + textwrap.dedent("""
+
+        for line in sys.stdin:
+            reply = answer(line)
+            if reply is not None:
+                print(' '.join(transform(line.split(), reply.split())))
+        """)
+
+
+def printed_with(fmt):
+    """The transform of a driver that prints every number with the C format `fmt`."""
+    return f"""
+        def transform(case, words):
+            return words[:1] + [w if w == 'error' else {fmt!r} % float(w) for w in words[1:]]
+        """
+
+
+SPEC_DRIVERS = {
+    # chapter 11's excerpts of the report's new parts (tests/test_spec_numbers.py runs them)
+    "printed with %g": ("binary32", printed_with("%g")),
+    "an overflow, a flipped normal, a plane's N as given": ("binary64", """
+        def transform(case, words):
+            if words[0] == 'plane/binary64-range/0000':
+                return [words[0], 'inf']
+            if words[0] == 'scene/basic/0000':
+                return words[:3] + ['0', '0', '1']
+            if words[0] == 'scene/plane-normal/0000':
+                return words[:3] + ['0', '0', '2']
+            return words
+        """),
+}
 
 
 def write(directory):

@@ -327,30 +327,14 @@ def test_a_reader_that_stops_early_gets_no_traceback():
 
 # -- the report as a user meets it: drivers that get one thing wrong -------------------
 
-ROOT = vectors.DEFAULT_DIR.parent.parent
-
-
 def driver(tmp_path, transform):
-    """The reference behind the protocol, each answer's words passed through `transform`
-    (Python source of a function of the case's words and the answer's words)."""
-    return fake(tmp_path, f"""
-        import math
-        import sys
-        sys.path.insert(0, {str(ROOT)!r})
-        from conformance.clients.python.adapter import answer
-        {textwrap.indent(textwrap.dedent(transform), ' ' * 8).strip()}
-        for line in sys.stdin:
-            reply = answer(line)
-            if reply is not None:
-                print(' '.join(transform(line.split(), reply.split())))
-        """)
+    """The reference behind the protocol, its answers' words passed through `transform`."""
+    script = tmp_path / "driver.py"
+    script.write_text(runner_vectors.driver_script(transform))
+    return [PY, str(script)]
 
 
-def printed_with(fmt):
-    return f"""
-        def transform(case, words):
-            return words[:1] + [w if w == 'error' else {fmt!r} % float(w) for w in words[1:]]
-        """
+printed_with = runner_vectors.printed_with
 
 
 def report_of(vector_dir, tmp_path, precision, transform, *options):

@@ -191,7 +191,8 @@ def for_family(group, failures):
     is left out when one pattern in the answers explains half of the
     failures: a negative t in a far-sphere case is a logic error first,
     whatever the distance.  The failures no tag's hint explains get the
-    family's hint, else their flags', else the operation's.
+    family's hint; a family with no other hint gets its flags', else its
+    operation's.
     """
     file, family = group.split("/", 1)
     counts = {}
@@ -208,14 +209,12 @@ def for_family(group, failures):
         provoked = []
     chosen = [(BY_KEY[f"tag:{t}"], counts[t]) for t in
               sorted(patterns + provoked, key=lambda t: (-counts[t], t in diagnose.TAGS, t))]
-    if unexplained:
-        share = len(unexplained) if chosen else None
-        fallback = [BY_KEY[f"family:{group}"]] if f"family:{group}" in BY_KEY else []
-        if not fallback:
-            flags = sorted({f for v in unexplained for f in v.case.flags})
-            fallback = [BY_KEY[f"flag:{f}"] for f in flags if f"flag:{f}" in BY_KEY]
-        if not fallback:
-            keys = (f"operation:{file}", f"operation:{unexplained[0].case.operation}")
-            fallback = [BY_KEY[k] for k in keys if k in BY_KEY][:1]
-        chosen += [(hint, share) for hint in fallback]
+    if unexplained and f"family:{group}" in BY_KEY:
+        chosen.append((BY_KEY[f"family:{group}"], len(unexplained) if chosen else None))
+    if not chosen:      # the general hints only where nothing more particular is said
+        flags = sorted({f for v in failures for f in v.case.flags})
+        chosen = [(BY_KEY[f"flag:{f}"], None) for f in flags if f"flag:{f}" in BY_KEY]
+    if not chosen:
+        keys = (f"operation:{file}", f"operation:{failures[0].case.operation}")
+        chosen = [(BY_KEY[k], None) for k in keys if k in BY_KEY][:1]
     return chosen

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 from ..operations import OPERATIONS, scene_interval
 from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints
+from ..precision import is_binary32
 from .numbers import show
 
 STDERR_TAIL = 12
@@ -169,6 +170,12 @@ def show_input(inputs, precision):
     return lines or ["(none)"]
 
 
+def _input_number(x, precision):
+    """An input as given: at binary32 a number that is no binary32 number (a binary64-range
+    case's, or a mistake) in binary64's digits, so that it is not shown rounded."""
+    return show(x, precision if is_binary32(x) else "binary64")
+
+
 def show_tree(tree, precision="binary64"):
     """A dict of inputs as one line: 'ray origin=(0, 0, 0) ...; sphere center=(...) radius=1'."""
     if isinstance(tree, dict):
@@ -181,12 +188,12 @@ def show_tree(tree, precision="binary64"):
         return "; ".join(parts) if all(isinstance(v, dict) for v in tree.values()) else " ".join(parts)
     if isinstance(tree, list):
         if all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in tree):
-            return "(" + ", ".join(show(x, precision) for x in tree) + ")"
+            return "(" + ", ".join(_input_number(x, precision) for x in tree) + ")"
         return "[" + " | ".join(show_tree(x, precision) for x in tree) + "]"
     if isinstance(tree, bool):
         return "true" if tree else "false"
     if isinstance(tree, float):
-        return show(tree, precision)
+        return _input_number(tree, precision)
     return str(tree)
 
 
