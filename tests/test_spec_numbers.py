@@ -271,6 +271,26 @@ def test_the_report_excerpts_are_what_the_runner_prints(cpp):
             assert " ".join(line.split()) in printed, line
 
 
+def test_the_digits_overflow_and_normals_excerpts_are_what_the_runner_prints(tmp_path):
+    """Chapter 11's excerpts of the report's digit count, overflow and normals: the hand-made
+    vectors answered by the drivers of tests/runner_vectors.py."""
+    import runner_vectors
+    vectors_dir = runner_vectors.write(tmp_path / "vectors")
+    printed = ""
+    for i, (precision, transform) in enumerate(runner_vectors.SPEC_DRIVERS.values()):
+        script = tmp_path / f"driver{i}.py"
+        script.write_text(runner_vectors.driver_script(transform))
+        printed += subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", precision,
+                                   "--vectors", str(vectors_dir), "--", sys.executable, str(script)],
+                                  cwd=ROOT, capture_output=True, text=True).stdout
+    printed = " ".join(printed.split())
+    blocks = re.findall(r"```text\n(.*?)```", section(11, "Digits, overflow and normals"), re.S)
+    assert len(blocks) == 2
+    for line in "".join(blocks).splitlines():
+        if line.strip() and "..." not in line:
+            assert " ".join(line.split()) in printed, line
+
+
 # -- the reference through the runner: chapter 11, "One command" --------------
 
 def test_the_references_summary_line_is_what_the_runner_prints():
