@@ -9,7 +9,7 @@ import textwrap
 from decimal import Decimal, getcontext
 from pathlib import Path
 
-from conformance.suite import FLAT_HEADER, FORMAT_VERSION
+from conformance.suite import BINARY64_ONLY, FLAT_HEADER, FORMAT_VERSION
 
 WIDTH = {"binary32": 1e-5, "binary64": 1e-12}
 TIGHT = {"binary32": 4 * 2.0 ** -24, "binary64": 4 * 2.0 ** -53}
@@ -181,6 +181,7 @@ def build():
                        [("plane", (0, 0, 2), -20), ("sphere", (0, 5, 0), 1)], 0, 10, [0.0, 0.0, 1.0]),
             scene_case("scene/miss/0000", "miss", o, z, [("sphere", (0, 5, 0), 1)], -1, 0, None),
         ],
+        "normal_at": normal_cases(),
         "errors": [
             error_case("errors/radius/0000", "sphere", ["1", *["0x0p+0"] * 3, "0x1p+0", "0x0p+0", "0x0p+0",
                                                         "0x1p+1", "0x0p+0", "0x0p+0", "0x0p+0"], "radius"),
@@ -250,7 +251,7 @@ def write(directory):
     """Write the fixture suite (JSON files and cases.txt) into `directory`; return it."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    lines = [FLAT_HEADER, "# hand-made fixture for tests/test_runner*.py"]
+    lines, only64 = [FLAT_HEADER, "# hand-made fixture for tests/test_runner*.py"], [BINARY64_ONLY]
     for operation, cases in build().items():
         for case, _ in cases:
             case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
@@ -261,6 +262,7 @@ def write(directory):
                               "close-roots": "one intersection or two"},
                     "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
         (directory / f"{operation}.json").write_text(json.dumps(document, indent=1))
-        lines += [" ".join(words) for _, words in cases]
-    (directory / "cases.txt").write_text("\n".join(lines) + "\n")
+        for case, words in cases:
+            (lines if "binary32" in case["results"] else only64).append(" ".join(words))
+    (directory / "cases.txt").write_text("\n".join(lines + only64) + "\n")
     return directory

@@ -162,7 +162,7 @@ def test_selection_by_precision_family_and_flag(suite):
 def test_the_reference_passes_every_fixture_case(vector_dir):
     status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *REFERENCE)
     assert status == 0, out + err
-    assert "PASS: 29 passed, 0 acceptable, 0 failed." in out
+    assert "PASS: 32 passed, 0 acceptable, 0 failed." in out
 
 
 def test_help_explains_the_protocol():
@@ -198,18 +198,18 @@ MISBEHAVIOUR = {
         lines = [l for l in sys.stdin if not l.startswith('#')]
         print(lines[0].split()[1], '2 1 3', flush=True)
         os.kill(os.getpid(), signal.SIGSEGV)
-        """, ["killed by SIGSEGV after answering 1 of 29 cases", "28 cases got no answer"]),
+        """, ["killed by SIGSEGV after answering 1 of 32 cases", "31 cases got no answer"]),
     "exit-status": ("""
         import sys
         sys.stdin.read()
         sys.stderr.write('out of cheese\\n')
         sys.exit(3)
-        """, ["exited with status 3 after answering 0 of 29 cases", "| out of cheese"]),
+        """, ["exited with status 3 after answering 0 of 32 cases", "| out of cheese"]),
     "hang": ("""
         import sys, time
         print('sphere/lab-example/0000 2 1 3', flush=True)
         time.sleep(60)
-        """, ["timed out after 2 s and was killed, after answering 1 of 29 cases"]),
+        """, ["timed out after 2 s and was killed, after answering 1 of 32 cases"]),
     "garbage": ("""
         import sys
         sys.stdin.read()
@@ -262,8 +262,8 @@ def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
         """)
     status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
     assert status == 1
-    assert "FAIL: 10 passed, 0 acceptable, 19 failed" in out
-    assert "19 cases got no answer" in out
+    assert "FAIL: 10 passed, 0 acceptable, 22 failed" in out
+    assert "22 cases got no answer" in out
 
 
 def test_an_implementation_that_never_reads_its_input(suite):
@@ -305,7 +305,7 @@ def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
                              "--save-answers", str(saved), "--", *REFERENCE)
     status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
     assert status == status2 == 0
-    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 25 passed, 1 acceptable, 0 failed."
+    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 28 passed, 1 acceptable, 0 failed."
 
 
 def test_a_reader_that_stops_early_gets_no_traceback():
@@ -488,17 +488,8 @@ def test_scene_inputs_are_printed_whole_and_kept_in_the_json(vector_dir, tmp_pat
     assert failure["line"].startswith("scene scene/basic/0000 1 ")
 
 
-def test_normal_at_answers_are_graded_like_point_at(suite, monkeypatch):
+def test_normal_at_answers_are_graded_like_point_at(suite):
     """normal_at's answer 'ID NX NY NZ', or 'ID error' at a sphere's center (hand-made cases)."""
-    from conformance import operations
-    if "normal_at" not in operations.OPERATIONS:     # until the generator's record lands
-        record = operations.Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
-                                      answer="NX NY NZ", parse=operations.normal_answer,
-                                      match=operations.normal_match, expected_values=operations.normal_expected)
-        monkeypatch.setitem(operations.OPERATIONS, "normal_at", record)
-    record = operations.OPERATIONS["normal_at"]
-    assert (record.parse, record.match, record.expected_values) == (
-        operations.normal_answer, operations.normal_match, operations.normal_expected)
     cases = {case["id"]: vectors.Case.from_document(case, "normal_at") for case, _ in runner_vectors.normal_cases()}
 
     def graded(case_id, text):

@@ -17,7 +17,10 @@ never an acceptable winner.
 """
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
-from .family import Spec, f32, registrar, v32
+from .family import Spec, f32, registrar, scale, v32
+from .normal_at import hit_normal_intervals
+from .outcomes import exact_only
+from .tolerance import direction_used
 from .plane import plane_case, solve_plane
 from .sphere import solve_sphere, sphere_case
 
@@ -135,6 +138,61 @@ def nested_spheres():
                      LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)
 
 
+@family("exact-ties", "axis rays at scenes whose every t is exact at both precisions: "
+        "equal t (one plane written twice, three copies of a sphere, a sphere on a plane "
+        "at the contact point) won by the object added first (decision 6); a miss (t < 0 "
+        "or parallel) never taken into the minimum; the origin on an object hit at t = 0")
+def exact_ties():
+    red, green, blue = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+    floor, floor2 = plane((0.0, 1.0, 0.0), 1.0, red), plane((0.0, 2.0, 0.0), 2.0, green)
+    ball = sphere((0.0, 2.0, 0.0), 1.0, blue)                # its bottom at y = 1
+    balls = [sphere((0.0, -4.0, 0.0), 2.0, c) for c in (red, green, blue)]
+    resting = sphere((0.0, 0.0, 0.0), 1.0, blue)            # resting on the floor y = -1
+    behind = plane((0.0, 1.0, 0.0), -8.0, green)            # y = 8, behind a downward ray
+    wall = plane((1.0, 0.0, 0.0), 4.0, red)                 # x = -4, parallel to y rays
+    scenes = (("one floor written twice", [floor, floor2, ball], (0.0, -8.0, 0.0), (0.0, 1.0, 0.0)),
+              ("one floor written twice, the other first", [floor2, floor, ball], (0.0, -8.0, 0.0),
+               (0.0, 1.0, 0.0)),
+              ("the floor from above, both copies", [floor2, floor], (0.0, 4.0, 0.0),
+               (0.0, -1.0, 0.0)),
+              ("three copies of one sphere", balls, (0.0, 4.0, 0.0), (0.0, -1.0, 0.0)),
+              ("a sphere on the floor, through the contact point", [floor, resting],
+               (0.0, -5.0, 0.0), (0.0, 1.0, 0.0)),
+              ("the same, sphere added first", [resting, floor], (0.0, -5.0, 0.0), (0.0, 1.0, 0.0)),
+              ("a plane behind and a parallel wall before the hit", [behind, wall, ball],
+               (0.0, 6.0, 0.0), (0.0, -1.0, 0.0)),
+              ("every object missed", [behind, wall], (0.0, 6.0, 0.0), (0.0, -1.0, 0.0)),
+              ("the origin on the floor: t = 0 first", [ball, floor], (0.0, -1.0, 0.0),
+               (0.0, 1.0, 0.0)),
+              ("the origin on the sphere's bottom, the floor behind", [floor, ball],
+               (0.0, 1.0, 0.0), (0.0, 1.0, 0.0)))
+    for comment, objects, P, D in scenes:
+        for normalize, length in ((True, 1.0), (False, 1.0), (False, 4.0)):
+            yield case(f"{comment}, |D| = {length:g}, normalize={normalize}", P, scale(D, length),
+                       objects, LIGHTS[:1], normalize)
+
+
+@family("range-binary64", "the room scaled by 2^-1000 ... 2^1000 (binary64-range): "
+        "every sphere's f.f and r^2 and every plane's P.N leave binary64's range unless "
+        "scaled; rays from the scaled camera on a 5 x 5 grid")
+def range_binary64():
+    for k in (-1000, -600, 600, 1000):
+        s = 2.0 ** k
+
+        def scaled(obj):
+            if "sphere" in obj:
+                o = obj["sphere"]
+                return sphere(scale(o["center"], s), o["radius"] * s, obj["color"])
+            return plane(obj["plane"]["normal"], obj["plane"]["distance"] * s, obj["color"])
+
+        objects = [scaled(o) for o in ROOM]
+        for i, gx in enumerate(GRID[::3] + GRID[-1:]):
+            for j, gy in enumerate(GRID[::3] + GRID[-1:]):
+                D = (0.6 * gx, -0.1 + 0.6 * gy, -1.0)
+                yield case(f"the room scaled by 2^{k}, grid direction ({i}, {j})",
+                           scale((0.0, 1.0, 2.0), s), D, objects, LIGHTS, (i + j) % 2 == 0)
+
+
 # ---- the case --------------------------------------------------------------
 
 def _object_parts(P, D, normalize, obj):
@@ -160,6 +218,7 @@ def _geometry(obj):
 
 def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
     P, D = tuple(map(float, P)), tuple(map(float, D))
+    Du = direction_used(D, normalize)
     parts = [_object_parts(P, D, normalize, obj) for obj in objects]
     winner, tied = -1, False
     for i, (first, _) in enumerate(parts):
@@ -184,8 +243,13 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
     for precision in PRECISIONS:
         if precision.name == "binary32" and not narrow:
             continue
-        results[precision.name] = _outcomes([sub["results"][precision.name] for _, sub in parts],
-                                            winner, repeats)
+        per_object = [sub["results"][precision.name] for _, sub in parts]
+        outcomes = _outcomes(per_object, winner, repeats)
+        _add_normals(outcomes, objects, P, Du, precision,
+                     expected.get("normal") if winner >= 0 else None)
+        # Every object's t exact: the comparisons are exact too, one right answer.
+        exact = all("exact" in outs[0].get("flags", ()) for outs in per_object)
+        results[precision.name] = exact_only(outcomes) if exact else outcomes
     case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
     if tied:
         case_flags.append("exact-tie")
@@ -258,6 +322,17 @@ def _outcomes(per_object, winner, repeats):
         if why:
             outcomes.append({"result": "acceptable", "index": -1, "flags": sorted(why)})
     return outcomes
+
+
+def _add_normals(outcomes, objects, P, Du, precision, exact):
+    """Each hit outcome's "normal": per-coordinate intervals of its object's unit normal
+    at a hit within its t interval (normal_at.hit_normal_intervals); the valid one is
+    centered on the exact normal at the exact hit."""
+    for k, outcome in enumerate(outcomes):
+        if outcome["index"] >= 0:
+            outcome["normal"] = hit_normal_intervals(objects[outcome["index"]], P, Du,
+                                                     outcome["t"], exact if k == 0 else None,
+                                                     precision)
 
 
 def build(family, spec):
