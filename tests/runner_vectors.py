@@ -168,6 +168,15 @@ def build():
               "results": {p: [{"result": "valid", "point": [interval(v, p) for v in (1, 5, 7)]}]
                           for p in ("binary32", "binary64")}},
              ["point_at", "point_at/basic/0000", "1", *[float(v).hex() for v in (1, 2, 3, 0, 3, 4, 5)]]),
+            # 1.75·2^127 + 2^126 = 2.25·2^127 is past the largest binary32: an error there alone
+            ({"id": "point_at/range/0000", "family": "range", "flags": [], "comment": "",
+              "input": {"ray": ray((1.75 * 2.0 ** 127, 0, 0), (1, 0, 0)), "t": 2.0 ** 126},
+              "expected": {"point": [2.25 * 2.0 ** 127, 0.0, 0.0]},
+              "results": {"binary32": [{"result": "valid", "error": True}],
+                          "binary64": [{"result": "valid", "point": [interval(v, "binary64")
+                                                                     for v in (2.25 * 2.0 ** 127, 0, 0)]}]}},
+             ["point_at", "point_at/range/0000", "1",
+              *[float(v).hex() for v in (1.75 * 2.0 ** 127, 0, 0, 1, 0, 0, 2.0 ** 126)]]),
         ],
         "scene": [
             scene_case("scene/basic/0000", "basic", o, z, [("sphere", (0, 0, 5), 1), ("plane", z, -10)],

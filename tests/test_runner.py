@@ -132,6 +132,7 @@ def one(suite, case_id, text, precision="binary64"):
     ("scene/miss/0000", "-1 -1", PASS, None),
     ("point_at/basic/0000", "1 5 7", PASS, None),
     ("point_at/basic/0000", "1 17 23", FAIL, "unnormalized"),           # P + D t with the raw D
+    ("point_at/range/0000", "3.828176627860558e+38 0 0", PASS, None),
     ("errors/radius/0000", "error", PASS, None),
     ("errors/radius/0000", "0 -1 -1", FAIL, "accepted-bad-input"),
 ])
@@ -140,6 +141,14 @@ def test_grading(suite, case_id, text, status, tag):
     assert verdict.status == status, verdict.reason
     if tag:
         assert tag in verdict.tags, (verdict.reason, verdict.tags)
+
+
+def test_a_value_past_the_precisions_range_is_an_error_there(suite):
+    verdict = one(suite, "point_at/range/0000", "3.828176627860558e+38 0 0", "binary32")
+    assert verdict.status == FAIL and verdict.tags == {"past-range-not-error"}
+    assert verdict.reason.startswith("expected 'error': the exact value (3.828176627860558e+38, 0, 0) "
+                                     "is past the largest binary32 number")
+    assert one(suite, "point_at/range/0000", "error", "binary32").status == PASS
 
 
 def test_a_failure_reports_its_error_as_a_multiple_of_the_tolerance(suite):
@@ -162,7 +171,7 @@ def test_selection_by_precision_family_and_flag(suite):
 def test_the_reference_passes_every_fixture_case(vector_dir):
     status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *REFERENCE)
     assert status == 0, out + err
-    assert "PASS: 32 passed, 0 acceptable, 0 failed." in out
+    assert "PASS: 33 passed, 0 acceptable, 0 failed." in out
 
 
 def test_help_explains_the_protocol():
@@ -198,18 +207,18 @@ MISBEHAVIOUR = {
         lines = [l for l in sys.stdin if not l.startswith('#')]
         print(lines[0].split()[1], '2 1 3', flush=True)
         os.kill(os.getpid(), signal.SIGSEGV)
-        """, ["killed by SIGSEGV after answering 1 of 32 cases", "31 cases got no answer"]),
+        """, ["killed by SIGSEGV after answering 1 of 33 cases", "32 cases got no answer"]),
     "exit-status": ("""
         import sys
         sys.stdin.read()
         sys.stderr.write('out of cheese\\n')
         sys.exit(3)
-        """, ["exited with status 3 after answering 0 of 32 cases", "| out of cheese"]),
+        """, ["exited with status 3 after answering 0 of 33 cases", "| out of cheese"]),
     "hang": ("""
         import sys, time
         print('sphere/lab-example/0000 2 1 3', flush=True)
         time.sleep(60)
-        """, ["timed out after 2 s and was killed, after answering 1 of 32 cases"]),
+        """, ["timed out after 2 s and was killed, after answering 1 of 33 cases"]),
     "garbage": ("""
         import sys
         sys.stdin.read()
@@ -262,8 +271,8 @@ def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
         """)
     status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
     assert status == 1
-    assert "FAIL: 10 passed, 0 acceptable, 22 failed" in out
-    assert "22 cases got no answer" in out
+    assert "FAIL: 10 passed, 0 acceptable, 23 failed" in out
+    assert "23 cases got no answer" in out
 
 
 def test_an_implementation_that_never_reads_its_input(suite):
@@ -301,11 +310,11 @@ def test_hints_put_what_the_answers_show_before_what_the_inputs_provoke(suite):
 
 def test_saved_answers_grade_offline_to_the_same_verdict(vector_dir, tmp_path):
     saved = tmp_path / "saved.txt"
-    status, out, _ = run_cli("run", "--precision", "binary32", "--vectors", str(vector_dir),
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
                              "--save-answers", str(saved), "--", *REFERENCE)
-    status2, out2, _ = run_cli("grade", "--precision", "binary32", "--vectors", str(vector_dir), str(saved))
+    status2, out2, _ = run_cli("grade", "--precision", "binary64", "--vectors", str(vector_dir), str(saved))
     assert status == status2 == 0
-    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 28 passed, 1 acceptable, 0 failed."
+    assert out.splitlines()[-1] == out2.splitlines()[-1] == "PASS: 33 passed, 0 acceptable, 0 failed."
 
 
 def test_a_reader_that_stops_early_gets_no_traceback():

@@ -102,6 +102,10 @@ def _explain(case, valid, answer, multiple, precision):
     """(reason, tags) for an answer that matched no outcome."""
     tags = set()
     shown = lambda x: show(x, precision)
+    if valid.get("error") and "error" not in case.expected:     # an error at this precision alone
+        exact = ", ".join(show(e, "binary64") for e in _expected_values(case))
+        return (f"expected 'error': the exact value ({exact}) is past the largest {precision} number, "
+                f"got '{_rest(answer)}'"), {"past-range-not-error"}
     if valid.get("error"):
         argument = case.expected.get("argument", "?")
         return (f"accepted bad input: expected an error naming '{argument}', got '{_rest(answer)}'",

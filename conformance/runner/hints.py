@@ -155,6 +155,9 @@ TABLE = [
          "intermediate overflowed; scale by a power of two, which is exact"),
     Hint("tag:beyond-range", (_decision(10),),
          "a hit past the largest finite number of the precision was reported: it is no hit"),
+    Hint("tag:past-range-not-error", (POINT_AT,),
+         "a value past the largest finite number of the precision is an error ('ID error'), "
+         "not an infinity or a number the precision does not have"),
     Hint("tag:plane-out-of-range", (PLANE_ACCURACY, SCALING),
          "D·N or P·N + d overflows or is subnormal at this precision: scale D (and N) by powers of "
          "two before the products"),
