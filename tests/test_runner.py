@@ -411,7 +411,7 @@ NORMALS = {
     "X - C": ("scene/basic/0000", "[0, 0, -1.5]", "normal (0, 0, -1.5) is not unit: |n| = 1.5",
               "the normal is not unit length"),
     "off": ("scene/basic/0000", "[math.sin(1e-3), 0, -math.cos(1e-3)]",
-            "is off by 0.001 rad from the exact (0, 0, -1)",
+            "is off by 0.001 rad from the exact normal (0, 0, -1)",
             "the normal's direction is off"),
 }
 

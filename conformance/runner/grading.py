@@ -139,6 +139,15 @@ def _explain(case, valid, answer, multiple, precision):
         return (_outside("t", answer.t, valid.get("t", []), multiple, precision)
                 + _overflow_note(overflow, case, precision)), tags
     if answer.kind == "scene":
+        other = next((o for o in case.results[precision][1:] if not o.get("error")
+                      and o.get("index") == answer.index >= 0 and inside(answer.t[0], scene_interval(o))
+                      and answer.normal is not None and "normal" in o), None)
+        if other:      # an acceptable object and t: only its normal is wrong
+            middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
+            reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
+                                          "its normal (the middle of its intervals)")
+            flags = ", ".join(other.get("flags", [])) or "acceptable"
+            return f"object {answer.index} ({flags}): {reason}", tags
         if answer.index != valid.get("index"):
             overflow = _overflow(case, answer.t, precision) if answer.index >= 0 else set()
             if answer.index >= 0 and answer.t[0] == NO_HIT:
@@ -210,15 +219,15 @@ def _overflow_note(overflow, case, precision):
             f"{', '.join(show(e, precision) for e in exact)}, finite)")
 
 
-def _normal_reason(normal, intervals, exact, multiple, precision):
+def _normal_reason(normal, intervals, exact, multiple, precision, exact_name="the exact normal"):
     """(reason, tags) for a normal outside its intervals: flipped, not unit, or off in direction."""
     shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
     text, exact_text = f"normal {shown(normal)}", shown(exact)
     if not intervals:      # vectors older than format version 2: only the side is graded
-        return f"{text} points away from the exact {exact_text}", {"normal-flipped"}
+        return f"{text} points away from {exact_name} {exact_text}", {"normal-flipped"}
     length = math.hypot(*normal)
     if not math.isfinite(length) or not length:
-        return f"{text} is no direction (the exact normal is {exact_text})", {"normal-off"}
+        return f"{text} is no direction ({exact_name} is {exact_text})", {"normal-off"}
     unit = [x / length for x in normal]
     room = max((hi - lo) / 2 for lo, hi in intervals)    # the widest tolerance, as a length
     tags, notes = set(), []
@@ -227,12 +236,12 @@ def _normal_reason(normal, intervals, exact, multiple, precision):
         notes.append(f"not unit: |n| = {show(length, 'binary64')}")
     if sum(x * y for x, y in zip(unit, exact)) < 0:
         tags.add("normal-flipped")
-        notes.insert(0, f"flipped: the exact normal is {exact_text}")
+        notes.insert(0, f"flipped: {exact_name} is {exact_text}")
     elif not normal_inside(unit, intervals):
         tags.add("normal-off")
         cross = math.hypot(*(unit[i] * exact[j] - unit[j] * exact[i] for i, j in ((1, 2), (2, 0), (0, 1))))
         times = f", {multiple:.3g} × tolerance" if multiple is not None and math.isfinite(multiple) else ""
-        notes.insert(0, f"off by {math.asin(min(cross, 1.0)):.3g} rad from the exact {exact_text} "
+        notes.insert(0, f"off by {math.asin(min(cross, 1.0)):.3g} rad from {exact_name} {exact_text} "
                         f"({_outside('n', unit, intervals, None, precision, names='xyz')} "
                         f"for n/|n|{times})")
     if not notes:          # the direction and |n| are each within the tolerance, the coordinates not
