@@ -515,3 +515,21 @@ def test_normal_at_answers_are_graded_like_point_at(suite):
     assert graded("normal_at/sphere/0000", "3 4 0").reason == "normal (3, 4, 0) is not unit: |n| = 5"
     assert graded("normal_at/center/0000", "0 0 1").tags == {"accepted-bad-input"}
     assert answers.parse("normal_at", ["0.6", "0.8"], 1, "x 0.6 0.8").problem.startswith("2 fields after the id")
+
+
+def test_an_acceptable_object_with_a_wrong_normal_is_a_normal_failure_not_a_tie(suite):
+    """A near tie lists the other object as acceptable; answering it with its normal flipped is
+    explained by the normal, against that outcome's intervals."""
+    import copy
+    case = copy.deepcopy(suite.cases["scene/ties/0000"])
+    case.flags = ["near-tie"]
+    case.results["binary64"].append({"result": "acceptable", "index": 1, "flags": ["near-tie"],
+                                     "t": runner_vectors.interval(5, "binary64"),
+                                     "normal": [runner_vectors.interval(n, "binary64") for n in (0, 0, -1)]})
+    answer = answers.read(f"{case.id} 1 5 0 0 1", {case.id: "scene"}).by_id[case.id]
+    verdict = grade(case, answer, "binary64")
+    assert verdict.status == FAIL and "normal-flipped" in verdict.tags and "tie" not in verdict.tags
+    assert verdict.reason == ("object 1 (near-tie): normal (0, 0, 1) is flipped: its normal (the middle "
+                              "of its intervals) is (0, 0, -1)")
+    answer = answers.read(f"{case.id} 1 5 0 0 -1", {case.id: "scene"}).by_id[case.id]
+    assert grade(case, answer, "binary64").status == ACCEPTABLE
