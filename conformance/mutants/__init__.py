@@ -1,142 +1,141 @@
-"""Deliberately wrong variants of the reference: the suite must catch every one.
+"""Deliberately wrong variants of the reference — a catalogue of implementers' mistakes — that
+the suite must catch, at binary32 and at binary64.
 
-Each mutant is the reference with one change, made by patching a *copy* of
-one of its functions: the function's source (from the tangled reference/,
-never edited) with one snippet replaced, compiled into a subclass of the
-reference class.  A snippet that no longer occurs exactly once in the
-reference makes building the mutant fail loudly, so a change to the spec
-cannot silently turn a mutant into the reference.
-tests/test_mutants.py runs them all through the runner's grading.
+Each mutant is one change to one line of the reference's source (the
+tangled reference/, never edited) or of the Python client's adapter that
+turns a case line into calls; `compiled.build` makes the change and
+compiles the whole reference for a precision, so each mutant is the same
+change evaluated in binary64 and in binary32.  A line that is no longer in
+the reference exactly once makes building the mutant fail loudly, so a
+change to the spec cannot silently turn a mutant into the reference.
+
+`python -m conformance.mutants` grades the reference and every mutant on
+every case at both precisions and records the cases that catch each in
+catching.json, the table tests/test_mutants.py checks.  A mutant no case
+can catch at a precision says why in `equivalent`.
 """
-import inspect
-import textwrap
-from typing import Callable, NamedTuple
+from typing import NamedTuple
 
-import reference
-from reference import plane, ray, scene, sphere
+from .compiled import ADAPTER, Change, MutantError, build
 
-from ..clients.python.adapter import Kit
-
-
-class MutantError(Exception):
-    """The reference no longer contains what a mutant changes."""
-
-
-def patched(function, old, new, **names):
-    """A copy of `function` with `old` replaced by `new` (exactly one occurrence).
-
-    `names` replaces globals the copy sees (to make it call another patched
-    function).  A zero-argument super() is bound to the function's class.
-    """
-    source = textwrap.dedent(inspect.getsource(function))
-    if old and source.count(old) != 1:
-        raise MutantError(f"{function.__qualname__}: {old!r} occurs {source.count(old)} times, not once")
-    source = source.replace(old, new)
-    owner = function.__qualname__.rpartition(".")[0]
-    if owner:
-        source = source.replace("super()", f"super({owner}, self)")
-    namespace = dict(function.__globals__, **names)
-    exec(compile(source, f"<mutant of {function.__qualname__}>", "exec"), namespace)
-    return namespace[function.__name__]
-
-
-def rebound(function, **names):
-    """A copy of `function`, unchanged, that sees `names` in place of its globals."""
-    return patched(function, "", "", **names)
-
-
-def subclass(base, **methods):
-    return type(f"Mutant{base.__name__}", (base,), methods)
+__all__ = ["MUTANTS", "Mutant", "MutantError", "Change", "build"]
 
 
 class Mutant(NamedTuple):
     name: str
     description: str
-    kit: Callable[[], Kit]
-    targets: tuple     # the vector files (operations) whose cases can catch it
+    change: Change
+    equivalent: dict = {}   # precision -> why no answer of this mutant can differ from the reference's
+
+    def build(self, precision):
+        """This mutant compiled for `precision`: a compiled.Build."""
+        return build(precision, self.change)
 
 
-def _tangent_twice():
-    # Both halves of decision 1 undone: the double root returned twice, and kept twice.
-    convention = patched(sphere.lab_convention, "if len(valid) == 2 and valid[0] == valid[1]:", "if False:")
-    stable = patched(sphere.intersections_stable,
-                     "roots = (-b / (2 * a),)", "roots = (-b / (2 * a), -b / (2 * a))",
-                     lab_convention=convention)
-    return Kit(Sphere=subclass(reference.Sphere,
-                               intersections=lambda self, r: stable(r, self.center, self.radius)))
+def _m(name, description, module, function, old, new, **equivalent):
+    return Mutant(name, description, Change(module, function, old, new), equivalent)
 
 
-def _sphere_negative_t():
-    convention = patched(sphere.lab_convention, "if 0 <= t < math.inf", "if t < math.inf")
-    stable = rebound(sphere.intersections_stable, lab_convention=convention)
-    return Kit(Sphere=subclass(reference.Sphere,
-                               intersections=lambda self, r: stable(r, self.center, self.radius)))
-
-
-def _plane_negative_t():
-    return Kit(Plane=subclass(reference.Plane, intersection=patched(
-        plane.Plane.intersection, "if 0 <= t < math.inf", "if t < math.inf")))
-
-
-def _inward_normal():
-    return Kit(Sphere=subclass(reference.Sphere, normal_at=patched(
-        sphere.Sphere.normal_at, "normalized(X - self._center", "normalized(self._center - X")))
-
-
-def _unnormalized():
-    return Kit(Ray=subclass(reference.Ray, __init__=patched(
-        ray.Ray.__init__, 'normalized(D, "direction") if normalize else D', "D")))
-
-
-def _t2_for_t1():
-    return Kit(Sphere=subclass(reference.Sphere, intersection=patched(
-        sphere.Sphere.intersection, "self.intersections(ray)[1]", "self.intersections(ray)[2]")))
-
-
-def _parallel_hit():
-    # What C gives without the D.N = 0 test: -n/0 is +inf when -n > 0 (kept by t >= 0),
-    # -inf or NaN otherwise (dropped).
-    return Kit(Plane=subclass(reference.Plane, intersection=patched(
-        plane.Plane.intersection, "return NO_HIT\n",
-        "return math.inf if -(P.dot(N) + d) > 0 else NO_HIT\n")))
-
-
-def _no_hit_as_t():
-    return Kit(Scene=subclass(reference.Scene, closest_hit=patched(
-        scene.Scene.closest_hit, "if t >= 0 and (best is None or t < best.t):",
-        "if best is None or t < best.t:")))
-
-
-def _tie_last_wins():
-    return Kit(Scene=subclass(reference.Scene, closest_hit=patched(
-        scene.Scene.closest_hit, "t < best.t", "t <= best.t")))
-
-
-def _zero_radius():
-    return Kit(Sphere=subclass(reference.Sphere, __init__=patched(
-        sphere.Sphere.__init__, "if self._radius <= 0:", "if self._radius < 0:")))
-
-
-def _point_at_negative_t():
-    return Kit(Ray=subclass(reference.Ray, point_at=patched(
-        ray.Ray.point_at, "if t < 0:", "if False:")))
-
-
-SPHERE, PLANE, SCENE, ERRORS = ("sphere",), ("plane",), ("scene",), ("errors",)
+_ROOTS = "if 0 <= t < math.inf"    # the t >= 0 rule (decision 2), and decision 10
 MUTANTS = {m.name: m for m in [
-    Mutant("tangent-twice", "a tangent ray (or two equal roots) counted as (2, t, t)",
-           _tangent_twice, SPHERE),
-    Mutant("sphere-negative-t", "sphere roots with t < 0 accepted", _sphere_negative_t, SPHERE),
-    Mutant("plane-negative-t", "plane hits with t < 0 accepted", _plane_negative_t, PLANE),
-    Mutant("inward-normal", "sphere normal C - X instead of X - C", _inward_normal, SCENE),
-    Mutant("unnormalized", "the direction not normalized when normalize is true", _unnormalized,
-           ("sphere", "plane", "point_at", "scene")),
-    Mutant("t2-for-t1", "Sphere.intersection returns t2 instead of t1", _t2_for_t1, SCENE),
-    Mutant("parallel-hit", "no D.N = 0 test: -n/0 = +inf reported as a hit", _parallel_hit, PLANE),
-    Mutant("no-hit-as-t", "closest hit takes the min over t with NO_HIT (-1) included",
-           _no_hit_as_t, SCENE),
-    Mutant("tie-last-wins", "closest-hit ties go to the object added last (<= for <)",
-           _tie_last_wins, SCENE),
-    Mutant("zero-radius", "a sphere of radius 0 accepted", _zero_radius, ERRORS),
-    Mutant("point-at-negative-t", "point_at accepts t < 0", _point_at_negative_t, ERRORS),
+    # -- the sphere: which roots count (reference/sphere.py, lab_convention) --
+    _m("sphere-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a root at t = 0 dropped",
+       "sphere", "lab_convention", _ROOTS, "if 0 < t < math.inf"),
+    _m("sphere-t-epsilon", "roots with t <= 1e-4 dropped (a shadow-acne cut-off)",
+       "sphere", "lab_convention", _ROOTS, "if 1e-4 < t < math.inf"),
+    _m("sphere-negative-t", "roots with t < 0 reported", "sphere", "lab_convention", _ROOTS,
+       "if t < math.inf"),
+    _m("sphere-infinite-t", "a root past the largest finite number reported as inf (decision 10)",
+       "sphere", "lab_convention", _ROOTS, "if 0 <= t"),
+    _m("origin-inside-miss", "no hit unless the near root is >= 0: an origin inside the sphere misses",
+       "sphere", "lab_convention", "for t in roots if 0 <= t", "for t in roots if 0 <= roots[0] and t"),
+    _m("equal-roots-twice", "two roots that round to the same t reported as (2, t, t) (decision 1)",
+       "sphere", "lab_convention", "if len(valid) == 2 and valid[0] == valid[1]:", "if False:"),
+    # -- the sphere: the stable formulation (intersections_stable) --
+    _m("tangent-miss", "a zero discriminant taken as a miss (decision 1)",
+       "sphere", "intersections_stable", "if discrim < 0:", "if discrim <= 0:"),
+    _m("tangent-twice", "a zero discriminant reported as two hits (2, t, t) (decision 1)",
+       "sphere", "intersections_stable", "roots = (-b / (2 * a),)",
+       "return 2, unscale(-b / (2 * a), e - s), unscale(-b / (2 * a), e - s)"),
+    _m("discriminant-epsilon", "a discriminant below 1e-6 (of the scaled sphere) taken as 0: one root",
+       "sphere", "intersections_stable", "if discrim == 0:", "if discrim < 1e-6:"),
+    _m("roots-unsorted", "the two roots not sorted: t1 may be the far one",
+       "sphere", "intersections_stable", "roots = tuple(sorted((q / a, c / q)))",
+       "roots = (q / a, c / q)"),
+    _m("lab-discriminant", "the discriminant as b*b - 4ac (cancels near a tangent)",
+       "sphere", "intersections_stable", "discrim = 4 * a * (r + l_len) * (r - l_len)",
+       "discrim = b * b - 4 * a * c"),
+    _m("textbook-roots", "the roots as (-b -+ sqrt(disc)) / 2a (the small one cancels)",
+       "sphere", "intersections_stable", "roots = tuple(sorted((q / a, c / q)))",
+       "roots = ((-b - math.sqrt(discrim)) / (2 * a), (-b + math.sqrt(discrim)) / (2 * a))"),
+    _m("no-copysign", "q = -(b + sqrt(disc))/2 whatever the sign of b (cancels for b < 0)",
+       "sphere", "intersections_stable", "math.copysign(math.sqrt(discrim), b)", "math.sqrt(discrim)"),
+    _m("no-direction-scaling", "the direction not scaled by a power of two before a, b, c",
+       "sphere", "intersections_stable", "D, e = split_exponent(ray.direction)",
+       "D, e = ray.direction, 0"),
+    _m("no-sphere-scaling", "f = P - C and r not scaled by a power of two before f.f and r*r",
+       "sphere", "intersections_stable", "s = exponent(f[0], f[1], f[2], r)", "s = 0"),
+    # -- the sphere: its object --
+    _m("t2-for-t1", "Sphere.intersection returns t2 instead of t1",
+       "sphere", "Sphere.intersection", "self.intersections(ray)[1]", "self.intersections(ray)[2]"),
+    _m("zero-radius", "a sphere of radius 0 accepted (decision 5)",
+       "sphere", "Sphere.__init__", "if self._radius <= 0:", "if self._radius < 0:"),
+    _m("sphere-inward-normal", "the sphere's normal C - X instead of X - C (decision 3)",
+       "sphere", "Sphere.normal_at", "normalized(X - self._center", "normalized(self._center - X"),
+    _m("sphere-normal-not-unit", "the sphere's normal X - C, not normalized",
+       "sphere", "Sphere.normal_at", 'return normalized(X - self._center, "point - center")',
+       "return X - self._center"),
+    _m("sphere-normal-over-r", "the sphere's normal (X - C)/r: unit only on the surface (decision 7)",
+       "sphere", "Sphere.normal_at", 'return normalized(X - self._center, "point - center")',
+       "return (X - self._center) / self._radius"),
+    # -- the plane (reference/plane.py) --
+    _m("plane-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a hit at t = 0 dropped",
+       "plane", "Plane.intersection", _ROOTS, "if 0 < t < math.inf"),
+    _m("plane-t-epsilon", "hits with t <= 1e-4 dropped (a shadow-acne cut-off)",
+       "plane", "Plane.intersection", _ROOTS, "if 1e-4 < t < math.inf"),
+    _m("plane-negative-t", "plane hits with t < 0 reported", "plane", "Plane.intersection", _ROOTS,
+       "if t < math.inf"),
+    _m("plane-infinite-t", "a hit past the largest finite number reported as inf (decision 10)",
+       "plane", "Plane.intersection", _ROOTS, "if 0 <= t"),
+    _m("plane-sign", "t = (P.N + d)/(D.N): the minus sign lost",
+       "plane", "Plane.intersection", "t = -(P.dot(N) + d) / m", "t = (P.dot(N) + d) / m"),
+    _m("plane-d-subtracted", "the plane taken as X.N - d = 0", "plane", "Plane.intersection",
+       "t = -(P.dot(N) + d) / m", "t = -(P.dot(N) - d) / m"),
+    _m("plane-unit-normal-d", "t from N/|N| with d as given: another plane unless |N| = 1 (decision 4)",
+       "plane", "Plane.intersection", "self._normal, self._distance", "self._unit_normal, self._distance"),
+    # C without the D.N = 0 test: -n/0 is +inf when -n > 0 (kept by t >= 0), -inf or NaN otherwise.
+    _m("parallel-infinite-t", "no D.N = 0 test: a parallel plane hit at t = -n/0 = +inf (decision 8)",
+       "plane", "Plane.intersection", "return NO_HIT", "return math.inf if -(P.dot(N) + d) > 0 else NO_HIT"),
+    _m("parallel-epsilon", "|D.N| < 1e-6 taken as parallel: a grazing plane missed",
+       "plane", "Plane.intersection", "if m == 0:", "if abs(m) < 1e-6:"),
+    _m("plane-normal-not-unit", "the plane's normal N as given, not N/|N| (decision 4)",
+       "plane", "Plane.normal_at", "return self._unit_normal", "return self._normal"),
+    _m("plane-normal-reversed", "the plane's normal -N/|N|", "plane", "Plane.normal_at",
+       "return self._unit_normal", "return -self._unit_normal"),
+    # -- the ray and its inputs (reference/ray.py, vector.py) --
+    _m("unnormalized", "the direction not normalized when normalize is true",
+       "ray", "Ray.__init__", 'normalized(D, "direction") if normalize else D', "D"),
+    _m("point-at-negative-t", "point_at accepts t < 0 (decision 9)", "ray", "Ray.point_at",
+       "if t < 0:", "if False:"),
+    _m("point-at-overflow", "a point_at that overflows answers inf instead of an error",
+       "ray", "Ray.point_at", "if not all(math.isfinite(c) for c in X):", "if False:"),
+    _m("no-finiteness-check", "inf and NaN inputs accepted (decision 9)", "vector", "real",
+       "if not math.isfinite(x):", "if False:"),
+    _m("zero-direction", "a zero direction accepted when normalize is false (decision 9)",
+       "ray", "Ray.__init__", "if D == (0.0, 0.0, 0.0):", "if False:"),
+    # -- the scene (reference/scene.py) --
+    _m("no-hit-in-min", "the closest hit a minimum over every t, NO_HIT (-1) included",
+       "scene", "Scene.closest_hit", "if t >= 0 and (best is None or t < best.t):",
+       "if best is None or t < best.t:"),
+    _m("tie-last-wins", "ties go to the object added last: <= for < (decision 6)",
+       "scene", "Scene.closest_hit", "t < best.t", "t <= best.t"),
+    _m("first-hit", "the first object hit, not the closest", "scene", "Scene.closest_hit",
+       "(best is None or t < best.t)", "best is None"),
+    # -- what a client does with the classes (conformance/clients/python/adapter.py) --
+    _m("point-at-raw-direction", "point_at along the direction as given, though normalize is true",
+       ADAPTER, "_point_at", "ray = _ray(kit, normalize, words)", "ray = _ray(kit, False, words)"),
+    _m("normal-toward-ray", "a scene hit's normal flipped to face the ray (N.D < 0)",
+       ADAPTER, "_scene", "normal = hit.object.normal_at(ray.point_at(hit.t))",
+       "normal = hit.object.normal_at(ray.point_at(hit.t)); "
+       "normal = -normal if normal.dot(ray.direction) > 0 else normal"),
 ]}

@@ -1,0 +1,196 @@
+"""The reference's own source compiled for a precision, optionally with one change: one source,
+several targets.
+
+`build(precision, change)` reads every module of the tangled reference/ and
+the Python client's adapter (conformance/clients/python/adapter.py, which
+turns a case line into calls), applies `change` (one line of one function)
+to the source, and compiles the result into a fresh package:
+
+* at binary64, as written — Python's floats are binary64;
+* at binary32, with the syntax tree rewritten so that every arithmetic
+  result is rounded to binary32: each +, -, *, / and unary -, each call of
+  a `math` function (sqrt, hypot, ldexp, ...) and each `float(...)` (so the
+  inputs are rounded where the reference validates them).  The operands
+  are then binary32 numbers, and an operation computed in binary64 and
+  rounded to binary32 gives the correctly rounded binary32 result for
+  +, -, *, / and sqrt, since 53 >= 2*24 + 2 (double rounding is innocuous;
+  Figueroa, "When is double rounding innocuous?", 1995).  math.hypot is
+  within an ulp of binary64 before its rounding, as its binary32 value in a
+  C build is within an ulp of binary32.  The rounding gives +-inf past the
+  largest binary32 and lands on binary32's subnormal grid below its
+  smallest normal, so overflow and underflow happen where a `float` build's
+  do.  Comparisons, integers (exponents, counts) and constants are
+  untouched.
+
+The package is the reference in every other respect (its checks, its
+error messages); the adapter's `answer` answers a flat case line with it.
+"""
+import ast
+import itertools
+import math
+import sys
+import types
+from pathlib import Path
+from typing import NamedTuple
+
+import reference
+from ..clients.python import adapter
+from ..precision import to_binary32
+
+REFERENCE_DIR = Path(reference.__file__).resolve().parent
+ADAPTER = "adapter"
+"""The name a change uses for the Python client's adapter (the rest are reference/'s modules)."""
+_SERIAL = itertools.count()
+
+
+class MutantError(Exception):
+    """A change that is not one line of one function of the reference (or the adapter) any more."""
+
+
+class Change(NamedTuple):
+    """Replace `old` by `new` in the function `function` of `module` (one line of it)."""
+    module: str        # a module of reference/ ("sphere") or ADAPTER
+    function: str      # its qualified name in the module ("Plane.intersection")
+    old: str
+    new: str
+
+
+def round32(x):
+    """x rounded to the nearest binary32, +-inf past its range; anything not a float as it is."""
+    if type(x) is not float:
+        return x
+    try:
+        return to_binary32(x)
+    except OverflowError:       # struct refuses to round a finite x to inf; IEEE rounds it to inf
+        return math.copysign(math.inf, x)
+
+
+_ROUNDED_OPS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
+_ROUND = "_round_binary32"
+
+
+class _RoundEveryResult(ast.NodeTransformer):
+    """Wraps every arithmetic result in a call of round32."""
+
+    @staticmethod
+    def _rounded(node):
+        return ast.copy_location(ast.Call(ast.Name(_ROUND, ast.Load()), [node], []), node)
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        return self._rounded(node) if isinstance(node.op, _ROUNDED_OPS) else node
+
+    def visit_UnaryOp(self, node):
+        self.generic_visit(node)
+        return self._rounded(node) if isinstance(node.op, ast.USub) else node
+
+    def visit_Call(self, node):
+        self.generic_visit(node)
+        f = node.func
+        if (isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) and f.value.id == "math") \
+                or (isinstance(f, ast.Name) and f.id == "float"):
+            return self._rounded(node)
+        return node
+
+    def visit_AugAssign(self, node):
+        # x op= y would escape the rounding; the reference has none, so refuse rather than guess.
+        raise MutantError(f"line {node.lineno}: augmented assignment is not compiled for binary32")
+
+
+def _apply(source, module, change):
+    """`source` with `change` made; an error unless its `old` occurs once in its function."""
+    tree = ast.parse(source)
+    scope = _find(tree, change.function.split("."))
+    if scope is None:
+        raise MutantError(f"{module}: no function {change.function}")
+    lines = source.splitlines(keepends=True)
+    body = lines[scope.lineno - 1: scope.end_lineno]
+    hits = [i for i, line in enumerate(body) for _ in range(line.count(change.old))]
+    if "\n" in change.old + change.new or len(hits) != 1:
+        raise MutantError(f"{module}.{change.function}: {change.old!r} occurs {len(hits)} times, "
+                          f"not once on one line")
+    i = scope.lineno - 1 + hits[0]
+    lines[i] = lines[i].replace(change.old, change.new)
+    return "".join(lines)
+
+
+def _find(tree, path):
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and node.name == path[0]:
+            return node if len(path) == 1 else _find(node, path[1:])
+    return None
+
+
+def _sources():
+    """{module name: source} of reference/ (its __main__ aside), and the adapter's."""
+    sources = {p.stem: p.read_text() for p in REFERENCE_DIR.glob("*.py") if p.stem != "__main__"}
+    sources[ADAPTER] = Path(adapter.__file__).read_text()
+    return sources
+
+
+def _dependencies(tree, modules):
+    """The sibling modules `tree` imports (from .x import ..., from . import x)."""
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            found |= {node.module} if node.module else {a.name for a in node.names}
+    return found & modules
+
+
+class Build(NamedTuple):
+    """A compiled copy of the reference: its package, and the adapter's answer for one case line."""
+    package: types.ModuleType
+    kit: tuple
+    answer: object      # line -> answer line (or None for a comment), with this copy's classes
+
+
+def build(precision="binary64", change=None):
+    """The reference compiled for `precision` ("binary64" or "binary32"), with `change` made."""
+    if precision not in ("binary64", "binary32"):
+        raise ValueError(f"precision must be binary64 or binary32, not {precision!r}")
+    sources = _sources()
+    if change is not None:
+        if change.module not in sources:
+            raise MutantError(f"no module {change.module!r} to change")
+        sources[change.module] = _apply(sources[change.module], change.module, change)
+    name = f"_scenery_{precision}_{next(_SERIAL)}"
+    package = types.ModuleType(name)
+    package.__path__ = []
+    package.__package__ = name
+    trees = {m: ast.parse(s, f"{m}.py") for m, s in sources.items()}
+    for tree in trees.values():   # the adapter imports the reference: this copy of it
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name == "reference":
+                        a.name, a.asname = name, "reference"
+    if precision == "binary32":
+        trees = {m: ast.fix_missing_locations(_RoundEveryResult().visit(t)) for m, t in trees.items()}
+    modules = set(sources) - {"__init__", ADAPTER}
+    pending = sorted(modules)
+    done = {}
+    sys.modules[name] = package
+    try:
+        while pending:   # each module after the ones it imports
+            ready = sorted(m for m in pending if _dependencies(trees[m], modules) <= set(done))
+            if not ready:
+                raise MutantError(f"circular imports among {sorted(pending)}")
+            for m in ready:
+                done[m] = _execute(trees[m], f"{name}.{m}", name)
+                setattr(package, m, done[m])
+                pending.remove(m)
+        init = _execute(trees["__init__"], name, name, package)
+        client = _execute(trees[ADAPTER], f"{name}.{ADAPTER}", name)
+    finally:
+        for key in [k for k in sys.modules if k == name or k.startswith(name + ".")]:
+            del sys.modules[key]
+    return Build(init, client.REFERENCE, lambda line: client.answer(line, client.REFERENCE))
+
+
+def _execute(tree, fullname, package_name, module=None):
+    module = module or types.ModuleType(fullname)
+    module.__package__ = package_name
+    module.__dict__[_ROUND] = round32
+    sys.modules[fullname] = module
+    exec(compile(tree, f"<{fullname}>", "exec"), module.__dict__)
+    return module
