@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from conformance import suite as vectors
-from conformance.clients.python.adapter import REFERENCE
+from conformance.clients.python.adapter import answer
 from conformance.mutants.check import answer_lines, report_for
 from conformance.runner import cli
 
@@ -31,13 +31,13 @@ def committed_suite():
 @pytest.fixture(scope="session")
 def reference_answers(committed_suite):
     """{case id: the reference's answer line} for every binary64 case."""
-    return answer_lines(REFERENCE, committed_suite.select("binary64"))
+    return answer_lines(answer, committed_suite.select("binary64"))
 
 
 @pytest.fixture(scope="session")
 def reference_report(committed_suite, reference_answers):
     """The runner's Report on the reference's answers to every binary64 case."""
-    return report_for(REFERENCE, committed_suite, committed_suite.select("binary64"), "binary64",
+    return report_for(answer, committed_suite, committed_suite.select("binary64"), "binary64",
                       "the reference", reference_answers)
 
 

@@ -1,59 +1,87 @@
-"""The mutation check: every deliberately wrong variant of the reference is caught by some vector,
-while the reference itself passes every one.
+"""The mutation check: every mistake in the catalogue (conformance/mutants) is caught at binary32 and
+at binary64 by the cases its table (catching.json) names, on which the reference compiled for that
+precision passes — or the catalogue says why it cannot be caught there.
 
-Runs on the hand-made fixture and, once they are committed, on the
-generated vectors; the catching cases are printed (pytest -s, or
-`python -m conformance.mutants` for the table).
+Each mutant runs only on the cases named for it, so this is quick; the full
+run over every case, which writes the table, is `python -m conformance.mutants
+--record`.
 """
+import functools
+
 import pytest
 
-import runner_vectors
 from conformance import mutants
-from conformance.mutants.check import catches
-from conformance import suite as vectors
+from conformance.mutants import compiled
+from conformance.mutants.__main__ import load_table
+from conformance.mutants.check import failed_ids, report_for
 
-SUITES = ["fixture"] + (["committed"] if (vectors.DEFAULT_DIR / "cases.txt").exists() else [])
-
-
-@pytest.fixture(scope="module", params=SUITES)
-def graded(request, tmp_path_factory):
-    if request.param == "fixture":
-        suite = vectors.load(runner_vectors.write(tmp_path_factory.mktemp("vectors")))
-        reference = None
-    else:   # the reference's grading on the committed vectors is shared (conftest.py)
-        suite = request.getfixturevalue("committed_suite")
-        reference = request.getfixturevalue("reference_report")
-    reference, caught = catches(suite, "binary64", reference=reference)
-    return request.param, reference, caught
+TABLE = load_table()["mutants"]
+PRECISIONS = ("binary32", "binary64")
+RERECORD = "run python -m conformance.mutants --record"
 
 
-def test_the_reference_passes_every_binary64_case(graded):
-    name, reference, _ = graded
-    failed = [f"{v.case.id}: {v.reason}" for v in reference.failed[:10]]
-    assert not reference.problems, reference.problems
-    assert not failed, f"the reference fails {len(reference.failed)} {name} cases: {failed}"
+@functools.cache
+def reference(precision):
+    return compiled.build(precision)
 
 
-@pytest.mark.parametrize("mutant", sorted(mutants.MUTANTS))
-def test_every_mutant_is_caught(graded, mutant):
-    name, reference, caught = graded
-    targets = mutants.MUTANTS[mutant].targets
-    if not {v.case.file for v in reference.verdicts} & set(targets):
-        pytest.skip(f"no {'/'.join(targets)} vectors in the {name} suite yet")
-    ids = caught[mutant]
-    print(f"\n[{name}] {mutant}: caught by {len(ids)} cases, e.g. {', '.join(ids[:5])}")
-    assert ids, f"no {name} vector catches the mutant '{mutant}': {mutants.MUTANTS[mutant].description}"
+def test_the_table_is_the_catalogue():
+    assert set(TABLE) == set(mutants.MUTANTS), RERECORD
+    for name, by_precision in TABLE.items():
+        assert set(by_precision) == set(PRECISIONS), f"{name}: {RERECORD}"
+    assert len(mutants.MUTANTS) >= 25
 
 
-def test_a_mutant_whose_snippet_is_gone_fails_loudly():
-    from reference import sphere
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_the_reference_compiled_passes_every_case(committed_suite, precision):
+    """The reference compiled for binary32 is a correct binary32 implementation (and for binary64,
+    the reference)."""
+    report = report_for(reference(precision).answer, committed_suite, committed_suite.select(precision), precision,
+                        f"the reference at {precision}")
+    failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:10]]
+    assert not report.problems, report.problems
+    assert not failed, f"the reference compiled for {precision} fails {len(report.failed)} cases: {failed}"
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("name", sorted(mutants.MUTANTS))
+def test_every_mutant_is_caught_by_the_cases_named(committed_suite, name, precision):
+    mutant, recorded = mutants.MUTANTS[name], TABLE[name][precision]
+    equivalent = mutant.equivalent.get(precision)
+    if equivalent:
+        assert not recorded["cases"], f"{name} is said to be equivalent at {precision}, yet caught"
+        pytest.skip(f"equivalent at {precision}: {equivalent}")
+    ids = recorded["cases"]
+    assert ids, f"no case catches {name} at {precision} ({mutant.description})"
+    missing = [i for i in ids if i not in committed_suite.cases]
+    assert not missing, f"{name}: cases {missing} are not in the vectors; {RERECORD}"
+    cases = [committed_suite.cases[i] for i in ids]
+    passed = report_for(reference(precision).answer, committed_suite, cases, precision, "the reference")
+    assert not failed_ids(passed), f"the reference fails {sorted(failed_ids(passed))} at {precision}"
+    caught = report_for(mutant.build(precision).answer, committed_suite, cases, precision, name)
+    assert failed_ids(caught) == set(ids), \
+        f"{name} at {precision}: {sorted(set(ids) - failed_ids(caught))} no longer catch it"
+
+
+def test_binary32_rounds_every_result():
+    vector = compiled.build("binary32").package.vector
+
+    def square(x):
+        v = vector.vector((x, 0, 0), "v")
+        return v.dot(v)
+    x = 1 + 2.0 ** -23                      # binary32's successor of 1
+    assert square(x) == 1 + 2.0 ** -22      # (1 + 2^-23)^2 rounded: its 2^-46 is gone
+    assert square(2.0 ** 64) == float("inf")            # past binary32's range
+    assert square(2.0 ** -75) == 0.0                    # below its smallest subnormal, 2^-149
+    assert (vector.vector((x, 0, 0), "v") * 2.0 ** -140).x == 2.0 ** -140   # on its subnormal grid
+    assert vector.real(0.1, "x") == compiled.round32(0.1) != 0.1   # inputs are rounded
+    assert compiled.build("binary64").package.vector.real(0.1, "x") == 0.1
+
+
+def test_a_change_whose_line_is_gone_fails_loudly():
+    gone = compiled.Change("sphere", "lab_convention", "this text is not in the reference", "")
     with pytest.raises(mutants.MutantError, match="occurs 0 times"):
-        mutants.patched(sphere.lab_convention, "this text is not in the reference", "")
-
-
-def test_mutants_are_the_reference_with_one_change():
-    """Every mutant still solves the lab's own example (they differ only where they are wrong)."""
-    from conformance.clients.python.adapter import answer
-    line = "sphere x 1 0x0p+0 0x0p+0 0x0p+0 0x1p+0 0x0p+0 0x0p+0 0x1p+1 0x0p+0 0x0p+0 0x1p+0"
-    for mutant in mutants.MUTANTS.values():
-        assert answer(line, mutant.kit()) == "x 2 1.0 3.0", mutant.name
+        compiled.build("binary64", gone)
+    two_lines = compiled.Change("sphere", "lab_convention", "valid", "valid\nvalid")
+    with pytest.raises(mutants.MutantError, match="not once on one line"):
+        compiled.build("binary64", two_lines)

@@ -140,7 +140,6 @@ def _dependencies(tree, modules):
 class Build(NamedTuple):
     """A compiled copy of the reference: its package, and the adapter's answer for one case line."""
     package: types.ModuleType
-    kit: tuple
     answer: object      # line -> answer line (or None for a comment), with this copy's classes
 
 
@@ -184,7 +183,7 @@ def build(precision="binary64", change=None):
     finally:
         for key in [k for k in sys.modules if k == name or k.startswith(name + ".")]:
             del sys.modules[key]
-    return Build(init, client.REFERENCE, lambda line: client.answer(line, client.REFERENCE))
+    return Build(init, client.answer)
 
 
 def _execute(tree, fullname, package_name, module=None):

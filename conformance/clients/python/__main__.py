@@ -9,14 +9,14 @@ import argparse
 import sys
 import traceback
 
-from .adapter import REFERENCE, answer
+from .adapter import answer
 
 
-def serve(kit, lines=sys.stdin, out=sys.stdout):
-    """Answer every case line of `lines` with `kit`, one answer line each."""
+def serve(reply_to=answer, lines=sys.stdin, out=sys.stdout):
+    """Answer every case line of `lines` with `reply_to` (line -> answer line), one answer line each."""
     for line in lines:
         try:
-            reply = answer(line, kit)
+            reply = reply_to(line)
         except Exception:   # a bug here must cost one case, not the run: no answer, and say why
             print(f"# cannot answer: {line.strip()[:80]}\n{traceback.format_exc()}", file=sys.stderr)
             continue
@@ -31,7 +31,7 @@ def main(argv=None):
         description="Answer scenery's flat cases (stdin) with the reference implementation (stdout), "
                     "in binary64.",
         epilog="A mutant of the reference: python -m conformance.mutants.client NAME").parse_args(argv)
-    return serve(REFERENCE)
+    return serve()
 
 
 if __name__ == "__main__":
