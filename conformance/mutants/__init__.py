@@ -37,6 +37,7 @@ def _m(name, description, module, function, old, new, **equivalent):
 
 
 _ROOTS = "if 0 <= t < math.inf"    # the t >= 0 rule (decision 2), and decision 10
+_NORMAL = 'return normalized(difference(X, self._center)[0], "point - center")'
 MUTANTS = {m.name: m for m in [
     # -- the sphere: which roots count (reference/sphere.py, lab_convention) --
     _m("sphere-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a root at t = 0 dropped",
@@ -74,20 +75,20 @@ MUTANTS = {m.name: m for m in [
        "sphere", "intersections_stable", "D, e = split_exponent(ray.direction)",
        "D, e = ray.direction, 0"),
     _m("no-sphere-scaling", "f = P - C and r not scaled by a power of two before f.f and r*r",
-       "sphere", "intersections_stable", "s = exponent(f[0], f[1], f[2], r)", "s = 0"),
+       "sphere", "intersections_stable", "s = exponent(f[0], f[1], f[2], math.ldexp(r, -p))", "s = 0"),
+    _m("no-halving", "P - C not halved where it overflows (chapter 5, range)",
+       "sphere", "difference", "if all(math.isfinite(x) for x in f):", "if True:"),
     # -- the sphere: its object --
     _m("t2-for-t1", "Sphere.intersection returns t2 instead of t1",
        "sphere", "Sphere.intersection", "self.intersections(ray)[1]", "self.intersections(ray)[2]"),
     _m("zero-radius", "a sphere of radius 0 accepted (decision 5)",
        "sphere", "Sphere.__init__", "if self._radius <= 0:", "if self._radius < 0:"),
     _m("sphere-inward-normal", "the sphere's normal C - X instead of X - C (decision 3)",
-       "sphere", "Sphere.normal_at", "normalized(X - self._center", "normalized(self._center - X"),
+       "sphere", "Sphere.normal_at", "difference(X, self._center)", "difference(self._center, X)"),
     _m("sphere-normal-not-unit", "the sphere's normal X - C, not normalized",
-       "sphere", "Sphere.normal_at", 'return normalized(X - self._center, "point - center")',
-       "return X - self._center"),
+       "sphere", "Sphere.normal_at", _NORMAL, "return X - self._center"),
     _m("sphere-normal-over-r", "the sphere's normal (X - C)/r: unit only on the surface (decision 7)",
-       "sphere", "Sphere.normal_at", 'return normalized(X - self._center, "point - center")',
-       "return (X - self._center) / self._radius"),
+       "sphere", "Sphere.normal_at", _NORMAL, "return (X - self._center) / self._radius"),
     # -- the plane (reference/plane.py) --
     _m("plane-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a hit at t = 0 dropped",
        "plane", "Plane.intersection", _ROOTS, "if 0 < t < math.inf"),
@@ -98,14 +99,17 @@ MUTANTS = {m.name: m for m in [
     _m("plane-infinite-t", "a hit past the largest finite number reported as inf (decision 10)",
        "plane", "Plane.intersection", _ROOTS, "if 0 <= t"),
     _m("plane-sign", "t = (P.N + d)/(D.N): the minus sign lost",
-       "plane", "Plane.intersection", "t = -(P.dot(N) + d) / m", "t = (P.dot(N) + d) / m"),
+       "plane", "Plane.intersection", "-n / m", "n / m"),
     _m("plane-d-subtracted", "the plane taken as X.N - d = 0", "plane", "Plane.intersection",
-       "t = -(P.dot(N) + d) / m", "t = -(P.dot(N) - d) / m"),
+       "scaled_dot(P, N, d)", "scaled_dot(P, N, -d)"),
     _m("plane-unit-normal-d", "t from N/|N| with d as given: another plane unless |N| = 1 (decision 4)",
        "plane", "Plane.intersection", "self._normal, self._distance", "self._unit_normal, self._distance"),
     # C without the D.N = 0 test: -n/0 is +inf when -n > 0 (kept by t >= 0), -inf or NaN otherwise.
     _m("parallel-infinite-t", "no D.N = 0 test: a parallel plane hit at t = -n/0 = +inf (decision 8)",
        "plane", "Plane.intersection", "return NO_HIT", "return math.inf if -(P.dot(N) + d) > 0 else NO_HIT"),
+    _m("no-plane-scaling", "the plane's products D_i N_i, P_i N_i not formed from frexp mantissas "
+       "(they overflow or underflow; chapter 4, range)",
+       "plane", "scaled_dot", "terms.append((mx * my, ex + ey))", "terms.append((x * y, 0))"),
     _m("parallel-epsilon", "|D.N| < 1e-6 taken as parallel: a grazing plane missed",
        "plane", "Plane.intersection", "if m == 0:", "if abs(m) < 1e-6:"),
     _m("plane-normal-not-unit", "the plane's normal N as given, not N/|N| (decision 4)",

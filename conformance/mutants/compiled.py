@@ -93,8 +93,16 @@ class _RoundEveryResult(ast.NodeTransformer):
         return node
 
     def visit_AugAssign(self, node):
-        # x op= y would escape the rounding; the reference has none, so refuse rather than guess.
-        raise MutantError(f"line {node.lineno}: augmented assignment is not compiled for binary32")
+        # x op= y is x = x op y, rounded; only a name as x, which is all the reference writes.
+        self.generic_visit(node)
+        if not isinstance(node.op, _ROUNDED_OPS):
+            return node
+        if not isinstance(node.target, ast.Name):
+            raise MutantError(f"line {node.lineno}: {ast.unparse(node)}: only a name is compiled "
+                              f"with op= for binary32")
+        value = ast.BinOp(ast.Name(node.target.id, ast.Load()), node.op, node.value)
+        return ast.copy_location(ast.Assign([node.target], self._rounded(ast.copy_location(value, node))),
+                                 node)
 
 
 def _apply(source, module, change):
