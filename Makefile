@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example summary clean-venv help
 
-all: tangle example vectors check-schema crossval check-cpp report summary ## the main job: spec to reference, vectors, schema, cross-validation, C++ check, report, summary
+all: tangle example vectors check-schema mutants crossval check-cpp report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -78,7 +78,7 @@ check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tes
 	exit $$status
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema soak calibrate
+.PHONY: vectors check-vectors check-schema mutants soak calibrate
 SOAK ?= 1000000
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
 	$(PY) -m conformance.generator
@@ -89,6 +89,9 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py
+
+mutants: $(READY) ## grade every mutant (conformance/mutants) on every case at both precisions; fail if one is not caught
+	$(PY) -m conformance.mutants
 
 soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothing written)
 	$(PY) -m conformance.generator --soak $(SOAK)

@@ -6,13 +6,14 @@ Each mutant runs only on the cases named for it, so this is quick; the full
 run over every case, which writes the table, is `python -m conformance.mutants
 --record`.
 """
+import ast
 import functools
 
 import pytest
 
 from conformance import mutants
 from conformance.mutants import compiled
-from conformance.mutants.__main__ import load_table
+from conformance.mutants.__main__ import load_table, markdown
 from conformance.mutants.check import failed_ids, report_for
 
 TABLE = load_table()["mutants"]
@@ -85,3 +86,20 @@ def test_a_change_whose_line_is_gone_fails_loudly():
     two_lines = compiled.Change("sphere", "lab_convention", "valid", "valid\nvalid")
     with pytest.raises(mutants.MutantError, match="not once on one line"):
         compiled.build("binary64", two_lines)
+
+
+def test_spec_14_shows_the_table():
+    """spec/14's table of the catalogue is `python -m conformance.mutants --markdown`."""
+    from pathlib import Path
+    text = (Path(__file__).resolve().parent.parent / "spec" / "14-findings.md").read_text()
+    shown = text.split("<!-- mutants table: python -m conformance.mutants --markdown -->\n", 1)[1]
+    shown = shown.split("<!-- end of mutants table -->", 1)[0]
+    assert shown == markdown(TABLE), "spec/14's mutants table is stale: paste python -m conformance.mutants --markdown"
+
+
+def test_binary32_rounds_augmented_assignments():
+    tree = compiled.rounded(ast.parse("x = 1.0\nx += 2.0 ** -30\ny = 1.0\ny -= 3 * 2.0 ** -26\n"))
+    namespace = {compiled.ROUND: compiled.round32}
+    exec(compile(tree, "<test>", "exec"), namespace)
+    assert namespace["x"] == 1.0                        # 1 + 2^-30 rounded to binary32
+    assert namespace["y"] == 1.0 - 2.0 ** -24           # 1 - 0.75 ulp: to the nearer, 1 - 1 ulp

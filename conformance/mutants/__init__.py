@@ -36,6 +36,14 @@ def _m(name, description, module, function, old, new, **equivalent):
     return Mutant(name, description, Change(module, function, old, new), equivalent)
 
 
+# Why textbook-roots is graded as correct: the cancellation it suffers happens only when one root is
+# small beside the other (|f| near r, t_small ~ -c/b); its error there, about u|b|/a, is at most
+# about twice the change an ulp's rounding of P, C or r makes in that root, u(|f|^2 + r^2)/|b|,
+# and the tolerance is derived from exactly that conditioning (spec/13).  Where every intermediate
+# is exact (the `exact` cases), so are its roots: they are the lab's formulas.
+_WITHIN_CONDITIONING = ("its cancellation in the small root costs no more than a few ulps of the "
+                        "root's own conditioning (the rounding of P, C and r moves that root as "
+                        "far), which the derived tolerance admits; in exact cases it is exact")
 _ROOTS = "if 0 <= t < math.inf"    # the t >= 0 rule (decision 2), and decision 10
 _NORMAL = 'return normalized(difference(X, self._center)[0], "point - center")'
 MUTANTS = {m.name: m for m in [
@@ -68,7 +76,8 @@ MUTANTS = {m.name: m for m in [
        "discrim = b * b - 4 * a * c"),
     _m("textbook-roots", "the roots as (-b -+ sqrt(disc)) / 2a (the small one cancels)",
        "sphere", "intersections_stable", "roots = tuple(sorted((q / a, c / q)))",
-       "roots = ((-b - math.sqrt(discrim)) / (2 * a), (-b + math.sqrt(discrim)) / (2 * a))"),
+       "roots = ((-b - math.sqrt(discrim)) / (2 * a), (-b + math.sqrt(discrim)) / (2 * a))",
+       **dict.fromkeys(("binary32", "binary64"), _WITHIN_CONDITIONING)),
     _m("no-copysign", "q = -(b + sqrt(disc))/2 whatever the sign of b (cancels for b < 0)",
        "sphere", "intersections_stable", "math.copysign(math.sqrt(discrim), b)", "math.sqrt(discrim)"),
     _m("no-direction-scaling", "the direction not scaled by a power of two before a, b, c",
@@ -116,6 +125,8 @@ MUTANTS = {m.name: m for m in [
        "plane", "Plane.normal_at", "return self._unit_normal", "return self._normal"),
     _m("plane-normal-reversed", "the plane's normal -N/|N|", "plane", "Plane.normal_at",
        "return self._unit_normal", "return -self._unit_normal"),
+    _m("no-hit-zero", "no hit reported as t = 0 (NO_HIT = 0.0, decision 11)",
+       "constants", "", "NO_HIT = -1.0", "NO_HIT = 0.0"),
     # -- the ray and its inputs (reference/ray.py, vector.py) --
     _m("unnormalized", "the direction not normalized when normalize is true",
        "ray", "Ray.__init__", 'normalized(D, "direction") if normalize else D', "D"),

@@ -29,6 +29,19 @@ def load_table(path=TABLE):
     return json.loads(Path(path).read_text())
 
 
+def markdown(table):
+    """spec/14's table of the catalogue (tests/test_mutants.py checks that the two agree)."""
+    rows = ["| mutant | the mistake | the line changed, in | binary32 | binary64 |",
+            "|---|---|---|---|---|"]
+    for name, mutant in MUTANTS.items():
+        cells = [f"equivalent" if mutant.equivalent.get(p) else f"{table[name][p]['caught_by']}"
+                 for p in ("binary32", "binary64")]
+        where = f"`{mutant.change.module}.{mutant.change.function}`"
+        description = mutant.description.replace("|", "\\|")
+        rows.append(f"| `{name}` | {description} | {where} | {cells[0]} | {cells[1]} |")
+    return "\n".join(rows) + "\n"
+
+
 def main(argv=None):
     top = argparse.ArgumentParser(prog="python -m conformance.mutants",
                                   description="Grade the reference and every deliberately wrong variant "
@@ -40,8 +53,13 @@ def main(argv=None):
                      help="only this precision (repeatable; default: both)")
     top.add_argument("--vectors", default=vectors.DEFAULT_DIR, help="the vector directory")
     top.add_argument("--record", action="store_true", help=f"write the catching cases to {TABLE.name}")
+    top.add_argument("--markdown", action="store_true",
+                     help=f"print spec/14's table from {TABLE.name} (grades nothing)")
     top.add_argument("--show", type=int, default=RECORDED, metavar="N", help="catching case ids shown")
     args = top.parse_args(argv)
+    if args.markdown:
+        print(markdown(load_table()["mutants"]), end="")
+        return 0
     suite = vectors.load(args.vectors)
     precisions = args.precision or list(vectors.PRECISIONS)
     table, ok = {name: {} for name in MUTANTS}, True

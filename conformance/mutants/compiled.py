@@ -50,7 +50,7 @@ class MutantError(Exception):
 class Change(NamedTuple):
     """Replace `old` by `new` in the function `function` of `module` (one line of it)."""
     module: str        # a module of reference/ ("sphere") or ADAPTER
-    function: str      # its qualified name in the module ("Plane.intersection")
+    function: str      # its qualified name in the module ("Plane.intersection"), "" for the module
     old: str
     new: str
 
@@ -66,7 +66,8 @@ def round32(x):
 
 
 _ROUNDED_OPS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.Pow)
-_ROUND = "_round_binary32"
+ROUND = "_round_binary32"
+"""The name round32 has in a module compiled for binary32."""
 
 
 class _RoundEveryResult(ast.NodeTransformer):
@@ -74,7 +75,7 @@ class _RoundEveryResult(ast.NodeTransformer):
 
     @staticmethod
     def _rounded(node):
-        return ast.copy_location(ast.Call(ast.Name(_ROUND, ast.Load()), [node], []), node)
+        return ast.copy_location(ast.Call(ast.Name(ROUND, ast.Load()), [node], []), node)
 
     def visit_BinOp(self, node):
         self.generic_visit(node)
@@ -105,19 +106,26 @@ class _RoundEveryResult(ast.NodeTransformer):
                                  node)
 
 
+def rounded(tree):
+    """The module `tree` with every arithmetic result rounded to binary32 (by ROUND)."""
+    return ast.fix_missing_locations(_RoundEveryResult().visit(tree))
+
+
 def _apply(source, module, change):
     """`source` with `change` made; an error unless its `old` occurs once in its function."""
-    tree = ast.parse(source)
-    scope = _find(tree, change.function.split("."))
-    if scope is None:
-        raise MutantError(f"{module}: no function {change.function}")
     lines = source.splitlines(keepends=True)
-    body = lines[scope.lineno - 1: scope.end_lineno]
+    first, last = 1, len(lines)
+    if change.function:
+        scope = _find(ast.parse(source), change.function.split("."))
+        if scope is None:
+            raise MutantError(f"{module}: no function {change.function}")
+        first, last = scope.lineno, scope.end_lineno
+    body = lines[first - 1: last]
     hits = [i for i, line in enumerate(body) for _ in range(line.count(change.old))]
     if "\n" in change.old + change.new or len(hits) != 1:
         raise MutantError(f"{module}.{change.function}: {change.old!r} occurs {len(hits)} times, "
                           f"not once on one line")
-    i = scope.lineno - 1 + hits[0]
+    i = first - 1 + hits[0]
     lines[i] = lines[i].replace(change.old, change.new)
     return "".join(lines)
 
@@ -172,7 +180,7 @@ def build(precision="binary64", change=None):
                     if a.name == "reference":
                         a.name, a.asname = name, "reference"
     if precision == "binary32":
-        trees = {m: ast.fix_missing_locations(_RoundEveryResult().visit(t)) for m, t in trees.items()}
+        trees = {m: rounded(t) for m, t in trees.items()}
     modules = set(sources) - {"__init__", ADAPTER}
     pending = sorted(modules)
     done = {}
@@ -197,7 +205,7 @@ def build(precision="binary64", change=None):
 def _execute(tree, fullname, package_name, module=None):
     module = module or types.ModuleType(fullname)
     module.__package__ = package_name
-    module.__dict__[_ROUND] = round32
+    module.__dict__[ROUND] = round32
     sys.modules[fullname] = module
     exec(compile(tree, f"<{fullname}>", "exec"), module.__dict__)
     return module
