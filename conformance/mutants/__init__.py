@@ -120,7 +120,7 @@ MUTANTS = {m.name: m for m in [
        "(they overflow or underflow; chapter 4, range)",
        "plane", "scaled_dot", "terms.append((mx * my, ex + ey))", "terms.append((x * y, 0))"),
     _m("parallel-epsilon", "|D.N| < 1e-6 taken as parallel: a grazing plane missed",
-       "plane", "Plane.intersection", "if m == 0:", "if abs(m) < 1e-6:"),
+       "plane", "Plane.intersection", "if m == 0:", "if abs(math.ldexp(m, e_m)) < 1e-6:"),
     _m("plane-normal-not-unit", "the plane's normal N as given, not N/|N| (decision 4)",
        "plane", "Plane.normal_at", "return self._unit_normal", "return self._normal"),
     _m("plane-normal-reversed", "the plane's normal -N/|N|", "plane", "Plane.normal_at",
