@@ -44,18 +44,27 @@ def _m(name, description, module, function, old, new, **equivalent):
 _WITHIN_CONDITIONING = ("its cancellation in the small root costs no more than a few ulps of the "
                         "root's own conditioning (the rounding of P, C and r moves that root as "
                         "far), which the derived tolerance admits; in exact cases it is exact")
-_ROOTS = "if 0 <= t < math.inf"    # the t >= 0 rule (decision 2), and decision 10
+
+
+def _t_rule(surface, what, function):
+    """The four ways to get the rule t >= 0 (decision 2) and t finite (decision 10) wrong."""
+    rule = "if 0 <= t < math.inf"
+    return [
+        _m(f"{surface}-t-gt-0", f"t > 0 instead of t >= 0: a {what} at t = 0 dropped",
+           surface, function, rule, "if 0 < t < math.inf"),
+        _m(f"{surface}-t-epsilon", f"a {what} at t <= 1e-4 dropped (a shadow-acne cut-off)",
+           surface, function, rule, "if 1e-4 < t < math.inf"),
+        _m(f"{surface}-negative-t", f"a {what} at t < 0 reported", surface, function, rule,
+           "if t < math.inf"),
+        _m(f"{surface}-infinite-t", f"a {what} past the largest finite number reported as inf",
+           surface, function, rule, "if 0 <= t"),
+    ]
+
+
 _NORMAL = 'return normalized(difference(X, self._center)[0], "point - center")'
 MUTANTS = {m.name: m for m in [
     # -- the sphere: which roots count (reference/sphere.py, lab_convention) --
-    _m("sphere-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a root at t = 0 dropped",
-       "sphere", "lab_convention", _ROOTS, "if 0 < t < math.inf"),
-    _m("sphere-t-epsilon", "roots with t <= 1e-4 dropped (a shadow-acne cut-off)",
-       "sphere", "lab_convention", _ROOTS, "if 1e-4 < t < math.inf"),
-    _m("sphere-negative-t", "roots with t < 0 reported", "sphere", "lab_convention", _ROOTS,
-       "if t < math.inf"),
-    _m("sphere-infinite-t", "a root past the largest finite number reported as inf (decision 10)",
-       "sphere", "lab_convention", _ROOTS, "if 0 <= t"),
+    *_t_rule("sphere", "root", "lab_convention"),
     _m("origin-inside-miss", "no hit unless the near root is >= 0: an origin inside the sphere misses",
        "sphere", "lab_convention", "for t in roots if 0 <= t", "for t in roots if 0 <= roots[0] and t"),
     _m("equal-roots-twice", "two roots that round to the same t reported as (2, t, t) (decision 1)",
@@ -99,14 +108,7 @@ MUTANTS = {m.name: m for m in [
     _m("sphere-normal-over-r", "the sphere's normal (X - C)/r: unit only on the surface (decision 7)",
        "sphere", "Sphere.normal_at", _NORMAL, "return (X - self._center) / self._radius"),
     # -- the plane (reference/plane.py) --
-    _m("plane-t-gt-0", "t > 0 instead of t >= 0 (decision 2): a hit at t = 0 dropped",
-       "plane", "Plane.intersection", _ROOTS, "if 0 < t < math.inf"),
-    _m("plane-t-epsilon", "hits with t <= 1e-4 dropped (a shadow-acne cut-off)",
-       "plane", "Plane.intersection", _ROOTS, "if 1e-4 < t < math.inf"),
-    _m("plane-negative-t", "plane hits with t < 0 reported", "plane", "Plane.intersection", _ROOTS,
-       "if t < math.inf"),
-    _m("plane-infinite-t", "a hit past the largest finite number reported as inf (decision 10)",
-       "plane", "Plane.intersection", _ROOTS, "if 0 <= t"),
+    *_t_rule("plane", "hit", "Plane.intersection"),
     _m("plane-sign", "t = (P.N + d)/(D.N): the minus sign lost",
        "plane", "Plane.intersection", "-n / m", "n / m"),
     _m("plane-d-subtracted", "the plane taken as X.N - d = 0", "plane", "Plane.intersection",
@@ -125,9 +127,9 @@ MUTANTS = {m.name: m for m in [
        "plane", "Plane.normal_at", "return self._unit_normal", "return self._normal"),
     _m("plane-normal-reversed", "the plane's normal -N/|N|", "plane", "Plane.normal_at",
        "return self._unit_normal", "return -self._unit_normal"),
+    # -- the conventions, the ray and its inputs (reference/constants.py, ray.py, vector.py) --
     _m("no-hit-zero", "no hit reported as t = 0 (NO_HIT = 0.0, decision 11)",
        "constants", "", "NO_HIT = -1.0", "NO_HIT = 0.0"),
-    # -- the ray and its inputs (reference/ray.py, vector.py) --
     _m("unnormalized", "the direction not normalized when normalize is true",
        "ray", "Ray.__init__", 'normalized(D, "direction") if normalize else D', "D"),
     _m("point-at-negative-t", "point_at accepts t < 0 (decision 9)", "ray", "Ray.point_at",
