@@ -8,7 +8,7 @@ to the source, and compiles the result into a fresh package:
 
 * at binary64, as written — Python's floats are binary64;
 * at binary32, with the syntax tree rewritten so that every arithmetic
-  result is rounded to binary32: each +, -, *, / and unary -, each call of
+  result is rounded to binary32: each +, -, *, / (and op=) and unary -, each call of
   a `math` function (sqrt, hypot, ldexp, ...) and each `float(...)` (so the
   inputs are rounded where the reference validates them).  The operands
   are then binary32 numbers, and an operation computed in binary64 and
@@ -91,6 +91,12 @@ class _RoundEveryResult(ast.NodeTransformer):
         if (isinstance(f, ast.Attribute) and isinstance(f.value, ast.Name) and f.value.id == "math") \
                 or (isinstance(f, ast.Name) and f.id == "float"):
             return self._rounded(node)
+        return node
+
+    def visit_ImportFrom(self, node):
+        # A math function called by its bare name would escape the rounding: refuse it.
+        if node.module == "math":
+            raise MutantError(f"line {node.lineno}: from math import ... is not compiled for binary32")
         return node
 
     def visit_AugAssign(self, node):
