@@ -57,7 +57,7 @@ def settle(hi, lo, bound, precision):
         # The binary64 sums below round by at most 2**-53 |hi| each: widen by more.
         width = bound * (1 + 2.0 ** -40) + 2.0 ** -50 * abs(hi) + 2.0 ** -1074
         below, above = round32(hi + (lo - width)), round32(hi + (lo + width))
-        return below if below == above else None
+        return below if below == above != 0 else None
     # hi is a normal binary64 number; its cell is hi -+ half the gap to its
     # neighbours, the smaller gap (below a power of two) on both sides.
     if not 2.0 ** -1000 <= abs(hi):
