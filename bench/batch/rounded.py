@@ -75,7 +75,9 @@ def kernel(P, D, C, r, normalize, precision):
     Pc, Dc, Cc = components(P), components(D), components(C)
     rungs = []
     if precision == "binary32":
-        unit = np.where(normalize[:, None], np.stack(normalized(Dc), axis=-1), D)
+        # (the norm, CPython's hypot step for step, is dear: only where asked for)
+        unit = np.where(normalize[:, None], np.stack(normalized(Dc), axis=-1), D) \
+            if normalize.any() else D
         rungs.append((0, lambda: binary64_roots(Pc, components(unit), Cc, r)))
     rungs.append((1, lambda: refined_roots(Pc, Dc, Cc, r, normalize)))
     for code, rung in rungs:
