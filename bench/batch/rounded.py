@@ -131,10 +131,12 @@ def split(x):
     return hi, x - hi
 
 
-def two_product(x, y):
+def two_product(x, y, x_parts=None, y_parts=None):
+    """As reference.rounded.two_product; the splits may be passed in, computed once
+    for a factor used several times (the same values, so the same bits)."""
     p = x * y
-    xh, xl = split(x)
-    yh, yl = split(y)
+    xh, xl = split(x) if x_parts is None else x_parts
+    yh, yl = split(y) if y_parts is None else y_parts
     return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
 
 
@@ -195,11 +197,12 @@ def binary64_roots(P, D, C, r):
                                     for tau, _, bound in roots]
 
 
-def residual(f, f_error, D, r, tau):
+def residual(f, f_error, D, r, tau, D_parts):
     hi, lo = two_product(-r, r)
     W = np.zeros_like(r)
+    tau_parts = split(tau)
     for i in range(3):
-        p, p_error = two_product(D[i], tau)
+        p, p_error = two_product(D[i], tau, D_parts[i], tau_parts)
         w, w_error = two_sum(f[i], p)
         w_error = w_error + (f_error[i] + p_error)
         square, square_error = two_product(w, w)
@@ -228,9 +231,10 @@ def refined_roots(P, D, C, r, normalize):
         rho, a, r = problem.rho, problem.a, problem.r
         hit, stable = problem.roots()
         n, n_lo = norm(problem.D) if normalize.any() else (None, None)
+        D_parts = [split(x) for x in problem.D]
         roots = []
         for tau, slope, first in stable:
-            g, W = residual(problem.f, f_error, problem.D, r, tau)
+            g, W = residual(problem.f, f_error, problem.D, r, tau, D_parts)
             delta = -g / slope
             hi, lo = two_sum(tau, delta)
             R = np.abs(slope)
