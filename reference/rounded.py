@@ -5,7 +5,7 @@ import struct
 from fractions import Fraction
 
 from .sphere import lab_convention
-from .vector import Vec3, exponent, normalized, real, scaled, split_exponent, unscale, vector
+from .vector import exponent, normalized, real, scaled, split_exponent, unscale, vector
 
 FORMATS = {"binary32": (24, -126, 128), "binary64": (53, -1022, 1024)}
 """precision -> (p, emin, emax + 1): significand bits, least normal exponent,
