@@ -120,6 +120,30 @@ def test_numpy_evaluator_is_the_reference_bit_for_bit(vectors, precision):
         assert t1.dtype == t2.dtype == np.float32
 
 
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_numpy_evaluator_over_many_slices(precision):
+    """More rays than one slice (bench.batch.chunks: threads), normalize mixed per
+    ray, grazing and origin-on-surface rays among random ones: the reference's bits."""
+    rng = np.random.default_rng(15)
+    n = 40000
+    P = rng.uniform(-4, 4, (n, 3)).astype(np.float32).astype(np.float64)
+    C = rng.uniform(-4, 4, (n, 3)).astype(np.float32).astype(np.float64)
+    r = rng.uniform(0.1, 3, n).astype(np.float32).astype(np.float64)
+    D = (C - P) + rng.normal(0, 1, (n, 3)) * r[:, None] * rng.choice([0.1, 0.7, 1.0], (n, 1))
+    D[::7] = rng.normal(0, 1, (len(D[::7]), 3))           # most of these miss
+    P[::11] = C[::11] + np.array([r[::11], 0 * r[::11], 0 * r[::11]]).T    # on the surface
+    P, D = (v.astype(np.float32).astype(np.float64) for v in (P, D))
+    normalize = rng.random(n) < 0.5
+    (count, t1, t2), path = batch.solve(P, D, C, r, normalize, precision)
+    sample = range(0, n, 4)
+    differ = [i for i in sample
+              if rounded.solve(P[i].tolist(), D[i].tolist(), C[i].tolist(), float(r[i]),
+                               bool(normalize[i]), precision)
+              != ((int(count[i]), float(t1[i]), float(t2[i])), batch.PATHS[path[i]])]
+    assert differ == []
+    assert set(path[list(sample)]) >= {0 if precision == "binary32" else 1, 2}
+
+
 def test_a_tie_rounds_to_even_and_merges():
     """Roots 3 -+ 2**-23, both binary32 midpoints next to 3: both round to 3.0
     (even), so they are one intersection (decision 1); at binary64 they are two."""

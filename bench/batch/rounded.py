@@ -30,7 +30,9 @@ PATHS = ("binary64", "double-word", "exact")
 def intersections_binary32(P, D, C, r, normalize=True):
     """(count, t1, t2): every t the exact root for these binary32 inputs, rounded
     once to binary32 (float32 arrays).  P, D: (N, 3); C: (3,) or (N, 3); r:
-    scalar or (N,); normalize: a bool or (N,) bools, as Ray's argument."""
+    scalar or (N,); normalize: a bool or (N,) bools, as Ray's argument.
+    Inputs are converted to binary32 as bench.batch's evaluators convert them
+    (rounding binary64 numbers), where reference.rounded refuses them."""
     return solve(P, D, C, r, normalize, "binary32")[0]
 
 
