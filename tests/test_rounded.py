@@ -19,6 +19,7 @@ correctly rounded casts, not against the module under test.
 """
 import math
 from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -29,6 +30,7 @@ from conformance import suite
 from conformance.operations import hits_answer
 from reference import rounded
 
+ROOT = Path(__file__).resolve().parent.parent
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
 PRECISIONS = ("binary32", "binary64")
 
@@ -106,6 +108,32 @@ def test_binary32_answers_are_correctly_rounded(vectors):
     print(f"binary32, unflagged: closest root max {closest.max():.4f} p99 "
           f"{np.percentile(closest, 99):.4f} median {np.median(closest):.4f} ulp; "
           f"all roots max {every.max():.4f}")
+
+
+def test_the_numbers_chapter_15_quotes(vectors):
+    """The vectors' errors and rung counts are deterministic: each one quoted in
+    spec/15's "How often each rung answers, and what it costs" is recomputed here."""
+    text = " ".join((ROOT / "spec" / "15-rounding-once.md").read_text().split())
+    closest, every = errors(vectors, "binary32")
+    quoted = [f"{closest.max():.4f} ulp", f"p99 {np.percentile(closest, 99):.4f}",
+              f"median {np.median(closest):.4f}", f"every root within {every.max():.4f}"]
+    rungs = {}
+    for precision in PRECISIONS:
+        cases, _, reference, _ = vectors[precision]
+        unflagged = [rung for c, (_, rung) in zip(cases, reference) if not ILL_CONDITIONED & set(c.flags)]
+        every_rung = [rung for _, rung in reference]
+        rungs[precision] = (len(unflagged), unflagged.count("exact"), len(every_rung),
+                            [every_rung.count(name) for name in batch.PATHS])
+    n, exact, total, counts = rungs["binary32"]
+    quoted += [f"{100 * (n - exact) / n:.1f} % of the unflagged cases ({n - exact:,} of {n:,})",
+               f"the other {100 * exact / n:.1f} %", f"over all {total:,} cases, "
+               + " / ".join(f"{k:,}" for k in counts)]
+    n, exact, total, counts = rungs["binary64"]
+    quoted += [f"settles {100 * (n - exact) / n:.1f} % of the unflagged cases ({n - exact:,} of {n:,})",
+               f"the exact rung {100 * exact / n:.1f} %", f"over all {total:,}, "
+               + " / ".join(f"{k:,}" for k in counts if k)]
+    missing = [q for q in quoted if q not in text]
+    assert missing == []
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)
