@@ -271,18 +271,24 @@ def test_offsets_beyond_a_double_words_reach_round_correctly(precision, data):
     assert (int(count[0]), float(t1[0]), float(t2[0])) == want
 
 
+@pytest.mark.parametrize("precision", PRECISIONS)
 @settings(max_examples=200, deadline=None)
-@given(x=st.floats(-4, 4, width=32), y=st.floats(-4, 4, width=32), z=st.floats(-4, 4, width=32),
-       impact=st.floats(0, 1 - 2.0 ** -20, width=32), normalize=st.booleans())
-def test_general_rays_round_correctly_at_binary32(x, y, z, impact, normalize):
-    """Random binary32 rays at a unit-ish sphere: the binary32 answer is within
+@given(data=st.data())
+def test_general_rays_round_correctly(precision, data):
+    """Random rays at a unit sphere, grazing ones included: the answer is within
     half an ulp of a 300-digit evaluation of the root (mpmath, independent)."""
     import mpmath
-    C = (5.0, float(np.float32(impact)), 0.0)
-    P, D, r = (x, y, z), (float(np.float32(5 - x)), float(np.float32(-y)), float(np.float32(-z))), 1.0
+    width = 32 if precision == "binary32" else 64
+    dtype = np.float32 if precision == "binary32" else np.float64
+    x, y, z = (data.draw(st.floats(-4, 4, width=width)) for _ in range(3))
+    impact = data.draw(st.one_of(st.floats(0, 1 - 2.0 ** -20, width=width),
+                                 st.floats(1 - 2.0 ** -20, 1, width=width)))
+    normalize = data.draw(st.booleans())
+    C = (5.0, impact, 0.0)
+    P, D, r = (x, y, z), tuple(float(dtype(v)) for v in (5 - x, -y, -z)), 1.0
     if D == (0.0, 0.0, 0.0):
         return
-    count, t1, t2 = rounded.intersections_binary32(P, D, C, r, normalize)
+    count, t1, t2 = rounded.solve(P, D, C, r, normalize, precision)[0]
     with mpmath.workdps(300):
         Pm, Dm, Cm = ([mpmath.mpf(v) for v in u] for u in (P, D, C))
         f = [p - c for p, c in zip(Pm, Cm)]
@@ -291,12 +297,16 @@ def test_general_rays_round_correctly_at_binary32(x, y, z, impact, normalize):
         cc = sum(v * v for v in f) - 1
         delta = b * b - a * cc
         if delta <= 0:
+            assert count == (1 if delta == 0 else 0)
             return
         roots = [(-b - mpmath.sqrt(delta)) / a, (-b + mpmath.sqrt(delta)) / a]
         if normalize:
             roots = [t * mpmath.sqrt(a) for t in roots]
         roots = [t for t in roots if t >= 0]
+        rounded_roots = [float(dtype(float(t))) for t in roots]
+        if len(rounded_roots) == 2 and rounded_roots[0] == rounded_roots[1]:
+            roots = roots[:1]
         assert count == len(roots)
         for got, exact in zip((t1, t2), roots):
-            ulp = float(np.spacing(np.float32(float(exact))))
+            ulp = float(np.spacing(dtype(float(exact))))
             assert abs(mpmath.mpf(got) - exact) <= mpmath.mpf(ulp) / 2
