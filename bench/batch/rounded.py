@@ -199,15 +199,17 @@ def binary64_roots(P, D, C, r):
                                     for tau, _, bound in roots]
 
 
-def residual(f, f_error, D, r, tau, D_parts):
-    hi, lo = two_product(-r, r)
-    W = np.zeros_like(r)
+def residual(f, f_error, D, r_square, tau, D_parts):
+    """reference.rounded.residual; r_square = two_product(-r, r), the same for both roots."""
+    hi, lo = r_square
+    W = np.zeros_like(hi)
     tau_parts = split(tau)
     for i in range(3):
         p, p_error = two_product(D[i], tau, D_parts[i], tau_parts)
         w, w_error = two_sum(f[i], p)
         w_error = w_error + (f_error[i] + p_error)
-        square, square_error = two_product(w, w)
+        w_parts = split(w)
+        square, square_error = two_product(w, w, w_parts, w_parts)
         hi, sum_error = two_sum(hi, square)
         lo = lo + (sum_error + square_error + (2 * w + w_error) * w_error)
         W = np.maximum(W, np.abs(w))
@@ -234,9 +236,10 @@ def refined_roots(P, D, C, r, normalize):
         hit, stable = problem.roots()
         n, n_lo = norm(problem.D) if normalize.any() else (None, None)
         D_parts = [split(x) for x in problem.D]
+        r_square = two_product(-r, r)
         roots = []
         for tau, slope, first in stable:
-            g, W = residual(problem.f, f_error, problem.D, r, tau, D_parts)
+            g, W = residual(problem.f, f_error, problem.D, r_square, tau, D_parts)
             delta = -g / slope
             hi, lo = two_sum(tau, delta)
             R = np.abs(slope)
