@@ -52,7 +52,7 @@ check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade 
 	echo "== lab build: must fail where spec/05 predicts, and nowhere else =="; \
 	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
 	    -- $(CPP_BUILD)/lab/driver; \
-	$(PY) conformance/clients/cpp/predicted.py $(CPP_BUILD)/lab-report.json || status=1; \
+	$(PY) -m conformance.clients.cpp.predicted $(CPP_BUILD)/lab-report.json || status=1; \
 	exit $$status
 
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --

@@ -120,7 +120,7 @@ def _closest_hit_matches(outcome, t, case):
 
 def grade(cases, t_hat):
     """PASS, ACCEPTABLE or FAIL (conformance/suite.py) for each case's closest hit t_hat (NaN: miss)."""
-    return np.array([suite.grade(t, outcomes, match=_closest_hit_matches)[0]
+    return np.array([suite.grade(t, outcomes, None, match=_closest_hit_matches)[0]
                      for outcomes, t in zip(cases.outcomes, t_hat)])
 
 

@@ -291,14 +291,14 @@ class Operation:
     input_schema: object = None       # schema blocks -> the input tree's schema
     expected_schema: object = None    # schema blocks -> the expected tree's schema
     outcome_schema: object = None     # schema blocks -> one outcome's schema
-    operations: tuple = ()    # a file of cases of other operations (errors): theirs
+    refuses_for: tuple = ()   # a file of bad inputs of other operations (errors): those operations
     oracles: dict = field(default_factory=dict)       # library -> its adapter, "module:Class"
     unwitnessed: dict = field(default_factory=dict)   # library ("*": every one) -> why it cannot witness
 
     @property
     def errors_only(self):
         """Its cases are bad inputs of other operations, each carrying its own `operation`."""
-        return bool(self.operations)
+        return bool(self.refuses_for)
 
     def generator_module(self):
         """The generator module, imported now (it is not needed to read or grade)."""
@@ -370,7 +370,7 @@ OPERATIONS = {op.name: op for op in [
     Operation("errors", "errors.json", "conformance.generator.errors", "error",
               expected_schema=_error_expected_schema,
               outcome_schema=lambda s: s.obj({"result": {"const": "valid"}, "error": {"const": True}}),
-              operations=("sphere", "plane", "point_at", "scene", "normal_at"),
+              refuses_for=("sphere", "plane", "point_at", "scene", "normal_at"),
               unwitnessed={"*": "bad inputs (NaN, inf, zero direction, radius <= 0, zero normal, "
                                 "t < 0) are refused by the implementation before any geometry "
                                 "exists; neither library validates them, so there is nothing to witness"}),

@@ -13,7 +13,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .operations import OPERATIONS
-from .precision import NAMES as PRECISIONS
 
 FORMAT = "scenery-vectors"
 FORMAT_VERSION = 2
@@ -38,7 +37,7 @@ def matches(outcome, answer, case):
     return OPERATIONS[case.operation].match(outcome, answer, case)
 
 
-def grade(answer, outcomes, case=None, match=matches):
+def grade(answer, outcomes, case, match=matches):
     """(PASS, ACCEPTABLE or FAIL, the outcome matched or None) of `answer`.
 
     `match(outcome, answer, case)` says whether one outcome is matched; the

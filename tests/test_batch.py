@@ -9,6 +9,7 @@ from bench import batch
 from bench.batch import plane as bplane
 from bench.batch import sphere as bsphere
 from bench.batch import vector as bvector
+from conformance.precision import BINARY32
 from reference import NO_HIT, Plane, Ray, Sphere
 
 RNG_SEED = 20261213
@@ -312,7 +313,7 @@ def test_normalize_binary32_never_widens():
     unit_rows = bvector.normalized(bvector.components(D.view(Tracked)))
     assert floats_seen() == {np.dtype(np.float32)}
     length = np.sqrt(sum(c.astype(np.float64) ** 2 for c in unit_rows))
-    assert np.abs(length - 1).max() < 2 * 2.0 ** -24
+    assert np.abs(length - 1).max() < 2 * BINARY32.u
 
 
 def test_binary32_is_computed_in_binary32():
@@ -486,6 +487,8 @@ def test_sphere_committed_vectors_bit_for_bit():
         assert (got[0] == want[0][m]).all(), family
         assert (bits(got[1]) == bits(want[1][m])).all(), family
         assert (bits(got[2]) == bits(want[2][m])).all(), family
-        if bsphere.in_safe_range(k, *D[m].T, *(P - C).T, r):
+        with np.errstate(over="ignore"):    # P - C overflows in the range families: not safe
+            safe = bsphere.in_safe_range(k, *D[m].T, *(P - C).T, r)
+        if safe:
             skipped.add(family)
     assert "random" in skipped and "direction-scale" not in skipped

@@ -15,9 +15,10 @@ from conformance import mutants
 from conformance.mutants import compiled
 from conformance.mutants.__main__ import load_table, markdown
 from conformance.mutants.check import failed_ids, report_for
+from conformance.precision import NAMES
 
 TABLE = load_table()["mutants"]
-PRECISIONS = ("binary32", "binary64")
+PRECISIONS = NAMES
 RERECORD = "run python -m conformance.mutants --record"
 
 

@@ -10,9 +10,10 @@ import math
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from conformance.precision import BINARY64
 from reference import NO_HIT, Plane, Ray, Scene, Sphere
 
-u = 2.0 ** -53
+u = BINARY64.u
 coordinate = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 point = st.tuples(coordinate, coordinate, coordinate)
 direction = point.filter(lambda d: math.hypot(*d) > 1e-3)

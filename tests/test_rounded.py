@@ -28,11 +28,12 @@ from hypothesis import given, settings, strategies as st
 from bench.batch import rounded as batch
 from conformance import suite
 from conformance.operations import hits_answer
+from conformance.precision import NAMES
 from reference import rounded
 
 ROOT = Path(__file__).resolve().parent.parent
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
-PRECISIONS = ("binary32", "binary64")
+PRECISIONS = NAMES
 
 
 @pytest.fixture(scope="module")

@@ -7,19 +7,13 @@ vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
 """
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 import runner_vectors
 from conformance import suite as vectors
+from conformance.clients.cpp import predicted
 from conformance.runner import cli
-
-ROOT = Path(__file__).resolve().parent.parent
-CPP = ROOT / "conformance" / "clients" / "cpp"
-sys.path.insert(0, str(CPP))
-import predicted  # noqa: E402
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 

@@ -73,7 +73,10 @@ def kernel(P, D, C, r, normalize, precision):
     out = np.float32 if precision == "binary32" else np.float64
     t1, t2 = np.full(n, -1.0, out), np.full(n, -1.0, out)
     path = np.full(n, 2, np.int8)
-    todo = np.isfinite(P - C).all(axis=1)
+    todo = np.ones(n, bool)
+    # an overflowing P - C has no fast rung: it goes straight to the exact one
+    with np.errstate(over="ignore", invalid="ignore"):
+        fast = np.isfinite(P - C).all(axis=1)
     Pc, Dc, Cc = components(P), components(D), components(C)
     rungs = []
     if precision == "binary32":
@@ -83,11 +86,11 @@ def kernel(P, D, C, r, normalize, precision):
         rungs.append((0, lambda: binary64_roots(Pc, components(unit), Cc, r)))
     rungs.append((1, lambda: refined_roots(Pc, Dc, Cc, r, normalize)))
     for code, rung in rungs:
-        if not todo.any():
+        if not (todo & fast).any():
             break
         decided, hit, roots = rung()
         first, second = (settle(*root, precision) for root in roots)
-        settled = todo & decided & (~hit | (~np.isnan(first) & ~np.isnan(second)))
+        settled = todo & fast & decided & (~hit | (~np.isnan(first) & ~np.isnan(second)))
         with np.errstate(invalid="ignore"):
             c, a, b = lab_convention(first.astype(out), second.astype(out), hit, hit)
         count[settled], t1[settled], t2[settled] = c[settled], a[settled], b[settled]

@@ -249,6 +249,10 @@ def range_binary64():
                 D = scale(D, 10.0 ** k)
             yield case(f"|P|, |N| about 1e{k}, normalize={normalize}", P, D, N,
                        10.0 ** k * rand.uniform(-1, 1), normalize)
+    # t = 2^1023 / 2^-2 is past the largest binary64: no hit (decision 10), not inf
+    yield case("Plane(-2^1023, (1, 0, 0)) from 0 along (2^-2, 0, 0), normalize=False: "
+               "t = 2^1025 overflows", (0.0, 0.0, 0.0), (0.25, 0.0, 0.0), (1.0, 0.0, 0.0),
+               -(2.0 ** 1023), False)
 
 
 # ---- the exact t -----------------------------------------------------------

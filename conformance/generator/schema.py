@@ -8,7 +8,7 @@ operation's part — its input, expected and outcome trees — is in its record
 (conformance/operations.py).
 """
 from ..operations import OPERATIONS
-from ..suite import FORMAT_VERSION
+from ..suite import FORMAT, FORMAT_VERSION
 from ..precision import NAMES as PRECISION_NAMES
 
 NAMES = ["inf", "-inf", "nan"]
@@ -67,7 +67,7 @@ def case_schema(operation):
                                "input_hex": OPERATIONS[name].input_schema(hexed),
                                "expected": op.expected_schema(dec),
                                "expected_hex": op.expected_schema(hexed), "results": results})
-                          for name in op.operations]}
+                          for name in op.refuses_for]}
     return obj({**common, "input": op.input_schema(dec), "input_hex": op.input_schema(hexed),
                 "expected": op.expected_schema(dec), "expected_hex": op.expected_schema(hexed),
                 "results": results})
@@ -77,7 +77,7 @@ def schema():
     files = []
     for operation in OPERATIONS:
         files.append(obj({
-            "format": {"const": "scenery-vectors"},
+            "format": {"const": FORMAT},
             "format_version": {"const": FORMAT_VERSION},
             "generator_version": {"type": "string"},
             "operation": {"const": operation},

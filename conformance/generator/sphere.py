@@ -415,10 +415,35 @@ def range_binary64():
                    (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 0.0, 0.0), r)
 
 
+@family("merged-roots", "two distinct exact roots that round to the same t: a unit "
+        "sphere 2^30 away (merged at binary32) and 2^60 away (merged at binary64 too) "
+        "along each axis, answered as one intersection (decision 1), never (2, t, t)")
+def merged_roots():
+    for k in (30, 60):
+        for axis in range(3):
+            C = tuple(2.0 ** k if i == axis else 0.0 for i in range(3))
+            D = tuple(1.0 if i == axis else 0.0 for i in range(3))
+            # half a radius off the axis: the merged point is not the center itself
+            P = tuple(0.5 if i == (axis + 1) % 3 else 0.0 for i in range(3))
+            yield case(f"unit sphere 2^{k} along axis {axis}, the ray r/2 off its center: "
+                       f"roots 2^{k} -+ sqrt(3)/2", P, D, C, 1.0)
+
+
+@family("range-binary32", "binary32 spheres whose P - C overflows binary32 (P and C "
+        "halved first, chapter 5): the near root 2^127 is a hit, the far one past the "
+        "largest binary32 is not (decision 10)")
+def range_binary32():
+    top = 2.0 ** 127
+    for normalize in (True, False):
+        for axis in range(3):
+            e = tuple(1.0 if i == axis else 0.0 for i in range(3))
+            yield case(f"sphere of radius 2^127 at 2^127 e{axis}, from -2^127 e{axis}",
+                       scale(e, -top), e, scale(e, top), top, normalize)
+        yield case("P - C overflows along a diagonal", (-top, -top, 0.0), (1.0, 1.0, 0.0),
+                   (top, top, 0.0), top, normalize)
+
+
 # ---- the exact roots -------------------------------------------------------
-
-MAX64 = 1.7976931348623157e308
-
 
 @dataclass
 class Root:

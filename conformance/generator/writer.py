@@ -14,6 +14,7 @@ import signal
 import tempfile
 from pathlib import Path
 
+from ..suite import FORMAT
 from . import FORMAT_VERSION, GENERATOR_VERSION
 from .flat import BINARY64_ONLY, HEADER, line
 from .trees import decimal_tree, hex_tree
@@ -42,7 +43,7 @@ def _dumps(value):
 
 def json_text(operation, header, cases):
     """The file's text: the header keys one per line, then the cases one per line."""
-    head = {"format": "scenery-vectors", "format_version": FORMAT_VERSION,
+    head = {"format": FORMAT, "format_version": FORMAT_VERSION,
             "generator_version": GENERATOR_VERSION, "operation": operation,
             **header, "number_of_cases": len(cases)}
     parts = [f"{_dumps(k)}: {_dumps(head[k])}" for k in HEADER_KEYS]

@@ -7,6 +7,7 @@ from collections import Counter
 from pathlib import Path
 
 from .. import suite as vectors
+from ..precision import NAMES as PRECISION_NAMES
 from . import MUTANTS
 from .check import catches
 
@@ -49,7 +50,7 @@ def main(argv=None):
                                               "precision; exit 1 if the reference fails a case, a mutant "
                                               "is caught by none though not equivalent, or one said to be "
                                               "equivalent is caught.")
-    top.add_argument("--precision", action="append", choices=vectors.PRECISIONS,
+    top.add_argument("--precision", action="append", choices=PRECISION_NAMES,
                      help="only this precision (repeatable; default: both)")
     top.add_argument("--vectors", default=vectors.DEFAULT_DIR, help="the vector directory")
     top.add_argument("--record", action="store_true", help=f"write the catching cases to {TABLE.name}")

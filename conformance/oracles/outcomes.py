@@ -21,7 +21,9 @@ All t here are along the unit direction, in world units (RayGeom converts).
 import math
 from dataclasses import dataclass, field
 
-FLOAT32_MAX = 3.4028234663852886e38
+from ..precision import BINARY32
+
+FLOAT32_MAX = BINARY32.max
 OWN_ROUNDING = 2.0 ** -50     # our own rounding of the geometry to float, with room
 
 AGREED, AMBIGUOUS, DISAGREED = "agreed", "ambiguous", "disagreed"

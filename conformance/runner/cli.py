@@ -7,7 +7,8 @@ from pathlib import Path
 
 from ..files import write_atomically
 from ..operations import OPERATIONS
-from ..suite import DEFAULT_DIR, FLAT_HEADER, PRECISIONS, VectorError, load
+from ..precision import NAMES as PRECISIONS
+from ..suite import DEFAULT_DIR, FLAT_HEADER, VectorError, load
 from . import answers as answer_protocol
 from . import digits, process
 from .grading import grade

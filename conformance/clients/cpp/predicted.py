@@ -1,4 +1,6 @@
-"""Did the lab's C++ build fail exactly where spec/05 predicts?  python predicted.py LAB_REPORT.json
+"""Did the lab's C++ build fail exactly where spec/05 predicts?
+
+    python -m conformance.clients.cpp.predicted LAB_REPORT.json
 
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', explains the
 lab's errors by rounding in a, b, c and b^2 - 4ac.  This script turns that
@@ -28,16 +30,16 @@ import sys
 from collections import Counter, defaultdict
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[3]))
-from conformance import suite as vectors  # noqa: E402
-from conformance.operations import OPERATIONS, scene_interval, spheres_of  # noqa: E402
-from conformance.precision import BINARY32  # noqa: E402
-from conformance.runner import diagnose  # noqa: E402
+from conformance import suite as vectors
+from conformance.operations import OPERATIONS, scene_interval, spheres_of
+from conformance.precision import BINARY32
+from conformance.runner import diagnose
 
 U = BINARY32.u      # the lab's float
 MUST_FAIL = {   # families generated to provoke one of spec/05's problems (see the vectors' headers)
     "sphere/far-sphere": 1, "sphere/far-from-origin": 2, "sphere/direction-scale": 4,
     "sphere/huge-radius": 4, "sphere/tiny-radius": 4, "scene/far-room": 2,
+    "plane/range-binary32": 4, "normal_at/magnitude": 4,
 }
 NUMBER = {diagnose.DISCRIMINANT: 1, diagnose.FAR_FROM_ORIGIN: 2, diagnose.NEAR_SURFACE: 3, diagnose.RANGE_TAG: 4}
 
