@@ -1,9 +1,9 @@
 """The flags a case carries, one record each (as Wycheproof writes them): what it means,
 what it does to grading, and the spec section that explains it.
 
-The vector headers' `flags` take their text from `description` (the
-generator's catalog.py), and the runner's hint for a failing flagged case
-is built from `effect` and `section` (runner/hints.py).  Each family is a
+The vector headers' `flags` carry each record whole (the generator's
+catalog.py), and the runner's hint for a failing flagged case is built from
+`effect` and `section` (runner/hints.py).  Each family is a
 flag of its cases too; its text is the family's description.  Standard
 library only.
 """
@@ -18,7 +18,7 @@ ONE_ANSWER = Section("spec/13-exact-values-and-tolerances.md", "Cases with one r
 
 class Flag(NamedTuple):
     name: str
-    description: str      # what the case is: the header's text (the vectors' bytes: keep it)
+    description: str      # what the case is
     effect: str           # what the flag does to grading
     section: Section      # where the spec explains it
 

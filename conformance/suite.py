@@ -91,9 +91,10 @@ class Suite:
     generator_version: str = "?"
 
     def flag_meaning(self, flag):
+        """The header's description of `flag` (a record: description, effect, section)."""
         for header in self.headers.values():
             if flag in header.get("flags", {}):
-                return header["flags"][flag]
+                return header["flags"][flag]["description"]
         return None
 
     def select(self, precision, families=(), flags=()):

@@ -266,9 +266,10 @@ def write(directory):
             case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
         document = {"format": "scenery-vectors", "format_version": FORMAT_VERSION, "generator_version": "fixture",
                     "operation": operation, "tolerance_model": {}, "families": {},
-                    "flags": {"near-tangent": "the count may flip", "binary64-range": "binary64 only",
-                              "exact-tie": "two objects at exactly the same t",
-                              "close-roots": "one intersection or two"},
+                    "flags": {name: {"description": text, "effect": "", "section": ""} for name, text in (
+                        ("near-tangent", "the count may flip"), ("binary64-range", "binary64 only"),
+                        ("exact-tie", "two objects at exactly the same t"),
+                        ("close-roots", "one intersection or two"))},
                     "number_of_cases": len(cases), "cases": [c for c, _ in cases]}
         (directory / f"{operation}.json").write_text(json.dumps(document, indent=1))
         for case, words in cases:

@@ -1,5 +1,5 @@
 """What the headers say: the tolerance model, and the meaning of every family and flag used."""
-from ..flags import FLAGS
+from ..flags import FAMILIES, FLAGS
 from ..precision import PRECISIONS
 from .tolerance import K
 
@@ -22,10 +22,20 @@ TOLERANCE_MODEL = {
 }
 
 
+def flag_record(flag):
+    """A flag as the headers write it, Wycheproof-style: what it means, what it does
+    to grading, and where the spec explains it."""
+    return {"description": flag.description, "effect": flag.effect, "section": str(flag.section)}
+
+
 def header(families, cases):
-    """The header fields: tolerance model, the families in this file, the flags used."""
+    """The header fields: tolerance model, the families in this file, the flags used.
+
+    Each family is a flag of its own cases too, with no effect on grading."""
     used = sorted({f for c in cases for f in c["flags"]} - set(families))
+    family_flag = {"effect": "none: it names the case's family", "section": str(FAMILIES)}
     return {"tolerance_model": TOLERANCE_MODEL,
             "families": {name: fam.description for name, fam in families.items()},
-            "flags": {**{name: f"family: {fam.description}" for name, fam in families.items()},
-                      **{f: FLAGS[f].description for f in used}}}
+            "flags": {**{name: {"description": f"family: {fam.description}", **family_flag}
+                         for name, fam in families.items()},
+                      **{f: flag_record(FLAGS[f]) for f in used}}}

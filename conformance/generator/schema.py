@@ -83,7 +83,9 @@ def schema():
             "operation": {"const": operation},
             "tolerance_model": {"type": "object"},
             "families": {"type": "object", "additionalProperties": {"type": "string"}},
-            "flags": {"type": "object", "additionalProperties": {"type": "string"}},
+            "flags": {"type": "object", "additionalProperties": obj(
+                {"description": {"type": "string"}, "effect": {"type": "string"},
+                 "section": {"type": "string"}})},
             "number_of_cases": {"type": "integer", "minimum": 0},
             "cases": array(case_schema(operation)),
         }))
