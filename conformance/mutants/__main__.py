@@ -62,7 +62,7 @@ def main(argv=None):
         print(markdown(load_table()["mutants"]), end="")
         return 0
     suite = vectors.load(args.vectors)
-    precisions = args.precision or list(vectors.PRECISIONS)
+    precisions = args.precision or list(PRECISION_NAMES)
     table, ok = {name: {} for name in MUTANTS}, True
     for precision in precisions:
         reference, caught = catches(suite, precision, progress=True)
