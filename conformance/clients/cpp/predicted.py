@@ -39,7 +39,7 @@ U = BINARY32.u      # the lab's float
 MUST_FAIL = {   # families generated to provoke one of spec/05's problems (see the vectors' headers)
     "sphere/far-sphere": 1, "sphere/far-from-origin": 2, "sphere/direction-scale": 4,
     "sphere/huge-radius": 4, "sphere/tiny-radius": 4, "scene/far-room": 2,
-    "plane/range-binary32": 4, "normal_at/magnitude": 4,
+    "sphere/range-binary32": 4, "plane/range-binary32": 4, "normal_at/magnitude": 4,
 }
 NUMBER = {diagnose.DISCRIMINANT: 1, diagnose.FAR_FROM_ORIGIN: 2, diagnose.NEAR_SURFACE: 3, diagnose.RANGE_TAG: 4}
 
