@@ -241,6 +241,37 @@ def test_the_exact_flag_follows_the_arithmetic():
     assert not sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, False, BINARY32)
 
 
+def test_a_root_exactly_at_zero_always_counts():
+    """Where P.N + d (or the sphere's c, in both forms) is exactly 0 in every order of its
+    sums, t = 0 is computed exactly everywhere: no outcome may drop it, whatever the
+    direction's rounding (spec/13, "Cases with one right answer")."""
+    from conformance.generator.exactness import zero_root_certain_plane, zero_root_certain_sphere
+    from conformance.precision import BINARY32, BINARY64
+    both = (BINARY32, BINARY64)
+    assert all(zero_root_certain_plane((2.0, -1.0, 3.0), (0.0, 1.0, 0.0), 1.0, p) for p in both)
+    assert not zero_root_certain_plane((2.0, -1.0, 3.0), (0.0, 1.0, 0.0), 1.5, BINARY64)
+    # (1 + 2^-30) - 1: exact at binary64, not a binary32 number
+    assert not zero_root_certain_plane((1.0 + 2.0 ** -30, 0.0, 0.0), (1.0, 0.0, 0.0), -1.0, BINARY32)
+    assert all(zero_root_certain_sphere((3.0, 4.0, 0.0), (0.0, 0.0, 0.0), 5.0, p) for p in both)
+    # 0.1 is not a dyadic number near enough: c is not exactly 0
+    assert not zero_root_certain_sphere((0.1, 0.0, 0.0), (0.0, 0.0, 0.0), 0.1, BINARY64)
+    # The vectors: the issue's plane along a random direction has one outcome, a hit at
+    # t = 0; no origin-on-surface case off tangency keeps an outcome that drops t = 0.
+    cases = {c["id"]: c for name in ("plane", "sphere")
+             for c in json.loads((VECTORS / f"{name}.json").read_text())["cases"]}
+    for case in cases.values():
+        if case["family"] != "origin-on-plane" or case["input"]["ray"]["origin"] != [2.0, -1.0, 3.0]:
+            continue
+        for outcomes in case["results"].values():
+            assert len(outcomes) == 1 and outcomes[0]["count"] == 1, case["id"]
+    for case in cases.values():
+        if case["family"] == "origin-on-surface":
+            for outcomes in case["results"].values():
+                dropped = [o for o in outcomes[1:] if "root-near-zero" in o.get("flags", [])
+                           and "near-tangent" not in o["flags"]]
+                assert not dropped, case["id"]
+
+
 def test_exact_families_have_one_answer_at_both_precisions():
     for name in ("sphere", "plane", "scene"):
         cases = json.loads((VECTORS / f"{name}.json").read_text())["cases"]

@@ -8,8 +8,16 @@ must be exact too).  Then every one of those computations, in any order of
 its sums, gives the exact result with no rounding at all, so the outcome is
 the exact one and no perturbation argument applies: the case gets no
 acceptable outcome at that precision (spec/13 "Cases with one right
-answer").  Each step below is one operation of those formulations; a sum of
-three terms is checked in every order (each pair and the whole).
+answer").  Each step below is one operation of those formulations; a sum is
+checked in every order (every partial sum of every order is a subset sum).
+
+A narrower certainty settles one verdict: whether a root at t = 0 counts.
+Where the quantity that decides it — the plane's P.N + d, the sphere's c in
+the lab's form and in the stable one — is exactly 0 in every order of its
+sums, every implementation computes the root as exactly 0 (c/q = 0; the
+lab's -b + sqrt(b*b) = 0, since sqrt(fl(b*b)) = |b| in round-to-nearest),
+and t = 0 is a hit (decision 2): no outcome may drop it
+(`zero_root_certain_*`, spec/13 "Cases with one right answer").
 
 Nothing is hand-labelled: `sphere_exact` and `plane_exact` decide from the
 inputs.  Standard library only (fractions).
@@ -69,11 +77,11 @@ class Arithmetic:
         return self.check(Fraction(s, d))
 
     def total(self, terms):
-        """The sum of up to three representable terms, every partial sum checked."""
+        """The sum of representable terms, every partial sum of every order checked:
+        the partial sums of any order are sums of subsets of the terms."""
         terms = [self.check(t) for t in terms]
-        for i in range(len(terms)):
-            for j in range(i + 1, len(terms)):
-                self.add(terms[i], terms[j])
+        for subset in range(1, 1 << len(terms)):
+            self.check(sum((t for i, t in enumerate(terms) if subset >> i & 1), Fraction(0)))
         return self.check(sum(terms, Fraction(0)))
 
     def dot(self, u, v):
@@ -124,10 +132,22 @@ def sphere_exact(P, D, C, r, normalize, precision):
     return _exact(compute)
 
 
+def _lab_c(A, P, C, r):
+    """The lab's c = P.P + C.C - 2 P.C - r r, its four terms summed in every order."""
+    return A.total([A.dot(P, P), A.dot(C, C), A.mul(-2, A.dot(P, C)), -A.mul(r, r)])
+
+
+def _stable_f_r(A, P, C, r):
+    """f = P - C and r, scaled jointly by a power of two (spec/05)."""
+    f = [A.sub(p, c) for p, c in zip(P, C)]
+    s = _exponent([*f, r])
+    return A.scale2(f, -s), A.scale2([r], -s)[0], s
+
+
 def _lab_sphere(A, P, D, C, r):
     a = A.dot(D, D)
     b = A.mul(2, A.sub(A.dot(P, D), A.dot(D, C)))
-    c = A.sub(A.sub(A.add(A.dot(P, P), A.dot(C, C)), A.mul(2, A.dot(P, C))), A.mul(r, r))
+    c = _lab_c(A, P, C, r)
     disc = A.sub(A.mul(b, b), A.mul(A.mul(4, a), c))
     A.mul(a, c)
     if disc < 0:
@@ -141,12 +161,10 @@ def _lab_sphere(A, P, D, C, r):
 def _stable_sphere(A, P, D, C, r):
     e = _exponent(D)
     D = A.scale2(D, -e)
-    f = [A.sub(p, c) for p, c in zip(P, C)]
-    s = _exponent([*f, r])
-    f, r = A.scale2(f, -s), A.scale2([r], -s)[0]
+    f, r, s = _stable_f_r(A, P, C, r)
     a = A.dot(D, D)
     b = A.mul(2, A.dot(f, D))
-    c = A.sub(A.dot(f, f), A.mul(r, r))
+    c = A.total([*(A.mul(x, x) for x in f), -A.mul(r, r)])
     k = A.div(b, A.mul(2, a))
     l = [A.sub(f[i], A.mul(D[i], k)) for i in range(3)]
     l_len = A.sqrt(A.dot(l, l))
@@ -171,8 +189,35 @@ def plane_exact(P, D, N, d, normalize, precision):
         P_, N_ = [arith.check(x) for x in P], [arith.check(x) for x in N]
         D_ = direction(arith, D, normalize)
         n = arith.total([*(arith.mul(p, x) for p, x in zip(P_, N_)), arith.check(d)])
-        arith.add(arith.dot(P_, N_), d)
         m = arith.dot(D_, N_)
         if m != 0:
             arith.div(-n, m)
     return _exact(compute)
+
+
+def _zero(compute):
+    try:
+        return compute() == 0
+    except Inexact:
+        return False
+
+
+def zero_root_certain_sphere(P, C, r, precision):
+    """True if c is exactly 0 at `precision` in the lab's form and the stable one, every
+    sum in every order: the root at t = 0 is computed as 0, and counts, everywhere."""
+    A = Arithmetic(precision)
+
+    def c_both():
+        P_, C_, r_ = [A.check(x) for x in P], [A.check(x) for x in C], A.check(r)
+        f, rs, _ = _stable_f_r(A, P_, C_, r_)
+        stable = A.total([*(A.mul(x, x) for x in f), -A.mul(rs, rs)])
+        return abs(_lab_c(A, P_, C_, r_)) + abs(stable)
+    return _zero(c_both)
+
+
+def zero_root_certain_plane(P, N, d, precision):
+    """True if P.N + d is exactly 0 at `precision`, its four terms summed in every order:
+    t = -0/(D.N) is 0, and counts, wherever the ray is not parallel."""
+    A = Arithmetic(precision)
+    return _zero(lambda: A.total([*(A.mul(A.check(p), A.check(x)) for p, x in zip(P, N)),
+                                  A.check(d)]))

@@ -34,7 +34,7 @@ def flip_flag(interval, precision):
     return "binary32-overflow" if precision.name == "binary32" else "t-overflow"
 
 
-def root_outcomes(exact, configurations, precision, merged=False):
+def root_outcomes(exact, configurations, precision, merged=False, zero_certain=False):
     """The outcomes list from real-root configurations.
 
     `exact` is [(valid, interval)] for the exact roots, `valid` meaning
@@ -46,6 +46,10 @@ def root_outcomes(exact, configurations, precision, merged=False):
 
     Two valid roots whose intervals overlap may be computed equal, and then
     are one intersection, or distinct: both counts are listed (`close-roots`).
+
+    `zero_certain` says that the exact root t = 0 is computed as exactly 0 by
+    every implementation (exactness.zero_root_certain_*): the one interval of a
+    configuration around 0 is then a root that counts, not a `root-near-zero`.
     """
     valid_roots = [clip(iv, precision) for ok, iv in exact if ok]
     if merged and len(valid_roots) == 2:
@@ -55,15 +59,19 @@ def root_outcomes(exact, configurations, precision, merged=False):
     seen = {_key(valid): None}
     outcomes = [valid]
     for flags, roots in configurations:
-        choices = []
+        around_zero = [iv for iv in roots if iv[0] < 0 <= iv[1]]
+        settled = around_zero[0] if zero_certain and len(around_zero) == 1 else None
+        choices, undecided = [], []
         for iv in roots:
-            s = status(iv, precision)
+            s = IN if iv is settled else status(iv, precision)
             choices.append([True] if s == IN else [False] if s == OUT else [True, False])
+            if s == EITHER:
+                undecided.append(iv)
         for pick in product(*choices):
             kept = sorted((clip(iv, precision) for iv, keep in zip(roots, pick) if keep),
                           key=lambda iv: iv[0])
             why = set(flags)
-            why.update(flip_flag(iv, precision) for iv in roots if status(iv, precision) == EITHER)
+            why.update(flip_flag(iv, precision) for iv in undecided)
             variants = [(kept, why)]
             if len(kept) == 2 and kept[0][1] >= kept[1][0]:
                 variants += [([_hull(kept)], why | {"close-roots"}), (kept, why | {"close-roots"})]

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
 from .family import Spec, add, f32, registrar, rng, scale, unit, v32
-from .exactness import plane_exact
+from .exactness import plane_exact, zero_root_certain_plane
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
 
@@ -309,7 +309,8 @@ def plane_case(family, comment, P, D, normalize, N, d, flags=()):
         if precision is BINARY32 and not narrow:
             continue
         exact = plane_exact(P, D, N, d, normalize, precision)
-        results[precision.name] = _outcomes(sol, P, Du, N, d, normalize, precision, exact)
+        zero = zero_root_certain_plane(P, N, d, precision)
+        results[precision.name] = _outcomes(sol, P, Du, N, d, normalize, precision, exact, zero)
     case_flags = [family, *flags] + ([] if narrow else ["binary64-range"])
     case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
                          - set(case_flags))
@@ -325,11 +326,12 @@ def plane_case(family, comment, P, D, normalize, N, d, flags=()):
     }
 
 
-def _outcomes(sol, P, D, N, d, normalize, precision, exact_arithmetic=False):
-    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid one."""
+def _outcomes(sol, P, D, N, d, normalize, precision, exact_arithmetic=False, zero_certain=False):
+    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid
+    one; with P.N + d exactly 0 everywhere (`zero_certain`) a root at t = 0 always counts."""
     if exact_arithmetic:
         return exact_only(_rounded_outcomes(sol, P, D, N, d, normalize, precision, False))
-    return _rounded_outcomes(sol, P, D, N, d, normalize, precision, True)
+    return _rounded_outcomes(sol, P, D, N, d, normalize, precision, True, zero_certain)
 
 
 def _exponent(values):
@@ -345,7 +347,7 @@ def _ldexp(x, e):
         return math.inf
 
 
-def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
+def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding, zero_certain=False):
     """The outcomes, with the tolerance formed in scaled units so that no product
     leaves binary64's range: N by 2**-eN, D by 2**-eD, lengths (P, X, d/2**eN)
     by 2**-eL, each sum then the exact scaled sum (within the normal range the
@@ -376,7 +378,7 @@ def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
         far = [t_min * (1 - Ku) - precision.ulp(t_min), math.inf]
         exact = [(sol.valid and sol.t <= precision.max, far)] if sol.t is not None else []
         configs = [(("parallel-undecided",), []), (("parallel-undecided",), [far])]
-        return root_outcomes(exact, configs, precision)
+        return root_outcomes(exact, configs, precision, zero_certain=zero_certain)
     t = sol.t
     if math.isfinite(t):
         ts = math.ldexp(t, eD - eL)
@@ -387,7 +389,7 @@ def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding):
     else:
         iv = [t, t]
     exact = [(sol.valid and t <= precision.max, iv)]
-    return root_outcomes(exact, [((), [iv])], precision)
+    return root_outcomes(exact, [((), [iv])], precision, zero_certain=zero_certain)
 
 
 def build(family, spec):

@@ -23,7 +23,7 @@ from math import isqrt
 from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
 from .exact import Value, common_scale, divide
 from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
-from .exactness import sphere_exact
+from .exactness import sphere_exact, zero_root_certain_sphere
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, scaled_length, widen
 
@@ -746,7 +746,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
         if precision is BINARY32 and not narrow:
             continue
         exact = sphere_exact(P, D, C, r, normalize, precision)
-        results[precision.name] = _outcomes(sol, cond, precision, exact)
+        zero = zero_root_certain_sphere(P, C, r, precision)
+        results[precision.name] = _outcomes(sol, cond, precision, exact, zero)
     case_flags = [family, *flags]
     if not narrow:
         case_flags.append("binary64-range")
@@ -768,8 +769,9 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
     }
 
 
-def _outcomes(sol, cond, precision, exact_arithmetic=False):
-    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid one."""
+def _outcomes(sol, cond, precision, exact_arithmetic=False, zero_certain=False):
+    """The outcomes at one precision; with exact arithmetic (exactness.py) only the valid
+    one; with c exactly 0 everywhere (`zero_certain`) the root at t = 0 always counts."""
     Ku = K * precision.u
     near, delta = cond.tangency_slack(Ku)
     if near:
@@ -785,7 +787,7 @@ def _outcomes(sol, cond, precision, exact_arithmetic=False):
         configurations += [(("near-tangent",), roots) for roots in ([], [W], [W, W])]
     valid = [root.t for root, (ok, _) in zip(sol.roots, exact) if ok]
     merged = len(valid) == 2 and _rounded(valid[0], precision) == _rounded(valid[1], precision)
-    outcomes = root_outcomes(exact, configurations, precision, merged)
+    outcomes = root_outcomes(exact, configurations, precision, merged, zero_certain)
     return exact_only(outcomes) if exact_arithmetic else outcomes
 
 
