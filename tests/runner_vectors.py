@@ -240,6 +240,47 @@ def printed_with(fmt):
         """
 
 
+def off_by_ulps(precision, offsets):
+    """The transform of a driver that moves chosen numbers of chosen answers by whole ulps:
+    `offsets` maps a case id to {the answer word's index (1: the first after the id): k}; the
+    reference's value is rounded to `precision`, then moved k of its numbers up (k < 0: down),
+    and printed exactly."""
+    return f"""
+        import struct
+
+        OFFSETS = {offsets!r}
+
+        def step(x, k):
+            if {precision!r} == 'binary64':
+                for _ in range(abs(k)):
+                    x = math.nextafter(x, math.copysign(math.inf, k))
+                return x
+            bits = struct.unpack('<i', struct.pack('<f', x))[0]      # x > 0: bits count up
+            return struct.unpack('<f', struct.pack('<i', bits + k))[0]
+
+        def transform(case, words):
+            moved = OFFSETS.get(words[0], {{}})
+            return [repr(step(float(w), moved[i])) if i in moved else w for i, w in enumerate(words)]
+        """
+
+
+def answering(table):
+    """The transform of a driver that answers the cases of `table` (id -> answer words after
+    the id) as given, and the others as the reference does."""
+    return f"""
+        TABLE = {table!r}
+
+        def transform(case, words):
+            return [words[0], *TABLE[words[0]]] if words[0] in TABLE else words
+        """
+
+
+STRICT_DRIVER = ("binary32", ["--max-ulps", "0.5", "--family", "sphere/lab-example", "--family", "sphere/chord",
+                              "--family", "point_at/basic"],
+                 off_by_ulps("binary32", {"sphere/lab-example/0000": {3: 1}, "point_at/basic/0000": {2: -2}}))
+"""Chapter 11's excerpt of the strict grade (tests/test_spec_numbers.py runs it): the lab's
+sphere answered with t2 one binary32 number up, the point_at's y two down."""
+
 SPEC_DRIVERS = {
     # chapter 11's excerpts of the report's new parts (tests/test_spec_numbers.py runs them)
     "printed with %g": ("binary32", printed_with("%g")),

@@ -4,6 +4,7 @@ Runs against hand-made vectors (tests/runner_vectors.py) so that every
 expected verdict here is worked out by hand, not taken from the code.
 """
 import json
+import math
 import re
 import subprocess
 import sys
@@ -533,3 +534,140 @@ def test_an_acceptable_object_with_a_wrong_normal_is_a_normal_failure_not_a_tie(
                               "of its intervals) is (0, 0, -1)")
     answer = answers.read(f"{case.id} 1 5 0 0 -1", {case.id: "scene"}).by_id[case.id]
     assert grade(case, answer, "binary64").status == ACCEPTABLE
+
+
+# -- the strict grade (--max-ulps) and the errors in ulps --------------------------------
+
+def test_every_flag_is_either_uncertain_or_certain_for_the_strict_grade():
+    """A new flag in conformance/flags.py must be put on one side (conformance/runner/ulps.py)."""
+    from conformance.flags import FLAGS
+    from conformance.runner.ulps import CERTAIN, UNCERTAIN
+    assert not UNCERTAIN & CERTAIN
+    assert UNCERTAIN | CERTAIN == set(FLAGS)
+
+
+def test_errors_are_in_ulps_of_the_exact_value_rounded_to_the_precision():
+    from conformance.runner.ulps import error
+    assert error(3 + 2.0 ** -22, 3.0, "binary32") == 1          # one binary32 number up
+    assert error(3 + 2.0 ** -51, 3.0, "binary64") == 1
+    assert error(1 - 2.0 ** -24, 1.0, "binary32") == 0.5        # below a power of two: its ulp is above
+    assert error(2.0 ** -149, 0.0, "binary32") == 1             # 0: the smallest subnormal
+    assert error(-5e-324, 0.0, "binary64") == 1
+    assert error(float("inf"), 1.0, "binary32") == float("inf")
+    assert error(float("nan"), 1.0, "binary64") == float("inf")
+    assert error(1.0, 2.0 ** 128, "binary32") is None           # past binary32: not measured
+    # exactly, not in floating point: 1/3 rounded to binary64 against a binary32 answer
+    from fractions import Fraction
+    third, x = 1 / 3, float.fromhex("0x1.555556p-2")
+    assert error(x, third, "binary32") == float(abs(Fraction(x) - Fraction(third)) / Fraction(2.0 ** -25))
+
+
+def test_the_summary_is_max_p99_and_median_by_nearest_rank():
+    from conformance.runner.ulps import compact, summary
+    assert summary([]) == {"answers": 0, "max": None, "p99": None, "median": None}
+    assert summary([3, 0, 4, 1, 2]) == {"answers": 5, "max": 4, "p99": 4, "median": 2}
+    errors = list(range(1, 201))                    # 1 .. 200: 99 % are within 198
+    assert summary(errors) == {"answers": 200, "max": 200, "p99": 198, "median": 100}
+    assert [compact(x) for x in (None, 0, 0.0069, 0.495, 4.3, 125, 1023, 6.1e5, float("inf"))] == [
+        "-", "0", "6.9e-3", "0.495", "4.3", "125", "1.0e3", "6.1e5", "inf"]
+
+
+def strict(suite, case_id, text, precision, max_ulps):
+    case = suite.cases[case_id]
+    answer = answers.read(f"{case_id} {text}", {case_id: case.operation}).by_id[case_id]
+    return grade(case, answer, precision, max_ulps)
+
+
+def test_the_strict_grade_fails_unflagged_answers_past_the_bound_and_nothing_else(suite):
+    up32, up64 = repr(3 + 2.0 ** -22), repr(3 + 2.0 ** -51)
+    for precision, up in (("binary32", up32), ("binary64", up64)):
+        assert strict(suite, "sphere/lab-example/0000", f"2 1 {up}", precision, None).status == PASS
+        verdict = strict(suite, "sphere/lab-example/0000", f"2 1 {up}", precision, 0.5)
+        assert verdict.status == FAIL and verdict.tags == {"ulps"} and verdict.ulps == 1
+        assert verdict.reason.startswith(f"t2 = {'3.00000024' if precision == 'binary32' else up} is 1 ulp "
+                                         "from the exact 3, more than --max-ulps 0.5")
+        assert strict(suite, "sphere/lab-example/0000", f"2 1 {up}", precision, 1).status == PASS
+    # a flagged case (near-tangent, on its acceptable outcomes) is left to the tolerance
+    tangent = strict(suite, "sphere/tangent/0000", f"1 {5 + 2.0 ** -20!r} -1", "binary32", 0)
+    assert tangent.status == PASS and tangent.ulps == 2 and not tangent.unflagged
+    # a count other than the exact one is not measured (the merged roots at binary32: count 1)
+    merged = strict(suite, "sphere/merged/0000", "1 5 -1", "binary32", 0)
+    assert merged.status == PASS and merged.ulps is None
+    # point_at and normal_at per coordinate; an exact 0 has the smallest subnormal for its ulp
+    point = strict(suite, "point_at/basic/0000", f"1 {5 + 2.0 ** -21!r} 7", "binary32", 0.5)
+    assert point.status == FAIL and point.ulps == 1 and point.reason.startswith("y = 5.00000048 is 1 ulp")
+    cases = {c["id"]: vectors.Case.from_document(c, "normal_at") for c, _ in runner_vectors.normal_cases()}
+    case = cases["normal_at/sphere/0000"]
+    answer = answers.read(f"{case.id} 0.6 0.8 5e-324", {case.id: "normal_at"}).by_id[case.id]
+    assert grade(case, answer, "binary64", 0.5).ulps == 1
+    # a scene's t, not its optional normal; an error answer is not measured
+    assert strict(suite, "scene/basic/0000", "0 4 1e-300 0 -1", "binary64", 0).status == PASS
+    assert strict(suite, "errors/radius/0000", "error", "binary64", 0).ulps is None
+
+
+def test_max_ulps_fails_an_answer_one_ulp_off_that_the_tolerance_passes(vector_dir, tmp_path):
+    for precision in ("binary32", "binary64"):
+        moved = runner_vectors.off_by_ulps(precision, {"sphere/lab-example/0000": {3: 1}})
+        family = ("--family", "sphere/lab-example", "--family", "sphere/tangent")
+        status, out = report_of(vector_dir, tmp_path, precision, moved, *family)
+        assert status == 0 and out.splitlines()[-1] == "PASS: 2 passed, 0 acceptable, 0 failed.", out
+        status, out = report_of(vector_dir, tmp_path, precision, moved, *family, "--max-ulps", "0.5")
+        assert status == 1, out
+        assert out.splitlines()[0].startswith(f"scenery conformance at {precision}, --max-ulps 0.5: 2 cases")
+        assert "is 1 ulp from the exact 3, more than --max-ulps 0.5 (within the tolerance" in out
+        assert "hint [1 of 1]: within the tolerance but more ulps from the exact value" in out
+        assert out.splitlines()[-1] == ("FAIL: 1 passed, 0 acceptable, 1 failed (1 of them within the "
+                                        "tolerance, by --max-ulps 0.5) in 1 families (sphere/lab-example).")
+        assert report_of(vector_dir, tmp_path, precision, moved, *family, "--max-ulps", "1")[0] == 0
+
+
+def test_the_ulp_statistics_are_right_on_a_known_input(vector_dir, tmp_path):
+    """The five chord cases answered with the exact t1 and the exact t2 moved 0, 1, 2, 3 and 4
+    binary64 numbers up: the family's errors are 0..4 ulps, so max 4, p99 4, median 2."""
+    chords = {c["id"]: c["expected"]["t"] for c, _ in runner_vectors.build()["sphere"]
+              if c["id"].startswith("sphere/chord/")}
+    table = {}
+    for k, (case_id, (t1, t2)) in enumerate(sorted(chords.items())):
+        for _ in range(k):
+            t2 = math.nextafter(t2, math.inf)
+        table[case_id] = ["2", repr(t1), repr(t2)]
+    report = tmp_path / "r.json"
+    status, out = report_of(vector_dir, tmp_path, "binary64", runner_vectors.answering(table),
+                            "--family", "sphere/chord", "--json", str(report))
+    assert status == 0, out
+    row = next(l for l in out.splitlines() if l.startswith("sphere/chord "))
+    assert row.split()[-3:] == ["4", "4", "2"], row
+    assert "ulps max    p99 median" in out.splitlines()[2]
+    data = json.loads(report.read_text())
+    expected = {"answers": 5, "max": 4.0, "p99": 4.0, "median": 2.0}
+    assert data["families"]["sphere/chord"]["ulps"] == expected
+    assert data["families"]["sphere/chord"]["ulps_unflagged"] == expected
+    assert data["ulps"] == expected and data["max_ulps"] is None
+    # the same answers under --max-ulps 2.5: the two past it fail, and the JSON says why
+    status, out = report_of(vector_dir, tmp_path, "binary64", runner_vectors.answering(table),
+                            "--family", "sphere/chord", "--max-ulps", "2.5", "--json", str(report))
+    data = json.loads(report.read_text())
+    assert status == 1 and data["max_ulps"] == 2.5
+    assert sorted((f["id"], f["ulps"], f["tags"]) for f in data["failures"]) == [
+        ("sphere/chord/0003", 3.0, ["ulps"]), ("sphere/chord/0004", 4.0, ["ulps"])]
+    assert data["families"]["sphere/chord"]["failed_max_ulps"] == 2
+
+
+def test_the_report_without_max_ulps_grades_as_before(vector_dir, tmp_path):
+    """The errors in ulps are shown, never graded, unless --max-ulps is given: the reference at
+    binary64 passes every fixture case, the ulps column beside the counts."""
+    status, out = report_of(vector_dir, tmp_path, "binary64", "def transform(case, words):\n    return words")
+    assert status == 0 and out.splitlines()[-1] == "PASS: 33 passed, 0 acceptable, 0 failed."
+    assert "--max-ulps" not in out.splitlines()[0]
+    errors_row = next(l for l in out.splitlines() if l.startswith("errors/radius "))
+    assert errors_row.split()[-3:] == ["-", "-", "-"]       # nothing measured in an error case
+
+
+@pytest.mark.parametrize("value", ["-1", "-0.5", "nan", "NaN", "abc", ""])
+@pytest.mark.parametrize("command", ["run", "grade"])
+def test_a_bad_max_ulps_is_a_usage_error_naming_the_option(vector_dir, tmp_path, command, value):
+    tail = ["--", "true"] if command == "run" else [str(tmp_path / "answers.txt")]
+    (tmp_path / "answers.txt").write_text("")
+    status, out, err = run_cli(command, "--precision", "binary64", "--vectors", str(vector_dir),
+                               f"--max-ulps={value}", *tail)
+    assert status == 2 and "--max-ulps" in err and "Traceback" not in err, err

@@ -36,6 +36,17 @@ malformed, missing, extra or duplicate answers); 2 bad usage or vectors.
 """
 
 
+def ulps_bound(text):
+    """--max-ulps's value: a number of ulps, 0 or more (inf: no bound)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of ulps") from None
+    if value != value or value < 0:
+        raise argparse.ArgumentTypeError(f"'{text}': the bound in ulps must be a number >= 0")
+    return value
+
+
 def parser():
     top = argparse.ArgumentParser(
         prog="python -m conformance",
@@ -57,6 +68,10 @@ def parser():
                          help="failed cases shown per family, worst first (default: %(default)s)")
         sub.add_argument("--json", type=Path, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
+        sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
+                         help="the strict grade: also fail an answer to a case with no flag that "
+                              "makes the outcome uncertain if it is more than X ulps of the exact "
+                              "value from it, at the precision (spec/11, 'A strict grade')")
 
     run = commands.add_parser("run", help="feed the cases to a command and grade its answers",
                               description="Feed the applicable cases to CMD's standard input, "
@@ -107,14 +122,16 @@ def main(argv=None):
         if not command:
             print("error: give the command to test after '--'", file=sys.stderr)
             return 2
-        report = check_command(suite, cases, args.precision, command, args.timeout, args.save_answers)
+        report = check_command(suite, cases, args.precision, command, args.timeout, args.save_answers,
+                               max_ulps=args.max_ulps)
     else:
         try:
             text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
         except OSError as exc:
             print(f"error: cannot read {args.results}: {exc}", file=sys.stderr)
             return 2
-        report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True)
+        report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True,
+                            max_ulps=args.max_ulps)
     sys.stdout.write(report.render(worst=args.worst))
     if args.json:
         try:
@@ -130,8 +147,8 @@ def feed_text(cases):
     return "\n".join([FLAT_HEADER] + [c.line for c in cases]) + "\n"
 
 
-def check_command(suite, cases, precision, command, timeout, save_answers=None):
-    """Run `command` on `cases` and grade it: the Report."""
+def check_command(suite, cases, precision, command, timeout, save_answers=None, max_ulps=None):
+    """Run `command` on `cases` and grade it (`max_ulps`: the strict grade's bound): the Report."""
     cap = max(16 << 20, 1000 * len(cases))
     bar = None
     if sys.stderr.isatty():   # a progress bar for a person watching, nothing in logs
@@ -148,7 +165,7 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None):
         except OSError as exc:
             print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
     source = f"command: {shlex.join(command)}"
-    report = check_text(suite, cases, precision, outcome.stdout, source, offline=False)
+    report = check_text(suite, cases, precision, outcome.stdout, source, offline=False, max_ulps=max_ulps)
     report.stderr = outcome.stderr
     answered = len(cases) - sum("unanswered" in v.tags for v in report.verdicts)
     progress = f"after answering {answered} of {len(cases)} cases"
@@ -168,14 +185,15 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None):
     return report
 
 
-def check_text(suite, cases, precision, text, source, offline):
-    """Grade answer `text` for `cases`: the Report (protocol problems included)."""
+def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
+    """Grade answer `text` for `cases` (`max_ulps`: the strict grade's bound): the Report
+    (protocol problems included)."""
     operations = {c.id: c.operation for c in cases}
     everything = {c.id: c.operation for c in suite.cases.values()}
     answers = answer_protocol.read(text, everything)
-    verdicts = [grade(c, answers.by_id.get(c.id), precision) for c in cases]
+    verdicts = [grade(c, answers.by_id.get(c.id), precision, max_ulps) for c in cases]
     report = Report(precision, source, verdicts, generator_version=suite.generator_version,
-                    printing=digits.check(text, verdicts, precision))
+                    printing=digits.check(text, verdicts, precision), max_ulps=max_ulps)
     problems = report.problems
 
     def examples(items, show):

@@ -59,7 +59,9 @@ def check(text, verdicts, precision):
     if digits is None or digits >= needed:
         return None
     failed = [v for v in verdicts if v.status == FAIL]
-    explained = [v for v in failed if v.answer is not None and explained_by_digits(v.case, v.answer, precision, digits)]
+    # a failure by --max-ulps alone already matches an outcome: the nudge would say nothing
+    explained = [v for v in failed if v.answer is not None and "ulps" not in v.tags
+                 and explained_by_digits(v.case, v.answer, precision, digits)]
     for v in explained:
         v.tags.add("digits")
         v.reason += f" (within the rounding of {digits} printed digits)"

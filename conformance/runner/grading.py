@@ -14,7 +14,7 @@ from ..operations import NO_HIT, OPERATIONS, inside, normal_inside, scene_interv
 from ..precision import BY_NAME
 from ..suite import ACCEPTABLE, FAIL, PASS
 from ..suite import grade as grade_answer
-from . import diagnose
+from . import diagnose, ulps
 from .numbers import show, show_apart
 
 TIE_FLAGS = {"near-tie", "exact-tie"}
@@ -29,10 +29,32 @@ class Verdict:
     reason: str = ""              # why it failed, or which flags made it acceptable
     multiple: float = None        # |error| / tolerance against the valid outcome, when comparable
     tags: set = field(default_factory=set)   # a failure's patterns; an acceptable answer's flags
+    ulps: float = None            # the largest error in ulps of the exact value, when measured (ulps.py)
+    unflagged: bool = False       # no flag makes the outcome uncertain: --max-ulps applies
 
 
-def grade(case, answer, precision):
-    """The Verdict for `answer` (None: not answered) to `case` at `precision`."""
+def grade(case, answer, precision, max_ulps=None):
+    """The Verdict for `answer` (None: not answered) to `case` at `precision`.
+
+    With `max_ulps`, an answer that the outcomes pass or accept fails if its
+    case is unflagged (ulps.UNCERTAIN) and its error exceeds `max_ulps` ulps.
+    """
+    verdict = _graded(case, answer, precision)
+    values = ulps.measured(case, answer, precision)
+    verdict.ulps = max((err for *_, err in values), default=None)
+    verdict.unflagged = not ulps.uncertain(case, precision)
+    if (max_ulps is not None and verdict.status != FAIL and verdict.unflagged
+            and verdict.ulps is not None and verdict.ulps > max_ulps):
+        label, x, exact, err = max(values, key=lambda v: v[3])
+        verdict.status, verdict.tags = FAIL, {"ulps"}
+        verdict.reason = (f"{label} = {show_apart([x, exact], precision)[0]} is {err:.3g} ulp{'' if err == 1 else 's'} from the "
+                          f"exact {show(exact, 'binary64')}, more than --max-ulps {max_ulps:g} "
+                          f"(within the tolerance, {verdict.multiple or 0:.3g} × tolerance)")
+    return verdict
+
+
+def _graded(case, answer, precision):
+    """The Verdict of the outcomes alone (the tolerance)."""
     outcomes = case.results[precision]
     valid = outcomes[0]
     if answer is None:

@@ -48,6 +48,8 @@ ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
 PROTOCOL = Section("spec/09-conformance.md", "The answer protocol")
 SCALING = Section("spec/01-conventions.md", "Scaling by a power of two")
 DIGITS = Section("spec/11-checking-an-implementation.md", "Digits, overflow and normals")
+STRICT = Section("spec/11-checking-an-implementation.md", "A strict grade")
+ROUNDING_ONCE = Section("spec/15-rounding-once.md", "Which formulation to pick", lead="answers that round once")
 
 RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01-"
               "conventions.md, 'Scaling by a power of two'), and f = P − C with r together, since t "
@@ -164,6 +166,9 @@ TABLE = [
     Hint("tag:digits", (DIGITS,),
          "answers printed with too few significant digits (the digit count above): an outcome "
          "matches within the rounding of the printed digits"),
+    Hint("tag:ulps", (STRICT, ROUNDING_ONCE),
+         "within the tolerance but more ulps from the exact value than --max-ulps allows: the "
+         "formulas are right, their roundings too many"),
     Hint("tag:t-order", (QUADRATIC,),
          "with two roots the smaller is t1, the larger t2"),
     Hint("tag:absent-not-no-hit", (QUADRATIC,),

@@ -5,7 +5,7 @@ from dataclasses import dataclass, field
 
 from ..operations import OPERATIONS, scene_interval
 from ..suite import ACCEPTABLE, FAIL, PASS
-from . import hints
+from . import hints, ulps
 from ..precision import is_binary32
 from .numbers import show
 
@@ -21,6 +21,7 @@ class Report:
     stderr: str = ""
     generator_version: str = "?"
     printing: object = None      # digits.Printing when the answers carry too few digits
+    max_ulps: float = None       # --max-ulps: the strict grade's bound, or None
 
     @property
     def failed(self):
@@ -31,9 +32,13 @@ class Report:
         return not self.failed and not self.problems
 
     def rows(self):
-        """group -> {'cases', 'pass', 'acceptable', 'fail', 'unanswered', 'worst'}."""
+        """group -> {'cases', 'pass', 'acceptable', 'fail', 'unanswered', 'worst', 'ulps',
+        'ulps_unflagged', 'failed_max_ulps'}: 'ulps' summarizes (ulps.summary) the errors
+        of the answers measured, 'ulps_unflagged' those of the unflagged cases among them
+        (what --max-ulps grades), 'failed_max_ulps' counts the failures by --max-ulps alone."""
         rows = defaultdict(lambda: {"cases": 0, PASS: 0, ACCEPTABLE: 0, FAIL: 0,
-                                    "unanswered": 0, "worst": 0.0})
+                                    "unanswered": 0, "worst": 0.0, "ulps": [], "ulps_unflagged": [],
+                                    "failed_max_ulps": 0})
         for v in self.verdicts:
             row = rows[v.case.group]
             row["cases"] += 1
@@ -42,17 +47,37 @@ class Report:
                 row["unanswered"] += 1
             if v.status != FAIL and v.multiple is not None:
                 row["worst"] = max(row["worst"], v.multiple)
+            if v.ulps is not None:
+                row["ulps"].append(v.ulps)
+                if v.unflagged:
+                    row["ulps_unflagged"].append(v.ulps)
+            if "ulps" in v.tags:
+                row["failed_max_ulps"] += 1
+        for row in rows.values():
+            row["ulps"], row["ulps_unflagged"] = ulps.summary(row["ulps"]), ulps.summary(row["ulps_unflagged"])
         return dict(sorted(rows.items()))
+
+    def ulps_total(self, unflagged=False):
+        """ulps.summary of every measured answer's error (of the unflagged cases' alone)."""
+        return ulps.summary([v.ulps for v in self.verdicts
+                             if v.ulps is not None and (v.unflagged or not unflagged)])
 
     def as_dict(self):
         """The report as plain data (for --json)."""
         return {
             "precision": self.precision, "source": self.source, "ok": self.ok,
             "generator_version": self.generator_version,
-            "families": self.rows(), "problems": self.problems,
+            "max_ulps": self.max_ulps,
+            "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
+                                 "ulps_unflagged": ulps.as_json(row["ulps_unflagged"])}
+                         for group, row in self.rows().items()},
+            "ulps": ulps.as_json(self.ulps_total()),
+            "ulps_unflagged": ulps.as_json(self.ulps_total(unflagged=True)),
+            "problems": self.problems,
             "digits": self.printing.as_dict() if self.printing else None,
             "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
                           "multiple": v.multiple if v.multiple is None or math.isfinite(v.multiple) else "inf",
+                          "ulps": v.ulps if v.ulps is None or math.isfinite(v.ulps) else "inf",
                           "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags),
                           "input": v.case.input, "line": v.case.line,
                           "outcomes": v.case.results[self.precision]}
@@ -60,7 +85,8 @@ class Report:
         }
 
     def render(self, worst=3):
-        out = [f"scenery conformance at {self.precision}: {len(self.verdicts)} cases "
+        strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
+        out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
                f"(vectors {self.generator_version}), {self.source}", ""]
         out += self._table()
         if self.printing:
@@ -81,20 +107,32 @@ class Report:
     def _table(self):
         rows = self.rows()
         width = max([len(g) for g in rows] + [len("family")])
-        head = f"{'family':<{width}}  {'cases':>6} {'pass':>6} {'accept':>6} {'fail':>6}  worst pass"
+        head = (f"{'family':<{width}}  {'cases':>6} {'pass':>6} {'accept':>6} {'fail':>6}  worst pass  "
+                f"{'ulps max':>8} {'p99':>6} {'median':>6}")
         out = [head, "-" * len(head)]
         total = defaultdict(int)
+
+        def spread(s):
+            return f"{ulps.compact(s['max']):>8} {ulps.compact(s['p99']):>6} {ulps.compact(s['median']):>6}"
+
         for group, row in rows.items():
             mark = "  <-- FAIL" if row[FAIL] else ""
             unanswered = f" ({row['unanswered']} unanswered)" if row["unanswered"] else ""
             out.append(f"{group:<{width}}  {row['cases']:>6} {row[PASS]:>6} {row[ACCEPTABLE]:>6} "
-                       f"{row[FAIL]:>6}  {row['worst']:>6.2f} × tol{mark}{unanswered}")
+                       f"{row[FAIL]:>6}  {row['worst']:>6.2f} × tol  {spread(row['ulps'])}{mark}{unanswered}")
             for key in ("cases", PASS, ACCEPTABLE, FAIL):
                 total[key] += row[key]
         out.append("-" * len(head))
-        out.append(f"{'total':<{width}}  {total['cases']:>6} {total[PASS]:>6} {total[ACCEPTABLE]:>6} {total[FAIL]:>6}")
+        out.append(f"{'total':<{width}}  {total['cases']:>6} {total[PASS]:>6} {total[ACCEPTABLE]:>6} "
+                   f"{total[FAIL]:>6}  {'':>10}  {spread(self.ulps_total())}")
         out.append("('worst pass': the largest |error|/tolerance among the answers that passed; "
                    "1 is the edge of the tolerance)")
+        unflagged = self.ulps_total(unflagged=True)
+        out.append(f"('ulps': each answer's error in ulps of the exact value at {self.precision}, over the "
+                   f"answers with the exact count or index ({self.ulps_total()['answers']}): max, p99, median;")
+        out.append(f" over those of unflagged cases ({unflagged['answers']}), which --max-ulps grades: "
+                   f"{ulps.compact(unflagged['max'])}, {ulps.compact(unflagged['p99'])}, "
+                   f"{ulps.compact(unflagged['median'])})")
         allowed = Counter(flag for v in self.verdicts if v.status == ACCEPTABLE for flag in v.tags)
         if allowed:
             out.append("acceptable answers, by the flag that allows them: "
@@ -125,6 +163,9 @@ class Report:
         counts = (f"{sum(r[PASS] for r in rows.values())} passed, "
                   f"{sum(r[ACCEPTABLE] for r in rows.values())} acceptable, "
                   f"{sum(r[FAIL] for r in rows.values())} failed")
+        strict = sum(r["failed_max_ulps"] for r in rows.values())
+        if strict:
+            counts += f" ({strict} of them within the tolerance, by --max-ulps {self.max_ulps:g})"
         if self.ok:
             return f"PASS: {counts}."
         where = f" in {len(failing)} families ({', '.join(failing)})" if failing else ""

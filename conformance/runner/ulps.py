@@ -1,0 +1,137 @@
+"""Errors in ulps: how far each answer is from the exact value, and the strict grade (--max-ulps).
+
+The tolerance says whether an answer is right; this says how close it is.
+An answer's error is the largest over its measured values of
+|answer − exact| in units in the last place of the exact value rounded to
+the graded precision (the smallest subnormal for an exact value of 0),
+computed exactly in rationals.  The exact value is the case's `expected`,
+the exact result rounded once to binary64 (spec/09).  Measured are:
+
+* a sphere's or plane's t's, when the answer's count is the exact count;
+* a scene's t, when the answer's index is the exact index (its optional
+  normal is not measured);
+* every coordinate of a point_at or normal_at answer;
+
+and no value whose exact value is past the precision's largest number (its
+answer is an error or no hit, graded by the outcomes alone).
+
+`--max-ulps X` fails an answer that the outcomes pass (or accept) if its
+error exceeds X and its case is certain at the precision: no flag in
+UNCERTAIN among the case's flags or its outcomes' there (spec/11, "A strict
+grade").  Standard library only.
+"""
+import math
+from fractions import Fraction
+
+from ..operations import OPERATIONS
+from ..precision import BY_NAME, to_binary32
+
+UNCERTAIN = frozenset({"near-tangent", "root-near-zero", "close-roots", "near-tie",
+                       "parallel-undecided", "binary32-overflow", "t-overflow"})
+"""The flags (conformance/flags.py) under which the outcome itself is uncertain — the count,
+whether a root counts, which object is closest, or whether a hit is found — so that no error
+in ulps is owed: --max-ulps leaves these cases to the tolerance."""
+CERTAIN = frozenset({"binary64-range", "exact", "exact-tie"})
+"""The other flags: which precisions a case applies at, an outcome without rounding, and a tie
+that the tie rule decides.  Every flag of conformance/flags.py is in one of the two sets."""
+
+
+def uncertain(case, precision):
+    """True if `case` carries a flag of UNCERTAIN, on itself or on an outcome at `precision`."""
+    flags = set(case.flags)
+    for outcome in case.results.get(precision, []):
+        flags.update(outcome.get("flags", []))
+    return bool(flags & UNCERTAIN)
+
+
+def ulp_of(exact, precision):
+    """One ulp of `exact` rounded to `precision` (the smallest subnormal for 0), or None when
+    it rounds past the precision's largest number."""
+    p = BY_NAME[precision]
+    if abs(exact) > p.max:
+        return None
+    rounded = exact
+    if precision == "binary32":
+        try:
+            rounded = to_binary32(exact)
+        except OverflowError:
+            return None
+    if math.isinf(rounded):
+        return None
+    return p.ulp(rounded)
+
+
+def error(x, exact, precision):
+    """|x − exact| in ulps of `exact` at `precision` (inf for an infinite or NaN x; None when
+    `exact` is past the precision's range)."""
+    ulp = ulp_of(exact, precision)
+    if ulp is None:
+        return None
+    if not math.isfinite(x):
+        return math.inf
+    return float(abs(Fraction(x) - Fraction(exact)) / Fraction(ulp))
+
+
+def measured(case, answer, precision):
+    """[(label, answer value, exact value, error in ulps)] of the values of `answer` that are
+    measured (the module's docstring); [] when none is."""
+    expected = case.expected
+    if answer is None or answer.kind in ("error", "malformed") or "error" in expected:
+        return []
+    valid = case.results[precision][0]
+    if valid.get("error") and "error" not in expected:
+        return []       # the exact value is past the precision's range: an error is owed
+    kind = OPERATIONS[case.operation].kind
+    if kind == "hits" and answer.kind == "hits" and answer.count == expected.get("count"):
+        values, exact = answer.t, expected.get("t", [])
+        labels = ["t"] if len(values) == 1 else [f"t{i + 1}" for i in range(len(values))]
+    elif kind == "scene" and answer.kind == "scene" and answer.index == expected.get("index", -1) >= 0:
+        values, exact, labels = answer.t[:1], [expected.get("t")], ["t"]
+    elif kind == "point" and answer.kind == "point" and "point" in expected:
+        values, exact, labels = answer.point, expected["point"], ["x", "y", "z"]
+    elif kind == "normal" and answer.kind == "normal" and "normal" in expected:
+        values, exact, labels = answer.normal, expected["normal"], ["normal x", "normal y", "normal z"]
+    else:
+        return []
+    out = []
+    for label, x, e in zip(labels, values, exact):
+        if isinstance(e, (int, float)) and not isinstance(e, bool):
+            err = error(x, e, precision)
+            if err is not None:
+                out.append((label, x, e, err))
+    return out
+
+
+def nearest_rank(sorted_errors, share):
+    """The error that a `share` of the answers are within: the nearest-rank percentile, one
+    answer's own error (never an average of two)."""
+    rank = max(1, math.ceil(share * len(sorted_errors)))
+    return sorted_errors[rank - 1]
+
+
+def summary(errors):
+    """{'answers', 'max', 'p99', 'median'} of a list of errors in ulps (None when empty)."""
+    ordered = sorted(errors)
+    if not ordered:
+        return {"answers": 0, "max": None, "p99": None, "median": None}
+    return {"answers": len(ordered), "max": ordered[-1], "p99": nearest_rank(ordered, 0.99),
+            "median": nearest_rank(ordered, 0.5)}
+
+
+def compact(x):
+    """An error in ulps in at most 6 characters: '0', '6.9e-3', '0.495', '4.3', '125', '1.0e3', 'inf'."""
+    if x is None:
+        return "-"
+    if math.isinf(x):
+        return "inf"
+    if x == 0:
+        return "0"
+    if 0.01 <= x < 1000:
+        return f"{x:.3g}"
+    mantissa, exponent = f"{x:.1e}".split("e")
+    return f"{mantissa}e{int(exponent)}"
+
+
+def as_json(summary_):
+    """A summary with its infinities as the string 'inf' (JSON has no infinity)."""
+    return {k: ("inf" if isinstance(v, float) and math.isinf(v) else v) for k, v in summary_.items()}
