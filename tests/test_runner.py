@@ -358,7 +358,8 @@ def after_table(out):
     """The report's lines after the table of families (and its footnotes)."""
     lines = out.splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("('worst pass'"))
-    return [l for l in lines[start + 1:] if l.strip() and not l.startswith("acceptable answers")]
+    footnotes = ("acceptable answers", "('ulps'", " over those of unflagged cases")
+    return [l for l in lines[start + 1:] if l.strip() and not l.startswith(footnotes)]
 
 
 @pytest.mark.parametrize("precision, fmt, carried", [("binary32", "%g", 6), ("binary64", "%.9g", 9)])
@@ -671,3 +672,17 @@ def test_a_bad_max_ulps_is_a_usage_error_naming_the_option(vector_dir, tmp_path,
     status, out, err = run_cli(command, "--precision", "binary64", "--vectors", str(vector_dir),
                                f"--max-ulps={value}", *tail)
     assert status == 2 and "--max-ulps" in err and "Traceback" not in err, err
+
+
+def test_errors_past_binary64s_range_of_counts_are_infinite_and_every_path_is_exact():
+    import random
+    from fractions import Fraction
+    from conformance.runner.ulps import error, ulp_of
+    assert error(1.0, 0.0, "binary64") == float("inf")        # 2^1074 ulps of 0: more than binary64 holds
+    rng = random.Random(5)
+    for _ in range(2000):
+        e = rng.uniform(-4, 4) * 2.0 ** rng.randint(-60, 60)
+        x = e * (1 + rng.uniform(-1e-6, 1e-6)) if rng.random() < 0.8 else rng.uniform(-1, 1)
+        for precision in ("binary32", "binary64"):
+            exact = float(abs(Fraction(x) - Fraction(e)) / Fraction(ulp_of(e, precision)))
+            assert error(x, e, precision) == exact

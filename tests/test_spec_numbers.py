@@ -282,6 +282,36 @@ def test_the_digits_overflow_and_normals_excerpts_are_what_the_runner_prints(tmp
             assert " ".join(line.split()) in printed, line
 
 
+def test_the_strict_grade_excerpt_is_what_the_runner_prints(tmp_path):
+    """Chapter 11's excerpt of --max-ulps: the hand-made vectors answered by the driver of
+    tests/runner_vectors.py that moves two answers by whole binary32 numbers."""
+    import runner_vectors
+    vectors_dir = runner_vectors.write(tmp_path / "vectors")
+    precision, options, transform = runner_vectors.STRICT_DRIVER
+    script = tmp_path / "driver.py"
+    script.write_text(runner_vectors.driver_script(transform))
+    text = section(11, "A strict grade")
+    assert f"`run --precision {precision} {' '.join(options)}`" in " ".join(text.split())
+    done = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", precision,
+                           "--vectors", str(vectors_dir), *options, "--", sys.executable, str(script)],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 1, done.stdout + done.stderr
+    printed = " ".join(done.stdout.split())
+    block, = re.findall(r"```text\n(.*?)```", text, re.S)
+    for line in block.splitlines():
+        if line.strip() and "..." not in line:
+            assert " ".join(line.split()) in printed, line
+
+
+def test_the_strict_grade_names_the_flags_it_leaves_out():
+    from conformance.runner.ulps import CERTAIN, UNCERTAIN
+    text = " ".join(section(11, "A strict grade").split())
+    listed = re.search(r"carries a flag that makes the outcome itself uncertain, so that no error in ulps "
+                       r"is owed: (.*?) \(chapter 13", text).group(1)
+    assert set(re.findall(r"`([a-z0-9-]+)`", listed)) == UNCERTAIN
+    assert all(f"`{flag}`" in text for flag in CERTAIN)
+
+
 # -- the reference through the runner: chapter 11, "One command" --------------
 
 def test_the_references_summary_line_is_what_the_runner_prints(reference_report):

@@ -69,7 +69,20 @@ def error(x, exact, precision):
         return None
     if not math.isfinite(x):
         return math.inf
-    return float(abs(Fraction(x) - Fraction(exact)) / Fraction(ulp))
+    if x == exact:
+        return 0.0
+    difference = x - exact
+    # TwoSum: the rounding error of x - exact; where it is 0 the difference is exact, and so is
+    # its quotient by a power of two that neither overflows nor underflows
+    back = difference - x
+    if (x - (difference - back)) + (-exact - back) == 0 and math.isfinite(difference):
+        quotient = abs(difference) / ulp
+        if math.isfinite(quotient) and quotient >= 2.0 ** -1022:
+            return quotient
+    try:
+        return float(abs(Fraction(x) - Fraction(exact)) / Fraction(ulp))
+    except OverflowError:       # more ulps than binary64 counts (an answer far from an exact 0)
+        return math.inf
 
 
 def measured(case, answer, precision):
