@@ -358,7 +358,7 @@ def after_table(out):
     """The report's lines after the table of families (and its footnotes)."""
     lines = out.splitlines()
     start = next(i for i, l in enumerate(lines) if l.startswith("('worst pass'"))
-    footnotes = ("acceptable answers", "('ulps'", " over those of unflagged cases")
+    footnotes = ("acceptable answers", "('ulps max", " over the ")
     return [l for l in lines[start + 1:] if l.strip() and not l.startswith(footnotes)]
 
 

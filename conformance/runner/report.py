@@ -128,11 +128,11 @@ class Report:
         out.append("('worst pass': the largest |error|/tolerance among the answers that passed; "
                    "1 is the edge of the tolerance)")
         unflagged = self.ulps_total(unflagged=True)
-        out.append(f"('ulps': each answer's error in ulps of the exact value at {self.precision}, over the "
-                   f"answers with the exact count or index ({self.ulps_total()['answers']}): max, p99, median;")
-        out.append(f" over those of unflagged cases ({unflagged['answers']}), which --max-ulps grades: "
-                   f"{ulps.compact(unflagged['max'])}, {ulps.compact(unflagged['p99'])}, "
-                   f"{ulps.compact(unflagged['median'])})")
+        out.append(f"('ulps max p99 median': each answer's error in ulps of the exact value, over the "
+                   f"{self.ulps_total()['answers']} answers measured;")
+        out.append(f" over the {unflagged['answers']} of unflagged cases, which --max-ulps grades: "
+                   f"max {ulps.compact(unflagged['max'])}, p99 {ulps.compact(unflagged['p99'])}, "
+                   f"median {ulps.compact(unflagged['median'])})")
         allowed = Counter(flag for v in self.verdicts if v.status == ACCEPTABLE for flag in v.tags)
         if allowed:
             out.append("acceptable answers, by the flag that allows them: "
