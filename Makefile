@@ -42,6 +42,9 @@ clean-venv: ## remove the virtual environment
 
 # -- the lab's C++ classes through the runner (spec/11-checking-an-implementation.md) --
 CPP_BUILD := build/cpp
+# The rounded build (SCENERY_STABLE=2, spec/15) is graded at the tolerance and then by
+# rounded_check.py, its own half-an-ulp measurement; once the runner has --max-ulps
+# (issue 12, item 4), its run below should add --max-ulps 0.5.
 .PHONY: check-cpp
 check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade both at binary32
 	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
@@ -53,6 +56,10 @@ check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade 
 	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
 	    -- $(CPP_BUILD)/lab/driver; \
 	$(PY) -m conformance.clients.cpp.predicted $(CPP_BUILD)/lab-report.json || status=1; \
+	echo "== rounded build: must pass every binary32 case, every unflagged sphere root within 0.5 ulp of the exact one =="; \
+	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/rounded-report.json \
+	    -- $(CPP_BUILD)/rounded/driver || status=1; \
+	$(PY) -m conformance.clients.cpp.rounded_check $(CPP_BUILD)/rounded/driver || status=1; \
 	exit $$status
 
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --

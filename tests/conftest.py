@@ -50,13 +50,14 @@ def calibration_report(committed_suite):
 
 @pytest.fixture(scope="session")
 def cpp_drivers(tmp_path_factory):
-    """{build: command} for the C++ client's two builds, compiled once into a temporary directory."""
+    """{build: command} for the C++ client's three builds (lab, stable, rounded), compiled once
+    into a temporary directory."""
     if shutil.which("g++") is None or shutil.which("make") is None:
         pytest.skip("g++ and make are needed to build the C++ client")
     build = tmp_path_factory.mktemp("cpp")
     done = subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
-    return {name: [str(build / name / "driver")] for name in ("lab", "stable")}
+    return {name: [str(build / name / "driver")] for name in ("lab", "stable", "rounded")}
 
 
 @pytest.fixture(scope="session")

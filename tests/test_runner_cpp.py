@@ -1,4 +1,5 @@
-"""The lab's C++ classes through the runner: the stable build passes, the lab's fails as spec/05 predicts.
+"""The lab's C++ classes through the runner: the stable build passes, the lab's fails as spec/05 predicts,
+and the rounded build (spec/15) passes with every unflagged sphere root within half an ulp.
 
 The two builds are compiled once per session into a temporary directory
 (skipped, with the reason, where g++ is missing).  Against the hand-made
@@ -12,7 +13,7 @@ import pytest
 
 import runner_vectors
 from conformance import suite as vectors
-from conformance.clients.cpp import predicted
+from conformance.clients.cpp import predicted, rounded_check
 from conformance.runner import cli
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
@@ -92,3 +93,38 @@ def test_the_prediction_check_can_fail(committed_suite):
     # and the bound does not allow everything: most well-conditioned random spheres cannot fail
     random = [c for c in suite.select("binary32") if c.group == "sphere/random"]
     assert sum(not predicted.may_fail(c, "binary32") for c in random) > len(random) // 4
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_rounded_build_passes_every_binary32_case(cpp_reports):
+    report = cpp_reports["rounded"]
+    failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
+    assert not report.problems and not failed, (report.problems, len(report.failed), failed)
+
+
+@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
+def test_rounded_build_rounds_once(cpp_drivers, committed_suite):
+    """Every unflagged sphere root within half a binary32 ulp of the exact value (the
+    binary64 expected value, within 2**-29 ulp of it), and every answer, flagged cases
+    included, the reference's rounds-once answer bit for bit, settled on the same rung."""
+    answers, cases = rounded_check.run(cpp_drivers["rounded"], committed_suite)
+    m = rounded_check.measure(answers, cases)
+    assert m["unflagged"] > 5000 and m["roots"] > m["unflagged"]
+    assert m["over"] == [] and m["every_max"] <= rounded_check.LIMIT, m["over"][:5]
+    differ, rungs = rounded_check.against_reference(answers, cases)
+    assert differ == [], differ[:5]
+    assert all(ours == theirs for ours, theirs in rungs), rungs
+    assert set(m["rungs"]) == {"binary64", "double-word", "exact"}
+
+
+def test_rounded_build_rounds_a_tie_to_even_and_merges(drivers):
+    """Roots 3 -+ 2**-23, both binary32 midpoints next to 3: both round to 3 (even), so
+    they are one intersection (decision 1); a hair inside, the two neighbours of 3."""
+    lines = ("sphere a 1 0 0 0 1 0 0 0x1.8p+1 0 0 0x1p-23\n"
+             "sphere b 0 0 0 0 1 0 0 0x1.8p+1 0 0 0x1.000002p-23\n")
+    done = subprocess.run(drivers["rounded"], input=lines, capture_output=True, text=True, timeout=30,
+                          env={"SCENERY_RUNGS": "1"})
+    assert done.returncode == 0
+    assert done.stdout.splitlines() == ["a 1 3 -1", "b 2 2.99999976 3.00000024"]
+    # the tie is an exact midpoint: no error bound separates it from one, only the exact rung
+    assert done.stderr.splitlines()[0] == "rung a exact"

@@ -1,6 +1,8 @@
 # The lab's classes in C++17, in two builds (spec/11-checking-an-implementation.md):
 #   lab:    the lab's formulas exactly          (SCENERY_STABLE=0)
 #   stable: spec/05's stable formulation         (SCENERY_STABLE=1)
+#   rounded: spec/15's rounds-once sphere roots  (SCENERY_STABLE=2; rounded.cc;
+#            planes, point_at and normals as the stable build)
 # Outputs go under BUILD (default: the repository's build/cpp, git-ignored).
 #
 # -ffp-contract=off: by default GCC 12 turns a*b + c into one fused multiply-add,
@@ -11,6 +13,8 @@
 #   makes them depend on the machine and on CXXFLAGS.
 # -fno-fast-math (GCC's default, said explicitly): no reassociation, no
 #   "finite math only" — the NaN and infinity checks must stay.
+# std::fma is called explicitly where the rounded build wants one rounding
+#   (TwoProduct in rounded.cc); -ffp-contract=off keeps every other a*b + c two.
 # float is really float: x86-64 evaluates float in SSE registers in float
 #   (FLT_EVAL_METHOD == 0, checked by a static_assert in vector3f.h).
 CXX ?= g++
@@ -21,9 +25,10 @@ HERE := $(dir $(lastword $(MAKEFILE_LIST)))
 BUILD ?= $(abspath $(HERE)../../../build/cpp)
 SOURCES := $(addprefix $(HERE),ray.cc plane.cc sphere.cc scene.cc driver.cc)
 HEADERS := $(wildcard $(HERE)*.h)
+ROUNDED_SOURCES := $(SOURCES) $(HERE)rounded.cc
 
 .PHONY: all clean
-all: $(BUILD)/lab/driver $(BUILD)/stable/driver
+all: $(BUILD)/lab/driver $(BUILD)/stable/driver $(BUILD)/rounded/driver
 
 $(BUILD)/lab/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
 	@mkdir -p $(@D)
@@ -33,5 +38,9 @@ $(BUILD)/stable/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
 	@mkdir -p $(@D)
 	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=1 -o $@ $(SOURCES)
 
+$(BUILD)/rounded/driver: $(ROUNDED_SOURCES) $(HEADERS) $(HERE)Makefile
+	@mkdir -p $(@D)
+	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=2 -o $@ $(ROUNDED_SOURCES)
+
 clean:
-	rm -rf $(BUILD)/lab $(BUILD)/stable
+	rm -rf $(BUILD)/lab $(BUILD)/stable $(BUILD)/rounded

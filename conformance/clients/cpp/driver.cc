@@ -148,6 +148,11 @@ std::string normalAtCase(Fields &in) {
 
 int main() {
     std::ios::sync_with_stdio(false);
+#if SCENERY_STABLE == 2
+    // SCENERY_RUNGS set: one line 'rung ID NAME' on stderr per sphere case, the
+    // rung of spec/15 that settled it (conformance/clients/cpp/rounded_check.py counts them).
+    const bool traceRungs = std::getenv("SCENERY_RUNGS") != nullptr;
+#endif
     std::string line;
     long number = 0;
     while (std::getline(std::cin, line)) {
@@ -160,9 +165,12 @@ int main() {
             id = in.word();
             std::string answer;
             try {
-                if (operation == "sphere")
+                if (operation == "sphere") {
                     answer = sphereCase(in);
-                else if (operation == "plane")
+#if SCENERY_STABLE == 2
+                    if (traceRungs) std::cerr << "rung " << id << ' ' << Sphere::lastRung() << '\n';
+#endif
+                } else if (operation == "plane")
                     answer = planeCase(in);
                 else if (operation == "point_at")
                     answer = pointAtCase(in);

@@ -3,6 +3,10 @@
 Ray::Ray(const Vector3F &o, const Vector3F &d, bool normalize)
     : orig(requireFinite(o, "origin")), dir(requireFinite(d, "direction")) {
     if (dir.isZero()) throw std::invalid_argument("direction must not be the zero vector");
+#if SCENERY_STABLE == 2
+    given = dir;
+    unit = normalize;
+#endif
     if (normalize) dir = normalized(dir);
 }
 

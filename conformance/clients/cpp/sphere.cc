@@ -2,6 +2,16 @@
 
 #include <algorithm>
 
+#if SCENERY_STABLE == 2
+#include "rounded.h"
+
+namespace {
+thread_local int lastRungSettled = -1;
+}
+
+const char *Sphere::lastRung() { return rungName(lastRungSettled); }
+#endif
+
 Sphere::Sphere(const Vector3F &c, float r)
     : center(requireFinite(c, "center")), radius(requireFinite(r, "radius")) {
     if (radius <= 0) throw std::invalid_argument("radius must be > 0");
@@ -39,7 +49,10 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
     const Vector3F &P = r.getOrigin();
     float roots[2];
     int n;
-#if SCENERY_STABLE
+#if SCENERY_STABLE == 2
+    // spec/15: the exact roots for these float inputs, each rounded once to float.
+    n = roundedRoots(P, r.getGivenDirection(), r.isNormalized(), center, radius, roots, lastRungSettled);
+#elif SCENERY_STABLE
     // spec/05, 'A formulation that keeps its accuracy'.
     int e;                                          // D = 2^e D'
     Vector3F D = splitExponent(r.getDirection(), e);

@@ -19,6 +19,12 @@ public:
     // NO_INTERSECTION when one, both NO_INTERSECTION when none.
     int getIntersections(const Ray &r, float &t1, float &t2) const;
 
+#if SCENERY_STABLE == 2
+    // Which of spec/15's rungs settled this thread's last getIntersections:
+    // "binary64", "double-word" or "exact" (for measuring how often each runs).
+    static const char *lastRung();
+#endif
+
     float intersection(const Ray &r) const override;
     Vector3F getSurfaceNormal(const Vector3F &point) const override;
 };
