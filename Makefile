@@ -46,7 +46,7 @@ CPP_BUILD := build/cpp
 # rounded_check.py, its own half-an-ulp measurement; once the runner has --max-ulps
 # (issue 12, item 4), its run below should add --max-ulps 0.5.
 .PHONY: check-cpp
-check-cpp: $(READY) ## build the C++ client (lab and stable formulas) and grade both at binary32
+check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formulas) and grade the three at binary32
 	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
 	@status=0; \
 	echo "== stable build: must pass every binary32 case =="; \
