@@ -13,6 +13,7 @@ generator and the oracle adapters are named by module path and imported
 only when asked for (`Operation.generator_module`, `oracle_adapter`).
 """
 import importlib
+import math
 import re
 from dataclasses import dataclass, field
 
@@ -177,29 +178,45 @@ def _scene_match(outcome, answer, case):
 
 
 def normal_inside(normal, intervals):
-    """Every coordinate of `normal` inside its interval: the direction and the length both right."""
+    """Every coordinate of `normal` inside its interval (clipped to [-1, 1]: the direction)."""
     return len(normal) == len(intervals) and all(inside(n, iv) for n, iv in zip(normal, intervals))
 
 
-def _normal_ok(case, outcome, answer):
-    """The scene hit's normal, if one was answered.
+def unit_room(precision):
+    """How far from 1 a normal's length may be at `precision` (a name): K u.
 
-    With per-coordinate intervals in the outcome (the exact unit normal's),
-    each coordinate must be inside: a normal that is not unit, or flipped,
-    fails.  Outcomes without them (vectors older than format version 2)
-    only have the side checked — the answered normal must point into the
-    same half-space as the exact one — which needs no tolerance: an
-    accurate hit point's normal is within a few ulps of the exact one, and
-    the exact and inward normals are opposite.
-    """
-    if answer.normal is None:
-        return True
-    if "normal" in outcome:
-        return normal_inside(answer.normal, outcome["normal"])
-    exact = case.expected.get("normal")
-    if outcome.get("index") != case.expected.get("index") or not exact:
-        return True
-    return sum(n * m for n, m in zip(answer.normal, exact)) > 0
+    A computed unit vector w/|w| is within a few u of length 1 whatever the
+    conditioning of w (spec/13 "The normal"), so the length is graded on its
+    own, apart from the coordinates' intervals."""
+    from .generator.tolerance import K          # here: the generator's package imports suite
+    from .precision import BY_NAME
+    return K * BY_NAME[precision].u
+
+
+def is_unit(normal, precision):
+    """| |n| - 1 | <= K u at `precision` (a name); NaN and inf are not unit."""
+    length = math.hypot(*normal)
+    return math.isfinite(length) and abs(length - 1) <= unit_room(precision)
+
+
+def precision_of(case, outcome):
+    """The precision (name) whose outcomes `outcome` is one of; binary32 if none (the looser)."""
+    for name, outcomes in case.results.items():
+        if any(o is outcome for o in outcomes):
+            return name
+    return "binary32"
+
+
+def normal_ok(normal, outcome, case):
+    """A normal answered for `outcome`: unit at the outcome's precision, every coordinate inside."""
+    return (normal_inside(normal, outcome.get("normal", []))
+            and is_unit(normal, precision_of(case, outcome)))
+
+
+def _normal_ok(case, outcome, answer):
+    """The scene hit's normal, if one was answered: unit, and each coordinate inside the exact
+    unit normal's interval — a normal that is not unit, or flipped, fails."""
+    return answer.normal is None or normal_ok(answer.normal, outcome, case)
 
 
 def _point_match(outcome, answer, case):
@@ -208,8 +225,8 @@ def _point_match(outcome, answer, case):
 
 
 def _normal_match(outcome, answer, case):
-    """normal_at's rule: every coordinate inside the exact unit normal's interval."""
-    return answer.kind == "normal" and normal_inside(answer.normal, outcome.get("normal", []))
+    """normal_at's rule: unit, and every coordinate inside the exact unit normal's interval."""
+    return answer.kind == "normal" and normal_ok(answer.normal, outcome, case)
 
 
 # ---- the expected values an answer's error is measured against ----------------------

@@ -455,6 +455,19 @@ def test_hints_are_ordered_by_how_many_failures_they_explain(suite):
         ("tag:negative-t", 3), ("tag:t-order", 2)]
 
 
+def test_a_family_hint_explaining_more_failures_comes_first(suite):
+    """The family's hint is sorted in with the tags' by how many failures it explains."""
+    from conformance.runner import hints
+    from conformance.runner.grading import Verdict
+    case = suite.cases["sphere/far-sphere/0000"]
+    verdicts = [Verdict(case, FAIL, tags={"negative-t"})] + [Verdict(case, FAIL) for _ in range(2)]
+    assert [(h.key, n) for h, n in hints.for_family("sphere/far-sphere", verdicts)] == [
+        ("family:sphere/far-sphere", 2), ("tag:negative-t", 1)]
+    verdicts = [Verdict(case, FAIL, tags={"negative-t"}) for _ in range(2)] + [Verdict(case, FAIL)]
+    assert [(h.key, n) for h, n in hints.for_family("sphere/far-sphere", verdicts)] == [
+        ("tag:negative-t", 2), ("family:sphere/far-sphere", 1)]
+
+
 def test_numbers_are_printed_with_the_digits_of_their_precision(suite):
     import math
     case = suite.cases["sphere/chord/0000"]
@@ -533,3 +546,32 @@ def test_an_acceptable_object_with_a_wrong_normal_is_a_normal_failure_not_a_tie(
                               "of its intervals) is (0, 0, -1)")
     answer = answers.read(f"{case.id} 1 5 0 0 -1", {case.id: "scene"}).by_id[case.id]
     assert grade(case, answer, "binary64").status == ACCEPTABLE
+
+
+def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals():
+    """The intervals are clipped to [-1, 1] and the length is graded on its own: | |n| - 1 | <= K u."""
+    real = vectors.load()
+
+    def graded(case_id, normal, precision, prefix=""):
+        case = real.cases[case_id]
+        text = " ".join(repr(x) for x in normal)
+        answer = answers.read(f"{case_id} {prefix}{text}", {case_id: case.operation}).by_id[case_id]
+        return grade(case, answer, precision)
+
+    n = real.cases["normal_at/off-surface/0003"].expected["normal"]
+    assert all(iv == [-1.0, 1.0] for iv in real.cases["normal_at/off-surface/0003"].results["binary32"][0]["normal"])
+    assert graded("normal_at/off-surface/0003", n, "binary32").status == PASS
+    doubled = graded("normal_at/off-surface/0003", [2 * x for x in n], "binary32")
+    assert doubled.status == FAIL and "not unit: |n| = 2" in doubled.reason
+    assert "normal-not-unit" in doubled.tags
+    for case_id in ("normal_at/pythagorean/0002", "normal_at/pythagorean/0011", "normal_at/off-surface/0002"):
+        n = real.cases[case_id].expected["normal"]
+        for k in (0.5, 2):
+            assert graded(case_id, [k * x for x in n], "binary32").status == FAIL, (case_id, k)
+    for case_id in ("scene/far-room/0038", "scene/far-room/0053"):
+        case = real.cases[case_id]
+        hit = f"{case.expected['index']} {case.expected['t']!r} "
+        assert graded(case_id, case.expected["normal"], "binary32", hit).status == PASS
+        for k in (0.9, 1.1):
+            verdict = graded(case_id, [k * x for x in case.expected["normal"]], "binary32", hit)
+            assert verdict.status == FAIL and "not unit: |n| = " in verdict.reason, (case_id, k)

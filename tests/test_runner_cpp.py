@@ -46,7 +46,7 @@ def test_lab_build_fails_the_fixture_only_where_the_discriminant_cancels(drivers
 
 
 def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(drivers):
-    lines = ("# scenery-cases 1\n"
+    lines = (vectors.FLAT_HEADER + "\n"
              "sphere a 1 0 0 0 1 0 0 2 0 0 -1\n"          # radius < 0: the class throws
              "plane b 1 0 0 0 1 0 0 0 0 0 1\n"            # zero normal
              "point_at c 1 0 0 0 1 0 0 -0x1p+0\n"         # t < 0

@@ -83,7 +83,7 @@ def test_the_driver_passes_the_hand_made_fixture(drivers, precision, tmp_path):
 
 @pytest.mark.parametrize("precision", FEATURES)
 def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(drivers, precision):
-    lines = ("# scenery-cases 1\n"
+    lines = (vectors.FLAT_HEADER + "\n"
              "sphere a 1 0 0 0 1 0 0 2 0 0 -1\n"          # radius < 0: Sphere::new refuses it
              "plane b 1 0 0 0 1 0 0 0 0 0 1\n"            # zero normal
              "point_at c 1 0 0 0 1 0 0 -0x1p+0\n"         # t < 0

@@ -14,8 +14,10 @@ w_j by at most |X_j| + |C_j| (the plane: N_j), so
 
 the last term for the normalization's own rounding (a length and a
 division, a few u of each coordinate).  The interval is n_i -+ (K u kappa_i
-+ ulp(n_i)); a coordinate whose exact value is 0 with X_i = C_i = 0 gets
-one ulp of 0, the smallest subnormal.
++ ulp(n_i)), clipped to [-1, 1]; a coordinate whose exact value is 0 with
+X_i = C_i = 0 gets one ulp of 0, the smallest subnormal.  The intervals
+grade the direction; the length is graded on its own (the runner's
+| |n| - 1 | <= K u, conformance/operations.py).
 """
 import math
 
@@ -165,11 +167,18 @@ def _length(spread_vec):
     return math.ldexp(math.hypot(*[math.ldexp(x, -e) for x in spread_vec]), e)
 
 
+def clip_unit(intervals):
+    """Each coordinate interval clipped to [-1, 1]: no coordinate of a unit vector is
+    outside, however wide its tolerance (an unbounded end becomes -1 or 1)."""
+    return [[-1.0 if lo is None else max(lo, -1.0), 1.0 if hi is None else min(hi, 1.0)]
+            for lo, hi in intervals]
+
+
 def sphere_intervals(n, X, C, precision):
-    """The per-coordinate intervals of the sphere normal n at the point X."""
+    """The per-coordinate intervals of the sphere normal n at the point X, clipped to [-1, 1]."""
     kappa = _kappa(n, [abs(X[i]) + abs(C[i]) for i in range(3)], _exact_length(X, C))
     Ku = K * precision.u
-    return [widen(n[i], Ku * kappa[i] + precision.ulp(n[i])) for i in range(3)]
+    return clip_unit([widen(n[i], Ku * kappa[i] + precision.ulp(n[i])) for i in range(3)])
 
 
 def _exact_length(X, C):
@@ -183,7 +192,7 @@ def _exact_length(X, C):
 def plane_intervals(n, N, precision):
     Ku = K * precision.u
     kappa = _kappa(n, [abs(x) for x in N], _length(N))
-    return [widen(n[i], Ku * kappa[i] + precision.ulp(n[i])) for i in range(3)]
+    return clip_unit([widen(n[i], Ku * kappa[i] + precision.ulp(n[i])) for i in range(3)])
 
 
 # ---- the case --------------------------------------------------------------
@@ -241,7 +250,8 @@ def hit_normal_intervals(obj, P, Du, t_interval, exact, precision):
     divide by r or by |X - C|), with the exact normal `exact` (None if the
     outcome is not the exact hit).  The hull is widened by K u kappa_i, the
     normal's conditioning at the point (as normal_at), by four binary64
-    roundings of the evaluation here, and by one ulp.
+    roundings of the evaluation here, and by one ulp; then clipped to [-1, 1]
+    (the length is graded apart: the runner's | |n| - 1 | <= K u).
     """
     if "plane" in obj:
         N = tuple(map(float, obj["plane"]["normal"]))
@@ -249,13 +259,13 @@ def hit_normal_intervals(obj, P, Du, t_interval, exact, precision):
     C, r = tuple(map(float, obj["sphere"]["center"])), float(obj["sphere"]["radius"])
     ends = [b for b in t_interval if b is not None and math.isfinite(b)]
     if len(ends) != 2:
-        return [[None, None] for _ in range(3)]
+        return clip_unit([[None, None] for _ in range(3)])
     candidates = [exact] if exact else []
     spread = [0.0, 0.0, 0.0]
     for t in ends:
         w = [P[i] + Du[i] * t - C[i] for i in range(3)]
         if not all(math.isfinite(x) for x in w):
-            return [[None, None] for _ in range(3)]
+            return clip_unit([[None, None] for _ in range(3)])
         candidates.append([x / r for x in w])
         length = _length(w)
         if length > 0:
@@ -270,4 +280,4 @@ def hit_normal_intervals(obj, P, Du, t_interval, exact, precision):
         lo, hi = min(c[i] for c in candidates), max(c[i] for c in candidates)
         half = Ku * kappa[i] + own + precision.ulp(max(abs(lo), abs(hi)))
         out.append([math.nextafter(lo - half, -math.inf), math.nextafter(hi + half, math.inf)])
-    return out
+    return clip_unit(out)

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from ..operations import NO_HIT, OPERATIONS, inside, normal_inside, scene_interval
+from ..operations import NO_HIT, OPERATIONS, inside, is_unit, normal_inside, scene_interval
 from ..precision import BY_NAME
 from ..suite import ACCEPTABLE, FAIL, PASS
 from ..suite import grade as grade_answer
@@ -223,15 +223,13 @@ def _normal_reason(normal, intervals, exact, multiple, precision, exact_name="th
     """(reason, tags) for a normal outside its intervals: flipped, not unit, or off in direction."""
     shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
     text, exact_text = f"normal {shown(normal)}", shown(exact)
-    if not intervals:      # vectors older than format version 2: only the side is graded
-        return f"{text} points away from {exact_name} {exact_text}", {"normal-flipped"}
+    intervals = intervals or []
     length = math.hypot(*normal)
     if not math.isfinite(length) or not length:
         return f"{text} is no direction ({exact_name} is {exact_text})", {"normal-off"}
     unit = [x / length for x in normal]
-    room = max((hi - lo) / 2 for lo, hi in intervals)    # the widest tolerance, as a length
     tags, notes = set(), []
-    if abs(length - 1) > room:
+    if not is_unit(normal, precision):    # | |n| - 1 | > K u: graded apart from the direction
         tags.add("normal-not-unit")
         notes.append(f"not unit: |n| = {show(length, 'binary64')}")
     if sum(x * y for x, y in zip(unit, exact)) < 0:

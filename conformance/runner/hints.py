@@ -47,6 +47,7 @@ T_MEASURES = Section("spec/02-ray.md", "What t measures")
 ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
 PROTOCOL = Section("spec/09-conformance.md", "The answer protocol")
 SCALING = Section("spec/01-conventions.md", "Scaling by a power of two")
+TOP_OF_RANGE = Section("spec/05-sphere.md", "The top of the range")
 DIGITS = Section("spec/11-checking-an-implementation.md", "Digits, overflow and normals")
 
 RANGE_CURE = ("the roots are representable: scale by powers of two, which is exact — D (spec/01-"
@@ -65,8 +66,10 @@ TABLE = [
     Hint("tag:near-surface", (_loses("problem 3"), _stable("The roots without −b + √·")),
          "the origin is near the surface: −b + √(b² − 4ac) cancels for the small root; "
          "use q = −(b + sign(b)√disc)/2 and the roots q/a, c/q"),
-    Hint("tag:out-of-range", (_loses("problem 4, range"),),
-         "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision: " + RANGE_CURE),
+    Hint("tag:out-of-range", (_loses("problem 4, range"), TOP_OF_RANGE),
+         "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision, or f = P − C itself "
+         "overflows (P and C large with opposite signs): " + RANGE_CURE + "; where P − C overflows, "
+         "P and C are halved first, exactly, and the root found is half the true one"),
     # families and flags: what the cases stress
     Hint("family:sphere/far-sphere", (_loses("problem 1"), _stable()),
          "a unit sphere far away: b² − 4ac cancels"),
@@ -194,8 +197,8 @@ def for_family(group, failures):
     is left out when one pattern in the answers explains half of the
     failures: a negative t in a far-sphere case is a logic error first,
     whatever the distance.  The failures no tag's hint explains get the
-    family's hint; a family with no other hint gets its flags', else its
-    operation's.
+    family's hint, sorted in with the tags' by how many it explains; a
+    family with no other hint gets its flags', else its operation's.
     """
     file, family = group.split("/", 1)
     counts = {}
@@ -213,7 +216,12 @@ def for_family(group, failures):
     chosen = [(BY_KEY[f"tag:{t}"], counts[t]) for t in
               sorted(patterns + provoked, key=lambda t: (-counts[t], t in diagnose.TAGS, t))]
     if unexplained and f"family:{group}" in BY_KEY:
-        chosen.append((BY_KEY[f"family:{group}"], len(unexplained) if chosen else None))
+        if chosen:      # sorted in with the tags' hints, after those explaining as many
+            n = len(unexplained)
+            at = next((i for i, (_, count) in enumerate(chosen) if count < n), len(chosen))
+            chosen.insert(at, (BY_KEY[f"family:{group}"], n))
+        else:
+            chosen.append((BY_KEY[f"family:{group}"], None))
     if not chosen:      # the general hints only where nothing more particular is said
         flags = sorted({f for v in failures for f in v.case.flags})
         chosen = [(BY_KEY[f"flag:{f}"], None) for f in flags if f"flag:{f}" in BY_KEY]
