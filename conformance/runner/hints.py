@@ -69,7 +69,7 @@ TABLE = [
     Hint("tag:out-of-range", (_loses("problem 4, range"), TOP_OF_RANGE),
          "a = D·D, b², 4ac, f·f or r² overflows or underflows the precision, or f = P − C itself "
          "overflows (P and C large with opposite signs): " + RANGE_CURE + "; where P − C overflows, "
-         "P and C are halved first, exactly, and the root found is half the true one"),
+         "P and C are halved first and the root found is half the true one"),
     # families and flags: what the cases stress
     Hint("family:sphere/far-sphere", (_loses("problem 1"), _stable()),
          "a unit sphere far away: b² − 4ac cancels"),
