@@ -36,16 +36,6 @@ def _m(name, description, module, function, old, new, **equivalent):
     return Mutant(name, description, Change(module, function, old, new), equivalent)
 
 
-# Why textbook-roots is graded as correct: the cancellation it suffers happens only when one root is
-# small beside the other (|f| near r, t_small ~ -c/b); its error there, about u|b|/a, is at most
-# about twice the change an ulp's rounding of P, C or r makes in that root, u(|f|^2 + r^2)/|b|,
-# and the tolerance is derived from exactly that conditioning (spec/13).  Where every intermediate
-# is exact (the `exact` cases), so are its roots: they are the lab's formulas.
-_WITHIN_CONDITIONING = ("its cancellation in the small root costs no more than a few ulps of the "
-                        "root's own conditioning (the rounding of P, C and r moves that root as "
-                        "far), which the derived tolerance admits; in exact cases it is exact")
-
-
 def _t_rule(surface, what, function):
     """The four ways to get the rule t >= 0 (decision 2) and t finite (decision 10) wrong."""
     rule = "if 0 <= t < math.inf"
@@ -83,10 +73,12 @@ MUTANTS = {m.name: m for m in [
     _m("lab-discriminant", "the discriminant as b*b - 4ac (cancels near a tangent)",
        "sphere", "intersections_stable", "discrim = 4 * a * (r + l_len) * (r - l_len)",
        "discrim = b * b - 4 * a * c"),
+    # Within the tolerance wherever a root is not exactly 0 (its cancellation costs about
+    # what an ulp of P, C or r moves the small root); but with c exactly 0 the stable
+    # discriminant is not exactly b*b, so -b + sqrt(disc) is not 0 and t = 0 may be lost.
     _m("textbook-roots", "the roots as (-b -+ sqrt(disc)) / 2a (the small one cancels)",
        "sphere", "intersections_stable", "roots = tuple(sorted((q / a, c / q)))",
-       "roots = ((-b - math.sqrt(discrim)) / (2 * a), (-b + math.sqrt(discrim)) / (2 * a))",
-       **dict.fromkeys(("binary32", "binary64"), _WITHIN_CONDITIONING)),
+       "roots = ((-b - math.sqrt(discrim)) / (2 * a), (-b + math.sqrt(discrim)) / (2 * a))"),
     _m("no-copysign", "q = -(b + sqrt(disc))/2 whatever the sign of b (cancels for b < 0)",
        "sphere", "intersections_stable", "math.copysign(math.sqrt(discrim), b)", "math.sqrt(discrim)"),
     _m("no-direction-scaling", "the direction not scaled by a power of two before a, b, c",
