@@ -222,8 +222,12 @@ class Embree(Method):
         from embreex.mesh_construction import TriangleMesh
         mesh = icosphere(group, self.subdivisions)
         scene = rtcore_scene.EmbreeScene()
-        TriangleMesh(scene=scene, vertices=mesh.vertices.astype(np.float32),
-                     indices=mesh.faces.astype(np.int32))
+        # A sphere reaching past binary32's range (the range-binary32 family) has
+        # vertices Embree's float32 cannot hold: they become inf, and Embree's
+        # answer (a miss) is graded as it is.
+        with np.errstate(over="ignore"):
+            vertices = mesh.vertices.astype(np.float32)
+        TriangleMesh(scene=scene, vertices=vertices, indices=mesh.faces.astype(np.int32))
         P, D = self.rays(group)
         return scene, P.astype(np.float32), D.astype(np.float32)
 

@@ -62,8 +62,9 @@ def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(d
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_stable_build_passes_every_binary32_case(cpp_reports):
-    report = cpp_reports["stable"]
+@pytest.mark.parametrize("build", ["stable", "rounded"])
+def test_build_passes_every_binary32_case(cpp_reports, build):
+    report = cpp_reports[build]
     failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
     # A failure here is a finding about the formulas or the tolerances: never loosen to pass.
     assert not report.problems and not failed, (report.problems, len(report.failed), failed)
@@ -93,13 +94,6 @@ def test_the_prediction_check_can_fail(committed_suite):
     # and the bound does not allow everything: most well-conditioned random spheres cannot fail
     random = [c for c in suite.select("binary32") if c.group == "sphere/random"]
     assert sum(not predicted.may_fail(c, "binary32") for c in random) > len(random) // 4
-
-
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_rounded_build_passes_every_binary32_case(cpp_reports):
-    report = cpp_reports["rounded"]
-    failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
-    assert not report.problems and not failed, (report.problems, len(report.failed), failed)
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
