@@ -66,6 +66,21 @@ def test_jit_worker_threads_agree_without_subnormals(dtype):
                         jit.intersections_numpy(formula, P, D, C, r, dtype)), family.__name__
 
 
+def test_jit_worker_threads_scale_a_top_of_range_sphere():
+    """P - C past binary32's range: f ~ 2**127 is scaled by 2**-128, a subnormal factor
+    that the worker threads would read as 0; it is applied as two normal halves, so
+    on 30,000 rows (worker threads) the answers are numpy's, bit for bit."""
+    top = np.float32(2.0 ** 127)
+    n = 30000
+    P = np.tile(np.array([[-top, 0, 0]], np.float32), (n, 1))
+    D = np.tile(np.array([[1, 0, 0]], np.float32), (n, 1))
+    C = np.tile(np.array([[top, 0, 0]], np.float32), (n, 1))
+    r = np.full(n, top, np.float32)
+    got = jit.intersections_numpy("stable", P, D, C, r, np.float32)
+    assert same(batch.intersections_stable(P, D, C, r, np.float32), got)
+    assert (got[0] == 1).all() and (got[1] == top).all()
+
+
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_jit_common_path_is_the_exact_path(dtype, ieee_threads):
     """On every ray the kernel keeps (not marked rare), its cheap frexp and

@@ -63,11 +63,22 @@ class Types:
 
     def ldexp(self, v, k):
         """v * 2**k rounded once, as C's ldexp, for k down to -(bias + mant + 1):
-        scaling down is one multiplication by a (possibly subnormal) power of
-        two; scaling up is exact in two steps."""
+        scaling up is exact in two steps; scaling down is `down`."""
         k = self.Int(k)
         k1 = k >> 1
-        return dr.select(k < 0, v * self.pow2(k), v * self.pow2(k1) * self.pow2(k - k1))
+        return dr.select(k < 0, self.down(v, k), v * self.pow2(k1) * self.pow2(k - k1))
+
+    def down(self, v, k):
+        """v * 2**k for k < 0, rounded once.  Where 2**k is subnormal, Dr.Jit's
+        worker threads read it as 0 (they flush subnormals), so it is applied as
+        two normal halves when v * 2**(k/2) is normal: that product is exact and
+        the second rounds once, as the one product would.  (A subnormal result
+        is flushed on those threads all the same: chapter 12.)"""
+        k1 = k >> 1
+        half = v * self.pow2(k1)
+        two = (k < 1 - self.bias) & (k1 >= 1 - self.bias) \
+            & (dr.abs(half) >= float(np.finfo(self.dtype).tiny))
+        return dr.select(two, half * self.pow2(k - k1), v * self.pow2(k))
 
     def ldexp_many(self, values, k):
         """ldexp(v, k) for each value, all by the same k.  While 2**k is a binary
@@ -75,8 +86,7 @@ class Types:
         it rounds once, or is exact going up; the other k, rare, take a
         branch (see _branch) to `ldexp_any`."""
         k = self.Int(k)
-        p = self.pow2(k)
-        fast = tuple(v * p for v in values)
+        fast = tuple(dr.select(k < 0, self.down(v, k), v * self.pow2(k)) for v in values)
         rare = (k > self.bias) | (k < -(self.bias + self.mant))
         return _branch(rare, lambda k, *vs: tuple(self.ldexp_any(v, k) for v in vs),
                        (llvm.Int(k), *values), fast)
