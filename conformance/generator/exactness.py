@@ -119,8 +119,34 @@ def direction(arith, D, normalize):
     return arith.unit(D) if normalize else D
 
 
+def _square(x):
+    """True if the dyadic rational x >= 0 has an exact dyadic square root."""
+    n, d = x.numerator, x.denominator
+    return n >= 0 and isqrt(n) ** 2 == n and isqrt(d) ** 2 == d
+
+
+def _roots_rational(P, D, C, r, normalize):
+    """A necessary condition, cheap to test first: |D| (if normalized) and the lab's
+    sqrt(b^2 - 4ac) are exact rationals — most cases fail here."""
+    D = [Fraction(x) for x in D]
+    if normalize:
+        DD = sum(x * x for x in D)
+        if not _square(DD):
+            return False
+        length = Fraction(isqrt(DD.numerator), isqrt(DD.denominator))
+        D = [x / length for x in D]
+    P, C, r = [Fraction(x) for x in P], [Fraction(x) for x in C], Fraction(r)
+    a = sum(x * x for x in D)
+    b = 2 * sum(d * (p - c) for p, d, c in zip(P, D, C))
+    c = sum((p - q) ** 2 for p, q in zip(P, C)) - r * r
+    disc = b * b - 4 * a * c
+    return disc < 0 or _square(disc)
+
+
 def sphere_exact(P, D, C, r, normalize, precision):
     """True if every intermediate of both sphere formulations is exact at `precision`."""
+    if not _roots_rational(P, D, C, r, normalize):
+        return False
     arith = Arithmetic(precision)
 
     def compute():
@@ -206,6 +232,9 @@ def zero_root_certain_sphere(P, C, r, precision):
     """True if c is exactly 0 at `precision` in the lab's form and the stable one, every
     sum in every order: the root at t = 0 is computed as 0, and counts, everywhere."""
     A = Arithmetic(precision)
+    # c's exact value first: it is rarely 0, and then nothing need be checked
+    if sum((Fraction(p) - Fraction(c)) ** 2 for p, c in zip(P, C)) != Fraction(r) ** 2:
+        return False
 
     def c_both():
         P_, C_, r_ = [A.check(x) for x in P], [A.check(x) for x in C], A.check(r)
@@ -218,6 +247,8 @@ def zero_root_certain_sphere(P, C, r, precision):
 def zero_root_certain_plane(P, N, d, precision):
     """True if P.N + d is exactly 0 at `precision`, its four terms summed in every order:
     t = -0/(D.N) is 0, and counts, wherever the ray is not parallel."""
+    if sum(Fraction(p) * Fraction(x) for p, x in zip(P, N)) + Fraction(d) != 0:
+        return False                    # P.N + d is rarely exactly 0: nothing to check then
     A = Arithmetic(precision)
     return _zero(lambda: A.total([*(A.mul(A.check(p), A.check(x)) for p, x in zip(P, N)),
                                   A.check(d)]))
