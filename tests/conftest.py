@@ -55,7 +55,8 @@ def cpp_drivers(tmp_path_factory):
     if shutil.which("g++") is None or shutil.which("make") is None:
         pytest.skip("g++ and make are needed to build the C++ client")
     build = tmp_path_factory.mktemp("cpp")
-    done = subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
+    # the three builds are independent: one per core
+    done = subprocess.run(["make", "-s", "-j2", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
     return {name: [str(build / name / "driver")] for name in ("lab", "stable", "rounded")}
 

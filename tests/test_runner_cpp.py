@@ -6,6 +6,7 @@ The two builds are compiled once per session into a temporary directory
 fixture the expectations are worked out by hand; against the committed
 vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
 """
+import dataclasses
 import shutil
 import subprocess
 
@@ -82,7 +83,11 @@ def test_lab_build_fails_exactly_in_the_predicted_families(cpp_reports, committe
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 def test_the_prediction_check_can_fail(committed_suite):
     """A failure where the lab's formulas are not involved, or a provoking family that passes, is caught."""
-    suite = committed_suite
+    # the families the check is about (those that must fail, a plane's, the random
+    # spheres), not all of them: the prediction is per case
+    keep = set(predicted.MUST_FAIL) | {"plane/random", "sphere/random"}
+    suite = dataclasses.replace(committed_suite, cases={
+        i: c for i, c in committed_suite.cases.items() if c.group in keep})
     quiet = {"precision": "binary32", "failures": []}
     ok, lines = predicted.check(quiet, suite)
     assert not ok and any("NOT CAUGHT: sphere/far-sphere" in line for line in lines)
