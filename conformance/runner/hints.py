@@ -163,9 +163,10 @@ TABLE = [
     Hint("tag:past-range-not-error", (POINT_AT,),
          "a value past the largest finite number of the precision is an error ('ID error'), "
          "not an infinity or a number the precision does not have"),
-    Hint("tag:plane-out-of-range", (PLANE_ACCURACY, SCALING),
-         "D·N or P·N + d overflows or is subnormal at this precision: scale D (and N) by powers of "
-         "two before the products"),
+    Hint("tag:plane-out-of-range", (Section("spec/04-plane.md", "Range"), SCALING),
+         "D·N or P·N + d overflows or is subnormal at this precision: form each product D_i N_i, "
+         "P_i N_i from frexp mantissas and sum them scaled (scaling D itself can flush the "
+         "component that is all of D·N)"),
     Hint("tag:digits", (DIGITS,),
          "answers printed with too few significant digits (the digit count above): an outcome "
          "matches within the rounding of the printed digits"),
