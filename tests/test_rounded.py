@@ -310,4 +310,8 @@ def test_general_rays_round_correctly(precision, data):
         assert count == len(roots)
         for got, exact in zip((t1, t2), roots):
             ulp = float(np.spacing(dtype(float(exact))))
-            assert abs(mpmath.mpf(got) - exact) <= mpmath.mpf(ulp) / 2
+            # The 300-digit root is itself off by ~1e-300 of it: at an exact tie (a
+            # rational root on a midpoint, e.g. 6 - x for an x with a set last bit)
+            # a correctly rounded answer lies ulp/2 away, which the oracle may see as
+            # ulp/2 and a hair; that hair, and no more, is allowed.
+            assert abs(mpmath.mpf(got) - exact) <= mpmath.mpf(ulp) / 2 * (1 + mpmath.mpf(10) ** -280)
