@@ -252,3 +252,31 @@ def zero_root_certain_plane(P, N, d, precision):
     A = Arithmetic(precision)
     return _zero(lambda: A.total([*(A.mul(A.check(p), A.check(x)) for p, x in zip(P, N)),
                                   A.check(d)]))
+
+
+def sphere_exact_possible(a, discrim, h2a, normalize, discrim_square):
+    """False where sphere_exact is False at every precision, from the sphere's integers.
+
+    With the inputs as integers at the common exponent 2**E (sphere.py's solver),
+    a = D.D, b = f.D, discrim = b^2 - a c, h2a = a f.f - b^2, and `discrim_square`
+    whether discrim is a perfect square.  Each test is necessary:
+
+    * normalize: the length sqrt(D.D) is computed, D.D = a 2**(2E), a dyadic
+      square exactly when the integer a is a square;
+    * the lab's sqrt(b^2 - 4ac) (and the stable one) is computed when discrim >= 0:
+      it is 2 sqrt(discrim) times a power of two (raw direction) or times
+      2**E / sqrt(a) (unit direction, a a square), rational only if discrim is a
+      square (_roots_rational's test, in integers);
+    * the stable formulation always takes |l| = sqrt(l.l), l = f - D (f.D)/(D.D) the
+      line's closest point to C, for either direction: l.l = 2**(2E - 2s) h2a / a
+      (s the joint scaling of f and r), the square of a rational only if h2a a is a
+      perfect square.
+
+    Random inputs fail one of them: then no Fraction is made.
+    """
+    if discrim > 0 and not discrim_square:
+        return False
+    if normalize and isqrt(a) ** 2 != a:
+        return False
+    ah = a * h2a
+    return isqrt(ah) ** 2 == ah

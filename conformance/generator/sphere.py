@@ -24,8 +24,9 @@ from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
 from .exact import Value, common_scale, divide
 from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
 from .exactness import sphere_exact, zero_root_certain_sphere
+from .sphere_fast import whole_case
 from .outcomes import exact_only, root_outcomes
-from .tolerance import K, scaled_length, widen
+from .tolerance import K, approx_unit, ldexp_inf as _ldexp, scaled_length, widen
 
 FAMILIES = {}
 family = registrar(FAMILIES)
@@ -611,16 +612,6 @@ def sphere_roots(P, D, C, r, normalize):
 
 # ---- the conditioning: each root's tolerance (tolerance.py's model) --------
 
-def approx_unit(ints):
-    """The unit vector along an integer vector, in floats (zero vector: zeros)."""
-    big = max(abs(x) for x in ints).bit_length()
-    if big == 0:
-        return (0.0, 0.0, 0.0)
-    v = [divide(x, 1, 60 - big) for x in ints]
-    n = math.hypot(*v)
-    return tuple(x / n for x in v)
-
-
 class SphereConditioning:
     """The closed-form condition numbers of one sphere case.
 
@@ -721,23 +712,39 @@ class SphereConditioning:
         return lo, hi
 
 
-def _ldexp(x, e):
-    """x 2**e, +-inf past binary64's range."""
-    try:
-        return math.ldexp(x, e)
-    except OverflowError:
-        return math.copysign(math.inf, x)
-
-
 def _gap_rel(discrim, a, rr, h_rel):
     """(r - h) / r = (r^2 - h^2) / (r (r + h)), r^2 - h^2 = discrim / a."""
     return Value([(discrim, 1)], a * rr * rr).to_float() / (1.0 + h_rel)
 
 # ---- the case --------------------------------------------------------------
 
-def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
-    """The case dict (without its id) for Sphere(C, r).intersections(Ray(P, D, normalize))."""
+def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
+    """The case dict (without its id) for Sphere(C, r).intersections(Ray(P, D, normalize)).
+
+    sphere_fast.whole_case computes it in one pass where it can, bit for bit the case
+    that the parts below define; fast=False builds it from those parts alone (the
+    tests compare the two)."""
     P, D, C, r = tuple(map(float, P)), tuple(map(float, D)), tuple(map(float, C)), float(r)
+    parts = whole_case(P, D, C, r, normalize) if fast else None
+    expected, results, narrow = parts or _general_case(P, D, C, r, normalize)
+    case_flags = [family, *flags]
+    if not narrow:
+        case_flags.append("binary64-range")
+    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
+                         - set(case_flags))
+    return {
+        "family": family,
+        "flags": case_flags,
+        "comment": comment,
+        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
+                  "sphere": {"center": list(C), "radius": r}},
+        "expected": expected,
+        "results": results,
+    }
+
+
+def _general_case(P, D, C, r, normalize):
+    """(expected, results, narrow): the case from its definitions, part by part."""
     sol = solve_sphere(P, D, C, r, normalize)
     cond = SphereConditioning(P, D, C, r, normalize, sol)
     narrow = all(is_binary32(x) for x in (*P, *D, *C, r))
@@ -748,25 +755,13 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=()):
         exact = sphere_exact(P, D, C, r, normalize, precision)
         zero = zero_root_certain_sphere(P, C, r, precision)
         results[precision.name] = _outcomes(sol, cond, precision, exact, zero)
-    case_flags = [family, *flags]
-    if not narrow:
-        case_flags.append("binary64-range")
-    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
-                         - set(case_flags))
     valid = sol.valid
     if len(valid) == 2 and valid[0].t == valid[1].t:
         valid = valid[:1]              # one point: one intersection (decision 1)
-    return {
-        "family": family,
-        "flags": case_flags,
-        "comment": comment,
-        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
-                  "sphere": {"center": list(C), "radius": r}},
-        "expected": {"count": len(valid), "t": [x.t for x in valid],
-                     "points": [list(x.point) for x in valid],
-                     "normals": [list(x.normal) for x in valid]},
-        "results": results,
-    }
+    expected = {"count": len(valid), "t": [x.t for x in valid],
+                "points": [list(x.point) for x in valid],
+                "normals": [list(x.normal) for x in valid]}
+    return expected, results, narrow
 
 
 def _outcomes(sol, cond, precision, exact_arithmetic=False, zero_certain=False):

@@ -13,6 +13,8 @@ no overflow on the way (each is formed as a ratio of like-sized terms).
 """
 import math
 
+from .exact import divide
+
 K = 8
 """The tolerance constant K of every case (spec/13-exact-values-and-tolerances.md, "The value of K")."""
 
@@ -43,3 +45,21 @@ def direction_used(D, normalize):
     w = [math.ldexp(x, -e) for x in D]
     n = math.hypot(*w)
     return tuple(x / n for x in w)
+
+
+def approx_unit(ints):
+    """The unit vector along an integer vector, in floats (zero vector: zeros)."""
+    big = max(abs(x) for x in ints).bit_length()
+    if big == 0:
+        return (0.0, 0.0, 0.0)
+    v = [divide(x, 1, 60 - big) for x in ints]
+    n = math.hypot(*v)
+    return tuple(x / n for x in v)
+
+
+def ldexp_inf(x, e):
+    """x 2**e, +-inf past binary64's range."""
+    try:
+        return math.ldexp(x, e)
+    except OverflowError:
+        return math.copysign(math.inf, x)

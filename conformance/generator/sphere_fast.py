@@ -1,0 +1,363 @@
+"""The whole sphere case in one pass: roots, points, normals, tolerances, outcomes, flags.
+
+sphere.py defines each part of a case on its own — the exact solution
+(solve_sphere), the conditioning (SphereConditioning), the outcomes at each
+precision (_outcomes, outcomes.root_outcomes) and the `exact` and zero-root
+checks (exactness.py) — and each part re-derives what it needs.  This
+module computes the very same numbers, bit for bit, in one pass over the
+case's integers, sharing what the parts have in common:
+
+* one bracket of sqrt(discrim), S <= sqrt(discrim) 2**k <= S_hi, serves
+  both roots, the six coordinates of each root's point and normal, and the
+  tolerance's r / |w.D|; one bracket of sqrt(a) serves the unit
+  direction's t, f.Dhat and r / |w.D| of a unit direction; one of
+  sqrt(a h^2 a) the impact parameter h / r.  Every value is rounded once as
+  in exact.py: a quotient of integers by one `int / int` (correctly
+  rounded), a surd by the two ends of its bracket, and where those two
+  round differently (a rounding boundary inside the bracket, about one
+  value in 2**60) by exact.Value itself;
+* the binary64 arithmetic of the tolerance model (tolerance.py,
+  SphereConditioning) is done once per case, not once per precision: only
+  the final products by K u differ between binary32 and binary64, and
+  each is the same operation on the same operands as there;
+* the `exact` flag is ruled out by necessary conditions on integers the
+  solver has already formed (exactness.sphere_exact_possible), so the
+  rational arithmetic of exactness.py runs only on the rare case that
+  passes them; the root at t = 0 is certain only where c = 0;
+* the outcomes are built directly where no perturbation can change them
+  (the valid outcome alone) and, near tangency, from the shape that
+  outcomes.root_outcomes gives for the same statuses (see _near).  Every
+  other arrangement is handed to root_outcomes itself.
+
+A case the pass does not cover — a zero discriminant, a root past
+binary64's range, a quotient that overflows — returns None, and sphere.py
+builds it the general way.  tests/test_sphere_fast.py compares the two on
+random and adversarial inputs.
+"""
+import math
+from math import frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
+from struct import Struct
+
+from ..precision import BINARY32, BINARY64, to_binary32, ulp32
+from .exact import Value
+from .exactness import sphere_exact, sphere_exact_possible, zero_root_certain_sphere
+from .outcomes import EITHER, IN, OUT, exact_only, root_outcomes
+from .tolerance import K, approx_unit, ldexp_inf
+
+INF = math.inf
+_BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
+
+
+
+def _ulp32(x):
+    """precision.ulp32(x): where x is normal at binary32 (and finite), 2**(e - 24) is
+    binary64's ulp 2**(e - 53) times 2**29, exactly."""
+    return ulp(x) * 536870912.0 if 2.0 ** -125 <= abs(x) < INF else ulp32(x)
+
+
+# Per precision graded: the precision, K u, its largest finite number, its ulp (the
+# largest K u first).
+_WIDE = ((BINARY64, K * BINARY64.u, BINARY64.max, ulp),)
+_NARROW = ((BINARY32, K * BINARY32.u, BINARY32.max, _ulp32),) + _WIDE
+
+
+def whole_case(P, D, C, r, normalize):
+    """(expected, results, narrow) of Sphere(C, r).intersections(Ray(P, D, normalize)),
+    exactly as sphere.py's general path gives them, or None where that path must decide."""
+    inputs = (*P, *D, *C, r)
+    try:
+        narrow = _BINARY32_INPUTS.unpack(_BINARY32_INPUTS.pack(*inputs)) == inputs
+    except OverflowError:
+        narrow = False
+    try:
+        return _whole_case(P, D, C, r, normalize, inputs, narrow)
+    except OverflowError:
+        return None               # a quotient past binary64's range: the general path's divide()
+
+
+def _whole_case(P, D, C, r, normalize, inputs, narrow):
+    # ---- the integers (exact.common_scale, solve_sphere) ----
+    ratios = [x.as_integer_ratio() for x in inputs]
+    den = max([q for _, q in ratios])
+    E = 1 - den.bit_length()
+    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = [n * (den // q) for n, q in ratios]
+    f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
+    a = d0 * d0 + d1 * d1 + d2 * d2
+    b = f0 * d0 + f1 * d1 + f2 * d2
+    ff = f0 * f0 + f1 * f1 + f2 * f2
+    c = ff - rr * rr
+    discrim = b * b - a * c
+    if discrim == 0 or rr <= 0:
+        return None               # tangent: one root, -b/a (the general path)
+    h2a = a * ff - b * b          # a h^2 a / a: h^2 = f.f - b^2 / a, the impact parameter
+    # sqrt(a) 2**kA in [A, A_hi]: the unit direction's t, f.Dhat, r/|w.D|
+    kA = max(0, 67 - (a.bit_length() >> 1))
+    RA = a << 2 * kA
+    A = isqrt(RA)
+    A_hi = A + (A * A != RA)
+
+    # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
+    roots = []                    # [t, sign s of sqrt(discrim), valid, normal, point]
+    if discrim > 0:
+        k = max(0, 67 - (discrim.bit_length() >> 1))   # S >= 2**66: q and each surd to 2**-64
+        R = discrim << 2 * k
+        S = isqrt(R)
+        step = S * S != R         # S_hi = S + step
+        # q = -(b + sign(b) sqrt(discrim)) never cancels: |q| 2**k in [q_lo, q_lo + step]
+        q_lo = (abs(b) << k) + S
+        q_hi = q_lo + step
+        c_abs = abs(c)
+        if normalize:             # t = t_raw sqrt(a) 2**E
+            den_big = a << (k + kA - E)
+            big = q_lo * A / den_big
+            if big != q_hi * A_hi / den_big:
+                big = None
+            if c:
+                small = (c_abs * A << k) / (q_hi << (kA - E))
+                if small != (c_abs * A_hi << k) / (q_lo << (kA - E)):
+                    small = None
+            else:
+                small = 0.0
+        else:
+            big = q_lo / (a << k)
+            if big != q_hi / (a << k):
+                big = None
+            if c:
+                small = (c_abs << k) / q_hi
+                if small != (c_abs << k) / q_lo:
+                    small = None
+            else:
+                small = 0.0
+        q_sign = -1 if b >= 0 else 1              # q has the sign of -b
+        s_small = q_sign * ((c > 0) - (c < 0))    # c/q that of c q
+        # q/a = (-b - sqrt(discrim))/a is the smaller root exactly when b >= 0
+        for s, t, sign in ((-1, big, q_sign), (1, small, s_small)) if b >= 0 else \
+                ((-1, small, s_small), (1, big, q_sign)):
+            if t is None:         # a rounding boundary inside the bracket: exactly
+                t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize
+                     else Value([(-b, 1), (s, discrim)], a)).to_float()
+            else:
+                t = sign * t + 0.0
+            if t == INF or t == -INF:
+                return None       # past binary64's range (decision 10): the general path
+            roots.append([t, s, sign >= 0, None, None])
+
+        # ---- points and normals: (alpha + s d_i sqrt(discrim)) / delta, rounded once ----
+        d = (d0, d1, d2)
+        db = (d0 * b, d1 * b, d2 * b)
+        alpha_p = (p0 * a - db[0], p1 * a - db[1], p2 * a - db[2])    # X = P + D t_raw
+        alpha_n = (f0 * a - db[0], f1 * a - db[1], f2 * a - db[2])    # (X - C) / r
+        dS = (d0 * S, d1 * S, d2 * S)
+        M_p, M_n = a << (k - E), a * rr << k
+        for root in roots:
+            s = root[1]
+            root[3] = _surd3(alpha_n, dS, d, s, k, step, M_n, a * rr, 0, discrim)
+            if root[2]:
+                root[4] = _surd3(alpha_p, dS, d, s, k, step, M_p, a, E, discrim)
+    else:
+        S = step = k = 0
+
+    # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
+    D0, D1, D2 = D
+    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
+    length = ldexp(hypot(ldexp(D0, -e), ldexp(D1, -e), ldexp(D2, -e)), e)
+    Dh0, Dh1, Dh2 = D0 / length, D1 / length, D2 / length
+    Du0, Du1, Du2 = (abs(Dh0), abs(Dh1), abs(Dh2)) if normalize else (abs(D0), abs(D1), abs(D2))
+    P0, P1, P2 = P
+    C0, C1, C2 = C
+    eS = frexp(max(abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2), r))[1]
+    rs = ldexp(r, -eS)
+    PC0 = ldexp(abs(P0), -eS) + ldexp(abs(C0), -eS)
+    PC1 = ldexp(abs(P1), -eS) + ldexp(abs(C1), -eS)
+    PC2 = ldexp(abs(P2), -eS) + ldexp(abs(C2), -eS)
+    # f.Dhat scaled: b sqrt(a) / a 2**(E - eS)
+    fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
+    if fD is None:
+        fD = Value([(b, a)], a, E - eS).to_float()
+    # tangency_slack's cond (scaled by 2**-eS), the same sums in the same order
+    ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
+    ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
+    ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
+    cond = (rs + (PC0 * ac0 + PC1 * ac1 + PC2 * ac2)
+            + abs(fD) * (abs(Dh0) * ac0 + abs(Dh1) * ac1 + abs(Dh2) * ac2))
+    # near tangency where |r - h| r / r = |gap_rel| rs <= delta = K u cond,
+    # gap_rel = discrim / (a r^2) / (1 + h/r)
+    g0 = discrim / (a * rr * rr) + 0.0
+    precisions = _NARROW if narrow else _WIDE
+    if discrim > 0 and g0 * 0.5 * rs > precisions[0][1] * cond:
+        # A hit has h < r, so h/r rounds to at most 1 and gap_rel >= g0 / 2: rounding is
+        # monotone, so gap > delta at the largest K u graded, and h is not needed.
+        gap = INF
+    else:
+        # h / r = sqrt(h2a a) / (a r)
+        RH = h2a * a
+        kH = max(0, 67 - (RH.bit_length() >> 1))
+        H = isqrt(RH << 2 * kH)
+        H_hi = H + (H * H != RH << 2 * kH)
+        h_rel = _quotient(H, H_hi, a * rr << kH, 0) if RH else 0.0
+        if h_rel is None:
+            h_rel = Value([(1, RH)], a * rr).to_float()
+        gap = abs(g0 / (1.0 + h_rel)) * rs
+    if roots:
+        # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
+        # 2**(eS - E) (raw), from the brackets of sqrt(a) and sqrt(discrim)
+        if normalize:
+            ratio = _quotient(rr * A * S, rr * A_hi * (S + step), discrim << (k + kA), 0)
+            if ratio is None:
+                ratio = Value([(rr, a * discrim)], discrim).to_float()
+        else:
+            ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - E)
+            if ratio is None:
+                ratio = Value([(rr, discrim)], discrim, eS - E).to_float()
+        for root in roots:
+            t = abs(root[0])
+            n = root[3]
+            # half_width's s, without K u: sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs
+            s = (abs(n[0]) * (PC0 + _scaled_product(t, Du0, eS))
+                 + abs(n[1]) * (PC1 + _scaled_product(t, Du1, eS))
+                 + abs(n[2]) * (PC2 + _scaled_product(t, Du2, eS))) + rs
+            root.append(ratio * s)                                 # root[5]
+
+    # ---- the outcomes at each precision (sphere._outcomes) ----
+    exact_possible = sphere_exact_possible(a, discrim, h2a, normalize, step == 0)
+    results = {}
+    lhat = None
+    for precision, Ku, top, ulp_p in precisions:
+        delta = Ku * cond
+        ok = [root[2] and root[0] <= top for root in roots]
+        valid = [root[0] for root, o in zip(roots, ok) if o]
+        merged = len(valid) == 2 and (to_binary32(valid[0]) == to_binary32(valid[1])
+                                      if precision is BINARY32 else valid[0] == valid[1])
+        zero_certain = c == 0 and zero_root_certain_sphere(P, C, r, precision)
+        if gap <= delta:
+            # near tangency: every root within W (SphereConditioning.widened_roots)
+            if lhat is None:
+                lhat = approx_unit(alpha_n) if roots else approx_unit(
+                    [f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2])
+            h = h_rel * rs
+            chord = sqrt((rs + h + delta) * (max(rs - h, 0.0) + delta))
+            cond_tc = ((abs(Dh0) * PC0 + abs(Dh1) * PC1 + abs(Dh2) * PC2)
+                       + h * (abs(lhat[0]) * abs(Dh0) + abs(lhat[1]) * abs(Dh1)
+                              + abs(lhat[2]) * abs(Dh2)))
+            lo = ldexp_inf(-fD - chord - Ku * cond_tc, eS)
+            hi = ldexp_inf(-fD + chord + Ku * cond_tc, eS)
+            if not normalize:
+                lo, hi = lo / length, hi / length
+                lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
+            outcomes = _near([lo - ulp_p(lo), hi + ulp_p(hi)], len(roots), ok, precision, merged,
+                             zero_certain)
+        else:
+            intervals = []
+            for root in roots:
+                t = root[0]
+                half = Ku * root[5]
+                if normalize:
+                    half = ldexp(half, eS)      # past the range: OverflowError, the general path
+                half += ulp_p(t)
+                intervals.append([-half, half] if t == 0 else
+                                 [nextafter(t - half, -INF), nextafter(t + half, INF)])
+            outcomes = _apart(intervals, ok, precision, top, merged, zero_certain)
+        if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
+            outcomes = exact_only(outcomes)
+        results[precision.name] = outcomes
+
+    valid = [root for root in roots if root[2]]
+    if len(valid) == 2 and valid[0][0] == valid[1][0]:
+        valid = valid[:1]              # one point: one intersection (decision 1)
+    expected = {"count": len(valid), "t": [root[0] for root in valid],
+                "points": [list(root[4]) for root in valid],
+                "normals": [list(root[3]) for root in valid]}
+    return expected, results, narrow
+
+
+def _surd3(alpha, dS, d, s, k, step, M, delta, shift, discrim):
+    """The three (alpha_i + s d_i sqrt(discrim)) / delta * 2**shift, each rounded once.
+
+    With S <= sqrt(discrim) 2**k <= S + step, the numerator scaled by 2**k lies
+    between alpha_i 2**k + s d_i S and that plus s d_i step; M = delta 2**(k - shift).
+    Both ends rounding alike decide it (rounding is monotone); otherwise
+    exact.Value does, as sphere._linear.
+    """
+    out = []
+    for i in (0, 1, 2):
+        lo = (alpha[i] << k) + s * dS[i]
+        x = lo / M + 0.0
+        if step and d[i] and x != (lo + s * d[i]) / M + 0.0:
+            x = Value([(alpha[i], 1), (s * d[i], discrim)], delta, shift).to_float()
+        out.append(x)
+    return out
+
+
+def _quotient(n_lo, n_hi, d, shift):
+    """n / d * 2**shift rounded once (exact.divide), for any n between n_lo and n_hi: the
+    value both ends round to, or None where they differ (the caller's exact.Value decides)."""
+    if shift >= 0:
+        x = (n_lo << shift) / d + 0.0
+        return x if n_hi == n_lo or x == (n_hi << shift) / d + 0.0 else None
+    x = n_lo / (d << -shift) + 0.0
+    return x if n_hi == n_lo or x == n_hi / (d << -shift) + 0.0 else None
+
+
+def _scaled_product(t, x, eS):
+    """SphereConditioning._scaled_product: t x 2**-eS, the product first where finite."""
+    p = t * x
+    return ldexp(p, -eS) if math.isfinite(p) else ldexp(t, -eS) * x
+
+
+def _apart(intervals, ok, precision, top, merged, zero_certain):
+    """The outcomes off tangency (sphere._outcomes' first branch).  Where no root's
+    interval may hold both a valid and an invalid root, the two valid roots are not
+    merged and their intervals do not overlap, root_outcomes lists the valid outcome
+    alone (its one configuration is the exact one, with no flag); otherwise it decides."""
+    valid_roots = []
+    for iv, o in zip(intervals, ok):
+        lo, hi = iv
+        if lo >= 0 and hi <= top:
+            if not o:
+                break
+            valid_roots.append([max(lo, 0.0), min(hi, top)])
+        elif not (hi < 0 or lo > top) or o:
+            break
+    else:
+        if not merged and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
+            return [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
+    return root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision, merged,
+                         zero_certain)
+
+
+def _disjoint(u, v):
+    """root_outcomes' test for close roots, on the two kept intervals sorted by their start."""
+    if v[0] < u[0]:
+        u, v = v, u
+    return u[1] < v[0]
+
+
+# The outcomes near tangency, by shape.  There every configuration (the exact roots, no
+# root, one root, two) holds copies of one interval W, so what root_outcomes makes of
+# them depends on W only through its status, whether it holds 0, and whether its
+# clipped ends are in order; each outcome's t is then that many copies of W clipped.
+# The shape (count, flags) of each outcome is taken from root_outcomes the first time a
+# shape is met, and reused.
+_NEAR_SHAPES = {}
+
+
+def _near(W, n_roots, ok, precision, merged, zero_certain):
+    top = precision.max
+    lo, hi = W
+    status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
+    clipped = [max(lo, 0.0), min(hi, top)]
+    key = (precision.name, n_roots, tuple(ok), merged, zero_certain, status, lo < 0 <= hi,
+           clipped[0] <= clipped[1])
+    shape = _NEAR_SHAPES.get(key)
+    if shape is None:
+        exact = [(o, W) for o in ok]
+        configurations = [((), [W] * n_roots)] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
+        outcomes = root_outcomes(exact, configurations, precision, merged, zero_certain)
+        _NEAR_SHAPES[key] = [(o["count"], o.get("flags")) for o in outcomes]
+        return outcomes
+    (count, _), *rest = shape
+    outcomes = [{"result": "valid", "count": count, "t": [clipped[:] for _ in range(count)]}]
+    for count, flags in rest:
+        outcomes.append({"result": "acceptable", "count": count,
+                         "t": [clipped[:] for _ in range(count)], "flags": list(flags)})
+    return outcomes
