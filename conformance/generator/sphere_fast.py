@@ -42,7 +42,7 @@ from ..precision import BINARY32, BINARY64, to_binary32, ulp32
 from .exact import Value
 from .exactness import sphere_exact, sphere_exact_possible, zero_root_certain_sphere
 from .outcomes import EITHER, IN, OUT, exact_only, root_outcomes
-from .tolerance import K, approx_unit, ldexp_inf
+from .tolerance import K, approx_unit
 
 INF = math.inf
 _BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
@@ -142,34 +142,52 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 return None       # past binary64's range (decision 10): the general path
             roots.append([t, s, sign >= 0, None, None])
 
-        # ---- points and normals: (alpha + s d_i sqrt(discrim)) / delta, rounded once ----
-        d = (d0, d1, d2)
-        db = (d0 * b, d1 * b, d2 * b)
-        alpha_p = (p0 * a - db[0], p1 * a - db[1], p2 * a - db[2])    # X = P + D t_raw
-        alpha_n = (f0 * a - db[0], f1 * a - db[1], f2 * a - db[2])    # (X - C) / r
-        dS = (d0 * S, d1 * S, d2 * S)
-        M_p, M_n = a << (k - E), a * rr << k
+        # ---- points and normals: (alpha_i + s d_i sqrt(discrim)) / delta, rounded once ----
+        db0, db1, db2 = d0 * b, d1 * b, d2 * b
+        alpha_p = (p0 * a - db0, p1 * a - db1, p2 * a - db2)        # X = P + D t_raw
+        alpha_n = (f0 * a - db0, f1 * a - db1, f2 * a - db2)        # (X - C) / r
+        ap0, ap1, ap2 = alpha_p[0] << k, alpha_p[1] << k, alpha_p[2] << k
+        an0, an1, an2 = alpha_n[0] << k, alpha_n[1] << k, alpha_n[2] << k
+        dS0, dS1, dS2 = d0 * S, d1 * S, d2 * S
+        M_p, M_n, a_r = a << (k - E), a * rr << k, a * rr
         for root in roots:
-            s = root[1]
-            root[3] = _surd3(alpha_n, dS, d, s, k, step, M_n, a * rr, 0, discrim)
-            if root[2]:
-                root[4] = _surd3(alpha_p, dS, d, s, k, step, M_p, a, E, discrim)
+            # the numerator times 2**k lies between alpha_i 2**k + s d_i S and that + s d_i step
+            if root[1] < 0:
+                sd = (-d0, -d1, -d2)
+                root[3] = _round3((an0 - dS0, an1 - dS1, an2 - dS2), sd, step, M_n,
+                                  alpha_n, a_r, 0, discrim)
+                if root[2]:
+                    root[4] = _round3((ap0 - dS0, ap1 - dS1, ap2 - dS2), sd, step, M_p,
+                                      alpha_p, a, E, discrim)
+            else:
+                sd = (d0, d1, d2)
+                root[3] = _round3((an0 + dS0, an1 + dS1, an2 + dS2), sd, step, M_n,
+                                  alpha_n, a_r, 0, discrim)
+                if root[2]:
+                    root[4] = _round3((ap0 + dS0, ap1 + dS1, ap2 + dS2), sd, step, M_p,
+                                      alpha_p, a, E, discrim)
     else:
         S = step = k = 0
 
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
+    # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
+    # the same correctly rounded result wherever that power is a normal number.
     D0, D1, D2 = D
-    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
-    length = ldexp(hypot(ldexp(D0, -e), ldexp(D1, -e), ldexp(D2, -e)), e)
-    Dh0, Dh1, Dh2 = D0 / length, D1 / length, D2 / length
-    Du0, Du1, Du2 = (abs(Dh0), abs(Dh1), abs(Dh2)) if normalize else (abs(D0), abs(D1), abs(D2))
     P0, P1, P2 = P
     C0, C1, C2 = C
+    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
     eS = frexp(max(abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2), r))[1]
-    rs = ldexp(r, -eS)
-    PC0 = ldexp(abs(P0), -eS) + ldexp(abs(C0), -eS)
-    PC1 = ldexp(abs(P1), -eS) + ldexp(abs(C1), -eS)
-    PC2 = ldexp(abs(P2), -eS) + ldexp(abs(C2), -eS)
+    if not (-1000 < e < 1000 and -1000 < eS < 1000):
+        return None               # near the ends of binary64's range: the general path
+    down, up = ldexp(1.0, -e), ldexp(1.0, e)
+    length = hypot(D0 * down, D1 * down, D2 * down) * up            # scaled_length(D)
+    Dh0, Dh1, Dh2 = D0 / length, D1 / length, D2 / length
+    Du0, Du1, Du2 = (abs(Dh0), abs(Dh1), abs(Dh2)) if normalize else (abs(D0), abs(D1), abs(D2))
+    down, up = ldexp(1.0, -eS), ldexp(1.0, eS)
+    rs = r * down
+    PC0 = abs(P0) * down + abs(C0) * down
+    PC1 = abs(P1) * down + abs(C1) * down
+    PC2 = abs(P2) * down + abs(C2) * down
     # f.Dhat scaled: b sqrt(a) / a 2**(E - eS)
     fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
     if fD is None:
@@ -211,11 +229,13 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 ratio = Value([(rr, discrim)], discrim, eS - E).to_float()
         for root in roots:
             t = abs(root[0])
-            n = root[3]
-            # half_width's s, without K u: sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs
-            s = (abs(n[0]) * (PC0 + _scaled_product(t, Du0, eS))
-                 + abs(n[1]) * (PC1 + _scaled_product(t, Du1, eS))
-                 + abs(n[2]) * (PC2 + _scaled_product(t, Du2, eS))) + rs
+            n0, n1, n2 = root[3]
+            # half_width's s, without K u: sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs, each
+            # product t |Du_i| formed first where finite (_scaled_product)
+            p0, p1, p2 = t * Du0, t * Du1, t * Du2
+            s = (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
+                 + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
+                 + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
             root.append(ratio * s)                                 # root[5]
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
@@ -225,9 +245,13 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     for precision, Ku, top, ulp_p in precisions:
         delta = Ku * cond
         ok = [root[2] and root[0] <= top for root in roots]
-        valid = [root[0] for root, o in zip(roots, ok) if o]
-        merged = len(valid) == 2 and (to_binary32(valid[0]) == to_binary32(valid[1])
-                                      if precision is BINARY32 else valid[0] == valid[1])
+        merged = False
+        if len(roots) == 2 and ok[0] and ok[1]:
+            # 0 <= t0 <= t1 round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23),
+            # at most 2**-23 t1 (1 + 2**-23) + 2**-149: a test with room for its own rounding
+            t0, t1 = roots[0][0], roots[1][0]
+            merged = t0 == t1 or (precision is BINARY32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
+                                  and to_binary32(t0) == to_binary32(t1))
         zero_certain = c == 0 and zero_root_certain_sphere(P, C, r, precision)
         if gap <= delta:
             # near tangency: every root within W (SphereConditioning.widened_roots)
@@ -239,8 +263,8 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             cond_tc = ((abs(Dh0) * PC0 + abs(Dh1) * PC1 + abs(Dh2) * PC2)
                        + h * (abs(lhat[0]) * abs(Dh0) + abs(lhat[1]) * abs(Dh1)
                               + abs(lhat[2]) * abs(Dh2)))
-            lo = ldexp_inf(-fD - chord - Ku * cond_tc, eS)
-            hi = ldexp_inf(-fD + chord + Ku * cond_tc, eS)
+            lo = (-fD - chord - Ku * cond_tc) * up         # ldexp_inf: +-inf past the range
+            hi = (-fD + chord + Ku * cond_tc) * up
             if not normalize:
                 lo, hi = lo / length, hi / length
                 lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
@@ -252,7 +276,7 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 t = root[0]
                 half = Ku * root[5]
                 if normalize:
-                    half = ldexp(half, eS)      # past the range: OverflowError, the general path
+                    half *= up                  # ldexp_inf
                 half += ulp_p(t)
                 intervals.append([-half, half] if t == 0 else
                                  [nextafter(t - half, -INF), nextafter(t + half, INF)])
@@ -270,22 +294,24 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     return expected, results, narrow
 
 
-def _surd3(alpha, dS, d, s, k, step, M, delta, shift, discrim):
-    """The three (alpha_i + s d_i sqrt(discrim)) / delta * 2**shift, each rounded once.
+def _round3(N, sd, step, M, alpha, delta, shift, discrim):
+    """The three (alpha_i + sd_i sqrt(discrim)) / delta * 2**shift, each rounded once.
 
-    With S <= sqrt(discrim) 2**k <= S + step, the numerator scaled by 2**k lies
-    between alpha_i 2**k + s d_i S and that plus s d_i step; M = delta 2**(k - shift).
-    Both ends rounding alike decide it (rounding is monotone); otherwise
-    exact.Value does, as sphere._linear.
+    N_i is the numerator's low end, scaled by 2**k, sd_i step the width of its
+    bracket and M = delta 2**(k - shift) (exact.divide's folding of 2**shift).
+    Both ends rounding alike decide a coordinate (rounding is monotone);
+    otherwise exact.Value does, as sphere._linear.  + 0.0: exact.divide's +0 for
+    a result that underflows to -0.
     """
-    out = []
-    for i in (0, 1, 2):
-        lo = (alpha[i] << k) + s * dS[i]
-        x = lo / M + 0.0
-        if step and d[i] and x != (lo + s * d[i]) / M + 0.0:
-            x = Value([(alpha[i], 1), (s * d[i], discrim)], delta, shift).to_float()
-        out.append(x)
-    return out
+    x0, x1, x2 = N[0] / M, N[1] / M, N[2] / M
+    if step:
+        if x0 != (N[0] + sd[0]) / M:
+            x0 = Value([(alpha[0], 1), (sd[0], discrim)], delta, shift).to_float()
+        if x1 != (N[1] + sd[1]) / M:
+            x1 = Value([(alpha[1], 1), (sd[1], discrim)], delta, shift).to_float()
+        if x2 != (N[2] + sd[2]) / M:
+            x2 = Value([(alpha[2], 1), (sd[2], discrim)], delta, shift).to_float()
+    return [x0 + 0.0, x1 + 0.0, x2 + 0.0]
 
 
 def _quotient(n_lo, n_hi, d, shift):
@@ -296,12 +322,6 @@ def _quotient(n_lo, n_hi, d, shift):
         return x if n_hi == n_lo or x == (n_hi << shift) / d + 0.0 else None
     x = n_lo / (d << -shift) + 0.0
     return x if n_hi == n_lo or x == n_hi / (d << -shift) + 0.0 else None
-
-
-def _scaled_product(t, x, eS):
-    """SphereConditioning._scaled_product: t x 2**-eS, the product first where finite."""
-    p = t * x
-    return ldexp(p, -eS) if math.isfinite(p) else ldexp(t, -eS) * x
 
 
 def _apart(intervals, ok, precision, top, merged, zero_certain):

@@ -1,0 +1,192 @@
+"""The one-pass sphere case (conformance/generator/sphere_fast.py) is the part-by-part one, byte for byte.
+
+`sphere_case(..., fast=False)` builds a case from its definitions alone —
+solve_sphere and exact.Value for every expected value, SphereConditioning
+for the tolerances, outcomes.root_outcomes for the outcomes and the
+Fraction arithmetic of exactness.py for the `exact` and zero-root checks.
+The fast path must give the same JSON text on every input: here on random
+binary32 and binary64 scenes, on the shapes that take its less travelled
+branches (rays near tangency, on either side, where the near-tangency
+outcomes are built from a shape; roots exactly at 0; exact cases, where the
+integer necessary conditions must not rule out a case the Fractions call
+exact; far spheres whose roots merge at binary32; scenes scaled to the ends
+of both ranges, where it hands the case back), and on the committed
+vectors' own inputs (test_regeneration: `make check-vectors`).  Nothing
+here measures time.
+"""
+import json
+import math
+from pathlib import Path
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conformance.generator import sphere_fast
+from conformance.generator.exactness import sphere_exact, sphere_exact_possible
+from conformance.generator.sphere import sphere_case
+from conformance.precision import PRECISIONS, to_binary32
+
+VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"
+
+
+def both(P, D, C, r, normalize):
+    """The fast and the general case's JSON text, and whether the fast path took it."""
+    args = ("fam", "comment", P, D, normalize, C, r)
+    fast = json.dumps(sphere_case(*args))
+    slow = json.dumps(sphere_case(*args, fast=False))
+    took = sphere_fast.whole_case(tuple(map(float, P)), tuple(map(float, D)),
+                                  tuple(map(float, C)), float(r), normalize) is not None
+    return fast, slow, took
+
+
+def same(P, D, C, r, normalize):
+    fast, slow, took = both(P, D, C, r, normalize)
+    assert fast == slow, (P, D, C, r, normalize)
+    return took
+
+
+def v32(v):
+    return tuple(to_binary32(x) for x in v)
+
+
+def unit(u):
+    n = math.hypot(*u) or 1.0
+    return tuple(x / n for x in u)
+
+
+def add(x, y, s=1.0):
+    return tuple(a + s * b for a, b in zip(x, y))
+
+
+def perpendicular(u, w):
+    """A unit vector perpendicular to the unit vector u (w: a hint)."""
+    p = add(w, u, -sum(a * b for a, b in zip(w, u)))
+    if math.hypot(*p) < 1e-6:
+        p = add((1.0, 0.0, 0.0) if abs(u[0]) < 0.9 else (0.0, 1.0, 0.0), u,
+                -(u[0] if abs(u[0]) < 0.9 else u[1]))
+    return unit(p)
+
+
+coordinate = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
+vector = st.tuples(coordinate, coordinate, coordinate)
+direction = vector.filter(lambda d: math.hypot(*d) > 1e-3)
+radius = st.floats(0.05, 10)
+narrowing = st.sampled_from([v32, tuple])         # binary32 inputs, or binary64
+
+
+@settings(max_examples=150, deadline=None)
+@given(vector, direction, vector, radius, st.booleans(), narrowing)
+def test_random_scenes(P, D, C, r, normalize, rnd):
+    assert same(rnd(P), rnd(D), rnd(C), rnd((r,))[0], normalize)
+
+
+@settings(max_examples=150, deadline=None)
+@given(vector, vector, vector, radius, st.integers(1, 15), st.sampled_from([-1, 1]),
+       st.floats(3, 30), st.booleans(), narrowing)
+def test_near_tangency(C, u, w, r, k, side, back, normalize, rnd):
+    """Rays at impact parameter r (1 +- 10^-k), grazing or just missing: the count may flip."""
+    u = unit(u) if math.hypot(*u) > 1e-3 else (0.0, 0.0, 1.0)
+    e = perpendicular(u, w)
+    h = r * (1 + side * 10.0 ** -k)
+    P = add(add(C, e, h), u, -back * r)
+    P, D, C, r = rnd(P), rnd(u), rnd(C), rnd((r,))[0]
+    if any(D):
+        same(P, D, C, r, normalize)
+
+
+PYTHAGOREAN = ((3, 4, 0, 5), (1, 2, 2, 3), (2, 3, 6, 7), (0, 0, 1, 1), (2, 6, 9, 11))
+small = st.integers(-8, 8)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(PYTHAGOREAN), st.tuples(small, small, small),
+       st.tuples(small, small, small).filter(any), st.integers(-30, 30),
+       st.permutations([0, 1, 2]), st.booleans())
+def test_exact_and_zero_roots(pyth, C, D, j, axes, normalize):
+    """The origin exactly on the surface (c = 0: the root at t = 0) or near it, small
+    integers scaled by powers of two: cases the Fractions may find exact."""
+    *n, r0 = pyth
+    n = [n[i] for i in axes]
+    s = 2.0 ** j
+    C = tuple(x * s for x in C)
+    P = tuple(C[i] + n[i] * s for i in range(3))
+    D = tuple(float(x) for x in D)
+    same(P, D, C, r0 * s, normalize)
+    same(tuple(x + s for x in P), D, C, r0 * s, normalize)     # off the surface
+
+
+@settings(max_examples=100, deadline=None)
+@given(vector, vector, radius, st.integers(-140, 140), st.integers(-1000, 1000),
+       st.booleans(), st.booleans())
+def test_scales(C, u, r, k32, k64, wide, normalize):
+    """One scene scaled by 2^k exactly: to the ends of binary32's range, and of binary64's
+    (where the fast path hands the case to the general one)."""
+    u = unit(u) if math.hypot(*u) > 1e-3 else (1.0, 0.0, 0.0)
+    P = add(C, u, -4 * r)
+    D = add(add(C, (0.3 * r, -0.2 * r, 0.1 * r)), P, -1.0)
+    s = 2.0 ** (k64 if wide else k32)
+    scaled = [tuple(x * s for x in v) for v in (P, D, C)] + [r * s]
+    if all(map(math.isfinite, (*scaled[0], *scaled[1], *scaled[2], scaled[3]))) \
+            and scaled[3] > 0 and any(scaled[1]):
+        same(*scaled, normalize)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(10, 62), st.floats(0, 0.99), st.integers(0, 2), st.booleans())
+def test_far_spheres(k, off, axis, normalize):
+    """A unit sphere 2^k away along an axis: its roots merge at binary32 (and at binary64
+    past 2^53), one intersection (decision 1)."""
+    C = tuple(2.0 ** k if i == axis else 0.0 for i in range(3))
+    D = tuple(1.0 if i == axis else 0.0 for i in range(3))
+    P = tuple(to_binary32(off) if i == (axis + 1) % 3 else 0.0 for i in range(3))
+    same(P, D, C, 1.0, normalize)
+
+
+def test_most_of_the_soak_takes_the_fast_path():
+    """The comparisons above would pass vacuously if the fast path handed every case back."""
+    import random
+    from conformance.generator.soak import draw
+    rand = random.Random("scenery/test/sphere_fast")
+    took = 0
+    for _ in range(300):
+        kind, P, D, C, r, normalize = draw(rand)
+        took += same(P, D, C, r, normalize)
+    assert took >= 290
+
+
+def test_the_exact_filter_never_rules_out_an_exact_case():
+    """exactness.sphere_exact_possible is a necessary condition: every committed sphere case
+    flagged exact passes it, and so does every exact case of small integers."""
+    cases = json.loads((VECTORS / "sphere.json").read_text())["cases"]
+    flagged = 0
+    for case in cases:
+        if not any(o[0].get("flags") == ["exact"] for o in case["results"].values()):
+            continue
+        flagged += 1
+        i = case["input"]
+        assert _possible(i["ray"]["origin"], i["ray"]["direction"], i["sphere"]["center"],
+                         i["sphere"]["radius"], i["ray"]["normalize"]), case["id"]
+    assert flagged > 100
+    found = 0
+    for P, D, C, r in (((0, 0, 0), (1, 0, 0), (3, 0, 0), 1), ((1, 2, 2), (0, 0, 4), (1, 2, 2), 3),
+                       ((3, 4, 0), (-3, -4, 0), (0, 0, 0), 5), ((0, 0, 0), (2, 0, 0), (8, 1, 0), 1),
+                       ((-4, 1, 0), (1, 0, 0), (0, 0, 0), 1), ((0, 0, 0), (1, 1, 0), (4, 0, 0), 1)):
+        for normalize in (True, False):
+            P_, D_, C_ = (tuple(map(float, v)) for v in (P, D, C))
+            exact = any(sphere_exact(P_, D_, C_, float(r), normalize, p) for p in PRECISIONS)
+            found += exact
+            assert not exact or _possible(P_, D_, C_, r, normalize)
+    assert found >= 5
+
+
+def _possible(P, D, C, r, normalize):
+    from conformance.generator.exact import common_scale
+    ints, E = common_scale((*map(float, P), *map(float, D), *map(float, C), float(r)))
+    p, d, c, rr = ints[0:3], ints[3:6], ints[6:9], ints[9]
+    f = [p[i] - c[i] for i in range(3)]
+    a = sum(x * x for x in d)
+    b = sum(f[i] * d[i] for i in range(3))
+    ff = sum(x * x for x in f)
+    discrim = b * b - a * (ff - rr * rr)
+    square = discrim >= 0 and math.isqrt(discrim) ** 2 == discrim
+    return sphere_exact_possible(a, discrim, a * ff - b * b, normalize, square)
