@@ -90,11 +90,14 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     if discrim == 0 or rr <= 0:
         return None               # tangent: one root, -b/a (the general path)
     h2a = a * ff - b * b          # a h^2 a / a: h^2 = f.f - b^2 / a, the impact parameter
-    # sqrt(a) 2**kA in [A, A_hi]: the unit direction's t, f.Dhat, r/|w.D|
+    # sqrt(a) 2**kA in [A, A_hi]: the unit direction's t and r/|w.D|, and f.Dhat (below,
+    # where it is needed)
     kA = max(0, 67 - (a.bit_length() >> 1))
-    RA = a << 2 * kA
-    A = isqrt(RA)
-    A_hi = A + (A * A != RA)
+    if normalize:
+        A = isqrt(a << 2 * kA)
+        A_hi = A + (A * A != a << 2 * kA)
+    else:
+        A = None
 
     # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
     roots = []                    # [t, sign s of sqrt(discrim), valid, normal, point]
@@ -188,34 +191,45 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     PC0 = abs(P0) * down + abs(C0) * down
     PC1 = abs(P1) * down + abs(C1) * down
     PC2 = abs(P2) * down + abs(C2) * down
-    # f.Dhat scaled: b sqrt(a) / a 2**(E - eS)
-    fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
-    if fD is None:
-        fD = Value([(b, a)], a, E - eS).to_float()
-    # tangency_slack's cond (scaled by 2**-eS), the same sums in the same order
+    # tangency_slack's cond (scaled by 2**-eS) = rs + S1 + |fD| S2, the same sums in the
+    # same order, fD = f.Dhat 2**-eS
     ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
     ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
     ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
-    cond = (rs + (PC0 * ac0 + PC1 * ac1 + PC2 * ac2)
-            + abs(fD) * (abs(Dh0) * ac0 + abs(Dh1) * ac1 + abs(Dh2) * ac2))
-    # near tangency where |r - h| r / r = |gap_rel| rs <= delta = K u cond,
-    # gap_rel = discrim / (a r^2) / (1 + h/r)
+    S1 = PC0 * ac0 + PC1 * ac1 + PC2 * ac2
+    S2 = abs(Dh0) * ac0 + abs(Dh1) * ac1 + abs(Dh2) * ac2
+    # Near tangency where |r - h| / r rs = |gap_rel| rs <= delta = K u cond, gap_rel =
+    # discrim / (a r^2) / (1 + h/r).  A hit has h < r, so h/r rounds to at most 1 and
+    # |gap_rel| >= g0 / 2; and |fD| <= |f| 2**-eS <= sum_i PC_i, that sum rounded up
+    # (five roundings, each relative 2**-53 or absolute below 2**-1074).  Rounding is
+    # monotone, so where g0 / 2 rs > K u cond at that bound and the largest K u graded,
+    # the case is off tangency at every precision, without h or f.Dhat.
     g0 = discrim / (a * rr * rr) + 0.0
     precisions = _NARROW if narrow else _WIDE
-    if discrim > 0 and g0 * 0.5 * rs > precisions[0][1] * cond:
-        # A hit has h < r, so h/r rounds to at most 1 and gap_rel >= g0 / 2: rounding is
-        # monotone, so gap > delta at the largest K u graded, and h is not needed.
-        gap = INF
-    else:
-        # h / r = sqrt(h2a a) / (a r)
-        RH = h2a * a
-        kH = max(0, 67 - (RH.bit_length() >> 1))
-        H = isqrt(RH << 2 * kH)
-        H_hi = H + (H * H != RH << 2 * kH)
-        h_rel = _quotient(H, H_hi, a * rr << kH, 0) if RH else 0.0
-        if h_rel is None:
-            h_rel = Value([(1, RH)], a * rr).to_float()
-        gap = abs(g0 / (1.0 + h_rel)) * rs
+    Ku_max = precisions[0][1]
+    apart = discrim > 0 and g0 * 0.5 * rs > Ku_max * (
+        rs + S1 + ((PC0 + PC1 + PC2) * (1 + 2.0 ** -48) + 2.0 ** -1000) * S2)
+    if not apart:
+        if A is None:
+            A = isqrt(a << 2 * kA)
+            A_hi = A + (A * A != a << 2 * kA)
+        # f.Dhat scaled: b sqrt(a) / a 2**(E - eS)
+        fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
+        if fD is None:
+            fD = Value([(b, a)], a, E - eS).to_float()
+        cond = rs + S1 + abs(fD) * S2
+        if discrim > 0 and g0 * 0.5 * rs > Ku_max * cond:
+            gap = INF             # as above, with f.Dhat itself
+        else:
+            # h / r = sqrt(h2a a) / (a r)
+            RH = h2a * a
+            kH = max(0, 67 - (RH.bit_length() >> 1))
+            H = isqrt(RH << 2 * kH)
+            H_hi = H + (H * H != RH << 2 * kH)
+            h_rel = _quotient(H, H_hi, a * rr << kH, 0) if RH else 0.0
+            if h_rel is None:
+                h_rel = Value([(1, RH)], a * rr).to_float()
+            gap = abs(g0 / (1.0 + h_rel)) * rs
     if roots:
         # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
         # 2**(eS - E) (raw), from the brackets of sqrt(a) and sqrt(discrim)
@@ -239,25 +253,52 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             root.append(ratio * s)                                 # root[5]
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
-    exact_possible = sphere_exact_possible(a, discrim, h2a, normalize, step == 0)
+    exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
+        a, discrim, h2a, normalize, not step)
     results = {}
     lhat = None
     for precision, Ku, top, ulp_p in precisions:
-        delta = Ku * cond
-        ok = [root[2] and root[0] <= top for root in roots]
-        merged = False
-        if len(roots) == 2 and ok[0] and ok[1]:
-            # 0 <= t0 <= t1 round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23),
-            # at most 2**-23 t1 (1 + 2**-23) + 2**-149: a test with room for its own rounding
-            t0, t1 = roots[0][0], roots[1][0]
-            merged = t0 == t1 or (precision is BINARY32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
-                                  and to_binary32(t0) == to_binary32(t1))
-        zero_certain = c == 0 and zero_root_certain_sphere(P, C, r, precision)
-        if gap <= delta:
+        if apart or gap > Ku * cond:
+            # Off tangency: each root's interval t -+ (K u kappa + ulp(t)), rounded outward
+            # (tolerance.widen).  Where each root is certainly in or out, the one
+            # configuration is the exact one with no flag, and root_outcomes lists the
+            # valid outcome alone, unless it keeps both counts of two close valid roots;
+            # that, and the rest, it decides itself.  (An interval in [0, top] holds a
+            # t > 0, so its root is valid; one out of it, t < 0 or t > top, is not; two
+            # valid roots that merge are within an ulp of the precision of each other, and
+            # each interval is an ulp wide at least, so they are close.)
+            intervals = []
+            valid_roots = []
+            simple = True
+            for root in roots:
+                t = root[0]
+                half = Ku * root[5]
+                if normalize:
+                    half *= up                  # ldexp_inf
+                half += ulp_p(t)
+                if t == 0:
+                    intervals.append([-half, half])
+                    simple = False              # may be counted or not
+                    continue
+                lo, hi = nextafter(t - half, -INF), nextafter(t + half, INF)
+                intervals.append([lo, hi])
+                if lo >= 0 and hi <= top:
+                    valid_roots.append([lo, hi])    # clipped: the interval itself
+                elif not (hi < 0 or lo > top):
+                    simple = False              # may be counted or not
+            if simple and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
+                outcomes = [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
+            else:
+                ok = [root[2] and root[0] <= top for root in roots]
+                outcomes = root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision,
+                                         _merged(roots, ok, precision),
+                                         c == 0 and zero_root_certain_sphere(P, C, r, precision))
+        else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
             if lhat is None:
                 lhat = approx_unit(alpha_n) if roots else approx_unit(
                     [f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2])
+            delta = Ku * cond
             h = h_rel * rs
             chord = sqrt((rs + h + delta) * (max(rs - h, 0.0) + delta))
             cond_tc = ((abs(Dh0) * PC0 + abs(Dh1) * PC1 + abs(Dh2) * PC2)
@@ -268,19 +309,10 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             if not normalize:
                 lo, hi = lo / length, hi / length
                 lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
-            outcomes = _near([lo - ulp_p(lo), hi + ulp_p(hi)], len(roots), ok, precision, merged,
-                             zero_certain)
-        else:
-            intervals = []
-            for root in roots:
-                t = root[0]
-                half = Ku * root[5]
-                if normalize:
-                    half *= up                  # ldexp_inf
-                half += ulp_p(t)
-                intervals.append([-half, half] if t == 0 else
-                                 [nextafter(t - half, -INF), nextafter(t + half, INF)])
-            outcomes = _apart(intervals, ok, precision, top, merged, zero_certain)
+            ok = [root[2] and root[0] <= top for root in roots]
+            outcomes = _near([lo - ulp_p(lo), hi + ulp_p(hi)], len(roots), ok, precision,
+                             _merged(roots, ok, precision),
+                             c == 0 and zero_root_certain_sphere(P, C, r, precision))
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
             outcomes = exact_only(outcomes)
         results[precision.name] = outcomes
@@ -324,29 +356,21 @@ def _quotient(n_lo, n_hi, d, shift):
     return x if n_hi == n_lo or x == n_hi / (d << -shift) + 0.0 else None
 
 
-def _apart(intervals, ok, precision, top, merged, zero_certain):
-    """The outcomes off tangency (sphere._outcomes' first branch).  Where no root's
-    interval may hold both a valid and an invalid root, the two valid roots are not
-    merged and their intervals do not overlap, root_outcomes lists the valid outcome
-    alone (its one configuration is the exact one, with no flag); otherwise it decides."""
-    valid_roots = []
-    for iv, o in zip(intervals, ok):
-        lo, hi = iv
-        if lo >= 0 and hi <= top:
-            if not o:
-                break
-            valid_roots.append([max(lo, 0.0), min(hi, top)])
-        elif not (hi < 0 or lo > top) or o:
-            break
-    else:
-        if not merged and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
-            return [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
-    return root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision, merged,
-                         zero_certain)
+def _merged(roots, ok, precision):
+    """sphere._outcomes' `merged`: two valid roots that round to one number at the precision.
+
+    0 <= t0 <= t1 round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23), at
+    most 2**-23 t1 (1 + 2**-23) + 2**-149: the test below has room for its own rounding,
+    and spares the binary32 roundings of two roots far apart."""
+    if len(roots) != 2 or not (ok[0] and ok[1]):
+        return False
+    t0, t1 = roots[0][0], roots[1][0]
+    return t0 == t1 or (precision is BINARY32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
+                        and to_binary32(t0) == to_binary32(t1))
 
 
 def _disjoint(u, v):
-    """root_outcomes' test for close roots, on the two kept intervals sorted by their start."""
+    """root_outcomes' test for close roots, on two kept intervals sorted by their start."""
     if v[0] < u[0]:
         u, v = v, u
     return u[1] < v[0]
