@@ -186,8 +186,8 @@ def test_brackets_that_straddle_a_rounding_boundary(monkeypatch):
                 same(tuple(P[i] for i in axes), tuple(D[i] for i in axes), (0.0, 0.0, 0.0),
                      3.0, normalize)
     assert len(rounded) >= 18
-    for normalize in (True, False):
-        assert same((0.0, 0.0, 0.0), (1.0, -5e-324, 0.0), (0.3, 0.0, 0.0), 0.1, normalize)
+    for normalize in (True, False):          # (subnormal inputs: the general path)
+        same((0.0, 0.0, 0.0), (1.0, -5e-324, 0.0), (0.3, 0.0, 0.0), 0.1, normalize)
 
 
 def test_roots_near_zero():
@@ -277,4 +277,4 @@ def _possible(P, D, C, r, normalize):
     ff = sum(x * x for x in f)
     discrim = b * b - a * (ff - rr * rr)
     square = discrim >= 0 and math.isqrt(discrim) ** 2 == discrim
-    return sphere_exact_possible(a, discrim, a * ff - b * b, normalize, square)
+    return sphere_exact_possible(a, discrim, a * ff - b * b, normalize, square, p, c, rr)

@@ -254,12 +254,13 @@ def zero_root_certain_plane(P, N, d, precision):
                                   A.check(d)]))
 
 
-def sphere_exact_possible(a, discrim, h2a, normalize, discrim_square):
+def sphere_exact_possible(a, discrim, h2a, normalize, discrim_square, p, c, rr):
     """False where sphere_exact is False at every precision, from the sphere's integers.
 
-    With the inputs as integers at the common exponent 2**E (sphere.py's solver),
-    a = D.D, b = f.D, discrim = b^2 - a c, h2a = a f.f - b^2, and `discrim_square`
-    whether discrim is a perfect square.  Each test is necessary:
+    With the inputs as integers at a common exponent 2**E (sphere.py's solver: p, c
+    and rr the origin's, the center's and the radius's), a = D.D, b = f.D,
+    discrim = b^2 - a c, h2a = a f.f - b^2, and `discrim_square` whether discrim is
+    a perfect square.  Each test is necessary:
 
     * normalize: the length sqrt(D.D) is computed, D.D = a 2**(2E), a dyadic
       square exactly when the integer a is a square;
@@ -270,13 +271,34 @@ def sphere_exact_possible(a, discrim, h2a, normalize, discrim_square):
     * the stable formulation always takes |l| = sqrt(l.l), l = f - D (f.D)/(D.D) the
       line's closest point to C, for either direction: l.l = 2**(2E - 2s) h2a / a
       (s the joint scaling of f and r), the square of a rational only if h2a a is a
-      perfect square.
+      perfect square;
+    * the lab's c (_lab_c): every product and every partial sum of P.P, C.C, P.C,
+      r r and of their total must be a number of the precision, so at least of 53
+      bits (a binary32 number is a binary64 one).
 
-    Random inputs fail one of them: then no Fraction is made.
+    Random inputs fail one of the first three, in a few integer operations: then
+    no Fraction is made.
     """
     if discrim > 0 and not discrim_square:
         return False
     if normalize and isqrt(a) ** 2 != a:
         return False
     ah = a * h2a
-    return isqrt(ah) ** 2 == ah
+    if isqrt(ah) ** 2 != ah:
+        return False
+    PP, CC, PC = (_sum_fits([x * y for x, y in zip(u, v)]) for u, v in ((p, p), (c, c), (p, c)))
+    return None not in (PP, CC, PC) and _sum_fits([PP, CC, -2 * PC, -rr * rr]) is not None
+
+
+def _fits(n):
+    """Whether the integer n (times any power of two) has at most 53 significant bits."""
+    return not n or (n >> ((n & -n).bit_length() - 1)).bit_length() <= 53
+
+
+def _sum_fits(terms):
+    """The sum of the integers `terms` if each term and every partial sum of every order
+    (every subset sum) has at most 53 significant bits, else None."""
+    for subset in range(1, 1 << len(terms)):
+        if not _fits(sum(t for i, t in enumerate(terms) if subset >> i & 1)):
+            return None
+    return sum(terms)

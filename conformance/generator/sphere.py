@@ -724,14 +724,17 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
     sphere_fast.whole_case computes it in one pass where it can, bit for bit the case
     that the parts below define; fast=False builds it from those parts alone (the
     tests compare the two)."""
-    P, D, C, r = tuple(map(float, P)), tuple(map(float, D)), tuple(map(float, C)), float(r)
+    P = (float(P[0]), float(P[1]), float(P[2]))
+    D = (float(D[0]), float(D[1]), float(D[2]))
+    C = (float(C[0]), float(C[1]), float(C[2]))
+    r = float(r)
     parts = whole_case(P, D, C, r, normalize) if fast else None
-    expected, results, narrow = parts or _general_case(P, D, C, r, normalize)
+    expected, results, narrow, found = parts or _general_case(P, D, C, r, normalize)
     case_flags = [family, *flags]
     if not narrow:
         case_flags.append("binary64-range")
-    case_flags += sorted({f for outs in results.values() for o in outs for f in o.get("flags", ())}
-                         - set(case_flags))
+    if found:
+        case_flags += sorted(found - set(case_flags))
     return {
         "family": family,
         "flags": case_flags,
@@ -744,7 +747,7 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
 
 
 def _general_case(P, D, C, r, normalize):
-    """(expected, results, narrow): the case from its definitions, part by part."""
+    """(expected, results, narrow, flags): the case from its definitions, part by part."""
     sol = solve_sphere(P, D, C, r, normalize)
     cond = SphereConditioning(P, D, C, r, normalize, sol)
     narrow = all(is_binary32(x) for x in (*P, *D, *C, r))
@@ -761,7 +764,8 @@ def _general_case(P, D, C, r, normalize):
     expected = {"count": len(valid), "t": [x.t for x in valid],
                 "points": [list(x.point) for x in valid],
                 "normals": [list(x.normal) for x in valid]}
-    return expected, results, narrow
+    found = {f for outs in results.values() for o in outs for f in o.get("flags", ())}
+    return expected, results, narrow, found
 
 
 def _outcomes(sol, cond, precision, exact_arithmetic=False, zero_certain=False):

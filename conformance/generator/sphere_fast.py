@@ -48,22 +48,16 @@ INF = math.inf
 _BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
 
 
-
-def _ulp32(x):
-    """precision.ulp32(x): where x is normal at binary32 (and finite), 2**(e - 24) is
-    binary64's ulp 2**(e - 53) times 2**29, exactly."""
-    return ulp(x) * 536870912.0 if 2.0 ** -125 <= abs(x) < INF else ulp32(x)
-
-
-# Per precision graded: the precision, K u, its largest finite number, its ulp (the
-# largest K u first).
-_WIDE = ((BINARY64, K * BINARY64.u, BINARY64.max, ulp),)
-_NARROW = ((BINARY32, K * BINARY32.u, BINARY32.max, _ulp32),) + _WIDE
+# Per precision graded: the precision, K u, its largest finite number, whether binary32
+# (the largest K u first).
+_WIDE = ((BINARY64, K * BINARY64.u, BINARY64.max, False),)
+_NARROW = ((BINARY32, K * BINARY32.u, BINARY32.max, True),) + _WIDE
 
 
 def whole_case(P, D, C, r, normalize):
-    """(expected, results, narrow) of Sphere(C, r).intersections(Ray(P, D, normalize)),
-    exactly as sphere.py's general path gives them, or None where that path must decide."""
+    """(expected, results, narrow, flags) of Sphere(C, r).intersections(Ray(P, D, normalize)),
+    exactly as sphere.py's general path gives them (flags: those of the outcomes), or None
+    where that path must decide."""
     inputs = (*P, *D, *C, r)
     try:
         narrow = _BINARY32_INPUTS.unpack(_BINARY32_INPUTS.pack(*inputs)) == inputs
@@ -76,11 +70,16 @@ def whole_case(P, D, C, r, normalize):
 
 
 def _whole_case(P, D, C, r, normalize, inputs, narrow):
-    # ---- the integers (exact.common_scale, solve_sphere) ----
-    ratios = [x.as_integer_ratio() for x in inputs]
-    den = max([q for _, q in ratios])
-    E = 1 - den.bit_length()
-    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = [n * (den // q) for n, q in ratios]
+    # ---- the integers (solve_sphere) ----
+    # The inputs as integers times 2**E: a p-bit number of magnitude below 2**e is a
+    # multiple of 2**(e - p), so E = min(e - p) over the nonzero ones will do (p = 24 for
+    # binary32 inputs, 53 for binary64); exact.common_scale's E, the largest, would do as
+    # well — every value below is a ratio in which 2**E cancels or is carried exactly.
+    # Each x 2**-E is then an integer (2**-E past binary64's range: the general path).
+    m = min(filter(None, map(abs, inputs)), default=0.0)
+    E = min(0, frexp(m)[1] - (24 if narrow else 53))
+    scale = 2.0 ** -E
+    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = [int(x * scale) for x in inputs]
     f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
     a = d0 * d0 + d1 * d1 + d2 * d2
     b = f0 * d0 + f1 * d1 + f2 * d2
@@ -100,116 +99,122 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
         A = None
 
     # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
-    roots = []                    # [t, sign s of sqrt(discrim), valid, normal, point]
+    step = 0
     if discrim > 0:
         k = max(0, 67 - (discrim.bit_length() >> 1))   # S >= 2**66: q and each surd to 2**-64
         R = discrim << 2 * k
         S = isqrt(R)
-        step = S * S != R         # S_hi = S + step
-        # q = -(b + sign(b) sqrt(discrim)) never cancels: |q| 2**k in [q_lo, q_lo + step]
+        step = S * S != R         # S <= sqrt(discrim) 2**k <= S + step
+        # q = -(b + sign(b) sqrt(discrim)) never cancels: |q| 2**k in [q_lo, q_lo + step];
+        # the roots are q/a and c/q (Vieta), times sqrt(a) 2**E for the unit direction
         q_lo = (abs(b) << k) + S
         q_hi = q_lo + step
         c_abs = abs(c)
-        if normalize:             # t = t_raw sqrt(a) 2**E
-            den_big = a << (k + kA - E)
-            big = q_lo * A / den_big
-            if big != q_hi * A_hi / den_big:
-                big = None
+        if normalize:
+            den = a << (k + kA - E)
+            big = q_lo * A / den
+            if big != q_hi * A_hi / den:
+                big = _root(b, discrim, a, E, normalize, b < 0)
             if c:
                 small = (c_abs * A << k) / (q_hi << (kA - E))
                 if small != (c_abs * A_hi << k) / (q_lo << (kA - E)):
-                    small = None
+                    small = _root(b, discrim, a, E, normalize, b >= 0)
             else:
                 small = 0.0
         else:
-            big = q_lo / (a << k)
-            if big != q_hi / (a << k):
-                big = None
+            den = a << k
+            big = q_lo / den
+            if big != q_hi / den:
+                big = _root(b, discrim, a, E, normalize, b < 0)
             if c:
                 small = (c_abs << k) / q_hi
                 if small != (c_abs << k) / q_lo:
-                    small = None
+                    small = _root(b, discrim, a, E, normalize, b >= 0)
             else:
                 small = 0.0
-        q_sign = -1 if b >= 0 else 1              # q has the sign of -b
-        s_small = q_sign * ((c > 0) - (c < 0))    # c/q that of c q
-        # q/a = (-b - sqrt(discrim))/a is the smaller root exactly when b >= 0
-        for s, t, sign in ((-1, big, q_sign), (1, small, s_small)) if b >= 0 else \
-                ((-1, small, s_small), (1, big, q_sign)):
-            if t is None:         # a rounding boundary inside the bracket: exactly
-                t = (Value([(-b, a), (s, discrim * a)], a, E) if normalize
-                     else Value([(-b, 1), (s, discrim)], a)).to_float()
-            else:
-                t = sign * t + 0.0
-            if t == INF or t == -INF:
-                return None       # past binary64's range (decision 10): the general path
-            roots.append([t, s, sign >= 0, None, None])
+        # q has the sign of -b, c/q that of c q (signs exact; + 0.0: no -0 root); q/a =
+        # (-b - sqrt(discrim))/a is the smaller root t1 exactly when b >= 0
+        if b >= 0:
+            t1, t2 = -big, -small if c > 0 else small
+            valid1, valid2 = False, c <= 0
+        else:
+            t1, t2 = -small if c < 0 else small, big
+            valid1, valid2 = c >= 0, True
+        t1 += 0.0
+        t2 += 0.0
+        if abs(t1) == INF or abs(t2) == INF:
+            return None           # past binary64's range (decision 10): the general path
 
-        # ---- points and normals: (alpha_i + s d_i sqrt(discrim)) / delta, rounded once ----
+        # ---- points and normals: (alpha_i -+ d_i sqrt(discrim)) / delta, rounded once ----
+        # The normal (X - C)/r = (f a - d b -+ d sqrt(discrim)) / (a r) and the point
+        # X = P + D t_raw = (p a - d b -+ d sqrt(discrim)) / a 2**E, six coordinates per
+        # root from one bracket: times 2**k, the numerator lies between alpha_i 2**k -+
+        # d_i S and that -+ d_i step.  Where both ends round alike that is the value
+        # (rounding is monotone), otherwise exact.Value decides (sphere._linear); + 0.0
+        # as exact.divide's for a result that underflows to -0.
         db0, db1, db2 = d0 * b, d1 * b, d2 * b
-        alpha_p = (p0 * a - db0, p1 * a - db1, p2 * a - db2)        # X = P + D t_raw
-        alpha_n = (f0 * a - db0, f1 * a - db1, f2 * a - db2)        # (X - C) / r
-        ap0, ap1, ap2 = alpha_p[0] << k, alpha_p[1] << k, alpha_p[2] << k
-        an0, an1, an2 = alpha_n[0] << k, alpha_n[1] << k, alpha_n[2] << k
+        alpha = (f0 * a - db0, f1 * a - db1, f2 * a - db2, p0 * a - db0, p1 * a - db1, p2 * a - db2)
+        N0, N1, N2, N3, N4, N5 = [x << k for x in alpha]
         dS0, dS1, dS2 = d0 * S, d1 * S, d2 * S
-        M_p, M_n, a_r = a << (k - E), a * rr << k, a * rr
-        for root in roots:
-            # the numerator times 2**k lies between alpha_i 2**k + s d_i S and that + s d_i step
-            if root[1] < 0:
-                sd = (-d0, -d1, -d2)
-                root[3] = _round3((an0 - dS0, an1 - dS1, an2 - dS2), sd, step, M_n,
-                                  alpha_n, a_r, 0, discrim)
-                if root[2]:
-                    root[4] = _round3((ap0 - dS0, ap1 - dS1, ap2 - dS2), sd, step, M_p,
-                                      alpha_p, a, E, discrim)
-            else:
-                sd = (d0, d1, d2)
-                root[3] = _round3((an0 + dS0, an1 + dS1, an2 + dS2), sd, step, M_n,
-                                  alpha_n, a_r, 0, discrim)
-                if root[2]:
-                    root[4] = _round3((ap0 + dS0, ap1 + dS1, ap2 + dS2), sd, step, M_p,
-                                      alpha_p, a, E, discrim)
+        M_n, M_p = a * rr << k, a << (k - E)
+        y1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
+              (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
+        y2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
+              (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
+        if step:
+            dS0, dS1, dS2 = dS0 + d0, dS1 + d1, dS2 + d2
+            z1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
+                  (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
+            if y1 != z1:
+                y1 = _exactly(y1, z1, alpha, (-d0, -d1, -d2), discrim, a, rr, E)
+            z2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
+                  (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
+            if y2 != z2:
+                y2 = _exactly(y2, z2, alpha, (d0, d1, d2), discrim, a, rr, E)
+        if 0.0 in y1:
+            y1 = [v + 0.0 for v in y1]
+        if 0.0 in y2:
+            y2 = [v + 0.0 for v in y2]
+        # [t, valid, normal, point], in increasing order of t
+        roots = [[t1, valid1, y1[:3], y1[3:]], [t2, valid2, y2[:3], y2[3:]]]
     else:
-        S = step = k = 0
+        roots = []
 
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
     # the same correctly rounded result wherever that power is a normal number.
     D0, D1, D2 = D
-    P0, P1, P2 = P
-    C0, C1, C2 = C
+    aP0, aP1, aP2 = abs(P[0]), abs(P[1]), abs(P[2])
+    aC0, aC1, aC2 = abs(C[0]), abs(C[1]), abs(C[2])
     e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
-    eS = frexp(max(abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2), r))[1]
+    eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
     if not (-1000 < e < 1000 and -1000 < eS < 1000):
         return None               # near the ends of binary64's range: the general path
-    down, up = ldexp(1.0, -e), ldexp(1.0, e)
-    length = hypot(D0 * down, D1 * down, D2 * down) * up            # scaled_length(D)
+    down = ldexp(1.0, -e)
+    length = hypot(D0 * down, D1 * down, D2 * down) * ldexp(1.0, e)    # scaled_length(D)
     Dh0, Dh1, Dh2 = D0 / length, D1 / length, D2 / length
-    Du0, Du1, Du2 = (abs(Dh0), abs(Dh1), abs(Dh2)) if normalize else (abs(D0), abs(D1), abs(D2))
+    aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
     down, up = ldexp(1.0, -eS), ldexp(1.0, eS)
     rs = r * down
-    PC0 = abs(P0) * down + abs(C0) * down
-    PC1 = abs(P1) * down + abs(C1) * down
-    PC2 = abs(P2) * down + abs(C2) * down
-    # tangency_slack's cond (scaled by 2**-eS) = rs + S1 + |fD| S2, the same sums in the
-    # same order, fD = f.Dhat 2**-eS
-    ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
-    ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
-    ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
-    S1 = PC0 * ac0 + PC1 * ac1 + PC2 * ac2
-    S2 = abs(Dh0) * ac0 + abs(Dh1) * ac1 + abs(Dh2) * ac2
+    PC0, PC1, PC2 = aP0 * down + aC0 * down, aP1 * down + aC1 * down, aP2 * down + aC2 * down
     # Near tangency where |r - h| / r rs = |gap_rel| rs <= delta = K u cond, gap_rel =
-    # discrim / (a r^2) / (1 + h/r).  A hit has h < r, so h/r rounds to at most 1 and
-    # |gap_rel| >= g0 / 2; and |fD| <= |f| 2**-eS <= sum_i PC_i, that sum rounded up
-    # (five roundings, each relative 2**-53 or absolute below 2**-1074).  Rounding is
-    # monotone, so where g0 / 2 rs > K u cond at that bound and the largest K u graded,
-    # the case is off tangency at every precision, without h or f.Dhat.
+    # discrim / (a r^2) / (1 + h/r), cond = rs + S1 + |fD| S2 (tangency_slack, scaled by
+    # 2**-eS; fD = f.Dhat 2**-eS, S1 = sum_i PC_i across_i, S2 = sum_i |Dhat_i| across_i).
+    # A hit has h < r, so h/r rounds to at most 1 and |gap_rel| >= g0 / 2; across_i <= 1;
+    # and |fD| <= |f| 2**-eS <= sum_i PC_i, that sum rounded up (five roundings, each
+    # relative 2**-53 or absolute below 2**-1074).  Rounding is monotone, so where
+    # g0 / 2 rs > K u cond with those bounds and the largest K u graded, the case is off
+    # tangency at every precision, and neither h, nor f.Dhat, nor cond is needed.
     g0 = discrim / (a * rr * rr) + 0.0
     precisions = _NARROW if narrow else _WIDE
     Ku_max = precisions[0][1]
+    PCs = PC0 + PC1 + PC2
     apart = discrim > 0 and g0 * 0.5 * rs > Ku_max * (
-        rs + S1 + ((PC0 + PC1 + PC2) * (1 + 2.0 ** -48) + 2.0 ** -1000) * S2)
+        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * (aDh0 + aDh1 + aDh2))
     if not apart:
+        ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
+        ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
+        ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
         if A is None:
             A = isqrt(a << 2 * kA)
             A_hi = A + (A * A != a << 2 * kA)
@@ -217,9 +222,10 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
         fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
         if fD is None:
             fD = Value([(b, a)], a, E - eS).to_float()
-        cond = rs + S1 + abs(fD) * S2
+        cond = (rs + (PC0 * ac0 + PC1 * ac1 + PC2 * ac2)
+                + abs(fD) * (aDh0 * ac0 + aDh1 * ac1 + aDh2 * ac2))
         if discrim > 0 and g0 * 0.5 * rs > Ku_max * cond:
-            gap = INF             # as above, with f.Dhat itself
+            gap = INF             # as above, with cond itself
         else:
             # h / r = sqrt(h2a a) / (a r)
             RH = h2a * a
@@ -237,27 +243,35 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             ratio = _quotient(rr * A * S, rr * A_hi * (S + step), discrim << (k + kA), 0)
             if ratio is None:
                 ratio = Value([(rr, a * discrim)], discrim).to_float()
+            Du0, Du1, Du2 = aDh0, aDh1, aDh2
         else:
             ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - E)
             if ratio is None:
                 ratio = Value([(rr, discrim)], discrim, eS - E).to_float()
+            Du0, Du1, Du2 = abs(D0), abs(D1), abs(D2)
+        Du_max = max(Du0, Du1, Du2)
         for root in roots:
-            t = abs(root[0])
-            n0, n1, n2 = root[3]
             # half_width's s, without K u: sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs, each
             # product t |Du_i| formed first where finite (_scaled_product)
-            p0, p1, p2 = t * Du0, t * Du1, t * Du2
-            s = (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
-                 + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
-                 + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
-            root.append(ratio * s)                                 # root[5]
+            t = abs(root[0])
+            n0, n1, n2 = root[2]
+            if t * Du_max < INF:
+                s = (abs(n0) * (PC0 + t * Du0 * down) + abs(n1) * (PC1 + t * Du1 * down)
+                     + abs(n2) * (PC2 + t * Du2 * down)) + rs
+            else:
+                p0, p1, p2 = t * Du0, t * Du1, t * Du2
+                s = (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
+                     + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
+                     + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
+            root.append(ratio * s)                                 # root[4]
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
     exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
-        a, discrim, h2a, normalize, not step)
+        a, discrim, h2a, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
     results = {}
     lhat = None
-    for precision, Ku, top, ulp_p in precisions:
+    plain = True                  # every precision's outcomes: the valid one alone, unflagged
+    for precision, Ku, top, p32 in precisions:
         if apart or gap > Ku * cond:
             # Off tangency: each root's interval t -+ (K u kappa + ulp(t)), rounded outward
             # (tolerance.widen).  Where each root is certainly in or out, the one
@@ -272,78 +286,90 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             simple = True
             for root in roots:
                 t = root[0]
-                half = Ku * root[5]
+                half = Ku * root[4]
                 if normalize:
                     half *= up                  # ldexp_inf
-                half += ulp_p(t)
+                u = ulp(t)
+                if p32:   # precision.ulp32: binary64's ulp 2**(e - 53) times 2**29 where normal
+                    u = u * 536870912.0 if abs(t) >= 2.0 ** -125 else ulp32(t)
+                half += u
                 if t == 0:
                     intervals.append([-half, half])
                     simple = False              # may be counted or not
                     continue
                 lo, hi = nextafter(t - half, -INF), nextafter(t + half, INF)
-                intervals.append([lo, hi])
+                iv = [lo, hi]
+                intervals.append(iv)
                 if lo >= 0 and hi <= top:
-                    valid_roots.append([lo, hi])    # clipped: the interval itself
+                    valid_roots.append(iv)      # clipped: the interval itself
                 elif not (hi < 0 or lo > top):
                     simple = False              # may be counted or not
             if simple and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
                 outcomes = [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
             else:
-                ok = [root[2] and root[0] <= top for root in roots]
+                plain = False
+                ok = [root[1] and root[0] <= top for root in roots]
                 outcomes = root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision,
                                          _merged(roots, ok, precision),
                                          c == 0 and zero_root_certain_sphere(P, C, r, precision))
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
+            plain = False
             if lhat is None:
-                lhat = approx_unit(alpha_n) if roots else approx_unit(
-                    [f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2])
+                lhat = approx_unit(alpha[:3] if roots else
+                                   [f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2])
             delta = Ku * cond
             h = h_rel * rs
             chord = sqrt((rs + h + delta) * (max(rs - h, 0.0) + delta))
-            cond_tc = ((abs(Dh0) * PC0 + abs(Dh1) * PC1 + abs(Dh2) * PC2)
-                       + h * (abs(lhat[0]) * abs(Dh0) + abs(lhat[1]) * abs(Dh1)
-                              + abs(lhat[2]) * abs(Dh2)))
+            cond_tc = ((aDh0 * PC0 + aDh1 * PC1 + aDh2 * PC2)
+                       + h * (abs(lhat[0]) * aDh0 + abs(lhat[1]) * aDh1 + abs(lhat[2]) * aDh2))
             lo = (-fD - chord - Ku * cond_tc) * up         # ldexp_inf: +-inf past the range
             hi = (-fD + chord + Ku * cond_tc) * up
             if not normalize:
                 lo, hi = lo / length, hi / length
                 lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
-            ok = [root[2] and root[0] <= top for root in roots]
+            ulp_p = precision.ulp
+            ok = [root[1] and root[0] <= top for root in roots]
             outcomes = _near([lo - ulp_p(lo), hi + ulp_p(hi)], len(roots), ok, precision,
                              _merged(roots, ok, precision),
                              c == 0 and zero_root_certain_sphere(P, C, r, precision))
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
+            plain = False
             outcomes = exact_only(outcomes)
         results[precision.name] = outcomes
 
-    valid = [root for root in roots if root[2]]
-    if len(valid) == 2 and valid[0][0] == valid[1][0]:
-        valid = valid[:1]              # one point: one intersection (decision 1)
-    expected = {"count": len(valid), "t": [root[0] for root in valid],
-                "points": [list(root[4]) for root in valid],
-                "normals": [list(root[3]) for root in valid]}
-    return expected, results, narrow
+    # ---- the expected values (sphere_case) ----
+    if not roots:
+        expected = {"count": 0, "t": [], "points": [], "normals": []}
+    elif roots[0][1] and roots[0][0] != roots[1][0]:          # both valid (t1 >= 0), apart
+        expected = {"count": 2, "t": [t1, t2], "points": [roots[0][3], roots[1][3]],
+                    "normals": [roots[0][2], roots[1][2]]}
+    elif roots[1][1]:            # one: the larger, or both at one point (decision 1)
+        valid = roots[0] if roots[0][1] else roots[1]
+        expected = {"count": 1, "t": [valid[0]], "points": [valid[3]], "normals": [valid[2]]}
+    else:
+        expected = {"count": 0, "t": [], "points": [], "normals": []}
+    flags = () if plain else {f for outs in results.values() for o in outs
+                              for f in o.get("flags", ())}
+    return expected, results, narrow, flags
 
 
-def _round3(N, sd, step, M, alpha, delta, shift, discrim):
-    """The three (alpha_i + sd_i sqrt(discrim)) / delta * 2**shift, each rounded once.
+def _root(b, discrim, a, E, normalize, larger):
+    """|t| for the root (-b -+ sqrt(discrim)) / a (the larger: +), times sqrt(a) 2**E for
+    the unit direction, rounded once by exact.Value where its bracket straddles a
+    rounding boundary (rounding is odd: |round(t)| = round(|t|))."""
+    s = 1 if larger else -1
+    return abs((Value([(-b, a), (s, discrim * a)], a, E) if normalize
+                else Value([(-b, 1), (s, discrim)], a)).to_float())
 
-    N_i is the numerator's low end, scaled by 2**k, sd_i step the width of its
-    bracket and M = delta 2**(k - shift) (exact.divide's folding of 2**shift).
-    Both ends rounding alike decide a coordinate (rounding is monotone);
-    otherwise exact.Value does, as sphere._linear.  + 0.0: exact.divide's +0 for
-    a result that underflows to -0.
-    """
-    x0, x1, x2 = N[0] / M, N[1] / M, N[2] / M
-    if step:
-        if x0 != (N[0] + sd[0]) / M:
-            x0 = Value([(alpha[0], 1), (sd[0], discrim)], delta, shift).to_float()
-        if x1 != (N[1] + sd[1]) / M:
-            x1 = Value([(alpha[1], 1), (sd[1], discrim)], delta, shift).to_float()
-        if x2 != (N[2] + sd[2]) / M:
-            x2 = Value([(alpha[2], 1), (sd[2], discrim)], delta, shift).to_float()
-    return [x0 + 0.0, x1 + 0.0, x2 + 0.0]
+
+def _exactly(lo, hi, alpha, sd, discrim, a, rr, E):
+    """The normal's and the point's coordinates (alpha_i + sd_i sqrt(discrim)) / delta *
+    2**shift (delta a r or a, shift 0 or E), where the ends lo_i, hi_i of a bracket round
+    differently by exact.Value (sphere._linear)."""
+    return [lo[i] if lo[i] == hi[i] else
+            Value([(alpha[i], 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
+                  0 if i < 3 else E).to_float() for i in range(6)]
 
 
 def _quotient(n_lo, n_hi, d, shift):
