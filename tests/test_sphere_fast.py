@@ -83,16 +83,48 @@ def test_random_scenes(P, D, C, r, normalize, rnd):
 
 @settings(max_examples=100, deadline=None, derandomize=True)
 @given(vector, vector, vector, radius, st.integers(1, 15), st.sampled_from([-1, 1]),
-       st.floats(3, 30), st.booleans(), narrowing)
-def test_near_tangency(C, u, w, r, k, side, back, normalize, rnd):
-    """Rays at impact parameter r (1 +- 10^-k), grazing or just missing: the count may flip."""
+       st.floats(3, 30), st.booleans(), narrowing, st.sampled_from([0, 0, -120, -60, 60, 100]))
+def test_near_tangency(C, u, w, r, k, side, back, normalize, rnd, j):
+    """Rays at impact parameter r (1 +- 10^-k), grazing or just missing: the count may flip;
+    the scene scaled by 2^j, to the ends of binary32's range."""
     u = unit(u) if math.hypot(*u) > 1e-3 else (0.0, 0.0, 1.0)
     e = perpendicular(u, w)
     h = r * (1 + side * 10.0 ** -k)
     P = add(add(C, e, h), u, -back * r)
-    P, D, C, r = rnd(P), rnd(u), rnd(C), rnd((r,))[0]
+    s = 2.0 ** j
+    P, D, C, r = [tuple(x * s for x in v) for v in (rnd(P), rnd(u), rnd(C))] + [rnd((r,))[0] * s]
     if any(D):
         same(P, D, C, r, normalize)
+
+
+def test_the_off_tangency_bound_at_its_edge():
+    """Off tangency at every precision is decided from bounds on f.Dhat and the across terms
+    (sphere_fast, the conditioning); on either side of the edge where the count may flip
+    at binary32 the fast path must decide as the general one: binary32 rays whose impact
+    parameter is bisected to that edge, along diagonals, from origins near and far."""
+    from conformance.generator.sphere import SphereConditioning, solve_sphere
+    from conformance.generator.tolerance import K
+    for u, back in (((1.0, 1.0, 1.0), 4.0), ((1.0, -1.0, 1.0), 300.0), ((2.0, 1.0, -1.0), 3e4),
+                    ((1.0, 1.0, 0.0), 50.0)):
+        u = unit(u)
+        e = perpendicular(u, (0.3, -0.5, 0.8))
+        C, r = v32((0.5, -1.25, 2.0)), 1.0
+        for normalize in (True, False):
+            def ray(h):
+                return v32(add(add(C, e, h), u, -back * r)), v32(u)
+
+            def near(h):
+                P, D = ray(h)
+                sol = solve_sphere(P, D, C, r, normalize)
+                return SphereConditioning(P, D, C, r, normalize, sol).tangency_slack(
+                    K * BINARY32.u)[0]
+            lo, hi = 0.5, 1.0                     # not near at h = r/2; near at h = r
+            assert not near(lo) and near(hi)
+            for _ in range(40):
+                mid = (lo + hi) / 2
+                lo, hi = (lo, mid) if near(mid) else (mid, hi)
+            for h in (lo * (1 - 2.0 ** -20), lo, hi, hi * (1 + 2.0 ** -20)):
+                same(*ray(h), C, r, normalize)
 
 
 PYTHAGOREAN = ((3, 4, 0, 5), (1, 2, 2, 3), (2, 3, 6, 7), (0, 0, 1, 1), (2, 6, 9, 11))
@@ -125,11 +157,28 @@ def test_scales(C, u, r, k32, k64, wide, normalize):
     u = unit(u) if math.hypot(*u) > 1e-3 else (1.0, 0.0, 0.0)
     P = add(C, u, -4 * r)
     D = add(add(C, (0.3 * r, -0.2 * r, 0.1 * r)), P, -1.0)
+    if not wide:                                  # binary32 inputs, graded at binary32 too
+        P, D, C, r = v32(P), v32(D), v32(C), to_binary32(r)
     s = 2.0 ** (k64 if wide else k32)
     scaled = [tuple(x * s for x in v) for v in (P, D, C)] + [r * s]
     if all(map(math.isfinite, (*scaled[0], *scaled[1], *scaled[2], scaled[3]))) \
             and scaled[3] > 0 and any(scaled[1]):
         same(*scaled, normalize)
+
+
+def test_raw_direction_scales():
+    """normalize=False with |D| = 2^j: roots in binary32's subnormal range (|D| huge) or past
+    its largest number (|D| tiny), off tangency and near it (impact parameter r (1 +- 10^-k))."""
+    for C, u, r in (((0.5, -2.0, 1.0), (0.6, 0.0, 0.8), 0.1), ((3.0, 1.0, -2.0), (1.0, 2.0, 2.0), 2.0),
+                    ((0.0, 0.0, 0.0), (1.0, 1.0, 1.0), 0.375)):
+        u = unit(u)
+        e = perpendicular(u, (0.2, 0.7, -0.4))
+        for j in (-140, -126, -100, 0, 100, 125, 127):
+            for side, k in ((0, 0), (-1, 3), (1, 3), (-1, 7), (1, 7)):
+                h = r * (1 + side * 10.0 ** -k) if side else 0.3 * r
+                P = add(add(C, e, h), u, -5 * r)
+                D = tuple(x * 2.0 ** j for x in v32(u))
+                same(v32(P), D, v32(C), to_binary32(r), False)
 
 
 @settings(max_examples=60, deadline=None, derandomize=True)
@@ -160,7 +209,7 @@ def test_near_tangency_shapes():
         for W, n, ok, precision, merged, zero in order:
             configs = [((), [W] * n)] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
             want = root_outcomes([(o, W) for o in ok], configs, precision, merged, zero)
-            got = sphere_fast._near(list(W), n, ok, precision, merged, zero)
+            got = sphere_fast._near(W[0], W[1], ok, precision, merged, zero)
             assert json.dumps(got) == json.dumps(want), (W, n, ok, precision.name, merged, zero)
     # and through the whole case: rays grazing the unit sphere from its surface (c = 0, the
     # root at t = 0 certain) and one binary32 ulp inside and outside it
@@ -179,13 +228,14 @@ def test_brackets_that_straddle_a_rounding_boundary(monkeypatch):
     monkeypatch.setattr(sphere_fast, "Value", type("Value", (Value,), {
         "to_float": lambda self: rounded.append(self) or Value.to_float(self)}))
     for z0, Dz in ((0.5, -0.39825439453125), (0.25, -0.199127197265625),
-                   (0.75, -0.597381591796875)):
+                   (0.75, -0.597381591796875),            # at the near root, and the far one
+                   (0.5, -0.260284423828125), (-0.5, 0.260284423828125)):
         for axes in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):          # z as each coordinate
             P, D = (-7.0, 1.0, z0), (4.0, 1.0, Dz)
             for normalize in (True, False):
                 same(tuple(P[i] for i in axes), tuple(D[i] for i in axes), (0.0, 0.0, 0.0),
                      3.0, normalize)
-    assert len(rounded) >= 18
+    assert len(rounded) >= 30
     for normalize in (True, False):          # (subnormal inputs: the general path)
         same((0.0, 0.0, 0.0), (1.0, -5e-324, 0.0), (0.3, 0.0, 0.0), 0.1, normalize)
 
@@ -203,8 +253,8 @@ def test_roots_near_zero():
 
 def test_near_outcomes_depend_on_the_interval_through_its_shape():
     """The claim _near rests on: with every configuration holding copies of one interval W,
-    root_outcomes' list depends on W only through its status, whether it holds 0 and
-    whether its clipped ends are in order, and each outcome's t is copies of W clipped."""
+    root_outcomes' list depends on W only through its status and whether it holds 0, and
+    each outcome's t is copies of W clipped."""
     samples = [[-3.0, -1.0], [-1.0, 0.5], [-2.0, 7.0], [0.0, 2.0], [0.25, 4.0], [1.0, 1.0],
                [5.0, 1e39], [1e38, 1e39], [4e38, 5e38], [-1.0, 1e39], [1e300, math.inf],
                [2.0, 3.0], [-0.5, 0.0]]
@@ -218,8 +268,7 @@ def test_near_outcomes_depend_on_the_interval_through_its_shape():
                         shapes = {}
                         for W in samples:
                             lo, hi = W
-                            key = (lo >= 0 and hi <= top, hi < 0 or lo > top, lo < 0 <= hi,
-                                   max(lo, 0.0) <= min(hi, top))
+                            key = (lo >= 0 and hi <= top, hi < 0 or lo > top, lo < 0 <= hi)
                             configs = [((), [W] * n)] + [(("near-tangent",), [W] * j)
                                                          for j in (0, 1, 2)]
                             outs = root_outcomes([(o, W) for o in ok], configs, precision,

@@ -42,7 +42,7 @@ from ..precision import BINARY32, BINARY64, to_binary32, ulp32
 from .exact import Value
 from .exactness import sphere_exact, sphere_exact_possible, zero_root_certain_sphere
 from .outcomes import EITHER, IN, OUT, exact_only, root_outcomes
-from .tolerance import K, approx_unit
+from .tolerance import K
 
 INF = math.inf
 _BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
@@ -76,7 +76,7 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     # binary32 inputs, 53 for binary64); exact.common_scale's E, the largest, would do as
     # well — every value below is a ratio in which 2**E cancels or is carried exactly.
     # Each x 2**-E is then an integer (2**-E past binary64's range: the general path).
-    m = min(filter(None, map(abs, inputs)), default=0.0)
+    m = min(map(abs, inputs)) or min(filter(None, map(abs, inputs)), default=0.0)
     E = min(0, frexp(m)[1] - (24 if narrow else 53))
     scale = 2.0 ** -E
     p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = [int(x * scale) for x in inputs]
@@ -186,14 +186,14 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     D0, D1, D2 = D
     aP0, aP1, aP2 = abs(P[0]), abs(P[1]), abs(P[2])
     aC0, aC1, aC2 = abs(C[0]), abs(C[1]), abs(C[2])
-    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
     eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
-    if not (-1000 < e < 1000 and -1000 < eS < 1000):
+    if not -1000 < eS < 1000:
         return None               # near the ends of binary64's range: the general path
-    down = ldexp(1.0, -e)
-    length = hypot(D0 * down, D1 * down, D2 * down) * ldexp(1.0, e)    # scaled_length(D)
-    Dh0, Dh1, Dh2 = D0 / length, D1 / length, D2 / length
-    aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
+    if normalize:
+        length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
+        if length is None:
+            return None
+        aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
     down, up = ldexp(1.0, -eS), ldexp(1.0, eS)
     rs = r * down
     PC0, PC1, PC2 = aP0 * down + aC0 * down, aP1 * down + aC1 * down, aP2 * down + aC2 * down
@@ -201,17 +201,24 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     # discrim / (a r^2) / (1 + h/r), cond = rs + S1 + |fD| S2 (tangency_slack, scaled by
     # 2**-eS; fD = f.Dhat 2**-eS, S1 = sum_i PC_i across_i, S2 = sum_i |Dhat_i| across_i).
     # A hit has h < r, so h/r rounds to at most 1 and |gap_rel| >= g0 / 2; across_i <= 1;
-    # and |fD| <= |f| 2**-eS <= sum_i PC_i, that sum rounded up (five roundings, each
-    # relative 2**-53 or absolute below 2**-1074).  Rounding is monotone, so where
-    # g0 / 2 rs > K u cond with those bounds and the largest K u graded, the case is off
-    # tangency at every precision, and neither h, nor f.Dhat, nor cond is needed.
+    # |fD| <= |f| 2**-eS <= sum_i PC_i, that sum rounded up (five roundings, each
+    # relative 2**-53 or absolute below 2**-1074); and sum_i |Dhat_i| <= sqrt(3), rounded
+    # up with room for the roundings of Dhat (each Dhat_i within 2**-51 of D_i/|D|).
+    # Rounding is monotone, so where g0 / 2 rs > K u cond with those bounds and the
+    # largest K u graded, the case is off tangency at every precision, and neither h,
+    # nor f.Dhat, nor cond is needed — nor Dhat, for a raw direction.
     g0 = discrim / (a * rr * rr) + 0.0
     precisions = _NARROW if narrow else _WIDE
     Ku_max = precisions[0][1]
     PCs = PC0 + PC1 + PC2
     apart = discrim > 0 and g0 * 0.5 * rs > Ku_max * (
-        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * (aDh0 + aDh1 + aDh2))
+        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689)
     if not apart:
+        if not normalize:
+            length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
+            if length is None:
+                return None
+            aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
         ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
         ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
         ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
@@ -263,13 +270,16 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 s = (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
                      + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
                      + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
-            root.append(ratio * s)                                 # root[4]
+            # with the ulps of t: binary64's, binary32's (precision.ulp32: binary64's
+            # 2**(e - 53) times 2**29 where t is normal at binary32)
+            u = ulp(root[0])
+            root += ratio * s, u, u * 536870912.0 if t >= 2.0 ** -125 else ulp32(t)
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
     exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
         a, discrim, h2a, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
     results = {}
-    lhat = None
+    sum_ld = None                 # sum_i |lhat_i| |Dhat_i|, near tangency
     plain = True                  # every precision's outcomes: the valid one alone, unflagged
     for precision, Ku, top, p32 in precisions:
         if apart or gap > Ku * cond:
@@ -289,10 +299,7 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 half = Ku * root[4]
                 if normalize:
                     half *= up                  # ldexp_inf
-                u = ulp(t)
-                if p32:   # precision.ulp32: binary64's ulp 2**(e - 53) times 2**29 where normal
-                    u = u * 536870912.0 if abs(t) >= 2.0 ** -125 else ulp32(t)
-                half += u
+                half += root[6] if p32 else root[5]
                 if t == 0:
                     intervals.append([-half, half])
                     simple = False              # may be counted or not
@@ -315,22 +322,25 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
             plain = False
-            if lhat is None:
-                lhat = approx_unit(alpha[:3] if roots else
-                                   [f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2])
+            if sum_ld is None:    # |lhat|: l = f - (b/a) d, as a l in integers
+                l0, l1, l2 = _unit_abs(*(alpha[:3] if roots else
+                                         (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2)))
+                sum_ld = l0 * aDh0 + l1 * aDh1 + l2 * aDh2
             delta = Ku * cond
             h = h_rel * rs
             chord = sqrt((rs + h + delta) * (max(rs - h, 0.0) + delta))
-            cond_tc = ((aDh0 * PC0 + aDh1 * PC1 + aDh2 * PC2)
-                       + h * (abs(lhat[0]) * aDh0 + abs(lhat[1]) * aDh1 + abs(lhat[2]) * aDh2))
+            cond_tc = (aDh0 * PC0 + aDh1 * PC1 + aDh2 * PC2) + h * sum_ld
             lo = (-fD - chord - Ku * cond_tc) * up         # ldexp_inf: +-inf past the range
             hi = (-fD + chord + Ku * cond_tc) * up
             if not normalize:
                 lo, hi = lo / length, hi / length
                 lo, hi = lo - Ku * abs(lo), hi + Ku * abs(hi)
-            ulp_p = precision.ulp
+            ulp_lo, ulp_hi = ulp(lo), ulp(hi)
+            if p32:
+                ulp_lo = ulp_lo * 536870912.0 if 2.0 ** -125 <= abs(lo) < INF else ulp32(lo)
+                ulp_hi = ulp_hi * 536870912.0 if 2.0 ** -125 <= abs(hi) < INF else ulp32(hi)
             ok = [root[1] and root[0] <= top for root in roots]
-            outcomes = _near([lo - ulp_p(lo), hi + ulp_p(hi)], len(roots), ok, precision,
+            outcomes = _near(lo - ulp_lo, hi + ulp_hi, ok, precision,
                              _merged(roots, ok, precision),
                              c == 0 and zero_root_certain_sphere(P, C, r, precision))
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
@@ -352,6 +362,33 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     flags = () if plain else {f for outs in results.values() for o in outs
                               for f in o.get("flags", ())}
     return expected, results, narrow, flags
+
+
+def _unit(D0, D1, D2):
+    """(|D|, D/|D|) as tolerance.scaled_length and SphereConditioning form them: D scaled
+    by 2**-e first (products by a normal power of two, as math.ldexp), or Nones near the
+    ends of binary64's range."""
+    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
+    if not -1000 < e < 1000:
+        return None, None, None, None
+    down = ldexp(1.0, -e)
+    length = hypot(D0 * down, D1 * down, D2 * down) * ldexp(1.0, e)
+    return length, D0 / length, D1 / length, D2 / length
+
+
+def _unit_abs(x0, x1, x2):
+    """The absolute values of tolerance.approx_unit((x0, x1, x2)), the same operations:
+    each integer scaled to about 2**60 and rounded once (exact.divide), then hypot."""
+    big = max(abs(x0), abs(x1), abs(x2)).bit_length()
+    if big == 0:
+        return 0.0, 0.0, 0.0
+    if big <= 60:
+        v0, v1, v2 = float(x0 << 60 - big), float(x1 << 60 - big), float(x2 << 60 - big)
+    else:
+        den = 1 << big - 60
+        v0, v1, v2 = x0 / den, x1 / den, x2 / den
+    n = hypot(v0, v1, v2)
+    return abs(v0) / n, abs(v1) / n, abs(v2) / n
 
 
 def _root(b, discrim, a, E, normalize, larger):
@@ -404,30 +441,32 @@ def _disjoint(u, v):
 
 # The outcomes near tangency, by shape.  There every configuration (the exact roots, no
 # root, one root, two) holds copies of one interval W, so what root_outcomes makes of
-# them depends on W only through its status, whether it holds 0, and whether its
-# clipped ends are in order; each outcome's t is then that many copies of W clipped.
-# The shape (count, flags) of each outcome is taken from root_outcomes the first time a
-# shape is met, and reused.
+# them depends on W only through its status (in, out or either) and whether it holds 0
+# (status and clipped ends are all it reads of W: two copies kept, in or either, always
+# overlap, their clipped ends being in order), besides the precision, which roots are
+# valid, the merge and zero_certain; each outcome's t is then that many copies of W
+# clipped.  The shape (result, count, flags) of each outcome is taken from
+# root_outcomes the first time a key is met, and reused: a table of at most a few dozen
+# entries, the same whatever the order of the cases.
 _NEAR_SHAPES = {}
 
 
-def _near(W, n_roots, ok, precision, merged, zero_certain):
+def _near(lo, hi, ok, precision, merged, zero_certain):
     top = precision.max
-    lo, hi = W
     status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
-    clipped = [max(lo, 0.0), min(hi, top)]
-    key = (precision.name, n_roots, tuple(ok), merged, zero_certain, status, lo < 0 <= hi,
-           clipped[0] <= clipped[1])
+    c0, c1 = max(lo, 0.0), min(hi, top)                       # W clipped
+    key = (precision.name, tuple(ok), merged, zero_certain, status, lo < 0 <= hi)
     shape = _NEAR_SHAPES.get(key)
     if shape is None:
-        exact = [(o, W) for o in ok]
-        configurations = [((), [W] * n_roots)] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
-        outcomes = root_outcomes(exact, configurations, precision, merged, zero_certain)
-        _NEAR_SHAPES[key] = [(o["count"], o.get("flags")) for o in outcomes]
+        W = [lo, hi]
+        configurations = [((), [W] * len(ok))] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
+        outcomes = root_outcomes([(o, W) for o in ok], configurations, precision, merged,
+                                 zero_certain)
+        _NEAR_SHAPES[key] = [(o["result"], o["count"], o.get("flags")) for o in outcomes]
         return outcomes
-    (count, _), *rest = shape
-    outcomes = [{"result": "valid", "count": count, "t": [clipped[:] for _ in range(count)]}]
-    for count, flags in rest:
-        outcomes.append({"result": "acceptable", "count": count,
-                         "t": [clipped[:] for _ in range(count)], "flags": list(flags)})
+    outcomes = []
+    for result, count, flags in shape:
+        t = [] if count == 0 else [[c0, c1]] if count == 1 else [[c0, c1], [c0, c1]]
+        outcomes.append({"result": result, "count": count, "t": t} if flags is None else
+                        {"result": result, "count": count, "t": t, "flags": flags[:]})
     return outcomes
