@@ -64,22 +64,31 @@ def whole_case(P, D, C, r, normalize):
     except OverflowError:
         narrow = False
     try:
-        return _whole_case(P, D, C, r, normalize, inputs, narrow)
+        return _whole_case(P, D, C, r, normalize, narrow)
     except OverflowError:
         return None               # a quotient past binary64's range: the general path's divide()
 
 
-def _whole_case(P, D, C, r, normalize, inputs, narrow):
+def _whole_case(P, D, C, r, normalize, narrow):
     # ---- the integers (solve_sphere) ----
-    # The inputs as integers times 2**E: a p-bit number of magnitude below 2**e is a
-    # multiple of 2**(e - p), so E = min(e - p) over the nonzero ones will do (p = 24 for
-    # binary32 inputs, 53 for binary64); exact.common_scale's E, the largest, would do as
-    # well — every value below is a ratio in which 2**E cancels or is carried exactly.
+    # P, C and r as integers times 2**E, D times 2**Ed: a p-bit number of magnitude below
+    # 2**e is a multiple of 2**(e - p), so the least e - p over the nonzero ones will do
+    # (p = 24 for binary32 inputs, 53 for binary64; E <= 0).  solve_sphere brings all ten
+    # to one exponent; D's own keeps a, b and discrim short when |D| is far from r.  Each
+    # value below is a ratio in which those powers of two cancel, or are carried
+    # exactly: t_raw = (-b -+ sqrt(discrim)) / a 2**(E - Ed), the rest as with one scale.
     # Each x 2**-E is then an integer (2**-E past binary64's range: the general path).
-    m = min(map(abs, inputs)) or min(filter(None, map(abs, inputs)), default=0.0)
-    E = min(0, frexp(m)[1] - (24 if narrow else 53))
-    scale = 2.0 ** -E
-    p0, p1, p2, d0, d1, d2, c0, c1, c2, rr = [int(x * scale) for x in inputs]
+    P0, P1, P2 = P
+    D0, D1, D2 = D
+    C0, C1, C2 = C
+    aP0, aP1, aP2, aC0, aC1, aC2 = abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2)
+    bits = 24 if narrow else 53
+    E = min(0, frexp(min(filter(None, (aP0, aP1, aP2, aC0, aC1, aC2, r)), default=0.0))[1] - bits)
+    Ed = frexp(min(filter(None, (abs(D0), abs(D1), abs(D2))), default=0.0))[1] - bits
+    scale, scale_d = 2.0 ** -E, 2.0 ** -Ed
+    p0, p1, p2 = int(P0 * scale), int(P1 * scale), int(P2 * scale)
+    c0, c1, c2, rr = int(C0 * scale), int(C1 * scale), int(C2 * scale), int(r * scale)
+    d0, d1, d2 = int(D0 * scale_d), int(D1 * scale_d), int(D2 * scale_d)
     f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
     a = d0 * d0 + d1 * d1 + d2 * d2
     b = f0 * d0 + f1 * d1 + f2 * d2
@@ -121,15 +130,16 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                     small = _root(b, discrim, a, E, normalize, b >= 0)
             else:
                 small = 0.0
-        else:
-            den = a << k
-            big = q_lo / den
-            if big != q_hi / den:
-                big = _root(b, discrim, a, E, normalize, b < 0)
+        else:                     # t = t_raw 2**(E - Ed)
+            up_shift, down_shift = max(E - Ed, 0), max(Ed - E, 0)
+            den = a << (k + down_shift)
+            big = (q_lo << up_shift) / den
+            if big != (q_hi << up_shift) / den:
+                big = _root(b, discrim, a, E - Ed, normalize, b < 0)
             if c:
-                small = (c_abs << k) / q_hi
-                if small != (c_abs << k) / q_lo:
-                    small = _root(b, discrim, a, E, normalize, b >= 0)
+                small = (c_abs << (k + up_shift)) / (q_hi << down_shift)
+                if small != (c_abs << (k + up_shift)) / (q_lo << down_shift):
+                    small = _root(b, discrim, a, E - Ed, normalize, b >= 0)
             else:
                 small = 0.0
         # q has the sign of -b, c/q that of c q (signs exact; + 0.0: no -0 root); q/a =
@@ -183,9 +193,6 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
     # the same correctly rounded result wherever that power is a normal number.
-    D0, D1, D2 = D
-    aP0, aP1, aP2 = abs(P[0]), abs(P[1]), abs(P[2])
-    aC0, aC1, aC2 = abs(C[0]), abs(C[1]), abs(C[2])
     eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
     if not -1000 < eS < 1000:
         return None               # near the ends of binary64's range: the general path
@@ -245,16 +252,16 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             gap = abs(g0 / (1.0 + h_rel)) * rs
     if roots:
         # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
-        # 2**(eS - E) (raw), from the brackets of sqrt(a) and sqrt(discrim)
+        # 2**(eS - Ed) (raw), from the brackets of sqrt(a) and sqrt(discrim)
         if normalize:
             ratio = _quotient(rr * A * S, rr * A_hi * (S + step), discrim << (k + kA), 0)
             if ratio is None:
                 ratio = Value([(rr, a * discrim)], discrim).to_float()
             Du0, Du1, Du2 = aDh0, aDh1, aDh2
         else:
-            ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - E)
+            ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - Ed)
             if ratio is None:
-                ratio = Value([(rr, discrim)], discrim, eS - E).to_float()
+                ratio = Value([(rr, discrim)], discrim, eS - Ed).to_float()
             Du0, Du1, Du2 = abs(D0), abs(D1), abs(D2)
         Du_max = max(Du0, Du1, Du2)
         for root in roots:
@@ -280,7 +287,7 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
         a, discrim, h2a, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
     results = {}
     sum_ld = None                 # sum_i |lhat_i| |Dhat_i|, near tangency
-    plain = True                  # every precision's outcomes: the valid one alone, unflagged
+    found = ()                    # the outcomes' flags (none while each is the valid one alone)
     for precision, Ku, top, p32 in precisions:
         if apart or gap > Ku * cond:
             # Off tangency: each root's interval t -+ (K u kappa + ulp(t)), rounded outward
@@ -314,14 +321,13 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
             if simple and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
                 outcomes = [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
             else:
-                plain = False
                 ok = [root[1] and root[0] <= top for root in roots]
                 outcomes = root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision,
                                          _merged(roots, ok, precision),
                                          c == 0 and zero_root_certain_sphere(P, C, r, precision))
+                found = {*found, *(f for o in outcomes for f in o.get("flags", ()))}
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
-            plain = False
             if sum_ld is None:    # |lhat|: l = f - (b/a) d, as a l in integers
                 l0, l1, l2 = _unit_abs(*(alpha[:3] if roots else
                                          (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2)))
@@ -340,12 +346,13 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
                 ulp_lo = ulp_lo * 536870912.0 if 2.0 ** -125 <= abs(lo) < INF else ulp32(lo)
                 ulp_hi = ulp_hi * 536870912.0 if 2.0 ** -125 <= abs(hi) < INF else ulp32(hi)
             ok = [root[1] and root[0] <= top for root in roots]
-            outcomes = _near(lo - ulp_lo, hi + ulp_hi, ok, precision,
-                             _merged(roots, ok, precision),
-                             c == 0 and zero_root_certain_sphere(P, C, r, precision))
+            outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision,
+                                    _merged(roots, ok, precision),
+                                    c == 0 and zero_root_certain_sphere(P, C, r, precision))
+            found = {*found, *flags}
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
-            plain = False
             outcomes = exact_only(outcomes)
+            found = {*found, "exact"}
         results[precision.name] = outcomes
 
     # ---- the expected values (sphere_case) ----
@@ -359,9 +366,7 @@ def _whole_case(P, D, C, r, normalize, inputs, narrow):
         expected = {"count": 1, "t": [valid[0]], "points": [valid[3]], "normals": [valid[2]]}
     else:
         expected = {"count": 0, "t": [], "points": [], "normals": []}
-    flags = () if plain else {f for outs in results.values() for o in outs
-                              for f in o.get("flags", ())}
-    return expected, results, narrow, flags
+    return expected, results, narrow, found
 
 
 def _unit(D0, D1, D2):
@@ -391,13 +396,13 @@ def _unit_abs(x0, x1, x2):
     return abs(v0) / n, abs(v1) / n, abs(v2) / n
 
 
-def _root(b, discrim, a, E, normalize, larger):
-    """|t| for the root (-b -+ sqrt(discrim)) / a (the larger: +), times sqrt(a) 2**E for
-    the unit direction, rounded once by exact.Value where its bracket straddles a
-    rounding boundary (rounding is odd: |round(t)| = round(|t|))."""
+def _root(b, discrim, a, shift, normalize, larger):
+    """|t| for the root (-b -+ sqrt(discrim)) / a (the larger: +), times 2**shift, times
+    sqrt(a) too for the unit direction, rounded once by exact.Value where its bracket
+    straddles a rounding boundary (rounding is odd: |round(t)| = round(|t|))."""
     s = 1 if larger else -1
-    return abs((Value([(-b, a), (s, discrim * a)], a, E) if normalize
-                else Value([(-b, 1), (s, discrim)], a)).to_float())
+    return abs((Value([(-b, a), (s, discrim * a)], a, shift) if normalize
+                else Value([(-b, 1), (s, discrim)], a, shift)).to_float())
 
 
 def _exactly(lo, hi, alpha, sd, discrim, a, rr, E):
@@ -452,6 +457,7 @@ _NEAR_SHAPES = {}
 
 
 def _near(lo, hi, ok, precision, merged, zero_certain):
+    """(outcomes, their flags) near tangency, W = [lo, hi] (see above)."""
     top = precision.max
     status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
     c0, c1 = max(lo, 0.0), min(hi, top)                       # W clipped
@@ -462,11 +468,13 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
         configurations = [((), [W] * len(ok))] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
         outcomes = root_outcomes([(o, W) for o in ok], configurations, precision, merged,
                                  zero_certain)
-        _NEAR_SHAPES[key] = [(o["result"], o["count"], o.get("flags")) for o in outcomes]
-        return outcomes
+        flags = {f for o in outcomes for f in o.get("flags", ())}
+        _NEAR_SHAPES[key] = [(o["result"], o["count"], o.get("flags")) for o in outcomes], flags
+        return outcomes, flags
+    shape, flags = shape
     outcomes = []
-    for result, count, flags in shape:
+    for result, count, fl in shape:
         t = [] if count == 0 else [[c0, c1]] if count == 1 else [[c0, c1], [c0, c1]]
-        outcomes.append({"result": result, "count": count, "t": t} if flags is None else
-                        {"result": result, "count": count, "t": t, "flags": flags[:]})
-    return outcomes
+        outcomes.append({"result": result, "count": count, "t": t} if fl is None else
+                        {"result": result, "count": count, "t": t, "flags": fl[:]})
+    return outcomes, flags
