@@ -1,7 +1,8 @@
 """The benchmark's goals, each defined once: what is measured, its bound, met or missed.
 
-`bench.run` measures them (`measured`) into build/bench/results.json; the
-benchmark's console, the report's goals table and the closing summary of
+`bench.run` measures them (`measured`) into build/bench/results.json, and
+`bench.generator` the generator's (`generator`) into build/bench/generator.json;
+the benchmark's console, the report's goals table and the closing summary of
 `make` (tools/summary.py) all say met or missed through `verdict`, and the
 two plain-text ones print through `lines`.  A goal is decided by one number:
 a count or an error as measured, or a speed ratio's median over the rounds
@@ -72,6 +73,22 @@ def measured(seconds, counts, err, graded):
                 ratio("numpy-stable-32", "mitsuba-llvm"), ">=", 1.0),
         _record("stable binary64 / Mitsuba llvm throughput, numpy",
                 ratio("numpy-stable-64", "mitsuba-llvm"), ">=", 0.5),
+    ]
+
+
+GENERATOR_RATE = 50_000
+"""Whole sphere cases per second on one core that the generator must build
+(bench.generator): roots, points, normals, tolerances, outcomes and flags."""
+
+
+def generator(rate, ratio, cases):
+    """The generator's goal as bench.generator measures it: whole sphere cases per second
+    on one core (median of its rounds, with the range), and, unbounded, how many times the
+    frozen path's rate that is (bench/generator_before.py, the same cases, each round)."""
+    return [
+        _record(f"generator: whole sphere cases per second on one core ({cases} soak draws)",
+                rate, ">=", GENERATOR_RATE),
+        _record("generator: whole sphere cases, today's rate / the frozen path's", ratio),
     ]
 
 

@@ -209,7 +209,7 @@ def test_near_tangency_shapes():
         for W, n, ok, precision, merged, zero in order:
             configs = [((), [W] * n)] + [(("near-tangent",), [W] * j) for j in (0, 1, 2)]
             want = root_outcomes([(o, W) for o in ok], configs, precision, merged, zero)
-            got, flags = sphere_fast._near(W[0], W[1], ok, precision, merged, zero)
+            got, flags = sphere_fast._near(W[0], W[1], tuple(ok), precision, merged, zero)
             assert flags == {f for o in want for f in o.get("flags", ())}
             assert json.dumps(got) == json.dumps(want), (W, n, ok, precision.name, merged, zero)
     # and through the whole case: rays grazing the unit sphere from its surface (c = 0, the

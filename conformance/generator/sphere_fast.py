@@ -345,9 +345,12 @@ def _whole_case(P, D, C, r, normalize, narrow):
             if p32:
                 ulp_lo = ulp_lo * 536870912.0 if 2.0 ** -125 <= abs(lo) < INF else ulp32(lo)
                 ulp_hi = ulp_hi * 536870912.0 if 2.0 ** -125 <= abs(hi) < INF else ulp32(hi)
-            ok = [root[1] and root[0] <= top for root in roots]
-            outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision,
-                                    _merged(roots, ok, precision),
+            if roots:
+                ok = (valid1 and t1 <= top, valid2 and t2 <= top)
+                merged = _merged(roots, ok, precision) if ok[0] and ok[1] else False
+            else:
+                ok, merged = (), False
+            outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision, merged,
                                     c == 0 and zero_root_certain_sphere(P, C, r, precision))
             found = {*found, *flags}
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
@@ -461,7 +464,7 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
     top = precision.max
     status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
     c0, c1 = max(lo, 0.0), min(hi, top)                       # W clipped
-    key = (precision.name, tuple(ok), merged, zero_certain, status, lo < 0 <= hi)
+    key = (precision.name, ok, merged, zero_certain, status, lo < 0 <= hi)
     shape = _NEAR_SHAPES.get(key)
     if shape is None:
         W = [lo, hi]
