@@ -185,10 +185,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             y1 = [v + 0.0 for v in y1]
         if 0.0 in y2:
             y2 = [v + 0.0 for v in y2]
-        # [t, valid, normal, point], in increasing order of t
-        roots = [[t1, valid1, y1[:3], y1[3:]], [t2, valid2, y2[:3], y2[3:]]]
-    else:
-        roots = []
+        normal1, point1, normal2, point2 = y1[:3], y1[3:], y2[:3], y2[3:]
 
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
@@ -250,7 +247,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             if h_rel is None:
                 h_rel = Value([(1, RH)], a * rr).to_float()
             gap = abs(g0 / (1.0 + h_rel)) * rs
-    if roots:
+    if discrim > 0:
         # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
         # 2**(eS - Ed) (raw), from the brackets of sqrt(a) and sqrt(discrim)
         if normalize:
@@ -263,24 +260,24 @@ def _whole_case(P, D, C, r, normalize, narrow):
             if ratio is None:
                 ratio = Value([(rr, discrim)], discrim, eS - Ed).to_float()
             Du0, Du1, Du2 = abs(D0), abs(D1), abs(D2)
-        Du_max = max(Du0, Du1, Du2)
-        for root in roots:
-            # half_width's s, without K u: sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs, each
-            # product t |Du_i| formed first where finite (_scaled_product)
-            t = abs(root[0])
-            n0, n1, n2 = root[2]
-            if t * Du_max < INF:
-                s = (abs(n0) * (PC0 + t * Du0 * down) + abs(n1) * (PC1 + t * Du1 * down)
-                     + abs(n2) * (PC2 + t * Du2 * down)) + rs
-            else:
-                p0, p1, p2 = t * Du0, t * Du1, t * Du2
-                s = (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
-                     + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
-                     + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
-            # with the ulps of t: binary64's, binary32's (precision.ulp32: binary64's
-            # 2**(e - 53) times 2**29 where t is normal at binary32)
-            u = ulp(root[0])
-            root += ratio * s, u, u * 536870912.0 if t >= 2.0 ** -125 else ulp32(t)
+        # half_width without K u: ratio (sum_i |n_i| (PC_i + |t| |Du_i| 2**-eS) + rs), each
+        # product |t| |Du_i| formed first where finite (_scaled_product); and the ulps of
+        # each root, binary64's and binary32's (precision.ulp32: binary64's 2**(e - 53)
+        # times 2**29 where t is normal at binary32)
+        T1, T2 = abs(t1), abs(t2)
+        if max(T1, T2) * max(Du0, Du1, Du2) < INF:     # no product t |Du_i| overflows
+            n0, n1, n2 = normal1
+            X1 = ratio * ((abs(n0) * (PC0 + T1 * Du0 * down) + abs(n1) * (PC1 + T1 * Du1 * down)
+                           + abs(n2) * (PC2 + T1 * Du2 * down)) + rs)
+            n0, n1, n2 = normal2
+            X2 = ratio * ((abs(n0) * (PC0 + T2 * Du0 * down) + abs(n1) * (PC1 + T2 * Du1 * down)
+                           + abs(n2) * (PC2 + T2 * Du2 * down)) + rs)
+        else:
+            X1 = ratio * _half_sum(T1, normal1, PC0, PC1, PC2, Du0, Du1, Du2, down, rs)
+            X2 = ratio * _half_sum(T2, normal2, PC0, PC1, PC2, Du0, Du1, Du2, down, rs)
+        u1, u2 = ulp(t1), ulp(t2)
+        v1 = u1 * 536870912.0 if abs(t1) >= 2.0 ** -125 else ulp32(t1)
+        v2 = u2 * 536870912.0 if abs(t2) >= 2.0 ** -125 else ulp32(t2)
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
     exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
@@ -289,7 +286,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
     sum_ld = None                 # sum_i |lhat_i| |Dhat_i|, near tangency
     found = ()                    # the outcomes' flags (none while each is the valid one alone)
     for precision, Ku, top, p32 in precisions:
-        if apart or gap > Ku * cond:
+        if discrim < 0 and (apart or gap > Ku * cond):
+            outcomes = [{"result": "valid", "count": 0, "t": []}]      # no root, no flip
+        elif apart or gap > Ku * cond:
             # Off tangency: each root's interval t -+ (K u kappa + ulp(t)), rounded outward
             # (tolerance.widen).  Where each root is certainly in or out, the one
             # configuration is the exact one with no flag, and root_outcomes lists the
@@ -298,38 +297,39 @@ def _whole_case(P, D, C, r, normalize, narrow):
             # t > 0, so its root is valid; one out of it, t < 0 or t > top, is not; two
             # valid roots that merge are within an ulp of the precision of each other, and
             # each interval is an ulp wide at least, so they are close.)
-            intervals = []
-            valid_roots = []
-            simple = True
-            for root in roots:
-                t = root[0]
-                half = Ku * root[4]
-                if normalize:
-                    half *= up                  # ldexp_inf
-                half += root[6] if p32 else root[5]
-                if t == 0:
-                    intervals.append([-half, half])
-                    simple = False              # may be counted or not
-                    continue
-                lo, hi = nextafter(t - half, -INF), nextafter(t + half, INF)
-                iv = [lo, hi]
-                intervals.append(iv)
-                if lo >= 0 and hi <= top:
-                    valid_roots.append(iv)      # clipped: the interval itself
-                elif not (hi < 0 or lo > top):
-                    simple = False              # may be counted or not
-            if simple and (len(valid_roots) < 2 or _disjoint(*valid_roots)):
-                outcomes = [{"result": "valid", "count": len(valid_roots), "t": valid_roots}]
+            h1, h2 = Ku * X1, Ku * X2
+            if normalize:
+                h1 *= up                        # ldexp_inf
+                h2 *= up
+            if p32:
+                h1 += v1
+                h2 += v2
             else:
-                ok = [root[1] and root[0] <= top for root in roots]
-                outcomes = root_outcomes(list(zip(ok, intervals)), [((), intervals)], precision,
-                                         _merged(roots, ok, precision),
-                                         c == 0 and zero_root_certain_sphere(P, C, r, precision))
+                h1 += u1
+                h2 += u2
+            iv1 = [nextafter(t1 - h1, -INF), nextafter(t1 + h1, INF)] if t1 else [-h1, h1]
+            iv2 = [nextafter(t2 - h2, -INF), nextafter(t2 + h2, INF)] if t2 else [-h2, h2]
+            (lo1, hi1), (lo2, hi2) = iv1, iv2
+            in1, in2 = lo1 >= 0 and hi1 <= top, lo2 >= 0 and hi2 <= top
+            if not (in1 or hi1 < 0 or lo1 > top) or not (in2 or hi2 < 0 or lo2 > top):
+                outcomes = None                 # a root may be counted or not
+            elif in1 and in2:                   # clipped: the intervals themselves
+                outcomes = None if (hi2 >= lo1 if lo2 < lo1 else hi1 >= lo2) else \
+                    [{"result": "valid", "count": 2, "t": [iv1, iv2]}]
+            else:
+                outcomes = [{"result": "valid", "count": 1, "t": [iv1 if in1 else iv2]}] \
+                    if in1 or in2 else [{"result": "valid", "count": 0, "t": []}]
+            if outcomes is None:
+                ok = [valid1 and t1 <= top, valid2 and t2 <= top]
+                outcomes = root_outcomes(
+                    [(ok[0], iv1), (ok[1], iv2)], [((), [iv1, iv2])], precision,
+                    ok[0] and ok[1] and _merged(t1, t2, precision),
+                    c == 0 and zero_root_certain_sphere(P, C, r, precision))
                 found = {*found, *(f for o in outcomes for f in o.get("flags", ()))}
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
             if sum_ld is None:    # |lhat|: l = f - (b/a) d, as a l in integers
-                l0, l1, l2 = _unit_abs(*(alpha[:3] if roots else
+                l0, l1, l2 = _unit_abs(*(alpha[:3] if discrim > 0 else
                                          (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2)))
                 sum_ld = l0 * aDh0 + l1 * aDh1 + l2 * aDh2
             delta = Ku * cond
@@ -345,9 +345,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
             if p32:
                 ulp_lo = ulp_lo * 536870912.0 if 2.0 ** -125 <= abs(lo) < INF else ulp32(lo)
                 ulp_hi = ulp_hi * 536870912.0 if 2.0 ** -125 <= abs(hi) < INF else ulp32(hi)
-            if roots:
+            if discrim > 0:
                 ok = (valid1 and t1 <= top, valid2 and t2 <= top)
-                merged = _merged(roots, ok, precision) if ok[0] and ok[1] else False
+                merged = ok[0] and ok[1] and _merged(t1, t2, precision)
             else:
                 ok, merged = (), False
             outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision, merged,
@@ -359,17 +359,29 @@ def _whole_case(P, D, C, r, normalize, narrow):
         results[precision.name] = outcomes
 
     # ---- the expected values (sphere_case) ----
-    if not roots:
+    if discrim < 0 or not valid2:                     # valid1 implies valid2 (b < 0, c >= 0)
         expected = {"count": 0, "t": [], "points": [], "normals": []}
-    elif roots[0][1] and roots[0][0] != roots[1][0]:          # both valid (t1 >= 0), apart
-        expected = {"count": 2, "t": [t1, t2], "points": [roots[0][3], roots[1][3]],
-                    "normals": [roots[0][2], roots[1][2]]}
-    elif roots[1][1]:            # one: the larger, or both at one point (decision 1)
-        valid = roots[0] if roots[0][1] else roots[1]
-        expected = {"count": 1, "t": [valid[0]], "points": [valid[3]], "normals": [valid[2]]}
+    elif valid1 and t1 != t2:
+        expected = {"count": 2, "t": [t1, t2], "points": [point1, point2],
+                    "normals": [normal1, normal2]}
+    elif valid1:                                      # both at one point (decision 1)
+        expected = {"count": 1, "t": [t1], "points": [point1], "normals": [normal1]}
     else:
-        expected = {"count": 0, "t": [], "points": [], "normals": []}
+        expected = {"count": 1, "t": [t2], "points": [point2], "normals": [normal2]}
     return expected, results, narrow, found
+
+
+def _half_sum(t, n, PC0, PC1, PC2, Du0, Du1, Du2, down, rs):
+    """SphereConditioning.half_width's s for a root at |t| with the normal n, scaled by
+    2**-eS (down): sum_i |n_i| (PC_i + t |Du_i| 2**-eS) + rs, the products first."""
+    n0, n1, n2 = n
+    if t * max(Du0, Du1, Du2) < INF:
+        return (abs(n0) * (PC0 + t * Du0 * down) + abs(n1) * (PC1 + t * Du1 * down)
+                + abs(n2) * (PC2 + t * Du2 * down)) + rs
+    p0, p1, p2 = t * Du0, t * Du1, t * Du2
+    return (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
+            + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
+            + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
 
 
 def _unit(D0, D1, D2):
@@ -427,24 +439,13 @@ def _quotient(n_lo, n_hi, d, shift):
     return x if n_hi == n_lo or x == n_hi / (d << -shift) + 0.0 else None
 
 
-def _merged(roots, ok, precision):
-    """sphere._outcomes' `merged`: two valid roots that round to one number at the precision.
-
-    0 <= t0 <= t1 round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23), at
-    most 2**-23 t1 (1 + 2**-23) + 2**-149: the test below has room for its own rounding,
-    and spares the binary32 roundings of two roots far apart."""
-    if len(roots) != 2 or not (ok[0] and ok[1]):
-        return False
-    t0, t1 = roots[0][0], roots[1][0]
+def _merged(t0, t1, precision):
+    """sphere._outcomes' `merged` for two valid roots t0 <= t1: they round to one number at
+    the precision.  They round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23),
+    at most 2**-23 t1 (1 + 2**-23) + 2**-149: the test below has room for its own
+    rounding, and spares the binary32 roundings of two roots far apart."""
     return t0 == t1 or (precision is BINARY32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
                         and to_binary32(t0) == to_binary32(t1))
-
-
-def _disjoint(u, v):
-    """root_outcomes' test for close roots, on two kept intervals sorted by their start."""
-    if v[0] < u[0]:
-        u, v = v, u
-    return u[1] < v[0]
 
 
 # The outcomes near tangency, by shape.  There every configuration (the exact roots, no
