@@ -83,8 +83,12 @@ def _whole_case(P, D, C, r, normalize, narrow):
     C0, C1, C2 = C
     aP0, aP1, aP2, aC0, aC1, aC2 = abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2)
     bits = 24 if narrow else 53
-    E = min(0, frexp(min(filter(None, (aP0, aP1, aP2, aC0, aC1, aC2, r)), default=0.0))[1] - bits)
-    Ed = frexp(min(filter(None, (abs(D0), abs(D1), abs(D2))), default=0.0))[1] - bits
+    m = min(aP0, aP1, aP2, aC0, aC1, aC2, r) or min(
+        filter(None, (aP0, aP1, aP2, aC0, aC1, aC2, r)), default=0.0)
+    E = min(0, frexp(m)[1] - bits)
+    m = min(abs(D0), abs(D1), abs(D2)) or min(filter(None, (abs(D0), abs(D1), abs(D2))),
+                                              default=0.0)
+    Ed = frexp(m)[1] - bits
     scale, scale_d = 2.0 ** -E, 2.0 ** -Ed
     p0, p1, p2 = int(P0 * scale), int(P1 * scale), int(P2 * scale)
     c0, c1, c2, rr = int(C0 * scale), int(C1 * scale), int(C2 * scale), int(r * scale)
@@ -97,7 +101,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
     discrim = b * b - a * c
     if discrim == 0 or rr <= 0:
         return None               # tangent: one root, -b/a (the general path)
-    h2a = a * ff - b * b          # a h^2 a / a: h^2 = f.f - b^2 / a, the impact parameter
+    ar = a * rr
     # sqrt(a) 2**kA in [A, A_hi]: the unit direction's t and r/|w.D|, and f.Dhat (below,
     # where it is needed)
     kA = max(0, 67 - (a.bit_length() >> 1))
@@ -166,7 +170,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
         alpha = (f0 * a - db0, f1 * a - db1, f2 * a - db2, p0 * a - db0, p1 * a - db1, p2 * a - db2)
         N0, N1, N2, N3, N4, N5 = [x << k for x in alpha]
         dS0, dS1, dS2 = d0 * S, d1 * S, d2 * S
-        M_n, M_p = a * rr << k, a << (k - E)
+        M_n, M_p = ar << k, a << (k - E)
         y1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
               (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
         y2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
@@ -211,7 +215,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
     # Rounding is monotone, so where g0 / 2 rs > K u cond with those bounds and the
     # largest K u graded, the case is off tangency at every precision, and neither h,
     # nor f.Dhat, nor cond is needed — nor Dhat, for a raw direction.
-    g0 = discrim / (a * rr * rr) + 0.0
+    g0 = discrim / (ar * rr) + 0.0
     precisions = _NARROW if narrow else _WIDE
     Ku_max = precisions[0][1]
     PCs = PC0 + PC1 + PC2
@@ -238,14 +242,14 @@ def _whole_case(P, D, C, r, normalize, narrow):
         if discrim > 0 and g0 * 0.5 * rs > Ku_max * cond:
             gap = INF             # as above, with cond itself
         else:
-            # h / r = sqrt(h2a a) / (a r)
-            RH = h2a * a
+            # h / r = sqrt(h2a a) / (a r), h2a = a f.f - b^2 (h^2 = f.f - b^2 / a)
+            RH = (a * ff - b * b) * a
             kH = max(0, 67 - (RH.bit_length() >> 1))
             H = isqrt(RH << 2 * kH)
             H_hi = H + (H * H != RH << 2 * kH)
-            h_rel = _quotient(H, H_hi, a * rr << kH, 0) if RH else 0.0
+            h_rel = _quotient(H, H_hi, ar << kH, 0) if RH else 0.0
             if h_rel is None:
-                h_rel = Value([(1, RH)], a * rr).to_float()
+                h_rel = Value([(1, RH)], ar).to_float()
             gap = abs(g0 / (1.0 + h_rel)) * rs
     if discrim > 0:
         # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
@@ -281,7 +285,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
 
     # ---- the outcomes at each precision (sphere._outcomes) ----
     exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
-        a, discrim, h2a, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
+        a, discrim, a * ff - b * b, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
     results = {}
     sum_ld = None                 # sum_i |lhat_i| |Dhat_i|, near tangency
     found = ()                    # the outcomes' flags (none while each is the valid one alone)
@@ -397,13 +401,15 @@ def _unit(D0, D1, D2):
 
 
 def _unit_abs(x0, x1, x2):
-    """The absolute values of tolerance.approx_unit((x0, x1, x2)), the same operations:
-    each integer scaled to about 2**60 and rounded once (exact.divide), then hypot."""
+    """The absolute values of tolerance.approx_unit((x0, x1, x2)): each integer scaled to
+    about 2**60 and rounded once (exact.divide), then divided by their hypot.  Rounding
+    commutes with a scaling by a power of two (short of overflow and underflow), and so
+    does hypot, so where the integers are below 2**1022 they need no scaling."""
     big = max(abs(x0), abs(x1), abs(x2)).bit_length()
     if big == 0:
         return 0.0, 0.0, 0.0
-    if big <= 60:
-        v0, v1, v2 = float(x0 << 60 - big), float(x1 << 60 - big), float(x2 << 60 - big)
+    if big <= 1022:
+        v0, v1, v2 = float(x0), float(x1), float(x2)
     else:
         den = 1 << big - 60
         v0, v1, v2 = x0 / den, x1 / den, x2 / den
