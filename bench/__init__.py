@@ -3,7 +3,7 @@
     python -m bench.run         every method's throughput and error, side by side; the goals
     python -m bench.sweeps      error against distance, the far-sphere picture, cost growth
     python -m bench.profile     where the stable Dr.Jit kernel's time goes
-    python -m bench.generator   the generator's exact values per second
+    python -m bench.generator   the generator's cases per second, beside its former path; its goal
     python -m bench.calibrate   the stable and lab formulas against the vectors, in u kappa (K)
     python -m bench.report      figures and tables from build/bench/ [--publish]
 
@@ -12,5 +12,7 @@ times and the calibration (calibrate.py) grades against the vectors; methods.py 
 them and the peers (the reference, Mitsuba, Embree, trimesh) behind one
 interface; cases.py and exact.py are the benchmark's own rays and their
 exact roots, vectors.py grades against the committed conformance vectors,
-measure.py times and measures errors, goals.py says which goals are met.
+measure.py times and measures errors, goals.py says which goals are met;
+generator_before.py is the generator's whole-case path before sphere_fast.py,
+frozen, which bench.generator times today's beside.
 """

@@ -144,6 +144,16 @@ def test_report_renders_from_a_smoke_run(smoke, tmp_path):
     for name in ("speed_error.svg", "distance.svg", "picture.svg", "growth.svg", "tables.md"):
         assert (tmp_path / "report" / name).stat().st_size > 1000
     sweeps = json.loads((out / "sweeps.json").read_text())
+    # with the generator's timing beside the benchmark's, its goal joins the table
+    measured = goals.generator({"median": 4e4, "min": 3e4, "max": 5e4},
+                               {"median": 12.0, "min": 11.0, "max": 13.0}, 10_000)
+    (tmp_path / "bench").mkdir()
+    for name in ("results.json", "sweeps.json", "picture.npz"):
+        (tmp_path / "bench" / name).write_bytes((out / name).read_bytes())
+    (tmp_path / "bench" / "generator.json").write_text(json.dumps({"goals": measured}))
+    report(["--bench", str(tmp_path / "bench"), "--out", str(tmp_path / "report2")])
+    table = (tmp_path / "report2" / "tables.md").read_text().split("\n## Goals\n")[1]
+    assert measured[0]["measured"] in table and "missed" in table
     again = tmp_path / "again.svg"                                     # deterministic
     figures.picture(dict(np.load(out / "picture.npz")), sweeps["picture_distance"], again)
     assert again.read_bytes() == (tmp_path / "report" / "picture.svg").read_bytes()

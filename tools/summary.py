@@ -1,8 +1,8 @@
 """The last step of `make`: one screen on what the main job produced (python -m tools.summary).
 
 Reads only what the earlier steps wrote — the vector headers, the
-cross-validation report, the C++ clients' grades and the benchmark's goal
-ratios — and says where each fuller account is.  A missing input is said,
+cross-validation report, the C++ clients' grades, the benchmark's goal
+ratios and the generator's goal — and says where each fuller account is.  A missing input is said,
 not guessed.
 """
 import json
@@ -16,6 +16,7 @@ VECTORS = ROOT / "conformance" / "vectors"
 CROSSVAL = ROOT / "conformance" / "crossval" / "report.json"
 CPP = ROOT / "build" / "cpp"
 BENCH = ROOT / "build" / "bench" / "results.json"
+GENERATOR = ROOT / "build" / "bench" / "generator.json"
 
 
 def load(path):
@@ -77,12 +78,24 @@ def bench():
         print(f"              {line}")
 
 
+def generator():
+    results = load(GENERATOR)
+    if results is None or "goals" not in results:
+        print("generator   no timing of the generator (run `make bench`)")
+        return
+    print("generator   its goal, timed beside the path it replaced (python -m bench.generator, "
+          "spec/14-findings.md):")
+    for line in goals.lines(results["goals"]):
+        print(f"              {line}")
+
+
 def main():
     print("== scenery: summary of `make` ==")
     vectors()
     crossval()
     cpp()
     bench()
+    generator()
     return 0
 
 

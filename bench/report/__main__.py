@@ -34,6 +34,9 @@ def main(argv=None):
     except FileNotFoundError as e:
         sys.exit(f"error: {e.filename} is missing: run `python -m bench.run` and "
                  "`python -m bench.sweeps` (or `make report`) first")
+    if (args.bench / "generator.json").exists():    # the generator's goal (bench.generator)
+        generator = json.loads((args.bench / "generator.json").read_text())
+        results = {**results, "goals": results.get("goals", []) + generator.get("goals", [])}
     args.out.mkdir(parents=True, exist_ok=True)
     figures.speed_error(results, args.out / "speed_error.svg")
     figures.distance(sweeps, args.out / "distance.svg")
