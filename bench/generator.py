@@ -47,7 +47,7 @@ from pathlib import Path
 import mpmath
 
 from conformance.files import write_atomically
-from conformance.generator import sphere_fast
+from conformance.generator import sphere, sphere_fast
 from conformance.generator.soak import draw
 from conformance.generator.sphere import solve_sphere, sphere_case, sphere_roots
 
@@ -194,13 +194,31 @@ def stage_costs(batch, rounds=3):
                 total[i + 1] += b - a - read
         per_case = [t / len(floated) / 1e3 for t in total]
         best = per_case if best is None else [min(x, y) for x, y in zip(best, per_case)]
-    plain = min(seconds(lambda c: sphere_fast.whole_case(*c), floated) for _ in range(rounds))
-    dressed = min(seconds(lambda c: sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3]), floated)
-                  for _ in range(rounds))
     rows = [("the binary32 test and the call (whole_case)", best[0])]
     rows += [(name, us) for name, us in zip(names, best[1:])]
-    rows.append(("the case dict (sphere_case)", max(0.0, (dressed - plain) / len(floated) * 1e6)))
+    rows.append(("the case dict (sphere_case)", _dict_cost(floated, rounds)))
     return rows
+
+
+def _dict_cost(floated, rounds):
+    """Microseconds per case of sphere_case around whole_case: sphere_case timed with its
+    whole_case answering from a list of its answers, less the list's own cost."""
+    answers = [sphere_fast.whole_case(*c) for c in floated]
+    saved = sphere.whole_case
+    best = None
+    try:
+        for _ in range(rounds):
+            it = iter(answers)
+            sphere.whole_case = lambda P, D, C, r, normalize: next(it)
+            dressed = seconds(lambda c: sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3]),
+                              floated)
+            it = iter(answers)
+            bare = seconds(lambda c: next(it), floated)
+            cost = (dressed - bare) / len(floated) * 1e6
+            best = cost if best is None else min(best, cost)
+    finally:
+        sphere.whole_case = saved
+    return max(0.0, best)
 
 
 def _read_cost(marks, clock, n=2000):
