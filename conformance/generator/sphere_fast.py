@@ -7,6 +7,9 @@ checks (exactness.py) — and each part re-derives what it needs.  This
 module computes the very same numbers, bit for bit, in one pass over the
 case's integers, sharing what the parts have in common:
 
+* the inputs as integers at two powers of two, one for P, C and r and
+  one for D, so that a = D.D, b = f.D and discrim stay as short as the
+  inputs allow (t_raw carries the ratio of the two);
 * one bracket of sqrt(discrim), S <= sqrt(discrim) 2**k <= S_hi, serves
   both roots, the six coordinates of each root's point and normal, and the
   tolerance's r / |w.D|; one bracket of sqrt(a) serves the unit
@@ -19,7 +22,9 @@ case's integers, sharing what the parts have in common:
 * the binary64 arithmetic of the tolerance model (tolerance.py,
   SphereConditioning) is done once per case, not once per precision: only
   the final products by K u differ between binary32 and binary64, and
-  each is the same operation on the same operands as there;
+  each is the same operation on the same operands as there; whether the
+  case is near tangency is settled by bounds where they can settle it,
+  and h, f.Dhat and Dhat are formed only where they cannot;
 * the `exact` flag is ruled out by necessary conditions on integers the
   solver has already formed (exactness.sphere_exact_possible), so the
   rational arithmetic of exactness.py runs only on the rare case that
@@ -29,10 +34,11 @@ case's integers, sharing what the parts have in common:
   outcomes.root_outcomes gives for the same statuses (see _near).  Every
   other arrangement is handed to root_outcomes itself.
 
-A case the pass does not cover — a zero discriminant, a root past
-binary64's range, a quotient that overflows — returns None, and sphere.py
-builds it the general way.  tests/test_sphere_fast.py compares the two on
-random and adversarial inputs.
+A case the pass does not cover — a zero discriminant, a root or a
+quotient past binary64's range, inputs near the ends of that range (a
+scaling by a power of two that is not a normal number) — returns None, and
+sphere.py builds it part by part.  tests/test_sphere_fast.py compares the
+two on random and adversarial inputs.
 """
 import math
 from math import frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
