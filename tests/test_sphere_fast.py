@@ -22,6 +22,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conformance.generator import sphere_fast
+from conformance.generator.exact import common_scale
 from conformance.generator.exactness import sphere_exact, sphere_exact_possible
 from conformance.generator.outcomes import root_outcomes
 from conformance.generator.sphere import sphere_case
@@ -239,6 +240,33 @@ def test_brackets_that_straddle_a_rounding_boundary(monkeypatch):
     assert len(rounded) >= 30
     for normalize in (True, False):          # (subnormal inputs: the general path)
         same((0.0, 0.0, 0.0), (1.0, -5e-324, 0.0), (0.3, 0.0, 0.0), 0.1, normalize)
+
+
+def test_the_general_roundings_behind_each_bracket(monkeypatch):
+    """Where a bracket straddles a rounding boundary (about one value in 2**60: the soak never
+    shows it) exact.Value decides: forced here for f.Dhat, h/r and r/|w.D| (every bracket
+    of _quotient refused) and for each root (_root against the general path's t)."""
+    import random
+    from conformance.generator.soak import draw
+    from conformance.generator.sphere import solve_sphere
+    rand = random.Random("scenery/test/sphere_fast/brackets")
+    draws = [draw(rand)[1:] for _ in range(40)]
+    monkeypatch.setattr(sphere_fast, "_quotient", lambda *args: None)
+    for P, D, C, r, normalize in draws:
+        same(P, D, C, r, normalize)
+    monkeypatch.undo()
+    for P, D, C, r, normalize in draws:
+        sol = solve_sphere(P, D, C, r, normalize)
+        if len(sol.roots) != 2:
+            continue
+        (p0, p1, p2, c0, c1, c2, rr), E = common_scale((*P, *C, r))   # P, C, r at 2**E
+        (d0, d1, d2), Ed = common_scale(D)                               # D at its own
+        f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
+        a, b = d0 * d0 + d1 * d1 + d2 * d2, f0 * d0 + f1 * d1 + f2 * d2
+        discrim = b * b - a * (f0 * f0 + f1 * f1 + f2 * f2 - rr * rr)
+        for larger, root in ((False, sol.roots[0]), (True, sol.roots[1])):
+            t = sphere_fast._root(b, discrim, a, E if normalize else E - Ed, normalize, larger)
+            assert t == abs(root.t), (P, D, C, r, normalize, larger)
 
 
 def test_roots_near_zero():
