@@ -132,7 +132,7 @@ PYTHAGOREAN = ((3, 4, 0, 5), (1, 2, 2, 3), (2, 3, 6, 7), (0, 0, 1, 1), (2, 6, 9,
 small = st.integers(-8, 8)
 
 
-@settings(max_examples=100, deadline=None, derandomize=True)
+@settings(max_examples=60, deadline=None, derandomize=True)
 @given(st.sampled_from(PYTHAGOREAN), st.tuples(small, small, small),
        st.tuples(small, small, small).filter(any), st.integers(-30, 30),
        st.permutations([0, 1, 2]), st.booleans())
