@@ -86,26 +86,45 @@ def pythagorean():
 def non_unit_plane():
     rand = rng("normal_at/non-unit-plane")
     for k in range(-30, 31, 6):
-        N = v32(scale(unit(rand), 10.0 ** k))
-        yield on_plane(f"|N| about 1e{k}", N, f32(10.0 ** k), v32(scale(unit(rand), 5.0)))
+        yield draw_non_unit_plane(rand, k)
     for k in range(-300, 301, 100):
-        N = scale(unit(rand), 10.0 ** k)
-        yield on_plane(f"|N| about 1e{k} (binary64 only)", N, 1.0, scale(unit(rand), 5.0))
+        yield draw_non_unit_plane64(rand, k)
+
+
+# The draw_* functions draw one case of a family from `rand` (None: drawn again), for the
+# family and for fresh cases (fresh.py) alike.
+def draw_non_unit_plane(rand, k):
+    N = v32(scale(unit(rand), 10.0 ** k))
+    return on_plane(f"|N| about 1e{k}", N, f32(10.0 ** k), v32(scale(unit(rand), 5.0)))
+
+
+def draw_non_unit_plane64(rand, k):
+    N = scale(unit(rand), 10.0 ** k)
+    return on_plane(f"|N| about 1e{k} (binary64 only)", N, 1.0, scale(unit(rand), 5.0))
 
 
 @family("magnitude", "sphere normals where X - C is huge or tiny: |X - C| near "
         "1e38 and 1e-40 (binary32, w.w leaves the range), 1e300 and 1e-300 (binary64-range)")
 def magnitude():
     rand = rng("normal_at/magnitude")
-    for ks, repeats, vec, num, label in (((-44, -40, -30, 20, 30, 37), 3, v32, f32, ""),
-                                         ((-320, -310, -300, -200, 200, 300, 307), 2, tuple,
-                                          float, " (binary64 only)")):
+    for ks, repeats, wide in (((-44, -40, -30, 20, 30, 37), 3, False),
+                              ((-320, -310, -300, -200, 200, 300, 307), 2, True)):
         for k in ks:
             for _ in range(repeats):
-                C = vec(scale(unit(rand), 10.0 ** k))
-                X = vec(_around(C, rand, 10.0 ** k))
-                if X != C:
-                    yield on_sphere(f"|X - C| about 1e{k}{label}", C, num(10.0 ** k), X)
+                spec = draw_magnitude(rand, k, wide)
+                if spec:
+                    yield spec
+
+
+def draw_magnitude(rand, k, wide):
+    """A sphere of radius 1e{k} about 1e{k} from the world origin, a point 1e{k} from C:
+    binary32 numbers, or binary64 ones if `wide`."""
+    vec, num, label = (tuple, float, " (binary64 only)") if wide else (v32, f32, "")
+    C = vec(scale(unit(rand), 10.0 ** k))
+    X = vec(_around(C, rand, 10.0 ** k))
+    if X != C:
+        return on_sphere(f"|X - C| about 1e{k}{label}", C, num(10.0 ** k), X)
+    return None
 
 
 @family("off-surface", "points far outside (100 ... 1e6 radii) or deep inside "
@@ -114,22 +133,34 @@ def off_surface():
     rand = rng("normal_at/off-surface")
     for k in (-6, -3, -1, 2, 4, 6):
         for _ in range(4):
-            C = v32(scale(unit(rand), rand.uniform(0, 10)))
-            r = f32(rand.uniform(0.5, 2))
-            X = v32(_around(C, rand, r * 10.0 ** k))
-            yield on_sphere(f"X at 1e{k} radii from the center", C, r, X)
+            yield draw_off_surface(rand, k)
+
+
+def draw_off_surface(rand, k):
+    C = v32(scale(unit(rand), rand.uniform(0, 10)))
+    r = f32(rand.uniform(0.5, 2))
+    X = v32(_around(C, rand, r * 10.0 ** k))
+    return on_sphere(f"X at 1e{k} radii from the center", C, r, X)
 
 
 @family("random", "points on random spheres (rounded to binary32) and random planes")
 def random_cases():
     rand = rng("normal_at/random")
     for i in range(150):
-        C = v32(rand.uniform(-10, 10) for _ in range(3))
-        r = f32(10 ** rand.uniform(-1, 1))
-        X = v32(_around(C, rand, r))
-        yield on_sphere(f"random sphere {i}", C, r, X)
-        yield on_plane(f"random plane {i}", v32(scale(unit(rand), 10 ** rand.uniform(-1, 1))),
-                       f32(rand.uniform(-10, 10)), v32(rand.uniform(-10, 10) for _ in range(3)))
+        yield draw_random_sphere(rand, f"random sphere {i}")
+        yield draw_random_plane(rand, f"random plane {i}")
+
+
+def draw_random_sphere(rand, comment):
+    C = v32(rand.uniform(-10, 10) for _ in range(3))
+    r = f32(10 ** rand.uniform(-1, 1))
+    X = v32(_around(C, rand, r))
+    return on_sphere(comment, C, r, X)
+
+
+def draw_random_plane(rand, comment):
+    return on_plane(comment, v32(scale(unit(rand), 10 ** rand.uniform(-1, 1))),
+                    f32(rand.uniform(-10, 10)), v32(rand.uniform(-10, 10) for _ in range(3)))
 
 
 @family("center", "the point is the sphere's center, where no normal exists: an error "

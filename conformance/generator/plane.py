@@ -56,11 +56,17 @@ def lab_examples():
 def random_cases():
     rand = rng("plane/random")
     for i in range(1500):
-        N = v32(scale(unit(rand), 10 ** rand.uniform(-1, 1)))
-        d = f32(rand.uniform(-10, 10))
-        P = v32(rand.uniform(-10, 10) for _ in range(3))
-        D = v32(unit(rand))
-        yield case(f"random case {i}", P, D, N, d, rand.random() < 0.5)
+        yield draw_random(rand, f"random case {i}")
+
+
+# The draw_* functions draw one case of a family from `rand`, for the family and for
+# fresh cases (fresh.py) alike.
+def draw_random(rand, comment):
+    N = v32(scale(unit(rand), 10 ** rand.uniform(-1, 1)))
+    d = f32(rand.uniform(-10, 10))
+    P = v32(rand.uniform(-10, 10) for _ in range(3))
+    D = v32(unit(rand))
+    return case(comment, P, D, N, d, rand.random() < 0.5)
 
 
 @family("near-parallel", "D.N = 1e-k (k = 1 ... 40 in binary32), the ray almost "
@@ -105,13 +111,16 @@ def parallel():
             yield case("parallel, off the plane", P, D, N, d, normalize)
 
 
+ORIGIN_PLANES = (((0.0, 1.0, 0.0), 1.0, (2.0, -1.0, 3.0)), ((3.0, 4.0, 0.0), -10.0, (2.0, 1.0, 5.0)),
+                 ((1.0, 2.0, 2.0), 0.0, (2.0, -1.0, 0.0)), ((0.0, 0.0, 1e-3), 0.0, (5.0, -7.0, 0.0)))
+"""(N, d, P) with P on the plane X.N + d = 0."""
+
+
 @family("origin-on-plane", "the ray origin exactly on the plane: t = 0 is a hit "
         "(decision 2), whichever way the ray points")
 def origin_on_plane():
     rand = rng("plane/origin-on-plane")
-    planes = (((0.0, 1.0, 0.0), 1.0, (2.0, -1.0, 3.0)), ((3.0, 4.0, 0.0), -10.0, (2.0, 1.0, 5.0)),
-              ((1.0, 2.0, 2.0), 0.0, (2.0, -1.0, 0.0)), ((0.0, 0.0, 1e-3), 0.0, (5.0, -7.0, 0.0)))
-    for N, d, P in planes:
+    for N, d, P in ORIGIN_PLANES:
         for label, D in (("into N", N), ("against N", scale(N, -1)), ("random", unit(rand)),
                          ("random", unit(rand))):
             for normalize in (True, False):
@@ -126,12 +135,17 @@ def far_plane():
         d = f32(10.0 ** k)
         yield case(f"plane z = -1e{k}, straight at it", (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
                    (0.0, 0.0, 1.0), d)
-        u = unit(rand)
-        yield case(f"random plane 1e{k} away, oblique ray", (1.0, 2.0, 3.0),
-                   v32(add(scale(u, -1.0), unit(rand), 0.5)), v32(u), d, k % 2 == 0)
+        yield draw_far_plane(rand, k, k % 2 == 0)
     for k in range(40, 301, 20):
         yield case(f"plane z = -1e{k} (binary64 only)", (0.0, 0.0, 0.0), (0.0, 0.3, -1.0),
                    (0.0, 0.0, 1.0), 10.0 ** k)
+
+
+def draw_far_plane(rand, k, normalize):
+    """A random plane 1e{k} from the world origin, an oblique ray from near it at it."""
+    u = unit(rand)
+    return case(f"random plane 1e{k} away, oblique ray", (1.0, 2.0, 3.0),
+                v32(add(scale(u, -1.0), unit(rand), 0.5)), v32(u), f32(10.0 ** k), normalize)
 
 
 @family("non-unit-normal", "N of length 1e-18 ... 1e18 with d scaled alike: the same "
@@ -139,14 +153,25 @@ def far_plane():
 def non_unit_normal():
     rand = rng("plane/non-unit-normal")
     for k in range(-18, 19, 2):
-        s = 10.0 ** k
-        u = v32(unit(rand))
-        N = v32(scale(u, s))
-        d = f32(-3.0 * s)
-        P = v32(scale(unit(rand), 1.0))
+        plane = _non_unit_plane(rand, k)
         for normalize in (True, False):
-            yield case(f"|N| about 1e{k}, d = -3 |N|", P, v32(add(scale(u, -1), unit(rand), 0.3)),
-                       N, d, normalize)
+            yield draw_non_unit_normal(rand, k, plane, normalize)
+
+
+def _non_unit_plane(rand, k):
+    """(u, N, d, P): N = u 1e{k} (u unit), d = -3 |N|, P within 1 of the world origin."""
+    s = 10.0 ** k
+    u = v32(unit(rand))
+    return u, v32(scale(u, s)), f32(-3.0 * s), v32(scale(unit(rand), 1.0))
+
+
+def draw_non_unit_normal(rand, k, plane=None, normalize=None):
+    """A ray at the plane `plane` (_non_unit_plane's; drawn if None) against u, perturbed."""
+    u, N, d, P = plane or _non_unit_plane(rand, k)
+    if normalize is None:
+        normalize = rand.random() < 0.5
+    return case(f"|N| about 1e{k}, d = -3 |N|", P, v32(add(scale(u, -1), unit(rand), 0.3)),
+                N, d, normalize)
 
 
 @family("direction-scale", "normalize=False with |D| = 1e-40 ... 1e38: t scales as "
@@ -208,26 +233,41 @@ def range_binary32():
     rand = rng("plane/range-binary32")
     for k in (20, 22, 25, 30):
         for j in range(4):
-            u, w = unit(rand), unit(rand)
-            N = v32(scale(u, 10.0 ** k))
-            D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** k))
-            P = v32(scale(unit(rand), 10.0 ** (36 - k)))
-            yield case(f"|D|, |N| about 1e{k}: D.N about -1e{2 * k}", P, D, N,
-                       f32(10.0 ** (36 - k + k) * rand.uniform(-1, 1) / 10), False)
+            yield draw_range32_overflow(rand, k)
     for k in (20, 22, 23):
         for j in range(4):
-            u, w = unit(rand), unit(rand)
-            N = v32(scale(u, 10.0 ** -k))
-            D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** -(45 - 2 * k) / 10 ** (-k)))
-            D = v32(scale(D, 10.0 ** -k))
-            P = v32(scale(unit(rand), 1.0))
-            yield case(f"|N| about 1e-{k}, D.N about 1e-{45 - k + k}: a subnormal D.N", P, D, N,
-                       f32(10.0 ** -k * rand.uniform(-3, 3)), False)
+            yield draw_range32_subnormal(rand, k)
     for k in (25, 30, 35):
-        u = unit(rand)
-        N = v32(scale(u, 10.0 ** k))
-        P = v32(scale(u, 10.0 ** k))
-        yield case(f"P.N about 1e{2 * k} (past binary32), d = 0", P, v32(scale(u, -1.0)), N, 0.0)
+        yield draw_range32_far(rand, k)
+
+
+def draw_range32_overflow(rand, k):
+    """|D| and |N| about 1e{k}, normalize = 0: D.N about 1e{2k}."""
+    u, w = unit(rand), unit(rand)
+    N = v32(scale(u, 10.0 ** k))
+    D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** k))
+    P = v32(scale(unit(rand), 10.0 ** (36 - k)))
+    return case(f"|D|, |N| about 1e{k}: D.N about -1e{2 * k}", P, D, N,
+                f32(10.0 ** (36 - k + k) * rand.uniform(-1, 1) / 10), False)
+
+
+def draw_range32_subnormal(rand, k):
+    """|N| about 1e-{k}, D.N about 1e-45: a binary32 subnormal."""
+    u, w = unit(rand), unit(rand)
+    N = v32(scale(u, 10.0 ** -k))
+    D = v32(scale(add(scale(u, -1.0), w, 0.4), 10.0 ** -(45 - 2 * k) / 10 ** (-k)))
+    D = v32(scale(D, 10.0 ** -k))
+    P = v32(scale(unit(rand), 1.0))
+    return case(f"|N| about 1e-{k}, D.N about 1e-{45 - k + k}: a subnormal D.N", P, D, N,
+                f32(10.0 ** -k * rand.uniform(-3, 3)), False)
+
+
+def draw_range32_far(rand, k):
+    """P and N both 1e{k} along a random u: P.N about 1e{2k}."""
+    u = unit(rand)
+    N = v32(scale(u, 10.0 ** k))
+    P = v32(scale(u, 10.0 ** k))
+    return case(f"P.N about 1e{2 * k} (past binary32), d = 0", P, v32(scale(u, -1.0)), N, 0.0)
 
 
 @family("range-binary64", "binary64 planes past 1e154: P.N and D.N overflow or "
@@ -240,19 +280,23 @@ def range_binary64():
                    (1e200, 0.0, 0.0), (-1.0, 0.0, 0.0), (1e200, 0.0, 0.0), 0.0, normalize)
     for k in (160, 200, 250, 300, -160, -200, -250, -300):
         for j in range(4):
-            u, w = unit(rand), unit(rand)
-            N = scale(u, 10.0 ** k)
-            P = scale(unit(rand), 10.0 ** k)
-            D = add(scale(u, -1.0), w, 0.4)
-            normalize = j % 2 == 0
-            if not normalize:
-                D = scale(D, 10.0 ** k)
-            yield case(f"|P|, |N| about 1e{k}, normalize={normalize}", P, D, N,
-                       10.0 ** k * rand.uniform(-1, 1), normalize)
+            yield draw_range_binary64(rand, k, j % 2 == 0)
     # t = 2^1023 / 2^-2 is past the largest binary64: no hit (decision 10), not inf
     yield case("Plane(-2^1023, (1, 0, 0)) from 0 along (2^-2, 0, 0), normalize=False: "
                "t = 2^1025 overflows", (0.0, 0.0, 0.0), (0.25, 0.0, 0.0), (1.0, 0.0, 0.0),
                -(2.0 ** 1023), False)
+
+
+def draw_range_binary64(rand, k, normalize):
+    """|P|, |N| (and a raw |D|) about 1e{k}, binary64."""
+    u, w = unit(rand), unit(rand)
+    N = scale(u, 10.0 ** k)
+    P = scale(unit(rand), 10.0 ** k)
+    D = add(scale(u, -1.0), w, 0.4)
+    if not normalize:
+        D = scale(D, 10.0 ** k)
+    return case(f"|P|, |N| about 1e{k}, normalize={normalize}", P, D, N,
+                10.0 ** k * rand.uniform(-1, 1), normalize)
 
 
 # ---- the exact t -----------------------------------------------------------

@@ -39,10 +39,16 @@ def lab_examples():
 def random_cases():
     rand = rng("point_at/random")
     for i in range(800):
-        P = v32(rand.uniform(-10, 10) for _ in range(3))
-        D = v32(scale(unit(rand), 10 ** rand.uniform(-2, 2)))
-        t = f32(10 ** rand.uniform(-3, 3))
-        yield case(f"random case {i}", P, D, t, rand.random() < 0.5)
+        yield draw_random(rand, f"random case {i}")
+
+
+# The draw_* functions draw one case of a family from `rand`, for the family and for
+# fresh cases (fresh.py) alike.
+def draw_random(rand, comment):
+    P = v32(rand.uniform(-10, 10) for _ in range(3))
+    D = v32(scale(unit(rand), 10 ** rand.uniform(-2, 2)))
+    t = f32(10 ** rand.uniform(-3, 3))
+    return case(comment, P, D, t, rand.random() < 0.5)
 
 
 @family("far", "origin 1e5 ... 1e30 from the world origin, t from 1e-3 to 1e30")
@@ -50,9 +56,14 @@ def far():
     rand = rng("point_at/far")
     for k in range(5, 31, 5):
         for j in range(10):
-            P = v32(scale(unit(rand), 10.0 ** k))
-            t = f32(10 ** rand.uniform(-3, k))
-            yield case(f"origin 1e{k} away", P, v32(unit(rand)), t, j % 2 == 0)
+            yield draw_far(rand, k, j % 2 == 0)
+
+
+def draw_far(rand, k, normalize):
+    """The origin 1e{k} from the world origin, t log-uniform in [1e-3, 1e{k}]."""
+    P = v32(scale(unit(rand), 10.0 ** k))
+    t = f32(10 ** rand.uniform(-3, k))
+    return case(f"origin 1e{k} away", P, v32(unit(rand)), t, normalize)
 
 
 @family("zero-and-range", "t = -0 (the point at t = 0, like t = 0), coordinates that "

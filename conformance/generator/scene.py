@@ -53,10 +53,24 @@ def case(comment, P, D, objects, lights, normalize=True):
 
 
 def _grid(name, P, objects, lights, forward, right, up, spread):
+    """A view (name, P, objects, lights, forward, right, up, spread) shot on the grid."""
     for i, gx in enumerate(GRID):
         for j, gy in enumerate(GRID):
-            D = v32(forward[k] + spread * (gx * right[k] + gy * up[k]) for k in range(3))
-            yield case(f"{name}, grid direction ({i}, {j})", P, D, objects, lights, (i + j) % 4 != 0)
+            yield _aimed(f"{name}, grid direction ({i}, {j})", P, objects, lights, forward, right,
+                         up, spread, gx, gy, (i + j) % 4 != 0)
+
+
+def _aimed(comment, P, objects, lights, forward, right, up, spread, gx, gy, normalize):
+    D = v32(forward[k] + spread * (gx * right[k] + gy * up[k]) for k in range(3))
+    return case(comment, P, D, objects, lights, normalize)
+
+
+def draw_view(rand, views):
+    """A ray of one of `views` (_grid's) in a random direction across its grid's square."""
+    name, P, objects, lights, forward, right, up, spread = rand.choice(views)
+    gx, gy = rand.uniform(-1, 1), rand.uniform(-1, 1)
+    return _aimed(f"{name}, direction ({gx:.6f}, {gy:.6f}) of the grid's square", P, objects,
+                  lights, forward, right, up, spread, gx, gy, rand.random() < 0.75)
 
 
 ROOM = [plane((0.0, 1.0, 0.0), 1.0, (0.8, 0.8, 0.8)),           # floor y = -1
@@ -71,8 +85,13 @@ LIGHTS = [light((-5.0, 10.0, 5.0), (1.0, 1.0, 1.0)), light((5.0, 3.0, 0.0), (0.3
 @family("room", "three spheres in front of a floor and two walls, two point lights, "
         "rays from (0, 1, 2) on a 15 x 15 grid")
 def room():
-    yield from _grid("room", (0.0, 1.0, 2.0), ROOM, LIGHTS, (0.0, -0.1, -1.0),
-                     (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.6)
+    for view in room_views():
+        yield from _grid(*view)
+
+
+def room_views():
+    return [("room", (0.0, 1.0, 2.0), ROOM, LIGHTS, (0.0, -0.1, -1.0),
+             (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.6)]
 
 
 @family("sphere-on-plane", "a unit sphere resting on the floor y = -1; rays from "
@@ -98,19 +117,31 @@ def sphere_on_plane():
         "tie) and a third larger, then smaller, by one binary32 ulp of its radius; with the "
         "smaller third, the identical pair is hit first, so only the tie rule decides")
 def coincident_spheres():
+    for view in coincident_views():
+        yield from _grid(*view)
+
+
+def coincident_views():
     r = 2.0
+    views = []
     for name, third in (("coincident spheres", f32(r * (1 + 2.0 ** -23))),
                         ("coincident spheres, the third smaller", f32(r * (1 - 2.0 ** -24)))):
         objects = [sphere((0.0, 0.0, -6.0), r, (1.0, 0.0, 0.0)),
                    sphere((0.0, 0.0, -6.0), r, (0.0, 1.0, 0.0)),
                    sphere((0.0, 0.0, -6.0), third, (0.0, 0.0, 1.0))]
-        yield from _grid(name, (0.0, 0.0, 0.0), objects, LIGHTS[:1],
-                         (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
+        views.append((name, (0.0, 0.0, 0.0), objects, LIGHTS[:1],
+                      (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45))
+    return views
 
 
 @family("far-room", "the room moved 1e4 from the world origin (camera too): the same "
         "picture, with the precision of coordinates near 1e4")
 def far_room():
+    for view in far_room_views():
+        yield from _grid(*view)
+
+
+def far_room_views():
     O = (1e4, -2e4, 3e4)
 
     def moved(obj):
@@ -123,19 +154,24 @@ def far_room():
 
     objects = [moved(o) for o in ROOM]
     P = v32((O[0], O[1] + 1.0, O[2] + 2.0))
-    yield from _grid("far room", P, objects, LIGHTS, (0.0, -0.1, -1.0), (1.0, 0.0, 0.0),
-                     (0.0, 1.0, 0.0), 0.6)
+    return [("far room", P, objects, LIGHTS, (0.0, -0.1, -1.0), (1.0, 0.0, 0.0),
+             (0.0, 1.0, 0.0), 0.6)]
 
 
 @family("nested-spheres", "a small sphere inside a large one, seen from outside and "
         "from inside the large one")
 def nested_spheres():
+    for view in nested_views():
+        yield from _grid(*view)
+
+
+def nested_views():
     objects = [sphere((0.0, 0.0, -10.0), 4.0, (0.3, 0.3, 0.3)),
                sphere((1.0, 0.0, -10.0), 1.0, (1.0, 1.0, 0.0))]
-    yield from _grid("nested, from outside", (0.0, 0.0, 0.0), objects, LIGHTS[:1],
-                     (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45)
-    yield from _grid("nested, from inside the large sphere", (-2.0, 0.0, -10.0), objects,
-                     LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)
+    return [("nested, from outside", (0.0, 0.0, 0.0), objects, LIGHTS[:1],
+             (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45),
+            ("nested, from inside the large sphere", (-2.0, 0.0, -10.0), objects,
+             LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)]
 
 
 @family("exact-ties", "axis rays at scenes whose every t is exact at both precisions: "

@@ -62,17 +62,25 @@ def lab_examples():
 def random_cases():
     rand = rng("sphere/random")
     for i in range(3500):
-        P = v32(rand.uniform(-10, 10) for _ in range(3))
-        C = v32(rand.uniform(-10, 10) for _ in range(3))
-        r = f32(10 ** rand.uniform(-1, 1))
-        if rand.random() < 0.8:
-            target = add(C, scale(unit(rand), 1.5 * r * rand.random()))
-            D = v32(add(target, P, -1.0))
-        else:
-            D = v32(unit(rand))
-        if D == (0.0, 0.0, 0.0):
-            continue
-        yield case(f"random case {i}", P, D, C, r, rand.random() < 0.5)
+        spec = draw_random(rand, f"random case {i}")
+        if spec:
+            yield spec
+
+
+# The draw_* functions draw one case of a family from `rand` (None: drawn again), for the
+# family above and for fresh cases (fresh.py) alike.
+def draw_random(rand, comment):
+    P = v32(rand.uniform(-10, 10) for _ in range(3))
+    C = v32(rand.uniform(-10, 10) for _ in range(3))
+    r = f32(10 ** rand.uniform(-1, 1))
+    if rand.random() < 0.8:
+        target = add(C, scale(unit(rand), 1.5 * r * rand.random()))
+        D = v32(add(target, P, -1.0))
+    else:
+        D = v32(unit(rand))
+    if D == (0.0, 0.0, 0.0):
+        return None
+    return case(comment, P, D, C, r, rand.random() < 0.5)
 
 
 @family("far-sphere", "a unit sphere at distance 1e0 ... 1e15 from a ray origin at "
@@ -92,12 +100,17 @@ def far_sphere():
             yield case(f"unit sphere at 1e{k} on +z, raw direction through ({gx}, 0)",
                        (0.0, 0.0, 0.0), v32((gx, 0.0, L)), C, 1.0, False)
         for j in range(20):
-            u = unit(rand)
-            e = perpendicular(u, rand)
-            C = v32(scale(u, L))
-            target = add(C, scale(e, rand.uniform(-1.25, 1.25)))
-            yield case(f"unit sphere at 1e{k} in a random direction, ray across it",
-                       (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
+            yield draw_far_sphere(rand, k)
+
+
+def draw_far_sphere(rand, k):
+    """A unit sphere 1e{k} away in a random direction, a ray from the origin across it."""
+    u = unit(rand)
+    e = perpendicular(u, rand)
+    C = v32(scale(u, 10.0 ** k))
+    target = add(C, scale(e, rand.uniform(-1.25, 1.25)))
+    return case(f"unit sphere at 1e{k} in a random direction, ray across it",
+                (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
 
 
 @family("far-from-origin", "ray origin and sphere close to each other (distance "
@@ -106,16 +119,22 @@ def far_from_origin():
     rand = rng("sphere/far-from-origin")
     for k in range(1, 16):
         for j in range(30):
-            O = scale(unit(rand), 10.0 ** k)
-            C = v32(add(O, scale(unit(rand), rand.uniform(0, 5))))
-            P = v32(add(C, scale(unit(rand), rand.uniform(5, 20))))
-            r = f32(rand.uniform(0.5, 4))
-            aim = add(C, scale(unit(rand), 1.25 * r * rand.random()))
-            D = v32(add(aim, P, -1.0))
-            if D == (0.0, 0.0, 0.0):
-                continue
-            yield case(f"origin and sphere near each other, 1e{k} from the world origin",
-                       P, D, C, r, rand.random() < 0.7)
+            spec = draw_far_from_origin(rand, k)
+            if spec:
+                yield spec
+
+
+def draw_far_from_origin(rand, k):
+    O = scale(unit(rand), 10.0 ** k)
+    C = v32(add(O, scale(unit(rand), rand.uniform(0, 5))))
+    P = v32(add(C, scale(unit(rand), rand.uniform(5, 20))))
+    r = f32(rand.uniform(0.5, 4))
+    aim = add(C, scale(unit(rand), 1.25 * r * rand.random()))
+    D = v32(add(aim, P, -1.0))
+    if D == (0.0, 0.0, 0.0):
+        return None
+    return case(f"origin and sphere near each other, 1e{k} from the world origin",
+                P, D, C, r, rand.random() < 0.7)
 
 
 def _scaled_scene(rand, s):
@@ -133,9 +152,9 @@ def tiny_radius():
     rand = rng("sphere/tiny-radius")
     for k in range(1, 41):
         for j in range(6):
-            P, D, C, r = _scaled_scene(rand, 10.0 ** -k)
-            if D != (0.0, 0.0, 0.0) and r > 0:
-                yield case(f"scene scaled by 1e-{k}", P, D, C, r, rand.random() < 0.5)
+            spec = draw_tiny_radius(rand, k)
+            if spec:
+                yield spec
     for k in range(1, 16):
         r = f32(10.0 ** -k)
         for gx in (0.0, 0.5, 0.99, 1.5):
@@ -144,15 +163,29 @@ def tiny_radius():
                        (0.0, 0.0, 0.0), D, (1.0, 0.0, 0.0), r)
 
 
+def draw_tiny_radius(rand, k):
+    P, D, C, r = _scaled_scene(rand, 10.0 ** -k)
+    if D != (0.0, 0.0, 0.0) and r > 0:
+        return case(f"scene scaled by 1e-{k}", P, D, C, r, rand.random() < 0.5)
+    return None
+
+
 @family("huge-radius", "the whole scene scaled by 1e1 ... 1e38 (f.f overflows "
         "binary32 past about 1e19)")
 def huge_radius():
     rand = rng("sphere/huge-radius")
     for k in range(1, 39):
         for j in range(6):
-            P, D, C, r = _scaled_scene(rand, 10.0 ** k / 8)
-            if math.isfinite(r) and D != (0.0, 0.0, 0.0):
-                yield case(f"scene scaled by 1e{k}/8", P, D, C, r, rand.random() < 0.5)
+            spec = draw_huge_radius(rand, k)
+            if spec:
+                yield spec
+
+
+def draw_huge_radius(rand, k):
+    P, D, C, r = _scaled_scene(rand, 10.0 ** k / 8)
+    if math.isfinite(r) and D != (0.0, 0.0, 0.0):
+        return case(f"scene scaled by 1e{k}/8", P, D, C, r, rand.random() < 0.5)
+    return None
 
 
 @family("grazing", "impact parameter r (1 - 1e-k), k = 1 ... 15: a chord that "
@@ -177,15 +210,21 @@ def _impact(name, side):
             yield case(f"axis ray at impact parameter {r} (1 {'+-'[side < 0]} 1e-{k})",
                        (-4.0 * r, h, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r)
         for j in range(4):
-            u = unit(rand)
-            e = perpendicular(u, rand)
-            C = tuple(map(rnd, scale(unit(rand), 5)))
-            r = rnd(rand.uniform(0.5, 2))
-            h = r * (1 + side * 10.0 ** -k)
-            P = tuple(map(rnd, add(add(C, scale(e, h)), scale(u, -6 * r))))
-            D = tuple(map(rnd, u))
-            yield case(f"random ray at impact parameter r (1 {'+-'[side < 0]} 1e-{k}) "
-                       f"(before rounding)", P, D, C, r, j % 2 == 0)
+            yield draw_impact(rand, k, side, j % 2 == 0)
+
+
+def draw_impact(rand, k, side, normalize):
+    """A random ray at impact parameter r (1 + side 1e-k), binary32 inputs for k <= 7."""
+    rnd = f32 if k <= 7 else float
+    u = unit(rand)
+    e = perpendicular(u, rand)
+    C = tuple(map(rnd, scale(unit(rand), 5)))
+    r = rnd(rand.uniform(0.5, 2))
+    h = r * (1 + side * 10.0 ** -k)
+    P = tuple(map(rnd, add(add(C, scale(e, h)), scale(u, -6 * r))))
+    D = tuple(map(rnd, u))
+    return case(f"random ray at impact parameter r (1 {'+-'[side < 0]} 1e-{k}) "
+                f"(before rounding)", P, D, C, r, normalize)
 
 
 # Pythagorean unit vectors: (n, m, r0) with n, m perpendicular and |n| = |m| = r0,
@@ -270,14 +309,22 @@ def _step32(x, direction):
 def origin_inside():
     rand = rng("sphere/origin-inside")
     for i in range(60):
-        C = v32(scale(unit(rand), rand.uniform(0, 10)))
-        r = f32(rand.uniform(0.5, 5))
-        P = v32(add(C, scale(unit(rand), r * rand.uniform(0, 0.95))))
-        yield case("origin inside", P, v32(unit(rand)), C, r, i % 3 != 0)
+        yield draw_origin_inside(rand, i % 3 != 0)
     for i in range(20):
-        C = v32(scale(unit(rand), rand.uniform(0, 10)))
-        r = f32(rand.uniform(0.5, 5))
-        yield case("origin at the center", C, v32(unit(rand)), C, r, i % 2 == 0)
+        yield draw_origin_at_center(rand, i % 2 == 0)
+
+
+def draw_origin_inside(rand, normalize):
+    C = v32(scale(unit(rand), rand.uniform(0, 10)))
+    r = f32(rand.uniform(0.5, 5))
+    P = v32(add(C, scale(unit(rand), r * rand.uniform(0, 0.95))))
+    return case("origin inside", P, v32(unit(rand)), C, r, normalize)
+
+
+def draw_origin_at_center(rand, normalize):
+    C = v32(scale(unit(rand), rand.uniform(0, 10)))
+    r = f32(rand.uniform(0.5, 5))
+    return case("origin at the center", C, v32(unit(rand)), C, r, normalize)
 
 
 @family("sphere-behind", "the whole sphere behind the ray origin: two negative "
@@ -285,12 +332,16 @@ def origin_inside():
 def sphere_behind():
     rand = rng("sphere/sphere-behind")
     for i in range(60):
-        P = v32(scale(unit(rand), rand.uniform(0, 10)))
-        r = f32(rand.uniform(0.5, 3))
-        u = unit(rand)
-        C = v32(add(P, scale(u, -rand.uniform(1.5 * r, 30))))
-        D = v32(add(u, scale(unit(rand), 0.2 * r / 30)))
-        yield case("sphere behind the origin", P, D, C, r, i % 2 == 0)
+        yield draw_sphere_behind(rand, i % 2 == 0)
+
+
+def draw_sphere_behind(rand, normalize):
+    P = v32(scale(unit(rand), rand.uniform(0, 10)))
+    r = f32(rand.uniform(0.5, 3))
+    u = unit(rand)
+    C = v32(add(P, scale(u, -rand.uniform(1.5 * r, 30))))
+    D = v32(add(u, scale(unit(rand), 0.2 * r / 30)))
+    return case("sphere behind the origin", P, D, C, r, normalize)
 
 
 @family("direction-scale", "normalize=False with |D| = 1e-44 ... 1e38 (binary32) "
@@ -310,12 +361,9 @@ def direction_scale():
         yield case(f"|D| about 1e{k} (binary64 only)", P, D, C, r, False)
         yield case(f"|D| about 1e{k} (binary64 only), normalized", P, D, C, r, True)
     for i in range(40):
-        k = rand.uniform(-40, 38)
-        C = v32(scale(unit(rand), rand.uniform(2, 10)))
-        rr = f32(rand.uniform(0.5, 2))
-        D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
-        if D != (0.0, 0.0, 0.0):
-            yield case(f"random sphere, |D| about 1e{k:.1f}", P, D, C, rr, False)
+        spec = draw_direction_scale(rand)
+        if spec:
+            yield spec
     # Subnormal directions put t past the largest binary64: no hit (decision 10).
     for k in (-310, -315, -320):
         D = scale(u, 10.0 ** k)
@@ -323,6 +371,17 @@ def direction_scale():
                    (0.0, 0.0, 5.0), 1.0, False)
         yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
                    (0.0, 0.0, 5.0), 1.0, True)
+
+
+def draw_direction_scale(rand):
+    """A random sphere 2 ... 10 from the origin, a raw direction at it of length 1e-40 ... 1e38."""
+    k = rand.uniform(-40, 38)
+    C = v32(scale(unit(rand), rand.uniform(2, 10)))
+    rr = f32(rand.uniform(0.5, 2))
+    D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
+    if D != (0.0, 0.0, 0.0):
+        return case(f"random sphere, |D| about 1e{k:.1f}", (0.0, 0.0, 0.0), D, C, rr, False)
+    return None
 
 AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
@@ -378,6 +437,15 @@ def exact_small_discriminant():
                            C, r, normalize)
 
 
+def draw_range_binary64(rand, k, normalize):
+    """A binary64 scene scaled by 1e{k} (by 1e{k}/8 for k > 0), or None if it left the range."""
+    s = 10.0 ** k
+    P, D, C, r = _scaled_scene64(rand, s / 8 if k > 0 else s)
+    if math.isfinite(r) and r > 0 and any(D) and all(map(math.isfinite, (*P, *C, *D))):
+        return case(f"scene scaled by 1e{k}", P, D, C, r, normalize)
+    return None
+
+
 def _scaled_scene64(rand, s):
     """_scaled_scene's construction in binary64 (no binary32 rounding): radius s."""
     C = scale(unit(rand), s * rand.uniform(0, 2))
@@ -395,10 +463,9 @@ def range_binary64():
     rand = rng("sphere/range-binary64")
     for k in (160, 200, 250, 300, 305, 307, -160, -200, -250, -300, -305, -310):
         for j in range(8):
-            s = 10.0 ** k
-            P, D, C, r = _scaled_scene64(rand, s / 8 if k > 0 else s)
-            if math.isfinite(r) and r > 0 and any(D) and all(map(math.isfinite, (*P, *C, *D))):
-                yield case(f"scene scaled by 1e{k}", P, D, C, r, j % 2 == 0)
+            spec = draw_range_binary64(rand, k, j % 2 == 0)
+            if spec:
+                yield spec
     # The issue's example: P - C = -2e308 overflows; the near root is 1e308, the far 3e308.
     for normalize in (True, False):
         yield case("sphere (1e308, 0, 0) of radius 1e308 from (-1e308, 0, 0): one hit at 1e308",
