@@ -127,6 +127,12 @@ def origin_on_plane():
                 yield case(f"origin on the plane, {label}", P, v32(D), N, d, normalize)
 
 
+def draw_origin_on_plane(rand):
+    """The family's random direction from the origin on one of its planes."""
+    N, d, P = rand.choice(ORIGIN_PLANES)
+    return case("origin on the plane, random", P, v32(unit(rand)), N, d, rand.random() < 0.5)
+
+
 @family("far-plane", "the plane 1e0 ... 1e38 away (binary32), 1e40 ... 1e300 "
         "(binary64-range)")
 def far_plane():

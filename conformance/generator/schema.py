@@ -57,7 +57,9 @@ def case_schema(operation):
     outcome_list = {"type": "array", "minItems": 1, "items": op.outcome_schema(dec)}
     results = {"type": "object", "minProperties": 1, "additionalProperties": False,
                "properties": {p: outcome_list for p in PRECISION_NAMES}}
-    common = {"id": {"type": "string", "pattern": f"^{operation}/[a-z0-9-]+/[0-9]{{4}}$"},
+    # a committed id's serial has four digits; a fresh id says its seed (fresh.py, spec/09)
+    common = {"id": {"type": "string",
+                     "pattern": f"^{operation}/[a-z0-9-]+/([0-9]{{4}}|s(0|[1-9][0-9]*)-[1-9][0-9]*)$"},
               "family": {"type": "string"}, "flags": array({"type": "string"}),
               "comment": {"type": "string"}}
     if op.errors_only:

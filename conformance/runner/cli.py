@@ -1,4 +1,5 @@
-"""python -m conformance run|grade|list: check an implementation against the vectors."""
+"""python -m conformance run|grade|list|generate: check an implementation against the vectors,
+or against fresh cases (generate, run --soak, run --case)."""
 import argparse
 import json
 import shlex
@@ -6,11 +7,13 @@ import sys
 from pathlib import Path
 
 from ..files import write_atomically
+from ..generator import GENERATOR_VERSION, fresh
+from ..generator.writer import write_all
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
-from ..suite import DEFAULT_DIR, FLAT_HEADER, VectorError, load
+from ..suite import DEFAULT_DIR, FLAT_HEADER, Suite, VectorError, load
 from . import answers as answer_protocol
-from . import digits, process
+from . import digits, process, soak
 from .grading import grade
 from .report import Report
 
@@ -21,6 +24,12 @@ examples:
   my_tracer < conformance/vectors/cases.txt > answers.txt
   python -m conformance grade --precision binary64 answers.txt
   python -m conformance list
+
+fresh cases (spec/11, 'Fresh cases and soaking'):
+  python -m conformance generate --family far-sphere --family grazing --count 500 --seed 42 --out my-vectors
+  python -m conformance run --vectors my-vectors --precision binary32 -- build/cpp/stable/driver
+  python -m conformance run --soak 100000 --seed 7 --precision binary32 -- build/cpp/stable/driver
+  python -m conformance run --case sphere/far-sphere/s42-17 --precision binary32 -- build/cpp/stable/driver
 
 The implementation reads case lines (conformance/vectors/cases.txt's form) on
 its standard input and writes one answer line per case on its standard output:
@@ -34,6 +43,37 @@ exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
 malformed, missing, extra or duplicate answers); 2 bad usage or vectors.
 """
+
+GENERATE_EPILOG = """\
+Each case is a new draw of a family with a random draw, built exactly as the
+committed cases are; its id (sphere/far-sphere/s42-17: family, seed, serial)
+regenerates it alone (run --case ID).  The families that can be drawn fresh:
+""" + "".join(f"  {name}\n" for name in fresh.FRESH) + """\
+The directory gets one file per operation and cases.txt, the committed
+suite's form (spec/09); run and grade read it with --vectors DIR.
+"""
+
+
+def count(text):
+    """A number of cases: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of cases") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value}: the number of cases must be 1 or more")
+    return value
+
+
+def seed(text):
+    """A seed: an integer >= 0."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"'{text}': a seed is a whole number >= 0")
+    return value
 
 
 def ulps_bound(text):
@@ -52,7 +92,8 @@ def parser():
         prog="python -m conformance",
         description="Check a ray/scene intersection implementation against scenery's conformance vectors.",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    commands = top.add_subparsers(dest="command", required=True, metavar="{run,grade,list}")
+    commands = top.add_subparsers(dest="command", required=True,
+                                  metavar="{run,grade,list,generate}")
 
     def common(sub):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
@@ -82,6 +123,16 @@ def parser():
                      help="kill the command after this long; answers so far are graded (default: %(default)s)")
     run.add_argument("--save-answers", type=Path, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
+    run.add_argument("--case", action="append", default=[], metavar="ID",
+                     help="run only case ID: a fresh id (sphere/far-sphere/s42-17) is "
+                          "regenerated, any other is looked up in --vectors; repeatable")
+    run.add_argument("--soak", type=count, metavar="N",
+                     help="instead of the vectors, stream N fresh cases (of the --family "
+                          "families, or all that can be drawn fresh, in turn), grading each "
+                          "answer as it arrives, in constant memory; --timeout is then the "
+                          "longest the command may neither read a case nor answer one")
+    run.add_argument("--seed", type=seed, metavar="S",
+                     help="the seed of --soak's cases (default 0)")
     run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
                      help="the implementation under test, after '--'")
 
@@ -94,11 +145,42 @@ def parser():
 
     listing = commands.add_parser("list", help="list the families and flags, with their case counts")
     listing.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
+
+    generating = commands.add_parser(
+        "generate", help="write a fresh suite: new cases of the random families, seeded",
+        description="Write COUNT fresh cases of each family F at seed S to DIR, in the "
+                    "committed vectors' form (exact values, tolerances, outcomes, flags).",
+        epilog=GENERATE_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    generating.add_argument("--family", action="append", default=[], metavar="F",
+                            help="a family to draw ('far-sphere' or 'sphere/far-sphere'; a bare "
+                                 "name draws every family of that name); repeatable; default: "
+                                 "every family that can be drawn fresh")
+    generating.add_argument("--count", type=count, default=100, metavar="N",
+                            help="cases of each family (default: %(default)s)")
+    generating.add_argument("--seed", type=seed, default=0, metavar="S",
+                            help="the seed; the ids say it (default: %(default)s)")
+    generating.add_argument("--out", type=Path, required=True, metavar="DIR",
+                            help="the directory to write (files of the same names are replaced)")
     return top
+
+
+def usage(message):
+    print(f"error: {message}", file=sys.stderr)
+    return 2
 
 
 def main(argv=None):
     args = parser().parse_args(argv)
+    if args.command == "generate":
+        return generate(args)
+    if args.command == "run":
+        command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
+        if args.seed is not None and args.soak is None:
+            return usage("--seed goes with --soak (a fresh id in --case says its own seed)")
+        if args.soak is not None:
+            return run_soak(args, command)
+        if args.case:
+            return run_cases(args, command)
     try:
         suite = load(args.vectors)
     except VectorError as exc:
@@ -118,7 +200,6 @@ def main(argv=None):
         print(f"error: no case applies at {args.precision} with these options", file=sys.stderr)
         return 2
     if args.command == "run":
-        command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
         if not command:
             print("error: give the command to test after '--'", file=sys.stderr)
             return 2
@@ -132,6 +213,11 @@ def main(argv=None):
             return 2
         report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True,
                             max_ulps=args.max_ulps)
+    return finish(report, args)
+
+
+def finish(report, args):
+    """Print the report (and write --json): the exit status."""
     sys.stdout.write(report.render(worst=args.worst))
     if args.json:
         try:
@@ -140,6 +226,97 @@ def main(argv=None):
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
     return 0 if report.ok else 1
+
+
+# -- fresh cases (conformance/generator/fresh.py, spec/11 'Fresh cases and soaking') --
+
+def generate(args):
+    """python -m conformance generate: a fresh suite written to --out."""
+    try:
+        chosen = fresh.select(args.family)
+    except fresh.FreshError as exc:
+        return usage(exc)
+    if args.out.resolve() == DEFAULT_DIR.resolve():
+        return usage(f"{args.out} holds the committed vectors; 'make vectors' regenerates them, "
+                     f"a fresh suite goes elsewhere")
+    if args.out.exists() and not args.out.is_dir():
+        return usage(f"{args.out} is not a directory")
+    total = args.count * len(chosen)
+    progress = soak.progress_display(total, "generate")
+    done = [0]
+
+    def step(n):
+        done[0] += n
+        if progress and (done[0] % 50 == 0 or done[0] == total):
+            progress.show(done[0])
+
+    try:
+        texts = fresh.suite_texts(chosen, args.count, args.seed, step)
+    finally:
+        if progress:
+            progress.close()
+    try:
+        write_all({args.out / name: text for name, text in texts.items()})
+    except OSError as exc:
+        return usage(f"cannot write {args.out}: {exc}")
+    print(f"wrote {total} fresh cases ({args.count} of each of {len(chosen)} families, seed "
+          f"{args.seed}) to {args.out}: {', '.join(sorted(texts))}")
+    print(f"check an implementation on them: python -m conformance run --vectors {args.out} "
+          f"--precision binary64 -- CMD")
+    return 0
+
+
+def run_soak(args, command):
+    """run --soak N: fresh cases streamed to the command (conformance/runner/soak.py)."""
+    seed_value = args.seed or 0
+    clash = [name for name, given in (("--case", args.case), ("--flag", args.flag),
+                                      ("--save-answers", args.save_answers)) if given]
+    if clash:
+        return usage(f"{', '.join(clash)} does not go with --soak")
+    if not command:
+        return usage("give the command to test after '--'")
+    try:
+        mix = fresh.select(args.family, args.precision)
+    except fresh.FreshError as exc:
+        return usage(exc)
+    return soak.soak(args.soak, seed_value, mix, args.precision, command, args.timeout,
+                     args.max_ulps, args.json)
+
+
+def run_cases(args, command):
+    """run --case ID ...: those cases alone, a fresh id regenerated, any other from --vectors."""
+    if args.family or args.flag:
+        return usage("--case names the cases itself: no --family or --flag with it")
+    if not command:
+        return usage("give the command to test after '--'")
+    chosen, committed = Suite(args.vectors), None
+    for case_id in dict.fromkeys(args.case):
+        try:
+            parsed = fresh.parse_id(case_id)
+        except fresh.FreshError as exc:
+            return usage(exc)
+        if parsed:
+            case = fresh.case_object(*parsed)
+        else:
+            if committed is None:
+                try:
+                    committed = load(args.vectors)
+                except VectorError as exc:
+                    return usage(exc)
+            if case_id not in committed.cases:
+                return usage(f"no case {case_id} in {args.vectors}, and it is no fresh id "
+                             f"(OPERATION/FAMILY/sSEED-SERIAL)")
+            case = committed.cases[case_id]
+            chosen.generator_version = committed.generator_version
+        if args.precision not in case.results:
+            return usage(f"case {case_id} has binary64 inputs: it applies at binary64 only")
+        chosen.cases[case.id] = case
+    if committed is None:
+        chosen.generator_version = GENERATOR_VERSION
+    cases = list(chosen.cases.values())
+    report = check_command(chosen, cases, args.precision, command, args.timeout,
+                           args.save_answers, max_ulps=args.max_ulps)
+    return finish(report, args)
 
 
 def feed_text(cases):
