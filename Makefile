@@ -86,7 +86,8 @@ check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tes
 
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors check-schema mutants soak calibrate
-SOAK ?= 1000000
+SOAK ?= 100000
+SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
 	$(PY) -m conformance.generator
 
@@ -100,8 +101,9 @@ check-schema: $(READY) ## validate every case of every vector file against the s
 mutants: $(READY) ## grade every mutant (conformance/mutants) on every case at both precisions; fail if one is not caught
 	$(PY) -m conformance.mutants
 
-soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothing written)
-	$(PY) -m conformance.generator --soak $(SOAK)
+soak: $(READY) ## stream SOAK=N fresh cases (SEED=S) of every random family to the reference's client, graded as it answers
+	$(PY) -m conformance run --soak $(SOAK) --seed $(SEED) --precision binary64 \
+	    -- $(PY) -m conformance.clients.python
 
 calibrate: $(READY) ## stable and lab formulas against the vectors, in units of u*kappa
 	$(PY) -m bench.calibrate --json build/calibration.json

@@ -1,9 +1,11 @@
-"""python -m conformance.generator: write the conformance vectors, or soak-test the reference.
+"""python -m conformance.generator: write the committed conformance vectors.
 
   python -m conformance.generator            regenerate conformance/vectors/ (atomically)
   python -m conformance.generator --check    regenerate in memory; exit 1 if a file differs
-  python -m conformance.generator --soak N   stream N random sphere cases, checked against
-                                             the reference's stable formulation (nothing written)
+
+Fresh cases, for other implementations, are the runner's: `python -m conformance
+generate` writes a fresh suite, `python -m conformance run --soak N` streams them
+to an implementation (spec/11, "Fresh cases and soaking").
 """
 import argparse
 import json
@@ -45,21 +47,17 @@ def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m conformance.generator",
         description="Write scenery's conformance vectors (exact expected values, derived "
-                    "tolerances) to conformance/vectors/, byte for byte the same on every run.")
+                    "tolerances) to conformance/vectors/, byte for byte the same on every run.",
+        epilog="Fresh cases for an implementation: python -m conformance generate --help, "
+               "python -m conformance run --soak N (spec/11, 'Fresh cases and soaking').")
     parser.add_argument("--out", type=Path, default=VECTORS,
                         help="directory to write the vectors to (default: %(default)s)")
     parser.add_argument("--schema-out", type=Path, default=SCHEMA,
                         help="directory to write vectors.schema.json to (default: %(default)s)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if any file in --out differs from a fresh generation")
-    parser.add_argument("--soak", type=int, metavar="N",
-                        help="stream N random sphere cases and check the reference against each")
-    parser.add_argument("--seed", type=int, default=0, help="seed for --soak (default 0)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
-    if args.soak is not None:
-        from .soak import soak
-        return soak(args.soak, args.seed, progress=not args.quiet)
     generated = {args.out / name: text for name, text in texts(progress=not args.quiet).items()}
     generated[args.schema_out / "vectors.schema.json"] = schema_text()
     if args.check:

@@ -39,7 +39,7 @@ from . import answers as answer_protocol
 from . import process
 from .grading import grade
 
-WINDOW = 4096
+WINDOW = 2048
 """Cases kept between writing a line and reading its answer; an answer after that regenerates."""
 SHOWN = 20
 """Failures printed, each with its command; the rest are counted."""
