@@ -1,0 +1,279 @@
+"""Fresh cases (conformance/generator/fresh.py) and the soak (conformance/runner/soak.py).
+
+A fresh suite is written in the committed form, valid against the schema,
+its ids say their seed and regenerate their cases alone, and the runner
+grades it with --vectors; `run --soak` passes a correct implementation and
+fails a wrong one, and each failure's printed command reproduces it.  The
+C++ client's builds are used where g++ is (the session's cpp_drivers);
+elsewhere the reference's client and a deliberately wrong Python driver.
+"""
+import json
+import random
+import shlex
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import jsonschema
+import pytest
+
+from conformance import suite as vectors
+from conformance.generator import fresh
+from conformance.generator.writer import case_document
+from conformance.runner import cli
+from conformance.runner.soak import Serials, Soak
+
+ROOT = Path(__file__).resolve().parent.parent
+PY = sys.executable
+REFERENCE = [PY, "-m", "conformance.clients.python"]
+SCHEMA = ROOT / "conformance" / "schema" / "vectors.schema.json"
+FAMILIES = ["far-sphere", "sphere/grazing", "plane/random", "point_at/far", "normal_at/magnitude",
+            "room"]
+COUNT, SEED = 20, 42
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    out = tmp_path_factory.mktemp("fresh")
+    args = ["generate", "--count", str(COUNT), "--seed", str(SEED), "--out", str(out)]
+    for family in FAMILIES:
+        args += ["--family", family]
+    assert cli.main(args) == 0
+    return out
+
+
+def test_the_suite_has_the_committed_form_and_the_schema_accepts_it(generated):
+    validator = jsonschema.Draft202012Validator(json.loads(SCHEMA.read_text()))
+    documents = {path.stem: json.loads(path.read_text()) for path in generated.glob("*.json")}
+    assert sorted(documents) == sorted(p.stem for p in vectors.DEFAULT_DIR.glob("*.json"))
+    for name, document in documents.items():
+        errors = list(validator.iter_errors(document))
+        assert not errors, f"{name}: {errors[0].message}"
+    assert documents["sphere"]["number_of_cases"] == 2 * COUNT
+    assert sorted(documents["sphere"]["families"]) == ["far-sphere", "grazing"]
+    assert documents["errors"]["number_of_cases"] == 0
+    suite = vectors.load(generated)
+    assert len(suite.cases) == COUNT * len(FAMILIES)
+    flat = (generated / "cases.txt").read_text()
+    assert flat.startswith(vectors.FLAT_HEADER) and vectors.BINARY64_ONLY in flat
+
+
+def test_ids_say_family_seed_and_serial(generated):
+    suite = vectors.load(generated)
+    serials = {}
+    for case_id, case in suite.cases.items():
+        family, seed, serial = fresh.parse_id(case_id)
+        assert (family.operation, family.family, seed) == (case.file, case.family, SEED)
+        assert fresh.fresh_id(family.name, seed, serial) == case_id
+        serials.setdefault(family.name, []).append(serial)
+    assert all(sorted(s) == list(range(1, COUNT + 1)) for s in serials.values())
+    assert fresh.parse_id("sphere/far-sphere/0042") is None            # a committed id
+    assert fresh.parse_id("sphere/far-sphere/s042-1") is None          # not canonical
+    with pytest.raises(fresh.FreshError, match="lab-examples.*cannot be drawn fresh"):
+        fresh.parse_id("sphere/lab-examples/s1-1")
+
+
+def test_a_case_regenerated_from_its_id_alone_is_the_one_in_the_file(generated):
+    suite = vectors.load(generated)
+    documents = {path.stem: json.loads(path.read_text()) for path in generated.glob("*.json")}
+    written = {c["id"]: c for d in documents.values() for c in d["cases"]}
+    for case_id in random.Random(5).sample(sorted(suite.cases), 12):
+        again = fresh.regenerate(case_id)
+        assert again == suite.cases[case_id]                  # every field and the flat line
+        family, seed, serial = fresh.parse_id(case_id)
+        assert case_document(fresh.case(family, seed, serial)) == written[case_id]
+
+
+def test_the_runner_grades_the_generated_suite(generated, tmp_path, capsys):
+    answers = tmp_path / "answers.txt"
+    assert cli.main(["run", "--vectors", str(generated), "--precision", "binary64",
+                     "--save-answers", str(answers), "--", *REFERENCE]) == 0
+    assert f"{COUNT * len(FAMILIES)} cases" in capsys.readouterr().out
+    assert cli.main(["grade", "--vectors", str(generated), "--precision", "binary64",
+                     str(answers)]) == 0
+    assert cli.main(["list", "--vectors", str(generated)]) == 0
+    assert "sphere/far-sphere" in capsys.readouterr().out
+
+
+# -- usage errors --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("args", [
+    ["run", "--soak", "0"], ["run", "--soak", "-5"], ["run", "--soak", "many"],
+    ["generate", "--count", "0", "--out", "x"], ["run", "--soak", "10", "--seed", "-1"]])
+def test_a_bad_count_or_seed_is_a_usage_error(args, capsys):
+    with pytest.raises(SystemExit) as exit_:
+        cli.main([*args, "--precision", "binary64", "--", "true"] if args[0] == "run" else args)
+    assert exit_.value.code == 2
+    assert "number" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("family, message", [
+    ("lab-examples", "'lab-examples' is a fixed list of cases.*sphere/far-sphere"),
+    ("no-such", "'no-such' is no family.*sphere/far-sphere"),
+    ("sphere/range-binary64", "binary64 inputs only")])
+def test_a_family_that_cannot_be_drawn_is_named(family, message, capsys):
+    assert cli.main(["run", "--soak", "5", "--family", family, "--precision", "binary32",
+                     "--", "true"]) == 2
+    assert __import__("re").search(message, capsys.readouterr().err)
+
+
+def test_usage_errors_of_soak_case_and_generate(tmp_path, capsys):
+    assert cli.main(["run", "--soak", "5", "--case", "sphere/random/s1-1", "--precision",
+                     "binary64", "--", "true"]) == 2
+    assert cli.main(["run", "--seed", "3", "--precision", "binary64", "--", "true"]) == 2
+    assert cli.main(["run", "--case", "sphere/grazing/s1-8", "--precision", "binary32",
+                     "--", "true"]) == 2           # k > 7: binary64 inputs
+    assert cli.main(["run", "--case", "sphere/nothing/0001", "--vectors", str(tmp_path / "none"),
+                     "--precision", "binary64", "--", "true"]) == 2
+    assert cli.main(["generate", "--family", "lab-examples", "--out", str(tmp_path)]) == 2
+    assert cli.main(["generate", "--out", str(vectors.DEFAULT_DIR)]) == 2
+    err = capsys.readouterr().err
+    assert "binary64 only" in err and "committed vectors" in err and "no vector" in err
+
+
+# -- the soak ------------------------------------------------------------------------------
+
+def script(directory, name, body):
+    """A Python program running `body`, with the repository importable wherever it runs."""
+    path = directory / name
+    path.write_text(f"import sys\nsys.path.insert(0, {str(ROOT)!r})\n" + textwrap.dedent(body))
+    return [PY, str(path)]
+
+
+WRONG = """\
+    import sys
+    from conformance.clients.python.adapter import answer
+    for line in sys.stdin:
+        reply = answer(line)
+        if reply is None:
+            continue
+        words = reply.split()
+        if line.startswith("sphere ") and words[1] == "2":       # the far root 0.1 % off
+            words[3] = repr(float(words[3]) * 1.001)
+        print(" ".join(words), flush=True)
+"""
+
+
+@pytest.fixture(scope="module")
+def implementations(request, tmp_path_factory):
+    """(precision, correct command, wrong command): the C++ stable and lab builds at binary32,
+    or else the reference's client and a Python driver with a wrong far root at binary64."""
+    try:
+        drivers = request.getfixturevalue("cpp_drivers")
+        return "binary32", drivers["stable"], drivers["lab"]
+    except pytest.skip.Exception:
+        return "binary64", REFERENCE, script(tmp_path_factory.mktemp("wrong"), "wrong.py", WRONG)
+
+
+@pytest.fixture(scope="module")
+def soaks(implementations, tmp_path_factory):
+    """{'correct', 'wrong': (exit status, stdout, stderr, the --json file)} of
+    `run --soak 2000 --seed 1` on each, the two run side by side (one core each)."""
+    precision, correct, wrong = implementations
+    out = tmp_path_factory.mktemp("soaks")
+    running = {}
+    for name, command in (("correct", correct), ("wrong", wrong)):
+        args = [PY, "-m", "conformance", "run", "--soak", "2000", "--seed", "1", "--precision",
+                precision, "--json", str(out / f"{name}.json"), "--", *command]
+        running[name] = subprocess.Popen(args, cwd=ROOT, stdout=subprocess.PIPE,
+                                         stderr=subprocess.PIPE, text=True)
+    return {name: (*proc.communicate(timeout=300)[:2], proc.returncode, out / f"{name}.json")
+            for name, proc in running.items()}
+
+
+def test_a_soak_passes_a_correct_implementation(soaks):
+    out, err, status, report = soaks["correct"]
+    assert status == 0, out + err
+    assert "PASS: every one of the" in out and "total" in out
+    summary = json.loads(report.read_text())
+    assert summary["ok"] and summary["graded"] + sum(
+        row["skipped"] for row in summary["families"].values()) == 2000
+
+
+def test_a_soak_fails_a_wrong_implementation_and_each_command_reproduces(implementations, soaks):
+    precision, _, wrong = implementations
+    out, err, status, report = soaks["wrong"]
+    assert status == 1, out + err
+    summary = json.loads(report.read_text())
+    assert summary["failed"] > 20 and not summary["ok"]
+    assert summary["families"]["sphere/far-sphere"]["fail"] > 0
+    shown = [line.strip() for line in out.splitlines() if line.startswith("    python -m conformance")]
+    assert len(shown) == 20 and f"and {summary['failed'] - 20} more" in out
+    first = summary["failures"][0]
+    assert shown[0] == first["reproduce"] == shlex.join(
+        ["python", "-m", "conformance", "run", "--case", first["id"], "--precision", precision,
+         "--", *wrong])
+    command = shlex.split(shown[0])
+    again = subprocess.run([PY, *command[1:]], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert again.returncode == 1, again.stdout + again.stderr
+    assert f"  {first['id']}: {first['reason']}" in again.stdout
+    # and the same case passes the correct implementation
+    assert cli.main(["run", "--case", first["id"], "--precision", precision, "--",
+                     *implementations[1]]) == 0
+
+
+READ_ALL = """\
+    import sys
+    from conformance.clients.python.adapter import answer
+    lines = sys.stdin.read().splitlines()          # everything first
+    for line in reversed(lines):                    # and answered last case first
+        reply = answer(line)
+        if reply is not None:
+            print(reply)
+"""
+
+
+def test_a_program_that_reads_everything_first_is_graded_case_by_case(tmp_path):
+    """With a window of 8 cases, 150 of 160 are drawn again from their ids when their answers
+    come; the serials answered in reverse still end as one run."""
+    mix = fresh.select(["point_at/random", "normal_at/random"])
+    run = Soak(160, 3, mix, "binary64", script(tmp_path, "read_all.py", READ_ALL), timeout=60,
+               window=8).run()
+    assert run.ok, run.render()
+    assert run.graded == 160 and run.regenerated == 152
+    assert run.done.lo == [1] and run.done.hi == [160]
+
+
+MISBEHAVES = """\
+    import sys
+    from conformance.clients.python.adapter import answer
+    for number, line in enumerate(sys.stdin):
+        reply = answer(line)
+        if reply is None or number == 5:
+            continue                                # case 5 unanswered
+        print(reply)
+        if number == 7:
+            print(reply)                            # case 7 answered twice
+    print("sphere/random/s3-9999 0 -1 -1")          # a case never asked
+    print("garbage")
+"""
+
+
+def test_a_soak_sees_missing_duplicate_and_unasked_answers(tmp_path):
+    mix = fresh.select(["point_at/random"])
+    run = Soak(12, 3, mix, "binary64", script(tmp_path, "misbehaves.py", MISBEHAVES),
+               timeout=60).run()
+    problems = "\n".join(run.problems())
+    assert not run.ok and run.failed == 0 and run.unanswered == 1
+    assert "1 cases got no answer: point_at/random/s3-5" in problems
+    assert "--case point_at/random/s3-5" in problems
+    assert "1 cases answered more than once" in problems
+    assert "1 answers for cases that were not asked" in problems and "1 lines that are no" in problems
+    assert run.tally["point_at/random"]["fail"] == 1
+
+
+def test_serials_keep_runs():
+    rand = random.Random(1)
+    order = list(range(1, 201))
+    rand.shuffle(order)
+    kept = Serials()
+    for x in order[:150]:
+        kept.add(x)
+        kept.add(x)
+    assert all((x in kept) == (x in set(order[:150])) for x in range(0, 202))
+    missing = [x for a, b in kept.gaps(200) for x in range(a, b + 1)]
+    assert missing == sorted(order[150:])
+    for x in order[150:]:
+        kept.add(x)
+    assert (kept.lo, kept.hi, list(kept.gaps(200))) == ([1], [200], [])
