@@ -7,6 +7,7 @@ fails a wrong one, and each failure's printed command reproduces it.  The
 C++ client's builds are used where g++ is (the session's cpp_drivers);
 elsewhere the reference's client and a deliberately wrong Python driver.
 """
+import dataclasses
 import json
 import random
 import shlex
@@ -78,11 +79,23 @@ def test_a_case_regenerated_from_its_id_alone_is_the_one_in_the_file(generated):
     suite = vectors.load(generated)
     documents = {path.stem: json.loads(path.read_text()) for path in generated.glob("*.json")}
     written = {c["id"]: c for d in documents.values() for c in d["cases"]}
-    for case_id in random.Random(5).sample(sorted(suite.cases), 12):
+    for case_id in suite.cases:
         again = fresh.regenerate(case_id)
         assert again == suite.cases[case_id]                  # every field and the flat line
         family, seed, serial = fresh.parse_id(case_id)
         assert case_document(fresh.case(family, seed, serial)) == written[case_id]
+
+
+@pytest.mark.parametrize("name", fresh.FRESH)
+def test_every_family_grades_what_its_file_would_hold(name):
+    """The soak grades a Case made without writing a file: it equals the one read back from
+    the written document, for every fresh family."""
+    for serial in (1, 2, 3):
+        made = fresh.case(fresh.FRESH[name], 9, serial)
+        document = json.loads(json.dumps(case_document(made), allow_nan=False))
+        written = vectors.Case.from_document(document, fresh.FRESH[name].operation)
+        in_memory = fresh.case_object(fresh.FRESH[name], 9, serial)
+        assert dataclasses.replace(in_memory, line="") == written
 
 
 def test_the_runner_grades_the_generated_suite(generated, tmp_path, capsys):

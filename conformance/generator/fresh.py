@@ -30,7 +30,8 @@ from . import catalog, normal_at, plane, point_at, scene, sphere
 from .build import families as committed_families
 from .family import Family
 from .flat import line
-from .writer import case_document, flat_text, json_text
+from .trees import decimal_tree
+from .writer import flat_text, json_text
 
 
 class FreshError(ValueError):
@@ -205,10 +206,17 @@ def stream(name, seed, serial):
 
 
 def spec(fresh, seed, serial):
-    """The inputs (family.Spec) of one fresh case."""
+    """The inputs (family.Spec) of one fresh case.
+
+    A draw the family rejects (None), or one past binary32's range where the family rounds
+    to binary32 (the committed draws, being few, never came there), is drawn again from
+    the same stream."""
     rand = stream(fresh.name, seed, serial)
     for _ in range(1000):
-        drawn = fresh.draw(rand)
+        try:
+            drawn = fresh.draw(rand)
+        except OverflowError:
+            continue
         if drawn is not None:
             return drawn
     raise RuntimeError(f"{fresh.name}: no case drawn in 1000 tries")   # a broken draw
@@ -222,10 +230,14 @@ def case(fresh, seed, serial):
 
 
 def case_object(fresh, seed, serial):
-    """The suite.Case of one fresh case, as `suite.load` would read it from a written file
-    (the document written, read back), with its flat line."""
+    """The suite.Case of one fresh case, equal to the one `suite.load` reads from a written
+    file, with its flat line: the trees as the writer spells them (non-finite numbers by
+    name, lists), the outcomes as JSON reads them back (without the hex mirrors, which
+    grading does not read)."""
     made = case(fresh, seed, serial)
-    document = json.loads(json.dumps(case_document(made), allow_nan=False))
+    document = {**made, "input": decimal_tree(made["input"]),
+                "expected": decimal_tree(made["expected"]),
+                "results": json.loads(json.dumps(made["results"], allow_nan=False))}
     loaded = Case.from_document(document, fresh.operation)
     loaded.line = line(fresh.operation, made)
     return loaded

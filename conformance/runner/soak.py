@@ -150,7 +150,7 @@ class Soak:
         self.pending = OrderedDict()      # id -> Case: written, not yet answered
         self.done = Serials()             # answered, or skipped (binary64 inputs at binary32)
         self.asked = 0                    # cases 1 ... asked have been drawn
-        self.graded = 0
+        self.graded = self.skipped = 0
         self.regenerated = 0
         self.not_asked, self.garbage, self.duplicates = Noted(), Noted(), Noted()
         self.lock = threading.Lock()
@@ -180,6 +180,7 @@ class Soak:
                     if self.precision not in case.results:
                         self.done.add(serial)
                         self.tally[family.name]["skipped"] += 1
+                        self.skipped += 1
                         continue
                     self.pending[case.id] = case
                     while len(self.pending) > self.window:
@@ -304,7 +305,7 @@ class Soak:
         while reader.is_alive():
             reader.join(0.25)
             if progress:
-                progress.show(self.graded, self.failed)
+                progress.show(self.graded + self.skipped, self.failed)
             if time.monotonic() - self.last > self.timeout:
                 self.timed_out = True
                 break
