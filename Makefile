@@ -6,7 +6,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 READY := $(VENV)/.ready
 
-.PHONY: all test tangle check-tangle example summary clean-venv help
+.PHONY: all test tangle check-tangle example summary dist clean-venv help
 
 all: tangle example vectors check-schema mutants crossval check-cpp report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, report, summary
 
@@ -36,6 +36,9 @@ test: $(READY) ## run the test suite (pytest)
 
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
+
+dist: $(READY) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS (byte-identical on every run)
+	$(PY) -m tools.dist
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)

@@ -8,8 +8,10 @@ first, `valid`, outcome; it is acceptable if it matches a later one;
 otherwise it fails.  The runner, the calibration, the benchmark and the
 tests all grade through `grade`.  Standard library only.
 """
+import hashlib
 import json
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 from .operations import OPERATIONS
@@ -20,7 +22,10 @@ FLAT_HEADER = "# scenery-cases 2"
 BINARY64_ONLY = "# binary64 only"
 """cases.txt's marker line (spec/09, "The flat form"): every case line after the line that
 begins with it is graded at binary64 alone; every line before it applies at both precisions."""
-DEFAULT_DIR = Path(__file__).resolve().parent / "vectors"
+DEFAULT_DIR = resources.files(__package__) / "vectors"
+"""The vectors this package carries: a directory in the repository or an
+installed wheel, a folder inside the archive when run as a zipapp (so it is
+read through importlib.resources, never as a plain path)."""
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
 
 
@@ -89,6 +94,8 @@ class Suite:
     cases: dict = field(default_factory=dict)        # id -> Case, in file order
     headers: dict = field(default_factory=dict)      # file operation -> header
     generator_version: str = "?"
+    suite_version: str = "?"
+    digest: str = ""       # sha256 of the files' sha256sum listing (vectors_digest)
 
     def flag_meaning(self, flag):
         """The header's description of `flag` (a record: description, effect, section)."""
@@ -122,16 +129,39 @@ class Suite:
         return sorted({f for c in self.cases.values() for f in c.flags})
 
 
+def vectors_digest(files):
+    """The digest of a vector set, {file name: bytes}: the sha256 of the listing
+    `sha256sum` prints for the files in name order, so that
+
+        cd DIR && sha256sum $(ls | LC_ALL=C sort) | sha256sum
+
+    recomputes it with standard tools."""
+    listing = "".join(f"{hashlib.sha256(files[name]).hexdigest()}  {name}\n" for name in sorted(files))
+    return hashlib.sha256(listing.encode()).hexdigest()
+
+
 def load(directory=DEFAULT_DIR):
-    """The suite in `directory`: every scenery-vectors JSON file and cases.txt."""
-    directory = Path(directory)
+    """The suite in `directory` (a path, or an importlib.resources folder): every
+    scenery-vectors JSON file and cases.txt."""
+    if isinstance(directory, str):
+        directory = Path(directory)
     if not directory.is_dir():
         raise VectorError(f"no vector directory {directory} (pass --vectors DIR)")
     suite = Suite(directory)
-    for path in sorted(directory.glob("*.json")):
+    files = {}
+    for entry in sorted(directory.iterdir(), key=lambda e: e.name):
+        if entry.name.endswith(".json") or entry.name == "cases.txt":
+            try:
+                files[entry.name] = entry.read_bytes()
+            except OSError as exc:
+                raise VectorError(f"cannot read {entry}: {exc}") from None
+    for name, data in files.items():
+        if not name.endswith(".json"):
+            continue
+        path = directory / name
         try:
-            document = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
+            document = json.loads(data)
+        except ValueError as exc:
             raise VectorError(f"{path}: cannot read it as JSON: {exc}") from None
         if not isinstance(document, dict) or document.get("format") != FORMAT:
             continue  # the schema, or some other file: not vectors
@@ -141,7 +171,10 @@ def load(directory=DEFAULT_DIR):
         _add_file(suite, path, document)
     if not suite.cases:
         raise VectorError(f"{directory} holds no {FORMAT} JSON files")
-    _attach_lines(suite, directory / "cases.txt")
+    if "cases.txt" not in files:
+        raise VectorError(f"{directory} has no cases.txt, the flat form of its cases")
+    _attach_lines(suite, directory / "cases.txt", files["cases.txt"].decode("utf-8", "replace"))
+    suite.digest = vectors_digest(files)
     return suite
 
 
@@ -149,6 +182,7 @@ def _add_file(suite, path, document):
     operation = document.get("operation", path.stem)
     suite.headers[operation] = document
     suite.generator_version = document.get("generator_version", suite.generator_version)
+    suite.suite_version = document.get("suite_version", suite.suite_version)
     for raw in document.get("cases", []):
         try:
             case = Case.from_document(raw, operation)
@@ -159,11 +193,8 @@ def _add_file(suite, path, document):
         suite.cases[case.id] = case
 
 
-def _attach_lines(suite, path):
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise VectorError(f"cannot read the flat cases: {exc}") from None
+def _attach_lines(suite, path, text):
+    lines = text.splitlines()
     if not lines or not lines[0].startswith(FLAT_HEADER):
         raise VectorError(f"{path}: the first line must be '{FLAT_HEADER}'")
     for number, line in enumerate(lines, 1):

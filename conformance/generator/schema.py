@@ -79,6 +79,7 @@ def schema():
         files.append(obj({
             "format": {"const": FORMAT},
             "format_version": {"const": FORMAT_VERSION},
+            "suite_version": {"type": "string", "pattern": r"^[0-9]+\.[0-9]+\.[0-9]+$"},
             "generator_version": {"type": "string"},
             "operation": {"const": operation},
             "tolerance_model": {"type": "object"},

@@ -14,12 +14,13 @@ import signal
 import tempfile
 from pathlib import Path
 
+from .. import __version__ as SUITE_VERSION
 from ..suite import FORMAT
 from . import FORMAT_VERSION, GENERATOR_VERSION
 from .flat import BINARY64_ONLY, HEADER, line
 from .trees import decimal_tree, hex_tree
 
-HEADER_KEYS = ("format", "format_version", "generator_version", "operation",
+HEADER_KEYS = ("format", "format_version", "suite_version", "generator_version", "operation",
                "tolerance_model", "families", "flags", "number_of_cases")
 
 
@@ -43,7 +44,7 @@ def _dumps(value):
 
 def json_text(operation, header, cases):
     """The file's text: the header keys one per line, then the cases one per line."""
-    head = {"format": FORMAT, "format_version": FORMAT_VERSION,
+    head = {"format": FORMAT, "format_version": FORMAT_VERSION, "suite_version": SUITE_VERSION,
             "generator_version": GENERATOR_VERSION, "operation": operation,
             **header, "number_of_cases": len(cases)}
     parts = [f"{_dumps(k)}: {_dumps(head[k])}" for k in HEADER_KEYS]
@@ -55,6 +56,7 @@ def flat_text(files):
     """cases.txt: every case of every file, in file order — first those graded at both
     precisions, then the marker line, then those graded at binary64 alone."""
     lines = [HEADER,
+             f"# suite {SUITE_VERSION} (CHANGELOG.md), generator {GENERATOR_VERSION}",
              "# one case per line: OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz ..., numbers as hex "
              "floats, NORMALIZE and counts decimal (normal_at: OPERATION ID KIND ..., no ray)",
              "# the layout of each operation's line, and the answer protocol: spec/09-conformance.md",

@@ -1,14 +1,17 @@
-"""python -m conformance run|grade|list: check an implementation against the vectors."""
+"""scenery run|grade|list|cases (python -m conformance ... in the repository): check an
+implementation against the vectors."""
 import argparse
 import json
+import os
 import shlex
 import sys
 from pathlib import Path
 
+from .. import __version__
 from ..files import write_atomically
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
-from ..suite import DEFAULT_DIR, FLAT_HEADER, VectorError, load
+from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, VectorError, load
 from . import answers as answer_protocol
 from . import digits, process
 from .grading import grade
@@ -16,11 +19,11 @@ from .report import Report
 
 EPILOG = """\
 examples:
-  python -m conformance run --precision binary32 -- build/cpp/stable/driver
-  python -m conformance run --precision binary64 --family far-sphere -- python my_tracer.py
-  my_tracer < conformance/vectors/cases.txt > answers.txt
-  python -m conformance grade --precision binary64 answers.txt
-  python -m conformance list
+  {prog} run --precision binary32 -- ./my_driver
+  {prog} run --precision binary64 --family far-sphere -- python my_tracer.py
+  {prog} cases > cases.txt; my_tracer < cases.txt > answers.txt
+  {prog} grade --precision binary64 answers.txt
+  {prog} list
 
 The implementation reads case lines (conformance/vectors/cases.txt's form) on
 its standard input and writes one answer line per case on its standard output:
@@ -47,12 +50,43 @@ def ulps_bound(text):
     return value
 
 
-def parser():
+def default_prog():
+    """The command as the user typed it, for --help and for the commands the report
+    suggests: 'scenery' when installed, 'python -m conformance' in the repository."""
+    return "python -m conformance" if __package__.split(".")[0] == "conformance" else "scenery"
+
+
+def identity(suite):
+    """What --version prints and every report records: the suite and its digest."""
+    return (f"scenery {__version__}: suite {suite.suite_version} ({len(suite.cases)} cases, "
+            f"vectors sha256 {suite.digest}), generator {suite.generator_version}, "
+            f"format {FORMAT_VERSION}")
+
+
+class PrintVersion(argparse.Action):
+    """--version: the suite's version and digest, read from the vectors carried."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the suite's version and the digest of its vectors, and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            print(identity(load(DEFAULT_DIR)))
+        except VectorError as exc:
+            parser.exit(2, f"error: {exc}\n")
+        parser.exit(0)
+
+
+def parser(prog=None):
+    prog = prog or default_prog()
+    epilog = EPILOG.format(prog=prog)
     top = argparse.ArgumentParser(
-        prog="python -m conformance",
+        prog=prog,
         description="Check a ray/scene intersection implementation against scenery's conformance vectors.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    commands = top.add_subparsers(dest="command", required=True, metavar="{run,grade,list}")
+        epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
+    top.add_argument("--version", action=PrintVersion)
+    commands = top.add_subparsers(dest="command", required=True, metavar="{run,grade,list,cases}")
 
     def common(sub):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
@@ -76,7 +110,7 @@ def parser():
     run = commands.add_parser("run", help="feed the cases to a command and grade its answers",
                               description="Feed the applicable cases to CMD's standard input, "
                                           "grade the answers on its standard output.",
-                              epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+                              epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(run)
     run.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
                      help="kill the command after this long; answers so far are graded (default: %(default)s)")
@@ -88,17 +122,22 @@ def parser():
     offline = commands.add_parser("grade", help="grade a results file written offline",
                                   description="Grade RESULTS_FILE, the answers an implementation "
                                               "wrote for conformance/vectors/cases.txt ('-': standard input).",
-                                  epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+                                  epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(offline)
     offline.add_argument("results", metavar="RESULTS_FILE")
 
     listing = commands.add_parser("list", help="list the families and flags, with their case counts")
     listing.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
+    flat = commands.add_parser("cases", help="print the cases as the implementation reads them (cases.txt)",
+                               description="Print cases.txt, every case in the flat form, for an "
+                                           "implementation to answer offline ('grade' grades its answers).")
+    flat.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
     return top
 
 
-def main(argv=None):
-    args = parser().parse_args(argv)
+def main(argv=None, prog=None):
+    prog = prog or default_prog()
+    args = parser(prog).parse_args(argv)
     try:
         suite = load(args.vectors)
     except VectorError as exc:
@@ -106,12 +145,15 @@ def main(argv=None):
         return 2
     if args.command == "list":
         return list_suite(suite)
+    if args.command == "cases":
+        sys.stdout.write((args.vectors / "cases.txt").read_text())
+        return 0
     unknown = [f for f in args.family if f not in {c.family for c in suite.cases.values()}
                and f not in suite.known_families()]
     unknown_flags = [f for f in args.flag if f not in suite.known_flags()]
     if unknown or unknown_flags:
         what = ", ".join([f"family '{f}'" for f in unknown] + [f"flag '{f}'" for f in unknown_flags])
-        print(f"error: no such {what}; 'python -m conformance list' shows them", file=sys.stderr)
+        print(f"error: no such {what}; '{prog} list' shows them", file=sys.stderr)
         return 2
     cases = suite.select(args.precision, args.family, args.flag)
     if not cases:
@@ -140,6 +182,19 @@ def main(argv=None):
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
     return 0 if report.ok else 1
+
+
+def console(prog=None):
+    """The `scenery` command (and python -m conformance, and the zipapp): main's status,
+    with a reader that went away (`scenery list | head`) not counted as an error."""
+    try:
+        status = main(prog=prog)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Point stdout at devnull so the interpreter's final flush does not raise again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = 0
+    sys.exit(status)
 
 
 def feed_text(cases):
@@ -193,6 +248,7 @@ def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
     answers = answer_protocol.read(text, everything)
     verdicts = [grade(c, answers.by_id.get(c.id), precision, max_ulps) for c in cases]
     report = Report(precision, source, verdicts, generator_version=suite.generator_version,
+                    suite_version=suite.suite_version, vectors_digest=suite.digest,
                     printing=digits.check(text, verdicts, precision), max_ulps=max_ulps)
     problems = report.problems
 

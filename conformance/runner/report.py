@@ -20,6 +20,8 @@ class Report:
     problems: list = field(default_factory=list)     # protocol and process problems, one line each
     stderr: str = ""
     generator_version: str = "?"
+    suite_version: str = "?"
+    vectors_digest: str = ""     # suite.vectors_digest of the files graded against
     printing: object = None      # digits.Printing when the answers carry too few digits
     max_ulps: float = None       # --max-ulps: the strict grade's bound, or None
 
@@ -66,6 +68,7 @@ class Report:
         """The report as plain data (for --json)."""
         return {
             "precision": self.precision, "source": self.source, "ok": self.ok,
+            "suite_version": self.suite_version, "vectors_digest": self.vectors_digest,
             "generator_version": self.generator_version,
             "max_ulps": self.max_ulps,
             "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
@@ -87,7 +90,8 @@ class Report:
     def render(self, worst=3):
         strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
         out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
-               f"(vectors {self.generator_version}), {self.source}", ""]
+               f"(suite {self.suite_version}, vectors sha256 {self.vectors_digest[:16]}, "
+               f"generator {self.generator_version}), {self.source}", ""]
         out += self._table()
         if self.printing:
             p = self.printing

@@ -1,0 +1,152 @@
+"""The checker as its users meet it: built the way `make dist` builds it (no network),
+the wheel installed into a fresh virtual environment with no index, and both the
+installed `scenery` command and the zipapp run from an empty directory outside
+the clone, against the C++ client's builds.
+
+It also checks that the release files come out byte-identical when built twice,
+and that CHANGELOG.md's newest entry records the committed vectors.
+"""
+import hashlib
+import re
+import subprocess
+import sys
+import venv
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from conformance import __version__
+from conformance import suite as vectors
+from tools import dist as release
+
+ROOT = Path(__file__).resolve().parent.parent
+
+CHATTY_DRIVER = '''\
+"""A correct driver that talks: 800 bytes of debugging on stderr per case, then the answers."""
+import subprocess
+import sys
+
+cases = sys.stdin.buffer.read()
+for line in cases.splitlines():
+    sys.stderr.write(("debug: read " + line[:40].decode() + " " + "." * 150 + "\\n") * 4)
+sys.stderr.flush()
+sys.stdout.buffer.write(subprocess.run(sys.argv[1:], input=cases, capture_output=True).stdout)
+'''
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    """{'dir', 'again': two release directories built at once by tools.dist, 'wheel', 'zipapp'}."""
+    out, again = tmp_path_factory.mktemp("dist"), tmp_path_factory.mktemp("dist-again")
+    with ThreadPoolExecutor(2) as pool:
+        list(pool.map(release.main, [["--out", str(out)], ["--out", str(again)]]))
+    v = release.version()
+    return {"dir": out, "again": again, "wheel": out / f"scenery-{v}-py3-none-any.whl",
+            "zipapp": out / f"scenery-{v}.pyz"}
+
+
+@pytest.fixture(scope="module")
+def installed(built, tmp_path_factory):
+    """(the venv's site-packages names before, after) and the path of its `scenery`."""
+    env = tmp_path_factory.mktemp("venv")
+    venv.create(env, with_pip=False)   # pip runs from outside it: nothing but the wheel gets in
+    python = env / "bin" / "python"
+    site = Path(subprocess.run([python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                               capture_output=True, text=True, check=True).stdout.strip())
+    before = {p.name for p in site.iterdir()}
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
+                    "--no-deps", "--disable-pip-version-check", "-q", str(built["wheel"])], check=True)
+    return before, {p.name for p in site.iterdir()}, env / "bin" / "scenery"
+
+
+@pytest.fixture(scope="module")
+def runs(built, installed, cpp_drivers, tmp_path_factory):
+    """{(how, scenario): CompletedProcess}, every scenario run by both the installed command and
+    the zipapp, from an empty directory, two at a time (the machine has two cores)."""
+    empty = tmp_path_factory.mktemp("empty")
+    chatty = tmp_path_factory.mktemp("chatty") / "chatty.py"
+    chatty.write_text(CHATTY_DRIVER)
+    commands = {"wheel": [str(installed[2])], "zipapp": [sys.executable, str(built["zipapp"])]}
+    scenarios = {
+        "version": ["--version"],
+        # subsets keep it quick: test_runner_cpp.py grades the builds on every case
+        "stable": ["run", "--precision", "binary32", "--family", "random", "--", *cpp_drivers["stable"]],
+        "lab": ["run", "--precision", "binary32", "--family", "far-sphere", "--", *cpp_drivers["lab"]],
+        "chatty": ["run", "--precision", "binary32", "--family", "random", "--",
+                   sys.executable, str(chatty), *cpp_drivers["stable"]],
+        "missing": ["run", "--precision", "binary32", "--family", "lab-examples", "--",
+                    str(empty / "no-such-driver")],
+    }
+    jobs = {(how, name): command + args for how, command in commands.items() for name, args in scenarios.items()}
+    clean_env = {"PATH": "/usr/bin:/bin"}    # no PYTHONPATH, no venv of the clone's
+
+    def run(argv):
+        return subprocess.run(argv, cwd=empty, env=clean_env, capture_output=True, text=True, timeout=300)
+
+    with ThreadPoolExecutor(2) as pool:
+        return dict(zip(jobs, pool.map(run, jobs.values())))
+
+
+def test_site_packages_gains_one_import_name(installed):
+    before, after, _ = installed
+    assert sorted(after - before) == ["scenery", f"scenery-{__version__}.dist-info"]
+
+
+HOWS = ["wheel", "zipapp"]
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_version_names_the_suite_and_its_digest(runs, how):
+    done = runs[how, "version"]
+    assert done.returncode == 0, done.stderr
+    suite = vectors.load()
+    assert f"suite {__version__}" in done.stdout and suite.digest in done.stdout
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_stable_driver_passes_and_the_report_records_the_suite(runs, how):
+    done = runs[how, "stable"]
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr
+    assert f"suite {__version__}, vectors sha256 {vectors.load().digest[:16]}" in done.stdout.splitlines()[0]
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_lab_build_fails(runs, how):
+    done = runs[how, "lab"]
+    assert done.returncode == 1, done.stdout[-2000:] + done.stderr
+    assert "far-sphere" in done.stdout
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_a_correct_driver_that_writes_megabytes_to_stderr_passes(runs, how):
+    done = runs[how, "chatty"]
+    assert done.returncode == 0, done.stdout[:3000]
+    assert len(done.stdout) < 100_000   # the report shows a tail of that stderr, not all of it
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_a_missing_program_exits_2_with_the_cause_first(runs, how):
+    done = runs[how, "missing"]
+    assert done.returncode == 2
+    assert "no-such-driver" in "\n".join((done.stdout + done.stderr).splitlines()[:4])
+
+
+def test_release_files_are_byte_identical_when_built_twice(built):
+    first = (built["dir"] / "SHA256SUMS").read_text()
+    assert (built["again"] / "SHA256SUMS").read_text() == first
+    for line in first.splitlines():
+        digest, name = line.split("  ")
+        assert hashlib.sha256((built["again"] / name).read_bytes()).hexdigest() == digest
+    assert len(first.splitlines()) == 4
+
+
+def test_changelog_newest_entry_records_the_committed_vectors():
+    """A change to the vectors without a new CHANGELOG entry (and version) fails here."""
+    text = (ROOT / "CHANGELOG.md").read_text()
+    newest = re.search(r"^## (\d+\.\d+\.\d+) .*\n\nvectors sha256 `([0-9a-f]{64})`, ([\d,]+) cases", text, re.M)
+    assert newest, "CHANGELOG.md has no entry in the form `## X.Y.Z — date` / vectors sha256 `...`"
+    suite = vectors.load()
+    assert newest.group(1) == __version__ == suite.suite_version
+    assert newest.group(2) == suite.digest
+    assert int(newest.group(3).replace(",", "")) == len(suite.cases)

@@ -1,0 +1,127 @@
+"""make dist: the release files, byte for byte the same on every run.
+
+    python -m tools.dist [--out dist]
+
+writes, for the version in conformance/__init__.py:
+
+* scenery-V-py3-none-any.whl and scenery-V.tar.gz — the wheel and the sdist,
+  built by hatchling (pyproject.toml), offline, from this checkout;
+* scenery-V.pyz — one file for a student: the wheel's `scenery` package and
+  a `__main__.py`, runnable with a plain `python3 scenery-V.pyz run ...`;
+* scenery-vectors-V.tar.gz — the vectors, the schema and the CHANGELOG, for an
+  implementation in another language;
+* SHA256SUMS — `sha256sum -c SHA256SUMS` checks the four.
+
+Every timestamp is SOURCE_DATE_EPOCH (fixed below), every archive member is
+written in name order with fixed modes and owners, so two runs, on any
+machine, give the same bytes (tests/test_dist.py checks it).
+"""
+import argparse
+import gzip
+import hashlib
+import io
+import os
+import subprocess
+import sys
+import tarfile
+import time
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SOURCE_DATE_EPOCH = 1580601600   # hatchling's own default (2020-02-02), set explicitly
+ZIPAPP_MAIN = '''\
+"""scenery's checker as one file: python3 scenery-{version}.pyz --help"""
+import os
+import sys
+
+from scenery.runner.cli import console
+
+console(prog="python3 " + os.path.basename(sys.argv[0]))
+'''
+
+
+def version():
+    """The distribution's version (the suite's), read the way hatchling reads it."""
+    namespace = {}
+    exec((ROOT / "conformance" / "__init__.py").read_text(), namespace)
+    return namespace["__version__"]
+
+
+def build_wheel_and_sdist(out):
+    """hatchling's wheel and sdist of this checkout in `out`: their paths."""
+    env = {**os.environ, "SOURCE_DATE_EPOCH": str(SOURCE_DATE_EPOCH)}
+    subprocess.run([sys.executable, "-m", "hatchling", "build", "-d", str(out)],
+                   cwd=ROOT, env=env, check=True, capture_output=True)
+    v = version()
+    return out / f"scenery-{v}-py3-none-any.whl", out / f"scenery-{v}.tar.gz"
+
+
+def zip_member(name):
+    """A ZipInfo at the fixed time, an ordinary readable file."""
+    info = zipfile.ZipInfo(name, date_time=time.gmtime(SOURCE_DATE_EPOCH)[:6])
+    info.compress_type = zipfile.ZIP_DEFLATED
+    info.external_attr = 0o644 << 16
+    return info
+
+
+def write_zipapp(wheel, path):
+    """The zipapp: the wheel's scenery/ tree (not its dist-info) and a __main__.py."""
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(wheel) as source, zipfile.ZipFile(buffer, "w") as target:
+        members = {"__main__.py": ZIPAPP_MAIN.format(version=version()).encode()}
+        for name in source.namelist():
+            if name.startswith("scenery/"):
+                members[name] = source.read(name)
+        for name in sorted(members):
+            target.writestr(zip_member(name), members[name])
+    path.write_bytes(b"#!/usr/bin/env python3\n" + buffer.getvalue())
+    path.chmod(0o755)
+
+
+def write_vectors_archive(path):
+    """scenery-vectors-V.tar.gz: vectors/, schema/ and CHANGELOG.md under one folder."""
+    top = path.name.removesuffix(".tar.gz")
+    files = {f"vectors/{p.name}": p for p in (ROOT / "conformance" / "vectors").iterdir()}
+    files |= {f"schema/{p.name}": p for p in (ROOT / "conformance" / "schema").iterdir()}
+    files["CHANGELOG.md"] = ROOT / "CHANGELOG.md"
+    buffer = io.BytesIO()
+    # gzip's own header carries a time and a file name: zero and empty.
+    with gzip.GzipFile(fileobj=buffer, mode="wb", mtime=0, filename="") as packed, \
+            tarfile.open(fileobj=packed, mode="w", format=tarfile.PAX_FORMAT) as tar:
+        for name in sorted(files):
+            data = files[name].read_bytes()
+            info = tarfile.TarInfo(f"{top}/{name}")
+            info.size, info.mtime, info.mode = len(data), SOURCE_DATE_EPOCH, 0o644
+            info.uid = info.gid = 0
+            info.uname = info.gname = ""
+            tar.addfile(info, io.BytesIO(data))
+    path.write_bytes(buffer.getvalue())
+
+
+def write_sums(paths, out):
+    lines = [f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}\n" for p in sorted(paths)]
+    (out / "SHA256SUMS").write_text("".join(lines))
+
+
+def main(argv=None):
+    args = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    args.add_argument("--out", type=Path, default=ROOT / "dist", help="where to write (default: dist/)")
+    out = args.parse_args(argv).out.resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    v = version()
+    wheel, sdist = build_wheel_and_sdist(out)
+    zipapp = out / f"scenery-{v}.pyz"
+    write_zipapp(wheel, zipapp)
+    vectors = out / f"scenery-vectors-{v}.tar.gz"
+    write_vectors_archive(vectors)
+    made = [wheel, sdist, zipapp, vectors]
+    write_sums(made, out)
+    for p in made + [out / "SHA256SUMS"]:
+        print(f"wrote {p.relative_to(out.parent) if out.parent in p.parents else p} "
+              f"({p.stat().st_size:,} bytes)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
