@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example summary dist clean-venv help
 
-all: tangle example vectors check-schema mutants crossval check-cpp report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, report, summary
+all: tangle example vectors check-schema mutants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, release files, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -37,8 +37,8 @@ test: $(READY) ## run the test suite (pytest)
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
 
-dist: $(READY) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS (byte-identical on every run)
-	$(PY) -m tools.dist
+dist: $(READY) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS; built twice, fails unless byte-identical
+	$(PY) -m tools.dist --check
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)

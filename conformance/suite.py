@@ -19,6 +19,9 @@ from .operations import OPERATIONS
 FORMAT = "scenery-vectors"
 FORMAT_VERSION = 2
 FLAT_HEADER = "# scenery-cases 2"
+VERSIONS_LINE = "# suite {suite} (CHANGELOG.md), generator {generator}"
+"""cases.txt's second line: the versions its header records, so that they can be read
+without parsing any JSON."""
 BINARY64_ONLY = "# binary64 only"
 """cases.txt's marker line (spec/09, "The flat form"): every case line after the line that
 begins with it is graded at binary64 alone; every line before it applies at both precisions."""
@@ -140,14 +143,12 @@ def vectors_digest(files):
     return hashlib.sha256(listing.encode()).hexdigest()
 
 
-def load(directory=DEFAULT_DIR):
-    """The suite in `directory` (a path, or an importlib.resources folder): every
-    scenery-vectors JSON file and cases.txt."""
+def vector_files(directory):
+    """{name: bytes} of the vector files in `directory`: every .json and cases.txt."""
     if isinstance(directory, str):
         directory = Path(directory)
     if not directory.is_dir():
         raise VectorError(f"no vector directory {directory} (pass --vectors DIR)")
-    suite = Suite(directory)
     files = {}
     for entry in sorted(directory.iterdir(), key=lambda e: e.name):
         if entry.name.endswith(".json") or entry.name == "cases.txt":
@@ -155,6 +156,32 @@ def load(directory=DEFAULT_DIR):
                 files[entry.name] = entry.read_bytes()
             except OSError as exc:
                 raise VectorError(f"cannot read {entry}: {exc}") from None
+    if "cases.txt" not in files:
+        raise VectorError(f"{directory} has no cases.txt, the flat form of its cases")
+    return files
+
+
+def identify(directory=DEFAULT_DIR):
+    """(suite version, generator version, number of cases, digest) of the vectors in
+    `directory`, from cases.txt's header and the files' bytes alone: quick, for --version."""
+    files = vector_files(directory)
+    lines = files["cases.txt"].decode("utf-8", "replace").splitlines()
+    versions = dict.fromkeys(("suite", "generator"), "?")
+    if len(lines) > 1:
+        words = lines[1].replace(",", "").split()
+        versions.update({key: words[words.index(key) + 1] for key in versions
+                         if key in words[:-1]})
+    count = sum(1 for line in lines if line.strip() and not line.startswith("#"))
+    return versions["suite"], versions["generator"], count, vectors_digest(files)
+
+
+def load(directory=DEFAULT_DIR):
+    """The suite in `directory` (a path, or an importlib.resources folder): every
+    scenery-vectors JSON file and cases.txt."""
+    if isinstance(directory, str):
+        directory = Path(directory)
+    files = vector_files(directory)
+    suite = Suite(directory)
     for name, data in files.items():
         if not name.endswith(".json"):
             continue
@@ -171,8 +198,6 @@ def load(directory=DEFAULT_DIR):
         _add_file(suite, path, document)
     if not suite.cases:
         raise VectorError(f"{directory} holds no {FORMAT} JSON files")
-    if "cases.txt" not in files:
-        raise VectorError(f"{directory} has no cases.txt, the flat form of its cases")
     _attach_lines(suite, directory / "cases.txt", files["cases.txt"].decode("utf-8", "replace"))
     suite.digest = vectors_digest(files)
     return suite

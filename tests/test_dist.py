@@ -1,12 +1,11 @@
-"""The checker as its users meet it: built the way `make dist` builds it (no network),
-the wheel installed into a fresh virtual environment with no index, and both the
-installed `scenery` command and the zipapp run from an empty directory outside
-the clone, against the C++ client's builds.
-
-It also checks that the release files come out byte-identical when built twice,
-and that CHANGELOG.md's newest entry records the committed vectors.
+"""The checker as its users meet it: the wheel and the zipapp built as `make dist` builds
+them (offline), the wheel installed into a fresh virtual environment with no index,
+and both the installed `scenery` command and the zipapp run from an empty directory
+outside the clone, against the C++ client's builds.  Also: CHANGELOG.md's newest
+entry records the committed vectors.  (That two builds are byte-identical is
+`make dist`'s own check: building everything twice costs more than make test can
+spend.)
 """
-import hashlib
 import re
 import subprocess
 import sys
@@ -17,7 +16,6 @@ from pathlib import Path
 import pytest
 
 from conformance import __version__
-from conformance import suite as vectors
 from tools import dist as release
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,13 +35,11 @@ sys.stdout.buffer.write(subprocess.run(sys.argv[1:], input=cases, capture_output
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """{'dir', 'again': two release directories built at once by tools.dist, 'wheel', 'zipapp'}."""
-    out, again = tmp_path_factory.mktemp("dist"), tmp_path_factory.mktemp("dist-again")
-    with ThreadPoolExecutor(2) as pool:
-        list(pool.map(release.main, [["--out", str(out)], ["--out", str(again)]]))
-    v = release.version()
-    return {"dir": out, "again": again, "wheel": out / f"scenery-{v}-py3-none-any.whl",
-            "zipapp": out / f"scenery-{v}.pyz"}
+    """{'wheel', 'zipapp': paths}, built by tools.dist's own functions."""
+    out = tmp_path_factory.mktemp("dist")
+    release.hatchling_build(out, "wheel")
+    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
+    return {"wheel": release.wheel_path(out), "zipapp": release.zipapp_path(out)}
 
 
 @pytest.fixture(scope="module")
@@ -97,18 +93,18 @@ HOWS = ["wheel", "zipapp"]
 
 
 @pytest.mark.parametrize("how", HOWS)
-def test_version_names_the_suite_and_its_digest(runs, how):
+def test_version_names_the_suite_and_its_digest(runs, how, committed_suite):
     done = runs[how, "version"]
     assert done.returncode == 0, done.stderr
-    suite = vectors.load()
-    assert f"suite {__version__}" in done.stdout and suite.digest in done.stdout
+    assert f"suite {__version__} ({len(committed_suite.cases)} cases, vectors sha256 {committed_suite.digest})" \
+        in done.stdout
 
 
 @pytest.mark.parametrize("how", HOWS)
-def test_stable_driver_passes_and_the_report_records_the_suite(runs, how):
+def test_stable_driver_passes_and_the_report_records_the_suite(runs, how, committed_suite):
     done = runs[how, "stable"]
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr
-    assert f"suite {__version__}, vectors sha256 {vectors.load().digest[:16]}" in done.stdout.splitlines()[0]
+    assert f"suite {__version__}, vectors sha256 {committed_suite.digest[:16]}" in done.stdout.splitlines()[0]
 
 
 @pytest.mark.parametrize("how", HOWS)
@@ -132,21 +128,12 @@ def test_a_missing_program_exits_2_with_the_cause_first(runs, how):
     assert "no-such-driver" in "\n".join((done.stdout + done.stderr).splitlines()[:4])
 
 
-def test_release_files_are_byte_identical_when_built_twice(built):
-    first = (built["dir"] / "SHA256SUMS").read_text()
-    assert (built["again"] / "SHA256SUMS").read_text() == first
-    for line in first.splitlines():
-        digest, name = line.split("  ")
-        assert hashlib.sha256((built["again"] / name).read_bytes()).hexdigest() == digest
-    assert len(first.splitlines()) == 4
-
-
-def test_changelog_newest_entry_records_the_committed_vectors():
+def test_changelog_newest_entry_records_the_committed_vectors(committed_suite):
     """A change to the vectors without a new CHANGELOG entry (and version) fails here."""
     text = (ROOT / "CHANGELOG.md").read_text()
     newest = re.search(r"^## (\d+\.\d+\.\d+) .*\n\nvectors sha256 `([0-9a-f]{64})`, ([\d,]+) cases", text, re.M)
     assert newest, "CHANGELOG.md has no entry in the form `## X.Y.Z — date` / vectors sha256 `...`"
-    suite = vectors.load()
+    suite = committed_suite
     assert newest.group(1) == __version__ == suite.suite_version
     assert newest.group(2) == suite.digest
     assert int(newest.group(3).replace(",", "")) == len(suite.cases)

@@ -14,7 +14,8 @@ writes, for the version in conformance/__init__.py:
 
 Every timestamp is SOURCE_DATE_EPOCH (fixed below), every archive member is
 written in name order with fixed modes and owners, so two runs, on any
-machine, give the same bytes (tests/test_dist.py checks it).
+machine, give the same bytes: with --check it builds everything a second
+time in a scratch directory and fails unless the SHA256SUMS agree.
 """
 import argparse
 import gzip
@@ -24,6 +25,7 @@ import os
 import subprocess
 import sys
 import tarfile
+import tempfile
 import time
 import zipfile
 from pathlib import Path
@@ -48,13 +50,22 @@ def version():
     return namespace["__version__"]
 
 
-def build_wheel_and_sdist(out):
-    """hatchling's wheel and sdist of this checkout in `out`: their paths."""
+def hatchling_build(out, *targets):
+    """hatchling's builds of this checkout (`targets`: 'wheel', 'sdist') into `out`, offline."""
     env = {**os.environ, "SOURCE_DATE_EPOCH": str(SOURCE_DATE_EPOCH)}
-    subprocess.run([sys.executable, "-m", "hatchling", "build", "-d", str(out)],
-                   cwd=ROOT, env=env, check=True, capture_output=True)
-    v = version()
-    return out / f"scenery-{v}-py3-none-any.whl", out / f"scenery-{v}.tar.gz"
+    chosen = [arg for target in targets for arg in ("-t", target)]
+    done = subprocess.run([sys.executable, "-m", "hatchling", "build", *chosen, "-d", str(out)],
+                          cwd=ROOT, env=env, capture_output=True, text=True)
+    if done.returncode:
+        raise SystemExit(f"hatchling build failed:\n{done.stdout}{done.stderr}")
+
+
+def wheel_path(out):
+    return out / f"scenery-{version()}-py3-none-any.whl"
+
+
+def zipapp_path(out):
+    return out / f"scenery-{version()}.pyz"
 
 
 def zip_member(name):
@@ -99,27 +110,40 @@ def write_vectors_archive(path):
     path.write_bytes(buffer.getvalue())
 
 
-def write_sums(paths, out):
-    lines = [f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}\n" for p in sorted(paths)]
-    (out / "SHA256SUMS").write_text("".join(lines))
+def sums(paths):
+    """SHA256SUMS's text for `paths`."""
+    return "".join(f"{hashlib.sha256(p.read_bytes()).hexdigest()}  {p.name}\n" for p in sorted(paths))
+
+
+def build(out):
+    """Every release file into `out`, SHA256SUMS last: the paths written."""
+    out.mkdir(parents=True, exist_ok=True)
+    hatchling_build(out, "wheel", "sdist")
+    write_zipapp(wheel_path(out), zipapp_path(out))
+    vectors = out / f"scenery-vectors-{version()}.tar.gz"
+    write_vectors_archive(vectors)
+    made = [wheel_path(out), out / f"scenery-{version()}.tar.gz", zipapp_path(out), vectors]
+    (out / "SHA256SUMS").write_text(sums(made))
+    return made + [out / "SHA256SUMS"]
 
 
 def main(argv=None):
-    args = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    args.add_argument("--out", type=Path, default=ROOT / "dist", help="where to write (default: dist/)")
-    out = args.parse_args(argv).out.resolve()
-    out.mkdir(parents=True, exist_ok=True)
-    v = version()
-    wheel, sdist = build_wheel_and_sdist(out)
-    zipapp = out / f"scenery-{v}.pyz"
-    write_zipapp(wheel, zipapp)
-    vectors = out / f"scenery-vectors-{v}.tar.gz"
-    write_vectors_archive(vectors)
-    made = [wheel, sdist, zipapp, vectors]
-    write_sums(made, out)
-    for p in made + [out / "SHA256SUMS"]:
-        print(f"wrote {p.relative_to(out.parent) if out.parent in p.parents else p} "
-              f"({p.stat().st_size:,} bytes)")
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "dist", help="where to write (default: dist/)")
+    parser.add_argument("--check", action="store_true",
+                        help="build it all again in a scratch directory and fail unless the bytes agree")
+    args = parser.parse_args(argv)
+    out = args.out.resolve()
+    for p in build(out):
+        print(f"wrote {p} ({p.stat().st_size:,} bytes)")
+    if args.check:
+        with tempfile.TemporaryDirectory() as scratch:
+            build(Path(scratch))
+            again = (Path(scratch) / "SHA256SUMS").read_text()
+        if again != (out / "SHA256SUMS").read_text():
+            print("error: a second build differs from the first:\n" + again, file=sys.stderr)
+            return 1
+        print("a second build is byte-identical (SHA256SUMS agree)")
     return 0
 
 

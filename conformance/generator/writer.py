@@ -15,7 +15,7 @@ import tempfile
 from pathlib import Path
 
 from .. import __version__ as SUITE_VERSION
-from ..suite import FORMAT
+from ..suite import FORMAT, VERSIONS_LINE
 from . import FORMAT_VERSION, GENERATOR_VERSION
 from .flat import BINARY64_ONLY, HEADER, line
 from .trees import decimal_tree, hex_tree
@@ -56,7 +56,7 @@ def flat_text(files):
     """cases.txt: every case of every file, in file order — first those graded at both
     precisions, then the marker line, then those graded at binary64 alone."""
     lines = [HEADER,
-             f"# suite {SUITE_VERSION} (CHANGELOG.md), generator {GENERATOR_VERSION}",
+             VERSIONS_LINE.format(suite=SUITE_VERSION, generator=GENERATOR_VERSION),
              "# one case per line: OPERATION ID NORMALIZE Px Py Pz Dx Dy Dz ..., numbers as hex "
              "floats, NORMALIZE and counts decimal (normal_at: OPERATION ID KIND ..., no ray)",
              "# the layout of each operation's line, and the answer protocol: spec/09-conformance.md",

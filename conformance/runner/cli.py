@@ -11,7 +11,7 @@ from .. import __version__
 from ..files import write_atomically
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
-from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, VectorError, load
+from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, VectorError, identify, load
 from . import answers as answer_protocol
 from . import digits, process
 from .grading import grade
@@ -56,11 +56,11 @@ def default_prog():
     return "python -m conformance" if __package__.split(".")[0] == "conformance" else "scenery"
 
 
-def identity(suite):
-    """What --version prints and every report records: the suite and its digest."""
-    return (f"scenery {__version__}: suite {suite.suite_version} ({len(suite.cases)} cases, "
-            f"vectors sha256 {suite.digest}), generator {suite.generator_version}, "
-            f"format {FORMAT_VERSION}")
+def identity(directory=DEFAULT_DIR):
+    """What --version prints: the package, the suite it carries, the digest of its vectors."""
+    suite_version, generator_version, count, digest = identify(directory)
+    return (f"scenery {__version__}: suite {suite_version} ({count} cases, vectors sha256 {digest}), "
+            f"generator {generator_version}, format {FORMAT_VERSION}")
 
 
 class PrintVersion(argparse.Action):
@@ -72,7 +72,7 @@ class PrintVersion(argparse.Action):
 
     def __call__(self, parser, namespace, values, option_string=None):
         try:
-            print(identity(load(DEFAULT_DIR)))
+            print(identity())
         except VectorError as exc:
             parser.exit(2, f"error: {exc}\n")
         parser.exit(0)
