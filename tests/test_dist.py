@@ -137,3 +137,10 @@ def test_changelog_newest_entry_records_the_committed_vectors(committed_suite):
     assert newest.group(1) == __version__ == suite.suite_version
     assert newest.group(2) == suite.digest
     assert int(newest.group(3).replace(",", "")) == len(suite.cases)
+
+
+def test_the_file_names_the_docs_quote_carry_the_current_version():
+    """README and spec/11 name the release files; a version bump must reach them."""
+    for doc in ("README.md", "spec/11-checking-an-implementation.md"):
+        quoted = set(re.findall(r"scenery(?:-vectors)?-(\d+\.\d+\.\d+)", (ROOT / doc).read_text()))
+        assert quoted == {__version__}, doc
