@@ -204,7 +204,7 @@ def test_usage_errors_exit_2(vector_dir):
 
 
 MISBEHAVIOUR = {
-    # name: (script, what the report must say)
+    # name: (script, what the report must say; a run problem first, on the line below the title)
     "crash": ("""
         import os, signal, sys
         lines = [l for l in sys.stdin if not l.startswith('#')]
@@ -216,7 +216,7 @@ MISBEHAVIOUR = {
         sys.stdin.read()
         sys.stderr.write('out of cheese\\n')
         sys.exit(3)
-        """, ["exited with status 3 after answering 0 of 33 cases", "| out of cheese"]),
+        """, ["exited with status 3 after answering 0 of 33 cases", "    | out of cheese"]),
     "hang": ("""
         import sys, time
         print('sphere/lab-example/0000 2 1 3', flush=True)
@@ -237,27 +237,132 @@ MISBEHAVIOUR = {
               "1 answers for ids that are no case: line 3 'sphere/nope/0000 0 -1 -1'",
               "1 cases answered more than once (the first answer is graded): sphere/tangent/0000",
               "1 answers contain NaN: plane/lab/0000", "an absent root is nan"]),
-    "no-such-command": (None, ["could not start"]),
     "endless-output": ("""
         import sys
         line = 'sphere/lab-example/0000 2 1 3\\n' * 10000
         while True:
             sys.stdout.write(line)
-        """, ["bytes and was stopped", "cases answered more than once"]),
+        """, ["wrote more than 16777216 bytes to standard output and was stopped",
+              "(the cap: 1000 bytes per case, at least 16 MiB)", "cases answered more than once"]),
 }
+RUN_PROBLEMS = {"crash", "exit-status", "hang", "endless-output"}
 
 
 @pytest.mark.parametrize("name", sorted(MISBEHAVIOUR))
 def test_a_misbehaving_implementation_gets_clear_lines_and_no_traceback(name, vector_dir, tmp_path):
     script, expected = MISBEHAVIOUR[name]
-    command = fake(tmp_path, script) if script else [str(tmp_path / "no-such-program")]
     status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
-                               "--timeout", "2", "--", *command)
+                               "--timeout", "2", "--", *fake(tmp_path, script))
     assert status == 1
     assert "Traceback" not in out + err
     for text in expected:
         assert text in out, f"missing {text!r} in\n{out}"
+    if name in RUN_PROBLEMS:
+        assert out.splitlines()[1].startswith(f"  ! {expected[0]}"), out
     assert "FAIL:" in out
+
+
+# -- what stops a program, and what never does -----------------------------------------
+
+def test_a_correct_program_may_write_megabytes_to_standard_error(vector_dir, tmp_path):
+    """Debug text is no fault: 2.6 MB of it (80 KB a case, some lines 5000 characters long) is
+    read to the end, the program passes, and the report shows a few lines of it, each cut short."""
+    status, out = report_of(vector_dir, tmp_path, "binary64", """
+        def transform(case, words):
+            sys.stderr.write(('debug: ' + ' '.join(case) + '\\n') * 500 + 'x' * 5000 + '\\n')
+            return words
+        """, "--json", str(tmp_path / "report.json"))
+    lines = out.splitlines()
+    assert status == 0 and lines[-1] == "PASS: 33 passed, 0 acceptable, 0 failed.", out
+    written = int(re.fullmatch(r"  its standard error \((\d+) bytes, not graded\), the last 8 lines:",
+                               lines[1]).group(1))
+    assert written > 2_500_000
+    tail = lines[2:10]
+    assert all(line.startswith("    | ") and len(line) <= len("    | ") + 120 for line in tail), tail
+    assert tail[-1] == "    | " + "x" * 117 + "..."
+    kept = json.loads((tmp_path / "report.json").read_text())["stderr"]
+    assert kept["bytes"] == written and len(kept["tail"]) == 64 << 10
+
+
+@pytest.mark.parametrize("why", ["No such file or directory", "Permission denied"])
+def test_a_program_that_cannot_start_is_a_usage_error_said_first(vector_dir, tmp_path, why):
+    program = tmp_path / "driver"
+    if why == "Permission denied":
+        program.write_text("#!/bin/sh\n")             # there, but not executable
+    status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
+                               "--family", "lab-example", "--", str(program), "--fast")
+    lines = out.splitlines()
+    assert status == 2 and "Traceback" not in out + err
+    assert lines[1] == f"  ! could not start '{program}': {why}"
+    assert lines[2:] == ["", "FAIL: the command could not be started; no case was run."]
+
+
+def test_a_crash_is_the_first_line_with_the_end_of_standard_error_below(vector_dir, tmp_path):
+    command = fake(tmp_path, """
+        import os, signal, sys
+        sys.stdin.readline()
+        sys.stderr.write('starting\\n' * 1000 + 'assertion failed: \\x1b[31ma > 0\\n')
+        sys.stderr.flush()
+        os.kill(os.getpid(), signal.SIGSEGV)
+        """)
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
+                             "--json", str(tmp_path / "report.json"), "--", *command)
+    lines = out.splitlines()
+    assert status == 1
+    assert lines[1:4] == ["  ! killed by SIGSEGV after answering 0 of 33 cases",
+                          "  its standard error (9029 bytes, not graded), the last 8 lines:",
+                          "    | starting"]
+    assert lines[10:12] == ["    | assertion failed: ?[31ma > 0", ""]     # no terminal control gets through
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert list(report)[:4] == ["precision", "source", "ok", "run_problems"]
+    assert report["run_problems"] == ["killed by SIGSEGV after answering 0 of 33 cases"]
+
+
+def test_a_program_that_answers_nothing_gets_one_line_not_a_page_per_family(vector_dir, suite, tmp_path):
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
+                             "--", *fake(tmp_path, "import sys\nsys.stdin.read()\n"))
+    lines = after_table(out)
+    families = len({case.group for case in suite.select("binary64")})
+    some = f"errors/origin, errors/radius, errors/t, normal_at/center, normal_at/plane and {families - 5} more"
+    assert status == 1
+    assert out.splitlines()[1] == "  ! exited with status 0 without answering any of the 33 cases"
+    assert lines[1].startswith("  ! 33 cases got no answer: ")
+    assert lines[2:] == [f"{families} families failed only by cases left unanswered: {some}",
+                         f"FAIL: 0 passed, 0 acceptable, 33 failed in {families} families ({some}); "
+                         "2 problems with the run."]
+
+
+@pytest.mark.parametrize("option, value", [("--timeout", "0"), ("--timeout", "-5"), ("--timeout", "nan"),
+                                           ("--timeout", "inf"), ("--timeout", "soon"),
+                                           ("--worst", "-1"), ("--worst", "1.5")])
+def test_an_invalid_option_value_is_a_usage_error_naming_the_option(option, value, capsys):
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["run", "--precision", "binary64", f"{option}={value}", "--", "true"])
+    assert stop.value.code == 2 and f"argument {option}: '{value}'" in capsys.readouterr().err
+
+
+def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path):
+    """The runner ships with the standard library alone: on a terminal (a pty here), with tqdm
+    made unimportable, it draws its progress line and erases it."""
+    import os
+    import pty
+    (tmp_path / "tqdm.py").write_text("raise ImportError('the runner must not need tqdm')\n")
+    screen, terminal = pty.openpty()
+    runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
+                               str(vector_dir), "--", *REFERENCE], stdout=subprocess.PIPE, stderr=terminal,
+                              env={**os.environ, "PYTHONPATH": str(tmp_path)})
+    os.close(terminal)
+    out = runner.communicate(timeout=60)[0].decode()
+    drawn = b""
+    while True:
+        try:
+            drawn += os.read(screen, 65536) or b""
+        except OSError:         # the terminal's other end is closed: everything is read
+            break
+    os.close(screen)
+    assert runner.returncode == 0 and out.splitlines()[-1] == "PASS: 33 passed, 0 acceptable, 0 failed."
+    assert re.search(rb"\r[^\r]*: \d+/33 answers", drawn), drawn
+    assert drawn.split(b"\r")[-2].strip() == b"" and b"Traceback" not in drawn
 
 
 def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
@@ -276,6 +381,7 @@ def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
     assert status == 1
     assert "FAIL: 10 passed, 0 acceptable, 23 failed" in out
     assert "23 cases got no answer" in out
+    assert "answer:   (none)" not in out        # an unanswered case is no example of a failure
 
 
 def test_an_implementation_that_never_reads_its_input(suite):

@@ -1,18 +1,31 @@
 """python -m conformance run|grade|list: check an implementation against the vectors."""
 import argparse
 import json
+import math
 import shlex
 import sys
 from pathlib import Path
 
 from ..files import write_atomically
 from ..operations import OPERATIONS
+from ..progress import progress
 from ..precision import NAMES as PRECISIONS
 from ..suite import DEFAULT_DIR, FLAT_HEADER, VectorError, load
 from . import answers as answer_protocol
 from . import digits, process
 from .grading import grade
-from .report import Report
+from .report import Report, shorten
+
+# What `run` allows the command's standard output: enough for any honest answers, not endless
+# output (spec/11, 'Limits').
+OUTPUT_CAP_PER_CASE = 1000
+OUTPUT_CAP_FLOOR = 16 << 20
+
+
+def output_cap(cases):
+    """The bytes of standard output allowed for `cases` cases."""
+    return max(OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE * cases)
+
 
 EPILOG = """\
 examples:
@@ -25,15 +38,45 @@ examples:
 The implementation reads case lines (conformance/vectors/cases.txt's form) on
 its standard input and writes one answer line per case on its standard output:
 """ + "".join(f"  ID {op.answer:<18} {op.name:<8} {op.answer_note}".rstrip() + "\n"
-              for op in OPERATIONS.values() if op.answer) + """\
+              for op in OPERATIONS.values() if op.answer) + f"""\
   ID error              any case whose inputs it refused
 The whole protocol, with a worked example: spec/09-conformance.md and
 spec/11-checking-an-implementation.md.
 
+limits (run): the command is killed after --timeout SECONDS, or once it has
+written more than {OUTPUT_CAP_PER_CASE} bytes per case (at least {OUTPUT_CAP_FLOOR >> 20} MiB) to its
+standard output; what it answered by then is graded.  Its standard error is
+read to the end, never graded and never a reason to stop it; the report
+shows its last lines.
+
 exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
-malformed, missing, extra or duplicate answers); 2 bad usage or vectors.
+malformed, missing, extra or duplicate answers); 2 bad usage (an option's
+value included), bad vectors, or a command that cannot be started (not
+found, not executable).
 """
+
+
+def seconds(text):
+    """--timeout's value: a number of seconds, more than 0 and finite."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"'{text}': the time in seconds must be a finite number > 0")
+    return value
+
+
+def count(text):
+    """--worst's value: a whole number, 0 or more."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"'{text}': the count must be 0 or more")
+    return value
 
 
 def ulps_bound(text):
@@ -64,7 +107,7 @@ def parser():
                          help="grade only cases carrying flag F; repeatable")
         sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
-        sub.add_argument("--worst", type=int, default=3, metavar="N",
+        sub.add_argument("--worst", type=count, default=3, metavar="N",
                          help="failed cases shown per family, worst first (default: %(default)s)")
         sub.add_argument("--json", type=Path, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
@@ -78,7 +121,7 @@ def parser():
                                           "grade the answers on its standard output.",
                               epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(run)
-    run.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
+    run.add_argument("--timeout", type=seconds, default=300.0, metavar="SECONDS",
                      help="kill the command after this long; answers so far are graded (default: %(default)s)")
     run.add_argument("--save-answers", type=Path, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
@@ -139,6 +182,8 @@ def main(argv=None):
         except OSError as exc:
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
+    if not report.started:      # a command that does not exist is a usage problem, not a failure
+        return 2
     return 0 if report.ok else 1
 
 
@@ -149,16 +194,9 @@ def feed_text(cases):
 
 def check_command(suite, cases, precision, command, timeout, save_answers=None, max_ulps=None):
     """Run `command` on `cases` and grade it (`max_ulps`: the strict grade's bound): the Report."""
-    cap = max(16 << 20, 1000 * len(cases))
-    bar = None
-    if sys.stderr.isatty():   # a progress bar for a person watching, nothing in logs
-        from tqdm import tqdm
-        bar = tqdm(total=len(cases), unit="answer", desc=command[0], leave=False)
-    try:
-        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update if bar else None)
-    finally:
-        if bar:
-            bar.close()
+    cap = output_cap(len(cases))
+    with progress(len(cases), command[0], "answer") as bar:
+        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update)
     if save_answers:
         try:
             write_atomically(save_answers, outcome.stdout)
@@ -166,23 +204,34 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None, 
             print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
     source = f"command: {shlex.join(command)}"
     report = check_text(suite, cases, precision, outcome.stdout, source, offline=False, max_ulps=max_ulps)
-    report.stderr = outcome.stderr
-    answered = len(cases) - sum("unanswered" in v.tags for v in report.verdicts)
-    progress = f"after answering {answered} of {len(cases)} cases"
-    run_problems = []
-    if outcome.start_error:
-        run_problems.append(f"could not start {command[0]!r}: {outcome.start_error}")
-    if outcome.timed_out:
-        run_problems.append(f"timed out after {timeout:g} s and was killed, {progress} (--timeout SECONDS)")
-    elif outcome.truncated:
-        run_problems.append(f"printed more than {cap} bytes and was stopped, {progress}")
-    elif process.describe_status(outcome.status):
-        run_problems.append(f"{process.describe_status(outcome.status)} {progress}")
-    if outcome.stopped_reading and answered < len(cases):
-        run_problems.append("stopped reading its standard input before the last case")
-    report.problems[:0] = run_problems
+    report.stderr, report.stderr_bytes = outcome.stderr, outcome.stderr_bytes
+    report.started = not outcome.start_error
+    report.run_problems = run_problems(outcome, report, command, timeout, cap)
     report.source += f" ({outcome.seconds:.2f} s)"
     return report
+
+
+def run_problems(outcome, report, command, timeout, cap):
+    """What went wrong with the run itself (process.Run `outcome`), as one line: what stopped
+    the command, else how it ended if not well, else that it answered nothing or stopped
+    reading.  Each of these explains the next, so the first that applies is the one said."""
+    cases = len(report.verdicts)
+    answered = cases - sum("unanswered" in v.tags for v in report.verdicts)
+    so_far = f"after answering {answered} of {cases} cases"
+    if outcome.start_error:
+        return [f"could not start {command[0]!r}: {outcome.start_error}"]
+    if outcome.timed_out:
+        return [f"timed out after {timeout:g} s and was killed, {so_far} (the limit: --timeout SECONDS)"]
+    if outcome.truncated:
+        return [f"wrote more than {cap} bytes to standard output and was stopped, {so_far} (the cap: "
+                f"{OUTPUT_CAP_PER_CASE} bytes per case, at least {OUTPUT_CAP_FLOOR >> 20} MiB)"]
+    if process.describe_status(outcome.status):
+        return [f"{process.describe_status(outcome.status)} {so_far}"]
+    if not answered:
+        return [f"exited with status 0 without answering any of the {cases} cases"]
+    if outcome.stopped_reading and answered < cases:
+        return [f"stopped reading its standard input before the last case, {so_far}"]
+    return []
 
 
 def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
@@ -194,7 +243,7 @@ def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
     verdicts = [grade(c, answers.by_id.get(c.id), precision, max_ulps) for c in cases]
     report = Report(precision, source, verdicts, generator_version=suite.generator_version,
                     printing=digits.check(text, verdicts, precision), max_ulps=max_ulps)
-    problems = report.problems
+    problems = report.output_problems
 
     def examples(items, show):
         return "; ".join(show(x) for x in items[:3]) + (" ..." if len(items) > 3 else "")
@@ -209,13 +258,13 @@ def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
     malformed = [v.answer for v in verdicts if "malformed" in v.tags]
     if malformed:
         problems.append(f"{len(malformed)} malformed answers (graded as failures): "
-                        + examples(malformed, lambda a: f"line {a.line_number} '{_short(a.text)}': {a.problem}"))
+                        + examples(malformed, lambda a: f"line {a.line_number} '{shorten(a.text)}': {a.problem}"))
     if answers.unknown:
         problems.append(f"{len(answers.unknown)} answers for ids that are no case: "
-                        + examples(answers.unknown, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+                        + examples(answers.unknown, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
     if answers.garbage:
         problems.append(f"{len(answers.garbage)} lines that are no answer (no case id first): "
-                        + examples(answers.garbage, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+                        + examples(answers.garbage, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
     duplicated = [i for i in answers.duplicates if i in operations]
     if duplicated:
         problems.append(f"{len(duplicated)} cases answered more than once (the first answer is graded): "
@@ -240,7 +289,3 @@ def list_suite(suite):
     for flag in suite.known_flags():
         print(f"  {flag}: {suite.flag_meaning(flag) or '(not defined in any header)'}")
     return 0
-
-
-def _short(text, limit=60):
-    return text if len(text) <= limit else text[:limit - 3] + "..."

@@ -4,6 +4,10 @@ The command may crash, hang, stop reading, or print without end; none of
 that may take the runner down.  Input is written and output read on
 separate threads (so neither pipe can fill and deadlock the other), the
 whole run has a deadline, and the process group is killed when it passes.
+Two limits stop the command: the deadline and a cap on its standard
+output.  Its standard error never does: it is read to the end however much
+the command writes there (debug output is no fault), and only its last
+STDERR_KEPT bytes are kept, for the report.
 """
 import os
 import signal
@@ -12,15 +16,18 @@ import threading
 import time
 from dataclasses import dataclass
 
+STDERR_KEPT = 64 << 10      # bytes of the command's standard error kept: its tail
+
 
 @dataclass
 class Run:
     stdout: str = ""
-    stderr: str = ""
+    stderr: str = ""            # the last STDERR_KEPT bytes of its standard error
+    stderr_bytes: int = 0       # how many it wrote there in all
     status: int = None          # exit status; negative: killed by that signal
     timed_out: bool = False
-    truncated: bool = False     # output passed the cap and the process was stopped
-    start_error: str = ""       # the command could not be started at all
+    truncated: bool = False     # standard output passed the cap and the process was stopped
+    start_error: str = ""       # why the command could not be started at all
     stopped_reading: bool = False
     seconds: float = 0.0
 
@@ -35,10 +42,13 @@ def run(command, text, timeout, output_cap, on_lines=None):
     try:
         process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                    stderr=subprocess.PIPE, start_new_session=True)
-    except (OSError, ValueError) as exc:
+    except OSError as exc:      # not found, not executable: say it as the system does
+        result.start_error = exc.strerror or str(exc)
+        return result
+    except ValueError as exc:
         result.start_error = str(exc)
         return result
-    chunks, errors = [], []
+    chunks, tail = [], bytearray()
     cap_hit = threading.Event()
 
     def feed():
@@ -48,25 +58,31 @@ def run(command, text, timeout, output_cap, on_lines=None):
         except (BrokenPipeError, OSError, ValueError):
             result.stopped_reading = True
 
-    def collect(stream, into, cap, on_lines=None):
+    def collect():
         size = 0
         while True:
-            block = stream.read1(65536)
+            block = process.stdout.read1(65536)
             if not block:
                 return
             if on_lines:
                 on_lines(block.count(b"\n"))
             size += len(block)
-            if size > cap:
+            if size > output_cap:
                 cap_hit.set()
-                into.append(block[: max(0, cap - size + len(block))])
+                chunks.append(block[: max(0, output_cap - size + len(block))])
                 _kill(process)
                 return
-            into.append(block)
+            chunks.append(block)
+
+    def drain():
+        while block := process.stderr.read1(65536):
+            result.stderr_bytes += len(block)
+            tail.extend(block)
+            del tail[:-STDERR_KEPT]
 
     threads = [threading.Thread(target=feed, daemon=True),
-               threading.Thread(target=collect, args=(process.stdout, chunks, output_cap, on_lines), daemon=True),
-               threading.Thread(target=collect, args=(process.stderr, errors, 1 << 20), daemon=True)]
+               threading.Thread(target=collect, daemon=True),
+               threading.Thread(target=drain, daemon=True)]
     for thread in threads:
         thread.start()
     try:
@@ -80,7 +96,7 @@ def run(command, text, timeout, output_cap, on_lines=None):
     result.status = process.returncode
     result.truncated = cap_hit.is_set()
     result.stdout = b"".join(chunks).decode("utf-8", errors="replace")
-    result.stderr = b"".join(errors).decode("utf-8", errors="replace")
+    result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result
 

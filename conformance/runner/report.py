@@ -9,7 +9,9 @@ from . import hints, ulps
 from ..precision import is_binary32
 from .numbers import show
 
-STDERR_TAIL = 12
+STDERR_LINES = 8       # the command's standard error shown: its last lines,
+LINE_WIDTH = 120       # each cut to this many characters
+FAMILIES_NAMED = 5     # a list of families in a line of the report names this many, then counts the rest
 
 
 @dataclass
@@ -17,8 +19,11 @@ class Report:
     precision: str
     source: str                                      # what was graded
     verdicts: list
-    problems: list = field(default_factory=list)     # protocol and process problems, one line each
-    stderr: str = ""
+    run_problems: list = field(default_factory=list)     # what went wrong with the run, one line each
+    output_problems: list = field(default_factory=list)  # what is wrong with the output, one line each
+    started: bool = True        # False: the command could not be started, nothing was run
+    stderr: str = ""            # the tail of the command's standard error
+    stderr_bytes: int = 0       # how many bytes it wrote there, the tail's included
     generator_version: str = "?"
     printing: object = None      # digits.Printing when the answers carry too few digits
     max_ulps: float = None       # --max-ulps: the strict grade's bound, or None
@@ -26,6 +31,11 @@ class Report:
     @property
     def failed(self):
         return [v for v in self.verdicts if v.status == FAIL]
+
+    @property
+    def problems(self):
+        """Every problem with the run or the output, the run's first."""
+        return self.run_problems + self.output_problems
 
     @property
     def ok(self):
@@ -66,6 +76,8 @@ class Report:
         """The report as plain data (for --json)."""
         return {
             "precision": self.precision, "source": self.source, "ok": self.ok,
+            "run_problems": self.run_problems,
+            "stderr": {"bytes": self.stderr_bytes, "tail": self.stderr},
             "generator_version": self.generator_version,
             "max_ulps": self.max_ulps,
             "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
@@ -73,7 +85,7 @@ class Report:
                          for group, row in self.rows().items()},
             "ulps": ulps.as_json(self.ulps_total()),
             "ulps_unflagged": ulps.as_json(self.ulps_total(unflagged=True)),
-            "problems": self.problems,
+            "output_problems": self.output_problems,
             "digits": self.printing.as_dict() if self.printing else None,
             "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
                           "multiple": v.multiple if v.multiple is None or math.isfinite(v.multiple) else "inf",
@@ -87,22 +99,34 @@ class Report:
     def render(self, worst=3):
         strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
         out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
-               f"(vectors {self.generator_version}), {self.source}", ""]
-        out += self._table()
+               f"(vectors {self.generator_version}), {self.source}"]
+        out += [f"  ! {p}" for p in self.run_problems]     # first: what makes the rest moot
+        out += self._stderr_tail()
+        if not self.started:
+            return "\n".join(out + ["", self._verdict()]) + "\n"
+        out += [""] + self._table()
         if self.printing:
             p = self.printing
             out += ["", f"Digits: {p.message}",
                     f"  {p.explained} of the {p.failures} failures are within the rounding of "
                     f"{p.carried} printed digits; their other hints are left out below"]
-        if self.problems:
-            out += ["", "Problems with the implementation's run or output:"]
-            out += [f"  ! {p}" for p in self.problems]
-            if self.stderr.strip():
-                tail = self.stderr.rstrip().splitlines()[-STDERR_TAIL:]
-                out += [f"  its standard error, last {len(tail)} lines:"] + [f"    | {l}" for l in tail]
+        if self.output_problems:
+            out += ["", "Problems with the implementation's output:"]
+            out += [f"  ! {p}" for p in self.output_problems]
         out += self._failures(worst)
         out += ["", self._verdict()]
         return "\n".join(out) + "\n"
+
+    def _stderr_tail(self):
+        """The last lines of the command's standard error, each cut to a line's width."""
+        lines = [line for line in self.stderr.splitlines() if line.strip()][-STDERR_LINES:]
+        if not lines:
+            return []
+        shown = [shorten("".join(c if c.isprintable() else "?" for c in line.expandtabs()), LINE_WIDTH)
+                 for line in lines]
+        last = f"the last {len(lines)} lines" if len(lines) > 1 else "the last line"
+        return ([f"  its standard error ({self.stderr_bytes} bytes, not graded), {last}:"]
+                + [f"    | {line}" for line in shown])
 
     def _table(self):
         rows = self.rows()
@@ -140,12 +164,24 @@ class Report:
         return out
 
     def _failures(self, worst):
-        by_group = defaultdict(list)
+        """Each failing family's hints and worst cases.  An unanswered case has nothing to show
+        but its id (the problems above list them), so a family's examples are its answered
+        failures, and the families that failed by unanswered cases alone share one line: a
+        program that answered nothing gets that line, not a page per family."""
+        by_group, unanswered = defaultdict(list), Counter()
         for v in self.failed:
-            by_group[v.case.group].append(v)
+            if "unanswered" in v.tags:
+                unanswered[v.case.group] += 1
+            else:
+                by_group[v.case.group].append(v)
         out = []
+        only_unanswered = sorted(set(unanswered) - set(by_group))
+        if only_unanswered:
+            out += ["", f"{len(only_unanswered)} families failed only by cases left unanswered: "
+                        f"{name_some(only_unanswered)}"]
         for group, failures in sorted(by_group.items()):
-            out += ["", f"{group}: {len(failures)} failed"]
+            left = f", and {unanswered[group]} unanswered" if unanswered[group] else ""
+            out += ["", f"{group}: {len(failures)} failed{left}"]
             for hint, count in hints.for_family(group, failures):
                 share = f" [{count} of {len(failures)}]" if count is not None else ""
                 out.append(f"  hint{share}: {hint.text}")
@@ -168,9 +204,22 @@ class Report:
             counts += f" ({strict} of them within the tolerance, by --max-ulps {self.max_ulps:g})"
         if self.ok:
             return f"PASS: {counts}."
-        where = f" in {len(failing)} families ({', '.join(failing)})" if failing else ""
+        if not self.started:
+            return "FAIL: the command could not be started; no case was run."
+        where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
         problems = f"; {len(self.problems)} problems with the run" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."
+
+
+def shorten(text, limit=60):
+    """`text`, cut to `limit` characters with '...' if it is longer."""
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def name_some(names):
+    """The first FAMILIES_NAMED of `names`, then how many more."""
+    more = len(names) - FAMILIES_NAMED
+    return ", ".join(names[:FAMILIES_NAMED]) + (f" and {more} more" if more > 0 else "")
 
 
 def _severity(v):
