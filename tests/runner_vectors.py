@@ -296,6 +296,20 @@ SPEC_DRIVERS = {
         """),
 }
 
+SPEC_CRASH_DRIVER = textwrap.dedent("""\
+    import os, signal, sys
+    sys.stdin.read()
+    print('sphere/lab-example/0000 two 1 3')
+    print('sphere/nope/0000 0 -1 -1')
+    print('sphere/tangent/0000 1 5 -1')
+    print('sphere/tangent/0000 1 5 -1')
+    print('plane/lab/0000 nan', flush=True)
+    sys.stderr.write('reading scene 2\\nsegmentation fault in Sphere::intersect\\n')
+    sys.stderr.flush()
+    os.kill(os.getpid(), signal.SIGSEGV)
+    """)
+"""Chapter 11's excerpt of the run's problems: a driver that answers badly, then crashes."""
+
 
 def write(directory):
     """Write the fixture suite (JSON files and cases.txt) into `directory`; return it."""

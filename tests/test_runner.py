@@ -180,6 +180,9 @@ def test_the_reference_passes_every_fixture_case(vector_dir):
 def test_help_explains_the_protocol():
     status, out, _ = run_cli("run", "--help")
     assert status == 0 and "ID COUNT T1 T2" in out and "--timeout" in out and "exit status" in out
+    limits = " ".join(out[out.index("limits (run):"):].split())
+    assert "written more than 1000 bytes per case (at least 16 MiB) to its standard output" in limits
+    assert "Its standard error is read to the end, never graded and never a reason to stop it" in limits
 
 
 def test_grade_reads_an_offline_results_file_and_json_report(vector_dir, tmp_path):
@@ -329,7 +332,7 @@ def test_a_program_that_answers_nothing_gets_one_line_not_a_page_per_family(vect
     assert lines[1].startswith("  ! 33 cases got no answer: ")
     assert lines[2:] == [f"{families} families failed only by cases left unanswered: {some}",
                          f"FAIL: 0 passed, 0 acceptable, 33 failed in {families} families ({some}); "
-                         "2 problems with the run."]
+                         "2 problems with the run or its output."]
 
 
 @pytest.mark.parametrize("option, value", [("--timeout", "0"), ("--timeout", "-5"), ("--timeout", "nan"),

@@ -282,6 +282,26 @@ def test_the_digits_overflow_and_normals_excerpts_are_what_the_runner_prints(tmp
             assert " ".join(line.split()) in printed, line
 
 
+def test_the_run_problems_excerpt_is_what_the_runner_prints(tmp_path):
+    """Chapter 11's excerpt of a run's problems: the hand-made vectors answered by the driver of
+    tests/runner_vectors.py that answers badly and crashes."""
+    import runner_vectors
+    vectors_dir = runner_vectors.write(tmp_path / "vectors")
+    script = tmp_path / "my_driver"
+    script.write_text(runner_vectors.SPEC_CRASH_DRIVER)
+    done = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", "binary64",
+                           "--vectors", str(vectors_dir), "--", sys.executable, str(script)],
+                          cwd=ROOT, capture_output=True, text=True)
+    assert done.returncode == 1, done.stdout + done.stderr
+    printed = " ".join(done.stdout.split())
+    block, = [b for b in re.findall(r"```text\n(.*?)```", section(11, "Reading the report"), re.S)
+              if "killed by SIGSEGV" in b]
+    assert block.splitlines()[1] == done.stdout.splitlines()[1]      # the run's problem, below the title
+    for line in block.splitlines():
+        if line.strip() and "..." not in line:
+            assert " ".join(line.split()) in printed, line
+
+
 def test_the_strict_grade_excerpt_is_what_the_runner_prints(tmp_path):
     """Chapter 11's excerpt of --max-ulps: the hand-made vectors answered by the driver of
     tests/runner_vectors.py that moves two answers by whole binary32 numbers."""

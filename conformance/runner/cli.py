@@ -8,8 +8,8 @@ from pathlib import Path
 
 from ..files import write_atomically
 from ..operations import OPERATIONS
-from ..progress import progress
 from ..precision import NAMES as PRECISIONS
+from ..progress import progress
 from ..suite import DEFAULT_DIR, FLAT_HEADER, VectorError, load
 from . import answers as answer_protocol
 from . import digits, process
@@ -44,10 +44,10 @@ The whole protocol, with a worked example: spec/09-conformance.md and
 spec/11-checking-an-implementation.md.
 
 limits (run): the command is killed after --timeout SECONDS, or once it has
-written more than {OUTPUT_CAP_PER_CASE} bytes per case (at least {OUTPUT_CAP_FLOOR >> 20} MiB) to its
-standard output; what it answered by then is graded.  Its standard error is
-read to the end, never graded and never a reason to stop it; the report
-shows its last lines.
+written more than {OUTPUT_CAP_PER_CASE} bytes per case (at least {OUTPUT_CAP_FLOOR >> 20} MiB) to its standard
+output; what it answered by then is graded.  Its standard error is read to
+the end, never graded and never a reason to stop it; the report shows its
+last lines.
 
 exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
@@ -68,7 +68,7 @@ def seconds(text):
     return value
 
 
-def count(text):
+def case_count(text):
     """--worst's value: a whole number, 0 or more."""
     try:
         value = int(text)
@@ -107,8 +107,8 @@ def parser():
                          help="grade only cases carrying flag F; repeatable")
         sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
-        sub.add_argument("--worst", type=count, default=3, metavar="N",
-                         help="failed cases shown per family, worst first (default: %(default)s)")
+        sub.add_argument("--worst", type=case_count, default=3, metavar="N",
+                         help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
         sub.add_argument("--json", type=Path, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
@@ -122,7 +122,8 @@ def parser():
                               epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(run)
     run.add_argument("--timeout", type=seconds, default=300.0, metavar="SECONDS",
-                     help="kill the command after this long; answers so far are graded (default: %(default)s)")
+                     help="kill the command after this long (a finite number > 0); answers so far are graded "
+                          "(default: %(default)s)")
     run.add_argument("--save-answers", type=Path, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
     run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
@@ -212,9 +213,10 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None, 
 
 
 def run_problems(outcome, report, command, timeout, cap):
-    """What went wrong with the run itself (process.Run `outcome`), as one line: what stopped
-    the command, else how it ended if not well, else that it answered nothing or stopped
-    reading.  Each of these explains the next, so the first that applies is the one said."""
+    """What went wrong with the run itself (process.Run `outcome`): what stopped the command,
+    else how it ended if not well, else that it answered nothing or stopped reading.  Each
+    explains the ones after it, so the first that applies is said alone: a list of one line,
+    or empty for a clean run."""
     cases = len(report.verdicts)
     answered = cases - sum("unanswered" in v.tags for v in report.verdicts)
     so_far = f"after answering {answered} of {cases} cases"

@@ -207,7 +207,7 @@ class Report:
         if not self.started:
             return "FAIL: the command could not be started; no case was run."
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
-        problems = f"; {len(self.problems)} problems with the run" if self.problems else ""
+        problems = f"; {len(self.problems)} problems with the run or its output" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."
 
 
