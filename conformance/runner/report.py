@@ -25,6 +25,8 @@ class Report:
     stderr: str = ""            # the tail of the command's standard error
     stderr_bytes: int = 0       # how many bytes it wrote there, the tail's included
     generator_version: str = "?"
+    suite_version: str = "?"
+    vectors_digest: str = ""     # suite.vectors_digest of the files graded against
     printing: object = None      # digits.Printing when the answers carry too few digits
     max_ulps: float = None       # --max-ulps: the strict grade's bound, or None
 
@@ -78,6 +80,7 @@ class Report:
             "precision": self.precision, "source": self.source, "ok": self.ok,
             "run_problems": self.run_problems,
             "stderr": {"bytes": self.stderr_bytes, "tail": self.stderr},
+            "suite_version": self.suite_version, "vectors_digest": self.vectors_digest,
             "generator_version": self.generator_version,
             "max_ulps": self.max_ulps,
             "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
@@ -99,7 +102,8 @@ class Report:
     def render(self, worst=3):
         strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
         out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
-               f"(vectors {self.generator_version}), {self.source}"]
+               f"(suite {self.suite_version}, vectors sha256 {self.vectors_digest[:16]}, "
+               f"generator {self.generator_version}), {self.source}"]
         out += [f"  ! {p}" for p in self.run_problems]     # first: what makes the rest moot
         out += self._stderr_tail()
         if not self.started:
