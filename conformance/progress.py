@@ -72,9 +72,10 @@ class Progress:
         self.close()
 
 
-def progress(iterable_or_total=None, desc="", unit="item", enabled=True, stream=None):
-    """A Progress over an iterable (iterate it) or a total (call .update(n)); it draws nothing
-    unless `stream` (standard error by default) is a terminal and `enabled`."""
+def progress(iterable_or_total=None, desc="", unit="item", enabled=True, stream=None, total=None):
+    """A Progress over an iterable (iterate it; `total` if it has no len) or a total (call
+    .update(n)); it draws nothing unless `stream` (standard error by default) is a terminal
+    and `enabled`."""
     if isinstance(iterable_or_total, int):
         return Progress(total=iterable_or_total, desc=desc, unit=unit, enabled=enabled, stream=stream)
-    return Progress(iterable_or_total, desc=desc, unit=unit, enabled=enabled, stream=stream)
+    return Progress(iterable_or_total, total=total, desc=desc, unit=unit, enabled=enabled, stream=stream)

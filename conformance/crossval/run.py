@@ -12,6 +12,7 @@ from collections import defaultdict
 import numpy as np
 
 from ..operations import OPERATIONS, oracle_adapter
+from ..progress import progress
 from ..oracles import cases as casesmod
 from ..oracles import geometry, outcomes, scenes
 from ..oracles.precision import BUDGET_SAFETY, U32, U64, rounding_error32, to_f32
@@ -21,10 +22,7 @@ AGREED, AMBIGUOUS, DISAGREED = outcomes.AGREED, outcomes.AMBIGUOUS, outcomes.DIS
 
 
 def _progress(iterable, desc, total=None, quiet=False):
-    if quiet:
-        return iterable
-    from tqdm import tqdm
-    return tqdm(iterable, desc=desc, total=total, leave=False, dynamic_ncols=True)
+    return progress(iterable, desc, "case", enabled=not quiet, total=total)
 
 
 # ---------------------------------------------------------------------------

@@ -10,9 +10,8 @@ import json
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
 from ..operations import OPERATIONS
+from ..progress import progress
 from . import catalog
 from .build import build, families, specs
 from .schema import schema
@@ -22,12 +21,11 @@ VECTORS = Path(__file__).resolve().parent.parent / "vectors"
 SCHEMA = Path(__file__).resolve().parent.parent / "schema"
 
 
-def texts(progress=True):
+def texts(show_progress=True):
     """{file name: text} for the whole suite."""
     total = sum(1 for op in OPERATIONS for _ in specs(op))
     files, out = [], {}
-    with tqdm(total=total, desc="vectors", unit="case", disable=not progress,
-              file=sys.stderr) as bar:
+    with progress(total, "vectors", "case", enabled=show_progress) as bar:
         for operation in OPERATIONS.values():
             cases = build(operation.name, bar)
             header = catalog.header(families(operation.name), cases)
@@ -60,7 +58,7 @@ def main(argv=None):
     if args.soak is not None:
         from .soak import soak
         return soak(args.soak, args.seed, progress=not args.quiet)
-    generated = {args.out / name: text for name, text in texts(progress=not args.quiet).items()}
+    generated = {args.out / name: text for name, text in texts(show_progress=not args.quiet).items()}
     generated[args.schema_out / "vectors.schema.json"] = schema_text()
     if args.check:
         stale = [path for path, text in generated.items()

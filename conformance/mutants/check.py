@@ -4,6 +4,7 @@ The answers come from the Python client's adapter (conformance/clients/python),
 line by line, so this is `python -m conformance run -- python -m
 conformance.mutants.client NAME` without a subprocess per variant.
 """
+from ..progress import progress as show_progress
 from ..runner import cli
 from . import MUTANTS
 from .compiled import build
@@ -42,9 +43,7 @@ def catches(suite, precision, cases=None, mutants=None, progress=False):
                            f"the reference at {precision}")
     passed = [c for c in cases if c.id not in failed_ids(reference)]
     variants = list(MUTANTS.values() if mutants is None else mutants)
-    if progress:
-        from tqdm import tqdm
-        variants = tqdm(variants, desc=f"mutants at {precision}", unit="mutant")
+    variants = show_progress(variants, f"mutants at {precision}", "mutant", enabled=progress)
     caught = {}
     for mutant in variants:
         report = report_for(mutant.build(precision).answer, suite, passed, precision,
