@@ -8,8 +8,10 @@ first, `valid`, outcome; it is acceptable if it matches a later one;
 otherwise it fails.  The runner, the calibration, the benchmark and the
 tests all grade through `grade`.  Standard library only.
 """
+import hashlib
 import json
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 from .operations import OPERATIONS
@@ -17,10 +19,16 @@ from .operations import OPERATIONS
 FORMAT = "scenery-vectors"
 FORMAT_VERSION = 2
 FLAT_HEADER = "# scenery-cases 2"
+VERSIONS_LINE = "# suite {suite} (CHANGELOG.md), generator {generator}"
+"""cases.txt's second line: the versions its header records, so that they can be read
+without parsing any JSON."""
 BINARY64_ONLY = "# binary64 only"
 """cases.txt's marker line (spec/09, "The flat form"): every case line after the line that
 begins with it is graded at binary64 alone; every line before it applies at both precisions."""
-DEFAULT_DIR = Path(__file__).resolve().parent / "vectors"
+DEFAULT_DIR = resources.files(__package__) / "vectors"
+"""The vectors this package carries: a directory in the repository or an
+installed wheel, a folder inside the archive when run as a zipapp (so it is
+read through importlib.resources, never as a plain path)."""
 PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
 
 
@@ -89,6 +97,8 @@ class Suite:
     cases: dict = field(default_factory=dict)        # id -> Case, in file order
     headers: dict = field(default_factory=dict)      # file operation -> header
     generator_version: str = "?"
+    suite_version: str = "?"
+    digest: str = ""       # sha256 of the files' sha256sum listing (vectors_digest)
 
     def flag_meaning(self, flag):
         """The header's description of `flag` (a record: description, effect, section)."""
@@ -122,16 +132,63 @@ class Suite:
         return sorted({f for c in self.cases.values() for f in c.flags})
 
 
-def load(directory=DEFAULT_DIR):
-    """The suite in `directory`: every scenery-vectors JSON file and cases.txt."""
-    directory = Path(directory)
+def vectors_digest(files):
+    """The digest of a vector set, {file name: bytes}: the sha256 of the listing
+    `sha256sum` prints for the files in name order, so that
+
+        cd DIR && sha256sum $(ls | LC_ALL=C sort) | sha256sum
+
+    recomputes it with standard tools."""
+    listing = "".join(f"{hashlib.sha256(files[name]).hexdigest()}  {name}\n" for name in sorted(files))
+    return hashlib.sha256(listing.encode()).hexdigest()
+
+
+def vector_files(directory):
+    """{name: bytes} of the vector files in `directory`: every .json and cases.txt."""
+    if isinstance(directory, str):
+        directory = Path(directory)
     if not directory.is_dir():
         raise VectorError(f"no vector directory {directory} (pass --vectors DIR)")
+    files = {}
+    for entry in sorted(directory.iterdir(), key=lambda e: e.name):
+        if entry.name.endswith(".json") or entry.name == "cases.txt":
+            try:
+                files[entry.name] = entry.read_bytes()
+            except OSError as exc:
+                raise VectorError(f"cannot read {entry}: {exc}") from None
+    if "cases.txt" not in files:
+        raise VectorError(f"{directory} has no cases.txt, the flat form of its cases")
+    return files
+
+
+def identify(directory=DEFAULT_DIR):
+    """(suite version, generator version, number of cases, digest) of the vectors in
+    `directory`, from cases.txt's header and the files' bytes alone: quick, for --version."""
+    files = vector_files(directory)
+    lines = files["cases.txt"].decode("utf-8", "replace").splitlines()
+    versions = dict.fromkeys(("suite", "generator"), "?")
+    if len(lines) > 1:
+        words = lines[1].replace(",", "").split()
+        versions.update({key: words[words.index(key) + 1] for key in versions
+                         if key in words[:-1]})
+    count = sum(1 for line in lines if line.strip() and not line.startswith("#"))
+    return versions["suite"], versions["generator"], count, vectors_digest(files)
+
+
+def load(directory=DEFAULT_DIR):
+    """The suite in `directory` (a path, or an importlib.resources folder): every
+    scenery-vectors JSON file and cases.txt."""
+    if isinstance(directory, str):
+        directory = Path(directory)
+    files = vector_files(directory)
     suite = Suite(directory)
-    for path in sorted(directory.glob("*.json")):
+    for name, data in files.items():
+        if not name.endswith(".json"):
+            continue
+        path = directory / name
         try:
-            document = json.loads(path.read_text())
-        except (OSError, ValueError) as exc:
+            document = json.loads(data)
+        except ValueError as exc:
             raise VectorError(f"{path}: cannot read it as JSON: {exc}") from None
         if not isinstance(document, dict) or document.get("format") != FORMAT:
             continue  # the schema, or some other file: not vectors
@@ -141,7 +198,8 @@ def load(directory=DEFAULT_DIR):
         _add_file(suite, path, document)
     if not suite.cases:
         raise VectorError(f"{directory} holds no {FORMAT} JSON files")
-    _attach_lines(suite, directory / "cases.txt")
+    _attach_lines(suite, directory / "cases.txt", files["cases.txt"].decode("utf-8", "replace"))
+    suite.digest = vectors_digest(files)
     return suite
 
 
@@ -149,6 +207,7 @@ def _add_file(suite, path, document):
     operation = document.get("operation", path.stem)
     suite.headers[operation] = document
     suite.generator_version = document.get("generator_version", suite.generator_version)
+    suite.suite_version = document.get("suite_version", suite.suite_version)
     for raw in document.get("cases", []):
         try:
             case = Case.from_document(raw, operation)
@@ -159,11 +218,8 @@ def _add_file(suite, path, document):
         suite.cases[case.id] = case
 
 
-def _attach_lines(suite, path):
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise VectorError(f"cannot read the flat cases: {exc}") from None
+def _attach_lines(suite, path, text):
+    lines = text.splitlines()
     if not lines or not lines[0].startswith(FLAT_HEADER):
         raise VectorError(f"{path}: the first line must be '{FLAT_HEADER}'")
     for number, line in enumerate(lines, 1):

@@ -198,7 +198,7 @@ def soaks(implementations, tmp_path_factory):
 def test_a_soak_passes_a_correct_implementation(soaks):
     out, err, status, report = soaks["correct"]
     assert status == 0, out + err
-    assert "PASS: every one of the" in out and "total" in out
+    assert "PASS: " in out and "total" in out
     summary = json.loads(report.read_text())
     assert summary["ok"] and summary["graded"] + sum(
         row["skipped"] for row in summary["families"].values()) == 2000

@@ -1,79 +1,127 @@
-"""python -m conformance run|grade|list|generate: check an implementation against the vectors,
-or against fresh cases (generate, run --soak, run --case)."""
+"""scenery run|grade|list|cases|generate (python -m conformance ... in the repository): check an
+implementation against the vectors, or against fresh cases (generate, run --soak, run --case)."""
 import argparse
 import json
+import math
+import os
 import shlex
 import sys
 from pathlib import Path
 
+from .. import __version__
 from ..files import write_atomically
 from ..generator import GENERATOR_VERSION, fresh
 from ..generator.writer import write_all
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
-from ..suite import DEFAULT_DIR, FLAT_HEADER, Suite, VectorError, load
+from ..progress import progress
+from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import answers as answer_protocol
 from . import digits, process, soak
 from .grading import grade
-from .report import Report
+from .report import Report, shorten
+
+# What `run` allows the command's standard output: enough for any honest answers, not endless
+# output (spec/11, 'Limits').
+OUTPUT_CAP_PER_CASE = 1000
+OUTPUT_CAP_FLOOR = 16 << 20
+
+
+def output_cap(cases):
+    """The bytes of standard output allowed for `cases` cases."""
+    return max(OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE * cases)
+
 
 EPILOG = """\
 examples:
-  python -m conformance run --precision binary32 -- build/cpp/stable/driver
-  python -m conformance run --precision binary64 --family far-sphere -- python my_tracer.py
-  my_tracer < conformance/vectors/cases.txt > answers.txt
-  python -m conformance grade --precision binary64 answers.txt
-  python -m conformance list
+  {prog} run --precision binary32 -- ./my_driver
+  {prog} run --precision binary64 --family far-sphere -- python my_tracer.py
+  {prog} cases > cases.txt; my_tracer < cases.txt > answers.txt
+  {prog} grade --precision binary64 answers.txt
+  {prog} list
 
 fresh cases (spec/11, 'Fresh cases and soaking'):
-  python -m conformance generate --family far-sphere --family grazing --count 500 --seed 42 --out my-vectors
-  python -m conformance run --vectors my-vectors --precision binary32 -- build/cpp/stable/driver
-  python -m conformance run --soak 100000 --seed 7 --precision binary32 -- build/cpp/stable/driver
-  python -m conformance run --case sphere/far-sphere/s42-17 --precision binary32 -- build/cpp/stable/driver
+  {prog} generate --family far-sphere --family grazing --count 500 --seed 42 --out my-vectors
+  {prog} run --vectors my-vectors --precision binary32 -- ./my_driver
+  {prog} run --soak 100000 --seed 7 --precision binary32 -- ./my_driver
+  {prog} run --case sphere/far-sphere/s42-17 --precision binary32 -- ./my_driver
 
 The implementation reads case lines (conformance/vectors/cases.txt's form) on
 its standard input and writes one answer line per case on its standard output:
 """ + "".join(f"  ID {op.answer:<18} {op.name:<8} {op.answer_note}".rstrip() + "\n"
-              for op in OPERATIONS.values() if op.answer) + """\
+              for op in OPERATIONS.values() if op.answer) + f"""\
   ID error              any case whose inputs it refused
 The whole protocol, with a worked example: spec/09-conformance.md and
 spec/11-checking-an-implementation.md.
 
+limits (run): the command is killed after --timeout SECONDS, or once it has
+written more than {OUTPUT_CAP_PER_CASE} bytes per case (at least {OUTPUT_CAP_FLOOR >> 20} MiB) to its standard
+output; what it answered by then is graded.  Its standard error is read to
+the end, never graded and never a reason to stop it; the report shows its
+last lines.
+
 exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
-malformed, missing, extra or duplicate answers); 2 bad usage or vectors.
-"""
-
-GENERATE_EPILOG = """\
-Each case is a new draw of a family with a random draw, built exactly as the
-committed cases are; its id (sphere/far-sphere/s42-17: family, seed, serial)
-regenerates it alone (run --case ID).  The families that can be drawn fresh:
-""" + "".join(f"  {name}\n" for name in fresh.FRESH) + """\
-The directory gets one file per operation and cases.txt, the committed
-suite's form (spec/09); run and grade read it with --vectors DIR.
+malformed, missing, extra or duplicate answers); 2 bad usage (an option's
+value included), bad vectors, or a command that cannot be started (not
+found, not executable).
 """
 
 
-def count(text):
-    """A number of cases: an integer >= 1."""
+def seconds(text):
+    """--timeout's value: a number of seconds, more than 0 and finite."""
     try:
-        value = int(text)
+        value = float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of cases") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{value}: the number of cases must be 1 or more")
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"'{text}': the time in seconds must be a finite number > 0")
     return value
 
 
-def seed(text):
-    """A seed: an integer >= 0."""
+def case_count(text):
+    """--worst's value: a whole number, 0 or more."""
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
     if value < 0:
-        raise argparse.ArgumentTypeError(f"'{text}': a seed is a whole number >= 0")
+        raise argparse.ArgumentTypeError(f"'{text}': the count must be 0 or more")
     return value
+
+
+def wanted(text):
+    """A number of cases wanted (--soak, --count): a whole number, 1 or more."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of cases") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"'{text}': the number of cases must be 1 or more")
+    return value
+
+
+def seed(text):
+    """--seed's value: a whole number, 0 or more."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"'{text}': a seed is a whole number, 0 or more")
+    return value
+
+
+GENERATE_EPILOG = """\
+Each case is a new draw of a family with a random draw, built exactly as the
+committed cases are; its id (sphere/far-sphere/s42-17: family, seed, serial)
+regenerates it alone ({prog} run --case ID).  The families that can be drawn
+fresh:
+""" + "".join(f"  {name}\n" for name in fresh.FRESH) + """\
+The directory gets one file per operation and cases.txt, the committed
+suite's form (spec/09, 'Fresh cases'); run, grade and list read it with
+--vectors DIR.
+"""
 
 
 def ulps_bound(text):
@@ -87,13 +135,44 @@ def ulps_bound(text):
     return value
 
 
-def parser():
+def default_prog():
+    """The command as the user typed it, for --help and for the commands the report
+    suggests: 'scenery' when installed, 'python -m conformance' in the repository."""
+    return "python -m conformance" if __package__.split(".")[0] == "conformance" else "scenery"
+
+
+def identity(directory=DEFAULT_DIR):
+    """What --version prints: the package, the suite it carries, the digest of its vectors."""
+    suite_version, generator_version, count, digest = identify(directory)
+    return (f"scenery {__version__}: suite {suite_version} ({count} cases, vectors sha256 {digest}), "
+            f"generator {generator_version}, format {FORMAT_VERSION}")
+
+
+class PrintVersion(argparse.Action):
+    """--version: the suite's version and digest, read from the vectors carried."""
+
+    def __init__(self, option_strings, dest, **kwargs):
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS,
+                         help="print the suite's version and the digest of its vectors, and exit")
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        try:
+            print(identity())
+        except VectorError as exc:
+            parser.exit(2, f"error: {exc}\n")
+        parser.exit(0)
+
+
+def parser(prog=None):
+    prog = prog or default_prog()
+    epilog = EPILOG.format(prog=prog)
     top = argparse.ArgumentParser(
-        prog="python -m conformance",
+        prog=prog,
         description="Check a ray/scene intersection implementation against scenery's conformance vectors.",
-        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
+    top.add_argument("--version", action=PrintVersion)
     commands = top.add_subparsers(dest="command", required=True,
-                                  metavar="{run,grade,list,generate}")
+                                  metavar="{run,grade,list,cases,generate}")
 
     def common(sub):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
@@ -105,8 +184,8 @@ def parser():
                          help="grade only cases carrying flag F; repeatable")
         sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
-        sub.add_argument("--worst", type=int, default=3, metavar="N",
-                         help="failed cases shown per family, worst first (default: %(default)s)")
+        sub.add_argument("--worst", type=case_count, default=3, metavar="N",
+                         help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
         sub.add_argument("--json", type=Path, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
@@ -117,48 +196,54 @@ def parser():
     run = commands.add_parser("run", help="feed the cases to a command and grade its answers",
                               description="Feed the applicable cases to CMD's standard input, "
                                           "grade the answers on its standard output.",
-                              epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+                              epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(run)
-    run.add_argument("--timeout", type=float, default=300.0, metavar="SECONDS",
-                     help="kill the command after this long; answers so far are graded (default: %(default)s)")
+    run.add_argument("--timeout", type=seconds, default=300.0, metavar="SECONDS",
+                     help="kill the command after this long (a finite number > 0); answers so far are graded "
+                          "(default: %(default)s)")
     run.add_argument("--save-answers", type=Path, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
     run.add_argument("--case", action="append", default=[], metavar="ID",
                      help="run only case ID: a fresh id (sphere/far-sphere/s42-17) is "
                           "regenerated, any other is looked up in --vectors; repeatable")
-    run.add_argument("--soak", type=count, metavar="N",
+    run.add_argument("--soak", type=wanted, metavar="N",
                      help="instead of the vectors, stream N fresh cases (of the --family "
-                          "families, or all that can be drawn fresh, in turn), grading each "
-                          "answer as it arrives, in constant memory; --timeout is then the "
-                          "longest the command may neither read a case nor answer one")
+                          "families, or of every one that can be drawn fresh, in turn) and grade "
+                          "each answer as it arrives, in constant memory; --timeout is then the "
+                          "longest the command may neither read a case nor write an answer")
     run.add_argument("--seed", type=seed, metavar="S",
-                     help="the seed of --soak's cases (default 0)")
+                     help="the seed of --soak's cases, a whole number >= 0 (default 0)")
     run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
                      help="the implementation under test, after '--'")
 
     offline = commands.add_parser("grade", help="grade a results file written offline",
                                   description="Grade RESULTS_FILE, the answers an implementation "
                                               "wrote for conformance/vectors/cases.txt ('-': standard input).",
-                                  epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+                                  epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     common(offline)
     offline.add_argument("results", metavar="RESULTS_FILE")
 
     listing = commands.add_parser("list", help="list the families and flags, with their case counts")
     listing.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
+    flat = commands.add_parser("cases", help="print the cases as the implementation reads them (cases.txt)",
+                               description="Print cases.txt, every case in the flat form, for an "
+                                           "implementation to answer offline ('grade' grades its answers).")
+    flat.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR")
 
     generating = commands.add_parser(
         "generate", help="write a fresh suite: new cases of the random families, seeded",
         description="Write COUNT fresh cases of each family F at seed S to DIR, in the "
                     "committed vectors' form (exact values, tolerances, outcomes, flags).",
-        epilog=GENERATE_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+        epilog=GENERATE_EPILOG.format(prog=prog),
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     generating.add_argument("--family", action="append", default=[], metavar="F",
                             help="a family to draw ('far-sphere' or 'sphere/far-sphere'; a bare "
                                  "name draws every family of that name); repeatable; default: "
                                  "every family that can be drawn fresh")
-    generating.add_argument("--count", type=count, default=100, metavar="N",
-                            help="cases of each family (default: %(default)s)")
+    generating.add_argument("--count", type=wanted, default=100, metavar="N",
+                            help="cases of each family, 1 or more (default: %(default)s)")
     generating.add_argument("--seed", type=seed, default=0, metavar="S",
-                            help="the seed; the ids say it (default: %(default)s)")
+                            help="the seed, a whole number >= 0; the ids say it (default: %(default)s)")
     generating.add_argument("--out", type=Path, required=True, metavar="DIR",
                             help="the directory to write (files of the same names are replaced)")
     return top
@@ -169,18 +254,19 @@ def usage(message):
     return 2
 
 
-def main(argv=None):
-    args = parser().parse_args(argv)
+def main(argv=None, prog=None):
+    prog = prog or default_prog()
+    args = parser(prog).parse_args(argv)
     if args.command == "generate":
-        return generate(args)
+        return generate(args, prog)
     if args.command == "run":
         command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
         if args.seed is not None and args.soak is None:
             return usage("--seed goes with --soak (a fresh id in --case says its own seed)")
         if args.soak is not None:
-            return run_soak(args, command)
+            return run_soak(args, command, prog)
         if args.case:
-            return run_cases(args, command)
+            return run_cases(args, command, prog)
     try:
         suite = load(args.vectors)
     except VectorError as exc:
@@ -188,12 +274,15 @@ def main(argv=None):
         return 2
     if args.command == "list":
         return list_suite(suite)
+    if args.command == "cases":
+        sys.stdout.write((args.vectors / "cases.txt").read_text())
+        return 0
     unknown = [f for f in args.family if f not in {c.family for c in suite.cases.values()}
                and f not in suite.known_families()]
     unknown_flags = [f for f in args.flag if f not in suite.known_flags()]
     if unknown or unknown_flags:
         what = ", ".join([f"family '{f}'" for f in unknown] + [f"flag '{f}'" for f in unknown_flags])
-        print(f"error: no such {what}; 'python -m conformance list' shows them", file=sys.stderr)
+        print(f"error: no such {what}; '{prog} list' shows them", file=sys.stderr)
         return 2
     cases = suite.select(args.precision, args.family, args.flag)
     if not cases:
@@ -225,50 +314,40 @@ def finish(report, args):
         except OSError as exc:
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
+    if not report.started:      # a command that does not exist is a usage problem, not a failure
+        return 2
     return 0 if report.ok else 1
 
 
 # -- fresh cases (conformance/generator/fresh.py, spec/11 'Fresh cases and soaking') --
 
-def generate(args):
-    """python -m conformance generate: a fresh suite written to --out."""
+def generate(args, prog):
+    """generate: a fresh suite written to --out."""
     try:
         chosen = fresh.select(args.family)
     except fresh.FreshError as exc:
         return usage(exc)
-    if args.out.resolve() == DEFAULT_DIR.resolve():
-        return usage(f"{args.out} holds the committed vectors; 'make vectors' regenerates them, "
+    if isinstance(DEFAULT_DIR, Path) and args.out.resolve() == DEFAULT_DIR.resolve():
+        return usage(f"{args.out} holds the committed vectors ('make vectors' regenerates them); "
                      f"a fresh suite goes elsewhere")
     if args.out.exists() and not args.out.is_dir():
         return usage(f"{args.out} is not a directory")
     total = args.count * len(chosen)
-    progress = soak.progress_display(total, "generate")
-    done = [0]
-
-    def step(n):
-        done[0] += n
-        if progress and (done[0] % 50 == 0 or done[0] == total):
-            progress.show(done[0])
-
-    try:
-        texts = fresh.suite_texts(chosen, args.count, args.seed, step)
-    finally:
-        if progress:
-            progress.close()
+    with progress(total, "generate", "case") as bar:
+        texts = fresh.suite_texts(chosen, args.count, args.seed, bar.update)
     try:
         write_all({args.out / name: text for name, text in texts.items()})
     except OSError as exc:
         return usage(f"cannot write {args.out}: {exc}")
     print(f"wrote {total} fresh cases ({args.count} of each of {len(chosen)} families, seed "
           f"{args.seed}) to {args.out}: {', '.join(sorted(texts))}")
-    print(f"check an implementation on them: python -m conformance run --vectors {args.out} "
-          f"--precision binary64 -- CMD")
+    print(f"check an implementation on them: {prog} run --vectors {shlex.quote(str(args.out))} "
+          f"--precision binary32 -- ./my_driver")
     return 0
 
 
-def run_soak(args, command):
+def run_soak(args, command, prog):
     """run --soak N: fresh cases streamed to the command (conformance/runner/soak.py)."""
-    seed_value = args.seed or 0
     clash = [name for name, given in (("--case", args.case), ("--flag", args.flag),
                                       ("--save-answers", args.save_answers)) if given]
     if clash:
@@ -279,11 +358,11 @@ def run_soak(args, command):
         mix = fresh.select(args.family, args.precision)
     except fresh.FreshError as exc:
         return usage(exc)
-    return soak.soak(args.soak, seed_value, mix, args.precision, command, args.timeout,
-                     args.max_ulps, args.json)
+    return soak.soak(args.soak, args.seed or 0, mix, args.precision, command, args.timeout,
+                     args.max_ulps, args.json, prog=prog)
 
 
-def run_cases(args, command):
+def run_cases(args, command, prog):
     """run --case ID ...: those cases alone, a fresh id regenerated, any other from --vectors."""
     if args.family or args.flag:
         return usage("--case names the cases itself: no --family or --flag with it")
@@ -307,16 +386,31 @@ def run_cases(args, command):
                 return usage(f"no case {case_id} in {args.vectors}, and it is no fresh id "
                              f"(OPERATION/FAMILY/sSEED-SERIAL)")
             case = committed.cases[case_id]
-            chosen.generator_version = committed.generator_version
         if args.precision not in case.results:
             return usage(f"case {case_id} has binary64 inputs: it applies at binary64 only")
         chosen.cases[case.id] = case
-    if committed is None:
-        chosen.generator_version = GENERATOR_VERSION
-    cases = list(chosen.cases.values())
-    report = check_command(chosen, cases, args.precision, command, args.timeout,
-                           args.save_answers, max_ulps=args.max_ulps)
+    if committed is not None:
+        chosen.generator_version = committed.generator_version
+        chosen.suite_version, chosen.digest = committed.suite_version, committed.digest
+    else:
+        chosen.generator_version, chosen.suite_version = GENERATOR_VERSION, __version__
+        chosen.digest = "(fresh cases)"
+    report = check_command(chosen, list(chosen.cases.values()), args.precision, command,
+                           args.timeout, args.save_answers, max_ulps=args.max_ulps)
     return finish(report, args)
+
+
+def console(prog=None):
+    """The `scenery` command (and python -m conformance, and the zipapp): main's status,
+    with a reader that went away (`scenery list | head`) not counted as an error."""
+    try:
+        status = main(prog=prog)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Point stdout at devnull so the interpreter's final flush does not raise again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = 0
+    sys.exit(status)
 
 
 def feed_text(cases):
@@ -326,16 +420,9 @@ def feed_text(cases):
 
 def check_command(suite, cases, precision, command, timeout, save_answers=None, max_ulps=None):
     """Run `command` on `cases` and grade it (`max_ulps`: the strict grade's bound): the Report."""
-    cap = max(16 << 20, 1000 * len(cases))
-    bar = None
-    if sys.stderr.isatty():   # a progress bar for a person watching, nothing in logs
-        from tqdm import tqdm
-        bar = tqdm(total=len(cases), unit="answer", desc=command[0], leave=False)
-    try:
-        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update if bar else None)
-    finally:
-        if bar:
-            bar.close()
+    cap = output_cap(len(cases))
+    with progress(len(cases), command[0], "answer") as bar:
+        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update)
     if save_answers:
         try:
             write_atomically(save_answers, outcome.stdout)
@@ -343,23 +430,35 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None, 
             print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
     source = f"command: {shlex.join(command)}"
     report = check_text(suite, cases, precision, outcome.stdout, source, offline=False, max_ulps=max_ulps)
-    report.stderr = outcome.stderr
-    answered = len(cases) - sum("unanswered" in v.tags for v in report.verdicts)
-    progress = f"after answering {answered} of {len(cases)} cases"
-    run_problems = []
-    if outcome.start_error:
-        run_problems.append(f"could not start {command[0]!r}: {outcome.start_error}")
-    if outcome.timed_out:
-        run_problems.append(f"timed out after {timeout:g} s and was killed, {progress} (--timeout SECONDS)")
-    elif outcome.truncated:
-        run_problems.append(f"printed more than {cap} bytes and was stopped, {progress}")
-    elif process.describe_status(outcome.status):
-        run_problems.append(f"{process.describe_status(outcome.status)} {progress}")
-    if outcome.stopped_reading and answered < len(cases):
-        run_problems.append("stopped reading its standard input before the last case")
-    report.problems[:0] = run_problems
+    report.stderr, report.stderr_bytes = outcome.stderr, outcome.stderr_bytes
+    report.started = not outcome.start_error
+    report.run_problems = run_problems(outcome, report, command, timeout, cap)
     report.source += f" ({outcome.seconds:.2f} s)"
     return report
+
+
+def run_problems(outcome, report, command, timeout, cap):
+    """What went wrong with the run itself (process.Run `outcome`): what stopped the command,
+    else how it ended if not well, else that it answered nothing or stopped reading.  Each
+    explains the ones after it, so the first that applies is said alone: a list of one line,
+    or empty for a clean run."""
+    cases = len(report.verdicts)
+    answered = cases - sum("unanswered" in v.tags for v in report.verdicts)
+    so_far = f"after answering {answered} of {cases} cases"
+    if outcome.start_error:
+        return [f"could not start {command[0]!r}: {outcome.start_error}"]
+    if outcome.timed_out:
+        return [f"timed out after {timeout:g} s and was killed, {so_far} (the limit: --timeout SECONDS)"]
+    if outcome.truncated:
+        return [f"wrote more than {cap} bytes to standard output and was stopped, {so_far} (the cap: "
+                f"{OUTPUT_CAP_PER_CASE} bytes per case, at least {OUTPUT_CAP_FLOOR >> 20} MiB)"]
+    if process.describe_status(outcome.status):
+        return [f"{process.describe_status(outcome.status)} {so_far}"]
+    if not answered:
+        return [f"exited with status 0 without answering any of the {cases} cases"]
+    if outcome.stopped_reading and answered < cases:
+        return [f"stopped reading its standard input before the last case, {so_far}"]
+    return []
 
 
 def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
@@ -370,8 +469,9 @@ def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
     answers = answer_protocol.read(text, everything)
     verdicts = [grade(c, answers.by_id.get(c.id), precision, max_ulps) for c in cases]
     report = Report(precision, source, verdicts, generator_version=suite.generator_version,
+                    suite_version=suite.suite_version, vectors_digest=suite.digest,
                     printing=digits.check(text, verdicts, precision), max_ulps=max_ulps)
-    problems = report.problems
+    problems = report.output_problems
 
     def examples(items, show):
         return "; ".join(show(x) for x in items[:3]) + (" ..." if len(items) > 3 else "")
@@ -386,13 +486,13 @@ def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
     malformed = [v.answer for v in verdicts if "malformed" in v.tags]
     if malformed:
         problems.append(f"{len(malformed)} malformed answers (graded as failures): "
-                        + examples(malformed, lambda a: f"line {a.line_number} '{_short(a.text)}': {a.problem}"))
+                        + examples(malformed, lambda a: f"line {a.line_number} '{shorten(a.text)}': {a.problem}"))
     if answers.unknown:
         problems.append(f"{len(answers.unknown)} answers for ids that are no case: "
-                        + examples(answers.unknown, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+                        + examples(answers.unknown, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
     if answers.garbage:
         problems.append(f"{len(answers.garbage)} lines that are no answer (no case id first): "
-                        + examples(answers.garbage, lambda x: f"line {x[0]} '{_short(x[1])}'"))
+                        + examples(answers.garbage, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
     duplicated = [i for i in answers.duplicates if i in operations]
     if duplicated:
         problems.append(f"{len(duplicated)} cases answered more than once (the first answer is graded): "
@@ -417,7 +517,3 @@ def list_suite(suite):
     for flag in suite.known_flags():
         print(f"  {flag}: {suite.flag_meaning(flag) or '(not defined in any header)'}")
     return 0
-
-
-def _short(text, limit=60):
-    return text if len(text) <= limit else text[:limit - 3] + "..."

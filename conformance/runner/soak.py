@@ -30,14 +30,17 @@ import sys
 import threading
 import time
 import traceback
-from collections import Counter, OrderedDict, deque
+from collections import Counter, OrderedDict
 
+from .. import __version__ as SUITE_VERSION
 from ..files import write_atomically
-from ..generator import fresh
+from ..generator import GENERATOR_VERSION, fresh
+from ..progress import progress
 from ..suite import ACCEPTABLE, FAIL, FLAT_HEADER, PASS
 from . import answers as answer_protocol
 from . import process
 from .grading import grade
+from .report import shorten, stderr_tail
 
 WINDOW = 2048
 """Cases kept between writing a line and reading its answer; an answer after that regenerates."""
@@ -45,36 +48,7 @@ SHOWN = 20
 """Failures printed, each with its command; the rest are counted."""
 LISTED = 1000
 """Failures kept for --json."""
-STDERR_KEPT = 64 << 10
-"""The last bytes of the command's standard error kept, to show when it misbehaves."""
 COLUMNS = (PASS, ACCEPTABLE, FAIL, "skipped")
-
-
-def progress_display(total, label, stream=None):
-    """What shows the soak's progress on standard error while it runs — a line rewritten in
-    place — or None when standard error is not a terminal (logs get the summary alone).
-
-    The one place to change for a shared progress display."""
-    stream = stream or sys.stderr
-    return _ProgressLine(total, label, stream) if stream.isatty() else None
-
-
-class _ProgressLine:
-    def __init__(self, total, label, stream):
-        self.total, self.label, self.stream = total, label, stream
-        self.started, self.width = time.monotonic(), 0
-
-    def show(self, done, failed=None):
-        rate = done / max(time.monotonic() - self.started, 1e-9)
-        text = (f"{self.label}: {done}/{self.total} cases"
-                + ("" if failed is None else f", {failed} failed") + f", {rate:.0f} cases/s")
-        self.stream.write("\r" + text.ljust(self.width))
-        self.stream.flush()
-        self.width = len(text)
-
-    def close(self):
-        self.stream.write("\r" + " " * self.width + "\r")
-        self.stream.flush()
 
 
 class Serials:
@@ -132,17 +106,18 @@ class Noted:
         return "; ".join(map(str, self.examples)) + (" ..." if self.count > 3 else "")
 
 
-def reproduce(case_id, precision, command, max_ulps=None):
-    """The command that runs the one case `case_id` again."""
+def reproduce(case_id, precision, command, max_ulps=None, prog="python -m conformance"):
+    """The command that runs the one case `case_id` again (`prog`: the checker as the user
+    runs it)."""
     strict = [] if max_ulps is None else ["--max-ulps", f"{max_ulps:g}"]
-    return shlex.join(["python", "-m", "conformance", "run", "--case", case_id,
-                       "--precision", precision, *strict, "--", *command])
+    return prog + " " + shlex.join(["run", "--case", case_id, "--precision", precision,
+                                    *strict, "--", *command])
 
 
 class Soak:
     def __init__(self, n, seed, mix, precision, command, timeout=300.0, max_ulps=None,
-                 window=WINDOW):
-        self.n, self.seed, self.mix, self.precision = n, seed, mix, precision
+                 window=WINDOW, prog="python -m conformance"):
+        self.n, self.seed, self.mix, self.precision, self.prog = n, seed, mix, precision, prog
         self.command, self.timeout, self.max_ulps, self.window = command, timeout, max_ulps, window
         self.names = {f.name for f in mix}
         self.tally = {f.name: Counter() for f in mix}
@@ -158,9 +133,9 @@ class Soak:
         self.last = time.monotonic()      # when either side last moved
         self.stopped_reading = self.timed_out = self.flooded = False
         self.start_error, self.status, self.seconds = "", None, 0.0
-        self.stderr = deque()
-        self.stderr_size = 0
+        self.stderr, self.stderr_bytes = bytearray(), 0    # its tail, as `run` keeps it
         self.internal_error = ""          # a bug of ours (a draw or the grader raised)
+        self.unanswered, self.unanswered_ids = 0, []
 
     def family(self, serial):
         return self.mix[(serial - 1) % len(self.mix)]
@@ -223,15 +198,11 @@ class Soak:
                     return
 
     def _drain(self, stream):
-        while True:
-            block = stream.read1(65536)
-            if not block:
-                return
-            with self.lock:
-                self.stderr.append(block)
-                self.stderr_size += len(block)
-                while self.stderr_size > STDERR_KEPT and len(self.stderr) > 1:
-                    self.stderr_size -= len(self.stderr.popleft())
+        """Standard error, read to the end and never graded: its last STDERR_KEPT bytes kept."""
+        while block := stream.read1(65536):
+            self.stderr_bytes += len(block)
+            self.stderr.extend(block)
+            del self.stderr[:-process.STDERR_KEPT]
 
     def _answer(self, case_id, fields, number, text):
         try:
@@ -239,7 +210,7 @@ class Soak:
         except fresh.FreshError:
             parsed = None
         if parsed is None or not self._ours(*parsed):
-            (self.not_asked if "/" in case_id else self.garbage).note(f"line {number} '{_short(text)}'")
+            (self.not_asked if "/" in case_id else self.garbage).note(f"line {number} '{shorten(text, 80)}'")
             return
         family, seed, serial = parsed
         with self.lock:
@@ -251,7 +222,7 @@ class Soak:
                 case, state = self.pending.pop(case_id, None), "open"
                 self.done.add(serial)
         if state == "not asked":
-            self.not_asked.note(f"line {number} '{_short(text)}'")
+            self.not_asked.note(f"line {number} '{shorten(text, 80)}'")
             return
         if state == "done":
             # answered before, or skipped (never asked): only the case itself says which
@@ -283,18 +254,25 @@ class Soak:
                 "reproduce": self.reproduce(case.id)}
 
     def reproduce(self, case_id):
-        return reproduce(case_id, self.precision, self.command, self.max_ulps)
+        return reproduce(case_id, self.precision, self.command, self.max_ulps, self.prog)
 
     # -- the run --------------------------------------------------------------
 
-    def run(self, progress=None):
+    def run(self, show_progress=True):
+        """Run the soak (a progress line on standard error if it is a terminal): self."""
+        label = f"soak {self.command[0]}"
+        with progress(self.n, label, "case", enabled=show_progress) as bar:
+            self._run(bar, label)
+        return self
+
+    def _run(self, bar, label):
         started = time.monotonic()
         try:
             proc = subprocess.Popen(self.command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                     stderr=subprocess.PIPE, start_new_session=True)
         except (OSError, ValueError) as exc:
             self.start_error = str(exc)
-            return self
+            return
         threads = [threading.Thread(target=self._write, args=(proc.stdin,), daemon=True),
                    threading.Thread(target=self._read, args=(proc.stdout, proc), daemon=True),
                    threading.Thread(target=self._drain, args=(proc.stderr,), daemon=True)]
@@ -304,8 +282,9 @@ class Soak:
         reader = threads[1]
         while reader.is_alive():
             reader.join(0.25)
-            if progress:
-                progress.show(self.graded + self.skipped, self.failed)
+            if self.failed:
+                bar.desc = f"{label} ({self.failed} failed)"
+            bar.update(self.graded + self.skipped - bar.done)
             if time.monotonic() - self.last > self.timeout:
                 self.timed_out = True
                 break
@@ -322,10 +301,7 @@ class Soak:
             thread.join(timeout=5)
         self.status = proc.returncode
         self.seconds = time.monotonic() - started
-        if progress:
-            progress.close()
         self._count_unanswered()
-        return self
 
     def _count_unanswered(self):
         """Every case asked and neither answered nor skipped counts as failed: unanswered."""
@@ -346,7 +322,7 @@ class Soak:
 
     def problems(self):
         out = []
-        progress = f"after {self.graded} answers to {self.asked} cases"
+        so_far = f"after {self.graded} answers to {self.asked} cases"
         if self.internal_error:
             out.append(f"the soak itself failed (a bug in the runner or the generator, not in "
                        f"the command):\n{self.internal_error}")
@@ -354,11 +330,11 @@ class Soak:
             out.append(f"could not start {self.command[0]!r}: {self.start_error}")
         if self.timed_out:
             out.append(f"neither read a case nor wrote an answer for {self.timeout:g} s, and was "
-                       f"killed, {progress} (--timeout SECONDS)")
+                       f"killed, {so_far} (--timeout SECONDS)")
         elif self.flooded:
-            out.append(f"printed far more lines than there are cases and was stopped, {progress}")
+            out.append(f"printed far more lines than there are cases and was stopped, {so_far}")
         elif process.describe_status(self.status):
-            out.append(f"{process.describe_status(self.status)} {progress}")
+            out.append(f"{process.describe_status(self.status)} {so_far}")
         if self.stopped_reading and self.asked < self.n:
             out.append(f"stopped reading its standard input after {self.asked} of {self.n} cases")
         elif self.asked < self.n and not self.start_error:
@@ -386,38 +362,42 @@ class Soak:
 
     def render(self):
         total = self.totals()
-        skipped = total["skipped"]
         rate = self.graded / self.seconds if self.seconds else 0.0
-        lines = [f"soak: {self.n} fresh cases at {self.precision}, seed {self.seed}, "
-                 f"{len(self.mix)} families in turn; command: {shlex.join(self.command)}",
-                 f"  {self.graded} answers graded in {self.seconds:.2f} s ({rate:.0f} cases/s)"
-                 + (f"; {skipped} skipped (binary64 inputs)" if skipped else "")
-                 + (f"; {self.regenerated} drawn again from their ids" if self.regenerated else ""),
-                 "", f"{'family':<32}" + "".join(f"{c:>11}" for c in COLUMNS)]
+        strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
+        out = [f"scenery soak at {self.precision}{strict}: {self.n} fresh cases, seed {self.seed}, "
+               f"{len(self.mix)} families in turn (suite {SUITE_VERSION}, generator "
+               f"{GENERATOR_VERSION}), command: {shlex.join(self.command)} "
+               f"({self.seconds:.2f} s, {rate:.0f} cases/s)"]
+        problems = self.problems()
+        out += [f"  ! {p}" for p in problems]
+        out += stderr_tail(self.stderr.decode("utf-8", errors="replace"), self.stderr_bytes)
+        out.append(f"  {self.graded} answers graded"
+                   + (f"; {total['skipped']} cases skipped (binary64 inputs)" if total["skipped"] else "")
+                   + (f"; {self.regenerated} drawn again from their ids" if self.regenerated else ""))
+        width = max(len(name) for name in [*self.tally, "family"])
+        out += ["", f"{'family':<{width}}" + "".join(f"{c:>11}" for c in COLUMNS)]
         for name, row in self.tally.items():
-            lines.append(f"{name:<32}" + "".join(f"{row[c]:>11}" for c in COLUMNS))
-        lines.append(f"{'total':<32}" + "".join(f"{total[c]:>11}" for c in COLUMNS))
-        lines.append("")
-        for problem in self.problems():
-            lines.append(f"problem: {problem}")
-        if self.failed:
-            lines.append(f"FAIL: {self.failed} cases failed; each line's command runs that case "
-                         f"again:")
+            out.append(f"{name:<{width}}" + "".join(f"{row[c]:>11}" for c in COLUMNS)
+                       + ("  <-- FAIL" if row[FAIL] else ""))
+        out.append(f"{'total':<{width}}" + "".join(f"{total[c]:>11}" for c in COLUMNS))
+        if self.failures:
+            out += ["", f"Failures, each with the command that runs it again:"]
             for failure in self.failures[:SHOWN]:
-                lines.append(f"  {failure['id']}: {_short(failure['reason'], 200)}")
-                lines.append(f"    {failure['reproduce']}")
+                out.append(f"  {failure['id']}: {shorten(failure['reason'], 200)}")
+                out.append(f"    {failure['reproduce']}")
             if self.failed > SHOWN:
-                lines.append(f"  ... and {self.failed - SHOWN} more (--json FILE lists the first "
-                             f"{LISTED})")
-        elif self.problems():
-            lines.append("FAIL: the run was not clean (above)")
+                out.append(f"  ... and {self.failed - SHOWN} more (--json FILE lists the first "
+                           f"{LISTED})")
+        out.append("")
+        counts = f"{total[PASS]} passed, {total[ACCEPTABLE]} acceptable, {total[FAIL]} failed"
+        if self.unanswered:
+            counts += f" ({self.unanswered} of them unanswered)"
+        if self.ok:
+            out.append(f"PASS: {counts}.")
         else:
-            lines.append(f"PASS: every one of the {self.graded} cases graded passed or was "
-                         f"acceptable")
-        if not self.ok and self.stderr:
-            tail = b"".join(self.stderr).decode("utf-8", errors="replace").splitlines()[-12:]
-            lines += ["", "the command's standard error, the last lines:"] + [f"  {x}" for x in tail]
-        return "\n".join(lines) + "\n"
+            out.append(f"FAIL: {counts}" + ("; the run was not clean (! above)" if problems else "")
+                       + ".")
+        return "\n".join(out) + "\n"
 
     def as_dict(self):
         return {"soak": self.n, "seed": self.seed, "precision": self.precision,
@@ -426,16 +406,19 @@ class Soak:
                 "regenerated": self.regenerated,
                 "families": {name: {c: row[c] for c in (*COLUMNS, "unanswered")}
                              for name, row in self.tally.items()},
+                "suite_version": SUITE_VERSION, "generator_version": GENERATOR_VERSION,
                 "problems": self.problems(), "failed": self.failed,
+                "stderr": {"bytes": self.stderr_bytes,
+                           "tail": self.stderr.decode("utf-8", errors="replace")},
                 "failures_listed": f"the first {LISTED}", "failures": self.failures}
 
 
 def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, json_path=None,
-         out=None, window=WINDOW):
-    """Run the soak and print its summary: the exit status (0 clean, 1 not, 2 bad --json)."""
+         out=None, window=WINDOW, prog="python -m conformance"):
+    """Run the soak and print its summary: the exit status (0 clean, 1 not, 2 for a
+    command that cannot start or a --json that cannot be written)."""
     out = out or sys.stdout
-    progress = progress_display(n, f"soak {command[0]}")
-    run = Soak(n, seed, mix, precision, command, timeout, max_ulps, window).run(progress)
+    run = Soak(n, seed, mix, precision, command, timeout, max_ulps, window, prog).run()
     out.write(run.render())
     if json_path:
         try:
@@ -443,6 +426,8 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, json_pa
         except OSError as exc:
             print(f"error: cannot write the JSON report {json_path}: {exc}", file=sys.stderr)
             return 2
+    if run.start_error:         # as for run: a command that cannot start is a usage problem
+        return 2
     return 0 if run.ok else 1
 
 
@@ -454,5 +439,3 @@ def _finite(x):
     return x if x is None or x == x and abs(x) != float("inf") else str(x)
 
 
-def _short(text, limit=80):
-    return text if len(text) <= limit else text[:limit - 3] + "..."
