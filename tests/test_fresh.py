@@ -264,7 +264,7 @@ MISBEHAVES = """\
 
 
 def test_a_soak_sees_missing_duplicate_and_unasked_answers(tmp_path):
-    mix = fresh.select(["point_at/random"])
+    mix = fresh.select(["point_at/random", "normal_at/random"])      # in turn: 5 is point_at's
     run = Soak(12, 3, mix, "binary64", script(tmp_path, "misbehaves.py", MISBEHAVES),
                timeout=60).run()
     problems = "\n".join(run.problems())
@@ -273,7 +273,8 @@ def test_a_soak_sees_missing_duplicate_and_unasked_answers(tmp_path):
     assert "--case point_at/random/s3-5" in problems
     assert "1 cases answered more than once" in problems
     assert "1 answers for cases that were not asked" in problems and "1 lines that are no" in problems
-    assert run.tally["point_at/random"]["fail"] == 1
+    assert run.tally["point_at/random"]["fail"] == 1 and run.tally["normal_at/random"]["fail"] == 0
+    assert run.tally["normal_at/random"]["pass"] == 6 and run.tally["point_at/random"]["pass"] == 5
 
 
 def test_serials_keep_runs():

@@ -174,7 +174,7 @@ class Soak:
                 pass
 
     def _read(self, stdout, proc):
-        cap = 4 * self.n + 10000          # lines: far more than any answer needs
+        cap = 4 * self.n + 10000          # lines: far more than any answers need (spec/11)
         number = 0
         while True:
             raw = stdout.readline(1 << 16)
