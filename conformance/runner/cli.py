@@ -68,48 +68,30 @@ found, not executable).
 """
 
 
-def seconds(text):
-    """--timeout's value: a number of seconds, more than 0 and finite."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number of seconds") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"'{text}': the time in seconds must be a finite number > 0")
-    return value
+def option_value(convert, what, acceptable, requirement):
+    """An argparse type: `convert(text)` (int or float), which must be `acceptable`;
+    argparse's error names the option, these messages say what it must be."""
+    def parse(text):
+        try:
+            value = convert(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"'{text}' is not {what}") from None
+        if not acceptable(value):
+            raise argparse.ArgumentTypeError(f"'{text}': {requirement}")
+        return value
+    return parse
 
 
-def case_count(text):
-    """--worst's value: a whole number, 0 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"'{text}': the count must be 0 or more")
-    return value
-
-
-def wanted(text):
-    """A number of cases wanted (--soak, --count): a whole number, 1 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number of cases") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"'{text}': the number of cases must be 1 or more")
-    return value
-
-
-def seed(text):
-    """--seed's value: a whole number, 0 or more."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a whole number") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"'{text}': a seed is a whole number, 0 or more")
-    return value
+seconds = option_value(float, "a number of seconds", lambda v: math.isfinite(v) and v > 0,
+                       "the time in seconds must be a finite number > 0")          # --timeout
+case_count = option_value(int, "a whole number", lambda v: v >= 0,
+                          "the count must be 0 or more")                           # --worst
+wanted = option_value(int, "a whole number of cases", lambda v: v >= 1,
+                      "the number of cases must be 1 or more")                     # --soak, --count
+seed = option_value(int, "a whole number", lambda v: v >= 0,
+                    "a seed is a whole number, 0 or more")                         # --seed
+ulps_bound = option_value(float, "a number of ulps", lambda v: v >= 0,             # nan is not >= 0
+                          "the bound in ulps must be a number >= 0")               # --max-ulps (inf: none)
 
 
 GENERATE_EPILOG = """\
@@ -122,17 +104,6 @@ The directory gets one file per operation and cases.txt, the committed
 suite's form (spec/09, 'Fresh cases'); run, grade and list read it with
 --vectors DIR.
 """
-
-
-def ulps_bound(text):
-    """--max-ulps's value: a number of ulps, 0 or more (inf: no bound)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"'{text}' is not a number of ulps") from None
-    if value != value or value < 0:
-        raise argparse.ArgumentTypeError(f"'{text}': the bound in ulps must be a number >= 0")
-    return value
 
 
 def default_prog():
