@@ -1,11 +1,15 @@
 # Tangled from spec/15-rounding-once.md by tools/tangle.py. Do not edit: edit the spec and run `make tangle`.
-"""Sphere roots that round once: correctly rounded binary32 and binary64 answers."""
+"""Answers that round once: sphere roots, a plane's t, points, normals and the closest
+hit, correctly rounded at binary32 and binary64."""
 import math
 import struct
 from fractions import Fraction
 
-from .sphere import lab_convention
-from .vector import exponent, normalized, real, scaled, split_exponent, unscale, vector
+from .constants import NO_HIT
+from .plane import Plane
+from .ray import Ray
+from .sphere import Sphere, difference, lab_convention
+from .vector import Vec3, exponent, normalized, real, scaled, split_exponent, unscale, vector
 
 FORMATS = {"binary32": (24, -126, 128), "binary64": (53, -1022, 1024)}
 """precision -> (p, emin, emax + 1): significand bits, least normal exponent,
@@ -251,15 +255,21 @@ def round_surds(terms, den, precision):
         k *= 2
 
 
-def exact_roots(P, D, C, r, normalize, precision):
-    """The real roots of |P + D t - C| = r for the binary inputs, increasing, each
-    exact and rounded once to `precision` (-inf for a negative one)."""
+def exact_quadratic(P, D, C, r):
+    """(f, d, a, b, delta) as Fractions: f = P - C, d = D, a = D.D, the half
+    coefficient b = f.D and delta = b^2 - ac, c = f.f - r^2, all exact."""
     f = [Fraction(p) - Fraction(c) for p, c in zip(P, C)]
     d = [Fraction(x) for x in D]
     a = sum(x * x for x in d)
     b = sum(x * y for x, y in zip(f, d))
     c = sum(x * x for x in f) - Fraction(r) ** 2
-    delta = b * b - a * c
+    return f, d, a, b, b * b - a * c
+
+
+def exact_roots(P, D, C, r, normalize, precision):
+    """The real roots of |P + D t - C| = r for the binary inputs, increasing, each
+    exact and rounded once to `precision` (-inf for a negative one)."""
+    _, _, a, b, delta = exact_quadratic(P, D, C, r)
     if delta < 0:
         return []
     # t = (-b -+ sqrt(delta)) / a for the direction as given; for a unit one,
@@ -275,27 +285,45 @@ def exact_roots(P, D, C, r, normalize, precision):
     return [round_surds(terms, a, precision) for terms in values]
 
 
-def _inputs(origin, direction, center, radius, normalize, precision):
-    """The arguments checked as the reference's Ray and Sphere check them (and,
-    for binary32 answers, that they are binary32 numbers)."""
+def binary32_number(value, name):
+    """`value` as a finite binary32 number, or an error naming `name`."""
+    x = real(value, name)
+    if round32(x) != x:
+        raise ValueError(f"{name} = {x!r} is not a binary32 number "
+                         "(round the inputs to binary32 first)")
+    return x
+
+
+def _precision(precision):
+    if precision not in FORMATS:
+        raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
+    return precision
+
+
+def _ray_inputs(origin, direction, normalize, precision):
+    """The ray's arguments checked as the reference's Ray checks them (and, for
+    binary32 answers, that they are binary32 numbers): (P, D)."""
     if not isinstance(normalize, bool):
         raise TypeError(f"normalize must be True or False, not {normalize!r}")
     take = binary32_vector if precision == "binary32" else vector
-    P, D, C = take(origin, "origin"), take(direction, "direction"), take(center, "center")
-    r = take((radius, 0, 0), "radius")[0] if precision == "binary32" else real(radius, "radius")
+    P, D = take(origin, "origin"), take(direction, "direction")
     if D == (0.0, 0.0, 0.0):
         raise ValueError("direction must not be the zero vector")
+    return P, D
+
+
+def _sphere_inputs(center, radius, precision):
+    """The sphere's arguments checked as the reference's Sphere checks them: (C, r)."""
+    C = (binary32_vector if precision == "binary32" else vector)(center, "center")
+    r = (binary32_number if precision == "binary32" else real)(radius, "radius")
     if r <= 0:
         raise ValueError(f"radius must be > 0, got {r!r}")
-    return P, D, C, r
+    return C, r
 
 
-def solve(origin, direction, center, radius, normalize=True, precision="binary64"):
-    """((count, t1, t2), path): the roots rounded once to `precision`, and which
-    path settled them: "binary64", "double-word" or "exact"."""
-    if precision not in FORMATS:
-        raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
-    P, D, C, r = _inputs(origin, direction, center, radius, normalize, precision)
+def rounded_roots(P, D, C, r, normalize, precision):
+    """(roots, path): the real roots of the checked inputs, increasing, each rounded
+    once to `precision` (-inf for a negative one), and the rung that settled them."""
     attempts = [("double-word", lambda: refined_roots(P, D, C, r, normalize))]
     if precision == "binary32":
         unit = normalized(D, "direction") if normalize else D
@@ -306,8 +334,18 @@ def solve(origin, direction, center, radius, normalize=True, precision="binary64
             if roots is not None:
                 rounded = [settle(hi, lo, bound, precision) for hi, lo, bound in roots]
                 if None not in rounded:
-                    return lab_convention(rounded), path
-    return lab_convention(exact_roots(P, D, C, r, normalize, precision)), "exact"
+                    return rounded, path
+    return exact_roots(P, D, C, r, normalize, precision), "exact"
+
+
+def solve(origin, direction, center, radius, normalize=True, precision="binary64"):
+    """((count, t1, t2), path): the roots rounded once to `precision`, and which
+    path settled them: "binary64", "double-word" or "exact"."""
+    _precision(precision)
+    P, D = _ray_inputs(origin, direction, normalize, precision)
+    C, r = _sphere_inputs(center, radius, precision)
+    roots, path = rounded_roots(P, D, C, r, normalize, precision)
+    return lab_convention(roots), path
 
 
 def intersections_binary32(origin, direction, center, radius, normalize=True):
@@ -320,3 +358,271 @@ def intersections_binary64(origin, direction, center, radius, normalize=True):
     """(count, t1, t2) with the lab's conventions, every t the exact root for
     these inputs rounded once to binary64."""
     return solve(origin, direction, center, radius, normalize, "binary64")[0]
+
+
+def settle_value(x, bound):
+    """settle() at binary32 for a value whose sign needs no certifying: also an
+    exact 0 (x and bound both 0)."""
+    return 0.0 if x == 0 and bound == 0 else settle(x, 0.0, bound, "binary32")
+
+
+def round_signed(terms, den, precision):
+    """sum(coef sqrt(R) for coef, R in terms) / den (den > 0), of either sign,
+    rounded once to `precision`; +0.0 for 0."""
+    value = round_surds(terms, den, precision)
+    if value == -math.inf:      # negative: its magnitude, rounded (ties to even is symmetric)
+        value = -round_surds([(-coef, R) for coef, R in terms], den, precision)
+    return value + 0.0
+
+
+def plane_binary64(P, D, N, d, normalize):
+    """(t, bound): chapter 4's t = -(P.N + d)/(D.N) in binary64 for binary32
+    inputs, times |D| for a normalized ray; None if the sign of D.N is uncertain."""
+    n, m = P.dot(N) + d, D.dot(N)
+    size_n = abs(P[0] * N[0]) + abs(P[1] * N[1]) + abs(P[2] * N[2]) + abs(d)
+    size_m = abs(D[0] * N[0]) + abs(D[1] * N[1]) + abs(D[2] * N[2])
+    error_n, error_m = 4 * U * size_n, 4 * U * size_m
+    if not abs(m) > error_m:
+        return None
+    t = -n / m
+    bound = U * abs(t) + (error_n + abs(t) * (1 + 2 * U) * error_m) / (abs(m) - error_m)
+    if normalize:
+        length = D.length()
+        t, bound = t * length, length * ((1 + 2 * U) * bound + 2 * U * abs(t)) + 2 * U * abs(t * length)
+    return t, bound
+
+
+def plane_exact(P, D, N, d, normalize, precision):
+    """-(P.N + d)/(D.N), times |D| for a normalized ray, exact and rounded once
+    to `precision` (-inf if negative); None where D.N = 0."""
+    p, v, w = ([Fraction(x) for x in u] for u in (P, D, N))
+    n = sum(x * y for x, y in zip(p, w)) + Fraction(d)
+    m = sum(x * y for x, y in zip(v, w))
+    if m == 0:
+        return None
+    unit = sum(x * x for x in v) if normalize else Fraction(1)
+    sign = 1 if m > 0 else -1
+    return round_surds([(-sign * n, unit)], abs(m), precision)
+
+
+def plane_t(P, D, N, d, normalize, precision):
+    """The plane's t for checked inputs, rounded once, with the lab's conventions
+    (NO_HIT: parallel, behind the origin, or past the largest finite number)."""
+    t = None
+    if precision == "binary32":
+        fast = plane_binary64(P, D, N, d, normalize)
+        t = None if fast is None else settle(fast[0], 0.0, fast[1], precision)
+    if t is None:
+        t = plane_exact(P, D, N, d, normalize, precision)
+    return t + 0.0 if t is not None and 0 <= t < math.inf else NO_HIT
+
+
+def point_binary64(P, D, t, normalize):
+    """(X, bounds): chapter 2's P + D t in binary64 (the reference's Ray) for
+    binary32 inputs, and a bound of each coordinate's error."""
+    ray = Ray(P, D, normalize)
+    X = ray.point_at(t)
+    if normalize:
+        return X, [5 * U * abs(u * t) + 2 * U * abs(x) for u, x in zip(ray.direction, X)]
+    return X, [2 * U * abs(x) for x in X]
+
+
+def point_exact(P, D, t, normalize, precision):
+    """P + D t (D/|D| for a normalized ray), each coordinate exact and rounded
+    once to `precision` (+-inf past its range)."""
+    p, v, tt = [Fraction(x) for x in P], [Fraction(x) for x in D], Fraction(t)
+    if not normalize:
+        return Vec3(*(round_signed([(p[i] + tt * v[i], 1)], 1, precision) for i in range(3)))
+    a = sum(x * x for x in v)
+    return Vec3(*(round_signed([(p[i] * a, 1), (tt * v[i], a)], a, precision) for i in range(3)))
+
+
+def normal_binary64(w):
+    """(n, bounds): chapter 1's normalized(w) in binary64, w within u of the exact
+    vector (a sphere's X - C) or exact (a plane's N)."""
+    n = normalized(w, "the normal's vector")
+    return n, [6 * U * abs(x) for x in n]
+
+
+def normal_exact(w, precision):
+    """w/|w| for the Fractions w, each component exact and rounded once."""
+    S = sum(x * x for x in w)
+    return Vec3(*(round_signed([(x, S)], S, precision) for x in w))
+
+
+def hit_normal_binary64(P, D, C, r, normalize, which):
+    """(n, bounds) at root `which` (0 near, 1 far) of the sphere's binary64 rung, in
+    binary64, with a bound of each component's error; None where that rung is undecided."""
+    problem = Scaled(P, normalized(D, "direction") if normalize else D, C, r)
+    if not problem.decided() or problem.discrim < 0:
+        return None
+    tau, _, bound = problem.roots()[which]
+    f, D, r = problem.f, problem.D, problem.r
+    n, bounds = [], []
+    for i in range(3):
+        w = f[i] + D[i] * tau
+        n.append(w / r)
+        error = 2 * U * abs(f[i]) + 5 * U * abs(D[i] * tau) + (1 + 2.0 ** -40) * abs(D[i]) * bound
+        bounds.append((error + 2 * U * abs(w)) / r + 2 * U * abs(n[-1]))
+    return Vec3(*n), bounds
+
+
+def hit_normal_exact(P, D, C, r, which, precision):
+    """(X - C)/r at the sphere's exact root `which` (0 near or tangent, 1 far),
+    each component exact and rounded once: (a f - b D -+ D sqrt(delta)) / (a r)."""
+    f, d, a, b, delta = exact_quadratic(P, D, C, r)
+    s = 0 if delta == 0 else (-1 if which == 0 else 1)
+    return Vec3(*(round_signed([(a * f[i] - b * d[i], 1), (s * d[i], delta)], a * Fraction(r), precision)
+                  for i in range(3)))
+
+
+def _sign(x):
+    return (x > 0) - (x < 0)
+
+
+def sign_of(x, y, R):
+    """The sign of x + y sqrt(R), exactly (Fractions, R >= 0)."""
+    sx, sy = _sign(x), _sign(y) if R else 0
+    if sy == 0 or sx == sy:
+        return sx or sy
+    if sx == 0:
+        return sy
+    return sx * _sign(x * x - y * y * R)     # opposite signs: the larger square wins
+
+
+def sign_of_two(x, y, R1, z, R2):
+    """The sign of x + y sqrt(R1) + z sqrt(R2), exactly."""
+    left, sz = sign_of(x, y, R1), _sign(z) if R2 else 0
+    if sz == 0 or left == sz:
+        return left or sz
+    if left == 0:
+        return sz
+    # (x + y sqrt(R1))^2 - z^2 R2 = (x^2 + y^2 R1 - z^2 R2) + 2 x y sqrt(R1)
+    return left * sign_of(x * x + y * y * R1 - z * z * R2, 2 * x * y, R1)
+
+
+def exact_hit(P, D, obj, which):
+    """The object's hit t for D as given, exactly, as (x, y, R): t = x + y sqrt(R)."""
+    if isinstance(obj, Sphere):
+        _, _, a, b, delta = exact_quadratic(P, D, obj.center, obj.radius)
+        return -b / a, Fraction(0 if delta == 0 else (-1 if which == 0 else 1), 1) / a, delta
+    N, d = obj.normal, Fraction(obj.distance)
+    n = sum(Fraction(p) * Fraction(x) for p, x in zip(P, N)) + d
+    m = sum(Fraction(v) * Fraction(x) for v, x in zip(D, N))
+    return -n / m, Fraction(0), Fraction(0)
+
+
+def first_hit(P, D, obj, normalize, precision):
+    """(t, which) of the object's closest hit, t rounded once, or None: `which` is
+    the sphere's root (0 near or tangent, 1 far), None for a plane."""
+    if isinstance(obj, Sphere):
+        roots, _ = rounded_roots(P, D, obj.center, obj.radius, normalize, precision)
+        return next(((t + 0.0, which) for which, t in enumerate(roots) if 0 <= t < math.inf), None)
+    t = plane_t(P, D, obj.normal, obj.distance, normalize, precision)
+    return None if t == NO_HIT else (t, None)
+
+
+def _difference(first, second):
+    """(x, y, R1, z, R2) with first - second = x + y sqrt(R1) + z sqrt(R2)."""
+    (x1, y1, R1), (x2, y2, R2) = first, second
+    return x1 - x2, y1, R1, -y2, R2
+
+
+def _plane_inputs(normal, distance, precision):
+    """The plane's arguments checked as the reference's Plane checks them: (N, d)."""
+    N = (binary32_vector if precision == "binary32" else vector)(normal, "normal")
+    d = (binary32_number if precision == "binary32" else real)(distance, "distance")
+    if N == (0.0, 0.0, 0.0):
+        raise ValueError("normal must not be the zero vector")
+    return N, d
+
+
+def plane_intersection(origin, direction, normal, distance, normalize=True, precision="binary64"):
+    """Plane(distance, normal).intersection(Ray(origin, direction, normalize)), the
+    exact t rounded once to `precision`, or NO_HIT."""
+    P, D = _ray_inputs(origin, direction, normalize, _precision(precision))
+    N, d = _plane_inputs(normal, distance, precision)
+    return plane_t(P, D, N, d, normalize, precision)
+
+
+def point_at(origin, direction, t, normalize=True, precision="binary64"):
+    """Ray(origin, direction, normalize).point_at(t), each coordinate exact and rounded
+    once to `precision`; an error where one is past its largest finite number."""
+    P, D = _ray_inputs(origin, direction, normalize, _precision(precision))
+    t = (binary32_number if precision == "binary32" else real)(t, "t") + 0.0
+    if t < 0:
+        raise ValueError(f"t must be >= 0, got {t!r}")
+    X = None
+    if precision == "binary32":
+        fast, bounds = point_binary64(P, D, t, normalize)
+        X = [settle_value(x, bound) for x, bound in zip(fast, bounds)]
+    if X is None or None in X:
+        X = point_exact(P, D, t, normalize, precision)
+    if not all(math.isfinite(x) for x in X):
+        raise ValueError(f"point_at({t!r}) overflows {precision}")
+    return Vec3(*X)
+
+
+def _normal(w, exact, precision):
+    """w/|w| rounded once: the fast rung on the binary64 w (binary32), else `exact()`."""
+    if precision == "binary32":
+        fast, bounds = normal_binary64(w)
+        n = [settle_value(x, bound) for x, bound in zip(fast, bounds)]
+        if None not in n:
+            return Vec3(*n)
+    return normal_exact(exact(), precision)
+
+
+def sphere_normal(center, point, precision="binary64"):
+    """Sphere(center, r).normal_at(point), (X - C)/|X - C| exact and rounded once to
+    `precision`; an error at the center."""
+    take = binary32_vector if _precision(precision) == "binary32" else vector
+    C, X = take(center, "center"), take(point, "point")
+    if X == C:
+        raise ValueError("point is the sphere's center, where no normal is defined")
+    return _normal(difference(X, C)[0], lambda: [Fraction(x) - Fraction(c) for x, c in zip(X, C)],
+                   precision)
+
+
+def plane_normal(normal, point, precision="binary64"):
+    """Plane(d, normal).normal_at(point), N/|N| exact and rounded once to `precision`
+    (the same at every point, which must still be a point)."""
+    N, _ = _plane_inputs(normal, 0.0, _precision(precision))
+    (binary32_vector if precision == "binary32" else vector)(point, "point")
+    return _normal(N, lambda: [Fraction(x) for x in N], precision)
+
+
+def closest_hit(origin, direction, objects, normalize=True, precision="binary64"):
+    """(index, t, normal) of the object whose exact first hit is closest (the first
+    added of exactly equal ones), t and the normal there rounded once to
+    `precision`; None when the ray meets nothing."""
+    P, D = _ray_inputs(origin, direction, normalize, _precision(precision))
+    best = None
+    for index, obj in enumerate(objects):
+        if isinstance(obj, Sphere):
+            _sphere_inputs(obj.center, obj.radius, precision)
+        elif isinstance(obj, Plane):
+            _plane_inputs(obj.normal, obj.distance, precision)
+        else:
+            raise TypeError(f"objects[{index}] must be a Sphere or a Plane, not {type(obj).__name__}")
+        hit = first_hit(P, D, obj, normalize, precision)
+        if hit is None:
+            continue
+        if best is None or hit[0] < best[1] or (
+                hit[0] == best[1] and sign_of_two(*_difference(exact_hit(P, D, obj, hit[1]),
+                                                               exact_hit(P, D, best[3], best[2]))) < 0):
+            best = (index, hit[0], hit[1], obj)
+    if best is None:
+        return None
+    index, t, which, obj = best
+    if isinstance(obj, Plane):
+        return index, t, plane_normal(obj.normal, P, precision)
+    fast = None
+    if precision == "binary32":
+        fast = hit_normal_binary64(P, D, obj.center, obj.radius, normalize, which)
+    if fast is not None:
+        n = [settle_value(x, bound) for x, bound in zip(*fast)]
+        if None not in n:
+            return index, t, Vec3(*n)
+    return index, t, hit_normal_exact(P, D, obj.center, obj.radius, which, precision)
+

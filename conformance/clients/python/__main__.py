@@ -1,14 +1,19 @@
 """python -m conformance.clients.python: the reference behind the answer protocol.
 
     python -m conformance run --precision binary64 -- python -m conformance.clients.python
+    python -m conformance run --precision binary32 --max-ulps 0.5 -- python -m conformance.clients.python --rounded binary32
 
-A deliberately wrong variant answers the same way through
+With --rounded PRECISION the answers are the rounds-once functions' of
+reference/rounded.py (spec/15), every number the exact one rounded once to
+PRECISION.  A deliberately wrong variant answers the same way through
 `python -m conformance.mutants.client NAME` (conformance/mutants).
 """
 import argparse
+import functools
 import sys
 import traceback
 
+from . import rounded
 from .adapter import answer
 
 
@@ -26,11 +31,17 @@ def serve(reply_to=answer, lines=sys.stdin, out=sys.stdout):
 
 
 def main(argv=None):
-    argparse.ArgumentParser(
+    parser = argparse.ArgumentParser(
         prog="python -m conformance.clients.python",
         description="Answer scenery's flat cases (stdin) with the reference implementation (stdout), "
                     "in binary64.",
-        epilog="A mutant of the reference: python -m conformance.mutants.client NAME").parse_args(argv)
+        epilog="A mutant of the reference: python -m conformance.mutants.client NAME")
+    parser.add_argument("--rounded", choices=("binary32", "binary64"), metavar="PRECISION",
+                        help="answer with the rounds-once functions (spec/15) at PRECISION "
+                             "(binary32 or binary64) instead")
+    args = parser.parse_args(argv)
+    if args.rounded:
+        return serve(functools.partial(rounded.answer, precision=args.rounded))
     return serve()
 
 

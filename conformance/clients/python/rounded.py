@@ -1,0 +1,82 @@
+"""The rounds-once reference (reference/rounded.py, spec/15) behind the answer protocol.
+
+    python -m conformance run --precision binary32 --max-ulps 0.5 -- python -m conformance.clients.python --rounded binary32
+
+Every number of the answer is the exact one rounded once to the precision,
+written with repr (the shortest decimal that round-trips), which strtod reads
+exactly: a binary32 answer is read back as that binary32 number.
+"""
+from reference import Plane, Sphere
+from reference import rounded
+
+
+def answer(line, precision):
+    """The answer line for one case line (without the newline), or None for a comment."""
+    words = line.split()
+    if not words or words[0].startswith("#"):
+        return None
+    operation, case_id = words[0], words[1]
+    try:
+        if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
+            kind, v = words[2], _floats(words[3:10])
+            if kind == "sphere":
+                _sphere(v[0:3], v[3], precision)
+                n = rounded.sphere_normal(v[0:3], v[4:7], precision)
+            else:
+                _plane(v[0:3], v[3], precision)
+                n = rounded.plane_normal(v[0:3], v[4:7], precision)
+            return f"{case_id} {_show(n)}"
+        normalize, v = words[2] == "1", _floats(words[3:9])
+        P, D, rest = v[0:3], v[3:6], words[9:]
+        return f"{case_id} {SOLVERS[operation](P, D, normalize, rest, precision)}"
+    except (ValueError, TypeError):
+        return f"{case_id} error"
+
+
+def _floats(words):
+    return [float.fromhex(w) for w in words]
+
+
+def _show(values):
+    return " ".join(repr(x) for x in values)
+
+
+def _sphere(C, r, precision):
+    """The reference's Sphere, its inputs also checked as binary32 numbers at binary32."""
+    rounded._sphere_inputs(C, r, precision)
+    return Sphere(C, r)
+
+
+def _plane(N, d, precision):
+    rounded._plane_inputs(N, d, precision)
+    return Plane(d, N)
+
+
+def _sphere_case(P, D, normalize, rest, precision):
+    v = _floats(rest)
+    count, t1, t2 = rounded.solve(P, D, v[0:3], v[3], normalize, precision)[0]
+    return f"{count} {t1!r} {t2!r}"
+
+
+def _plane_case(P, D, normalize, rest, precision):
+    v = _floats(rest)
+    return repr(rounded.plane_intersection(P, D, v[0:3], v[3], normalize, precision))
+
+
+def _point_at_case(P, D, normalize, rest, precision):
+    return _show(rounded.point_at(P, D, float.fromhex(rest[0]), normalize, precision))
+
+
+def _scene_case(P, D, normalize, rest, precision):
+    objects, words = [], rest[1:]
+    for _ in range(int(rest[0])):
+        kind, v, words = words[0], _floats(words[1:5]), words[5:]
+        objects.append(_sphere(v[0:3], v[3], precision) if kind == "sphere" else _plane(v[0:3], v[3], precision))
+    hit = rounded.closest_hit(P, D, objects, normalize, precision)
+    if hit is None:
+        return "-1 -1"
+    index, t, normal = hit
+    return f"{index} {t!r} {_show(normal)}"
+
+
+SOLVERS = {"sphere": _sphere_case, "plane": _plane_case, "point_at": _point_at_case, "scene": _scene_case}
