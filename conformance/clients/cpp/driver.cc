@@ -58,7 +58,15 @@ public:
 
 std::string show(float x) {
     char buffer[32];
+#if SCENERY_STABLE == 2
+    // The runner reads answers with strtod (spec/09, 'The answer protocol'):
+    // %.9g names a float uniquely for strtof, but strtod reads a decimal up to
+    // about a twelfth of an ulp away from it, which --max-ulps 0.5 would
+    // count.  %.17g of the float's double is read back as the float itself.
+    std::snprintf(buffer, sizeof buffer, "%.17g", static_cast<double>(x));
+#else
     std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(x));
+#endif
     return buffer;
 }
 
@@ -120,7 +128,11 @@ std::string sceneCase(Fields &in) {
     if (index < 0) return "-1 -1";
     std::string answer = std::to_string(index) + " " + show(t);
     try {   // the normal at the hit; left out if the point or the normal is undefined
+#if SCENERY_STABLE == 2
+        Vector3F n = scene.getObject(index).getHitNormal(r);   // at the exact hit, rounded once
+#else
         Vector3F n = scene.getObject(index).getSurfaceNormal(r.getPointAtT(t));
+#endif
         answer += " " + show(n.x) + " " + show(n.y) + " " + show(n.z);
     } catch (const std::invalid_argument &) {
     }

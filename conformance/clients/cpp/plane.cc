@@ -5,7 +5,7 @@ Plane::Plane(float d, const Vector3F &n)
     if (normal.isZero()) throw std::invalid_argument("normal must not be the zero vector");
 }
 
-#if SCENERY_STABLE
+#if SCENERY_STABLE == 1
 namespace {
 
 // u.v + extra = s 2^E, returned as s with E in `E`: each product formed from
@@ -41,7 +41,11 @@ float scaledDot(const Vector3F &u, const Vector3F &v, float extra, int &E) {
 float Plane::intersection(const Ray &r) const {
     const Vector3F &P = r.getOrigin();
     const Vector3F &D = r.getDirection();
-#if SCENERY_STABLE
+#if SCENERY_STABLE == 2
+    // spec/15, "The plane's t": the exact t for these float inputs, rounded once.
+    float t = roundedPlaneT(P, r.getGivenDirection(), r.isNormalized(), normal, distance);
+    (void)D;
+#elif SCENERY_STABLE
     // n = P.N + d and m = D.N in range at any magnitude, t = -(n/m) scaled back
     int eM, eN, g, h;
     float m = scaledDot(D, normal, 0.0f, eM);
@@ -60,5 +64,20 @@ float Plane::intersection(const Ray &r) const {
 
 Vector3F Plane::getSurfaceNormal(const Vector3F &point) const {
     requireFinite(point, "point");
+#if SCENERY_STABLE == 2
+    return roundedUnit(normal, Vector3F());   // N/|N|, rounded once
+#else
     return normalized(normal);
+#endif
 }
+
+#if SCENERY_STABLE == 2
+float Plane::firstHit(const Ray &r, ExactHit &hit) const {
+    hit.sphere = false;
+    hit.v = normal;
+    hit.s = distance;
+    return intersection(r);
+}
+
+Vector3F Plane::getHitNormal(const Ray &r) const { return getSurfaceNormal(r.getOrigin()); }
+#endif

@@ -424,21 +424,25 @@ uint32_t toBits(float x) {
     return k;
 }
 
-// sign(midpoint above the float with bits k - t*); +1 above FLT_MAX's.
-int aboveMidpoint(const Exact &q, Which which, uint32_t k) {
+// sign(the midpoint above the float with bits k - v*), `compare` giving
+// sign(m - v*) for a double m; +1 above FLT_MAX's.
+template <class Compare>
+int aboveMidpoint(const Compare &compare, uint32_t k) {
     if (k >= INF_BITS) return 1;
     double x = static_cast<double>(fromBits(k));
     double next = k + 1 == INF_BITS ? 0x1p128 : static_cast<double>(fromBits(k + 1));
-    return compareToRoot(q, which, (x + next) / 2);   // exact: 25 bits
+    return compare((x + next) / 2);   // exact: 25 bits
 }
 
-// The positive exact root t* rounded to float (ties to even; +inf past FLT_MAX's
-// midpoint), found from `guess` by the smallest k whose upper midpoint is >= t*.
-float roundRoot(const Exact &q, Which which, double guess) {
+// The positive exact value v* rounded to float (ties to even; +inf past FLT_MAX's
+// midpoint), found from `guess` by the smallest k whose upper midpoint is >= v*;
+// compare(m) = sign(m - v*), exactly.
+template <class Compare>
+float roundPositive(const Compare &compare, double guess) {
     if (!(guess >= 0)) guess = 1;
     float g = static_cast<float>(std::fmin(guess, static_cast<double>(FLT_MAX)));
     int64_t k0 = toBits(g), lo, hi;   // the answer is in (lo, hi]: up(lo) false, up(hi) true
-    if (aboveMidpoint(q, which, static_cast<uint32_t>(k0)) >= 0) {
+    if (aboveMidpoint(compare, static_cast<uint32_t>(k0)) >= 0) {
         hi = k0;
         for (int64_t step = 1;; step *= 2) {
             int64_t k = k0 - step;
@@ -446,7 +450,7 @@ float roundRoot(const Exact &q, Which which, double guess) {
                 lo = -1;
                 break;
             }
-            if (aboveMidpoint(q, which, static_cast<uint32_t>(k)) < 0) {
+            if (aboveMidpoint(compare, static_cast<uint32_t>(k)) < 0) {
                 lo = k;
                 break;
             }
@@ -460,7 +464,7 @@ float roundRoot(const Exact &q, Which which, double guess) {
                 hi = INF_BITS;
                 break;
             }
-            if (aboveMidpoint(q, which, static_cast<uint32_t>(k)) >= 0) {
+            if (aboveMidpoint(compare, static_cast<uint32_t>(k)) >= 0) {
                 hi = k;
                 break;
             }
@@ -469,14 +473,19 @@ float roundRoot(const Exact &q, Which which, double guess) {
     }
     while (hi - lo > 1) {
         int64_t mid = lo + (hi - lo) / 2;
-        if (aboveMidpoint(q, which, static_cast<uint32_t>(mid)) >= 0)
+        if (aboveMidpoint(compare, static_cast<uint32_t>(mid)) >= 0)
             hi = mid;
         else
             lo = mid;
     }
     uint32_t k = static_cast<uint32_t>(hi);
-    if (k < INF_BITS && (k & 1) && aboveMidpoint(q, which, k) == 0) ++k;   // a tie: to even
+    if (k < INF_BITS && (k & 1) && aboveMidpoint(compare, k) == 0) ++k;   // a tie: to even
     return fromBits(k);
+}
+
+// The positive exact root t* of kind `which` rounded to float.
+float roundRoot(const Exact &q, Which which, double guess) {
+    return roundPositive([&](double m) { return compareToRoot(q, which, m); }, guess);
 }
 
 // Rung 3: the roots decided and rounded exactly; guesses (t of the roots, in
@@ -500,6 +509,128 @@ int exactRoots(const double P[3], const double D[3], const double C[3], double r
     return 2;
 }
 
+// ---- the other operations (spec/15, "The other operations") -----------------
+//
+// Each is rounded once as the roots are: a fast rung, the reference's binary64
+// formula on the float inputs with a bound of its error and settle's test, then
+// an exact rung that rounds by the signs of exact expansions at float midpoints
+// (roundSigned).  The exact expressions are the ones listed in the header
+// comment's terms: products of at most four inputs, and at most four more
+// factors in a square, every component a multiple of 2^-900 below 2^800.
+
+// v / |v| as chapter 1's normalized computes it in double: scaled by a power of
+// two, hypot (CPython's, hypot3), divided.  v != 0.
+void normalizedDouble(const double v[3], double out[3]) {
+    int e;
+    std::frexp(max3(std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])), &e);
+    double w[3];
+    for (int i = 0; i < 3; ++i) w[i] = std::ldexp(v[i], -e);
+    double length = hypot3(w);
+    for (int i = 0; i < 3; ++i) out[i] = w[i] / length;
+}
+
+// |v| as CPython's math.hypot(*v) computes it (the same scaling, exact here).
+double lengthDouble(const double v[3]) {
+    int e;
+    std::frexp(max3(std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2])), &e);
+    double w[3];
+    for (int i = 0; i < 3; ++i) w[i] = std::ldexp(v[i], -e);
+    return std::ldexp(hypot3(w), e);
+}
+
+// settle() for a value whose sign needs no certifying: also an exact 0.
+bool settleValue(double x, double bound, float &out) {
+    if (x == 0 && bound == 0) {
+        out = 0.0f;
+        return true;
+    }
+    return settle(x, 0.0, bound, out);
+}
+
+// The exact value v* of either sign rounded to float (ties to even), +0 for 0;
+// compare(m) = sign(m - v*) for any double m, exactly.
+template <class Compare>
+float roundSigned(const Compare &compare, double guess) {
+    int sign = -compare(0.0);
+    if (sign == 0) return 0.0f;
+    if (sign > 0) return roundPositive(compare, guess);
+    return -roundPositive([&](double m) { return -compare(-m); }, -guess) + 0.0f;
+}
+
+// An expansion holding x - y exactly.
+Expansion difference(double x, double y) {
+    double s, e;
+    twoSum(x, -y, s, e);
+    Expansion out(e);
+    out.add(s);
+    return out;
+}
+
+// -- the plane's t --
+
+// The fast rung (the reference's plane_binary64): t = -(P.N + d)/(D.N) in
+// double, times |D| for a normalized ray, and its bound; false where the sign
+// of D.N is not certain.
+bool planeBinary64(const double P[3], const double D[3], const double N[3], double d, bool normalize,
+                   double &t, double &bound) {
+    double n = (P[0] * N[0] + P[1] * N[1] + P[2] * N[2]) + d, m = D[0] * N[0] + D[1] * N[1] + D[2] * N[2];
+    double sizeN = std::fabs(P[0] * N[0]) + std::fabs(P[1] * N[1]) + std::fabs(P[2] * N[2]) + std::fabs(d);
+    double sizeM = std::fabs(D[0] * N[0]) + std::fabs(D[1] * N[1]) + std::fabs(D[2] * N[2]);
+    double errorN = 4 * U * sizeN, errorM = 4 * U * sizeM;
+    if (!(std::fabs(m) > errorM)) return false;
+    t = -n / m;
+    bound = U * std::fabs(t) + (errorN + std::fabs(t) * (1 + 2 * U) * errorM) / (std::fabs(m) - errorM);
+    if (normalize) {
+        double length = lengthDouble(D);
+        bound = length * ((1 + 2 * U) * bound + 2 * U * std::fabs(t)) + 2 * U * std::fabs(t * length);
+        t = t * length;
+    }
+    return true;
+}
+
+// The plane's t exactly: n = P.N + d and M = D.N; t* = -n/M, times sqrt(a) =
+// |D| for the unit direction.
+struct PlaneExact {
+    Expansion n, M, a;
+    bool unit;
+
+    PlaneExact(const double P[3], const double D[3], const double N[3], double d, bool normalize)
+        : unit(normalize) {
+        for (int i = 0; i < 3; ++i) {
+            n = n + Expansion(P[i]) * N[i];
+            M = M + Expansion(D[i]) * N[i];
+            a = a + Expansion(D[i]) * D[i];
+        }
+        n = n + Expansion(d);
+    }
+
+    // sign(m - t*) = sign(M) sign(m M + n), or sign(M) sign(n sqrt(a) + m M); M != 0.
+    int compare(double m) const {
+        int sM = M.sign();
+        return unit ? sM * signWithRoot(n, M * m, a) : sM * (M * m + n).sign();
+    }
+};
+
+// -- a sphere's root against a rational --
+
+// sign(u/v - t*) for the root t* of kind `which` of q (for D as given), v != 0:
+// as compareToRoot, with a t/v - t_v of the sign of v (a u + b v) and g(u/v) of
+// the sign of a u^2 + 2 b u v + c v^2.
+int compareToRootRational(const Exact &q, Which which, const Expansion &u, const Expansion &v) {
+    int side = v.sign() * (q.a * u + q.b * v).sign();
+    if (which == TANGENT) return side;
+    if (which == NEAR && side >= 0) return 1;
+    if (which == FAR && side <= 0) return -1;
+    int value = (q.a * u * u + q.b * u * v * 2.0 + q.c * v * v).sign();
+    return which == NEAR ? -value : value;
+}
+
+// The kind of the sphere's root `which` (0 near, 1 far), a tangent's where b^2 = ac.
+Which kindOf(const Exact &q, int which) {
+    if ((q.b * q.b - q.a * q.c).sign() == 0) return TANGENT;
+    return which == 0 ? NEAR : FAR;
+}
+
 }  // namespace
 
 const char *rungName(int rung) {
@@ -514,14 +645,7 @@ int roundedRoots(const Vector3F &origin, const Vector3F &direction, bool normali
     const double r = radius;
     // The unit direction in double, as the reference's Ray normalizes it.
     double unit[3] = {D[0], D[1], D[2]};
-    if (normalize) {
-        int e;
-        std::frexp(max3(std::fabs(D[0]), std::fabs(D[1]), std::fabs(D[2])), &e);
-        double w[3];
-        for (int i = 0; i < 3; ++i) w[i] = std::ldexp(D[i], -e);
-        double length = hypot3(w);
-        for (int i = 0; i < 3; ++i) unit[i] = w[i] / length;
-    }
+    if (normalize) normalizedDouble(D, unit);
     double guess[2] = {NAN, NAN};
     double t[2], lo[2], bound[2];
     int n = binary64Roots(P, unit, C, r, t, bound);
@@ -555,4 +679,145 @@ int roundedRoots(const Vector3F &origin, const Vector3F &direction, bool normali
     }
     rung = RUNG_EXACT;
     return exactRoots(P, D, C, r, normalize, guess, roots);
+}
+
+float roundedPlaneT(const Vector3F &origin, const Vector3F &direction, bool normalize, const Vector3F &normal,
+                    float distance) {
+    const double P[3] = {origin.x, origin.y, origin.z}, D[3] = {direction.x, direction.y, direction.z};
+    const double N[3] = {normal.x, normal.y, normal.z}, d = distance;
+    double t = NAN, bound;
+    float out;
+    if (planeBinary64(P, D, N, d, normalize, t, bound) && settle(t, 0.0, bound, out)) return out;
+    PlaneExact q(P, D, N, d, normalize);
+    int sM = q.M.sign();
+    if (sM == 0) return NAN;                       // parallel: no hit (decision 8)
+    int sign = -sM * q.n.sign();                   // t* = -n/M, sqrt(a) > 0
+    if (sign < 0) return -INFINITY;
+    if (sign == 0) return 0.0f;
+    return roundPositive([&](double m) { return q.compare(m); }, t);
+}
+
+Vector3F roundedPointAt(const Vector3F &origin, const Vector3F &direction, bool normalize, float t) {
+    const double P[3] = {origin.x, origin.y, origin.z}, D[3] = {direction.x, direction.y, direction.z};
+    const double tt = t + 0.0f;
+    // The fast rung: the reference's Ray(P, D, normalize).point_at(t) in double.
+    double u[3] = {D[0], D[1], D[2]}, X[3];
+    if (normalize) normalizedDouble(D, u);
+    float out[3];
+    bool settled = true;
+    for (int i = 0; i < 3 && settled; ++i) {
+        X[i] = P[i] + u[i] * tt;
+        double bound = normalize ? 5 * U * std::fabs(u[i] * tt) + 2 * U * std::fabs(X[i]) : 2 * U * std::fabs(X[i]);
+        settled = settleValue(X[i], bound, out[i]);
+    }
+    if (!settled) {   // exactly: P_i + t D_i, or sign(m - X_i) = sign((m - P_i) sqrt(a) - t D_i)
+        Expansion a;
+        for (int j = 0; j < 3; ++j) a = a + Expansion(D[j]) * D[j];
+        for (int i = 0; i < 3; ++i) {
+            Expansion tD = Expansion(D[i]) * tt, value = Expansion(P[i]) + tD, minus = -tD;
+            double guess = P[i] + u[i] * tt;
+            if (normalize)
+                out[i] = roundSigned([&](double m) { return signWithRoot(difference(m, P[i]), minus, a); }, guess);
+            else
+                out[i] = roundSigned([&](double m) { return (Expansion(m) - value).sign(); }, guess);
+        }
+    }
+    return Vector3F(out[0], out[1], out[2]);
+}
+
+Vector3F roundedUnit(const Vector3F &X, const Vector3F &C) {
+    // The fast rung: chapter 5's normal_at in double, (X - C) rounded once, normalized.
+    const double x[3] = {X.x, X.y, X.z}, c[3] = {C.x, C.y, C.z};
+    const double w[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+    double n[3];
+    normalizedDouble(w, n);
+    float out[3];
+    bool settled = true;
+    for (int i = 0; i < 3 && settled; ++i) settled = settleValue(n[i], 6 * U * std::fabs(n[i]), out[i]);
+    if (!settled) {   // exactly: sign(m - w_i/sqrt(S)) = sign(m sqrt(S) - w_i), S = w.w
+        Expansion exact[3], S;
+        for (int i = 0; i < 3; ++i) {
+            exact[i] = difference(x[i], c[i]);
+            S = S + exact[i] * exact[i];
+        }
+        for (int i = 0; i < 3; ++i) {
+            Expansion minus = -exact[i];
+            out[i] = roundSigned([&](double m) { return signWithRoot(Expansion(m), minus, S); }, n[i]);
+        }
+    }
+    return Vector3F(out[0], out[1], out[2]);
+}
+
+Vector3F roundedHitNormal(const Vector3F &origin, const Vector3F &direction, bool normalize,
+                          const Vector3F &center, float radius, int which) {
+    const double P[3] = {origin.x, origin.y, origin.z}, C[3] = {center.x, center.y, center.z};
+    const double D[3] = {direction.x, direction.y, direction.z}, r = radius;
+    double unit[3] = {D[0], D[1], D[2]}, n[3] = {NAN, NAN, NAN};
+    if (normalize) normalizedDouble(D, unit);
+    // The fast rung: the sphere's binary64 rung, (f + D tau)/r in its scaled units.
+    Scaled problem(P, unit, C, r);
+    float out[3];
+    bool settled = false;
+    double tau[2], slope[2], first[2];
+    if (problem.decided() && problem.roots(tau, slope, first) == 2) {
+        settled = true;
+        for (int i = 0; i < 3 && settled; ++i) {
+            double w = problem.f[i] + problem.D[i] * tau[which];
+            n[i] = w / problem.r;
+            double error = 2 * U * std::fabs(problem.f[i]) + 5 * U * std::fabs(problem.D[i] * tau[which])
+                           + (1 + 0x1p-40) * std::fabs(problem.D[i]) * first[which];
+            settled = settleValue(n[i], (error + 2 * U * std::fabs(w)) / problem.r + 2 * U * std::fabs(n[i]), out[i]);
+        }
+    }
+    if (!settled) {   // exactly: sign(m - n_i) = sign(m r - f_i - D_i t*), t* for D as given
+        Exact q(P, D, C, r, false);
+        Which kind = kindOf(q, which);
+        for (int i = 0; i < 3; ++i) {
+            Expansion f = difference(P[i], C[i]), v(D[i]);
+            int sD = v.sign();
+            out[i] = roundSigned([&](double m) {
+                Expansion u = Expansion(m) * r - f;          // m r - f_i = D_i (u/D_i)
+                return sD == 0 ? u.sign() : sD * compareToRootRational(q, kind, u, v);
+            }, n[i]);
+        }
+    }
+    return Vector3F(out[0], out[1], out[2]);
+}
+
+int compareHits(const Vector3F &origin, const Vector3F &direction, const ExactHit &A, const ExactHit &B) {
+    const double P[3] = {origin.x, origin.y, origin.z}, D[3] = {direction.x, direction.y, direction.z};
+    auto vec = [](const Vector3F &v, double out[3]) {
+        out[0] = v.x;
+        out[1] = v.y;
+        out[2] = v.z;
+    };
+    double va[3], vb[3];
+    vec(A.v, va);
+    vec(B.v, vb);
+    if (!A.sphere && !B.sphere) {   // -nA/MA + nB/MB = (nB MA - nA MB) / (MA MB)
+        PlaneExact a(P, D, va, A.s, false), b(P, D, vb, B.s, false);
+        return a.M.sign() * b.M.sign() * (b.n * a.M - a.n * b.M).sign();
+    }
+    if (A.sphere != B.sphere) {     // the plane's t = -n/M against the sphere's root
+        const ExactHit &S = A.sphere ? A : B, &L = A.sphere ? B : A;
+        const double *c = A.sphere ? va : vb, *normal = A.sphere ? vb : va;
+        Exact q(P, D, c, S.s, false);
+        PlaneExact plane(P, D, normal, L.s, false);
+        int planeMinusSphere = compareToRootRational(q, kindOf(q, S.which), -plane.n, plane.M);
+        return A.sphere ? -planeMinusSphere : planeMinusSphere;
+    }
+    // Two spheres, one a: g_B(t_A) = g_B(t_A) - g_A(t_A) = 2 beta t_A + gamma says
+    // whether t_A lies between B's roots, and the side of B's vertex which one.
+    Exact qa(P, D, va, A.s, false), qb(P, D, vb, B.s, false);
+    Which wa = kindOf(qa, A.which), wb = kindOf(qb, B.which);
+    Expansion beta = qb.b - qa.b, gamma = qb.c - qa.c;
+    int s = beta.sign() == 0 ? gamma.sign()
+                             : beta.sign() * -compareToRootRational(qa, wa, -gamma, beta * 2.0);
+    // sign(t_A - vertex_B) = sign(a t_A + b_B) = sign(beta + sigma sqrt(delta_A))
+    int side = wa == TANGENT ? beta.sign()
+                             : signWithRoot(Expansion(wa == NEAR ? -1.0 : 1.0), beta, qa.b * qa.b - qa.a * qa.c);
+    if (s < 0) return wb == NEAR ? 1 : -1;      // t_A strictly between B's roots
+    if (s > 0) return side;                     // outside them: left or right of both
+    if (wb == TANGENT) return side;             // t_A is one of B's roots: which one
+    return wb == NEAR ? (side < 0 ? 0 : 1) : (side > 0 ? 0 : -1);
 }

@@ -26,6 +26,23 @@ void Scene::addLight(PointLight *light) {
 int Scene::closestHit(const Ray &r, float &t) const {
     int best = -1;
     t = NO_INTERSECTION;
+#if SCENERY_STABLE == 2
+    // spec/15, "The closest hit": each t rounded once, so a smaller t is a
+    // smaller exact t; a tie of rounded t is settled by the exact t, and an
+    // exact tie goes to the first added (decision 6).
+    ExactHit bestHit;
+    for (int i = 0; i < numObjects(); ++i) {
+        ExactHit hit;
+        float ti = objects[i]->firstHit(r, hit);
+        if (ti >= 0 && (best == -1 || ti < t
+                        || (ti == t && compareHits(r.getOrigin(), r.getGivenDirection(), hit, bestHit) < 0))) {
+            best = i;
+            t = ti;
+            bestHit = hit;
+        }
+    }
+    return best;
+#endif
     for (int i = 0; i < numObjects(); ++i) {
         float ti = objects[i]->intersection(r);
         // Skip misses (NO_INTERSECTION is -1: a plain min would pick it);

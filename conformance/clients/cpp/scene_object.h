@@ -4,6 +4,9 @@
 
 #include "ray.h"
 #include "vector3f.h"
+#if SCENERY_STABLE == 2
+#include "rounded.h"
+#endif
 
 // Returned in place of t when a ray meets nothing; every valid t is >= 0.
 const float NO_INTERSECTION = -1.0f;
@@ -24,6 +27,15 @@ public:
 
     // The outward unit normal of the surface through point.
     virtual Vector3F getSurfaceNormal(const Vector3F &point) const = 0;
+
+#if SCENERY_STABLE == 2
+    // The rounded build's scene (spec/15, "The closest hit"): the closest hit's
+    // t, as intersection() rounds it, with what an exact comparison of two
+    // hits needs in `hit`; and the exact unit normal at the exact closest hit,
+    // rounded once (the ray must hit).
+    virtual float firstHit(const Ray &r, ExactHit &hit) const = 0;
+    virtual Vector3F getHitNormal(const Ray &r) const = 0;
+#endif
 
     // The color at point: the surface color everywhere, for now.
     virtual Color getColor(const Vector3F &point) const {

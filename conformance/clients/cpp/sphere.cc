@@ -31,7 +31,7 @@ int labConvention(const float *roots, int n, float &t1, float &t2) {
     return count;
 }
 
-#if SCENERY_STABLE
+#if SCENERY_STABLE == 1
 // (P - C) 2^-p: p = 0 unless a component of P - C overflows; then P/2 - C/2
 // (which fits: spec/05, 'The top of the range') and p = 1.
 Vector3F difference(const Vector3F &P, const Vector3F &C, int &p) {
@@ -104,6 +104,29 @@ int Sphere::getIntersections(const Ray &r, float &t1, float &t2) const {
     return labConvention(roots, n, t1, t2);
 }
 
+#if SCENERY_STABLE == 2
+float Sphere::firstHit(const Ray &r, ExactHit &hit) const {
+    float roots[2];
+    int n = roundedRoots(r.getOrigin(), r.getGivenDirection(), r.isNormalized(), center, radius, roots,
+                         lastRungSettled);
+    hit.sphere = true;
+    hit.v = center;
+    hit.s = radius;
+    for (int i = 0; i < n; ++i)
+        if (validT(roots[i])) {
+            hit.which = i;
+            return roots[i] + 0.0f;
+        }
+    return NO_INTERSECTION;
+}
+
+Vector3F Sphere::getHitNormal(const Ray &r) const {
+    ExactHit hit;
+    if (firstHit(r, hit) < 0) throw std::invalid_argument("the ray misses the sphere: no normal at a hit");
+    return roundedHitNormal(r.getOrigin(), r.getGivenDirection(), r.isNormalized(), center, radius, hit.which);
+}
+#endif
+
 float Sphere::intersection(const Ray &r) const {
     // t1 is either the closest intersection point or NO_INTERSECTION.
     float t1, t2;
@@ -115,7 +138,9 @@ float Sphere::intersection(const Ray &r) const {
 Vector3F Sphere::getSurfaceNormal(const Vector3F &point) const {
     requireFinite(point, "point");
     if (point == center) throw std::invalid_argument("point is the sphere's center, where no normal is defined");
-#if SCENERY_STABLE
+#if SCENERY_STABLE == 2
+    return roundedUnit(point, center);   // spec/15, "The normal": rounded once
+#elif SCENERY_STABLE
     int p;
     return normalized(difference(point, center, p));
 #else

@@ -27,6 +27,10 @@ public:
 
     float intersection(const Ray &r) const override;
     Vector3F getSurfaceNormal(const Vector3F &point) const override;
+#if SCENERY_STABLE == 2
+    float firstHit(const Ray &r, ExactHit &hit) const override;
+    Vector3F getHitNormal(const Ray &r) const override;
+#endif
 };
 
 #endif
