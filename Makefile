@@ -45,9 +45,8 @@ clean-venv: ## remove the virtual environment
 
 # -- the lab's C++ classes through the runner (spec/11-checking-an-implementation.md) --
 CPP_BUILD := build/cpp
-# The rounded build (SCENERY_STABLE=2, spec/15) is graded at the tolerance and then by
-# rounded_check.py, its own half-an-ulp measurement; once the runner has --max-ulps
-# (issue 12, item 4), its run below should add --max-ulps 0.5.
+# The rounded build (SCENERY_STABLE=2, spec/15) is graded with the strict grade too:
+# --max-ulps 0.5, every unflagged answer of every operation correctly rounded.
 .PHONY: check-cpp
 check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formulas) and grade the three at binary32
 	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
@@ -59,10 +58,9 @@ check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formula
 	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
 	    -- $(CPP_BUILD)/lab/driver; \
 	$(PY) -m conformance.clients.cpp.predicted $(CPP_BUILD)/lab-report.json || status=1; \
-	echo "== rounded build: must pass every binary32 case, every unflagged sphere root within 0.5 ulp of the exact one =="; \
-	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/rounded-report.json \
+	echo "== rounded build: must pass every binary32 case, every unflagged answer within 0.5 ulp of the exact value =="; \
+	$(PY) -m conformance run --precision binary32 --max-ulps 0.5 --json $(CPP_BUILD)/rounded-report.json \
 	    -- $(CPP_BUILD)/rounded/driver || status=1; \
-	$(PY) -m conformance.clients.cpp.rounded_check $(CPP_BUILD)/rounded/driver || status=1; \
 	exit $$status
 
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --

@@ -63,7 +63,33 @@ def cpp_drivers(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def cpp_reports(cpp_drivers, committed_suite):
-    """{build: the runner's Report on every committed binary32 case}, as `make check-cpp` grades them."""
+    """{build: the runner's Report on every committed binary32 case}, as `make check-cpp` grades them
+    (the rounded build with the strict grade, --max-ulps 0.5)."""
     cases = committed_suite.select("binary32")
-    return {name: cli.check_command(committed_suite, cases, "binary32", command, timeout=300)
+    return {name: cli.check_command(committed_suite, cases, "binary32", command, timeout=300,
+                                    max_ulps=0.5 if name == "rounded" else None)
             for name, command in cpp_drivers.items()}
+
+
+@pytest.fixture(scope="session")
+def rounded_spheres(committed_suite):
+    """Per precision: (the sphere cases, the rounds-once reference's ((count, t1, t2), rung) for
+    each), reference/rounded.py's solve (spec/15)."""
+    from reference import rounded
+    out = {}
+    for precision in ("binary32", "binary64"):
+        cases = [c for c in committed_suite.cases.values() if c.file == "sphere" and precision in c.results]
+        out[precision] = cases, [rounded.solve(c.input["ray"]["origin"], c.input["ray"]["direction"],
+                                               c.input["sphere"]["center"], c.input["sphere"]["radius"],
+                                               c.input["ray"]["normalize"], precision) for c in cases]
+    return out
+
+
+@pytest.fixture(scope="session")
+def rounded_answers(committed_suite):
+    """{case id: answer line} of the rounds-once reference (reference/rounded.py, through
+    conformance/clients/python/rounded.py) for every binary32 case but the spheres'
+    (rounded_spheres has those)."""
+    from conformance.clients.python import rounded
+    return {c.id: rounded.answer(c.line, "binary32") for c in committed_suite.select("binary32")
+            if c.file != "sphere"}

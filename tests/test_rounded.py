@@ -37,19 +37,16 @@ PRECISIONS = NAMES
 
 
 @pytest.fixture(scope="module")
-def vectors():
+def vectors(rounded_spheres):
     """Per precision: the sphere cases, their inputs as arrays, and both evaluations."""
-    cases = [c for c in suite.load().cases.values() if c.file == "sphere"]
     out = {}
     for precision in PRECISIONS:
-        chosen = [c for c in cases if precision in c.results]
+        chosen, reference = rounded_spheres[precision]
         ray = [c.input["ray"] for c in chosen]
         sphere = [c.input["sphere"] for c in chosen]
         arrays = (np.array([x["origin"] for x in ray]), np.array([x["direction"] for x in ray]),
                   np.array([x["center"] for x in sphere]), np.array([x["radius"] for x in sphere]),
                   np.array([x["normalize"] for x in ray]))
-        reference = [rounded.solve(x["origin"], x["direction"], s["center"], s["radius"],
-                                   x["normalize"], precision) for x, s in zip(ray, sphere)]
         out[precision] = chosen, arrays, reference, batch.solve(*arrays, precision)
     return out
 
@@ -290,16 +287,17 @@ def test_general_rays_round_correctly(precision, data):
     if D == (0.0, 0.0, 0.0):
         return
     count, t1, t2 = rounded.solve(P, D, C, r, normalize, precision)[0]
+    # The coefficients exactly (a 300-digit b^2 - ac of binary64 inputs can cancel to
+    # nothing: P_x = 2e-291 on a tangent ray), the roots in 300 digits from them.
+    Pf, Df, Cf = ([Fraction(v) for v in u] for u in (P, D, C))
+    f = [p - c for p, c in zip(Pf, Cf)]
+    a, b = sum(v * v for v in Df), sum(u * v for u, v in zip(f, Df))
+    delta = b * b - a * (sum(v * v for v in f) - 1)
+    if delta <= 0:
+        assert count == (1 if delta == 0 else 0)
+        return
     with mpmath.workdps(300):
-        Pm, Dm, Cm = ([mpmath.mpf(v) for v in u] for u in (P, D, C))
-        f = [p - c for p, c in zip(Pm, Cm)]
-        a = sum(v * v for v in Dm)
-        b = sum(u * v for u, v in zip(f, Dm))
-        cc = sum(v * v for v in f) - 1
-        delta = b * b - a * cc
-        if delta <= 0:
-            assert count == (1 if delta == 0 else 0)
-            return
+        a, b, delta = (mpmath.mpf(q.numerator) / q.denominator for q in (a, b, delta))
         roots = [(-b - mpmath.sqrt(delta)) / a, (-b + mpmath.sqrt(delta)) / a]
         if normalize:
             roots = [t * mpmath.sqrt(a) for t in roots]

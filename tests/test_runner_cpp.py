@@ -1,5 +1,6 @@
 """The lab's C++ classes through the runner: the stable build passes, the lab's fails as spec/05 predicts,
-and the rounded build (spec/15) passes with every unflagged sphere root within half an ulp.
+and the rounded build (spec/15) passes every binary32 case at --max-ulps 0.5 with the rounds-once
+reference's answers, bit for bit.
 
 The two builds are compiled once per session into a temporary directory
 (skipped, with the reason, where g++ is missing).  Against the hand-made
@@ -7,6 +8,9 @@ fixture the expectations are worked out by hand; against the committed
 vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
 """
 import dataclasses
+import math
+import os
+import random
 import shutil
 import subprocess
 
@@ -14,7 +18,8 @@ import pytest
 
 import runner_vectors
 from conformance import suite as vectors
-from conformance.clients.cpp import predicted, rounded_check
+from conformance.clients.cpp import predicted
+from conformance.clients.python import rounded as rounded_client
 from conformance.runner import cli
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
@@ -101,19 +106,76 @@ def test_the_prediction_check_can_fail(committed_suite):
     assert sum(not predicted.may_fail(c, "binary32") for c in random) > len(random) // 4
 
 
+def driver_answers(command, text, **env):
+    """({case id: answer words}, stderr) of `command` fed the case lines `text`."""
+    done = subprocess.run(command, input=text, capture_output=True, text=True, timeout=300,
+                          env={**os.environ, **env})
+    assert done.returncode == 0, done.stderr[-2000:]
+    return {w[0]: w[1:] for w in (line.split() for line in done.stdout.splitlines())}, done.stderr
+
+
+def numbers(words):
+    """An answer's words as numbers (strtod's reading; 'error' kept)."""
+    return [w if w == "error" else float(w) for w in words]
+
+
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_rounded_build_rounds_once(cpp_drivers, committed_suite):
-    """Every unflagged sphere root within half a binary32 ulp of the exact value (the
-    binary64 expected value, within 2**-29 ulp of it), and every answer, flagged cases
-    included, the reference's rounds-once answer bit for bit, settled on the same rung."""
-    answers, cases = rounded_check.run(cpp_drivers["rounded"], committed_suite)
-    m = rounded_check.measure(answers, cases)
-    assert m["unflagged"] > 5000 and m["roots"] > m["unflagged"]
-    assert m["over"] == [] and m["every_max"] <= rounded_check.LIMIT, m["over"][:5]
-    differ, rungs = rounded_check.against_reference(answers, cases)
+@pytest.mark.parametrize("exact", [False, True], ids=["rungs", "exact-rungs-alone"])
+def test_rounded_build_is_the_rounds_once_reference(cpp_drivers, committed_suite, rounded_spheres,
+                                                     rounded_answers, exact):
+    """Every binary32 answer, flagged cases included, is the rounds-once reference's bit for bit
+    (reference/rounded.py), each sphere case settled on the reference's rung.  With SCENERY_EXACT
+    set every answer comes from the C++ exact rungs alone, and a scene compares every pair of
+    hits exactly: still the reference's answers, on the cases the fast rungs settle too."""
+    cases = committed_suite.select("binary32")
+    answers, stderr = driver_answers(cpp_drivers["rounded"], cli.feed_text(cases),
+                                     **({"SCENERY_EXACT": "1"} if exact else {"SCENERY_RUNGS": "1"}))
+    spheres, solved = rounded_spheres["binary32"]
+    want = {c.id: [count, t1, t2] for c, ((count, t1, t2), _) in zip(spheres, solved)}
+    want.update({i: numbers(line.split()[1:]) for i, line in rounded_answers.items()})
+    assert want.keys() == {c.id for c in cases}
+    differ = [(i, answers.get(i), w) for i, w in want.items() if numbers(answers.get(i, [])) != w]
     assert differ == [], differ[:5]
-    assert all(ours == theirs for ours, theirs in rungs), rungs
-    assert set(m["rungs"]) == {"binary64", "double-word", "exact"}
+    if not exact:
+        rungs = dict(line.split()[1:] for line in stderr.splitlines() if line.startswith("rung "))
+        wrong = [(c.id, rungs.get(c.id), path) for c, (_, path) in zip(spheres, solved)
+                 if rungs.get(c.id) != path]
+        assert wrong == [], wrong[:5]
+        assert set(rungs.values()) == {"binary64", "double-word", "exact"}
+
+
+def hard_lines(rng):
+    """Case lines where only the exact rungs can answer: a plane's t and a point's x on a
+    binary32 midpoint or a hair beside one, and scenes whose hits all round to one t (the
+    constructions of tests/test_rounded_operations.py)."""
+    from test_rounded_operations import near_ties, plane_beside_midpoint, point_beside_midpoint, tie_choices
+    h = float.hex
+    lines = []
+    for i in range(40):
+        m, e = rng.randrange(2 ** 23 + 1, 2 ** 24 - 1), rng.randrange(-20, 21)
+        sigma, normalize = rng.choice([-1, 0, 1]), rng.random() < 0.5
+        d = min(rng.choice([2, 5, 24, 40, 100, 140]), 149 + e)      # 2**(e-d): a binary32 number
+        P, D, N, dist, _ = plane_beside_midpoint(m, e, d, sigma, rng.randrange(-3, 4), normalize)
+        lines.append(f"plane p{i} {int(normalize)} " + " ".join(map(h, (*P, *D, *N, dist))))
+        P, D, t, _ = point_beside_midpoint(m, e, rng.randrange(1, 12 if normalize else 24), sigma,
+                                           rng.randrange(-3, 4), normalize)
+        lines.append(f"point_at x{i} {int(normalize)} " + " ".join(map(h, (*P, *D, t))))
+        T = math.ldexp(rng.randrange(2 ** 23, 2 ** 24 - 16), rng.randrange(-22, -19))
+        objects, _, _ = near_ties(T, [tie_choices(T, rng.choice) for _ in range(rng.randrange(2, 5))])
+        words = [f"sphere {h(o.center[0])} 0x0p+0 0x0p+0 {h(o.radius)}" if hasattr(o, "radius")
+                 else f"plane 0x1p+0 0x0p+0 0x0p+0 {h(o.distance)}" for o in objects]
+        lines.append(f"scene s{i} {int(normalize)} 0x0p+0 0x0p+0 0x0p+0 {h(2.0 ** rng.randrange(-2, 3))} "
+                     f"0x0p+0 0x0p+0 {len(objects)} " + " ".join(words))
+    return lines
+
+
+def test_rounded_build_answers_rounding_boundaries_as_the_reference(drivers):
+    lines = hard_lines(random.Random(15))
+    want = {w[0]: numbers(w[1:]) for w in (rounded_client.answer(l, "binary32").split() for l in lines)}
+    for env in ({}, {"SCENERY_EXACT": "1"}):
+        answers, _ = driver_answers(drivers["rounded"], "\n".join(lines) + "\n", **env)
+        differ = [(i, answers.get(i), w) for i, w in want.items() if numbers(answers.get(i, [])) != w]
+        assert differ == [], (env, differ[:5])
 
 
 def test_rounded_build_rounds_a_tie_to_even_and_merges(drivers):
@@ -124,6 +186,7 @@ def test_rounded_build_rounds_a_tie_to_even_and_merges(drivers):
     done = subprocess.run(drivers["rounded"], input=lines, capture_output=True, text=True, timeout=30,
                           env={"SCENERY_RUNGS": "1"})
     assert done.returncode == 0
-    assert done.stdout.splitlines() == ["a 1 3 -1", "b 2 2.99999976 3.00000024"]
+    # (the rounded build prints %.17g: strtod reads each float back exactly)
+    assert done.stdout.splitlines() == ["a 1 3 -1", "b 2 2.9999997615814209 3.0000002384185791"]
     # the tie is an exact midpoint: no error bound separates it from one, only the exact rung
     assert done.stderr.splitlines()[0] == "rung a exact"

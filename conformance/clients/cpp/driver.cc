@@ -162,7 +162,7 @@ int main() {
     std::ios::sync_with_stdio(false);
 #if SCENERY_STABLE == 2
     // SCENERY_RUNGS set: one line 'rung ID NAME' on stderr per sphere case, the
-    // rung of spec/15 that settled it (conformance/clients/cpp/rounded_check.py counts them).
+    // rung of spec/15 that settled it (tests/test_runner_cpp.py holds them to the reference's).
     const bool traceRungs = std::getenv("SCENERY_RUNGS") != nullptr;
 #endif
     std::string line;

@@ -24,12 +24,21 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
 namespace {
 
 const double U = 0x1p-53;   // binary64's unit roundoff
+
+// SCENERY_EXACT set: every answer by its exact rung alone, so that the tests can
+// hold the exact rungs to the reference's answers on every case, not only on the
+// few the fast rungs leave them.
+bool exactOnly() {
+    static const bool only = std::getenv("SCENERY_EXACT") != nullptr;
+    return only;
+}
 
 // ---- error-free transformations -----------------------------------------
 
@@ -633,6 +642,8 @@ Which kindOf(const Exact &q, int which) {
 
 }  // namespace
 
+bool roundedExactOnly() { return exactOnly(); }
+
 const char *rungName(int rung) {
     static const char *const names[] = {"binary64", "double-word", "exact"};
     return rung >= 0 && rung <= 2 ? names[rung] : "none";
@@ -648,7 +659,7 @@ int roundedRoots(const Vector3F &origin, const Vector3F &direction, bool normali
     if (normalize) normalizedDouble(D, unit);
     double guess[2] = {NAN, NAN};
     double t[2], lo[2], bound[2];
-    int n = binary64Roots(P, unit, C, r, t, bound);
+    int n = exactOnly() ? -1 : binary64Roots(P, unit, C, r, t, bound);
     if (n >= 0) {
         rung = RUNG_BINARY64;
         bool settled = true;
@@ -657,7 +668,7 @@ int roundedRoots(const Vector3F &origin, const Vector3F &direction, bool normali
         guess[0] = t[0];
         guess[1] = t[1];
     }
-    n = refinedRoots(P, D, C, r, normalize, t, lo, bound);
+    n = exactOnly() ? -1 : refinedRoots(P, D, C, r, normalize, t, lo, bound);
     if (n >= 0) {
         rung = RUNG_DOUBLE_WORD;
         bool settled = true;
@@ -687,7 +698,7 @@ float roundedPlaneT(const Vector3F &origin, const Vector3F &direction, bool norm
     const double N[3] = {normal.x, normal.y, normal.z}, d = distance;
     double t = NAN, bound;
     float out;
-    if (planeBinary64(P, D, N, d, normalize, t, bound) && settle(t, 0.0, bound, out)) return out;
+    if (!exactOnly() && planeBinary64(P, D, N, d, normalize, t, bound) && settle(t, 0.0, bound, out)) return out;
     PlaneExact q(P, D, N, d, normalize);
     int sM = q.M.sign();
     if (sM == 0) return NAN;                       // parallel: no hit (decision 8)
@@ -704,7 +715,7 @@ Vector3F roundedPointAt(const Vector3F &origin, const Vector3F &direction, bool 
     double u[3] = {D[0], D[1], D[2]}, X[3];
     if (normalize) normalizedDouble(D, u);
     float out[3];
-    bool settled = true;
+    bool settled = !exactOnly();
     for (int i = 0; i < 3 && settled; ++i) {
         X[i] = P[i] + u[i] * tt;
         double bound = normalize ? 5 * U * std::fabs(u[i] * tt) + 2 * U * std::fabs(X[i]) : 2 * U * std::fabs(X[i]);
@@ -732,7 +743,7 @@ Vector3F roundedUnit(const Vector3F &X, const Vector3F &C) {
     double n[3];
     normalizedDouble(w, n);
     float out[3];
-    bool settled = true;
+    bool settled = !exactOnly();
     for (int i = 0; i < 3 && settled; ++i) settled = settleValue(n[i], 6 * U * std::fabs(n[i]), out[i]);
     if (!settled) {   // exactly: sign(m - w_i/sqrt(S)) = sign(m sqrt(S) - w_i), S = w.w
         Expansion exact[3], S;
@@ -759,7 +770,7 @@ Vector3F roundedHitNormal(const Vector3F &origin, const Vector3F &direction, boo
     float out[3];
     bool settled = false;
     double tau[2], slope[2], first[2];
-    if (problem.decided() && problem.roots(tau, slope, first) == 2) {
+    if (!exactOnly() && problem.decided() && problem.roots(tau, slope, first) == 2) {
         settled = true;
         for (int i = 0; i < 3 && settled; ++i) {
             double w = problem.f[i] + problem.D[i] * tau[which];

@@ -12,6 +12,10 @@ enum Rung { RUNG_BINARY64 = 0, RUNG_DOUBLE_WORD = 1, RUNG_EXACT = 2 };
 
 const char *rungName(int rung);
 
+// Whether SCENERY_EXACT is set: every answer then comes from its exact rung
+// alone, and the scene compares every pair of hits exactly (for the tests).
+bool roundedExactOnly();
+
 // The real roots of |P + d t - C| = radius that round to t >= 0 or to a
 // negative value, each the exact root rounded once to float, in increasing
 // order, into roots[0..n); n is returned.  d is D as given (normalize =

@@ -31,11 +31,12 @@ int Scene::closestHit(const Ray &r, float &t) const {
     // smaller exact t; a tie of rounded t is settled by the exact t, and an
     // exact tie goes to the first added (decision 6).
     ExactHit bestHit;
+    const bool exact = roundedExactOnly();   // then every pair is compared exactly
     for (int i = 0; i < numObjects(); ++i) {
         ExactHit hit;
         float ti = objects[i]->firstHit(r, hit);
-        if (ti >= 0 && (best == -1 || ti < t
-                        || (ti == t && compareHits(r.getOrigin(), r.getGivenDirection(), hit, bestHit) < 0))) {
+        if (ti >= 0 && (best == -1 || (!exact && ti < t)
+                        || ((exact || ti == t) && compareHits(r.getOrigin(), r.getGivenDirection(), hit, bestHit) < 0))) {
             best = i;
             t = ti;
             bestHit = hit;
