@@ -1,6 +1,6 @@
 // spec/15's rounds-once formulation for binary32 answers, in C++ (the rounded
-// build, SCENERY_STABLE=2).  Three rungs, the first whose test passes for
-// every root answering (Ziv's strategy):
+// build, SCENERY_STABLE=2).  For a sphere's roots, three rungs, the first whose
+// test passes for every root answering (Ziv's strategy):
 //
 //   1. binary64: spec/05's stable formulation carried in double on the float
 //      inputs (the direction normalized in double), with spec/15's bound
@@ -12,10 +12,20 @@
 //      count by b^2 - ac, each root's sign by c and b, and each rounding by
 //      the sign of the quadratic (and of its derivative) at the binary32
 //      midpoints around the root — evaluated exactly as floating-point
-//      expansions (Shewchuk's arithmetic).  With float inputs every term
-//      of those expansions lies between 2^-900 and 2^800, and is a multiple
-//      of 2^-900, so double holds each one exactly: no overflow, no
-//      underflow, no rounding.  This rung is always correctly rounded.
+//      expansions (Shewchuk's arithmetic).
+//
+// The other operations (spec/15, "The other operations": a plane's t, a point,
+// the normals, a scene's closest hit) have rungs 1 and 3: the lab's formula in
+// double with a bound, then the exact signs — a plane's t against a midpoint
+// m by m (D.N) + (P.N + d), a point's or a normal's by squaring away its one
+// square root, a normal at a hit and a scene's tied hits through the
+// quadratics (a rational against a root: a u^2 + 2 b u v + c v^2; two roots of
+// one ray: the linear difference of their quadratics).  With float inputs
+// (multiples of 2^-149 below 2^128) and midpoints (multiples of 2^-150 below
+// 2^128) every one of these expressions is of degree at most 6 in them, so
+// every term of every expansion lies below 2^800 and is a multiple of 2^-900,
+// and double holds each one exactly: no overflow, no underflow, no rounding.
+// The exact rungs are always correctly rounded.
 //
 // Rungs 1 and 2 are the reference's (reference/rounded.py) operation for
 // operation, so they settle the same cases; rung 3 answers what the
@@ -523,9 +533,9 @@ int exactRoots(const double P[3], const double D[3], const double C[3], double r
 // Each is rounded once as the roots are: a fast rung, the reference's binary64
 // formula on the float inputs with a bound of its error and settle's test, then
 // an exact rung that rounds by the signs of exact expansions at float midpoints
-// (roundSigned).  The exact expressions are the ones listed in the header
-// comment's terms: products of at most four inputs, and at most four more
-// factors in a square, every component a multiple of 2^-900 below 2^800.
+// (roundSigned).  Their expressions are of degree at most 6 in the inputs and
+// the midpoint (the header comment): every component a multiple of 2^-900
+// below 2^800.
 
 // v / |v| as chapter 1's normalized computes it in double: scaled by a power of
 // two, hypot (CPython's, hypot3), divided.  v != 0.
