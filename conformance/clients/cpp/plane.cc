@@ -40,12 +40,13 @@ float scaledDot(const Vector3F &u, const Vector3F &v, float extra, int &E) {
 // t = -(P.N + d) / (D.N), a hit when t >= 0; none when D.N = 0.
 float Plane::intersection(const Ray &r) const {
     const Vector3F &P = r.getOrigin();
-    const Vector3F &D = r.getDirection();
 #if SCENERY_STABLE == 2
-    // spec/15, "The plane's t": the exact t for these float inputs, rounded once.
+    // spec/15, "The plane's t": the exact t for these float inputs, rounded once
+    // (NaN for a parallel ray, which validT refuses like a t < 0).
     float t = roundedPlaneT(P, r.getGivenDirection(), r.isNormalized(), normal, distance);
-    (void)D;
-#elif SCENERY_STABLE
+#else
+    const Vector3F &D = r.getDirection();
+#if SCENERY_STABLE
     // n = P.N + d and m = D.N in range at any magnitude, t = -(n/m) scaled back
     int eM, eN, g, h;
     float m = scaledDot(D, normal, 0.0f, eM);
@@ -58,6 +59,7 @@ float Plane::intersection(const Ray &r) const {
     float m = D.dot(normal);
     if (m == 0) return NO_INTERSECTION;
     float t = -(P.dot(normal) + distance) / m;
+#endif
 #endif
     return validT(t) ? t + 0.0f : NO_INTERSECTION;
 }
