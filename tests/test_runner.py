@@ -718,6 +718,24 @@ def test_errors_are_in_ulps_of_the_exact_value_rounded_to_the_precision():
     assert error(x, third, "binary32") == float(abs(Fraction(x) - Fraction(third)) / Fraction(2.0 ** -25))
 
 
+def test_at_binary32_the_error_is_that_of_the_float_a_9_digit_decimal_names():
+    """%.9g names a binary32 number uniquely; the decimal itself can be a tenth of an ulp from it,
+    which the strict grade must not count (spec/11, 'A strict grade')."""
+    import random
+    from conformance.precision import to_binary32
+    from conformance.runner.ulps import error
+    rand = random.Random(9)
+    apart = 0
+    for _ in range(2000):
+        exact = rand.uniform(0.5, 1000.0)
+        x = to_binary32(exact)                  # correctly rounded: within half an ulp
+        decimal = float(f"{x:.9g}")
+        apart += decimal != x
+        assert error(decimal, exact, "binary32") == error(x, exact, "binary32") <= 0.5
+    assert apart > 1000                         # the decimals are mostly not the floats themselves
+    assert error(3.4028236e38, 3e38, "binary32") == float("inf")   # past the largest binary32
+
+
 def test_the_summary_is_max_p99_and_median_by_nearest_rank():
     from conformance.runner.ulps import compact, summary
     assert summary([]) == {"answers": 0, "max": None, "p99": None, "median": None}
@@ -832,6 +850,7 @@ def test_a_bad_max_ulps_is_a_usage_error_naming_the_option(vector_dir, tmp_path,
 def test_errors_past_binary64s_range_of_counts_are_infinite_and_every_path_is_exact():
     import random
     from fractions import Fraction
+    from conformance.precision import to_binary32
     from conformance.runner.ulps import error, ulp_of
     assert error(1.0, 0.0, "binary64") == float("inf")        # 2^1074 ulps of 0: more than binary64 holds
     rng = random.Random(5)
@@ -839,5 +858,6 @@ def test_errors_past_binary64s_range_of_counts_are_infinite_and_every_path_is_ex
         e = rng.uniform(-4, 4) * 2.0 ** rng.randint(-60, 60)
         x = e * (1 + rng.uniform(-1e-6, 1e-6)) if rng.random() < 0.8 else rng.uniform(-1, 1)
         for precision in ("binary32", "binary64"):
-            exact = float(abs(Fraction(x) - Fraction(e)) / Fraction(ulp_of(e, precision)))
+            named = to_binary32(x) if precision == "binary32" else x    # the number the answer names
+            exact = float(abs(Fraction(named) - Fraction(e)) / Fraction(ulp_of(e, precision)))
             assert error(x, e, precision) == exact

@@ -20,6 +20,7 @@ import runner_vectors
 from conformance import suite as vectors
 from conformance.clients.cpp import predicted
 from conformance.clients.python import rounded as rounded_client
+from conformance.precision import to_binary32
 from conformance.runner import cli
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
@@ -115,8 +116,9 @@ def driver_answers(command, text, **env):
 
 
 def numbers(words):
-    """An answer's words as numbers (strtod's reading; 'error' kept)."""
-    return [w if w == "error" else float(w) for w in words]
+    """A binary32 answer's words as the numbers they name (strtof's reading: %.9g names a float
+    uniquely); 'error' kept."""
+    return [w if w == "error" else to_binary32(float(w)) for w in words]
 
 
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
@@ -186,7 +188,8 @@ def test_rounded_build_rounds_a_tie_to_even_and_merges(drivers):
     done = subprocess.run(drivers["rounded"], input=lines, capture_output=True, text=True, timeout=30,
                           env={"SCENERY_RUNGS": "1"})
     assert done.returncode == 0
-    # (the rounded build prints %.17g: strtod reads each float back exactly)
-    assert done.stdout.splitlines() == ["a 1 3 -1", "b 2 2.9999997615814209 3.0000002384185791"]
+    # (%.9g: strtof reads each back as the float printed)
+    assert done.stdout.splitlines() == ["a 1 3 -1", "b 2 2.99999976 3.00000024"]
+    assert [to_binary32(float(w)) for w in done.stdout.split()[-2:]] == [3 - 2.0 ** -22, 3 + 2.0 ** -22]
     # the tie is an exact midpoint: no error bound separates it from one, only the exact rung
     assert done.stderr.splitlines()[0] == "rung a exact"

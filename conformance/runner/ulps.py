@@ -4,7 +4,10 @@ The tolerance says whether an answer is right; this says how close it is.
 An answer's error is the largest over its measured values of
 |answer − exact| in units in the last place of the exact value rounded to
 the graded precision (the smallest subnormal for an exact value of 0),
-computed exactly in rationals.  The exact value is the case's `expected`,
+computed exactly in rationals.  At binary32 the answer is the binary32
+number its decimal names, the nearest one, as strtof reads it: `%.9g` names
+a float uniquely, and the few hundredths of an ulp between that decimal and
+the float are printing, not error.  The exact value is the case's `expected`,
 the exact result rounded once to binary64 (spec/09).  Measured are:
 
 * a sphere's or plane's t's, when the answer's count is the exact count;
@@ -63,10 +66,16 @@ def ulp_of(exact, precision):
 
 def error(x, exact, precision):
     """|x − exact| in ulps of `exact` at `precision` (inf for an infinite or NaN x; None when
-    `exact` is past the precision's range)."""
+    `exact` is past the precision's range); at binary32, x is first read as the nearest
+    binary32 number."""
     ulp = ulp_of(exact, precision)
     if ulp is None:
         return None
+    if precision == "binary32" and math.isfinite(x):
+        try:
+            x = to_binary32(x)
+        except OverflowError:   # a decimal past the largest binary32 number: strtof's inf
+            return math.inf
     if not math.isfinite(x):
         return math.inf
     if x == exact:

@@ -58,15 +58,9 @@ public:
 
 std::string show(float x) {
     char buffer[32];
-#if SCENERY_STABLE == 2
-    // The runner reads answers with strtod (spec/09, 'The answer protocol'):
-    // %.9g names a float uniquely for strtof, but strtod reads a decimal up to
-    // about a twelfth of an ulp away from it, which --max-ulps 0.5 would
-    // count.  %.17g of the float's double is read back as the float itself.
-    std::snprintf(buffer, sizeof buffer, "%.17g", static_cast<double>(x));
-#else
+    // %.9g names a float uniquely: strtof reads it back as x, and so does the
+    // runner's strict grade at binary32 (spec/11, 'A strict grade').
     std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(x));
-#endif
     return buffer;
 }
 
