@@ -1,0 +1,429 @@
+"""Sphere roots that round once (spec/15-rounding-once.md), compiled: Dr.Jit kernels.
+
+Two fused kernels, one per answer precision, each the fast rung of
+bench.batch.rounded (and so of reference.rounded) operation for operation:
+
+* binary32 answers: chapter 5's stable formulation carried in binary64
+  (Dr.Jit Float64) on the binary32 inputs, its error bound E_64 and the
+  rounding test — the two ends t -+ E rounded to binary32 must agree;
+* binary64 answers: the stable roots corrected by one Newton step on a
+  residual evaluated with error-free transformations (double-word), the
+  products' errors by dr.fma, and the test that t_lo + E stays inside
+  t_hi's rounding cell.
+
+A lane whose test fails, or that the kernel does not take (below), is
+answered by bench.batch.rounded — the numpy evaluator, which climbs the
+remaining rungs to the exact one — so every answer is the exact root
+rounded once: the same bits as reference.rounded (tests/test_batch_jit_rounded.py).
+The numpy evaluator is IEEE arithmetic throughout; those lanes are few on
+ordinary rays (none on the benchmark's well-conditioned ones).
+
+Dr.Jit's LLVM worker threads flush subnormal numbers to zero (FTZ) and
+read subnormal operands as zero (DAZ): nanothread sets both for every pool
+it creates, and Dr.Jit offers no switch.  The kernels are written so that
+a flush can only make a test fail, never pass wrongly (spec/15, "Compiled
+kernels"):
+
+* binary32: a lane with a subnormal input goes to numpy.  With normal
+  binary32 inputs no binary64 intermediate of the rung is subnormal (the
+  scaled problem's values are at least 2**-900), so the only flushes are
+  in the last step, the rounding to binary32, which then gives 0 — and a
+  zero end is never accepted.
+* binary64: a lane with a subnormal input, a P - C past the range, or a
+  scale factor that is not a normal power of two goes to numpy, as does a
+  root below 2**-900 (the reference's test asks for 2**-1000; from 2**-900
+  up, a flushed low part or bound, at most 2**-1022, is far inside the
+  test's margin of 2**-20 of half an ulp).  A flushed intermediate of the
+  scaled problem is an absolute perturbation below 2**-1022 where the
+  decided lanes have r >= 2**-37 and max(|f_i|, r) >= 1/2: some 2**-880
+  of the bound's first-order term.
+"""
+import drjit as dr
+import numpy as np
+from drjit import llvm
+
+from . import rounded as slow
+from .jit import _lab_convention, _largest, dot, types
+
+U = 2.0 ** -53
+CODE = {"binary32": 0, "binary64": 1}
+"""The rung the kernel stands for, as a code of bench.batch.rounded.PATHS."""
+
+
+# -- error-free transformations (spec/15, "Binary64 answers") ------------------
+
+def two_sum(x, y):
+    s = x + y
+    y_part = s - x
+    return s, (x - (s - y_part)) + (y - y_part)
+
+
+def two_product(x, y):
+    """(p, e), x y = p + e exactly: with a fused multiply-add, e = fma(x, y, -p).
+    (The reference's Dekker product gives the same e wherever it is exact.)"""
+    p = x * y
+    return p, dr.fma(x, y, -p)
+
+
+def _at_least(values, bits, least):
+    """Whether every value (Dr.Jit arrays of one float type) is 0 or at least
+    `least` (a normal power of two) in magnitude: from their bits, since a
+    flushing thread compares a subnormal as zero."""
+    UInt = llvm.UInt32 if bits == 32 else llvm.UInt64
+    mant = 23 if bits == 32 else 52
+    exponent = int(np.frexp(least)[1]) - 1 + (127 if bits == 32 else 1023)
+    low = None
+    for v in values:
+        # (|bits| << 1) - 1 as unsigned: 0 wraps to the top; below 2 least - 1
+        # is a number below `least`, at or above it one at least `least` (or inf)
+        x = (dr.reinterpret_array(UInt, v) << 1) - 1
+        low = x if low is None else dr.minimum(low, x)
+    return low >= (exponent << (mant + 1)) - 1
+
+
+def _pow2(k):
+    """2**k as Float64 for a normal power (|k| <= 1022): the exponent field."""
+    return dr.reinterpret_array(llvm.Float64, llvm.UInt64(llvm.Int64(k) + 1023) << 52)
+
+
+def _exponent(x):
+    """frexp(x)[1] for a normal Float64 x > 0."""
+    return llvm.Int(llvm.Int64(dr.reinterpret_array(llvm.UInt64, x) >> 52)) - 1022
+
+
+# -- the scaled problem (reference.rounded.Scaled) -----------------------------
+
+def hypot3(w):
+    """|w| as CPython's math.hypot computes it, for max |w_i| in [1/2, 1) (its
+    scale is then 1): bench.batch.vector.hypot3 step for step."""
+    split = 134217729.0
+    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
+    for x in w:
+        v = dr.abs(x)
+        t = v * split
+        hi = t - (t - v)
+        lo = v - hi
+        v = hi * hi
+        oldcsum = csum
+        csum = csum + v
+        frac1 = frac1 + ((oldcsum - csum) + v)
+        v = 2.0 * hi * lo
+        oldcsum = csum
+        csum = csum + v
+        frac2 = frac2 + ((oldcsum - csum) + v)
+        frac3 = frac3 + lo * lo
+    h = dr.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+    t = h * split
+    hi = t - (t - h)
+    lo = h - hi
+    v = -hi * hi
+    oldcsum = csum
+    csum = csum + v
+    frac1 = frac1 + ((oldcsum - csum) + v)
+    v = -2.0 * hi * lo
+    oldcsum = csum
+    csum = csum + v
+    frac2 = frac2 + ((oldcsum - csum) + v)
+    v = -lo * lo
+    oldcsum = csum
+    csum = csum + v
+    frac3 = frac3 + ((oldcsum - csum) + v)
+    v = csum - 1.0 + (frac1 + frac2 + frac3)
+    return h + v / (2.0 * h)
+
+
+def _split_exponent(D):
+    """(D 2**-e, e, ok): max |D_i 2**-e| in [1/2, 1), ok where 2**-e is a normal power."""
+    e = _exponent(_largest([dr.abs(c) for c in D]))
+    return tuple(c * _pow2(-e) for c in D), e, (e >= -1021) & (e <= 1022)
+
+
+def normalized(D):
+    """D/|D| as reference.vector.normalized: scaled by a power of two, then
+    divided by hypot (D has no subnormal component here, so 2**-e is normal)."""
+    w, _, _ = _split_exponent(D)
+    n = hypot3(w)
+    return tuple(c / n for c in w)
+
+
+class Scaled:
+    """reference.rounded.Scaled on Dr.Jit Float64 arrays; `ok` where the scale
+    factors are normal powers of two (the others are left to numpy)."""
+
+    def __init__(self, P, D, C, r, f=None):
+        D, e, ok_e = _split_exponent(D)
+        f = tuple(P[i] - C[i] for i in range(3)) if f is None else f
+        s = _exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
+        down = _pow2(-s)
+        f, r = tuple(c * down for c in f), r * down
+        a = dot(D, D)
+        b = 2.0 * dot(f, D)
+        c = dot(f, f) - r * r
+        h = b / (2.0 * a)
+        l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
+        l_len = dr.sqrt(dot(l, l))
+        discrim = 4.0 * a * (r + l_len) * (r - l_len)
+        self.M = _largest([dr.abs(x) for x in (*P, *C)]) * down
+        self.f_big = _largest([dr.abs(x) for x in f])
+        self.l_error = 2.0 ** -46 * (3.0 * self.f_big + r)
+        self.rho = 4.0 * U + self.l_error / dr.abs(r - l_len)
+        self.D, self.f, self.r, self.e, self.s, self.down = D, f, r, e, s, down
+        self.a, self.b, self.c, self.l_len, self.discrim = a, b, c, l_len, discrim
+        self.ok = ok_e & (s >= -1021) & (s <= 1022) & (s - e >= -1022) & (s - e <= 1022)
+
+    def decided(self):
+        return dr.isfinite(self.discrim) & (self.r != self.l_len) & (self.rho <= 2.0 ** -10)
+
+    def stable_roots(self):
+        """(hit, near, far, R): the stable roots, increasing, and R = sqrt(disc)."""
+        hit = ~(self.discrim < 0)
+        R = dr.sqrt(dr.select(hit, self.discrim, 0.0))
+        q = -0.5 * (self.b + dr.copysign(R, self.b))
+        t0, t1 = q / self.a, self.c / q
+        swap = t1 < t0
+        return hit, dr.select(swap, t1, t0), dr.select(swap, t0, t1), R
+
+    def roots(self):
+        """(hit, [(tau, slope, bound)] for the near and the far root)."""
+        hit, near, far, R = self.stable_roots()
+        return hit, [(near, -R, self.bound(near, R)), (far, R, self.bound(far, R))]
+
+    def excess(self, tau):
+        """8 u kappa R, the bound times R (kappa bounded as reference.rounded's)."""
+        return (8.0 * U) * (2.0 * self.r * (6.0 * self.M + 3.0 * dr.abs(tau) + self.r))
+
+    def bound(self, tau, R):
+        kappa = 2.0 * self.r * (6.0 * self.M + 3.0 * dr.abs(tau) + self.r) / R
+        return (8.0 * U) * kappa
+
+
+# -- binary32 answers: the stable rung in binary64 -----------------------------
+
+def round32(x):
+    """The Float64 x rounded once to binary32 (+-inf past the range)."""
+    return llvm.Float32(x)
+
+
+def settle32(t, excess, R):
+    """(value, ok): value = t rounded to binary32, and ok where every number
+    within the bound E = excess / R of t rounds to it (excess = 8 u kappa R,
+    from Scaled.excess), tested without a division: |t - value| + E below
+    half the gap from value to its nearer neighbour (the smaller gap used on
+    both sides), multiplied through by R > 0, with margins (E widened by
+    2**-30, the half gap narrowed by 2**-20) that cover the test's own
+    roundings and make it stricter than reference.rounded.settle's (which also
+    widens E by 2**-50 |t| for the binary64 sums t -+ E, kept here): a lane
+    this accepts, the reference accepts with the same value, and a lane it
+    rejects goes to numpy, which asks the reference's question.  The value must
+    be at least 2**-125, so that it and the neighbour below are normal
+    binary32 numbers (a flushing thread reads a subnormal as 0)."""
+    value = round32(t)
+    big = dr.abs(value)
+    below = dr.reinterpret_array(llvm.Float32, dr.reinterpret_array(llvm.UInt32, big) - 1)
+    half = (llvm.Float64(big) - llvm.Float64(below)) * 0.5
+    off = dr.abs(t - llvm.Float64(value))
+    left = off * R + excess * (1.0 + 2.0 ** -30) + 2.0 ** -50 * dr.abs(t) * R
+    ok = dr.isfinite(t) & (big >= 2.0 ** -125) & (big < np.inf) \
+        & (left < half * (1.0 - 2.0 ** -20) * R)
+    return value, ok
+
+
+def kernel_binary32(P, D, C, r, normalize):
+    """((count, t1, t2), todo) for Float32 inputs: the answers of the lanes the
+    binary64 rung settles, and `todo`, the lanes left to bench.batch.rounded.
+    normalize: a Python bool (one kernel for all rays) or a Bool array."""
+    ok = _at_least((*P, *D, *C, r), 32, 2.0 ** -126)
+    P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
+    r = llvm.Float64(r)
+    if normalize is True:
+        D = normalized(D)
+    elif normalize is not False:
+        unit = normalized(D)
+        D = tuple(dr.select(normalize, u, d) for u, d in zip(unit, D))
+    problem = Scaled(P, D, C, r)
+    hit, near, far, R = problem.stable_roots()
+    back = _pow2(problem.s - problem.e)
+    answers, settled = [], problem.decided() & ok
+    for tau in (near, far):
+        value, good = settle32(tau * back, problem.excess(tau) * back, R)
+        answers.append(value)
+        settled &= ~hit | good
+    return _lab_convention(types(np.float32), *answers, hit, hit), ~settled
+
+
+# -- binary64 answers: one Newton step on a double-word residual ---------------
+
+def residual(f, f_error, D, r_square, tau):
+    """reference.rounded.residual: (g, W), g = |f + f_error + D tau|^2 - r^2 in
+    double-word arithmetic, W the largest |w_i|."""
+    hi, lo = r_square
+    W = 0.0
+    for i in range(3):
+        p, p_error = two_product(D[i], tau)
+        w, w_error = two_sum(f[i], p)
+        w_error = w_error + (f_error[i] + p_error)
+        square, square_error = two_product(w, w)
+        hi, sum_error = two_sum(hi, square)
+        lo = lo + (sum_error + square_error + (2.0 * w + w_error) * w_error)
+        W = dr.select(dr.abs(w) > W, dr.abs(w), W)
+    return hi + lo, W
+
+
+def norm(D):
+    """reference.rounded.norm: |D| as a double-word (n, n_lo)."""
+    hi, lo = 0.0, 0.0
+    for x in D:
+        square, square_error = two_product(x, x)
+        hi, sum_error = two_sum(hi, square)
+        lo = lo + (sum_error + square_error)
+    n = dr.sqrt(hi)
+    square, square_error = two_product(n, n)
+    return n, ((hi - square) - square_error + lo) / (2.0 * n)
+
+
+def settle64(hi, lo, bound):
+    """reference.rounded.settle for a binary64 answer: (hi, ok), asking for
+    |hi| >= 2**-900 (the reference: 2**-1000) so that a flushed low part or
+    bound cannot matter (see the module's docstring)."""
+    big = dr.abs(hi)
+    ok = dr.isfinite(hi) & dr.isfinite(lo) & (bound < np.inf) & (big >= 2.0 ** -900)
+    below = dr.reinterpret_array(llvm.Float64, dr.reinterpret_array(llvm.UInt64, big) - 1)
+    half = (big - below) / 2.0
+    return hi, ok & (dr.abs(lo) + bound < half * (1.0 - 2.0 ** -20))
+
+
+def kernel_binary64(P, D, C, r, normalize):
+    """((count, t1, t2), todo) for Float64 inputs, as kernel_binary32."""
+    f = tuple(P[i] - C[i] for i in range(3))
+    # P - C and its error term (two_sum) are multiples of the least ulp of the
+    # P_i, C_i: normal numbers when every nonzero |P_i|, |C_i| >= 2**-969
+    ok = _at_least((*P, *C), 64, 2.0 ** -969) & _at_least((*D, r), 64, 2.0 ** -1022) \
+        & dr.isfinite(f[0]) & dr.isfinite(f[1]) & dr.isfinite(f[2])
+    problem = Scaled(P, D, C, r, f)
+    down = problem.down
+    f_error = tuple(two_sum(p, -c)[1] * down for p, c in zip(P, C))
+    rho, a, r = problem.rho, problem.a, problem.r
+    hit, stable = problem.roots()
+    if normalize is not False:
+        n, n_lo = norm(problem.D)
+    r_square = two_product(-r, r)
+    back = _pow2(problem.s - problem.e)
+    answers, settled = [], problem.decided() & problem.ok & ok
+    for tau, slope, first in stable:
+        g, W = residual(problem.f, f_error, problem.D, r_square, tau)
+        delta = -g / slope
+        hi, lo = two_sum(tau, delta)
+        R = dr.abs(slope)
+        g_error = 2.0 ** -100 * (r * r + 3.0 * W * (3.0 * problem.f_big + 3.0 * dr.abs(tau)
+                                                    + 3.0 * W))
+        bound = ((rho * first + 2.0 * a * first * first / R + 2.0 * g_error / R)
+                 * (1.0 + 2.0 * rho) + 2.0 ** -50 * dr.abs(delta) + 2.0 ** -1060)
+        given = (hi * back, lo * back, bound * back + 2.0 ** -1074)
+        if normalize is not False:
+            p, p_error = two_product(hi, n)
+            unit_hi, unit_lo = two_sum(p, p_error + (hi * n_lo + lo * n))
+            unit_bound = bound * (n + dr.abs(n_lo)) * (1.0 + 4.0 * U) + 2.0 ** -100 * dr.abs(p)
+            up = _pow2(problem.s)
+            unit = (unit_hi * up, unit_lo * up, unit_bound * up + 2.0 ** -1074)
+            given = unit if normalize is True else \
+                tuple(dr.select(normalize, x, y) for x, y in zip(unit, given))
+        value, good = settle64(*given)
+        answers.append(value)
+        settled &= ~hit | good
+    return _lab_convention(types(np.float64), *answers, hit, hit), ~settled
+
+
+KERNELS = {"binary32": kernel_binary32, "binary64": kernel_binary64}
+
+
+# -- running them ---------------------------------------------------------------
+
+def to_jit(P, D, C, r, normalize, precision):
+    """numpy inputs as the kernel's Dr.Jit arrays (Float32 for binary32 answers);
+    normalize a Python bool, or an (N,) array of them (a Bool array)."""
+    dtype = np.float32 if precision == "binary32" else np.float64
+    Float = llvm.Float32 if precision == "binary32" else llvm.Float64
+    with np.errstate(over="ignore"):
+        P, D, C = (np.asarray(x, dtype=dtype) for x in (P, D, C))
+        r = np.atleast_1d(np.asarray(r, dtype))
+    C = np.broadcast_to(C, (1, 3)) if C.ndim == 1 else C
+
+    def columns(v):
+        return tuple(Float(np.ascontiguousarray(v[:, i])) for i in range(3))
+    normalize = np.asarray(normalize)
+    if normalize.ndim == 0:
+        normalize = bool(normalize)
+    elif normalize.all() or not normalize.any():
+        normalize = bool(normalize[0]) if len(normalize) else False
+    else:
+        normalize = llvm.Bool(normalize)
+    return columns(P), columns(D), columns(C), Float(r), normalize
+
+
+def intersections(precision, P, D, C, r, normalize):
+    """((count, t1, t2), (index, path)) for Dr.Jit inputs (see to_jit), evaluated:
+    every answer the exact root rounded once to `precision`; `index` (numpy)
+    the lanes numpy answered and `path` the rung that settled each of them
+    (codes of bench.batch.rounded.PATHS; the kernel settled the others, with
+    code CODE[precision])."""
+    with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
+        result, todo = KERNELS[precision](P, D, C, r, normalize)
+        dr.eval(*result, todo)
+    index = dr.compress(todo) if dr.any(todo) else None
+    if index is None:
+        return result, (np.zeros(0, np.int64), np.zeros(0, np.int8))
+    return _fallback(result, index, precision, P, D, C, r, normalize)
+
+
+def _fallback(result, index, precision, P, D, C, r, normalize):
+    """result with the lanes `index` answered by bench.batch.rounded (numpy)."""
+    def take(x):
+        x = x if dr.width(x) == 1 else dr.gather(type(x), x, index)
+        return np.array(x, dtype=np.float64)
+    n = dr.width(index)
+    def rows(v):
+        return np.broadcast_to(np.stack([take(c) for c in v], axis=-1), (n, 3))
+    flags = np.broadcast_to(normalize if isinstance(normalize, bool)
+                            else np.array(dr.gather(llvm.Bool, normalize, index)), (n,))
+    radius = np.broadcast_to(take(r), (n,))
+    count, t1, t2, path = slow.kernel(rows(P), rows(D), rows(C), radius, flags, precision)
+    for target, value in zip(result, (count, t1, t2)):
+        dr.scatter(target, type(target)(value), index)
+    dr.eval(*result)
+    return result, (np.array(index, dtype=np.int64), path)
+
+
+def solve(P, D, C, r, normalize, precision):
+    """bench.batch.rounded.solve, compiled: ((count, t1, t2), path) as numpy
+    arrays, the inputs checked as there (binary32 answers: inputs rounded to
+    binary32)."""
+    from .sphere import check_rays, check_spheres, rays, spheres
+    if precision not in CODE:
+        raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
+    dtype = np.float32 if precision == "binary32" else np.float64
+    P, D, n = rays(P, D, dtype)
+    C, r = spheres(C, r, dtype, n)
+    check_rays(P, D)
+    check_spheres(C, r)
+    normalize = np.broadcast_to(np.asarray(normalize), (n,))
+    if normalize.dtype != bool:
+        raise TypeError("normalize must be True, False or an (N,) array of them")
+    out = dtype
+    if n == 0:
+        return (np.zeros(0, np.int8), np.zeros(0, out), np.zeros(0, out)), np.zeros(0, np.int8)
+    (count, t1, t2), (index, fallback) = intersections(
+        precision, *to_jit(P, D, C, r, normalize, precision))
+    path = np.full(n, CODE[precision], np.int8)
+    path[index] = fallback
+    return (np.array(count, dtype=np.int8), np.array(t1, dtype=out),
+            np.array(t2, dtype=out)), path
+
+
+def intersections_binary32(P, D, C, r, normalize=True):
+    """(count, t1, t2) as numpy arrays: bench.batch.rounded.intersections_binary32, compiled."""
+    return solve(P, D, C, r, normalize, "binary32")[0]
+
+
+def intersections_binary64(P, D, C, r, normalize=True):
+    """(count, t1, t2) as numpy arrays: bench.batch.rounded.intersections_binary64, compiled."""
+    return solve(P, D, C, r, normalize, "binary64")[0]
