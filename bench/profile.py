@@ -33,7 +33,8 @@ def _roots_fewer_divisions(T, D, f, r):
     c = jit.dot(f, f) - r * r
     h = b * a                              # in place of b / (2a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    return jit.finish_roots(a, b, c, h, r, jit.dot(l, l))   # l.l in place of |l|
+    squares = jit.dot(l, l)
+    return (*jit.finish_roots(a, b, c, h, r, squares), squares)   # l.l in place of |l|
 
 
 CHEAP = {"Types.pow2_normal": _one, "roots": _roots_fewer_divisions}

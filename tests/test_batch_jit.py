@@ -1,10 +1,11 @@
 """The compiled (Dr.Jit) evaluators return the numpy evaluators' bits.
 
 Dr.Jit's worker threads flush subnormal numbers to zero (FTZ/DAZ); on the
-calling thread alone (thread count 0) arithmetic is IEEE, and the kernels
-must then agree with batch.sphere bit for bit on every family, subnormal
-directions included.  With the worker threads they must still agree
-wherever no intermediate value is subnormal.
+calling thread alone (thread count 0) arithmetic is IEEE.  The kernels must
+agree with batch.sphere bit for bit on every family, subnormal directions
+included, either way: on the worker threads because every ray whose
+computation could meet a subnormal number is recomputed by numpy
+(batch.jit._flush_safe).
 """
 import drjit as dr
 import numpy as np
@@ -54,16 +55,33 @@ def test_jit_agrees_with_numpy_bit_for_bit(formula, dtype, ieee_threads):
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
-def test_jit_worker_threads_agree_without_subnormals(dtype):
+def test_jit_worker_threads_agree_on_every_family(dtype):
+    """On the worker threads too, subnormal D.D, r*r, roots and scale factors
+    included (the range, overflow and tiny-scene families): numpy's bits."""
     for family in FAMILIES:
-        if family in (family_range, family_overflow, family_tiny_scene_long_direction,
-                      family_opposite_ends):
-            # subnormal D.D, r*r, roots, scale factors 2**-1024, ...
-            continue
-        P, D, C, r = inputs(family, dtype)
+        P, D, C, r = inputs(family, dtype, n=40000)
         for formula, evaluate in EVALUATORS.items():
+            if formula == "naive" and family in (family_range, family_overflow,
+                                                 family_tiny_scene_long_direction,
+                                                 family_opposite_ends):
+                continue        # the lab's formula has no guard: it flushes there
             assert same(evaluate(P, D, C, r, dtype),
                         jit.intersections_numpy(formula, P, D, C, r, dtype)), family.__name__
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_jit_worker_threads_committed_vectors_bit_for_bit(dtype):
+    """The stable kernel on the worker threads, every committed sphere case:
+    numpy's bits (it failed 0.4 % of the binary32 cases when subnormals were
+    flushed: tiny radii, direction scales)."""
+    from bench import vectors
+    precision = "binary32" if dtype == np.float32 else "binary64"
+    cases = vectors.load(precision)
+    D = vectors.directions(cases, precision).astype(dtype)
+    P, C, r = cases.P.astype(dtype), cases.C.astype(dtype), cases.r.astype(dtype)
+    P, D, C, r = (np.tile(x, (6,) + (1,) * (x.ndim - 1)) for x in (P, D, C, r))  # many blocks
+    assert same(batch.intersections_stable(P, D, C, r, dtype),
+                jit.intersections_numpy("stable", P, D, C, r, dtype))
 
 
 def test_jit_worker_threads_scale_a_top_of_range_sphere():

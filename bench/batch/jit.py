@@ -34,6 +34,10 @@ class Types:
         self.UInt = llvm.UInt64 if wide else llvm.UInt
         self.Int = llvm.Int64 if wide else llvm.Int
         self.Bool = llvm.Bool
+        self.least_normal = float(info.tiny)
+        # kernel_stable's flush guard: K, the least nonzero |P_i|, |C_i|, the least l.l
+        self.flush_guard = (399, 2.0 ** -960, 2.0 ** -960) if wide else (29, 2.0 ** -100, 2.0 ** -98)
+        self.least_unscaling = -168 if wide else -40
 
     def frexp_exponent(self, x):
         """frexp(x)[1] for x >= 0 (0 for x = 0 and for inf, as C's frexp)."""
@@ -180,13 +184,15 @@ def _scale_sphere(T, f, r):
 
 
 def roots(T, D, f, r):
-    """Chapter 5's roots of the scaled problem: (near, far, hit, tangent)."""
+    """Chapter 5's roots of the scaled problem: (near, far, hit, tangent, l.l),
+    l.l for the flush guard (see kernel_stable)."""
     a = dot(D, D)
     b = 2.0 * dot(f, D)
     c = dot(f, f) - r * r
     h = b / (2.0 * a)
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
-    return finish_roots(a, b, c, h, r, dr.sqrt(dot(l, l)))
+    squares = dot(l, l)
+    return (*finish_roots(a, b, c, h, r, dr.sqrt(squares)), squares)
 
 
 def finish_roots(a, b, c, h, r, l_len):
@@ -221,14 +227,67 @@ def _stable_any(T, D, f, r, p):
     infinite largest components, scale factors beyond the normal powers."""
     D, e = _split_exponent(T, D)
     f, r, s = _scale_sphere(T, f, r)
-    near, far, hit, tangent = roots(T, D, f, r)
+    near, far, hit, tangent, _ = roots(T, D, f, r)
     near, far = T.ldexp_many((near, far), s + p - e)
     return near, far, hit, tangent
 
 
+def _least_bits(T, magnitudes):
+    """The least of bits(m) - 1 over the magnitudes |v|, as unsigned integers: a
+    zero wrapped to the top, every other |v| in order — a subnormal too, since
+    bits are integers, which no flushing thread touches."""
+    low = None
+    for m in magnitudes:
+        x = dr.reinterpret_array(T.UInt, m) - 1
+        low = x if low is None else dr.minimum(low, x)
+    return low
+
+
+def _bits_of(T, x):
+    """The bits of the number x (a Python float) in T's format."""
+    return int(np.array(x, T.dtype).view(np.uint64 if T.dtype == np.float64 else np.uint32))
+
+
+def _flush_safe(T, P, D, C, r, D_big, f_big, f, squares):
+    """<<No flushed subnormal>>: where this holds, no value kernel_stable computes
+    is subnormal, or a subnormal one changes no result bit (spec/12, "Subnormals
+    on Dr.Jit's threads"), so the worker threads, which flush subnormal results
+    to 0 and read subnormal operands as 0, give the calling thread's bits:
+
+    * every nonzero |P_i|, |C_i| at least 2**-100 (2**-960 at binary64), so
+      that f = P - C and its every component are exact, 0 or normal;
+    * every nonzero |D_i| within 2**-K of the largest, and every nonzero |f_i|
+      and r within 2**-K of theirs (K = 29, 399): the scaled problem's nonzero
+      values are then at least 2**-(K+1), and a, b, c, h, the l_i, the
+      discriminant and the roots 0 or at least 2**-86 (2**-854 at binary64);
+      the products D_i h may be subnormal at binary64, where flushing one
+      changes no l_i but one whose f_i is 0 — whose square is below the next;
+    * l.l at least 2**-98 (2**-960): each l_i**2 is then normal or, flushed,
+      lost in a sum it could not change.
+
+    The unscaled roots, 0 or normal, are kernel_stable's (2**(s - e) at least
+    2**-40 (2**-168)).  C, when one sphere serves every ray, is checked
+    once, here, and not in the kernel."""
+    K, inputs, squares_least = T.flush_guard
+    inputs = _bits_of(T, inputs) - 1
+    magnitudes = [dr.abs(x) for x in P]
+    if dr.width(C[0]) == 1:
+        c = np.abs(np.array([x[0] for x in C], T.dtype))
+        if ((c != 0) & (c < T.dtype(T.flush_guard[1]))).any():
+            return T.Bool(False)
+    else:
+        magnitudes += [dr.abs(x) for x in C]
+    safe = _least_bits(T, magnitudes) >= inputs
+    for values, big in ((D, D_big), ((*f, r), f_big)):
+        bits = dr.reinterpret_array(T.UInt, big)
+        safe &= (bits >= ((K + 1) << T.mant)) \
+            & (_least_bits(T, [dr.abs(x) for x in values]) >= bits - (K << T.mant) - 1)
+    return safe & ~(squares < squares_least)
+
+
 def kernel_stable(T, P, D, C, r):
     """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
-    rays it does not cover, which kernel_stable_rare must recompute."""
+    rays it does not cover, which _redo_rare recomputes."""
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
     D_big = _largest([dr.abs(c) for c in D])
     f_big = _largest([dr.abs(c) for c in f] + [r])
@@ -237,39 +296,50 @@ def kernel_stable(T, P, D, C, r):
     # scale factor (2**-e, 2**-s, 2**(s - e)) a normal power of two.  Then
     # frexp's exponent is the exponent field, and C's ldexp is one product
     # with the power built from its bits: the very operations of _stable_any,
-    # without its selects for subnormals and infinities.  The other rays are
-    # marked `rare` and recomputed by _redo_rare.
+    # without its selects for subnormals and infinities.  The unscaling
+    # 2**(s - e) is at least 2**-40 (2**-168 at binary64), so that a root,
+    # 0 or at least 2**-86 (2**-854) in the scaled problem, stays 0 or normal
+    # (see _flush_safe).  The other rays, and those _flush_safe does not pass,
+    # are marked `rare` and recomputed by _redo_rare.
     lo, hi = 2 - T.bias, T.bias - 1
-    common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= 1 - T.bias) \
+    common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= T.least_unscaling) \
         & (s - e <= T.bias)
     to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
-    near, far, hit, tangent = roots(T, tuple(c * to_D for c in D),
-                                     tuple(c * to_f for c in f), r * to_f)
+    near, far, hit, tangent, squares = roots(T, tuple(c * to_D for c in D),
+                                              tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
-    return _lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~common
+    safe = _flush_safe(T, P, D, C, r, D_big, f_big, f, squares)
+    return _lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~(common & safe)
 
 
 def kernel_stable_rare(T, P, D, C, r):
-    """The rays off the common path, by _stable_any, in a kernel of their own."""
+    """The rays off the common path, by _stable_any, in a kernel of their own
+    (the evaluator's rare rays take numpy's instead: see _redo_rare)."""
     f, r, p = _difference(T, P, C, r)
     near, far, hit, tangent = _stable_any(T, D, f, r, p)
     return _lab_convention(T, near, far, hit, hit & ~tangent)
 
 
 def _redo_rare(T, result, rare, P, D, C, r):
-    """result with the rare rays recomputed by kernel_stable_rare.  Not a branch
-    inside the kernel: Dr.Jit's symbolic conditional, even when no packet
-    takes it, cost a third of the kernel's throughput (bench.profile); a
-    second kernel over the compressed rare rays costs nothing without them."""
+    """result with the rare rays recomputed by numpy's evaluator (batch.sphere),
+    which keeps subnormal numbers: the bits the compiled one gives on the
+    calling thread alone (tests/test_batch_jit.py), and on every thread.
+    Not a branch inside the kernel: Dr.Jit's symbolic conditional, even when
+    no packet takes it, cost a third of the kernel's throughput
+    (bench.profile); the rare rays, compressed, cost nothing without them."""
     if not dr.any(rare):
         return result
+    from .sphere import kernel_stable as numpy_stable
     index = dr.compress(rare)
+    n = dr.width(index)
+
     def take(x):
-        return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
-    sub = kernel_stable_rare(T, tuple(map(take, P)), tuple(map(take, D)), tuple(map(take, C)),
-                             take(r))
-    for target, value in zip(result, sub):
-        dr.scatter(target, value, index)
+        x = x if dr.width(x) == 1 else dr.gather(type(x), x, index)
+        return np.broadcast_to(np.array(x, dtype=T.dtype), (n,))
+    count, t1, t2 = numpy_stable(tuple(map(take, P)), tuple(map(take, D)),
+                                 tuple(map(take, C)), take(r))
+    for target, value in zip(result, (count.astype(np.int32), t1, t2)):
+        dr.scatter(target, type(target)(value), index)
     return result
 
 
