@@ -20,6 +20,7 @@ class Group:
     P: np.ndarray           # (n, 3)
     D: np.ndarray           # (n, 3)
     label: str = ""
+    normalize: np.ndarray = None   # (n,) bools for the methods that take them (None: all False)
 
 
 def f32(x):

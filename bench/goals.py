@@ -13,7 +13,13 @@ import operator
 
 from . import measure, vectors
 
-OPS = {"<=": operator.le, ">=": operator.ge, "==": operator.eq}
+OPS = {"<=": operator.le, ">=": operator.ge, "==": operator.eq, "<": operator.lt}
+
+HALF_ULP = 0.5 + 2.0 ** -29
+"""The bound of a correctly rounded binary32 answer's error, in ulps, as the
+benchmark measures it: half an ulp from the exact root, and 2**-29 ulp more
+because the expected value it is measured against is the exact root rounded
+to binary64 (the vectors', bench/exact.py's).  Printed "0.5"."""
 
 
 def _record(measured, value, op=None, bound=None):
@@ -24,18 +30,33 @@ def _record(measured, value, op=None, bound=None):
             "range": [value["min"], value["max"]] if ratio else None}
 
 
-def measured(seconds, counts, err, graded):
+def measured(seconds, counts, err, graded, fallback=None):
     """The goals as measured in one run: the error goals on the vectors (if
-    graded) and on the benchmark's rays, then the speed ratios."""
+    graded) and on the benchmark's rays, then the speed ratios, then figures
+    that explain them (throughput against the memory-bound ceiling measured
+    in the same rounds, bench.methods.Stream; the share of the timed rays the
+    rounds-once kernels left to numpy, `fallback`)."""
     def ratio(a, b):
         return measure.ratio(seconds, counts, a, b)
     stable64 = err["jit-stable-64"]
     rows = []
     if graded:
         v = graded["jit-stable-64"]["all"]
+        r32, r64 = graded["jit-rounded-32"]["all"], graded["jit-rounded-64"]["all"]
+        s32 = graded["jit-stable-32"]["all"]
         rows += [
-            _record("stable binary64 max ulps on vectors not flagged ill-conditioned",
-                    v["max_ulps_unflagged"], "<=", 1),
+            _record("rounds-once binary32 (Dr.Jit) max ulps on vectors not flagged ill-conditioned",
+                    r32["max_ulps_unflagged"], "<=", HALF_ULP),
+            _record("rounds-once binary64 (Dr.Jit) max ulps on vectors not flagged ill-conditioned",
+                    r64["max_ulps_unflagged"], "<=", 1),
+            _record("rounds-once binary32 / binary64 (Dr.Jit) vector cases failing",
+                    _failing(r32) + _failing(r64), "==", 0),
+            _record("stable binary32 (Dr.Jit, worker threads) vector cases failing",
+                    _failing(s32), "==", 0),
+            _record("stable binary32 (Dr.Jit) max ulps on vectors not flagged (for comparison)",
+                    s32["max_ulps_unflagged"]),
+            _record("stable binary64 max ulps on vectors not flagged (for comparison)",
+                    v["max_ulps_unflagged"]),
             _record("stable binary64 wrong verdicts on vectors not flagged",
                     v["wrong_verdict_unflagged"], "==", 0),
             _record("stable binary64 share within 1 ulp on vectors not flagged",
@@ -48,12 +69,22 @@ def measured(seconds, counts, err, graded):
                  for b in v["by_condition"] if b["n"]]
     worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())
     wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
+    rounded = err["jit-rounded-32"]["well-conditioned"]["max_ulps"]
+    mitsuba = err["mitsuba-llvm"]["well-conditioned"]["max_ulps"]
     lab_stable = "lab/stable throughput = stable/lab cost"
     return rows + [
+        _record("rounds-once binary32 (Dr.Jit) max ulps, well-conditioned bench rays",
+                rounded, "<=", HALF_ULP),
+        _record("rounds-once binary32 (Dr.Jit) max ulps, well-conditioned bench rays, against "
+                "Mitsuba llvm's in this run", rounded, "<", mitsuba),
         _record(f"stable binary64 max ulps, bench rays with kappa <= {measure.KAPPA_ILL}",
                 worst, "<=", 1),
         _record(f"stable binary64 wrong verdicts, bench rays with kappa <= {measure.KAPPA_ILL}",
                 wrong, "==", 0),
+        _record("rounds-once binary32 / Mitsuba llvm throughput, Dr.Jit",
+                ratio("jit-rounded-32", "mitsuba-llvm"), ">=", 1.5),
+        _record("rounds-once binary64 / stable binary64 throughput, Dr.Jit",
+                ratio("jit-rounded-64", "jit-stable-64"), ">=", 0.25),
         _record(f"{lab_stable}, numpy binary32", ratio("numpy-lab-32", "numpy-stable-32"),
                 "<=", 1.25),
         _record(f"{lab_stable}, numpy binary64", ratio("numpy-lab-64", "numpy-stable-64"),
@@ -72,21 +103,41 @@ def measured(seconds, counts, err, graded):
                 ratio("numpy-stable-32", "mitsuba-llvm"), ">=", 1.0),
         _record("stable binary64 / Mitsuba llvm throughput, numpy",
                 ratio("numpy-stable-64", "mitsuba-llvm"), ">=", 0.5),
+    ] + [
+        _record(f"{name} / memory-bound ceiling ({precision} inputs) throughput",
+                ratio(name, f"stream-{precision[-2:]}"))
+        for name, precision in (("jit-rounded-32", "binary32"), ("jit-stable-32", "binary32"),
+                                ("mitsuba-llvm", "binary32"), ("jit-lab-32", "binary32"),
+                                ("jit-rounded-64", "binary64"), ("jit-stable-64", "binary64"))
+        if f"stream-{precision[-2:]}" in seconds
+    ] + [
+        _record(f"{name}: share of the timed rays answered by numpy (bench.batch.rounded)", share)
+        for name, share in sorted((fallback or {}).items())
     ]
+
+
+def _failing(graded):
+    """The number of cases a method fails, from its graded statistics."""
+    return int(round(graded["fail"] * graded["n"]))
 
 
 def verdict(goal):
     """'met' or 'missed' for a goal with a bound, None for a figure without one.
-    A value of None (nothing to measure it on) misses."""
+    A value of None (nothing to measure it on) misses, as does a bound of None
+    (a bound measured in the run, with nothing to measure it on)."""
     if goal["op"] is None:
         return None
-    value = goal["value"]
-    return "met" if value is not None and OPS[goal["op"]](value, goal["bound"]) else "missed"
+    value, limit = goal["value"], goal["bound"]
+    return "met" if value is not None and limit is not None and OPS[goal["op"]](value, limit) \
+        else "missed"
 
 
 def bound(goal):
-    """The goal's bound as written: '<= 1.25' ('' for a figure without one)."""
-    return f"{goal['op']} {goal['bound']:g}" if goal["op"] else ""
+    """The goal's bound as written: '<= 1.25' ('' for a figure without one).
+    A bound measured in the run (Mitsuba's error) is written as measured."""
+    if not goal["op"]:
+        return ""
+    return f"{goal['op']} {measure.number(goal['bound']) if goal['op'] == '<' else format(goal['bound'], 'g')}"
 
 
 def lines(goals):

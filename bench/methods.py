@@ -16,11 +16,13 @@ import numpy as np
 from reference import Ray, Sphere
 
 from . import batch
-from .batch import jit
+from .batch import jit, jit_rounded
+from .batch import rounded as batch_rounded
 
 
 class Method:
     per_ray_spheres = True   # can take a different sphere for every ray in one call
+    takes_normalize = False  # takes each ray's direction as given and its normalize flag
     name = ""            # short id, used in tables and figures
     engine = ""          # what computes it
     formula = ""         # "stable", "lab", or what the oracle does
@@ -125,6 +127,83 @@ class Jit(BatchMethod):
 
     def fetch(self, state, result):
         return _closest(np.array(result[0]), np.array(result[1]))
+
+
+class JitRounded(Method):
+    """The rounds-once kernels (spec/15): every answer the exact root rounded once
+    to the precision, the few lanes the compiled rung cannot settle answered by
+    the numpy evaluator (bench.batch.rounded) and its exact rung."""
+    engine, formula = "Dr.Jit LLVM (bench.batch.jit_rounded)", "rounds-once"
+    takes_normalize = True
+
+    def __init__(self, precision):
+        self.precision = precision
+        self.name = f"jit-rounded-{precision[-2:]}"
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        normalize = group.normalize[:len(P)] if group.normalize is not None else False
+        return jit_rounded.to_jit(P, D, group.center, group.radius, normalize, self.precision)
+
+    def run(self, state):
+        import drjit as dr
+        result, (index, _) = jit_rounded.intersections(self.precision, *state)
+        dr.sync_thread()
+        self.fallbacks = len(index)          # the lanes numpy answered, last run
+        return result
+
+    def fetch(self, state, result):
+        return _closest(np.array(result[0]), np.array(result[1]))
+
+
+class NumpyRounded(Method):
+    """bench.batch.rounded, the numpy rounds-once evaluator (spec/15)."""
+    engine, formula = "numpy (bench.batch.rounded)", "rounds-once"
+    takes_normalize = True
+
+    def __init__(self, precision):
+        self.precision = precision
+        self.name = f"numpy-rounded-{precision[-2:]}"
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        normalize = group.normalize[:len(P)] if group.normalize is not None else False
+        dtype = np.float32 if self.precision == "binary32" else np.float64
+        return (P.astype(dtype), D.astype(dtype), np.asarray(group.center, dtype),
+                np.asarray(group.radius, dtype), normalize)
+
+    def run(self, state):
+        return batch_rounded.solve(*state, self.precision)[0]
+
+    def fetch(self, state, result):
+        return _closest(result[0], result[1])
+
+
+class Stream(Method):
+    """Not an evaluator: the memory-bound ceiling.  A Dr.Jit kernel that reads
+    each ray's inputs (P and D, at the precision's width) and writes one number
+    per ray — the least memory traffic any evaluator here has — so its rate is
+    the throughput no kernel bound by memory can pass.  (The evaluators also
+    write t2, a count and a byte marking rare rays.)"""
+    engine, formula = "Dr.Jit LLVM (memory only)", "reads P, D; writes one number"
+
+    def __init__(self, precision):
+        self.precision = precision
+        self.dtype = np.float32 if precision == "binary32" else np.float64
+        self.name = f"stream-{precision[-2:]}"
+        self.bytes_per_ray = 7 * np.dtype(self.dtype).itemsize
+
+    def prepare(self, group):
+        P, D = self.rays(group)
+        return jit.to_jit(P, D, group.center, group.radius, self.dtype)[:2]
+
+    def run(self, state):
+        import drjit as dr
+        P, D = state
+        out = ((P[0] + P[1]) + (P[2] + D[0])) + (D[1] + D[2])
+        dr.eval(out)
+        dr.sync_thread()
+        return out
 
 
 def load_mitsuba(variant):
@@ -281,6 +360,8 @@ def all_methods(subdivisions=MESH_SUBDIVISIONS):
         for formula in ("stable", "lab"):
             methods.append(Numpy("naive" if formula == "lab" else "stable", precision))
             methods.append(Jit("naive" if formula == "lab" else "stable", precision))
+    for precision in ("binary32", "binary64"):
+        methods += [NumpyRounded(precision), JitRounded(precision)]
     methods += [MitsubaScalar(), MitsubaLLVM(), Embree(subdivisions),
                 TrimeshNumpy(subdivisions)]
     for m in methods:                      # one name for the lab's formula everywhere

@@ -24,9 +24,11 @@ from tqdm import tqdm
 from conformance.files import write_atomically
 
 from . import cases, goals, measure, vectors
-from .methods import MESH_SUBDIVISIONS, all_methods
+from .methods import MESH_SUBDIVISIONS, Stream, all_methods
 
 OUT = Path("build/bench/results.json")
+CONDITIONING_FORMULAS = ("stable", "rounds-once")
+"""The formulas of the error-by-conditioning table (console and report)."""
 
 
 def machine():
@@ -55,8 +57,10 @@ def _commit():
 
 
 def throughput(methods, n_rays, rounds):
-    """rays/s of each method on the same well-conditioned rays."""
+    """rays/s of each method on the same well-conditioned rays (the memory-bound
+    ceilings, bench.methods.Stream, timed in the same rounds)."""
     [group] = cases.family("well-conditioned", n_rays)
+    methods = methods + CEILINGS
     states, counts = {}, {}
     for m in tqdm(methods, desc="prepare (throughput)", leave=False):
         states[m.name] = m.prepare(group)
@@ -64,7 +68,27 @@ def throughput(methods, n_rays, rounds):
     with tqdm(total=rounds, desc=f"time {len(methods)} methods", leave=False) as bar:
         seconds = measure.time_rounds(methods, states, rounds, bar)
     rate = {name: counts[name] / float(np.median(s)) for name, s in seconds.items()}
-    return rate, counts, seconds
+    # the rounds-once kernels' lanes left to numpy, on the timed rays
+    fallback = {m.name: m.fallbacks / counts[m.name] for m in methods if hasattr(m, "fallbacks")}
+    return rate, counts, seconds, fallback
+
+
+CEILINGS = [Stream("binary32"), Stream("binary64")]
+
+
+def ceilings(rate):
+    """The memory-bound ceilings measured beside the methods: rays/s and GB/s."""
+    return {m.precision: {"rays_per_second": rate[m.name], "bytes_per_ray": m.bytes_per_ray,
+                          "gigabytes_per_second": rate[m.name] * m.bytes_per_ray / 1e9}
+            for m in CEILINGS}
+
+
+def print_ceilings(ceiling):
+    print("memory-bound ceiling (a Dr.Jit kernel that reads P and D and writes one number "
+          "per ray): " + "; ".join(
+              f"{p} {measure.per_second(c['rays_per_second'])} rays/s "
+              f"({c['bytes_per_ray']} bytes a ray, {c['gigabytes_per_second']:.3g} GB/s)"
+              for p, c in ceiling.items()))
 
 
 def accuracy(methods, family_rays):
@@ -99,10 +123,13 @@ def accuracy_vectors(methods, per_family):
         cs = loaded[m.precision]
         if not m.per_ray_spheres:
             cs = vectors.sample(cs, per_family)
-        D = vectors.directions(cs, m.precision)
+        # A method that takes the normalize flag gets each direction as given;
+        # the others get it as a ray of their precision holds it (normalized).
+        D = cs.D if m.takes_normalize else vectors.directions(cs, m.precision)
+        normalize = cs.normalize if m.takes_normalize else None
         if m.per_ray_spheres:
             sample, m.sample = m.sample, None
-            state = m.prepare(cases.Group(cs.C, cs.r, cs.P, D, "vectors"))
+            state = m.prepare(cases.Group(cs.C, cs.r, cs.P, D, "vectors", normalize))
             t_hat = m.fetch(state, m.run(state))
             m.sample = sample
         else:
@@ -138,7 +165,7 @@ def print_vectors(methods, graded):
     bins = next(iter(graded.values()))["all"]["by_condition"]
     print(f"{'method':18} " + " ".join(f"{vectors.bin_label(b):>24}" for b in bins))
     for m in methods:
-        if m.formula != "stable":
+        if m.formula not in CONDITIONING_FORMULAS:
             continue
         print(f"{m.name:18} " + " ".join(
             f"{number(b['max_ulps']):>8} / {number(b['p99_ulps']):>7} "
@@ -191,7 +218,7 @@ def main(argv=None):
         parser.error(f"unknown method(s) {', '.join(unknown)}; choose from {', '.join(known)}")
     methods = [m for m in every if not args.only or m.name in args.only]
     start = time.time()
-    rate, counts, seconds = throughput(methods, args.rays, args.rounds)
+    rate, counts, seconds, fallback = throughput(methods, args.rays, args.rounds)
     err = accuracy(methods, args.family_rays)
     graded = accuracy_vectors(methods, args.vector_sample)
     result = {
@@ -199,18 +226,21 @@ def main(argv=None):
         "family_rays": args.family_rays, "seconds": time.time() - start,
         "tolerance": {"forward_bound_factor": measure.FORWARD_BOUND_FACTOR,
                       "kappa_ill": measure.KAPPA_ILL},
+        "memory_ceiling": ceilings(rate),
         "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
                      "precision": m.precision, "vectorized": m.vectorized,
                      "rays_per_second": rate[m.name], "timed_rays": counts[m.name],
                      "seconds_per_round": seconds[m.name],
+                     "fallback_share": fallback.get(m.name),
                      "errors": err[m.name],
                      "vectors": graded[m.name] if graded else None} for m in methods],
     }
     print_table(methods, rate, counts, err)
+    print_ceilings(result["memory_ceiling"])
     if graded:
         print_vectors(methods, graded)
     if not args.only:
-        result["goals"] = goals.measured(seconds, counts, err, graded)
+        result["goals"] = goals.measured(seconds, counts, err, graded, fallback)
         print("\ngoals (ratios measured in this run: median of the per-round ratios [range]):")
         for line in goals.lines(result["goals"]):
             print(f"  {line}")

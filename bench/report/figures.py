@@ -14,7 +14,8 @@ STYLE = {  # engine -> marker; precision -> fill
     "trimesh": "P",
 }
 FORMULA_COLOR = {"stable": "tab:blue", "lab": "tab:red", "Mitsuba's sphere": "tab:green",
-                 "icosphere mesh": "tab:purple"}
+                 "icosphere mesh": "tab:purple", "rounds-once": "tab:orange"}
+CEILING_STYLE = {"binary32": ":", "binary64": "-."}
 FLOOR = 1e-2
 
 
@@ -70,6 +71,10 @@ def speed_error(results, path):
         front = pareto(pts)
         ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "k--", lw=0.8,
                 zorder=2, label="Pareto front")
+        for precision, c in sorted(results.get("memory_ceiling", {}).items()):
+            ax.axvline(c["rays_per_second"], color="0.35", lw=1.0, ls=CEILING_STYLE[precision],
+                       zorder=1, label=f"memory bound, {precision} inputs "
+                       f"({c['bytes_per_ray']} B/ray, {c['gigabytes_per_second']:.3g} GB/s)")
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel("throughput (rays/s, closest hit, one sphere)")
@@ -77,8 +82,8 @@ def speed_error(results, path):
         ax.legend(loc="lower right", fontsize=7)
     axes[1].text(0.01, 0.01, f"{FLOOR:g} = none", transform=axes[1].transAxes, ha="left",
                  va="bottom", fontsize=7)
-    fig.suptitle("Speed against error (filled: binary64, open: binary32; "
-                 "blue stable, red lab, green Mitsuba, purple meshes)", fontsize=9)
+    fig.suptitle("Speed against error (filled: binary64, open: binary32; blue stable, "
+                 "orange rounds-once, red lab, green Mitsuba, purple meshes)", fontsize=9)
     save(fig, path)
 
 

@@ -45,7 +45,8 @@ def vectors_table(results):
 
 
 def conditioning_table(results):
-    stable = [m for m in results["methods"] if m.get("vectors") and m["formula"] == "stable"]
+    stable = [m for m in results["methods"] if m.get("vectors")
+              and m["formula"] in ("stable", "rounds-once")]
     if not stable or "by_condition" not in stable[0]["vectors"]["all"]:
         return "(no conformance vectors were found)\n"
     bins = stable[0]["vectors"]["all"]["by_condition"]
@@ -76,6 +77,29 @@ def goals_table(results):
     return "\n".join(rows) + "\n"
 
 
+def ceiling(results):
+    """The memory-bound ceilings measured in the run, as a sentence."""
+    c = results.get("memory_ceiling")
+    if not c:
+        return ""
+    parts = [f"{p}: {per_second(x['rays_per_second'])} rays/s ({x['bytes_per_ray']} bytes a "
+             f"ray, {x['gigabytes_per_second']:.3g} GB/s)" for p, x in c.items()]
+    return ("Memory-bound ceiling, timed in the same rounds (a Dr.Jit kernel that reads each "
+            "ray's P and D and writes one number; every evaluator moves at least that much): "
+            + "; ".join(parts) + ".\n")
+
+
+def fallback(results):
+    """The rounds-once kernels' share of the timed rays answered by numpy."""
+    shares = [(m["name"], m["fallback_share"]) for m in results["methods"]
+              if m.get("fallback_share") is not None]
+    if not shares:
+        return ""
+    return ("Rays of the timed run that the rounds-once kernels left to numpy's evaluator "
+            "(bench.batch.rounded: the rounding test failed, or a flush could touch them): "
+            + "; ".join(f"`{n}` {100 * x:.3g} %" for n, x in shares) + ".\n")
+
+
 def machine(results):
     m = results["machine"]
     return (f"{m['cpu']}, {m['cores']} cores; Python {m['python']}, numpy {m['numpy']}, "
@@ -91,6 +115,7 @@ def document(results):
         "`build/bench/results.json`.", "",
         f"Machine: {machine(results)}", "",
         "## Throughput and error on the benchmark's rays", "", main_table(results),
+        ceiling(results), fallback(results),
         "## Closest hit graded against the conformance vectors", "", vectors_table(results),
         "## Error by conditioning (the 1-ulp goal)", "", conditioning_table(results),
         "## Goals", "", goals_table(results)])
