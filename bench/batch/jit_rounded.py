@@ -5,7 +5,9 @@ bench.batch.rounded (and so of reference.rounded) operation for operation:
 
 * binary32 answers: chapter 5's stable formulation carried in binary64
   (Dr.Jit Float64) on the binary32 inputs, its error bound E_64 and the
-  rounding test — the two ends t -+ E rounded to binary32 must agree;
+  rounding test, here without a division: t's distance to the nearest
+  binary32 midpoint must exceed E, a test stricter than the reference's
+  (settle32);
 * binary64 answers: the stable roots corrected by one Newton step on a
   residual evaluated with error-free transformations (double-word), the
   products' errors by dr.fma, and the test that t_lo + E stays inside
@@ -19,24 +21,27 @@ The numpy evaluator is IEEE arithmetic throughout; those lanes are few on
 ordinary rays (none on the benchmark's well-conditioned ones).
 
 Dr.Jit's LLVM worker threads flush subnormal numbers to zero (FTZ) and
-read subnormal operands as zero (DAZ): nanothread sets both for every pool
-it creates, and Dr.Jit offers no switch.  The kernels are written so that
-a flush can only make a test fail, never pass wrongly (spec/15, "Compiled
-kernels"):
+read subnormal operands as zero (DAZ): nanothread sets both for the pool
+it runs kernels on, and Dr.Jit offers no switch.  The kernels are written
+so that a flush cannot make a test pass wrongly (spec/15, "Compiled
+kernels, and subnormal numbers"):
 
-* binary32: a lane with a subnormal input goes to numpy.  With normal
-  binary32 inputs no binary64 intermediate of the rung is subnormal (the
-  scaled problem's values are at least 2**-900), so the only flushes are
-  in the last step, the rounding to binary32, which then gives 0 — and a
-  zero end is never accepted.
-* binary64: a lane with a subnormal input, a P - C past the range, or a
-  scale factor that is not a normal power of two goes to numpy, as does a
-  root below 2**-900 (the reference's test asks for 2**-1000; from 2**-900
-  up, a flushed low part or bound, at most 2**-1022, is far inside the
-  test's margin of 2**-20 of half an ulp).  A flushed intermediate of the
-  scaled problem is an absolute perturbation below 2**-1022 where the
-  decided lanes have r >= 2**-37 and max(|f_i|, r) >= 1/2: some 2**-880
-  of the bound's first-order term.
+* a lane with an input that a flush would change goes to numpy: at
+  binary32 a subnormal input; at binary64 a subnormal D_i or r, a nonzero
+  |P_i| or |C_i| below 2**-969 (so that P - C and its error term, formed
+  before any scaling, are exact), P - C past the range, or a scale factor
+  that is not a normal power of two;
+* every other value a flush can reach is formed in the scaled problem
+  (largest |D_i| and largest of |f_i|, r in [1/2, 1)), where it is an
+  absolute perturbation below 2**-1022; a lane the test can pass has
+  r >= 2**-37 there (rho <= 2**-10 asks that of r - |l|), so its bound is
+  at least 2**-125 / sqrt(disc) and a flush moves the root by less than
+  2**-880 of it: inside the bound's slack;
+* the unscaled answer must be at least 2**-125 at binary32, so that it and
+  the neighbour below are normal binary32 numbers (a flushed end would be
+  0), and at least 2**-900 at binary64 (the reference asks 2**-1000), so
+  that a flushed low part or bound, at most 2**-1022, is far inside the
+  test's margin of 2**-20 of half an ulp.
 """
 import drjit as dr
 import numpy as np
