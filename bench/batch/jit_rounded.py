@@ -73,17 +73,34 @@ def two_product(x, y):
 def _at_least(values, bits, least):
     """Whether every value (Dr.Jit arrays of one float type) is 0 or at least
     `least` (a normal power of two) in magnitude: from their bits, since a
-    flushing thread compares a subnormal as zero."""
+    flushing thread compares a subnormal as zero.  Values of width 1 (one
+    sphere for every ray) are checked here, once, not in the kernel."""
     UInt = llvm.UInt32 if bits == 32 else llvm.UInt64
     mant = 23 if bits == 32 else 52
     exponent = int(np.frexp(least)[1]) - 1 + (127 if bits == 32 else 1023)
+    one = [abs(v[0]) for v in values if dr.width(v) == 1]
+    if any(0 < x < least for x in one):
+        return False
     low = None
     for v in values:
+        if dr.width(v) == 1:
+            continue
         # (|bits| << 1) - 1 as unsigned: 0 wraps to the top; below 2 least - 1
         # is a number below `least`, at or above it one at least `least` (or inf)
         x = (dr.reinterpret_array(UInt, v) << 1) - 1
         low = x if low is None else dr.minimum(low, x)
-    return low >= (exponent << (mant + 1)) - 1
+    return True if low is None else low >= (exponent << (mant + 1)) - 1
+
+
+def _largest_of(values):
+    """jit._largest of the |v|, those of width 1 (one sphere for every ray)
+    taken once, here: the same number, as max is order-free without NaNs."""
+    one = [abs(v[0]) for v in values if dr.width(v) == 1]
+    many = [dr.abs(v) for v in values if dr.width(v) != 1]
+    m = _largest(many)
+    if one and max(one) > 0:
+        m = dr.select(max(one) > m, max(one), m)
+    return m
 
 
 def _pow2(k):
@@ -168,7 +185,7 @@ class Scaled:
         l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
         l_len = dr.sqrt(dot(l, l))
         discrim = 4.0 * a * (r + l_len) * (r - l_len)
-        self.M = _largest([dr.abs(x) for x in (*P, *C)]) * down
+        self.M = _largest_of((*P, *C)) * down
         self.f_big = _largest([dr.abs(x) for x in f])
         self.l_error = 2.0 ** -46 * (3.0 * self.f_big + r)
         self.rho = 4.0 * U + self.l_error / dr.abs(r - l_len)
