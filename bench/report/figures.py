@@ -79,7 +79,7 @@ def speed_error(results, path):
         ax.set_yscale("log")
         ax.set_xlabel("throughput (rays/s, closest hit, one sphere)")
         ax.set_ylabel(label)
-        ax.legend(loc="lower right", fontsize=7)
+        ax.legend(loc="center left", fontsize=7)
     axes[1].text(0.01, 0.01, f"{FLOOR:g} = none", transform=axes[1].transAxes, ha="left",
                  va="bottom", fontsize=7)
     fig.suptitle("Speed against error (filled: binary64, open: binary32; blue stable, "
