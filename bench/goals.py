@@ -85,6 +85,8 @@ def measured(seconds, counts, err, graded, fallback=None):
                 ratio("jit-rounded-32", "mitsuba-llvm"), ">=", 1.5),
         _record("rounds-once binary64 / stable binary64 throughput, Dr.Jit",
                 ratio("jit-rounded-64", "jit-stable-64"), ">=", 0.25),
+        _record("rounds-once binary32 / stable binary64 throughput, Dr.Jit (the same steps "
+                "in binary64, and a test)", ratio("jit-rounded-32", "jit-stable-64")),
         _record(f"{lab_stable}, numpy binary32", ratio("numpy-lab-32", "numpy-stable-32"),
                 "<=", 1.25),
         _record(f"{lab_stable}, numpy binary64", ratio("numpy-lab-64", "numpy-stable-64"),
