@@ -112,14 +112,17 @@ calibrate: $(READY) ## stable and lab formulas against the vectors, in units of 
 # -- speed against error (spec/12-numerics.md) --
 # Timings differ from run to run, so these write build/ (git-ignored) only;
 # the committed snapshot in spec/figures/numerics/ changes only by publish-report.
-.PHONY: bench sweeps report publish-report
+.PHONY: bench sweeps profile report publish-report
 bench: $(READY) ## time and grade every method side by side; prints each goal, met or missed
 	$(PY) -m bench.run
 
 sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
 	$(PY) -m bench.sweeps
 
-report: bench sweeps ## the speed-against-error figures and tables, in build/report/
+profile: $(READY) ## where the stable Dr.Jit kernel's time goes: its parts swapped for cheaper ones, timed beside the lab's
+	$(PY) -m bench.profile
+
+report: bench sweeps profile ## the speed-against-error figures and tables, in build/report/
 	$(PY) -m bench.report
 
 publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)

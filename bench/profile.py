@@ -6,7 +6,8 @@ Not an evaluator: each variant replaces one part of batch.jit's stable
 kernel by a cheaper one that gives different bits — the power-of-two
 scalings by nothing, the division h = b/2a and the square root of l.l by
 products — to measure how much of the cost each part is, beside the lab's
-kernel.  Writes build/bench/profile.json.
+kernel.  Writes build/bench/profile.json, which `make report` puts in the
+report's tables (bench/report/tables.py).
 """
 import argparse
 import json
@@ -37,9 +38,14 @@ def _roots_fewer_divisions(T, D, f, r):
     return (*jit.finish_roots(a, b, c, h, r, squares), squares)   # l.l in place of |l|
 
 
+def _no_guard(T, *args):
+    return True
+
+
 CHEAP = {"Types.pow2_normal": _one, "roots": _roots_fewer_divisions}
 VARIANTS = {
     "stable (as shipped)": {},
+    "stable, no flush guard": {"_flush_safe": _no_guard},
     "stable, no scaling products": {"Types.pow2_normal": _one},
     "stable, one division and one sqrt fewer": {"roots": _roots_fewer_divisions},
     "stable, both": CHEAP,
@@ -83,11 +89,14 @@ def main(argv=None):
     rate = {name: args.rays / float(np.median(s)) for name, s in seconds.items()}
     counts = {m.name: args.rays for m in methods}
     lab = {p: f"lab, {p}" for p in ("binary32", "binary64")}
+    ratios = {}
     for m in methods:
-        r = measure.ratio(seconds, counts, lab[m.precision], m.name)
+        r = ratios[m.name] = measure.ratio(seconds, counts, lab[m.precision], m.name)
         print(f"{m.name:40} {rate[m.name] / 1e6:8.1f} M rays/s   lab / this: "
               f"{r['median']:.2f} [{r['min']:.2f} ... {r['max']:.2f}]")
-    write_atomically(args.out, json.dumps({"rays": args.rays, "rays_per_second": rate}, indent=1))
+    write_atomically(args.out, json.dumps({"rays": args.rays, "rounds": args.rounds,
+                                           "variants": list(VARIANTS), "rays_per_second": rate,
+                                           "lab_over": ratios}, indent=1))
     return rate
 
 

@@ -55,7 +55,7 @@ CODE = {"binary32": 0, "binary64": 1}
 """The rung the kernel stands for, as a code of bench.batch.rounded.PATHS."""
 
 
-# -- error-free transformations (spec/15, "Binary64 answers") ------------------
+# -- error-free transformations (spec/15, "Binary64 answers: one Newton step on an exact residual")
 
 def two_sum(x, y):
     s = x + y

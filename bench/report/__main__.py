@@ -39,7 +39,11 @@ def main(argv=None):
     figures.distance(sweeps, args.out / "distance.svg")
     figures.picture(images, sweeps.get("picture_distance", 2e3), args.out / "picture.svg")
     figures.growth(sweeps, args.out / "growth.svg")
-    write_atomically(args.out / "tables.md", tables.document(results))
+    try:
+        profile = json.loads((args.bench / "profile.json").read_text())
+    except FileNotFoundError:
+        profile = None
+    write_atomically(args.out / "tables.md", tables.document(results, profile))
     print(f"wrote {', '.join(FILES)} to {args.out}/")
     if args.publish:
         PUBLISHED.mkdir(parents=True, exist_ok=True)

@@ -100,6 +100,25 @@ def fallback(results):
             + "; ".join(f"`{n}` {100 * x:.3g} %" for n, x in shares) + ".\n")
 
 
+def profile_table(profile):
+    """bench.profile's run: each variant of the stable kernel, rays/s and the lab's
+    throughput over its (median of the per-round ratios, and their range)."""
+    if not profile:
+        return "(no profile: run `python -m bench.profile`, or `make report`)\n"
+    rows = ["| kernel | binary32 | binary64 |", "|---|---|---|"]
+
+    def cell(name):
+        r = profile["lab_over"][name]
+        return (f"{per_second(profile['rays_per_second'][name])} "
+                f"(lab / this {number(r['median'])} [{number(r['min'])} … {number(r['max'])}])")
+    for variant in profile["variants"] + ["lab"]:
+        rows.append(f"| {variant} | {cell(f'{variant}, binary32')} | {cell(f'{variant}, binary64')} |")
+    return (f"`python -m bench.profile`, run by `make report` after the benchmark: "
+            f"{profile['rays']:,} well-conditioned rays, {profile['rounds']} interleaved rounds; "
+            "rays/s (median), and the lab kernel's throughput over each (median of the "
+            "per-round ratios [range]).\n\n" + "\n".join(rows) + "\n")
+
+
 def machine(results):
     m = results["machine"]
     return (f"{m['cpu']}, {m['cores']} cores; Python {m['python']}, numpy {m['numpy']}, "
@@ -108,7 +127,7 @@ def machine(results):
             f"interleaved repeats; {results['family_rays']:,} rays per error family.")
 
 
-def document(results):
+def document(results, profile=None):
     return "\n".join([
         "# Benchmark tables", "",
         "Written by `make report` (`python -m bench.report`) from "
@@ -118,4 +137,5 @@ def document(results):
         ceiling(results), fallback(results),
         "## Closest hit graded against the conformance vectors", "", vectors_table(results),
         "## Error by conditioning (the 1-ulp goal)", "", conditioning_table(results),
-        "## Goals", "", goals_table(results)])
+        "## Goals", "", goals_table(results),
+        "## What the stable kernel's time goes to", "", profile_table(profile)])
