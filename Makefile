@@ -119,8 +119,8 @@ bench: $(READY) ## time and grade every method side by side; prints each goal, m
 sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
 	$(PY) -m bench.sweeps
 
-profile: $(READY) ## where the stable Dr.Jit kernel's time goes: its parts swapped for cheaper ones, timed beside the lab's
-	$(PY) -m bench.profile
+profile: $(READY) ## where the stable Dr.Jit kernel's time goes: its parts swapped for cheaper ones, timed beside the lab's on one thread
+	$(PY) -m bench.profile --threads 1 --rounds 15
 
 report: bench sweeps profile ## the speed-against-error figures and tables, in build/report/
 	$(PY) -m bench.report

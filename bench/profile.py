@@ -1,6 +1,6 @@
 """What the stable kernel's time goes to: Dr.Jit throughput with parts swapped out.
 
-    python -m bench.profile [--rays 1000000] [--rounds 7]
+    python -m bench.profile [--rays 1000000] [--rounds 7] [--threads N]
 
 Not an evaluator: each variant replaces one part of batch.jit's stable
 kernel by a cheaper one that gives different bits — the power-of-two
@@ -76,7 +76,22 @@ def main(argv=None):
     parser.add_argument("--rays", type=int, default=10 ** 6)
     parser.add_argument("--rounds", type=int, default=7)
     parser.add_argument("--out", type=Path, default=OUT)
+    parser.add_argument("--threads", type=int, default=None,
+                        help="Dr.Jit's thread count for the run (default: Dr.Jit's own; "
+                             "make report uses 1: on a shared machine a kernel on two "
+                             "threads waits for the slower, and the parts' costs drown)")
     args = parser.parse_args(argv)
+    import drjit as dr
+    threads = dr.thread_count()
+    if args.threads is not None:
+        dr.set_thread_count(args.threads)
+    try:
+        return _run(args)
+    finally:
+        dr.set_thread_count(threads)
+
+
+def _run(args):
     [group] = cases.family("well-conditioned", args.rays)
     methods = []
     for precision in ("binary32", "binary64"):
@@ -94,7 +109,9 @@ def main(argv=None):
         r = ratios[m.name] = measure.ratio(seconds, counts, lab[m.precision], m.name)
         print(f"{m.name:40} {rate[m.name] / 1e6:8.1f} M rays/s   lab / this: "
               f"{r['median']:.2f} [{r['min']:.2f} ... {r['max']:.2f}]")
+    import drjit as dr
     write_atomically(args.out, json.dumps({"rays": args.rays, "rounds": args.rounds,
+                                           "threads": dr.thread_count(),
                                            "variants": list(VARIANTS), "rays_per_second": rate,
                                            "lab_over": ratios}, indent=1))
     return rate

@@ -113,8 +113,11 @@ def profile_table(profile):
                 f"(lab / this {number(r['median'])} [{number(r['min'])} … {number(r['max'])}])")
     for variant in profile["variants"] + ["lab"]:
         rows.append(f"| {variant} | {cell(f'{variant}, binary32')} | {cell(f'{variant}, binary64')} |")
+    threads = profile.get("threads")
     return (f"`python -m bench.profile`, run by `make report` after the benchmark: "
-            f"{profile['rays']:,} well-conditioned rays, {profile['rounds']} interleaved rounds; "
+            f"{profile['rays']:,} well-conditioned rays, {profile['rounds']} interleaved rounds"
+            + (f", Dr.Jit on {threads} thread{'s' if threads != 1 else ''}" if threads else "")
+            + "; "
             "rays/s (median), and the lab kernel's throughput over each (median of the "
             "per-round ratios [range]).\n\n" + "\n".join(rows) + "\n")
 
