@@ -11,6 +11,8 @@ the range over the rounds is printed beside it.  Figures without a bound
 """
 import operator
 
+import numpy as np
+
 from . import measure, vectors
 
 OPS = {"<=": operator.le, ">=": operator.ge, "==": operator.eq, "<": operator.lt}
@@ -106,16 +108,26 @@ def measured(seconds, counts, err, graded, fallback=None):
         _record("stable binary64 / Mitsuba llvm throughput, numpy",
                 ratio("numpy-stable-64", "mitsuba-llvm"), ">=", 0.5),
     ] + [
-        _record(f"{name} / memory-bound ceiling ({precision} inputs) throughput",
-                ratio(name, f"stream-{precision[-2:]}"))
+        _record(f"{name} throughput (median) / memory-bound ceiling ({precision} inputs, "
+                "its fastest round)", _rate(seconds, counts, name) / _best(seconds, counts, stream))
         for name, precision in (("jit-rounded-32", "binary32"), ("jit-stable-32", "binary32"),
                                 ("mitsuba-llvm", "binary32"), ("jit-lab-32", "binary32"),
                                 ("jit-rounded-64", "binary64"), ("jit-stable-64", "binary64"))
-        if f"stream-{precision[-2:]}" in seconds
+        for stream in [f"stream-{precision[-2:]}"] if stream in seconds
     ] + [
         _record(f"{name}: share of the timed rays answered by numpy (bench.batch.rounded)", share)
         for name, share in sorted((fallback or {}).items())
     ]
+
+
+def _rate(seconds, counts, name):
+    """rays/s: the median over the rounds, as the tables report it."""
+    return counts[name] / float(np.median(seconds[name]))
+
+
+def _best(seconds, counts, name):
+    """rays/s in the fastest round (the memory-bound ceiling's)."""
+    return counts[name] / min(seconds[name])
 
 
 def _failing(graded):

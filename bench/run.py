@@ -76,16 +76,21 @@ def throughput(methods, n_rays, rounds):
 CEILINGS = [Stream("binary32"), Stream("binary64")]
 
 
-def ceilings(rate):
-    """The memory-bound ceilings measured beside the methods: rays/s and GB/s."""
-    return {m.precision: {"rays_per_second": rate[m.name], "bytes_per_ray": m.bytes_per_ray,
-                          "gigabytes_per_second": rate[m.name] * m.bytes_per_ray / 1e9}
-            for m in CEILINGS}
+def ceilings(seconds, counts):
+    """The memory-bound ceilings measured beside the methods: rays/s and GB/s in
+    their fastest round (a ceiling is the best the memory allows; the kernel is
+    so short that a round the scheduler disturbs says little)."""
+    out = {}
+    for m in CEILINGS:
+        rate = counts[m.name] / min(seconds[m.name])
+        out[m.precision] = {"rays_per_second": rate, "bytes_per_ray": m.bytes_per_ray,
+                            "gigabytes_per_second": rate * m.bytes_per_ray / 1e9}
+    return out
 
 
 def print_ceilings(ceiling):
     print("memory-bound ceiling (a Dr.Jit kernel that reads P and D and writes one number "
-          "per ray): " + "; ".join(
+          "per ray; its fastest round): " + "; ".join(
               f"{p} {measure.per_second(c['rays_per_second'])} rays/s "
               f"({c['bytes_per_ray']} bytes a ray, {c['gigabytes_per_second']:.3g} GB/s)"
               for p, c in ceiling.items()))
@@ -226,7 +231,7 @@ def main(argv=None):
         "family_rays": args.family_rays, "seconds": time.time() - start,
         "tolerance": {"forward_bound_factor": measure.FORWARD_BOUND_FACTOR,
                       "kappa_ill": measure.KAPPA_ILL},
-        "memory_ceiling": ceilings(rate),
+        "memory_ceiling": ceilings(seconds, counts),
         "methods": [{"name": m.name, "engine": m.engine, "formula": m.formula,
                      "precision": m.precision, "vectorized": m.vectorized,
                      "rays_per_second": rate[m.name], "timed_rays": counts[m.name],

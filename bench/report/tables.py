@@ -84,8 +84,9 @@ def ceiling(results):
         return ""
     parts = [f"{p}: {per_second(x['rays_per_second'])} rays/s ({x['bytes_per_ray']} bytes a "
              f"ray, {x['gigabytes_per_second']:.3g} GB/s)" for p, x in c.items()]
-    return ("Memory-bound ceiling, timed in the same rounds (a Dr.Jit kernel that reads each "
-            "ray's P and D and writes one number; every evaluator moves at least that much): "
+    return ("Memory-bound ceiling, timed in the same rounds, its fastest round (a Dr.Jit kernel "
+            "that reads each ray's P and D and writes one number; every evaluator moves at least "
+            "that much): "
             + "; ".join(parts) + ".\n")
 
 
