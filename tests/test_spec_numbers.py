@@ -432,3 +432,47 @@ def test_the_goal_ratios_are_the_published_ones():
     assert quoted
     for triple in quoted:
         assert any(all(same(q, *number(p)) for q, p in zip(triple, row)) for row in published), triple
+
+
+def test_the_profile_table_is_the_published_one():
+    """Chapter 12's profile table ("What limits the speed") is the snapshot's, cell for
+    cell, and every ratio the section's prose quotes is one of its cells'."""
+    text, tables = tables_md()
+    published = tables["What the stable kernel's time goes to"]
+    limits = section(12, "What limits the speed")
+    rows = table(limits, "kernel")
+    assert rows
+    for row in rows:
+        assert plain(row[0]) in published, row[0]
+        assert [plain(c) for c in row] == [plain(c) for c in published[plain(row[0])]], row
+    cells = " ".join(" ".join(r) for r in published.values())
+    prose = limits.split("\n\n", 3)[-1]
+    quoted = re.findall(r"[\d.]+ \[[\d.]+ … [\d.]+\]", " ".join(prose.split()))
+    assert quoted
+    for q in quoted:
+        assert q in cells, q
+
+
+def test_the_goals_accuracy_figures_are_the_published_ones():
+    """The unbounded accuracy figures chapter 12's goals table quotes: the share of
+    unflagged vector cases within 1 ulp and the worst bench-ray error, stable binary64."""
+    text, _ = tables_md()
+    goals = {plain(r[0]): r[1] for r in table(text.split("\n## Goals\n")[1])}
+    share = goals["stable binary64 share within 1 ulp on vectors not flagged"]
+    worst = goals["stable binary64 max ulps, bench rays with kappa <= 100"]
+    chapter = " ".join(section(12, "The goals, and how far we got").split())
+    assert f"{100 * float(share):.1f} % of the unflagged vector cases within 1 ulp" in chapter
+    assert f"{worst} ulps at most on the bench rays" in chapter
+
+
+def test_the_ceilings_and_fallbacks_quoted_are_the_published_ones():
+    """The memory-bound ceilings and the rounds-once kernels' share of rays left to
+    numpy, wherever chapter 12 quotes them, are the snapshot's sentences' numbers."""
+    text, _ = tables_md()
+    chapter = " ".join((SPEC / "12-numerics.md").read_text().split())
+    published = " ".join(text.split())
+    ceilings = re.findall(r"binary(?:32|64): [\d.]+ [kM] rays/s \(\d+ bytes a ray, [\d.]+ GB/s\)", chapter)
+    shares = re.findall(r"`jit-rounded-(?:32|64)` [\d.e+-]+ %", chapter)
+    assert ceilings and shares
+    for quoted in ceilings + shares:
+        assert quoted in published, quoted
