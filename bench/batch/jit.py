@@ -258,8 +258,9 @@ def _flush_safe(T, P, D, C, r, D_big, f_big, f, squares):
       that f = P - C and its every component are exact, 0 or normal;
     * every nonzero |D_i| within 2**-K of the largest, and every nonzero |f_i|
       and r within 2**-K of theirs (K = 29, 399): the scaled problem's nonzero
-      values are then at least 2**-(K+1), and a, b, c, h, the l_i, the
-      discriminant and the roots 0 or at least 2**-86 (2**-854 at binary64);
+      values are then at least 2**-(K+1), b and c 0 or at least 2**-83, h,
+      the l_i 0 or at least 2**-115, the discriminant 0 or at least 2**-102
+      and the roots 0 or at least 2**-86 (2**-854 at binary64);
       the products D_i h may be subnormal at binary64, where flushing one
       changes no l_i but one whose f_i is 0 — whose square is below the next;
     * l.l at least 2**-98 (2**-960): each l_i**2 is then normal or, flushed,
