@@ -31,8 +31,10 @@ check-tangle: $(READY) ## fail if reference/ differs from spec/
 example: $(READY) ## print the lab's worked example
 	$(PY) -m reference
 
-test: $(READY) ## run the test suite (pytest)
-	$(PY) -m pytest -q
+# Two workers, a file each at a time (pytest-xdist): the machine's two cores, and each
+# file's session fixtures built once per worker.
+test: $(READY) ## run the test suite (pytest, on two cores)
+	$(PY) -m pytest -q -n 2 --dist loadfile
 
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
