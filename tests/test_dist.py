@@ -77,13 +77,21 @@ def runs(built, installed, cpp_drivers, tmp_path_factory):
                  *cpp_drivers["lab"]],
     }
     jobs = {(how, name): command + args for how, command in commands.items() for name, args in scenarios.items()}
+    for how, command in commands.items():
+        jobs[how, "generate"] = command + ["generate", "--family", "far-sphere", "--count", "20", "--seed", "3",
+                                           "--out", str(empty / f"fresh-{how}")]
     clean_env = {"PATH": "/usr/bin:/bin"}    # no PYTHONPATH, no venv of the clone's
 
     def run(argv):
         return subprocess.run(argv, cwd=empty, env=clean_env, capture_output=True, text=True, timeout=300)
 
     with ThreadPoolExecutor(2) as pool:
-        return dict(zip(jobs, pool.map(run, jobs.values())))
+        done = dict(zip(jobs, pool.map(run, jobs.values())))
+    # then the fresh suites, graded by the command that wrote them
+    for how, command in commands.items():
+        done[how, "fresh"] = run(command + ["run", "--precision", "binary32", "--vectors", str(empty / f"fresh-{how}"),
+                                            "--", *cpp_drivers["stable"]])
+    return done
 
 
 def test_site_packages_gains_one_import_name(installed):
@@ -136,6 +144,17 @@ def test_a_soak_draws_fresh_cases_and_names_each_failure_s_command_as_run(runs, 
     assert done.returncode == 1, done.stdout[-2000:] + done.stderr
     prog = "scenery" if how == "wheel" else f"python3 {built['zipapp'].name}"
     assert f"\n    {prog} run --case sphere/" in done.stdout
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_generate_writes_a_fresh_suite_the_same_command_grades(runs, how):
+    assert runs[how, "generate"].returncode == 0, runs[how, "generate"].stderr
+    done = runs[how, "fresh"]
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr
+    assert "20 cases" in done.stdout.splitlines()[0] and "PASS: " in done.stdout and " 0 failed." in done.stdout
+    # the same family, count and seed give the same suite, whichever way the checker was run
+    digests = {re.search(r"vectors sha256 (\w+)", runs[h, "fresh"].stdout).group(1) for h in HOWS}
+    assert len(digests) == 1
 
 
 def test_changelog_newest_entry_records_the_committed_vectors(committed_suite):
