@@ -6,9 +6,9 @@ VENV := .venv
 PY := $(VENV)/bin/python
 READY := $(VENV)/.ready
 
-.PHONY: all test tangle check-tangle example summary clean-venv help
+.PHONY: all test tangle check-tangle example summary dist clean-venv help
 
-all: tangle example vectors check-schema mutants crossval check-cpp report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, report, summary
+all: tangle example vectors check-schema mutants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, release files, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -31,20 +31,24 @@ check-tangle: $(READY) ## fail if reference/ differs from spec/
 example: $(READY) ## print the lab's worked example
 	$(PY) -m reference
 
-test: $(READY) ## run the test suite (pytest)
-	$(PY) -m pytest -q
+# Two workers, a file each at a time (pytest-xdist): the machine's two cores, and each
+# file's session fixtures built once per worker.
+test: $(READY) ## run the test suite (pytest, on two cores)
+	$(PY) -m pytest -q -n 2 --dist loadfile
 
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
+
+dist: $(READY) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS; built twice, fails unless byte-identical
+	$(PY) -m tools.dist --check
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)
 
 # -- the lab's C++ classes through the runner (spec/11-checking-an-implementation.md) --
 CPP_BUILD := build/cpp
-# The rounded build (SCENERY_STABLE=2, spec/15) is graded at the tolerance and then by
-# rounded_check.py, its own half-an-ulp measurement; once the runner has --max-ulps
-# (issue 12, item 4), its run below should add --max-ulps 0.5.
+# The rounded build (SCENERY_STABLE=2, spec/15) is graded with the strict grade too:
+# --max-ulps 0.5, every unflagged answer of every operation correctly rounded.
 .PHONY: check-cpp
 check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formulas) and grade the three at binary32
 	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD)
@@ -56,10 +60,9 @@ check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formula
 	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
 	    -- $(CPP_BUILD)/lab/driver; \
 	$(PY) -m conformance.clients.cpp.predicted $(CPP_BUILD)/lab-report.json || status=1; \
-	echo "== rounded build: must pass every binary32 case, every unflagged sphere root within 0.5 ulp of the exact one =="; \
-	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/rounded-report.json \
+	echo "== rounded build: must pass every binary32 case, every unflagged answer within 0.5 ulp of the exact value =="; \
+	$(PY) -m conformance run --precision binary32 --max-ulps 0.5 --json $(CPP_BUILD)/rounded-report.json \
 	    -- $(CPP_BUILD)/rounded/driver || status=1; \
-	$(PY) -m conformance.clients.cpp.rounded_check $(CPP_BUILD)/rounded/driver || status=1; \
 	exit $$status
 
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --
@@ -86,7 +89,8 @@ check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tes
 
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors check-schema mutants soak calibrate
-SOAK ?= 1000000
+SOAK ?= 100000
+SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
 	$(PY) -m conformance.generator
 
@@ -100,8 +104,9 @@ check-schema: $(READY) ## validate every case of every vector file against the s
 mutants: $(READY) ## grade every mutant (conformance/mutants) on every case at both precisions; fail if one is not caught
 	$(PY) -m conformance.mutants
 
-soak: $(READY) ## check the reference on SOAK=N fresh exact sphere cases (nothing written)
-	$(PY) -m conformance.generator --soak $(SOAK)
+soak: $(READY) ## stream SOAK=N fresh cases (SEED=S) of every random family to the reference's client, graded as it answers
+	$(PY) -m conformance run --soak $(SOAK) --seed $(SEED) --precision binary64 \
+	    -- $(PY) -m conformance.clients.python
 
 calibrate: $(READY) ## stable and lab formulas against the vectors, in units of u*kappa
 	$(PY) -m bench.calibrate --json build/calibration.json
@@ -109,7 +114,7 @@ calibrate: $(READY) ## stable and lab formulas against the vectors, in units of 
 # -- speed against error (spec/12-numerics.md) --
 # Timings differ from run to run, so these write build/ (git-ignored) only;
 # the committed snapshot in spec/figures/numerics/ changes only by publish-report.
-.PHONY: bench sweeps report publish-report
+.PHONY: bench sweeps profile report publish-report
 bench: $(READY) ## time and grade every method side by side, and the generator beside its former path; prints each goal, met or missed
 	$(PY) -m bench.run
 	$(PY) -m bench.generator --sizes 1000 10000
@@ -117,7 +122,10 @@ bench: $(READY) ## time and grade every method side by side, and the generator b
 sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
 	$(PY) -m bench.sweeps
 
-report: bench sweeps ## the speed-against-error figures and tables, in build/report/
+profile: $(READY) ## where the stable Dr.Jit kernel's time goes: its parts swapped for cheaper ones, timed beside the lab's on one thread
+	$(PY) -m bench.profile --threads 1 --rounds 15
+
+report: bench sweeps profile ## the speed-against-error figures and tables, in build/report/
 	$(PY) -m bench.report
 
 publish-report: $(READY) ## copy build/report/ to spec/figures/numerics/ (after make report)

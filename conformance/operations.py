@@ -318,8 +318,10 @@ class Operation:
         return bool(self.refuses_for)
 
     def generator_module(self):
-        """The generator module, imported now (it is not needed to read or grade)."""
-        return importlib.import_module(self.generator)
+        """The generator module, imported now (it is not needed to read or grade).  It is
+        named as in the repository; installed, the package is `scenery`, so the name is
+        taken relative to this package, whatever it is called."""
+        return importlib.import_module("." + self.generator.split(".", 1)[1], __package__)
 
 
 def oracle_adapter(path):

@@ -1,18 +1,19 @@
-"""python -m conformance.generator: write the conformance vectors, or soak-test the reference.
+"""python -m conformance.generator: write the committed conformance vectors.
 
   python -m conformance.generator            regenerate conformance/vectors/ (atomically)
   python -m conformance.generator --check    regenerate in memory; exit 1 if a file differs
-  python -m conformance.generator --soak N   stream N random sphere cases, checked against
-                                             the reference's stable formulation (nothing written)
+
+Fresh cases, for other implementations, are the runner's: `python -m conformance
+generate` writes a fresh suite, `python -m conformance run --soak N` streams them
+to an implementation (spec/11, "Fresh cases and soaking").
 """
 import argparse
 import json
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
 from ..operations import OPERATIONS
+from ..progress import progress
 from . import catalog
 from .build import build, families, specs
 from .schema import schema
@@ -22,12 +23,11 @@ VECTORS = Path(__file__).resolve().parent.parent / "vectors"
 SCHEMA = Path(__file__).resolve().parent.parent / "schema"
 
 
-def texts(progress=True):
+def texts(show_progress=True):
     """{file name: text} for the whole suite."""
     total = sum(1 for op in OPERATIONS for _ in specs(op))
     files, out = [], {}
-    with tqdm(total=total, desc="vectors", unit="case", disable=not progress,
-              file=sys.stderr) as bar:
+    with progress(total, "vectors", "case", enabled=show_progress) as bar:
         for operation in OPERATIONS.values():
             cases = build(operation.name, bar)
             header = catalog.header(families(operation.name), cases)
@@ -45,22 +45,18 @@ def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="python -m conformance.generator",
         description="Write scenery's conformance vectors (exact expected values, derived "
-                    "tolerances) to conformance/vectors/, byte for byte the same on every run.")
+                    "tolerances) to conformance/vectors/, byte for byte the same on every run.",
+        epilog="Fresh cases for an implementation: python -m conformance generate --help, "
+               "python -m conformance run --soak N (spec/11, 'Fresh cases and soaking').")
     parser.add_argument("--out", type=Path, default=VECTORS,
                         help="directory to write the vectors to (default: %(default)s)")
     parser.add_argument("--schema-out", type=Path, default=SCHEMA,
                         help="directory to write vectors.schema.json to (default: %(default)s)")
     parser.add_argument("--check", action="store_true",
                         help="write nothing; exit 1 if any file in --out differs from a fresh generation")
-    parser.add_argument("--soak", type=int, metavar="N",
-                        help="stream N random sphere cases and check the reference against each")
-    parser.add_argument("--seed", type=int, default=0, help="seed for --soak (default 0)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
     args = parser.parse_args(argv)
-    if args.soak is not None:
-        from .soak import soak
-        return soak(args.soak, args.seed, progress=not args.quiet)
-    generated = {args.out / name: text for name, text in texts(progress=not args.quiet).items()}
+    generated = {args.out / name: text for name, text in texts(show_progress=not args.quiet).items()}
     generated[args.schema_out / "vectors.schema.json"] = schema_text()
     if args.check:
         stale = [path for path, text in generated.items()

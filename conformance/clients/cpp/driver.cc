@@ -58,6 +58,8 @@ public:
 
 std::string show(float x) {
     char buffer[32];
+    // %.9g names a float uniquely: strtof reads it back as x, and so does the
+    // runner's strict grade at binary32 (spec/11, 'A strict grade').
     std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(x));
     return buffer;
 }
@@ -120,7 +122,11 @@ std::string sceneCase(Fields &in) {
     if (index < 0) return "-1 -1";
     std::string answer = std::to_string(index) + " " + show(t);
     try {   // the normal at the hit; left out if the point or the normal is undefined
+#if SCENERY_STABLE == 2
+        Vector3F n = scene.getObject(index).getHitNormal(r);   // at the exact hit, rounded once
+#else
         Vector3F n = scene.getObject(index).getSurfaceNormal(r.getPointAtT(t));
+#endif
         answer += " " + show(n.x) + " " + show(n.y) + " " + show(n.z);
     } catch (const std::invalid_argument &) {
     }
@@ -150,7 +156,7 @@ int main() {
     std::ios::sync_with_stdio(false);
 #if SCENERY_STABLE == 2
     // SCENERY_RUNGS set: one line 'rung ID NAME' on stderr per sphere case, the
-    // rung of spec/15 that settled it (conformance/clients/cpp/rounded_check.py counts them).
+    // rung of spec/15 that settled it (tests/test_runner_cpp.py holds them to the reference's).
     const bool traceRungs = std::getenv("SCENERY_RUNGS") != nullptr;
 #endif
     std::string line;
