@@ -26,7 +26,7 @@ a whole case goes: the clock read at each fragment heading of
 sphere_fast._whole_case (its `# ---- ... ----` lines), the reads' own cost
 taken off.
 
-Cases are drawn as the soak mode draws them (random, far spheres, both far
+Cases are drawn by conformance.generator.soak.draw (random, far spheres, both far
 from the origin, grazing), inputs built before any timing starts.  Rates are
 cases per second of wall time (time.perf_counter); the JSON goes under
 build/, never to a committed path.  The cost-growth figure's generation
@@ -95,7 +95,7 @@ METHODS = [("exact (count, t1, t2)", lambda c: before.sphere_roots(*c), lambda c
 
 
 def cases(n, seed=0):
-    """n sphere inputs (P, D, C, r, normalize), drawn as the soak mode draws them."""
+    """n sphere inputs (P, D, C, r, normalize), drawn by conformance.generator.soak.draw."""
     rand = random.Random(f"scenery/bench/{seed}")
     out = []
     for _ in range(n):

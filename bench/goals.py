@@ -146,7 +146,7 @@ def generator(rate, ratio, cases):
     on one core (median of its rounds, with the range), and, unbounded, how many times the
     frozen path's rate that is (bench/generator_before.py, the same cases, each round)."""
     return [
-        _record(f"generator: whole sphere cases per second on one core ({cases} soak draws)",
+        _record(f"generator: whole sphere cases per second on one core ({cases} draws of soak.draw)",
                 rate, ">=", GENERATOR_RATE),
         _record("generator: whole sphere cases, today's rate / the frozen path's", ratio),
     ]

@@ -243,7 +243,7 @@ def test_brackets_that_straddle_a_rounding_boundary(monkeypatch):
 
 
 def test_the_general_roundings_behind_each_bracket(monkeypatch):
-    """Where a bracket straddles a rounding boundary (about one value in 2**60: the soak never
+    """Where a bracket straddles a rounding boundary (about one value in 2**60: the draws never
     shows it) exact.Value decides: forced here for f.Dhat, h/r and r/|w.D| (every bracket
     of _quotient refused) and for each root (_root against the general path's t)."""
     import random
@@ -308,7 +308,7 @@ def test_near_outcomes_depend_on_the_interval_through_its_shape():
                             assert shapes.setdefault(key, shape) == shape, (precision.name, W)
 
 
-def test_most_of_the_soak_takes_the_fast_path():
+def test_most_draws_take_the_fast_path():
     """The comparisons above would pass vacuously if the fast path handed every case back."""
     import random
     from conformance.generator.soak import draw
