@@ -243,8 +243,8 @@ def test_brackets_that_straddle_a_rounding_boundary(monkeypatch):
 
 
 def test_the_general_roundings_behind_each_bracket(monkeypatch):
-    """Where a bracket straddles a rounding boundary (about one value in 2**60: the draws never
-    shows it) exact.Value decides: forced here for f.Dhat, h/r and r/|w.D| (every bracket
+    """Where a bracket straddles a rounding boundary (about one value in 2**60: the draws
+    hardly show it) exact.Value decides: forced here for f.Dhat, h/r and r/|w.D| (every bracket
     of _quotient refused) and for each root (_root against the general path's t)."""
     import random
     from conformance.generator.soak import draw
