@@ -312,7 +312,7 @@ def _ray_inputs(origin, direction, normalize, precision):
     return P, D
 
 
-def _sphere_inputs(center, radius, precision):
+def sphere_inputs(center, radius, precision):
     """The sphere's arguments checked as the reference's Sphere checks them: (C, r)."""
     C = (binary32_vector if precision == "binary32" else vector)(center, "center")
     r = (binary32_number if precision == "binary32" else real)(radius, "radius")
@@ -343,7 +343,7 @@ def solve(origin, direction, center, radius, normalize=True, precision="binary64
     path settled them: "binary64", "double-word" or "exact"."""
     _precision(precision)
     P, D = _ray_inputs(origin, direction, normalize, precision)
-    C, r = _sphere_inputs(center, radius, precision)
+    C, r = sphere_inputs(center, radius, precision)
     roots, path = rounded_roots(P, D, C, r, normalize, precision)
     return lab_convention(roots), path
 
@@ -528,7 +528,7 @@ def _difference(first, second):
     return x1 - x2, y1, R1, -y2, R2
 
 
-def _plane_inputs(normal, distance, precision):
+def plane_inputs(normal, distance, precision):
     """The plane's arguments checked as the reference's Plane checks them: (N, d)."""
     N = (binary32_vector if precision == "binary32" else vector)(normal, "normal")
     d = (binary32_number if precision == "binary32" else real)(distance, "distance")
@@ -541,7 +541,7 @@ def plane_intersection(origin, direction, normal, distance, normalize=True, prec
     """Plane(distance, normal).intersection(Ray(origin, direction, normalize)), the
     exact t rounded once to `precision`, or NO_HIT."""
     P, D = _ray_inputs(origin, direction, normalize, _precision(precision))
-    N, d = _plane_inputs(normal, distance, precision)
+    N, d = plane_inputs(normal, distance, precision)
     return plane_t(P, D, N, d, normalize, precision)
 
 
@@ -587,7 +587,7 @@ def sphere_normal(center, point, precision="binary64"):
 def plane_normal(normal, point, precision="binary64"):
     """Plane(d, normal).normal_at(point), N/|N| exact and rounded once to `precision`
     (the same at every point, which must still be a point)."""
-    N, _ = _plane_inputs(normal, 0.0, _precision(precision))
+    N, _ = plane_inputs(normal, 0.0, _precision(precision))
     (binary32_vector if precision == "binary32" else vector)(point, "point")
     return _normal(N, lambda: [Fraction(x) for x in N], precision)
 
@@ -600,9 +600,9 @@ def closest_hit(origin, direction, objects, normalize=True, precision="binary64"
     best = None
     for index, obj in enumerate(objects):
         if isinstance(obj, Sphere):
-            _sphere_inputs(obj.center, obj.radius, precision)
+            sphere_inputs(obj.center, obj.radius, precision)
         elif isinstance(obj, Plane):
-            _plane_inputs(obj.normal, obj.distance, precision)
+            plane_inputs(obj.normal, obj.distance, precision)
         else:
             raise TypeError(f"objects[{index}] must be a Sphere or a Plane, not {type(obj).__name__}")
         hit = first_hit(P, D, obj, normalize, precision)

@@ -113,7 +113,7 @@ def dot(u, w):
     return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
 
 
-def _largest(values):
+def largest(values):
     """C's `m = 0; if (x > m) m = x;` over the values: skips NaNs.  (Not
     dr.maximum: LLVM 14's x86 backend cannot select its fmaximum.)"""
     m = 0.0
@@ -123,7 +123,7 @@ def _largest(values):
 
 
 def _split_exponent(T, v):
-    big = _largest([dr.abs(c) for c in v])
+    big = largest([dr.abs(c) for c in v])
     e = T.frexp_exponent(big)
     return T.ldexp_many(v, -e), e
 
@@ -148,7 +148,7 @@ def _branch(cond, compute, args, otherwise):
     return result if many else result[0]
 
 
-def _lab_convention(T, first, second, has_first, has_second):
+def lab_convention(T, first, second, has_first, has_second):
     valid1 = has_first & (first >= 0) & (first < np.inf)
     valid2 = has_second & (second >= 0) & (second < np.inf)
     valid2 = valid2 & ~(valid1 & (second == first))   # equal roots: one intersection
@@ -173,12 +173,12 @@ def kernel_naive(T, P, D, C, r):
     # gives the same bits with one division less.
     near = dr.select(tangent, -b, -b - root) / (2.0 * a)
     far = (-b + root) / (2.0 * a)
-    return _lab_convention(T, near, far, hit, hit & ~tangent)
+    return lab_convention(T, near, far, hit, hit & ~tangent)
 
 
 def _scale_sphere(T, f, r):
     """(f 2**-s, r 2**-s, s) with the largest of |f_i|, r in [1/2, 1)."""
-    s = T.frexp_exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
+    s = T.frexp_exponent(largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
     *f, r = T.ldexp_many((*f, r), -s)
     return tuple(f), r, s
 
@@ -290,8 +290,8 @@ def kernel_stable(T, P, D, C, r):
     """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
     rays it does not cover, which _redo_rare recomputes."""
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
-    D_big = _largest([dr.abs(c) for c in D])
-    f_big = _largest([dr.abs(c) for c in f] + [r])
+    D_big = largest([dr.abs(c) for c in D])
+    f_big = largest([dr.abs(c) for c in f] + [r])
     e, s = T.exponent_of_normal(D_big), T.exponent_of_normal(f_big)
     # <<The common case>>: both largest magnitudes normal numbers and every
     # scale factor (2**-e, 2**-s, 2**(s - e)) a normal power of two.  Then
@@ -310,7 +310,7 @@ def kernel_stable(T, P, D, C, r):
                                               tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
     safe = _flush_safe(T, P, D, C, r, D_big, f_big, f, squares)
-    return _lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~(common & safe)
+    return lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~(common & safe)
 
 
 def kernel_stable_rare(T, P, D, C, r):
@@ -318,7 +318,7 @@ def kernel_stable_rare(T, P, D, C, r):
     (the evaluator's rare rays take numpy's instead: see _redo_rare)."""
     f, r, p = _difference(T, P, C, r)
     near, far, hit, tangent = _stable_any(T, D, f, r, p)
-    return _lab_convention(T, near, far, hit, hit & ~tangent)
+    return lab_convention(T, near, far, hit, hit & ~tangent)
 
 
 def _redo_rare(T, result, rare, P, D, C, r):

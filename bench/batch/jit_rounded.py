@@ -48,7 +48,8 @@ import numpy as np
 from drjit import llvm
 
 from . import rounded as slow
-from .jit import _lab_convention, _largest, dot, types
+from .jit import dot, lab_convention, largest, types
+from .vector import hypot_steps
 
 U = 2.0 ** -53
 CODE = {"binary32": 0, "binary64": 1}
@@ -93,11 +94,11 @@ def _at_least(values, bits, least):
 
 
 def _largest_of(values):
-    """jit._largest of the |v|, those of width 1 (one sphere for every ray)
+    """jit.largest of the |v|, those of width 1 (one sphere for every ray)
     taken once, here: the same number, as max is order-free without NaNs."""
     one = [abs(v[0]) for v in values if dr.width(v) == 1]
     many = [dr.abs(v) for v in values if dr.width(v) != 1]
-    m = _largest(many)
+    m = largest(many)
     if one and max(one) > 0:
         m = dr.select(max(one) > m, max(one), m)
     return m
@@ -118,45 +119,12 @@ def _exponent(x):
 def hypot3(w):
     """|w| as CPython's math.hypot computes it, for max |w_i| in [1/2, 1) (its
     scale is then 1): bench.batch.vector.hypot3 step for step."""
-    split = 134217729.0
-    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
-    for x in w:
-        v = dr.abs(x)
-        t = v * split
-        hi = t - (t - v)
-        lo = v - hi
-        v = hi * hi
-        oldcsum = csum
-        csum = csum + v
-        frac1 = frac1 + ((oldcsum - csum) + v)
-        v = 2.0 * hi * lo
-        oldcsum = csum
-        csum = csum + v
-        frac2 = frac2 + ((oldcsum - csum) + v)
-        frac3 = frac3 + lo * lo
-    h = dr.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
-    t = h * split
-    hi = t - (t - h)
-    lo = h - hi
-    v = -hi * hi
-    oldcsum = csum
-    csum = csum + v
-    frac1 = frac1 + ((oldcsum - csum) + v)
-    v = -2.0 * hi * lo
-    oldcsum = csum
-    csum = csum + v
-    frac2 = frac2 + ((oldcsum - csum) + v)
-    v = -lo * lo
-    oldcsum = csum
-    csum = csum + v
-    frac3 = frac3 + ((oldcsum - csum) + v)
-    v = csum - 1.0 + (frac1 + frac2 + frac3)
-    return h + v / (2.0 * h)
+    return hypot_steps([dr.abs(x) for x in w], 134217729.0, dr.sqrt)
 
 
 def _split_exponent(D):
     """(D 2**-e, e, ok): max |D_i 2**-e| in [1/2, 1), ok where 2**-e is a normal power."""
-    e = _exponent(_largest([dr.abs(c) for c in D]))
+    e = _exponent(largest([dr.abs(c) for c in D]))
     return tuple(c * _pow2(-e) for c in D), e, (e >= -1021) & (e <= 1022)
 
 
@@ -175,7 +143,7 @@ class Scaled:
     def __init__(self, P, D, C, r, f=None):
         D, e, ok_e = _split_exponent(D)
         f = tuple(P[i] - C[i] for i in range(3)) if f is None else f
-        s = _exponent(_largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
+        s = _exponent(largest([dr.abs(f[0]), dr.abs(f[1]), dr.abs(f[2]), r]))
         down = _pow2(-s)
         f, r = tuple(c * down for c in f), r * down
         a = dot(D, D)
@@ -186,7 +154,7 @@ class Scaled:
         l_len = dr.sqrt(dot(l, l))
         discrim = 4.0 * a * (r + l_len) * (r - l_len)
         self.M = _largest_of((*P, *C)) * down
-        self.f_big = _largest([dr.abs(x) for x in f])
+        self.f_big = largest([dr.abs(x) for x in f])
         self.l_error = 2.0 ** -46 * (3.0 * self.f_big + r)
         self.rho = 4.0 * U + self.l_error / dr.abs(r - l_len)
         self.D, self.f, self.r, self.e, self.s, self.down = D, f, r, e, s, down
@@ -270,7 +238,7 @@ def kernel_binary32(P, D, C, r, normalize):
         value, good = settle32(tau * back, problem.excess(tau) * back, R)
         answers.append(value)
         settled &= ~hit | good
-    return _lab_convention(types(np.float32), *answers, hit, hit), ~settled
+    return lab_convention(types(np.float32), *answers, hit, hit), ~settled
 
 
 # -- binary64 answers: one Newton step on a double-word residual ---------------
@@ -352,7 +320,7 @@ def kernel_binary64(P, D, C, r, normalize):
         value, good = settle64(*given)
         answers.append(value)
         settled &= ~hit | good
-    return _lab_convention(types(np.float64), *answers, hit, hit), ~settled
+    return lab_convention(types(np.float64), *answers, hit, hit), ~settled
 
 
 KERNELS = {"binary32": kernel_binary32, "binary64": kernel_binary64}

@@ -162,47 +162,51 @@ def hypot3(x, y, z):
     tiny = max_e < -(np.finfo(dtype).maxexp - 1)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         scale = np.ldexp(one, -max_e)
-        csum = np.ones_like(big)
-        frac1 = np.zeros_like(big)
-        frac2 = np.zeros_like(big)
-        frac3 = np.zeros_like(big)
-        for value in vec:
-            v = value * scale
-            t = v * split
-            hi = t - (t - v)
-            lo = v - hi
-            v = hi * hi
-            oldcsum = csum
-            csum = csum + v
-            frac1 = frac1 + ((oldcsum - csum) + v)
-            v = 2.0 * hi * lo
-            oldcsum = csum
-            csum = csum + v
-            frac2 = frac2 + ((oldcsum - csum) + v)
-            frac3 = frac3 + lo * lo
-        h = np.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
-        t = h * split
-        hi = t - (t - h)
-        lo = h - hi
-        v = -hi * hi
-        oldcsum = csum
-        csum = csum + v
-        frac1 = frac1 + ((oldcsum - csum) + v)
-        v = -2.0 * hi * lo
-        oldcsum = csum
-        csum = csum + v
-        frac2 = frac2 + ((oldcsum - csum) + v)
-        v = -lo * lo
-        oldcsum = csum
-        csum = csum + v
-        frac3 = frac3 + ((oldcsum - csum) + v)
-        v = csum - 1.0 + (frac1 + frac2 + frac3)
-        norm = (h + v / (2.0 * h)) / scale
+        norm = hypot_steps([value * scale for value in vec], split, np.sqrt) / scale
     if tiny.any():
         norm[tiny] = _hypot3_tiny([c[tiny] for c in vec], big[tiny])
     norm = np.where(big == 0, big, norm)
     norm = np.where(found_nan, dtype(np.nan), norm)
     return np.where(np.isinf(big), big, norm)
+
+
+def hypot_steps(values, split, sqrt):
+    """The body of CPython's vector_norm on components already scaled (largest in [1/2, 1)),
+    for any array type whose + - * round as the format does (numpy's, Dr.Jit's): each square
+    exact by a Veltkamp-Dekker split (`split`: 2**ceil(p/2) + 1), a compensated sum, the
+    root `sqrt`, and one correction of it."""
+    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
+    for v in values:
+        t = v * split
+        hi = t - (t - v)
+        lo = v - hi
+        v = hi * hi
+        oldcsum = csum
+        csum = csum + v
+        frac1 = frac1 + ((oldcsum - csum) + v)
+        v = 2.0 * hi * lo
+        oldcsum = csum
+        csum = csum + v
+        frac2 = frac2 + ((oldcsum - csum) + v)
+        frac3 = frac3 + lo * lo
+    h = sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+    t = h * split
+    hi = t - (t - h)
+    lo = h - hi
+    v = -hi * hi
+    oldcsum = csum
+    csum = csum + v
+    frac1 = frac1 + ((oldcsum - csum) + v)
+    v = -2.0 * hi * lo
+    oldcsum = csum
+    csum = csum + v
+    frac2 = frac2 + ((oldcsum - csum) + v)
+    v = -lo * lo
+    oldcsum = csum
+    csum = csum + v
+    frac3 = frac3 + ((oldcsum - csum) + v)
+    v = csum - 1.0 + (frac1 + frac2 + frac3)
+    return h + v / (2.0 * h)
 
 
 def _hypot3_tiny(vec, big):

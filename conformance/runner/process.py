@@ -70,7 +70,7 @@ def run(command, text, timeout, output_cap, on_lines=None):
             if size > output_cap:
                 cap_hit.set()
                 chunks.append(block[: max(0, output_cap - size + len(block))])
-                _kill(process)
+                kill(process)
                 return
             chunks.append(block)
 
@@ -89,7 +89,7 @@ def run(command, text, timeout, output_cap, on_lines=None):
         process.wait(timeout=timeout)
     except subprocess.TimeoutExpired:
         result.timed_out = True
-        _kill(process)
+        kill(process)
         process.wait()
     for thread in threads[1:]:
         thread.join(timeout=5)
@@ -101,7 +101,8 @@ def run(command, text, timeout, output_cap, on_lines=None):
     return result
 
 
-def _kill(process):
+def kill(process):
+    """Kill the program and its process group (it was started in a session of its own)."""
     try:
         os.killpg(process.pid, signal.SIGKILL)
     except (ProcessLookupError, PermissionError):

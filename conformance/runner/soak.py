@@ -184,7 +184,7 @@ class Soak:
             self.last = time.monotonic()
             if number > cap:
                 self.flooded = True
-                _kill(proc)
+                process.kill(proc)
                 return
             text = raw.decode("utf-8", errors="replace").strip()
             if text and not text.startswith("#"):
@@ -194,7 +194,7 @@ class Soak:
                 except Exception:
                     self.internal_error = traceback.format_exc()
                     self.stop.set()
-                    _kill(proc)
+                    process.kill(proc)
                     return
 
     def _drain(self, stream):
@@ -290,12 +290,12 @@ class Soak:
                 break
         self.stop.set()
         if self.timed_out:
-            _kill(proc)
+            process.kill(proc)
         try:
             proc.wait(timeout=max(1.0, self.timeout - (time.monotonic() - self.last)))
         except subprocess.TimeoutExpired:
             self.timed_out = True
-            _kill(proc)
+            process.kill(proc)
             proc.wait()
         for thread in threads:
             thread.join(timeout=5)
@@ -429,10 +429,6 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, json_pa
     if run.start_error:         # as for run: a command that cannot start is a usage problem
         return 2
     return 0 if run.ok else 1
-
-
-def _kill(proc):
-    process._kill(proc)
 
 
 def _finite(x):

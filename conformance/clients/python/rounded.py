@@ -43,12 +43,12 @@ def _show(values):
 
 def _sphere(C, r, precision):
     """The reference's Sphere, its inputs also checked as binary32 numbers at binary32."""
-    rounded._sphere_inputs(C, r, precision)
+    rounded.sphere_inputs(C, r, precision)
     return Sphere(C, r)
 
 
 def _plane(N, d, precision):
-    rounded._plane_inputs(N, d, precision)
+    rounded.plane_inputs(N, d, precision)
     return Plane(d, N)
 
 
