@@ -142,7 +142,7 @@ def test_a_missing_program_exits_2_with_the_cause_first(runs, how):
 def test_a_soak_draws_fresh_cases_and_names_each_failure_s_command_as_run(runs, how, built):
     done = runs[how, "soak"]
     assert done.returncode == 1, done.stdout[-2000:] + done.stderr
-    prog = "scenery" if how == "wheel" else f"python3 {built['zipapp'].name}"
+    prog = "scenery" if how == "wheel" else f"python3 {built['zipapp']}"   # as typed
     assert f"\n    {prog} run --case sphere/" in done.stdout
 
 

@@ -4,6 +4,7 @@ Runs against hand-made vectors (tests/runner_vectors.py) so that every
 expected verdict here is worked out by hand, not taken from the code.
 """
 import json
+import os
 import math
 import re
 import subprocess
@@ -861,3 +862,46 @@ def test_errors_past_binary64s_range_of_counts_are_infinite_and_every_path_is_ex
             named = to_binary32(x) if precision == "binary32" else x    # the number the answer names
             exact = float(abs(Fraction(named) - Fraction(e)) / Fraction(ulp_of(e, precision)))
             assert error(x, e, precision) == exact
+
+
+@pytest.mark.parametrize("option", ["--json", "--save-answers"])
+def test_an_output_file_that_cannot_be_written_is_a_usage_error_before_anything_runs(vector_dir, tmp_path,
+                                                                                        option):
+    marker = tmp_path / "ran"
+    command = [PY, "-c", f"open({str(marker)!r}, 'w')"]
+    for target in (tmp_path / "no-such-dir" / "out.json", tmp_path):
+        status, out, err = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir),
+                                   option, str(target), "--", *command)
+        assert status == 2 and option in err and "Traceback" not in err, err
+    assert not marker.exists() and not (tmp_path / "no-such-dir").exists()
+
+
+def test_the_json_report_is_readable_by_all(vector_dir, tmp_path):
+    run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--json", str(tmp_path / "r.json"),
+            "--", *REFERENCE)
+    assert (tmp_path / "r.json").stat().st_mode & 0o777 == 0o644
+
+
+@pytest.mark.parametrize("soak", [[], ["--soak", "100000"]], ids=["run", "soak"])
+def test_ctrl_c_stops_the_command_under_test_and_says_so(vector_dir, tmp_path, soak):
+    """The command runs in a session of its own, so a terminal's Ctrl-C reaches the runner alone:
+    the runner must take the command down with it, and end without a traceback."""
+    import signal
+    import time
+    pid_file = tmp_path / "pid"
+    sleeper = [PY, "-c", f"import os, time; open({str(pid_file)!r}, 'w').write(str(os.getpid())); time.sleep(60)"]
+    vectors_args = [] if soak else ["--vectors", str(vector_dir)]
+    runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", *vectors_args, *soak,
+                               "--", *sleeper], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                              preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    for _ in range(200):
+        if pid_file.exists() and pid_file.read_text():
+            break
+        time.sleep(0.05)
+    runner.send_signal(signal.SIGINT)
+    out, err = runner.communicate(timeout=30)
+    assert runner.returncode == 130 and "interrupted" in err and "Traceback" not in err, err
+    with pytest.raises(ProcessLookupError):
+        for _ in range(100):            # the sleeper is gone (give the kill a moment to land)
+            os.kill(int(pid_file.read_text()), 0)
+            time.sleep(0.05)

@@ -34,12 +34,11 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCE_DATE_EPOCH = 1580601600   # hatchling's own default (2020-02-02), set explicitly
 ZIPAPP_MAIN = '''\
 """scenery's checker as one file: python3 scenery-{version}.pyz --help"""
-import os
 import sys
 
 from scenery.runner.cli import console
 
-console(prog="python3 " + os.path.basename(sys.argv[0]))
+console(prog="python3 " + sys.argv[0])    # as typed: the commands it prints then work as they are
 '''
 
 

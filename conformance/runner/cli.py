@@ -106,6 +106,17 @@ suite's form (spec/09, 'Fresh cases'); run, grade and list read it with
 """
 
 
+def output_file(text):
+    """--json's and --save-answers' value: a file in a directory that exists, checked before
+    anything runs."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"'{text}' is a directory; give a file name")
+    if not path.parent.is_dir():
+        raise argparse.ArgumentTypeError(f"'{text}': the directory {path.parent} does not exist")
+    return path
+
+
 def default_prog():
     """The command as the user typed it, for --help and for the commands the report
     suggests: 'scenery' when installed, 'python -m conformance' in the repository."""
@@ -157,7 +168,7 @@ def parser(prog=None):
                          help="the vector directory (default: %(default)s)")
         sub.add_argument("--worst", type=case_count, default=3, metavar="N",
                          help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
-        sub.add_argument("--json", type=Path, metavar="FILE",
+        sub.add_argument("--json", type=output_file, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
                          help="the strict grade: also fail an answer to a case with no flag that "
@@ -172,7 +183,7 @@ def parser(prog=None):
     run.add_argument("--timeout", type=seconds, default=300.0, metavar="SECONDS",
                      help="kill the command after this long (a finite number > 0); answers so far are graded "
                           "(default: %(default)s)")
-    run.add_argument("--save-answers", type=Path, metavar="FILE",
+    run.add_argument("--save-answers", type=output_file, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
     run.add_argument("--case", action="append", default=[], metavar="ID",
                      help="run only case ID: a fresh id (sphere/far-sphere/s42-17) is "
@@ -281,7 +292,7 @@ def finish(report, args):
     sys.stdout.write(report.render(worst=args.worst))
     if args.json:
         try:
-            write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+            write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n", make_parents=False)
         except OSError as exc:
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
@@ -381,6 +392,10 @@ def console(prog=None):
         # Point stdout at devnull so the interpreter's final flush does not raise again.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         status = 0
+    except KeyboardInterrupt:
+        print("\ninterrupted: the command under test was stopped, and nothing was graded",
+              file=sys.stderr)
+        status = 130    # the shell's status for a process ended by SIGINT
     sys.exit(status)
 
 
@@ -396,7 +411,7 @@ def check_command(suite, cases, precision, command, timeout, save_answers=None, 
         outcome = process.run(command, feed_text(cases), timeout, cap, bar.update)
     if save_answers:
         try:
-            write_atomically(save_answers, outcome.stdout)
+            write_atomically(save_answers, outcome.stdout, make_parents=False)
         except OSError as exc:
             print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
     source = f"command: {shlex.join(command)}"

@@ -83,14 +83,17 @@ def run(command, text, timeout, output_cap, on_lines=None):
     threads = [threading.Thread(target=feed, daemon=True),
                threading.Thread(target=collect, daemon=True),
                threading.Thread(target=drain, daemon=True)]
-    for thread in threads:
-        thread.start()
     try:
+        for thread in threads:
+            thread.start()
         process.wait(timeout=timeout)
     except subprocess.TimeoutExpired:
         result.timed_out = True
         kill(process)
         process.wait()
+    except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
+        kill(process)
+        raise
     for thread in threads[1:]:
         thread.join(timeout=5)
     result.status = process.returncode

@@ -273,21 +273,26 @@ class Soak:
         except (OSError, ValueError) as exc:
             self.start_error = str(exc)
             return
-        threads = [threading.Thread(target=self._write, args=(proc.stdin,), daemon=True),
-                   threading.Thread(target=self._read, args=(proc.stdout, proc), daemon=True),
-                   threading.Thread(target=self._drain, args=(proc.stderr,), daemon=True)]
-        for thread in threads:
-            thread.start()
-        self.last = time.monotonic()
-        reader = threads[1]
-        while reader.is_alive():
-            reader.join(0.25)
-            if self.failed:
-                bar.desc = f"{label} ({self.failed} failed)"
-            bar.update(self.graded + self.skipped - bar.done)
-            if time.monotonic() - self.last > self.timeout:
-                self.timed_out = True
-                break
+        try:
+            threads = [threading.Thread(target=self._write, args=(proc.stdin,), daemon=True),
+                       threading.Thread(target=self._read, args=(proc.stdout, proc), daemon=True),
+                       threading.Thread(target=self._drain, args=(proc.stderr,), daemon=True)]
+            for thread in threads:
+                thread.start()
+            self.last = time.monotonic()
+            reader = threads[1]
+            while reader.is_alive():
+                reader.join(0.25)
+                if self.failed:
+                    bar.desc = f"{label} ({self.failed} failed)"
+                bar.update(self.graded + self.skipped - bar.done)
+                if time.monotonic() - self.last > self.timeout:
+                    self.timed_out = True
+                    break
+        except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
+            self.stop.set()
+            process.kill(proc)
+            raise
         self.stop.set()
         if self.timed_out:
             process.kill(proc)
@@ -422,7 +427,7 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, json_pa
     out.write(run.render())
     if json_path:
         try:
-            write_atomically(json_path, json.dumps(run.as_dict(), indent=1) + "\n")
+            write_atomically(json_path, json.dumps(run.as_dict(), indent=1) + "\n", make_parents=False)
         except OSError as exc:
             print(f"error: cannot write the JSON report {json_path}: {exc}", file=sys.stderr)
             return 2
