@@ -148,6 +148,9 @@ def vector_files(directory):
     if isinstance(directory, str):
         directory = Path(directory)
     if not directory.is_dir():
+        if isinstance(directory, Path) and directory.exists():
+            raise VectorError(f"{directory} is not a directory: --vectors takes the directory "
+                              f"that holds the vector files")
         raise VectorError(f"no vector directory {directory} (pass --vectors DIR)")
     files = {}
     for entry in sorted(directory.iterdir(), key=lambda e: e.name):
