@@ -138,8 +138,10 @@ class Report:
         for group, row in rows.items():
             mark = "  <-- FAIL" if row[FAIL] else ""
             unanswered = f" ({row['unanswered']} unanswered)" if row["unanswered"] else ""
+            # no answer passed: no worst pass to show
+            worst = f"{row['worst']:>6.2f} × tol" if row[PASS] + row[ACCEPTABLE] else f"{'-':>6}      "
             out.append(f"{group:<{width}}  {row['cases']:>6} {row[PASS]:>6} {row[ACCEPTABLE]:>6} "
-                       f"{row[FAIL]:>6}  {row['worst']:>6.2f} × tol  {spread(row['ulps'])}{mark}{unanswered}")
+                       f"{row[FAIL]:>6}  {worst}  {spread(row['ulps'])}{mark}{unanswered}")
             for key in ("cases", PASS, ACCEPTABLE, FAIL):
                 total[key] += row[key]
         out.append("-" * len(head))
