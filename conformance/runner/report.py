@@ -326,8 +326,10 @@ def show_outcome(outcome, case, precision, exact=None):
                                      for c, e, iv in zip("xyz", values, outcome.get(key, [])))
     ts, values = outcome.get("t", []), exact.get("t") or [None] * len(outcome.get("t", []))
     names = [f"t{i + 1}" if len(ts) > 1 else "t" for i in range(len(ts))]
-    return f"count {outcome.get('count')}" + "".join(
-        f", {n} {_within(e, iv, precision)}" for n, e, iv in zip(names, values, ts))
+    within = [f"{n} {_within(e, iv, precision)}" for n, e, iv in zip(names, values, ts)]
+    if case.operation == "plane":       # a plane's answer is its t alone: no count
+        return ", ".join(within) or "no hit (-1)"
+    return ", ".join([f"count {outcome.get('count')}"] + within)
 
 
 def show_expected(case, precision):
@@ -346,7 +348,9 @@ def show_expected(case, precision):
         exact = e
     if same:
         return show_outcome(valid, case, precision, exact)
-    if kind == "hits":
+    if case.operation == "plane":
+        apart = ", ".join(f"t = {show(t, precision)}" for t in e.get("t", [])) or "no hit"
+    elif kind == "hits":
         apart = f"count {e.get('count')}" + "".join(f", {show(t, precision)}" for t in e.get("t", []))
     else:
         apart = f"object {e.get('index')}" + (f" at t = {show(e['t'], precision)}" if "t" in e else "")
