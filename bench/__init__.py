@@ -13,6 +13,5 @@ them and the peers (the reference, Mitsuba, Embree, trimesh) behind one
 interface; cases.py and exact.py are the benchmark's own rays and their
 exact roots, vectors.py grades against the committed conformance vectors,
 measure.py times and measures errors, goals.py says which goals are met;
-generator_before.py is the generator's whole-case path before sphere_fast.py,
-frozen, which bench.generator times today's beside.
+generator.py times the generator.
 """

@@ -17,10 +17,12 @@ ratios:
 * Fraction + mpmath — the direct approach (exact rationals up to the square
   root, mpmath at 200 bits after it), the baseline the issue quotes.
 
-"before" is bench/generator_before.py, a frozen copy of the whole-case path
-as it was before sphere_fast.py; the run first checks that it and today's
-give identical case records (the JSON text) on every case it times, and
-fails on the first that differs.  The goal, bench.goals.generator: at least
+"before" is the whole case built part by part — sphere_case(fast=False),
+the definitions sphere_fast.py's one pass replaced, still in the generator
+and as fast as the path was before it (the roots and the points, whose code
+the pass did not change, have no "before"); the run first checks that the
+two give identical case records (the JSON text) on every case it times,
+and fails on the first that differs.  The goal, bench.goals.generator: at least
 50,000 whole sphere cases per second on one core.  Then, where the time of
 a whole case goes: the clock read at each fragment heading of
 sphere_fast._whole_case (its `# ---- ... ----` lines), the reads' own cost
@@ -51,7 +53,6 @@ from conformance.generator import sphere, sphere_fast
 from conformance.generator.soak import draw
 from conformance.generator.sphere import solve_sphere, sphere_case, sphere_roots
 
-from . import generator_before as before
 from . import goals
 
 OUT = Path("build/bench/generator.json")
@@ -81,15 +82,14 @@ def whole_case(c):
 
 
 def whole_case_before(c):
-    return before.sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3])
+    """The same case from the definitions, part by part: the path the one pass replaced."""
+    return sphere_case("bench", "", c[0], c[1], c[4], c[2], c[3], fast=False)
 
 
 WHOLE = "whole case (tolerances, outcomes, flags)"
 # (name, before, today's, the largest number of cases timed)
-METHODS = [("exact (count, t1, t2)", lambda c: before.sphere_roots(*c), lambda c: sphere_roots(*c),
-            None),
-           ("+ points and normals", lambda c: before.solve_sphere(*c), lambda c: solve_sphere(*c),
-            10_000),
+METHODS = [("exact (count, t1, t2)", None, lambda c: sphere_roots(*c), None),
+           ("+ points and normals", None, lambda c: solve_sphere(*c), 10_000),
            (WHOLE, whole_case_before, whole_case, 10_000),
            ("Fraction + mpmath (baseline)", None, lambda c: fraction_mpmath(*c), 10_000)]
 
@@ -120,11 +120,10 @@ def growth(counts):
 
 
 def check_identical(batch):
-    """Today's sphere_case and sphere_roots against the frozen path's on every case of
-    the batch: the first case whose record differs, or None."""
+    """Today's sphere_case against the part-by-part definition on every case of the batch:
+    the first case whose record differs, or None."""
     for c in batch:
-        if json.dumps(whole_case(c)) != json.dumps(whole_case_before(c)) or \
-                repr(sphere_roots(*c)) != repr(before.sphere_roots(*c)):
+        if json.dumps(whole_case(c)) != json.dumps(whole_case_before(c)):
             return c
     return None
 
@@ -244,10 +243,10 @@ def main(argv=None):
     checked = all_cases[:max(whole_sizes)]
     differs = check_identical(checked)
     if differs is not None:
-        print(f"error: today's sphere case differs from the frozen path's on {differs!r}",
+        print(f"error: today's sphere case differs from the part-by-part definition's on {differs!r}",
               file=sys.stderr)
         return 1
-    print(f"today's whole case and roots are the frozen path's on all {len(checked)} cases "
+    print(f"today's whole case is the part-by-part definition's on all {len(checked)} cases "
           "(identical records)")
     rows = []
     for name, old, new, limit in METHODS:

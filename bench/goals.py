@@ -144,11 +144,12 @@ GENERATOR_RATE = 50_000
 def generator(rate, ratio, cases):
     """The generator's goal as bench.generator measures it: whole sphere cases per second
     on one core (median of its rounds, with the range), and, unbounded, how many times the
-    frozen path's rate that is (bench/generator_before.py, the same cases, each round)."""
+    rate of the part-by-part path it replaced that is (sphere_case(fast=False), the same
+    cases, each round)."""
     return [
         _record(f"generator: whole sphere cases per second on one core ({cases} draws of soak.draw)",
                 rate, ">=", GENERATOR_RATE),
-        _record("generator: whole sphere cases, today's rate / the frozen path's", ratio),
+        _record("generator: whole sphere cases, today's rate / the part-by-part path's", ratio),
     ]
 
 

@@ -1,5 +1,5 @@
 """bench.generator's code path on a few dozen soak draws (no timing is asserted): today's
-whole case beside the frozen one, their identity required, the goal met or missed, the
+whole case beside the part-by-part one, their identity required, the goal met or missed, the
 stage costs; and the summary and the report showing the goal."""
 import json
 
@@ -27,7 +27,7 @@ def test_the_run_times_both_paths_and_says_the_goal(tmp_path, capsys):
     assert "identical records" in console
 
 
-def test_a_difference_from_the_frozen_path_fails_the_run(tmp_path, monkeypatch, capsys):
+def test_a_difference_from_the_part_by_part_definition_fails_the_run(tmp_path, monkeypatch, capsys):
     today = generator.whole_case
 
     def altered(c):
@@ -37,7 +37,7 @@ def test_a_difference_from_the_frozen_path_fails_the_run(tmp_path, monkeypatch, 
     monkeypatch.setattr(generator, "whole_case", altered)
     out = tmp_path / "generator.json"
     assert generator.main(["--sizes", "5", "--rounds", "1", "--json", str(out)]) == 1
-    assert "differs from the frozen path's" in capsys.readouterr().err
+    assert "differs from the part-by-part definition's" in capsys.readouterr().err
     assert not out.exists()
 
 
