@@ -44,7 +44,7 @@ import math
 from math import frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
 from struct import Struct
 
-from ..precision import BINARY32, BINARY64, to_binary32, ulp32
+from ..precision import BINARY32, BINARY64, ulp32
 from .exact import Value
 from .exactness import sphere_exact, sphere_exact_possible, zero_root_certain_sphere
 from .outcomes import EITHER, IN, OUT, exact_only, root_outcomes
@@ -52,6 +52,7 @@ from .tolerance import K
 
 INF = math.inf
 _BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
+_BINARY32 = Struct("<f")
 
 
 # Per precision graded: the precision, K u, its largest finite number, whether binary32
@@ -89,12 +90,13 @@ def _whole_case(P, D, C, r, normalize, narrow):
     C0, C1, C2 = C
     aP0, aP1, aP2, aC0, aC1, aC2 = abs(P0), abs(P1), abs(P2), abs(C0), abs(C1), abs(C2)
     bits = 24 if narrow else 53
-    m = min(aP0, aP1, aP2, aC0, aC1, aC2, r) or min(
-        filter(None, (aP0, aP1, aP2, aC0, aC1, aC2, r)), default=0.0)
-    E = min(0, frexp(m)[1] - bits)
-    m = min(abs(D0), abs(D1), abs(D2)) or min(filter(None, (abs(D0), abs(D1), abs(D2))),
-                                              default=0.0)
-    Ed = frexp(m)[1] - bits
+    # (a zero stands aside as inf; all zero, frexp(inf) is (inf, 0) and the integers are
+    # zero, which the general path takes: rr = 0 or discrim = 0)
+    E = frexp(min(aP0 or INF, aP1 or INF, aP2 or INF, aC0 or INF, aC1 or INF, aC2 or INF,
+                  r or INF))[1] - bits
+    if E > 0:
+        E = 0
+    Ed = frexp(min(abs(D0) or INF, abs(D1) or INF, abs(D2) or INF))[1] - bits
     scale, scale_d = 2.0 ** -E, 2.0 ** -Ed
     p0, p1, p2 = int(P0 * scale), int(P1 * scale), int(P2 * scale)
     c0, c1, c2, rr = int(C0 * scale), int(C1 * scale), int(C2 * scale), int(r * scale)
@@ -110,17 +112,26 @@ def _whole_case(P, D, C, r, normalize, narrow):
     ar = a * rr
     # sqrt(a) 2**kA in [A, A_hi]: the unit direction's t and r/|w.D|, and f.Dhat (below,
     # where it is needed)
-    kA = max(0, 67 - (a.bit_length() >> 1))
+    kA = 67 - (a.bit_length() >> 1)
+    if kA < 0:
+        kA = 0
     if normalize:
         A = isqrt(a << 2 * kA)
         A_hi = A + (A * A != a << 2 * kA)
     else:
         A = None
 
+    # 2**eS above |P_i|, |C_i| and r: the conditioning's scale, and the points' bound
+    eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
+    if not -1000 < eS < 1000:
+        return None               # near the ends of binary64's range: the general path
+
     # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
     step = 0
     if discrim > 0:
-        k = max(0, 67 - (discrim.bit_length() >> 1))   # S >= 2**66: q and each surd to 2**-64
+        k = 67 - (discrim.bit_length() >> 1)   # S >= 2**66: q and each surd to 2**-64
+        if k < 0:
+            k = 0
         R = discrim << 2 * k
         S = isqrt(R)
         step = S * S != R         # S <= sqrt(discrim) 2**k <= S + step
@@ -141,7 +152,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             else:
                 small = 0.0
         else:                     # t = t_raw 2**(E - Ed)
-            up_shift, down_shift = max(E - Ed, 0), max(Ed - E, 0)
+            up_shift, down_shift = (E - Ed, 0) if E > Ed else (0, Ed - E)
             den = a << (k + down_shift)
             big = (q_lo << up_shift) / den
             if big != (q_hi << up_shift) / den:
@@ -168,41 +179,60 @@ def _whole_case(P, D, C, r, normalize, narrow):
         # ---- points and normals: (alpha_i -+ d_i sqrt(discrim)) / delta, rounded once ----
         # The normal (X - C)/r = (f a - d b -+ d sqrt(discrim)) / (a r) and the point
         # X = P + D t_raw = (p a - d b -+ d sqrt(discrim)) / a 2**E, six coordinates per
-        # root from one bracket: times 2**k, the numerator lies between alpha_i 2**k -+
-        # d_i S and that -+ d_i step.  Where both ends round alike that is the value
-        # (rounding is monotone), otherwise exact.Value decides (sphere._linear); + 0.0
-        # as exact.divide's for a result that underflows to -0.
-        db0, db1, db2 = d0 * b, d1 * b, d2 * b
-        alpha = (f0 * a - db0, f1 * a - db1, f2 * a - db2, p0 * a - db0, p1 * a - db1, p2 * a - db2)
-        N0, N1, N2, N3, N4, N5 = [x << k for x in alpha]
+        # root from one bracket: times 2**k, each is num / M (M_n for the normal's, M_p
+        # for the point's), num between alpha_i 2**k -+ d_i S and that -+ d_i step.
+        ak, bk = a << k, b << k   # alpha_i 2**k = f_i a 2**k - d_i b 2**k
+        db0, db1, db2 = d0 * bk, d1 * bk, d2 * bk
+        N0, N1, N2 = f0 * ak - db0, f1 * ak - db1, f2 * ak - db2
+        N3, N4, N5 = p0 * ak - db0, p1 * ak - db1, p2 * ak - db2
         dS0, dS1, dS2 = d0 * S, d1 * S, d2 * S
         M_n, M_p = ar << k, a << (k - E)
-        y1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
-              (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
-        y2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
-              (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
-        if step:
-            dS0, dS1, dS2 = dS0 + d0, dS1 + d1, dS2 + d2
-            z1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
-                  (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
-            if y1 != z1:
-                y1 = _exactly(y1, z1, alpha, (-d0, -d1, -d2), discrim, a, rr, E)
-            z2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
-                  (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
-            if y2 != z2:
-                y2 = _exactly(y2, z2, alpha, (d0, d1, d2), discrim, a, rr, E)
-        if 0.0 in y1:
-            y1 = [v + 0.0 for v in y1]
-        if 0.0 in y2:
-            y2 = [v + 0.0 for v in y2]
+        nums1 = (N0 - dS0, N1 - dS1, N2 - dS2, N3 - dS0, N4 - dS1, N5 - dS2)
+        nums2 = (N0 + dS0, N1 + dS1, N2 + dS2, N3 + dS0, N4 + dS1, N5 + dS2)
+        # One division per denominator, R = floor(2**L / M) with L = bitlen(M) + 75, and
+        # a product per coordinate: x = num R is within W of num 2**L / M, the coordinate
+        # times 2**L, for any num of the bracket.  That is |num| (0 <= 2**L/M - R < 1)
+        # plus |d_i| R step: |num| <= M + |d_i| for a normal (|n| = 1), < 2**(eS + 1) M_p
+        # + |d_i| for a point (|X_i| <= |C_i| + r < 2**(eS + 1)), and |d_i| <= d_bound
+        # (d_i^2 <= a).  Where x - W and x + W round to one float, so does everything
+        # between them (rounding is monotone); that float is then at least 2**53 (W >= 1),
+        # and times 2**-L it is the coordinate rounded once, a normal number (L <= 1000).
+        # Elsewhere — about one coordinate in 2**12, or all six near the ends of the range
+        # — two correctly rounded divisions and exact.Value decide (_divided).
+        L_n, L_p = M_n.bit_length() + 75, M_p.bit_length() + 75
+        if L_n <= 1000 and L_p <= 1000 and L_p + eS <= 998:
+            R_n, R_p = (1 << L_n) // M_n, (1 << L_p) // M_p
+            d_bound = 1 << ((a.bit_length() + 1) >> 1)
+            W_n = M_n + d_bound * (R_n + 1) + 1
+            W_p = ((M_p << (eS + 1)) if eS >= -1 else (M_p >> (-1 - eS)) + 1) \
+                + d_bound * (R_p + 1) + 1
+            s_n, s_p = 2.0 ** -L_n, 2.0 ** -L_p
+            y1, y2 = [], []
+            for nums, y in ((nums1, y1), (nums2, y2)):
+                x0, x1, x2 = nums[0] * R_n, nums[1] * R_n, nums[2] * R_n
+                x3, x4, x5 = nums[3] * R_p, nums[4] * R_p, nums[5] * R_p
+                y += (float(x0 - W_n) * s_n, float(x1 - W_n) * s_n, float(x2 - W_n) * s_n,
+                      float(x3 - W_p) * s_p, float(x4 - W_p) * s_p, float(x5 - W_p) * s_p)
+                hi = [float(x0 + W_n) * s_n, float(x1 + W_n) * s_n, float(x2 + W_n) * s_n,
+                      float(x3 + W_p) * s_p, float(x4 + W_p) * s_p, float(x5 + W_p) * s_p]
+                if y != hi:
+                    y[:] = [y[i] if y[i] == hi[i] else None for i in range(6)]
+            if None in y1:
+                y1 = _divided(nums1, (-d0, -d1, -d2), step, M_n, M_p, discrim, a, rr, E, k,
+                              (N0, N1, N2, N3, N4, N5), y1)
+            if None in y2:
+                y2 = _divided(nums2, (d0, d1, d2), step, M_n, M_p, discrim, a, rr, E, k,
+                              (N0, N1, N2, N3, N4, N5), y2)
+        else:
+            y1 = _divided(nums1, (-d0, -d1, -d2), step, M_n, M_p, discrim, a, rr, E, k,
+                          (N0, N1, N2, N3, N4, N5))
+            y2 = _divided(nums2, (d0, d1, d2), step, M_n, M_p, discrim, a, rr, E, k,
+                          (N0, N1, N2, N3, N4, N5))
         normal1, point1, normal2, point2 = y1[:3], y1[3:], y2[:3], y2[3:]
 
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
     # the same correctly rounded result wherever that power is a normal number.
-    eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
-    if not -1000 < eS < 1000:
-        return None               # near the ends of binary64's range: the general path
     if normalize:
         length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
         if length is None:
@@ -233,9 +263,12 @@ def _whole_case(P, D, C, r, normalize, narrow):
             if length is None:
                 return None
             aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
-        ac0 = sqrt(max(0.0, 1.0 - Dh0 * Dh0))
-        ac1 = sqrt(max(0.0, 1.0 - Dh1 * Dh1))
-        ac2 = sqrt(max(0.0, 1.0 - Dh2 * Dh2))
+        ac0 = 1.0 - Dh0 * Dh0
+        ac0 = sqrt(ac0) if ac0 > 0.0 else 0.0
+        ac1 = 1.0 - Dh1 * Dh1
+        ac1 = sqrt(ac1) if ac1 > 0.0 else 0.0
+        ac2 = 1.0 - Dh2 * Dh2
+        ac2 = sqrt(ac2) if ac2 > 0.0 else 0.0
         if A is None:
             A = isqrt(a << 2 * kA)
             A_hi = A + (A * A != a << 2 * kA)
@@ -250,7 +283,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
         else:
             # h / r = sqrt(h2a a) / (a r), h2a = a f.f - b^2 (h^2 = f.f - b^2 / a)
             RH = (a * ff - b * b) * a
-            kH = max(0, 67 - (RH.bit_length() >> 1))
+            kH = 67 - (RH.bit_length() >> 1)
+            if kH < 0:
+                kH = 0
             H = isqrt(RH << 2 * kH)
             H_hi = H + (H * H != RH << 2 * kH)
             h_rel = _quotient(H, H_hi, ar << kH, 0) if RH else 0.0
@@ -275,7 +310,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
         # each root, binary64's and binary32's (precision.ulp32: binary64's 2**(e - 53)
         # times 2**29 where t is normal at binary32)
         T1, T2 = abs(t1), abs(t2)
-        if max(T1, T2) * max(Du0, Du1, Du2) < INF:     # no product t |Du_i| overflows
+        Du_max = Du0 if Du0 > Du1 else Du1
+        if (T1 if T1 > T2 else T2) * (Du_max if Du_max > Du2 else Du2) < INF:
+            # no product t |Du_i| overflows
             n0, n1, n2 = normal1
             X1 = ratio * ((abs(n0) * (PC0 + T1 * Du0 * down) + abs(n1) * (PC1 + T1 * Du1 * down)
                            + abs(n2) * (PC2 + T1 * Du2 * down)) + rs)
@@ -333,18 +370,20 @@ def _whole_case(P, D, C, r, normalize, narrow):
                 ok = [valid1 and t1 <= top, valid2 and t2 <= top]
                 outcomes = root_outcomes(
                     [(ok[0], iv1), (ok[1], iv2)], [((), [iv1, iv2])], precision,
-                    ok[0] and ok[1] and _merged(t1, t2, precision),
+                    ok[0] and ok[1] and _merged(t1, t2, p32),
                     c == 0 and zero_root_certain_sphere(P, C, r, precision))
                 found = {*found, *(f for o in outcomes for f in o.get("flags", ()))}
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
             if sum_ld is None:    # |lhat|: l = f - (b/a) d, as a l in integers
-                l0, l1, l2 = _unit_abs(*(alpha[:3] if discrim > 0 else
+                # (alpha_i 2**k where the roots formed it: the unit vector is the same)
+                l0, l1, l2 = _unit_abs(*((N0, N1, N2) if discrim > 0 else
                                          (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2)))
                 sum_ld = l0 * aDh0 + l1 * aDh1 + l2 * aDh2
             delta = Ku * cond
             h = h_rel * rs
-            chord = sqrt((rs + h + delta) * (max(rs - h, 0.0) + delta))
+            chord = rs - h
+            chord = sqrt((rs + h + delta) * ((0.0 if 0.0 > chord else chord) + delta))
             cond_tc = (aDh0 * PC0 + aDh1 * PC1 + aDh2 * PC2) + h * sum_ld
             lo = (-fD - chord - Ku * cond_tc) * up         # ldexp_inf: +-inf past the range
             hi = (-fD + chord + Ku * cond_tc) * up
@@ -357,7 +396,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
                 ulp_hi = ulp_hi * 536870912.0 if 2.0 ** -125 <= abs(hi) < INF else ulp32(hi)
             if discrim > 0:
                 ok = (valid1 and t1 <= top, valid2 and t2 <= top)
-                merged = ok[0] and ok[1] and _merged(t1, t2, precision)
+                merged = ok[0] and ok[1] and _merged(t1, t2, p32)
             else:
                 ok, merged = (), False
             outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision, merged,
@@ -432,13 +471,25 @@ def _root(b, discrim, a, shift, normalize, larger):
                 else Value([(-b, 1), (s, discrim)], a, shift)).to_float())
 
 
-def _exactly(lo, hi, alpha, sd, discrim, a, rr, E):
-    """The normal's and the point's coordinates (alpha_i + sd_i sqrt(discrim)) / delta *
-    2**shift (delta a r or a, shift 0 or E), where the ends lo_i, hi_i of a bracket round
-    differently by exact.Value (sphere._linear)."""
-    return [lo[i] if lo[i] == hi[i] else
-            Value([(alpha[i], 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
-                  0 if i < 3 else E).to_float() for i in range(6)]
+def _divided(nums, sd, step, M_n, M_p, discrim, a, rr, E, k, N, done=None):
+    """The six coordinates num_i / M (M_n for the normal's three, M_p for the point's)
+    rounded once, num_i one end of a bracket whose other is num_i + sd_i step (sd_i =
+    -+ d_i): the correctly rounded quotient where both ends give it, else exact.Value
+    ((alpha_i + sd_i sqrt(discrim)) / delta 2**shift, alpha_i = N_i 2**-k, delta a r or a,
+    shift 0 or E: sphere._linear); + 0.0 as exact.divide's for a result that underflows
+    to -0.  `done`: coordinates already rounded, None where not."""
+    out = []
+    for i in range(6):
+        if done is not None and done[i] is not None:
+            out.append(done[i])
+            continue
+        M = M_n if i < 3 else M_p
+        y = nums[i] / M
+        if step and y != (nums[i] + sd[i % 3]) / M:
+            y = Value([(N[i] >> k, 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
+                      0 if i < 3 else E).to_float()
+        out.append(y + 0.0)
+    return out
 
 
 def _quotient(n_lo, n_hi, d, shift):
@@ -451,13 +502,15 @@ def _quotient(n_lo, n_hi, d, shift):
     return x if n_hi == n_lo or x == n_hi / (d << -shift) + 0.0 else None
 
 
-def _merged(t0, t1, precision):
-    """sphere._outcomes' `merged` for two valid roots t0 <= t1: they round to one number at
-    the precision.  They round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23),
-    at most 2**-23 t1 (1 + 2**-23) + 2**-149: the test below has room for its own
-    rounding, and spares the binary32 roundings of two roots far apart."""
-    return t0 == t1 or (precision is BINARY32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
-                        and to_binary32(t0) == to_binary32(t1))
+def _merged(t0, t1, p32):
+    """sphere._outcomes' `merged` for two valid roots 0 <= t0 <= t1 <= the largest binary32
+    where p32: they round to one number at the precision (binary32 where p32).  They
+    round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23), at most 2**-23 t1
+    (1 + 2**-23) + 2**-149: the test below has room for its own rounding, and spares the
+    binary32 roundings of two roots far apart.  Two binary32 numbers >= 0 are equal when
+    their encodings are."""
+    return t0 == t1 or (p32 and t1 - t0 <= t1 * 2.0 ** -21 + 2.0 ** -147
+                        and _BINARY32.pack(t0) == _BINARY32.pack(t1))
 
 
 # The outcomes near tangency, by shape.  There every configuration (the exact roots, no
@@ -476,7 +529,7 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
     """(outcomes, their flags) near tangency, W = [lo, hi] (see above)."""
     top = precision.max
     status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
-    c0, c1 = max(lo, 0.0), min(hi, top)                       # W clipped
+    c0, c1 = 0.0 if 0.0 > lo else lo, top if top < hi else hi    # W clipped
     key = (precision.name, ok, merged, zero_certain, status, lo < 0 <= hi)
     shape = _NEAR_SHAPES.get(key)
     if shape is None:
@@ -488,9 +541,7 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
         _NEAR_SHAPES[key] = [(o["result"], o["count"], o.get("flags")) for o in outcomes], flags
         return outcomes, flags
     shape, flags = shape
-    outcomes = []
-    for result, count, fl in shape:
-        t = [] if count == 0 else [[c0, c1]] if count == 1 else [[c0, c1], [c0, c1]]
-        outcomes.append({"result": result, "count": count, "t": t} if fl is None else
-                        {"result": result, "count": count, "t": t, "flags": fl[:]})
-    return outcomes, flags
+    return [{"result": result, "count": count, "t": [[c0, c1], [c0, c1]][:count]}
+            if fl is None else
+            {"result": result, "count": count, "t": [[c0, c1], [c0, c1]][:count], "flags": fl[:]}
+            for result, count, fl in shape], flags
