@@ -121,11 +121,6 @@ def _whole_case(P, D, C, r, normalize, narrow):
     else:
         A = None
 
-    # 2**eS above |P_i|, |C_i| and r: the conditioning's scale, and the points' bound
-    eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
-    if not -1000 < eS < 1000:
-        return None               # near the ends of binary64's range: the general path
-
     # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
     step = 0
     if discrim > 0:
@@ -179,60 +174,44 @@ def _whole_case(P, D, C, r, normalize, narrow):
         # ---- points and normals: (alpha_i -+ d_i sqrt(discrim)) / delta, rounded once ----
         # The normal (X - C)/r = (f a - d b -+ d sqrt(discrim)) / (a r) and the point
         # X = P + D t_raw = (p a - d b -+ d sqrt(discrim)) / a 2**E, six coordinates per
-        # root from one bracket: times 2**k, each is num / M (M_n for the normal's, M_p
-        # for the point's), num between alpha_i 2**k -+ d_i S and that -+ d_i step.
+        # root from one bracket: times 2**k, the numerator lies between alpha_i 2**k -+
+        # d_i S and that -+ d_i step.  Where both ends round alike that is the value
+        # (rounding is monotone), otherwise exact.Value decides (sphere._linear); + 0.0
+        # as exact.divide's for a result that underflows to -0.
         ak, bk = a << k, b << k   # alpha_i 2**k = f_i a 2**k - d_i b 2**k
         db0, db1, db2 = d0 * bk, d1 * bk, d2 * bk
         N0, N1, N2 = f0 * ak - db0, f1 * ak - db1, f2 * ak - db2
         N3, N4, N5 = p0 * ak - db0, p1 * ak - db1, p2 * ak - db2
         dS0, dS1, dS2 = d0 * S, d1 * S, d2 * S
         M_n, M_p = ar << k, a << (k - E)
-        nums1 = (N0 - dS0, N1 - dS1, N2 - dS2, N3 - dS0, N4 - dS1, N5 - dS2)
-        nums2 = (N0 + dS0, N1 + dS1, N2 + dS2, N3 + dS0, N4 + dS1, N5 + dS2)
-        # One division per denominator, R = floor(2**L / M) with L = bitlen(M) + 75, and
-        # a product per coordinate: x = num R is within W of num 2**L / M, the coordinate
-        # times 2**L, for any num of the bracket.  That is |num| (0 <= 2**L/M - R < 1)
-        # plus |d_i| R step: |num| <= M + |d_i| for a normal (|n| = 1), < 2**(eS + 1) M_p
-        # + |d_i| for a point (|X_i| <= |C_i| + r < 2**(eS + 1)), and |d_i| <= d_bound
-        # (d_i^2 <= a).  Where x - W and x + W round to one float, so does everything
-        # between them (rounding is monotone); that float is then at least 2**53 (W >= 1),
-        # and times 2**-L it is the coordinate rounded once, a normal number (L <= 1000).
-        # Elsewhere — about one coordinate in 2**12, or all six near the ends of the range
-        # — two correctly rounded divisions and exact.Value decide (_divided).
-        L_n, L_p = M_n.bit_length() + 75, M_p.bit_length() + 75
-        if L_n <= 1000 and L_p <= 1000 and L_p + eS <= 998:
-            R_n, R_p = (1 << L_n) // M_n, (1 << L_p) // M_p
-            d_bound = 1 << ((a.bit_length() + 1) >> 1)
-            W_n = M_n + d_bound * (R_n + 1) + 1
-            W_p = ((M_p << (eS + 1)) if eS >= -1 else (M_p >> (-1 - eS)) + 1) \
-                + d_bound * (R_p + 1) + 1
-            s_n, s_p = 2.0 ** -L_n, 2.0 ** -L_p
-            y1, y2 = [], []
-            for nums, y in ((nums1, y1), (nums2, y2)):
-                x0, x1, x2 = nums[0] * R_n, nums[1] * R_n, nums[2] * R_n
-                x3, x4, x5 = nums[3] * R_p, nums[4] * R_p, nums[5] * R_p
-                y += (float(x0 - W_n) * s_n, float(x1 - W_n) * s_n, float(x2 - W_n) * s_n,
-                      float(x3 - W_p) * s_p, float(x4 - W_p) * s_p, float(x5 - W_p) * s_p)
-                hi = [float(x0 + W_n) * s_n, float(x1 + W_n) * s_n, float(x2 + W_n) * s_n,
-                      float(x3 + W_p) * s_p, float(x4 + W_p) * s_p, float(x5 + W_p) * s_p]
-                if y != hi:
-                    y[:] = [y[i] if y[i] == hi[i] else None for i in range(6)]
-            if None in y1:
-                y1 = _divided(nums1, (-d0, -d1, -d2), step, M_n, M_p, discrim, a, rr, E, k,
-                              (N0, N1, N2, N3, N4, N5), y1)
-            if None in y2:
-                y2 = _divided(nums2, (d0, d1, d2), step, M_n, M_p, discrim, a, rr, E, k,
-                              (N0, N1, N2, N3, N4, N5), y2)
-        else:
-            y1 = _divided(nums1, (-d0, -d1, -d2), step, M_n, M_p, discrim, a, rr, E, k,
-                          (N0, N1, N2, N3, N4, N5))
-            y2 = _divided(nums2, (d0, d1, d2), step, M_n, M_p, discrim, a, rr, E, k,
-                          (N0, N1, N2, N3, N4, N5))
+        y1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
+              (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
+        y2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
+              (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
+        if step:
+            dS0, dS1, dS2 = dS0 + d0, dS1 + d1, dS2 + d2
+            z1 = [(N0 - dS0) / M_n, (N1 - dS1) / M_n, (N2 - dS2) / M_n,
+                  (N3 - dS0) / M_p, (N4 - dS1) / M_p, (N5 - dS2) / M_p]
+            if y1 != z1:
+                y1 = _exactly(y1, z1, (N0, N1, N2, N3, N4, N5), (-d0, -d1, -d2), discrim, a,
+                              rr, E, k)
+            z2 = [(N0 + dS0) / M_n, (N1 + dS1) / M_n, (N2 + dS2) / M_n,
+                  (N3 + dS0) / M_p, (N4 + dS1) / M_p, (N5 + dS2) / M_p]
+            if y2 != z2:
+                y2 = _exactly(y2, z2, (N0, N1, N2, N3, N4, N5), (d0, d1, d2), discrim, a,
+                              rr, E, k)
+        if 0.0 in y1:
+            y1 = [v + 0.0 for v in y1]
+        if 0.0 in y2:
+            y2 = [v + 0.0 for v in y2]
         normal1, point1, normal2, point2 = y1[:3], y1[3:], y2[:3], y2[3:]
 
     # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
     # the same correctly rounded result wherever that power is a normal number.
+    eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
+    if not -1000 < eS < 1000:
+        return None               # near the ends of binary64's range: the general path
     if normalize:
         length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
         if length is None:
@@ -471,25 +450,13 @@ def _root(b, discrim, a, shift, normalize, larger):
                 else Value([(-b, 1), (s, discrim)], a, shift)).to_float())
 
 
-def _divided(nums, sd, step, M_n, M_p, discrim, a, rr, E, k, N, done=None):
-    """The six coordinates num_i / M (M_n for the normal's three, M_p for the point's)
-    rounded once, num_i one end of a bracket whose other is num_i + sd_i step (sd_i =
-    -+ d_i): the correctly rounded quotient where both ends give it, else exact.Value
-    ((alpha_i + sd_i sqrt(discrim)) / delta 2**shift, alpha_i = N_i 2**-k, delta a r or a,
-    shift 0 or E: sphere._linear); + 0.0 as exact.divide's for a result that underflows
-    to -0.  `done`: coordinates already rounded, None where not."""
-    out = []
-    for i in range(6):
-        if done is not None and done[i] is not None:
-            out.append(done[i])
-            continue
-        M = M_n if i < 3 else M_p
-        y = nums[i] / M
-        if step and y != (nums[i] + sd[i % 3]) / M:
-            y = Value([(N[i] >> k, 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
-                      0 if i < 3 else E).to_float()
-        out.append(y + 0.0)
-    return out
+def _exactly(lo, hi, N, sd, discrim, a, rr, E, k):
+    """The normal's and the point's coordinates (alpha_i + sd_i sqrt(discrim)) / delta *
+    2**shift (delta a r or a, shift 0 or E; alpha_i = N_i 2**-k), where the ends lo_i,
+    hi_i of a bracket round differently by exact.Value (sphere._linear)."""
+    return [lo[i] if lo[i] == hi[i] else
+            Value([(N[i] >> k, 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
+                  0 if i < 3 else E).to_float() for i in range(6)]
 
 
 def _quotient(n_lo, n_hi, d, shift):
