@@ -41,7 +41,7 @@ sphere.py builds it part by part.  tests/test_sphere_fast.py compares the
 two on random and adversarial inputs.
 """
 import math
-from math import frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
+from math import floor, frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
 from struct import Struct
 
 from ..precision import BINARY32, BINARY64, ulp32
@@ -98,9 +98,11 @@ def _whole_case(P, D, C, r, normalize, narrow):
         E = 0
     Ed = frexp(min(abs(D0) or INF, abs(D1) or INF, abs(D2) or INF))[1] - bits
     scale, scale_d = 2.0 ** -E, 2.0 ** -Ed
-    p0, p1, p2 = int(P0 * scale), int(P1 * scale), int(P2 * scale)
-    c0, c1, c2, rr = int(C0 * scale), int(C1 * scale), int(C2 * scale), int(r * scale)
-    d0, d1, d2 = int(D0 * scale_d), int(D1 * scale_d), int(D2 * scale_d)
+    # (each product an integer-valued float: math.floor converts it, as int() would, and
+    # at half the cost)
+    p0, p1, p2 = floor(P0 * scale), floor(P1 * scale), floor(P2 * scale)
+    c0, c1, c2, rr = floor(C0 * scale), floor(C1 * scale), floor(C2 * scale), floor(r * scale)
+    d0, d1, d2 = floor(D0 * scale_d), floor(D1 * scale_d), floor(D2 * scale_d)
     f0, f1, f2 = p0 - c0, p1 - c1, p2 - c2
     a = d0 * d0 + d1 * d1 + d2 * d2
     b = f0 * d0 + f1 * d1 + f2 * d2
