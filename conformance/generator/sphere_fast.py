@@ -498,7 +498,6 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
     """(outcomes, their flags) near tangency, W = [lo, hi] (see above)."""
     top = precision.max
     status = IN if lo >= 0 and hi <= top else OUT if hi < 0 or lo > top else EITHER
-    c0, c1 = 0.0 if 0.0 > lo else lo, top if top < hi else hi    # W clipped
     key = (precision.name, ok, merged, zero_certain, status, lo < 0 <= hi)
     shape = _NEAR_SHAPES.get(key)
     if shape is None:
@@ -509,8 +508,12 @@ def _near(lo, hi, ok, precision, merged, zero_certain):
         flags = {f for o in outcomes for f in o.get("flags", ())}
         _NEAR_SHAPES[key] = [(o["result"], o["count"], o.get("flags")) for o in outcomes], flags
         return outcomes, flags
+    # The outcomes share one list for W clipped, their t lists and the table's flags
+    # lists: nothing alters a case once it is built, and each list saved is an
+    # allocation less on a path a third of the benchmark's draws take.
     shape, flags = shape
-    return [{"result": result, "count": count, "t": [[c0, c1], [c0, c1]][:count]}
-            if fl is None else
-            {"result": result, "count": count, "t": [[c0, c1], [c0, c1]][:count], "flags": fl[:]}
+    w = [0.0 if 0.0 > lo else lo, top if top < hi else hi]
+    ts = ([], [w], [w, w])
+    return [{"result": result, "count": count, "t": ts[count]} if fl is None else
+            {"result": result, "count": count, "t": ts[count], "flags": fl}
             for result, count, fl in shape], flags
