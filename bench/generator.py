@@ -148,23 +148,35 @@ def spread(values):
 HEADING = re.compile(r"^(\s*)# ---- (.+?) ----")
 
 
-def instrumented():
-    """A copy of sphere_fast (its module namespace) whose _whole_case reads the clock at
-    each fragment heading and before its last return; the reads land in its _MARKS."""
-    lines = inspect.getsource(sphere_fast).split("\n")
+def fragment_copy(insert, name):
+    """A copy of sphere_fast (its module namespace, compiled as `name`) with the line
+    insert(j, indent) placed before the j-th fragment heading of _whole_case (its
+    `# ---- ... ----` lines) and, with j the number of headings, before its last return
+    (insert returns None: nothing placed); and the headings' names."""
     out, names, inside = [], [], False
-    for line in lines:
+    for line in inspect.getsource(sphere_fast).split("\n"):
         if line.startswith("def "):
             inside = line.startswith("def _whole_case(")
         m = HEADING.match(line) if inside else None
+        placed = None
         if m:
-            out.append(f"{m.group(1)}_MARKS.append(({len(names)}, _clock()))")
+            placed = insert(len(names), m.group(1))
             names.append(re.split(r" \(|:", m.group(2))[0])
-        if inside and line.startswith("    return expected"):
-            out.append(f"    _MARKS.append(({len(names)}, _clock()))")
+        elif inside and line.startswith("    return expected"):
+            placed = insert(len(names), "    ")
+        if placed is not None:
+            out.append(placed)
         out.append(line)
-    namespace = {"__name__": "bench.generator._instrumented", "__package__": "conformance.generator"}
-    exec(compile("\n".join(out), sphere_fast.__file__ + " (instrumented)", "exec"), namespace)
+    namespace = {"__name__": name, "__package__": "conformance.generator"}
+    exec(compile("\n".join(out), f"{sphere_fast.__file__} ({name})", "exec"), namespace)
+    return namespace, names
+
+
+def instrumented():
+    """A copy of sphere_fast whose _whole_case reads the clock at each fragment heading and
+    before its last return; the reads land in its _MARKS."""
+    namespace, names = fragment_copy(lambda j, indent: f"{indent}_MARKS.append(({j}, _clock()))",
+                                     "bench.generator._instrumented")
     namespace["_MARKS"], namespace["_clock"] = [], time.perf_counter_ns
     return namespace, names
 

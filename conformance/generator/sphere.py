@@ -806,8 +806,8 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
         "family": family,
         "flags": case_flags,
         "comment": comment,
-        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
-                  "sphere": {"center": list(C), "radius": r}},
+        "input": {"ray": {"origin": [*P], "direction": [*D], "normalize": normalize},
+                  "sphere": {"center": [*C], "radius": r}},
         "expected": expected,
         "results": results,
     }

@@ -96,7 +96,8 @@ def _whole_case(P, D, C, r, normalize, narrow):
                   r or INF))[1] - bits
     if E > 0:
         E = 0
-    Ed = frexp(min(abs(D0) or INF, abs(D1) or INF, abs(D2) or INF))[1] - bits
+    aD0, aD1, aD2 = abs(D0), abs(D1), abs(D2)
+    Ed = frexp(min(aD0 or INF, aD1 or INF, aD2 or INF))[1] - bits
     scale, scale_d = 2.0 ** -E, 2.0 ** -Ed
     # (each product an integer-valued float: math.floor converts it, as int() would, and
     # at half the cost)
@@ -118,8 +119,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
     if kA < 0:
         kA = 0
     if normalize:
-        A = isqrt(a << 2 * kA)
-        A_hi = A + (A * A != a << 2 * kA)
+        aA = a << 2 * kA
+        A = isqrt(aA)
+        A_hi = A + (A * A != aA)
     else:
         A = None
 
@@ -215,7 +217,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
     if not -1000 < eS < 1000:
         return None               # near the ends of binary64's range: the general path
     if normalize:
-        length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
+        length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2, aD0, aD1, aD2)
         if length is None:
             return None
         aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
@@ -240,7 +242,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
         rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689)
     if not apart:
         if not normalize:
-            length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2)
+            length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2, aD0, aD1, aD2)
             if length is None:
                 return None
             aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
@@ -251,8 +253,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
         ac2 = 1.0 - Dh2 * Dh2
         ac2 = sqrt(ac2) if ac2 > 0.0 else 0.0
         if A is None:
-            A = isqrt(a << 2 * kA)
-            A_hi = A + (A * A != a << 2 * kA)
+            aA = a << 2 * kA
+            A = isqrt(aA)
+            A_hi = A + (A * A != aA)
         # f.Dhat scaled: b sqrt(a) / a 2**(E - eS)
         fD = _quotient(b * A, b * A_hi, a << kA, E - eS) if b else 0.0
         if fD is None:
@@ -267,8 +270,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
             kH = 67 - (RH.bit_length() >> 1)
             if kH < 0:
                 kH = 0
-            H = isqrt(RH << 2 * kH)
-            H_hi = H + (H * H != RH << 2 * kH)
+            RHk = RH << 2 * kH
+            H = isqrt(RHk)
+            H_hi = H + (H * H != RHk)
             h_rel = _quotient(H, H_hi, ar << kH, 0) if RH else 0.0
             if h_rel is None:
                 h_rel = Value([(1, RH)], ar).to_float()
@@ -285,7 +289,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - Ed)
             if ratio is None:
                 ratio = Value([(rr, discrim)], discrim, eS - Ed).to_float()
-            Du0, Du1, Du2 = abs(D0), abs(D1), abs(D2)
+            Du0, Du1, Du2 = aD0, aD1, aD2
         # half_width without K u: ratio (sum_i |n_i| (PC_i + |t| |Du_i| 2**-eS) + rs), each
         # product |t| |Du_i| formed first where finite (_scaled_product); and the ulps of
         # each root, binary64's and binary32's (precision.ulp32: binary64's 2**(e - 53)
@@ -414,11 +418,11 @@ def _half_sum(t, n, PC0, PC1, PC2, Du0, Du1, Du2, down, rs):
             + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
 
 
-def _unit(D0, D1, D2):
+def _unit(D0, D1, D2, aD0, aD1, aD2):
     """(|D|, D/|D|) as tolerance.scaled_length and SphereConditioning form them: D scaled
     by 2**-e first (products by a normal power of two, as math.ldexp), or Nones near the
-    ends of binary64's range."""
-    e = frexp(max(abs(D0), abs(D1), abs(D2)))[1]
+    ends of binary64's range (aD_i = |D_i|)."""
+    e = frexp(max(aD0, aD1, aD2))[1]
     if not -1000 < e < 1000:
         return None, None, None, None
     down = ldexp(1.0, -e)
