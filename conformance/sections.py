@@ -1,10 +1,19 @@
-"""Citations of the spec: a chapter file, one of its headings, and what in it.
+"""Citations of the spec: a chapter file, one of its headings, and what in it; and the text there.
 
 The flag records (flags.py) and the runner's hints (runner/hints.py) cite the
 spec with these, so that a test (tests/test_spec_citations.py) can check that
-every heading cited is a heading that exists.
+every heading cited is a heading that exists.  The chapters travel with the
+checker (the wheel and the zipapp carry them as scenery/spec/), so that
+`scenery spec CHAPTER HEADING` prints a cited section where the repository is
+not at hand.
 """
+import re
+from importlib.resources import files
+from pathlib import Path
 from typing import NamedTuple
+
+HEADING = re.compile(r"^(#{1,6}) +(.+?) *#*$")
+FENCE = re.compile(r"^(```|~~~)")
 
 
 class Section(NamedTuple):
@@ -30,3 +39,53 @@ def cite(*sections):
     for section in sections[1:]:
         text += f"; {section}" if section.lead else f", and {section}"
     return text
+
+
+def spec_dir():
+    """The chapters: the package's copy where installed, the repository's spec/ in a clone."""
+    carried = files(__package__) / "spec"
+    return carried if carried.is_dir() else Path(__file__).resolve().parent.parent / "spec"
+
+
+def chapters():
+    """{file name: file} of the spec's numbered chapters, in order."""
+    found = [f for f in spec_dir().iterdir() if re.fullmatch(r"\d\d-.+\.md", f.name)]
+    return {f.name: f for f in sorted(found, key=lambda f: f.name)}
+
+
+def chapter(ref):
+    """The chapter file a citation names ('spec/05-sphere.md', '05-sphere', 'spec/05', '5'),
+    or None."""
+    number = re.match(r"(?:spec/)?0*(\d+)", ref)
+    if number:
+        for name, path in chapters().items():
+            if int(name[:2]) == int(number.group(1)):
+                return path
+    return None
+
+
+def plain(text):
+    """A heading or a citation as a reader sees it: no backticks, no $, one space."""
+    return " ".join(text.replace("`", "").replace("$", "").split())
+
+
+def headings(text):
+    """[(line number, level, heading)] of a Markdown text, outside code blocks."""
+    out, fenced = [], False
+    for i, line in enumerate(text.splitlines()):
+        if FENCE.match(line):
+            fenced = not fenced
+        elif not fenced and (m := HEADING.match(line)):
+            out.append((i, len(m.group(1)), m.group(2)))
+    return out
+
+
+def section_text(text, heading):
+    """The section of a chapter under `heading` (compared as plain text), down to the next
+    heading of its level or above; None if the chapter has no such heading."""
+    lines, found = text.splitlines(), headings(text)
+    for j, (start, level, title) in enumerate(found):
+        if plain(title) == plain(heading):
+            end = next((i for i, lv, _ in found[j + 1:] if lv <= level), len(lines))
+            return "\n".join(lines[start:end]).rstrip() + "\n"
+    return None

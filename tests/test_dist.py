@@ -7,6 +7,7 @@ entry records the committed vectors.  (That two builds are byte-identical is
 spend.)
 """
 import re
+import shlex
 import subprocess
 import sys
 import venv
@@ -122,6 +123,20 @@ def test_lab_build_fails(runs, how):
     done = runs[how, "lab"]
     assert done.returncode == 1, done.stdout[-2000:] + done.stderr
     assert "far-sphere" in done.stdout
+
+
+@pytest.mark.parametrize("how", HOWS)
+def test_the_section_the_lab_report_cites_prints_where_the_repository_is_not(runs, how, built,
+                                                                              installed, tmp_path):
+    """The report ends with the command that prints a section it cites; run as printed, from
+    an empty directory, it prints that section from the chapters the package carries."""
+    line = next(l for l in runs[how, "lab"].stdout.splitlines() if l.startswith("The spec travels"))
+    command = [str(installed[2])] if how == "wheel" else [sys.executable, str(built["zipapp"])]
+    args = shlex.split(line.split(": ", 1)[1].split(" spec ", 1)[1].split(" prints ", 1)[0])
+    done = subprocess.run(command + ["spec", *args], cwd=tmp_path, env={"PATH": "/usr/bin:/bin"},
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("#") and args[1] in done.stdout.splitlines()[0]
 
 
 @pytest.mark.parametrize("how", HOWS)

@@ -14,16 +14,11 @@ import pytest
 
 from conformance.flags import FLAGS
 from conformance.runner.hints import TABLE
+from conformance.sections import FENCE, chapter, chapters, plain
+from conformance.sections import headings as heading_lines
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "spec"
-HEADING = re.compile(r"^#{1,6} +(.+?) *#*$")
-FENCE = re.compile(r"^(```|~~~)")
-
-
-def plain(text):
-    """A heading or a citation as a reader sees it: no backticks, no $, one space."""
-    return " ".join(text.replace("`", "").replace("$", "").split())
 
 
 def slug(heading):
@@ -34,28 +29,7 @@ def slug(heading):
 
 def headings(path):
     """The headings of a Markdown file, outside code blocks."""
-    out, fenced = [], False
-    for line in path.read_text().splitlines():
-        if FENCE.match(line):
-            fenced = not fenced
-        elif not fenced and (m := HEADING.match(line)):
-            out.append(m.group(1))
-    return out
-
-
-def chapters():
-    return {p.name: p for p in sorted(SPEC.glob("[0-9][0-9]-*.md"))}
-
-
-def chapter(ref):
-    """The chapter file a citation names: '05-sphere.md', 'spec/05', '5'."""
-    number = re.match(r"(?:spec/)?0?(\d+)", ref)
-    if not number:
-        return None
-    for name, path in chapters().items():
-        if int(name[:2]) == int(number.group(1)):
-            return path
-    return None
+    return [heading for _, _, heading in heading_lines(path.read_text())]
 
 
 def cited_heading(path, text_after_quote, close):

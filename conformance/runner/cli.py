@@ -1,6 +1,7 @@
 """scenery run|grade|list|cases|generate (python -m conformance ... in the repository): check an
 implementation against the vectors, or against fresh cases (generate, run --soak, run --case)."""
 import argparse
+import difflib
 import json
 import math
 import os
@@ -15,6 +16,7 @@ from ..generator.writer import write_all
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
 from ..progress import progress
+from ..sections import chapter, chapters, headings, plain, section_text
 from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import answers as answer_protocol
 from . import digits, process, soak
@@ -154,7 +156,7 @@ def parser(prog=None):
         epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     top.add_argument("--version", action=PrintVersion)
     commands = top.add_subparsers(dest="command", required=True,
-                                  metavar="{run,grade,list,cases,generate}")
+                                  metavar="{run,grade,list,cases,generate,spec}")
 
     def common(sub):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
@@ -228,6 +230,16 @@ def parser(prog=None):
                             help="the seed, a whole number >= 0; the ids say it (default: %(default)s)")
     generating.add_argument("--out", type=Path, required=True, metavar="DIR",
                             help="the directory to write (files of the same names are replaced)")
+
+    reading = commands.add_parser(
+        "spec", help="print a chapter of the spec, or the section of it a report cites",
+        description="Print the spec's chapter CHAPTER ('05-sphere', '5' or 'spec/05-sphere.md'), "
+                    "or only its section HEADING (the chapters travel with the checker); with "
+                    "neither, list the chapters.",
+        epilog=f"example: {prog} spec 05-sphere \"Where the lab's formulas lose accuracy\"",
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    reading.add_argument("chapter", nargs="?", metavar="CHAPTER")
+    reading.add_argument("heading", nargs="?", metavar="HEADING")
     return top
 
 
@@ -241,6 +253,8 @@ def main(argv=None, prog=None):
     args = parser(prog).parse_args(argv)
     if args.command == "generate":
         return generate(args, prog)
+    if args.command == "spec":
+        return print_spec(args.chapter, args.heading, prog)
     if args.command == "run":
         command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
         if args.seed is not None and args.soak is None:
@@ -284,12 +298,12 @@ def main(argv=None, prog=None):
             return 2
         report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True,
                             max_ulps=args.max_ulps)
-    return finish(report, args)
+    return finish(report, args, prog)
 
 
-def finish(report, args):
+def finish(report, args, prog):
     """Print the report (and write --json): the exit status."""
-    sys.stdout.write(report.render(worst=args.worst))
+    sys.stdout.write(report.render(worst=args.worst, prog=prog))
     if args.json:
         try:
             write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n", make_parents=False)
@@ -379,7 +393,33 @@ def run_cases(args, command, prog):
         chosen.digest = "(fresh cases)"
     report = check_command(chosen, list(chosen.cases.values()), args.precision, command,
                            args.timeout, args.save_answers, max_ulps=args.max_ulps)
-    return finish(report, args)
+    return finish(report, args, prog)
+
+
+def print_spec(ref, heading, prog):
+    """`spec`: the chapters, one chapter, or one of its sections (conformance/sections.py)."""
+    if ref is None:
+        for name, path in chapters().items():
+            title = next((h for _, level, h in headings(path.read_text(encoding="utf-8"))
+                          if level == 1), "")
+            print(f"{name[:-3]:<34} {plain(title)}")
+        return 0
+    path = chapter(ref)
+    if path is None:
+        return usage(f"no chapter '{ref}'; '{prog} spec' lists them")
+    text = path.read_text(encoding="utf-8")
+    if heading is None:
+        sys.stdout.write(text)
+        return 0
+    section = section_text(text, heading)
+    if section is None:
+        names = [plain(h) for _, _, h in headings(text)]
+        near = difflib.get_close_matches(plain(heading), names, n=3, cutoff=0.5)
+        also = f"; did you mean {' or '.join(repr(n) for n in near)}?" if near else ""
+        return usage(f"{path.name} has no heading '{heading}'{also} "
+                     f"('{prog} spec {path.name[:-3]}' prints the chapter)")
+    sys.stdout.write(section)
+    return 0
 
 
 def console(prog=None):

@@ -1,7 +1,9 @@
 """The report a person reads: counts per family, the worst cases, and where the spec explains them."""
 import math
+import shlex
 from collections import Counter, defaultdict
 from dataclasses import dataclass, field
+from pathlib import PurePosixPath
 
 from ..operations import OPERATIONS, scene_interval
 from ..suite import ACCEPTABLE, FAIL, PASS
@@ -12,6 +14,17 @@ from .numbers import show
 STDERR_LINES = 8       # the command's standard error shown: its last lines,
 LINE_WIDTH = 120       # each cut to this many characters
 FAMILIES_NAMED = 5     # a list of families in a line of the report names this many, then counts the rest
+
+
+def spec_command(section):
+    """The arguments of `spec` that print a Section: its chapter, and its heading quoted for
+    a shell (in double quotes where that needs nothing escaped)."""
+    chapter = PurePosixPath(section.file).stem
+    if not section.heading:
+        return chapter
+    heading = section.heading
+    quoted = f'"{heading}"' if not set(heading) & set('"$`\\!') else shlex.quote(heading)
+    return f"{chapter} {quoted}"
 
 
 @dataclass
@@ -99,7 +112,9 @@ class Report:
                          for v in self.failed],
         }
 
-    def render(self, worst=3):
+    def render(self, worst=3, prog=None):
+        """The text report; with `prog` (the command as the user typed it) it ends by saying
+        how to print a section it cites (`PROG spec CHAPTER HEADING`)."""
         strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
         out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
                f"(suite {self.suite_version}, vectors sha256 {self.vectors_digest[:16]}, "
@@ -117,7 +132,11 @@ class Report:
         if self.output_problems:
             out += ["", "Problems with the implementation's output:"]
             out += [f"  ! {p}" for p in self.output_problems]
-        out += self._failures(worst)
+        failures, cited = self._failures(worst)
+        out += failures
+        if prog and cited:
+            out += ["", f"The spec travels with the checker: {prog} spec {spec_command(cited)} "
+                        "prints the first section cited above (any CHAPTER HEADING likewise)"]
         out += ["", self._verdict()]
         return "\n".join(out) + "\n"
 
@@ -165,14 +184,15 @@ class Report:
         """Each failing family's hints and worst cases.  An unanswered case has nothing to show
         but its id (the problems above list them), so a family's examples are its answered
         failures, and the families that failed by unanswered cases alone share one line: a
-        program that answered nothing gets that line, not a page per family."""
+        program that answered nothing gets that line, not a page per family.  The lines, and
+        the first Section a hint cites (None: none)."""
         by_group, unanswered = defaultdict(list), Counter()
         for v in self.failed:
             if "unanswered" in v.tags:
                 unanswered[v.case.group] += 1
             else:
                 by_group[v.case.group].append(v)
-        out = []
+        out, cited = [], None
         only_unanswered = sorted(set(unanswered) - set(by_group))
         if only_unanswered:
             out += ["", f"{len(only_unanswered)} families failed only by cases left unanswered: "
@@ -184,12 +204,13 @@ class Report:
                 share = f" [{count} of {len(failures)}]" if count is not None else ""
                 out.append(f"  hint{share}: {hint.text}")
                 out.append(f"        see {hint.where}")
+                cited = cited or hint.sections[0]
             ranked = sorted(failures, key=_severity, reverse=True)
             for v in ranked[:worst]:
                 out += _case_lines(v, self.precision)
             if len(failures) > worst:
                 out.append(f"  ... and {len(failures) - worst} more (--worst N shows more; --json FILE lists all)")
-        return out
+        return out, cited
 
     def _verdict(self):
         rows = self.rows()

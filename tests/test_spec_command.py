@@ -1,0 +1,80 @@
+"""`spec`: the chapters travel with the checker, and every section a report or a flag cites
+prints by its chapter and heading (the installed wheel and the zipapp: tests/test_dist.py)."""
+import shlex
+import sys
+from pathlib import Path
+
+from conformance.flags import FLAGS
+from conformance.runner import cli
+from conformance.runner.hints import TABLE
+from conformance.runner.report import spec_command
+from conformance.sections import Section
+
+SPEC = Path(__file__).resolve().parent.parent / "spec"
+
+
+def spec(capsys, *args):
+    status = cli.main(["spec", *args])
+    out, err = capsys.readouterr()
+    return status, out, err
+
+
+def test_with_no_chapter_it_lists_them_all(capsys):
+    status, out, _ = spec(capsys)
+    assert status == 0
+    listed = [line.split()[0] for line in out.splitlines()]
+    assert listed == [p.stem for p in sorted(SPEC.glob("[0-9][0-9]-*.md"))]
+
+
+def test_a_chapter_prints_whole_by_any_of_its_names(capsys):
+    whole = (SPEC / "07-scene.md").read_text()
+    for ref in ("07-scene", "7", "spec/07-scene.md"):
+        assert spec(capsys, ref)[:2] == (0, whole)
+
+
+def test_a_section_runs_to_the_next_heading_of_its_level(capsys):
+    lines = (SPEC / "05-sphere.md").read_text().splitlines()
+    start = lines.index("## The lab's quadratic")
+    end = next(i for i in range(start + 1, len(lines)) if lines[i].startswith("## "))
+    status, out, _ = spec(capsys, "05-sphere", "The lab's quadratic")
+    assert status == 0 and out == "\n".join(lines[start:end]).rstrip() + "\n"
+
+
+def test_every_section_a_hint_or_a_flag_cites_prints_by_the_command_the_report_gives(capsys):
+    cited = {s for hint in TABLE for s in hint.sections} | {f.section for f in FLAGS.values()}
+    for section in sorted(cited):
+        args = shlex.split(spec_command(section))
+        status, out, err = spec(capsys, *args)
+        assert status == 0, (section, err)
+        first = out.splitlines()[0]
+        assert first.startswith("#") and (not section.heading or
+                                          section.heading.replace("`", "") in first.replace("`", ""))
+
+
+def test_a_heading_with_shell_characters_is_quoted_for_a_shell():
+    assert spec_command(Section("spec/05-sphere.md", "The lab's quadratic")) == \
+        "05-sphere \"The lab's quadratic\""
+    assert shlex.split(spec_command(Section("spec/05-sphere.md", 'a "b" $c'))) == ["05-sphere", 'a "b" $c']
+    assert spec_command(Section("spec/08-decisions.md")) == "08-decisions"
+
+
+def test_no_such_chapter_or_heading_is_a_usage_error_that_says_what_to_do(capsys):
+    status, _, err = spec(capsys, "99")
+    assert status == 2 and "no chapter '99'" in err and "spec' lists them" in err
+    status, _, err = spec(capsys, "05-sphere", "The labs quadratic")
+    assert status == 2 and "did you mean \"The lab's quadratic\"" in err
+
+
+def test_the_report_ends_with_the_command_for_a_section_it_cites(tmp_path, capsys):
+    """The lab's answers to its own examples miss nothing, so an answer of no hit to every
+    sphere case fails them, with hints, and the report's last lines say how to read one."""
+    driver = tmp_path / "misses.py"
+    driver.write_text("import sys\nfor line in sys.stdin:\n    print(line.split()[1], 0)\n")
+    status = cli.main(["run", "--precision", "binary64", "--family", "sphere/lab-examples", "--",
+                       sys.executable, str(driver)], prog="scenery")
+    out = capsys.readouterr().out
+    assert status == 1
+    line = next(l for l in out.splitlines() if l.startswith("The spec travels with the checker: "))
+    args = shlex.split(line.split("scenery spec ", 1)[1].split(" prints ", 1)[0])
+    first_cited = next(l for l in out.splitlines() if l.startswith("        see "))
+    assert Path(args[0]).stem in first_cited and args[1] in first_cited
