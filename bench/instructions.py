@@ -12,8 +12,8 @@ Two runs of the same code give the same count to within a few instructions
 per case, so a change of a few hundred shows.
 
 Counted: today's whole case (sphere_case), the part-by-part path it replaced
-(sphere_case(fast=False), on a tenth as many cases: it costs ten times as
-much), and where today's goes — sphere_fast.whole_case cut short at each of
+(sphere_case(fast=False), on a tenth as many cases, beside today's on those:
+it costs ten times as much), and where today's goes — sphere_fast.whole_case cut short at each of
 its fragment headings (`# ---- ... ----`, as bench.generator's clock reads
 are placed), the difference between consecutive cuts the fragment's cost,
 and the case dict sphere_case builds around it.  It takes a few minutes and
@@ -33,14 +33,17 @@ from conformance.files import write_atomically
 from .generator import cases, fragment_copy
 
 OUT = Path("build/bench/instructions.json")
+ROOT = Path(__file__).resolve().parent.parent
 _REFS = re.compile(r"I\s+refs:\s+([\d,]+)")
 
 
 def cut_whole_case(j):
     """sphere_fast.whole_case with _whole_case returning None at its j-th fragment heading
-    (any other j: not cut), in a namespace of its own; the headings' names."""
-    namespace, names = fragment_copy(lambda i, indent: f"{indent}return None" if i == j else None,
-                                     "bench.instructions._cut")
+    and at every one after it (a heading inside a branch, such as the points' for a ray
+    that misses, is not on every case's way; j < 0: not cut), in a namespace of its own;
+    the headings' names."""
+    namespace, names = fragment_copy(
+        lambda i, indent: f"{indent}return None" if 0 <= j <= i else None, "bench.instructions._cut")
     return namespace["whole_case"], names
 
 
@@ -56,10 +59,12 @@ def child(method, n, drawn, cut):
     elif method == "before":
         for P, D, C, r, normalize in batch:
             sphere_case("bench", "", P, D, normalize, C, r, fast=False)
-    else:                           # the one-pass whole_case, cut at a heading or not
+    elif method == "cut":           # the one-pass whole_case, cut at a heading or not
         whole_case, _ = cut_whole_case(cut)
         for inputs in batch:
             whole_case(*inputs)
+    else:
+        raise SystemExit(f"error: no method '{method}' (today, before, cut)")
 
 
 def instructions(method, n, cut=-1):
@@ -71,7 +76,7 @@ def instructions(method, n, cut=-1):
             ["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
              sys.executable, "-m", "bench.instructions", "--child", method, str(m), str(2 * n),
              str(cut)],
-            capture_output=True, text=True, env=env)
+            capture_output=True, text=True, env=env, cwd=ROOT)
         found = _REFS.search(run.stderr)
         if run.returncode or not found:
             raise SystemExit(f"error: the counted run failed:\n{run.stderr[-2000:]}")
@@ -94,13 +99,13 @@ def main(argv=None):
         print("error: valgrind is not on PATH; bench.instructions counts with it "
               "(bench.generator times by the clock without it)", file=sys.stderr)
         return 2
-    n = args.cases
+    n, few = args.cases, max(1, args.cases // 10)
     today = instructions("today", n)
-    before = instructions("before", max(1, n // 10))
+    before, today_few = instructions("before", few), instructions("today", few)
     print(f"instructions per whole sphere case ({n} of bench.generator's cases):")
     print(f"  {today:10.0f}  today's (sphere_case)")
-    print(f"  {before:10.0f}  the part-by-part path (sphere_case(fast=False), {max(1, n // 10)} cases)"
-          f"  {before / today:.1f}x today's")
+    print(f"  {before:10.0f}  the part-by-part path (sphere_case(fast=False)), on {few} cases: "
+          f"{before / today_few:.1f}x today's on the same ones")
     _, names = cut_whole_case(-1)
     cuts = [instructions("cut", n, j) for j in range(len(names))] + [instructions("cut", n)]
     stages = [{"stage": "the binary32 test and the call (whole_case)", "instructions": cuts[0]}]
@@ -110,6 +115,7 @@ def main(argv=None):
     for s in stages:
         print(f"  {s['instructions']:10.0f}  {s['stage']}")
     write_atomically(args.json, json.dumps({"cases": n, "today": today, "before": before,
+                                            "before_cases": few, "today_on_those": today_few,
                                             "stages": stages}, indent=1) + "\n")
     print(f"wrote {args.json}")
     return 0
