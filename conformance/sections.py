@@ -55,12 +55,12 @@ def chapters():
 
 def chapter(ref):
     """The chapter file a citation names ('spec/05-sphere.md', '05-sphere', 'spec/05', '5'),
-    or None."""
-    number = re.match(r"(?:spec/)?0*(\d+)", ref)
-    if number:
+    or None (a name that is not the numbered chapter's, '05-plane', names none)."""
+    named = re.fullmatch(r"(?:spec/)?(\d+)(-[a-z0-9-]+)?(?:\.md)?", ref)
+    if named:
         for name, path in chapters().items():
-            if int(name[:2]) == int(number.group(1)):
-                return path
+            if int(name[:2]) == int(named.group(1)):
+                return path if named.group(2) in (None, name[2:-3]) else None
     return None
 
 
@@ -81,11 +81,11 @@ def headings(text):
 
 
 def section_text(text, heading):
-    """The section of a chapter under `heading` (compared as plain text), down to the next
-    heading of its level or above; None if the chapter has no such heading."""
+    """The section of a chapter under `heading` (compared as plain text, case aside), down to
+    the next heading of its level or above; None if the chapter has no such heading."""
     lines, found = text.splitlines(), headings(text)
     for j, (start, level, title) in enumerate(found):
-        if plain(title) == plain(heading):
+        if plain(title).casefold() == plain(heading).casefold():
             end = next((i for i, lv, _ in found[j + 1:] if lv <= level), len(lines))
             return "\n".join(lines[start:end]).rstrip() + "\n"
     return None

@@ -1,6 +1,8 @@
 """`spec`: the chapters travel with the checker, and every section a report or a flag cites
 prints by its chapter and heading (the installed wheel and the zipapp: tests/test_dist.py)."""
+import os
 import shlex
+import subprocess
 import sys
 from pathlib import Path
 
@@ -10,7 +12,8 @@ from conformance.runner.hints import TABLE
 from conformance.runner.report import spec_command
 from conformance.sections import Section
 
-SPEC = Path(__file__).resolve().parent.parent / "spec"
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = ROOT / "spec"
 
 
 def spec(capsys, *args):
@@ -30,6 +33,17 @@ def test_a_chapter_prints_whole_by_any_of_its_names(capsys):
     whole = (SPEC / "07-scene.md").read_text()
     for ref in ("07-scene", "7", "spec/07-scene.md"):
         assert spec(capsys, ref)[:2] == (0, whole)
+
+
+def test_a_heading_is_found_whatever_its_case(capsys):
+    assert spec(capsys, "5", "the lab's quadratic")[:2] == spec(capsys, "5", "The lab's quadratic")[:2]
+
+
+def test_a_terminal_that_cannot_show_the_spec_s_characters_gets_question_marks(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "conformance", "spec", "05-sphere"],
+                          capture_output=True, text=True, cwd=ROOT,
+                          env={**os.environ, "PYTHONIOENCODING": "ascii"})
+    assert done.returncode == 0 and done.stdout.startswith("# ") and "?" in done.stdout, done.stderr
 
 
 def test_a_section_runs_to_the_next_heading_of_its_level(capsys):
@@ -59,8 +73,9 @@ def test_a_heading_with_shell_characters_is_quoted_for_a_shell():
 
 
 def test_no_such_chapter_or_heading_is_a_usage_error_that_says_what_to_do(capsys):
-    status, _, err = spec(capsys, "99")
-    assert status == 2 and "no chapter '99'" in err and "spec' lists them" in err
+    for wrong in ("99", "05-plane", "5x", "1e3"):          # 05-plane: a number, another's name
+        status, _, err = spec(capsys, wrong)
+        assert status == 2 and f"no chapter '{wrong}'" in err and "spec' lists them" in err
     status, _, err = spec(capsys, "05-sphere", "The labs quadratic")
     assert status == 2 and "did you mean \"The lab's quadratic\"" in err
 

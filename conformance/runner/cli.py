@@ -397,7 +397,10 @@ def run_cases(args, command, prog):
 
 
 def print_spec(ref, heading, prog):
-    """`spec`: the chapters, one chapter, or one of its sections (conformance/sections.py)."""
+    """`spec`: the chapters, one chapter, or one of its sections (conformance/sections.py).
+    The chapters are UTF-8 (κ, ≥, √); a terminal that cannot show a character gets '?'."""
+    if hasattr(sys.stdout, "reconfigure"):
+        sys.stdout.reconfigure(errors="replace")
     if ref is None:
         for name, path in chapters().items():
             title = next((h for _, level, h in headings(path.read_text(encoding="utf-8"))
