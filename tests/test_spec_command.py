@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import runner_vectors
 from conformance.flags import FLAGS
 from conformance.runner import cli
 from conformance.runner.hints import TABLE
@@ -81,15 +82,16 @@ def test_no_such_chapter_or_heading_is_a_usage_error_that_says_what_to_do(capsys
 
 
 def test_the_report_ends_with_the_command_for_a_section_it_cites(tmp_path, capsys):
-    """The lab's answers to its own examples miss nothing, so an answer of no hit to every
-    sphere case fails them, with hints, and the report's last lines say how to read one."""
+    """An answer of no hit to every case of the hand-made vectors fails their spheres, with
+    hints, and the report's last lines say how to read the first section they cite."""
+    vectors = runner_vectors.write(tmp_path / "vectors")
     driver = tmp_path / "misses.py"
     driver.write_text("import sys\nfor line in sys.stdin:\n    print(line.split()[1], 0)\n")
-    status = cli.main(["run", "--precision", "binary64", "--family", "sphere/lab-examples", "--",
+    status = cli.main(["run", "--precision", "binary64", "--vectors", str(vectors), "--",
                        sys.executable, str(driver)], prog="scenery")
     out = capsys.readouterr().out
     assert status == 1
     line = next(l for l in out.splitlines() if l.startswith("The spec travels with the checker: "))
     args = shlex.split(line.split("scenery spec ", 1)[1].split(" prints ", 1)[0])
     first_cited = next(l for l in out.splitlines() if l.startswith("        see "))
-    assert Path(args[0]).stem in first_cited and args[1] in first_cited
+    assert f"spec/{args[0]}.md" in first_cited and (len(args) == 1 or args[1] in first_cited)
