@@ -23,10 +23,10 @@ $(READY): requirements.txt
 	@echo "== $(VENV)/ is ready; later runs reuse it =="
 
 tangle: $(READY) ## write reference/ from the code blocks in spec/
-	$(PY) tools/tangle.py
+	$(PY) -m tools.tangle
 
 check-tangle: $(READY) ## fail if reference/ differs from spec/
-	$(PY) tools/tangle.py --check
+	$(PY) -m tools.tangle --check
 
 example: $(READY) ## print the lab's worked example
 	$(PY) -m reference

@@ -25,9 +25,9 @@ def test_editing_a_spec_block_without_retangling_is_caught(tmp_path):
                                     "discrim = 4 * a * (r * r - l_len * l_len)"))
     assert tangle.drift(spec, ROOT) == ["reference/sphere.py"]
     # And the command-line check fails, as `make test` relies on.
-    result = subprocess.run([sys.executable, str(ROOT / "tools" / "tangle.py"), "--check",
+    result = subprocess.run([sys.executable, "-m", "tools.tangle", "--check",
                              "--spec", str(spec), "--root", str(ROOT)],
-                            capture_output=True, text=True)
+                            capture_output=True, text=True, cwd=ROOT)
     assert result.returncode == 1 and "reference/sphere.py" in result.stderr
 
 

@@ -26,18 +26,18 @@ The syntax lives in ordinary fenced blocks, so GitHub still renders the spec:
 * Blank lines where blocks meet are evened out as PEP 8 has them: at most
   two before a top-level line, at most one before an indented one.
 
-``python tools/tangle.py`` writes the files; ``--check`` writes nothing and
+``python -m tools.tangle`` writes the files (atomically, conformance/files.py); ``--check`` writes nothing and
 exits 1, listing the files, if any committed file differs from what the spec
 says it should be.
 """
 from __future__ import annotations
 
 import argparse
-import os
 import re
 import sys
-import tempfile
 from pathlib import Path
+
+from conformance.files import write_atomically
 
 ROOT = Path(__file__).resolve().parent.parent
 FENCE = re.compile(r"^```python(?P<attrs>[^\n`]*)\n(?P<body>.*?)^```\s*$", re.M | re.S)
@@ -109,14 +109,6 @@ def even_blank_lines(text: str) -> str:
     """Blocks end and begin with blank lines of their own; where two meet, keep
     PEP 8's count: two blank lines before a top-level line, one inside a body."""
     return BLANK_RUN.sub(lambda m: "\n\n" if m.group("indent") else "\n\n\n", text)
-
-
-def write_atomically(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def drift(spec_dir: Path, root: Path) -> list[str]:
