@@ -41,6 +41,7 @@ examples:
   {prog} cases > cases.txt; my_tracer < cases.txt > answers.txt
   {prog} grade --precision binary64 answers.txt
   {prog} list
+  {prog} spec 05-sphere "The lab's quadratic"     # a section of the spec a report cites
 
 fresh cases (spec/11, 'Fresh cases and soaking'):
   {prog} generate --family far-sphere --family grazing --count 500 --seed 42 --out my-vectors
