@@ -21,39 +21,50 @@ class Kit(NamedTuple):
 REFERENCE = Kit()
 
 
-def answer(line, kit=REFERENCE):
-    """The answer line for one case line (without the newline), or None for a comment."""
+def answer_line(line, solve):
+    """The answer line for one case line (without the newline), or None for a comment:
+    the id, then solve(operation, words after the id); an input that solve refuses
+    (ValueError, TypeError) is answered `error`.  The rounds-once client (rounded.py)
+    answers through it too."""
     words = line.split()
     if not words or words[0].startswith("#"):
         return None
-    operation, case_id = words[0], words[1]
+    case_id = words[1]
     try:
-        if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
-            return f"{case_id} {_normal_at(kit, words[2:])}"
-        return f"{case_id} {SOLVERS[operation](kit, words[2] == '1', words[3:])}"
+        return f"{case_id} {solve(words[0], words[2:])}"
     except (ValueError, TypeError):
         return f"{case_id} error"
 
 
-def _floats(words):
+def answer(line, kit=REFERENCE):
+    """The answer line for one case line, computed by the kit's classes."""
+    def solve(operation, words):
+        if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
+            return _normal_at(kit, words)
+        return SOLVERS[operation](kit, words[0] == "1", words[1:])
+    return answer_line(line, solve)
+
+
+def floats(words):
+    """The numbers of the flat form's hex-float words."""
     return [float.fromhex(w) for w in words]
 
 
 def _ray(kit, normalize, words):
-    v = _floats(words[:6])
+    v = floats(words[:6])
     return kit.Ray(v[0:3], v[3:6], normalize=normalize)
 
 
 def _sphere(kit, normalize, words):
     ray = _ray(kit, normalize, words)
-    c = _floats(words[6:10])
+    c = floats(words[6:10])
     count, t1, t2 = kit.Sphere(c[0:3], c[3]).intersections(ray)
     return f"{count} {t1!r} {t2!r}"
 
 
 def _plane(kit, normalize, words):
     ray = _ray(kit, normalize, words)
-    n = _floats(words[6:10])
+    n = floats(words[6:10])
     return repr(kit.Plane(n[3], n[0:3]).intersection(ray))
 
 
@@ -64,7 +75,7 @@ def _point_at(kit, normalize, words):
 
 
 def _normal_at(kit, words):
-    kind, values = words[0], _floats(words[1:8])
+    kind, values = words[0], floats(words[1:8])
     obj = kit.Sphere(values[0:3], values[3]) if kind == "sphere" else kit.Plane(values[3], values[0:3])
     x, y, z = obj.normal_at(values[4:7])
     return f"{x!r} {y!r} {z!r}"
@@ -75,7 +86,7 @@ def _scene(kit, normalize, words):
     scene = kit.Scene()
     rest = words[7:]
     for _ in range(int(words[6])):
-        kind, values, rest = rest[0], _floats(rest[1:5]), rest[5:]
+        kind, values, rest = rest[0], floats(rest[1:5]), rest[5:]
         if kind == "sphere":
             scene.add_object(kit.Sphere(values[0:3], values[3]))
         else:

@@ -9,32 +9,22 @@ exactly: a binary32 answer is read back as that binary32 number.
 from reference import Plane, Sphere
 from reference import rounded
 
+from .adapter import answer_line, floats
+
 
 def answer(line, precision):
     """The answer line for one case line (without the newline), or None for a comment."""
-    words = line.split()
-    if not words or words[0].startswith("#"):
-        return None
-    operation, case_id = words[0], words[1]
-    try:
+    def solve(operation, words):
         if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
-            kind, v = words[2], _floats(words[3:10])
+            kind, v = words[0], floats(words[1:8])
             if kind == "sphere":
                 _sphere(v[0:3], v[3], precision)
-                n = rounded.sphere_normal(v[0:3], v[4:7], precision)
-            else:
-                _plane(v[0:3], v[3], precision)
-                n = rounded.plane_normal(v[0:3], v[4:7], precision)
-            return f"{case_id} {_show(n)}"
-        normalize, v = words[2] == "1", _floats(words[3:9])
-        P, D, rest = v[0:3], v[3:6], words[9:]
-        return f"{case_id} {SOLVERS[operation](P, D, normalize, rest, precision)}"
-    except (ValueError, TypeError):
-        return f"{case_id} error"
-
-
-def _floats(words):
-    return [float.fromhex(w) for w in words]
+                return _show(rounded.sphere_normal(v[0:3], v[4:7], precision))
+            _plane(v[0:3], v[3], precision)
+            return _show(rounded.plane_normal(v[0:3], v[4:7], precision))
+        normalize, v = words[0] == "1", floats(words[1:7])
+        return SOLVERS[operation](v[0:3], v[3:6], normalize, words[7:], precision)
+    return answer_line(line, solve)
 
 
 def _show(values):
@@ -53,13 +43,13 @@ def _plane(N, d, precision):
 
 
 def _sphere_case(P, D, normalize, rest, precision):
-    v = _floats(rest)
+    v = floats(rest)
     count, t1, t2 = rounded.solve(P, D, v[0:3], v[3], normalize, precision)[0]
     return f"{count} {t1!r} {t2!r}"
 
 
 def _plane_case(P, D, normalize, rest, precision):
-    v = _floats(rest)
+    v = floats(rest)
     return repr(rounded.plane_intersection(P, D, v[0:3], v[3], normalize, precision))
 
 
@@ -70,7 +60,7 @@ def _point_at_case(P, D, normalize, rest, precision):
 def _scene_case(P, D, normalize, rest, precision):
     objects, words = [], rest[1:]
     for _ in range(int(rest[0])):
-        kind, v, words = words[0], _floats(words[1:5]), words[5:]
+        kind, v, words = words[0], floats(words[1:5]), words[5:]
         objects.append(_sphere(v[0:3], v[3], precision) if kind == "sphere" else _plane(v[0:3], v[3], precision))
     hit = rounded.closest_hit(P, D, objects, normalize, precision)
     if hit is None:
