@@ -93,3 +93,14 @@ def rounded_answers(committed_suite):
     from conformance.clients.python import rounded
     return {c.id: rounded.answer(c.line, "binary32") for c in committed_suite.select("binary32")
             if c.file != "sphere"}
+
+
+@pytest.fixture
+def ieee_threads():
+    """Dr.Jit kernels on the calling thread only, no worker pool, for the test's length: that
+    thread keeps IEEE subnormals, which Dr.Jit's worker threads flush to zero."""
+    import drjit as dr        # here, not at the top: most test files never need Dr.Jit
+    count = dr.thread_count()
+    dr.set_thread_count(0)
+    yield
+    dr.set_thread_count(count)

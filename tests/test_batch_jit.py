@@ -19,13 +19,6 @@ from test_batch import FAMILIES, RNG_SEED, bits, family_opposite_ends, family_ov
 EVALUATORS = {"naive": batch.intersections_naive, "stable": batch.intersections_stable}
 
 
-@pytest.fixture
-def ieee_threads():
-    count = dr.thread_count()
-    dr.set_thread_count(0)
-    yield
-    dr.set_thread_count(count)
-
 
 def inputs(family, dtype, n=4000):
     rng = np.random.default_rng([RNG_SEED, FAMILIES.index(family), 7])

@@ -8,7 +8,6 @@ by the same rung).  Both on Dr.Jit's worker threads, which flush subnormal
 numbers (the kernels keep such lanes for numpy), and on the calling thread
 alone, which does not.
 """
-import drjit as dr
 import numpy as np
 import pytest
 
@@ -35,13 +34,6 @@ def vectors():
                           np.array([x["normalize"] for x in ray]))
     return out
 
-
-@pytest.fixture
-def ieee_threads():
-    count = dr.thread_count()
-    dr.set_thread_count(0)
-    yield
-    dr.set_thread_count(count)
 
 
 def same(a, b):

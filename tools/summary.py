@@ -67,26 +67,26 @@ def cpp():
               f"{n['fail']} fail of {n['cases']}" + (f" (in {len(failing)} families)" if failing else ""))
 
 
-def bench():
-    results = load(BENCH)
+def _goals(path, label, absent, heading):
+    """The goals a benchmark's results file records, each met or missed, under `heading`."""
+    results = load(path)
     if results is None or "goals" not in results:
-        print("speed       no benchmark results of every method (run `make report`)")
+        print(f"{label:<11} {absent}")
         return
-    print("speed       the benchmark's goals, measured in one run (build/report/, "
-          "spec/12-numerics.md):")
+    print(f"{label:<11} {heading}")
     for line in goals.lines(results["goals"]):
         print(f"              {line}")
+
+
+def bench():
+    _goals(BENCH, "speed", "no benchmark results of every method (run `make report`)",
+           "the benchmark's goals, measured in one run (build/report/, spec/12-numerics.md):")
 
 
 def generator():
-    results = load(GENERATOR)
-    if results is None or "goals" not in results:
-        print("generator   no timing of the generator (run `make bench`)")
-        return
-    print("generator   its goal, timed beside the path it replaced (python -m bench.generator, "
-          "spec/14-findings.md):")
-    for line in goals.lines(results["goals"]):
-        print(f"              {line}")
+    _goals(GENERATOR, "generator", "no timing of the generator (run `make bench`)",
+           "its goal, timed beside the path it replaced (python -m bench.generator, "
+           "spec/14-findings.md):")
 
 
 def main():
