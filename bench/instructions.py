@@ -87,10 +87,12 @@ def instructions(method, n, cut=-1):
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m bench.instructions",
                                      description=__doc__.split("\n\n")[0])
-    parser.add_argument("--cases", type=int, default=3000, help="N (default 3000)")
+    parser.add_argument("--cases", type=int, default=3000, help="N, 10 or more (default 3000)")
     parser.add_argument("--json", type=Path, default=OUT, help=f"results file (default {OUT})")
     parser.add_argument("--child", nargs=4, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
+    if args.cases < 10:
+        parser.error("--cases must be 10 or more (the part-by-part path is counted on a tenth)")
     if args.child:
         method, n, drawn, cut = args.child
         child(method, int(n), int(drawn), int(cut))

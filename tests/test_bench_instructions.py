@@ -5,6 +5,8 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from bench import generator, instructions
 from conformance.generator import sphere_fast
 
@@ -53,3 +55,10 @@ def test_without_valgrind_it_says_so(monkeypatch, capsys):
     monkeypatch.setattr(shutil, "which", lambda name: None)
     assert instructions.main([]) == 2
     assert "valgrind is not on PATH" in capsys.readouterr().err
+
+
+def test_too_few_cases_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as exited:
+        instructions.main(["--cases", "5"])
+    assert exited.value.code == 2
+    assert "--cases must be 10 or more" in capsys.readouterr().err
