@@ -20,7 +20,9 @@ import jsonschema
 import pytest
 
 from conformance import suite as vectors
-from conformance.generator import fresh
+from conformance.operations import OPERATIONS
+from conformance.generator import family, fresh
+from conformance.generator.build import families as committed_families
 from conformance.generator.writer import case_document
 from conformance.runner import cli
 from conformance.runner.soak import Serials, Soak
@@ -107,6 +109,86 @@ def test_the_runner_grades_the_generated_suite(generated, tmp_path, capsys):
                      str(answers)]) == 0
     assert cli.main(["list", "--vectors", str(generated)]) == 0
     assert "sphere/far-sphere" in capsys.readouterr().out
+
+
+# -- one record per family: the committed schedule and the fresh draw share its draws ------
+
+def drawn_families():
+    """(operation, Family) of every family with draws, in the operations' registration order."""
+    return [(op, fam) for op in OPERATIONS for fam in committed_families(op).values()
+            if fam.fresh is not None]
+
+
+def test_the_fresh_order_names_every_family_with_a_draw_once():
+    names = [f"{op}/{fam.name}" for op, fam in drawn_families()]
+    assert len(fresh.ORDER) == len(set(fresh.ORDER)) == len(names) == 27
+    assert set(fresh.ORDER) == set(names)
+    assert [f.record for f in fresh.FRESH.values()] == [
+        committed_families(name.split("/")[0])[name.split("/")[1]] for name in fresh.ORDER]
+
+
+class Recording:
+    """A family.Draw that records the parameters the committed schedule calls it with."""
+
+    def __init__(self, draw):
+        self.draw, self.ranges, self.calls = draw, draw.ranges, []
+
+    def __call__(self, rand, *parameters):
+        self.calls.append(parameters)
+        return self.draw(rand, *parameters)
+
+
+@pytest.mark.parametrize("operation, record", drawn_families(),
+                         ids=[f"{op}/{fam.name}" for op, fam in drawn_families()])
+def test_the_committed_schedule_samples_the_fresh_ranges_to_their_ends(operation, record):
+    """Every committed call of a draw has its parameters in the draw's ranges (fresh cases
+    are drawn from those ranges), and the committed values reach both ends of every
+    exponent range and both sides of every coin: the fresh range is the committed
+    schedule's hull, not a second statement of it.  A draw the schedule never calls has
+    only Choice ranges, whose every value the schedule takes in turn (the scenes' views,
+    the planes of origin-on-plane)."""
+    recorders = [Recording(d) for d in record.fresh.draws]
+    specs = list(record.schedule(family.rng(f"{operation}/{record.name}"), *recorders))
+    assert specs == list(record.build())
+    for recorder in recorders:
+        if not recorder.calls:
+            assert recorder.ranges and all(isinstance(r, family.Choice) for r in recorder.ranges)
+            continue
+        for i, allowed in enumerate(recorder.ranges):
+            values = [call[i] for call in recorder.calls]
+            assert all(v in allowed for v in values), (allowed, values)
+            parts = ([family.Exponent(*allowed.first), family.Exponent(*allowed.second)]
+                     if isinstance(allowed, family.Exponents) else [allowed])
+            for part in parts:
+                if isinstance(part, family.Exponent):
+                    inside = [v for v in values if v in part]
+                    assert (min(inside), max(inside)) == (part.lo, part.hi), part
+            if isinstance(allowed, family.Coin):
+                assert set(values) == {True, False}
+
+
+def test_a_fresh_draw_samples_its_ranges_in_order_then_draws():
+    """The stream a fresh case is drawn from: the choice of draw (shares: one random(),
+    else random.choice), each parameter in order, then the draw itself."""
+    seen = []
+    one = family.Draw(lambda rand, k, flag: seen.append(("one", k, flag)) or "one",
+                      family.Exponent(-3, 3), family.Coin())
+    two = family.Draw(lambda rand: seen.append(("two",)) or "two")
+    chosen_seen = set()
+    for seed in range(20):
+        rand, again = random.Random(seed), random.Random(seed)
+        for shares in ((0.75, 0.25), None):
+            got = family.FreshDraw("d", (one, two), shares)(rand)
+            x = again.random() if shares else None
+            chosen = (one if x < 0.75 else two) if shares else again.choice((one, two))
+            chosen_seen.add((shares, got))
+            if chosen is one:
+                k, flag = round(again.uniform(-3, 3), 2), again.random() < 0.5
+                assert (got, seen[-1]) == ("one", ("one", k, flag))
+            else:
+                assert (got, seen[-1]) == ("two", ("two",))
+        assert rand.random() == again.random()
+    assert len(chosen_seen) == 4          # each draw chosen, with shares and without
 
 
 # -- usage errors --------------------------------------------------------------------------

@@ -5,7 +5,7 @@ from ..precision import is_binary32
 from .family import Spec, f32, registrar
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "errors")
 
 
 # ---- the families ----------------------------------------------------------

@@ -23,12 +23,13 @@ import math
 
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
-from .family import Spec, f32, registrar, rng, scale, unit, v32
+from .family import (Comment, Draw, Exponent, Exponents, Fixed, Spec, f32, registrar, scale, unit,
+                     v32)
 from .plane import unit_normal
 from .tolerance import K, widen
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "normal_at")
 
 
 # ---- the families ----------------------------------------------------------
@@ -81,18 +82,8 @@ def pythagorean():
                            (0.0, 1.0, 0.0))
 
 
-@family("non-unit-plane", "plane normals of length 1e-30 ... 1e30 (binary32) and "
-        "1e-300 ... 1e300 (binary64-range), any point: N/|N| as given (decision 4)")
-def non_unit_plane():
-    rand = rng("normal_at/non-unit-plane")
-    for k in range(-30, 31, 6):
-        yield draw_non_unit_plane(rand, k)
-    for k in range(-300, 301, 100):
-        yield draw_non_unit_plane64(rand, k)
-
-
 # The draw_* functions draw one case of a family from `rand` (None: drawn again), for the
-# family and for fresh cases (fresh.py) alike.
+# family's committed schedule and for fresh cases (fresh.py) alike (family.Draw).
 def draw_non_unit_plane(rand, k):
     N = v32(scale(unit(rand), 10.0 ** k))
     return on_plane(f"|N| about 1e{k}", N, f32(10.0 ** k), v32(scale(unit(rand), 5.0)))
@@ -103,17 +94,17 @@ def draw_non_unit_plane64(rand, k):
     return on_plane(f"|N| about 1e{k} (binary64 only)", N, 1.0, scale(unit(rand), 5.0))
 
 
-@family("magnitude", "sphere normals where X - C is huge or tiny: |X - C| near "
-        "1e38 and 1e-40 (binary32, w.w leaves the range), 1e300 and 1e-300 (binary64-range)")
-def magnitude():
-    rand = rng("normal_at/magnitude")
-    for ks, repeats, wide in (((-44, -40, -30, 20, 30, 37), 3, False),
-                              ((-320, -310, -300, -200, 200, 300, 307), 2, True)):
-        for k in ks:
-            for _ in range(repeats):
-                spec = draw_magnitude(rand, k, wide)
-                if spec:
-                    yield spec
+@family("non-unit-plane", "plane normals of length 1e-30 ... 1e30 (binary32) and "
+        "1e-300 ... 1e300 (binary64-range), any point: N/|N| as given (decision 4)",
+        Draw(draw_non_unit_plane, Exponent(-30, 30)),
+        Draw(draw_non_unit_plane64, Exponent(-300, 300)),
+        fresh="plane normals of length 1e-30 ... 1e30 (binary32) or 1e-300 ... 1e300 "
+              "(binary64-range), exponent uniform", shares=(0.5, 0.5))
+def non_unit_plane(rand, narrow, wide):
+    for k in range(-30, 31, 6):
+        yield narrow(rand, k)
+    for k in range(-300, 301, 100):
+        yield wide(rand, k)
 
 
 def draw_magnitude(rand, k, wide):
@@ -127,13 +118,20 @@ def draw_magnitude(rand, k, wide):
     return None
 
 
-@family("off-surface", "points far outside (100 ... 1e6 radii) or deep inside "
-        "(1e-6 ... 0.5 radii) the sphere: the normal of the concentric sphere through X")
-def off_surface():
-    rand = rng("normal_at/off-surface")
-    for k in (-6, -3, -1, 2, 4, 6):
-        for _ in range(4):
-            yield draw_off_surface(rand, k)
+@family("magnitude", "sphere normals where X - C is huge or tiny: |X - C| near "
+        "1e38 and 1e-40 (binary32, w.w leaves the range), 1e300 and 1e-300 (binary64-range)",
+        Draw(draw_magnitude, Exponents((-320, -200), (200, 307)), Fixed(True)),
+        Draw(draw_magnitude, Exponents((-44, -30), (20, 37)), Fixed(False)),
+        fresh="|X - C| about 1e-44 ... 1e-30 or 1e20 ... 1e37 (binary32), or 1e-320 ... "
+              "1e-200 or 1e200 ... 1e307 (binary64-range)", shares=(0.5, 0.5))
+def magnitude(rand, wide, narrow):
+    for ks, repeats, draw, binary64 in (((-44, -40, -30, 20, 30, 37), 3, narrow, False),
+                                        ((-320, -310, -300, -200, 200, 300, 307), 2, wide, True)):
+        for k in ks:
+            for _ in range(repeats):
+                spec = draw(rand, k, binary64)
+                if spec:
+                    yield spec
 
 
 def draw_off_surface(rand, k):
@@ -143,12 +141,14 @@ def draw_off_surface(rand, k):
     return on_sphere(f"X at 1e{k} radii from the center", C, r, X)
 
 
-@family("random", "points on random spheres (rounded to binary32) and random planes")
-def random_cases():
-    rand = rng("normal_at/random")
-    for i in range(150):
-        yield draw_random_sphere(rand, f"random sphere {i}")
-        yield draw_random_plane(rand, f"random plane {i}")
+@family("off-surface", "points far outside (100 ... 1e6 radii) or deep inside "
+        "(1e-6 ... 0.5 radii) the sphere: the normal of the concentric sphere through X",
+        Draw(draw_off_surface, Exponent(-6, 6)),
+        fresh="a point 1e-6 ... 1e6 radii (exponent uniform) from a random sphere's center")
+def off_surface(rand, draw):
+    for k in (-6, -3, -1, 2, 4, 6):
+        for _ in range(4):
+            yield draw(rand, k)
 
 
 def draw_random_sphere(rand, comment):
@@ -161,6 +161,17 @@ def draw_random_sphere(rand, comment):
 def draw_random_plane(rand, comment):
     return on_plane(comment, v32(scale(unit(rand), 10 ** rand.uniform(-1, 1))),
                     f32(rand.uniform(-10, 10)), v32(rand.uniform(-10, 10) for _ in range(3)))
+
+
+@family("random", "points on random spheres (rounded to binary32) and random planes",
+        Draw(draw_random_sphere, Comment("random case", "random sphere")),
+        Draw(draw_random_plane, Comment("random case", "random plane")),
+        fresh="as the committed family: a point on a random sphere or a random plane",
+        shares=(0.5, 0.5))
+def random_cases(rand, on_a_sphere, on_a_plane):
+    for i in range(150):
+        yield on_a_sphere(rand, f"random sphere {i}")
+        yield on_a_plane(rand, f"random plane {i}")
 
 
 @family("center", "the point is the sphere's center, where no normal exists: an error "

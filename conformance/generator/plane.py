@@ -23,13 +23,14 @@ from dataclasses import dataclass
 
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
-from .family import Spec, add, f32, registrar, rng, scale, unit, v32
+from .family import (Choice, Coin, Comment, Draw, Exponent, Exponents, Spec, add, f32, registrar,
+                     scale, unit, v32)
 from .exactness import plane_exact, zero_root_certain_plane
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "plane")
 
 
 # ---- the families ----------------------------------------------------------
@@ -51,22 +52,24 @@ def lab_examples():
     yield case("not normalized, |D| = 4", (0.0, 2.0, 0.0), (0.0, -4.0, 0.0), N, 0.0, False)
 
 
-@family("random", "well-conditioned random cases: unit-ish N, d in [-10, 10], P in "
-        "[-10, 10]^3, D uniform, normalize 50/50")
-def random_cases():
-    rand = rng("plane/random")
-    for i in range(1500):
-        yield draw_random(rand, f"random case {i}")
-
-
-# The draw_* functions draw one case of a family from `rand`, for the family and for
-# fresh cases (fresh.py) alike.
+# The draw_* functions draw one case of a family from `rand`, for the family's committed
+# schedule and for fresh cases (fresh.py) alike (family.Draw).
 def draw_random(rand, comment):
     N = v32(scale(unit(rand), 10 ** rand.uniform(-1, 1)))
     d = f32(rand.uniform(-10, 10))
     P = v32(rand.uniform(-10, 10) for _ in range(3))
     D = v32(unit(rand))
     return case(comment, P, D, N, d, rand.random() < 0.5)
+
+
+@family("random", "well-conditioned random cases: unit-ish N, d in [-10, 10], P in "
+        "[-10, 10]^3, D uniform, normalize 50/50",
+        Draw(draw_random, Comment("random case")),
+        fresh="as the committed family: unit-ish N, d in [-10, 10], P in [-10, 10]^3, D "
+              "uniform, normalize 50/50")
+def random_cases(rand, draw):
+    for i in range(1500):
+        yield draw(rand, f"random case {i}")
 
 
 @family("near-parallel", "D.N = 1e-k (k = 1 ... 40 in binary32), the ray almost "
@@ -116,35 +119,24 @@ ORIGIN_PLANES = (((0.0, 1.0, 0.0), 1.0, (2.0, -1.0, 3.0)), ((3.0, 4.0, 0.0), -10
 """(N, d, P) with P on the plane X.N + d = 0."""
 
 
+def draw_origin_on_plane(rand, plane):
+    """A random direction from the origin P on `plane` (N, d, P)."""
+    N, d, P = plane
+    return case("origin on the plane, random", P, v32(unit(rand)), N, d, rand.random() < 0.5)
+
+
 @family("origin-on-plane", "the ray origin exactly on the plane: t = 0 is a hit "
-        "(decision 2), whichever way the ray points")
-def origin_on_plane():
-    rand = rng("plane/origin-on-plane")
-    for N, d, P in ORIGIN_PLANES:
+        "(decision 2), whichever way the ray points",
+        Draw(draw_origin_on_plane, Choice(ORIGIN_PLANES)),
+        fresh="the ray origin exactly on one of the family's planes, a random direction")
+def origin_on_plane(rand, draw):
+    """Each plane of the draw's choice: along N, against it, two random directions."""
+    planes, = draw.ranges
+    for N, d, P in planes:
         for label, D in (("into N", N), ("against N", scale(N, -1)), ("random", unit(rand)),
                          ("random", unit(rand))):
             for normalize in (True, False):
                 yield case(f"origin on the plane, {label}", P, v32(D), N, d, normalize)
-
-
-def draw_origin_on_plane(rand):
-    """The family's random direction from the origin on one of its planes."""
-    N, d, P = rand.choice(ORIGIN_PLANES)
-    return case("origin on the plane, random", P, v32(unit(rand)), N, d, rand.random() < 0.5)
-
-
-@family("far-plane", "the plane 1e0 ... 1e38 away (binary32), 1e40 ... 1e300 "
-        "(binary64-range)")
-def far_plane():
-    rand = rng("plane/far-plane")
-    for k in range(0, 39):
-        d = f32(10.0 ** k)
-        yield case(f"plane z = -1e{k}, straight at it", (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
-                   (0.0, 0.0, 1.0), d)
-        yield draw_far_plane(rand, k, k % 2 == 0)
-    for k in range(40, 301, 20):
-        yield case(f"plane z = -1e{k} (binary64 only)", (0.0, 0.0, 0.0), (0.0, 0.3, -1.0),
-                   (0.0, 0.0, 1.0), 10.0 ** k)
 
 
 def draw_far_plane(rand, k, normalize):
@@ -154,14 +146,19 @@ def draw_far_plane(rand, k, normalize):
                 v32(add(scale(u, -1.0), unit(rand), 0.5)), v32(u), f32(10.0 ** k), normalize)
 
 
-@family("non-unit-normal", "N of length 1e-18 ... 1e18 with d scaled alike: the same "
-        "plane, the same t (decision 4)")
-def non_unit_normal():
-    rand = rng("plane/non-unit-normal")
-    for k in range(-18, 19, 2):
-        plane = _non_unit_plane(rand, k)
-        for normalize in (True, False):
-            yield draw_non_unit_normal(rand, k, plane, normalize)
+@family("far-plane", "the plane 1e0 ... 1e38 away (binary32), 1e40 ... 1e300 "
+        "(binary64-range)",
+        Draw(draw_far_plane, Exponent(0, 38), Coin()),
+        fresh="a random plane 1e0 ... 1e38 away (exponent uniform), an oblique ray")
+def far_plane(rand, draw):
+    for k in range(0, 39):
+        d = f32(10.0 ** k)
+        yield case(f"plane z = -1e{k}, straight at it", (0.0, 0.0, 0.0), (0.0, 0.0, -1.0),
+                   (0.0, 0.0, 1.0), d)
+        yield draw(rand, k, k % 2 == 0)
+    for k in range(40, 301, 20):
+        yield case(f"plane z = -1e{k} (binary64 only)", (0.0, 0.0, 0.0), (0.0, 0.3, -1.0),
+                   (0.0, 0.0, 1.0), 10.0 ** k)
 
 
 def _non_unit_plane(rand, k):
@@ -178,6 +175,18 @@ def draw_non_unit_normal(rand, k, plane=None, normalize=None):
         normalize = rand.random() < 0.5
     return case(f"|N| about 1e{k}, d = -3 |N|", P, v32(add(scale(u, -1), unit(rand), 0.3)),
                 N, d, normalize)
+
+
+@family("non-unit-normal", "N of length 1e-18 ... 1e18 with d scaled alike: the same "
+        "plane, the same t (decision 4)",
+        Draw(draw_non_unit_normal, Exponent(-18, 18)),
+        fresh="N of length 1e-18 ... 1e18 (exponent uniform) with d = -3 |N|")
+def non_unit_normal(rand, draw):
+    """One plane per k, a ray at it with normalize and one without."""
+    for k in range(-18, 19, 2):
+        plane = _non_unit_plane(rand, k)
+        for normalize in (True, False):
+            yield draw(rand, k, plane, normalize)
 
 
 @family("direction-scale", "normalize=False with |D| = 1e-40 ... 1e38: t scales as "
@@ -231,22 +240,6 @@ def exact_tiny_t():
                 yield case(f"plane 2^-{k} ahead, axis {axis}, d = {d!r}", P, D, N, d, sgn > 0)
 
 
-@family("range-binary32", "binary32 planes whose D.N overflows binary32 (normalize = 0 "
-        "with |D| and |N| near 1e20 ... 1e30) or is an inexact binary32 subnormal (|D| |N| "
-        "near 1e-40 ... 1e-45), and P.N past binary32's range: a binary32 implementation "
-        "must scale (spec/04)")
-def range_binary32():
-    rand = rng("plane/range-binary32")
-    for k in (20, 22, 25, 30):
-        for j in range(4):
-            yield draw_range32_overflow(rand, k)
-    for k in (20, 22, 23):
-        for j in range(4):
-            yield draw_range32_subnormal(rand, k)
-    for k in (25, 30, 35):
-        yield draw_range32_far(rand, k)
-
-
 def draw_range32_overflow(rand, k):
     """|D| and |N| about 1e{k}, normalize = 0: D.N about 1e{2k}."""
     u, w = unit(rand), unit(rand)
@@ -276,21 +269,24 @@ def draw_range32_far(rand, k):
     return case(f"P.N about 1e{2 * k} (past binary32), d = 0", P, v32(scale(u, -1.0)), N, 0.0)
 
 
-@family("range-binary64", "binary64 planes past 1e154: P.N and D.N overflow or "
-        "underflow binary64 (|P|, |N|, |D| up to 1e300 and down to 1e-300), with the "
-        "issue's example Plane(0, (1e200, 0, 0)) hit at t = 1e200")
-def range_binary64():
-    rand = rng("plane/range-binary64")
-    for normalize in (True, False):
-        yield case("Plane(0, (1e200, 0, 0)) from (1e200, 0, 0) along -x: t = 1e200",
-                   (1e200, 0.0, 0.0), (-1.0, 0.0, 0.0), (1e200, 0.0, 0.0), 0.0, normalize)
-    for k in (160, 200, 250, 300, -160, -200, -250, -300):
+@family("range-binary32", "binary32 planes whose D.N overflows binary32 (normalize = 0 "
+        "with |D| and |N| near 1e20 ... 1e30) or is an inexact binary32 subnormal (|D| |N| "
+        "near 1e-40 ... 1e-45), and P.N past binary32's range: a binary32 implementation "
+        "must scale (spec/04)",
+        Draw(draw_range32_overflow, Exponent(20, 30)),
+        Draw(draw_range32_subnormal, Exponent(20, 23)),
+        Draw(draw_range32_far, Exponent(25, 35)),
+        fresh="binary32 planes with D.N past binary32's range (|D|, |N| 1e20 ... 1e30), D.N a "
+              "binary32 subnormal (|N| 1e-20 ... 1e-23), or P.N past the range (1e50 ... 1e70)")
+def range_binary32(rand, overflow, subnormal, far):
+    for k in (20, 22, 25, 30):
         for j in range(4):
-            yield draw_range_binary64(rand, k, j % 2 == 0)
-    # t = 2^1023 / 2^-2 is past the largest binary64: no hit (decision 10), not inf
-    yield case("Plane(-2^1023, (1, 0, 0)) from 0 along (2^-2, 0, 0), normalize=False: "
-               "t = 2^1025 overflows", (0.0, 0.0, 0.0), (0.25, 0.0, 0.0), (1.0, 0.0, 0.0),
-               -(2.0 ** 1023), False)
+            yield overflow(rand, k)
+    for k in (20, 22, 23):
+        for j in range(4):
+            yield subnormal(rand, k)
+    for k in (25, 30, 35):
+        yield far(rand, k)
 
 
 def draw_range_binary64(rand, k, normalize):
@@ -303,6 +299,25 @@ def draw_range_binary64(rand, k, normalize):
         D = scale(D, 10.0 ** k)
     return case(f"|P|, |N| about 1e{k}, normalize={normalize}", P, D, N,
                 10.0 ** k * rand.uniform(-1, 1), normalize)
+
+
+@family("range-binary64", "binary64 planes past 1e154: P.N and D.N overflow or "
+        "underflow binary64 (|P|, |N|, |D| up to 1e300 and down to 1e-300), with the "
+        "issue's example Plane(0, (1e200, 0, 0)) hit at t = 1e200",
+        Draw(draw_range_binary64, Exponents((160, 300), (-300, -160)), Coin()),
+        fresh="binary64 planes with |P|, |N| 1e160 ... 1e300 or 1e-300 ... 1e-160 (exponent "
+              "uniform)", wide=True)
+def range_binary64(rand, draw):
+    for normalize in (True, False):
+        yield case("Plane(0, (1e200, 0, 0)) from (1e200, 0, 0) along -x: t = 1e200",
+                   (1e200, 0.0, 0.0), (-1.0, 0.0, 0.0), (1e200, 0.0, 0.0), 0.0, normalize)
+    for k in (160, 200, 250, 300, -160, -200, -250, -300):
+        for j in range(4):
+            yield draw(rand, k, j % 2 == 0)
+    # t = 2^1023 / 2^-2 is past the largest binary64: no hit (decision 10), not inf
+    yield case("Plane(-2^1023, (1, 0, 0)) from 0 along (2^-2, 0, 0), normalize=False: "
+               "t = 2^1025 overflows", (0.0, 0.0, 0.0), (0.25, 0.0, 0.0), (1.0, 0.0, 0.0),
+               -(2.0 ** 1023), False)
 
 
 # ---- the exact t -----------------------------------------------------------

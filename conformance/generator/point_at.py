@@ -11,11 +11,11 @@ which the same term covers).
 """
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
-from .family import Spec, f32, registrar, rng, scale, unit, v32
+from .family import Coin, Comment, Draw, Exponent, Spec, f32, registrar, scale, unit, v32
 from .tolerance import K, direction_used, widen
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "point_at")
 
 
 # ---- the families ----------------------------------------------------------
@@ -34,16 +34,8 @@ def lab_examples():
                False)
 
 
-@family("random", "P in [-10, 10]^3, D uniform times 10^[-2, 2], t log-uniform "
-        "in [1e-3, 1e3], normalize 50/50")
-def random_cases():
-    rand = rng("point_at/random")
-    for i in range(800):
-        yield draw_random(rand, f"random case {i}")
-
-
-# The draw_* functions draw one case of a family from `rand`, for the family and for
-# fresh cases (fresh.py) alike.
+# The draw_* functions draw one case of a family from `rand`, for the family's committed
+# schedule and for fresh cases (fresh.py) alike (family.Draw).
 def draw_random(rand, comment):
     P = v32(rand.uniform(-10, 10) for _ in range(3))
     D = v32(scale(unit(rand), 10 ** rand.uniform(-2, 2)))
@@ -51,12 +43,14 @@ def draw_random(rand, comment):
     return case(comment, P, D, t, rand.random() < 0.5)
 
 
-@family("far", "origin 1e5 ... 1e30 from the world origin, t from 1e-3 to 1e30")
-def far():
-    rand = rng("point_at/far")
-    for k in range(5, 31, 5):
-        for j in range(10):
-            yield draw_far(rand, k, j % 2 == 0)
+@family("random", "P in [-10, 10]^3, D uniform times 10^[-2, 2], t log-uniform "
+        "in [1e-3, 1e3], normalize 50/50",
+        Draw(draw_random, Comment("random case")),
+        fresh="as the committed family: P in [-10, 10]^3, D uniform times 10^[-2, 2], t "
+              "log-uniform in [1e-3, 1e3], normalize 50/50")
+def random_cases(rand, draw):
+    for i in range(800):
+        yield draw(rand, f"random case {i}")
 
 
 def draw_far(rand, k, normalize):
@@ -64,6 +58,16 @@ def draw_far(rand, k, normalize):
     P = v32(scale(unit(rand), 10.0 ** k))
     t = f32(10 ** rand.uniform(-3, k))
     return case(f"origin 1e{k} away", P, v32(unit(rand)), t, normalize)
+
+
+@family("far", "origin 1e5 ... 1e30 from the world origin, t from 1e-3 to 1e30",
+        Draw(draw_far, Exponent(5, 30), Coin()),
+        fresh="origin 1e5 ... 1e30 from the world origin (exponent uniform), t from 1e-3 to "
+              "there")
+def far(rand, draw):
+    for k in range(5, 31, 5):
+        for j in range(10):
+            yield draw(rand, k, j % 2 == 0)
 
 
 @family("zero-and-range", "t = -0 (the point at t = 0, like t = 0), coordinates that "

@@ -17,7 +17,7 @@ never an acceptable winner.
 """
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
-from .family import Spec, f32, registrar, scale, v32
+from .family import Choice, Draw, Spec, f32, registrar, scale, v32
 from .normal_at import hit_normal_intervals
 from .outcomes import exact_only
 from .tolerance import direction_used
@@ -25,7 +25,7 @@ from .plane import plane_case, solve_plane
 from .sphere import solve_sphere, sphere_case
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "scene")
 
 
 # ---- the families ----------------------------------------------------------
@@ -65,9 +65,11 @@ def _aimed(comment, P, objects, lights, forward, right, up, spread, gx, gy, norm
     return case(comment, P, D, objects, lights, normalize)
 
 
-def draw_view(rand, views):
-    """A ray of one of `views` (_grid's) in a random direction across its grid's square."""
-    name, P, objects, lights, forward, right, up, spread = rand.choice(views)
+def draw_view(rand, view):
+    """A ray of `view` (_grid's) in a random direction across its grid's square: the draw
+    of a scene family, whose committed schedule shoots each view of the draw's Choice on
+    the grid."""
+    name, P, objects, lights, forward, right, up, spread = view
     gx, gy = rand.uniform(-1, 1), rand.uniform(-1, 1)
     return _aimed(f"{name}, direction ({gx:.6f}, {gy:.6f}) of the grid's square", P, objects,
                   lights, forward, right, up, spread, gx, gy, rand.random() < 0.75)
@@ -82,16 +84,24 @@ ROOM = [plane((0.0, 1.0, 0.0), 1.0, (0.8, 0.8, 0.8)),           # floor y = -1
 LIGHTS = [light((-5.0, 10.0, 5.0), (1.0, 1.0, 1.0)), light((5.0, 3.0, 0.0), (0.3, 0.3, 2.5))]
 
 
-@family("room", "three spheres in front of a floor and two walls, two point lights, "
-        "rays from (0, 1, 2) on a 15 x 15 grid")
-def room():
-    for view in room_views():
+def on_the_grid(draw):
+    """A scene family's committed schedule: each view of its draw's Choice on the grid."""
+    views, = draw.ranges
+    for view in views:
         yield from _grid(*view)
 
 
 def room_views():
     return [("room", (0.0, 1.0, 2.0), ROOM, LIGHTS, (0.0, -0.1, -1.0),
              (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.6)]
+
+
+@family("room", "three spheres in front of a floor and two walls, two point lights, "
+        "rays from (0, 1, 2) on a 15 x 15 grid",
+        Draw(draw_view, Choice(tuple(room_views()))),
+        fresh="the committed room, a ray in a random direction across its grid's square")
+def room(_, draw):
+    yield from on_the_grid(draw)
 
 
 @family("sphere-on-plane", "a unit sphere resting on the floor y = -1; rays from "
@@ -113,14 +123,6 @@ def sphere_on_plane():
                      (0.0, -0.6, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.3)
 
 
-@family("coincident-spheres", "two identical spheres (the first added wins every "
-        "tie) and a third larger, then smaller, by one binary32 ulp of its radius; with the "
-        "smaller third, the identical pair is hit first, so only the tie rule decides")
-def coincident_spheres():
-    for view in coincident_views():
-        yield from _grid(*view)
-
-
 def coincident_views():
     r = 2.0
     views = []
@@ -134,11 +136,13 @@ def coincident_views():
     return views
 
 
-@family("far-room", "the room moved 1e4 from the world origin (camera too): the same "
-        "picture, with the precision of coordinates near 1e4")
-def far_room():
-    for view in far_room_views():
-        yield from _grid(*view)
+@family("coincident-spheres", "two identical spheres (the first added wins every "
+        "tie) and a third larger, then smaller, by one binary32 ulp of its radius; with the "
+        "smaller third, the identical pair is hit first, so only the tie rule decides",
+        Draw(draw_view, Choice(tuple(coincident_views()))),
+        fresh="the committed coincident spheres, a ray in a random direction across the grid")
+def coincident_spheres(_, draw):
+    yield from on_the_grid(draw)
 
 
 def far_room_views():
@@ -158,11 +162,12 @@ def far_room_views():
              (0.0, 1.0, 0.0), 0.6)]
 
 
-@family("nested-spheres", "a small sphere inside a large one, seen from outside and "
-        "from inside the large one")
-def nested_spheres():
-    for view in nested_views():
-        yield from _grid(*view)
+@family("far-room", "the room moved 1e4 from the world origin (camera too): the same "
+        "picture, with the precision of coordinates near 1e4",
+        Draw(draw_view, Choice(tuple(far_room_views()))),
+        fresh="the committed far room, a ray in a random direction across its grid's square")
+def far_room(_, draw):
+    yield from on_the_grid(draw)
 
 
 def nested_views():
@@ -172,6 +177,14 @@ def nested_views():
              (0.0, 0.0, -1.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.45),
             ("nested, from inside the large sphere", (-2.0, 0.0, -10.0), objects,
              LIGHTS[:1], (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), 1.0)]
+
+
+@family("nested-spheres", "a small sphere inside a large one, seen from outside and "
+        "from inside the large one",
+        Draw(draw_view, Choice(tuple(nested_views()))),
+        fresh="the committed nested spheres, from outside or inside, a random direction")
+def nested_spheres(_, draw):
+    yield from on_the_grid(draw)
 
 
 @family("exact-ties", "axis rays at scenes whose every t is exact at both precisions: "

@@ -22,14 +22,15 @@ from math import isqrt
 
 from ..precision import BINARY32, PRECISIONS, is_binary32, to_binary32
 from .exact import Value, common_scale, divide
-from .family import Spec, add, f32, perpendicular, registrar, rng, scale, unit, v32
+from .family import (Coin, Comment, Draw, Exponent, Exponents, Fixed, Spec, add, f32,
+                     perpendicular, registrar, rng, scale, unit, v32)
 from .exactness import sphere_exact, zero_root_certain_sphere
 from .sphere_fast import whole_case
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, approx_unit, ldexp_inf as _ldexp, scaled_length, widen
 
 FAMILIES = {}
-family = registrar(FAMILIES)
+family = registrar(FAMILIES, "sphere")
 
 
 # ---- the families ----------------------------------------------------------
@@ -58,18 +59,8 @@ def lab_examples():
                (0.0, -2.0, 0.0), (1.0, 1.0, 0.0), (2.0, 0.0, 0.0), 1.0)
 
 
-@family("random", "well-conditioned random cases: P, C uniform in [-10, 10]^3, "
-        "r log-uniform in [0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50")
-def random_cases():
-    rand = rng("sphere/random")
-    for i in range(3500):
-        spec = draw_random(rand, f"random case {i}")
-        if spec:
-            yield spec
-
-
 # The draw_* functions draw one case of a family from `rand` (None: drawn again), for the
-# family above and for fresh cases (fresh.py) alike.
+# family's committed schedule and for fresh cases (fresh.py) alike (family.Draw).
 def draw_random(rand, comment):
     P = v32(rand.uniform(-10, 10) for _ in range(3))
     C = v32(rand.uniform(-10, 10) for _ in range(3))
@@ -84,10 +75,34 @@ def draw_random(rand, comment):
     return case(comment, P, D, C, r, rand.random() < 0.5)
 
 
+@family("random", "well-conditioned random cases: P, C uniform in [-10, 10]^3, "
+        "r log-uniform in [0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50",
+        Draw(draw_random, Comment("random case")),
+        fresh="as the committed family: P, C uniform in [-10, 10]^3, r log-uniform in "
+              "[0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50")
+def random_cases(rand, draw):
+    for i in range(3500):
+        spec = draw(rand, f"random case {i}")
+        if spec:
+            yield spec
+
+
+def draw_far_sphere(rand, k):
+    """A unit sphere 1e{k} away in a random direction, a ray from the origin across it."""
+    u = unit(rand)
+    e = perpendicular(u, rand)
+    C = v32(scale(u, 10.0 ** k))
+    target = add(C, scale(e, rand.uniform(-1.25, 1.25)))
+    return case(f"unit sphere at 1e{k} in a random direction, ray across it",
+                (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
+
+
 @family("far-sphere", "a unit sphere at distance 1e0 ... 1e15 from a ray origin at "
-        "the world origin, rays on a grid across its silhouette (Ray Tracing Gems ch. 7)")
-def far_sphere():
-    rand = rng("sphere/far-sphere")
+        "the world origin, rays on a grid across its silhouette (Ray Tracing Gems ch. 7)",
+        Draw(draw_far_sphere, Exponent(0, 15)),
+        fresh="a unit sphere 1e0 ... 1e15 from the world origin (exponent uniform) in a random "
+              "direction, a ray from the origin across it")
+def far_sphere(rand, draw):
     grid = [-1.25, -1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0, 1.25]
     for k in range(16):
         L = 10.0 ** k
@@ -101,28 +116,7 @@ def far_sphere():
             yield case(f"unit sphere at 1e{k} on +z, raw direction through ({gx}, 0)",
                        (0.0, 0.0, 0.0), v32((gx, 0.0, L)), C, 1.0, False)
         for j in range(20):
-            yield draw_far_sphere(rand, k)
-
-
-def draw_far_sphere(rand, k):
-    """A unit sphere 1e{k} away in a random direction, a ray from the origin across it."""
-    u = unit(rand)
-    e = perpendicular(u, rand)
-    C = v32(scale(u, 10.0 ** k))
-    target = add(C, scale(e, rand.uniform(-1.25, 1.25)))
-    return case(f"unit sphere at 1e{k} in a random direction, ray across it",
-                (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
-
-
-@family("far-from-origin", "ray origin and sphere close to each other (distance "
-        "< 20) but both 1e1 ... 1e15 from the world origin")
-def far_from_origin():
-    rand = rng("sphere/far-from-origin")
-    for k in range(1, 16):
-        for j in range(30):
-            spec = draw_far_from_origin(rand, k)
-            if spec:
-                yield spec
+            yield draw(rand, k)
 
 
 def draw_far_from_origin(rand, k):
@@ -138,6 +132,19 @@ def draw_far_from_origin(rand, k):
                 P, D, C, r, rand.random() < 0.7)
 
 
+@family("far-from-origin", "ray origin and sphere close to each other (distance "
+        "< 20) but both 1e1 ... 1e15 from the world origin",
+        Draw(draw_far_from_origin, Exponent(1, 15)),
+        fresh="ray origin and sphere near each other (distance < 25), both 1e1 ... 1e15 from "
+              "the world origin (exponent uniform)")
+def far_from_origin(rand, draw):
+    for k in range(1, 16):
+        for j in range(30):
+            spec = draw(rand, k)
+            if spec:
+                yield spec
+
+
 def _scaled_scene(rand, s):
     """A sphere of radius s, origin 3 to 6 radii away, ray aimed within 1.25 radii."""
     C = v32(scale(unit(rand), s * rand.uniform(0, 2)))
@@ -147,13 +154,22 @@ def _scaled_scene(rand, s):
     return P, D, C, r
 
 
+def draw_tiny_radius(rand, k):
+    P, D, C, r = _scaled_scene(rand, 10.0 ** -k)
+    if D != (0.0, 0.0, 0.0) and r > 0:
+        return case(f"scene scaled by 1e-{k}", P, D, C, r, rand.random() < 0.5)
+    return None
+
+
 @family("tiny-radius", "the whole scene scaled by 1e-1 ... 1e-40 (radius, "
-        "distances; binary32 subnormals at the end), and unit-distance tiny spheres")
-def tiny_radius():
-    rand = rng("sphere/tiny-radius")
+        "distances; binary32 subnormals at the end), and unit-distance tiny spheres",
+        Draw(draw_tiny_radius, Exponent(1, 40)),
+        fresh="a random scene scaled by 1e-1 ... 1e-40 (exponent uniform; binary32 subnormals "
+              "at the end)")
+def tiny_radius(rand, draw):
     for k in range(1, 41):
         for j in range(6):
-            spec = draw_tiny_radius(rand, k)
+            spec = draw(rand, k)
             if spec:
                 yield spec
     for k in range(1, 16):
@@ -164,24 +180,6 @@ def tiny_radius():
                        (0.0, 0.0, 0.0), D, (1.0, 0.0, 0.0), r)
 
 
-def draw_tiny_radius(rand, k):
-    P, D, C, r = _scaled_scene(rand, 10.0 ** -k)
-    if D != (0.0, 0.0, 0.0) and r > 0:
-        return case(f"scene scaled by 1e-{k}", P, D, C, r, rand.random() < 0.5)
-    return None
-
-
-@family("huge-radius", "the whole scene scaled by 1e1 ... 1e38 (f.f overflows "
-        "binary32 past about 1e19)")
-def huge_radius():
-    rand = rng("sphere/huge-radius")
-    for k in range(1, 39):
-        for j in range(6):
-            spec = draw_huge_radius(rand, k)
-            if spec:
-                yield spec
-
-
 def draw_huge_radius(rand, k):
     P, D, C, r = _scaled_scene(rand, 10.0 ** k / 8)
     if math.isfinite(r) and D != (0.0, 0.0, 0.0):
@@ -189,29 +187,16 @@ def draw_huge_radius(rand, k):
     return None
 
 
-@family("grazing", "impact parameter r (1 - 1e-k), k = 1 ... 15: a chord that "
-        "shrinks to a point (binary64 inputs past k = 7)")
-def grazing():
-    yield from _impact("grazing", -1)
-
-
-@family("just-missing", "impact parameter r (1 + 1e-k), k = 1 ... 15: a miss by a "
-        "hair (binary64 inputs past k = 7)")
-def just_missing():
-    yield from _impact("just-missing", +1)
-
-
-def _impact(name, side):
-    rand = rng(f"sphere/{name}")
-    for k in range(1, 16):
-        narrow = k <= 7
-        rnd = f32 if narrow else float
-        for r in (1.0, 3.0, 0.375):
-            h = rnd(r * (1 + side * 10.0 ** -k))
-            yield case(f"axis ray at impact parameter {r} (1 {'+-'[side < 0]} 1e-{k})",
-                       (-4.0 * r, h, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r)
-        for j in range(4):
-            yield draw_impact(rand, k, side, j % 2 == 0)
+@family("huge-radius", "the whole scene scaled by 1e1 ... 1e38 (f.f overflows "
+        "binary32 past about 1e19)",
+        Draw(draw_huge_radius, Exponent(1, 38)),
+        fresh="a random scene scaled by 1e1/8 ... 1e38/8 (exponent uniform)")
+def huge_radius(rand, draw):
+    for k in range(1, 39):
+        for j in range(6):
+            spec = draw(rand, k)
+            if spec:
+                yield spec
 
 
 def draw_impact(rand, k, side, normalize):
@@ -226,6 +211,36 @@ def draw_impact(rand, k, side, normalize):
     D = tuple(map(rnd, u))
     return case(f"random ray at impact parameter r (1 {'+-'[side < 0]} 1e-{k}) "
                 f"(before rounding)", P, D, C, r, normalize)
+
+
+@family("grazing", "impact parameter r (1 - 1e-k), k = 1 ... 15: a chord that "
+        "shrinks to a point (binary64 inputs past k = 7)",
+        Draw(draw_impact, Exponent(1, 15), Fixed(-1), Coin()),
+        fresh="a random ray at impact parameter r (1 - 1e-k), k uniform in [1, 15] (binary64 "
+              "inputs past k = 7)")
+def grazing(rand, draw):
+    yield from _impact(rand, draw, -1)
+
+
+@family("just-missing", "impact parameter r (1 + 1e-k), k = 1 ... 15: a miss by a "
+        "hair (binary64 inputs past k = 7)",
+        Draw(draw_impact, Exponent(1, 15), Fixed(+1), Coin()),
+        fresh="a random ray at impact parameter r (1 + 1e-k), k uniform in [1, 15] (binary64 "
+              "inputs past k = 7)")
+def just_missing(rand, draw):
+    yield from _impact(rand, draw, +1)
+
+
+def _impact(rand, draw, side):
+    for k in range(1, 16):
+        narrow = k <= 7
+        rnd = f32 if narrow else float
+        for r in (1.0, 3.0, 0.375):
+            h = rnd(r * (1 + side * 10.0 ** -k))
+            yield case(f"axis ray at impact parameter {r} (1 {'+-'[side < 0]} 1e-{k})",
+                       (-4.0 * r, h, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r)
+        for j in range(4):
+            yield draw(rand, k, side, j % 2 == 0)
 
 
 # Pythagorean unit vectors: (n, m, r0) with n, m perpendicular and |n| = |m| = r0,
@@ -305,16 +320,6 @@ def _step32(x, direction):
     return struct.unpack("<f", struct.pack("<i", bits))[0]
 
 
-@family("origin-inside", "the ray origin strictly inside the sphere (one root "
-        "behind, one ahead), including at the exact center")
-def origin_inside():
-    rand = rng("sphere/origin-inside")
-    for i in range(60):
-        yield draw_origin_inside(rand, i % 3 != 0)
-    for i in range(20):
-        yield draw_origin_at_center(rand, i % 2 == 0)
-
-
 def draw_origin_inside(rand, normalize):
     C = v32(scale(unit(rand), rand.uniform(0, 10)))
     r = f32(rand.uniform(0.5, 5))
@@ -328,12 +333,16 @@ def draw_origin_at_center(rand, normalize):
     return case("origin at the center", C, v32(unit(rand)), C, r, normalize)
 
 
-@family("sphere-behind", "the whole sphere behind the ray origin: two negative "
-        "roots, no intersection")
-def sphere_behind():
-    rand = rng("sphere/sphere-behind")
+@family("origin-inside", "the ray origin strictly inside the sphere (one root "
+        "behind, one ahead), including at the exact center",
+        Draw(draw_origin_inside, Coin()), Draw(draw_origin_at_center, Coin()),
+        fresh="the ray origin strictly inside a random sphere (75%) or at its center",
+        shares=(0.75, 0.25))
+def origin_inside(rand, inside, at_center):
     for i in range(60):
-        yield draw_sphere_behind(rand, i % 2 == 0)
+        yield inside(rand, i % 3 != 0)
+    for i in range(20):
+        yield at_center(rand, i % 2 == 0)
 
 
 def draw_sphere_behind(rand, normalize):
@@ -345,10 +354,32 @@ def draw_sphere_behind(rand, normalize):
     return case("sphere behind the origin", P, D, C, r, normalize)
 
 
+@family("sphere-behind", "the whole sphere behind the ray origin: two negative "
+        "roots, no intersection",
+        Draw(draw_sphere_behind, Coin()),
+        fresh="a random sphere wholly behind the ray origin")
+def sphere_behind(rand, draw):
+    for i in range(60):
+        yield draw(rand, i % 2 == 0)
+
+
+def draw_direction_scale(rand):
+    """A random sphere 2 ... 10 from the origin, a raw direction at it of length 1e-40 ... 1e38."""
+    k = rand.uniform(-40, 38)
+    C = v32(scale(unit(rand), rand.uniform(2, 10)))
+    rr = f32(rand.uniform(0.5, 2))
+    D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
+    if D != (0.0, 0.0, 0.0):
+        return case(f"random sphere, |D| about 1e{k:.1f}", (0.0, 0.0, 0.0), D, C, rr, False)
+    return None
+
+
 @family("direction-scale", "normalize=False with |D| = 1e-44 ... 1e38 (binary32) "
-        "and 1e-300 ... 1e300 (binary64-range): D.D overflows or underflows unless scaled")
-def direction_scale():
-    rand = rng("sphere/direction-scale")
+        "and 1e-300 ... 1e300 (binary64-range): D.D overflows or underflows unless scaled",
+        Draw(draw_direction_scale),
+        fresh="as the committed family's random part: a random sphere, normalize=False, |D| "
+              "1e-40 ... 1e38")
+def direction_scale(rand, draw):
     C, r, P = (0.0, 0.0, 5.0), 1.0, (0.0, 0.0, 0.0)
     u = (0.125, -0.0625, 1.0)
     for k in range(-44, 39):
@@ -362,7 +393,7 @@ def direction_scale():
         yield case(f"|D| about 1e{k} (binary64 only)", P, D, C, r, False)
         yield case(f"|D| about 1e{k} (binary64 only), normalized", P, D, C, r, True)
     for i in range(40):
-        spec = draw_direction_scale(rand)
+        spec = draw(rand)
         if spec:
             yield spec
     # Subnormal directions put t past the largest binary64: no hit (decision 10).
@@ -373,16 +404,6 @@ def direction_scale():
         yield case(f"|D| about 1e{k} (binary64 only), normalized: an ordinary hit", P, D,
                    (0.0, 0.0, 5.0), 1.0, True)
 
-
-def draw_direction_scale(rand):
-    """A random sphere 2 ... 10 from the origin, a raw direction at it of length 1e-40 ... 1e38."""
-    k = rand.uniform(-40, 38)
-    C = v32(scale(unit(rand), rand.uniform(2, 10)))
-    rr = f32(rand.uniform(0.5, 2))
-    D = v32(scale(add(C, scale(unit(rand), rr * rand.random())), 10.0 ** k))
-    if D != (0.0, 0.0, 0.0):
-        return case(f"random sphere, |D| about 1e{k:.1f}", (0.0, 0.0, 0.0), D, C, rr, False)
-    return None
 
 AXES = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
@@ -459,12 +480,14 @@ def _scaled_scene64(rand, s):
 @family("range-binary64", "binary64 scenes scaled by 1e160 ... 1e307 and 1e-160 ... "
         "1e-310 (f.f and r^2 leave binary64's range unless f and r are scaled), P - C "
         "itself overflowing, subnormal radii, and a far root past the largest binary64 "
-        "(count 1, decision 10)")
-def range_binary64():
-    rand = rng("sphere/range-binary64")
+        "(count 1, decision 10)",
+        Draw(draw_range_binary64, Exponents((160, 307), (-310, -160)), Coin()),
+        fresh="a random binary64 scene scaled by 1e160 ... 1e307 or 1e-310 ... 1e-160 "
+              "(exponent uniform)", wide=True)
+def range_binary64(rand, draw):
     for k in (160, 200, 250, 300, 305, 307, -160, -200, -250, -300, -305, -310):
         for j in range(8):
-            spec = draw_range_binary64(rand, k, j % 2 == 0)
+            spec = draw(rand, k, j % 2 == 0)
             if spec:
                 yield spec
     # The issue's example: P - C = -2e308 overflows; the near root is 1e308, the far 3e308.
