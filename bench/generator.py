@@ -8,7 +8,7 @@ stretch of the machine slows both alike) and reported as the median rate
 over the rounds, with today's over before's as the median of the per-round
 ratios:
 
-* exact (count, t1, t2) — conformance.generator.sphere.sphere_roots, the
+* exact (count, t1, t2) — conformance.generator.sphere_exact.sphere_roots, the
   integer path: an isqrt bracket rounded by two integer divisions per root,
   exact.Value when a bracket straddles a rounding boundary;
 * + points and normals — solve_sphere, six more roundings per root;
@@ -51,7 +51,8 @@ import mpmath
 from conformance.files import write_atomically
 from conformance.generator import sphere, sphere_fast
 from conformance.generator.soak import draw
-from conformance.generator.sphere import solve_sphere, sphere_case, sphere_roots
+from conformance.generator.sphere import sphere_case
+from conformance.generator.sphere_exact import solve_sphere, sphere_roots
 
 from . import goals
 

@@ -103,7 +103,8 @@ def test_the_off_tangency_bound_at_its_edge():
     (sphere_fast, the conditioning); on either side of the edge where the count may flip
     at binary32 the fast path must decide as the general one: binary32 rays whose impact
     parameter is bisected to that edge, along diagonals, from origins near and far."""
-    from conformance.generator.sphere import SphereConditioning, solve_sphere
+    from conformance.generator.sphere_exact import solve_sphere
+    from conformance.generator.sphere_tolerance import SphereConditioning
     from conformance.generator.tolerance import K
     for u, back in (((1.0, 1.0, 1.0), 4.0), ((1.0, -1.0, 1.0), 300.0), ((2.0, 1.0, -1.0), 3e4),
                     ((1.0, 1.0, 0.0), 50.0)):
@@ -248,7 +249,7 @@ def test_the_general_roundings_behind_each_bracket(monkeypatch):
     of _quotient refused) and for each root (_root against the general path's t)."""
     import random
     from conformance.generator.soak import draw
-    from conformance.generator.sphere import solve_sphere
+    from conformance.generator.sphere_exact import solve_sphere
     rand = random.Random("scenery/test/sphere_fast/brackets")
     draws = [draw(rand)[1:] for _ in range(40)]
     monkeypatch.setattr(sphere_fast, "_quotient", lambda *args: None)

@@ -15,7 +15,7 @@ import mpmath
 import pytest
 
 from conformance.generator.exact import Value
-from conformance.generator.sphere import solve_sphere
+from conformance.generator.sphere_exact import solve_sphere
 
 VECTORS = Path(__file__).resolve().parent.parent / "conformance" / "vectors"
 SAMPLE = 3000          # per file for sphere and plane; all point_at cases

@@ -257,7 +257,7 @@ def zero_root_certain_plane(P, N, d, precision):
 def sphere_exact_possible(a, discrim, h2a, normalize, discrim_square, p, c, rr):
     """False where sphere_exact is False at every precision, from the sphere's integers.
 
-    With the inputs as integers at a common exponent 2**E (sphere.py's solver: p, c
+    With the inputs as integers at a common exponent 2**E (sphere_exact.solve_sphere: p, c
     and rr the origin's, the center's and the radius's), a = D.D, b = f.D,
     discrim = b^2 - a c, h2a = a f.f - b^2, and `discrim_square` whether discrim is
     a perfect square.  Each test is necessary:

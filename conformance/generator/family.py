@@ -1,6 +1,6 @@
 """Named families of cases: the Family record, and the helpers their inputs are drawn with.
 
-A family is registered, in its operation's module (sphere.py, plane.py, ...),
+A family is registered, in its operation's module (sphere_families.py, plane.py, ...),
 by the decorator `family(name, description, *draws, fresh=...)` on its
 schedule: a generator function yielding `Spec`s (inputs plus a comment and
 any extra flags), the committed cases in order.  Registration order is

@@ -22,7 +22,8 @@ from .normal_at import hit_normal_intervals
 from .outcomes import exact_only
 from .tolerance import direction_used
 from .plane import plane_case, solve_plane
-from .sphere import solve_sphere, sphere_case
+from .sphere import sphere_case
+from .sphere_exact import solve_sphere
 
 FAMILIES = {}
 family = registrar(FAMILIES, "scene")

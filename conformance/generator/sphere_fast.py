@@ -1,8 +1,9 @@
 """The whole sphere case in one pass: roots, points, normals, tolerances, outcomes, flags.
 
 sphere.py defines each part of a case on its own — the exact solution
-(solve_sphere), the conditioning (SphereConditioning), the outcomes at each
-precision (_outcomes, outcomes.root_outcomes) and the `exact` and zero-root
+(sphere_exact.solve_sphere), the conditioning (sphere_tolerance.
+SphereConditioning), the outcomes at each precision (sphere_tolerance.
+sphere_outcomes, outcomes.root_outcomes) and the `exact` and zero-root
 checks (exactness.py) — and each part re-derives what it needs.  This
 module computes the very same numbers, bit for bit, in one pass over the
 case's integers, sharing what the parts have in common:
@@ -20,11 +21,13 @@ case's integers, sharing what the parts have in common:
   round differently (a rounding boundary inside the bracket, about one
   value in 2**60) by exact.Value itself;
 * the binary64 arithmetic of the tolerance model (tolerance.py,
-  SphereConditioning) is done once per case, not once per precision: only
-  the final products by K u differ between binary32 and binary64, and
-  each is the same operation on the same operands as there; whether the
-  case is near tangency is settled by bounds where they can settle it,
-  and h, f.Dhat and Dhat are formed only where they cannot;
+  sphere_tolerance.SphereConditioning) is done once per case, not once
+  per precision: only the final products by K u differ between binary32
+  and binary64, and each is the same operation on the same operands as
+  there, in the same order (that order is part of the format: spec/13,
+  "The bounds' arithmetic"); whether the case is near tangency is settled
+  by bounds where they can settle it, and h, f.Dhat and Dhat are formed
+  only where they cannot;
 * the `exact` flag is ruled out by necessary conditions on integers the
   solver has already formed (exactness.sphere_exact_possible), so the
   rational arithmetic of exactness.py runs only on the rare case that
@@ -77,7 +80,7 @@ def whole_case(P, D, C, r, normalize):
 
 
 def _whole_case(P, D, C, r, normalize, narrow):
-    # ---- the integers (solve_sphere) ----
+    # ---- the integers (sphere_exact.solve_sphere) ----
     # P, C and r as integers times 2**E, D times 2**Ed: a p-bit number of magnitude below
     # 2**e is a multiple of 2**(e - p), so the least e - p over the nonzero ones will do
     # (p = 24 for binary32 inputs, 53 for binary64; E <= 0).  solve_sphere brings all ten
@@ -125,7 +128,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
     else:
         A = None
 
-    # ---- the roots (sphere._fast_roots, one bracket for everything after) ----
+    # ---- the roots (sphere_exact.fast_roots, one bracket for everything after) ----
     step = 0
     if discrim > 0:
         k = 67 - (discrim.bit_length() >> 1)   # S >= 2**66: q and each surd to 2**-64
@@ -180,7 +183,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
         # X = P + D t_raw = (p a - d b -+ d sqrt(discrim)) / a 2**E, six coordinates per
         # root from one bracket: times 2**k, the numerator lies between alpha_i 2**k -+
         # d_i S and that -+ d_i step.  Where both ends round alike that is the value
-        # (rounding is monotone), otherwise exact.Value decides (sphere._linear); + 0.0
+        # (rounding is monotone), otherwise exact.Value decides (sphere_exact.linear_surd); + 0.0
         # as exact.divide's for a result that underflows to -0.
         ak, bk = a << k, b << k   # alpha_i 2**k = f_i a 2**k - d_i b 2**k
         db0, db1, db2 = d0 * bk, d1 * bk, d2 * bk
@@ -210,7 +213,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             y2 = [v + 0.0 for v in y2]
         normal1, point1, normal2, point2 = y1[:3], y1[3:], y2[:3], y2[3:]
 
-    # ---- the conditioning (sphere.SphereConditioning, once for both precisions) ----
+    # ---- the conditioning (sphere_tolerance.SphereConditioning, once for both precisions) ----
     # Scalings by 2**-e and 2**-eS: math.ldexp there, products by the power of two here,
     # the same correctly rounded result wherever that power is a normal number.
     eS = frexp(max(aP0, aP1, aP2, aC0, aC1, aC2, r))[1]
@@ -311,7 +314,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
         v1 = u1 * 536870912.0 if abs(t1) >= 2.0 ** -125 else ulp32(t1)
         v2 = u2 * 536870912.0 if abs(t2) >= 2.0 ** -125 else ulp32(t2)
 
-    # ---- the outcomes at each precision (sphere._outcomes) ----
+    # ---- the outcomes at each precision (sphere_tolerance.sphere_outcomes) ----
     exact_possible = not (discrim > 0 and step) and sphere_exact_possible(
         a, discrim, a * ff - b * b, normalize, not step, (p0, p1, p2), (c0, c1, c2), rr)
     results = {}
@@ -459,7 +462,7 @@ def _root(b, discrim, a, shift, normalize, larger):
 def _exactly(lo, hi, N, sd, discrim, a, rr, E, k):
     """The normal's and the point's coordinates (alpha_i + sd_i sqrt(discrim)) / delta *
     2**shift (delta a r or a, shift 0 or E; alpha_i = N_i 2**-k), where the ends lo_i,
-    hi_i of a bracket round differently by exact.Value (sphere._linear)."""
+    hi_i of a bracket round differently by exact.Value (sphere_exact.linear_surd)."""
     return [lo[i] if lo[i] == hi[i] else
             Value([(N[i] >> k, 1), (sd[i % 3], discrim)], a * rr if i < 3 else a,
                   0 if i < 3 else E).to_float() for i in range(6)]
@@ -476,8 +479,8 @@ def _quotient(n_lo, n_hi, d, shift):
 
 
 def _merged(t0, t1, p32):
-    """sphere._outcomes' `merged` for two valid roots 0 <= t0 <= t1 <= the largest binary32
-    where p32: they round to one number at the precision (binary32 where p32).  They
+    """sphere_tolerance.sphere_outcomes' `merged` for two valid roots 0 <= t0 <= t1 <= the
+    largest binary32 where p32: they round to one number at the precision (binary32 where p32).  They
     round to one binary32 only if t1 - t0 <= ulp32(t1) (1 + 2**-23), at most 2**-23 t1
     (1 + 2**-23) + 2**-149: the test below has room for its own rounding, and spares the
     binary32 roundings of two roots far apart.  Two binary32 numbers >= 0 are equal when
