@@ -14,7 +14,8 @@ and sqrt(Delta) * 2**K lies in [isqrt(Delta 4**K), isqrt(Delta 4**K) + 1]:
 rounding both ends of that bracket (Python's int / int rounds correctly)
 gives the answer as soon as they agree.  No floating-point operation is on
 the way.  This is deliberately independent of conformance/generator, so
-that a bug in one does not hide in the other.
+that a bug in one does not hide in the other (spec/13, "The independent
+exact computations", lists every such computation: do not merge them).
 """
 from math import isqrt
 

@@ -4,7 +4,9 @@ Nothing here uses the generator's integer arithmetic or its rounding: the
 inputs are read from the JSON, the equations are evaluated with mpmath at a
 precision wide enough to hold every product of the inputs exactly (at least
 256 bits), and the result is rounded to binary64 by mpmath's nint (ties to
-even) on the scaled value, subnormals and overflow included.
+even) on the scaled value, subnormals and overflow included: one of the
+exact computations kept apart on purpose (spec/13, "The independent exact
+computations").
 """
 import json
 import math

@@ -10,6 +10,9 @@ with integers c_j, R_j >= 0 and delta > 0 (a rational part is a term with
 R = 1).  `round_value` rounds such a v once, to the nearest binary64, ties
 to even.  Nothing here uses floating-point arithmetic on the way: floats
 appear only as the final, correctly rounded result of an integer division.
+
+Other exact computations of the same values are kept apart from this one on
+purpose (spec/13, "The independent exact computations"): do not merge them.
 """
 from math import isqrt, nextafter
 from struct import pack, unpack

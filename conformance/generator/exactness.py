@@ -10,6 +10,8 @@ the exact one and no perturbation argument applies: the case gets no
 acceptable outcome at that precision (spec/13 "Cases with one right
 answer").  Each step below is one operation of those formulations; a sum is
 checked in every order (every partial sum of every order is a subset sum).
+These rationals are one of the exact computations kept apart on purpose
+(spec/13, "The independent exact computations").
 
 A narrower certainty settles one verdict: whether a root at t = 0 counts.
 Where the quantity that decides it — the plane's P.N + d, the sphere's c in

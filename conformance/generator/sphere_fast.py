@@ -44,14 +44,14 @@ sphere.py builds it part by part.  tests/test_sphere_fast.py compares the
 two on random and adversarial inputs.
 """
 import math
-from math import floor, frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
+from math import floor, frexp, isqrt, ldexp, nextafter, sqrt, ulp
 from struct import Struct
 
 from ..precision import BINARY32, BINARY64, ulp32
 from .exact import Value
 from .exactness import sphere_exact, sphere_exact_possible, zero_root_certain_sphere
 from .outcomes import EITHER, IN, OUT, exact_only, root_outcomes
-from .tolerance import K
+from .tolerance import K, approx_unit, unit_direction
 
 INF = math.inf
 _BINARY32_INPUTS = Struct("<10f")   # the ten inputs as binary32: unchanged iff each is one
@@ -220,9 +220,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
     if not -1000 < eS < 1000:
         return None               # near the ends of binary64's range: the general path
     if normalize:
-        length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2, aD0, aD1, aD2)
-        if length is None:
-            return None
+        if not -1000 < frexp(max(aD0, aD1, aD2))[1] < 1000:
+            return None           # |D| near the ends of binary64's range: the general path
+        length, Dh0, Dh1, Dh2 = unit_direction(D0, D1, D2)
         aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
     down, up = ldexp(1.0, -eS), ldexp(1.0, eS)
     rs = r * down
@@ -245,9 +245,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
         rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689)
     if not apart:
         if not normalize:
-            length, Dh0, Dh1, Dh2 = _unit(D0, D1, D2, aD0, aD1, aD2)
-            if length is None:
+            if not -1000 < frexp(max(aD0, aD1, aD2))[1] < 1000:
                 return None
+            length, Dh0, Dh1, Dh2 = unit_direction(D0, D1, D2)
             aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
         ac0 = 1.0 - Dh0 * Dh0
         ac0 = sqrt(ac0) if ac0 > 0.0 else 0.0
@@ -365,9 +365,9 @@ def _whole_case(P, D, C, r, normalize, narrow):
             # near tangency: every root within W (SphereConditioning.widened_roots)
             if sum_ld is None:    # |lhat|: l = f - (b/a) d, as a l in integers
                 # (alpha_i 2**k where the roots formed it: the unit vector is the same)
-                l0, l1, l2 = _unit_abs(*((N0, N1, N2) if discrim > 0 else
-                                         (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2)))
-                sum_ld = l0 * aDh0 + l1 * aDh1 + l2 * aDh2
+                l0, l1, l2 = approx_unit((N0, N1, N2) if discrim > 0 else
+                                         (f0 * a - b * d0, f1 * a - b * d1, f2 * a - b * d2))
+                sum_ld = abs(l0) * aDh0 + abs(l1) * aDh1 + abs(l2) * aDh2
             delta = Ku * cond
             h = h_rel * rs
             chord = rs - h
@@ -419,35 +419,6 @@ def _half_sum(t, n, PC0, PC1, PC2, Du0, Du1, Du2, down, rs):
     return (abs(n0) * (PC0 + (p0 * down if p0 != INF else t * down * Du0))
             + abs(n1) * (PC1 + (p1 * down if p1 != INF else t * down * Du1))
             + abs(n2) * (PC2 + (p2 * down if p2 != INF else t * down * Du2))) + rs
-
-
-def _unit(D0, D1, D2, aD0, aD1, aD2):
-    """(|D|, D/|D|) as tolerance.scaled_length and SphereConditioning form them: D scaled
-    by 2**-e first (products by a normal power of two, as math.ldexp), or Nones near the
-    ends of binary64's range (aD_i = |D_i|)."""
-    e = frexp(max(aD0, aD1, aD2))[1]
-    if not -1000 < e < 1000:
-        return None, None, None, None
-    down = ldexp(1.0, -e)
-    length = hypot(D0 * down, D1 * down, D2 * down) * ldexp(1.0, e)
-    return length, D0 / length, D1 / length, D2 / length
-
-
-def _unit_abs(x0, x1, x2):
-    """The absolute values of tolerance.approx_unit((x0, x1, x2)): each integer scaled to
-    about 2**60 and rounded once (exact.divide), then divided by their hypot.  Rounding
-    commutes with a scaling by a power of two (short of overflow and underflow), and so
-    does hypot, so where the integers are below 2**1022 they need no scaling."""
-    big = max(abs(x0), abs(x1), abs(x2)).bit_length()
-    if big == 0:
-        return 0.0, 0.0, 0.0
-    if big <= 1022:
-        v0, v1, v2 = float(x0), float(x1), float(x2)
-    else:
-        den = 1 << big - 60
-        v0, v1, v2 = x0 / den, x1 / den, x2 / den
-    n = hypot(v0, v1, v2)
-    return abs(v0) / n, abs(v1) / n, abs(v2) / n
 
 
 def _root(b, discrim, a, shift, normalize, larger):

@@ -12,7 +12,7 @@ import math
 from ..precision import BINARY32, to_binary32
 from .exact import Value
 from .outcomes import exact_only, root_outcomes
-from .tolerance import K, approx_unit, ldexp_inf as _ldexp, scaled_length, widen
+from .tolerance import K, approx_unit, ldexp_inf as _ldexp, unit_direction, widen
 
 
 class SphereConditioning:
@@ -39,9 +39,9 @@ class SphereConditioning:
         self.r, self.normalize = r, normalize
         self.sol = sol
         a, b, E = sol.a, sol.b, sol.E
-        self.length = length = scaled_length(D)
-        self.Du = tuple(x / length for x in D) if normalize else tuple(D)
-        self.Dhat = tuple(x / length for x in D)
+        self.length, *Dhat = unit_direction(*D)
+        self.Dhat = tuple(Dhat)
+        self.Du = self.Dhat if normalize else tuple(D)
         sc = sol.scaled
         f, d, rr = sc["f"], sc["d"], sc["r"]
         ff = f[0] * f[0] + f[1] * f[1] + f[2] * f[2]

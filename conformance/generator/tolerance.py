@@ -7,13 +7,16 @@ every input moves by at most one part in 1/u of itself.  A backward-stable
 implementation returns the exact root of inputs perturbed by a few u, so it
 lands within K u kappa of t*, K a small constant measured in spec/13.  One
 ulp of t* at the grading precision is added for the final rounding and the
-subnormal range.  The bounds are computed in binary64 and rounded outward;
-they are tolerances, not expected values, so they need no exactness — only
-no overflow on the way (each is formed as a ratio of like-sized terms).
+subnormal range.  The bounds are computed in binary64 and rounded outward,
+with no overflow on the way (each is formed as a ratio of like-sized terms).
+They are tolerances, not expected values, so they need not be exact; but
+they are written into the vectors, so the order of their binary64
+operations is part of the format (spec/13, "The bounds' arithmetic"): each
+is written once, here and in sphere_tolerance.py, plane.py, point_at.py and
+normal_at.py, and the one-pass sphere (sphere_fast.py) repeats those
+operations in the same order, held to the same bits by its test.
 """
 import math
-
-from .exact import divide
 
 K = 8
 """The tolerance constant K of every case (spec/13-exact-values-and-tolerances.md, "The value of K")."""
@@ -31,10 +34,20 @@ def widen(t, half):
     return [math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf)]
 
 
-def scaled_length(D):
-    """|D| without overflow or underflow on the way: D scaled by a power of two first."""
-    e = math.frexp(max(map(abs, D)))[1]
-    return math.ldexp(math.hypot(*[math.ldexp(x, -e) for x in D]), e)
+def unit_direction(D0, D1, D2):
+    """(|D|, D0/|D|, D1/|D|, D2/|D|), |D| = hypot(D 2**-e) 2**e with e the exponent of the
+    largest |D_i|: no overflow or underflow on the way.  The sphere's part-by-part
+    conditioning and its one pass (sphere_fast.py) both call this.  Where 2**-e is a
+    normal number the scaling is a product by it (what math.ldexp gives, exactly, and
+    cheaper); elsewhere math.ldexp itself."""
+    e = math.frexp(max(abs(D0), abs(D1), abs(D2)))[1]
+    if -1000 < e < 1000:
+        down = math.ldexp(1.0, -e)
+        length = math.hypot(D0 * down, D1 * down, D2 * down) * math.ldexp(1.0, e)
+    else:
+        length = math.ldexp(math.hypot(math.ldexp(D0, -e), math.ldexp(D1, -e),
+                                       math.ldexp(D2, -e)), e)
+    return length, D0 / length, D1 / length, D2 / length
 
 
 def direction_used(D, normalize):
@@ -48,13 +61,23 @@ def direction_used(D, normalize):
 
 
 def approx_unit(ints):
-    """The unit vector along an integer vector, in floats (zero vector: zeros)."""
-    big = max(abs(x) for x in ints).bit_length()
+    """The unit vector along an integer vector (x0, x1, x2), in floats (zero vector: zeros):
+    each integer rounded once to a float, then divided by their hypot.  Integers past
+    2**1022 are scaled to about 2**60 first (int / int rounds once, as exact.divide):
+    rounding commutes with a scaling by a power of two short of overflow and
+    underflow, and so do hypot and the quotients.  The sphere's part-by-part
+    conditioning and its one pass (sphere_fast.py) both call this."""
+    x0, x1, x2 = ints
+    big = max(abs(x0), abs(x1), abs(x2)).bit_length()
     if big == 0:
         return (0.0, 0.0, 0.0)
-    v = [divide(x, 1, 60 - big) for x in ints]
-    n = math.hypot(*v)
-    return tuple(x / n for x in v)
+    if big <= 1022:
+        v0, v1, v2 = float(x0), float(x1), float(x2)
+    else:
+        den = 1 << big - 60
+        v0, v1, v2 = x0 / den, x1 / den, x2 / den
+    n = math.hypot(v0, v1, v2)
+    return v0 / n, v1 / n, v2 / n
 
 
 def ldexp_inf(x, e):

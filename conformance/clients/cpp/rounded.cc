@@ -29,7 +29,9 @@
 //
 // Rungs 1 and 2 are the reference's (reference/rounded.py) operation for
 // operation, so they settle the same cases; rung 3 answers what the
-// reference's integer rung answers, by other means.
+// reference's integer rung answers, by other means (one of the exact
+// computations kept apart on purpose: spec/13, "The independent exact
+// computations").
 #include "rounded.h"
 
 #include <algorithm>
