@@ -28,7 +28,7 @@ a whole case goes: the clock read at each fragment heading of
 sphere_fast._whole_case (its `# ---- ... ----` lines), the reads' own cost
 taken off.
 
-Cases are drawn by conformance.generator.soak.draw (random, far spheres, both far
+Cases are drawn by conformance.generator.draws.draw (random, far spheres, both far
 from the origin, grazing), inputs built before any timing starts.  Rates are
 cases per second of wall time (time.perf_counter); the JSON goes under
 build/, never to a committed path.  The cost-growth figure's generation
@@ -50,7 +50,7 @@ import mpmath
 
 from conformance.files import write_atomically
 from conformance.generator import sphere, sphere_fast
-from conformance.generator.soak import draw
+from conformance.generator.draws import draw
 from conformance.generator.sphere import sphere_case
 from conformance.generator.sphere_exact import solve_sphere, sphere_roots
 
@@ -96,7 +96,7 @@ METHODS = [("exact (count, t1, t2)", None, lambda c: sphere_roots(*c), None),
 
 
 def cases(n, seed=0):
-    """n sphere inputs (P, D, C, r, normalize), drawn by conformance.generator.soak.draw."""
+    """n sphere inputs (P, D, C, r, normalize), drawn by conformance.generator.draws.draw."""
     rand = random.Random(f"scenery/bench/{seed}")
     out = []
     for _ in range(n):

@@ -147,7 +147,7 @@ def generator(rate, ratio, cases):
     rate of the part-by-part path it replaced that is (sphere_case(fast=False), the same
     cases, each round)."""
     return [
-        _record(f"generator: whole sphere cases per second on one core ({cases} draws of soak.draw)",
+        _record(f"generator: whole sphere cases per second on one core ({cases} draws of generator.draws.draw)",
                 rate, ">=", GENERATOR_RATE),
         _record("generator: whole sphere cases, today's rate / the part-by-part path's", ratio),
     ]

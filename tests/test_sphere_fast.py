@@ -248,7 +248,7 @@ def test_the_general_roundings_behind_each_bracket(monkeypatch):
     hardly show it) exact.Value decides: forced here for f.Dhat, h/r and r/|w.D| (every bracket
     of _quotient refused) and for each root (_root against the general path's t)."""
     import random
-    from conformance.generator.soak import draw
+    from conformance.generator.draws import draw
     from conformance.generator.sphere_exact import solve_sphere
     rand = random.Random("scenery/test/sphere_fast/brackets")
     draws = [draw(rand)[1:] for _ in range(40)]
@@ -312,7 +312,7 @@ def test_near_outcomes_depend_on_the_interval_through_its_shape():
 def test_most_draws_take_the_fast_path():
     """The comparisons above would pass vacuously if the fast path handed every case back."""
     import random
-    from conformance.generator.soak import draw
+    from conformance.generator.draws import draw
     rand = random.Random("scenery/test/sphere_fast")
     took = 0
     for _ in range(200):

@@ -1,11 +1,13 @@
 """`draw`: one random sphere case's inputs, mixing the shapes of the committed families.
 
-The soak itself is the runner's (`python -m conformance run --soak N`,
-conformance/runner/soak.py), which streams fresh cases of every drawable
-family (conformance/generator/fresh.py) to an implementation.  This draw is
-kept for the generator's benchmark (bench/generator.py), whose timings are
-measured on it: random cases, far spheres (1e0 ... 1e15), both far from the
-world origin, grazing and just-missing rays.
+The benchmark's draw: the generator's benchmark (bench/generator.py,
+bench/instructions.py) measures its timings on these cases — random cases,
+far spheres (1e0 ... 1e15), both far from the world origin, grazing and
+just-missing rays — and tests/test_sphere_fast.py compares the one-pass
+sphere with the part-by-part one on them.  Not the soak (the runner's
+`python -m conformance run --soak N`, which streams fresh cases of every
+family with a draw, conformance/generator/fresh.py), nor the families' own
+draws (family.Draw).
 """
 import math
 
