@@ -21,8 +21,10 @@ import pytest
 
 from conformance import suite as vectors
 from conformance.operations import OPERATIONS
-from conformance.generator import family, fresh
+from conformance.generator import fresh
 from conformance.generator.build import families as committed_families
+from conformance.generator.family import (Choice, Coin, Draw, Exponent, Exponents, FreshDraw,
+                                          rng)
 from conformance.generator.writer import case_document
 from conformance.runner import cli
 from conformance.runner.soak import Serials, Soak
@@ -148,22 +150,22 @@ def test_the_committed_schedule_samples_the_fresh_ranges_to_their_ends(operation
     only Choice ranges, whose every value the schedule takes in turn (the scenes' views,
     the planes of origin-on-plane)."""
     recorders = [Recording(d) for d in record.fresh.draws]
-    specs = list(record.schedule(family.rng(f"{operation}/{record.name}"), *recorders))
+    specs = list(record.schedule(rng(f"{operation}/{record.name}"), *recorders))
     assert specs == list(record.build())
     for recorder in recorders:
         if not recorder.calls:
-            assert recorder.ranges and all(isinstance(r, family.Choice) for r in recorder.ranges)
+            assert recorder.ranges and all(isinstance(r, Choice) for r in recorder.ranges)
             continue
         for i, allowed in enumerate(recorder.ranges):
             values = [call[i] for call in recorder.calls]
             assert all(v in allowed for v in values), (allowed, values)
-            parts = ([family.Exponent(*allowed.first), family.Exponent(*allowed.second)]
-                     if isinstance(allowed, family.Exponents) else [allowed])
+            parts = ([Exponent(*allowed.first), Exponent(*allowed.second)]
+                     if isinstance(allowed, Exponents) else [allowed])
             for part in parts:
-                if isinstance(part, family.Exponent):
+                if isinstance(part, Exponent):
                     inside = [v for v in values if v in part]
                     assert (min(inside), max(inside)) == (part.lo, part.hi), part
-            if isinstance(allowed, family.Coin):
+            if isinstance(allowed, Coin):
                 assert set(values) == {True, False}
 
 
@@ -171,14 +173,14 @@ def test_a_fresh_draw_samples_its_ranges_in_order_then_draws():
     """The stream a fresh case is drawn from: the choice of draw (shares: one random(),
     else random.choice), each parameter in order, then the draw itself."""
     seen = []
-    one = family.Draw(lambda rand, k, flag: seen.append(("one", k, flag)) or "one",
-                      family.Exponent(-3, 3), family.Coin())
-    two = family.Draw(lambda rand: seen.append(("two",)) or "two")
+    one = Draw(lambda rand, k, flag: seen.append(("one", k, flag)) or "one",
+                      Exponent(-3, 3), Coin())
+    two = Draw(lambda rand: seen.append(("two",)) or "two")
     chosen_seen = set()
     for seed in range(20):
         rand, again = random.Random(seed), random.Random(seed)
         for shares in ((0.75, 0.25), None):
-            got = family.FreshDraw("d", (one, two), shares)(rand)
+            got = FreshDraw("d", (one, two), shares)(rand)
             x = again.random() if shares else None
             chosen = (one if x < 0.75 else two) if shares else again.choice((one, two))
             chosen_seen.add((shares, got))

@@ -8,8 +8,8 @@ generation order, so the ids stay stable.
 
 A family with a random draw declares it once, as `Draw`s: the function that
 draws one case and the range of each of its parameters.  The committed
-schedule calls those very draws at its chosen points (every point in its
-range, the ends included: tests/test_fresh.py checks it), and a fresh case
+schedule calls those very draws at its chosen points (each in the draw's
+ranges, and reaching both ends of each: tests/test_fresh.py checks it), and a fresh case
 (fresh.py) is the same draw at a point drawn from the ranges.  So the draw,
 its parameter ranges, the committed schedule and both descriptions live in
 one record, `Family`, and neither the committed loops nor the fresh draws
@@ -184,6 +184,8 @@ def registrar(families, operation):
         if bool(draws) != (fresh is not None):
             raise TypeError(f"family {name}: its draws and the fresh draw's description go "
                             f"together")
+        if shares is not None and (len(shares) != len(draws) or sum(shares) != 1):
+            raise TypeError(f"family {name}: one share per draw, summing to 1")
 
         def register(schedule):
             if not draws:
