@@ -357,3 +357,37 @@ def _possible(P, D, C, r, normalize):
     discrim = b * b - a * (ff - rr * rr)
     square = discrim >= 0 and math.isqrt(discrim) ** 2 == discrim
     return sphere_exact_possible(a, discrim, a * ff - b * b, normalize, square, p, c, rr)
+
+
+# -- the helpers both paths call (tolerance.py; spec/13, "The bounds' arithmetic") --------
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False, width=64), min_size=3,
+                max_size=3).filter(any))
+def test_unit_direction_is_the_ldexp_scaling_it_replaces(D):
+    """Where 2**-e is a normal number, unit_direction scales by a product; that is exactly
+    math.ldexp's scaling (the form of the definition), so |D| and D/|D| keep every bit."""
+    from conformance.generator.tolerance import unit_direction
+    e = math.frexp(max(map(abs, D)))[1]
+    try:
+        length = math.ldexp(math.hypot(*[math.ldexp(x, -e) for x in D]), e)
+    except OverflowError:
+        return                                  # |D| itself past binary64's range
+    assert unit_direction(*D) == (length, *(x / length for x in D))
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.integers(-2 ** 1100, 2 ** 1100) | st.integers(-2 ** 70, 2 ** 70),
+                min_size=3, max_size=3))
+def test_approx_unit_is_the_scaled_rounding_it_replaces(ints):
+    """approx_unit rounds each integer once without scaling where it stays below 2**1022:
+    the same unit vector as scaling each to about 2**60 first (exact.divide) does."""
+    from conformance.generator.exact import divide
+    from conformance.generator.tolerance import approx_unit
+    big = max(abs(x) for x in ints).bit_length()
+    if big == 0:
+        assert approx_unit(ints) == (0.0, 0.0, 0.0)
+        return
+    v = [divide(x, 1, 60 - big) for x in ints]
+    n = math.hypot(*v)
+    assert approx_unit(ints) == tuple(x / n for x in v)
