@@ -4,6 +4,10 @@ the calibration of K (bench/calibrate.py) run once, and the C++ client built and
 Loading the suite and grading the reference against every binary64 case
 takes seconds; test_vectors_reference.py, test_mutants.py and
 test_runner_rust.py all need it, so it is done once per session.
+
+A missing committed vector file fails every test that needs the vectors; a source
+distribution without them sets SCENERY_NO_VECTORS=1 to skip those tests instead
+(committed_vectors.py).
 """
 import shutil
 import subprocess
@@ -11,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+import committed_vectors
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
 from conformance.mutants.check import answer_lines, report_for
@@ -18,13 +23,10 @@ from conformance.runner import cli
 
 CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
 
-COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
-
 
 @pytest.fixture(scope="session")
 def committed_suite():
-    if not COMMITTED:
-        pytest.skip("the generated vectors are not committed yet")
+    committed_vectors.require()
     return vectors.load()
 
 

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import committed_vectors
 from bench import batch
 from bench.batch import plane as bplane
 from bench.batch import sphere as bsphere
@@ -470,8 +471,7 @@ def test_sphere_committed_vectors_bit_for_bit():
     of length 1e-44 ... 1e38, huge and tiny radii) gives the reference's bits,
     whether its slice skips the scalings or not."""
     from bench import vectors
-    if not vectors.SPHERE_VECTORS.exists():
-        pytest.skip("no committed sphere vectors")
+    committed_vectors.require()
     cases = vectors.load("binary64")
     D = vectors.directions(cases, "binary64")
     rays = [Ray(p, d, normalize=bool(n))

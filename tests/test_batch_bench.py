@@ -9,6 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
+import committed_vectors
 from bench import exact, goals, measure, vectors
 from bench import run as bench_run
 from bench import sweeps as bench_sweeps
@@ -17,8 +18,7 @@ from bench import sweeps as bench_sweeps
 def test_exact_roots_agree_with_the_committed_vectors():
     """bench/exact.py and conformance/generator are independent; on every
     normalize=False sphere case they must give the same bits."""
-    if not vectors.SPHERE_VECTORS.exists():
-        pytest.skip("no committed sphere vectors")
+    committed_vectors.require()
     doc = json.loads(vectors.SPHERE_VECTORS.read_text())
     checked = 0
     for case in doc["cases"]:
@@ -121,6 +121,7 @@ def test_a_root_at_zero_is_no_infinite_error():
     answer of 1e-3 there is an error beyond binary64's range in ulps: inf,
     without a warning, and left out of the error statistics (flagged
     root-near-zero, or exactly 0 in an `exact` case), which stay finite."""
+    committed_vectors.require()
     cases = vectors.load("binary64")
     zero = cases.t == 0
     assert zero.sum() > 10

@@ -11,6 +11,7 @@ import drjit as dr
 import numpy as np
 import pytest
 
+import committed_vectors
 from bench import batch
 from bench.batch import jit
 from test_batch import FAMILIES, RNG_SEED, bits, family_opposite_ends, family_overflow, \
@@ -68,6 +69,7 @@ def test_jit_worker_threads_committed_vectors_bit_for_bit(dtype):
     numpy's bits (it failed 0.4 % of the binary32 cases when subnormals were
     flushed: tiny radii, direction scales)."""
     from bench import vectors
+    committed_vectors.require()
     precision = "binary32" if dtype == np.float32 else "binary64"
     cases = vectors.load(precision)
     D = vectors.directions(cases, precision).astype(dtype)
@@ -119,8 +121,7 @@ def test_jit_common_path_is_the_exact_path(dtype, ieee_threads):
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 def test_jit_committed_vectors_bit_for_bit(dtype, ieee_threads):
     from bench import vectors
-    if not vectors.SPHERE_VECTORS.exists():
-        pytest.skip("no committed sphere vectors")
+    committed_vectors.require()
     precision = "binary32" if dtype == np.float32 else "binary64"
     cases = vectors.load(precision)
     D = vectors.directions(cases, precision).astype(dtype)

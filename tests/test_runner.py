@@ -397,11 +397,10 @@ def test_an_implementation_that_never_reads_its_input(suite):
     assert not any("timed out" in p for p in report.problems)
 
 
-@pytest.mark.skipif(not (vectors.DEFAULT_DIR / "cases.txt").exists(), reason="no committed vectors yet")
-def test_every_family_hint_names_a_family_of_the_vectors():
+def test_every_family_hint_names_a_family_of_the_vectors(committed_suite):
     """The hint table (families and flags to spec sections) has no stale entries."""
     from conformance.runner import hints
-    suite = vectors.load()
+    suite = committed_suite
     families = set(suite.known_families())
     stale = [h.key for h in hints.TABLE if h.key.startswith("family:") and h.key[len("family:"):] not in families]
     stale += [h.key for h in hints.TABLE if h.key.startswith("flag:") and h.key[len("flag:"):] not in suite.known_flags()]
@@ -662,10 +661,10 @@ def test_an_acceptable_object_with_a_wrong_normal_is_a_normal_failure_not_a_tie(
     assert grade(case, answer, "binary64").status == ACCEPTABLE
 
 
-def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals():
+def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals(committed_suite):
     """The intervals are clipped to [-1 - K u, 1 + K u] and the length is graded on its own:
     | |n| - 1 | <= K u."""
-    real = vectors.load()
+    real = committed_suite
 
     def graded(case_id, normal, precision, prefix=""):
         case = real.cases[case_id]

@@ -23,8 +23,6 @@ from conformance.clients.python import rounded as rounded_client
 from conformance.precision import to_binary32
 from conformance.runner import cli
 
-COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
-
 
 @pytest.fixture(scope="session")
 def drivers(cpp_drivers):
@@ -68,7 +66,6 @@ def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(d
         assert "'zero' is not a number" in done.stderr
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 @pytest.mark.parametrize("build", ["stable", "rounded"])
 def test_build_passes_every_binary32_case(cpp_reports, build):
     report = cpp_reports[build]
@@ -77,7 +74,6 @@ def test_build_passes_every_binary32_case(cpp_reports, build):
     assert not report.problems and not failed, (report.problems, len(report.failed), failed)
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 def test_lab_build_fails_exactly_in_the_predicted_families(cpp_reports, committed_suite):
     suite = committed_suite
     report = cpp_reports["lab"]
@@ -86,7 +82,6 @@ def test_lab_build_fails_exactly_in_the_predicted_families(cpp_reports, committe
     assert ok, "\n".join(lines)
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 def test_the_prediction_check_can_fail(committed_suite):
     """A failure where the lab's formulas are not involved, or a provoking family that passes, is caught."""
     # the families the check is about (those that must fail, a plane's, the random
@@ -121,7 +116,6 @@ def numbers(words):
     return [w if w == "error" else to_binary32(float(w)) for w in words]
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 @pytest.mark.parametrize("exact", [False, True], ids=["rungs", "exact-rungs-alone"])
 def test_rounded_build_is_the_rounds_once_reference(cpp_drivers, committed_suite, rounded_spheres,
                                                      rounded_answers, exact):

@@ -25,7 +25,6 @@ from conformance.runner.numbers import parse_number
 
 ROOT = Path(__file__).resolve().parent.parent
 MANIFEST = ROOT / "conformance" / "clients" / "rust" / "Cargo.toml"
-COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 
 
 FEATURES = {"binary64": [], "binary32": ["--features", "binary32"]}
@@ -99,10 +98,9 @@ def test_the_driver_answers_bad_inputs_with_error_and_reports_unreadable_lines(d
     assert "'zero' is not a number" in done.stderr and "unknown object 'cone'" in done.stderr
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 @pytest.mark.parametrize("precision", FEATURES)
-def test_the_driver_passes_every_case_at_its_precision(drivers, precision):
-    report = graded(vectors.load(), drivers[precision], precision)
+def test_the_driver_passes_every_case_at_its_precision(drivers, committed_suite, precision):
+    report = graded(committed_suite, drivers[precision], precision)
     failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:20]]
     # A failure here is a finding about the formulas or the tolerances: never loosen to pass.
     assert not report.problems and not failed, (report.problems, len(report.failed), failed)
@@ -113,7 +111,6 @@ def _bits(word):
     return "nan" if x is None or math.isnan(x) else x.hex()   # hex keeps the sign of zero
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 def test_the_answers_are_the_references_bit_for_bit(driver, committed_suite, reference_answers):
     cases = committed_suite.select("binary64")
     text = cli.feed_text(cases)
@@ -137,10 +134,9 @@ def _is_binary32(x):
     return math.isnan(x) or math.isinf(x) or struct.unpack("f", struct.pack("f", x))[0] == x
 
 
-@pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
-def test_binary32_answers_are_written_as_the_exact_binary32_numbers(drivers):
+def test_binary32_answers_are_written_as_the_exact_binary32_numbers(drivers, committed_suite):
     """The runner reads answers in binary64: f32's shortest form ('1.5343146e2') is not the f32 it names."""
-    cases = vectors.load().select("binary32")
+    cases = committed_suite.select("binary32")
     done = subprocess.run(drivers["binary32"], input=cli.feed_text(cases), capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr

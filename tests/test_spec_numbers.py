@@ -40,6 +40,17 @@ def section(chapter, heading):
     return text[m.end():end.start() if end else len(text)]
 
 
+def prose(text):
+    """`text` as a reader sees it: block-quote markers dropped and every run of whitespace one
+    space, so that a sentence is found however its paragraph is wrapped."""
+    return " ".join(re.sub(r"^[ \t]*>", " ", text, flags=re.M).split())
+
+
+def quotes(text, phrase):
+    """Whether `text` says `phrase`, however either is wrapped (prose)."""
+    return prose(phrase) in prose(text)
+
+
 def table(text, first_cell=None):
     """The body rows of the first Markdown table in `text` (optionally: whose header starts so)."""
     rows, inside = [], False
@@ -108,8 +119,9 @@ def test_the_total_and_the_version_are_the_vectors(files):
     total = sum(len(d["cases"]) for d in files.values())
     versions = {d["generator_version"] for d in files.values()}
     assert len(versions) == 1
-    assert f"{total:,} cases in all (generator {versions.pop()})" in section(13, "The families")
-    assert f"holds {total:,} cases" in (ROOT / "README.md").read_text()
+    quoted = f"{total:,} cases in all (generator {versions.pop()})"
+    assert quotes(section(13, "The families"), quoted), quoted
+    assert quotes((ROOT / "README.md").read_text(), f"holds {total:,} cases"), total
 
 
 def test_k_is_the_k_of_the_vectors(files):
@@ -118,8 +130,8 @@ def test_k_is_the_k_of_the_vectors(files):
     k = ks.pop()
     text = section(13, "The value of K")
     assert text.lstrip().startswith(f"$`K = {k}`$."), text[:40]
-    assert f"failures at $`K = {k}`$" in text
-    assert f"where $`K = {k}`$ (the header's `K`)" in section(9, "Tolerances")
+    assert quotes(text, f"failures at $`K = {k}`$"), k
+    assert quotes(section(9, "Tolerances"), f"where $`K = {k}`$ (the header's `K`)"), k
     cited = {d["tolerance_model"]["reference"] for d in files.values()}
     assert cited == {"spec/09-conformance.md, 'Tolerances'"}   # the section above exists: section() found it
 
@@ -159,7 +171,7 @@ def test_the_calibration_table_is_a_fresh_calibration(calibration):
 def test_the_largest_stable_multiple_is_quoted_as_measured(calibration):
     _, report, *_ = calibration
     worst = f"{report[('sphere', 'stable', 'binary64')]['worst']:.2f}"
-    assert f"with $`c = {worst}`$ at binary64" in section(12, "Error by conditioning")
+    assert quotes(section(12, "Error by conditioning"), f"with $`c = {worst}`$ at binary64"), worst
 
 
 def test_the_lab_formulas_spread_is_a_fresh_calibration(calibration):
@@ -177,7 +189,7 @@ def test_the_lab_formulas_spread_is_a_fresh_calibration(calibration):
     sentence = (f"exceeds $`2u\\kappa`$ in {a[0]:,} of {n64:,} at binary64, $`8u\\kappa`$ in {a[1]:,},\n"
                 f"$`64u\\kappa`$ in {a[2]:,} and $`1000u\\kappa`$ in {a[3]:,}; at binary32, in "
                 f"{b[0]:,}, {b[1]:,},\n{b[2]:,} and {b[3]:,} of {n32:,}.")
-    assert sentence in section(13, "The value of K")
+    assert quotes(section(13, "The value of K"), sentence), sentence
 
 
 def test_the_lab_formulas_failures_are_a_fresh_grading(calibration):
@@ -228,7 +240,7 @@ def test_the_cpp_table_is_a_fresh_grading(cpp):
     expected = [[f] + cells(stable[f], lab[f]) for f in sorted(stable)]
     expected.append(["**total**"] + cells(total(stable), total(lab), bold_zero=True))
     assert rows == expected
-    assert f"binary32 ({total(stable)['cases']} cases apply)" in section(14, "The two C++ builds")
+    assert quotes(section(14, "The two C++ builds"), f"binary32 ({total(stable)['cases']} cases apply)")
 
 
 def test_the_cpp_lab_build_fails_as_the_numpy_lab_formulas_do(cpp, calibration):
@@ -243,15 +255,15 @@ def test_the_cpp_lab_build_fails_as_the_numpy_lab_formulas_do(cpp, calibration):
             assert 1.5 * numpy[family] < c["fail"] < 2 * numpy[family], (c["fail"], numpy[family])
         else:
             assert abs(c["fail"] - numpy[family]) <= 0.03 * c["cases"], (family, c["fail"], numpy[family])
-    assert "as often to within 3 % of each family's cases" in section(14, "The two C++ builds")
+    assert quotes(section(14, "The two C++ builds"), "as often to within 3 % of each family's cases")
 
 
 def test_the_stable_builds_worst_answer_is_quoted_as_measured(cpp):
     fams = cpp["stable"][0]["families"]
     family = max(fams, key=lambda f: fams[f]["worst"])
     worst = f"{fams[family]['worst']:.2f}"
-    assert f"its worst\nanswer is {worst} × tolerance (in `{family}`)" in section(14, "The two C++ builds")
-    assert f"the stable C++ build's worst\nis {worst})" in section(11, "Reading the report")
+    assert quotes(section(14, "The two C++ builds"), f"its worst answer is {worst} × tolerance (in `{family}`)")
+    assert quotes(section(11, "Reading the report"), f"the stable C++ build's worst is {worst})"), worst
 
 
 def test_the_report_excerpts_are_what_the_runner_prints(cpp):
@@ -311,7 +323,7 @@ def test_the_strict_grade_excerpt_is_what_the_runner_prints(tmp_path):
     script = tmp_path / "driver.py"
     script.write_text(runner_vectors.driver_script(transform))
     text = section(11, "A strict grade")
-    assert f"`run --precision {precision} {' '.join(options)}`" in " ".join(text.split())
+    assert quotes(text, f"`run --precision {precision} {' '.join(options)}`"), options
     done = subprocess.run([sys.executable, "-m", "conformance", "run", "--precision", precision,
                            "--vectors", str(vectors_dir), *options, "--", sys.executable, str(script)],
                           cwd=ROOT, capture_output=True, text=True)
@@ -325,7 +337,7 @@ def test_the_strict_grade_excerpt_is_what_the_runner_prints(tmp_path):
 
 def test_the_strict_grade_names_the_flags_it_leaves_out():
     from conformance.runner.ulps import CERTAIN, UNCERTAIN
-    text = " ".join(section(11, "A strict grade").split())
+    text = prose(section(11, "A strict grade"))
     listed = re.search(r"carries a flag that makes the outcome itself uncertain, so that no error in ulps "
                        r"is owed: (.*?) \(chapter 13", text).group(1)
     assert set(re.findall(r"`([a-z0-9-]+)`", listed)) == UNCERTAIN
@@ -337,7 +349,7 @@ def test_the_strict_grade_names_the_flags_it_leaves_out():
 def test_the_references_summary_line_is_what_the_runner_prints(reference_report):
     line = next(l for l in reference_report.render().splitlines() if l.startswith(("PASS:", "FAIL:")))
     cases = sum(int(n) for n in re.findall(r"(\d+) (?:passed|acceptable|failed)", line))
-    assert f"ends in `{line}` ({cases} cases;" in section(11, "One command")
+    assert quotes(section(11, "One command"), f"ends in `{line}` ({cases} cases;"), line
 
 
 # -- snapshots of generated reports: chapters 10 and 12 ------------------------
@@ -373,7 +385,7 @@ def test_the_cross_validation_sentences_are_the_committed_report():
 
     mitsuba = ("mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb")
     trimesh = ("trimesh-embree", "trimesh-numpy")
-    text = " ".join(section(10, "Results").split())
+    text = prose(section(10, "Results"))
     m = re.search(r"\(([\d,]+) points and normals in `scalar_rgb`; (\d+) normals", text)
     assert m and number(m.group(1))[0] == total("checked", "mitsuba-scalar_rgb:point"), m
     assert int(m.group(2)) == total("ambiguous", "mitsuba-scalar_rgb:normal")
@@ -402,8 +414,8 @@ def test_the_snapshot_is_the_published_one():
     m = re.search(r"(\d{4})-(\d\d)-(\d\d) (\d\d:\d\d) UTC, commit (\w+)", text)
     import calendar
     year, month, day, time, commit = m.groups()
-    quoted = f"on {int(day)} {calendar.month_name[int(month)]} {year} at\n> {time} UTC, commit `{commit}`"
-    assert quoted in (SPEC / "12-numerics.md").read_text()
+    quoted = f"on {int(day)} {calendar.month_name[int(month)]} {year} at {time} UTC, commit `{commit}`"
+    assert quotes((SPEC / "12-numerics.md").read_text(), quoted), quoted
 
 
 def test_the_speed_table_is_the_published_one():
@@ -466,8 +478,8 @@ def test_the_profile_table_is_the_published_one():
         assert plain(row[0]) in published, row[0]
         assert [plain(c) for c in row] == [plain(c) for c in published[plain(row[0])]], row
     cells = " ".join(" ".join(r) for r in published.values())
-    prose = limits.split("\n\n", 3)[-1]
-    quoted = re.findall(r"[\d.]+ \[[\d.]+ … [\d.]+\]", " ".join(prose.split()))
+    after_the_table = limits.split("\n\n", 3)[-1]
+    quoted = re.findall(r"[\d.]+ \[[\d.]+ … [\d.]+\]", prose(after_the_table))
     assert quoted
     for q in quoted:
         assert q in cells, q
@@ -480,7 +492,7 @@ def test_the_goals_accuracy_figures_are_the_published_ones():
     goals = {plain(r[0]): r[1] for r in table(text.split("\n## Goals\n")[1])}
     share = goals["stable binary64 share within 1 ulp on vectors not flagged"]
     worst = goals["stable binary64 max ulps, bench rays with kappa <= 100"]
-    chapter = " ".join(section(12, "The goals, and how far we got").split())
+    chapter = prose(section(12, "The goals, and how far we got"))
     assert f"{100 * float(share):.1f} % of the unflagged vector cases within 1 ulp" in chapter
     assert f"{worst} ulps at most on the bench rays" in chapter
 
@@ -489,10 +501,20 @@ def test_the_ceilings_and_fallbacks_quoted_are_the_published_ones():
     """The memory-bound ceilings and the rounds-once kernels' share of rays left to
     numpy, wherever chapter 12 quotes them, are the snapshot's sentences' numbers."""
     text, _ = tables_md()
-    chapter = " ".join((SPEC / "12-numerics.md").read_text().split())
-    published = " ".join(text.split())
+    chapter = prose((SPEC / "12-numerics.md").read_text())
+    published = prose(text)
     ceilings = re.findall(r"binary(?:32|64): [\d.]+ [kM] rays/s \(\d+ bytes a ray, [\d.]+ GB/s\)", chapter)
     shares = re.findall(r"`jit-rounded-(?:32|64)` [\d.e+-]+ %", chapter)
     assert ceilings and shares
     for quoted in ceilings + shares:
         assert quoted in published, quoted
+
+
+def test_a_quoted_sentence_is_found_however_its_paragraph_is_wrapped():
+    """The matcher itself: a reflowed paragraph, or a block quote's markers, do not hide a
+    sentence, and a different sentence is not found."""
+    wrapped = "The stable build's worst\nanswer is 0.51 × tolerance.\n> Measured on\n> 1 May."
+    assert quotes(wrapped, "worst answer is 0.51 ×\ntolerance")
+    assert quotes(wrapped, "tolerance. Measured on 1 May.")
+    assert not quotes(wrapped, "worst answer is 0.52")
+    assert not quotes(wrapped, "worstanswer")
