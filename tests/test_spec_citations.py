@@ -144,3 +144,26 @@ def test_code_cites_headings_that_exist():
     bad = [(str(path.relative_to(ROOT)), *c) for path in source_files()
            for c in citations_in(uncommented(path.read_text()))]
     assert not bad, bad
+
+
+README_CITATION = re.compile(r"README(?:\.md)?, (?P<quote>['\"“‘])")
+
+
+def readme_citations(text):
+    """(what is cited, whether it is a heading of README.md) for each `README.md, "Heading"`
+    in `text`."""
+    names = sorted((plain(h) for h in headings(ROOT / "README.md")), key=len, reverse=True)
+    for m in README_CITATION.finditer(text):
+        rest = plain(text[m.end():m.end() + 200])
+        cited = next((h for h in names if rest.startswith(h + QUOTES[m.group("quote")])), None)
+        yield rest.split(QUOTES[m.group("quote")])[0][:80], cited is not None
+
+
+def test_readme_citations_name_headings_that_exist():
+    """pyproject.toml, the Makefile and the code cite README.md's headings by name."""
+    assert [ok for _, ok in readme_citations('README.md, "No such heading"')] == [False]
+    assert [ok for _, ok in readme_citations('README.md, "Every target"')] == [True]
+    paths = [ROOT / "pyproject.toml", ROOT / "Makefile", *source_files()]
+    bad = [(str(path.relative_to(ROOT)), cited) for path in paths
+           for cited, ok in readme_citations(uncommented(path.read_text())) if not ok]
+    assert not bad, bad
