@@ -103,12 +103,14 @@ class Scaled:
 
     def __init__(self, P, D, C, r):
         D, e = split_exponent(D)
-        f = P - C
+        f = P - C       # finite: an overflowing P - C goes straight to the exact rung
         s = exponent(f[0], f[1], f[2], r)
         f, r = scaled(f, -s), math.ldexp(r, -s)
+        # <<Compute the quadratic's coefficients about the center>>
         a = D.dot(D)
         b = 2 * f.dot(D)
         c = f.dot(f) - r * r
+        # <<Compute the discriminant without cancellation>>
         l = f - D * (b / (2 * a))
         l_len = math.sqrt(l.dot(l))
         discrim = 4 * a * (r + l_len) * (r - l_len)

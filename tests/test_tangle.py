@@ -23,7 +23,8 @@ def test_editing_a_spec_block_without_retangling_is_caught(tmp_path):
     assert "discrim = 4 * a * (r + l_len) * (r - l_len)" in text
     chapter.write_text(text.replace("discrim = 4 * a * (r + l_len) * (r - l_len)",
                                     "discrim = 4 * a * (r * r - l_len * l_len)"))
-    assert tangle.drift(spec, ROOT) == ["reference/sphere.py"]
+    # chapter 15's rounded.py splices the same fragment, so it is stale too
+    assert tangle.drift(spec, ROOT) == ["reference/rounded.py", "reference/sphere.py"]
     # And the command-line check fails, as `make test` relies on.
     result = subprocess.run([sys.executable, "-m", "tools.tangle", "--check",
                              "--spec", str(spec), "--root", str(ROOT)],
@@ -61,6 +62,22 @@ def test_fragments_are_spliced_with_their_indentation(tmp_path):
         "```python fragment=\"Body\"\nx = 1\nreturn x\n```\n"))
     assert tangle.tangle(spec)["out.py"].splitlines()[1:] == [
         "def f():", "    # <<Body>>", "    x = 1", "    return x"]
+
+
+def test_a_fragment_is_reused_by_a_later_chapter_in_another_file(tmp_path):
+    """A fragment is the spec's, not its chapter's: chapter 15's rounded.py reuses chapter 5's
+    stable steps by name rather than retyping them, each use spliced at its own indentation."""
+    spec = write_spec(tmp_path, (
+        "```python file=a.py\ndef f(x):\n    # <<Step>>\n    return y\n```\n"
+        "```python fragment=\"Step\"\ny = 2 * x\n```\n"))
+    (spec / "02.md").write_text("```python file=b.py\nclass B:\n    def g(self, x):\n"
+                                "        # <<Step>>\n        return -y\n```\n")
+    out = tangle.tangle(spec)
+    assert out["a.py"].splitlines()[1:] == ["def f(x):", "    # <<Step>>", "    y = 2 * x",
+                                            "    return y"]
+    assert out["b.py"].splitlines()[1:] == ["class B:", "    def g(self, x):", "        # <<Step>>",
+                                            "        y = 2 * x", "        return -y"]
+    assert out["b.py"].startswith("# Tangled from spec/02.md by")
 
 
 def test_blank_lines_where_blocks_meet_are_pep8s(tmp_path):
