@@ -47,7 +47,7 @@ clean-venv: ## remove the virtual environment
 
 # -- the lab's C++ classes through the runner (spec/11-checking-an-implementation.md) --
 CPP_BUILD := build/cpp
-# The rounded build (SCENERY_STABLE=2, spec/15) is graded with the strict grade too:
+# The rounded build (SCENERY_STABLE=2, spec/15-16) is graded with the strict grade too:
 # --max-ulps 0.5, every unflagged answer of every operation correctly rounded.
 .PHONY: check-cpp
 check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formulas) and grade the three at binary32

@@ -1,4 +1,4 @@
-# Tangled from spec/15-rounding-once.md by tools/tangle.py. Do not edit: edit the spec and run `make tangle`.
+# Tangled from spec/15-rounding-once.md, spec/16-rounding-once-other-operations.md by tools/tangle.py. Do not edit: edit the spec and run `make tangle`.
 """Answers that round once: sphere roots, a plane's t, points, normals and the closest
 hit, correctly rounded at binary32 and binary64."""
 import math

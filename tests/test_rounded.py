@@ -108,10 +108,10 @@ def test_binary32_answers_are_correctly_rounded(vectors):
           f"all roots max {every.max():.4f}")
 
 
-def test_the_numbers_chapter_15_quotes(vectors):
+def test_the_rung_numbers_chapter_12_quotes(vectors):
     """The vectors' errors and rung counts are deterministic: each one quoted in
-    spec/15's "How often each rung answers, and what it costs" is recomputed here."""
-    text = " ".join((ROOT / "spec" / "15-rounding-once.md").read_text().split())
+    spec/12's "How often each rung answers, and what it costs" is recomputed here."""
+    text = " ".join((ROOT / "spec" / "12-numerics.md").read_text().split())
     closest, every = errors(vectors, "binary32")
     quoted = [f"{closest.max():.4f} ulp", f"p99 {np.percentile(closest, 99):.4f}",
               f"median {np.median(closest):.4f}", f"every root within {every.max():.4f}"]

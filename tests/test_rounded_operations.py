@@ -1,4 +1,4 @@
-"""The other operations that round once (spec/15, "The other operations"): a plane's t,
+"""The other operations that round once (spec/16): a plane's t,
 point_at, the normals and the closest hit.
 
 On the committed vectors the runner's strict grade is the measure: every binary32 case

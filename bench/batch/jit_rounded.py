@@ -23,7 +23,7 @@ ordinary rays (none on the benchmark's well-conditioned ones).
 Dr.Jit's LLVM worker threads flush subnormal numbers to zero (FTZ) and
 read subnormal operands as zero (DAZ): nanothread sets both for the pool
 it runs kernels on, and Dr.Jit offers no switch.  The kernels are written
-so that a flush cannot make a test pass wrongly (spec/15, "Compiled
+so that a flush cannot make a test pass wrongly (spec/12, "Compiled
 kernels, and subnormal numbers"):
 
 * a lane with an input that a flush would change goes to numpy: at

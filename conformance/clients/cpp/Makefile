@@ -1,7 +1,7 @@
 # The lab's classes in C++17, in three builds (spec/11-checking-an-implementation.md):
 #   lab:    the lab's formulas exactly          (SCENERY_STABLE=0)
 #   stable: spec/05's stable formulation         (SCENERY_STABLE=1)
-#   rounded: spec/15's answers that round once   (SCENERY_STABLE=2; rounded.cc:
+#   rounded: spec/15-16's answers that round once (SCENERY_STABLE=2; rounded.cc:
 #            roots, plane t, points, normals and the closest hit)
 # Outputs go under BUILD (default: the repository's build/cpp, git-ignored).
 #

@@ -41,7 +41,7 @@ float scaledDot(const Vector3F &u, const Vector3F &v, float extra, int &E) {
 float Plane::intersection(const Ray &r) const {
     const Vector3F &P = r.getOrigin();
 #if SCENERY_STABLE == 2
-    // spec/15, "The plane's t": the exact t for these float inputs, rounded once
+    // spec/16, "The plane's t": the exact t for these float inputs, rounded once
     // (NaN for a parallel ray, which validT refuses like a t < 0).
     float t = roundedPlaneT(P, r.getGivenDirection(), r.isNormalized(), normal, distance);
 #else

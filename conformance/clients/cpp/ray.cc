@@ -18,7 +18,7 @@ Vector3F Ray::getPointAtT(float t) const {
     requireFinite(t, "t");
     if (t < 0) throw std::invalid_argument("t must be >= 0");
 #if SCENERY_STABLE == 2
-    Vector3F X = roundedPointAt(orig, given, unit, t);   // spec/15, "A point on the ray"
+    Vector3F X = roundedPointAt(orig, given, unit, t);   // spec/16, "A point on the ray"
 #else
     Vector3F X(orig.x + dir.x * t, orig.y + dir.y * t, orig.z + dir.z * t);
 #endif

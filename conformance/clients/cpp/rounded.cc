@@ -1,4 +1,4 @@
-// spec/15's rounds-once formulation for binary32 answers, in C++ (the rounded
+// spec/15-16's rounds-once formulation for binary32 answers, in C++ (the rounded
 // build, SCENERY_STABLE=2).  For a sphere's roots, three rungs, the first whose
 // test passes for every root answering (Ziv's strategy):
 //
@@ -14,7 +14,7 @@
 //      midpoints around the root — evaluated exactly as floating-point
 //      expansions (Shewchuk's arithmetic).
 //
-// The other operations (spec/15, "The other operations": a plane's t, a point,
+// The other operations (spec/16: a plane's t, a point,
 // the normals, a scene's closest hit) have rungs 1 and 3: the lab's formula in
 // double with a bound, then the exact signs — a plane's t against a midpoint
 // m by m (D.N) + (P.N + d), a point's or a normal's by squaring away its one
@@ -528,7 +528,7 @@ int exactRoots(const double P[3], const double D[3], const double C[3], double r
     return 2;
 }
 
-// ---- the other operations (spec/15, "The other operations") -----------------
+// ---- the other operations (spec/16) ------------------------------------------
 //
 // Each is rounded once as the roots are: a fast rung, the reference's binary64
 // formula on the float inputs with a bound of its error and settle's test, then

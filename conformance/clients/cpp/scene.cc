@@ -27,7 +27,7 @@ int Scene::closestHit(const Ray &r, float &t) const {
     int best = -1;
     t = NO_INTERSECTION;
 #if SCENERY_STABLE == 2
-    // spec/15, "The closest hit": each t rounded once, so a smaller t is a
+    // spec/16, "The closest hit": each t rounded once, so a smaller t is a
     // smaller exact t; a tie of rounded t is settled by the exact t, and an
     // exact tie goes to the first added (decision 6).
     ExactHit bestHit;

@@ -29,7 +29,7 @@ public:
     virtual Vector3F getSurfaceNormal(const Vector3F &point) const = 0;
 
 #if SCENERY_STABLE == 2
-    // The rounded build's scene (spec/15, "The closest hit"): the closest hit's
+    // The rounded build's scene (spec/16, "The closest hit"): the closest hit's
     // t, as intersection() rounds it, with what an exact comparison of two
     // hits needs in `hit`; and the exact unit normal at the exact closest hit,
     // rounded once (the ray must hit).

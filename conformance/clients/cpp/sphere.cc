@@ -139,7 +139,7 @@ Vector3F Sphere::getSurfaceNormal(const Vector3F &point) const {
     requireFinite(point, "point");
     if (point == center) throw std::invalid_argument("point is the sphere's center, where no normal is defined");
 #if SCENERY_STABLE == 2
-    return roundedUnit(point, center);   // spec/15, "The normal": rounded once
+    return roundedUnit(point, center);   // spec/16, "The normal": rounded once
 #elif SCENERY_STABLE
     int p;
     return normalized(difference(point, center, p));

@@ -13,7 +13,7 @@ static_assert(FLT_EVAL_METHOD == 0, "float expressions must be evaluated in floa
 
 #ifndef SCENERY_STABLE
 #define SCENERY_STABLE 0   // 0: the lab's formulas exactly; 1: spec/05's stable ones;
-                           // 2: spec/15's answers that round once (rounded.cc)
+                           // 2: spec/15-16's answers that round once (rounded.cc)
 #endif
 
 class Vector3F {
