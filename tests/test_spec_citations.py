@@ -32,6 +32,21 @@ def headings(path):
     return [heading for _, _, heading in heading_lines(path.read_text())]
 
 
+EXPLICIT_ANCHOR = re.compile(r"""<a (?:id|name)=["']([^"']+)["']""")
+
+
+def anchors(path):
+    """The anchors a link into a Markdown file may name: its headings' slugs, a repeated
+    one suffixed -1, -2 as GitHub does, and explicit anchors (`<a id="decision-1"></a>`,
+    spec/08-decisions.md's numbered decisions, which are list items, not headings)."""
+    found, seen = set(), {}
+    for heading in headings(path):
+        base = slug(heading)
+        found.add(base if base not in seen else f"{base}-{seen[base]}")
+        seen[base] = seen.get(base, 0) + 1
+    return found | set(EXPLICIT_ANCHOR.findall(prose(path)))
+
+
 def cited_heading(path, text_after_quote, close):
     """The heading of `path` the citation starting at `text_after_quote` names, or None.
 
@@ -64,7 +79,7 @@ def citations_in(text):
         path = SPEC / m.group("file")
         if not path.exists():
             yield m.group("file"), "", "no such chapter"
-        elif m.group("anchor") and m.group("anchor") not in {slug(h) for h in headings(path)}:
+        elif m.group("anchor") and m.group("anchor") not in anchors(path):
             yield f"spec/{m.group('file')}", "#" + m.group("anchor"), "no heading with this anchor"
 
 
@@ -167,3 +182,4 @@ def test_readme_citations_name_headings_that_exist():
     bad = [(str(path.relative_to(ROOT)), cited) for path in paths
            for cited, ok in readme_citations(uncommented(path.read_text())) if not ok]
     assert not bad, bad
+

@@ -41,8 +41,10 @@ def section(chapter, heading):
 
 
 def prose(text):
-    """`text` as a reader sees it: block-quote markers dropped and every run of whitespace one
-    space, so that a sentence is found however its paragraph is wrapped."""
+    """`text` as a reader sees it: links as their text, block-quote markers dropped and every
+    run of whitespace one space, so that a sentence is found however its paragraph is wrapped
+    and whatever in it is a link."""
+    text = re.sub(r"\[([^\[\]]*)\]\([^()\s]*\)", r"\1", text)
     return " ".join(re.sub(r"^[ \t]*>", " ", text, flags=re.M).split())
 
 
@@ -511,10 +513,13 @@ def test_the_ceilings_and_fallbacks_quoted_are_the_published_ones():
 
 
 def test_a_quoted_sentence_is_found_however_its_paragraph_is_wrapped():
-    """The matcher itself: a reflowed paragraph, or a block quote's markers, do not hide a
-    sentence, and a different sentence is not found."""
+    """The matcher itself: a reflowed paragraph, a block quote's markers or a link do not
+    hide a sentence, and a different sentence is not found."""
     wrapped = "The stable build's worst\nanswer is 0.51 × tolerance.\n> Measured on\n> 1 May."
     assert quotes(wrapped, "worst answer is 0.51 ×\ntolerance")
     assert quotes(wrapped, "tolerance. Measured on 1 May.")
     assert not quotes(wrapped, "worst answer is 0.52")
     assert not quotes(wrapped, "worstanswer")
+    linked = ('as [chapter 13](13-exact-values-and-tolerances.md)\n'
+              '("[Tolerances](13-exact-values-and-tolerances.md#tolerances)")')
+    assert quotes(linked, 'as chapter 13 ("Tolerances")')
