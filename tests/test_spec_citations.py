@@ -6,6 +6,10 @@ the code's comments and docstrings as
 links (`[..](05-sphere.md#the-normal)`) or as text: `spec/07-scene.md,
 'The closest hit'`, `spec/05, "The normal"`, `chapter 9 ("The answer
 protocol")`.  A bold paragraph lead is not a heading: cite the heading above it.
+
+And every link leads somewhere (a file, and a heading or an explicit anchor in it), and in
+the spec's prose every "chapter N", "decision N", "spec/NN" and cited section is a link, so
+that a reader on GitHub can follow it (linkify.py, outside the repository, makes them so).
 """
 import re
 from pathlib import Path
@@ -183,3 +187,69 @@ def test_readme_citations_name_headings_that_exist():
            for cited, ok in readme_citations(uncommented(path.read_text())) if not ok]
     assert not bad, bad
 
+
+# -- links: every mention of a chapter, a decision or a section in the spec is one ---------
+
+MARKDOWN_LINK = re.compile(r"!?\[(?P<text>(?:[^\[\]]|\[[^\[\]]*\])*)\]\((?P<target>[^()\s]*)\)")
+INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1", re.S)
+MENTION = re.compile(r"\b(?:[Cc]hapters?|[Dd]ecisions?)\s+\d+|(?<![\w/.\[(-])spec/\d\d\b")
+HEADING_LINE = re.compile(r"^#{1,6} ")
+OTHER_BOOK = re.compile(r"(?:Gems|pbrt(?:-v4)?)[,'’s]*\s*$")
+"""Words before "chapter N" that make it another book's (Ray Tracing Gems, chapter 7)."""
+
+
+def broken_links(path):
+    """(target, problem) for each relative link of a Markdown file that leads nowhere: no
+    such file, or no heading or explicit anchor of that name in it."""
+    for m in MARKDOWN_LINK.finditer(prose(path)):
+        target = m.group("target")
+        if re.match(r"[a-z]+:", target):
+            continue                                    # https:, mailto: — not ours to check
+        file, _, anchor = target.partition("#")
+        linked = (path.parent / file).resolve() if file else path
+        if not linked.exists():
+            yield target, "no such file"
+        elif anchor and (linked.suffix != ".md" or anchor not in anchors(linked)):
+            yield target, "no heading or anchor of this name"
+
+
+def unlinked_mentions(path):
+    """What in a chapter's prose names a chapter, a decision or a section without being a
+    link: "chapter 5", "decision 10", "spec/05", "chapter 13 ("One rounding")", or a quoted
+    heading of the chapter's own."""
+    lines = [line for line in prose(path).splitlines() if not HEADING_LINE.match(line)]
+    text = MARKDOWN_LINK.sub("LINK", INLINE_CODE.sub("CODE", "\n".join(lines)))
+    for m in MENTION.finditer(text):
+        if not (m.group(0)[0] in "Cc" and OTHER_BOOK.search(text[max(0, m.start() - 40):m.start()])):
+            yield " ".join(m.group(0).split())
+    for m in TEXT_CITATION.finditer(text):
+        yield " ".join(text[m.start():m.end() + 40].split())
+    own = {plain(h) for h in headings(path)}
+    for m in re.finditer(r"[\"“]([^\"“”\n]+(?:\n[^\"“”\n]+)?)[\"”]", text):
+        if plain(m.group(1)) in own:
+            yield m.group(0)
+
+
+def test_the_link_checks_can_fail(tmp_path):
+    page = tmp_path / "01-a.md"
+    page.write_text('# 1. A\n\n## The part\n\n<a id="item-1"></a>\n\n[x](#the-part) [y](#item-1) '
+                    '[z](#no-part) [w](02-none.md) [v](https://example.org/#whatever)\n\n'
+                    'See chapter 5, decision 10 and "The part"; [chapter 1](01-a.md) is a link, '
+                    '`chapter 2` code, and Ray Tracing Gems, chapter 7, another book.\n')
+    assert list(broken_links(page)) == [("#no-part", "no heading or anchor of this name"),
+                                        ("02-none.md", "no such file")]
+    assert list(unlinked_mentions(page)) == ["chapter 5", "decision 10", '"The part"']
+    assert list(unlinked_mentions(SPEC / "08-decisions.md")) == []
+
+
+@pytest.mark.parametrize("path", markdown_files(), ids=lambda p: str(p.relative_to(ROOT)))
+def test_every_link_leads_to_a_file_and_a_heading_that_exist(path):
+    assert list(broken_links(path)) == []
+
+
+@pytest.mark.parametrize("path", list(chapters().values()), ids=lambda p: p.name)
+def test_every_chapter_decision_and_section_the_spec_names_is_a_link(path):
+    """Nothing on GitHub is clickable unless it is a link: each "chapter N", "decision N",
+    "spec/NN" and cited section of the spec's prose is one (the decisions, list items of
+    spec/08-decisions.md, carry explicit anchors, `<a id="decision-N"></a>`)."""
+    assert list(unlinked_mentions(path)) == []
