@@ -21,7 +21,8 @@ The syntax lives in ordinary fenced blocks, so GitHub still renders the spec:
   by name, blocks top to bottom).
 * ``fragment="NAME"`` blocks define a named piece; a line whose only content is
   ``# <<NAME>>`` is replaced by that piece, indented like the line.  Several
-  blocks with the same name are concatenated, as in noweb.
+  blocks with the same name are concatenated, as in noweb.  A fragment
+  belongs to the whole spec: any chapter's blocks, for any file, may use it.
 * Blocks with neither attribute are illustration and are not tangled.
 * Blank lines where blocks meet are evened out as PEP 8 has them: at most
   two before a top-level line, at most one before an indented one.
