@@ -194,6 +194,9 @@ MARKDOWN_LINK = re.compile(r"!?\[(?P<text>(?:[^\[\]]|\[[^\[\]]*\])*)\]\((?P<targ
 INLINE_CODE = re.compile(r"(`+)(?:(?!\1).)+?\1", re.S)
 MENTION = re.compile(r"\b(?:[Cc]hapters?|[Dd]ecisions?)\s+\d+|(?<![\w/.\[(-])spec/\d\d\b")
 HEADING_LINE = re.compile(r"^#{1,6} ")
+GENERATED = re.compile(r"^<!--(?!\s*end of)[^\n]*-->\n.*?^<!-- end of[^\n]*-->", re.M | re.S)
+"""A command's output pasted between `<!-- X: command -->` and `<!-- end of X -->` (spec/14's
+mutants table, which a test compares with the command's): not linked."""
 OTHER_BOOK = re.compile(r"(?:Gems|pbrt(?:-v4)?)[,'’s]*\s*$")
 """Words before "chapter N" that make it another book's (Ray Tracing Gems, chapter 7)."""
 
@@ -217,7 +220,8 @@ def unlinked_mentions(path):
     """What in a chapter's prose names a chapter, a decision or a section without being a
     link: "chapter 5", "decision 10", "spec/05", "chapter 13 ("One rounding")", or a quoted
     heading of the chapter's own."""
-    lines = [line for line in prose(path).splitlines() if not HEADING_LINE.match(line)]
+    text = GENERATED.sub("GENERATED", prose(path))
+    lines = [line for line in text.splitlines() if not HEADING_LINE.match(line)]
     text = MARKDOWN_LINK.sub("LINK", INLINE_CODE.sub("CODE", "\n".join(lines)))
     for m in MENTION.finditer(text):
         if not (m.group(0)[0] in "Cc" and OTHER_BOOK.search(text[max(0, m.start() - 40):m.start()])):
@@ -239,6 +243,9 @@ def test_the_link_checks_can_fail(tmp_path):
     assert list(broken_links(page)) == [("#no-part", "no heading or anchor of this name"),
                                         ("02-none.md", "no such file")]
     assert list(unlinked_mentions(page)) == ["chapter 5", "decision 10", '"The part"']
+    page.write_text("# 1. A\n\n<!-- table: a command -->\n| chapter 5 |\n<!-- end of table -->\n"
+                    "and chapter 6\n")
+    assert list(unlinked_mentions(page)) == ["chapter 6"]
     assert list(unlinked_mentions(SPEC / "08-decisions.md")) == []
 
 
