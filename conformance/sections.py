@@ -80,12 +80,25 @@ def headings(text):
     return out
 
 
+LINK = re.compile(r"\[((?:[^\[\]]|\[[^\[\]]*\])*)\]\((?:\d\d-[a-z0-9-]+\.md)?(?:#[^()\s]*)?\)")
+"""A link from one chapter to another or to a heading ([chapter 5](05-sphere.md),
+[decision 10](08-decisions.md#decision-10)): its text is what a terminal shows."""
+ANCHOR = re.compile(r"""<a id="[^"]*"></a>""")
+
+
+def readable(text):
+    """A chapter's Markdown for a terminal: the links between chapters as their text, the
+    decisions' explicit anchors dropped."""
+    return ANCHOR.sub("", LINK.sub(r"\1", text))
+
+
 def section_text(text, heading):
     """The section of a chapter under `heading` (compared as plain text, case aside), down to
-    the next heading of its level or above; None if the chapter has no such heading."""
+    the next heading of its level or above, as a terminal shows it (readable); None if the
+    chapter has no such heading."""
     lines, found = text.splitlines(), headings(text)
     for j, (start, level, title) in enumerate(found):
         if plain(title).casefold() == plain(heading).casefold():
             end = next((i for i, lv, _ in found[j + 1:] if lv <= level), len(lines))
-            return "\n".join(lines[start:end]).rstrip() + "\n"
+            return readable("\n".join(lines[start:end]).rstrip() + "\n")
     return None

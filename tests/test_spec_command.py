@@ -11,7 +11,7 @@ from conformance.flags import FLAGS
 from conformance.runner import cli
 from conformance.runner.hints import TABLE
 from conformance.runner.report import spec_command
-from conformance.sections import Section
+from conformance.sections import Section, readable
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "spec"
@@ -52,7 +52,18 @@ def test_a_section_runs_to_the_next_heading_of_its_level(capsys):
     start = lines.index("## The lab's quadratic")
     end = next(i for i in range(start + 1, len(lines)) if lines[i].startswith("## "))
     status, out, _ = spec(capsys, "05-sphere", "The lab's quadratic")
-    assert status == 0 and out == "\n".join(lines[start:end]).rstrip() + "\n"
+    assert status == 0 and out == readable("\n".join(lines[start:end]).rstrip() + "\n")
+
+
+def test_a_section_shows_its_links_as_their_text(capsys):
+    """The spec's links between chapters are for GitHub; a terminal gets their text."""
+    raw = (SPEC / "13-exact-values-and-tolerances.md").read_text()
+    assert "[chapter 5](05-sphere.md)" in raw
+    status, out, _ = spec(capsys, "13", "The value of K")
+    assert readable('1. <a id="decision-1"></a>**A [decision 10](08-decisions.md#decision-10)**') \
+        == "1. **A decision 10**"
+    assert status == 0 and "](" not in out
+    assert "formulation of chapter 5 —" in out
 
 
 def test_every_section_a_hint_or_a_flag_cites_prints_by_the_command_the_report_gives(capsys):
