@@ -59,7 +59,7 @@ check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formula
 	echo "== lab build: must fail where spec/05 predicts, and nowhere else =="; \
 	$(PY) -m conformance run --precision binary32 --json $(CPP_BUILD)/lab-report.json \
 	    -- $(CPP_BUILD)/lab/driver; \
-	$(PY) -m conformance.clients.cpp.predicted $(CPP_BUILD)/lab-report.json || status=1; \
+	$(PY) -m conformance.variants.predicted $(CPP_BUILD)/lab-report.json || status=1; \
 	echo "== rounded build: must pass every binary32 case, every unflagged answer within 0.5 ulp of the exact value =="; \
 	$(PY) -m conformance run --precision binary32 --max-ulps 0.5 --json $(CPP_BUILD)/rounded-report.json \
 	    -- $(CPP_BUILD)/rounded/driver || status=1; \
@@ -101,8 +101,8 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py
 
-mutants: $(READY) ## grade every mutant (conformance/mutants) on every case at both precisions; fail if one is not caught
-	$(PY) -m conformance.mutants
+mutants: $(READY) ## grade every mutant (conformance/variants) on every case at both precisions; fail if one is not caught
+	$(PY) -m conformance.variants
 
 soak: $(READY) ## stream SOAK=N fresh cases (SEED=S) of every random family to the reference's client, graded as it answers
 	$(PY) -m conformance run --soak $(SOAK) --seed $(SEED) --precision binary64 \

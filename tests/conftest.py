@@ -2,7 +2,7 @@
 the calibration of K (bench/calibrate.py) run once, and the C++ client built and graded once.
 
 Loading the suite and grading the reference against every binary64 case
-takes seconds; test_vectors_reference.py, test_mutants.py and
+takes seconds; test_vectors_reference.py, test_variants.py and
 test_runner_rust.py all need it, so it is done once per session.
 """
 import shutil
@@ -13,7 +13,7 @@ import pytest
 
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
-from conformance.mutants.check import answer_lines, report_for
+from conformance.variants.check import answer_lines, report_for
 from conformance.runner import cli
 
 CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"

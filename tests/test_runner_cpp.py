@@ -5,7 +5,7 @@ reference's answers, bit for bit.
 The two builds are compiled once per session into a temporary directory
 (skipped, with the reason, where g++ is missing).  Against the hand-made
 fixture the expectations are worked out by hand; against the committed
-vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
+vectors they are spec/05's prediction (conformance/variants/predicted.py).
 """
 import dataclasses
 import math
@@ -18,7 +18,7 @@ import pytest
 
 import runner_vectors
 from conformance import suite as vectors
-from conformance.clients.cpp import predicted
+from conformance.variants import predicted
 from conformance.clients.python import rounded as rounded_client
 from conformance.precision import to_binary32
 from conformance.runner import cli

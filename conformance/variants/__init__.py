@@ -9,9 +9,9 @@ change evaluated in binary64 and in binary32.  A line that is no longer in
 the reference exactly once makes building the mutant fail loudly, so a
 change to the spec cannot silently turn a mutant into the reference.
 
-`python -m conformance.mutants` grades the reference and every mutant on
+`python -m conformance.variants` grades the reference and every mutant on
 every case at both precisions and records the cases that catch each in
-catching.json, the table tests/test_mutants.py checks.  A mutant no case
+catching.json, the table tests/test_variants.py checks.  A mutant no case
 can catch at a precision says why in `equivalent`.
 """
 from typing import NamedTuple

@@ -1,9 +1,9 @@
-"""The mutation check: every mistake in the catalogue (conformance/mutants) is caught at binary32 and
+"""The mutation check: every mistake in the catalogue (conformance/variants) is caught at binary32 and
 at binary64 by the cases its table (catching.json) names, on which the reference compiled for that
 precision passes — or the catalogue says why it cannot be caught there.
 
 Each mutant runs only on the cases named for it, so this is quick; the full
-run over every case, which writes the table, is `python -m conformance.mutants
+run over every case, which writes the table, is `python -m conformance.variants
 --record`.
 """
 import ast
@@ -11,15 +11,15 @@ import functools
 
 import pytest
 
-from conformance import mutants
-from conformance.mutants import compiled
-from conformance.mutants.__main__ import load_table, markdown
-from conformance.mutants.check import failed_ids, report_for
+from conformance import variants as mutants
+from conformance.variants import compiled
+from conformance.variants.__main__ import load_table, markdown
+from conformance.variants.check import failed_ids, report_for
 from conformance.precision import NAMES
 
 TABLE = load_table()["mutants"]
 PRECISIONS = NAMES
-RERECORD = "run python -m conformance.mutants --record"
+RERECORD = "run python -m conformance.variants --record"
 
 
 @functools.cache
@@ -90,12 +90,12 @@ def test_a_change_whose_line_is_gone_fails_loudly():
 
 
 def test_spec_14_shows_the_table():
-    """spec/14's table of the catalogue is `python -m conformance.mutants --markdown`."""
+    """spec/14's table of the catalogue is `python -m conformance.variants --markdown`."""
     from pathlib import Path
     text = (Path(__file__).resolve().parent.parent / "spec" / "14-findings.md").read_text()
-    shown = text.split("<!-- mutants table: python -m conformance.mutants --markdown -->\n", 1)[1]
+    shown = text.split("<!-- mutants table: python -m conformance.variants --markdown -->\n", 1)[1]
     shown = shown.split("<!-- end of mutants table -->", 1)[0]
-    assert shown == markdown(TABLE), "spec/14's mutants table is stale: paste python -m conformance.mutants --markdown"
+    assert shown == markdown(TABLE), "spec/14's mutants table is stale: paste python -m conformance.variants --markdown"
 
 
 def test_binary32_rounds_augmented_assignments():

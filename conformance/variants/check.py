@@ -2,7 +2,7 @@
 
 The answers come from the Python client's adapter (conformance/clients/python),
 line by line, so this is `python -m conformance run -- python -m
-conformance.mutants.client NAME` without a subprocess per variant.
+conformance.variants.client NAME` without a subprocess per variant.
 """
 from ..progress import progress as show_progress
 from ..runner import cli

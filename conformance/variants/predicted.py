@@ -1,6 +1,6 @@
 """Did the lab's C++ build fail exactly where spec/05 predicts?
 
-    python -m conformance.clients.cpp.predicted LAB_REPORT.json
+    python -m conformance.variants.predicted LAB_REPORT.json
 
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', explains the
 lab's errors by rounding in a, b, c and b^2 - 4ac.  This script turns that

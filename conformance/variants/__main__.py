@@ -1,5 +1,5 @@
-"""python -m conformance.mutants: grade the reference and every mutant on every case, at binary32 and
-binary64; say which cases catch each, and (--record) write the table tests/test_mutants.py checks."""
+"""python -m conformance.variants: grade the reference and every mutant on every case, at binary32 and
+binary64; say which cases catch each, and (--record) write the table tests/test_variants.py checks."""
 import argparse
 import json
 import sys
@@ -31,7 +31,7 @@ def load_table(path=TABLE):
 
 
 def markdown(table):
-    """spec/14's table of the catalogue (tests/test_mutants.py checks that the two agree)."""
+    """spec/14's table of the catalogue (tests/test_variants.py checks that the two agree)."""
     rows = ["| mutant | the mistake | the line changed, in | binary32 | binary64 |",
             "|---|---|---|---|---|"]
     for name, mutant in MUTANTS.items():
@@ -44,9 +44,9 @@ def markdown(table):
 
 
 def main(argv=None):
-    top = argparse.ArgumentParser(prog="python -m conformance.mutants",
+    top = argparse.ArgumentParser(prog="python -m conformance.variants",
                                   description="Grade the reference and every deliberately wrong variant "
-                                              "of it (conformance/mutants) against the vectors at each "
+                                              "of it (conformance/variants) against the vectors at each "
                                               "precision; exit 1 if the reference fails a case, a mutant "
                                               "is caught by none though not equivalent, or one said to be "
                                               "equivalent is caught.")

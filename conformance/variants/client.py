@@ -1,6 +1,6 @@
-"""python -m conformance.mutants.client NAME: a mutant of the reference behind the answer protocol.
+"""python -m conformance.variants.client NAME: a mutant of the reference behind the answer protocol.
 
-    python -m conformance run --precision binary32 -- python -m conformance.mutants.client --precision binary32 tie-last-wins
+    python -m conformance run --precision binary32 -- python -m conformance.variants.client --precision binary32 tie-last-wins
 """
 import argparse
 import sys
@@ -12,7 +12,7 @@ from . import MUTANTS
 
 def main(argv=None):
     top = argparse.ArgumentParser(
-        prog="python -m conformance.mutants.client",
+        prog="python -m conformance.variants.client",
         description="Answer scenery's flat cases (stdin) with a deliberately wrong variant of the "
                     "reference (stdout), compiled for a precision.",
         epilog="mutants: " + "; ".join(f"{m.name}: {m.description}" for m in MUTANTS.values()))
