@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example summary dist clean-venv help
 
-all: tangle example vectors check-schema mutants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, mutation check, cross-validation, C++ check, release files, report, summary
+all: tangle example vectors check-schema variants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, variants (mutants and formulations), cross-validation, C++ check, release files, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -88,7 +88,7 @@ check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tes
 	exit $$status
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema mutants soak calibrate
+.PHONY: vectors check-vectors check-schema variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -101,8 +101,10 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py
 
-mutants: $(READY) ## grade every mutant (conformance/variants) on every case at both precisions; fail if one is not caught
+variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants
+
+mutants: variants ## the old name of variants, kept as an alias for one version
 
 soak: $(READY) ## stream SOAK=N fresh cases (SEED=S) of every random family to the reference's client, graded as it answers
 	$(PY) -m conformance run --soak $(SOAK) --seed $(SEED) --precision binary64 \

@@ -1,10 +1,16 @@
-"""The mutation check: every mistake in the catalogue (conformance/variants) is caught at binary32 and
-at binary64 by the cases its table (catching.json) names, on which the reference compiled for that
-precision passes — or the catalogue says why it cannot be caught there.
+"""The variants' two tables (conformance/variants).
 
-Each mutant runs only on the cases named for it, so this is quick; the full
-run over every case, which writes the table, is `python -m conformance.variants
---record`.
+Must fail: every mistake in the catalogue is caught at binary32 and at
+binary64 by the cases its table (catching.json) names, on which the
+reference compiled for that precision passes — or the catalogue says why it
+cannot be caught there.  Must pass: every correct formulation passes the
+cases its contract claims but its known failures, exactly those, on a sample
+of them; its worst margin to the tolerance is the one passing.json records.
+
+Each mutant runs only on the cases named for it, and each formulation on a
+sample, so this is quick; the full run over every case, which writes both
+tables, is `python -m conformance.variants --record` (make variants, without
+--record).
 """
 import ast
 import functools
@@ -12,14 +18,17 @@ import functools
 import pytest
 
 from conformance import variants as mutants
-from conformance.variants import compiled
-from conformance.variants.__main__ import load_table, markdown
-from conformance.variants.check import failed_ids, report_for
+from conformance.variants import FORMULATIONS, compiled
+from conformance.variants.__main__ import PASSING, load_table, markdown, markdown_passing, unfair_problems
+from conformance.variants.check import claimed, failed_ids, formulation_report, report_for, worst_margin
+from conformance.variants.formulations import Compiled, one_right_answer
 from conformance.precision import NAMES
 
 TABLE = load_table()["mutants"]
+PASSED = load_table(PASSING)["formulations"]
 PRECISIONS = NAMES
 RERECORD = "run python -m conformance.variants --record"
+SAMPLE = 50   # a formulation is graded here on every 50th case it claims (make variants: on all)
 
 
 @functools.cache
@@ -82,20 +91,43 @@ def test_binary32_rounds_every_result():
 
 def test_a_change_whose_line_is_gone_fails_loudly():
     gone = compiled.Change("sphere", "lab_convention", "this text is not in the reference", "")
-    with pytest.raises(mutants.MutantError, match="occurs 0 times"):
+    with pytest.raises(mutants.VariantError, match="occurs 0 times"):
         compiled.build("binary64", gone)
     two_lines = compiled.Change("sphere", "lab_convention", "valid", "valid\nvalid")
-    with pytest.raises(mutants.MutantError, match="not once on one line"):
+    with pytest.raises(mutants.VariantError, match="not once on one line"):
         compiled.build("binary64", two_lines)
 
 
-def test_spec_14_shows_the_table():
-    """spec/14's table of the catalogue is `python -m conformance.variants --markdown`."""
+def test_a_replacement_whose_function_is_gone_fails_loudly():
+    gone = compiled.Replacement("sphere", "intersections_exact", "def intersections_exact(ray, C, r):\n    pass\n")
+    with pytest.raises(mutants.VariantError, match="no function 'intersections_exact'"):
+        compiled.build("binary64", gone)
+    other = compiled.Replacement("sphere", "intersections_stable", "def something_else(ray, C, r):\n    pass\n")
+    with pytest.raises(mutants.VariantError, match="does not define 'intersections_stable'"):
+        compiled.build("binary64", other)
+
+
+def test_a_replacement_replaces_the_whole_function():
+    """A method replaced in its class, at its indentation; the rest of the module as it was."""
+    normal = compiled.Replacement("sphere", "Sphere.normal_at", """
+        def normal_at(self, point):
+            return vector((0, 0, 7), "n")
+    """)
+    package = compiled.build("binary32", normal).package
+    sphere = package.sphere.Sphere((0, 0, 0), 1)
+    assert tuple(sphere.normal_at((1, 0, 0))) == (0, 0, 7)
+    assert sphere.intersection(package.Ray((0, 0, -3), (0, 0, 1))) == 2.0
+
+
+def test_spec_14_shows_the_tables():
+    """spec/14's tables of the two catalogues are `python -m conformance.variants --markdown`'s."""
     from pathlib import Path
     text = (Path(__file__).resolve().parent.parent / "spec" / "14-findings.md").read_text()
-    shown = text.split("<!-- mutants table: python -m conformance.variants --markdown -->\n", 1)[1]
-    shown = shown.split("<!-- end of mutants table -->", 1)[0]
-    assert shown == markdown(TABLE), "spec/14's mutants table is stale: paste python -m conformance.variants --markdown"
+    for name, table in (("mutants", markdown(TABLE)), ("formulations", markdown_passing(PASSED))):
+        shown = text.split(f"<!-- {name} table: python -m conformance.variants --markdown -->\n", 1)[1]
+        shown = shown.split(f"<!-- end of {name} table -->", 1)[0]
+        assert shown == table, f"spec/14's {name} table is stale: paste python -m conformance.variants --markdown"
+    assert f"every {SAMPLE}th case it" in " ".join(text.split()), "spec/14 says how the tests sample a formulation"
 
 
 def test_binary32_rounds_augmented_assignments():
@@ -104,3 +136,73 @@ def test_binary32_rounds_augmented_assignments():
     exec(compile(tree, "<test>", "exec"), namespace)
     assert namespace["x"] == 1.0                        # 1 + 2^-30 rounded to binary32
     assert namespace["y"] == 1.0 - 2.0 ** -24           # 1 - 0.75 ulp: to the nearer, 1 - 1 ulp
+
+
+# -- the must-pass table --
+
+def test_the_passing_record_is_the_table(committed_suite):
+    assert set(PASSED) == set(FORMULATIONS), RERECORD
+    assert not set(FORMULATIONS) & set(mutants.MUTANTS), "a variant's name is a mutant's and a formulation's"
+    for name, formulation in FORMULATIONS.items():
+        assert set(PASSED[name]) == set(formulation.contract.precisions), f"{name}: {RERECORD}"
+        for precision, row in PASSED[name].items():
+            assert row["claimed"] == len(claimed(committed_suite, formulation, precision)), f"{name}: {RERECORD}"
+            assert row["known_unfair"] == len(formulation.unfair(precision)), f"{name}: {RERECORD}"
+            assert row["worst_margin"] is not None and 0 <= row["worst_margin"] <= 1, (name, precision, row)
+    # the seeds: the reference itself, the rounds-once reference, two whole-function sphere formulations
+    assert {"reference-stable", "rounds-once"} <= set(FORMULATIONS)
+    replaced = [f.answers.replacement for f in FORMULATIONS.values()
+                if isinstance(f.answers, Compiled) and f.answers.replacement is not None]
+    assert len({r.source for r in replaced if r.function == "intersections_stable"}) >= 2
+
+
+@pytest.mark.parametrize("name", sorted(FORMULATIONS))
+def test_known_failures_are_claims_of_one_right_answer(committed_suite, name):
+    """A known failure is a claimed case where the suite admits one answer only (issue 18), not a
+    failure the formulation owes."""
+    formulation = FORMULATIONS[name]
+    assert bool(formulation.known_unfair) == bool(formulation.unfair_because), name
+    for precision in formulation.contract.precisions:
+        for case_id in sorted(formulation.unfair(precision)):
+            assert case_id in committed_suite.cases, f"{name}: {case_id} is no case"
+            case = committed_suite.cases[case_id]
+            assert formulation.contract.claims(case, precision), f"{name}: {case_id} is not claimed"
+            assert one_right_answer(case, precision), f"{name}: {case_id} has acceptable outcomes"
+
+
+def _sample(suite, formulation, precision):
+    cases = claimed(suite, formulation, precision)
+    keep = formulation.unfair(precision) | {PASSED[formulation.name][precision]["worst_case"]}
+    return [c for i, c in enumerate(cases) if i % SAMPLE == 0 or c.id in keep]
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("name", sorted(FORMULATIONS))
+def test_every_formulation_passes_its_sample(committed_suite, name, precision):
+    """On a sample of its claimed cases (its known failures and its worst case among them) a
+    formulation fails exactly its known failures, and its worst margin is the recorded one."""
+    formulation, recorded = FORMULATIONS[name], PASSED[name][precision]
+    cases = _sample(committed_suite, formulation, precision)
+    report = formulation_report(committed_suite, formulation, precision, cases)
+    assert not report.problems, report.problems
+    failed = failed_ids(report)
+    known = formulation.unfair(precision)
+    assert failed == known, (f"{name} at {precision}: fails {sorted(failed - known)[:5]} (not known), "
+                             f"passes {sorted(known - failed)[:5]} (known failures)")
+    margin, where = worst_margin(report)
+    assert (margin, where) == (recorded["worst_margin"], recorded["worst_case"]), RERECORD
+
+
+def test_a_formulation_failing_otherwise_than_recorded_is_reported(committed_suite):
+    """The check cannot pass a failure set that grew, shrank, or holds a case with acceptable outcomes."""
+    shift = FORMULATIONS["origin-shift"]
+    known = shift.unfair("binary64")
+    assert not unfair_problems(committed_suite, shift, "binary64", set(known))
+    grown = unfair_problems(committed_suite, shift, "binary64", known | {"sphere/random/0001"})
+    assert grown == ["FAILS sphere/random/0001, inside its contract and not a known failure"]
+    gone = sorted(known)[0]
+    assert unfair_problems(committed_suite, shift, "binary64", known - {gone}) == \
+        [f"PASSES {gone}, a known failure: remove it from known_unfair"]
+    loose = shift._replace(known_unfair={"binary64": {"sphere/random": (1,)}})
+    assert unfair_problems(committed_suite, loose, "binary64", {"sphere/random/0001"}) == \
+        ["sphere/random/0001 is a known failure, but the suite claims no one right answer there"]

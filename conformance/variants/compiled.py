@@ -3,8 +3,9 @@ several targets.
 
 `build(precision, change)` reads every module of the tangled reference/ and
 the Python client's adapter (conformance/clients/python/adapter.py, which
-turns a case line into calls), applies `change` (one line of one function)
-to the source, and compiles the result into a fresh package:
+turns a case line into calls), applies `change` to the source — a Change
+(one line of one function: a mutant) or a Replacement (a whole function:
+a correct formulation) — and compiles the result into a fresh package:
 
 * at binary64, as written — Python's floats are binary64;
 * at binary32, with the syntax tree rewritten so that every arithmetic
@@ -29,6 +30,7 @@ import ast
 import itertools
 import math
 import sys
+import textwrap
 import types
 from pathlib import Path
 from typing import NamedTuple
@@ -43,8 +45,8 @@ ADAPTER = "adapter"
 _SERIAL = itertools.count()
 
 
-class MutantError(Exception):
-    """A change that is not one line of one function of the reference (or the adapter) any more."""
+class VariantError(Exception):
+    """A change that no longer fits the reference (or the adapter): its line or its function is gone."""
 
 
 class Change(NamedTuple):
@@ -53,6 +55,14 @@ class Change(NamedTuple):
     function: str      # its qualified name in the module ("Plane.intersection"), "" for the module
     old: str
     new: str
+
+
+class Replacement(NamedTuple):
+    """Replace the whole function `function` of `module` by `source`: its new definition, which may
+    be preceded by helper functions of its own (module level, for a top-level `function`)."""
+    module: str        # a module of reference/ ("sphere") or ADAPTER
+    function: str      # its qualified name in the module ("intersections_stable")
+    source: str
 
 
 def round32(x):
@@ -96,7 +106,7 @@ class _RoundEveryResult(ast.NodeTransformer):
     def visit_ImportFrom(self, node):
         # A math function called by its bare name would escape the rounding: refuse it.
         if node.module == "math":
-            raise MutantError(f"line {node.lineno}: from math import ... is not compiled for binary32")
+            raise VariantError(f"line {node.lineno}: from math import ... is not compiled for binary32")
         return node
 
     def visit_AugAssign(self, node):
@@ -105,7 +115,7 @@ class _RoundEveryResult(ast.NodeTransformer):
         if not isinstance(node.op, _ROUNDED_OPS):
             return node
         if not isinstance(node.target, ast.Name):
-            raise MutantError(f"line {node.lineno}: {ast.unparse(node)}: only a name is compiled "
+            raise VariantError(f"line {node.lineno}: {ast.unparse(node)}: only a name is compiled "
                               f"with op= for binary32")
         value = ast.BinOp(ast.Name(node.target.id, ast.Load()), node.op, node.value)
         return ast.copy_location(ast.Assign([node.target], self._rounded(ast.copy_location(value, node))),
@@ -124,16 +134,32 @@ def _apply(source, module, change):
     if change.function:
         scope = _find(ast.parse(source), change.function.split("."))
         if scope is None:
-            raise MutantError(f"{module}: no function {change.function}")
+            raise VariantError(f"{module}: no function {change.function}")
         first, last = scope.lineno, scope.end_lineno
     body = lines[first - 1: last]
     hits = [i for i, line in enumerate(body) for _ in range(line.count(change.old))]
     if "\n" in change.old + change.new or len(hits) != 1:
-        raise MutantError(f"{module}.{change.function}: {change.old!r} occurs {len(hits)} times, "
+        raise VariantError(f"{module}.{change.function}: {change.old!r} occurs {len(hits)} times, "
                           f"not once on one line")
     i = first - 1 + hits[0]
     lines[i] = lines[i].replace(change.old, change.new)
     return "".join(lines)
+
+
+def _replace(source, module, replacement):
+    """`source` with `replacement.function`'s definition replaced by `replacement.source`; an error
+    unless the function exists and the new source defines it."""
+    path = replacement.function.split(".")
+    scope = _find(ast.parse(source), path) if replacement.function else None
+    if scope is None:
+        raise VariantError(f"{module}: no function {replacement.function!r} to replace")
+    new = textwrap.indent(textwrap.dedent(replacement.source).strip("\n") + "\n", " " * scope.col_offset)
+    if _find(ast.parse(textwrap.dedent(new)), path[-1:]) is None:
+        raise VariantError(f"{module}.{replacement.function}: the replacement does not define "
+                           f"{path[-1]!r}")
+    lines = source.splitlines(keepends=True)
+    first = min([scope.lineno] + [d.lineno for d in scope.decorator_list])
+    return "".join(lines[: first - 1]) + new + "".join(lines[scope.end_lineno:])
 
 
 def _find(tree, path):
@@ -166,14 +192,16 @@ class Build(NamedTuple):
 
 
 def build(precision="binary64", change=None):
-    """The reference compiled for `precision` ("binary64" or "binary32"), with `change` made."""
+    """The reference compiled for `precision` ("binary64" or "binary32"), with `change` (a Change or a
+    Replacement) made."""
     if precision not in ("binary64", "binary32"):
         raise ValueError(f"precision must be binary64 or binary32, not {precision!r}")
     sources = _sources()
     if change is not None:
         if change.module not in sources:
-            raise MutantError(f"no module {change.module!r} to change")
-        sources[change.module] = _apply(sources[change.module], change.module, change)
+            raise VariantError(f"no module {change.module!r} to change")
+        make = _replace if isinstance(change, Replacement) else _apply
+        sources[change.module] = make(sources[change.module], change.module, change)
     name = f"_scenery_{precision}_{next(_SERIAL)}"
     package = types.ModuleType(name)
     package.__path__ = []
@@ -195,7 +223,7 @@ def build(precision="binary64", change=None):
         while pending:   # each module after the ones it imports
             ready = sorted(m for m in pending if _dependencies(trees[m], modules) <= set(done))
             if not ready:
-                raise MutantError(f"circular imports among {sorted(pending)}")
+                raise VariantError(f"circular imports among {sorted(pending)}")
             for m in ready:
                 done[m] = _execute(trees[m], f"{name}.{m}", name)
                 setattr(package, m, done[m])

@@ -1,6 +1,9 @@
-"""Did the lab's C++ build fail exactly where spec/05 predicts?
+"""The third table of variants: the lab's C++ build, which must fail exactly where spec/05 predicts.
 
     python -m conformance.variants.predicted LAB_REPORT.json
+
+(make check-cpp grades the lab build, conformance/clients/cpp, and runs this
+on its report.)
 
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', explains the
 lab's errors by rounding in a, b, c and b^2 - 4ac.  This script turns that

@@ -1,1 +1,1 @@
-"""The reference behind the answer protocol: python -m conformance.clients.python (a mutant of it: python -m conformance.variants.client)."""
+"""The reference behind the answer protocol: python -m conformance.clients.python (a variant of it: python -m conformance.variants.client)."""

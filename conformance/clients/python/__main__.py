@@ -5,7 +5,7 @@
 
 With --rounded PRECISION the answers are the rounds-once functions' of
 reference/rounded.py (spec/15), every number the exact one rounded once to
-PRECISION.  A deliberately wrong variant answers the same way through
+PRECISION.  A variant of the reference (a mistake or a correct formulation) answers the same way through
 `python -m conformance.variants.client NAME` (conformance/variants).
 """
 import argparse
@@ -35,7 +35,7 @@ def main(argv=None):
         prog="python -m conformance.clients.python",
         description="Answer scenery's flat cases (stdin) with the reference implementation (stdout), "
                     "in binary64.",
-        epilog="A mutant of the reference: python -m conformance.variants.client NAME")
+        epilog="A variant of the reference: python -m conformance.variants.client NAME")
     parser.add_argument("--rounded", choices=("binary32", "binary64"), metavar="PRECISION",
                         help="answer with the rounds-once functions (spec/15) at PRECISION "
                              "(binary32 or binary64) instead")

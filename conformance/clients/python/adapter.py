@@ -1,7 +1,7 @@
 """One case line in, one answer line out, computed by a kit of the reference's classes.
 
 A kit is the four classes a case needs — Ray, Sphere, Plane, Scene — so that
-a mutant (conformance/variants) can swap one of them for a wrong variant and
+a variant (conformance/variants) can swap one of them for a wrong variant and
 run through exactly the same code.  Numbers are read with float.fromhex
 (the flat form writes hex floats) and written with repr, the shortest
 decimal that round-trips, which strtod reads exactly.
