@@ -20,7 +20,7 @@ import pytest
 from conformance import variants as mutants
 from conformance.variants import FORMULATIONS, compiled
 from conformance.variants.__main__ import PASSING, load_table, markdown, markdown_passing, unfair_problems
-from conformance.variants.check import claimed, failed_ids, formulation_report, report_for, worst_margin
+from conformance.variants.check import answer_lines, claimed, failed_ids, formulation_report, report_for, worst_margin
 from conformance.variants.formulations import Compiled, one_right_answer
 from conformance.precision import NAMES
 
@@ -149,6 +149,8 @@ def test_the_passing_record_is_the_table(committed_suite):
             assert row["claimed"] == len(claimed(committed_suite, formulation, precision)), f"{name}: {RERECORD}"
             assert row["known_unfair"] == len(formulation.unfair(precision)), f"{name}: {RERECORD}"
             assert row["worst_margin"] is not None and 0 <= row["worst_margin"] <= 1, (name, precision, row)
+            assert (row["differ"] == 0) == (name == "reference-stable"), \
+                f"{name} answers every case as the reference does at {precision}: it proves nothing"
     # the seeds: the reference itself, the rounds-once reference, two whole-function sphere formulations
     assert {"reference-stable", "rounds-once"} <= set(FORMULATIONS)
     replaced = [f.answers.replacement for f in FORMULATIONS.values()
@@ -183,7 +185,10 @@ def test_every_formulation_passes_its_sample(committed_suite, name, precision):
     formulation fails exactly its known failures, and its worst margin is the recorded one."""
     formulation, recorded = FORMULATIONS[name], PASSED[name][precision]
     cases = _sample(committed_suite, formulation, precision)
-    report = formulation_report(committed_suite, formulation, precision, cases)
+    lines = answer_lines(formulation.answer(precision), cases)
+    ours = answer_lines(reference(precision).answer, cases)
+    assert sum(lines[c.id] != ours[c.id] for c in cases) <= recorded["differ"], RERECORD
+    report = formulation_report(committed_suite, formulation, precision, cases, lines)
     assert not report.problems, report.problems
     failed = failed_ids(report)
     known = formulation.unfair(precision)
