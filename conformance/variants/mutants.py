@@ -1,5 +1,5 @@
-"""Deliberately wrong variants of the reference — a catalogue of implementers' mistakes — that
-the suite must catch, at binary32 and at binary64.
+"""The must-fail table: deliberately wrong variants of the reference — a catalogue of implementers'
+mistakes — that the suite must catch, at binary32 and at binary64.
 
 Each mutant is one change to one line of the reference's source (the
 tangled reference/, never edited) or of the Python client's adapter that
@@ -9,16 +9,14 @@ change evaluated in binary64 and in binary32.  A line that is no longer in
 the reference exactly once makes building the mutant fail loudly, so a
 change to the spec cannot silently turn a mutant into the reference.
 
-`python -m conformance.mutants` grades the reference and every mutant on
+`python -m conformance.variants` grades the reference and every mutant on
 every case at both precisions and records the cases that catch each in
-catching.json, the table tests/test_mutants.py checks.  A mutant no case
+catching.json, the table tests/test_variants.py checks.  A mutant no case
 can catch at a precision says why in `equivalent`.
 """
 from typing import NamedTuple
 
-from .compiled import ADAPTER, Change, MutantError, build
-
-__all__ = ["MUTANTS", "Mutant", "MutantError", "Change", "build"]
+from .compiled import ADAPTER, Change, build
 
 
 class Mutant(NamedTuple):
@@ -30,6 +28,10 @@ class Mutant(NamedTuple):
     def build(self, precision):
         """This mutant compiled for `precision`: a compiled.Build."""
         return build(precision, self.change)
+
+    def answer(self, precision):
+        """This mutant's answer function at `precision` (case line -> answer line)."""
+        return self.build(precision).answer
 
 
 def _m(name, description, module, function, old, new, **equivalent):
