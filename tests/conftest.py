@@ -14,7 +14,7 @@ import pytest
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
 from conformance.mutants.check import answer_lines, report_for
-from conformance.runner import cli
+from conformance.runner import session
 
 CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
 
@@ -66,7 +66,7 @@ def cpp_reports(cpp_drivers, committed_suite):
     """{build: the runner's Report on every committed binary32 case}, as `make check-cpp` grades them
     (the rounded build with the strict grade, --max-ulps 0.5)."""
     cases = committed_suite.select("binary32")
-    return {name: cli.check_command(committed_suite, cases, "binary32", command, timeout=300,
+    return {name: session.grade_command(committed_suite, cases, "binary32", command, timeout=300,
                                     max_ulps=0.5 if name == "rounded" else None)
             for name, command in cpp_drivers.items()}
 

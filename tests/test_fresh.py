@@ -1,9 +1,10 @@
-"""Fresh cases (conformance/generator/fresh.py) and the soak (conformance/runner/soak.py).
+"""Fresh cases (conformance/generator/fresh.py) and the soak (conformance/runner/session.py).
 
 A fresh suite is written in the committed form, valid against the schema,
 its ids say their seed and regenerate their cases alone, and the runner
 grades it with --vectors; `run --soak` passes a correct implementation and
-fails a wrong one, and each failure's printed command reproduces it.  The
+fails a wrong one, each failure's printed command reproduces it, and the soak's report is
+`run`'s for the same answers.  The
 C++ client's builds are used where g++ is (the session's cpp_drivers);
 elsewhere the reference's client and a deliberately wrong Python driver.
 """
@@ -22,8 +23,8 @@ import pytest
 from conformance import suite as vectors
 from conformance.generator import fresh
 from conformance.generator.writer import case_document
-from conformance.runner import cli
-from conformance.runner.soak import Serials, Soak
+from conformance.runner import cli, session
+from conformance.runner.session import FreshCases, Serials
 
 ROOT = Path(__file__).resolve().parent.parent
 PY = sys.executable
@@ -200,8 +201,8 @@ def test_a_soak_passes_a_correct_implementation(soaks):
     assert status == 0, out + err
     assert "PASS: " in out and "total" in out
     summary = json.loads(report.read_text())
-    assert summary["ok"] and summary["graded"] + sum(
-        row["skipped"] for row in summary["families"].values()) == 2000
+    assert summary["ok"] and summary["cases"] + summary["skipped"] == 2000
+    assert summary["report_format"] == 1 and summary["fresh"]["cases"] == 2000
 
 
 def test_a_soak_fails_a_wrong_implementation_and_each_command_reproduces(implementations, soaks):
@@ -211,8 +212,16 @@ def test_a_soak_fails_a_wrong_implementation_and_each_command_reproduces(impleme
     summary = json.loads(report.read_text())
     assert summary["failed"] > 20 and not summary["ok"]
     assert summary["families"]["sphere/far-sphere"]["fail"] > 0
-    shown = [line.strip() for line in out.splitlines() if line.startswith("    python -m conformance")]
-    assert len(shown) == 20 and f"and {summary['failed'] - 20} more" in out
+    shown = [line.split("again:", 1)[1].strip() for line in out.splitlines()
+             if line.startswith("      again:    python -m conformance")]
+    # the worst --worst (3) of each failing family, each with the command that runs it again
+    failing = {group: row["fail"] - row["unanswered"] for group, row in summary["families"].items()
+               if row["fail"] > row["unanswered"]}
+    assert len(shown) == sum(min(3, n) for n in failing.values()) > 0
+    for group, n in failing.items():
+        assert f"\n{group}: {n} failed" in out
+        assert n <= 3 or f"  ... and {n - 3} more (--worst N shows more; --json FILE " in out
+    assert len(summary["failures"]) == sum(min(session.KEPT, n) for n in failing.values())
     first = summary["failures"][0]
     assert shown[0] == first["reproduce"] == shlex.join(
         ["python", "-m", "conformance", "run", "--case", first["id"], "--precision", precision,
@@ -241,11 +250,12 @@ def test_a_program_that_reads_everything_first_is_graded_case_by_case(tmp_path):
     """With a window of 8 cases, 150 of 160 are drawn again from their ids when their answers
     come; the serials answered in reverse still end as one run."""
     mix = fresh.select(["point_at/random", "normal_at/random"])
-    run = Soak(160, 3, mix, "binary64", script(tmp_path, "read_all.py", READ_ALL), timeout=60,
-               window=8).run()
-    assert run.ok, run.render()
-    assert run.graded == 160 and run.regenerated == 152
-    assert run.done.lo == [1] and run.done.hi == [160]
+    source = FreshCases(160, 3, mix, "binary64", window=8)
+    report = session.soak(160, 3, mix, "binary64", script(tmp_path, "read_all.py", READ_ALL),
+                          timeout=60, source=source)
+    assert report.ok, report.render()
+    assert report.cases == 160 and source.regenerated == 152 == report.fresh["regenerated"]
+    assert source.done.lo == [1] and source.done.hi == [160]
 
 
 MISBEHAVES = """\
@@ -265,16 +275,18 @@ MISBEHAVES = """\
 
 def test_a_soak_sees_missing_duplicate_and_unasked_answers(tmp_path):
     mix = fresh.select(["point_at/random", "normal_at/random"])      # in turn: 5 is point_at's
-    run = Soak(12, 3, mix, "binary64", script(tmp_path, "misbehaves.py", MISBEHAVES),
-               timeout=60).run()
-    problems = "\n".join(run.problems())
-    assert not run.ok and run.failed == 0 and run.unanswered == 1
+    report = session.soak(12, 3, mix, "binary64", script(tmp_path, "misbehaves.py", MISBEHAVES),
+                          timeout=60)
+    problems = "\n".join(report.problems)
+    rows = report.rows()
+    # the one failure is the unanswered case
+    assert not report.ok and report.failures == 1 and rows["point_at/random"]["unanswered"] == 1
     assert "1 cases got no answer: point_at/random/s3-5" in problems
     assert "--case point_at/random/s3-5" in problems
     assert "1 cases answered more than once" in problems
     assert "1 answers for cases that were not asked" in problems and "1 lines that are no" in problems
-    assert run.tally["point_at/random"]["fail"] == 1 and run.tally["normal_at/random"]["fail"] == 0
-    assert run.tally["normal_at/random"]["pass"] == 6 and run.tally["point_at/random"]["pass"] == 5
+    assert rows["point_at/random"]["fail"] == 1 and rows["normal_at/random"]["fail"] == 0
+    assert rows["normal_at/random"]["pass"] == 6 and rows["point_at/random"]["pass"] == 5
 
 
 def test_serials_keep_runs():
@@ -291,3 +303,60 @@ def test_serials_keep_runs():
     for x in order[150:]:
         kept.add(x)
     assert (kept.lo, kept.hi, list(kept.gaps(200))) == ([1], [200], [])
+
+
+# -- one session: run and --soak say the same of the same answers --------------------------
+
+def report_from_table_on(out):
+    """A report from its table on: what the answers decide.  The title (what was graded, in
+    how long) and a soak's note under it (the cases skipped or drawn again) say how the
+    cases came, and differ by design."""
+    lines = out.splitlines()
+    return lines[lines.index(""):]
+
+
+def same_answers_both_ways(tmp_path, precision, run_args, soak_args, command):
+    """(run's stdout and JSON, the soak's stdout and JSON) for the same command."""
+    done = {}
+    for name, args in (("run", run_args), ("soak", soak_args)):
+        report = tmp_path / f"{name}.json"
+        proc = subprocess.run([PY, "-m", "conformance", "run", *args, "--precision", precision,
+                               "--json", str(report), "--", *command],
+                              cwd=ROOT, capture_output=True, text=True, timeout=300)
+        done[name] = proc.returncode, proc.stdout, json.loads(report.read_text())
+    return done["run"], done["soak"]
+
+
+SAME = ("families", "ulps", "ulps_unflagged", "output_problems", "digits", "failed", "failures",
+        "ok", "cases", "max_ulps", "report_format", "run_problems")
+"""What the JSON of run and of --soak must agree on: everything the answers decide."""
+
+
+@pytest.mark.parametrize("how", ["generate", "case"])
+def test_run_and_soak_print_the_same_report_for_the_same_answers(how, tmp_path):
+    """The same fresh cases graded by `run` (a generated suite with --vectors, or the ids with
+    --case) and by `run --soak`, answered by the same wrong driver: the same report from the
+    table on (hints, worst cases, the commands that run them again, the verdict), and the
+    same JSON but for the title's fields."""
+    wrong = script(tmp_path, "wrong.py", WRONG)
+    if how == "generate":       # one family: the soak's serials are the generated suite's
+        count, seed = 60, 11
+        out = tmp_path / "fresh"
+        assert cli.main(["generate", "--family", "far-sphere", "--count", str(count), "--seed",
+                         str(seed), "--out", str(out)]) == 0
+        run_args = ["--vectors", str(out)]
+        soak_args = ["--soak", str(count), "--seed", str(seed), "--family", "far-sphere"]
+    else:                       # families in turn: the ids the soak draws, named one by one
+        count, seed = 24, 4
+        mix = fresh.select(["far-sphere", "sphere/grazing", "point_at/random"], "binary64")
+        ids = [fresh.fresh_id(mix[(s - 1) % len(mix)].name, seed, s) for s in range(1, count + 1)]
+        run_args = [a for i in ids for a in ("--case", i)]
+        soak_args = ["--soak", str(count), "--seed", str(seed)] + [
+            a for f in mix for a in ("--family", f.name)]
+    (run_status, run_out, run_json), (soak_status, soak_out, soak_json) = same_answers_both_ways(
+        tmp_path, "binary64", run_args, soak_args, wrong)
+    assert run_status == soak_status == 1, run_out + soak_out
+    assert "sphere/far-sphere: " in run_out and "      again:    " in run_out   # something to compare
+    assert report_from_table_on(run_out) == report_from_table_on(soak_out)
+    assert {k: run_json[k] for k in SAME} == {k: soak_json[k] for k in SAME}
+    assert run_json["fresh"] is None and soak_json["fresh"]["cases"] == count

@@ -18,7 +18,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from conformance.clients.python import rounded as client
-from conformance.runner import cli
+from conformance.runner import session
 from reference import NO_HIT, Plane, Sphere
 from reference import rounded
 from test_rounded import beside, near_midpoint
@@ -34,7 +34,7 @@ def test_every_binary32_case_passes_the_strict_grade(committed_suite, rounded_an
     """Every binary32 case of the other operations (tests/test_rounded.py grades the spheres')."""
     cases = [c for c in committed_suite.select("binary32") if c.id in rounded_answers]
     assert {c.file for c in cases} == {"plane", "point_at", "normal_at", "scene", "errors"}
-    report = cli.check_text(committed_suite, cases, "binary32", "\n".join(rounded_answers.values()),
+    report = session.grade_text(committed_suite, cases, "binary32", "\n".join(rounded_answers.values()),
                             "the rounds-once reference", offline=True, max_ulps=0.5)
     assert report.ok and not report.problems, report.render()
 
@@ -44,7 +44,7 @@ def test_binary64_answers_are_the_expected_bits(committed_suite):
     other operations, graded at --max-ulps 0 (the exact rung answers them all)."""
     cases = [c for c in committed_suite.select("binary64") if c.file != "sphere"][::8]
     text = "\n".join(client.answer(c.line, "binary64") for c in cases)
-    report = cli.check_text(committed_suite, cases, "binary64", text, "the rounds-once reference",
+    report = session.grade_text(committed_suite, cases, "binary64", text, "the rounds-once reference",
                             offline=True, max_ulps=0)
     assert report.ok and not report.problems, report.render()
 

@@ -17,7 +17,7 @@ import runner_vectors
 from conformance import suite as vectors
 from conformance.generator.tolerance import K
 from conformance.precision import BINARY32
-from conformance.runner import answers, cli
+from conformance.runner import answers, cli, session
 from conformance.runner.grading import excess, grade
 from conformance.suite import ACCEPTABLE, FAIL, PASS
 from conformance.runner.numbers import parse_number
@@ -318,7 +318,8 @@ def test_a_crash_is_the_first_line_with_the_end_of_standard_error_below(vector_d
                           "    | starting"]
     assert lines[10:12] == ["    | assertion failed: ?[31ma > 0", ""]     # no terminal control gets through
     report = json.loads((tmp_path / "report.json").read_text())
-    assert list(report)[:4] == ["precision", "source", "ok", "run_problems"]
+    assert list(report)[:5] == ["report_format", "precision", "source", "ok", "run_problems"]
+    assert report["report_format"] == 1
     assert report["run_problems"] == ["killed by SIGSEGV after answering 0 of 33 cases"]
 
 
@@ -392,7 +393,7 @@ def test_an_implementation_that_never_reads_its_input(suite):
     """A megabyte of case lines to a command that reads none: no deadlock, no traceback."""
     case = suite.cases["sphere/lab-example/0000"]
     command = [PY, "-c", "print('sphere/lab-example/0000 2 1 3')"]
-    report = cli.check_command(suite, [case] * 20000, "binary64", command, timeout=20)
+    report = session.grade_command(suite, [case] * 20000, "binary64", command, timeout=20)
     assert report.verdicts[0].status == PASS
     assert not any("timed out" in p for p in report.problems)
 

@@ -21,7 +21,7 @@ from conformance import suite as vectors
 from conformance.clients.cpp import predicted
 from conformance.clients.python import rounded as rounded_client
 from conformance.precision import to_binary32
-from conformance.runner import cli
+from conformance.runner import session
 
 COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 
@@ -37,7 +37,7 @@ def fixture_suite(tmp_path_factory):
 
 
 def graded(suite, command, precision="binary32"):
-    return cli.check_command(suite, suite.select(precision), precision, command, timeout=120)
+    return session.grade_command(suite, suite.select(precision), precision, command, timeout=120)
 
 
 def test_stable_build_passes_the_fixture(drivers, fixture_suite):
@@ -130,7 +130,7 @@ def test_rounded_build_is_the_rounds_once_reference(cpp_drivers, committed_suite
     set every answer comes from the C++ exact rungs alone, and a scene compares every pair of
     hits exactly: still the reference's answers, on the cases the fast rungs settle too."""
     cases = committed_suite.select("binary32")
-    answers, stderr = driver_answers(cpp_drivers["rounded"], cli.feed_text(cases),
+    answers, stderr = driver_answers(cpp_drivers["rounded"], session.feed_text(cases),
                                      **({"SCENERY_EXACT": "1"} if exact else {"SCENERY_RUNGS": "1"}))
     spheres, solved = rounded_spheres["binary32"]
     want = {c.id: [count, t1, t2] for c, ((count, t1, t2), _) in zip(spheres, solved)}

@@ -20,7 +20,7 @@ import pytest
 
 import runner_vectors
 from conformance import suite as vectors
-from conformance.runner import cli
+from conformance.runner import session
 from conformance.runner.numbers import parse_number
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -59,7 +59,7 @@ def driver(drivers):
 
 
 def graded(suite, command, precision="binary64"):
-    return cli.check_command(suite, suite.select(precision), precision, command, timeout=120)
+    return session.grade_command(suite, suite.select(precision), precision, command, timeout=120)
 
 
 @pytest.mark.parametrize("precision", FEATURES)
@@ -116,7 +116,7 @@ def _bits(word):
 @pytest.mark.skipif(not COMMITTED, reason="the generated vectors are not committed yet")
 def test_the_answers_are_the_references_bit_for_bit(driver, committed_suite, reference_answers):
     cases = committed_suite.select("binary64")
-    text = cli.feed_text(cases)
+    text = session.feed_text(cases)
     done = subprocess.run(driver, input=text, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     rust = {words[0]: [_bits(w) if w != "error" else w for w in words[1:]]
@@ -141,7 +141,7 @@ def _is_binary32(x):
 def test_binary32_answers_are_written_as_the_exact_binary32_numbers(drivers):
     """The runner reads answers in binary64: f32's shortest form ('1.5343146e2') is not the f32 it names."""
     cases = vectors.load().select("binary32")
-    done = subprocess.run(drivers["binary32"], input=cli.feed_text(cases), capture_output=True, text=True,
+    done = subprocess.run(drivers["binary32"], input=session.feed_text(cases), capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 0, done.stderr
     inexact = [line for line in done.stdout.splitlines()

@@ -5,7 +5,7 @@ line by line, so this is `python -m conformance run -- python -m
 conformance.mutants.client NAME` without a subprocess per variant.
 """
 from ..progress import progress as show_progress
-from ..runner import cli
+from ..runner import session
 from . import MUTANTS
 from .compiled import build
 
@@ -24,7 +24,7 @@ def answer_lines(answer, cases):
 def report_for(answer, suite, cases, precision, label, lines=None):
     """The runner's Report for `answer` on `cases` (or for its answer `lines`, given)."""
     lines = answer_lines(answer, cases) if lines is None else lines
-    return cli.check_text(suite, cases, precision, "\n".join(lines.values()) + "\n", label,
+    return session.grade_text(suite, cases, precision, "\n".join(lines.values()) + "\n", label,
                           offline=False)
 
 

@@ -1,5 +1,6 @@
-"""scenery run|grade|list|cases|generate (python -m conformance ... in the repository): check an
-implementation against the vectors, or against fresh cases (generate, run --soak, run --case)."""
+"""scenery run|grade|list|cases|generate|spec (python -m conformance ... in the repository): the
+command line.  It parses the arguments and hands the grading to conformance/runner/session.py,
+which `run`, `grade` and `run --soak` share."""
 import argparse
 import difflib
 import json
@@ -17,21 +18,9 @@ from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
 from ..progress import progress
 from ..sections import chapter, chapters, headings, plain, section_text
-from ..suite import DEFAULT_DIR, FLAT_HEADER, FORMAT_VERSION, Suite, VectorError, identify, load
-from . import answers as answer_protocol
-from . import digits, process, soak
-from .grading import grade
-from .report import Report, shorten
-
-# What `run` allows the command's standard output: enough for any honest answers, not endless
-# output (spec/11, 'Limits').
-OUTPUT_CAP_PER_CASE = 1000
-OUTPUT_CAP_FLOOR = 16 << 20
-
-
-def output_cap(cases):
-    """The bytes of standard output allowed for `cases` cases."""
-    return max(OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE * cases)
+from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
+from . import session
+from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
 
 
 EPILOG = """\
@@ -289,16 +278,17 @@ def main(argv=None, prog=None):
         if not command:
             print("error: give the command to test after '--'", file=sys.stderr)
             return 2
-        report = check_command(suite, cases, args.precision, command, args.timeout, args.save_answers,
-                               max_ulps=args.max_ulps)
+        report = session.grade_command(suite, cases, args.precision, command, args.timeout,
+                                       args.save_answers, args.max_ulps, prog, named(args.vectors),
+                                       keep_verdicts=False)
     else:
         try:
             text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
         except OSError as exc:
             print(f"error: cannot read {args.results}: {exc}", file=sys.stderr)
             return 2
-        report = check_text(suite, cases, args.precision, text, f"results file {args.results}", offline=True,
-                            max_ulps=args.max_ulps)
+        report = session.grade_text(suite, cases, args.precision, text, f"results file {args.results}",
+                                    offline=True, max_ulps=args.max_ulps, keep_verdicts=False)
     return finish(report, args, prog)
 
 
@@ -311,9 +301,13 @@ def finish(report, args, prog):
         except OSError as exc:
             print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
             return 2
-    if not report.started:      # a command that does not exist is a usage problem, not a failure
-        return 2
-    return 0 if report.ok else 1
+    return session.exit_status(report)
+
+
+def named(vectors):
+    """The --vectors directory as the commands that run a case again name it (None: the
+    committed vectors, named by nothing)."""
+    return None if vectors == DEFAULT_DIR else vectors
 
 
 # -- fresh cases (conformance/generator/fresh.py, spec/11 'Fresh cases and soaking') --
@@ -344,7 +338,7 @@ def generate(args, prog):
 
 
 def run_soak(args, command, prog):
-    """run --soak N: fresh cases streamed to the command (conformance/runner/soak.py)."""
+    """run --soak N: fresh cases streamed to the command (conformance/runner/session.py)."""
     clash = [name for name, given in (("--case", args.case), ("--flag", args.flag),
                                       ("--save-answers", args.save_answers)) if given]
     if clash:
@@ -355,8 +349,9 @@ def run_soak(args, command, prog):
         mix = fresh.select(args.family, args.precision)
     except fresh.FreshError as exc:
         return usage(exc)
-    return soak.soak(args.soak, args.seed or 0, mix, args.precision, command, args.timeout,
-                     args.max_ulps, args.json, prog=prog)
+    report = session.soak(args.soak, args.seed or 0, mix, args.precision, command, args.timeout,
+                          args.max_ulps, prog)
+    return finish(report, args, prog)
 
 
 def run_cases(args, command, prog):
@@ -392,8 +387,9 @@ def run_cases(args, command, prog):
     else:
         chosen.generator_version, chosen.suite_version = GENERATOR_VERSION, __version__
         chosen.digest = "(fresh cases)"
-    report = check_command(chosen, list(chosen.cases.values()), args.precision, command,
-                           args.timeout, args.save_answers, max_ulps=args.max_ulps)
+    report = session.grade_command(chosen, list(chosen.cases.values()), args.precision, command,
+                                   args.timeout, args.save_answers, args.max_ulps, prog,
+                                   named(args.vectors), keep_verdicts=False)
     return finish(report, args, prog)
 
 
@@ -441,96 +437,6 @@ def console(prog=None):
               file=sys.stderr)
         status = 130    # the shell's status for a process ended by SIGINT
     sys.exit(status)
-
-
-def feed_text(cases):
-    """What the implementation reads: the flat header, then one line per case."""
-    return "\n".join([FLAT_HEADER] + [c.line for c in cases]) + "\n"
-
-
-def check_command(suite, cases, precision, command, timeout, save_answers=None, max_ulps=None):
-    """Run `command` on `cases` and grade it (`max_ulps`: the strict grade's bound): the Report."""
-    cap = output_cap(len(cases))
-    with progress(len(cases), command[0], "answer") as bar:
-        outcome = process.run(command, feed_text(cases), timeout, cap, bar.update)
-    if save_answers:
-        try:
-            write_atomically(save_answers, outcome.stdout, make_parents=False)
-        except OSError as exc:
-            print(f"warning: cannot save the answers to {save_answers}: {exc}", file=sys.stderr)
-    source = f"command: {shlex.join(command)}"
-    report = check_text(suite, cases, precision, outcome.stdout, source, offline=False, max_ulps=max_ulps)
-    report.stderr, report.stderr_bytes = outcome.stderr, outcome.stderr_bytes
-    report.started = not outcome.start_error
-    report.run_problems = run_problems(outcome, report, command, timeout, cap)
-    report.source += f" ({outcome.seconds:.2f} s)"
-    return report
-
-
-def run_problems(outcome, report, command, timeout, cap):
-    """What went wrong with the run itself (process.Run `outcome`): what stopped the command,
-    else how it ended if not well, else that it answered nothing or stopped reading.  Each
-    explains the ones after it, so the first that applies is said alone: a list of one line,
-    or empty for a clean run."""
-    cases = len(report.verdicts)
-    answered = cases - sum("unanswered" in v.tags for v in report.verdicts)
-    so_far = f"after answering {answered} of {cases} cases"
-    if outcome.start_error:
-        return [f"could not start {command[0]!r}: {outcome.start_error}"]
-    if outcome.timed_out:
-        return [f"timed out after {timeout:g} s and was killed, {so_far} (the limit: --timeout SECONDS)"]
-    if outcome.truncated:
-        return [f"wrote more than {cap} bytes to standard output and was stopped, {so_far} (the cap: "
-                f"{OUTPUT_CAP_PER_CASE} bytes per case, at least {OUTPUT_CAP_FLOOR >> 20} MiB)"]
-    if process.describe_status(outcome.status):
-        return [f"{process.describe_status(outcome.status)} {so_far}"]
-    if not answered:
-        return [f"exited with status 0 without answering any of the {cases} cases"]
-    if outcome.stopped_reading and answered < cases:
-        return [f"stopped reading its standard input before the last case, {so_far}"]
-    return []
-
-
-def check_text(suite, cases, precision, text, source, offline, max_ulps=None):
-    """Grade answer `text` for `cases` (`max_ulps`: the strict grade's bound): the Report
-    (protocol problems included)."""
-    operations = {c.id: c.operation for c in cases}
-    everything = {c.id: c.operation for c in suite.cases.values()}
-    answers = answer_protocol.read(text, everything)
-    verdicts = [grade(c, answers.by_id.get(c.id), precision, max_ulps) for c in cases]
-    report = Report(precision, source, verdicts, generator_version=suite.generator_version,
-                    suite_version=suite.suite_version, vectors_digest=suite.digest,
-                    printing=digits.check(text, verdicts, precision), max_ulps=max_ulps)
-    problems = report.output_problems
-
-    def examples(items, show):
-        return "; ".join(show(x) for x in items[:3]) + (" ..." if len(items) > 3 else "")
-
-    not_asked = [i for i in answers.by_id if i not in operations]
-    if not_asked and not offline:
-        problems.append(f"{len(not_asked)} answers for cases that were not asked: "
-                        f"{examples(not_asked, str)}")
-    unanswered = [v.case.id for v in verdicts if "unanswered" in v.tags]
-    if unanswered:
-        problems.append(f"{len(unanswered)} cases got no answer: {examples(unanswered, str)}")
-    malformed = [v.answer for v in verdicts if "malformed" in v.tags]
-    if malformed:
-        problems.append(f"{len(malformed)} malformed answers (graded as failures): "
-                        + examples(malformed, lambda a: f"line {a.line_number} '{shorten(a.text)}': {a.problem}"))
-    if answers.unknown:
-        problems.append(f"{len(answers.unknown)} answers for ids that are no case: "
-                        + examples(answers.unknown, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
-    if answers.garbage:
-        problems.append(f"{len(answers.garbage)} lines that are no answer (no case id first): "
-                        + examples(answers.garbage, lambda x: f"line {x[0]} '{shorten(x[1])}'"))
-    duplicated = [i for i in answers.duplicates if i in operations]
-    if duplicated:
-        problems.append(f"{len(duplicated)} cases answered more than once (the first answer is graded): "
-                        f"{examples(duplicated, str)}")
-    nans = [v.case.id for v in verdicts if "nan" in v.tags]
-    if nans:
-        problems.append(f"{len(nans)} answers contain NaN: {examples(nans, str)}")
-    return report
 
 
 def list_suite(suite):

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, replace
 
 from ..operations import inside, scene_interval
-from ..suite import FAIL, matches
+from ..suite import matches
 from .numbers import DIGITS, significant_digits
 
 
@@ -35,37 +35,70 @@ class Printing:
                 "message": self.message}
 
 
-def carried(text):
-    """The most significant digits a decimal number in the answer lines `text` carries, or None
-    when they carry no decimal number, or a hex float (exact, whatever its digits)."""
-    most = None
-    for line in text.splitlines():
-        words = line.split()
-        if not words or words[0].startswith("#"):
-            continue
+class Carried:
+    """The most significant digits a decimal number in the answers graded carries, folded line
+    by line; None when they carry no decimal number, or a hex float (exact, whatever its
+    digits)."""
+
+    def __init__(self):
+        self.most, self.hex = None, False
+
+    def see(self, words):
+        """Fold in one answer line's words (its id first); the digits that line carries at most
+        (None: no decimal number)."""
+        here = None
         for token in words[1:]:
             digits = significant_digits(token)
             if digits is None and token.lower().lstrip("+-").startswith("0x"):
-                return None
+                self.hex = True
             if digits is not None:
-                most = digits if most is None else max(most, digits)
-    return most
+                here = digits if here is None else max(here, digits)
+        if here is not None:
+            self.most = here if self.most is None else max(self.most, here)
+        return here
+
+    @property
+    def digits(self):
+        return None if self.hex else self.most
 
 
-def check(text, verdicts, precision):
-    """The Printing of answer `text` if it carries too few digits and that explains some failure
-    (each such verdict tagged `digits`, its reason saying so), else None."""
-    digits, needed = carried(text), DIGITS[precision]
-    if digits is None or digits >= needed:
+def carried(text):
+    """The Carried digits of answer `text` (every line not a comment)."""
+    folded = Carried()
+    for line in text.splitlines():
+        words = line.split()
+        if words and not words[0].startswith("#"):
+            folded.see(words)
+    return folded.digits
+
+
+def explained_up_to(verdict, precision, lowest):
+    """The most printed digits, from `lowest` (the digits its own line carries; no line carries
+    fewer than the answers do at most) to one short of what `precision` needs, whose rounding
+    explains the failed `verdict`: an outcome would match had each number been anywhere
+    within it.  None if `lowest` already does not; a failure by --max-ulps alone already
+    matches an outcome, and an unanswered case has nothing printed.  Fewer digits round
+    more widely, so a failure explained at some digits is explained at fewer: the report
+    needs only this number to decide at the end, when the answers' digits are known."""
+    if verdict.answer is None or "ulps" in verdict.tags:
         return None
-    failed = [v for v in verdicts if v.status == FAIL]
-    # a failure by --max-ulps alone already matches an outcome: the nudge would say nothing
-    explained = [v for v in failed if v.answer is not None and "ulps" not in v.tags
-                 and explained_by_digits(v.case, v.answer, precision, digits)]
-    for v in explained:
-        v.tags.add("digits")
-        v.reason += f" (within the rounding of {digits} printed digits)"
-    return Printing(digits, needed, len(explained), len(failed), precision) if explained else None
+    found = None
+    for digits in range(max(lowest or 1, 1), DIGITS[precision]):
+        if not explained_by_digits(verdict.case, verdict.answer, precision, digits):
+            break
+        found = digits
+    return found
+
+
+def printing(carried_digits, report, precision):
+    """The Printing of answers that carry `carried_digits` if that is too few and explains
+    some of `report`'s failures (folded with explained_up_to), else None."""
+    needed = DIGITS[precision]
+    if carried_digits is None or carried_digits >= needed:
+        return None
+    explained = sum(n for row in report.families.values() for level, (n, *_) in row.levels.items()
+                    if level >= carried_digits)
+    return Printing(carried_digits, needed, explained, report.failures, precision) if explained else None
 
 
 def _rounding(x, digits):

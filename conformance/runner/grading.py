@@ -31,6 +31,7 @@ class Verdict:
     tags: set = field(default_factory=set)   # a failure's patterns; an acceptable answer's flags
     ulps: float = None            # the largest error in ulps of the exact value, when measured (ulps.py)
     unflagged: bool = False       # no flag makes the outcome uncertain: --max-ulps applies
+    explained_digits: int = None  # a failure: the most printed digits whose rounding explains it
 
 
 def grade(case, answer, precision, max_ulps=None):

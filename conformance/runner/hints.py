@@ -195,43 +195,49 @@ BY_KEY = {hint.key: hint for hint in TABLE}
 
 
 def for_family(group, failures):
-    """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts.
+    """The hints for a failing family: `group` is 'file/family', `failures` its failed Verdicts
+    (for_counts on what they show)."""
+    counts, unexplained = {}, 0
+    for v in failures:
+        tags = {"digits"} if "digits" in v.tags else v.tags
+        for tag in tags:
+            counts[tag] = counts.get(tag, 0) + 1
+        unexplained += not any(f"tag:{t}" in BY_KEY for t in tags)
+    return for_counts(group, counts, unexplained, len(failures),
+                      {f for v in failures for f in v.case.flags}, failures[0].case.operation)
 
-    Each as (Hint, how many of the failures it explains), most first.  A
-    failure the digit count explains counts for that alone.  What the
-    answers show comes before what the inputs provoke (diagnose.py), which
-    is left out when one pattern in the answers explains half of the
+
+def for_counts(group, counts, unexplained, failures, flags, operation):
+    """The hints for a failing family from what its `failures` answered failures show: `group`
+    is 'file/family', `counts` how many show each tag (a failure the digit count explains
+    counting for 'digits' alone), `unexplained` how many show no tag with a hint, `flags`
+    their cases' flags, `operation` their operation.
+
+    Each as (Hint, how many of the failures it explains), most first.  What
+    the answers show comes before what the inputs provoke (diagnose.py),
+    which is left out when one pattern in the answers explains half of the
     failures: a negative t in a far-sphere case is a logic error first,
     whatever the distance.  The failures no tag's hint explains get the
     family's hint, sorted in with the tags' by how many it explains; a
     family with no other hint gets its flags', else its operation's.
     """
     file, family = group.split("/", 1)
-    counts = {}
-    unexplained = []
-    for v in failures:
-        tags = {"digits"} if "digits" in v.tags else v.tags
-        for tag in tags:
-            counts[tag] = counts.get(tag, 0) + 1
-        if not any(f"tag:{t}" in BY_KEY for t in tags):
-            unexplained.append(v)
+    counts = {t: n for t, n in counts.items() if n}
     patterns = [t for t in counts if t not in diagnose.TAGS and f"tag:{t}" in BY_KEY]
     provoked = [t for t in counts if t in diagnose.TAGS and f"tag:{t}" in BY_KEY]
-    if patterns and max(counts[t] for t in patterns) * 2 >= len(failures):
+    if patterns and max(counts[t] for t in patterns) * 2 >= failures:
         provoked = []
     chosen = [(BY_KEY[f"tag:{t}"], counts[t]) for t in
               sorted(patterns + provoked, key=lambda t: (-counts[t], t in diagnose.TAGS, t))]
     if unexplained and f"family:{group}" in BY_KEY:
         if chosen:      # sorted in with the tags' hints, after those explaining as many
-            n = len(unexplained)
-            at = next((i for i, (_, count) in enumerate(chosen) if count < n), len(chosen))
-            chosen.insert(at, (BY_KEY[f"family:{group}"], n))
+            at = next((i for i, (_, count) in enumerate(chosen) if count < unexplained), len(chosen))
+            chosen.insert(at, (BY_KEY[f"family:{group}"], unexplained))
         else:
             chosen.append((BY_KEY[f"family:{group}"], None))
     if not chosen:      # the general hints only where nothing more particular is said
-        flags = sorted({f for v in failures for f in v.case.flags})
-        chosen = [(BY_KEY[f"flag:{f}"], None) for f in flags if f"flag:{f}" in BY_KEY]
+        chosen = [(BY_KEY[f"flag:{f}"], None) for f in sorted(flags) if f"flag:{f}" in BY_KEY]
     if not chosen:
-        keys = (f"operation:{file}", f"operation:{failures[0].case.operation}")
+        keys = (f"operation:{file}", f"operation:{operation}")
         chosen = [(BY_KEY[k], None) for k in keys if k in BY_KEY][:1]
     return chosen

@@ -1,27 +1,33 @@
-"""Running the implementation under test: feed its standard input, collect its output.
+"""Running the implementation under test: feed its standard input, hand on its answer lines.
 
 The command may crash, hang, stop reading, or print without end; none of
 that may take the runner down.  Input is written and output read on
-separate threads (so neither pipe can fill and deadlock the other), the
-whole run has a deadline, and the process group is killed when it passes.
-Two limits stop the command: the deadline and a cap on its standard
-output.  Its standard error never does: it is read to the end however much
-the command writes there (debug output is no fault), and only its last
-STDERR_KEPT bytes are kept, for the report.
+separate threads (so neither pipe can fill and deadlock the other), each
+line of output is handed on as it arrives (so that a soak of any length is
+graded in constant memory), and the process group is killed when a limit
+passes.  Two limits stop the command: the time (the whole run's, or, for a
+stream of fresh cases, the longest it may neither read a case nor write an
+answer) and a cap on the bytes of its standard output.  Its standard error
+never does: it is read to the end however much the command writes there
+(debug output is no fault), and only its last STDERR_KEPT bytes are kept,
+for the report.
 """
 import os
 import signal
 import subprocess
 import threading
 import time
+import traceback
 from dataclasses import dataclass
 
 STDERR_KEPT = 64 << 10      # bytes of the command's standard error kept: its tail
+LINE_LIMIT = 1 << 16        # bytes read as one line at most: a longer one is cut in pieces
+TICK = 0.25                 # seconds between the watcher's looks at the clock
 
 
 @dataclass
 class Run:
-    stdout: str = ""
+    output: bytes = b""         # its standard output, up to the cap, when asked to keep it
     stderr: str = ""            # the last STDERR_KEPT bytes of its standard error
     stderr_bytes: int = 0       # how many it wrote there in all
     status: int = None          # exit status; negative: killed by that signal
@@ -29,14 +35,17 @@ class Run:
     truncated: bool = False     # standard output passed the cap and the process was stopped
     start_error: str = ""       # why the command could not be started at all
     stopped_reading: bool = False
+    internal_error: str = ""    # a bug of ours: drawing a case or grading an answer raised
     seconds: float = 0.0
 
 
-def run(command, text, timeout, output_cap, on_lines=None):
-    """Run `command` with `text` on its stdin; never raises for the command's sake.
-
-    `on_lines(n)`, if given, is called from the reading thread as answer lines arrive.
-    """
+def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=False):
+    """Run `command`, writing the texts of the iterable `chunks` to its standard input (each
+    flushed at once: the command may answer before it reads more) and calling
+    `on_line(number, text)` from the reading thread with each line of its standard output
+    as it arrives.  `timeout`: seconds for the whole run, or with `idle` the longest the
+    command may neither read nor write.  Never raises for the command's sake; a
+    KeyboardInterrupt kills it and is raised again."""
     result = Run()
     started = time.monotonic()
     try:
@@ -48,31 +57,50 @@ def run(command, text, timeout, output_cap, on_lines=None):
     except ValueError as exc:
         result.start_error = str(exc)
         return result
-    chunks, tail = [], bytearray()
-    cap_hit = threading.Event()
+    kept, tail = [], bytearray()
+    stop = threading.Event()
+    moved = [time.monotonic()]          # when either side last moved
 
     def feed():
         try:
-            process.stdin.write(text.encode())
-            process.stdin.close()
+            for chunk in chunks:
+                if stop.is_set():
+                    break
+                process.stdin.write(chunk.encode())
+                process.stdin.flush()
+                moved[0] = time.monotonic()
         except (BrokenPipeError, OSError, ValueError):
             result.stopped_reading = True
+        except Exception:               # a case that cannot be drawn: ours, not the command's
+            result.internal_error = traceback.format_exc()
+            stop.set()
+            kill(process)
+        finally:
+            try:
+                process.stdin.close()
+            except OSError:
+                pass
 
     def collect():
-        size = 0
-        while True:
-            block = process.stdout.read1(65536)
-            if not block:
-                return
-            if on_lines:
-                on_lines(block.count(b"\n"))
-            size += len(block)
+        size, number = 0, 0
+        while raw := process.stdout.readline(LINE_LIMIT):
+            moved[0] = time.monotonic()
+            size += len(raw)
             if size > output_cap:
-                cap_hit.set()
-                chunks.append(block[: max(0, output_cap - size + len(block))])
+                result.truncated = True
+                stop.set()
                 kill(process)
                 return
-            chunks.append(block)
+            if keep_output:
+                kept.append(raw)
+            number += 1
+            try:
+                on_line(number, raw.decode("utf-8", errors="replace"))
+            except Exception:           # the grader failed: ours, not the command's
+                result.internal_error = traceback.format_exc()
+                stop.set()
+                kill(process)
+                return
 
     def drain():
         while block := process.stderr.read1(65536):
@@ -80,25 +108,35 @@ def run(command, text, timeout, output_cap, on_lines=None):
             tail.extend(block)
             del tail[:-STDERR_KEPT]
 
-    threads = [threading.Thread(target=feed, daemon=True),
-               threading.Thread(target=collect, daemon=True),
-               threading.Thread(target=drain, daemon=True)]
+    threads = [threading.Thread(target=f, daemon=True) for f in (feed, collect, drain)]
     try:
         for thread in threads:
             thread.start()
-        process.wait(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        result.timed_out = True
-        kill(process)
-        process.wait()
+        reader = threads[1]
+        while reader.is_alive():
+            reader.join(TICK)
+            since = moved[0] if idle else started
+            if reader.is_alive() and time.monotonic() - since > timeout:
+                result.timed_out = True
+                break
+        stop.set()
+        if result.timed_out:
+            kill(process)
+        since = moved[0] if idle else started
+        try:
+            process.wait(timeout=max(1.0, timeout - (time.monotonic() - since)))
+        except subprocess.TimeoutExpired:
+            result.timed_out = True
+            kill(process)
+            process.wait()
     except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
+        stop.set()
         kill(process)
         raise
-    for thread in threads[1:]:
+    for thread in threads:
         thread.join(timeout=5)
     result.status = process.returncode
-    result.truncated = cap_hit.is_set()
-    result.stdout = b"".join(chunks).decode("utf-8", errors="replace")
+    result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result

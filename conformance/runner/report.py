@@ -1,8 +1,8 @@
 """The report a person reads: counts per family, the worst cases, and where the spec explains them."""
+import heapq
 import math
 import shlex
 from collections import Counter, defaultdict
-from dataclasses import dataclass, field
 from pathlib import PurePosixPath
 
 from ..operations import OPERATIONS, scene_interval
@@ -27,25 +27,170 @@ def spec_command(section):
     return f"{chapter} {quoted}"
 
 
-@dataclass
+REPORT_FORMAT = 1
+"""The version of the JSON report (`--json`, spec/09 'The JSON report'): the same for run,
+grade and run --soak; a reader checks `report_format` before anything else."""
+
+
+class Family:
+    """One row of the report, folded from its verdicts one at a time (nothing of a verdict is
+    kept but what the row says, and the failures the report keeps)."""
+
+    def __init__(self):
+        self.cases = self.passed = self.acceptable = self.failed = self.unanswered = 0
+        self.worst = 0.0                 # the largest |error|/tolerance of an answer that passed
+        self.failed_max_ulps = 0         # failures by --max-ulps alone
+        self.ulps, self.ulps_unflagged = ulps.Spread(), ulps.Spread()
+        self.answered_failures = 0
+        self.kept = []                   # failures kept: (severity, -order, serial, verdict)
+        self.levels = {}                 # digits explaining (or -1) -> [failures, tag counts, unexplained]
+        self.flags = set()               # the flags of the answered failures
+        self.operation = None            # the operation of the first
+
+    def row(self):
+        return {"cases": self.cases, PASS: self.passed, ACCEPTABLE: self.acceptable, FAIL: self.failed,
+                "unanswered": self.unanswered, "worst": self.worst, "ulps": self.ulps.summary(),
+                "ulps_unflagged": self.ulps_unflagged.summary(), "failed_max_ulps": self.failed_max_ulps}
+
+    def ranked(self):
+        """The failures kept, worst first (the first asked first among equals)."""
+        return [v for *_, v in sorted(self.kept, key=lambda k: (-k[0], -k[1]))]
+
+    def hint_counts(self, carried):
+        """(count per tag, failures no tag's hint explains) of the answered failures, a failure
+        that `carried` printed digits explain counting for 'digits' alone (hints.for_counts)."""
+        counts, unexplained = Counter(), 0
+        for level, (n, tags, lost) in self.levels.items():
+            if carried is not None and level >= carried:
+                counts["digits"] += n
+            else:
+                counts.update(tags)
+                unexplained += lost
+        return counts, unexplained
+
+
 class Report:
-    precision: str
-    source: str                                      # what was graded
-    verdicts: list
-    run_problems: list = field(default_factory=list)     # what went wrong with the run, one line each
-    output_problems: list = field(default_factory=list)  # what is wrong with the output, one line each
-    started: bool = True        # False: the command could not be started, nothing was run
-    stderr: str = ""            # the tail of the command's standard error
-    stderr_bytes: int = 0       # how many bytes it wrote there, the tail's included
-    generator_version: str = "?"
-    suite_version: str = "?"
-    vectors_digest: str = ""     # suite.vectors_digest of the files graded against
-    printing: object = None      # digits.Printing when the answers carry too few digits
-    max_ulps: float = None       # --max-ulps: the strict grade's bound, or None
+    """The report of one grading session: counts, errors in ulps and kept failures per family,
+    folded verdict by verdict (`add`), so that its memory does not grow with the cases.
+
+    `keep`: the failures kept per family, the worst (None: all); `keep_verdicts`: also
+    keep every verdict (`verdicts`), for a caller that grades a list of cases in memory;
+    `reproduce(case_id)`: the command that runs one case again (None: no command ran)."""
+
+    def __init__(self, precision, source="", max_ulps=None, keep=None, keep_verdicts=False,
+                 suite_version="?", generator_version="?", vectors_digest="", reproduce=None):
+        self.precision, self.source, self.max_ulps = precision, source, max_ulps
+        self.keep, self.reproduce = keep, reproduce
+        self.suite_version, self.generator_version = suite_version, generator_version
+        self.vectors_digest = vectors_digest
+        self.kept_verdicts = [] if keep_verdicts else None    # (order, Verdict)
+        self.families = {}
+        self.ulps_all, self.ulps_unflagged = ulps.Spread(), ulps.Spread()
+        self.allowed = Counter()         # acceptable answers by the flag that allows them
+        self.run_problems = []           # what went wrong with the run, one line each
+        self.output_problems = []        # what is wrong with the output, one line each
+        self.notes = []                  # what the title leaves unsaid (a soak's skipped cases)
+        self.started = True              # False: the command could not be started, nothing was run
+        self.stderr, self.stderr_bytes = "", 0      # the tail of its standard error; its bytes
+        self.printing = None             # digits.Printing when too few digits explain failures
+        self.carried = None              # the digits that explain failures, when printing says so
+        self.skipped = 0                 # fresh cases not given (binary64 inputs at binary32)
+        self.fresh = None                # a soak's draw: {'cases', 'seed', 'families', 'regenerated'}
+        self.folded = 0
+
+    # -- folding --------------------------------------------------------------
+
+    def family(self, group):
+        if group not in self.families:
+            self.families[group] = Family()
+        return self.families[group]
+
+    def add(self, verdict, order=0):
+        """Fold one Verdict in (`order`: its case's place among those asked, for ties)."""
+        row = self.family(verdict.case.group)
+        row.cases += 1
+        if self.kept_verdicts is not None:
+            self.kept_verdicts.append((order, verdict))
+        if verdict.status == PASS:
+            row.passed += 1
+        elif verdict.status == ACCEPTABLE:
+            row.acceptable += 1
+            self.allowed.update(verdict.tags)
+        else:
+            row.failed += 1
+        if verdict.status != FAIL and verdict.multiple is not None:
+            row.worst = max(row.worst, verdict.multiple)
+        if verdict.ulps is not None:
+            row.ulps.add(verdict.ulps)
+            self.ulps_all.add(verdict.ulps)
+            if verdict.unflagged:
+                row.ulps_unflagged.add(verdict.ulps)
+                self.ulps_unflagged.add(verdict.ulps)
+        if "ulps" in verdict.tags:
+            row.failed_max_ulps += 1
+        if verdict.status == FAIL and "unanswered" in verdict.tags:
+            row.unanswered += 1
+        elif verdict.status == FAIL:
+            self._keep(row, verdict, order)
+
+    def _keep(self, row, verdict, order):
+        row.answered_failures += 1
+        row.operation = row.operation or verdict.case.operation
+        row.flags.update(verdict.case.flags)
+        level = -1 if verdict.explained_digits is None else verdict.explained_digits
+        n, tags, lost = row.levels.get(level, (0, Counter(), 0))
+        tags.update(verdict.tags)
+        lost += not any(f"tag:{t}" in hints.BY_KEY for t in verdict.tags)
+        row.levels[level] = (n + 1, tags, lost)
+        self.folded += 1        # last in the entry: no two compare equal before the verdict
+        entry = (_severity(verdict), -order, self.folded, verdict)
+        if self.keep is None:
+            row.kept.append(entry)
+        elif len(row.kept) < self.keep:
+            heapq.heappush(row.kept, entry)
+        else:
+            heapq.heappushpop(row.kept, entry)
+
+    def add_unanswered(self, group, count):
+        """Count `count` cases of `group` asked and never answered (failures without a Verdict)."""
+        row = self.family(group)
+        row.cases += count
+        row.failed += count
+        row.unanswered += count
+
+    def explain_by_digits(self, printing):
+        """The printing (digits.Printing) explains the failures at its digits or fewer: say so,
+        and tag the kept ones."""
+        self.printing, self.carried = printing, printing.carried
+        for row in self.families.values():
+            for *_, v in row.kept:
+                if v.explained_digits is not None and v.explained_digits >= printing.carried:
+                    v.tags.add("digits")
+                    v.reason += f" (within the rounding of {printing.carried} printed digits)"
+
+    # -- what it says ---------------------------------------------------------
 
     @property
     def failed(self):
-        return [v for v in self.verdicts if v.status == FAIL]
+        """The failed Verdicts: every one if the verdicts were kept, else those kept."""
+        if self.kept_verdicts is not None:
+            return [v for v in self.verdicts if v.status == FAIL]
+        return [v for _, row in sorted(self.families.items()) for v in row.ranked()]
+
+    @property
+    def verdicts(self):
+        """Every Verdict, in the order the cases were asked (None unless keep_verdicts)."""
+        if self.kept_verdicts is None:
+            return None
+        return [v for _, v in sorted(self.kept_verdicts, key=lambda x: x[0])]
+
+    @property
+    def failures(self):
+        return sum(row.failed for row in self.families.values())
+
+    @property
+    def cases(self):
+        return sum(row.cases for row in self.families.values())
 
     @property
     def problems(self):
@@ -54,75 +199,62 @@ class Report:
 
     @property
     def ok(self):
-        return not self.failed and not self.problems
+        return not self.failures and not self.problems
 
     def rows(self):
         """group -> {'cases', 'pass', 'acceptable', 'fail', 'unanswered', 'worst', 'ulps',
-        'ulps_unflagged', 'failed_max_ulps'}: 'ulps' summarizes (ulps.summary) the errors
+        'ulps_unflagged', 'failed_max_ulps'}: 'ulps' summarizes (ulps.Spread) the errors
         of the answers measured, 'ulps_unflagged' those of the unflagged cases among them
         (what --max-ulps grades), 'failed_max_ulps' counts the failures by --max-ulps alone."""
-        rows = defaultdict(lambda: {"cases": 0, PASS: 0, ACCEPTABLE: 0, FAIL: 0,
-                                    "unanswered": 0, "worst": 0.0, "ulps": [], "ulps_unflagged": [],
-                                    "failed_max_ulps": 0})
-        for v in self.verdicts:
-            row = rows[v.case.group]
-            row["cases"] += 1
-            row[v.status] += 1
-            if "unanswered" in v.tags:
-                row["unanswered"] += 1
-            if v.status != FAIL and v.multiple is not None:
-                row["worst"] = max(row["worst"], v.multiple)
-            if v.ulps is not None:
-                row["ulps"].append(v.ulps)
-                if v.unflagged:
-                    row["ulps_unflagged"].append(v.ulps)
-            if "ulps" in v.tags:
-                row["failed_max_ulps"] += 1
-        for row in rows.values():
-            row["ulps"], row["ulps_unflagged"] = ulps.summary(row["ulps"]), ulps.summary(row["ulps_unflagged"])
-        return dict(sorted(rows.items()))
+        return {group: row.row() for group, row in sorted(self.families.items())}
 
     def ulps_total(self, unflagged=False):
-        """ulps.summary of every measured answer's error (of the unflagged cases' alone)."""
-        return ulps.summary([v.ulps for v in self.verdicts
-                             if v.ulps is not None and (v.unflagged or not unflagged)])
+        """The summary of every measured answer's error (of the unflagged cases' alone)."""
+        return (self.ulps_unflagged if unflagged else self.ulps_all).summary()
 
     def as_dict(self):
-        """The report as plain data (for --json)."""
+        """The report as plain data (--json; spec/09, 'The JSON report')."""
         return {
+            "report_format": REPORT_FORMAT,
             "precision": self.precision, "source": self.source, "ok": self.ok,
             "run_problems": self.run_problems,
             "stderr": {"bytes": self.stderr_bytes, "tail": self.stderr},
             "suite_version": self.suite_version, "vectors_digest": self.vectors_digest,
             "generator_version": self.generator_version,
             "max_ulps": self.max_ulps,
+            "fresh": self.fresh,
+            "cases": self.cases, "skipped": self.skipped,
             "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
                                  "ulps_unflagged": ulps.as_json(row["ulps_unflagged"])}
                          for group, row in self.rows().items()},
             "ulps": ulps.as_json(self.ulps_total()),
             "ulps_unflagged": ulps.as_json(self.ulps_total(unflagged=True)),
+            "ulps_exact_up_to": ulps.EXACT_UP_TO,
             "output_problems": self.output_problems,
             "digits": self.printing.as_dict() if self.printing else None,
+            "failed": self.failures,
+            "failures_kept": self.keep,
             "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
-                          "multiple": v.multiple if v.multiple is None or math.isfinite(v.multiple) else "inf",
-                          "ulps": v.ulps if v.ulps is None or math.isfinite(v.ulps) else "inf",
+                          "multiple": _finite(v.multiple), "ulps": _finite(v.ulps),
                           "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags),
                           "input": v.case.input, "line": v.case.line,
-                          "outcomes": v.case.results[self.precision]}
-                         for v in self.failed],
+                          "outcomes": v.case.results[self.precision],
+                          "reproduce": self.reproduce(v.case.id) if self.reproduce else None}
+                         for v in self.failed if v.answer is not None],
         }
 
     def render(self, worst=3, prog=None):
         """The text report; with `prog` (the command as the user typed it) it ends by saying
         how to print a section it cites (`PROG spec CHAPTER HEADING`)."""
         strict = f", --max-ulps {self.max_ulps:g}" if self.max_ulps is not None else ""
-        out = [f"scenery conformance at {self.precision}{strict}: {len(self.verdicts)} cases "
+        out = [f"scenery conformance at {self.precision}{strict}: {self.cases} cases "
                f"(suite {self.suite_version}, vectors sha256 {self.vectors_digest[:16]}, "
                f"generator {self.generator_version}), {self.source}"]
         out += [f"  ! {p}" for p in self.run_problems]     # first: what makes the rest moot
-        out += self._stderr_tail()
+        out += stderr_tail(self.stderr, self.stderr_bytes)
         if not self.started:
             return "\n".join(out + ["", self._verdict()]) + "\n"
+        out += [f"  {note}" for note in self.notes]
         out += [""] + self._table()
         if self.printing:
             p = self.printing
@@ -139,9 +271,6 @@ class Report:
                         "prints the first section cited above (any CHAPTER HEADING likewise)"]
         out += ["", self._verdict()]
         return "\n".join(out) + "\n"
-
-    def _stderr_tail(self):
-        return stderr_tail(self.stderr, self.stderr_bytes)
 
     def _table(self):
         rows = self.rows()
@@ -174,10 +303,13 @@ class Report:
         out.append(f" over the {unflagged['answers']} of unflagged cases, which --max-ulps grades: "
                    f"max {ulps.compact(unflagged['max'])}, p99 {ulps.compact(unflagged['p99'])}, "
                    f"median {ulps.compact(unflagged['median'])})")
-        allowed = Counter(flag for v in self.verdicts if v.status == ACCEPTABLE for flag in v.tags)
-        if allowed:
+        if not self.ulps_all.exact:
+            out.append(f"(past {ulps.EXACT_UP_TO} answers in a row, p99 and median are the upper edges "
+                       f"of bins {ulps.BINS_PER_OCTAVE} an octave: at most 1.1 % above the true value)")
+        if self.allowed:
             out.append("acceptable answers, by the flag that allows them: "
-                       + ", ".join(f"{flag} {n}" for flag, n in sorted(allowed.items(), key=lambda x: -x[1])))
+                       + ", ".join(f"{flag} {n}" for flag, n in
+                                   sorted(self.allowed.items(), key=lambda x: (-x[1], x[0]))))
         return out
 
     def _failures(self, worst):
@@ -186,30 +318,33 @@ class Report:
         failures, and the families that failed by unanswered cases alone share one line: a
         program that answered nothing gets that line, not a page per family.  The lines, and
         the first Section a hint cites (None: none)."""
-        by_group, unanswered = defaultdict(list), Counter()
-        for v in self.failed:
-            if "unanswered" in v.tags:
-                unanswered[v.case.group] += 1
-            else:
-                by_group[v.case.group].append(v)
         out, cited = [], None
-        only_unanswered = sorted(set(unanswered) - set(by_group))
+        only_unanswered = sorted(g for g, row in self.families.items()
+                                 if row.unanswered and not row.answered_failures)
         if only_unanswered:
             out += ["", f"{len(only_unanswered)} families failed only by cases left unanswered: "
                         f"{name_some(only_unanswered)}"]
-        for group, failures in sorted(by_group.items()):
-            left = f", and {unanswered[group]} unanswered" if unanswered[group] else ""
-            out += ["", f"{group}: {len(failures)} failed{left}"]
-            for hint, count in hints.for_family(group, failures):
-                share = f" [{count} of {len(failures)}]" if count is not None else ""
+        for group, row in sorted(self.families.items()):
+            if not row.answered_failures:
+                continue
+            left = f", and {row.unanswered} unanswered" if row.unanswered else ""
+            out += ["", f"{group}: {row.answered_failures} failed{left}"]
+            counts, unexplained = row.hint_counts(self.carried)
+            for hint, count in hints.for_counts(group, counts, unexplained, row.answered_failures,
+                                                row.flags, row.operation):
+                share = f" [{count} of {row.answered_failures}]" if count is not None else ""
                 out.append(f"  hint{share}: {hint.text}")
                 out.append(f"        see {hint.where}")
                 cited = cited or hint.sections[0]
-            ranked = sorted(failures, key=_severity, reverse=True)
-            for v in ranked[:worst]:
+            for v in row.ranked()[:worst]:
                 out += _case_lines(v, self.precision)
-            if len(failures) > worst:
-                out.append(f"  ... and {len(failures) - worst} more (--worst N shows more; --json FILE lists all)")
+                if self.reproduce:
+                    out.append(f"      again:    {self.reproduce(v.case.id)}")
+            if row.answered_failures > worst:
+                listed = ("lists all" if len(row.kept) == row.answered_failures
+                          else f"lists the worst {len(row.kept)}")
+                out.append(f"  ... and {row.answered_failures - worst} more (--worst N shows more; "
+                           f"--json FILE {listed})")
         return out, cited
 
     def _verdict(self):
@@ -228,6 +363,11 @@ class Report:
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
         problems = f"; {len(self.problems)} problems with the run or its output" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."
+
+
+def _finite(x):
+    """A number for JSON, which has no infinity: 'inf' for one."""
+    return x if x is None or math.isfinite(x) else "inf"
 
 
 def stderr_tail(text, size):

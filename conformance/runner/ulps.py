@@ -131,13 +131,91 @@ def nearest_rank(sorted_errors, share):
     return sorted_errors[rank - 1]
 
 
+EXACT_UP_TO = 1 << 16
+"""The answers a Spread keeps one by one: up to this many, its p99 and median are exact."""
+BINS_PER_OCTAVE = 64
+"""Past EXACT_UP_TO answers, a Spread counts the errors in bins 2^(1/64) wide (1.1 %)."""
+_ZERO, _INFINITE = -(1 << 30), 1 << 30     # the bins of an error of 0 and of inf
+
+
+def _bin(x):
+    """The log-spaced bin of an error x >= 0: k with 2^(k/B) <= x < 2^((k+1)/B), B bins an octave."""
+    if x == 0:
+        return _ZERO
+    if math.isinf(x):
+        return _INFINITE
+    mantissa, exponent = math.frexp(x)            # x = mantissa 2^exponent, mantissa in [1/2, 1)
+    return (exponent - 1) * BINS_PER_OCTAVE + min(BINS_PER_OCTAVE - 1,
+                                                  int((math.log2(mantissa) + 1) * BINS_PER_OCTAVE))
+
+
+def _top(k):
+    """The upper edge of bin k: what a binned p99 or median reports (at most 1.1 % above)."""
+    if k == _ZERO:
+        return 0.0
+    if k == _INFINITE:
+        return math.inf
+    return 2.0 ** ((k + 1) / BINS_PER_OCTAVE)
+
+
+class Spread:
+    """The errors in ulps of a set of answers in bounded memory: their number and largest,
+    exact always; their p99 and median by nearest rank, exact while there are at most
+    EXACT_UP_TO, and past that the upper edge of the log-spaced bin (BINS_PER_OCTAVE an
+    octave) that holds that rank, never below the true value and at most 1.1 % above it
+    (spec/11, 'The report')."""
+
+    def __init__(self):
+        self.answers, self.max = 0, None
+        self.values, self.bins = [], None      # the errors one by one; past EXACT_UP_TO, bin counts
+
+    @classmethod
+    def of(cls, errors):
+        spread = cls()
+        for x in errors:
+            spread.add(x)
+        return spread
+
+    @property
+    def exact(self):
+        return self.bins is None
+
+    def add(self, x):
+        self.answers += 1
+        self.max = x if self.max is None else max(self.max, x)
+        if self.bins is None:
+            self.values.append(x)
+            if len(self.values) > EXACT_UP_TO:
+                self.bins = {}
+                for v in self.values:
+                    self.bins[_bin(v)] = self.bins.get(_bin(v), 0) + 1
+                self.values = []
+        else:
+            k = _bin(x)
+            self.bins[k] = self.bins.get(k, 0) + 1
+
+    def rank(self, share):
+        """The error at the nearest rank of `share` (a binned one as the class says)."""
+        if self.bins is None:
+            return nearest_rank(sorted(self.values), share)
+        rank, seen = max(1, math.ceil(share * self.answers)), 0
+        for k in sorted(self.bins):
+            seen += self.bins[k]
+            if seen >= rank:
+                return min(_top(k), self.max)
+        return self.max
+
+    def summary(self):
+        """{'answers', 'max', 'p99', 'median'} (None where there are no answers)."""
+        if not self.answers:
+            return {"answers": 0, "max": None, "p99": None, "median": None}
+        return {"answers": self.answers, "max": self.max, "p99": self.rank(0.99),
+                "median": self.rank(0.5)}
+
+
 def summary(errors):
     """{'answers', 'max', 'p99', 'median'} of a list of errors in ulps (None when empty)."""
-    ordered = sorted(errors)
-    if not ordered:
-        return {"answers": 0, "max": None, "p99": None, "median": None}
-    return {"answers": len(ordered), "max": ordered[-1], "p99": nearest_rank(ordered, 0.99),
-            "median": nearest_rank(ordered, 0.5)}
+    return Spread.of(errors).summary()
 
 
 def compact(x):
