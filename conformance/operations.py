@@ -182,21 +182,23 @@ def normal_inside(normal, intervals):
     return len(normal) == len(intervals) and all(inside(n, iv) for n, iv in zip(normal, intervals))
 
 
-def unit_room(precision):
-    """How far from 1 a normal's length may be at `precision` (a name): K u.
+def unit_room(precision, model):
+    """How far from 1 a normal's length may be at `precision` (a name): K u, the constants of
+    `model`, the graded file's header's tolerance_model (suite.Case.model).
 
     A computed unit vector w/|w| is within a few u of length 1 whatever the
     conditioning of w (spec/13 "The normal"), so the length is graded on its
     own, apart from the coordinates' intervals."""
-    from .generator.tolerance import K          # here: the generator's package imports suite
-    from .precision import BY_NAME
-    return K * BY_NAME[precision].u
+    if not model:
+        raise ValueError("a case without its suite's tolerance model (suite.Case.model): "
+                         "the grade takes K and u from the header")
+    return model["K"] * model["u"][precision]
 
 
-def is_unit(normal, precision):
-    """| |n| - 1 | <= K u at `precision` (a name); NaN and inf are not unit."""
+def is_unit(normal, precision, model):
+    """| |n| - 1 | <= K u at `precision` (a name), K and u of `model`; NaN and inf are not unit."""
     length = math.hypot(*normal)
-    return math.isfinite(length) and abs(length - 1) <= unit_room(precision)
+    return math.isfinite(length) and abs(length - 1) <= unit_room(precision, model)
 
 
 def precision_of(case, outcome):
@@ -210,7 +212,7 @@ def precision_of(case, outcome):
 def normal_ok(normal, outcome, case):
     """A normal answered for `outcome`: unit at the outcome's precision, every coordinate inside."""
     return (normal_inside(normal, outcome.get("normal", []))
-            and is_unit(normal, precision_of(case, outcome)))
+            and is_unit(normal, precision_of(case, outcome), case.model))
 
 
 def _normal_ok(case, outcome, answer):

@@ -76,14 +76,18 @@ class Case:
     expected: dict
     results: dict          # precision -> list of outcomes, the valid one first
     line: str = ""         # the case's line in cases.txt
+    model: dict = field(default=None, compare=False, repr=False)
+    """Its file's header's tolerance_model: the grade takes its constants (K, u) from it,
+    never from the code that grades (a pinned older suite keeps its own)."""
 
     @classmethod
-    def from_document(cls, raw, file):
-        """The Case of one JSON case `raw` of the file of operation `file`."""
+    def from_document(cls, raw, file, model=None):
+        """The Case of one JSON case `raw` of the file of operation `file`, whose header's
+        tolerance model is `model`."""
         return cls(id=raw["id"], file=file, operation=raw.get("operation", file),
                    family=raw["family"], flags=list(raw.get("flags", [])),
                    comment=raw.get("comment", ""), input=raw["input"],
-                   expected=raw["expected"], results=raw["results"])
+                   expected=raw["expected"], results=raw["results"], model=model)
 
     @property
     def group(self):
@@ -211,9 +215,14 @@ def _add_file(suite, path, document):
     suite.headers[operation] = document
     suite.generator_version = document.get("generator_version", suite.generator_version)
     suite.suite_version = document.get("suite_version", suite.suite_version)
+    model = document.get("tolerance_model")
+    if not (isinstance(model, dict) and isinstance(model.get("K"), (int, float))
+            and isinstance(model.get("u"), dict)):
+        raise VectorError(f"{path}: its header's tolerance_model has no K and u: the grade "
+                          f"takes its constants from the header")
     for raw in document.get("cases", []):
         try:
-            case = Case.from_document(raw, operation)
+            case = Case.from_document(raw, operation, model)
         except (KeyError, TypeError) as exc:
             raise VectorError(f"{path}: a case lacks {exc}") from None
         if case.id in suite.cases:

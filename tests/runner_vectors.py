@@ -13,6 +13,9 @@ from conformance.suite import BINARY64_ONLY, FLAT_HEADER, FORMAT_VERSION
 
 WIDTH = {"binary32": 1e-5, "binary64": 1e-12}
 TIGHT = {"binary32": 4 * 2.0 ** -24, "binary64": 4 * 2.0 ** -53}
+MODEL = {"K": 8, "u": {"binary32": 2.0 ** -24, "binary64": 2.0 ** -53}}
+"""The fixture's tolerance model as its headers write it: the constants a normal's length is
+graded with (| |n| - 1 | <= K u)."""
 """Four units of roundoff: a tolerance as narrow as the suite's well-conditioned cases'."""
 
 
@@ -320,7 +323,7 @@ def write(directory):
         for case, _ in cases:
             case["input_hex"], case["expected_hex"] = hexes(case["input"]), hexes(case["expected"])
         document = {"format": "scenery-vectors", "format_version": FORMAT_VERSION, "generator_version": "fixture",
-                    "operation": operation, "tolerance_model": {}, "families": {},
+                    "operation": operation, "tolerance_model": MODEL, "families": {},
                     "flags": {name: {"description": text, "effect": "", "section": ""} for name, text in (
                         ("near-tangent", "the count may flip"), ("binary64-range", "binary64 only"),
                         ("exact-tie", "two objects at exactly the same t"),

@@ -158,7 +158,7 @@ def test_a_soak_draws_fresh_cases_and_names_each_failure_s_command_as_run(runs, 
     done = runs[how, "soak"]
     assert done.returncode == 1, done.stdout[-2000:] + done.stderr
     prog = "scenery" if how == "wheel" else f"python3 {built['zipapp']}"   # as typed
-    assert f"\n    {prog} run --case sphere/" in done.stdout
+    assert f"\n      again:    {prog} run --case sphere/" in done.stdout
 
 
 @pytest.mark.parametrize("how", HOWS)

@@ -23,6 +23,7 @@ from conformance.suite import ACCEPTABLE, FAIL, PASS
 from conformance.runner.numbers import parse_number
 
 PY = sys.executable
+COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 REFERENCE = [PY, "-m", "conformance.clients.python"]
 
 
@@ -627,7 +628,8 @@ def test_scene_inputs_are_printed_whole_and_kept_in_the_json(vector_dir, tmp_pat
 
 def test_normal_at_answers_are_graded_like_point_at(suite):
     """normal_at's answer 'ID NX NY NZ', or 'ID error' at a sphere's center (hand-made cases)."""
-    cases = {case["id"]: vectors.Case.from_document(case, "normal_at") for case, _ in runner_vectors.normal_cases()}
+    cases = {case["id"]: vectors.Case.from_document(case, "normal_at", runner_vectors.MODEL)
+             for case, _ in runner_vectors.normal_cases()}
 
     def graded(case_id, text):
         answer = answers.read(f"{case_id} {text}", {case_id: "normal_at"}).by_id[case_id]
@@ -694,14 +696,54 @@ def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals():
             assert verdict.status == FAIL and "not unit: |n| = " in verdict.reason, (case_id, k)
 
 
+def test_a_suite_is_graded_with_the_k_of_its_own_header(tmp_path):
+    """The constants of the grade are the graded files' own: a normal 100 u longer than unit
+    fails under the fixture's K = 8 and passes when the header says K = 1000 (a pinned suite
+    of another K is graded with it); a header without K is bad vectors, said with its file."""
+    directory = runner_vectors.write(tmp_path / "v")
+    normal = [repr(x * (1 + 100 * BINARY32.u)) for x in (0.6, 0.8, 0.0)]
+    text = "normal_at/sphere/0000 " + " ".join(normal) + "\n"
+
+    def verdict():
+        suite = vectors.load(directory)
+        case = suite.cases["normal_at/sphere/0000"]
+        return session.grade_text(suite, [case], "binary32", text, "test").verdicts[0]
+
+    assert runner_vectors.MODEL["K"] * BINARY32.u < 100 * BINARY32.u
+    eight = verdict()
+    assert eight.status == FAIL and "normal-not-unit" in eight.tags, eight.reason
+    path = directory / "normal_at.json"
+    document = json.loads(path.read_text())
+    document["tolerance_model"] = {**runner_vectors.MODEL, "K": 1000}
+    path.write_text(json.dumps(document))
+    assert verdict().status == PASS
+    del document["tolerance_model"]["K"]
+    path.write_text(json.dumps(document))
+    with pytest.raises(vectors.VectorError, match=r"normal_at.json: its header's tolerance_model has no K"):
+        vectors.load(directory)
+
+
 # -- the strict grade (--max-ulps) and the errors in ulps --------------------------------
 
 def test_every_flag_is_either_uncertain_or_certain_for_the_strict_grade():
-    """A new flag in conformance/flags.py must be put on one side (conformance/runner/ulps.py)."""
-    from conformance.flags import FLAGS
-    from conformance.runner.ulps import CERTAIN, UNCERTAIN
+    """Each Flag record says whether it makes the outcome uncertain (a required field: a new
+    flag must say it), and the committed vectors agree: every acceptable outcome carries an
+    uncertain flag (another outcome is right only where the outcome is uncertain), and every
+    uncertain flag allows some acceptable outcome."""
+    from conformance.flags import CERTAIN, FLAGS, UNCERTAIN, Flag
+    assert all(isinstance(flag.uncertain, bool) for flag in FLAGS.values())
+    assert "uncertain" in Flag._fields and "uncertain" not in Flag._field_defaults
     assert not UNCERTAIN & CERTAIN
     assert UNCERTAIN | CERTAIN == set(FLAGS)
+    if not COMMITTED:
+        pytest.skip("the generated vectors are not committed yet")
+    allowing = set()
+    for case in vectors.load().cases.values():
+        for outcomes in case.results.values():
+            for outcome in outcomes[1:]:
+                assert set(outcome.get("flags", [])) & UNCERTAIN, (case.id, outcome)
+                allowing |= set(outcome.get("flags", [])) & UNCERTAIN
+    assert allowing == UNCERTAIN
 
 
 def test_errors_are_in_ulps_of_the_exact_value_rounded_to_the_precision():
@@ -772,7 +814,8 @@ def test_the_strict_grade_fails_unflagged_answers_past_the_bound_and_nothing_els
     # point_at and normal_at per coordinate; an exact 0 has the smallest subnormal for its ulp
     point = strict(suite, "point_at/basic/0000", f"1 {5 + 2.0 ** -21!r} 7", "binary32", 0.5)
     assert point.status == FAIL and point.ulps == 1 and point.reason.startswith("y = 5.00000048 is 1 ulp")
-    cases = {c["id"]: vectors.Case.from_document(c, "normal_at") for c, _ in runner_vectors.normal_cases()}
+    cases = {c["id"]: vectors.Case.from_document(c, "normal_at", runner_vectors.MODEL)
+             for c, _ in runner_vectors.normal_cases()}
     case = cases["normal_at/sphere/0000"]
     answer = answers.read(f"{case.id} 0.6 0.8 5e-324", {case.id: "normal_at"}).by_id[case.id]
     assert grade(case, answer, "binary64", 0.5).ulps == 1

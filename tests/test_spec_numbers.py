@@ -324,7 +324,7 @@ def test_the_strict_grade_excerpt_is_what_the_runner_prints(tmp_path):
 
 
 def test_the_strict_grade_names_the_flags_it_leaves_out():
-    from conformance.runner.ulps import CERTAIN, UNCERTAIN
+    from conformance.flags import CERTAIN, UNCERTAIN
     text = " ".join(section(11, "A strict grade").split())
     listed = re.search(r"carries a flag that makes the outcome itself uncertain, so that no error in ulps "
                        r"is owed: (.*?) \(chapter 13", text).group(1)

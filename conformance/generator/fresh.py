@@ -238,7 +238,7 @@ def case_object(fresh, seed, serial):
     document = {**made, "input": decimal_tree(made["input"]),
                 "expected": decimal_tree(made["expected"]),
                 "results": json.loads(json.dumps(made["results"], allow_nan=False))}
-    loaded = Case.from_document(document, fresh.operation)
+    loaded = Case.from_document(document, fresh.operation, catalog.TOLERANCE_MODEL)
     loaded.line = line(fresh.operation, made)
     return loaded
 

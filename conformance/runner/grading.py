@@ -38,7 +38,7 @@ def grade(case, answer, precision, max_ulps=None):
     """The Verdict for `answer` (None: not answered) to `case` at `precision`.
 
     With `max_ulps`, an answer that the outcomes pass or accept fails if its
-    case is unflagged (ulps.UNCERTAIN) and its error exceeds `max_ulps` ulps.
+    case is unflagged (flags.unflagged) and its error exceeds `max_ulps` ulps.
     """
     verdict = _graded(case, answer, precision)
     values = ulps.measured(case, answer, precision)
@@ -168,7 +168,7 @@ def _explain(case, valid, answer, multiple, precision):
         if other:      # an acceptable object and t: only its normal is wrong
             middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
             reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
-                                          "its normal (the middle of its intervals)")
+                                          case.model, "its normal (the middle of its intervals)")
             flags = ", ".join(other.get("flags", [])) or "acceptable"
             return f"object {answer.index} ({flags}): {reason}", tags
         if answer.index != valid.get("index"):
@@ -191,10 +191,10 @@ def _explain(case, valid, answer, multiple, precision):
             return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
                     + _overflow_note(overflow, case, precision)), tags
         return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
-                              multiple, precision)
+                              multiple, precision, case.model)
     if answer.kind == "normal":
         return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
-                              multiple, precision)
+                              multiple, precision, case.model)
     if answer.kind == "point":
         if any(x != x for x in answer.point):
             tags.add("nan")
@@ -242,8 +242,9 @@ def _overflow_note(overflow, case, precision):
             f"{', '.join(show(e, precision) for e in exact)}, finite)")
 
 
-def _normal_reason(normal, intervals, exact, multiple, precision, exact_name="the exact normal"):
-    """(reason, tags) for a normal outside its intervals: flipped, not unit, or off in direction."""
+def _normal_reason(normal, intervals, exact, multiple, precision, model, exact_name="the exact normal"):
+    """(reason, tags) for a normal outside its intervals: flipped, not unit (K and u of `model`,
+    the case's header's), or off in direction."""
     shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
     text, exact_text = f"normal {shown(normal)}", shown(exact)
     intervals = intervals or []
@@ -252,7 +253,7 @@ def _normal_reason(normal, intervals, exact, multiple, precision, exact_name="th
         return f"{text} is no direction ({exact_name} is {exact_text})", {"normal-off"}
     unit = [x / length for x in normal]
     tags, notes = set(), []
-    if not is_unit(normal, precision):    # | |n| - 1 | > K u: graded apart from the direction
+    if not is_unit(normal, precision, model):    # | |n| - 1 | > K u: graded apart from the direction
         tags.add("normal-not-unit")
         notes.append(f"not unit: |n| = {show(length, 'binary64')}")
     if sum(x * y for x, y in zip(unit, exact)) < 0:

@@ -19,32 +19,24 @@ and no value whose exact value is past the precision's largest number (its
 answer is an error or no hit, graded by the outcomes alone).
 
 `--max-ulps X` fails an answer that the outcomes pass (or accept) if its
-error exceeds X and its case is certain at the precision: no flag in
-UNCERTAIN among the case's flags or its outcomes' there (spec/11, "A strict
-grade").  Standard library only.
+error exceeds X and its case is unflagged at the precision: no flag whose
+record says `uncertain` (conformance/flags.py) among the case's flags or its
+outcomes' there (spec/11, "A strict grade").  Standard library only.
 """
 import math
 from fractions import Fraction
 
+from ..flags import unflagged
 from ..operations import OPERATIONS
 from ..precision import BY_NAME, to_binary32
 
-UNCERTAIN = frozenset({"near-tangent", "root-near-zero", "close-roots", "near-tie",
-                       "parallel-undecided", "binary32-overflow", "t-overflow"})
-"""The flags (conformance/flags.py) under which the outcome itself is uncertain — the count,
-whether a root counts, which object is closest, or whether a hit is found — so that no error
-in ulps is owed: --max-ulps leaves these cases to the tolerance."""
-CERTAIN = frozenset({"binary64-range", "exact", "exact-tie"})
-"""The other flags: which precisions a case applies at, an outcome without rounding, and a tie
-that the tie rule decides.  Every flag of conformance/flags.py is in one of the two sets."""
-
-
 def uncertain(case, precision):
-    """True if `case` carries a flag of UNCERTAIN, on itself or on an outcome at `precision`."""
+    """True if `case` is not unflagged (conformance/flags.py): it carries a flag that makes
+    the outcome uncertain, on itself or on an outcome at `precision`."""
     flags = set(case.flags)
     for outcome in case.results.get(precision, []):
         flags.update(outcome.get("flags", []))
-    return bool(flags & UNCERTAIN)
+    return not unflagged(flags)
 
 
 def ulp_of(exact, precision):
