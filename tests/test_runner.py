@@ -949,3 +949,21 @@ def test_ctrl_c_stops_the_command_under_test_and_says_so(vector_dir, tmp_path, s
         for _ in range(100):            # the sleeper is gone (give the kill a moment to land)
             os.kill(int(pid_file.read_text()), 0)
             time.sleep(0.05)
+
+
+def test_the_numbers_the_spec_gives_of_the_session_are_the_codes():
+    """spec/11 and spec/09 state the bounded report's constants in words: each is the code's."""
+    from pathlib import Path
+    from conformance.runner import session, ulps
+    root = Path(__file__).resolve().parent.parent
+    guide = " ".join((root / "spec" / "11-checking-an-implementation.md").read_text().split())
+    schema = " ".join((root / "spec" / "09-conformance.md").read_text().split())
+    assert f"at most {ulps.EXACT_UP_TO:,} answers measured" in guide
+    assert f"log-spaced bins, {ulps.BINS_PER_OCTAVE} to a power of two" in guide
+    assert f"at most {100 * (2 ** (1 / ulps.BINS_PER_OCTAVE) - 1):.1f} % above it" in guide
+    assert f"more than {session.WINDOW} cases after it was sent" in guide
+    assert f"the worst {session.KEPT} of each family for a soak" in guide
+    assert f"`ulps_exact_up_to` ({ulps.EXACT_UP_TO}:" in schema
+    from conformance.runner.report import REPORT_FORMAT
+    assert f"its version, {REPORT_FORMAT} here" in schema
+    assert f"a soak's {session.KEPT})" in schema

@@ -155,7 +155,7 @@ class Spread:
     exact always; their p99 and median by nearest rank, exact while there are at most
     EXACT_UP_TO, and past that the upper edge of the log-spaced bin (BINS_PER_OCTAVE an
     octave) that holds that rank, never below the true value and at most 1.1 % above it
-    (spec/11, 'The report')."""
+    (spec/11, 'A strict grade')."""
 
     def __init__(self):
         self.answers, self.max = 0, None
