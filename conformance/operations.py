@@ -15,7 +15,7 @@ only when asked for (`Operation.generator_module`, `oracle_adapter`).
 import importlib
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 NO_HIT = -1.0
 """What the lab returns for no intersection, and what an absent root is answered as."""
@@ -34,6 +34,16 @@ class Answer:
     normal: tuple = None     # scene: the hit's normal, if the implementation gave one; normal: the normal
     point: tuple = ()
     problem: str = ""        # malformed: what is wrong
+
+    @property
+    def refused(self):
+        """The answer 'ID error': the inputs refused."""
+        return self.kind == "error"
+
+    @property
+    def malformed(self):
+        """No answer of the documented shape (`problem` says why)."""
+        return self.kind == "malformed"
 
 
 def hits_answer(count, roots):
@@ -249,6 +259,154 @@ def _normal_expected(expected):
     return list(expected.get("normal", []))
 
 
+# ---- the values an answer is measured by: (label, answered, exact, interval) --------
+# Each gets the answer (of the operation's kind), the outcome it is compared
+# with and the case's expected tree, and returns the answered numbers that
+# stand against an exact value — None when the answer is not comparable
+# with the outcome (another count, another object).  With `outcome` None the
+# answer is compared with the exact answer itself and no interval is given:
+# what the errors in ulps measure (runner/ulps.py).
+
+def _labels(n, name="t"):
+    return [name] if n == 1 else [f"{name}{i + 1}" for i in range(n)]
+
+
+def _hits_values(answer, outcome, expected):
+    if answer.count != (expected if outcome is None else outcome).get("count"):
+        return None
+    intervals = outcome.get("t", []) if outcome is not None else [None] * len(answer.t)
+    return list(zip(_labels(len(answer.t)), answer.t, expected.get("t", []), intervals))
+
+
+def _scene_values(answer, outcome, expected):
+    """The hit's t, and against an outcome its normal too, where answered and graded (a
+    scene's errors in ulps are its t's alone)."""
+    index = (expected if outcome is None else outcome).get("index", -1)
+    if answer.index != index or index < 0:
+        return None
+    values = [("t", answer.t[0], expected.get("t"), None if outcome is None else scene_interval(outcome))]
+    if outcome is not None and answer.normal is not None and "normal" in outcome and expected.get("normal"):
+        values += zip(["normal x", "normal y", "normal z"], answer.normal, expected["normal"],
+                      outcome["normal"])
+    return values
+
+
+def _coordinates(name, labels):
+    """The values of an answer that is one vector `name` (a point, a normal), each coordinate
+    measured."""
+    def values(answer, outcome, expected):
+        if name not in (expected if outcome is None else outcome):
+            return None
+        intervals = outcome[name] if outcome is not None else [None] * 3
+        return list(zip(labels, getattr(answer, name), expected[name], intervals))
+    return values
+
+
+def _hits_with(answer, values):
+    return replace(answer, t=tuple(values))
+
+
+def _scene_with(answer, values):
+    return replace(answer, t=tuple(values[:1]), normal=tuple(values[1:]) if len(values) > 1 else answer.normal)
+
+
+def _with_coordinates(name):
+    return lambda answer, values: replace(answer, **{name: tuple(values)})
+
+
+def measured_values(case, answer, outcome=None):
+    """[(label, answered value, exact value, interval)] of `answer` to `case` against `outcome`
+    (None: against the exact answer, no intervals), or None when the two are not comparable
+    (a refused or malformed answer, another count or object)."""
+    op = OPERATIONS[case.operation]
+    if answer is None or answer.kind != op.kind or op.measured is None:
+        return None
+    return op.measured(answer, outcome, case.expected)
+
+
+def with_values(case, answer, values):
+    """`answer` with its measured values (in measured_values' order) replaced by `values`."""
+    return OPERATIONS[case.operation].with_values(answer, values)
+
+
+def same_answer(case, outcome):
+    """Whether `outcome` has the exact answer's count and object (its intervals aside): where
+    it does not, rounding at the precision changed the answer (two roots merged)."""
+    e = case.expected
+    key = OPERATIONS[case.operation].discrete
+    return key is None or outcome.get(key) == e.get(key)
+
+
+# ---- the display of an outcome and of the exact answer ------------------------------
+# Each gets the outcome, the exact values to show beside its intervals (a dict,
+# maybe empty) and within(exact or None, interval) -> text; the exact answer's
+# apart(expected, number) -> text gets a number formatter.
+
+def _hits_outcome_text(counted):
+    def text(outcome, exact, within):
+        ts = outcome.get("t", [])
+        values = exact.get("t") or [None] * len(ts)
+        parts = [f"{n} {within(e, iv)}" for n, e, iv in zip(_labels(len(ts)), values, ts)]
+        if not counted:         # the answer is its t alone: no count
+            return ", ".join(parts) or "no hit (-1)"
+        return ", ".join([f"count {outcome.get('count')}"] + parts)
+    return text
+
+
+def _scene_outcome_text(outcome, exact, within):
+    if outcome.get("index", -1) == -1:
+        return "no hit (index -1)"
+    text = f"object {outcome['index']} at t {within(exact.get('t'), scene_interval(outcome))}"
+    if "normal" in outcome:
+        values = exact.get("normal") or [None] * 3
+        text += ", normal " + ", ".join(f"{c} {within(e, iv)}"
+                                        for c, e, iv in zip("xyz", values, outcome["normal"]))
+    return text
+
+
+def _vector_outcome_text(name):
+    def text(outcome, exact, within):
+        values = exact.get(name) or [None] * 3
+        return f"{name} " + ", ".join(f"{c} {within(e, iv)}"
+                                      for c, e, iv in zip("xyz", values, outcome.get(name, [])))
+    return text
+
+
+def _hits_apart(counted):
+    def text(e, number):
+        if not counted:
+            return ", ".join(f"t = {number(t)}" for t in e.get("t", [])) or "no hit"
+        return f"count {e.get('count')}" + "".join(f", {number(t)}" for t in e.get("t", []))
+    return text
+
+
+def _scene_apart(e, number):
+    return f"object {e.get('index')}" + (f" at t = {number(e['t'])}" if "t" in e else "")
+
+
+def _scene_exact_shown(e):
+    """The exact values shown beside a scene outcome's intervals: its hit's t and normal."""
+    return {"t": e.get("t"), "normal": e.get("normal")} if e.get("index", -1) >= 0 else e
+
+
+def describe_outcome(case, outcome, within, exact=None):
+    """One outcome of `case` as the report prints it, `exact` values beside the intervals."""
+    if outcome.get("error"):
+        return "error"
+    return OPERATIONS[case.operation].outcome_text(outcome, exact or {}, within)
+
+
+def describe_exact(case, number):
+    """The exact answer of `case` (its count or object and values) as the report prints it."""
+    return OPERATIONS[case.operation].exact_text(case.expected, number)
+
+
+def exact_shown(case):
+    """The exact values the report shows beside the valid outcome's intervals."""
+    shown = OPERATIONS[case.operation].exact_shown
+    return shown(case.expected) if shown else case.expected
+
+
 # ---- the schema's parts: `s` holds the building blocks (generator/schema.py) ---------
 
 def _hits_schema(s):
@@ -307,6 +465,13 @@ class Operation:
     parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
     match: object = None      # (outcome, answer, case) -> bool, for an outcome that is no error
     expected_values: object = None    # expected tree -> the values an answer's error is measured on
+    measured: object = None   # (answer, outcome or None, expected) -> [(label, answered, exact, interval)] or None
+    with_values: object = None        # (answer, values) -> the answer with its measured values replaced
+    discrete: str = None      # the outcome's field that is no number measured (count, index), if any
+    outcome_text: object = None       # (outcome, exact values, within) -> the outcome as the report prints it
+    exact_text: object = None         # (expected, number) -> the exact answer as the report prints it
+    exact_shown: object = None        # expected -> the exact values shown beside an outcome's intervals
+    explainer: str = ""       # "module:function" of the runner saying why an answer matched no outcome
     input_schema: object = None       # schema blocks -> the input tree's schema
     expected_schema: object = None    # schema blocks -> the expected tree's schema
     outcome_schema: object = None     # schema blocks -> one outcome's schema
@@ -326,6 +491,15 @@ class Operation:
         return importlib.import_module("." + self.generator.split(".", 1)[1], __package__)
 
 
+    def explainer_function(self):
+        """The runner's function named by `explainer`, imported now (None: none), relative to
+        this package as generator_module is."""
+        if not self.explainer:
+            return None
+        module, _, name = self.explainer.partition(":")
+        return getattr(importlib.import_module("." + module.split(".", 1)[1], __package__), name)
+
+
 def oracle_adapter(path):
     """The oracle adapter class named "module:Class", imported now (numpy, trimesh, Mitsuba)."""
     module, _, name = path.partition(":")
@@ -336,7 +510,9 @@ TRIMESH = "conformance.oracles.trimesh_oracle:TrimeshOracle"
 MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
 
 HITS = dict(match=_hits_match, expected_values=_hits_expected, expected_schema=_hits_schema,
-            outcome_schema=_hits_outcome_schema, oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA})
+            outcome_schema=_hits_outcome_schema, oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA},
+            measured=_hits_values, with_values=_hits_with, discrete="count",
+            explainer="conformance.runner.grading:explain_hits")
 """What the two operations answered by hits (count and t's) share."""
 
 OPERATIONS = {op.name: op for op in [
@@ -344,17 +520,21 @@ OPERATIONS = {op.name: op for op in [
     Operation("sphere", "sphere.json", "conformance.generator.sphere", "hits",
               flat_items=_sphere_items,
               answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer,
+              outcome_text=_hits_outcome_text(counted=True), exact_text=_hits_apart(counted=True),
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS),
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
               answer="T", answer_note="(-1: no hit)", parse=_plane_answer,
+              outcome_text=_hits_outcome_text(counted=False), exact_text=_hits_apart(counted=False),
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS),
     # Ray(P, D, normalize).point_at(t)
     Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
               flat_items=_point_items,
               answer="X Y Z", parse=_point_answer, match=_point_match,
               expected_values=_point_expected,
+              measured=_coordinates("point", ["x", "y", "z"]), with_values=_with_coordinates("point"),
+              outcome_text=_vector_outcome_text("point"), explainer="conformance.runner.grading:explain_point",
               input_schema=lambda s: s.obj({"ray": s.ray, "t": s.num}),
               expected_schema=lambda s: s.obj({"point": s.vec}),
               outcome_schema=lambda s: {"oneOf": [
@@ -368,6 +548,9 @@ OPERATIONS = {op.name: op for op in [
               answer="INDEX T [NX NY NZ]",
               answer_note="(-1 -1: no hit; the normal at the hit optional)", parse=_scene_answer, match=_scene_match,
               expected_values=_scene_expected,
+              measured=_scene_values, with_values=_scene_with, discrete="index",
+              outcome_text=_scene_outcome_text, exact_text=_scene_apart, exact_shown=_scene_exact_shown,
+              explainer="conformance.runner.grading:explain_scene",
               input_schema=lambda s: s.obj({"ray": s.ray, "scene": s.obj({
                   "objects": s.array(s.scene_object), "lights": s.array(s.light)})}),
               expected_schema=_scene_expected_schema,
@@ -382,6 +565,9 @@ OPERATIONS = {op.name: op for op in [
               flat_items=_normal_items, ray=False,
               answer="NX NY NZ", answer_note="(error: the point is a sphere's center)",
               parse=_normal_answer, match=_normal_match, expected_values=_normal_expected,
+              measured=_coordinates("normal", ["normal x", "normal y", "normal z"]),
+              with_values=_with_coordinates("normal"), outcome_text=_vector_outcome_text("normal"),
+              explainer="conformance.runner.grading:explain_normal",
               input_schema=_normal_input_schema, expected_schema=_normal_expected_schema,
               outcome_schema=_normal_outcome_schema,
               unwitnessed={"*": "normal_at takes a point, not a ray: neither library evaluates "

@@ -967,3 +967,20 @@ def test_the_numbers_the_spec_gives_of_the_session_are_the_codes():
     from conformance.runner.report import REPORT_FORMAT
     assert f"its version, {REPORT_FORMAT} here" in schema
     assert f"a soak's {session.KEPT})" in schema
+
+
+def test_the_runner_tests_no_operation_name_and_no_answer_kind():
+    """What differs by operation is in its record (conformance/operations.py): the runner's
+    modules dispatch through it and never compare an operation's name or an answer's kind."""
+    from pathlib import Path
+    from conformance.operations import OPERATIONS
+    names = "|".join(sorted(OPERATIONS))
+    kinds = "|".join(sorted({op.kind for op in OPERATIONS.values()} | {"error", "malformed"}))
+    test = re.compile(rf"""(\.kind|\boperation|\bkind|\.file)\s*(==|!=|\bin\b)\s*\(?\s*["'](?:{names}|{kinds})["']"""
+                      rf"""|["'](?:{names}|{kinds})["']\s*(==|!=)""")
+    runner = Path(__file__).resolve().parent.parent / "conformance" / "runner"
+    found = [f"{path.name}:{n}: {line.strip()}" for path in sorted(runner.glob("*.py"))
+             for n, line in enumerate(path.read_text().splitlines(), 1) if test.search(line)]
+    assert not found, found
+    # the pattern catches what it is for
+    assert test.search('if answer.kind == "hits":') and test.search('case.operation == "plane"')

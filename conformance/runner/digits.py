@@ -10,9 +10,9 @@ within its rounding) is tagged `digits`, so that its other hints do not
 blame the formulas for it.
 """
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from ..operations import inside, scene_interval
+from ..operations import inside, measured_values, with_values
 from ..suite import matches
 from .numbers import DIGITS, significant_digits
 
@@ -120,10 +120,6 @@ def _nudged(x, interval, digits):
     return moved if inside(moved, interval) else x
 
 
-def _nudge_all(values, intervals, digits):
-    return tuple(_nudged(x, iv, digits) for x, iv in zip(values, intervals)) + tuple(values[len(intervals):])
-
-
 def _apart(ts, intervals, digits):
     """Two roots printed alike, moved apart within their rounding (t1 down, t2 up), each kept
     inside its interval."""
@@ -136,26 +132,20 @@ def _apart(ts, intervals, digits):
 
 def explained_by_digits(case, answer, precision, digits):
     """Whether some outcome of `case` matches `answer` with each answered number moved within the
-    rounding of `digits` significant digits."""
+    rounding of `digits` significant digits (the numbers operations.measured_values gives)."""
     for outcome in case.results[precision]:
         if outcome.get("error"):
             continue
-        if answer.kind == "hits" and answer.count == outcome.get("count"):
-            candidate = replace(answer, t=_nudge_all(answer.t, outcome.get("t", []), digits))
-            if len(set(candidate.t)) < len(candidate.t) or list(candidate.t) != sorted(candidate.t):
-                # two roots printed alike: moved toward their intervals' middles they may cross
-                candidate = replace(answer, t=_apart(answer.t, outcome.get("t", []), digits))
-        elif answer.kind == "scene" and answer.index == outcome.get("index") and answer.index >= 0:
-            normal = answer.normal
-            if normal is not None and "normal" in outcome:
-                normal = _nudge_all(normal, outcome["normal"], digits)
-            candidate = replace(answer, t=_nudge_all(answer.t, [scene_interval(outcome)], digits), normal=normal)
-        elif answer.kind == "point":
-            candidate = replace(answer, point=_nudge_all(answer.point, outcome.get("point", []), digits))
-        elif answer.kind == "normal":
-            candidate = replace(answer, normal=_nudge_all(answer.normal, outcome.get("normal", []), digits))
-        else:
+        values = measured_values(case, answer, outcome)
+        if not values:
             continue
+        numbers = [x for _, x, _, _ in values]
+        intervals = [iv for *_, iv in values]
+        moved = [_nudged(x, iv, digits) for x, iv in zip(numbers, intervals)]
+        if len(moved) == 2 and not moved[0] < moved[1]:
+            # two roots printed alike: moved toward their intervals' middles they may cross
+            moved = list(_apart(numbers, intervals, digits))
+        candidate = with_values(case, answer, moved)
         if candidate != answer and matches(outcome, candidate, case):
             return True
     return False

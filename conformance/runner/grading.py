@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass, field
 from fractions import Fraction
 
-from ..operations import NO_HIT, OPERATIONS, inside, is_unit, normal_inside, scene_interval
+from ..operations import NO_HIT, OPERATIONS, inside, is_unit, measured_values, normal_inside, scene_interval
 from ..precision import BY_NAME
 from ..suite import ACCEPTABLE, FAIL, PASS
 from ..suite import grade as grade_answer
@@ -60,7 +60,7 @@ def _graded(case, answer, precision):
     valid = outcomes[0]
     if answer is None:
         return Verdict(case, FAIL, None, "no answer", tags={"unanswered"})
-    if answer.kind == "malformed":
+    if answer.malformed:
         return Verdict(case, FAIL, answer, f"malformed answer: {answer.problem}", tags={"malformed"})
     multiple = _multiple(case, valid, answer)
     status, outcome = grade_answer(answer, outcomes, case)
@@ -105,26 +105,15 @@ def _expected_values(case):
 
 def _multiple(case, valid, answer):
     """The worst error/tolerance over the answered values, if comparable with `valid`."""
-    exact = _expected_values(case)
-    if answer.kind == "hits" and answer.count == valid.get("count"):
-        pairs = zip(answer.t, exact, valid.get("t", []))
-    elif answer.kind == "scene" and answer.index == valid.get("index") and answer.index >= 0:
-        pairs = [(answer.t[0], exact[0], scene_interval(valid))]
-        if answer.normal is not None and "normal" in valid and case.expected.get("normal"):
-            pairs += zip(answer.normal, case.expected["normal"], valid["normal"])
-    elif answer.kind == "point" and "point" in valid:
-        pairs = zip(answer.point, exact, valid["point"])
-    elif answer.kind == "normal" and "normal" in valid:
-        pairs = zip(answer.normal, exact, valid["normal"])
-    else:
+    values = measured_values(case, answer, valid)
+    if values is None:
         return None
-    return max((excess(x, e, iv) for x, e, iv in pairs), default=0.0)
+    return max((excess(x, e, iv) for _, x, e, iv in values), default=0.0)
 
 
 def _explain(case, valid, answer, multiple, precision):
-    """(reason, tags) for an answer that matched no outcome."""
-    tags = set()
-    shown = lambda x: show(x, precision)
+    """(reason, tags) for an answer that matched no outcome: an error owed or given wrongly,
+    else what its operation's explainer (operations.Operation.explainer) says."""
     if valid.get("error") and "error" not in case.expected:     # an error at this precision alone
         exact = ", ".join(show(e, "binary64") for e in _expected_values(case))
         return (f"expected 'error': the exact value ({exact}) is past the largest {precision} number, "
@@ -133,76 +122,98 @@ def _explain(case, valid, answer, multiple, precision):
         argument = case.expected.get("argument", "?")
         return (f"accepted bad input: expected an error naming '{argument}', got '{_rest(answer)}'",
                 {"accepted-bad-input"})
-    if answer.kind == "error":
+    if answer.refused:
         return "refused valid input (answered 'error')", {"refused-valid-input"}
-    if answer.kind == "hits":
-        if any(t < 0 for t in answer.t):
-            tags.add("negative-t")
-        if any(t != t for t in answer.t):
-            tags.add("nan")
-        if answer.count == 1 and _parallel(case):
-            tags.add("parallel-hit")
-        if answer.count == 2 and answer.t[0] == answer.t[1]:
-            tags.add("tangent-twice")
-            return (f"count 2 with t1 = t2 = {shown(answer.t[0])}: two equal t are one intersection, "
-                    f"(1, t, -1) (decision 1)"), tags
-        overflow = _overflow(case, answer.t, precision)
-        if answer.count != valid.get("count"):
-            tags |= overflow or _scaling_tags(case, answer.t)
-            return (f"count {answer.count} ({_list(answer.t, precision)}), expected "
-                    f"{valid.get('count')}{_overflow_note(overflow, case, precision)}"), tags
-        if list(answer.t) != sorted(answer.t):
-            tags.add("t-order")
-            return "t1 > t2: the lab stores the smaller root in t1", tags
-        bad_absent = [t for t in answer.absent if t != NO_HIT]
-        if bad_absent:
-            tags.add("absent-not-no-hit")
-            return f"count {answer.count} but an absent root is {shown(bad_absent[0])}, not NO_HIT (-1)", tags
+    explain = OPERATIONS[case.operation].explainer_function()
+    if explain is None:
+        return f"unexpected answer '{_rest(answer)}'", set()
+    return explain(case, valid, answer, multiple, precision)
+
+
+def explain_hits(case, valid, answer, multiple, precision):
+    """(reason, tags) for a sphere's or a plane's answer (count and t's) that matched no outcome
+    (operations.Operation.explainer names this function)."""
+    tags, shown = set(), lambda x: show(x, precision)
+    if any(t < 0 for t in answer.t):
+        tags.add("negative-t")
+    if any(t != t for t in answer.t):
+        tags.add("nan")
+    if answer.count == 1 and _parallel(case):
+        tags.add("parallel-hit")
+    if answer.count == 2 and answer.t[0] == answer.t[1]:
+        tags.add("tangent-twice")
+        return (f"count 2 with t1 = t2 = {shown(answer.t[0])}: two equal t are one intersection, "
+                f"(1, t, -1) (decision 1)"), tags
+    overflow = _overflow(case, answer.t, precision)
+    if answer.count != valid.get("count"):
         tags |= overflow or _scaling_tags(case, answer.t)
-        return (_outside("t", answer.t, valid.get("t", []), multiple, precision)
-                + _overflow_note(overflow, case, precision)), tags
-    if answer.kind == "scene":
-        other = next((o for o in case.results[precision][1:] if not o.get("error")
-                      and o.get("index") == answer.index >= 0 and inside(answer.t[0], scene_interval(o))
-                      and answer.normal is not None and "normal" in o), None)
-        if other:      # an acceptable object and t: only its normal is wrong
-            middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
-            reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
-                                          case.model, "its normal (the middle of its intervals)")
-            flags = ", ".join(other.get("flags", [])) or "acceptable"
-            return f"object {answer.index} ({flags}): {reason}", tags
-        if answer.index != valid.get("index"):
-            overflow = _overflow(case, answer.t, precision) if answer.index >= 0 else set()
-            if answer.index >= 0 and answer.t[0] == NO_HIT:
-                tags.add("no-hit-as-t")
-            elif (answer.index >= 0 and valid.get("index", -1) >= 0 and TIE_FLAGS & set(case.flags)
-                  and inside(answer.t[0], scene_interval(valid))):
-                tags.add("tie")
-            else:
-                tags |= overflow or _scaling_tags(case, answer.t)
-            t_text = f" at t = {shown(answer.t[0])}" if answer.t else ""
-            return (f"object {answer.index}{t_text}, expected object {valid.get('index')}"
-                    + _overflow_note(overflow, case, precision)), tags
-        if not inside(answer.t[0], scene_interval(valid)):
-            if answer.t[0] < 0:
-                tags.add("negative-t")
-            overflow = _overflow(case, answer.t, precision)
+        return (f"count {answer.count} ({_list(answer.t, precision)}), expected "
+                f"{valid.get('count')}{_overflow_note(overflow, case, precision)}"), tags
+    if list(answer.t) != sorted(answer.t):
+        tags.add("t-order")
+        return "t1 > t2: the lab stores the smaller root in t1", tags
+    bad_absent = [t for t in answer.absent if t != NO_HIT]
+    if bad_absent:
+        tags.add("absent-not-no-hit")
+        return f"count {answer.count} but an absent root is {shown(bad_absent[0])}, not NO_HIT (-1)", tags
+    tags |= overflow or _scaling_tags(case, answer.t)
+    return (_outside("t", answer.t, valid.get("t", []), multiple, precision)
+            + _overflow_note(overflow, case, precision)), tags
+
+
+def explain_scene(case, valid, answer, multiple, precision):
+    """(reason, tags) for a scene's answer (object, t and its optional normal) that matched no outcome
+    (operations.Operation.explainer names this function)."""
+    tags, shown = set(), lambda x: show(x, precision)
+    other = next((o for o in case.results[precision][1:] if not o.get("error")
+                  and o.get("index") == answer.index >= 0 and inside(answer.t[0], scene_interval(o))
+                  and answer.normal is not None and "normal" in o), None)
+    if other:      # an acceptable object and t: only its normal is wrong
+        middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
+        reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
+                                      case.model, "its normal (the middle of its intervals)")
+        flags = ", ".join(other.get("flags", [])) or "acceptable"
+        return f"object {answer.index} ({flags}): {reason}", tags
+    if answer.index != valid.get("index"):
+        overflow = _overflow(case, answer.t, precision) if answer.index >= 0 else set()
+        if answer.index >= 0 and answer.t[0] == NO_HIT:
+            tags.add("no-hit-as-t")
+        elif (answer.index >= 0 and valid.get("index", -1) >= 0 and TIE_FLAGS & set(case.flags)
+              and inside(answer.t[0], scene_interval(valid))):
+            tags.add("tie")
+        else:
             tags |= overflow or _scaling_tags(case, answer.t)
-            return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
-                    + _overflow_note(overflow, case, precision)), tags
-        return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
-                              multiple, precision, case.model)
-    if answer.kind == "normal":
-        return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
-                              multiple, precision, case.model)
-    if answer.kind == "point":
-        if any(x != x for x in answer.point):
-            tags.add("nan")
-        overflow = _overflow(case, answer.point, precision)
-        tags |= overflow or _point_scaling_tags(case, answer.point)
-        return (_outside("coordinate", answer.point, valid.get("point", []), multiple, precision, names="xyz")
+        t_text = f" at t = {shown(answer.t[0])}" if answer.t else ""
+        return (f"object {answer.index}{t_text}, expected object {valid.get('index')}"
                 + _overflow_note(overflow, case, precision)), tags
-    return f"unexpected answer '{_rest(answer)}'", tags
+    if not inside(answer.t[0], scene_interval(valid)):
+        if answer.t[0] < 0:
+            tags.add("negative-t")
+        overflow = _overflow(case, answer.t, precision)
+        tags |= overflow or _scaling_tags(case, answer.t)
+        return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
+                + _overflow_note(overflow, case, precision)), tags
+    return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
+                          multiple, precision, case.model)
+
+
+def explain_normal(case, valid, answer, multiple, precision):
+    """(reason, tags) for normal_at's answer that matched no outcome
+    (operations.Operation.explainer names this function)."""
+    return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
+                          multiple, precision, case.model)
+
+
+def explain_point(case, valid, answer, multiple, precision):
+    """(reason, tags) for point_at's answer that matched no outcome
+    (operations.Operation.explainer names this function)."""
+    tags = set()
+    if any(x != x for x in answer.point):
+        tags.add("nan")
+    overflow = _overflow(case, answer.point, precision)
+    tags |= overflow or _point_scaling_tags(case, answer.point)
+    return (_outside("coordinate", answer.point, valid.get("point", []), multiple, precision, names="xyz")
+            + _overflow_note(overflow, case, precision)), tags
 
 
 def _outside(what, values, intervals, multiple, precision, names=None):

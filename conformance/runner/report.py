@@ -5,7 +5,7 @@ import shlex
 from collections import Counter, defaultdict
 from pathlib import PurePosixPath
 
-from ..operations import OPERATIONS, scene_interval
+from ..operations import describe_exact, describe_outcome, exact_shown, same_answer
 from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints, ulps
 from ..precision import is_binary32
@@ -466,31 +466,9 @@ def _within(value, interval, precision):
 
 
 def show_outcome(outcome, case, precision, exact=None):
-    """One outcome as the report prints it, with the exact values beside the intervals if given."""
-    if outcome.get("error"):
-        return "error"
-    kind = OPERATIONS[case.operation].kind
-    exact = exact or {}
-    if kind == "scene":
-        if outcome.get("index", -1) == -1:
-            return "no hit (index -1)"
-        text = f"object {outcome['index']} at t {_within(exact.get('t'), scene_interval(outcome), precision)}"
-        if "normal" in outcome:
-            values = exact.get("normal") or [None] * 3
-            text += ", normal " + ", ".join(f"{c} {_within(e, iv, precision)}"
-                                            for c, e, iv in zip("xyz", values, outcome["normal"]))
-        return text
-    if kind in ("point", "normal"):
-        key = "point" if kind == "point" else "normal"
-        values = exact.get(key) or [None] * 3
-        return f"{key} " + ", ".join(f"{c} {_within(e, iv, precision)}"
-                                     for c, e, iv in zip("xyz", values, outcome.get(key, [])))
-    ts, values = outcome.get("t", []), exact.get("t") or [None] * len(outcome.get("t", []))
-    names = [f"t{i + 1}" if len(ts) > 1 else "t" for i in range(len(ts))]
-    within = [f"{n} {_within(e, iv, precision)}" for n, e, iv in zip(names, values, ts)]
-    if case.operation == "plane":       # a plane's answer is its t alone: no count
-        return ", ".join(within) or "no hit (-1)"
-    return ", ".join([f"count {outcome.get('count')}"] + within)
+    """One outcome as the report prints it, with the exact values beside the intervals if given
+    (its operation's record says how: operations.describe_outcome)."""
+    return describe_outcome(case, outcome, lambda e, iv: _within(e, iv, precision), exact)
 
 
 def show_expected(case, precision):
@@ -500,19 +478,7 @@ def show_expected(case, precision):
     if "error" in e:
         return f"error ({e.get('error')}, argument '{e.get('argument', '?')}')"
     valid = case.results[precision][0]
-    kind = OPERATIONS[case.operation].kind
-    same = (valid.get("count") == e.get("count") if kind == "hits"
-            else valid.get("index") == e.get("index") if kind == "scene" else True)
-    if kind == "scene" and e.get("index", -1) >= 0:
-        exact = {"t": e.get("t"), "normal": e.get("normal")}
-    else:
-        exact = e
-    if same:
-        return show_outcome(valid, case, precision, exact)
-    if case.operation == "plane":
-        apart = ", ".join(f"t = {show(t, precision)}" for t in e.get("t", [])) or "no hit"
-    elif kind == "hits":
-        apart = f"count {e.get('count')}" + "".join(f", {show(t, precision)}" for t in e.get("t", []))
-    else:
-        apart = f"object {e.get('index')}" + (f" at t = {show(e['t'], precision)}" if "t" in e else "")
+    if same_answer(case, valid):
+        return show_outcome(valid, case, precision, exact_shown(case))
+    apart = describe_exact(case, lambda x: show(x, precision))
     return f"{show_outcome(valid, case, precision)} (the exact answer: {apart})"

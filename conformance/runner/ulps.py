@@ -27,7 +27,7 @@ import math
 from fractions import Fraction
 
 from ..flags import unflagged
-from ..operations import OPERATIONS
+from ..operations import measured_values
 from ..precision import BY_NAME, to_binary32
 
 def uncertain(case, precision):
@@ -88,27 +88,12 @@ def error(x, exact, precision):
 
 def measured(case, answer, precision):
     """[(label, answer value, exact value, error in ulps)] of the values of `answer` that are
-    measured (the module's docstring); [] when none is."""
-    expected = case.expected
-    if answer is None or answer.kind in ("error", "malformed") or "error" in expected:
-        return []
-    valid = case.results[precision][0]
-    if valid.get("error") and "error" not in expected:
-        return []       # the exact value is past the precision's range: an error is owed
-    kind = OPERATIONS[case.operation].kind
-    if kind == "hits" and answer.kind == "hits" and answer.count == expected.get("count"):
-        values, exact = answer.t, expected.get("t", [])
-        labels = ["t"] if len(values) == 1 else [f"t{i + 1}" for i in range(len(values))]
-    elif kind == "scene" and answer.kind == "scene" and answer.index == expected.get("index", -1) >= 0:
-        values, exact, labels = answer.t[:1], [expected.get("t")], ["t"]
-    elif kind == "point" and answer.kind == "point" and "point" in expected:
-        values, exact, labels = answer.point, expected["point"], ["x", "y", "z"]
-    elif kind == "normal" and answer.kind == "normal" and "normal" in expected:
-        values, exact, labels = answer.normal, expected["normal"], ["normal x", "normal y", "normal z"]
-    else:
-        return []
+    measured (the module's docstring; operations.measured_values against the exact answer);
+    [] when none is."""
+    if "error" in case.expected or case.results[precision][0].get("error"):
+        return []       # an error is owed (at this precision alone: past its range)
     out = []
-    for label, x, e in zip(labels, values, exact):
+    for label, x, e, _ in measured_values(case, answer) or []:
         if isinstance(e, (int, float)) and not isinstance(e, bool):
             err = error(x, e, precision)
             if err is not None:
