@@ -265,17 +265,27 @@ def _normal_expected(expected):
 # stand against an exact value — None when the answer is not comparable
 # with the outcome (another count, another object).  With `outcome` None the
 # answer is compared with the exact answer itself and no interval is given:
-# what the errors in ulps measure (runner/ulps.py).
+# what the errors in ulps measure (runner/ulps.py).  Every answered number is
+# listed, in the answer's order; where the exact answer or the outcome has no
+# value for it (two roots answered where they merged), its exact value or
+# interval is None.
 
 def _labels(n, name="t"):
     return [name] if n == 1 else [f"{name}{i + 1}" for i in range(n)]
 
 
+def _padded(values, n):
+    """The first n of `values`, None for those missing."""
+    values = list(values or [])[:n]
+    return values + [None] * (n - len(values))
+
+
 def _hits_values(answer, outcome, expected):
     if answer.count != (expected if outcome is None else outcome).get("count"):
         return None
-    intervals = outcome.get("t", []) if outcome is not None else [None] * len(answer.t)
-    return list(zip(_labels(len(answer.t)), answer.t, expected.get("t", []), intervals))
+    n = len(answer.t)
+    intervals = _padded(outcome.get("t") if outcome is not None else None, n)
+    return list(zip(_labels(n), answer.t, _padded(expected.get("t"), n), intervals))
 
 
 def _scene_values(answer, outcome, expected):
@@ -297,8 +307,9 @@ def _coordinates(name, labels):
     def values(answer, outcome, expected):
         if name not in (expected if outcome is None else outcome):
             return None
-        intervals = outcome[name] if outcome is not None else [None] * 3
-        return list(zip(labels, getattr(answer, name), expected[name], intervals))
+        n = len(getattr(answer, name))
+        intervals = _padded(outcome[name] if outcome is not None else None, n)
+        return list(zip(labels, getattr(answer, name), _padded(expected.get(name), n), intervals))
     return values
 
 

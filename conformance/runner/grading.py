@@ -108,7 +108,8 @@ def _multiple(case, valid, answer):
     values = measured_values(case, answer, valid)
     if values is None:
         return None
-    return max((excess(x, e, iv) for _, x, e, iv in values), default=0.0)
+    return max((excess(x, e, iv) for _, x, e, iv in values if e is not None and iv is not None),
+               default=0.0)
 
 
 def _explain(case, valid, answer, multiple, precision):

@@ -13,6 +13,7 @@ never does: it is read to the end however much the command writes there
 for the report.
 """
 import os
+import queue
 import signal
 import subprocess
 import threading
@@ -39,12 +40,15 @@ class Run:
     seconds: float = 0.0
 
 
-def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=False):
+def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=False, buffered=None):
     """Run `command`, writing the texts of the iterable `chunks` to its standard input (each
     flushed at once: the command may answer before it reads more) and calling
-    `on_line(number, text)` from the reading thread with each line of its standard output
-    as it arrives.  `timeout`: seconds for the whole run, or with `idle` the longest the
-    command may neither read nor write.  Never raises for the command's sake; a
+    `on_line(number, text)` with each line of its standard output, in order, on a thread of
+    its own.  `timeout`: seconds for the whole run, or with `idle` the longest the command
+    may neither read nor write.  The output is read and counted against the cap apart from
+    the lines' handling, so that a flood of output meets the cap however slow the handling:
+    up to `buffered` blocks of 64 KiB wait to be handled (None: any number, which the cap
+    bounds), and past that the reading waits.  Never raises for the command's sake; a
     KeyboardInterrupt kills it and is raised again."""
     result = Run()
     started = time.monotonic()
@@ -60,6 +64,12 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
     kept, tail = [], bytearray()
     stop = threading.Event()
     moved = [time.monotonic()]          # when either side last moved
+    blocks = queue.Queue(maxsize=buffered or 0)
+
+    def failed():               # a bug of ours: said in the report, the command stopped
+        result.internal_error = result.internal_error or traceback.format_exc()
+        stop.set()
+        kill(process)
 
     def feed():
         try:
@@ -71,36 +81,58 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
                 moved[0] = time.monotonic()
         except (BrokenPipeError, OSError, ValueError):
             result.stopped_reading = True
-        except Exception:               # a case that cannot be drawn: ours, not the command's
-            result.internal_error = traceback.format_exc()
-            stop.set()
-            kill(process)
+        except Exception:               # a case that cannot be drawn
+            failed()
         finally:
             try:
                 process.stdin.close()
             except OSError:
                 pass
 
-    def collect():
-        size, number = 0, 0
-        while raw := process.stdout.readline(LINE_LIMIT):
-            moved[0] = time.monotonic()
-            size += len(raw)
-            if size > output_cap:
-                result.truncated = True
-                stop.set()
-                kill(process)
-                return
-            if keep_output:
-                kept.append(raw)
-            number += 1
+    def hand_on(block):
+        while not stop.is_set() or block is None:
             try:
-                on_line(number, raw.decode("utf-8", errors="replace"))
-            except Exception:           # the grader failed: ours, not the command's
-                result.internal_error = traceback.format_exc()
-                stop.set()
-                kill(process)
+                blocks.put(block, timeout=TICK)
                 return
+            except queue.Full:
+                continue
+
+    def collect():
+        size = 0
+        while block := process.stdout.read1(65536):
+            moved[0] = time.monotonic()
+            size += len(block)
+            if size > output_cap:       # the lines that end within the cap are still handled
+                block = block[: len(block) - (size - output_cap)]
+                result.truncated = True
+            if keep_output:
+                kept.append(block)
+            hand_on(block)
+            if result.truncated:
+                kill(process)
+                break
+        hand_on(None)
+
+    def handle():
+        number, partial = 0, b""
+        try:
+            while (block := blocks.get()) is not None:
+                if stop.is_set():
+                    continue            # drained, not handled: the run has failed already
+                lines = (partial + block).split(b"\n")
+                partial = lines.pop()
+                if len(partial) > LINE_LIMIT:       # a line without end is read in pieces
+                    lines.append(partial)
+                    partial = b""
+                for raw in lines:
+                    number += 1
+                    on_line(number, raw.decode("utf-8", errors="replace"))
+            if partial and not stop.is_set():
+                on_line(number + 1, partial.decode("utf-8", errors="replace"))
+        except Exception:               # the grader failed
+            failed()
+            while blocks.get() is not None:
+                pass
 
     def drain():
         while block := process.stderr.read1(65536):
@@ -108,7 +140,7 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             tail.extend(block)
             del tail[:-STDERR_KEPT]
 
-    threads = [threading.Thread(target=f, daemon=True) for f in (feed, collect, drain)]
+    threads = [threading.Thread(target=f, daemon=True) for f in (feed, collect, drain, handle)]
     try:
         for thread in threads:
             thread.start()
@@ -119,7 +151,6 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             if reader.is_alive() and time.monotonic() - since > timeout:
                 result.timed_out = True
                 break
-        stop.set()
         if result.timed_out:
             kill(process)
         since = moved[0] if idle else started
@@ -129,12 +160,15 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             result.timed_out = True
             kill(process)
             process.wait()
+        for thread in threads[1:3]:
+            thread.join(timeout=5)
+        threads[3].join()               # our own grading of what was read: no time limit
+        stop.set()
     except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
         stop.set()
         kill(process)
         raise
-    for thread in threads:
-        thread.join(timeout=5)
+    threads[0].join(timeout=5)
     result.status = process.returncode
     result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")

@@ -42,7 +42,7 @@ from ..suite import FAIL, FLAT_HEADER
 from . import answers as answer_protocol
 from . import digits, problems, process
 from .grading import Verdict, grade
-from .report import Report, shorten
+from .report import Report
 
 PROG = "python -m conformance"
 """The checker as it is run in the repository (installed: 'scenery'), for the commands said."""
@@ -82,18 +82,19 @@ def feed_text(cases):
 class SuiteCases:
     """Cases known before anything runs (`cases`, of `suite`), fed all at once."""
     idle = False
+    buffered = None         # the output waiting to be graded is bounded by the cap alone
 
     def __init__(self, suite, cases):
         self.suite, self.cases = suite, list(cases)
-        self.order = {}
-        for case in self.cases:
-            self.order.setdefault(case.id, len(self.order) + 1)
+        self.by_id = {case.id: case for case in self.cases}
+        self.order = {case_id: n for n, case_id in enumerate(self.by_id, 1)}
         self.answered, self.duplicated = set(), set()
         self.skipped = self.regenerated = 0
 
     @property
     def asked(self):
-        return len(self.cases)
+        """The cases asked (a case listed twice is asked once)."""
+        return len(self.by_id)
 
     def chunks(self):
         yield feed_text(self.cases)
@@ -107,22 +108,17 @@ class SuiteCases:
                 self.duplicated.add(case_id)
                 return DUPLICATE, None, 0
             self.answered.add(case_id)
-            return ANSWER, self.suite.cases.get(case_id) or self._case(case_id), self.order[case_id]
+            return ANSWER, self.by_id[case_id], self.order[case_id]
         if case_id in self.suite.cases:
             return NOT_ASKED, None, 0
         return (NO_CASE if "/" in case_id else GARBAGE), None, 0
 
-    def _case(self, case_id):
-        return next(c for c in self.cases if c.id == case_id)
-
     def fold_unanswered(self, report, output):
         """Every case asked and not answered: a failure of its family, unanswered."""
-        for case in dict.fromkeys(c.id for c in self.cases):
-            if case not in self.answered:
-                verdict = Verdict(self.suite.cases.get(case) or self._case(case), FAIL, None,
-                                  "no answer", tags={"unanswered"})
-                report.add(verdict, self.order[case])
-                output.unanswered.note(case)
+        for case_id, case in self.by_id.items():
+            if case_id not in self.answered:
+                report.add(Verdict(case, FAIL, None, "no answer", tags={"unanswered"}), self.order[case_id])
+                output.unanswered.note(case_id)
 
 
 class Serials:
@@ -169,6 +165,7 @@ class FreshCases:
     """`n` fresh cases of the families `mix` in turn at `seed`, drawn as they are written
     (the module's docstring); those that do not apply at `precision` are skipped."""
     idle = True
+    buffered = 64           # blocks of output waiting to be graded: 4 MiB, whatever `n`
 
     def __init__(self, n, seed, mix, precision, window=WINDOW):
         self.n, self.seed, self.mix, self.precision, self.window = n, seed, mix, precision, window
@@ -260,10 +257,11 @@ class Session:
         stripped = text.strip()
         if not stripped or stripped.startswith("#"):
             return
-        words = stripped.split()
-        state, case, order = self.source.claim(words[0])
+        case_id = stripped.split(None, 1)[0]
+        state, case, order = self.source.claim(case_id)
         if state == REPEAT:         # said once per case: a flood of them costs nothing more
             return
+        words = stripped.split()
         example = problems.line_example(number, stripped)
         if state == NOT_ASKED:
             if not self.offline:
@@ -328,7 +326,7 @@ def grade_command(suite, cases, precision, command, timeout, save_answers=None, 
     session = Session(SuiteCases(suite, cases), precision, max_ulps,
                       report=_suite_report(suite, precision, "", max_ulps, keep_verdicts))
     again = lambda case_id: reproduce(case_id, precision, command, max_ulps, prog, vectors)
-    with progress(len(session.source.cases), command[0], "answer") as bar:
+    with progress(session.source.asked, command[0], "answer") as bar:
         session.on_answer = lambda s: bar.update(1)
         run = run_command(session, command, timeout, keep_output=bool(save_answers), reproduce=again)
     if save_answers:
@@ -381,7 +379,7 @@ def run_command(session, command, timeout, keep_output=False, reproduce=None, wa
     source = session.source
     cap = problems.output_cap(wanted or source.asked)
     run = process.run(command, source.chunks(), session.read_line, timeout, cap, idle=source.idle,
-                      keep_output=keep_output)
+                      keep_output=keep_output, buffered=source.buffered)
     report = session.finish(reproduce if not run.start_error else None)
     report.stderr, report.stderr_bytes = run.stderr, run.stderr_bytes
     report.started = not run.start_error
