@@ -2,10 +2,13 @@
 
 Each record names what the rest of the tooling needs of its operation — its
 vector file, the layout of its flat line and of its answer line, how an
-answer is parsed and matched against an outcome, its part of the JSON
-schema, the generator module that builds its cases, and how the oracles
-witness it — so that the writer, the flat form, the schema, the runner and
-the cross-validation look the operation up here instead of testing its name.
+answer is parsed, matched against an outcome, measured (its values against
+the exact ones, for the error as a multiple of the tolerance, the errors in
+ulps and the digit count) and explained, how the report shows an outcome,
+its part of the JSON schema, the generator module that builds its cases,
+and how the oracles witness it — so that the writer, the flat form, the
+schema, the runner and the cross-validation look the operation up here
+instead of testing its name.
 Adding an operation is adding a record (and its generator module).
 
 Standard library only: the runner and the generator import it.  The
