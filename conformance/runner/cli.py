@@ -350,7 +350,7 @@ def run_soak(args, command, prog):
     except fresh.FreshError as exc:
         return usage(exc)
     report = session.soak(args.soak, args.seed or 0, mix, args.precision, command, args.timeout,
-                          args.max_ulps, prog)
+                          args.max_ulps, prog, keep=max(session.KEPT, args.worst))
     return finish(report, args, prog)
 
 
