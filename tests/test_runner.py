@@ -984,3 +984,25 @@ def test_the_runner_tests_no_operation_name_and_no_answer_kind():
     assert not found, found
     # the pattern catches what it is for
     assert test.search('if answer.kind == "hits":') and test.search('case.operation == "plane"')
+
+
+def test_past_its_exact_limit_a_spread_bins_and_stays_within_its_stated_bound():
+    """A soak's spread of errors in ulps holds EXACT_UP_TO errors one by one, then bins them:
+    the maximum stays exact, p99 and median are never below the nearest-rank value of the
+    same errors and at most 2^(1/BINS_PER_OCTAVE) above it (spec/11, 'A strict grade')."""
+    import random
+    from conformance.runner.ulps import BINS_PER_OCTAVE, EXACT_UP_TO, Spread, nearest_rank
+    rand = random.Random(3)
+    errors = [0.0] * 500 + [rand.lognormvariate(-1, 2) for _ in range(EXACT_UP_TO + 5000)] + [math.inf]
+    rand.shuffle(errors)
+    spread = Spread()
+    for i, x in enumerate(errors, 1):
+        spread.add(x)
+        assert spread.exact == (i <= EXACT_UP_TO)
+    ordered = sorted(errors)
+    binned = spread.summary()
+    assert binned["answers"] == len(errors) and binned["max"] == math.inf
+    for key, share in (("p99", 0.99), ("median", 0.5)):
+        true = nearest_rank(ordered, share)
+        assert true <= binned[key] <= true * 2 ** (1 / BINS_PER_OCTAVE), (key, true, binned[key])
+    assert Spread.of(errors[:EXACT_UP_TO]).summary()["median"] == nearest_rank(sorted(errors[:EXACT_UP_TO]), 0.5)

@@ -122,8 +122,11 @@ def _bin(x):
     if math.isinf(x):
         return _INFINITE
     mantissa, exponent = math.frexp(x)            # x = mantissa 2^exponent, mantissa in [1/2, 1)
-    return (exponent - 1) * BINS_PER_OCTAVE + min(BINS_PER_OCTAVE - 1,
-                                                  int((math.log2(mantissa) + 1) * BINS_PER_OCTAVE))
+    k = (exponent - 1) * BINS_PER_OCTAVE + min(BINS_PER_OCTAVE - 1,
+                                               int((math.log2(mantissa) + 1) * BINS_PER_OCTAVE))
+    while x >= _top(k):         # log2's rounding at a bin's edge: the top must bound x
+        k += 1
+    return k
 
 
 def _top(k):
