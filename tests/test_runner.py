@@ -17,12 +17,13 @@ import runner_vectors
 from conformance import suite as vectors
 from conformance.generator.tolerance import K
 from conformance.precision import BINARY32
-from conformance.runner import answers, cli
+from conformance.runner import answers, cli, session
 from conformance.runner.grading import excess, grade
 from conformance.suite import ACCEPTABLE, FAIL, PASS
 from conformance.runner.numbers import parse_number
 
 PY = sys.executable
+COMMITTED = (vectors.DEFAULT_DIR / "cases.txt").exists()
 REFERENCE = [PY, "-m", "conformance.clients.python"]
 
 
@@ -318,7 +319,8 @@ def test_a_crash_is_the_first_line_with_the_end_of_standard_error_below(vector_d
                           "    | starting"]
     assert lines[10:12] == ["    | assertion failed: ?[31ma > 0", ""]     # no terminal control gets through
     report = json.loads((tmp_path / "report.json").read_text())
-    assert list(report)[:4] == ["precision", "source", "ok", "run_problems"]
+    assert list(report)[:5] == ["report_format", "precision", "source", "ok", "run_problems"]
+    assert report["report_format"] == 1
     assert report["run_problems"] == ["killed by SIGSEGV after answering 0 of 33 cases"]
 
 
@@ -392,7 +394,7 @@ def test_an_implementation_that_never_reads_its_input(suite):
     """A megabyte of case lines to a command that reads none: no deadlock, no traceback."""
     case = suite.cases["sphere/lab-example/0000"]
     command = [PY, "-c", "print('sphere/lab-example/0000 2 1 3')"]
-    report = cli.check_command(suite, [case] * 20000, "binary64", command, timeout=20)
+    report = session.grade_command(suite, [case] * 20000, "binary64", command, timeout=20)
     assert report.verdicts[0].status == PASS
     assert not any("timed out" in p for p in report.problems)
 
@@ -625,7 +627,8 @@ def test_scene_inputs_are_printed_whole_and_kept_in_the_json(vector_dir, tmp_pat
 
 def test_normal_at_answers_are_graded_like_point_at(suite):
     """normal_at's answer 'ID NX NY NZ', or 'ID error' at a sphere's center (hand-made cases)."""
-    cases = {case["id"]: vectors.Case.from_document(case, "normal_at") for case, _ in runner_vectors.normal_cases()}
+    cases = {case["id"]: vectors.Case.from_document(case, "normal_at", runner_vectors.MODEL)
+             for case, _ in runner_vectors.normal_cases()}
 
     def graded(case_id, text):
         answer = answers.read(f"{case_id} {text}", {case_id: "normal_at"}).by_id[case_id]
@@ -692,14 +695,54 @@ def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals(committed_
             assert verdict.status == FAIL and "not unit: |n| = " in verdict.reason, (case_id, k)
 
 
+def test_a_suite_is_graded_with_the_k_of_its_own_header(tmp_path):
+    """The constants of the grade are the graded files' own: a normal 100 u longer than unit
+    fails under the fixture's K = 8 and passes when the header says K = 1000 (a pinned suite
+    of another K is graded with it); a header without K is bad vectors, said with its file."""
+    directory = runner_vectors.write(tmp_path / "v")
+    normal = [repr(x * (1 + 100 * BINARY32.u)) for x in (0.6, 0.8, 0.0)]
+    text = "normal_at/sphere/0000 " + " ".join(normal) + "\n"
+
+    def verdict():
+        suite = vectors.load(directory)
+        case = suite.cases["normal_at/sphere/0000"]
+        return session.grade_text(suite, [case], "binary32", text, "test").verdicts[0]
+
+    assert runner_vectors.MODEL["K"] * BINARY32.u < 100 * BINARY32.u
+    eight = verdict()
+    assert eight.status == FAIL and "normal-not-unit" in eight.tags, eight.reason
+    path = directory / "normal_at.json"
+    document = json.loads(path.read_text())
+    document["tolerance_model"] = {**runner_vectors.MODEL, "K": 1000}
+    path.write_text(json.dumps(document))
+    assert verdict().status == PASS
+    del document["tolerance_model"]["K"]
+    path.write_text(json.dumps(document))
+    with pytest.raises(vectors.VectorError, match=r"normal_at.json: its header's tolerance_model has no K"):
+        vectors.load(directory)
+
+
 # -- the strict grade (--max-ulps) and the errors in ulps --------------------------------
 
 def test_every_flag_is_either_uncertain_or_certain_for_the_strict_grade():
-    """A new flag in conformance/flags.py must be put on one side (conformance/runner/ulps.py)."""
-    from conformance.flags import FLAGS
-    from conformance.runner.ulps import CERTAIN, UNCERTAIN
+    """Each Flag record says whether it makes the outcome uncertain (a required field: a new
+    flag must say it), and the committed vectors agree: every acceptable outcome carries an
+    uncertain flag (another outcome is right only where the outcome is uncertain), and every
+    uncertain flag allows some acceptable outcome."""
+    from conformance.flags import CERTAIN, FLAGS, UNCERTAIN, Flag
+    assert all(isinstance(flag.uncertain, bool) for flag in FLAGS.values())
+    assert "uncertain" in Flag._fields and "uncertain" not in Flag._field_defaults
     assert not UNCERTAIN & CERTAIN
     assert UNCERTAIN | CERTAIN == set(FLAGS)
+    if not COMMITTED:
+        pytest.skip("the generated vectors are not committed yet")
+    allowing = set()
+    for case in vectors.load().cases.values():
+        for outcomes in case.results.values():
+            for outcome in outcomes[1:]:
+                assert set(outcome.get("flags", [])) & UNCERTAIN, (case.id, outcome)
+                allowing |= set(outcome.get("flags", [])) & UNCERTAIN
+    assert allowing == UNCERTAIN
 
 
 def test_errors_are_in_ulps_of_the_exact_value_rounded_to_the_precision():
@@ -770,7 +813,8 @@ def test_the_strict_grade_fails_unflagged_answers_past_the_bound_and_nothing_els
     # point_at and normal_at per coordinate; an exact 0 has the smallest subnormal for its ulp
     point = strict(suite, "point_at/basic/0000", f"1 {5 + 2.0 ** -21!r} 7", "binary32", 0.5)
     assert point.status == FAIL and point.ulps == 1 and point.reason.startswith("y = 5.00000048 is 1 ulp")
-    cases = {c["id"]: vectors.Case.from_document(c, "normal_at") for c, _ in runner_vectors.normal_cases()}
+    cases = {c["id"]: vectors.Case.from_document(c, "normal_at", runner_vectors.MODEL)
+             for c, _ in runner_vectors.normal_cases()}
     case = cases["normal_at/sphere/0000"]
     answer = answers.read(f"{case.id} 0.6 0.8 5e-324", {case.id: "normal_at"}).by_id[case.id]
     assert grade(case, answer, "binary64", 0.5).ulps == 1
@@ -904,3 +948,60 @@ def test_ctrl_c_stops_the_command_under_test_and_says_so(vector_dir, tmp_path, s
         for _ in range(100):            # the sleeper is gone (give the kill a moment to land)
             os.kill(int(pid_file.read_text()), 0)
             time.sleep(0.05)
+
+
+def test_the_numbers_the_spec_gives_of_the_session_are_the_codes():
+    """spec/11 and spec/09 state the bounded report's constants in words: each is the code's."""
+    from pathlib import Path
+    from conformance.runner import session, ulps
+    root = Path(__file__).resolve().parent.parent
+    guide = " ".join((root / "spec" / "11-checking-an-implementation.md").read_text().split())
+    schema = " ".join((root / "spec" / "09-conformance.md").read_text().split())
+    assert f"at most {ulps.EXACT_UP_TO:,} answers measured" in guide
+    assert f"log-spaced bins, {ulps.BINS_PER_OCTAVE} to a power of two" in guide
+    assert f"at most {100 * (2 ** (1 / ulps.BINS_PER_OCTAVE) - 1):.1f} % above it" in guide
+    assert f"more than {session.WINDOW} cases after it was sent" in guide
+    assert f"the worst {session.KEPT} of each family for a soak" in guide
+    assert f"`ulps_exact_up_to` ({ulps.EXACT_UP_TO}:" in schema
+    from conformance.runner.report import REPORT_FORMAT
+    assert f"its version, {REPORT_FORMAT} here" in schema
+    assert f"a soak's {session.KEPT})" in schema
+
+
+def test_the_runner_tests_no_operation_name_and_no_answer_kind():
+    """What differs by operation is in its record (conformance/operations.py): the runner's
+    modules dispatch through it and never compare an operation's name or an answer's kind."""
+    from pathlib import Path
+    from conformance.operations import OPERATIONS
+    names = "|".join(sorted(OPERATIONS))
+    kinds = "|".join(sorted({op.kind for op in OPERATIONS.values()} | {"error", "malformed"}))
+    test = re.compile(rf"""(\.kind|\boperation|\bkind|\.file)\s*(==|!=|\bin\b)\s*\(?\s*["'](?:{names}|{kinds})["']"""
+                      rf"""|["'](?:{names}|{kinds})["']\s*(==|!=)""")
+    runner = Path(__file__).resolve().parent.parent / "conformance" / "runner"
+    found = [f"{path.name}:{n}: {line.strip()}" for path in sorted(runner.glob("*.py"))
+             for n, line in enumerate(path.read_text().splitlines(), 1) if test.search(line)]
+    assert not found, found
+    # the pattern catches what it is for
+    assert test.search('if answer.kind == "hits":') and test.search('case.operation == "plane"')
+
+
+def test_past_its_exact_limit_a_spread_bins_and_stays_within_its_stated_bound():
+    """A soak's spread of errors in ulps holds EXACT_UP_TO errors one by one, then bins them:
+    the maximum stays exact, p99 and median are never below the nearest-rank value of the
+    same errors and at most 2^(1/BINS_PER_OCTAVE) above it (spec/11, 'A strict grade')."""
+    import random
+    from conformance.runner.ulps import BINS_PER_OCTAVE, EXACT_UP_TO, Spread, nearest_rank
+    rand = random.Random(3)
+    errors = [0.0] * 500 + [rand.lognormvariate(-1, 2) for _ in range(EXACT_UP_TO + 5000)] + [math.inf]
+    rand.shuffle(errors)
+    spread = Spread()
+    for i, x in enumerate(errors, 1):
+        spread.add(x)
+        assert spread.exact == (i <= EXACT_UP_TO)
+    ordered = sorted(errors)
+    binned = spread.summary()
+    assert binned["answers"] == len(errors) and binned["max"] == math.inf
+    for key, share in (("p99", 0.99), ("median", 0.5)):
+        true = nearest_rank(ordered, share)
+        assert true <= binned[key] <= true * 2 ** (1 / BINS_PER_OCTAVE), (key, true, binned[key])
+    assert Spread.of(errors[:EXACT_UP_TO]).summary()["median"] == nearest_rank(sorted(errors[:EXACT_UP_TO]), 0.5)

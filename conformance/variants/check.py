@@ -6,7 +6,7 @@ conformance.variants.client NAME` without a subprocess per variant.
 `graded` is the one call into the runner.
 """
 from ..progress import progress as show_progress
-from ..runner import cli
+from ..runner import session
 from ..suite import FAIL
 from .compiled import build
 from .mutants import MUTANTS
@@ -15,7 +15,7 @@ from .mutants import MUTANTS
 def graded(suite, cases, precision, lines, label, max_ulps=None):
     """The runner's Report on the answer `lines` ({case id: answer line}) to `cases` (`max_ulps`:
     the strict grade's bound, or None)."""
-    return cli.check_text(suite, cases, precision, "\n".join(lines.values()) + "\n", label,
+    return session.grade_text(suite, cases, precision, "\n".join(lines.values()) + "\n", label,
                           offline=False, max_ulps=max_ulps)
 
 
