@@ -16,6 +16,7 @@ import importlib
 import math
 import re
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 NO_HIT = -1.0
 """What the lab returns for no intersection, and what an absent root is answered as."""
@@ -93,6 +94,97 @@ def _scene_items(inp):
         kind = "sphere" if "sphere" in obj else "plane"
         items += [kind, *(_sphere_items if kind == "sphere" else _plane_items)(obj)]
     return items
+
+
+# ---- reading a flat line: the inverse of the items above -----------------------------
+# Each takes the words after the ray (a FlatWords, read from the front) and
+# returns the input tree the line carries: the JSON form's `input`, less what
+# the flat form leaves out (a scene's colors and lights).  `read_flat` reads
+# a whole line.
+
+class FlatLineError(ValueError):
+    """A flat line that is not in the flat form (spec/09, "The flat form")."""
+
+
+class FlatWords:
+    """The words of a flat line, taken from the front; each take names what it reads,
+    so that a bad line is refused with the word and its meaning."""
+
+    def __init__(self, words):
+        self.words, self.at = list(words), 0
+
+    def word(self, what, choices=None):
+        if self.at >= len(self.words):
+            raise FlatLineError(f"the line ends before its {what}")
+        w = self.words[self.at]
+        if choices is not None and w not in choices:
+            raise FlatLineError(f"{what} {w!r} is not one of {', '.join(choices)}")
+        self.at += 1
+        return w
+
+    def number(self, what):
+        """A hex float (or inf, -inf, nan), read exactly."""
+        w = self.word(what)
+        try:
+            return float.fromhex(w)
+        except ValueError:
+            raise FlatLineError(f"{what} {w!r} is not a hex float") from None
+
+    def numbers(self, count, what):
+        return [self.number(f"{what} {i}") for i in range(count)]
+
+    def count(self, what):
+        w = self.word(what)
+        if not w.isdigit():
+            raise FlatLineError(f"{what} {w!r} is not a count")
+        return int(w)
+
+    def end(self):
+        if self.at != len(self.words):
+            raise FlatLineError(f"{len(self.words) - self.at} words after the last field")
+
+
+def _sphere_tree(words):
+    return {"center": words.numbers(3, "center"), "radius": words.number("radius")}
+
+
+def _plane_tree(words):
+    return {"normal": words.numbers(3, "normal"), "distance": words.number("distance")}
+
+
+_OBJECT_TREES = {"sphere": _sphere_tree, "plane": _plane_tree}
+"""An object's kind word on the flat line -> its reader (the kinds of object, not operations)."""
+
+
+def _object_tree(words):
+    kind = words.word("object kind", tuple(_OBJECT_TREES))
+    return {kind: _OBJECT_TREES[kind](words)}
+
+
+def _ray_tree(words):
+    normalize = words.word("NORMALIZE", ("0", "1")) == "1"
+    return {"origin": words.numbers(3, "origin"), "direction": words.numbers(3, "direction"),
+            "normalize": normalize}
+
+
+def _sphere_read(words):
+    return {"sphere": _sphere_tree(words)}
+
+
+def _plane_read(words):
+    return {"plane": _plane_tree(words)}
+
+
+def _point_read(words):
+    return {"t": words.number("t")}
+
+
+def _normal_read(words):
+    return {"object": _object_tree(words), "point": words.numbers(3, "point")}
+
+
+def _scene_read(words):
+    return {"scene": {"objects": [_object_tree(words) for _ in range(words.count("object count"))]}}
 
 
 # ---- the answer line: parsing the fields after the id ------------------------------
@@ -300,6 +392,7 @@ class Operation:
     kind: str                 # what an answer is (Answer.kind): hits, point, scene, normal or error
     flat_items: object = None     # input tree -> the flat line's items after "NAME ID NORMALIZE P D"
     ray: bool = True          # its flat line has the ray "NORMALIZE P D" after the id (normal_at: no)
+    flat_read: object = None      # FlatWords after the ray -> the input tree (flat_items' inverse)
     answer: str = ""          # the answer line's layout after the id, spec/09's words
     answer_note: str = ""     # what the layout leaves unsaid
     parse: object = None      # (fields, values, line number, text) -> Answer, or what is wrong
@@ -341,16 +434,19 @@ OPERATIONS = {op.name: op for op in [
     # Sphere(C, r).intersections(Ray(P, D, normalize))
     Operation("sphere", "sphere.json", "conformance.generator.sphere", "hits",
               flat_items=_sphere_items,
+              flat_read=_sphere_read,
               answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer,
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS),
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
+              flat_read=_plane_read,
               answer="T", answer_note="(-1: no hit)", parse=_plane_answer,
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS),
     # Ray(P, D, normalize).point_at(t)
     Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
               flat_items=_point_items,
+              flat_read=_point_read,
               answer="X Y Z", parse=_point_answer, match=_point_match,
               expected_values=_point_expected,
               input_schema=lambda s: s.obj({"ray": s.ray, "t": s.num}),
@@ -363,6 +459,7 @@ OPERATIONS = {op.name: op for op in [
     # Scene.closest_hit(Ray(P, D, normalize))
     Operation("scene", "scene.json", "conformance.generator.scene", "scene",
               flat_items=_scene_items,
+              flat_read=_scene_read,
               answer="INDEX T [NX NY NZ]",
               answer_note="(-1 -1: no hit; the normal at the hit optional)", parse=_scene_answer, match=_scene_match,
               expected_values=_scene_expected,
@@ -378,6 +475,7 @@ OPERATIONS = {op.name: op for op in [
     # SceneObject.normal_at(X): a sphere's (X - C)/|X - C|, a plane's N/|N|
     Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
               flat_items=_normal_items, ray=False,
+              flat_read=_normal_read,
               answer="NX NY NZ", answer_note="(error: the point is a sphere's center)",
               parse=_normal_answer, match=_normal_match, expected_values=_normal_expected,
               input_schema=_normal_input_schema, expected_schema=_normal_expected_schema,
@@ -395,3 +493,29 @@ OPERATIONS = {op.name: op for op in [
                                 "exists; neither library validates them, so there is nothing to witness"}),
 ]}
 """Every operation, in the order the suite is generated and written."""
+
+
+
+# ---- reading a whole flat line -------------------------------------------------------
+
+class FlatCase(NamedTuple):
+    """One flat line read: its operation's record, its id and its input tree (floats exact,
+    NORMALIZE a bool; the JSON form's `input` less a scene's colors and lights)."""
+    operation: Operation
+    id: str
+    input: dict
+
+
+def read_flat(line):
+    """The FlatCase of one case line of cases.txt (spec/09, "The flat form"): the inverse of
+    generator/flat.py's `line`.  A line not in the flat form raises FlatLineError."""
+    words = FlatWords(line.split())
+    name = words.word("operation")
+    operation = OPERATIONS.get(name)
+    if operation is None or operation.flat_read is None:
+        raise FlatLineError(f"{name!r} is not an operation with a flat line")
+    case_id = words.word("id")
+    tree = {"ray": _ray_tree(words)} if operation.ray else {}
+    tree.update(operation.flat_read(words))
+    words.end()
+    return FlatCase(operation, case_id, tree)

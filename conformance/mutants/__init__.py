@@ -142,7 +142,8 @@ MUTANTS = {m.name: m for m in [
        "(best is None or t < best.t)", "best is None"),
     # -- what a client does with the classes (conformance/clients/python/adapter.py) --
     _m("point-at-raw-direction", "point_at along the direction as given, though normalize is true",
-       ADAPTER, "_point_at", "ray = _ray(kit, normalize, words)", "ray = _ray(kit, False, words)"),
+       ADAPTER, "_point_at", 'ray = _ray(kit, inputs["ray"])',
+       'ray = _ray(kit, {**inputs["ray"], "normalize": False})'),
     _m("normal-toward-ray", "a scene hit's normal flipped to face the ray (N.D < 0)",
        ADAPTER, "_scene", "normal = hit.object.normal_at(ray.point_at(hit.t))",
        "normal = hit.object.normal_at(ray.point_at(hit.t)); "

@@ -9,64 +9,80 @@ exactly: a binary32 answer is read back as that binary32 number.
 from reference import Plane, Sphere
 from reference import rounded
 
-from .adapter import answer_line, floats
+from .adapter import answer_line, show
 
 
 def answer(line, precision):
     """The answer line for one case line (without the newline), or None for a comment."""
-    def solve(operation, words):
-        if operation == "normal_at":          # no ray on its line (spec/09, "The flat form")
-            kind, v = words[0], floats(words[1:8])
-            if kind == "sphere":
-                _sphere(v[0:3], v[3], precision)
-                return _show(rounded.sphere_normal(v[0:3], v[4:7], precision))
-            _plane(v[0:3], v[3], precision)
-            return _show(rounded.plane_normal(v[0:3], v[4:7], precision))
-        normalize, v = words[0] == "1", floats(words[1:7])
-        return SOLVERS[operation](v[0:3], v[3:6], normalize, words[7:], precision)
-    return answer_line(line, solve)
+    return answer_line(line, lambda operation, inputs: SOLVERS[operation](inputs, precision))
 
 
-def _show(values):
-    return " ".join(repr(x) for x in values)
-
-
-def _sphere(C, r, precision):
+def _sphere(s, precision):
     """The reference's Sphere, its inputs also checked as binary32 numbers at binary32."""
-    rounded.sphere_inputs(C, r, precision)
-    return Sphere(C, r)
+    rounded.sphere_inputs(s["center"], s["radius"], precision)
+    return Sphere(s["center"], s["radius"])
 
 
-def _plane(N, d, precision):
-    rounded.plane_inputs(N, d, precision)
-    return Plane(d, N)
+def _plane(p, precision):
+    rounded.plane_inputs(p["normal"], p["distance"], precision)
+    return Plane(p["distance"], p["normal"])
 
 
-def _sphere_case(P, D, normalize, rest, precision):
-    v = floats(rest)
-    count, t1, t2 = rounded.solve(P, D, v[0:3], v[3], normalize, precision)[0]
+def _ray(inputs):
+    """The ray's (P, D, normalize), as reference/rounded.py's functions take them."""
+    ray = inputs["ray"]
+    return ray["origin"], ray["direction"], ray["normalize"]
+
+
+def _sphere_case(inputs, precision):
+    P, D, normalize = _ray(inputs)
+    s = inputs["sphere"]
+    count, t1, t2 = rounded.solve(P, D, s["center"], s["radius"], normalize, precision)[0]
     return f"{count} {t1!r} {t2!r}"
 
 
-def _plane_case(P, D, normalize, rest, precision):
-    v = floats(rest)
-    return repr(rounded.plane_intersection(P, D, v[0:3], v[3], normalize, precision))
+def _plane_case(inputs, precision):
+    P, D, normalize = _ray(inputs)
+    p = inputs["plane"]
+    return repr(rounded.plane_intersection(P, D, p["normal"], p["distance"], normalize, precision))
 
 
-def _point_at_case(P, D, normalize, rest, precision):
-    return _show(rounded.point_at(P, D, float.fromhex(rest[0]), normalize, precision))
+def _point_at_case(inputs, precision):
+    P, D, normalize = _ray(inputs)
+    return show(rounded.point_at(P, D, inputs["t"], normalize, precision))
 
 
-def _scene_case(P, D, normalize, rest, precision):
-    objects, words = [], rest[1:]
-    for _ in range(int(rest[0])):
-        kind, v, words = words[0], floats(words[1:5]), words[5:]
-        objects.append(_sphere(v[0:3], v[3], precision) if kind == "sphere" else _plane(v[0:3], v[3], precision))
+def _sphere_normal(s, X, precision):
+    _sphere(s, precision)
+    return rounded.sphere_normal(s["center"], X, precision)
+
+
+def _plane_normal(p, X, precision):
+    _plane(p, precision)
+    return rounded.plane_normal(p["normal"], X, precision)
+
+
+OBJECTS = {"sphere": (_sphere, _sphere_normal), "plane": (_plane, _plane_normal)}
+"""A scene object's kind (its tree's one key) -> (the reference's object, its rounds-once normal)."""
+
+
+def _normal_at_case(inputs, precision):
+    (kind, shape), = inputs["object"].items()
+    return show(OBJECTS[kind][1](shape, inputs["point"], precision))
+
+
+def _scene_case(inputs, precision):
+    P, D, normalize = _ray(inputs)
+    objects = [OBJECTS[kind][0](shape, precision)
+               for obj in inputs["scene"]["objects"] for kind, shape in obj.items()]
     hit = rounded.closest_hit(P, D, objects, normalize, precision)
     if hit is None:
         return "-1 -1"
     index, t, normal = hit
-    return f"{index} {t!r} {_show(normal)}"
+    return f"{index} {t!r} {show(normal)}"
 
 
-SOLVERS = {"sphere": _sphere_case, "plane": _plane_case, "point_at": _point_at_case, "scene": _scene_case}
+SOLVERS = {"sphere": _sphere_case, "plane": _plane_case, "point_at": _point_at_case,
+           "scene": _scene_case, "normal_at": _normal_at_case}
+"""The operation (conformance/operations.py) -> its rounds-once answer: (input tree, precision)
+-> the answer line after the id."""
