@@ -404,6 +404,7 @@ class Operation:
     refuses_for: tuple = ()   # a file of bad inputs of other operations (errors): those operations
     oracles: dict = field(default_factory=dict)       # library -> its adapter, "module:Class"
     unwitnessed: dict = field(default_factory=dict)   # library ("*": every one) -> why it cannot witness
+    witness: str = ""         # how crossval's oracles and reference witness its cases, "module:name"
 
     @property
     def errors_only(self):
@@ -425,6 +426,8 @@ def oracle_adapter(path):
 
 TRIMESH = "conformance.oracles.trimesh_oracle:TrimeshOracle"
 MITSUBA = "conformance.oracles.mitsuba_oracle:MitsubaOracle"
+CROSSVAL = "conformance.crossval.run:"
+"""The module of the witnesses (`Operation.witness`), imported by oracle_adapter like the adapters."""
 
 HITS = dict(match=_hits_match, expected_values=_hits_expected, expected_schema=_hits_schema,
             outcome_schema=_hits_outcome_schema, oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA})
@@ -436,13 +439,15 @@ OPERATIONS = {op.name: op for op in [
               flat_items=_sphere_items,
               flat_read=_sphere_read,
               answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer,
-              input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS),
+              input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS,
+              witness=CROSSVAL + "SPHERE"),
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
               flat_read=_plane_read,
               answer="T", answer_note="(-1: no hit)", parse=_plane_answer,
-              input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS),
+              input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS,
+              witness=CROSSVAL + "PLANE"),
     # Ray(P, D, normalize).point_at(t)
     Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
               flat_items=_point_items,
@@ -454,7 +459,7 @@ OPERATIONS = {op.name: op for op in [
               outcome_schema=lambda s: {"oneOf": [
                   s.obj({"result": s.result, "point": s.array(s.interval, 3), "flags": s.flags},
                         ["result", "point"]), _error_outcome_schema(s)]},
-              oracles={"mitsuba": MITSUBA},
+              oracles={"mitsuba": MITSUBA}, witness=CROSSVAL + "POINT",
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
     # Scene.closest_hit(Ray(P, D, normalize))
     Operation("scene", "scene.json", "conformance.generator.scene", "scene",
@@ -471,7 +476,7 @@ OPERATIONS = {op.name: op for op in [
                                               "t": s.interval, "normal": s.array(s.interval, 3),
                                               "flags": s.flags},
                                              ["result", "index"]),
-              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}),
+              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}, witness=CROSSVAL + "SCENE"),
     # SceneObject.normal_at(X): a sphere's (X - C)/|X - C|, a plane's N/|N|
     Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
               flat_items=_normal_items, ray=False,

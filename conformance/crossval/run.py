@@ -29,33 +29,27 @@ def _progress(iterable, desc, total=None, quiet=False):
 # the reference: the thing being checked, in binary64
 
 
+def witness_of(operation):
+    """How the oracles witness `operation`'s cases: its record's `witness`, one of this
+    module's SPHERE, PLANE, SCENE, POINT."""
+    return oracle_adapter(OPERATIONS[operation].witness)
+
+
 def reference_answer(case):
-    """The reference's answer: (unit hits, [(point, normal)]) or scene (index, t, p, n)."""
+    """The reference's answer (binary64), as the case's witness gives it: (hits, [(point,
+    normal)]) for hits, (index, t, point, normal) for a scene."""
     import reference as ref
     ray = ref.Ray(case.origin, case.direction, normalize=case.normalize)
-    kind = OPERATIONS[case.operation].kind
-    if kind == "hits" and case.objects[0].kind == "sphere":
-        obj = case.objects[0]
-        count, t1, t2 = ref.Sphere(obj.center, obj.radius).intersections(ray)
-        ts = [t1, t2][:count]
-        sph = ref.Sphere(obj.center, obj.radius)
-        return ts, [(ray.point_at(t), sph.normal_at(ray.point_at(t))) for t in ts]
-    if kind == "hits":
-        obj = case.objects[0]
-        plane = ref.Plane(obj.distance, obj.normal)
-        t = plane.intersection(ray)
-        return ([t], [(ray.point_at(t), plane.normal_at(ray.point_at(t)))]) if t >= 0 else ([], [])
-    if kind == "scene":
-        scene = ref.Scene()
-        for obj in case.objects:
-            scene.add_object(ref.Sphere(obj.center, obj.radius) if obj.kind == "sphere"
-                             else ref.Plane(obj.distance, obj.normal))
-        hit = scene.closest_hit(ray)
-        if hit is None:
-            return -1, None, None, None
-        X = ray.point_at(hit.t)
-        return hit.index, hit.t, X, hit.object.normal_at(X)
-    raise ValueError(case.operation)
+    return witness_of(case.operation).reference(ref, ray, case)
+
+
+REFERENCE_OBJECTS = {"sphere": lambda ref, obj: ref.Sphere(obj.center, obj.radius),
+                     "plane": lambda ref, obj: ref.Plane(obj.distance, obj.normal)}
+"""An oracle case's object kind -> the reference's object of it."""
+
+
+def _reference_object(ref, obj):
+    return REFERENCE_OBJECTS[obj.kind](ref, obj)
 
 
 def _b64_halfwidths(case):
@@ -63,12 +57,7 @@ def _b64_halfwidths(case):
     outs = case.results.get("binary64") or []
     if not outs:
         return None
-    valid = outs[0]
-    if OPERATIONS[case.operation].kind == "scene":
-        ts = [casesmod.expected_scene(case)[1]]
-        ivs = [valid["t"]] if valid.get("index", -1) >= 0 else []
-    else:
-        ts, ivs = casesmod.expected_hits(case), valid.get("t", [])
+    ts, ivs = witness_of(case.operation).expected_intervals(case, outs[0])
     out = []
     for e, iv in zip(ts, ivs):
         lo = casesmod.number(iv[0]) if iv[0] is not None else -math.inf
@@ -150,8 +139,10 @@ class CrossValidation:
     # ---- Mitsuba ---------------------------------------------------------
 
     def _run_mitsuba(self, oracle, name, operation, cases):
-        if OPERATIONS[operation].kind == "point":
-            return self._mitsuba_point_at(oracle, name, cases)
+        witness_of(operation).run_mitsuba(self, oracle, name, operation, cases)
+
+    def _mitsuba_traced(self, oracle, name, operation, cases):
+        """Trace the cases' rays in Mitsuba, batched by scene, and grade each hit."""
         groups = defaultdict(list)
         for case in cases:
             ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
@@ -191,30 +182,8 @@ class CrossValidation:
     def _grade_mitsuba(self, oracle, name, case, ray, hit, quads):
         geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
         family = f"{case.operation}/{case.family}"
-        observed = ray.representable((hit.t,) if math.isfinite(hit.t) else ())
-        if OPERATIONS[case.operation].kind == "hits":
-            g, b = geoms[0], budgets[0]
-            exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
-            pred = outcomes.sphere_prediction(g, b, exp, True) if case.objects[0].kind == "sphere" \
-                else outcomes.plane_prediction(g, b, exp)
-            v, mult = outcomes.verdict(pred, observed)
-            self.tally.add(family, name, case.id, v, mult, pred.causes)
-            self._reference_single(family, name, case, ray, pred, observed, True)
-            if v == AGREED and observed:
-                self._points(family, name, oracle, case, ray, case.objects[0], quads, pred,
-                             hit, _expected_point(case, 0))
-        else:
-            pred, t_exp = _scene_prediction(case, ray, geoms, budgets)
-            index = hit.index if ray.representable((hit.t,)) else -1
-            v, mult = scenes.scene_verdict(pred, index, hit.t)
-            self.tally.add(family, name, case.id, v, mult, pred.causes)
-            self._reference_scene(family, name, case, ray, pred, index, hit.t)
-            if v == AGREED and hit.index >= 0:
-                planes_before = sum(1 for o in case.objects[:hit.index] if o.kind == "plane")
-                sub = quads[planes_before:planes_before + 1]
-                fake = outcomes.Prediction((pred.expected[1],), (t_exp,), {}, [])
-                self._points(family, name, oracle, case, ray, case.objects[hit.index], sub, fake,
-                             hit, _expected_point(case, None))
+        witness_of(case.operation).grade_mitsuba(self, family, oracle, name, case, ray, hit,
+                                                 quads, geoms, budgets)
 
     def _points(self, family, name, oracle, case, ray, obj, quads, pred, hit, expected):
         """si.p and si.n against the exact point and normal, and the reference's."""
@@ -249,10 +218,7 @@ class CrossValidation:
             self.tally.add(family, f"reference~{name}:point", case.id, DISAGREED, None,
                            [f"reference raised {type(exc).__name__}: {exc}"])
             return
-        if OPERATIONS[case.operation].kind == "scene":
-            rp, rn = (ref[2], ref[3]) if ref[0] == hit.index else (None, None)
-        else:
-            rp, rn = ref[1][0] if ref[1] else (None, None)
+        rp, rn = witness_of(case.operation).reference_point(ref, hit)
         if rp is None:
             return          # the reference's verdict differs: graded on t already
         widths = _b64_halfwidths(case) or [(0.0, 0.0)]
@@ -269,15 +235,15 @@ class CrossValidation:
             self.tally.add(family, f"reference~{name}:{what}", case.id,
                            AGREED if err <= bound else DISAGREED, err / bound)
 
-    def _mitsuba_point_at(self, oracle, name, cases):
+    def _mitsuba_point_at(self, oracle, name, operation, cases):
         """Ray3f(o, d)(t) = fmadd(d, t, o) in binary32, against the exact point."""
         mi = oracle.mi
-        for case in _progress(cases, f"{name} point_at", quiet=self.quiet):
+        for case in _progress(cases, f"{name} {operation}", quiet=self.quiet):
             self.ran[name] += 1
             ray = geometry.ray_geom(case.origin, case.direction, case.normalize)
             dvec = ray.d if case.normalize else ray.D
             o, d, t = to_f32(ray.P), to_f32(dvec), to_f32(case.t)
-            family = f"point_at/{case.family}"
+            family = f"{operation}/{case.family}"
             X = np.array([casesmod.number(x) for x in case.expected["point"]])
             if not (np.all(np.isfinite(o)) and np.all(np.isfinite(d)) and np.isfinite(t)):
                 self.tally.add(family, name, case.id, AMBIGUOUS, None,
@@ -332,26 +298,7 @@ class CrossValidation:
                     g = geometry.plane_geom(ray, obj)
                     budgets.append(oracle.plane_budget(ray, obj, g, st, frame))
                 geoms.append(g)
-            if OPERATIONS[operation].kind == "hits":
-                b = budgets[0]
-                ts = ray.representable(t for t, _ in hits)
-                exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
-                sphere = objects[0].kind == "sphere"
-                if sphere:
-                    pred = outcomes.sphere_prediction(geoms[0], b, exp, first_hit=False)
-                else:
-                    pred = outcomes.plane_prediction(geoms[0], b, exp)
-                v, mult = outcomes.verdict(pred, ts, repeats=True)
-                self.tally.add(family, name, case.id, v, mult, pred.causes)
-                # a plane has one crossing: the reference's first hit is all it reports
-                self._reference_single(family, name, case, ray, pred, ts, not sphere, repeats=True)
-            else:
-                pred, _ = _scene_prediction(case, ray, geoms, budgets)
-                hits = [h for h in hits if ray.representable((h[0],))]
-                first = min(hits) if hits else (math.inf, -1)
-                v, mult = scenes.scene_verdict(pred, first[1], first[0])
-                self.tally.add(family, name, case.id, v, mult, pred.causes)
-                self._reference_scene(family, name, case, ray, pred, first[1], first[0])
+            witness_of(operation).grade_trimesh(self, family, name, case, ray, hits, geoms, budgets)
 
     # ---- the reference against an oracle ---------------------------------
 
@@ -407,15 +354,6 @@ def _scene_prediction(case, ray, geoms, budgets):
     return scenes.scene_prediction(preds, index, t_exp), t_exp
 
 
-def _expected_point(case, k):
-    e = case.expected
-    if OPERATIONS[case.operation].kind == "scene":
-        if "point" not in e:
-            return None
-        return ([casesmod.number(x) for x in e["point"]], [casesmod.number(x) for x in e["normal"]])
-    if "points" not in e or not e["points"]:
-        return None
-    return ([casesmod.number(x) for x in e["points"][k]], [casesmod.number(x) for x in e["normals"][k]])
 
 
 def _extent_bin(ray, objects):
@@ -430,3 +368,146 @@ def _extent_bin(ray, objects):
             if m != 0 and abs(s / m) < 1e30:
                 far = max(far, abs(s / m))
     return math.frexp(far)[1] // 2
+
+
+
+# ---------------------------------------------------------------------------
+# the witnesses: what the oracles and the reference do with one operation's cases.
+# Each operation's record names its witness (conformance/operations.py, `witness`),
+# so that nothing above tests which operation a case is.
+
+
+class HitsWitness:
+    """An operation answered by hits (count and t's) on one object, a sphere's or a plane's:
+    `reference_ts(object, ray)` is the reference's hits, `predict(geometry, budget,
+    expected, first_hit)` what an oracle of that budget may answer, and `one_crossing`
+    says that the object is crossed once at most (trimesh's repeats are then one hit)."""
+
+    def __init__(self, reference_ts, predict, one_crossing):
+        self.reference_ts, self.predict, self.one_crossing = reference_ts, predict, one_crossing
+
+    def reference(self, ref, ray, case):
+        obj = _reference_object(ref, case.objects[0])
+        ts = self.reference_ts(obj, ray)
+        return ts, [(ray.point_at(t), obj.normal_at(ray.point_at(t))) for t in ts]
+
+    @staticmethod
+    def expected_intervals(case, valid):
+        """(the expected t's, the binary64 outcome's intervals about them)."""
+        return casesmod.expected_hits(case), valid.get("t", [])
+
+    @staticmethod
+    def reference_point(ref, hit):
+        """The reference's (point, normal) at its first hit, or (None, None)."""
+        return ref[1][0] if ref[1] else (None, None)
+
+    @staticmethod
+    def run_mitsuba(cv, oracle, name, operation, cases):
+        cv._mitsuba_traced(oracle, name, operation, cases)
+
+    def grade_mitsuba(self, cv, family, oracle, name, case, ray, hit, quads, geoms, budgets):
+        observed = ray.representable((hit.t,) if math.isfinite(hit.t) else ())
+        exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
+        pred = self.predict(geoms[0], budgets[0], exp, True)
+        v, mult = outcomes.verdict(pred, observed)
+        cv.tally.add(family, name, case.id, v, mult, pred.causes)
+        cv._reference_single(family, name, case, ray, pred, observed, True)
+        if v == AGREED and observed:
+            cv._points(family, name, oracle, case, ray, case.objects[0], quads, pred,
+                       hit, _expected_point(case.expected, "points", "normals", 0))
+
+    def grade_trimesh(self, cv, family, name, case, ray, hits, geoms, budgets):
+        ts = ray.representable(t for t, _ in hits)
+        exp = [ray.to_unit_t(t) for t in casesmod.expected_hits(case)]
+        pred = self.predict(geoms[0], budgets[0], exp, False)
+        v, mult = outcomes.verdict(pred, ts, repeats=True)
+        cv.tally.add(family, name, case.id, v, mult, pred.causes)
+        # a plane has one crossing: the reference's first hit is all it reports
+        cv._reference_single(family, name, case, ray, pred, ts, self.one_crossing, repeats=True)
+
+
+def _sphere_ts(sphere, ray):
+    count, t1, t2 = sphere.intersections(ray)
+    return [t1, t2][:count]
+
+
+def _plane_ts(plane, ray):
+    t = plane.intersection(ray)
+    return [t] if t >= 0 else []
+
+
+SPHERE = HitsWitness(_sphere_ts, outcomes.sphere_prediction, one_crossing=False)
+PLANE = HitsWitness(_plane_ts, lambda g, b, exp, first_hit: outcomes.plane_prediction(g, b, exp),
+                    one_crossing=True)
+
+
+class SceneWitness:
+    """Scene.closest_hit: the index and t of the closest hit among several objects."""
+
+    @staticmethod
+    def reference(ref, ray, case):
+        scene = ref.Scene()
+        for obj in case.objects:
+            scene.add_object(_reference_object(ref, obj))
+        hit = scene.closest_hit(ray)
+        if hit is None:
+            return -1, None, None, None
+        X = ray.point_at(hit.t)
+        return hit.index, hit.t, X, hit.object.normal_at(X)
+
+    @staticmethod
+    def expected_intervals(case, valid):
+        return [casesmod.expected_scene(case)[1]], [valid["t"]] if valid.get("index", -1) >= 0 else []
+
+    @staticmethod
+    def reference_point(ref, hit):
+        return (ref[2], ref[3]) if ref[0] == hit.index else (None, None)
+
+    run_mitsuba = staticmethod(HitsWitness.run_mitsuba)
+
+    @staticmethod
+    def grade_mitsuba(cv, family, oracle, name, case, ray, hit, quads, geoms, budgets):
+        pred, t_exp = _scene_prediction(case, ray, geoms, budgets)
+        index = hit.index if ray.representable((hit.t,)) else -1
+        v, mult = scenes.scene_verdict(pred, index, hit.t)
+        cv.tally.add(family, name, case.id, v, mult, pred.causes)
+        cv._reference_scene(family, name, case, ray, pred, index, hit.t)
+        if v == AGREED and hit.index >= 0:
+            planes_before = sum(1 for o in case.objects[:hit.index] if o.kind == "plane")
+            sub = quads[planes_before:planes_before + 1]
+            fake = outcomes.Prediction((pred.expected[1],), (t_exp,), {}, [])
+            cv._points(family, name, oracle, case, ray, case.objects[hit.index], sub, fake,
+                       hit, _expected_point(case.expected, "point", "normal", None))
+
+    @staticmethod
+    def grade_trimesh(cv, family, name, case, ray, hits, geoms, budgets):
+        pred, _ = _scene_prediction(case, ray, geoms, budgets)
+        hits = [h for h in hits if ray.representable((h[0],))]
+        first = min(hits) if hits else (math.inf, -1)
+        v, mult = scenes.scene_verdict(pred, first[1], first[0])
+        cv.tally.add(family, name, case.id, v, mult, pred.causes)
+        cv._reference_scene(family, name, case, ray, pred, first[1], first[0])
+
+
+SCENE = SceneWitness()
+
+
+class PointWitness:
+    """Ray.point_at: Mitsuba evaluates the ray at t (trimesh has no such evaluation)."""
+
+    @staticmethod
+    def run_mitsuba(cv, oracle, name, operation, cases):
+        cv._mitsuba_point_at(oracle, name, operation, cases)
+
+
+POINT = PointWitness()
+
+
+def _expected_point(expected, points, normals, k):
+    """The exact (point, normal) of an expected tree's `points` and `normals` (the k-th of
+    each if k is not None), or None if it has none."""
+    if not expected.get(points):
+        return None
+    p, n = (expected[points], expected[normals]) if k is None else \
+        (expected[points][k], expected[normals][k])
+    return [casesmod.number(x) for x in p], [casesmod.number(x) for x in n]
