@@ -1,11 +1,13 @@
 """The table of operations: one record per operation the vectors check, as TestFloat's functionInfos[].
 
 Each record names what the rest of the tooling needs of its operation — its
-vector file, the layout of its flat line and of its answer line, how an
-answer is parsed and matched against an outcome, its part of the JSON
-schema, the generator module that builds its cases, and how the oracles
-witness it — so that the writer, the flat form, the schema, the runner and
-the cross-validation look the operation up here instead of testing its name.
+vector file, the layout of its flat line (written and read back) and of its
+answer line, how an answer is parsed and matched against an outcome, its part
+of the JSON schema, the generator module that builds its cases, how the
+oracles witness it, and its fixed-width columns for a bulk grader (with a
+batch match) — so that the writer, the flat form, the schema, the runner, the
+clients and the cross-validation look the operation up here instead of testing
+its name.
 Adding an operation is adding a record (and its generator module).
 
 Standard library only: the runner and the generator import it.  The
@@ -14,6 +16,7 @@ only when asked for (`Operation.generator_module`, `oracle_adapter`).
 """
 import importlib
 import math
+from array import array
 import re
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -185,6 +188,203 @@ def _normal_read(words):
 
 def _scene_read(words):
     return {"scene": {"objects": [_object_tree(words) for _ in range(words.count("object count"))]}}
+
+
+# ---- columns: a fixed-width layout of cases and outcomes, and a batch match ---------
+# For a bulk grader (array kernels): a batch of one operation's cases at one
+# precision laid out as columns, one row per case (the inputs) and one row per
+# outcome (what may be answered), and the answers as columns too; `batch_grade`
+# grades them all at once and gives what `suite.grade` gives case by case
+# (tests/test_operations.py ties the two on every committed case at both
+# precisions).  Columns are `array.array`s (standard library only): "d" is a
+# binary64 number — a binary32 case's numbers are binary32 numbers, exact in
+# binary64 too — and "q" a 64-bit integer.  An unbounded interval end is -inf or
+# inf, a slot with nothing in it NaN.
+
+class Column(NamedTuple):
+    name: str
+    meaning: str
+    typecode: str             # array.array's: "d" a binary64 number, "q" an integer
+
+
+def _numbers(prefix, meaning, count):
+    return tuple(Column(f"{prefix}{i}", f"{meaning} {i}", "d") for i in range(count))
+
+
+RAY_COLUMNS = (Column("normalize", "1: the direction is normalized (NORMALIZE)", "q"),
+               *_numbers("origin", "the ray's origin, coordinate", 3),
+               *_numbers("direction", "the ray's direction, coordinate", 3))
+OBJECT_KINDS = tuple(_OBJECT_TREES)
+"""An object's kind, as an input column codes it: its index here (-1: no object in the slot)."""
+OBJECT_COLUMNS = (Column("kind", "the object's kind: 0 a sphere, 1 a plane (OBJECT_KINDS)", "q"),
+                  *_numbers("shape", "a sphere's center x, y, z and radius; a plane's normal "
+                                     "x, y, z and distance: number", 4))
+"""One object's columns, in the flat line's order."""
+ANSWER_KINDS = ("hits", "scene", "point", "normal", "error", "malformed")
+"""An answer's kind (Answer.kind), as the answer column `kind` codes it: its index here."""
+OUTCOME_COLUMNS = (Column("case", "the row of the outcome's case in the batch", "q"),
+                   Column("rank", "0: the valid outcome; 1, 2, ...: the acceptable ones", "q"),
+                   Column("error", "1: the outcome is an error answer", "q"),
+                   Column("flags", "the outcome's flags, bit i for the i-th of flags.FLAGS", "q"))
+"""The columns every outcome has, before its answer form's."""
+
+
+def _bounds(prefix, meaning, count):
+    return tuple(Column(f"{prefix}_{end}{i}", f"{meaning} {i}: the interval's {end} end", "d")
+                 for i in range(count) for end in ("lo", "hi"))
+
+
+def _ends(interval):
+    lo, hi = interval
+    return [-math.inf if lo is None else lo, math.inf if hi is None else hi]
+
+
+def _inside(x, lo, hi):
+    """Column by column: x in [lo, hi] (NaN is inside nothing)."""
+    return [v == v and a <= v <= b for v, a, b in zip(x, lo, hi)]
+
+
+def _all(*columns):
+    return [all(row) for row in zip(*columns)]
+
+
+def _unit(normals, room):
+    """Column by column: | |n| - 1 | <= room, as is_unit."""
+    lengths = [math.hypot(*n) for n in zip(*normals)]
+    return [math.isfinite(n) and abs(n - 1) <= r for n, r in zip(lengths, room)]
+
+
+class HitsForm:
+    """Answered by hits: a count and `slots` values (the count's t's, then NO_HIT)."""
+    kind = "hits"
+
+    def __init__(self, slots):
+        self.slots = slots
+        self.outcome = (Column("count", "how many hits", "q"), *_bounds("t", "hit", slots))
+        self.answer = (Column("count", "how many hits", "q"),
+                       *_numbers("value", "the answer's value (a t, or NO_HIT past the count)", slots))
+
+    def outcome_row(self, outcome, precision):
+        ends = [e for iv in outcome.get("t", []) for e in _ends(iv)]
+        if len(ends) != 2 * outcome.get("count", 0) or len(ends) > 2 * self.slots:
+            raise ValueError(f"an outcome of {outcome.get('count')} hits with "
+                             f"{len(ends) // 2} t intervals")
+        return [outcome.get("count", -1), *ends, *[math.nan] * (2 * self.slots - len(ends))]
+
+    def answer_row(self, answer):
+        values = [*answer.t, *answer.absent]
+        if len(values) != self.slots:
+            raise ValueError(f"a hits answer of {len(values)} values, not {self.slots}")
+        return [answer.count, *values]
+
+    def match(self, o, a):
+        count = a["count"]
+        ok = [k == c for k, c in zip(count, o["count"])]
+        for i in range(self.slots):
+            v = a[f"value{i}"]
+            hit = _inside(v, o[f"t_lo{i}"], o[f"t_hi{i}"])
+            ok = _all(ok, [h if i < c else x == NO_HIT for h, x, c in zip(hit, v, count)])
+        if self.slots == 2:     # two hits increasing; two equal t are one hit (decision 1)
+            ok = _all(ok, [c != 2 or t0 < t1 for c, t0, t1 in zip(count, a["value0"], a["value1"])])
+        return ok
+
+
+class SceneForm:
+    """Answered by the closest hit: an index (-1: none), its t and, optionally, its normal."""
+    kind = "scene"
+    outcome = (Column("index", "the object hit (-1: no hit)", "q"), *_bounds("t", "the hit's t", 1),
+               Column("normals", "1: the outcome bounds the normal (else an answered one fails)", "q"),
+               *_bounds("normal", "the unit normal, coordinate", 3),
+               Column("unit_room", "how far from 1 the normal's length may be (unit_room)", "d"))
+    answer = (Column("index", "the object hit (-1: no hit)", "q"), Column("t", "the hit's t", "d"),
+              Column("normals", "1: the answer gives the normal", "q"),
+              *_numbers("normal", "the normal, coordinate", 3))
+
+    @staticmethod
+    def outcome_row(outcome, precision):
+        index = outcome.get("index", -1)
+        t = _ends(scene_interval(outcome)) if index >= 0 else [math.nan] * 2
+        normal = outcome.get("normal")
+        ends = [e for iv in normal for e in _ends(iv)] if normal else [math.nan] * 6
+        return [index, *t, int(bool(normal)), *ends, unit_room(precision)]
+
+    @staticmethod
+    def answer_row(answer):
+        t = answer.t[0] if answer.t else math.nan
+        return [answer.index, t, int(answer.normal is not None), *(answer.normal or [math.nan] * 3)]
+
+    @staticmethod
+    def match(o, a):
+        index = [x == y for x, y in zip(a["index"], o["index"])]
+        t = _inside(a["t"], o["t_lo0"], o["t_hi0"])
+        normal = _all(*(_inside(a[f"normal{j}"], o[f"normal_lo{j}"], o[f"normal_hi{j}"])
+                        for j in range(3)),
+                      _unit([a[f"normal{j}"] for j in range(3)], o["unit_room"]), o["normals"])
+        return [same and (i == -1 or (inside and (not given or n)))
+                for same, i, inside, given, n in zip(index, a["index"], t, a["normals"], normal)]
+
+
+class PointForm:
+    """Answered by a point X Y Z."""
+    kind = "point"
+    outcome = _bounds("point", "the point, coordinate", 3)
+    answer = _numbers("point", "the point, coordinate", 3)
+
+    @staticmethod
+    def outcome_row(outcome, precision):
+        return [e for iv in outcome["point"] for e in _ends(iv)]
+
+    @staticmethod
+    def answer_row(answer):
+        return list(answer.point)
+
+    @staticmethod
+    def match(o, a):
+        return _all(*(_inside(a[f"point{j}"], o[f"point_lo{j}"], o[f"point_hi{j}"]) for j in range(3)))
+
+
+class NormalForm:
+    """Answered by a unit normal NX NY NZ."""
+    kind = "normal"
+    outcome = (*_bounds("normal", "the unit normal, coordinate", 3),
+               Column("unit_room", "how far from 1 the normal's length may be (unit_room)", "d"))
+    answer = _numbers("normal", "the normal, coordinate", 3)
+
+    @staticmethod
+    def outcome_row(outcome, precision):
+        return [e for iv in outcome["normal"] for e in _ends(iv)] + [unit_room(precision)]
+
+    @staticmethod
+    def answer_row(answer):
+        return list(answer.normal)
+
+    @staticmethod
+    def match(o, a):
+        normal = [a[f"normal{j}"] for j in range(3)]
+        return _all(*(_inside(normal[j], o[f"normal_lo{j}"], o[f"normal_hi{j}"]) for j in range(3)),
+                    _unit(normal, o["unit_room"]))
+
+
+class Layout(NamedTuple):
+    """An operation's columns: its inputs' and its answer form's (HitsForm, SceneForm, ...).
+    `objects`: the inputs are followed by object slots (OBJECT_COLUMNS each), as many as the
+    batch's largest scene has; a smaller scene's last slots have kind -1."""
+    inputs: tuple
+    form: object
+    objects: bool = False
+
+    def input_columns(self, width=0):
+        """The input columns, with `width` object slots (object0_kind, object0_shape0, ...)."""
+        return self.inputs + tuple(Column(f"object{k}_{c.name}", f"object {k}: {c.meaning}",
+                                          c.typecode)
+                                   for k in range(width) for c in OBJECT_COLUMNS)
+
+
+SPHERE_COLUMNS = (*_numbers("center", "the sphere's center, coordinate", 3),
+                  Column("radius", "the sphere's radius", "d"))
+PLANE_COLUMNS = (*_numbers("normal", "the plane's normal, coordinate", 3),
+                 Column("distance", "the plane's distance d (N.X + d = 0)", "d"))
+
 
 
 # ---- the answer line: parsing the fields after the id ------------------------------
@@ -405,6 +605,7 @@ class Operation:
     oracles: dict = field(default_factory=dict)       # library -> its adapter, "module:Class"
     unwitnessed: dict = field(default_factory=dict)   # library ("*": every one) -> why it cannot witness
     witness: str = ""         # how crossval's oracles and reference witness its cases, "module:name"
+    layout: object = None     # its columns (Layout): a bulk grader's fixed-width form
 
     @property
     def errors_only(self):
@@ -440,14 +641,14 @@ OPERATIONS = {op.name: op for op in [
               flat_read=_sphere_read,
               answer="COUNT T1 T2", answer_note="(absent roots as -1)", parse=_sphere_answer,
               input_schema=lambda s: s.obj({"ray": s.ray, "sphere": s.sphere}), **HITS,
-              witness=CROSSVAL + "SPHERE"),
+              witness=CROSSVAL + "SPHERE", layout=Layout(RAY_COLUMNS + SPHERE_COLUMNS, HitsForm(2))),
     # Plane(d, N).intersection(Ray(P, D, normalize))
     Operation("plane", "plane.json", "conformance.generator.plane", "hits",
               flat_items=_plane_items,
               flat_read=_plane_read,
               answer="T", answer_note="(-1: no hit)", parse=_plane_answer,
               input_schema=lambda s: s.obj({"ray": s.ray, "plane": s.plane}), **HITS,
-              witness=CROSSVAL + "PLANE"),
+              witness=CROSSVAL + "PLANE", layout=Layout(RAY_COLUMNS + PLANE_COLUMNS, HitsForm(1))),
     # Ray(P, D, normalize).point_at(t)
     Operation("point_at", "point_at.json", "conformance.generator.point_at", "point",
               flat_items=_point_items,
@@ -460,6 +661,7 @@ OPERATIONS = {op.name: op for op in [
                   s.obj({"result": s.result, "point": s.array(s.interval, 3), "flags": s.flags},
                         ["result", "point"]), _error_outcome_schema(s)]},
               oracles={"mitsuba": MITSUBA}, witness=CROSSVAL + "POINT",
+              layout=Layout(RAY_COLUMNS + (Column("t", "the ray's parameter", "d"),), PointForm),
               unwitnessed={"trimesh": "trimesh has no ray evaluation P + D t to witness"}),
     # Scene.closest_hit(Ray(P, D, normalize))
     Operation("scene", "scene.json", "conformance.generator.scene", "scene",
@@ -476,7 +678,9 @@ OPERATIONS = {op.name: op for op in [
                                               "t": s.interval, "normal": s.array(s.interval, 3),
                                               "flags": s.flags},
                                              ["result", "index"]),
-              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}, witness=CROSSVAL + "SCENE"),
+              oracles={"trimesh": TRIMESH, "mitsuba": MITSUBA}, witness=CROSSVAL + "SCENE",
+              layout=Layout(RAY_COLUMNS + (Column("objects", "how many objects", "q"),), SceneForm,
+                            objects=True)),
     # SceneObject.normal_at(X): a sphere's (X - C)/|X - C|, a plane's N/|N|
     Operation("normal_at", "normal_at.json", "conformance.generator.normal_at", "normal",
               flat_items=_normal_items, ray=False,
@@ -485,6 +689,7 @@ OPERATIONS = {op.name: op for op in [
               parse=_normal_answer, match=_normal_match, expected_values=_normal_expected,
               input_schema=_normal_input_schema, expected_schema=_normal_expected_schema,
               outcome_schema=_normal_outcome_schema,
+              layout=Layout(OBJECT_COLUMNS + _numbers("point", "the point, coordinate", 3), NormalForm),
               unwitnessed={"*": "normal_at takes a point, not a ray: neither library evaluates "
                                 "a surface normal at a given point (their normals are those "
                                 "of ray hits, which the scene cases compare)"}),
@@ -524,3 +729,87 @@ def read_flat(line):
     tree.update(operation.flat_read(words))
     words.end()
     return FlatCase(operation, case_id, tree)
+
+
+
+class Batch(NamedTuple):
+    """One operation's cases at one precision as columns: `inputs` one row per case, `outcomes`
+    one row per outcome (column name -> array.array)."""
+    operation: Operation
+    precision: str
+    cases: list
+    inputs: dict
+    outcomes: dict
+
+
+def _columns(columns, rows):
+    """{name: array} of `columns` holding `rows` (lists, one value per column)."""
+    return {c.name: array(c.typecode, values) for c, values in zip(columns, zip(*rows))} if rows \
+        else {c.name: array(c.typecode) for c in columns}
+
+
+def _filler(columns):
+    """A row of nothing: -1 in an integer column, NaN in a number column (a bulk grader's
+    kernels then run on every row, and the answer's or outcome's kind masks these out)."""
+    return [-1 if c.typecode == "q" else math.nan for c in columns]
+
+
+def _input_row(op, tree, width):
+    items = op.flat_items(tree)
+    if op.ray:
+        ray = tree["ray"]
+        items = [int(ray["normalize"]), *ray["origin"], *ray["direction"], *items]
+    items = [OBJECT_KINDS.index(x) if isinstance(x, str) else x for x in items]
+    present = (len(items) - len(op.layout.inputs)) // len(OBJECT_COLUMNS)
+    return items + _filler(OBJECT_COLUMNS) * (width - present)
+
+
+def lay_out(operation, cases, precision):
+    """The Batch of `cases` (suite.Case, each with `operation` its flat line's first word) at
+    `precision`: every case must have outcomes at that precision."""
+    from .flags import FLAGS        # here: flags is not needed to read or write a line
+    op = OPERATIONS[operation]
+    if op.layout is None:
+        raise ValueError(f"operation {operation!r} has no columns: its cases are the others'")
+    trees = [read_flat(case.line).input for case in cases]
+    width = max((len(t["scene"]["objects"]) for t in trees), default=0) if op.layout.objects else 0
+    inputs = _columns(op.layout.input_columns(width), [_input_row(op, t, width) for t in trees])
+    form, flags = op.layout.form, list(FLAGS)
+    rows = []
+    for row, case in enumerate(cases):
+        for rank, outcome in enumerate(case.results[precision]):
+            head = [row, rank, int(bool(outcome.get("error"))),
+                    sum(1 << flags.index(f) for f in outcome.get("flags", []))]
+            rows.append(head + (_filler(form.outcome) if outcome.get("error")
+                                else form.outcome_row(outcome, precision)))
+    return Batch(op, precision, list(cases), inputs, _columns(OUTCOME_COLUMNS + form.outcome, rows))
+
+
+def answer_columns(operation, answers):
+    """{name: array} of `answers` (Answer, one per case of a Batch of `operation`, in its
+    order): the answer's kind (ANSWER_KINDS) and its form's values."""
+    form = OPERATIONS[operation].layout.form
+    columns = (Column("kind", "the answer's kind: its index in ANSWER_KINDS", "q"), *form.answer)
+    return _columns(columns, [[ANSWER_KINDS.index(a.kind),
+                               *(form.answer_row(a) if a.kind == form.kind else _filler(form.answer))]
+                              for a in answers])
+
+
+def batch_grade(batch, answers):
+    """The status (suite.PASS, ACCEPTABLE or FAIL) of each case of `batch` given `answers`,
+    its answer columns: what suite.grade gives each.  An outcome row is matched by an error
+    answer if it is an error, else by an answer of its form's kind that its form's rule
+    matches; a case passes if its valid outcome is matched, is acceptable if another is."""
+    from .suite import ACCEPTABLE, FAIL, PASS      # here: suite imports this module
+    o, form = batch.outcomes, batch.operation.layout.form
+    a = {name: [column[r] for r in o["case"]] for name, column in answers.items()}
+    own, error = ANSWER_KINDS.index(form.kind), ANSWER_KINDS.index("error")
+    matched = [kind == error if is_error else kind == own and rule
+               for kind, is_error, rule in zip(a["kind"], o["error"], form.match(o, a))]
+    status = [FAIL] * len(batch.cases)
+    for row, rank, m in zip(o["case"], o["rank"], matched):
+        if m and rank == 0:
+            status[row] = PASS
+        elif m and status[row] == FAIL:
+            status[row] = ACCEPTABLE
+    return status

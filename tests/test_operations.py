@@ -7,6 +7,8 @@ again is the committed line, and the tree read is the JSON file's own input
 (its hex form, word for word) less the two things the flat form leaves out.
 """
 import json
+import math
+from collections import Counter
 from pathlib import Path
 
 import pytest
@@ -80,3 +82,102 @@ def test_the_ray_and_the_numbers_come_back_typed():
 def test_a_line_not_in_the_flat_form_is_refused_naming_the_field(line, says):
     with pytest.raises(FlatLineError, match=says):
         read_flat(line)
+
+
+# ---- the columns and the batch match ---------------------------------------------------
+
+PRECISIONS = ("binary32", "binary64")
+
+
+def _variants(line, outcomes):
+    """Answer lines about `line` (a right answer): itself, `error`, -1 one to five times
+    (some answer of every form, or a malformed one), and each of its words
+    replaced by a neighbour, NaN, NO_HIT, a count or index one off, and the ends of the
+    outcomes' intervals nearest it and the numbers on either side of them — so that the
+    outcomes are met on their edges and missed just past them."""
+    case_id, *words = line.split()
+    ends = sorted({e for o in outcomes for e in _interval_ends(o)})
+    out = [words, ["error"], *(["-1"] * k for k in range(1, 6))]
+    for i, word in enumerate(words):
+        if word == "error":
+            continue
+        if word.lstrip("-").isdigit():
+            swaps = [str(int(word) - 1), str(int(word) + 1)]
+        else:
+            v = float(word)
+            swaps = [repr(x) for x in (math.nextafter(v, -math.inf), math.nextafter(v, math.inf),
+                                       math.nan, -1.0)]
+            # the ends nearest the word, below and above: the edges of its intervals
+            near = [e for e in (max((e for e in ends if e <= v), default=None),
+                                min((e for e in ends if e >= v), default=None)) if e is not None]
+            swaps += [repr(x) for e in near for x in (e, math.nextafter(e, -math.inf),
+                                                      math.nextafter(e, math.inf))]
+        out += [words[:i] + [w] + words[i + 1:] for w in swaps]
+    return [f"{case_id} {' '.join(w)}" for w in out]
+
+
+def _interval_ends(outcome):
+    for key in ("t", "point", "normal"):
+        value = outcome.get(key) or []
+        intervals = value if value and isinstance(value[0], list) else [value] if value else []
+        yield from (e for iv in intervals for e in iv if e is not None)
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(committed_suite, precision):
+    from conformance.clients.python import adapter, rounded
+    from conformance.operations import answer_columns, batch_grade, lay_out
+    from conformance.runner.answers import parse
+    from conformance.suite import grade
+    statuses = {}
+    for name, op in OPERATIONS.items():
+        cases = [c for c in committed_suite.cases.values()
+                 if c.operation == name and precision in c.results]
+        if op.layout is None:
+            assert not cases       # the errors file's lines are the other operations'
+            continue
+        lines = [rounded.answer(c.line, precision) if precision == "binary32" else adapter.answer(c.line)
+                 for c in cases]
+        answers = [[parse(name, v.split()[1:], 0, v) for v in _variants(line, c.results[precision])]
+                   for c, line in zip(cases, lines)]
+        # one batch per variant: the n-th variant of every case (cases with fewer reuse their last)
+        batch = lay_out(name, cases, precision)
+        for n in range(max(map(len, answers))):
+            chosen = [a[min(n, len(a) - 1)] for a in answers]
+            got = batch_grade(batch, answer_columns(name, chosen))
+            want = [grade(a, c.results[precision], c)[0] for a, c in zip(chosen, cases)]
+            assert got == want, (name, n, [c.id for c, g, w in zip(cases, got, want) if g != w][:5])
+            for status, a in zip(got, chosen):
+                statuses.setdefault(name, Counter())[status, a.kind] += 1
+    # not vacuous: every operation's batch saw answers passing, acceptable (where it has
+    # acceptable outcomes), failing, and of every kind its parse gives
+    for name, seen in statuses.items():
+        assert {s for s, _ in seen} >= {"pass", "fail"}, (name, seen)
+        assert {k for _, k in seen} >= {OPERATIONS[name].kind, "error", "malformed"}, (name, seen)
+    assert sum(n for seen in statuses.values() for (s, _), n in seen.items() if s == "acceptable") > 0
+
+
+def test_the_input_columns_are_the_flat_line_column_by_column(committed_suite):
+    """Each case's row of input columns, written out word by word (a kind by its name, an
+    empty object slot left out), is the case's flat line."""
+    from conformance.operations import OBJECT_COLUMNS, OBJECT_KINDS, lay_out
+    for name, op in OPERATIONS.items():
+        if op.layout is None:
+            continue
+        for precision in PRECISIONS:
+            cases = [c for c in committed_suite.cases.values()
+                     if c.operation == name and precision in c.results]
+            batch = lay_out(name, cases, precision)
+            slots = (len(batch.inputs) - len(op.layout.inputs)) // len(OBJECT_COLUMNS)
+            columns = op.layout.input_columns(slots)
+            assert [c.name for c in columns] == list(batch.inputs)
+            assert len(batch.outcomes["case"]) == sum(len(c.results[precision]) for c in cases)
+            for row, case in enumerate(cases):
+                words = []
+                for column in columns:
+                    value = batch.inputs[column.name][row]
+                    if column.name.endswith("kind") and value == -1:
+                        break           # the scene's empty slots
+                    words.append(OBJECT_KINDS[value] if column.name.endswith("kind")
+                                 else str(value) if column.typecode == "q" else hex_word(value))
+                assert " ".join([name, case.id, *words]) == case.line
