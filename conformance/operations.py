@@ -264,8 +264,13 @@ class HitsForm:
         self.answer = (Column("count", "how many hits", "q"),
                        *_numbers("value", "the answer's value (a t, or NO_HIT past the count)", slots))
 
+    @staticmethod
+    def t_intervals(outcome):
+        """The outcome's t intervals, one per hit."""
+        return outcome.get("t", [])
+
     def outcome_row(self, outcome, precision):
-        ends = [e for iv in outcome.get("t", []) for e in _ends(iv)]
+        ends = [e for iv in self.t_intervals(outcome) for e in _ends(iv)]
         if len(ends) != 2 * outcome.get("count", 0) or len(ends) > 2 * self.slots:
             raise ValueError(f"an outcome of {outcome.get('count')} hits with "
                              f"{len(ends) // 2} t intervals")
@@ -301,6 +306,11 @@ class SceneForm:
               *_numbers("normal", "the normal, coordinate", 3))
 
     @staticmethod
+    def t_intervals(outcome):
+        """The outcome's t interval, if it is a hit."""
+        return [scene_interval(outcome)] if outcome.get("index", -1) >= 0 else []
+
+    @staticmethod
     def outcome_row(outcome, precision):
         index = outcome.get("index", -1)
         t = _ends(scene_interval(outcome)) if index >= 0 else [math.nan] * 2
@@ -328,6 +338,7 @@ class PointForm:
     """Answered by a point X Y Z."""
     kind = "point"
     outcome = _bounds("point", "the point, coordinate", 3)
+    t_intervals = staticmethod(lambda outcome: [])
     answer = _numbers("point", "the point, coordinate", 3)
 
     @staticmethod
@@ -346,6 +357,7 @@ class PointForm:
 class NormalForm:
     """Answered by a unit normal NX NY NZ."""
     kind = "normal"
+    t_intervals = staticmethod(lambda outcome: [])
     outcome = (*_bounds("normal", "the unit normal, coordinate", 3),
                Column("unit_room", "how far from 1 the normal's length may be (unit_room)", "d"))
     answer = _numbers("normal", "the normal, coordinate", 3)
@@ -606,6 +618,13 @@ class Operation:
     unwitnessed: dict = field(default_factory=dict)   # library ("*": every one) -> why it cannot witness
     witness: str = ""         # how crossval's oracles and reference witness its cases, "module:name"
     layout: object = None     # its columns (Layout): a bulk grader's fixed-width form
+
+    def matches(self, outcome, answer, case):
+        """Whether `answer` (Answer) matches one `outcome` of `case`: an error outcome by an
+        error answer alone, whatever the operation; any other by the record's `match`."""
+        if outcome.get("error"):
+            return answer.kind == "error"
+        return answer.kind != "error" and self.match(outcome, answer, case)
 
     @property
     def errors_only(self):

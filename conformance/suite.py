@@ -33,16 +33,9 @@ PASS, ACCEPTABLE, FAIL = "pass", "acceptable", "fail"
 
 
 def matches(outcome, answer, case):
-    """Whether `answer` (operations.Answer) matches one `outcome` of `case`.
-
-    An error outcome is matched by an error answer alone, whatever the
-    operation; any other by the operation's own rule (its record's `match`).
-    """
-    if outcome.get("error"):
-        return answer.kind == "error"
-    if answer.kind == "error":
-        return False
-    return OPERATIONS[case.operation].match(outcome, answer, case)
+    """Whether `answer` (operations.Answer) matches one `outcome` of `case`: its record's
+    `matches` (an error outcome by an error answer alone, any other by the operation's rule)."""
+    return OPERATIONS[case.operation].matches(outcome, answer, case)
 
 
 def grade(answer, outcomes, case, match=matches):

@@ -126,10 +126,7 @@ def may_fail(case, precision):
     if diagnose.RANGE_TAG in diagnose.problems(case, precision) or lab_range(case.input):
         return True
     valid = case.results[precision][0]
-    if OPERATIONS[case.operation].kind == "hits":
-        intervals = valid.get("t", [])
-    else:
-        intervals = [scene_interval(valid)] if valid.get("index", -1) >= 0 else []
+    intervals = OPERATIONS[case.operation].layout.form.t_intervals(valid)
     for sphere in spheres_of(case.input):
         roots, undetermined = lab_bound(case.input["ray"], sphere)
         if undetermined or _ratio(roots, intervals) >= 1:
