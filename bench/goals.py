@@ -49,25 +49,25 @@ def measured(seconds, counts, err, graded, fallback=None):
         s32 = graded["jit-stable-32"]["all"]
         rows += [
             _record("rounds-once binary32 (Dr.Jit) max ulps on vectors not flagged ill-conditioned",
-                    r32["max_ulps_unflagged"], "<=", HALF_ULP),
+                    r32["max_ulps_regular"], "<=", HALF_ULP),
             _record("rounds-once binary64 (Dr.Jit) max ulps on vectors not flagged ill-conditioned",
-                    r64["max_ulps_unflagged"], "<=", 1),
+                    r64["max_ulps_regular"], "<=", 1),
             _record("rounds-once binary32 / binary64 (Dr.Jit) vector cases failing",
                     _failing(r32) + _failing(r64), "==", 0),
             _record("stable binary32 (Dr.Jit, worker threads) vector cases failing",
                     _failing(s32), "==", 0),
             _record("stable binary32 (Dr.Jit) max ulps on vectors not flagged (for comparison)",
-                    s32["max_ulps_unflagged"]),
+                    s32["max_ulps_regular"]),
             _record("stable binary64 max ulps on vectors not flagged (for comparison)",
-                    v["max_ulps_unflagged"]),
+                    v["max_ulps_regular"]),
             _record("stable binary64 wrong verdicts on vectors not flagged",
-                    v["wrong_verdict_unflagged"], "==", 0),
+                    v["wrong_verdict_regular"], "==", 0),
             _record("stable binary64 share within 1 ulp on vectors not flagged",
-                    v["share_unflagged_within_1_ulp"]),
+                    v["share_regular_within_1_ulp"]),
             _record(f"stable binary64 max ulps on vectors with kappa <= {vectors.WELL_CONDITIONED}",
                     v[f"max_ulps_kappa_le_{vectors.WELL_CONDITIONED}"]),
         ]
-        rows += [_record(f"stable binary64 max ulps, unflagged vectors with kappa/|t| in "
+        rows += [_record(f"stable binary64 max ulps, regular vectors with kappa/|t| in "
                          f"{vectors.bin_label(b)} ({b['n']} cases)", b["max_ulps"])
                  for b in v["by_condition"] if b["n"]]
     worst = max((s["max_ulps_well_conditioned"] or 0) for s in stable64.values())

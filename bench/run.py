@@ -163,10 +163,10 @@ def print_vectors(methods, graded):
         cells = [f"{100 * graded[m.name][f]['fail']:9.3g}" if f in graded[m.name] else f"{'':9}"
                  for f in fams]
         print(f"{m.name:18} {a['n']:6d} {100 * a['valid']:6.1f} {100 * a['acceptable']:6.1f} "
-              f"{100 * a['fail']:6.1f} {number(a['max_ulps_unflagged']):>9}  " + " ".join(cells))
-    print("  * over the cases not flagged near-tangent or root-near-zero")
+              f"{100 * a['fail']:6.1f} {number(a['max_ulps_regular']):>9}  " + " ".join(cells))
+    print("  * over the regular cases: not flagged near-tangent or root-near-zero, root not 0")
     print("\nerror of the closest root by its relative condition number kappa/|t| "
-          "(unflagged vectors; max / p99 ulp, share within 1 ulp)")
+          "(regular vectors; max / p99 ulp, share within 1 ulp)")
     bins = next(iter(graded.values()))["all"]["by_condition"]
     print(f"{'method':18} " + " ".join(f"{vectors.bin_label(b):>24}" for b in bins))
     for m in methods:

@@ -22,7 +22,10 @@ from .batch.vector import PRECISIONS
 
 SPHERE_VECTORS = suite.DEFAULT_DIR / OPERATIONS["sphere"].file
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}
-"""Flags that mark a case ill-conditioned (the 1-ulp goal leaves these out)."""
+"""Flags that mark a case ill-conditioned.  A case is *regular* if it carries none of them
+and its closest root is not exactly 0: the root is simple and away from t = 0, so its error
+in ulps says how close the answer is, and the 1-ulp goal is over the regular cases.  (The
+benchmark's word: the strict grade's "unflagged", runner/ulps.py, leaves out more flags.)"""
 WELL_CONDITIONED = 10
 """Also reported: the error over the cases whose closest root has kappa <= this."""
 CONDITION_BINS = [(0, 2), (2, 4), (4, 16), (16, 256), (256, np.inf)]
@@ -136,12 +139,12 @@ def statistics(cases, t_hat, precision):
     e[both] = measure.ulps(t_hat[both], cases.t[both], precision)
     # A root exactly at 0 (an `exact` case carries no root-near-zero flag) has the
     # smallest subnormal for its ulp: its ulps say nothing either.
-    unflagged = np.array([not (f & ILL_CONDITIONED) for f in cases.flags]) & (cases.t != 0)
+    regular = np.array([not (f & ILL_CONDITIONED) for f in cases.flags]) & (cases.t != 0)
     calm = np.nan_to_num(cases.kappa, nan=np.inf) <= WELL_CONDITIONED
     out = {}
     for name in ["all"] + sorted(set(cases.family)):
         m = np.ones(len(cases), bool) if name == "all" else cases.family == name
-        ew = e[m & both & unflagged]
+        ew = e[m & both & regular]
         out[name] = {
             "n": int(m.sum()),
             "valid": float((verdict[m] == suite.PASS).mean()),
@@ -149,21 +152,21 @@ def statistics(cases, t_hat, precision):
             "fail": float((verdict[m] == suite.FAIL).mean()),
             "within_tolerance": float((verdict[m] != suite.FAIL).mean()),
             "wrong_verdict": int((hit[m] != hit_hat[m]).sum()),
-            "max_ulps_unflagged": float(ew.max()) if len(ew) else None,
-            "share_unflagged_within_1_ulp": float((ew <= 1).mean()) if len(ew) else None,
+            "max_ulps_regular": float(ew.max()) if len(ew) else None,
+            "share_regular_within_1_ulp": float((ew <= 1).mean()) if len(ew) else None,
             "max_ulps_kappa_le_%d" % WELL_CONDITIONED:
                 float(e[m & both & calm].max()) if (m & both & calm).any() else None,
-            "wrong_verdict_unflagged": int(((hit != hit_hat) & m & unflagged).sum()),
+            "wrong_verdict_regular": int(((hit != hit_hat) & m & regular).sum()),
             "failed_ids": [cases.ids[i] for i in np.nonzero(m & (verdict == suite.FAIL))[0][:5]],
         }
-    out["all"]["by_condition"] = by_condition(cases.kappa, e, both & unflagged)
+    out["all"]["by_condition"] = by_condition(cases.kappa, e, both & regular)
     return out
 
 
 def by_condition(kappa, e, both):
     """Max, p99 and share within 1 ulp of the closest root's error per bin of
     kappa / |t| over the cases `both` (the first bin takes a read-back kappa
-    below 1 too).  The caller leaves out the flagged cases: where the count
+    below 1 too).  The caller keeps the regular cases alone: where the count
     or the root near 0 is uncertain, another outcome may be the one given."""
     rows = []
     for lo, hi in CONDITION_BINS:

@@ -475,13 +475,13 @@ def test_the_profile_table_is_the_published_one():
 
 def test_the_goals_accuracy_figures_are_the_published_ones():
     """The unbounded accuracy figures chapter 12's goals table quotes: the share of
-    unflagged vector cases within 1 ulp and the worst bench-ray error, stable binary64."""
+    regular vector cases within 1 ulp and the worst bench-ray error, stable binary64."""
     text, _ = tables_md()
     goals = {plain(r[0]): r[1] for r in table(text.split("\n## Goals\n")[1])}
     share = goals["stable binary64 share within 1 ulp on vectors not flagged"]
     worst = goals["stable binary64 max ulps, bench rays with kappa <= 100"]
     chapter = " ".join(section(12, "The goals, and how far we got").split())
-    assert f"{100 * float(share):.1f} % of the unflagged vector cases within 1 ulp" in chapter
+    assert f"{100 * float(share):.1f} % of the regular vector cases within 1 ulp" in chapter
     assert f"{worst} ulps at most on the bench rays" in chapter
 
 

@@ -32,7 +32,7 @@ def vectors_table(results):
     if not graded:
         return "(no conformance vectors were found)\n"
     fams = sorted(k for k in graded[0]["vectors"] if k != "all")
-    rows = ["| method | cases | valid | acceptable | fail | max ulp (unflagged) | "
+    rows = ["| method | cases | valid | acceptable | fail | max ulp (regular) | "
             + " | ".join(fams) + " |", "|" + "---|" * (6 + len(fams))]
     for m in graded:
         a = m["vectors"]["all"]
@@ -40,7 +40,7 @@ def vectors_table(results):
                  for f in fams]
         rows.append(f"| `{m['name']}` | {a['n']} | {100 * a['valid']:.1f}% | "
                     f"{100 * a['acceptable']:.1f}% | {100 * a['fail']:.1f}% | "
-                    f"{number(a['max_ulps_unflagged'])} | " + " | ".join(cells) + " |")
+                    f"{number(a['max_ulps_regular'])} | " + " | ".join(cells) + " |")
     return ("Per family: % of cases failing.\n\n" + "\n".join(rows) + "\n")
 
 
