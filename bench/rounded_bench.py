@@ -41,8 +41,8 @@ def rung_shares(group):
     """Per precision, the share of the group's rays each rung settled."""
     out = {}
     for precision in ("binary32", "binary64"):
-        _, path = rounded.solve(group.P, group.D, group.center, group.radius, False, precision)
-        out[precision] = {name: float((path == code).mean()) for code, name in enumerate(rounded.PATHS)}
+        _, rung = rounded.solve(group.P, group.D, group.center, group.radius, False, precision)
+        out[precision] = {name: float((rung == code).mean()) for code, name in enumerate(rounded.RUNGS)}
     return out
 
 

@@ -71,7 +71,7 @@ def settle(hi, lo, bound, precision):
 
 
 U = 2.0 ** -53
-"""The unit roundoff of binary64, in which both fast paths compute."""
+"""The unit roundoff of binary64, in which both fast rungs compute."""
 
 
 def two_sum(x, y):
@@ -121,7 +121,7 @@ class Scaled:
 
     def decided(self):
         """Whether the discriminant's sign is certain and its relative error,
-        rho, small enough for first-order bounds (else: the exact path)."""
+        rho, small enough for first-order bounds (else: the exact rung)."""
         if not (math.isfinite(self.discrim) and self.r != self.l_len):
             return False
         self.rho = 4 * U + self.l_error / abs(self.r - self.l_len)
@@ -322,30 +322,30 @@ def sphere_inputs(center, radius, precision):
 
 
 def rounded_roots(P, D, C, r, normalize, precision):
-    """(roots, path): the real roots of the checked inputs, increasing, each rounded
+    """(roots, rung): the real roots of the checked inputs, increasing, each rounded
     once to `precision` (-inf for a negative one), and the rung that settled them."""
     attempts = [("double-word", lambda: refined_roots(P, D, C, r, normalize))]
     if precision == "binary32":
         unit = normalized(D, "direction") if normalize else D
         attempts.insert(0, ("binary64", lambda: binary64_roots(P, unit, C, r)))
     if all(math.isfinite(x) for x in P - C):
-        for path, attempt in attempts:
+        for rung, attempt in attempts:
             roots = attempt()
             if roots is not None:
                 rounded = [settle(hi, lo, bound, precision) for hi, lo, bound in roots]
                 if None not in rounded:
-                    return rounded, path
+                    return rounded, rung
     return exact_roots(P, D, C, r, normalize, precision), "exact"
 
 
 def solve(origin, direction, center, radius, normalize=True, precision="binary64"):
-    """((count, t1, t2), path): the roots rounded once to `precision`, and which
-    path settled them: "binary64", "double-word" or "exact"."""
+    """((count, t1, t2), rung): the roots rounded once to `precision`, and which
+    rung settled them: "binary64", "double-word" or "exact"."""
     _precision(precision)
     P, D = _ray_inputs(origin, direction, normalize, precision)
     C, r = sphere_inputs(center, radius, precision)
-    roots, path = rounded_roots(P, D, C, r, normalize, precision)
-    return lab_convention(roots), path
+    roots, rung = rounded_roots(P, D, C, r, normalize, precision)
+    return lab_convention(roots), rung
 
 
 def intersections_binary32(origin, direction, center, radius, normalize=True):

@@ -56,9 +56,9 @@ def check_vectors(vectors, precision, copies=1):
 def test_committed_vectors_bit_for_bit_on_the_worker_threads(vectors, precision):
     """Every committed case, six copies (many blocks, both worker threads): numpy's
     answers and rungs; the kernel settles all the cases its rung settles there."""
-    path = check_vectors(vectors, precision, copies=6)
+    codes = check_vectors(vectors, precision, copies=6)
     code = jit_rounded.CODE[precision]
-    assert (path == code).mean() > 0.8
+    assert (codes == code).mean() > 0.8
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)
@@ -110,18 +110,18 @@ def test_lanes_a_flush_could_touch_go_to_numpy(precision):
     for P, D, C, r in rows:
         n = 20000
         args = (np.tile(P, (n, 1)), np.tile(D, (n, 1)), np.tile(C, (n, 1)), np.full(n, r), False)
-        (count, t1, t2), path = jit_rounded.solve(*args, precision)
+        (count, t1, t2), codes = jit_rounded.solve(*args, precision)
         want, rung = reference.solve(P, D, C, r, False, precision)
         assert (count == want[0]).all() and (t1 == want[1]).all() and (t2 == want[2]).all(), (P, D, C, r)
-        assert (rounded.PATHS[path[0]] == rung) and (path == path[0]).all()
+        assert (rounded.RUNGS[codes[0]] == rung) and (codes == codes[0]).all()
 
 
 def test_a_tie_rounds_to_even_and_merges():
     """Roots 3 -+ 2**-23, both binary32 midpoints next to 3: one intersection at 3.0."""
     r = 2.0 ** -23
-    (count, t1, t2), path = jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
+    (count, t1, t2), codes = jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
                                               "binary32")
-    assert (count[0], t1[0], t2[0], rounded.PATHS[path[0]]) == (1, 3.0, -1.0, "exact")
+    assert (count[0], t1[0], t2[0], rounded.RUNGS[codes[0]]) == (1, 3.0, -1.0, "exact")
     (count, t1, t2), _ = jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
                                            "binary64")
     assert (count[0], t1[0], t2[0]) == (2, 3 - r, 3 + r)
@@ -134,6 +134,6 @@ def test_bad_input():
         jit_rounded.solve([[0, 0, 0]], [[0, 0, 0]], [3, 0, 0], 1.0, True, "binary64")
     with pytest.raises(TypeError, match="normalize"):
         jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, 1, "binary64")
-    (count, t1, t2), path = jit_rounded.solve(np.zeros((0, 3)), np.zeros((0, 3)), [3, 0, 0], 1.0,
+    (count, t1, t2), codes = jit_rounded.solve(np.zeros((0, 3)), np.zeros((0, 3)), [3, 0, 0], 1.0,
                                               True, "binary32")
-    assert len(count) == len(t1) == len(path) == 0
+    assert len(count) == len(t1) == len(codes) == 0

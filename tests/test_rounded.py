@@ -121,7 +121,7 @@ def test_the_numbers_chapter_15_quotes(vectors):
         unflagged = [rung for c, (_, rung) in zip(cases, reference) if not ILL_CONDITIONED & set(c.flags)]
         every_rung = [rung for _, rung in reference]
         rungs[precision] = (len(unflagged), unflagged.count("exact"), len(every_rung),
-                            [every_rung.count(name) for name in batch.PATHS])
+                            [every_rung.count(name) for name in batch.RUNGS])
     n, exact, total, counts = rungs["binary32"]
     quoted += [f"{100 * (n - exact) / n:.1f} % of the unflagged cases ({n - exact:,} of {n:,})",
                f"the other {100 * exact / n:.1f} %", f"over all {total:,} cases, "
@@ -137,10 +137,10 @@ def test_the_numbers_chapter_15_quotes(vectors):
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_numpy_evaluator_is_the_reference_bit_for_bit(vectors, precision):
     """bench/batch/rounded.py gives the reference's (count, t1, t2) and settles each ray on its rung."""
-    cases, _, reference, ((count, t1, t2), path) = vectors[precision]
+    cases, _, reference, ((count, t1, t2), codes) = vectors[precision]
     differ = [c.id for i, (c, (answer, rung)) in enumerate(zip(cases, reference))
               if (int(count[i]), float(t1[i]), float(t2[i])) != answer
-              or batch.PATHS[path[i]] != rung]
+              or batch.RUNGS[codes[i]] != rung]
     assert differ == []
     if precision == "binary32":
         assert t1.dtype == t2.dtype == np.float32
@@ -160,14 +160,14 @@ def test_numpy_evaluator_over_many_slices(precision):
     P[::11] = C[::11] + np.array([r[::11], 0 * r[::11], 0 * r[::11]]).T    # on the surface
     P, D = (v.astype(np.float32).astype(np.float64) for v in (P, D))
     normalize = rng.random(n) < 0.5
-    (count, t1, t2), path = batch.solve(P, D, C, r, normalize, precision)
+    (count, t1, t2), codes = batch.solve(P, D, C, r, normalize, precision)
     sample = range(0, n, 4)
     differ = [i for i in sample
               if rounded.solve(P[i].tolist(), D[i].tolist(), C[i].tolist(), float(r[i]),
                                bool(normalize[i]), precision)
-              != ((int(count[i]), float(t1[i]), float(t2[i])), batch.PATHS[path[i]])]
+              != ((int(count[i]), float(t1[i]), float(t2[i])), batch.RUNGS[codes[i]])]
     assert differ == []
-    assert set(path[list(sample)]) >= {0 if precision == "binary32" else 1, 2}
+    assert set(codes[list(sample)]) >= {0 if precision == "binary32" else 1, 2}
 
 
 def test_a_tie_rounds_to_even_and_merges():
@@ -176,8 +176,8 @@ def test_a_tie_rounds_to_even_and_merges():
     r = 2.0 ** -23
     assert rounded.intersections_binary32((0, 0, 0), (1, 0, 0), (3, 0, 0), r) == (1, 3.0, -1.0)
     assert rounded.intersections_binary64((0, 0, 0), (1, 0, 0), (3, 0, 0), r) == (2, 3 - r, 3 + r)
-    (count, t1, t2), path = batch.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True, "binary32")
-    assert (count[0], t1[0], t2[0], batch.PATHS[path[0]]) == (1, 3.0, -1.0, "exact")
+    (count, t1, t2), codes = batch.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True, "binary32")
+    assert (count[0], t1[0], t2[0], batch.RUNGS[codes[0]]) == (1, 3.0, -1.0, "exact")
 
 
 def test_bad_input_names_the_argument():

@@ -53,7 +53,7 @@ from .vector import hypot_steps
 
 U = 2.0 ** -53
 CODE = {"binary32": 0, "binary64": 1}
-"""The rung the kernel stands for, as a code of bench.batch.rounded.PATHS."""
+"""The rung the kernel stands for, as a code of bench.batch.rounded.RUNGS."""
 
 
 # -- error-free transformations (spec/15, "Binary64 answers: one Newton step on an exact residual")
@@ -351,10 +351,10 @@ def to_jit(P, D, C, r, normalize, precision):
 
 
 def intersections(precision, P, D, C, r, normalize):
-    """((count, t1, t2), (index, path)) for Dr.Jit inputs (see to_jit), evaluated:
+    """((count, t1, t2), (index, rung)) for Dr.Jit inputs (see to_jit), evaluated:
     every answer the exact root rounded once to `precision`; `index` (numpy)
-    the lanes numpy answered and `path` the rung that settled each of them
-    (codes of bench.batch.rounded.PATHS; the kernel settled the others, with
+    the lanes numpy answered and `rung` the rung that settled each of them
+    (codes of bench.batch.rounded.RUNGS; the kernel settled the others, with
     code CODE[precision])."""
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
         result, todo = KERNELS[precision](P, D, C, r, normalize)
@@ -376,15 +376,15 @@ def _fallback(result, index, precision, P, D, C, r, normalize):
     flags = np.broadcast_to(normalize if isinstance(normalize, bool)
                             else np.array(dr.gather(llvm.Bool, normalize, index)), (n,))
     radius = np.broadcast_to(take(r), (n,))
-    count, t1, t2, path = slow.kernel(rows(P), rows(D), rows(C), radius, flags, precision)
+    count, t1, t2, rung = slow.kernel(rows(P), rows(D), rows(C), radius, flags, precision)
     for target, value in zip(result, (count, t1, t2)):
         dr.scatter(target, type(target)(value), index)
     dr.eval(*result)
-    return result, (np.array(index, dtype=np.int64), path)
+    return result, (np.array(index, dtype=np.int64), rung)
 
 
 def solve(P, D, C, r, normalize, precision):
-    """bench.batch.rounded.solve, compiled: ((count, t1, t2), path) as numpy
+    """bench.batch.rounded.solve, compiled: ((count, t1, t2), rung) as numpy
     arrays, the inputs checked as there (binary32 answers: inputs rounded to
     binary32)."""
     from .sphere import check_rays, check_spheres, rays, spheres
@@ -403,10 +403,10 @@ def solve(P, D, C, r, normalize, precision):
         return (np.zeros(0, np.int8), np.zeros(0, out), np.zeros(0, out)), np.zeros(0, np.int8)
     (count, t1, t2), (index, fallback) = intersections(
         precision, *to_jit(P, D, C, r, normalize, precision))
-    path = np.full(n, CODE[precision], np.int8)
-    path[index] = fallback
+    rung = np.full(n, CODE[precision], np.int8)
+    rung[index] = fallback
     return (np.array(count, dtype=np.int8), np.array(t1, dtype=out),
-            np.array(t2, dtype=out)), path
+            np.array(t2, dtype=out)), rung
 
 
 def intersections_binary32(P, D, C, r, normalize=True):

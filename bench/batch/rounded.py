@@ -25,8 +25,8 @@ from .vector import components, dot, exponent, ldexp, normalized, scaled, \
     split_exponent, unscale
 
 U = 2.0 ** -53
-PATHS = ("binary64", "double-word", "exact")
-"""The rung that settled a ray, by its code in the `path` array (reference.rounded.solve's names)."""
+RUNGS = ("binary64", "double-word", "exact")
+"""The rung that settled a ray, by its code in the `rung` array (reference.rounded.solve's names)."""
 
 
 def intersections_binary32(P, D, C, r, normalize=True):
@@ -44,8 +44,8 @@ def intersections_binary64(P, D, C, r, normalize=True):
 
 
 def solve(P, D, C, r, normalize, precision):
-    """((count, t1, t2), path): the answers and, per ray, the code of the rung
-    that settled it (an index into PATHS)."""
+    """((count, t1, t2), rung): the answers and, per ray, the code of the rung
+    that settled it (an index into RUNGS)."""
     if precision not in reference.FORMATS:
         raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
     inputs = np.float32 if precision == "binary32" else np.float64
@@ -63,9 +63,9 @@ def solve(P, D, C, r, normalize, precision):
         P, D, C = (np.broadcast_to(v, (len(normalize), 3)).astype(np.float64) for v in (P, D, C))
         r = np.broadcast_to(r, (len(normalize),)).astype(np.float64)
         return kernel(P, D, C, r, normalize, precision)
-    (count, t1, t2, path) = chunks.evaluate(work, n, (P, D, C, r, normalize), (),
+    (count, t1, t2, rung) = chunks.evaluate(work, n, (P, D, C, r, normalize), (),
                                             (np.int8, out, out, np.int8))
-    return (count, t1, t2), path
+    return (count, t1, t2), rung
 
 
 def kernel(P, D, C, r, normalize, precision):
@@ -74,7 +74,7 @@ def kernel(P, D, C, r, normalize, precision):
     count = np.zeros(n, np.int8)
     out = np.float32 if precision == "binary32" else np.float64
     t1, t2 = np.full(n, -1.0, out), np.full(n, -1.0, out)
-    path = np.full(n, 2, np.int8)
+    rung = np.full(n, 2, np.int8)
     todo = np.ones(n, bool)
     # an overflowing P - C has no fast rung: it goes straight to the exact one
     with np.errstate(over="ignore", invalid="ignore"):
@@ -87,22 +87,22 @@ def kernel(P, D, C, r, normalize, precision):
             if normalize.any() else D
         rungs.append((0, lambda: binary64_roots(Pc, components(unit), Cc, r)))
     rungs.append((1, lambda: refined_roots(Pc, Dc, Cc, r, normalize)))
-    for code, rung in rungs:
+    for code, attempt in rungs:
         if not (todo & fast).any():
             break
-        decided, hit, roots = rung()
+        decided, hit, roots = attempt()
         first, second = (settle(*root, precision) for root in roots)
         settled = todo & fast & decided & (~hit | (~np.isnan(first) & ~np.isnan(second)))
         with np.errstate(invalid="ignore"):
             c, a, b = lab_convention(first.astype(out), second.astype(out), hit, hit)
         count[settled], t1[settled], t2[settled] = c[settled], a[settled], b[settled]
-        path[settled] = code
+        rung[settled] = code
         todo &= ~settled
     for i in np.flatnonzero(todo):
         roots = _exact_roots(Vec3(*map(float, P[i])), Vec3(*map(float, D[i])),
                              Vec3(*map(float, C[i])), float(r[i]), bool(normalize[i]), precision)
         count[i], t1[i], t2[i] = reference_convention(roots)
-    return count, t1, t2, path
+    return count, t1, t2, rung
 
 
 # The exact rung is rational arithmetic, a millisecond or so a ray; the same
