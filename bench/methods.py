@@ -16,8 +16,7 @@ import numpy as np
 from reference import Ray, Sphere
 
 from . import batch
-from .batch import jit, jit_rounded
-from .batch import rounded as batch_rounded
+from .batch import jit, jit_rounds_once, rounds_once
 
 
 class Method:
@@ -132,8 +131,8 @@ class Jit(BatchMethod):
 class JitRounded(Method):
     """The rounds-once kernels (spec/15): every answer the exact root rounded once
     to the precision, the few lanes the compiled rung cannot settle answered by
-    the numpy evaluator (bench.batch.rounded) and its exact rung."""
-    engine, formula = "Dr.Jit LLVM (bench.batch.jit_rounded)", "rounds-once"
+    the numpy evaluator (bench.batch.rounds_once) and its exact rung."""
+    engine, formula = "Dr.Jit LLVM (bench.batch.jit_rounds_once)", "rounds-once"
     takes_normalize = True
 
     def __init__(self, precision):
@@ -143,11 +142,11 @@ class JitRounded(Method):
     def prepare(self, group):
         P, D = self.rays(group)
         normalize = group.normalize[:len(P)] if group.normalize is not None else False
-        return jit_rounded.to_jit(P, D, group.center, group.radius, normalize, self.precision)
+        return jit_rounds_once.to_jit(P, D, group.center, group.radius, normalize, self.precision)
 
     def run(self, state):
         import drjit as dr
-        result, (index, _) = jit_rounded.intersections(self.precision, *state)
+        result, (index, _) = jit_rounds_once.intersections(self.precision, *state)
         dr.sync_thread()
         self.fallbacks = len(index)          # the lanes numpy answered, last run
         return result
@@ -157,8 +156,8 @@ class JitRounded(Method):
 
 
 class NumpyRounded(Method):
-    """bench.batch.rounded, the numpy rounds-once evaluator (spec/15)."""
-    engine, formula = "numpy (bench.batch.rounded)", "rounds-once"
+    """bench.batch.rounds_once, the numpy rounds-once evaluator (spec/15)."""
+    engine, formula = "numpy (bench.batch.rounds_once)", "rounds-once"
     takes_normalize = True
 
     def __init__(self, precision):
@@ -173,7 +172,7 @@ class NumpyRounded(Method):
                 np.asarray(group.radius, dtype), normalize)
 
     def run(self, state):
-        return batch_rounded.solve(*state, self.precision)[0]
+        return rounds_once.solve(*state, self.precision)[0]
 
     def fetch(self, state, result):
         return _closest(result[0], result[1])

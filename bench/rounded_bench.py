@@ -2,7 +2,7 @@
 
     python -m bench.rounded_bench [--rays N] [--rounds R] [--error-rays M]
 
-Times bench.batch.rounded (spec/15-rounding-once.md) and bench.batch's lab and
+Times bench.batch.rounds_once (spec/15-rounding-once.md) and bench.batch's lab and
 stable evaluators on the benchmark's well-conditioned rays (bench/cases.py),
 interleaved round by round as bench.measure.time_rounds does, and prints each
 method's throughput and the ratios rounds-once / stable at each precision
@@ -17,7 +17,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from . import batch, cases, measure
-from .batch import rounded
+from .batch import rounds_once
 
 
 def methods(group):
@@ -30,10 +30,10 @@ def methods(group):
     return [
         ("numpy-lab-32", "binary32", lambda: closest(batch.intersections_naive(P, D, C, r, np.float32))),
         ("numpy-stable-32", "binary32", lambda: closest(batch.intersections_stable(P, D, C, r, np.float32))),
-        ("numpy-rounded-32", "binary32", lambda: closest(rounded.intersections_binary32(P, D, C, r, False))),
+        ("numpy-rounded-32", "binary32", lambda: closest(rounds_once.intersections_binary32(P, D, C, r, False))),
         ("numpy-lab-64", "binary64", lambda: closest(batch.intersections_naive(P, D, C, r, np.float64))),
         ("numpy-stable-64", "binary64", lambda: closest(batch.intersections_stable(P, D, C, r, np.float64))),
-        ("numpy-rounded-64", "binary64", lambda: closest(rounded.intersections_binary64(P, D, C, r, False))),
+        ("numpy-rounded-64", "binary64", lambda: closest(rounds_once.intersections_binary64(P, D, C, r, False))),
     ]
 
 
@@ -41,8 +41,8 @@ def rung_shares(group):
     """Per precision, the share of the group's rays each rung settled."""
     out = {}
     for precision in ("binary32", "binary64"):
-        _, rung = rounded.solve(group.P, group.D, group.center, group.radius, False, precision)
-        out[precision] = {name: float((rung == code).mean()) for code, name in enumerate(rounded.RUNGS)}
+        _, rung = rounds_once.solve(group.P, group.D, group.center, group.radius, False, precision)
+        out[precision] = {name: float((rung == code).mean()) for code, name in enumerate(rounds_once.RUNGS)}
     return out
 
 

@@ -88,10 +88,10 @@ def rounded_spheres(committed_suite):
 @pytest.fixture(scope="session")
 def rounded_answers(committed_suite):
     """{case id: answer line} of the rounds-once reference (reference/rounded.py, through
-    conformance/clients/python/rounded.py) for every binary32 case but the spheres'
+    conformance/clients/python/rounds_once.py) for every binary32 case but the spheres'
     (rounded_spheres has those)."""
-    from conformance.clients.python import rounded
-    return {c.id: rounded.answer(c.line, "binary32") for c in committed_suite.select("binary32")
+    from conformance.clients.python import rounds_once
+    return {c.id: rounds_once.answer(c.line, "binary32") for c in committed_suite.select("binary32")
             if c.file != "sphere"}
 
 

@@ -125,7 +125,7 @@ def _interval_ends(outcome):
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(committed_suite, precision):
-    from conformance.clients.python import adapter, rounded
+    from conformance.clients.python import adapter, rounds_once
     from conformance.operations import answer_columns, batch_grade, lay_out
     from conformance.runner.answers import parse
     from conformance.suite import grade
@@ -136,7 +136,7 @@ def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(comm
         if op.layout is None:
             assert not cases       # the errors file's lines are the other operations'
             continue
-        lines = [rounded.answer(c.line, precision) if precision == "binary32" else adapter.answer(c.line)
+        lines = [rounds_once.answer(c.line, precision) if precision == "binary32" else adapter.answer(c.line)
                  for c in cases]
         answers = [[parse(name, v.split()[1:], 0, v) for v in _variants(line, c.results[precision])]
                    for c, line in zip(cases, lines)]

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from conformance.clients.python import rounded as client
+from conformance.clients.python import rounds_once as client
 from conformance.runner import cli
 from reference import NO_HIT, Plane, Sphere
 from reference import rounded

@@ -19,7 +19,7 @@ import pytest
 import runner_vectors
 from conformance import suite as vectors
 from conformance.clients.cpp import predicted
-from conformance.clients.python import rounded as rounded_client
+from conformance.clients.python import rounds_once as rounds_once_client
 from conformance.precision import to_binary32
 from conformance.runner import cli
 
@@ -173,7 +173,7 @@ def hard_lines(rng):
 
 def test_rounded_build_answers_rounding_boundaries_as_the_reference(drivers):
     lines = hard_lines(random.Random(15))
-    want = {w[0]: numbers(w[1:]) for w in (rounded_client.answer(l, "binary32").split() for l in lines)}
+    want = {w[0]: numbers(w[1:]) for w in (rounds_once_client.answer(l, "binary32").split() for l in lines)}
     for env in ({}, {"SCENERY_EXACT": "1"}):
         answers, _ = driver_answers(drivers["rounded"], "\n".join(lines) + "\n", **env)
         differ = [(i, answers.get(i), w) for i, w in want.items() if numbers(answers.get(i, [])) != w]

@@ -13,7 +13,7 @@ import functools
 import sys
 import traceback
 
-from . import rounded
+from . import rounds_once
 from .adapter import answer
 
 
@@ -41,7 +41,7 @@ def main(argv=None):
                              "(binary32 or binary64) instead")
     args = parser.parse_args(argv)
     if args.rounded:
-        return serve(functools.partial(rounded.answer, precision=args.rounded))
+        return serve(functools.partial(rounds_once.answer, precision=args.rounded))
     return serve()
 
 

@@ -1,4 +1,4 @@
-"""The compiled rounds-once kernels (bench/batch/jit_rounded.py) return the numpy
+"""The compiled rounds-once kernels (bench/batch/jit_rounds_once.py) return the numpy
 evaluator's bits, which tests/test_rounded.py proves are the reference's.
 
 Every answer is the exact root rounded once, so any two correct evaluators
@@ -11,7 +11,7 @@ alone, which does not.
 import numpy as np
 import pytest
 
-from bench.batch import jit_rounded, rounded
+from bench.batch import jit_rounds_once, rounds_once
 from conformance import suite
 from reference import rounded as reference
 
@@ -45,8 +45,8 @@ def same(a, b):
 
 def check_vectors(vectors, precision, copies=1):
     arrays = tuple(np.concatenate([x] * copies) for x in vectors[precision])
-    want = rounded.solve(*arrays, precision)
-    got = jit_rounded.solve(*arrays, precision)
+    want = rounds_once.solve(*arrays, precision)
+    got = jit_rounds_once.solve(*arrays, precision)
     assert got[0][1].dtype == (np.float32 if precision == "binary32" else np.float64)
     assert same(want, got)
     return got[1]
@@ -57,7 +57,7 @@ def test_committed_vectors_bit_for_bit_on_the_worker_threads(vectors, precision)
     """Every committed case, six copies (many blocks, both worker threads): numpy's
     answers and rungs; the kernel settles all the cases its rung settles there."""
     codes = check_vectors(vectors, precision, copies=6)
-    code = jit_rounded.CODE[precision]
+    code = jit_rounds_once.CODE[precision]
     assert (codes == code).mean() > 0.8
 
 
@@ -81,7 +81,7 @@ def test_random_rays_normalize_mixed(precision):
     P, D, C, r = (v.astype(np.float32).astype(np.float64) for v in (P, D, C, r))
     for normalize in (rng.random(n) < 0.5, True, False):
         args = (P, D, C, r, normalize)
-        assert same(rounded.solve(*args, precision), jit_rounded.solve(*args, precision))
+        assert same(rounds_once.solve(*args, precision), jit_rounds_once.solve(*args, precision))
 
 
 @pytest.mark.parametrize("precision", PRECISIONS)
@@ -110,30 +110,30 @@ def test_lanes_a_flush_could_touch_go_to_numpy(precision):
     for P, D, C, r in rows:
         n = 20000
         args = (np.tile(P, (n, 1)), np.tile(D, (n, 1)), np.tile(C, (n, 1)), np.full(n, r), False)
-        (count, t1, t2), codes = jit_rounded.solve(*args, precision)
+        (count, t1, t2), codes = jit_rounds_once.solve(*args, precision)
         want, rung = reference.solve(P, D, C, r, False, precision)
         assert (count == want[0]).all() and (t1 == want[1]).all() and (t2 == want[2]).all(), (P, D, C, r)
-        assert (rounded.RUNGS[codes[0]] == rung) and (codes == codes[0]).all()
+        assert (rounds_once.RUNGS[codes[0]] == rung) and (codes == codes[0]).all()
 
 
 def test_a_tie_rounds_to_even_and_merges():
     """Roots 3 -+ 2**-23, both binary32 midpoints next to 3: one intersection at 3.0."""
     r = 2.0 ** -23
-    (count, t1, t2), codes = jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
+    (count, t1, t2), codes = jit_rounds_once.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
                                               "binary32")
-    assert (count[0], t1[0], t2[0], rounded.RUNGS[codes[0]]) == (1, 3.0, -1.0, "exact")
-    (count, t1, t2), _ = jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
+    assert (count[0], t1[0], t2[0], rounds_once.RUNGS[codes[0]]) == (1, 3.0, -1.0, "exact")
+    (count, t1, t2), _ = jit_rounds_once.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], r, True,
                                            "binary64")
     assert (count[0], t1[0], t2[0]) == (2, 3 - r, 3 + r)
 
 
 def test_bad_input():
     with pytest.raises(ValueError, match="precision"):
-        jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, True, "binary16")
+        jit_rounds_once.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, True, "binary16")
     with pytest.raises(ValueError):
-        jit_rounded.solve([[0, 0, 0]], [[0, 0, 0]], [3, 0, 0], 1.0, True, "binary64")
+        jit_rounds_once.solve([[0, 0, 0]], [[0, 0, 0]], [3, 0, 0], 1.0, True, "binary64")
     with pytest.raises(TypeError, match="normalize"):
-        jit_rounded.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, 1, "binary64")
-    (count, t1, t2), codes = jit_rounded.solve(np.zeros((0, 3)), np.zeros((0, 3)), [3, 0, 0], 1.0,
+        jit_rounds_once.solve([[0, 0, 0]], [[1, 0, 0]], [3, 0, 0], 1.0, 1, "binary64")
+    (count, t1, t2), codes = jit_rounds_once.solve(np.zeros((0, 3)), np.zeros((0, 3)), [3, 0, 0], 1.0,
                                               True, "binary32")
     assert len(count) == len(t1) == len(codes) == 0
