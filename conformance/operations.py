@@ -199,7 +199,8 @@ def _scene_read(words):
 # precisions).  Columns are `array.array`s (standard library only): "d" is a
 # binary64 number — a binary32 case's numbers are binary32 numbers, exact in
 # binary64 too — and "q" a 64-bit integer.  An unbounded interval end is -inf or
-# inf, a slot with nothing in it NaN.
+# inf, a slot with nothing in it NaN.  Below: the columns and each answer form's
+# rows and rule; after the table: lay_out, answer_columns and batch_grade.
 
 class Column(NamedTuple):
     name: str
@@ -396,7 +397,6 @@ SPHERE_COLUMNS = (*_numbers("center", "the sphere's center, coordinate", 3),
                   Column("radius", "the sphere's radius", "d"))
 PLANE_COLUMNS = (*_numbers("normal", "the plane's normal, coordinate", 3),
                  Column("distance", "the plane's distance d (N.X + d = 0)", "d"))
-
 
 
 # ---- the answer line: parsing the fields after the id ------------------------------

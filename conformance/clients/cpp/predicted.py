@@ -31,7 +31,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from conformance import suite as vectors
-from conformance.operations import OPERATIONS, scene_interval, spheres_of
+from conformance.operations import OPERATIONS, spheres_of
 from conformance.precision import BINARY32
 from conformance.runner import diagnose
 
