@@ -181,3 +181,19 @@ def test_the_input_columns_are_the_flat_line_column_by_column(committed_suite):
                     words.append(OBJECT_KINDS[value] if column.name.endswith("kind")
                                  else str(value) if column.typecode == "q" else hex_word(value))
                 assert " ".join([name, case.id, *words]) == case.line
+
+
+def test_each_client_and_the_cross_validation_cover_the_operations_the_table_lists():
+    """The Python clients answer every operation with a flat line, and each operation an oracle
+    witnesses names a witness that does what its oracles need (conformance/crossval/run.py)."""
+    from conformance.clients.python import adapter, rounds_once
+    from conformance.operations import oracle_adapter
+    with_lines = {op.name for op in OPERATIONS.values() if op.flat_read}
+    assert set(adapter.SOLVERS) == set(rounds_once.SOLVERS) == with_lines
+    for op in OPERATIONS.values():
+        if "*" in op.unwitnessed:
+            assert not op.witness, op.name
+            continue
+        witness = oracle_adapter(op.witness)
+        assert hasattr(witness, "run_mitsuba") == ("mitsuba" in op.oracles), op.name
+        assert hasattr(witness, "grade_trimesh") == ("trimesh" in op.oracles), op.name
