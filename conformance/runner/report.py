@@ -423,7 +423,7 @@ def show_input(inputs, precision):
     scene = inputs.get("scene")
     if not isinstance(scene, dict):
         return [show_tree(inputs, precision)]
-    rest = {k: v for k, v in inputs.items() if k != "scene"}
+    rest = {k: v for k, v in inputs.items() if v is not scene}
     lines = [show_tree(rest, precision)] if rest else []
     for i, obj in enumerate(scene.get("objects", [])):
         lines.append(f"object {i}: {show_tree(obj, precision)}")

@@ -19,7 +19,7 @@ tests/test_variants.py).
 import functools
 from typing import NamedTuple
 
-from ..clients.python import rounded
+from ..clients.python import rounds_once
 from ..precision import NAMES
 from .compiled import Replacement, build
 
@@ -72,7 +72,7 @@ class Compiled(NamedTuple):
 
 def rounds_once(precision):
     """`answers` of the rounds-once reference (reference/rounded.py) at `precision`."""
-    return functools.partial(rounded.answer, precision=precision)
+    return functools.partial(rounds_once.answer, precision=precision)
 
 
 RANGE_FAMILIES = {
@@ -217,7 +217,7 @@ FORMULATIONS = {f.name: f for f in [
     Formulation("reference-stable", "the reference as tangled: chapter 5's stable formulation, "
                 "compiled for each precision", Compiled()),
     Formulation("rounds-once", "the rounds-once reference (reference/rounded.py, spec/15) through "
-                "conformance/clients/python/rounded.py: every number the exact one rounded once, "
+                "conformance/clients/python/rounds_once.py: every number the exact one rounded once, "
                 "graded with the strict grade (--max-ulps 0.5)", rounds_once, max_ulps=0.5),
     Formulation("origin-shift", "Mitsuba 3's sphere: the origin moved to the foot of the "
                 "perpendicular from the center, then b*b - 4ac and the stable roots",
