@@ -285,7 +285,7 @@ class HitsForm:
         """The outcome's t intervals, one per hit."""
         return outcome.get("t", [])
 
-    def outcome_row(self, outcome, precision):
+    def outcome_row(self, outcome, precision, model):
         ends = [e for iv in self.t_intervals(outcome) for e in _ends(iv)]
         if len(ends) != 2 * outcome.get("count", 0) or len(ends) > 2 * self.slots:
             raise ValueError(f"an outcome of {outcome.get('count')} hits with "
@@ -327,12 +327,12 @@ class SceneForm:
         return [scene_interval(outcome)] if outcome.get("index", -1) >= 0 else []
 
     @staticmethod
-    def outcome_row(outcome, precision):
+    def outcome_row(outcome, precision, model):
         index = outcome.get("index", -1)
         t = _ends(scene_interval(outcome)) if index >= 0 else [math.nan] * 2
         normal = outcome.get("normal")
         ends = [e for iv in normal for e in _ends(iv)] if normal else [math.nan] * 6
-        return [index, *t, int(bool(normal)), *ends, unit_room(precision)]
+        return [index, *t, int(bool(normal)), *ends, unit_room(precision, model)]
 
     @staticmethod
     def answer_row(answer):
@@ -358,7 +358,7 @@ class PointForm:
     answer = _numbers("point", "the point, coordinate", 3)
 
     @staticmethod
-    def outcome_row(outcome, precision):
+    def outcome_row(outcome, precision, model):
         return [e for iv in outcome["point"] for e in _ends(iv)]
 
     @staticmethod
@@ -379,8 +379,8 @@ class NormalForm:
     answer = _numbers("normal", "the normal, coordinate", 3)
 
     @staticmethod
-    def outcome_row(outcome, precision):
-        return [e for iv in outcome["normal"] for e in _ends(iv)] + [unit_room(precision)]
+    def outcome_row(outcome, precision, model):
+        return [e for iv in outcome["normal"] for e in _ends(iv)] + [unit_room(precision, model)]
 
     @staticmethod
     def answer_row(answer):
@@ -1004,7 +1004,7 @@ def lay_out(operation, cases, precision):
             head = [row, rank, int(bool(outcome.get("error"))),
                     sum(1 << flags.index(f) for f in outcome.get("flags", []))]
             rows.append(head + (_filler(form.outcome) if outcome.get("error")
-                                else form.outcome_row(outcome, precision)))
+                                else form.outcome_row(outcome, precision, case.model)))
     return Batch(op, precision, list(cases), inputs, _columns(OUTCOME_COLUMNS + form.outcome, rows))
 
 

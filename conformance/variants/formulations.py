@@ -19,7 +19,7 @@ tests/test_variants.py).
 import functools
 from typing import NamedTuple
 
-from ..clients.python import rounds_once
+from ..clients.python import rounds_once as rounds_once_client
 from ..precision import NAMES
 from .compiled import Replacement, build
 
@@ -72,7 +72,7 @@ class Compiled(NamedTuple):
 
 def rounds_once(precision):
     """`answers` of the rounds-once reference (reference/rounded.py) at `precision`."""
-    return functools.partial(rounds_once.answer, precision=precision)
+    return functools.partial(rounds_once_client.answer, precision=precision)
 
 
 RANGE_FAMILIES = {
