@@ -42,7 +42,8 @@ def root_outcomes(exact, configurations, precision, merged=False, zero_certain=F
     valid roots round to the same number at this precision, which is one
     intersection (decision 1).  `configurations` is a list of
     (flags, [interval, ...]) — every arrangement of real roots that inputs
-    within the tolerance may have, the exact one included.
+    within the tolerance may have, the exact one included, each interval in
+    the order of its root (increasing t); an outcome lists them in that order.
 
     Two valid roots whose intervals overlap may be computed equal, and then
     are one intersection, or distinct: both counts are listed (`close-roots`).
@@ -68,8 +69,10 @@ def root_outcomes(exact, configurations, precision, merged=False, zero_certain=F
             if s == EITHER:
                 undecided.append(iv)
         for pick in product(*choices):
-            kept = sorted((clip(iv, precision) for iv, keep in zip(roots, pick) if keep),
-                          key=lambda iv: iv[0])
+            # in the configuration's order, the roots' own (t1 <= t2): not sorted by the
+            # lower ends, which two roots on either side of a binade have the other way
+            # round (the larger root's ulp, and so its interval, is the wider)
+            kept = [clip(iv, precision) for iv, keep in zip(roots, pick) if keep]
             why = set(flags)
             why.update(flip_flag(iv, precision) for iv in undecided)
             variants = [(kept, why)]
