@@ -44,7 +44,7 @@ sphere.py builds it part by part.  tests/test_sphere_fast.py compares the
 two on random and adversarial inputs.
 """
 import math
-from math import floor, frexp, isqrt, ldexp, nextafter, sqrt, ulp
+from math import floor, frexp, hypot, isqrt, ldexp, nextafter, sqrt, ulp
 from struct import Struct
 
 from ..precision import BINARY32, BINARY64, ulp32
@@ -249,12 +249,8 @@ def _whole_case(P, D, C, r, normalize, narrow):
                 return None
             length, Dh0, Dh1, Dh2 = unit_direction(D0, D1, D2)
             aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
-        ac0 = 1.0 - Dh0 * Dh0
-        ac0 = sqrt(ac0) if ac0 > 0.0 else 0.0
-        ac1 = 1.0 - Dh1 * Dh1
-        ac1 = sqrt(ac1) if ac1 > 0.0 else 0.0
-        ac2 = 1.0 - Dh2 * Dh2
-        ac2 = sqrt(ac2) if ac2 > 0.0 else 0.0
+        # sqrt(1 - Dhat_i^2), the hypot of the other two (tangency_slack)
+        ac0, ac1, ac2 = hypot(Dh1, Dh2), hypot(Dh0, Dh2), hypot(Dh0, Dh1)
         if A is None:
             aA = a << 2 * kA
             A = isqrt(aA)
@@ -282,16 +278,22 @@ def _whole_case(P, D, C, r, normalize, narrow):
             gap = abs(g0 / (1.0 + h_rel)) * rs
     if discrim > 0:
         # r / |w.D|: r sqrt(a discrim) / discrim (unit direction), r sqrt(discrim) / discrim
-        # 2**(eS - Ed) (raw), from the brackets of sqrt(a) and sqrt(discrim)
+        # 2**(eD - Ed) (raw; the half-width times 2**(eS - eD) last, SphereConditioning.
+        # half_width), from the brackets of sqrt(a) and sqrt(discrim)
         if normalize:
             ratio = _quotient(rr * A * S, rr * A_hi * (S + step), discrim << (k + kA), 0)
             if ratio is None:
                 ratio = Value([(rr, a * discrim)], discrim).to_float()
             Du0, Du1, Du2 = aDh0, aDh1, aDh2
+            up_half = up
         else:
-            ratio = _quotient(rr * S, rr * (S + step), discrim << k, eS - Ed)
+            eD = frexp(max(aD0, aD1, aD2))[1]
+            if not -1022 <= eS - eD <= 1023:
+                return None       # 2**(eS - eD) not a normal number: the general path
+            ratio = _quotient(rr * S, rr * (S + step), discrim << k, eD - Ed)
             if ratio is None:
-                ratio = Value([(rr, discrim)], discrim, eS - Ed).to_float()
+                ratio = Value([(rr, discrim)], discrim, eD - Ed).to_float()
+            up_half = ldexp(1.0, eS - eD)
             Du0, Du1, Du2 = aD0, aD1, aD2
         # half_width without K u: ratio (sum_i |n_i| (PC_i + |t| |Du_i| 2**-eS) + rs), each
         # product |t| |Du_i| formed first where finite (_scaled_product); and the ulps of
@@ -332,10 +334,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             # t > 0, so its root is valid; one out of it, t < 0 or t > top, is not; two
             # valid roots that merge are within an ulp of the precision of each other, and
             # each interval is an ulp wide at least, so they are close.)
-            h1, h2 = Ku * X1, Ku * X2
-            if normalize:
-                h1 *= up                        # ldexp_inf
-                h2 *= up
+            h1, h2 = Ku * X1 * up_half, Ku * X2 * up_half     # ldexp_inf
             if p32:
                 h1 += v1
                 h2 += v2
@@ -370,8 +369,8 @@ def _whole_case(P, D, C, r, normalize, narrow):
                 sum_ld = abs(l0) * aDh0 + abs(l1) * aDh1 + abs(l2) * aDh2
             delta = Ku * cond
             h = h_rel * rs
-            chord = rs - h
-            chord = sqrt((rs + h + delta) * ((0.0 if 0.0 > chord else chord) + delta))
+            # max(r - h, 0) as the exact gap rounded (SphereConditioning.widened_roots)
+            chord = sqrt((rs + h + delta) * ((gap if discrim > 0 else 0.0) + delta))
             cond_tc = (aDh0 * PC0 + aDh1 * PC1 + aDh2 * PC2) + h * sum_ld
             lo = (-fD - chord - Ku * cond_tc) * up         # ldexp_inf: +-inf past the range
             hi = (-fD + chord + Ku * cond_tc) * up

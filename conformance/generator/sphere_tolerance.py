@@ -65,12 +65,18 @@ class SphereConditioning:
         t = abs(root.t)
         s = sum(abs(root.normal[i]) * (self.PC[i] + self._scaled_product(t, abs(self.Du[i])))
                 for i in range(3)) + self.rs
+        # r / |w.D| without units: for a raw direction it has those of t / length,
+        # so it is formed times 2**eD (eD the exponent of the largest |D_i|), and the
+        # half-width scaled back by 2**(eS - eD) last.  Folding 2**eS into the ratio
+        # overflowed where the bound does not (a raw direction at 1e308,
+        # range-binary64/0100, had an infinite half-width); forming it bare overflows
+        # for a scene at 1e-310 (range-binary64/0090).
         if self.normalize:
             ratio = Value([(sol.scaled["r"], sol.a * sol.discrim)], sol.discrim).to_float()
             return _ldexp(Ku * (ratio * s), self.eS)
-        # r / |w.D| has the units of t / length: scaled by 2**eS it stays in range
-        ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, self.eS - sol.E).to_float()
-        return Ku * (ratio * s)
+        eD = math.frexp(max(map(abs, self.Du)))[1]
+        ratio = Value([(sol.scaled["r"], sol.discrim)], sol.discrim, eD - sol.E).to_float()
+        return _ldexp(Ku * (ratio * s), self.eS - eD)
 
     def _scaled_product(self, t, x):
         """t x 2**-eS, the product formed first where it is finite (then exactly scaled)."""
@@ -88,7 +94,10 @@ class SphereConditioning:
         closest point by that times |t_c|.  (These bounds hold for every h,
         0 included, where h is not differentiable.)  The radius moves by K u r.
         """
-        across = [math.sqrt(max(0.0, 1.0 - x * x)) for x in self.Dhat]
+        # sqrt(1 - Dhat_i^2) as the hypot of the other two: 1 - Dhat_i^2 cancels for a
+        # direction near an axis (far-sphere/0373 lost 5e-6 of its widened roots)
+        x, y, z = self.Dhat
+        across = [math.hypot(y, z), math.hypot(x, z), math.hypot(x, y)]
         cond = (self.rs + sum(self.PC[i] * across[i] for i in range(3))
                 + abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3)))
         delta = Ku * cond                                   # scaled by 2**-eS
@@ -101,8 +110,12 @@ class SphereConditioning:
         dt_c/df_i = -Dhat_i and dt_c/dD_i = -l_i/|D| bound t_c's move; the
         half-chord is at most sqrt((r + h + delta)(max(r - h, 0) + delta)).
         """
+        # max(r - h, 0) is the exact gap rounded (gap_rel r), not r less a rounded h:
+        # near tangency that difference cancels, and its error, an ulp of r, can be
+        # most of r - h + delta (grazing/0095 lost 0.1 % of its half-chord)
         r, h = self.rs, self.h_rel * self.rs                # scaled by 2**-eS, as delta
-        chord = math.sqrt((r + h + delta) * (max(r - h, 0.0) + delta))
+        gap = self.gap_rel * r if self.gap_rel > 0 else 0.0
+        chord = math.sqrt((r + h + delta) * (gap + delta))
         tc = -self.fD
         cond_tc = (sum(abs(self.Dhat[i]) * self.PC[i] for i in range(3))
                    + h * sum(abs(self.lhat[i]) * abs(self.Dhat[i]) for i in range(3)))
