@@ -99,7 +99,7 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
-	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
 
 mutants: $(READY) ## grade every mutant (conformance/mutants) on every case at both precisions; fail if one is not caught
 	$(PY) -m conformance.mutants

@@ -7,15 +7,18 @@ integers at a common exponent, w = x - c and W = w.w are integers and
 n_i = w_i sqrt(W) / W, rounded once (exact.Value).
 
 The tolerance, per coordinate (spec/13 "The normal"): n = w/|w| has
-dn = (I - n n^T) dw / |w|, and moving every input by one part in 1/u moves
-w_j by at most |X_j| + |C_j| (the plane: N_j), so
+dn = (I - n n^T) dw / |w|.  X and C are inputs, so w = X - C is one
+subtraction per coordinate, computed with an error of at most u |w_j| (and
+none where X_j and C_j are within a factor 2); the plane's w = N is exact.
+So
 
-    kappa_i = sum_j |delta_ij - n_i n_j| (|X_j| + |C_j|) / |w|  +  |n_i|,
+    kappa_i = sum_j |delta_ij - n_i n_j| |w_j| / |w|  +  |n_i|,
 
 the last term for the normalization's own rounding (a length and a
 division, a few u of each coordinate).  The interval is n_i -+ (K u kappa_i
-+ ulp(n_i)), clipped to [-1 - K u, 1 + K u]; a coordinate whose exact value is 0 with
-X_i = C_i = 0 gets one ulp of 0, the smallest subnormal.  The intervals
++ ulp(n_i)), clipped to [-1 - K u, 1 + K u]; a coordinate with X_i = C_i
+(N_i = 0) is exactly 0 in any implementation and gets one ulp of 0, the
+smallest subnormal.  The intervals
 grade the direction; the length is graded on its own (the runner's
 | |n| - 1 | <= K u, conformance/operations.py).
 """
@@ -195,7 +198,9 @@ def sphere_normal(C, X):
 
 
 def _kappa(n, spread, length):
-    """kappa_i = sum_j |delta_ij - n_i n_j| spread_j / length + |n_i| (spread_j: |X_j| + |C_j|)."""
+    """kappa_i = sum_j |delta_ij - n_i n_j| spread_j / length + |n_i| (spread_j: how far w_j
+    may move, in units of u: |w_j| for normal_at, the hit point's |P_j| + |D_j t| + 2 |C_j|
+    at a scene hit)."""
     return [sum(abs((i == j) - n[i] * n[j]) * spread[j] for j in range(3)) / length + abs(n[i])
             for i in range(3)]
 
@@ -220,17 +225,19 @@ def clip_unit(intervals, precision):
 
 def sphere_intervals(n, X, C, precision):
     """The per-coordinate intervals of the sphere normal n at the point X, clipped (clip_unit)."""
-    kappa = _kappa(n, [abs(X[i]) + abs(C[i]) for i in range(3)], _exact_length(X, C))
+    w, length = _exact_difference(X, C)
+    kappa = _kappa(n, [abs(x) for x in w], length)
     Ku = K * precision.u
     return clip_unit([widen(n[i], Ku * kappa[i] + precision.ulp(n[i])) for i in range(3)], precision)
 
 
-def _exact_length(X, C):
-    """|X - C| in binary64 (to a few ulps), without overflow: from the exact integers."""
+def _exact_difference(X, C):
+    """(X - C with each coordinate rounded once, |X - C| in binary64 to a few ulps), without
+    overflow: from the exact integers."""
     ints, E = common_scale((*X, *C))
     w = [ints[i] - ints[i + 3] for i in range(3)]
     W = sum(x * x for x in w)
-    return Value([(1, W)], 1, E).to_float()
+    return [Value([(x, 1)], 1, E).to_float() for x in w], Value([(1, W)], 1, E).to_float()
 
 
 def plane_intervals(n, N, precision):
@@ -288,11 +295,11 @@ def hit_normal_intervals(obj, P, Du, t_interval, exact, precision):
     """Per-coordinate intervals of the normal an implementation may give at a scene hit.
 
     The plane's is N/|N| wherever the hit is.  The sphere's is taken at the
-    computed hit point P + D t, t anywhere in the outcome's interval: each
-    coordinate of (X - C)/r is linear in t, so its ends bound it, and the
-    normalized w/|w| at the ends is included too (an implementation may
-    divide by r or by |X - C|), with the exact normal `exact` (None if the
-    outcome is not the exact hit).  The hull is widened by K u kappa_i, the
+    computed hit point P + D t, t anywhere in the outcome's interval: the
+    normalized w/|w| at both ends, with the exact normal `exact` (None if the
+    outcome is not the exact hit).  (X - C)/r is not a unit vector wherever
+    the computed point is off the surface, and is not a conforming normal
+    (spec/13, "The normal"): its coordinates are not among the candidates.  The hull is widened by K u kappa_i, the
     normal's conditioning at the point (as normal_at), by four binary64
     roundings of the evaluation here, and by one ulp; then clipped to [-1 - K u, 1 + K u]
     (the length is graded apart: the runner's | |n| - 1 | <= K u).
@@ -310,11 +317,12 @@ def hit_normal_intervals(obj, P, Du, t_interval, exact, precision):
         w = [P[i] + Du[i] * t - C[i] for i in range(3)]
         if not all(math.isfinite(x) for x in w):
             return clip_unit([[None, None] for _ in range(3)], precision)
-        candidates.append([x / r for x in w])
         length = _length(w)
         if length > 0:
             candidates.append([x / length for x in w])
         spread = [max(spread[i], abs(P[i]) + abs(Du[i] * t) + 2 * abs(C[i])) for i in range(3)]
+    if not candidates:            # w = 0 at both ends: no direction to grade
+        return clip_unit([[None, None] for _ in range(3)], precision)
     n = exact or candidates[0]
     Ku = K * precision.u
     kappa = _kappa(n, spread, r)

@@ -326,8 +326,12 @@ def _numbers(objects, lights):
 
 
 def _options(outcomes):
-    """[(hit interval or None for a miss, flags, from the valid outcome)] of one object."""
-    return [(o["t"][0] if o["count"] else None, tuple(o.get("flags", ())), o["result"] == "valid")
+    """[(hit interval or None for a miss, flags, from the valid outcome)] of one object.
+    `exact` is not a reason: an object's exact outcome is its one outcome, as certain as an
+    unflagged one, and whether the scene is exact is decided for the scene (scene_case);
+    passed on, it marked acceptable outcomes exact (spec/09 allows it on the valid one only)."""
+    return [(o["t"][0] if o["count"] else None,
+             tuple(f for f in o.get("flags", ()) if f != "exact"), o["result"] == "valid")
             for o in outcomes]
 
 

@@ -54,7 +54,11 @@ class Blocks:
 def case_schema(operation):
     op = OPERATIONS[operation]
     dec, hexed = Blocks(DECIMAL), Blocks(HEX)
-    outcome_list = {"type": "array", "minItems": 1, "items": op.outcome_schema(dec)}
+    # `exact` (one right answer) on the first, valid, outcome only: spec/09 gives an exact
+    # case no acceptable outcome, so no later one may say exact
+    outcome = op.outcome_schema(dec)
+    later = {"allOf": [outcome, {"properties": {"flags": {"not": {"contains": {"const": "exact"}}}}}]}
+    outcome_list = {"type": "array", "minItems": 1, "prefixItems": [outcome], "items": later}
     results = {"type": "object", "minProperties": 1, "additionalProperties": False,
                "properties": {p: outcome_list for p in PRECISION_NAMES}}
     # a committed id's serial has four digits; a fresh id says its seed (fresh.py, spec/09)
