@@ -8,16 +8,20 @@ is taken to 2**-200 of itself (`_sqrt`), some 2**-150 below anything
 compared here.  For each case, precision and outcome, each interval must
 
 * hold the bound: an end may fall inside the exact bound by no more than
-  `ROUNDING` (2**-40) of the half-width — the bounds are evaluated in
-  binary64, a few dozen operations each with error 2**-53, so their
-  relative error is below 2**-46; the measured deficit is reported by
-  `python -m tests.interval_audit`;
-* be no wider than the bound by more than that same `ROUNDING` of the
-  half-width plus one binary64 ulp at each end: the documented widening
-  (tolerance.widen rounds each end outward by one binary64 step, and the
-  half-width already includes the ulp of t at the graded precision).  So
-  the factor by which an interval may exceed its formula is 1 + 2**-40,
-  plus the outward rounding.
+  `ROUNDING` (2**-40) of the half-width plus `EVALUATION` (2) binary64 ulps
+  of the end — the bounds are evaluated in binary64, a few dozen
+  operations each with relative error 2**-53 (below 2**-46 in all), and
+  each interval is centred on the rounded t, not t* (half an ulp), its
+  ends rounded (half an ulp more); near tangency `NEAR_EVALUATION` (8)
+  ulps, the widened roots taking eight roundings on the way;
+* be no wider than the bound by more than that, plus `WIDENING` (2) more
+  binary64 ulps per end: the documented widening (tolerance.widen steps
+  each end outward by one binary64 number; the half-width already holds
+  the ulp of t at the graded precision).  So the factor by which an
+  interval may exceed its formula is 1 + 2**-40, plus four binary64 ulps
+  at each end (ten near tangency) — well below one ulp of the graded
+  precision at binary32, and below the ulp_p(t) already in every bound at
+  binary64.
 
 and the intervals of a count-2 outcome are those of the two roots in
 increasing order.  Where the sphere is near tangency (spec/13,
@@ -27,9 +31,21 @@ classification itself (|r - h| <= delta) is recomputed too and must agree
 with the vectors' `near-tangent` flag wherever it is not within 2**-30 of
 the threshold.
 
-Covered: sphere, point_at and normal_at, every case at each precision
-graded.  tests/test_interval_audit.py runs a sample in `make test` and
-every case under the `slow` mark (`make check-schema`).
+Covered: every case of every operation at each precision graded — the
+sphere's and the plane's roots, point_at's coordinates, normal_at's, and in
+a scene each hit's t (as its object's, near tangency decided here) and its
+normal.  Not covered: the plane's `parallel-undecided` outcomes, whose
+t >= t_min is a bound of its own.  A scene hit's sphere normal is a hull of
+the normal at the t interval's ends, which the generator evaluates in
+binary64 and widens by the bound on that evaluation (spec/13's "four
+binary64 roundings"): there that bound is the slack, either way.
+
+The numbers, measured on the committed vectors (python -m
+tests.interval_audit): no interval falls inside its bound beyond the
+evaluation allowance (largest deficit 0), and none exceeds it by more than
+the allowances (largest excess 0).  tests/test_interval_audit.py runs a
+sample in `make test` and every case under the `slow` mark (`make
+check-schema`, and so `make check-vectors`).
 """
 import json
 import math
@@ -95,7 +111,7 @@ class Audit:
         self.failures.append(f"{case_id} {precision}: {why}")
 
     def interval(self, case_id, precision, J, lo, hi, half, clip_lo=None, clip_hi=None,
-                 evaluation=EVALUATION):
+                 evaluation=EVALUATION, slack=F(0)):
         """J holds [lo, hi] (the exact bound, clipped to [clip_lo, clip_hi]) and exceeds
         it by at most ROUNDING of `half` plus one binary64 ulp per end."""
         self.checked += 1
@@ -106,15 +122,16 @@ class Audit:
             hi = min(hi, clip_hi)
             lo = min(lo, clip_hi)
         jlo, jhi = F(J[0]), F(J[1])
-        inward_lo = ROUNDING * half + evaluation * _ulp64(lo)
-        inward_hi = ROUNDING * half + evaluation * _ulp64(hi)
+        inward_lo = ROUNDING * half + evaluation * _ulp64(lo) + slack
+        inward_hi = ROUNDING * half + evaluation * _ulp64(hi) + slack
         outward_lo = inward_lo + WIDENING * _ulp64(lo)
         outward_hi = inward_hi + WIDENING * _ulp64(hi)
         if half > 0:
-            self.deficit = max(self.deficit, (jlo - lo - evaluation * _ulp64(lo)) / half,
-                               (hi - jhi - evaluation * _ulp64(hi)) / half)
-            self.excess = max(self.excess, (lo - jlo - (evaluation + WIDENING) * _ulp64(lo)) / half,
-                              (jhi - hi - (evaluation + WIDENING) * _ulp64(hi)) / half)
+            self.deficit = max(self.deficit, (jlo - lo - evaluation * _ulp64(lo) - slack) / half,
+                               (hi - jhi - evaluation * _ulp64(hi) - slack) / half)
+            self.excess = max(self.excess,
+                              (lo - jlo - (evaluation + WIDENING) * _ulp64(lo) - slack) / half,
+                              (jhi - hi - (evaluation + WIDENING) * _ulp64(hi) - slack) / half)
         if jlo > lo + inward_lo or jhi < hi - inward_hi:
             self.fail(case_id, precision, f"{[float(x) for x in J]} does not hold the bound "
                       f"[{float(lo)!r}, {float(hi)!r}]")
@@ -135,7 +152,9 @@ class Audit:
 
 # ---- the sphere (spec/13, "The roots" and "`near-tangent`") ----
 
-def sphere(audit, case, K, us):
+def sphere(audit, case, K, us, own_classification=False):
+    """The roots' intervals; `own_classification` (a scene's object, whose outcomes do not
+    say why) takes near tangency from the exact |r - h| <= delta alone."""
     inp = case["input_hex"]
     P, D = hexes(inp["ray"]["origin"]), hexes(inp["ray"]["direction"])
     C, r = hexes(inp["sphere"]["center"]), F(float.fromhex(inp["sphere"]["radius"]))
@@ -164,7 +183,7 @@ def sphere(audit, case, K, us):
         delta = Ku * cond
         near = abs(r - h) <= delta
         flagged = any("near-tangent" in o.get("flags", ()) for o in outcomes)
-        if "exact" in outcomes[0].get("flags", ()):
+        if "exact" in outcomes[0].get("flags", ()) or own_classification:
             flagged = near          # one right answer: the valid outcome alone, its t in W
         if near != flagged and abs(abs(r - h) - delta) > delta / 2 ** 30:
             audit.fail(case["id"], precision, f"near tangency is {near} (|r - h| = "
@@ -215,6 +234,45 @@ def sphere(audit, case, K, us):
                         candidates, key=lambda bd: abs(bd[0] - F(ts[0][0]))), F(0), top)
 
 
+# ---- the plane (spec/13, "The roots": kappa_plane) ----
+
+def plane(audit, case, K, us, own_classification=False):
+    """Off `parallel-undecided` (whose t >= t_min is a different bound), the root's interval."""
+    inp = case["input_hex"]
+    P, D = hexes(inp["ray"]["origin"]), hexes(inp["ray"]["direction"])
+    N, d = hexes(inp["plane"]["normal"]), F(float.fromhex(inp["plane"]["distance"]))
+    if inp["ray"]["normalize"]:
+        length = _sqrt(sum(x * x for x in D))
+        D = [x / length for x in D]
+    m = sum(D[i] * N[i] for i in range(3))
+    n = sum(P[i] * N[i] for i in range(3)) + d
+    for precision, outcomes in case["results"].items():
+        Ku = K * us[precision]
+        near = abs(m) <= 2 * Ku * sum(abs(D[i] * N[i]) for i in range(3)) and m != 0 or (
+            m == 0 and any(D[i] * N[i] for i in range(3)))
+        flagged = any("parallel-undecided" in o.get("flags", ()) for o in outcomes)
+        if "exact" in outcomes[0].get("flags", ()):
+            flagged = near = False
+        if own_classification:
+            flagged = near
+        if near != flagged:
+            audit.fail(case["id"], precision, f"near parallel is {near}, the vectors say {flagged}")
+            continue
+        if flagged or m == 0:
+            continue
+        t = -n / m
+        if abs(t) >= 2 ** 1024:
+            continue
+        X = [P[i] + D[i] * t for i in range(3)]
+        kappa = (sum(abs(N[i]) * (abs(P[i]) + abs(t * D[i])) for i in range(3))
+                 + sum(abs(X[i] * N[i]) for i in range(3)) + abs(d)) / abs(m)
+        half = Ku * kappa + ulp(t, precision)
+        for o in outcomes:
+            for J in o["t"]:
+                audit.interval(case["id"], precision, J, t - half, t + half, half, F(0),
+                               MAX[precision])
+
+
 # ---- point_at (spec/13: kappa_i = |P_i| + 2 |D_i t|) ----
 
 def point_at(audit, case, K, us):
@@ -260,7 +318,64 @@ def normal_at(audit, case, K, us):
                                -edge, edge)
 
 
-OPERATIONS = {"sphere": sphere, "point_at": point_at, "normal_at": normal_at}
+# ---- the scene: each hit's t as its object's, and its normal (spec/13, "The normal") ----
+
+def scene(audit, case, K, us):
+    inp = case["input_hex"]
+    ray, objects = inp["ray"], inp["scene"]["objects"]
+    P, D = hexes(ray["origin"]), hexes(ray["direction"])
+    if ray["normalize"]:
+        length = _sqrt(sum(x * x for x in D))
+        D = [x / length for x in D]
+    for precision, outcomes in case["results"].items():
+        Ku = K * us[precision]
+        edge = 1 + Ku
+        for k, o in enumerate(outcomes):
+            if o["index"] < 0:
+                continue
+            obj = objects[o["index"]]
+            kind = "sphere" if "sphere" in obj else "plane"
+            sub = {"id": case["id"], "input_hex": {"ray": ray, kind: obj[kind]},
+                   "results": {precision: [{"result": "valid", "count": 1, "t": [o["t"]]}]}}
+            (sphere if kind == "sphere" else plane)(audit, sub, K, us, own_classification=True)
+            if kind == "plane":
+                normal_at(audit, {"id": case["id"], "input_hex": {"object": obj, "point": []},
+                                  "results": {precision: [{"normal": o["normal"]}]}}, K, us)
+                continue
+            # the hull of w/|w| at both ends of the t interval (and the exact normal, rounded
+            # once, for the valid outcome), widened by K u kappa_i with the computed point's
+            # |P_j| + |D_j t| + 2 |C_j| for |w_j| and r for |w|, four binary64 roundings of
+            # the evaluation, and an ulp
+            C, r = hexes(obj["sphere"]["center"]), F(float.fromhex(obj["sphere"]["radius"]))
+            ends = [F(x) for x in o["t"] if x is not None and math.isfinite(x)]
+            if len(ends) != 2:
+                continue
+            candidates = [hexes(case["expected_hex"]["normal"])] if k == 0 else []
+            spread = [F(0)] * 3
+            for t in ends:
+                w = [P[i] + D[i] * t - C[i] for i in range(3)]
+                norm = _sqrt(sum(x * x for x in w))
+                if norm:
+                    candidates.append([x / norm for x in w])
+                spread = [max(spread[i], abs(P[i]) + abs(D[i] * t) + 2 * abs(C[i]))
+                          for i in range(3)]
+            if not candidates:
+                continue
+            n = candidates[0]
+            own = 4 * F(1, 2 ** 53) * sum(spread) / r
+            for i, J in enumerate(o["normal"]):
+                kappa = sum(abs((1 if i == j else 0) - n[i] * n[j]) * spread[j]
+                            for j in range(3)) / r + abs(n[i])
+                lo, hi = min(c[i] for c in candidates), max(c[i] for c in candidates)
+                half = Ku * kappa + own + ulp(max(abs(lo), abs(hi)), precision)
+                # the generator evaluates the ends in binary64, `own` being that error's
+                # bound: its hull may be inside or outside the exact one by that much
+                audit.interval(case["id"], precision, J, lo - half, hi + half, half, -edge, edge,
+                               slack=own)
+
+
+OPERATIONS = {"sphere": sphere, "plane": plane, "point_at": point_at, "normal_at": normal_at,
+              "scene": scene}
 
 
 def audit(vectors=VECTORS, operations=OPERATIONS, select=lambda case_id: True):

@@ -6,6 +6,7 @@ mark (make check-vectors, through make check-schema) audits every case.  The fac
 interval may exceed its bound by, and why, is in interval_audit's docstring.
 """
 import copy
+import functools
 import json
 import zlib
 
@@ -47,13 +48,18 @@ def test_every_interval_holds_the_formula():
     assert failing_ids(result) == KNOWN, "\n".join(result.failures[:40])
 
 
+@functools.lru_cache(maxsize=None)
+def _document(operation):
+    return json.loads((VECTORS / f"{operation}.json").read_text())
+
+
 def _case(case_id):
     operation = case_id.split("/")[0]
-    doc = json.loads((VECTORS / f"{operation}.json").read_text())
+    doc = _document(operation)
     model = doc["tolerance_model"]
     K = interval_audit.F(model["K"])
     us = {p: interval_audit.F(u) for p, u in model["u"].items()}
-    case = next(c for c in doc["cases"] if c["id"] == case_id)
+    case = copy.deepcopy(next(c for c in doc["cases"] if c["id"] == case_id))
     return interval_audit.OPERATIONS[operation], case, K, us
 
 

@@ -81,6 +81,15 @@ def test_schema_rejects_what_it_should(documents, validator):
         bad = json.loads(json.dumps(case))
         broken(bad)
         assert not validator.is_valid({**doc, "cases": [bad]})
+    # `exact` on the first (valid) outcome only (spec/09): a later outcome may carry any
+    # other flag, never that one
+    for flags, valid in ((["near-tangent"], True), (["exact"], False),
+                         (["close-roots", "exact"], False)):
+        later = json.loads(json.dumps(case))
+        outcomes = later["results"]["binary64"]
+        outcomes[0]["flags"] = ["exact"]
+        outcomes.append({**outcomes[0], "result": "acceptable", "flags": flags})
+        assert validator.is_valid({**doc, "cases": [later]}) == valid, flags
 
 
 def _pairs(decimal, hexed):
