@@ -17,14 +17,9 @@ from interval_audit import VECTORS, Audit, audit
 
 SAMPLE = 12        # one case in SAMPLE, chosen by a hash of its id (the same every run)
 
-# Failures the audit finds and the generator does not yet fix, each with its reason.  The
-# full audit must find exactly these: one fixed, or one more, and this list is wrong.
-KNOWN = {
-    # r = 5e-324 one unit away: the count's slack r - h <= delta is decided on 2**-eS-scaled
-    # binary64 numbers, where r and delta both underflow to 0, so the case is called near
-    # tangency (count 0 acceptable) although exactly r - h = r > delta = K u r.
-    "sphere/range-binary64/0105",
-}
+# Failures the audit finds and the generator does not yet fix, each with its reason (none
+# today).  The full audit must find exactly these: one fixed, or one more, and this is wrong.
+KNOWN = set()
 
 
 def sampled(case_id):

@@ -226,6 +226,8 @@ def _whole_case(P, D, C, r, normalize, narrow):
         aDh0, aDh1, aDh2 = abs(Dh0), abs(Dh1), abs(Dh2)
     down, up = ldexp(1.0, -eS), ldexp(1.0, eS)
     rs = r * down
+    if rs < 2.0 ** -1022:
+        return None               # r 2**-eS not a normal number: the general path decides
     PC0, PC1, PC2 = aP0 * down + aC0 * down, aP1 * down + aC1 * down, aP2 * down + aC2 * down
     # Near tangency where |r - h| / r rs = |gap_rel| rs <= delta = K u cond, gap_rel =
     # discrim / (a r^2) / (1 + h/r), cond = rs + S1 + |fD| S2 (tangency_slack, scaled by

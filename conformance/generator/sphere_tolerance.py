@@ -98,10 +98,17 @@ class SphereConditioning:
         # direction near an axis (far-sphere/0373 lost 5e-6 of its widened roots)
         x, y, z = self.Dhat
         across = [math.hypot(y, z), math.hypot(x, z), math.hypot(x, y)]
-        cond = (self.rs + sum(self.PC[i] * across[i] for i in range(3))
-                + abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3)))
-        delta = Ku * cond                                   # scaled by 2**-eS
-        return abs(self.gap_rel) * self.rs <= delta, delta
+        turned = sum(self.PC[i] * across[i] for i in range(3))
+        moved = abs(self.fD) * sum(abs(self.Dhat[i]) * across[i] for i in range(3))
+        delta = Ku * ((self.rs + turned) + moved)           # scaled by 2**-eS
+        # The comparison r - h <= delta in units of r's own binade, 2**er, not 2**eS: the
+        # same decision wherever r 2**-eS is a normal number (a scaling by a power of two),
+        # and the right one where it is not (r = 5e-324 one unit away, range-binary64/0105:
+        # r - h and delta both underflowed to 0, and the count was called uncertain)
+        er = math.frexp(self.r)[1]
+        up, r_own = self.eS - er, math.ldexp(self.r, -er)
+        near = abs(self.gap_rel) * r_own <= Ku * ((r_own + _ldexp(turned, up)) + _ldexp(moved, up))
+        return near, delta
 
     def widened_roots(self, Ku, delta):
         """An interval holding every root of every input within K u, near tangency.
