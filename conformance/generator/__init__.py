@@ -6,5 +6,5 @@ named families of hard cases, and the writers for the JSON and flat forms.
 
 from ..suite import FORMAT_VERSION
 
-GENERATOR_VERSION = "2.0.0"
+GENERATOR_VERSION = "2.1.0"
 __all__ = ["FORMAT_VERSION", "GENERATOR_VERSION"]
