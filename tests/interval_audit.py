@@ -25,7 +25,7 @@ compared here.  For each case, precision and outcome, each interval must
 
 and the intervals of a count-2 outcome are those of the two roots in
 increasing order.  Where the sphere is near tangency (spec/13,
-"`near-tangent`"), every root of every outcome must lie in the rigorous
+"When the outcome itself can change"), every root of every outcome must lie in the rigorous
 interval spec/13 states, and this module recomputes that interval; the
 classification itself (|r - h| <= delta) is recomputed too and must agree
 with the vectors' `near-tangent` flag wherever it is not within 2**-30 of
@@ -150,7 +150,7 @@ class Audit:
         return ok
 
 
-# ---- the sphere (spec/13, "The roots" and "`near-tangent`") ----
+# ---- the sphere (spec/13, "The roots" and "When the outcome itself can change") ----
 
 def sphere(audit, case, K, us, own_classification=False):
     """The roots' intervals; `own_classification` (a scene's object, whose outcomes do not

@@ -3,6 +3,7 @@
 Runs against hand-made vectors (tests/runner_vectors.py) so that every
 expected verdict here is worked out by hand, not taken from the code.
 """
+import copy
 import json
 import os
 import math
@@ -667,17 +668,20 @@ def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals():
     | |n| - 1 | <= K u."""
     real = vectors.load()
 
-    def graded(case_id, normal, precision, prefix=""):
-        case = real.cases[case_id]
+    def graded(case_id, normal, precision, prefix="", case=None):
+        case = case or real.cases[case_id]
         text = " ".join(repr(x) for x in normal)
         answer = answers.read(f"{case_id} {prefix}{text}", {case_id: case.operation}).by_id[case_id]
         return grade(case, answer, precision)
 
+    # No committed normal_at case has every interval the whole clip any more (its tolerance
+    # is that of normalizing an exact X - C, spec/13): widen one's to it here.
     n = real.cases["normal_at/off-surface/0003"].expected["normal"]
     edge = 1 + K * BINARY32.u
-    assert all(iv == [-edge, edge] for iv in real.cases["normal_at/off-surface/0003"].results["binary32"][0]["normal"])
-    assert graded("normal_at/off-surface/0003", n, "binary32").status == PASS
-    doubled = graded("normal_at/off-surface/0003", [2 * x for x in n], "binary32")
+    wide = copy.deepcopy(real.cases["normal_at/off-surface/0003"])
+    wide.results["binary32"][0]["normal"] = [[-edge, edge] for _ in range(3)]
+    assert graded("normal_at/off-surface/0003", n, "binary32", case=wide).status == PASS
+    doubled = graded("normal_at/off-surface/0003", [2 * x for x in n], "binary32", case=wide)
     assert doubled.status == FAIL and "not unit: |n| = 2" in doubled.reason
     assert "normal-not-unit" in doubled.tags
     for case_id in ("normal_at/pythagorean/0002", "normal_at/pythagorean/0011", "normal_at/off-surface/0002"):
