@@ -102,6 +102,8 @@ def _summary(doc):
     for name, info in doc["oracles"].items():
         if not info["ran"]:
             print(f"skipped {name}: {info['why']}")
+    for cause, entry in doc["oracle_defects"].items():
+        print(f"{cause}: " + ", ".join(f"{check} {n}" for check, n in entry["checked"].items()))
     print(f"unexplained disagreements: {len(doc['unexplained_disagreements'])}, "
           f"explained: {len(doc['explained_disagreements'])}")
 

@@ -6,16 +6,27 @@ paths of the machine; error multiples are rounded to three digits.
 import json
 
 from ..files import write_atomically
-from .explanations import EXPLAINED, REGRESSIONS
+from .explanations import EXPLAINED, ORACLE_DEFECTS, REGRESSIONS
 
 ORACLE_ORDER = ("trimesh-embree", "trimesh-numpy", "mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb")
 
 
 def build(families, meta):
-    """The JSON document: meta, per family per check, disagreements explained."""
-    unexplained, explained = [], []
+    """The JSON document: meta, per family per check, disagreements explained, and the
+    oracle defects counted per documented cause and check."""
+    unexplained, explained, defects = [], [], {}
     for family, checks in families.items():
         for check, row in checks.items():
+            for d in row.get("oracle_defects", []):
+                for cause in d["causes"]:
+                    if cause not in ORACLE_DEFECTS:
+                        unexplained.append({"family": family, "check": check, "id": d["id"],
+                                            "multiple": None, "causes": [
+                                                f"undocumented oracle defect: {cause}"]})
+                        continue
+                    entry = defects.setdefault(cause, {"explanation": ORACLE_DEFECTS[cause],
+                                                       "checked": {}})
+                    entry["checked"][check] = entry["checked"].get(check, 0) + 1
             for d in row["disagreements"]:
                 entry = {"family": family, "check": check, **d}
                 if d["id"] in EXPLAINED:
@@ -25,7 +36,10 @@ def build(families, meta):
                     unexplained.append(entry)
     return {"format": "scenery-crossval", "format_version": 1, **meta,
             "families": families, "explained_disagreements": explained,
-            "unexplained_disagreements": unexplained, "regressions": REGRESSIONS}
+            "unexplained_disagreements": unexplained, "regressions": REGRESSIONS,
+            "oracle_defects": {cause: {"explanation": e["explanation"],
+                                       "checked": dict(sorted(e["checked"].items()))}
+                               for cause, e in sorted(defects.items())}}
 
 
 def _checks(families):
@@ -43,7 +57,9 @@ def _cell(row):
     if row is None:
         return "—"
     worst = f"{row['worst_multiple']:.3g}" if row["agreed"] else "—"
-    return f"{row['checked']} / {row['agreed']} / {row['ambiguous']} / **{row['disagreed']}** / {worst}"
+    defects = f" + {row['oracle_defect']} oracle defect" if row.get("oracle_defect") else ""
+    return (f"{row['checked']} / {row['agreed']} / {row['ambiguous']} / **{row['disagreed']}** / "
+            f"{worst}{defects}")
 
 
 def markdown(doc):
@@ -55,7 +71,9 @@ def markdown(doc):
            "multiple of the oracle's tolerance* (over the agreed cases).  "
            "*Ambiguous* means the oracle's own error can change the verdict "
            "(the causes are listed below); such a case still had to match one "
-           "of the outcomes the oracle can produce.", ""]
+           "of the outcomes the oracle can produce.  *+ n oracle defect* counts "
+           "the checked cases whose oracle answer is a bug of the oracle's own "
+           "(listed below): they witness nothing.", ""]
     out += ["## What ran", ""]
     for name, info in doc["oracles"].items():
         out.append(f"* **{name}** — {info['what']}" + ("" if info["ran"] else
@@ -82,7 +100,8 @@ def markdown(doc):
         totals = []
         for n in names:
             rows = [fam[f][n] for f in fam if n in fam[f]]
-            t = {k: sum(r[k] for r in rows) for k in ("checked", "agreed", "ambiguous", "disagreed")}
+            t = {k: sum(r.get(k, 0) for r in rows)
+                 for k in ("checked", "agreed", "ambiguous", "disagreed", "oracle_defect")}
             t["worst_multiple"] = max((r["worst_multiple"] for r in rows if r["agreed"]), default=0.0)
             totals.append(_cell(t))
         out.append("| **all** | " + " | ".join(totals) + " |")
@@ -107,6 +126,14 @@ def markdown(doc):
     for d in doc["unexplained_disagreements"]:
         out.append(f"* **unexplained** `{d['id']}` ({d['check']}, multiple {d['multiple']}): "
                    + "; ".join(d["causes"]))
+    out += ["", "## Oracle defects", ""]
+    if not doc["oracle_defects"]:
+        out.append("None: no oracle answer was its own defect.")
+    for cause, entry in doc["oracle_defects"].items():
+        out += [f"**{cause}** — {entry['explanation']}", "",
+                "Cases per check: " + ", ".join(f"{check} {n}" for check, n
+                                                 in entry["checked"].items()) + ".", ""]
+        out += _defect_cases(fam, cause)
     out += ["", "## Regressions", ""]
     if doc["regressions"]:
         for r in doc["regressions"]:
@@ -114,6 +141,22 @@ def markdown(doc):
     else:
         out.append("No vector, generator or reference bug was found by the oracles.")
     return "\n".join(out) + "\n"
+
+
+def _defect_cases(families, cause):
+    """One line per family and set of checks: the case numbers whose answer was `cause`."""
+    groups = {}
+    for family, checks in sorted(families.items()):
+        by_case = {}
+        for check, row in checks.items():
+            for d in row.get("oracle_defects", []):
+                if cause in d["causes"]:
+                    by_case.setdefault(d["id"], []).append(check)
+        for case_id, names in sorted(by_case.items()):
+            key = (family, ", ".join(sorted(names, key=lambda n: (n.startswith("reference~"), n))))
+            groups.setdefault(key, []).append(case_id.rsplit("/", 1)[-1])
+    return [f"* `{family}` ({names}): " + " ".join(numbers)
+            for (family, names), numbers in groups.items()]
 
 
 def write(doc, md_path, json_path):

@@ -15,10 +15,12 @@ from ..operations import OPERATIONS, oracle_adapter
 from ..progress import progress
 from ..oracles import cases as casesmod
 from ..oracles import geometry, outcomes, scenes
+from ..oracles.mitsuba_oracle import ZERO_OVER_ZERO
 from ..oracles.precision import BUDGET_SAFETY, U32, U64, rounding_error32, to_f32
 from .tally import Tally
 
 AGREED, AMBIGUOUS, DISAGREED = outcomes.AGREED, outcomes.AMBIGUOUS, outcomes.DISAGREED
+ORACLE_DEFECT = outcomes.ORACLE_DEFECT
 
 
 def _progress(iterable, desc, total=None, quiet=False):
@@ -180,8 +182,14 @@ class CrossValidation:
         return geoms, budgets
 
     def _grade_mitsuba(self, oracle, name, case, ray, hit, quads):
-        geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
         family = f"{case.operation}/{case.family}"
+        defect = mitsuba_defect(oracle, ray, case.objects, hit)
+        if defect:
+            # the answer is the library's bug: it checks neither the vector nor the reference
+            for check in (name, f"reference~{name}"):
+                self.tally.add(family, check, case.id, ORACLE_DEFECT, None, [defect])
+            return
+        geoms, budgets = self._budgets_mitsuba(oracle, case, ray, quads)
         witness_of(case.operation).grade_mitsuba(self, family, oracle, name, case, ray, hit,
                                                  quads, geoms, budgets)
 
@@ -342,6 +350,19 @@ class CrossValidation:
         rp = scenes.ScenePrediction(expected, r, alternatives, pred.causes)
         v, mult = scenes.scene_verdict(rp, index, t)
         self.tally.add(family, f"reference~{name}", case.id, v, mult, rp.causes)
+
+
+def mitsuba_defect(oracle, ray, objects, hit):
+    """The oracle defect behind Mitsuba's answer `hit` (a Hit, t along the unit direction)
+    for a ray cast at `objects`, or None: a sphere whose double root solve_quadratic loses
+    to 0/0 (mitsuba_oracle.ZERO_OVER_ZERO) where Mitsuba reported a miss or a farther hit."""
+    for i, obj in enumerate(objects):
+        if obj.kind != "sphere" or hit.index == i:
+            continue                    # a sphere Mitsuba reports lost no root to 0/0
+        lost = oracle.zero_over_zero(ray, obj)
+        if lost is not None and not hit.t <= lost.plane_t:      # a miss, or a farther hit
+            return ZERO_OVER_ZERO
+    return None
 
 
 def _scene_prediction(case, ray, geoms, budgets):

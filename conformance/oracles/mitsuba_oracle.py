@@ -14,19 +14,34 @@ after moving the ray's origin to the plane through the centre perpendicular
 to the ray — a point it computes as ``ray(plane_t)``, in binary32 in every
 variant; the rectangle's triangles are Embree's binary32 test.  The budgets
 below are built from exactly those steps.
+
+One answer of Mitsuba's is not a witness at all: where its shifted origin
+lies on the sphere, B = C = 0 in its own arithmetic, and `solve_quadratic`
+forms 0/0 (ZERO_OVER_ZERO, spec/10).  ``zero_over_zero`` decides it from the
+inputs by repeating Mitsuba's steps in its own precision.
 """
 import math
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
 from . import outcomes
+from ..precision import BINARY32, BINARY64
 from .outcomes import FLOAT32_MAX
 from .precision import (BUDGET_SAFETY, EMBREE_LARGE, FLUSH32, U32, U64, rounding_error32,
                         sideways, to_f32)
 from .standins import plane_quad, quad_corners, quad_floor
 
 VARIANTS = ("scalar_rgb", "llvm_ad_rgb")
+
+ZERO_OVER_ZERO = ("oracle defect: Mitsuba's solve_quadratic forms 0/0 when the shifted origin "
+                  "is on the sphere (B = C = 0)")
+"""The cause recorded for a miss that Mitsuba's arithmetic did not produce: with B = C = 0,
+math::solve_quadratic (include/mitsuba/core/math.h) has discrim = 0 and temp = -0.5 (b +
+copysign(0, b)) = 0, so its Vieta root x1p = c / temp is 0/0 = NaN; dr::minimum and
+dr::maximum pass the NaN on to near_t and far_t, and Sphere::ray_intersect_preliminary_impl
+(src/shapes/sphere.cpp) rejects the double root at plane_t >= 0 by its NaN-aware out_bounds."""
 
 
 def llvm_available():
@@ -138,6 +153,29 @@ class MitsubaOracle:
         return [Hit(float(t[k]), ids[int(reg[k])], tuple(map(float, p[k])), tuple(map(float, n[k])))
                 if valid[k] else Hit(math.inf, -1, (), ()) for k in range(len(t))]
 
+    # ---- where Mitsuba's answer is its defect, not its rounding ---------
+
+    def shifted_quadratic(self, ray, sphere):
+        """ShiftedQuadratic: A, B, C and plane_t of Sphere::ray_intersect_preliminary_impl for
+        `ray` (RayGeom) and `sphere`, as this variant computes them — exact Fractions, each
+        operation rounded once to its precision (fmadd once), in Mitsuba's order — or None
+        where a step leaves the normal range: flush-to-zero there is not the same in every
+        variant (measured: llvm_ad_rgb keeps a radius whose square scalar_rgb flushes)."""
+        value = BINARY32 if self.diff else BINARY64      # `Value` in that function
+        try:
+            return _shifted_quadratic(ray, sphere, value, fused=self.diff)
+        except _OutOfRange:
+            return None
+
+    def zero_over_zero(self, ray, sphere):
+        """The ShiftedQuadratic where Mitsuba's own arithmetic has B = C = 0 with its double
+        root at plane_t >= 0, so that solve_quadratic's 0/0 (ZERO_OVER_ZERO), not its
+        rounding, decides whether the ray hits; None elsewhere."""
+        q = self.shifted_quadratic(ray, sphere)
+        if q is not None and q.A != 0 and q.B == 0 and q.C == 0 and q.plane_t >= 0:
+            return q
+        return None
+
     # ---- error budgets ------------------------------------------------
 
     def _ray_errors(self, ray):
@@ -248,3 +286,86 @@ class MitsubaOracle:
         p = BUDGET_SAFETY * (t_half + e_v + 4 * u * (float(np.linalg.norm(X)) + float(np.linalg.norm(X - ray.P)) + W))
         n = BUDGET_SAFETY * (8 * e_v / W + 4 * u) if 16 * W ** 4 < FLOAT32_MAX else None
         return p, n
+
+
+@dataclass(frozen=True)
+class ShiftedQuadratic:
+    """The quadratic A t^2 + B t + C that Mitsuba's `sphere` solves about its shifted
+    origin, and plane_t, the t of that origin (exact values of Mitsuba's floats)."""
+    A: Fraction
+    B: Fraction
+    C: Fraction
+    plane_t: Fraction
+
+
+class _OutOfRange(ArithmeticError):
+    """A step's result is nonzero and outside the precision's normal range."""
+
+
+def _round(q, precision):
+    """The Fraction q rounded to nearest-even in `precision`; _OutOfRange past its normal range."""
+    if q == 0:
+        return Fraction(0)
+    a = abs(q)
+    e = a.numerator.bit_length() - a.denominator.bit_length()
+    if Fraction(2) ** e > a:
+        e -= 1
+    if Fraction(2) ** e < precision.tiny or a > precision.max:
+        raise _OutOfRange(q)
+    bits = -round(math.log2(precision.u))          # significand bits: 24, 53
+    quantum = Fraction(2) ** (e - bits + 1)
+    n, rest = divmod(a, quantum)
+    if rest * 2 > quantum or (rest * 2 == quantum and n % 2):
+        n += 1
+    out = n * quantum
+    if out > precision.max:
+        raise _OutOfRange(q)
+    return out if q > 0 else -out
+
+
+def _sqrt(q, precision):
+    """sqrt(q) rounded to `precision` (200 bits past the point first: no tie is that close)."""
+    if q == 0:
+        return Fraction(0)
+    k = 200 + max(0, q.denominator.bit_length() - q.numerator.bit_length())
+    return _round(Fraction(math.isqrt((q.numerator << (2 * k)) // q.denominator), 1 << k), precision)
+
+
+def _dot(a, b, precision, fused):
+    """dr::dot of two 3-vectors: an fmadd chain on JIT arrays (the *_ad_* variants),
+    a sum of rounded products on scalars."""
+    if fused:
+        out = _round(a[0] * b[0], precision)
+        for x, y in zip(a[1:], b[1:]):
+            out = _round(x * y + out, precision)
+        return out
+    p = [_round(x * y, precision) for x, y in zip(a, b)]
+    return _round(_round(p[0] + p[1], precision) + p[2], precision)
+
+
+def _exact32(values):
+    """The binary32 numbers Mitsuba receives for `values`, as Fractions."""
+    x = to_f32(values).astype(np.float64)
+    if not np.all(np.isfinite(x)):
+        raise _OutOfRange(values)
+    return [Fraction(float(v)) for v in np.atleast_1d(x)]
+
+
+def _shifted_quadratic(ray, sphere, value, fused):
+    single = lambda q: _round(q, BINARY32)
+    o, d = _exact32(ray.P), _exact32(ray.d)                       # Ray3f: binary32
+    c = _exact32(sphere.center)                                   # to_world's translation
+    (r32,) = _exact32([sphere.radius])
+    radius = _sqrt(single(r32 * r32), BINARY32)                  # |to_world (1, 0, 0)|
+    V = lambda q: _round(q, value)
+    l = [V(oi - ci) for oi, ci in zip(o, c)]
+    A = _dot(d, d, value, fused)
+    norm_d = _sqrt(A, value)
+    if norm_d == 0:
+        raise _OutOfRange(A)
+    plane_t = V(_dot([-x for x in l], d, value, fused) / norm_d)
+    t32 = single(plane_t)                                         # FloatP(plane_t)
+    shifted = [V(single(di * t32 + oi) - ci) for di, oi, ci in zip(d, o, c)]   # ray(t) - c
+    B = V(2 * _dot(shifted, d, value, fused))
+    C = V(_dot(shifted, shifted, value, fused) - V(radius * radius))
+    return ShiftedQuadratic(A, B, C, plane_t)

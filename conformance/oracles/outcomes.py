@@ -15,7 +15,10 @@ the budget and the problem's geometry (geometry.py) follow
 The verdict on an observation is ``agreed`` (no alternative exists and the
 observation matches the expected outcome), ``ambiguous`` (alternatives exist
 and the observation matches one of the outcomes: the case cannot decide
-more at this oracle's precision) or ``disagreed`` (it matches nothing).
+more at this oracle's precision) or ``disagreed`` (it matches nothing).  A
+fourth, ``oracle_defect``, is not decided here: the adapter gives it where a
+rule on the inputs shows that the library's own code, not its rounding,
+produced the answer.
 All t here are along the unit direction, in world units (RayGeom converts).
 """
 import math
@@ -27,6 +30,9 @@ FLOAT32_MAX = BINARY32.max
 OWN_ROUNDING = 2.0 ** -50     # our own rounding of the geometry to float, with room
 
 AGREED, AMBIGUOUS, DISAGREED = "agreed", "ambiguous", "disagreed"
+ORACLE_DEFECT = "oracle_defect"
+"""The oracle's answer comes from a defect of its own code, decided from the inputs by a
+rule (e.g. mitsuba_oracle.ZERO_OVER_ZERO): it witnesses nothing, for or against the case."""
 
 
 @dataclass
