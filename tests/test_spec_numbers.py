@@ -361,7 +361,8 @@ def test_the_cross_validation_table_is_the_committed_report():
     sums = collections.defaultdict(collections.Counter)
     for family, oracles in report["families"].items():
         for oracle, cell in oracles.items():
-            sums[(family.split("/")[0], oracle)].update(agreed=cell["agreed"], ambiguous=cell["ambiguous"])
+            sums[(family.split("/")[0], oracle)].update(agreed=cell["agreed"], ambiguous=cell["ambiguous"],
+                                                        defects=cell.get("oracle_defect", 0))
     oracles = ["trimesh-embree", "trimesh-numpy", "mitsuba-scalar_rgb", "mitsuba-llvm_ad_rgb"]
     for row in table(section(10, "Results"), "file"):
         stem = row[0]
@@ -371,7 +372,8 @@ def test_the_cross_validation_table_is_the_committed_report():
                 assert cell == "not applicable", row
             else:
                 s = sums[(stem, oracle)]
-                assert cell == f"{s['agreed']} / {s['ambiguous']}", (row, oracle)
+                defects = f" + {s['defects']} oracle defects" if s["defects"] else ""
+                assert cell == f"{s['agreed']} / {s['ambiguous']}{defects}", (row, oracle)
 
 
 def test_the_cross_validation_sentences_are_the_committed_report():
@@ -523,3 +525,38 @@ def test_a_quoted_sentence_is_found_however_its_paragraph_is_wrapped():
     linked = ('as [chapter 13](13-exact-values-and-tolerances.md)\n'
               '("[Tolerances](13-exact-values-and-tolerances.md#tolerances)")')
     assert quotes(linked, 'as chapter 13 ("Tolerances")')
+
+
+# -- Mitsuba's oracle defect: chapters 10 and 14 -------------------------------
+
+def _mitsuba_defects():
+    """{family: {variant: oracle defects of Mitsuba's t check}} of the committed report."""
+    report = json.loads((ROOT / "conformance/crossval/report.json").read_text())
+    out = collections.defaultdict(dict)
+    for family, checks in report["families"].items():
+        for variant in ("scalar_rgb", "llvm_ad_rgb"):
+            n = checks.get(f"mitsuba-{variant}", {}).get("oracle_defect", 0)
+            if n:
+                out[family][variant] = n
+    return out
+
+
+def test_the_mitsuba_defect_counts_are_the_committed_report():
+    defects = _mitsuba_defects()
+    assert defects, "the committed report has no Mitsuba oracle defect"
+    totals = {v: sum(d.get(v, 0) for d in defects.values()) for v in ("scalar_rgb", "llvm_ad_rgb")}
+    text = prose(section(10, "Where Mitsuba's answer is its own defect"))
+    m = re.search(r"The committed report now counts ([\d,]+) in `scalar_rgb` and ([\d,]+) in "
+                  r"`llvm_ad_rgb`", text)
+    assert m, "chapter 10's count of Mitsuba's oracle defects is not there"
+    assert [int(g.replace(",", "")) for g in m.groups()] == [totals["scalar_rgb"],
+                                                             totals["llvm_ad_rgb"]]
+    # the families chapter 10 names are the ones with defects
+    which = re.search(r"They are exact tangents(.*?)Issue 18 counted", text).group(1)
+    named = set(re.findall(r"`([a-z-]+)`", which))
+    assert named == {f.split("/", 1)[1] for f in defects}, named
+    rows = table(section(14, "Mitsuba's lost tangents"), "family")
+    shown = {plain(r[0]): (int(r[1]), int(r[2])) for r in rows}
+    expected = {f: (d.get("scalar_rgb", 0), d.get("llvm_ad_rgb", 0)) for f, d in defects.items()}
+    expected["all"] = (totals["scalar_rgb"], totals["llvm_ad_rgb"])
+    assert shown == expected, shown

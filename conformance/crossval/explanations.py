@@ -25,6 +25,7 @@ ORACLE_DEFECTS = {
         "its Vieta root x1p = c / temp = 0/0 = NaN, which dr::minimum and dr::maximum pass to "
         "near_t and far_t, so the NaN-aware out_bounds test reports a miss for the tangent hit "
         "at plane_t >= 0.  Decided from the inputs by MitsubaOracle.zero_over_zero, which "
-        "repeats Mitsuba's steps in the variant's precision (spec/10, 'Where Mitsuba's answer "
-        "is its own defect'); tests/test_mitsuba_defect.py checks the rule against the wheel.",
+        "repeats Mitsuba's steps in the variant's precision; tests/test_mitsuba_defect.py "
+        "checks the rule against the wheel.  "
+        "spec/10, 'Where Mitsuba's answer is its own defect', has the details.",
 }
