@@ -552,7 +552,7 @@ def test_the_mitsuba_defect_counts_are_the_committed_report():
     assert [int(g.replace(",", "")) for g in m.groups()] == [totals["scalar_rgb"],
                                                              totals["llvm_ad_rgb"]]
     # the families chapter 10 names are the ones with defects
-    which = re.search(r"They are exact tangents(.*?)Issue 18 counted", text).group(1)
+    which = re.search(r"They are exact tangents(.*?)Which cases they are", text).group(1)
     named = set(re.findall(r"`([a-z-]+)`", which))
     assert named == {f.split("/", 1)[1] for f in defects}, named
     rows = table(section(14, "Mitsuba's lost tangents"), "family")
