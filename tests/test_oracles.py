@@ -82,7 +82,8 @@ def _grade_single(case, oracle_name):
     cv = CrossValidation([oracle_name], quiet=True)
     cv.run_file(case.operation, [case])
     row = cv.tally.as_dict()[f"{case.operation}/{case.family}"][oracle_name]
-    return "agreed" if row["agreed"] else "ambiguous" if row["ambiguous"] else "disagreed"
+    return "agreed" if row["agreed"] else "ambiguous" if row["ambiguous"] else \
+        "oracle_defect" if row["oracle_defect"] else "disagreed"
 
 
 def _with_expected(case, **changes):
