@@ -39,8 +39,19 @@ test: $(READY) ## run the test suite (pytest, on two cores)
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
 
-dist: $(READY) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS; built twice, fails unless byte-identical
-	$(PY) -m tools.dist --check
+# The release files need hatchling and the standard library only, so dist has an
+# environment of its own (a few MB) rather than the 500 MB one: hatchling and its
+# dependencies at the versions requirements.txt pins (pip's -c), nothing else.
+# DIST_PY=/some/python make dist uses an interpreter that has hatchling already.
+DIST_VENV := build/dist-venv
+DIST_PY ?= $(DIST_VENV)/bin/python
+$(DIST_VENV)/.ready: requirements.txt
+	$(PYTHON_BOOT) -m venv --clear $(DIST_VENV)
+	$(DIST_VENV)/bin/python -m pip install --disable-pip-version-check -q -c requirements.txt hatchling
+	@touch $@
+
+dist: $(if $(filter $(DIST_VENV)/bin/python,$(DIST_PY)),$(DIST_VENV)/.ready) ## the release files in dist/: wheel, sdist, zipapp, vectors archive, SHA256SUMS; built twice, fails unless byte-identical
+	$(DIST_PY) -m tools.dist --check
 
 clean-venv: ## remove the virtual environment
 	rm -rf $(VENV)

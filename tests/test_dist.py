@@ -10,7 +10,10 @@ import re
 import shlex
 import subprocess
 import sys
+import tarfile
+import tomllib
 import venv
+import zipfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -36,11 +39,14 @@ sys.stdout.buffer.write(subprocess.run(sys.argv[1:], input=cases, capture_output
 
 @pytest.fixture(scope="module")
 def built(tmp_path_factory):
-    """{'wheel', 'zipapp': paths}, built by tools.dist's own functions."""
+    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions."""
     out = tmp_path_factory.mktemp("dist")
-    release.hatchling_build(out, "wheel")
+    release.hatchling_build(out, "wheel", "sdist")
     release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
-    return {"wheel": release.wheel_path(out), "zipapp": release.zipapp_path(out)}
+    vectors = out / f"scenery-vectors-{__version__}.tar.gz"
+    release.write_vectors_archive(vectors)
+    return {"wheel": release.wheel_path(out), "sdist": out / f"scenery-{__version__}.tar.gz",
+            "zipapp": release.zipapp_path(out), "vectors": vectors}
 
 
 @pytest.fixture(scope="module")
@@ -170,6 +176,43 @@ def test_generate_writes_a_fresh_suite_the_same_command_grades(runs, how):
     # the same family, count and seed give the same suite, whichever way the checker was run
     digests = {re.search(r"vectors sha256 (\w+)", runs[h, "fresh"].stdout).group(1) for h in HOWS}
     assert len(digests) == 1
+
+
+def test_the_license_is_the_mit_license_pyproject_declares():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert project["license"] == "MIT" and project["license-files"] == ["LICENSE"]
+    text = (ROOT / "LICENSE").read_text()
+    assert text.startswith("MIT License\n") and "Copyright (c) 2026 the scenery authors" in text
+    assert "Permission is hereby granted, free of charge" in text
+
+
+def members(path):
+    """{name: bytes} of a zip (wheel, zipapp) or a tar.gz (sdist, vectors archive)."""
+    if path.name.endswith(".tar.gz"):
+        with tarfile.open(path) as tar:
+            return {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
+    with zipfile.ZipFile(path) as archive:
+        return {name: archive.read(name) for name in archive.namelist()}
+
+
+@pytest.mark.parametrize("kind, where", [
+    ("wheel", f"scenery-{__version__}.dist-info/licenses/LICENSE"),
+    ("sdist", f"scenery-{__version__}/LICENSE"),
+    ("zipapp", "LICENSE"),
+    ("vectors", f"scenery-vectors-{__version__}/LICENSE"),
+])
+def test_every_release_file_carries_the_license(built, kind, where):
+    carried = members(built[kind])
+    assert where in carried, f"{built[kind].name} has no {where}: {sorted(carried)[:8]} ..."
+    assert carried[where] == (ROOT / "LICENSE").read_bytes()
+
+
+def test_make_dist_builds_no_big_environment():
+    """make dist's commands (make -n: printed, not run) touch neither .venv nor the
+    packages of requirements.txt beyond hatchling's."""
+    done = subprocess.run(["make", "-n", "-B", "dist"], cwd=ROOT, capture_output=True, text=True, check=True)
+    assert ".venv" not in done.stdout and "-r requirements.txt" not in done.stdout, done.stdout
+    assert "-m tools.dist --check" in done.stdout
 
 
 def test_changelog_newest_entry_records_the_committed_vectors(committed_suite):

@@ -10,12 +10,17 @@ writes, for the version in conformance/__init__.py:
   a `__main__.py`, runnable with a plain `python3 scenery-V.pyz run ...`;
 * scenery-vectors-V.tar.gz — the vectors, the schema and the CHANGELOG, for an
   implementation in another language;
+
+each of the four with LICENSE (the wheel in its dist-info/licenses/);
 * SHA256SUMS — `sha256sum -c SHA256SUMS` checks the four.
 
 Every timestamp is SOURCE_DATE_EPOCH (fixed below), every archive member is
 written in name order with fixed modes and owners, so two runs, on any
 machine, give the same bytes: with --check it builds everything a second
 time in a scratch directory and fails unless the SHA256SUMS agree.
+
+It needs the standard library and hatchling, nothing else: `make dist` runs it
+in a small environment of its own (README.md, "Dependencies").
 """
 import argparse
 import gzip
@@ -76,10 +81,11 @@ def zip_member(name):
 
 
 def write_zipapp(wheel, path):
-    """The zipapp: the wheel's scenery/ tree (not its dist-info) and a __main__.py."""
+    """The zipapp: the wheel's scenery/ tree (not its dist-info), LICENSE and a __main__.py."""
     buffer = io.BytesIO()
     with zipfile.ZipFile(wheel) as source, zipfile.ZipFile(buffer, "w") as target:
-        members = {"__main__.py": ZIPAPP_MAIN.format(version=version()).encode()}
+        members = {"__main__.py": ZIPAPP_MAIN.format(version=version()).encode(),
+                   "LICENSE": (ROOT / "LICENSE").read_bytes()}
         for name in source.namelist():
             if name.startswith("scenery/"):
                 members[name] = source.read(name)
@@ -90,11 +96,12 @@ def write_zipapp(wheel, path):
 
 
 def write_vectors_archive(path):
-    """scenery-vectors-V.tar.gz: vectors/, schema/ and CHANGELOG.md under one folder."""
+    """scenery-vectors-V.tar.gz: vectors/, schema/, CHANGELOG.md and LICENSE under one folder."""
     top = path.name.removesuffix(".tar.gz")
     files = {f"vectors/{p.name}": p for p in (ROOT / "conformance" / "vectors").iterdir()}
     files |= {f"schema/{p.name}": p for p in (ROOT / "conformance" / "schema").iterdir()}
     files["CHANGELOG.md"] = ROOT / "CHANGELOG.md"
+    files["LICENSE"] = ROOT / "LICENSE"
     buffer = io.BytesIO()
     # gzip's own header carries a time and a file name: zero and empty.
     with gzip.GzipFile(fileobj=buffer, mode="wb", mtime=0, filename="") as packed, \
