@@ -12,7 +12,7 @@ import hashlib
 import json
 from dataclasses import dataclass, field
 from importlib import resources
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from .operations import OPERATIONS
 
@@ -207,7 +207,8 @@ def load(directory=DEFAULT_DIR):
 
 
 def _add_file(suite, path, document):
-    operation = document.get("operation", path.stem)
+    # the name's stem, not path.stem: a zipfile.Path (the zipapp's vectors) has none before 3.11
+    operation = document.get("operation", PurePosixPath(path.name).stem)
     suite.headers[operation] = document
     suite.generator_version = document.get("generator_version", suite.generator_version)
     suite.suite_version = document.get("suite_version", suite.suite_version)
