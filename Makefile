@@ -98,6 +98,16 @@ check-rust: $(READY) ## build the Rust client (cargo, offline), run its unit tes
 	    -- $(RUST_BUILD)/binary32/release/scenery-driver || status=1; \
 	exit $$status
 
+# -- the lab's classes in JavaScript through the runner (spec/11, 'Notes for other languages') --
+# node's standard library only: no npm, no package.json.
+JS_CLIENT := conformance/clients/js
+.PHONY: check-js
+check-js: $(READY) ## run the JavaScript client's own tests (node --test) and grade it at binary64
+	node --test --test-reporter=dot $(JS_CLIENT)/test.js
+	@mkdir -p build/js
+	@echo "== node driver: must pass every binary64 case =="
+	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
+
 # -- the conformance vectors (spec/09-conformance.md) --
 .PHONY: vectors check-vectors check-schema mutants soak calibrate
 SOAK ?= 100000
