@@ -2,7 +2,7 @@
 the calibration of K (bench/calibrate.py) run once, and the C++ client built and graded once.
 
 Loading the suite and grading the reference against every binary64 case
-takes seconds; test_vectors_reference.py, test_mutants.py and
+takes seconds; test_vectors_reference.py, test_variants.py and
 test_runner_rust.py all need it, so it is done once per session.
 
 A missing committed vector file fails every test that needs the vectors; a source
@@ -18,8 +18,8 @@ import pytest
 import committed_vectors
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
-from conformance.mutants.check import answer_lines, report_for
-from conformance.runner import cli
+from conformance.variants.check import answer_lines, report_for
+from conformance.runner import session
 
 CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
 
@@ -68,7 +68,7 @@ def cpp_reports(cpp_drivers, committed_suite):
     """{build: the runner's Report on every committed binary32 case}, as `make check-cpp` grades them
     (the rounded build with the strict grade, --max-ulps 0.5)."""
     cases = committed_suite.select("binary32")
-    return {name: cli.check_command(committed_suite, cases, "binary32", command, timeout=300,
+    return {name: session.grade_command(committed_suite, cases, "binary32", command, timeout=300,
                                     max_ulps=0.5 if name == "rounded" else None)
             for name, command in cpp_drivers.items()}
 
@@ -90,10 +90,10 @@ def rounded_spheres(committed_suite):
 @pytest.fixture(scope="session")
 def rounded_answers(committed_suite):
     """{case id: answer line} of the rounds-once reference (reference/rounded.py, through
-    conformance/clients/python/rounded.py) for every binary32 case but the spheres'
+    conformance/clients/python/rounds_once.py) for every binary32 case but the spheres'
     (rounded_spheres has those)."""
-    from conformance.clients.python import rounded
-    return {c.id: rounded.answer(c.line, "binary32") for c in committed_suite.select("binary32")
+    from conformance.clients.python import rounds_once
+    return {c.id: rounds_once.answer(c.line, "binary32") for c in committed_suite.select("binary32")
             if c.file != "sphere"}
 
 

@@ -5,7 +5,7 @@ reference's answers, bit for bit.
 The two builds are compiled once per session into a temporary directory
 (skipped, with the reason, where g++ is missing).  Against the hand-made
 fixture the expectations are worked out by hand; against the committed
-vectors they are spec/05's prediction (conformance/clients/cpp/predicted.py).
+vectors they are spec/05's prediction (conformance/variants/predicted.py).
 """
 import dataclasses
 import math
@@ -18,10 +18,10 @@ import pytest
 
 import runner_vectors
 from conformance import suite as vectors
-from conformance.clients.cpp import predicted
-from conformance.clients.python import rounded as rounded_client
+from conformance.variants import predicted
+from conformance.clients.python import rounds_once as rounds_once_client
 from conformance.precision import to_binary32
-from conformance.runner import cli
+from conformance.runner import session
 
 
 @pytest.fixture(scope="session")
@@ -35,7 +35,7 @@ def fixture_suite(tmp_path_factory):
 
 
 def graded(suite, command, precision="binary32"):
-    return cli.check_command(suite, suite.select(precision), precision, command, timeout=120)
+    return session.grade_command(suite, suite.select(precision), precision, command, timeout=120)
 
 
 def test_stable_build_passes_the_fixture(drivers, fixture_suite):
@@ -124,7 +124,7 @@ def test_rounded_build_is_the_rounds_once_reference(cpp_drivers, committed_suite
     set every answer comes from the C++ exact rungs alone, and a scene compares every pair of
     hits exactly: still the reference's answers, on the cases the fast rungs settle too."""
     cases = committed_suite.select("binary32")
-    answers, stderr = driver_answers(cpp_drivers["rounded"], cli.feed_text(cases),
+    answers, stderr = driver_answers(cpp_drivers["rounded"], session.feed_text(cases),
                                      **({"SCENERY_EXACT": "1"} if exact else {"SCENERY_RUNGS": "1"}))
     spheres, solved = rounded_spheres["binary32"]
     want = {c.id: [count, t1, t2] for c, ((count, t1, t2), _) in zip(spheres, solved)}
@@ -167,7 +167,7 @@ def hard_lines(rng):
 
 def test_rounded_build_answers_rounding_boundaries_as_the_reference(drivers):
     lines = hard_lines(random.Random(15))
-    want = {w[0]: numbers(w[1:]) for w in (rounded_client.answer(l, "binary32").split() for l in lines)}
+    want = {w[0]: numbers(w[1:]) for w in (rounds_once_client.answer(l, "binary32").split() for l in lines)}
     for env in ({}, {"SCENERY_EXACT": "1"}):
         answers, _ = driver_answers(drivers["rounded"], "\n".join(lines) + "\n", **env)
         differ = [(i, answers.get(i), w) for i, w in want.items() if numbers(answers.get(i, [])) != w]

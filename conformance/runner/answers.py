@@ -6,7 +6,7 @@ report lists.
 """
 from dataclasses import dataclass, field
 
-from ..operations import OPERATIONS, Answer
+from ..operations import OPERATIONS, REFUSED, Answer
 from .numbers import parse_number
 
 
@@ -47,7 +47,7 @@ def parse(operation, fields, number, text):
         return Answer("malformed", number, text,
                       problem=f"{problem} (a {operation} answer is 'ID {op.answer}' or 'ID error')")
 
-    if fields == ["error"]:
+    if fields == [REFUSED]:
         return Answer("error", number, text)
     values = [parse_number(w) for w in fields]
     if None in values:

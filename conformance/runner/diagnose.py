@@ -4,7 +4,7 @@ problem a plane case's).
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', names three
 cancellations and a range problem; each is a property of the inputs alone,
 so the report can say of a failing case which one it meets, and the C++
-check (conformance/clients/cpp/predicted.py) can say whether the lab's
+check (conformance/variants/predicted.py) can say whether the lab's
 formulas fail only there.  The terms are computed exactly (rationals) from
 the JSON inputs, so that an estimate never overflows or underflows to 0
 itself where the implementation's does; the thresholds are orders of

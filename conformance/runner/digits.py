@@ -10,10 +10,10 @@ within its rounding) is tagged `digits`, so that its other hints do not
 blame the formulas for it.
 """
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
-from ..operations import inside, scene_interval
-from ..suite import FAIL, matches
+from ..operations import inside, measured_values, with_values
+from ..suite import matches
 from .numbers import DIGITS, significant_digits
 
 
@@ -35,37 +35,70 @@ class Printing:
                 "message": self.message}
 
 
-def carried(text):
-    """The most significant digits a decimal number in the answer lines `text` carries, or None
-    when they carry no decimal number, or a hex float (exact, whatever its digits)."""
-    most = None
-    for line in text.splitlines():
-        words = line.split()
-        if not words or words[0].startswith("#"):
-            continue
+class Carried:
+    """The most significant digits a decimal number in the answers graded carries, folded line
+    by line; None when they carry no decimal number, or a hex float (exact, whatever its
+    digits)."""
+
+    def __init__(self):
+        self.most, self.hex = None, False
+
+    def see(self, words):
+        """Fold in one answer line's words (its id first); the digits that line carries at most
+        (None: no decimal number)."""
+        here = None
         for token in words[1:]:
             digits = significant_digits(token)
             if digits is None and token.lower().lstrip("+-").startswith("0x"):
-                return None
+                self.hex = True
             if digits is not None:
-                most = digits if most is None else max(most, digits)
-    return most
+                here = digits if here is None else max(here, digits)
+        if here is not None:
+            self.most = here if self.most is None else max(self.most, here)
+        return here
+
+    @property
+    def digits(self):
+        return None if self.hex else self.most
 
 
-def check(text, verdicts, precision):
-    """The Printing of answer `text` if it carries too few digits and that explains some failure
-    (each such verdict tagged `digits`, its reason saying so), else None."""
-    digits, needed = carried(text), DIGITS[precision]
-    if digits is None or digits >= needed:
+def carried(text):
+    """The Carried digits of answer `text` (every line not a comment)."""
+    folded = Carried()
+    for line in text.splitlines():
+        words = line.split()
+        if words and not words[0].startswith("#"):
+            folded.see(words)
+    return folded.digits
+
+
+def explained_up_to(verdict, precision, lowest):
+    """The most printed digits, from `lowest` (the digits its own line carries; no line carries
+    fewer than the answers do at most) to one short of what `precision` needs, whose rounding
+    explains the failed `verdict`: an outcome would match had each number been anywhere
+    within it.  None if `lowest` already does not; a failure by --max-ulps alone already
+    matches an outcome, and an unanswered case has nothing printed.  Fewer digits round
+    more widely, so a failure explained at some digits is explained at fewer: the report
+    needs only this number to decide at the end, when the answers' digits are known."""
+    if verdict.answer is None or "ulps" in verdict.tags:
         return None
-    failed = [v for v in verdicts if v.status == FAIL]
-    # a failure by --max-ulps alone already matches an outcome: the nudge would say nothing
-    explained = [v for v in failed if v.answer is not None and "ulps" not in v.tags
-                 and explained_by_digits(v.case, v.answer, precision, digits)]
-    for v in explained:
-        v.tags.add("digits")
-        v.reason += f" (within the rounding of {digits} printed digits)"
-    return Printing(digits, needed, len(explained), len(failed), precision) if explained else None
+    found = None
+    for digits in range(max(lowest or 1, 1), DIGITS[precision]):
+        if not explained_by_digits(verdict.case, verdict.answer, precision, digits):
+            break
+        found = digits
+    return found
+
+
+def printing(carried_digits, report, precision):
+    """The Printing of answers that carry `carried_digits` if that is too few and explains
+    some of `report`'s failures (folded with explained_up_to), else None."""
+    needed = DIGITS[precision]
+    if carried_digits is None or carried_digits >= needed:
+        return None
+    explained = sum(n for row in report.families.values() for level, (n, *_) in row.levels.items()
+                    if level >= carried_digits)
+    return Printing(carried_digits, needed, explained, report.failures, precision) if explained else None
 
 
 def _rounding(x, digits):
@@ -87,10 +120,6 @@ def _nudged(x, interval, digits):
     return moved if inside(moved, interval) else x
 
 
-def _nudge_all(values, intervals, digits):
-    return tuple(_nudged(x, iv, digits) for x, iv in zip(values, intervals)) + tuple(values[len(intervals):])
-
-
 def _apart(ts, intervals, digits):
     """Two roots printed alike, moved apart within their rounding (t1 down, t2 up), each kept
     inside its interval."""
@@ -103,26 +132,20 @@ def _apart(ts, intervals, digits):
 
 def explained_by_digits(case, answer, precision, digits):
     """Whether some outcome of `case` matches `answer` with each answered number moved within the
-    rounding of `digits` significant digits."""
+    rounding of `digits` significant digits (the numbers operations.measured_values gives)."""
     for outcome in case.results[precision]:
         if outcome.get("error"):
             continue
-        if answer.kind == "hits" and answer.count == outcome.get("count"):
-            candidate = replace(answer, t=_nudge_all(answer.t, outcome.get("t", []), digits))
-            if len(set(candidate.t)) < len(candidate.t) or list(candidate.t) != sorted(candidate.t):
-                # two roots printed alike: moved toward their intervals' middles they may cross
-                candidate = replace(answer, t=_apart(answer.t, outcome.get("t", []), digits))
-        elif answer.kind == "scene" and answer.index == outcome.get("index") and answer.index >= 0:
-            normal = answer.normal
-            if normal is not None and "normal" in outcome:
-                normal = _nudge_all(normal, outcome["normal"], digits)
-            candidate = replace(answer, t=_nudge_all(answer.t, [scene_interval(outcome)], digits), normal=normal)
-        elif answer.kind == "point":
-            candidate = replace(answer, point=_nudge_all(answer.point, outcome.get("point", []), digits))
-        elif answer.kind == "normal":
-            candidate = replace(answer, normal=_nudge_all(answer.normal, outcome.get("normal", []), digits))
-        else:
+        values = measured_values(case, answer, outcome)
+        if not values:
             continue
+        numbers = [x for _, x, _, _ in values]
+        intervals = [iv for *_, iv in values]
+        moved = [_nudged(x, iv, digits) for x, iv in zip(numbers, intervals)]
+        if len(moved) == 2 and not moved[0] < moved[1]:
+            # two roots printed alike: moved toward their intervals' middles they may cross
+            moved = list(_apart(numbers, intervals, digits))
+        candidate = with_values(case, answer, moved)
         if candidate != answer and matches(outcome, candidate, case):
             return True
     return False

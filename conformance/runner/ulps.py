@@ -19,32 +19,24 @@ and no value whose exact value is past the precision's largest number (its
 answer is an error or no hit, graded by the outcomes alone).
 
 `--max-ulps X` fails an answer that the outcomes pass (or accept) if its
-error exceeds X and its case is certain at the precision: no flag in
-UNCERTAIN among the case's flags or its outcomes' there (spec/11, "A strict
-grade").  Standard library only.
+error exceeds X and its case is unflagged at the precision: no flag whose
+record says `uncertain` (conformance/flags.py) among the case's flags or its
+outcomes' there (spec/11, "A strict grade").  Standard library only.
 """
 import math
 from fractions import Fraction
 
-from ..operations import OPERATIONS
+from ..flags import unflagged
+from ..operations import measured_values
 from ..precision import BY_NAME, to_binary32
 
-UNCERTAIN = frozenset({"near-tangent", "root-near-zero", "close-roots", "near-tie",
-                       "parallel-undecided", "binary32-overflow", "t-overflow"})
-"""The flags (conformance/flags.py) under which the outcome itself is uncertain — the count,
-whether a root counts, which object is closest, or whether a hit is found — so that no error
-in ulps is owed: --max-ulps leaves these cases to the tolerance."""
-CERTAIN = frozenset({"binary64-range", "exact", "exact-tie"})
-"""The other flags: which precisions a case applies at, an outcome without rounding, and a tie
-that the tie rule decides.  Every flag of conformance/flags.py is in one of the two sets."""
-
-
 def uncertain(case, precision):
-    """True if `case` carries a flag of UNCERTAIN, on itself or on an outcome at `precision`."""
+    """True if `case` is not unflagged (conformance/flags.py): it carries a flag that makes
+    the outcome uncertain, on itself or on an outcome at `precision`."""
     flags = set(case.flags)
     for outcome in case.results.get(precision, []):
         flags.update(outcome.get("flags", []))
-    return bool(flags & UNCERTAIN)
+    return not unflagged(flags)
 
 
 def ulp_of(exact, precision):
@@ -96,27 +88,12 @@ def error(x, exact, precision):
 
 def measured(case, answer, precision):
     """[(label, answer value, exact value, error in ulps)] of the values of `answer` that are
-    measured (the module's docstring); [] when none is."""
-    expected = case.expected
-    if answer is None or answer.kind in ("error", "malformed") or "error" in expected:
-        return []
-    valid = case.results[precision][0]
-    if valid.get("error") and "error" not in expected:
-        return []       # the exact value is past the precision's range: an error is owed
-    kind = OPERATIONS[case.operation].kind
-    if kind == "hits" and answer.kind == "hits" and answer.count == expected.get("count"):
-        values, exact = answer.t, expected.get("t", [])
-        labels = ["t"] if len(values) == 1 else [f"t{i + 1}" for i in range(len(values))]
-    elif kind == "scene" and answer.kind == "scene" and answer.index == expected.get("index", -1) >= 0:
-        values, exact, labels = answer.t[:1], [expected.get("t")], ["t"]
-    elif kind == "point" and answer.kind == "point" and "point" in expected:
-        values, exact, labels = answer.point, expected["point"], ["x", "y", "z"]
-    elif kind == "normal" and answer.kind == "normal" and "normal" in expected:
-        values, exact, labels = answer.normal, expected["normal"], ["normal x", "normal y", "normal z"]
-    else:
-        return []
+    measured (the module's docstring; operations.measured_values against the exact answer);
+    [] when none is."""
+    if "error" in case.expected or case.results[precision][0].get("error"):
+        return []       # an error is owed (at this precision alone: past its range)
     out = []
-    for label, x, e in zip(labels, values, exact):
+    for label, x, e, _ in measured_values(case, answer) or []:
         if isinstance(e, (int, float)) and not isinstance(e, bool):
             err = error(x, e, precision)
             if err is not None:
@@ -131,13 +108,94 @@ def nearest_rank(sorted_errors, share):
     return sorted_errors[rank - 1]
 
 
+EXACT_UP_TO = 1 << 16
+"""The answers a Spread keeps one by one: up to this many, its p99 and median are exact."""
+BINS_PER_OCTAVE = 64
+"""Past EXACT_UP_TO answers, a Spread counts the errors in bins 2^(1/64) wide (1.1 %)."""
+_ZERO, _INFINITE = -(1 << 30), 1 << 30     # the bins of an error of 0 and of inf
+
+
+def _bin(x):
+    """The log-spaced bin of an error x >= 0: k with 2^(k/B) <= x < 2^((k+1)/B), B bins an octave."""
+    if x == 0:
+        return _ZERO
+    if math.isinf(x):
+        return _INFINITE
+    mantissa, exponent = math.frexp(x)            # x = mantissa 2^exponent, mantissa in [1/2, 1)
+    k = (exponent - 1) * BINS_PER_OCTAVE + min(BINS_PER_OCTAVE - 1,
+                                               int((math.log2(mantissa) + 1) * BINS_PER_OCTAVE))
+    while x >= _top(k):         # log2's rounding at a bin's edge: the top must bound x
+        k += 1
+    return k
+
+
+def _top(k):
+    """The upper edge of bin k: what a binned p99 or median reports (at most 1.1 % above)."""
+    if k == _ZERO:
+        return 0.0
+    if k == _INFINITE:
+        return math.inf
+    return 2.0 ** ((k + 1) / BINS_PER_OCTAVE)
+
+
+class Spread:
+    """The errors in ulps of a set of answers in bounded memory: their number and largest,
+    exact always; their p99 and median by nearest rank, exact while there are at most
+    EXACT_UP_TO, and past that the upper edge of the log-spaced bin (BINS_PER_OCTAVE an
+    octave) that holds that rank, never below the true value and at most 1.1 % above it
+    (spec/11, 'A strict grade')."""
+
+    def __init__(self):
+        self.answers, self.max = 0, None
+        self.values, self.bins = [], None      # the errors one by one; past EXACT_UP_TO, bin counts
+
+    @classmethod
+    def of(cls, errors):
+        spread = cls()
+        for x in errors:
+            spread.add(x)
+        return spread
+
+    @property
+    def exact(self):
+        return self.bins is None
+
+    def add(self, x):
+        self.answers += 1
+        self.max = x if self.max is None else max(self.max, x)
+        if self.bins is None:
+            self.values.append(x)
+            if len(self.values) > EXACT_UP_TO:
+                self.bins = {}
+                for v in self.values:
+                    self.bins[_bin(v)] = self.bins.get(_bin(v), 0) + 1
+                self.values = []
+        else:
+            k = _bin(x)
+            self.bins[k] = self.bins.get(k, 0) + 1
+
+    def rank(self, share):
+        """The error at the nearest rank of `share` (a binned one as the class says)."""
+        if self.bins is None:
+            return nearest_rank(sorted(self.values), share)
+        rank, seen = max(1, math.ceil(share * self.answers)), 0
+        for k in sorted(self.bins):
+            seen += self.bins[k]
+            if seen >= rank:
+                return min(_top(k), self.max)
+        return self.max
+
+    def summary(self):
+        """{'answers', 'max', 'p99', 'median'} (None where there are no answers)."""
+        if not self.answers:
+            return {"answers": 0, "max": None, "p99": None, "median": None}
+        return {"answers": self.answers, "max": self.max, "p99": self.rank(0.99),
+                "median": self.rank(0.5)}
+
+
 def summary(errors):
     """{'answers', 'max', 'p99', 'median'} of a list of errors in ulps (None when empty)."""
-    ordered = sorted(errors)
-    if not ordered:
-        return {"answers": 0, "max": None, "p99": None, "median": None}
-    return {"answers": len(ordered), "max": ordered[-1], "p99": nearest_rank(ordered, 0.99),
-            "median": nearest_rank(ordered, 0.5)}
+    return Spread.of(errors).summary()
 
 
 def compact(x):

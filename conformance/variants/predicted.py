@@ -1,6 +1,9 @@
-"""Did the lab's C++ build fail exactly where spec/05 predicts?
+"""The third table of variants: the lab's C++ build, which must fail exactly where spec/05 predicts.
 
-    python -m conformance.clients.cpp.predicted LAB_REPORT.json
+    python -m conformance.variants.predicted LAB_REPORT.json
+
+(make check-cpp grades the lab build, conformance/clients/cpp, and runs this
+on its report.)
 
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', explains the
 lab's errors by rounding in a, b, c and b^2 - 4ac.  This script turns that
@@ -31,7 +34,7 @@ from collections import Counter, defaultdict
 from pathlib import Path
 
 from conformance import suite as vectors
-from conformance.operations import OPERATIONS, scene_interval, spheres_of
+from conformance.operations import OPERATIONS, spheres_of
 from conformance.precision import BINARY32
 from conformance.runner import diagnose
 
@@ -126,10 +129,7 @@ def may_fail(case, precision):
     if diagnose.RANGE_TAG in diagnose.problems(case, precision) or lab_range(case.input):
         return True
     valid = case.results[precision][0]
-    if OPERATIONS[case.operation].kind == "hits":
-        intervals = valid.get("t", [])
-    else:
-        intervals = [scene_interval(valid)] if valid.get("index", -1) >= 0 else []
+    intervals = OPERATIONS[case.operation].layout.form.t_intervals(valid)
     for sphere in spheres_of(case.input):
         roots, undetermined = lab_bound(case.input["ray"], sphere)
         if undetermined or _ratio(roots, intervals) >= 1:
