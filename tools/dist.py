@@ -10,9 +10,9 @@ writes, for the version in conformance/__init__.py:
   a `__main__.py`, runnable with a plain `python3 scenery-V.pyz run ...`;
 * scenery-vectors-V.tar.gz — the vectors, the schema and the CHANGELOG, for an
   implementation in another language;
-
-each of the four with LICENSE (the wheel in its dist-info/licenses/);
 * SHA256SUMS — `sha256sum -c SHA256SUMS` checks the four.
+
+Each of the four carries LICENSE (the wheel in its dist-info/licenses/).
 
 Every timestamp is SOURCE_DATE_EPOCH (fixed below), every archive member is
 written in name order with fixed modes and owners, so two runs, on any
