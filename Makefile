@@ -40,7 +40,7 @@ summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
 
 # The release files need hatchling and the standard library only, so dist has an
-# environment of its own (about 30 MB) rather than the 500 MB one: hatchling and its
+# environment of its own, hatchling alone, rather than the 500 MB one: hatchling and its
 # dependencies at the versions requirements.txt pins (pip's -c), nothing else.
 # DIST_PY=/some/python make dist uses an interpreter that has hatchling already.
 DIST_VENV := build/dist-venv
