@@ -7,6 +7,7 @@ import json
 import os
 import math
 import re
+import shlex
 import subprocess
 import sys
 import textwrap
@@ -347,16 +348,38 @@ def test_an_invalid_option_value_is_a_usage_error_naming_the_option(option, valu
     assert stop.value.code == 2 and f"argument {option}: '{value}'" in capsys.readouterr().err
 
 
-def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path):
-    """The runner ships with the standard library alone: on a terminal (a pty here), with tqdm
-    made unimportable, it draws its progress line and erases it."""
+def long_path_driver(tmp_path):
+    """The reference behind a script at a path of 200 characters or more (a driver deep in a
+    build tree): the progress line's label."""
+    where = tmp_path.joinpath(*["build-" + "x" * 60] * 3, "Release")
+    where.mkdir(parents=True)
+    driver = where / "driver"
+    driver.write_text(f"#!/bin/sh\nexec {shlex.join(REFERENCE)} \"$@\"\n")
+    driver.chmod(0o755)
+    assert len(str(driver)) >= 200
+    return str(driver)
+
+
+@pytest.mark.parametrize("columns, locale", [(40, "C"), (80, "C.UTF-8"), (300, "C.UTF-8")])
+def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path, columns, locale):
+    """The runner ships with the standard library alone: on a terminal (a pty here, `columns`
+    wide), with tqdm made unimportable, it draws its progress line and erases it; the line
+    leads with the count, so that a driver at a path of 200 characters, on a narrow terminal,
+    under any locale, still shows it, and it never wraps."""
+    import fcntl
     import os
     import pty
+    import struct
+    import termios
     (tmp_path / "tqdm.py").write_text("raise ImportError('the runner must not need tqdm')\n")
+    driver = long_path_driver(tmp_path)
     screen, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, columns, 0, 0))
+    env = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES") and not k.startswith("LC_")}
     runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
-                               str(vector_dir), "--", *REFERENCE], stdout=subprocess.PIPE, stderr=terminal,
-                              env={**os.environ, "PYTHONPATH": str(tmp_path)})
+                               str(vector_dir), "--", driver], stdout=subprocess.PIPE, stderr=terminal,
+                              env={**env, "PYTHONPATH": f"{tmp_path}{os.pathsep}{os.getcwd()}",
+                                   "LC_ALL": locale, "LANG": locale})
     os.close(terminal)
     out = runner.communicate(timeout=60)[0].decode()
     drawn = b""
@@ -367,8 +390,19 @@ def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path):
             break
     os.close(screen)
     assert runner.returncode == 0 and out.splitlines()[-1] == "PASS: 33 passed, 0 acceptable, 0 failed."
-    assert re.search(rb"\r[^\r]*: \d+/33 answers", drawn), drawn
+    assert re.search(rb"\r\d+/33 answers", drawn), drawn
     assert drawn.split(b"\r")[-2].strip() == b"" and b"Traceback" not in drawn
+    drawings = [d for d in drawn.split(b"\r") if d.strip()]
+    assert drawings and all(len(d) <= columns - 1 for d in drawn.split(b"\r")), drawn
+    assert all(re.match(rb"\d+/33 answers", d) for d in drawings), drawings
+    label = drawings[-1].split(b"answers/s", 1)[1].strip()
+    if columns < 60:                                    # the count first, what fits of the label
+        assert driver.encode().endswith(label.split(b"...")[-1])
+    elif columns >= len(driver) + 40:
+        assert label == driver.encode()                 # room for it all: whole
+    else:                                               # else its start and its program's name
+        assert label.endswith(b"/Release/driver") and b"..." in label
+        assert driver.encode().startswith(label.split(b"...")[0])
 
 
 def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
