@@ -56,7 +56,9 @@ exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
 malformed, missing, extra or duplicate answers); 2 bad usage (an option's
 value included), bad vectors, or a command that cannot be started (not
-found, not executable).
+found, not executable); 130 interrupted by Ctrl-C (the report, and --json,
+of what was graded by then).  SIGTERM and SIGHUP end the command with the
+checker.
 """
 
 
@@ -295,6 +297,9 @@ def main(argv=None, prog=None):
 def finish(report, args, prog):
     """Print the report (and write --json): the exit status."""
     sys.stdout.write(report.render(worst=args.worst, prog=prog))
+    if report.interrupted:      # said where a terminal shows it, if the report went to a file
+        print("interrupted: the command under test was stopped; the report is of the answers "
+              "graded before", file=sys.stderr)
     if args.json:
         try:
             write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n", make_parents=False)
@@ -433,8 +438,7 @@ def console(prog=None):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         status = 0
     except KeyboardInterrupt:
-        print("\ninterrupted: the command under test was stopped, and nothing was graded",
-              file=sys.stderr)
+        print("\ninterrupted", file=sys.stderr)     # before any command ran, or after the report
         status = 130    # the shell's status for a process ended by SIGINT
     sys.exit(status)
 

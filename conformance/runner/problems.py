@@ -91,6 +91,9 @@ def run_problems(run, answered, asked, command, timeout, cap, idle=False):
     so_far = f"after answering {answered} of {asked} cases"
     if run.start_error:
         return out + [f"could not start {command[0]!r}: {run.start_error}"]
+    if run.interrupted:
+        return out + [f"interrupted (Ctrl-C) and stopped {so_far}; the cases not answered "
+                      f"are not counted"]
     if run.timed_out:
         what = (f"neither read a case nor wrote an answer for {timeout:g} s" if idle
                 else f"timed out after {timeout:g} s")

@@ -11,6 +11,13 @@ answer) and a cap on the bytes of its standard output.  Its standard error
 never does: it is read to the end however much the command writes there
 (debug output is no fault), and only its last STDERR_KEPT bytes are kept,
 for the report.
+
+The command runs in a session of its own, so that a Ctrl-C at the terminal
+reaches the runner alone, which then stops the command and keeps what was
+read (`Run.interrupted`: the report of what was graded is printed); a
+SIGTERM or SIGHUP to the runner (`kill`, `timeout`, a closed terminal)
+takes the command's process group down first, then the runner, by that
+signal, as it would have died without a handler.
 """
 import os
 import queue
@@ -19,6 +26,7 @@ import subprocess
 import threading
 import time
 import traceback
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 STDERR_KEPT = 64 << 10      # bytes of the command's standard error kept: its tail
@@ -37,6 +45,7 @@ class Run:
     start_error: str = ""       # why the command could not be started at all
     stopped_reading: bool = False
     internal_error: str = ""    # a bug of ours: drawing a case or grading an answer raised
+    interrupted: bool = False   # SIGINT (Ctrl-C) stopped the run; what was read is handled
     seconds: float = 0.0
 
 
@@ -49,18 +58,28 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
     the lines' handling, so that a flood of output meets the cap however slow the handling:
     up to `buffered` blocks of 64 KiB wait to be handled (None: any number, which the cap
     bounds), and past that the reading waits.  Never raises for the command's sake; a
-    KeyboardInterrupt kills it and is raised again."""
+    KeyboardInterrupt (SIGINT) kills it, the lines read by then are handled, and the Run says
+    `interrupted`; SIGTERM and SIGHUP kill it and then the runner (the module's docstring)."""
     result = Run()
     started = time.monotonic()
-    try:
-        process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, start_new_session=True)
-    except OSError as exc:      # not found, not executable: say it as the system does
-        result.start_error = exc.strerror or str(exc)
-        return result
-    except ValueError as exc:
-        result.start_error = str(exc)
-        return result
+    with taken_down_with_us() as running:      # from before it starts: no moment unguarded
+        try:
+            process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                       stderr=subprocess.PIPE, start_new_session=True)
+        except OSError as exc:      # not found, not executable: say it as the system does
+            result.start_error = exc.strerror or str(exc)
+            return result
+        except ValueError as exc:
+            result.start_error = str(exc)
+            return result
+        running.append(process)
+        return _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
+                      keep_output, buffered)
+
+
+def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle, keep_output,
+           buffered):
+    """run's work once the command is started: the threads, the limits, the Run."""
     kept, tail = [], bytearray()
     stop = threading.Event()
     moved = [time.monotonic()]          # when either side last moved
@@ -164,16 +183,52 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             thread.join(timeout=5)
         threads[3].join()               # our own grading of what was read: no time limit
         stop.set()
-    except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
-        stop.set()
+    except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too,
+        result.interrupted = True       # and grade what it wrote before
         kill(process)
-        raise
+        process.wait()
+        started_threads = [t for t in threads if t.ident is not None]
+        for thread in started_threads:
+            if thread is not threads[3]:
+                thread.join(timeout=5)
+        if threads[3] in started_threads:
+            threads[3].join()   # bounded: what was read before the kill (buffered, or the cap)
+        stop.set()
     threads[0].join(timeout=5)
     result.status = process.returncode
     result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result
+
+
+TAKEN_DOWN = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+"""The signals that end the runner and, first, the command under test."""
+
+
+@contextmanager
+def taken_down_with_us():
+    """A list to put the process started in: while inside, SIGTERM and SIGHUP to the runner
+    kill its group, then the runner by the same signal (its default action, so that the exit
+    status says which).  Handlers can only be set on the main thread; elsewhere (a test's
+    thread) nothing is changed."""
+    running = []
+
+    def take_down(signum, frame):
+        for process in running:
+            kill(process)
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
+    before = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in TAKEN_DOWN:
+            before[signum] = signal.signal(signum, take_down)
+    try:
+        yield running
+    finally:
+        for signum, handler in before.items():
+            signal.signal(signum, handler)
 
 
 def kill(process):

@@ -91,6 +91,7 @@ class Report:
         self.output_problems = []        # what is wrong with the output, one line each
         self.notes = []                  # what the title leaves unsaid (a soak's skipped cases)
         self.started = True              # False: the command could not be started, nothing was run
+        self.interrupted = False         # True: Ctrl-C stopped the run; what was graded is here
         self.stderr, self.stderr_bytes = "", 0      # the tail of its standard error; its bytes
         self.printing = None             # digits.Printing when too few digits explain failures
         self.carried = None              # the digits that explain failures, when printing says so
@@ -217,7 +218,7 @@ class Report:
         return {
             "report_format": REPORT_FORMAT,
             "precision": self.precision, "source": self.source, "ok": self.ok,
-            "run_problems": self.run_problems,
+            "run_problems": self.run_problems, "interrupted": self.interrupted,
             "stderr": {"bytes": self.stderr_bytes, "tail": self.stderr},
             "suite_version": self.suite_version, "vectors_digest": self.vectors_digest,
             "generator_version": self.generator_version,
@@ -360,6 +361,8 @@ class Report:
             return f"PASS: {counts}."
         if not self.started:
             return "FAIL: the command could not be started; no case was run."
+        if self.interrupted:
+            return f"INTERRUPTED: {counts} of the cases answered before Ctrl-C."
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
         problems = f"; {len(self.problems)} problems with the run or its output" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."

@@ -287,11 +287,14 @@ class Session:
             if self.on_answer:
                 self.on_answer(self)
 
-    def finish(self, reproduce=None):
+    def finish(self, reproduce=None, interrupted=False):
         """The Report: the unanswered cases folded in, the digit count, the output's problems
-        (`reproduce(id)`: the command that runs a case again, if one ran)."""
+        (`reproduce(id)`: the command that runs a case again, if one ran; `interrupted`: the
+        user stopped the run, and the cases not answered are not counted, as not run)."""
         report = self.report
-        self.source.fold_unanswered(report, self.output)
+        report.interrupted = interrupted
+        if not interrupted:
+            self.source.fold_unanswered(report, self.output)
         printing = digits.printing(self.carried.digits, report, self.precision)
         if printing:
             report.explain_by_digits(printing)
@@ -367,7 +370,7 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, prog=PR
     if cases.regenerated:
         notes.append(f"{cases.regenerated} drawn again from their ids (answered after "
                      f"{window} more cases were written)")
-    if cases.asked < n and not report.run_problems:
+    if cases.asked < n and not report.run_problems and not report.interrupted:
         report.run_problems.append(f"the soak stopped after drawing {cases.asked} of {n} cases")
     report.notes = ["; ".join(notes)] if notes else []
     return report
@@ -380,7 +383,7 @@ def run_command(session, command, timeout, keep_output=False, reproduce=None, wa
     cap = problems.output_cap(wanted or source.asked)
     run = process.run(command, source.chunks(), session.read_line, timeout, cap, idle=source.idle,
                       keep_output=keep_output, buffered=source.buffered)
-    report = session.finish(reproduce if not run.start_error else None)
+    report = session.finish(reproduce if not run.start_error else None, run.interrupted)
     report.stderr, report.stderr_bytes = run.stderr, run.stderr_bytes
     report.started = not run.start_error
     report.reproduce = reproduce
@@ -389,9 +392,15 @@ def run_command(session, command, timeout, keep_output=False, reproduce=None, wa
     return run
 
 
+INTERRUPTED = 130
+"""The exit status of a run stopped by Ctrl-C: the shell's for a process ended by SIGINT."""
+
+
 def exit_status(report):
     """0: every case passed or was acceptable and the run was clean; 1: not; 2: the command
-    could not be started (a usage problem, not a failure)."""
+    could not be started (a usage problem, not a failure); INTERRUPTED: Ctrl-C stopped it."""
+    if report.interrupted:
+        return INTERRUPTED
     if not report.started:
         return 2
     return 0 if report.ok else 1
