@@ -330,7 +330,10 @@ def test_a_program_that_answers_nothing_gets_one_line_not_a_page_per_family(vect
                              "--", *fake(tmp_path, "import sys\nsys.stdin.read()\n"))
     lines = after_table(out)
     families = len({case.group for case in suite.select("binary64")})
-    some = f"errors/origin, errors/radius, errors/t, normal_at/center, normal_at/plane and {families - 5} more"
+    # by weight: sphere/chord's 5 cases, the 2 each of sphere/binary64-range and sphere/normalize,
+    # then the families of 1 case by name (tests/runner_vectors.py)
+    some = (f"sphere/chord, sphere/binary64-range, sphere/normalize, errors/origin, errors/radius "
+            f"and {families - 5} more")
     assert status == 1
     assert out.splitlines()[1] == "  ! exited with status 0 without answering any of the 33 cases"
     assert lines[1].startswith("  ! 33 cases got no answer: ")
@@ -1039,3 +1042,29 @@ def test_past_its_exact_limit_a_spread_bins_and_stays_within_its_stated_bound():
         true = nearest_rank(ordered, share)
         assert true <= binned[key] <= true * 2 ** (1 / BINS_PER_OCTAVE), (key, true, binned[key])
     assert Spread.of(errors[:EXACT_UP_TO]).summary()["median"] == nearest_rank(sorted(errors[:EXACT_UP_TO]), 0.5)
+
+
+def test_the_report_orders_failing_families_by_their_failures(vector_dir, suite):
+    """The family with the most failures is shown first, named first in the last line, and
+    its hint is the one the `spec` command at the end prints; ties go by name.  Here the
+    largest family (sphere/chord, refused: decision 9) comes after the others by name, and
+    plane/lab's one malformed answer cites another chapter (the answer protocol)."""
+    answers = reference_answers(vector_dir)
+    wrong = {"sphere/chord": 5, "sphere/normalize": 2, "plane/lab": 1, "errors/t": 1}   # by hand
+    for case_id in answers:
+        group = case_id.rsplit("/", 1)[0]
+        if group in wrong:
+            answers[case_id] = {"plane/lab": "1 2", "errors/t": "0 1 0"}.get(group, "error")
+    text = "\n".join(f"{k} {v}" for k, v in answers.items())
+    report = session.grade_text(suite, suite.select("binary64"), "binary64", text, "test")
+    assert {g: r["fail"] for g, r in report.rows().items() if r["fail"]} == wrong
+    out = report.render(worst=1, prog="scenery")
+    lines = out.splitlines()
+    sections = [l.split(":")[0] for l in lines if re.fullmatch(r"\S+: \d+ failed.*", l)]
+    assert sections == ["sphere/chord", "sphere/normalize", "errors/t", "plane/lab"]
+    assert lines[-1].endswith("in 4 families (sphere/chord, sphere/normalize, errors/t, plane/lab); "
+                              "1 problems with the run or its output.")
+    assert lines[lines.index("sphere/chord: 5 failed") + 2] == "        see spec/08-decisions.md, decision 9"
+    assert "        see spec/09-conformance.md, 'The answer protocol'" in lines
+    spec_line = next(l for l in lines if l.startswith("The spec travels"))
+    assert spec_line.startswith("The spec travels with the checker: scenery spec 08-decisions ")

@@ -173,10 +173,11 @@ class Report:
 
     @property
     def failed(self):
-        """The failed Verdicts: every one if the verdicts were kept, else those kept."""
+        """The failed Verdicts: every one if the verdicts were kept (in the order asked), else
+        those kept, in the report's order (by_weight, the worst first in each family)."""
         if self.kept_verdicts is not None:
             return [v for v in self.verdicts if v.status == FAIL]
-        return [v for _, row in sorted(self.families.items()) for v in row.ranked()]
+        return [v for _, row in self.by_weight() for v in row.ranked()]
 
     @property
     def verdicts(self):
@@ -320,12 +321,11 @@ class Report:
         program that answered nothing gets that line, not a page per family.  The lines, and
         the first Section a hint cites (None: none)."""
         out, cited = [], None
-        only_unanswered = sorted(g for g, row in self.families.items()
-                                 if row.unanswered and not row.answered_failures)
+        only_unanswered = [g for g, row in self.by_weight() if not row.answered_failures]
         if only_unanswered:
             out += ["", f"{len(only_unanswered)} families failed only by cases left unanswered: "
                         f"{name_some(only_unanswered)}"]
-        for group, row in sorted(self.families.items()):
+        for group, row in self.by_weight():
             if not row.answered_failures:
                 continue
             left = f", and {row.unanswered} unanswered" if row.unanswered else ""
@@ -348,9 +348,15 @@ class Report:
                            f"--json FILE {listed})")
         return out, cited
 
+    def by_weight(self):
+        """[(group, Family)] of the failing families, the most failures first (then by name):
+        the order the report shows them in, so that the largest are read first."""
+        return sorted(((g, row) for g, row in self.families.items() if row.failed),
+                      key=lambda item: (-item[1].failed, item[0]))
+
     def _verdict(self):
         rows = self.rows()
-        failing = [g for g, r in rows.items() if r[FAIL]]
+        failing = [g for g, _ in self.by_weight()]
         counts = (f"{sum(r[PASS] for r in rows.values())} passed, "
                   f"{sum(r[ACCEPTABLE] for r in rows.values())} acceptable, "
                   f"{sum(r[FAIL] for r in rows.values())} failed")
