@@ -91,7 +91,9 @@ def test_answer_shapes():
 @pytest.mark.parametrize("text, problem", [
     ("s 3 1 2", "count '3'"), ("s 1 1", "2 fields"), ("s 2 one 2", "'one' is not a number"),
     ("s 1.0 1 -1", "count '1.0'"), ("c -1 4", "needs t = -1"), ("c 1.5 4", "not an integer"),
-    ("c -2 -1", "neither an object"), ("p", "0 fields")])
+    ("c -2 -1", "neither an object"), ("p", "0 fields"),
+    ("p error extra", "nothing may follow 'error' (here: 'extra')"),
+    ("s error argument radius", "nothing may follow 'error' (here: 'argument radius')")])
 def test_malformed_answers_say_what_is_wrong(text, problem):
     ops = {"s": "sphere", "c": "scene", "p": "plane"}
     answer = answers.read(text, ops).by_id[text.split()[0]]

@@ -49,6 +49,8 @@ def parse(operation, fields, number, text):
 
     if fields == ["error"]:
         return Answer("error", number, text)
+    if fields[:1] == ["error"]:         # 'ID error argument t': the refusal says nothing more
+        return malformed(f"nothing may follow 'error' (here: '{' '.join(fields[1:])}')")
     values = [parse_number(w) for w in fields]
     if None in values:
         bad = fields[values.index(None)]
