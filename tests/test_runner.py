@@ -301,8 +301,46 @@ def test_a_program_that_cannot_start_is_a_usage_error_said_first(vector_dir, tmp
                                "--family", "lab-example", "--", str(program), "--fast")
     lines = out.splitlines()
     assert status == 2 and "Traceback" not in out + err
-    assert lines[1] == f"  ! could not start '{program}': {why}"
+    assert lines[1].startswith(f"  ! could not start '{program}': {why}")
     assert lines[2:] == ["", "FAIL: the command could not be started; no case was run."]
+
+
+def cannot_start(vector_dir, *command, cwd=None):
+    """The line that says why `command` could not be started (and that it is the only problem)."""
+    done = subprocess.run([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
+                           str(vector_dir), "--family", "lab-example", "--", *command],
+                          capture_output=True, text=True, timeout=120, cwd=cwd,
+                          env={**os.environ, "PYTHONPATH": os.getcwd()})
+    lines = done.stdout.splitlines()
+    assert done.returncode == 2 and "Traceback" not in done.stdout + done.stderr
+    assert lines[2:] == ["", "FAIL: the command could not be started; no case was run."]
+    return lines[1]
+
+
+def test_a_program_that_cannot_start_gets_its_likely_fix(vector_dir, tmp_path):
+    """The bare OS error, then the fix a new user needs: each made the way a user makes it."""
+    folder = tmp_path / "build"
+    folder.mkdir()
+    assert cannot_start(vector_dir, str(folder)).endswith(": it is a directory; give the program "
+                                                          "in it (a driver, not its folder)")
+    script = tmp_path / "driver.js"             # a script with no '#!' line, but its run bit
+    script.write_text("console.log('hi')\n")
+    script.chmod(0o755)
+    line = cannot_start(vector_dir, str(script))
+    assert "Exec format error" in line and "add a `#!` line first (`#!/usr/bin/env node`)" in line
+    assert f"or run it as `node {script}`" in line
+    plain = tmp_path / "driver"                 # a script with its '#!' line, no run bit
+    plain.write_text("#!/bin/sh\n")
+    assert cannot_start(vector_dir, str(plain)).endswith(
+        f"Permission denied: it has no run bit; `chmod +x {plain}` makes it a program")
+    line = cannot_start(vector_dir, "driver.js", cwd=tmp_path)   # here, but not on PATH
+    assert line.endswith("No such file or directory: a name without a '/' is looked up on PATH, "
+                         "and it is not there; did you mean ./driver.js?")
+    missing = tmp_path / "needs-node"
+    missing.write_text("#!/nonexistent/bin/node\n")
+    missing.chmod(0o755)
+    assert cannot_start(vector_dir, str(missing)).endswith(
+        "its `#!` line names /nonexistent/bin/node, which does not exist here")
 
 
 def test_a_crash_is_the_first_line_with_the_end_of_standard_error_below(vector_dir, tmp_path):

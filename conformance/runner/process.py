@@ -19,8 +19,10 @@ SIGTERM or SIGHUP to the runner (`kill`, `timeout`, a closed terminal)
 takes the command's process group down first, then the runner, by that
 signal, as it would have died without a handler.
 """
+import errno
 import os
 import queue
+import shlex
 import signal
 import subprocess
 import threading
@@ -66,8 +68,8 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
         try:
             process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                        stderr=subprocess.PIPE, start_new_session=True)
-        except OSError as exc:      # not found, not executable: say it as the system does
-            result.start_error = exc.strerror or str(exc)
+        except OSError as exc:      # not found, not executable: said with its likely fix
+            result.start_error = start_error(command, exc)
             return result
         except ValueError as exc:
             result.start_error = str(exc)
@@ -200,6 +202,51 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
     result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result
+
+
+INTERPRETERS = {".js": "node", ".mjs": "node", ".py": "python3", ".sh": "sh", ".rb": "ruby",
+                ".pl": "perl", ".lua": "lua", ".php": "php"}
+"""What runs a script by its name's ending, for the advice to a script with no '#!' line."""
+
+
+def start_error(command, exc):
+    """Why `command` could not be started (the OSError `exc` of starting it), as the system
+    says it and then what most likely fixes it: a directory, a script with no '#!' line, a
+    file without the run bit, a bare name that is in the current directory but not on PATH,
+    a '#!' line naming an interpreter that is not there."""
+    program = command[0]
+    said = exc.strerror or str(exc)
+    if os.path.isdir(program):
+        return f"{said}: it is a directory; give the program in it (a driver, not its folder)"
+    if exc.errno == errno.ENOEXEC:
+        runner = INTERPRETERS.get(os.path.splitext(program)[1].lower())
+        as_run = (f"run it as `{runner} {program}`" if runner
+                  else "run it with its interpreter (`node x.js`, `python3 x.py`)")
+        return (f"{said}: the system cannot run it as it is; if it is a script, add a `#!` line "
+                f"first (`#!/usr/bin/env {runner or 'node'}`) or {as_run}")
+    if exc.errno == errno.EACCES and os.path.isfile(program) and not os.access(program, os.X_OK):
+        return f"{said}: it has no run bit; `chmod +x {shlex.quote(program)}` makes it a program"
+    if exc.errno == errno.ENOENT:
+        if os.sep not in program and os.path.isfile(program):
+            return (f"{said}: a name without a '/' is looked up on PATH, and it is not there; did "
+                    f"you mean ./{program}?")
+        interpreter = shebang(program)
+        if interpreter and not os.path.exists(interpreter):
+            return f"{said}: its `#!` line names {interpreter}, which does not exist here"
+    return said
+
+
+def shebang(path):
+    """The interpreter a script's '#!' line names, or None (not a file, no such line)."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline(4096)
+    except OSError:
+        return None
+    if not first.startswith(b"#!"):
+        return None
+    words = first[2:].decode("utf-8", errors="replace").split()
+    return words[0] if words else None
 
 
 TAKEN_DOWN = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
