@@ -1108,3 +1108,83 @@ def test_the_report_orders_failing_families_by_their_failures(vector_dir, suite)
     assert "        see spec/09-conformance.md, 'The answer protocol'" in lines
     spec_line = next(l for l in lines if l.startswith("The spec travels"))
     assert spec_line.startswith("The spec travels with the checker: scenery spec 08-decisions ")
+
+
+# -- the output's encoding, and what a terminal would hide ----------------------------
+
+def test_a_byte_order_mark_or_utf16_is_told_from_the_first_bytes():
+    from conformance.runner import text
+    line = "sphere/lab-example/0000 2 1 3\r\n"
+    assert text.decode(line.encode()) == (line, None)
+    assert text.decode(b"\xef\xbb\xbf" + line.encode()) == (line, text.UTF8_BOM_FOUND)
+    for data, how in ((line.encode("utf-16"), "with a byte-order mark"),       # PowerShell's >
+                      (line.encode("utf-16-le"), "little-endian"), (line.encode("utf-16-be"), "big-endian")):
+        decoded, found = text.decode(data)
+        assert decoded == line and "looks like UTF-16" in found and how in found
+    decoded, found = text.decode(b"sphere/x \xff 1\n")      # no UTF-8: the byte kept, escaped
+    assert decoded == "sphere/x \\xff 1\n" and found is None
+    assert text.escape("\ufeffsphere/x\x1b[31m\x00") == "\\ufeffsphere/x\\x1b[31m\\x00"
+    # fed in small blocks, the text is the same: the codec is told once enough bytes have come
+    decoder, out = text.Decoder(), ""
+    data = (line * 40).encode("utf-16")
+    for i in range(0, len(data), 7):
+        out += decoder.decode(data[i:i + 7])
+    assert out + decoder.decode(b"", final=True) == line * 40 and "UTF-16" in decoder.found
+
+
+@pytest.mark.parametrize("encode, found", [
+    (lambda t: b"\xef\xbb\xbf" + t.encode(), "the output starts with a UTF-8 byte-order mark"),
+    (lambda t: t.replace("\n", "\r\n").encode("utf-16"), "the output looks like UTF-16 with a "
+                                                          "byte-order mark (PowerShell's `>` writes it)")],
+    ids=["bom", "utf-16"])
+def test_a_results_file_with_a_byte_order_mark_or_in_utf16_is_graded_and_said(vector_dir, tmp_path,
+                                                                              encode, found):
+    """Every answer is graded, the first included (its id would not match with the mark
+    before it), and the output's problem says what was found: the exit status is 1."""
+    text = "".join(f"{k} {v}\n" for k, v in reference_answers(vector_dir).items())
+    results = tmp_path / "answers.txt"
+    results.write_bytes(encode(text))
+    status, out, _ = run_cli("grade", "--precision", "binary64", "--vectors", str(vector_dir), str(results))
+    assert status == 1
+    assert out.splitlines()[-1] == "FAIL: 33 passed, 0 acceptable, 0 failed; 1 problems with the run or its output."
+    assert f"  ! {found}" in out and "answers for ids that are no case" not in out
+
+
+def test_a_driver_printing_a_byte_order_mark_first_is_graded_and_a_stray_one_shown_escaped(vector_dir, tmp_path):
+    good = reference_answers(vector_dir)
+    first, *rest = good.items()
+    command = fake(tmp_path, f"""
+        import sys
+        sys.stdin.read()
+        out = sys.stdout.buffer
+        out.write(b"\\xef\\xbb\\xbf")
+        for k, v in {json.dumps(good)}.items():
+            out.write(f"{{k}} {{v}}\\n".encode())
+        out.write("\\ufeffsphere/nope/0000 2 1 3\\n".encode())     # a second mark, mid-output
+        """)
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
+    assert status == 1 and "FAIL: 33 passed, 0 acceptable, 0 failed;" in out
+    assert "  ! the output starts with a UTF-8 byte-order mark" in out
+    assert "1 answers for ids that are no case: line 34 '\\ufeffsphere/nope/0000 2 1 3'" in out
+
+
+def test_junk_printed_in_a_loop_is_counted_not_kept(vector_dir, tmp_path):
+    """A driver printing junk until the cap stops it: the runner keeps a few examples and a
+    count, and its memory stays within the cap's room (16 MiB of output waiting to be read)
+    of a quiet run's, not the hundreds of MB holding the junk would take."""
+    def peak(command):
+        runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
+                                   str(vector_dir), "--", *command], stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True)
+        out = runner.stdout.read()
+        _, status, usage = os.wait4(runner.pid, 0)
+        runner.returncode = os.waitstatus_to_exitcode(status)
+        return out, usage.ru_maxrss << 10          # kilobytes on Linux
+    quiet_out, quiet = peak(fake(tmp_path, "import sys\nsys.stdin.read()\n"))
+    junk = tmp_path / "junk.py"
+    junk.write_text("import sys\nline = 'junk ' * 20 + '\\n'\nwhile True:\n    sys.stdout.write(line * 1000)\n")
+    out, loud = peak([PY, str(junk)])
+    lines = [l for l in out.splitlines() if "lines that are no answer" in l]
+    count = int(re.search(r"! (\d+) lines that are no answer", lines[0]).group(1))
+    assert count > (16 << 20) // 101 - 1 and lines[0].count("'junk junk") == 3      # 3 examples
+    assert loud < quiet + (48 << 20), (quiet, loud)

@@ -285,7 +285,7 @@ def main(argv=None, prog=None):
                                        keep_verdicts=False)
     else:
         try:
-            text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
+            text = sys.stdin.buffer.read() if args.results == "-" else Path(args.results).read_bytes()
         except OSError as exc:
             print(f"error: cannot read {args.results}: {exc}", file=sys.stderr)
             return 2

@@ -8,6 +8,7 @@ first few examples, so that a soak of any length keeps a few lines), and
 """
 from . import process
 from .report import shorten
+from .text import escape
 
 OUTPUT_CAP_PER_CASE = 1000
 OUTPUT_CAP_FLOOR = 16 << 20
@@ -33,7 +34,8 @@ class Noted:
             self.examples.append(example)
 
     def __str__(self):
-        return "; ".join(map(str, self.examples)) + (" ..." if self.count > EXAMPLES else "")
+        """The examples, what a terminal would hide in them escaped (text.escape)."""
+        return "; ".join(escape(str(e)) for e in self.examples) + (" ..." if self.count > EXAMPLES else "")
 
 
 class Output:
@@ -47,11 +49,12 @@ class Output:
         self.garbage = Noted()       # lines with no case id first
         self.duplicated = Noted()    # cases answered more than once
         self.nan = Noted()           # answers with a NaN
+        self.found = None            # what its first bytes say of its encoding (text.detect)
 
     def problems(self, reproduce=None):
         """The lines, one per kind, in the order a reader fixes them; `reproduce(id)`, if
         given, is the command that runs a case again, said for the first unanswered one."""
-        out = []
+        out = [self.found] if self.found else []       # first: it explains the lines below
         if self.not_asked.count:
             out.append(f"{self.not_asked.count} answers for cases that were not asked: {self.not_asked}")
         if self.unanswered.count:

@@ -31,6 +31,8 @@ import traceback
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+from . import text
+
 STDERR_KEPT = 64 << 10      # bytes of the command's standard error kept: its tail
 LINE_LIMIT = 1 << 16        # bytes read as one line at most: a longer one is cut in pieces
 TICK = 0.25                 # seconds between the watcher's looks at the clock
@@ -48,6 +50,7 @@ class Run:
     stopped_reading: bool = False
     internal_error: str = ""    # a bug of ours: drawing a case or grading an answer raised
     interrupted: bool = False   # SIGINT (Ctrl-C) stopped the run; what was read is handled
+    found: str = None           # what its output's first bytes say of its encoding (text.detect)
     seconds: float = 0.0
 
 
@@ -135,21 +138,27 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
         hand_on(None)
 
     def handle():
-        number, partial = 0, b""
+        number, partial, decoder = 0, "", text.Decoder()
         try:
             while (block := blocks.get()) is not None:
                 if stop.is_set():
                     continue            # drained, not handled: the run has failed already
-                lines = (partial + block).split(b"\n")
+                lines = (partial + decoder.decode(block)).split("\n")
                 partial = lines.pop()
                 if len(partial) > LINE_LIMIT:       # a line without end is read in pieces
                     lines.append(partial)
-                    partial = b""
-                for raw in lines:
+                    partial = ""
+                for line in lines:
                     number += 1
-                    on_line(number, raw.decode("utf-8", errors="replace"))
-            if partial and not stop.is_set():
-                on_line(number + 1, partial.decode("utf-8", errors="replace"))
+                    on_line(number, line)
+            partial += decoder.decode(b"", final=True)
+            result.found = decoder.found
+            if stop.is_set():
+                return
+            rest = partial.split("\n")             # more than one line if all was held back
+            for line in rest if rest[-1] else rest[:-1]:
+                number += 1
+                on_line(number, line)
         except Exception:               # the grader failed
             failed()
             while blocks.get() is not None:

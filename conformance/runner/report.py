@@ -10,6 +10,7 @@ from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints, ulps
 from ..precision import is_binary32
 from .numbers import show
+from .text import escape
 
 STDERR_LINES = 8       # the command's standard error shown: its last lines,
 LINE_WIDTH = 120       # each cut to this many characters
@@ -421,7 +422,7 @@ def _case_lines(v, precision):
         lines.append("      or:       " + "; ".join(
             f"{show_outcome(o, case, precision)} ({', '.join(o.get('flags', [])) or 'acceptable'})"
             for o in others))
-    lines.append(f"      answer:   {v.answer.text if v.answer else '(none)'}")
+    lines.append(f"      answer:   {escape(v.answer.text) if v.answer else '(none)'}")
     if case.flags:
         lines.append(f"      flags:    {', '.join(case.flags)}")
     return lines

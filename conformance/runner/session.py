@@ -41,6 +41,7 @@ from ..progress import progress
 from ..suite import FAIL, FLAT_HEADER
 from . import answers as answer_protocol
 from . import digits, problems, process
+from . import text as output_text
 from .grading import Verdict, grade
 from .report import Report
 
@@ -313,9 +314,13 @@ def grade_text(suite, cases, precision, text, source, offline=False, max_ulps=No
                keep_verdicts=True):
     """The Report on answer `text` for `cases` of `suite` (`source`: what the text is, for the
     title; `offline`: a results file, whose answers to cases not asked are no problem;
-    `max_ulps`: the strict grade's bound; `keep_verdicts`: keep every Verdict)."""
+    `max_ulps`: the strict grade's bound; `keep_verdicts`: keep every Verdict).  `text` may
+    be bytes, as a results file is read: its encoding is then told from its first bytes
+    (conformance/runner/text.py), and a byte-order mark or UTF-16 is said."""
     session = Session(SuiteCases(suite, cases), precision, max_ulps, offline,
                       _suite_report(suite, precision, source, max_ulps, keep_verdicts))
+    if isinstance(text, bytes):
+        text, session.output.found = output_text.decode(text)
     for number, line in enumerate(text.splitlines(), 1):
         session.read_line(number, line)
     return session.finish()
@@ -383,6 +388,7 @@ def run_command(session, command, timeout, keep_output=False, reproduce=None, wa
     cap = problems.output_cap(wanted or source.asked)
     run = process.run(command, source.chunks(), session.read_line, timeout, cap, idle=source.idle,
                       keep_output=keep_output, buffered=source.buffered)
+    session.output.found = run.found
     report = session.finish(reproduce if not run.start_error else None, run.interrupted)
     report.stderr, report.stderr_bytes = run.stderr, run.stderr_bytes
     report.started = not run.start_error
