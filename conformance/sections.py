@@ -54,14 +54,52 @@ def chapters():
 
 
 def chapter(ref):
-    """The chapter file a citation names ('spec/05-sphere.md', '05-sphere', 'spec/05', '5'),
-    or None (a name that is not the numbered chapter's, '05-plane', names none)."""
+    """The chapter file a citation names ('spec/05-sphere.md', '05-sphere', 'spec/05', '5',
+    'sphere', or a prefix of one chapter's name alone: 'sph'), or None (a name that is not
+    the numbered chapter's, '05-plane', names none; so does a prefix of several)."""
+    found = chapter_candidates(ref)
+    return found[0] if len(found) == 1 else None
+
+
+def chapter_candidates(ref):
+    """The chapter files `ref` may name: one, by its number (with its own name, if any) or
+    its name; else every chapter whose name `ref` begins (case aside; none, one or several)."""
     named = re.fullmatch(r"(?:spec/)?(\d+)(-[a-z0-9-]+)?(?:\.md)?", ref)
     if named:
         for name, path in chapters().items():
             if int(name[:2]) == int(named.group(1)):
-                return path if named.group(2) in (None, name[2:-3]) else None
-    return None
+                return [path] if named.group(2) in (None, name[2:-3]) else []
+        return []
+    word = ref.casefold().removesuffix(".md")
+    by_name = {name[3:-3]: path for name, path in chapters().items()}
+    if word in by_name:
+        return [by_name[word]]
+    return [path for name, path in by_name.items() if word and name.startswith(word)]
+
+
+DECISIONS = "08-decisions.md"
+DECISION = re.compile(r"decisions? +(\d+)", re.IGNORECASE)
+"""How a citation names one of chapter 8's numbered decisions: 'decision 10'."""
+
+
+def decision_number(text):
+    """N of 'decision N' (any case), or None."""
+    named = DECISION.fullmatch(" ".join(text.split()))
+    return int(named.group(1)) if named else None
+
+
+def decision_text(text, number):
+    """Decision `number` of chapter 8's `text` — the list item that carries the anchor
+    `<a id="decision-N"></a>`, down to the next item or heading — as a terminal shows it
+    (readable); None if there is no such decision."""
+    lines = text.splitlines()
+    anchor = f'<a id="decision-{number}"></a>'
+    start = next((i for i, line in enumerate(lines) if anchor in line), None)
+    if start is None:
+        return None
+    end = next((i for i in range(start + 1, len(lines))
+                if re.match(r"\d+\. |#", lines[i])), len(lines))
+    return readable("\n".join(lines[start:end]).rstrip() + "\n")
 
 
 def plain(text):

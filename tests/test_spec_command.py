@@ -1,6 +1,7 @@
 """`spec`: the chapters travel with the checker, and every section a report or a flag cites
 prints by its chapter and heading (the installed wheel and the zipapp: tests/test_dist.py)."""
 import os
+import re
 import shlex
 import subprocess
 import sys
@@ -106,3 +107,48 @@ def test_the_report_ends_with_the_command_for_a_section_it_cites(tmp_path, capsy
     args = shlex.split(line.split("scenery spec ", 1)[1].split(" prints ", 1)[0])
     first_cited = next(l for l in out.splitlines() if l.startswith("        see "))
     assert f"spec/{args[0]}.md" in first_cited and (len(args) == 1 or args[1] in first_cited)
+
+
+def test_a_chapter_prints_by_its_name_or_a_unique_start_of_it(capsys):
+    whole = (SPEC / "05-sphere.md").read_text()
+    for ref in ("sphere", "Sphere", "sph", "05-sphere.md"):
+        assert spec(capsys, ref)[:2] == (0, whole), ref
+    assert spec(capsys, "dec")[1] == (SPEC / "08-decisions.md").read_text()
+    # a full name wins over the longer names it begins (15-rounding-once, 16-rounding-once-...)
+    assert spec(capsys, "rounding-once")[1] == (SPEC / "15-rounding-once.md").read_text()
+
+
+def test_an_ambiguous_start_of_a_name_is_an_error_listing_the_chapters_it_begins(capsys):
+    status, out, err = spec(capsys, "round")
+    assert status == 2 and out == ""
+    assert "no chapter 'round' ('round' is the start of 15-rounding-once and " \
+           "16-rounding-once-other-operations: say which)" in err
+    status, _, err = spec(capsys, "nothing-like-it")
+    assert status == 2 and "no chapter 'nothing-like-it';" in err
+
+
+def test_a_decision_prints_alone_however_it_is_named(capsys):
+    """'decision 10' is the list item with its anchor in chapter 8, down to decision 11."""
+    text = (SPEC / "08-decisions.md").read_text()
+    start = text.index('10. <a id="decision-10"></a>')
+    item = readable(text[start:text.index('11. <a id="decision-11"></a>')].rstrip() + "\n")
+    assert item.startswith("10. **A hit farther than the largest binary64 is no hit.**")
+    for args in (("decision", "10"), ("decision 10",), ("08-decisions", "decision 10"),
+                 ("8", "Decision 10"), ("decisions", "10")):
+        assert spec(capsys, *args)[:2] == (0, item), args
+    last = max(int(n) for n in re.findall(r'<a id="decision-(\d+)"></a>', text))
+    status, out, _ = spec(capsys, "decision", str(last))
+    assert status == 0 and out.startswith(f"{last}. ") and "\n#" not in out
+    status, _, err = spec(capsys, "decision", str(last + 1))
+    assert status == 2 and f"08-decisions.md has no decision {last + 1}" in err
+
+
+def test_every_decision_a_hint_or_flag_cites_prints(capsys):
+    """The hints and flags cite 'decision N' as a Section's detail: each prints by that name."""
+    cited = {s.detail for hint in TABLE for s in hint.sections if s.detail.startswith("decision ")}
+    cited |= {s.detail for flag in FLAGS.values() for s in getattr(flag, "sections", ())
+              if s.detail.startswith("decision ")}
+    assert cited
+    for detail in sorted(cited):
+        status, out, _ = spec(capsys, detail)
+        assert status == 0 and out.startswith(detail.split()[1] + ". "), detail

@@ -17,7 +17,8 @@ from ..generator.writer import write_all
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
 from ..progress import progress
-from ..sections import chapter, chapters, headings, plain, section_text
+from ..sections import (DECISIONS, chapter_candidates, chapters, decision_number, decision_text,
+                        headings, plain, section_text)
 from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import session
 from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
@@ -225,10 +226,12 @@ def parser(prog=None):
 
     reading = commands.add_parser(
         "spec", help="print a chapter of the spec, or the section of it a report cites",
-        description="Print the spec's chapter CHAPTER ('05-sphere', '5' or 'spec/05-sphere.md'), "
-                    "or only its section HEADING (the chapters travel with the checker); with "
-                    "neither, list the chapters.",
-        epilog=f"example: {prog} spec 05-sphere \"Where the lab's formulas lose accuracy\"",
+        description="Print the spec's chapter CHAPTER ('05-sphere', '5', 'spec/05-sphere.md', "
+                    "'sphere', or the start of one chapter's name: 'sph'), or only its section "
+                    "HEADING, or a decision of chapter 8 by its number: decision 10; the chapters "
+                    "travel with the checker.  With neither, list the chapters.",
+        epilog=f"examples:\n  {prog} spec 05-sphere \"Where the lab's formulas lose accuracy\"\n"
+               f"  {prog} spec sphere\n  {prog} spec decision 10",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     reading.add_argument("chapter", nargs="?", metavar="CHAPTER")
     reading.add_argument("heading", nargs="?", metavar="HEADING")
@@ -409,12 +412,25 @@ def print_spec(ref, heading, prog):
                           if level == 1), "")
             print(f"{name[:-3]:<34} {plain(title)}")
         return 0
-    path = chapter(ref)
-    if path is None:
-        return usage(f"no chapter '{ref}'; '{prog} spec' lists them")
+    wanted = decision_number(ref if heading is None else f"{ref} {heading}")
+    if wanted is not None:                  # 'spec decision 10', 'spec "decision 10"'
+        ref, heading = DECISIONS, f"decision {wanted}"
+    found = chapter_candidates(ref)
+    if len(found) != 1:
+        some = (f" ('{ref}' is the start of {' and '.join(p.name[:-3] for p in found)}: say "
+                f"which)" if found else "")
+        return usage(f"no chapter '{ref}'{some}; '{prog} spec' lists them")
+    path = found[0]
     text = path.read_text(encoding="utf-8")
     if heading is None:
         sys.stdout.write(text)
+        return 0
+    if path.name == DECISIONS and decision_number(heading) is not None:
+        item = decision_text(text, decision_number(heading))
+        if item is None:
+            return usage(f"{path.name} has no {heading}; '{prog} spec {path.name[:-3]}' lists "
+                         f"the decisions")
+        sys.stdout.write(item)
         return 0
     section = section_text(text, heading)
     if section is None:
