@@ -21,6 +21,7 @@ from ..sections import (DECISIONS, chapter_candidates, chapters, decision_number
                         headings, plain, section_text)
 from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import session
+from .junit import junit_xml
 from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
 
 
@@ -165,6 +166,10 @@ def parser(prog=None):
                          help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
         sub.add_argument("--json", type=output_file, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
+        sub.add_argument("--junit", type=output_file, metavar="FILE",
+                         help="also write the report as JUnit XML, for CI systems and graders: "
+                              "a testsuite per family, a testcase per failure with the command "
+                              "that runs it again (spec/11, 'In CI')")
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
                          help="the strict grade: also fail an answer to a case with no flag that "
                               "makes the outcome uncertain if it is more than X ulps of the exact "
@@ -303,12 +308,14 @@ def finish(report, args, prog):
     if report.interrupted:      # said where a terminal shows it, if the report went to a file
         print("interrupted: the command under test was stopped; the report is of the answers "
               "graded before", file=sys.stderr)
-    if args.json:
-        try:
-            write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n", make_parents=False)
-        except OSError as exc:
-            print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
-            return 2
+    for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
+                             (args.junit, "JUnit XML", lambda: junit_xml(report))):
+        if path:
+            try:
+                write_atomically(path, form(), make_parents=False)
+            except OSError as exc:
+                print(f"error: cannot write the {what} report {path}: {exc}", file=sys.stderr)
+                return 2
     return session.exit_status(report)
 
 

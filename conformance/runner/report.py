@@ -339,7 +339,7 @@ class Report:
                 out.append(f"        see {hint.where}")
                 cited = cited or hint.sections[0]
             for v in row.ranked()[:worst]:
-                out += _case_lines(v, self.precision)
+                out += case_lines(v, self.precision)
                 if self.reproduce:
                     out.append(f"      again:    {self.reproduce(v.case.id)}")
             if row.answered_failures > worst:
@@ -408,7 +408,8 @@ def _severity(v):
     return math.inf if v.multiple is None else v.multiple
 
 
-def _case_lines(v, precision):
+def case_lines(v, precision):
+    """The lines that show one failure: its id and reason, inputs, expected outcome, answer."""
     case = v.case
     lines = [f"  {case.id}: {v.reason}"]
     if case.comment:
