@@ -198,14 +198,15 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
         result.interrupted = True       # and grade what it wrote before
         kill(process)
         process.wait()
-        started_threads = [t for t in threads if t.ident is not None]
-        for thread in started_threads:
-            if thread is not threads[3]:
+        reading, draining, handling = threads[1:]   # those started: it may come at any time
+        for thread in (reading, draining):
+            if thread.ident is not None:
                 thread.join(timeout=5)
-        if threads[3] in started_threads:
-            threads[3].join()   # bounded: what was read before the kill (buffered, or the cap)
+        if handling.ident is not None:
+            handling.join()     # bounded: what was read before the kill (buffered, or the cap)
         stop.set()
-    threads[0].join(timeout=5)
+    if threads[0].ident is not None:
+        threads[0].join(timeout=5)
     result.status = process.returncode
     result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")
