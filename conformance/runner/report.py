@@ -316,7 +316,7 @@ class Report:
         return out
 
     def _failures(self, worst):
-        """Each failing family's hints and worst cases.  An unanswered case has nothing to show
+        """Each failing family's hints and worst cases, by weight (by_weight).  An unanswered case has nothing to show
         but its id (the problems above list them), so a family's examples are its answered
         failures, and the families that failed by unanswered cases alone share one line: a
         program that answered nothing gets that line, not a page per family.  The lines, and
