@@ -316,11 +316,11 @@ class Report:
         return out
 
     def _failures(self, worst):
-        """Each failing family's hints and worst cases, by weight (by_weight).  An unanswered case has nothing to show
-        but its id (the problems above list them), so a family's examples are its answered
-        failures, and the families that failed by unanswered cases alone share one line: a
-        program that answered nothing gets that line, not a page per family.  The lines, and
-        the first Section a hint cites (None: none)."""
+        """Each failing family's hints and worst cases, by weight (by_weight).  An unanswered
+        case has nothing to show but its id (the problems above list them), so a family's
+        examples are its answered failures, and the families that failed by unanswered cases
+        alone share one line: a program that answered nothing gets that line, not a page per
+        family.  The lines, and the first Section a hint cites (None: none)."""
         out, cited = [], None
         only_unanswered = [g for g, row in self.by_weight() if not row.answered_failures]
         if only_unanswered:
