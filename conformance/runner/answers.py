@@ -47,10 +47,10 @@ def parse(operation, fields, number, text):
         return Answer("malformed", number, text,
                       problem=f"{problem} (a {operation} answer is 'ID {op.answer}' or 'ID error')")
 
-    if fields == ["error"]:
+    if fields[:1] == ["error"]:
+        if fields[1:]:                  # 'ID error argument t': the refusal says nothing more
+            return malformed(f"nothing may follow 'error' (here: '{' '.join(fields[1:])}')")
         return Answer("error", number, text)
-    if fields[:1] == ["error"]:         # 'ID error argument t': the refusal says nothing more
-        return malformed(f"nothing may follow 'error' (here: '{' '.join(fields[1:])}')")
     values = [parse_number(w) for w in fields]
     if None in values:
         bad = fields[values.index(None)]
