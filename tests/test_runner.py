@@ -8,6 +8,7 @@ import json
 import os
 import math
 import re
+import shlex
 import subprocess
 import sys
 import textwrap
@@ -91,7 +92,9 @@ def test_answer_shapes():
 @pytest.mark.parametrize("text, problem", [
     ("s 3 1 2", "count '3'"), ("s 1 1", "2 fields"), ("s 2 one 2", "'one' is not a number"),
     ("s 1.0 1 -1", "count '1.0'"), ("c -1 4", "needs t = -1"), ("c 1.5 4", "not an integer"),
-    ("c -2 -1", "neither an object"), ("p", "0 fields")])
+    ("c -2 -1", "neither an object"), ("p", "0 fields"),
+    ("p error extra", "nothing may follow 'error' (here: 'extra')"),
+    ("s error argument radius", "nothing may follow 'error' (here: 'argument radius')")])
 def test_malformed_answers_say_what_is_wrong(text, problem):
     ops = {"s": "sphere", "c": "scene", "p": "plane"}
     answer = answers.read(text, ops).by_id[text.split()[0]]
@@ -299,8 +302,46 @@ def test_a_program_that_cannot_start_is_a_usage_error_said_first(vector_dir, tmp
                                "--family", "lab-example", "--", str(program), "--fast")
     lines = out.splitlines()
     assert status == 2 and "Traceback" not in out + err
-    assert lines[1] == f"  ! could not start '{program}': {why}"
+    assert lines[1].startswith(f"  ! could not start '{program}': {why}")
     assert lines[2:] == ["", "FAIL: the command could not be started; no case was run."]
+
+
+def cannot_start(vector_dir, *command, cwd=None):
+    """The line that says why `command` could not be started (and that it is the only problem)."""
+    done = subprocess.run([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
+                           str(vector_dir), "--family", "lab-example", "--", *command],
+                          capture_output=True, text=True, timeout=120, cwd=cwd,
+                          env={**os.environ, "PYTHONPATH": os.getcwd()})
+    lines = done.stdout.splitlines()
+    assert done.returncode == 2 and "Traceback" not in done.stdout + done.stderr
+    assert lines[2:] == ["", "FAIL: the command could not be started; no case was run."]
+    return lines[1]
+
+
+def test_a_program_that_cannot_start_gets_its_likely_fix(vector_dir, tmp_path):
+    """The bare OS error, then the fix a new user needs: each made the way a user makes it."""
+    folder = tmp_path / "build"
+    folder.mkdir()
+    assert cannot_start(vector_dir, str(folder)).endswith(": it is a directory; give the program "
+                                                          "in it (a driver, not its folder)")
+    script = tmp_path / "driver.js"             # a script with no '#!' line, but its run bit
+    script.write_text("console.log('hi')\n")
+    script.chmod(0o755)
+    line = cannot_start(vector_dir, str(script))
+    assert "Exec format error" in line and "add a `#!` line first (`#!/usr/bin/env node`)" in line
+    assert f"or run it as `node {script}`" in line
+    plain = tmp_path / "driver"                 # a script with its '#!' line, no run bit
+    plain.write_text("#!/bin/sh\n")
+    assert cannot_start(vector_dir, str(plain)).endswith(
+        f"Permission denied: it has no run bit; `chmod +x {plain}` makes it a program")
+    line = cannot_start(vector_dir, "driver.js", cwd=tmp_path)   # here, but not on PATH
+    assert line.endswith("No such file or directory: a name without a '/' is looked up on PATH, "
+                         "and it is not there; did you mean ./driver.js?")
+    missing = tmp_path / "needs-node"
+    missing.write_text("#!/nonexistent/bin/node\n")
+    missing.chmod(0o755)
+    assert cannot_start(vector_dir, str(missing)).endswith(
+        "its `#!` line names /nonexistent/bin/node, which does not exist here")
 
 
 def test_a_crash_is_the_first_line_with_the_end_of_standard_error_below(vector_dir, tmp_path):
@@ -330,7 +371,10 @@ def test_a_program_that_answers_nothing_gets_one_line_not_a_page_per_family(vect
                              "--", *fake(tmp_path, "import sys\nsys.stdin.read()\n"))
     lines = after_table(out)
     families = len({case.group for case in suite.select("binary64")})
-    some = f"errors/origin, errors/radius, errors/t, normal_at/center, normal_at/plane and {families - 5} more"
+    # by weight: sphere/chord's 5 cases, the 2 each of sphere/binary64-range and sphere/normalize,
+    # then the families of 1 case by name (tests/runner_vectors.py)
+    some = (f"sphere/chord, sphere/binary64-range, sphere/normalize, errors/origin, errors/radius "
+            f"and {families - 5} more")
     assert status == 1
     assert out.splitlines()[1] == "  ! exited with status 0 without answering any of the 33 cases"
     assert lines[1].startswith("  ! 33 cases got no answer: ")
@@ -348,16 +392,38 @@ def test_an_invalid_option_value_is_a_usage_error_naming_the_option(option, valu
     assert stop.value.code == 2 and f"argument {option}: '{value}'" in capsys.readouterr().err
 
 
-def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path):
-    """The runner ships with the standard library alone: on a terminal (a pty here), with tqdm
-    made unimportable, it draws its progress line and erases it."""
+def long_path_driver(tmp_path):
+    """The reference behind a script at a path of 200 characters or more (a driver deep in a
+    build tree): the progress line's label."""
+    where = tmp_path.joinpath(*["build-" + "x" * 60] * 3, "Release")
+    where.mkdir(parents=True)
+    driver = where / "driver"
+    driver.write_text(f"#!/bin/sh\nexec {shlex.join(REFERENCE)} \"$@\"\n")
+    driver.chmod(0o755)
+    assert len(str(driver)) >= 200
+    return str(driver)
+
+
+@pytest.mark.parametrize("columns, locale", [(40, "C"), (80, "C.UTF-8"), (300, "C.UTF-8")])
+def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path, columns, locale):
+    """The runner ships with the standard library alone: on a terminal (a pty here, `columns`
+    wide), with tqdm made unimportable, it draws its progress line and erases it; the line
+    leads with the count, so that a driver at a path of 200 characters, on a narrow terminal,
+    under any locale, still shows it, and it never wraps."""
+    import fcntl
     import os
     import pty
+    import struct
+    import termios
     (tmp_path / "tqdm.py").write_text("raise ImportError('the runner must not need tqdm')\n")
+    driver = long_path_driver(tmp_path)
     screen, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 24, columns, 0, 0))
+    env = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES") and not k.startswith("LC_")}
     runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
-                               str(vector_dir), "--", *REFERENCE], stdout=subprocess.PIPE, stderr=terminal,
-                              env={**os.environ, "PYTHONPATH": str(tmp_path)})
+                               str(vector_dir), "--", driver], stdout=subprocess.PIPE, stderr=terminal,
+                              env={**env, "PYTHONPATH": f"{tmp_path}{os.pathsep}{os.getcwd()}",
+                                   "LC_ALL": locale, "LANG": locale})
     os.close(terminal)
     out = runner.communicate(timeout=60)[0].decode()
     drawn = b""
@@ -368,8 +434,19 @@ def test_the_progress_line_on_a_terminal_needs_no_tqdm(vector_dir, tmp_path):
             break
     os.close(screen)
     assert runner.returncode == 0 and out.splitlines()[-1] == "PASS: 33 passed, 0 acceptable, 0 failed."
-    assert re.search(rb"\r[^\r]*: \d+/33 answers", drawn), drawn
+    assert re.search(rb"\r\d+/33 answers", drawn), drawn
     assert drawn.split(b"\r")[-2].strip() == b"" and b"Traceback" not in drawn
+    drawings = [d for d in drawn.split(b"\r") if d.strip()]
+    assert drawings and all(len(d) <= columns - 1 for d in drawn.split(b"\r")), drawn
+    assert all(re.match(rb"\d+/33 answers", d) for d in drawings), drawings
+    label = drawings[-1].split(b"answers/s", 1)[1].strip()
+    if columns < 60:                                    # the count first, what fits of the label
+        assert driver.encode().endswith(label.split(b"...")[-1])
+    elif columns >= len(driver) + 40:
+        assert label == driver.encode()                 # room for it all: whole
+    else:                                               # else its start and its program's name
+        assert label.endswith(b"/Release/driver") and b"..." in label
+        assert driver.encode().startswith(label.split(b"...")[0])
 
 
 def test_answered_cases_are_still_graded_after_a_crash(vector_dir, tmp_path):
@@ -1009,3 +1086,109 @@ def test_past_its_exact_limit_a_spread_bins_and_stays_within_its_stated_bound():
         true = nearest_rank(ordered, share)
         assert true <= binned[key] <= true * 2 ** (1 / BINS_PER_OCTAVE), (key, true, binned[key])
     assert Spread.of(errors[:EXACT_UP_TO]).summary()["median"] == nearest_rank(sorted(errors[:EXACT_UP_TO]), 0.5)
+
+
+def test_the_report_orders_failing_families_by_their_failures(vector_dir, suite):
+    """The family with the most failures is shown first, named first in the last line, and
+    its hint is the one the `spec` command at the end prints; ties go by name.  Here the
+    largest family (sphere/chord, refused: decision 9) comes after the others by name, and
+    plane/lab's one malformed answer cites another chapter (the answer protocol)."""
+    answers = reference_answers(vector_dir)
+    wrong = {"sphere/chord": 5, "sphere/normalize": 2, "plane/lab": 1, "errors/t": 1}   # by hand
+    for case_id in answers:
+        group = case_id.rsplit("/", 1)[0]
+        if group in wrong:
+            answers[case_id] = {"plane/lab": "1 2", "errors/t": "0 1 0"}.get(group, "error")
+    text = "\n".join(f"{k} {v}" for k, v in answers.items())
+    report = session.grade_text(suite, suite.select("binary64"), "binary64", text, "test")
+    assert {g: r["fail"] for g, r in report.rows().items() if r["fail"]} == wrong
+    out = report.render(worst=1, prog="scenery")
+    lines = out.splitlines()
+    sections = [l.split(":")[0] for l in lines if re.fullmatch(r"\S+: \d+ failed.*", l)]
+    assert sections == ["sphere/chord", "sphere/normalize", "errors/t", "plane/lab"]
+    assert lines[-1].endswith("in 4 families (sphere/chord, sphere/normalize, errors/t, plane/lab); "
+                              "1 problems with the run or its output.")
+    assert lines[lines.index("sphere/chord: 5 failed") + 2] == "        see spec/08-decisions.md, decision 9"
+    assert "        see spec/09-conformance.md, 'The answer protocol'" in lines
+    spec_line = next(l for l in lines if l.startswith("The spec travels"))
+    assert spec_line.startswith("The spec travels with the checker: scenery spec 08-decisions ")
+
+
+# -- the output's encoding, and what a terminal would hide ----------------------------
+
+def test_a_byte_order_mark_or_utf16_is_told_from_the_first_bytes():
+    from conformance.runner import text
+    line = "sphere/lab-example/0000 2 1 3\r\n"
+    assert text.decode(line.encode()) == (line, None)
+    assert text.decode(b"\xef\xbb\xbf" + line.encode()) == (line, text.UTF8_BOM_FOUND)
+    for data, how in ((line.encode("utf-16"), "with a byte-order mark"),       # PowerShell's >
+                      (line.encode("utf-16-le"), "little-endian"), (line.encode("utf-16-be"), "big-endian")):
+        decoded, found = text.decode(data)
+        assert decoded == line and "looks like UTF-16" in found and how in found
+    decoded, found = text.decode(b"sphere/x \xff 1\n")      # no UTF-8: the byte kept, escaped
+    assert decoded == "sphere/x \\xff 1\n" and found is None
+    assert text.escape("\ufeffsphere/x\x1b[31m\x00") == "\\ufeffsphere/x\\x1b[31m\\x00"
+    # fed in small blocks, the text is the same: the codec is told once enough bytes have come
+    decoder, out = text.Decoder(), ""
+    data = (line * 40).encode("utf-16")
+    for i in range(0, len(data), 7):
+        out += decoder.decode(data[i:i + 7])
+    assert out + decoder.decode(b"", final=True) == line * 40 and "UTF-16" in decoder.found
+
+
+@pytest.mark.parametrize("encode, found", [
+    (lambda t: b"\xef\xbb\xbf" + t.encode(), "the output starts with a UTF-8 byte-order mark"),
+    (lambda t: t.replace("\n", "\r\n").encode("utf-16"), "the output looks like UTF-16 with a "
+                                                          "byte-order mark (PowerShell's `>` writes it)")],
+    ids=["bom", "utf-16"])
+def test_a_results_file_with_a_byte_order_mark_or_in_utf16_is_graded_and_said(vector_dir, tmp_path,
+                                                                              encode, found):
+    """Every answer is graded, the first included (its id would not match with the mark
+    before it), and the output's problem says what was found: the exit status is 1."""
+    text = "".join(f"{k} {v}\n" for k, v in reference_answers(vector_dir).items())
+    results = tmp_path / "answers.txt"
+    results.write_bytes(encode(text))
+    status, out, _ = run_cli("grade", "--precision", "binary64", "--vectors", str(vector_dir), str(results))
+    assert status == 1
+    assert out.splitlines()[-1] == "FAIL: 33 passed, 0 acceptable, 0 failed; 1 problems with the run or its output."
+    assert f"  ! {found}" in out and "answers for ids that are no case" not in out
+
+
+def test_a_driver_printing_a_byte_order_mark_first_is_graded_and_a_stray_one_shown_escaped(vector_dir, tmp_path):
+    good = reference_answers(vector_dir)
+    first, *rest = good.items()
+    command = fake(tmp_path, f"""
+        import sys
+        sys.stdin.read()
+        out = sys.stdout.buffer
+        out.write(b"\\xef\\xbb\\xbf")
+        for k, v in {json.dumps(good)}.items():
+            out.write(f"{{k}} {{v}}\\n".encode())
+        out.write("\\ufeffsphere/nope/0000 2 1 3\\n".encode())     # a second mark, mid-output
+        """)
+    status, out, _ = run_cli("run", "--precision", "binary64", "--vectors", str(vector_dir), "--", *command)
+    assert status == 1 and "FAIL: 33 passed, 0 acceptable, 0 failed;" in out
+    assert "  ! the output starts with a UTF-8 byte-order mark" in out
+    assert "1 answers for ids that are no case: line 34 '\\ufeffsphere/nope/0000 2 1 3'" in out
+
+
+def test_junk_printed_in_a_loop_is_counted_not_kept(vector_dir, tmp_path):
+    """A driver printing junk until the cap stops it: the runner keeps a few examples and a
+    count, and its memory stays within the cap's room (16 MiB of output waiting to be read)
+    of a quiet run's, not the hundreds of MB holding the junk would take."""
+    def peak(command):
+        runner = subprocess.Popen([PY, "-m", "conformance", "run", "--precision", "binary64", "--vectors",
+                                   str(vector_dir), "--", *command], stdout=subprocess.PIPE,
+                                  stderr=subprocess.DEVNULL, text=True)
+        out = runner.stdout.read()
+        _, status, usage = os.wait4(runner.pid, 0)
+        runner.returncode = os.waitstatus_to_exitcode(status)
+        return out, usage.ru_maxrss << 10          # kilobytes on Linux
+    quiet_out, quiet = peak(fake(tmp_path, "import sys\nsys.stdin.read()\n"))
+    junk = tmp_path / "junk.py"
+    junk.write_text("import sys\nline = 'junk ' * 20 + '\\n'\nwhile True:\n    sys.stdout.write(line * 1000)\n")
+    out, loud = peak([PY, str(junk)])
+    lines = [l for l in out.splitlines() if "lines that are no answer" in l]
+    count = int(re.search(r"! (\d+) lines that are no answer", lines[0]).group(1))
+    assert count > (16 << 20) // 101 - 1 and lines[0].count("'junk junk") == 3      # 3 examples
+    assert loud < quiet + (48 << 20), (quiet, loud)

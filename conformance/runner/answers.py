@@ -47,7 +47,9 @@ def parse(operation, fields, number, text):
         return Answer("malformed", number, text,
                       problem=f"{problem} (a {operation} answer is 'ID {op.answer}' or 'ID error')")
 
-    if fields == [REFUSED]:
+    if fields[:1] == [REFUSED]:
+        if fields[1:]:                  # 'ID error argument t': the refusal says nothing more
+            return malformed(f"nothing may follow '{REFUSED}' (here: '{' '.join(fields[1:])}')")
         return Answer("error", number, text)
     values = [parse_number(w) for w in fields]
     if None in values:

@@ -17,9 +17,11 @@ from ..generator.writer import write_all
 from ..operations import OPERATIONS
 from ..precision import NAMES as PRECISIONS
 from ..progress import progress
-from ..sections import chapter, chapters, headings, plain, section_text
+from ..sections import (DECISIONS, chapter_candidates, chapters, decision_number, decision_text,
+                        headings, plain, section_text)
 from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import session
+from .junit import junit_xml
 from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
 
 
@@ -56,7 +58,9 @@ exit status: 0 every case passed or was acceptable and the run was clean;
 1 some case failed or the implementation misbehaved (crash, timeout,
 malformed, missing, extra or duplicate answers); 2 bad usage (an option's
 value included), bad vectors, or a command that cannot be started (not
-found, not executable).
+found, not executable); 130 interrupted by Ctrl-C (the report, and --json,
+of what was graded by then).  SIGTERM and SIGHUP end the command with the
+checker.
 """
 
 
@@ -162,6 +166,10 @@ def parser(prog=None):
                          help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
         sub.add_argument("--json", type=output_file, metavar="FILE",
                          help="also write the report, every failure included, as JSON")
+        sub.add_argument("--junit", type=output_file, metavar="FILE",
+                         help="also write the report as JUnit XML, for CI systems and graders: "
+                              "a testsuite per family, a testcase per failure with the command "
+                              "that runs it again (spec/11, 'In CI')")
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
                          help="the strict grade: also fail an answer to a case with no flag that "
                               "makes the outcome uncertain if it is more than X ulps of the exact "
@@ -223,10 +231,12 @@ def parser(prog=None):
 
     reading = commands.add_parser(
         "spec", help="print a chapter of the spec, or the section of it a report cites",
-        description="Print the spec's chapter CHAPTER ('05-sphere', '5' or 'spec/05-sphere.md'), "
-                    "or only its section HEADING (the chapters travel with the checker); with "
-                    "neither, list the chapters.",
-        epilog=f"example: {prog} spec 05-sphere \"Where the lab's formulas lose accuracy\"",
+        description="Print the spec's chapter CHAPTER ('05-sphere', '5', 'spec/05-sphere.md', "
+                    "'sphere', or the start of one chapter's name: 'sph'), or only its section "
+                    "HEADING, or a decision of chapter 8 by its number: decision 10; the chapters "
+                    "travel with the checker.  With neither, list the chapters.",
+        epilog=f"examples:\n  {prog} spec 05-sphere \"Where the lab's formulas lose accuracy\"\n"
+               f"  {prog} spec sphere\n  {prog} spec decision 10",
         formatter_class=argparse.RawDescriptionHelpFormatter)
     reading.add_argument("chapter", nargs="?", metavar="CHAPTER")
     reading.add_argument("heading", nargs="?", metavar="HEADING")
@@ -283,7 +293,7 @@ def main(argv=None, prog=None):
                                        keep_verdicts=False)
     else:
         try:
-            text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
+            text = sys.stdin.buffer.read() if args.results == "-" else Path(args.results).read_bytes()
         except OSError as exc:
             print(f"error: cannot read {args.results}: {exc}", file=sys.stderr)
             return 2
@@ -295,12 +305,17 @@ def main(argv=None, prog=None):
 def finish(report, args, prog):
     """Print the report (and write --json): the exit status."""
     sys.stdout.write(report.render(worst=args.worst, prog=prog))
-    if args.json:
-        try:
-            write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n", make_parents=False)
-        except OSError as exc:
-            print(f"error: cannot write the JSON report {args.json}: {exc}", file=sys.stderr)
-            return 2
+    if report.interrupted:      # said where a terminal shows it, if the report went to a file
+        print("interrupted: the command under test was stopped; the report is of the answers "
+              "graded before", file=sys.stderr)
+    for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
+                             (args.junit, "JUnit XML", lambda: junit_xml(report))):
+        if path:
+            try:
+                write_atomically(path, form(), make_parents=False)
+            except OSError as exc:
+                print(f"error: cannot write the {what} report {path}: {exc}", file=sys.stderr)
+                return 2
     return session.exit_status(report)
 
 
@@ -404,12 +419,25 @@ def print_spec(ref, heading, prog):
                           if level == 1), "")
             print(f"{name[:-3]:<34} {plain(title)}")
         return 0
-    path = chapter(ref)
-    if path is None:
-        return usage(f"no chapter '{ref}'; '{prog} spec' lists them")
+    wanted = decision_number(ref if heading is None else f"{ref} {heading}")
+    if wanted is not None:                  # 'spec decision 10', 'spec "decision 10"'
+        ref, heading = DECISIONS, f"decision {wanted}"
+    found = chapter_candidates(ref)
+    if len(found) != 1:
+        some = (f" ('{ref}' is the start of {' and '.join(p.name[:-3] for p in found)}: say "
+                f"which)" if found else "")
+        return usage(f"no chapter '{ref}'{some}; '{prog} spec' lists them")
+    path = found[0]
     text = path.read_text(encoding="utf-8")
     if heading is None:
         sys.stdout.write(text)
+        return 0
+    if path.name == DECISIONS and decision_number(heading) is not None:
+        item = decision_text(text, decision_number(heading))
+        if item is None:
+            return usage(f"{path.name} has no {heading}; '{prog} spec {path.name[:-3]}' lists "
+                         f"the decisions")
+        sys.stdout.write(item)
         return 0
     section = section_text(text, heading)
     if section is None:
@@ -433,8 +461,7 @@ def console(prog=None):
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         status = 0
     except KeyboardInterrupt:
-        print("\ninterrupted: the command under test was stopped, and nothing was graded",
-              file=sys.stderr)
+        print("\ninterrupted", file=sys.stderr)     # before any command ran, or after the report
         status = 130    # the shell's status for a process ended by SIGINT
     sys.exit(status)
 

@@ -11,15 +11,27 @@ answer) and a cap on the bytes of its standard output.  Its standard error
 never does: it is read to the end however much the command writes there
 (debug output is no fault), and only its last STDERR_KEPT bytes are kept,
 for the report.
+
+The command runs in a session of its own, so that a Ctrl-C at the terminal
+reaches the runner alone, which then stops the command and keeps what was
+read (`Run.interrupted`: the report of what was graded is printed); a
+SIGTERM or SIGHUP to the runner (`kill`, `timeout`, a closed terminal)
+takes the command's process group down first, then the runner, by that
+signal, as it would have died without a handler.
 """
+import errno
 import os
 import queue
+import shlex
 import signal
 import subprocess
 import threading
 import time
 import traceback
+from contextlib import contextmanager
 from dataclasses import dataclass
+
+from . import text
 
 STDERR_KEPT = 64 << 10      # bytes of the command's standard error kept: its tail
 LINE_LIMIT = 1 << 16        # bytes read as one line at most: a longer one is cut in pieces
@@ -37,6 +49,8 @@ class Run:
     start_error: str = ""       # why the command could not be started at all
     stopped_reading: bool = False
     internal_error: str = ""    # a bug of ours: drawing a case or grading an answer raised
+    interrupted: bool = False   # SIGINT (Ctrl-C) stopped the run; what was read is handled
+    found: str = None           # what its output's first bytes say of its encoding (text.detect)
     seconds: float = 0.0
 
 
@@ -49,18 +63,28 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
     the lines' handling, so that a flood of output meets the cap however slow the handling:
     up to `buffered` blocks of 64 KiB wait to be handled (None: any number, which the cap
     bounds), and past that the reading waits.  Never raises for the command's sake; a
-    KeyboardInterrupt kills it and is raised again."""
+    KeyboardInterrupt (SIGINT) kills it, the lines read by then are handled, and the Run says
+    `interrupted`; SIGTERM and SIGHUP kill it and then the runner (the module's docstring)."""
     result = Run()
     started = time.monotonic()
-    try:
-        process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                   stderr=subprocess.PIPE, start_new_session=True)
-    except OSError as exc:      # not found, not executable: say it as the system does
-        result.start_error = exc.strerror or str(exc)
-        return result
-    except ValueError as exc:
-        result.start_error = str(exc)
-        return result
+    with taken_down_with_us() as running:      # from before it starts: no moment unguarded
+        try:
+            process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+                                       stderr=subprocess.PIPE, start_new_session=True)
+        except OSError as exc:      # not found, not executable: said with its likely fix
+            result.start_error = start_error(command, exc)
+            return result
+        except ValueError as exc:
+            result.start_error = str(exc)
+            return result
+        running.append(process)
+        return _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
+                      keep_output, buffered)
+
+
+def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle, keep_output,
+           buffered):
+    """run's work once the command is started: the threads, the limits, the Run."""
     kept, tail = [], bytearray()
     stop = threading.Event()
     moved = [time.monotonic()]          # when either side last moved
@@ -114,21 +138,27 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
         hand_on(None)
 
     def handle():
-        number, partial = 0, b""
+        number, partial, decoder = 0, "", text.Decoder()
         try:
             while (block := blocks.get()) is not None:
                 if stop.is_set():
                     continue            # drained, not handled: the run has failed already
-                lines = (partial + block).split(b"\n")
+                lines = (partial + decoder.decode(block)).split("\n")
                 partial = lines.pop()
                 if len(partial) > LINE_LIMIT:       # a line without end is read in pieces
                     lines.append(partial)
-                    partial = b""
-                for raw in lines:
+                    partial = ""
+                for line in lines:
                     number += 1
-                    on_line(number, raw.decode("utf-8", errors="replace"))
-            if partial and not stop.is_set():
-                on_line(number + 1, partial.decode("utf-8", errors="replace"))
+                    on_line(number, line)
+            partial += decoder.decode(b"", final=True)
+            result.found = decoder.found
+            if stop.is_set():
+                return
+            rest = partial.split("\n")             # more than one line if all was held back
+            for line in rest if rest[-1] else rest[:-1]:
+                number += 1
+                on_line(number, line)
         except Exception:               # the grader failed
             failed()
             while blocks.get() is not None:
@@ -164,16 +194,98 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             thread.join(timeout=5)
         threads[3].join()               # our own grading of what was read: no time limit
         stop.set()
-    except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too
-        stop.set()
+    except KeyboardInterrupt:   # Ctrl-C reaches us alone (its own session): take it down too,
+        result.interrupted = True       # and grade what it wrote before
         kill(process)
-        raise
-    threads[0].join(timeout=5)
+        process.wait()
+        reading, draining, handling = threads[1:]   # those started: it may come at any time
+        for thread in (reading, draining):
+            if thread.ident is not None:
+                thread.join(timeout=5)
+        if handling.ident is not None:
+            handling.join()     # bounded: what was read before the kill (buffered, or the cap)
+        stop.set()
+    if threads[0].ident is not None:
+        threads[0].join(timeout=5)
     result.status = process.returncode
     result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result
+
+
+INTERPRETERS = {".js": "node", ".mjs": "node", ".py": "python3", ".sh": "sh", ".rb": "ruby",
+                ".pl": "perl", ".lua": "lua", ".php": "php"}
+"""What runs a script by its name's ending, for the advice to a script with no '#!' line."""
+
+
+def start_error(command, exc):
+    """Why `command` could not be started (the OSError `exc` of starting it), as the system
+    says it and then what most likely fixes it: a directory, a script with no '#!' line, a
+    file without the run bit, a bare name that is in the current directory but not on PATH,
+    a '#!' line naming an interpreter that is not there."""
+    program = command[0]
+    said = exc.strerror or str(exc)
+    if os.path.isdir(program):
+        return f"{said}: it is a directory; give the program in it (a driver, not its folder)"
+    if exc.errno == errno.ENOEXEC:
+        runner = INTERPRETERS.get(os.path.splitext(program)[1].lower())
+        as_run = (f"run it as `{runner} {program}`" if runner
+                  else "run it with its interpreter (`node x.js`, `python3 x.py`)")
+        return (f"{said}: the system cannot run it as it is; if it is a script, add a `#!` line "
+                f"first (`#!/usr/bin/env {runner or 'node'}`) or {as_run}")
+    if exc.errno == errno.EACCES and os.path.isfile(program) and not os.access(program, os.X_OK):
+        return f"{said}: it has no run bit; `chmod +x {shlex.quote(program)}` makes it a program"
+    if exc.errno == errno.ENOENT:
+        if os.sep not in program and os.path.isfile(program):
+            return (f"{said}: a name without a '/' is looked up on PATH, and it is not there; did "
+                    f"you mean ./{program}?")
+        interpreter = shebang(program)
+        if interpreter and not os.path.exists(interpreter):
+            return f"{said}: its `#!` line names {interpreter}, which does not exist here"
+    return said
+
+
+def shebang(path):
+    """The interpreter a script's '#!' line names, or None (not a file, no such line)."""
+    try:
+        with open(path, "rb") as f:
+            first = f.readline(4096)
+    except OSError:
+        return None
+    if not first.startswith(b"#!"):
+        return None
+    words = first[2:].decode("utf-8", errors="replace").split()
+    return words[0] if words else None
+
+
+TAKEN_DOWN = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+"""The signals that end the runner and, first, the command under test."""
+
+
+@contextmanager
+def taken_down_with_us():
+    """A list to put the process started in: while inside, SIGTERM and SIGHUP to the runner
+    kill its group, then the runner by the same signal (its default action, so that the exit
+    status says which).  Handlers can only be set on the main thread; elsewhere (a test's
+    thread) nothing is changed."""
+    running = []
+
+    def take_down(signum, frame):
+        for process in running:
+            kill(process)
+        signal.signal(signum, signal.SIG_DFL)
+        os.kill(os.getpid(), signum)
+
+    before = {}
+    if threading.current_thread() is threading.main_thread():
+        for signum in TAKEN_DOWN:
+            before[signum] = signal.signal(signum, take_down)
+    try:
+        yield running
+    finally:
+        for signum, handler in before.items():
+            signal.signal(signum, handler)
 
 
 def kill(process):

@@ -10,6 +10,7 @@ from ..suite import ACCEPTABLE, FAIL, PASS
 from . import hints, ulps
 from ..precision import is_binary32
 from .numbers import show
+from .text import escape
 
 STDERR_LINES = 8       # the command's standard error shown: its last lines,
 LINE_WIDTH = 120       # each cut to this many characters
@@ -91,6 +92,7 @@ class Report:
         self.output_problems = []        # what is wrong with the output, one line each
         self.notes = []                  # what the title leaves unsaid (a soak's skipped cases)
         self.started = True              # False: the command could not be started, nothing was run
+        self.interrupted = False         # True: Ctrl-C stopped the run; what was graded is here
         self.stderr, self.stderr_bytes = "", 0      # the tail of its standard error; its bytes
         self.printing = None             # digits.Printing when too few digits explain failures
         self.carried = None              # the digits that explain failures, when printing says so
@@ -172,10 +174,11 @@ class Report:
 
     @property
     def failed(self):
-        """The failed Verdicts: every one if the verdicts were kept, else those kept."""
+        """The failed Verdicts: every one if the verdicts were kept (in the order asked), else
+        those kept, in the report's order (by_weight, the worst first in each family)."""
         if self.kept_verdicts is not None:
             return [v for v in self.verdicts if v.status == FAIL]
-        return [v for _, row in sorted(self.families.items()) for v in row.ranked()]
+        return [v for _, row in self.by_weight() for v in row.ranked()]
 
     @property
     def verdicts(self):
@@ -217,7 +220,7 @@ class Report:
         return {
             "report_format": REPORT_FORMAT,
             "precision": self.precision, "source": self.source, "ok": self.ok,
-            "run_problems": self.run_problems,
+            "run_problems": self.run_problems, "interrupted": self.interrupted,
             "stderr": {"bytes": self.stderr_bytes, "tail": self.stderr},
             "suite_version": self.suite_version, "vectors_digest": self.vectors_digest,
             "generator_version": self.generator_version,
@@ -313,18 +316,17 @@ class Report:
         return out
 
     def _failures(self, worst):
-        """Each failing family's hints and worst cases.  An unanswered case has nothing to show
-        but its id (the problems above list them), so a family's examples are its answered
-        failures, and the families that failed by unanswered cases alone share one line: a
-        program that answered nothing gets that line, not a page per family.  The lines, and
-        the first Section a hint cites (None: none)."""
+        """Each failing family's hints and worst cases, by weight (by_weight).  An unanswered
+        case has nothing to show but its id (the problems above list them), so a family's
+        examples are its answered failures, and the families that failed by unanswered cases
+        alone share one line: a program that answered nothing gets that line, not a page per
+        family.  The lines, and the first Section a hint cites (None: none)."""
         out, cited = [], None
-        only_unanswered = sorted(g for g, row in self.families.items()
-                                 if row.unanswered and not row.answered_failures)
+        only_unanswered = [g for g, row in self.by_weight() if not row.answered_failures]
         if only_unanswered:
             out += ["", f"{len(only_unanswered)} families failed only by cases left unanswered: "
                         f"{name_some(only_unanswered)}"]
-        for group, row in sorted(self.families.items()):
+        for group, row in self.by_weight():
             if not row.answered_failures:
                 continue
             left = f", and {row.unanswered} unanswered" if row.unanswered else ""
@@ -337,7 +339,7 @@ class Report:
                 out.append(f"        see {hint.where}")
                 cited = cited or hint.sections[0]
             for v in row.ranked()[:worst]:
-                out += _case_lines(v, self.precision)
+                out += case_lines(v, self.precision)
                 if self.reproduce:
                     out.append(f"      again:    {self.reproduce(v.case.id)}")
             if row.answered_failures > worst:
@@ -347,9 +349,15 @@ class Report:
                            f"--json FILE {listed})")
         return out, cited
 
+    def by_weight(self):
+        """[(group, Family)] of the failing families, the most failures first (then by name):
+        the order the report shows them in, so that the largest are read first."""
+        return sorted(((g, row) for g, row in self.families.items() if row.failed),
+                      key=lambda item: (-item[1].failed, item[0]))
+
     def _verdict(self):
         rows = self.rows()
-        failing = [g for g, r in rows.items() if r[FAIL]]
+        failing = [g for g, _ in self.by_weight()]
         counts = (f"{sum(r[PASS] for r in rows.values())} passed, "
                   f"{sum(r[ACCEPTABLE] for r in rows.values())} acceptable, "
                   f"{sum(r[FAIL] for r in rows.values())} failed")
@@ -360,6 +368,8 @@ class Report:
             return f"PASS: {counts}."
         if not self.started:
             return "FAIL: the command could not be started; no case was run."
+        if self.interrupted:
+            return f"INTERRUPTED: {counts} of the cases answered before Ctrl-C."
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
         problems = f"; {len(self.problems)} problems with the run or its output" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."
@@ -398,7 +408,8 @@ def _severity(v):
     return math.inf if v.multiple is None else v.multiple
 
 
-def _case_lines(v, precision):
+def case_lines(v, precision):
+    """The lines that show one failure: its id and reason, inputs, expected outcome, answer."""
     case = v.case
     lines = [f"  {case.id}: {v.reason}"]
     if case.comment:
@@ -412,7 +423,7 @@ def _case_lines(v, precision):
         lines.append("      or:       " + "; ".join(
             f"{show_outcome(o, case, precision)} ({', '.join(o.get('flags', [])) or 'acceptable'})"
             for o in others))
-    lines.append(f"      answer:   {v.answer.text if v.answer else '(none)'}")
+    lines.append(f"      answer:   {escape(v.answer.text) if v.answer else '(none)'}")
     if case.flags:
         lines.append(f"      flags:    {', '.join(case.flags)}")
     return lines
