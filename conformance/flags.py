@@ -29,9 +29,10 @@ FLAGS = {flag.name: flag for flag in [
          "resolution); the case has no binary32 results",
          "graded at binary64 only: a binary32 implementation is not given the case", FAMILIES),
     Flag("exact",
-         "every intermediate of the lab's formulas and of the stable formulation is exactly "
-         "a number of this precision: the outcome has no rounding in it, so it is the only "
-         "right one (set on the valid outcome of each precision where it holds)",
+         "every intermediate of every formulation of the catalogue (the lab's formulas, the "
+         "stable formulation and the must-pass table's: origin shift, object space, half-b) is "
+         "exactly a number of this precision: the outcome has no rounding in it, so it is the "
+         "only right one (set on the valid outcome of each precision where it holds)",
          "no acceptable outcome at this precision: the exact count, index and t are the one "
          "right answer — a failure is a wrong rule (t >= 0, tangency, ties, parallel rays), "
          "not rounding", ONE_ANSWER),

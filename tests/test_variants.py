@@ -172,6 +172,19 @@ def test_known_failures_are_claims_of_one_right_answer(committed_suite, name):
             assert one_right_answer(case, precision), f"{name}: {case_id} has acceptable outcomes"
 
 
+def test_every_formulation_is_replayed_where_one_answer_is_claimed():
+    """The `exact` flag and the zero-root rule are decided by the catalogue (issue 18): each
+    formulation names its replay in exact rationals (generator/exactness.py), and one replacing the
+    sphere's intersections has a replay of its own, not the reference's."""
+    from conformance.generator.exactness import SPHERE_FORMULATIONS
+    assert {"lab", "stable"} <= set(SPHERE_FORMULATIONS)
+    for name, formulation in FORMULATIONS.items():
+        assert formulation.exact_replay in SPHERE_FORMULATIONS, name
+        replacement = getattr(formulation.answers, "replacement", None)
+        if replacement is not None and replacement.function == "intersections_stable":
+            assert formulation.exact_replay != "stable", f"{name} computes intermediates of its own"
+
+
 def _sample(suite, formulation, precision):
     cases = claimed(suite, formulation, precision)
     keep = formulation.unfair(precision) | {PASSED[formulation.name][precision]["worst_case"]}
@@ -200,8 +213,11 @@ def test_every_formulation_passes_its_sample(committed_suite, name, precision):
 
 def test_a_formulation_failing_otherwise_than_recorded_is_reported(committed_suite):
     """The check cannot pass a failure set that grew, shrank, or holds a case with acceptable outcomes."""
-    shift = FORMULATIONS["origin-shift"]
+    # No formulation has a known failure now (issue 18): one is made up, on a case flagged exact.
+    shift = FORMULATIONS["origin-shift"]._replace(known_unfair={"binary64": {"sphere/exact-tiny-t": (1,)}},
+                                                   unfair_because="made up for this test")
     known = shift.unfair("binary64")
+    assert one_right_answer(committed_suite.cases["sphere/exact-tiny-t/0001"], "binary64") == "exact"
     assert not unfair_problems(committed_suite, shift, "binary64", set(known))
     grown = unfair_problems(committed_suite, shift, "binary64", known | {"sphere/random/0001"})
     assert grown == ["FAILS sphere/random/0001, inside its contract and not a known failure"]

@@ -237,10 +237,23 @@ def test_the_exact_flag_follows_the_arithmetic():
     # An axis tangent with small integers: the discriminant is exactly 0 everywhere.
     assert all(sphere_exact((-10.0, 1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1.0, True, p)
                for p in both)
-    # r^2 needs 41 bits: exact at binary64, not at binary32.
-    r = 1 + 2.0 ** -20
-    assert sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, False, BINARY64)
-    assert not sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), r, False, BINARY32)
+    # P.P needs 41 bits: exact at binary64, not at binary32.
+    x = 1 + 2.0 ** -20
+    assert sphere_exact((x, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1.0, False, BINARY64)
+    assert not sphere_exact((x, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1.0, False, BINARY32)
+    # r^2 needs 41 bits too, but object space divides by r, and 1/(1 + 2^-20) is no binary
+    # number: exact for the lab's and the stable formulas, not for the whole catalogue.
+    assert not sphere_exact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), x, False, BINARY64)
+    # An exact tangent of radius 3: the reference's discriminant is exactly 0, object space's
+    # (P - C)/3 is not a binary number (issue 18: the Ray Tracer Challenge's missed tangents).
+    assert not any(sphere_exact((-30.0, 3.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 3.0, True, p)
+                   for p in both)
+    # D = (3, 0, 0) normalized is exactly (1, 0, 0) by sqrt and a division, but a reciprocal
+    # square root rounds 1/3 first, and 3 fl(1/3) is not 1; (4, 0, 0) is exact either way.
+    assert not any(sphere_exact((0.0, 0.0, 0.0), (3.0, 0.0, 0.0), (8.0, 0.0, 0.0), 4.0, True, p)
+                   for p in both)
+    assert all(sphere_exact((0.0, 0.0, 0.0), (4.0, 0.0, 0.0), (8.0, 0.0, 0.0), 4.0, True, p)
+               for p in both)
 
 
 def test_a_root_exactly_at_zero_always_counts():
@@ -254,11 +267,25 @@ def test_a_root_exactly_at_zero_always_counts():
     assert not zero_root_certain_plane((2.0, -1.0, 3.0), (0.0, 1.0, 0.0), 1.5, BINARY64)
     # (1 + 2^-30) - 1: exact at binary64, not a binary32 number
     assert not zero_root_certain_plane((1.0 + 2.0 ** -30, 0.0, 0.0), (1.0, 0.0, 0.0), -1.0, BINARY32)
-    assert all(zero_root_certain_sphere((3.0, 4.0, 0.0), (0.0, 0.0, 0.0), 5.0, p) for p in both)
+    # On an axis through the center, along the axis or at 45 degrees to it: every formulation of
+    # the catalogue computes the root as exactly 0, the origin shift's shift + t' included.
+    for D in ((-1.0, 0.0, 0.0), (-1.0, 1.0, 0.0)):
+        assert all(zero_root_certain_sphere((4.0, 0.0, 0.0), D, (0.0, 0.0, 0.0), 4.0, False, p)
+                   for p in both)
+    # c is exactly 0 in the lab's form and the stable one, but object space's (P - C)/r =
+    # (0.6, 0.8, 0) is not a binary number: o.o - 1 need not be 0
+    assert not any(zero_root_certain_sphere((3.0, 4.0, 0.0), (-3.0, -4.0, 0.0), (0.0, 0.0, 0.0), 5.0,
+                                            False, p) for p in both)
+    # Mitsuba's far-sphere/0001: c = 0 exactly, but the shift -f.D/D.D is not a binary number, so
+    # shift + t' is a rounding error of either sign (issue 18): not certain
+    assert not any(zero_root_certain_sphere((0.0, 0.0, 0.0), (-1.25, -1.25, 1.0), (0.0, 0.0, 1.0), 1.0,
+                                            True, p) for p in both)
     # 0.1 is not a dyadic number near enough: c is not exactly 0
-    assert not zero_root_certain_sphere((0.1, 0.0, 0.0), (0.0, 0.0, 0.0), 0.1, BINARY64)
+    assert not zero_root_certain_sphere((0.1, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.1, False,
+                                        BINARY64)
     # The vectors: the issue's plane along a random direction has one outcome, a hit at
-    # t = 0; no origin-on-surface case off tangency keeps an outcome that drops t = 0.
+    # t = 0; no origin-on-surface case off tangency keeps an outcome that drops t = 0 unless
+    # some formulation of the catalogue may compute that root off 0, and no zero-root case does.
     cases = {c["id"]: c for name in ("plane", "sphere")
              for c in json.loads((VECTORS / f"{name}.json").read_text())["cases"]}
     for case in cases.values():
@@ -266,12 +293,20 @@ def test_a_root_exactly_at_zero_always_counts():
             continue
         for outcomes in case["results"].values():
             assert len(outcomes) == 1 and outcomes[0]["count"] == 1, case["id"]
+    from conformance.precision import BY_NAME
+    kept = 0
     for case in cases.values():
-        if case["family"] == "origin-on-surface":
-            for outcomes in case["results"].values():
+        if case["family"] in ("origin-on-surface", "zero-root"):
+            ray, sphere = case["input"]["ray"], case["input"]["sphere"]
+            for precision, outcomes in case["results"].items():
                 dropped = [o for o in outcomes[1:] if "root-near-zero" in o.get("flags", [])
                            and "near-tangent" not in o["flags"]]
-                assert not dropped, case["id"]
+                certain = zero_root_certain_sphere(ray["origin"], ray["direction"], sphere["center"],
+                                                   sphere["radius"], ray["normalize"], BY_NAME[precision])
+                assert not (dropped and certain), case["id"]
+                assert certain or case["family"] != "zero-root", case["id"]
+                kept += certain
+    assert kept >= 2 * 90, "the zero-root family and the axis origins keep t = 0 at both precisions"
 
 
 def test_exact_families_have_one_answer_at_both_precisions():

@@ -1,25 +1,36 @@
 """Which cases have exactly one right answer at a precision: the `exact` flag.
 
-A case is *exact* at a precision when every intermediate of the lab's
-formulas (spec/05 "The lab's quadratic", spec/04 "Intersection") and of the
-stable formulation (spec/05 "A formulation that keeps its accuracy"),
-evaluated in exact rationals, is a number of that precision (a square root
-must be exact too).  Then every one of those computations, in any order of
-its sums, gives the exact result with no rounding at all, so the outcome is
-the exact one and no perturbation argument applies: the case gets no
-acceptable outcome at that precision (spec/13 "Cases with one right
+One right answer is claimed only where every formulation of the catalogue
+gives it: the lab's formulas (spec/05 "The lab's quadratic", spec/04
+"Intersection"), the stable formulation (spec/05 "A formulation that keeps
+its accuracy") and the correct formulations of the must-pass table
+(conformance/variants/formulations.py) — Mitsuba 3's origin shift, the unit
+sphere in object space, the half-b quadratic with its discriminant by
+Lagrange's identity — each with the normalizations of the direction the
+table has (hypot after a power-of-two scaling, sqrt(D.D), a reciprocal
+square root).  A case is *exact* at a precision when every intermediate of
+every one of them, evaluated in exact rationals, is a number of that
+precision (a square root must be exact too).  Then each of those
+computations, in any order of its sums and with or without fused
+multiply-adds (a fused result is the exact one rounded once: exact where the
+unfused steps are), gives the exact result with no rounding at all, so the
+outcome is the exact one and no perturbation argument applies: the case gets
+no acceptable outcome at that precision (spec/13 "Cases with one right
 answer").  Each step below is one operation of those formulations; a sum is
 checked in every order (every partial sum of every order is a subset sum).
 These rationals are one of the exact computations kept apart on purpose
 (spec/13, "The independent exact computations").
 
 A narrower certainty settles one verdict: whether a root at t = 0 counts.
-Where the quantity that decides it — the plane's P.N + d, the sphere's c in
-the lab's form and in the stable one — is exactly 0 in every order of its
-sums, every implementation computes the root as exactly 0 (c/q = 0; the
-lab's -b + sqrt(b*b) = 0, since sqrt(fl(b*b)) = |b| in round-to-nearest),
-and t = 0 is a hit (decision 2): no outcome may drop it
-(`zero_root_certain_*`, spec/13 "Cases with one right answer").
+Where every formulation of the catalogue computes that root as exactly 0 —
+the lab's and the stable (and half-b) c, and the object-space o.o - 1, are
+exactly 0 in every order of their sums (then c/q = 0, and the lab's
+-b + sqrt(b*b) = 0, since sqrt(fl(b*b)) = |b| in round-to-nearest), and the
+origin shift's t = shift + t' is exactly 0 because each of its steps is exact
+— and the plane's P.N + d is exactly 0, t = 0 is a hit (decision 2): no
+outcome may drop it (`zero_root_certain_*`, spec/13 "Cases with one right
+answer").  Elsewhere a root at exactly 0 is `root-near-zero`: a correct
+formulation may compute it as a rounding error of either sign.
 
 Nothing is hand-labelled: `sphere_exact` and `plane_exact` decide from the
 inputs.  Standard library only (fractions).
@@ -94,13 +105,19 @@ class Arithmetic:
         return [self.check(Fraction(x) * Fraction(2) ** k) for x in v]
 
     def unit(self, v):
-        """v / |v|, both as given (D.D, sqrt, divide) and scaled first (spec/02)."""
+        """v / |v|, as given (D.D, sqrt, divide) and scaled first (spec/02), and by a
+        reciprocal square root, v * (1 / |v|), in both."""
         length = self.sqrt(self.dot(v, v))
         out = [self.div(x, length) for x in v]
+        inverse = self.div(1, length)
+        for x in v:
+            self.mul(x, inverse)
         w = self.scale2(v, -_exponent(v))
         wl = self.sqrt(self.dot(w, w))
+        inverse = self.div(1, wl)
         for x in w:
             self.div(x, wl)
+            self.mul(x, inverse)
         return out
 
 
@@ -146,7 +163,8 @@ def _roots_rational(P, D, C, r, normalize):
 
 
 def sphere_exact(P, D, C, r, normalize, precision):
-    """True if every intermediate of both sphere formulations is exact at `precision`."""
+    """True if every intermediate of every sphere formulation of the catalogue
+    (SPHERE_FORMULATIONS) is exact at `precision`."""
     if not _roots_rational(P, D, C, r, normalize):
         return False
     arith = Arithmetic(precision)
@@ -155,8 +173,8 @@ def sphere_exact(P, D, C, r, normalize, precision):
         P_, C_ = [arith.check(x) for x in P], [arith.check(x) for x in C]
         D_ = direction(arith, D, normalize)
         r_ = arith.check(r)
-        _lab_sphere(arith, P_, D_, C_, r_)
-        _stable_sphere(arith, P_, D_, C_, r_)
+        for formulation in SPHERE_FORMULATIONS.values():
+            formulation(arith, P_, D_, C_, r_)
     return _exact(compute)
 
 
@@ -173,6 +191,7 @@ def _stable_f_r(A, P, C, r):
 
 
 def _lab_sphere(A, P, D, C, r):
+    """The lab's quadratic (spec/05): b*b - 4ac and (-b -+ sqrt)/2a."""
     a = A.dot(D, D)
     b = A.mul(2, A.sub(A.dot(P, D), A.dot(D, C)))
     c = _lab_c(A, P, C, r)
@@ -187,6 +206,7 @@ def _lab_sphere(A, P, D, C, r):
 
 
 def _stable_sphere(A, P, D, C, r):
+    """The stable formulation (spec/05): scalings, 4a(r + |l|)(r - |l|), q/a and c/q."""
     e = _exponent(D)
     D = A.scale2(D, -e)
     f, r, s = _stable_f_r(A, P, C, r)
@@ -207,6 +227,90 @@ def _stable_sphere(A, P, D, C, r):
         taus = [A.div(q, a), A.div(c, q)]
     for tau in taus:
         A.scale2([tau], s - e)
+
+
+def _origin_shift_sphere(A, P, D, C, r):
+    """Mitsuba 3's sphere: the origin moved to the foot of the perpendicular, t = shift + t',
+    b*b - 4ac and the stable roots there, no scalings.  Its roots."""
+    a = A.dot(D, D)
+    f = [A.sub(p, c) for p, c in zip(P, C)]
+    shift = A.div(-A.dot(f, D), a)
+    o = [A.sub(A.add(P[i], A.mul(D[i], shift)), C[i]) for i in range(3)]
+    b = A.mul(2, A.dot(o, D))
+    c = A.total([*(A.mul(x, x) for x in o), -A.mul(r, r)])
+    discrim = A.sub(A.mul(b, b), A.mul(A.mul(4, a), c))
+    if discrim < 0:
+        return []
+    root = A.sqrt(discrim)
+    q = A.mul(Fraction(-1, 2), A.add(b, root if b >= 0 else -root))
+    taus = [A.div(q, a)] if discrim == 0 else [A.div(q, a), A.div(c, q)]
+    return [A.add(shift, t) for t in taus]
+
+
+def _object_space_c(A, P, C, r):
+    """The unit sphere in object space: o = (P - C)/r and its c = o.o - 1, every order."""
+    o = [A.div(A.sub(p, c), r) for p, c in zip(P, C)]
+    return o, A.total([*(A.mul(x, x) for x in o), -1])
+
+
+def _object_space_sphere(A, P, D, C, r):
+    """The unit sphere in object space: o = (P - C)/r, d = D/r, then the stable
+    discriminant 4a(1 + |l|)(1 - |l|) and roots."""
+    o, c = _object_space_c(A, P, C, r)
+    d = [A.div(x, r) for x in D]
+    a = A.dot(d, d)
+    b = A.mul(2, A.dot(o, d))
+    k = A.div(b, A.mul(2, a))
+    l = [A.sub(o[i], A.mul(d[i], k)) for i in range(3)]
+    l_len = A.sqrt(A.dot(l, l))
+    discrim = A.mul(A.mul(A.mul(4, a), A.add(1, l_len)), A.sub(1, l_len))
+    if discrim < 0:
+        return
+    if discrim == 0:
+        A.div(-b, A.mul(2, a))
+        return
+    root = A.sqrt(discrim)
+    q = A.mul(Fraction(-1, 2), A.add(b, root if b >= 0 else -root))
+    A.div(q, a)
+    A.div(c, q)
+
+
+def _half_b_sphere(A, P, D, C, r):
+    """The half-b quadratic a t^2 + 2 h t + c after the stable scalings, its discriminant
+    h^2 - ac both directly and by Lagrange's identity a r^2 - |f x D|^2 (each component of
+    f x D a difference of two products, the six squares summed in every order), the roots
+    q/a and c/q, q = -(h +- sqrt)."""
+    e = _exponent(D)
+    D = A.scale2(D, -e)
+    f, r, s = _stable_f_r(A, P, C, r)
+    a = A.dot(D, D)
+    h = A.dot(f, D)
+    c = A.total([*(A.mul(x, x) for x in f), -A.mul(r, r)])
+    A.sub(A.mul(h, h), A.mul(a, c))
+    w = [A.sub(A.mul(f[i], D[j]), A.mul(f[j], D[i])) for i, j in ((1, 2), (2, 0), (0, 1))]
+    Dr = [A.mul(x, r) for x in D]
+    discrim = A.total([*(A.mul(x, x) for x in Dr), *(-A.mul(x, x) for x in w)])
+    if discrim < 0:
+        return
+    if discrim == 0:
+        taus = [A.div(-h, a)]
+    else:
+        root = A.sqrt(discrim)
+        q = -A.add(h, root if h >= 0 else -root)
+        taus = [A.div(q, a), A.div(c, q)]
+    for tau in taus:
+        A.scale2([tau], s - e)
+
+
+SPHERE_FORMULATIONS = {
+    "lab": _lab_sphere,
+    "stable": _stable_sphere,
+    "origin-shift": _origin_shift_sphere,
+    "object-space": _object_space_sphere,
+    "half-b": _half_b_sphere,
+}
+"""The catalogue's sphere formulations, replayed in exact rationals: a case is exact only where
+each is (spec/13, "Cases with one right answer"; conformance/variants/formulations.py)."""
 
 
 def plane_exact(P, D, N, d, normalize, precision):
@@ -230,20 +334,27 @@ def _zero(compute):
         return False
 
 
-def zero_root_certain_sphere(P, C, r, precision):
-    """True if c is exactly 0 at `precision` in the lab's form and the stable one, every
-    sum in every order: the root at t = 0 is computed as 0, and counts, everywhere."""
+def zero_root_certain_sphere(P, D, C, r, normalize, precision):
+    """True if every sphere formulation of the catalogue computes the root at t = 0 as
+    exactly 0 at `precision`: c exactly 0 in the lab's form, the stable (and half-b) one and
+    object space's o.o - 1, every sum in every order, and the origin shift's shift + t'
+    exactly 0, each of its steps exact (with the direction as used exact).  Then the root
+    counts, everywhere."""
     A = Arithmetic(precision)
     # c's exact value first: it is rarely 0, and then nothing need be checked
     if sum((Fraction(p) - Fraction(c)) ** 2 for p, c in zip(P, C)) != Fraction(r) ** 2:
         return False
 
-    def c_both():
+    def c_all():
         P_, C_, r_ = [A.check(x) for x in P], [A.check(x) for x in C], A.check(r)
         f, rs, _ = _stable_f_r(A, P_, C_, r_)
         stable = A.total([*(A.mul(x, x) for x in f), -A.mul(rs, rs)])
-        return abs(_lab_c(A, P_, C_, r_)) + abs(stable)
-    return _zero(c_both)
+        _, object_space = _object_space_c(A, P_, C_, r_)
+        shifted = _origin_shift_sphere(A, P_, direction(A, D, normalize), C_, r_)
+        if 0 not in shifted:
+            return 1
+        return abs(_lab_c(A, P_, C_, r_)) + abs(stable) + abs(object_space)
+    return _zero(c_all)
 
 
 def zero_root_certain_plane(P, N, d, precision):

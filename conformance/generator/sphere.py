@@ -56,7 +56,7 @@ def _general_case(P, D, C, r, normalize):
         if precision is BINARY32 and not narrow:
             continue
         exact = sphere_exact(P, D, C, r, normalize, precision)
-        zero = zero_root_certain_sphere(P, C, r, precision)
+        zero = zero_root_certain_sphere(P, D, C, r, normalize, precision)
         results[precision.name] = sphere_outcomes(sol, cond, precision, exact, zero)
     valid = sol.valid
     if len(valid) == 2 and valid[0].t == valid[1].t:

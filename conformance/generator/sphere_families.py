@@ -288,6 +288,33 @@ def origin_near_surface():
                 yield case(f"origin one ulp {side}, {label}", P, v32(D), C, r)
 
 
+# Radii at which the stable discriminant 4a(r + |l|)(r - |l|), |l| = r/sqrt(2) rounded, comes out
+# above its exact value 4 r^2 at binary32 (1), at binary64 (91, 101) or at both (197): there
+# -b + sqrt(discrim) is below 0, and the root at t = 0 is lost unless computed as c/q.  Found
+# by trying the odd radii below 400 (3 is one where it does not).
+ZERO_ROOT_RADII = (1.0, 3.0, 91.0, 101.0, 197.0)
+
+
+@family("zero-root", "the ray origin exactly on the sphere, on an axis through the center, the "
+        "raw direction at 45 degrees to that axis: every formulation of the catalogue computes "
+        "the root t = 0 as exactly 0 (spec/13), although the stable discriminant rounds — "
+        "t = 0 is a hit")
+def zero_root():
+    # f = P - C = +-r e_i and D = -+e_i +- e_k: the only raw directions for which the origin
+    # shift's -f.D/D.D and object space's (P - C)/r are both exact; |l| = r/sqrt(2) is not.
+    for r0 in ZERO_ROOT_RADII:
+        for j, C in ((-3, (1.0, 2.0, 3.0)), (0, (-5.0, 7.0, 0.5)), (4, (0.0, 0.0, 0.0))):
+            r = r0 * 2.0 ** j
+            for i, k in ((0, 1), (1, 2), (2, 0)):
+                for side in (1.0, -1.0):
+                    P, D = list(C), [0.0, 0.0, 0.0]
+                    P[i] += side * r
+                    D[i], D[k] = -side, 1.0 if (i + j) % 2 else -1.0
+                    yield case(f"origin on the surface at C {'+' if side > 0 else '-'} r e_{i}, "
+                               f"r = {r0:g} 2^{j}, raw direction at 45 degrees to the axis",
+                               tuple(P), tuple(D), C, r, False)
+
+
 def _step32(x, direction):
     """The binary32 neighbour of the binary32 number x in `direction`."""
     import struct
@@ -416,11 +443,12 @@ def exact_tiny_t():
     for k in (14, 17, 20, 27, 40):
         t = 2.0 ** -k
         for D, side in _axis_frames():
-            # The sphere of radius 3t whose near surface is t ahead of P: roots t and 7t.
+            # The sphere of radius 4t whose near surface is t ahead of P: roots t and 9t.  A
+            # power-of-two radius, so that object space's (P - C)/r is exact too (spec/13).
             P = scale(side, 5 * t)
-            C = add(P, D, 4 * t)
+            C = add(P, D, 5 * t)
             for normalize in (True, False):
-                yield case(f"near root 2^-{k} along {D}", P, D, C, 3 * t, normalize)
+                yield case(f"near root 2^-{k} along {D}", P, D, C, 4 * t, normalize)
 
 
 @family("exact-small-discriminant", "two roots 2^-k apart (k = 6 ... 40) on a ray "

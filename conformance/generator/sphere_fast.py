@@ -359,7 +359,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
                 outcomes = root_outcomes(
                     [(ok[0], iv1), (ok[1], iv2)], [((), [iv1, iv2])], precision,
                     ok[0] and ok[1] and _merged(t1, t2, p32),
-                    c == 0 and zero_root_certain_sphere(P, C, r, precision))
+                    c == 0 and zero_root_certain_sphere(P, D, C, r, normalize, precision))
                 found = {*found, *(f for o in outcomes for f in o.get("flags", ()))}
         else:
             # near tangency: every root within W (SphereConditioning.widened_roots)
@@ -388,7 +388,7 @@ def _whole_case(P, D, C, r, normalize, narrow):
             else:
                 ok, merged = (), False
             outcomes, flags = _near(lo - ulp_lo, hi + ulp_hi, ok, precision, merged,
-                                    c == 0 and zero_root_certain_sphere(P, C, r, precision))
+                                    c == 0 and zero_root_certain_sphere(P, D, C, r, normalize, precision))
             found = {*found, *flags}
         if exact_possible and sphere_exact(P, D, C, r, normalize, precision):
             outcomes = exact_only(outcomes)

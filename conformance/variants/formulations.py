@@ -11,7 +11,12 @@ leave the range).  On every claimed case it must pass, but for the cases it
 records in `known_unfair`: cases the suite fails it on although it is
 correct, a finding recorded with its explanation rather than hidden — the
 check requires the failures to be exactly those, so the set can neither
-grow nor shrink silently.  passing.json records, per formulation and
+grow nor shrink silently.  No formulation has one: the suite claims one
+right answer only where every formulation's replay in exact rationals
+(`exact_replay`, conformance/generator/exactness.py) is exact (spec/13,
+"Cases with one right answer"), so a new formulation whose intermediates
+differ gets a replay there, and a case it fails under such a claim is
+mended in the generator, not listed here.  passing.json records, per formulation and
 precision, the cases graded and its worst margin to the tolerance (written
 by `python -m conformance.variants --record`, checked by
 tests/test_variants.py).
@@ -50,6 +55,10 @@ class Formulation(NamedTuple):
     known_unfair: dict = {}     # precision -> {family: numbers of the claimed cases it fails, though correct}
     unfair_because: str = ""    # why those cases fail it: the suite's claim that is not the spec's
     max_ulps: float = None      # graded with the strict grade's bound (--max-ulps), or not
+    exact_replay: str = "stable"
+    """Its replay in exact rationals among conformance/generator/exactness.SPHERE_FORMULATIONS: the
+    suite claims one right answer only where every replay's intermediates are exact, so a
+    formulation with intermediates of its own needs one (spec/13, "Cases with one right answer")."""
 
     def unfair(self, precision):
         """The ids of the claimed cases this formulation is known to fail at `precision` (a finding)."""
@@ -79,12 +88,6 @@ RANGE_FAMILIES = {
     family: "no range scalings: a family built to leave the range (spec/05's problem 4)"
     for family in ("sphere/direction-scale", "sphere/huge-radius", "sphere/tiny-radius",
                    "sphere/range-binary32", "sphere/range-binary64", "scene/range-binary64")}
-
-ISSUE_18 = ("the suite claims one right answer where another correct formulation rounds "
-            "differently (issue 18): a case flagged exact, whose exactness was decided on the lab's "
-            "and the reference's intermediates only, or a root certain to be exactly 0, which 'every "
-            "implementation computes as exactly 0' (spec/13, 'Cases with one right answer')")
-
 
 def one_right_answer(case, precision):
     """Which claim of one right answer grades `case` at `precision` (spec/13, 'Cases with one right
@@ -221,34 +224,11 @@ FORMULATIONS = {f.name: f for f in [
                 "graded with the strict grade (--max-ulps 0.5)", rounds_once, max_ulps=0.5),
     Formulation("origin-shift", "Mitsuba 3's sphere: the origin moved to the foot of the "
                 "perpendicular from the center, then b*b - 4ac and the stable roots",
-                Compiled(ORIGIN_SHIFT), Contract(RANGE_FAMILIES),
-                # t = shift + t': a root at exactly 0 comes out as a rounding error of either sign
-                known_unfair={
-                    "binary32": {
-                        "sphere/far-sphere": (2, 5, 7, 12, 25, 30, 32, 35),
-                        "sphere/origin-on-surface": (12, 46, 55, 56, 57, 58, 70, 71, 95, 96, 119, 120,
-                                                     129, 130, 132, 144, 156, 163, 164, 180)},
-                    "binary64": {
-                        "sphere/far-sphere": (2, 5, 7, 12, 25, 30, 32, 35),
-                        "sphere/origin-on-surface": (19, 20, 24, 36, 43, 44, 47, 59, 60, 67, 68, 71, 72,
-                                                     73, 79, 84, 85, 91, 96, 97, 103, 108, 115, 120,
-                                                     127, 128, 131, 132, 139, 151, 165, 166, 167, 168,
-                                                     175)}},
-                unfair_because=ISSUE_18),
+                Compiled(ORIGIN_SHIFT), Contract(RANGE_FAMILIES), exact_replay="origin-shift"),
     Formulation("object-space", "the unit sphere in object space, o = (P - C)/r, d = D/r, with "
                 "the reference's discriminant and roots", Compiled(OBJECT_SPACE), Contract(RANGE_FAMILIES),
-                # (P - C)/r and D/r are rounded: an exact tangent's discriminant is a rounding error
-                # of either sign, and c = o.o - 1 of an origin on the sphere need not be exactly 0
-                known_unfair={
-                    "binary32": {
-                        "sphere/tangent": (2, 5, 8, 11, 14, 17, 20, 23, 50, 53, 56, 59, 62, 65, 68, 71),
-                        "sphere/origin-on-surface": (78, 90, 102)},
-                    "binary64": {
-                        "sphere/tangent": (2, 5, 8, 11, 14, 17, 20, 23, 50, 53, 56, 59, 62, 65, 68, 71),
-                        "sphere/origin-on-surface": (73, 74, 79, 80, 84, 85, 86, 91, 92, 97, 98, 103,
-                                                     104, 107, 108)}},
-                unfair_because=ISSUE_18),
+                exact_replay="object-space"),
     Formulation("half-b-lagrange", "the half-b quadratic, its discriminant a r^2 - |f x D|^2 (Lagrange's "
                 "identity) by Kahan's FMA-free difference of products and Dot2, after the reference's "
-                "scalings", Compiled(HALF_B_LAGRANGE)),
+                "scalings", Compiled(HALF_B_LAGRANGE), exact_replay="half-b"),
 ]}
