@@ -89,6 +89,13 @@ RANGE_FAMILIES = {
     for family in ("sphere/direction-scale", "sphere/huge-radius", "sphere/tiny-radius",
                    "sphere/range-binary32", "sphere/range-binary64", "scene/range-binary64")}
 
+SQRT_DOT_RANGE = {
+    family: "v.v unscaled: a family where it overflows or underflows (spec/02's scaling)"
+    for family in ("normal_at/magnitude", "normal_at/non-unit-plane", "point_at/zero-and-range",
+                   "plane/range-binary32",
+                   "plane/range-binary64", "plane/direction-scale")}
+
+
 def one_right_answer(case, precision):
     """Which claim of one right answer grades `case` at `precision` (spec/13, 'Cases with one right
     answer'): "exact" (its valid outcome is flagged exact), "zero-root" (a root's interval starts at
@@ -216,6 +223,132 @@ def intersections_stable(ray, C, r):
     return lab_convention(tuple(unscale(t, e - s - p) for t in roots))
 ''')
 
+FMA = '''from fractions import Fraction
+
+
+def significand_bits():
+    """p of the arithmetic this module is compiled for (53; 24 when compiled for binary32)."""
+    bits, u = 0, 1.0
+    while 1.0 + u != 1.0:
+        u, bits = u / 2, bits + 1
+    return bits
+
+
+BITS = significand_bits()
+
+
+def fma(x, y, z):
+    """x*y + z rounded once to nearest-even at this module's precision, as a hardware fused
+    multiply-add (math.fma is Python 3.13's): the exact value in rationals, then one rounding of
+    its integer significand (barring underflow, which the contract's families do not reach)."""
+    v = Fraction(x) * Fraction(y) + Fraction(z)
+    if v == 0:
+        return 0.0
+    n, d = abs(v.numerator), v.denominator
+    shift = BITS - 1 - (n.bit_length() - d.bit_length())
+    q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    while q >= 1 << BITS:           # the estimate was one too high: one bit fewer
+        shift -= 1
+        q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    while q < 1 << (BITS - 1):      # one too low: one bit more
+        shift += 1
+        q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    denominator = d if shift >= 0 else d << -shift
+    if 2 * rest > denominator or (2 * rest == denominator and q % 2 == 1):
+        q += 1
+    return math.copysign(math.ldexp(q, -shift), v)
+'''
+"""A correctly rounded fused multiply-add for a Replacement's source, at the precision it is compiled for."""
+
+HALF_B_FMA = Replacement("sphere", "intersections_stable", FMA + '''
+
+def difference_of_products(w, x, y, z):
+    """w*x - y*z to within about an ulp of the result: Kahan's algorithm with fused multiply-adds."""
+    p = y * z
+    return fma(w, x, -p) + fma(-y, z, p)
+
+
+def intersections_stable(ray, C, r):
+    """The half-b quadratic a t^2 + 2 h t + c, h = f.D, its discriminant h^2 - ac by Lagrange's
+    identity as a r^2 - |f x D|^2: each component of f x D by Kahan's difference of products with
+    fused multiply-adds, each sum of squares by a chain of them; the reference's scalings first."""
+    P = ray.origin
+    D, e = split_exponent(ray.direction)
+    f, p = difference(P, C)
+    s = exponent(f[0], f[1], f[2], math.ldexp(r, -p))
+    f, r = scaled(f, -s), math.ldexp(r, -p - s)
+    a = D.dot(D)
+    h = f.dot(D)
+    c = f.dot(f) - r * r
+    w = [difference_of_products(f[1], D[2], f[2], D[1]),
+         difference_of_products(f[2], D[0], f[0], D[2]),
+         difference_of_products(f[0], D[1], f[1], D[0])]
+    Dr = [x * r for x in D]
+    discrim = fma(Dr[2], Dr[2], fma(Dr[1], Dr[1], Dr[0] * Dr[0])) \
+        - fma(w[2], w[2], fma(w[1], w[1], w[0] * w[0]))
+    if discrim < 0:
+        return lab_convention(())
+    if discrim == 0:
+        roots = (-h / a,)
+    else:
+        q = -(h + math.copysign(math.sqrt(discrim), h))
+        roots = tuple(sorted((q / a, c / q)))
+    return lab_convention(tuple(unscale(t, e - s - p) for t in roots))
+''')
+
+RECIPROCAL_SQRT = Replacement("vector", "normalized", '''
+def normalized(v, name):
+    """v times a reciprocal square root, 1/sqrt(w.w), after the power-of-two scaling: a
+    multiplication by one rounded reciprocal in place of three divisions."""
+    if v == (0.0, 0.0, 0.0):
+        raise ValueError(f"{name} must not be the zero vector")
+    w, _ = split_exponent(v)
+    return w * (1.0 / math.sqrt(w.dot(w)))
+''')
+
+SQRT_DOT = Replacement("vector", "normalized", '''
+def normalized(v, name):
+    """v / sqrt(v.v), as given: no scaling, no hypot."""
+    if v == (0.0, 0.0, 0.0):
+        raise ValueError(f"{name} must not be the zero vector")
+    return v / math.sqrt(v.dot(v))
+''')
+
+PLANE_REVERSED = Replacement("plane", "scaled_dot", '''
+def scaled_dot(u, v, extra=0.0):
+    """The reference's scaled dot product with its terms summed in the reverse order: the
+    extra term first, then the products from the last to the first."""
+    terms = [math.frexp(extra)]
+    for x, y in reversed(list(zip(u, v))):
+        (mx, ex), (my, ey) = math.frexp(x), math.frexp(y)
+        terms.append((mx * my, ex + ey))
+    E = max((e for m, e in terms if m != 0), default=0)
+    total = 0.0
+    for m, e in terms:
+        total += math.ldexp(m, e - E)
+    return total, E
+''')
+
+PLANE_FMA = Replacement("plane", "scaled_dot", FMA + '''
+
+
+def scaled_dot(u, v, extra=0.0):
+    """The reference's scaled dot product by fused multiply-adds: the extra term scaled first,
+    then total = fma(mx, my 2**(ex + ey - E), total) for each product, from frexp mantissas
+    as the reference's, so that none overflows or underflows."""
+    factors = []
+    for x, y in zip(u, v):
+        (mx, ex), (my, ey) = math.frexp(x), math.frexp(y)
+        factors.append((mx, my, ex + ey))
+    m_extra, e_extra = math.frexp(extra)
+    exponents = [e for mx, my, e in factors if mx * my != 0] + ([e_extra] if m_extra != 0 else [])
+    E = max(exponents, default=0)
+    total = math.ldexp(m_extra, e_extra - E)
+    for mx, my, e in factors:
+        total = fma(mx, math.ldexp(my, e - E), total)
+    return total, E
+''')
+
 FORMULATIONS = {f.name: f for f in [
     Formulation("reference-stable", "the reference as tangled: chapter 5's stable formulation, "
                 "compiled for each precision", Compiled()),
@@ -231,4 +364,16 @@ FORMULATIONS = {f.name: f for f in [
     Formulation("half-b-lagrange", "the half-b quadratic, its discriminant a r^2 - |f x D|^2 (Lagrange's "
                 "identity) by Kahan's FMA-free difference of products and Dot2, after the reference's "
                 "scalings", Compiled(HALF_B_LAGRANGE), exact_replay="half-b"),
+    Formulation("half-b-fma", "the half-b quadratic, its discriminant a r^2 - |f x D|^2 (Lagrange's "
+                "identity) by Kahan's difference of products and sums of squares with a correctly rounded "
+                "fused multiply-add (emulated), after the reference's scalings",
+                Compiled(HALF_B_FMA), exact_replay="half-b"),
+    Formulation("reciprocal-sqrt", "every normalization (the direction, the normals) as w * (1/sqrt(w.w)) "
+                "after the power-of-two scaling, in place of w / hypot(w)", Compiled(RECIPROCAL_SQRT)),
+    Formulation("sqrt-dot", "every normalization (the direction, the normals) as v / sqrt(v.v), "
+                "unscaled", Compiled(SQRT_DOT), Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE})),
+    Formulation("plane-reversed", "the plane's scaled sums in the reverse order (d first)",
+                Compiled(PLANE_REVERSED)),
+    Formulation("plane-fma", "the plane's scaled sums by correctly rounded fused multiply-adds "
+                "(emulated), d first", Compiled(PLANE_FMA)),
 ]}
