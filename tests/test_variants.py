@@ -227,3 +227,43 @@ def test_a_formulation_failing_otherwise_than_recorded_is_reported(committed_sui
     loose = shift._replace(known_unfair={"binary64": {"sphere/random": (1,)}})
     assert unfair_problems(committed_suite, loose, "binary64", {"sphere/random/0001"}) == \
         ["sphere/random/0001 is a known failure, but the suite claims no one right answer there"]
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_the_fused_multiply_add_rounds_once(precision):
+    """compiled.fused_multiply_add is x*y + z rounded once (the FMA of fma-contracted and of the
+    Replacements' emulation alike): against exact rationals rounded by the precision's own rounding."""
+    import math
+    import random
+    from fractions import Fraction
+    from conformance.precision import to_binary32
+    fma = compiled.fused_multiply_add(precision)
+    narrow = precision == "binary32"
+    rand = random.Random(18)
+    for _ in range(3000):
+        x, y, z = (rand.uniform(-4, 4) * 2.0 ** rand.randint(-40, 40) for _ in range(3))
+        if narrow:
+            x, y, z = map(to_binary32, (x, y, z))
+        exact = Fraction(x) * Fraction(y) + Fraction(z)
+        got = fma(x, y, z)
+        # nearest at the precision: no number of the precision next to `got` is nearer
+        step = math.ulp(got) * (2.0 ** 29 if narrow else 1.0)
+        assert abs(Fraction(got) - exact) <= Fraction(step) / 2, (x, y, z)
+        if narrow:
+            assert to_binary32(got) == got
+    # one rounding, not two: x = 1 + 2^(1-p), x*x = 1 + 2^(2-p) + 2^(2-2p) rounds to 1 + 2^(2-p),
+    # and fma(x, x, -fl(x*x)) is the exact 2^(2-2p), which the unfused x*x - fl(x*x) loses
+    p = 24 if narrow else 53
+    x = 1.0 + 2.0 ** (1 - p)
+    assert fma(x, x, -(1.0 + 2.0 ** (2 - p))) == 2.0 ** (2 - 2 * p)
+    big = 2.0 ** (127 if narrow else 1023)
+    assert fma(big, 4.0, -big) == math.inf                       # overflow, as hardware's
+    assert fma(2.0 ** -100, 2.0 ** -100, 0.0) == (0.0 if narrow else 2.0 ** -200)
+
+
+def test_contraction_fuses_every_product_sum():
+    tree = compiled.contracted(ast.parse("a = x * y + z\nb = z - x * y\nc = x * y - z\nd = x + y"))
+    text = ast.unparse(tree)
+    assert text.count(compiled.FUSE) == 3 and "x + y" in text, text
+    fused = compiled.build("binary64", fused=True)
+    assert fused.package.vector.Vec3(1.0, 2.0, 3.0).dot(fused.package.vector.Vec3(4.0, 5.0, 6.0)) == 32.0

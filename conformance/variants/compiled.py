@@ -32,6 +32,7 @@ import math
 import sys
 import textwrap
 import types
+from fractions import Fraction
 from pathlib import Path
 from typing import NamedTuple
 
@@ -127,6 +128,77 @@ def rounded(tree):
     return ast.fix_missing_locations(_RoundEveryResult().visit(tree))
 
 
+FUSE = "_fused_multiply_add"
+"""The name of the fused multiply-add in a module compiled with contraction (build(fused=True))."""
+_BITS = {"binary64": (53, 1074), "binary32": (24, 149)}   # significand bits, -(smallest exponent)
+
+
+def fused_multiply_add(precision):
+    """fma(x, y, z) at `precision`: x*y + z rounded once to nearest-even, as a hardware fused
+    multiply-add (subnormals and overflow included); anything but real numbers (vectors) as
+    x*y + z unfused, and non-finite operands too (their product and sum round nothing)."""
+    bits, lowest = _BITS[precision]
+
+    def fma(x, y, z):
+        if not all(type(v) in (int, float) for v in (x, y, z)) \
+                or not all(math.isfinite(v) for v in (x, y, z)):
+            return x * y + z
+        v = Fraction(x) * Fraction(y) + Fraction(z)
+        if v == 0:
+            return x * y + z            # -z is fl(x*y) exactly: the signed zero IEEE's sum gives
+        n, d = abs(v.numerator), v.denominator
+
+        def quotient(shift):
+            return divmod(n << shift, d) if shift >= 0 else divmod(n, d << -shift)
+        shift = bits - 1 - (n.bit_length() - d.bit_length())
+        q, rest = quotient(shift)
+        while q >= 1 << bits:
+            shift -= 1
+            q, rest = quotient(shift)
+        while q < 1 << (bits - 1):
+            shift += 1
+            q, rest = quotient(shift)
+        if shift > lowest:                       # below the normal range: the subnormal grid
+            shift = lowest
+            q, rest = quotient(shift)
+        denominator = d if shift >= 0 else d << -shift
+        if 2 * rest > denominator or (2 * rest == denominator and q % 2 == 1):
+            q += 1
+        try:
+            result = math.ldexp(q, -shift)
+        except OverflowError:
+            result = math.inf
+        result = round32(result) if bits == 24 else result
+        return result if v > 0 else -result
+    return fma
+
+
+class _Contract(ast.NodeTransformer):
+    """Rewrites x*y + z, z + x*y, x*y - z and z - x*y as one fused multiply-add (FUSE), as a
+    C compiler contracting floating-point expressions does (-ffp-contract=fast)."""
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        if not isinstance(node.op, (ast.Add, ast.Sub)):
+            return node
+        left, right = node.left, node.right
+        product = lambda e: isinstance(e, ast.BinOp) and isinstance(e.op, ast.Mult)
+        neg = lambda e: ast.UnaryOp(ast.USub(), e)
+        if product(left):
+            x, y, z = left.left, left.right, right if isinstance(node.op, ast.Add) else neg(right)
+        elif product(right):
+            x = right.left if isinstance(node.op, ast.Add) else neg(right.left)
+            y, z = right.right, left
+        else:
+            return node
+        return ast.copy_location(ast.Call(ast.Name(FUSE, ast.Load()), [x, y, z], []), node)
+
+
+def contracted(tree):
+    """The module `tree` with every a*b + c contracted to a fused multiply-add (FUSE)."""
+    return ast.fix_missing_locations(_Contract().visit(tree))
+
+
 def _apply(source, module, change):
     """`source` with `change` made; an error unless its `old` occurs once in its function."""
     lines = source.splitlines(keepends=True)
@@ -191,9 +263,9 @@ class Build(NamedTuple):
     answer: object      # line -> answer line (or None for a comment), with this copy's classes
 
 
-def build(precision="binary64", change=None):
+def build(precision="binary64", change=None, fused=False):
     """The reference compiled for `precision` ("binary64" or "binary32"), with `change` (a Change or a
-    Replacement) made."""
+    Replacement) made; `fused`: every a*b + c contracted to one fused multiply-add."""
     if precision not in ("binary64", "binary32"):
         raise ValueError(f"precision must be binary64 or binary32, not {precision!r}")
     sources = _sources()
@@ -213,9 +285,12 @@ def build(precision="binary64", change=None):
                 for a in node.names:
                     if a.name == "reference":
                         a.name, a.asname = name, "reference"
+    if fused:
+        trees = {m: contracted(t) for m, t in trees.items()}
     if precision == "binary32":
         trees = {m: rounded(t) for m, t in trees.items()}
     modules = set(sources) - {"__init__", ADAPTER}
+    fma = fused_multiply_add(precision)
     pending = sorted(modules)
     done = {}
     sys.modules[name] = package
@@ -225,21 +300,22 @@ def build(precision="binary64", change=None):
             if not ready:
                 raise VariantError(f"circular imports among {sorted(pending)}")
             for m in ready:
-                done[m] = _execute(trees[m], f"{name}.{m}", name)
+                done[m] = _execute(trees[m], f"{name}.{m}", name, fma=fma)
                 setattr(package, m, done[m])
                 pending.remove(m)
-        init = _execute(trees["__init__"], name, name, package)
-        client = _execute(trees[ADAPTER], f"{name}.{ADAPTER}", name)
+        init = _execute(trees["__init__"], name, name, package, fma=fma)
+        client = _execute(trees[ADAPTER], f"{name}.{ADAPTER}", name, fma=fma)
     finally:
         for key in [k for k in sys.modules if k == name or k.startswith(name + ".")]:
             del sys.modules[key]
     return Build(init, client.answer)
 
 
-def _execute(tree, fullname, package_name, module=None):
+def _execute(tree, fullname, package_name, module=None, fma=None):
     module = module or types.ModuleType(fullname)
     module.__package__ = package_name
     module.__dict__[ROUND] = round32
+    module.__dict__[FUSE] = fma
     sys.modules[fullname] = module
     exec(compile(tree, f"<{fullname}>", "exec"), module.__dict__)
     return module

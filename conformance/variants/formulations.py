@@ -72,11 +72,12 @@ class Formulation(NamedTuple):
 
 class Compiled(NamedTuple):
     """`answers` of the reference compiled for a precision with `replacement` made (None: the
-    reference itself)."""
+    reference itself), and with every a*b + c fused (`fused`, compiled.build)."""
     replacement: Replacement = None
+    fused: bool = False
 
     def __call__(self, precision):
-        return build(precision, self.replacement).answer
+        return build(precision, self.replacement, fused=self.fused).answer
 
 
 def rounds_once(precision):
@@ -372,6 +373,9 @@ FORMULATIONS = {f.name: f for f in [
                 "after the power-of-two scaling, in place of w / hypot(w)", Compiled(RECIPROCAL_SQRT)),
     Formulation("sqrt-dot", "every normalization (the direction, the normals) as v / sqrt(v.v), "
                 "unscaled", Compiled(SQRT_DOT), Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE})),
+    Formulation("fma-contracted", "the reference with every a*b + c, a*b - c and c - a*b contracted to "
+                "one correctly rounded fused multiply-add, as -ffp-contract=fast compiles it",
+                Compiled(fused=True)),
     Formulation("plane-reversed", "the plane's scaled sums in the reverse order (d first)",
                 Compiled(PLANE_REVERSED)),
     Formulation("plane-fma", "the plane's scaled sums by correctly rounded fused multiply-adds "
