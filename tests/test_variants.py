@@ -153,8 +153,8 @@ def test_the_passing_record_is_the_table(committed_suite):
                 f"{name} answers every case as the reference does at {precision}: it proves nothing"
     # the seeds: the reference itself, the rounds-once reference, two whole-function sphere formulations
     assert {"reference-stable", "rounds-once"} <= set(FORMULATIONS)
-    replaced = [f.answers.replacement for f in FORMULATIONS.values()
-                if isinstance(f.answers, Compiled) and f.answers.replacement is not None]
+    replaced = [r for f in FORMULATIONS.values() if isinstance(f.answers, Compiled)
+                for r in _replacements(f)]
     assert len({r.source for r in replaced if r.function == "intersections_stable"}) >= 2
 
 
@@ -180,9 +180,14 @@ def test_every_formulation_is_replayed_where_one_answer_is_claimed():
     assert {"lab", "stable"} <= set(SPHERE_FORMULATIONS)
     for name, formulation in FORMULATIONS.items():
         assert formulation.exact_replay in SPHERE_FORMULATIONS, name
-        replacement = getattr(formulation.answers, "replacement", None)
-        if replacement is not None and replacement.function == "intersections_stable":
+        if any(r.function == "intersections_stable" for r in _replacements(formulation)):
             assert formulation.exact_replay != "stable", f"{name} computes intermediates of its own"
+
+
+def _replacements(formulation):
+    """The Replacements a formulation makes (a list, one, or none)."""
+    made = getattr(formulation.answers, "replacement", None)
+    return made if isinstance(made, list) else [] if made is None else [made]
 
 
 def _sample(suite, formulation, precision):

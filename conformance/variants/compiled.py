@@ -264,16 +264,17 @@ class Build(NamedTuple):
 
 
 def build(precision="binary64", change=None, fused=False):
-    """The reference compiled for `precision` ("binary64" or "binary32"), with `change` (a Change or a
-    Replacement) made; `fused`: every a*b + c contracted to one fused multiply-add."""
+    """The reference compiled for `precision` ("binary64" or "binary32"), with `change` (a Change, a
+    Replacement, or a list of them) made; `fused`: every a*b + c contracted to one fused multiply-add."""
     if precision not in ("binary64", "binary32"):
         raise ValueError(f"precision must be binary64 or binary32, not {precision!r}")
     sources = _sources()
-    if change is not None:
-        if change.module not in sources:
-            raise VariantError(f"no module {change.module!r} to change")
-        make = _replace if isinstance(change, Replacement) else _apply
-        sources[change.module] = make(sources[change.module], change.module, change)
+    # a list of changes is made in order (a formulation combining two replacements)
+    for one in change if isinstance(change, list) else [] if change is None else [change]:
+        if one.module not in sources:
+            raise VariantError(f"no module {one.module!r} to change")
+        make = _replace if isinstance(one, Replacement) else _apply
+        sources[one.module] = make(sources[one.module], one.module, one)
     name = f"_scenery_{precision}_{next(_SERIAL)}"
     package = types.ModuleType(name)
     package.__path__ = []

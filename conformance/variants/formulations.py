@@ -72,7 +72,7 @@ class Formulation(NamedTuple):
 
 class Compiled(NamedTuple):
     """`answers` of the reference compiled for a precision with `replacement` made (None: the
-    reference itself), and with every a*b + c fused (`fused`, compiled.build)."""
+    reference itself; a list: each of them), and with every a*b + c fused (`fused`, compiled.build)."""
     replacement: Replacement = None
     fused: bool = False
 
@@ -373,6 +373,12 @@ FORMULATIONS = {f.name: f for f in [
                 "after the power-of-two scaling, in place of w / hypot(w)", Compiled(RECIPROCAL_SQRT)),
     Formulation("sqrt-dot", "every normalization (the direction, the normals) as v / sqrt(v.v), "
                 "unscaled", Compiled(SQRT_DOT), Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE})),
+    Formulation("origin-shift-rsqrt", "Mitsuba 3's sphere (origin-shift) with every normalization by a "
+                "reciprocal square root (reciprocal-sqrt)", Compiled([ORIGIN_SHIFT, RECIPROCAL_SQRT]),
+                Contract(RANGE_FAMILIES), exact_replay="origin-shift"),
+    Formulation("object-space-sqrt-dot", "the unit sphere in object space (object-space) with every "
+                "normalization as v / sqrt(v.v) (sqrt-dot)", Compiled([OBJECT_SPACE, SQRT_DOT]),
+                Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE}), exact_replay="object-space"),
     Formulation("fma-contracted", "the reference with every a*b + c, a*b - c and c - a*b contracted to "
                 "one correctly rounded fused multiply-add, as -ffp-contract=fast compiles it",
                 Compiled(fused=True)),
