@@ -153,8 +153,8 @@ def test_the_passing_record_is_the_table(committed_suite):
                 f"{name} answers every case as the reference does at {precision}: it proves nothing"
     # the seeds: the reference itself, the rounds-once reference, two whole-function sphere formulations
     assert {"reference-stable", "rounds-once"} <= set(FORMULATIONS)
-    replaced = [f.answers.replacement for f in FORMULATIONS.values()
-                if isinstance(f.answers, Compiled) and f.answers.replacement is not None]
+    replaced = [r for f in FORMULATIONS.values() if isinstance(f.answers, Compiled)
+                for r in _replacements(f)]
     assert len({r.source for r in replaced if r.function == "intersections_stable"}) >= 2
 
 
@@ -170,6 +170,24 @@ def test_known_failures_are_claims_of_one_right_answer(committed_suite, name):
             case = committed_suite.cases[case_id]
             assert formulation.contract.claims(case, precision), f"{name}: {case_id} is not claimed"
             assert one_right_answer(case, precision), f"{name}: {case_id} has acceptable outcomes"
+
+
+def test_every_formulation_is_replayed_where_one_answer_is_claimed():
+    """The `exact` flag and the zero-root rule are decided by the catalogue (issue 18): each
+    formulation names its replay in exact rationals (generator/exactness.py), and one replacing the
+    sphere's intersections has a replay of its own, not the reference's."""
+    from conformance.generator.exactness import SPHERE_FORMULATIONS
+    assert {"lab", "stable"} <= set(SPHERE_FORMULATIONS)
+    for name, formulation in FORMULATIONS.items():
+        assert formulation.exact_replay in SPHERE_FORMULATIONS, name
+        if any(r.function == "intersections_stable" for r in _replacements(formulation)):
+            assert formulation.exact_replay != "stable", f"{name} computes intermediates of its own"
+
+
+def _replacements(formulation):
+    """The Replacements a formulation makes (a list, one, or none)."""
+    made = getattr(formulation.answers, "replacement", None)
+    return made if isinstance(made, list) else [] if made is None else [made]
 
 
 def _sample(suite, formulation, precision):
@@ -200,8 +218,11 @@ def test_every_formulation_passes_its_sample(committed_suite, name, precision):
 
 def test_a_formulation_failing_otherwise_than_recorded_is_reported(committed_suite):
     """The check cannot pass a failure set that grew, shrank, or holds a case with acceptable outcomes."""
-    shift = FORMULATIONS["origin-shift"]
+    # No formulation has a known failure now (issue 18): one is made up, on a case flagged exact.
+    shift = FORMULATIONS["origin-shift"]._replace(known_unfair={"binary64": {"sphere/exact-tiny-t": (1,)}},
+                                                   unfair_because="made up for this test")
     known = shift.unfair("binary64")
+    assert one_right_answer(committed_suite.cases["sphere/exact-tiny-t/0001"], "binary64") == "exact"
     assert not unfair_problems(committed_suite, shift, "binary64", set(known))
     grown = unfair_problems(committed_suite, shift, "binary64", known | {"sphere/random/0001"})
     assert grown == ["FAILS sphere/random/0001, inside its contract and not a known failure"]
@@ -211,3 +232,43 @@ def test_a_formulation_failing_otherwise_than_recorded_is_reported(committed_sui
     loose = shift._replace(known_unfair={"binary64": {"sphere/random": (1,)}})
     assert unfair_problems(committed_suite, loose, "binary64", {"sphere/random/0001"}) == \
         ["sphere/random/0001 is a known failure, but the suite claims no one right answer there"]
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_the_fused_multiply_add_rounds_once(precision):
+    """compiled.fused_multiply_add is x*y + z rounded once (the FMA of fma-contracted and of the
+    Replacements' emulation alike): against exact rationals rounded by the precision's own rounding."""
+    import math
+    import random
+    from fractions import Fraction
+    from conformance.precision import to_binary32
+    fma = compiled.fused_multiply_add(precision)
+    narrow = precision == "binary32"
+    rand = random.Random(18)
+    for _ in range(3000):
+        x, y, z = (rand.uniform(-4, 4) * 2.0 ** rand.randint(-40, 40) for _ in range(3))
+        if narrow:
+            x, y, z = map(to_binary32, (x, y, z))
+        exact = Fraction(x) * Fraction(y) + Fraction(z)
+        got = fma(x, y, z)
+        # nearest at the precision: no number of the precision next to `got` is nearer
+        step = math.ulp(got) * (2.0 ** 29 if narrow else 1.0)
+        assert abs(Fraction(got) - exact) <= Fraction(step) / 2, (x, y, z)
+        if narrow:
+            assert to_binary32(got) == got
+    # one rounding, not two: x = 1 + 2^(1-p), x*x = 1 + 2^(2-p) + 2^(2-2p) rounds to 1 + 2^(2-p),
+    # and fma(x, x, -fl(x*x)) is the exact 2^(2-2p), which the unfused x*x - fl(x*x) loses
+    p = 24 if narrow else 53
+    x = 1.0 + 2.0 ** (1 - p)
+    assert fma(x, x, -(1.0 + 2.0 ** (2 - p))) == 2.0 ** (2 - 2 * p)
+    big = 2.0 ** (127 if narrow else 1023)
+    assert fma(big, 4.0, -big) == math.inf                       # overflow, as hardware's
+    assert fma(2.0 ** -100, 2.0 ** -100, 0.0) == (0.0 if narrow else 2.0 ** -200)
+
+
+def test_contraction_fuses_every_product_sum():
+    tree = compiled.contracted(ast.parse("a = x * y + z\nb = z - x * y\nc = x * y - z\nd = x + y"))
+    text = ast.unparse(tree)
+    assert text.count(compiled.FUSE) == 3 and "x + y" in text, text
+    fused = compiled.build("binary64", fused=True)
+    assert fused.package.vector.Vec3(1.0, 2.0, 3.0).dot(fused.package.vector.Vec3(4.0, 5.0, 6.0)) == 32.0

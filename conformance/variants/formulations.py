@@ -11,7 +11,12 @@ leave the range).  On every claimed case it must pass, but for the cases it
 records in `known_unfair`: cases the suite fails it on although it is
 correct, a finding recorded with its explanation rather than hidden — the
 check requires the failures to be exactly those, so the set can neither
-grow nor shrink silently.  passing.json records, per formulation and
+grow nor shrink silently.  No formulation has one: the suite claims one
+right answer only where every formulation's replay in exact rationals
+(`exact_replay`, conformance/generator/exactness.py) is exact (spec/13,
+"Cases with one right answer"), so a new formulation whose intermediates
+differ gets a replay there, and a case it fails under such a claim is
+mended in the generator, not listed here.  passing.json records, per formulation and
 precision, the cases graded and its worst margin to the tolerance (written
 by `python -m conformance.variants --record`, checked by
 tests/test_variants.py).
@@ -50,6 +55,10 @@ class Formulation(NamedTuple):
     known_unfair: dict = {}     # precision -> {family: numbers of the claimed cases it fails, though correct}
     unfair_because: str = ""    # why those cases fail it: the suite's claim that is not the spec's
     max_ulps: float = None      # graded with the strict grade's bound (--max-ulps), or not
+    exact_replay: str = "stable"
+    """Its replay in exact rationals among conformance/generator/exactness.SPHERE_FORMULATIONS: the
+    suite claims one right answer only where every replay's intermediates are exact, so a
+    formulation with intermediates of its own needs one (spec/13, "Cases with one right answer")."""
 
     def unfair(self, precision):
         """The ids of the claimed cases this formulation is known to fail at `precision` (a finding)."""
@@ -63,11 +72,12 @@ class Formulation(NamedTuple):
 
 class Compiled(NamedTuple):
     """`answers` of the reference compiled for a precision with `replacement` made (None: the
-    reference itself)."""
+    reference itself; a list: each of them), and with every a*b + c fused (`fused`, compiled.build)."""
     replacement: Replacement = None
+    fused: bool = False
 
     def __call__(self, precision):
-        return build(precision, self.replacement).answer
+        return build(precision, self.replacement, fused=self.fused).answer
 
 
 def rounds_once(precision):
@@ -80,10 +90,11 @@ RANGE_FAMILIES = {
     for family in ("sphere/direction-scale", "sphere/huge-radius", "sphere/tiny-radius",
                    "sphere/range-binary32", "sphere/range-binary64", "scene/range-binary64")}
 
-ISSUE_18 = ("the suite claims one right answer where another correct formulation rounds "
-            "differently (issue 18): a case flagged exact, whose exactness was decided on the lab's "
-            "and the reference's intermediates only, or a root certain to be exactly 0, which 'every "
-            "implementation computes as exactly 0' (spec/13, 'Cases with one right answer')")
+SQRT_DOT_RANGE = {
+    family: "v.v unscaled: a family where it overflows or underflows (spec/02's scaling)"
+    for family in ("normal_at/magnitude", "normal_at/non-unit-plane", "point_at/zero-and-range",
+                   "plane/range-binary32",
+                   "plane/range-binary64", "plane/direction-scale")}
 
 
 def one_right_answer(case, precision):
@@ -213,6 +224,132 @@ def intersections_stable(ray, C, r):
     return lab_convention(tuple(unscale(t, e - s - p) for t in roots))
 ''')
 
+FMA = '''from fractions import Fraction
+
+
+def significand_bits():
+    """p of the arithmetic this module is compiled for (53; 24 when compiled for binary32)."""
+    bits, u = 0, 1.0
+    while 1.0 + u != 1.0:
+        u, bits = u / 2, bits + 1
+    return bits
+
+
+BITS = significand_bits()
+
+
+def fma(x, y, z):
+    """x*y + z rounded once to nearest-even at this module's precision, as a hardware fused
+    multiply-add (math.fma is Python 3.13's): the exact value in rationals, then one rounding of
+    its integer significand (barring underflow, which the contract's families do not reach)."""
+    v = Fraction(x) * Fraction(y) + Fraction(z)
+    if v == 0:
+        return 0.0
+    n, d = abs(v.numerator), v.denominator
+    shift = BITS - 1 - (n.bit_length() - d.bit_length())
+    q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    while q >= 1 << BITS:           # the estimate was one too high: one bit fewer
+        shift -= 1
+        q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    while q < 1 << (BITS - 1):      # one too low: one bit more
+        shift += 1
+        q, rest = divmod(n << shift if shift >= 0 else n, d if shift >= 0 else d << -shift)
+    denominator = d if shift >= 0 else d << -shift
+    if 2 * rest > denominator or (2 * rest == denominator and q % 2 == 1):
+        q += 1
+    return math.copysign(math.ldexp(q, -shift), v)
+'''
+"""A correctly rounded fused multiply-add for a Replacement's source, at the precision it is compiled for."""
+
+HALF_B_FMA = Replacement("sphere", "intersections_stable", FMA + '''
+
+def difference_of_products(w, x, y, z):
+    """w*x - y*z to within about an ulp of the result: Kahan's algorithm with fused multiply-adds."""
+    p = y * z
+    return fma(w, x, -p) + fma(-y, z, p)
+
+
+def intersections_stable(ray, C, r):
+    """The half-b quadratic a t^2 + 2 h t + c, h = f.D, its discriminant h^2 - ac by Lagrange's
+    identity as a r^2 - |f x D|^2: each component of f x D by Kahan's difference of products with
+    fused multiply-adds, each sum of squares by a chain of them; the reference's scalings first."""
+    P = ray.origin
+    D, e = split_exponent(ray.direction)
+    f, p = difference(P, C)
+    s = exponent(f[0], f[1], f[2], math.ldexp(r, -p))
+    f, r = scaled(f, -s), math.ldexp(r, -p - s)
+    a = D.dot(D)
+    h = f.dot(D)
+    c = f.dot(f) - r * r
+    w = [difference_of_products(f[1], D[2], f[2], D[1]),
+         difference_of_products(f[2], D[0], f[0], D[2]),
+         difference_of_products(f[0], D[1], f[1], D[0])]
+    Dr = [x * r for x in D]
+    discrim = fma(Dr[2], Dr[2], fma(Dr[1], Dr[1], Dr[0] * Dr[0])) \
+        - fma(w[2], w[2], fma(w[1], w[1], w[0] * w[0]))
+    if discrim < 0:
+        return lab_convention(())
+    if discrim == 0:
+        roots = (-h / a,)
+    else:
+        q = -(h + math.copysign(math.sqrt(discrim), h))
+        roots = tuple(sorted((q / a, c / q)))
+    return lab_convention(tuple(unscale(t, e - s - p) for t in roots))
+''')
+
+RECIPROCAL_SQRT = Replacement("vector", "normalized", '''
+def normalized(v, name):
+    """v times a reciprocal square root, 1/sqrt(w.w), after the power-of-two scaling: a
+    multiplication by one rounded reciprocal in place of three divisions."""
+    if v == (0.0, 0.0, 0.0):
+        raise ValueError(f"{name} must not be the zero vector")
+    w, _ = split_exponent(v)
+    return w * (1.0 / math.sqrt(w.dot(w)))
+''')
+
+SQRT_DOT = Replacement("vector", "normalized", '''
+def normalized(v, name):
+    """v / sqrt(v.v), as given: no scaling, no hypot."""
+    if v == (0.0, 0.0, 0.0):
+        raise ValueError(f"{name} must not be the zero vector")
+    return v / math.sqrt(v.dot(v))
+''')
+
+PLANE_REVERSED = Replacement("plane", "scaled_dot", '''
+def scaled_dot(u, v, extra=0.0):
+    """The reference's scaled dot product with its terms summed in the reverse order: the
+    extra term first, then the products from the last to the first."""
+    terms = [math.frexp(extra)]
+    for x, y in reversed(list(zip(u, v))):
+        (mx, ex), (my, ey) = math.frexp(x), math.frexp(y)
+        terms.append((mx * my, ex + ey))
+    E = max((e for m, e in terms if m != 0), default=0)
+    total = 0.0
+    for m, e in terms:
+        total += math.ldexp(m, e - E)
+    return total, E
+''')
+
+PLANE_FMA = Replacement("plane", "scaled_dot", FMA + '''
+
+
+def scaled_dot(u, v, extra=0.0):
+    """The reference's scaled dot product by fused multiply-adds: the extra term scaled first,
+    then total = fma(mx, my 2**(ex + ey - E), total) for each product, from frexp mantissas
+    as the reference's, so that none overflows or underflows."""
+    factors = []
+    for x, y in zip(u, v):
+        (mx, ex), (my, ey) = math.frexp(x), math.frexp(y)
+        factors.append((mx, my, ex + ey))
+    m_extra, e_extra = math.frexp(extra)
+    exponents = [e for mx, my, e in factors if mx * my != 0] + ([e_extra] if m_extra != 0 else [])
+    E = max(exponents, default=0)
+    total = math.ldexp(m_extra, e_extra - E)
+    for mx, my, e in factors:
+        total = fma(mx, math.ldexp(my, e - E), total)
+    return total, E
+''')
+
 FORMULATIONS = {f.name: f for f in [
     Formulation("reference-stable", "the reference as tangled: chapter 5's stable formulation, "
                 "compiled for each precision", Compiled()),
@@ -221,34 +358,32 @@ FORMULATIONS = {f.name: f for f in [
                 "graded with the strict grade (--max-ulps 0.5)", rounds_once, max_ulps=0.5),
     Formulation("origin-shift", "Mitsuba 3's sphere: the origin moved to the foot of the "
                 "perpendicular from the center, then b*b - 4ac and the stable roots",
-                Compiled(ORIGIN_SHIFT), Contract(RANGE_FAMILIES),
-                # t = shift + t': a root at exactly 0 comes out as a rounding error of either sign
-                known_unfair={
-                    "binary32": {
-                        "sphere/far-sphere": (2, 5, 7, 12, 25, 30, 32, 35),
-                        "sphere/origin-on-surface": (12, 46, 55, 56, 57, 58, 70, 71, 95, 96, 119, 120,
-                                                     129, 130, 132, 144, 156, 163, 164, 180)},
-                    "binary64": {
-                        "sphere/far-sphere": (2, 5, 7, 12, 25, 30, 32, 35),
-                        "sphere/origin-on-surface": (19, 20, 24, 36, 43, 44, 47, 59, 60, 67, 68, 71, 72,
-                                                     73, 79, 84, 85, 91, 96, 97, 103, 108, 115, 120,
-                                                     127, 128, 131, 132, 139, 151, 165, 166, 167, 168,
-                                                     175)}},
-                unfair_because=ISSUE_18),
+                Compiled(ORIGIN_SHIFT), Contract(RANGE_FAMILIES), exact_replay="origin-shift"),
     Formulation("object-space", "the unit sphere in object space, o = (P - C)/r, d = D/r, with "
                 "the reference's discriminant and roots", Compiled(OBJECT_SPACE), Contract(RANGE_FAMILIES),
-                # (P - C)/r and D/r are rounded: an exact tangent's discriminant is a rounding error
-                # of either sign, and c = o.o - 1 of an origin on the sphere need not be exactly 0
-                known_unfair={
-                    "binary32": {
-                        "sphere/tangent": (2, 5, 8, 11, 14, 17, 20, 23, 50, 53, 56, 59, 62, 65, 68, 71),
-                        "sphere/origin-on-surface": (78, 90, 102)},
-                    "binary64": {
-                        "sphere/tangent": (2, 5, 8, 11, 14, 17, 20, 23, 50, 53, 56, 59, 62, 65, 68, 71),
-                        "sphere/origin-on-surface": (73, 74, 79, 80, 84, 85, 86, 91, 92, 97, 98, 103,
-                                                     104, 107, 108)}},
-                unfair_because=ISSUE_18),
+                exact_replay="object-space"),
     Formulation("half-b-lagrange", "the half-b quadratic, its discriminant a r^2 - |f x D|^2 (Lagrange's "
                 "identity) by Kahan's FMA-free difference of products and Dot2, after the reference's "
-                "scalings", Compiled(HALF_B_LAGRANGE)),
+                "scalings", Compiled(HALF_B_LAGRANGE), exact_replay="half-b"),
+    Formulation("half-b-fma", "the half-b quadratic, its discriminant a r^2 - |f x D|^2 (Lagrange's "
+                "identity) by Kahan's difference of products and sums of squares with a correctly rounded "
+                "fused multiply-add (emulated), after the reference's scalings",
+                Compiled(HALF_B_FMA), exact_replay="half-b"),
+    Formulation("reciprocal-sqrt", "every normalization (the direction, the normals) as w * (1/sqrt(w.w)) "
+                "after the power-of-two scaling, in place of w / hypot(w)", Compiled(RECIPROCAL_SQRT)),
+    Formulation("sqrt-dot", "every normalization (the direction, the normals) as v / sqrt(v.v), "
+                "unscaled", Compiled(SQRT_DOT), Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE})),
+    Formulation("origin-shift-rsqrt", "Mitsuba 3's sphere (origin-shift) with every normalization by a "
+                "reciprocal square root (reciprocal-sqrt)", Compiled([ORIGIN_SHIFT, RECIPROCAL_SQRT]),
+                Contract(RANGE_FAMILIES), exact_replay="origin-shift"),
+    Formulation("object-space-sqrt-dot", "the unit sphere in object space (object-space) with every "
+                "normalization as v / sqrt(v.v) (sqrt-dot)", Compiled([OBJECT_SPACE, SQRT_DOT]),
+                Contract({**RANGE_FAMILIES, **SQRT_DOT_RANGE}), exact_replay="object-space"),
+    Formulation("fma-contracted", "the reference with every a*b + c, a*b - c and c - a*b contracted to "
+                "one correctly rounded fused multiply-add, as -ffp-contract=fast compiles it",
+                Compiled(fused=True)),
+    Formulation("plane-reversed", "the plane's scaled sums in the reverse order (d first)",
+                Compiled(PLANE_REVERSED)),
+    Formulation("plane-fma", "the plane's scaled sums by correctly rounded fused multiply-adds "
+                "(emulated), d first", Compiled(PLANE_FMA)),
 ]}
