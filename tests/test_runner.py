@@ -638,7 +638,7 @@ def test_normal_at_answers_are_graded_like_point_at(suite):
     assert graded("normal_at/plane/0000", "0 0.6 0.8").status == PASS
     assert graded("normal_at/center/0000", "error").status == PASS
     flipped = graded("normal_at/sphere/0000", "-0.6 -0.8 0")
-    assert flipped.status == FAIL and "normal-flipped" in flipped.tags and "is flipped" in flipped.reason
+    assert flipped.status == FAIL and "point-normal-flipped" in flipped.tags and "is flipped" in flipped.reason
     as_given = graded("normal_at/plane/0000", "0 3 4")          # N, not N/|N|
     assert as_given.status == FAIL and as_given.reason == "normal (0, 3, 4) is not unit: |n| = 5"
     assert graded("normal_at/sphere/0000", "3 4 0").reason == "normal (3, 4, 0) is not unit: |n| = 5"
@@ -681,7 +681,7 @@ def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals(committed_
     assert graded("normal_at/off-surface/0003", n, "binary32").status == PASS
     doubled = graded("normal_at/off-surface/0003", [2 * x for x in n], "binary32")
     assert doubled.status == FAIL and "not unit: |n| = 2" in doubled.reason
-    assert "normal-not-unit" in doubled.tags
+    assert "point-normal-not-unit" in doubled.tags
     for case_id in ("normal_at/pythagorean/0002", "normal_at/pythagorean/0011", "normal_at/off-surface/0002"):
         n = real.cases[case_id].expected["normal"]
         for k in (0.5, 2):
@@ -710,7 +710,7 @@ def test_a_suite_is_graded_with_the_k_of_its_own_header(tmp_path):
 
     assert runner_vectors.MODEL["K"] * BINARY32.u < 100 * BINARY32.u
     eight = verdict()
-    assert eight.status == FAIL and "normal-not-unit" in eight.tags, eight.reason
+    assert eight.status == FAIL and "point-normal-not-unit" in eight.tags, eight.reason
     path = directory / "normal_at.json"
     document = json.loads(path.read_text())
     document["tolerance_model"] = {**runner_vectors.MODEL, "K": 1000}

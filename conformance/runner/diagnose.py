@@ -1,5 +1,15 @@
-"""Which of spec/05's accuracy problems a sphere case's inputs provoke (and spec/04's range
+"""Diagnoses: what caused a failure, from the inputs and from the answers as a whole.
+
+From the inputs: whether the ray's own normalization D/√(D·D) leaves the
+range (with normalize=1, D·D overflows or is subnormal at the precision: the
+cause then is the ray, whatever the object), else which of spec/05's
+accuracy problems a sphere case's inputs provoke (and spec/04's range
 problem a plane case's).
+
+From the answers as a whole: `Binary32` folds, answer by answer, whether
+answers graded at binary64 are binary32 numbers (an implementation computing
+in binary32 graded at the wrong precision).  A run-wide finding the report
+says first is a `Diagnosis` (digits.py's fixed decimals is another).
 
 spec/05-sphere.md, 'Where the lab's formulas lose accuracy', names three
 cancellations and a range problem; each is a property of the inputs alone,
@@ -11,10 +21,12 @@ itself where the implementation's does; the thresholds are orders of
 magnitude, not tolerances.
 """
 import math
+from dataclasses import dataclass
 from fractions import Fraction
 
-from ..operations import spheres_of
-from ..precision import BY_NAME
+from ..operations import measured_values, spheres_of
+from ..precision import BY_NAME, is_binary32, to_binary32
+from ..suite import FAIL, grade
 
 FACTOR = 5          # "far": a ratio of at least 5 (an amplification u*25 or more)
 
@@ -22,6 +34,29 @@ DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG = (
     "discriminant-cancels", "far-from-origin", "near-surface", "out-of-range")
 PLANE_RANGE = "plane-out-of-range"
 TAGS = {DISCRIMINANT, FAR_FROM_ORIGIN, NEAR_SURFACE, RANGE_TAG, PLANE_RANGE}
+"""What the inputs provoke in the formulas: hints to give only where the answers show no
+pattern of their own (hints.for_counts)."""
+
+RAY_RANGE, BINARY32, FIXED_DECIMALS = "ray-out-of-range", "binary32-answers", "fixed-decimals"
+DIGITS = "digits"
+DIAGNOSES = (BINARY32, FIXED_DECIMALS, RAY_RANGE, DIGITS)
+"""The diagnoses, in the order they win: a failure one of them explains counts for that one
+alone, and the report says each before any formula's hint.  Computing in binary32 explains
+printing 9 digits; a fixed number of decimals explains more than the digit count does; a ray
+whose normalization leaves the range fails whatever the object's formulas."""
+
+
+@dataclass
+class Diagnosis:
+    """A finding about the whole run that explains failures: `tag` (one of DIAGNOSES),
+    `message` the report's line, `explained` how many of the `failures` it explains."""
+    tag: str
+    message: str
+    explained: int = 0
+    failures: int = 0
+
+    def as_dict(self):
+        return {"tag": self.tag, "message": self.message, "explained": self.explained}
 
 
 def _norm(v):
@@ -51,9 +86,30 @@ def _out_of_range(terms, precision):
     return any(abs(t) > largest or 0 < abs(t) < smallest for t in terms)
 
 
+def ray_problems(case, precision):
+    """{RAY_RANGE} if the case's ray has normalize=1 and D·D (exactly) is past the largest
+    finite number or below the smallest normal one at `precision`: D/√(D·D) computed as
+    written then overflows, or loses digits to underflow (spec/02 normalizes with a scaling
+    that keeps it in range), and every answer built on it is wrong whatever the object."""
+    try:
+        ray = case.input["ray"]
+        D = ray["direction"]
+        if not ray["normalize"] or not _finite(*D):
+            return set()
+    except (KeyError, TypeError, AttributeError):
+        return set()
+    square = _dot(D, D)
+    return {RAY_RANGE} if square and _out_of_range([square], precision) else set()
+
+
 def problems(case, precision):
-    """The problem tags a sphere or scene case's inputs meet at `precision` (a scene: any of its spheres)."""
-    found = set()
+    """The problem tags a case's inputs meet at `precision`: the ray's normalization out of
+    range alone if it is, else for a sphere or a scene the spheres' (a scene: any of its
+    spheres), for a plane its range problem."""
+    ray = ray_problems(case, precision)
+    if ray:
+        return ray
+    found = set(plane_problems(case, precision))
     try:
         for sphere in spheres_of(case.input):
             found |= sphere_problems(case.input["ray"], sphere, precision)
@@ -108,3 +164,72 @@ def plane_problems(case, precision):
     products = [Fraction(x) * Fraction(n) for x, n in zip([*D, *P], [*N, *N])]
     return {PLANE_RANGE} if _out_of_range([*products, _dot(D, N), _dot(P, N) + Fraction(d)],
                                           precision) else set()
+
+
+# -- from the answers as a whole ----------------------------------------------------
+
+def binary32_number(x):
+    """x is a binary32 number, or the binary32 number nearest it printed with %.9g (the
+    digits binary32 needs): what an implementation computing in binary32 answers."""
+    if not math.isfinite(x):
+        return False
+    if is_binary32(x):
+        return True
+    try:
+        return float(f"{to_binary32(x):.9g}") == x
+    except OverflowError:
+        return False
+
+
+def telling_binary32(case, answer, precision):
+    """Whether `answer` looks computed in binary32, at binary64: None if nothing tells (another
+    precision, or no answered number whose exact value, rounded to binary64, is no binary32
+    number — a binary64 implementation answers such a value with a binary32 number about once
+    in 2²⁹), else True if every such number answered is a binary32 number (binary32_number)."""
+    if precision != "binary64":
+        return None
+    values = measured_values(case, answer)
+    telling = [x for _, x, exact, _ in values or []
+               if isinstance(exact, float) and math.isfinite(exact) and not is_binary32(exact)
+               and isinstance(x, float) and x == x]
+    if not telling:
+        return None
+    return all(binary32_number(x) for x in telling)
+
+
+def binary32_explains(case, answer, precision, shaped):
+    """Whether computing in binary32 explains a failure at binary64: its answer looks computed
+    in binary32 (`shaped`, telling_binary32's), or is right at binary32 — one of the case's
+    binary32 outcomes matches it (a count that flips near a tangent at binary32 has no number
+    to tell by)."""
+    if precision != "binary64":
+        return False
+    if shaped:
+        return True
+    outcomes = case.results.get("binary32")
+    return bool(outcomes) and grade(answer, outcomes, case)[0] != FAIL
+
+
+class Binary32:
+    """The answers, folded one at a time: how many could tell binary32 from binary64
+    (telling_binary32 not None) and how many of those are binary32 numbers."""
+    LEAST = 2          # answers that must tell before the diagnosis is said
+    SHARE = 0.9        # the share of them that must be binary32 numbers
+
+    def __init__(self):
+        self.telling = self.binary32 = 0
+
+    def see(self, shaped):
+        if shaped is not None:
+            self.telling += 1
+            self.binary32 += shaped
+
+    def diagnosis(self):
+        """The Diagnosis if the answers are binary32 numbers (its `explained` for the report
+        to count), else None."""
+        if self.binary32 < self.LEAST or self.binary32 < self.SHARE * self.telling:
+            return None
+        every = ("every answer is a binary32 number" if self.binary32 == self.telling else
+                 f"{self.binary32} of the {self.telling} answers that could tell are binary32 numbers")
+        return Diagnosis(BINARY32, f"{every} (of those whose exact value is no binary32 number): "
+                                   f"did you mean --precision binary32?")

@@ -32,6 +32,9 @@ class Verdict:
     ulps: float = None            # the largest error in ulps of the exact value, when measured (ulps.py)
     unflagged: bool = False       # no flag makes the outcome uncertain: --max-ulps applies
     explained_digits: int = None  # a failure: the most printed digits whose rounding explains it
+    diagnosable: set = field(default_factory=set)
+    """A failure: the diagnoses of the answers as a whole (diagnose.DIAGNOSES) that would
+    explain it, if the run shows them (decided at its end: the report's `diagnose`)."""
 
 
 def grade(case, answer, precision, max_ulps=None):
@@ -71,7 +74,7 @@ def _graded(case, answer, precision):
         return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
                        set(outcome.get("flags", [])))
     reason, tags = _explain(case, valid, answer, multiple, precision)
-    tags |= diagnose.problems(case, precision) | diagnose.plane_problems(case, precision)
+    tags |= diagnose.problems(case, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)
 
 
@@ -172,7 +175,8 @@ def explain_scene(case, valid, answer, multiple, precision):
     if other:      # an acceptable object and t: only its normal is wrong
         middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
         reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
-                                      case.model, "its normal (the middle of its intervals)")
+                                      case.model, _hit_surface(case, answer.index),
+                                      "its normal (the middle of its intervals)")
         flags = ", ".join(other.get("flags", [])) or "acceptable"
         return f"object {answer.index} ({flags}): {reason}", tags
     if answer.index != valid.get("index"):
@@ -195,14 +199,15 @@ def explain_scene(case, valid, answer, multiple, precision):
         return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
                 + _overflow_note(overflow, case, precision)), tags
     return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
-                          multiple, precision, case.model)
+                          multiple, precision, case.model, _hit_surface(case, answer.index))
 
 
 def explain_normal(case, valid, answer, multiple, precision):
     """(reason, tags) for normal_at's answer that matched no outcome
     (operations.Operation.explainer names this function)."""
+    plane = "plane" in case.input.get("object", {})
     return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
-                          multiple, precision, case.model)
+                          multiple, precision, case.model, PLANE if plane else AT_POINT)
 
 
 def explain_point(case, valid, answer, multiple, precision):
@@ -254,9 +259,28 @@ def _overflow_note(overflow, case, precision):
             f"{', '.join(show(e, precision) for e in exact)}, finite)")
 
 
-def _normal_reason(normal, intervals, exact, multiple, precision, model, exact_name="the exact normal"):
+AT_HIT, AT_POINT, PLANE = "", "point-", "plane-"
+"""Whose normal is graded, as the prefix of its tags (the hints say each in its own words): a
+sphere's at a scene's hit (t and the hit point move it), a sphere's at a point given
+(normal_at: no ray, no t), a plane's (N/|N|, wherever it is asked)."""
+
+
+def _hit_surface(case, index):
+    """AT_HIT for a sphere hit, PLANE for a plane hit (object `index` of the case's scene)."""
+    objects = case.input.get("scene", {}).get("objects", [])
+    return PLANE if 0 <= index < len(objects) and "plane" in objects[index] else AT_HIT
+
+
+def _normal_reason(normal, intervals, exact, multiple, precision, model, surface=AT_HIT,
+                   exact_name="the exact normal"):
     """(reason, tags) for a normal outside its intervals: flipped, not unit (K and u of `model`,
-    the case's header's), or off in direction."""
+    the case's header's), or off in direction; each tag prefixed by `surface` (AT_HIT,
+    AT_POINT or PLANE)."""
+    reason, tags = _normal_problems(normal, intervals, exact, multiple, precision, model, exact_name)
+    return reason, {surface + tag for tag in tags}
+
+
+def _normal_problems(normal, intervals, exact, multiple, precision, model, exact_name):
     shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
     text, exact_text = f"normal {shown(normal)}", shown(exact)
     intervals = intervals or []

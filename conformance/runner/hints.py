@@ -45,6 +45,9 @@ TIES = Section("spec/07-scene.md", "Ties")
 POINT_AT = Section("spec/02-ray.md", "The point at t")
 T_MEASURES = Section("spec/02-ray.md", "What t measures")
 ACCURACY = Section("spec/05-sphere.md", "How accurate is it?")
+SPHERE_NORMAL = Section("spec/05-sphere.md", "The normal")
+PLANE_NORMAL = Section("spec/04-plane.md")
+NORMALIZING = Section("spec/02-ray.md", "Normalizing")
 PROTOCOL = Section("spec/09-conformance.md", "The answer protocol")
 SCALING = Section("spec/01-conventions.md", "Scaling by a power of two")
 TOP_OF_RANGE = Section("spec/05-sphere.md", "The top of the range")
@@ -57,6 +60,18 @@ RANGE_CURE = ("the roots are representable: scale by powers of two, which is exa
               "scales with them")
 
 TABLE = [
+    # diagnoses: what the answers as a whole, or the ray, show (diagnose.DIAGNOSES), said first
+    Hint("tag:binary32-answers", (Section("spec/09-conformance.md"),),
+         "the answers are binary32 numbers, graded at binary64: the implementation computes in "
+         "binary32 (the lab's float); grade it with --precision binary32, or compute in double"),
+    Hint("tag:fixed-decimals", (DIGITS,),
+         "answers printed with a fixed number of decimals (%.6f, toFixed(6)): an outcome matches "
+         "within the rounding of the last decimal printed; print significant digits (%.17g, %.9g "
+         "in binary32, %a; String(x) in JavaScript)"),
+    Hint("tag:ray-out-of-range", (NORMALIZING, SCALING),
+         "the ray has normalize=1 and D·D overflows or is subnormal at this precision: D/√(D·D) is "
+         "then no unit vector, and every t built on it is wrong whatever the object; compute |D| "
+         "with D scaled by a power of two first (or hypot)"),
     # what the inputs of a failing sphere case provoke (conformance/runner/diagnose.py)
     Hint("tag:discriminant-cancels", (_loses("problem 1"), _stable()),
          "the sphere is far away or small (L/r ≥ 5): b² − 4ac cancels, its relative error grows "
@@ -146,15 +161,31 @@ TABLE = [
          "NO_HIT (−1) was taken for the closest t: the minimum must skip misses, not compare them"),
     Hint("tag:tie", (TIES, _decision(6)),
          "the right t from the wrong object of a tie: on ties the object added first wins (strict <)"),
-    Hint("tag:normal-flipped", (Section("spec/05-sphere.md", "The normal"), _decision(3), _decision(4)),
-         "the normal is flipped: the sphere's is (X − C)/|X − C|, outward; the plane's N/|N| as "
-         "given, never turned toward the ray"),
-    Hint("tag:normal-not-unit", (Section("spec/05-sphere.md", "The normal"), _decision(4)),
-         "the normal is not unit length: divide by its length — the sphere's X − C by |X − C|, "
-         "the plane's N by |N|"),
-    Hint("tag:normal-off", (Section("spec/05-sphere.md", "The normal"),),
+    Hint("tag:normal-flipped", (SPHERE_NORMAL, _decision(3)),
+         "the normal is flipped: the sphere's at a hit is (X − C)/|X − C|, outward, never turned "
+         "toward the ray"),
+    Hint("tag:normal-not-unit", (SPHERE_NORMAL, _decision(4)),
+         "the normal is not unit length: divide X − C by its length |X − C|"),
+    Hint("tag:normal-off", (SPHERE_NORMAL,),
          "the normal's direction is off by more than its tolerance: it is the exact one at the hit "
          "point, rounded; an inaccurate t or hit point moves it"),
+    Hint("tag:point-normal-flipped", (SPHERE_NORMAL, _decision(3)),
+         "the normal is flipped: normal_at(X) of a sphere is (X − C)/|X − C|, outward, at the X given"),
+    Hint("tag:point-normal-not-unit", (SPHERE_NORMAL, _decision(4)),
+         "the normal is not unit length: normal_at(X) divides X − C by its length |X − C|"),
+    Hint("tag:point-normal-off", (SPHERE_NORMAL, _decision(7)),
+         "the normal's direction is off by more than its tolerance: normal_at(X) is (X − C)/|X − C| "
+         "at the X given, rounded — there is no ray, t or hit point here, so the error is in X − C, "
+         "in its length or in the division"),
+    Hint("tag:plane-normal-flipped", (PLANE_NORMAL, _decision(4)),
+         "the normal is flipped: the plane's is N/|N| with N as given, never turned toward the ray "
+         "or the point"),
+    Hint("tag:plane-normal-not-unit", (PLANE_NORMAL, _decision(4)),
+         "the normal is not unit length: the plane's normal is N/|N|, although the plane's N need "
+         "not be unit (it is kept as given for the intersection)"),
+    Hint("tag:plane-normal-off", (PLANE_NORMAL,),
+         "the normal's direction is off by more than its tolerance: the plane's is N/|N| rounded, the "
+         "same at every point, whatever t or the hit point"),
     Hint("tag:overflow", (SCALING, _loses("problem 4, range"), PLANE_ACCURACY),
          "an infinity (or a number at the edge of the range) where the exact value is finite: an "
          "intermediate overflowed; scale by a power of two, which is exact"),
@@ -199,7 +230,8 @@ def for_family(group, failures):
     (for_counts on what they show)."""
     counts, unexplained = {}, 0
     for v in failures:
-        tags = {"digits"} if "digits" in v.tags else v.tags
+        diagnosis = next((d for d in diagnose.DIAGNOSES if d in v.tags), None)
+        tags = {diagnosis} if diagnosis else v.tags
         for tag in tags:
             counts[tag] = counts.get(tag, 0) + 1
         unexplained += not any(f"tag:{t}" in BY_KEY for t in tags)
@@ -209,12 +241,14 @@ def for_family(group, failures):
 
 def for_counts(group, counts, unexplained, failures, flags, operation):
     """The hints for a failing family from what its `failures` answered failures show: `group`
-    is 'file/family', `counts` how many show each tag (a failure the digit count explains
-    counting for 'digits' alone), `unexplained` how many show no tag with a hint, `flags`
-    their cases' flags, `operation` their operation.
+    is 'file/family', `counts` how many show each tag (a failure a diagnosis explains
+    counting for that one alone: report.Family.hint_counts), `unexplained` how many show no
+    tag with a hint, `flags` their cases' flags, `operation` their operation.
 
-    Each as (Hint, how many of the failures it explains), most first.  What
-    the answers show comes before what the inputs provoke (diagnose.py),
+    Each as (Hint, how many of the failures it explains).  The diagnoses
+    (diagnose.DIAGNOSES: binary32 answers, fixed decimals, the ray's range,
+    too few digits) come first, in that order, whatever the rest explain.
+    Then most first.  What the answers show comes before what the inputs provoke (diagnose.py),
     which is left out when one pattern in the answers explains half of the
     failures: a negative t in a far-sphere case is a logic error first,
     whatever the distance.  The failures no tag's hint explains get the
@@ -223,12 +257,21 @@ def for_counts(group, counts, unexplained, failures, flags, operation):
     """
     file, family = group.split("/", 1)
     counts = {t: n for t, n in counts.items() if n}
+    diagnosed = [(BY_KEY[f"tag:{t}"], counts.pop(t)) for t in diagnose.DIAGNOSES if t in counts]
     patterns = [t for t in counts if t not in diagnose.TAGS and f"tag:{t}" in BY_KEY]
     provoked = [t for t in counts if t in diagnose.TAGS and f"tag:{t}" in BY_KEY]
     if patterns and max(counts[t] for t in patterns) * 2 >= failures:
         provoked = []
     chosen = [(BY_KEY[f"tag:{t}"], counts[t]) for t in
               sorted(patterns + provoked, key=lambda t: (-counts[t], t in diagnose.TAGS, t))]
+    if diagnosed and not chosen and not unexplained:
+        return diagnosed    # no general hint beside a diagnosis that explains every failure
+    return diagnosed + _others(chosen, group, unexplained, flags, file, operation)
+
+
+def _others(chosen, group, unexplained, flags, file, operation):
+    """The hints `chosen` from the patterns and problems, with the family's for the failures
+    they leave `unexplained`, else the flags' or the operation's (for_counts)."""
     if unexplained and f"family:{group}" in BY_KEY:
         if chosen:      # sorted in with the tags' hints, after those explaining as many
             at = next((i for i, (_, count) in enumerate(chosen) if count < unexplained), len(chosen))

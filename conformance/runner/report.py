@@ -7,7 +7,7 @@ from pathlib import PurePosixPath
 
 from ..operations import describe_exact, describe_outcome, exact_shown, same_answer
 from ..suite import ACCEPTABLE, FAIL, PASS
-from . import hints, ulps
+from . import diagnose, hints, ulps
 from ..precision import is_binary32
 from .numbers import show
 
@@ -43,7 +43,8 @@ class Family:
         self.ulps, self.ulps_unflagged = ulps.Spread(), ulps.Spread()
         self.answered_failures = 0
         self.kept = []                   # failures kept: (severity, -order, serial, verdict)
-        self.levels = {}                 # digits explaining (or -1) -> [failures, tag counts, unexplained]
+        self.levels = {}                 # (digits explaining (or -1), the diagnoses that would explain)
+        #                                  -> [failures, tag counts, unexplained]
         self.flags = set()               # the flags of the answered failures
         self.operation = None            # the operation of the first
 
@@ -56,13 +57,18 @@ class Family:
         """The failures kept, worst first (the first asked first among equals)."""
         return [v for *_, v in sorted(self.kept, key=lambda k: (-k[0], -k[1]))]
 
-    def hint_counts(self, carried):
-        """(count per tag, failures no tag's hint explains) of the answered failures, a failure
-        that `carried` printed digits explain counting for 'digits' alone (hints.for_counts)."""
+    def hint_counts(self, carried, diagnosed=()):
+        """(count per tag, failures no tag's hint explains) of the answered failures (for
+        hints.for_counts), a failure that a diagnosis explains counting for it alone: the
+        first of diagnose.DIAGNOSES among those `diagnosed` in the run (the ray's range is in
+        the case), or `carried` printed digits."""
         counts, unexplained = Counter(), 0
-        for level, (n, tags, lost) in self.levels.items():
-            if carried is not None and level >= carried:
-                counts["digits"] += n
+        for (level, could), (n, tags, lost) in self.levels.items():
+            winner = next((d for d in diagnose.DIAGNOSES if d in could and
+                           (d in diagnosed or d == diagnose.RAY_RANGE)
+                           or d == diagnose.DIGITS and carried is not None and level >= carried), None)
+            if winner:
+                counts[winner] += n
             else:
                 counts.update(tags)
                 unexplained += lost
@@ -93,6 +99,7 @@ class Report:
         self.started = True              # False: the command could not be started, nothing was run
         self.stderr, self.stderr_bytes = "", 0      # the tail of its standard error; its bytes
         self.printing = None             # digits.Printing when too few digits explain failures
+        self.diagnoses = []              # diagnose.Diagnosis: what the answers as a whole show
         self.carried = None              # the digits that explain failures, when printing says so
         self.skipped = 0                 # fresh cases not given (binary64 inputs at binary32)
         self.fresh = None                # a soak's draw: {'cases', 'seed', 'families', 'regenerated'}
@@ -138,10 +145,11 @@ class Report:
         row.operation = row.operation or verdict.case.operation
         row.flags.update(verdict.case.flags)
         level = -1 if verdict.explained_digits is None else verdict.explained_digits
-        n, tags, lost = row.levels.get(level, (0, Counter(), 0))
+        could = frozenset(verdict.diagnosable | (verdict.tags & {diagnose.RAY_RANGE}))
+        n, tags, lost = row.levels.get((level, could), (0, Counter(), 0))
         tags.update(verdict.tags)
         lost += not any(f"tag:{t}" in hints.BY_KEY for t in verdict.tags)
-        row.levels[level] = (n + 1, tags, lost)
+        row.levels[(level, could)] = (n + 1, tags, lost)
         self.folded += 1        # last in the entry: no two compare equal before the verdict
         entry = (_severity(verdict), -order, self.folded, verdict)
         if self.keep is None:
@@ -157,6 +165,39 @@ class Report:
         row.cases += count
         row.failed += count
         row.unanswered += count
+
+    def diagnose(self, found):
+        """The diagnoses of the answers as a whole that the run shows (`found`, each a
+        diagnose.Diagnosis), with the ray's range if some failure meets it: keep those that
+        explain a failure, count what each explains, and tag the kept failures it explains."""
+        found = list(found)
+        if any(diagnose.RAY_RANGE in could for row in self.families.values() for _, could in row.levels):
+            found.append(diagnose.Diagnosis(
+                diagnose.RAY_RANGE, f"some rays have normalize=1 and D·D past the range of "
+                f"{self.precision} (it overflows, or is subnormal): D/√(D·D) as written is no unit "
+                f"vector there, whatever the object; scale D by a power of two first (spec/02-ray.md, "
+                f"'Normalizing')"))
+        for d in found:
+            d.explained = sum(n for row in self.families.values()
+                              for (_, could), (n, *_) in row.levels.items() if d.tag in could)
+            d.failures = self.failures
+        self.diagnoses = sorted((d for d in found if d.explained),
+                                key=lambda d: diagnose.DIAGNOSES.index(d.tag))
+        tags = {d.tag for d in self.diagnoses}
+        for row in self.families.values():
+            for *_, v in row.kept:
+                for tag in diagnose.DIAGNOSES:
+                    if tag in tags and tag in v.diagnosable:
+                        v.tags.add(tag)
+                        if "tangent-twice" in v.tags:   # two roots that printed alike: no tie to blame
+                            v.reason = v.reason.split(":")[0] + ": two different roots printed alike"
+                        v.reason += f" ({_EXPLAINED[tag]})"
+                        break
+
+    @property
+    def diagnosed(self):
+        """The tags of the diagnoses the run shows."""
+        return {d.tag for d in self.diagnoses}
 
     def explain_by_digits(self, printing):
         """The printing (digits.Printing) explains the failures at its digits or fewer: say so,
@@ -232,6 +273,7 @@ class Report:
             "ulps_exact_up_to": ulps.EXACT_UP_TO,
             "output_problems": self.output_problems,
             "digits": self.printing.as_dict() if self.printing else None,
+            "diagnoses": [d.as_dict() for d in self.diagnoses],
             "failed": self.failures,
             "failures_kept": self.keep,
             "failures": [{"id": v.case.id, "family": v.case.group, "reason": v.reason,
@@ -256,6 +298,10 @@ class Report:
             return "\n".join(out + ["", self._verdict()]) + "\n"
         out += [f"  {note}" for note in self.notes]
         out += [""] + self._table()
+        for d in self.diagnoses:
+            out += ["", f"Diagnosis: {d.message}",
+                    f"  {d.explained} of the {d.failures} failures are explained by it; their other "
+                    f"hints are left out below"]
         if self.printing:
             p = self.printing
             out += ["", f"Digits: {p.message}",
@@ -329,7 +375,7 @@ class Report:
                 continue
             left = f", and {row.unanswered} unanswered" if row.unanswered else ""
             out += ["", f"{group}: {row.answered_failures} failed{left}"]
-            counts, unexplained = row.hint_counts(self.carried)
+            counts, unexplained = row.hint_counts(self.carried, self.diagnosed)
             for hint, count in hints.for_counts(group, counts, unexplained, row.answered_failures,
                                                 row.flags, row.operation):
                 share = f" [{count} of {row.answered_failures}]" if count is not None else ""
@@ -363,6 +409,11 @@ class Report:
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
         problems = f"; {len(self.problems)} problems with the run or its output" if self.problems else ""
         return f"FAIL: {counts}{where}{problems}."
+
+
+_EXPLAINED = {diagnose.BINARY32: "a binary32 number", diagnose.FIXED_DECIMALS:
+              "within the rounding of the decimals printed"}
+"""What a failure's reason adds when a diagnosis of the answers as a whole explains it."""
 
 
 def _finite(x):

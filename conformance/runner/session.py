@@ -40,7 +40,7 @@ from ..generator import GENERATOR_VERSION, fresh
 from ..progress import progress
 from ..suite import FAIL, FLAT_HEADER
 from . import answers as answer_protocol
-from . import digits, problems, process
+from . import diagnose, digits, problems, process
 from .grading import Verdict, grade
 from .report import Report
 
@@ -249,6 +249,7 @@ class Session:
         self.report = report or Report(precision, max_ulps=max_ulps)
         self.output = problems.Output()
         self.carried = digits.Carried()
+        self.binary32 = diagnose.Binary32()
         self.answered = 0
         self.on_answer = None             # called after each answer graded (a progress line)
 
@@ -276,12 +277,20 @@ class Session:
             here = self.carried.see(words)      # the digits of the answers graded
             answer = answer_protocol.parse(case.operation, words[1:], number, stripped)
             verdict = grade(case, answer, self.precision, self.max_ulps)
+            shaped = diagnose.telling_binary32(case, answer, self.precision)
+            self.binary32.see(shaped)
             if "malformed" in verdict.tags:
                 self.output.malformed.note(f"{example}: {answer.problem}")
             if "nan" in verdict.tags:
                 self.output.nan.note(case.id)
             if verdict.status == FAIL:
                 verdict.explained_digits = digits.explained_up_to(verdict, self.precision, here)
+                if diagnose.binary32_explains(case, answer, self.precision, shaped):
+                    verdict.diagnosable.add(diagnose.BINARY32)
+                decimals = self.carried.line_decimals
+                if (decimals is not None and "ulps" not in verdict.tags
+                        and digits.explained_by_decimals(case, answer, self.precision, decimals)):
+                    verdict.diagnosable.add(diagnose.FIXED_DECIMALS)
             self.report.add(verdict, order)
             self.answered += 1
             if self.on_answer:
@@ -292,6 +301,8 @@ class Session:
         (`reproduce(id)`: the command that runs a case again, if one ran)."""
         report = self.report
         self.source.fold_unanswered(report, self.output)
+        found = [self.binary32.diagnosis(), digits.fixed_decimals(self.carried.fixed, self.precision)]
+        report.diagnose([d for d in found if d])
         printing = digits.printing(self.carried.digits, report, self.precision)
         if printing:
             report.explain_by_digits(printing)

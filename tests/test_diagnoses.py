@@ -1,0 +1,206 @@
+"""Diagnoses before formula hints: wrong drivers graded on the committed vectors, each told
+its real cause first (issue 19, item 2).
+
+Each driver is a real one with one thing wrong: the rounds-once client computing in binary32
+graded at binary64, a driver printing a fixed six decimals (JavaScript's toFixed(6)), a driver
+that normalizes the ray as D/√(D·D) without scaling, and a normal computed for the wrong
+object.  The report must name the cause first and keep the formulas' hints out of what it
+explains.
+"""
+import math
+import subprocess
+import sys
+
+import pytest
+
+import committed_vectors
+import runner_vectors
+from conformance.runner import diagnose
+
+PY = sys.executable
+ROUNDED32 = [PY, "-m", "conformance.clients.python", "--rounded", "binary32"]
+
+
+@pytest.fixture(autouse=True)
+def vectors_needed():
+    committed_vectors.require()
+
+
+def run(precision, families, command, *options):
+    """(exit status, report text) of run on the committed vectors' `families`."""
+    picked = [arg for family in families for arg in ("--family", family)]
+    done = subprocess.run([PY, "-m", "conformance", "run", "--precision", precision, *picked,
+                           *options, "--", *command], capture_output=True, text=True, timeout=300)
+    assert "Traceback" not in done.stdout + done.stderr, done.stdout + done.stderr
+    return done.returncode, done.stdout
+
+
+def hints_of(out, group):
+    """The hint lines of `group`'s block in the report."""
+    block = out[out.index(f"\n{group}: "):].split("\n\n")[0].splitlines()
+    return [line for line in block if line.startswith("  hint")]
+
+
+def driver(tmp_path, transform=None, source=None):
+    script = tmp_path / "driver.py"
+    script.write_text(source if source is not None else runner_vectors.driver_script(transform))
+    return [PY, str(script)]
+
+
+def test_binary32_answers_at_binary64_are_told_the_precision(tmp_path):
+    families = ["sphere/far-sphere", "sphere/random", "scene/room", "normal_at/random"]
+    status, out = run("binary64", families, ROUNDED32)
+    assert status == 1
+    lines = out.splitlines()
+    said = [i for i, line in enumerate(lines) if line.startswith("Diagnosis: ")]
+    assert [lines[i] for i in said] == [
+        "Diagnosis: every answer is a binary32 number (of those whose exact value is no binary32 "
+        "number): did you mean --precision binary32?"], out
+    failed = int(out.splitlines()[-1].split(" failed")[0].rsplit(", ", 1)[1])
+    assert lines[said[0] + 1].startswith(f"  {failed} of the {failed} failures are explained by it")
+    for group in families:
+        hints = hints_of(out, group)
+        assert hints[0].startswith("  hint ["), hints
+        assert "the answers are binary32 numbers, graded at binary64" in hints[0]
+        assert not [h for h in hints if "b² − 4ac" in h], hints     # chapter 5 is not blamed
+    # the same driver at its own precision: no such diagnosis
+    status, out = run("binary32", families[:2], ROUNDED32)
+    assert status == 0 and "Diagnosis" not in out, out
+
+
+def test_a_binary64_driver_is_not_told_it_computes_in_binary32(tmp_path):
+    status, out = run("binary64", ["sphere/far-sphere"], driver(tmp_path, """
+        def transform(case, words):     # every t moved by 2^-20 of itself: wrong, and binary64
+            return words[:2] + [w if float(w) == -1 else repr(float(w) * (1 + 2.0 ** -20))
+                                for w in words[2:]]
+        """))
+    assert status == 1 and "Diagnosis" not in out and "--precision binary32" not in out, out
+    assert "binary32 number" not in out
+
+
+def test_fixed_decimals_are_said_and_tiny_t_not_blamed_on_decisions(tmp_path):
+    fixed = driver(tmp_path, """
+        def transform(case, words):     # JavaScript's t.toFixed(6), the count as an integer
+            head = 2 if words[0].startswith(('sphere/', 'scene/')) else 1
+            return words[:head] + [w if w == 'error' else '%.6f' % float(w) for w in words[head:]]
+        """)
+    families = ["sphere/exact-tiny-t", "sphere/far-sphere", "plane/random"]
+    status, out = run("binary64", families, fixed)
+    assert status == 1
+    assert "Digits:" not in out            # large values carry 17 digits and more
+    lines = out.splitlines()
+    first = next(line for line in lines if line.startswith("Diagnosis: "))
+    assert first.startswith("Diagnosis: your answers are printed with a fixed 6 digits after the point"), first
+    for group in families:
+        hints = hints_of(out, group)
+        assert "printed with a fixed number of decimals" in hints[0], hints
+        assert not [h for h in hints if "b² − 4ac" in h or "t ≥ 0" in h or "decision" in h], hints
+    tiny = out[out.index("\nsphere/exact-tiny-t: "):].split("\n\n")[0]
+    assert "decision 1" not in tiny and "two different roots printed alike" in tiny, tiny
+
+
+def test_a_driver_printing_digits_is_not_told_about_decimals(tmp_path):
+    status, out = run("binary64", ["sphere/random"], driver(tmp_path, runner_vectors.printed_with("%.17g")))
+    assert status == 0 and "decimals" not in out, out
+
+
+NAIVE_NORMALIZATION = """\
+import math
+import sys
+sys.path.insert(0, {root!r})
+from conformance.clients.python.adapter import answer
+
+
+def naive(line):
+    # the ray normalized as D/sqrt(D.D) in binary64, unscaled; the reference then gets normalize=0
+    w = line.split()
+    if w[0] in ("sphere", "plane", "scene", "point_at") and w[2] == "1":
+        D = [float.fromhex(x) for x in w[6:9]]
+        n = math.sqrt(sum(x * x for x in D))
+        w[2] = "0"
+        w[6:9] = [(x / n).hex() if n and math.isfinite(n) else "0x1p+0" for x in D]
+    return " ".join(w)
+
+
+for line in sys.stdin:
+    reply = answer(naive(line))
+    if reply is not None:
+        print(reply)
+"""
+
+
+def test_the_rays_normalization_out_of_range_is_said_before_sphere_hints(tmp_path):
+    command = driver(tmp_path, source=NAIVE_NORMALIZATION.format(root=str(runner_vectors.ROOT)))
+    families = ["sphere/direction-scale", "sphere/range-binary64"]
+    status, out = run("binary64", families, command)
+    assert status == 1
+    lines = out.splitlines()
+    said = [line for line in lines if line.startswith("Diagnosis: ")]
+    assert said and said[0].startswith("Diagnosis: some rays have normalize=1 and D·D past the range of binary64")
+    for group in families:
+        hints = hints_of(out, group)
+        assert "the ray has normalize=1 and D·D overflows or is subnormal" in hints[0], hints
+        assert not [h for h in hints if "b² − 4ac" in h or "a = D·D" in h], hints
+
+
+def test_the_rays_range_is_a_property_of_the_inputs(committed_suite):
+    """D·D out of range with normalize=1, at the precision; with normalize=0 it is the
+    sphere's problem (the family hint's), not the ray's."""
+    by_precision = {"binary32": set(), "binary64": set()}
+    for case in committed_suite.cases.values():
+        for precision in case.results:
+            if diagnose.RAY_RANGE in diagnose.problems(case, precision):
+                assert case.input["ray"]["normalize"]
+                by_precision[precision].add(case.group)
+    assert {"sphere/huge-radius", "sphere/tiny-radius", "sphere/direction-scale"} <= by_precision["binary32"]
+    assert {"sphere/range-binary64", "sphere/direction-scale"} <= by_precision["binary64"]
+    assert "sphere/random" not in by_precision["binary32"] | by_precision["binary64"]
+
+
+def turned(normal, angle=1e-3):
+    """`normal` turned about the z axis by `angle` (its length kept): off in direction alone."""
+    x, y, z = normal
+    c, s = math.cos(angle), math.sin(angle)
+    return [x * c - y * s, x * s + y * c, z] if abs(z) < 0.9 else [x, y * c - z * s, y * s + z * c]
+
+
+NORMAL_WORDS = [
+    # (object, the normal answered, what the first hint says, what it must not say)
+    ("sphere", lambda n: [-x for x in n], "normal_at(X) of a sphere", "toward the ray"),
+    ("sphere", lambda n: [2 * x for x in n], "normal_at(X) divides X − C", "plane"),
+    ("sphere", turned, "there is no ray, t or hit point", "an inaccurate t"),
+    ("plane", lambda n: [-x for x in n], "the plane's is N/|N|", "X − C"),
+    ("plane", lambda n: [2 * x for x in n], "the plane's normal is N/|N|", "X − C"),
+    ("plane", turned, "the plane's is N/|N| rounded", "X − C"),
+]
+
+
+@pytest.mark.parametrize("kind, change, says, not_said", NORMAL_WORDS)
+def test_normal_hints_are_worded_for_normal_at_and_planes(committed_suite, kind, change, says, not_said):
+    """normal_at has no t and no hit point, and a plane's normal is no chapter 5's."""
+    from conformance.runner import answers, hints
+    from conformance.runner.grading import grade
+    case = next(c for c in committed_suite.cases.values()
+                if c.group == "normal_at/random" and kind in c.input["object"])
+    normal = change(case.expected["normal"])
+    answer = answers.read(f"{case.id} " + " ".join(map(repr, normal)),
+                          {case.id: case.operation}).by_id[case.id]
+    verdict = grade(case, answer, "binary64")
+    hint = hints.for_family(case.group, [verdict])[0][0]
+    assert says in hint.text and not_said not in hint.text, hint.text
+    chapter = "spec/04-plane.md" if kind == "plane" else "spec/05-sphere.md"
+    assert hint.sections[0].file == chapter, hint
+
+
+def test_a_scene_hit_on_a_plane_gets_the_planes_normal_hint(committed_suite):
+    from conformance.runner import answers, hints
+    from conformance.runner.grading import grade
+    case = next(c for c in committed_suite.cases.values() if c.group == "scene/room"
+                and c.expected.get("index", -1) >= 0
+                and "plane" in c.input["scene"]["objects"][c.expected["index"]])
+    n = case.expected["normal"]
+    text = f"{case.id} {case.expected['index']} {case.expected['t']!r} " + " ".join(repr(-x) for x in n)
+    verdict = grade(case, answers.read(text, {case.id: "scene"}).by_id[case.id], "binary64")
+    assert "plane-normal-flipped" in verdict.tags, verdict
+    hint = hints.for_family(case.group, [verdict])[0][0]
+    assert hint.sections[0].file == "spec/04-plane.md" and "the plane's" in hint.text, hint
