@@ -204,3 +204,63 @@ def test_a_scene_hit_on_a_plane_gets_the_planes_normal_hint(committed_suite):
     assert "plane-normal-flipped" in verdict.tags, verdict
     hint = hints.for_family(case.group, [verdict])[0][0]
     assert hint.sections[0].file == "spec/04-plane.md" and "the plane's" in hint.text, hint
+
+
+# -- hints that read the answer (issue 18, item 4) -------------------------------------------
+
+def variant(name, precision="binary64"):
+    return [PY, "-m", "conformance.variants.client", "--precision", precision, name]
+
+
+def test_mitsubas_origin_shift_is_told_the_missing_root_is_exactly_0():
+    """Mitsuba 3's sphere (a correct formulation, conformance/variants) already computes the
+    roots as q/a, c/q: it is told what its answer shows, not to use the cure it has."""
+    families = ["sphere/far-sphere", "sphere/origin-on-surface"]
+    status, out = run("binary64", families, variant("origin-shift"))
+    assert status == 1
+    for group in families:
+        hints = hints_of(out, group)
+        assert hints[0].startswith("  hint [") and "the missing root is exactly 0" in hints[0], hints
+        assert not [h for h in hints if "q/a, c/q" in h or "b² − 4ac cancels" in h], hints
+    assert ": the missing root is exactly 0" in out
+
+
+def test_the_object_space_sphere_is_told_the_tangent_is_exact():
+    status, out = run("binary64", ["sphere/tangent"], variant("object-space"))
+    assert status == 1
+    hints = hints_of(out, "sphere/tangent")
+    assert any("count 0 where the tangent is exact" in h for h in hints), hints
+    assert any("count 2 where the tangent is exact" in h for h in hints), hints
+    assert not [h for h in hints if "b² − 4ac cancels" in h or "nearly tangent" in h], hints
+
+
+def test_a_zero_root_answered_one_ulp_below_0_is_said_so(tmp_path):
+    """A driver whose exact root 0 comes out one ulp below 0 (of the radius or the other root)
+    and is reported: not 'a negative t was reported as a hit' (a logic error), but a rounding
+    of an exact 0."""
+    status, out = run("binary64", ["sphere/origin-on-surface"], driver(tmp_path, """
+        def transform(case, words):
+            D = [float.fromhex(x) for x in case[6:9]]
+            length = 1.0 if case[2] == '1' else math.hypot(*D)      # t in units of |D|
+            roots = words[2:2 + int(words[1])]                          # not the absent -1
+            scale = max([float.fromhex(case[12]) / length] + [abs(float(w)) for w in roots])
+            return [w if i < 2 or float(w) != 0 else repr(-math.ulp(scale)) for i, w in enumerate(words)]
+        """))
+    assert status == 1
+    hints = hints_of(out, "sphere/origin-on-surface")
+    assert "a root a few ulps below 0 where the exact root is 0" in hints[0], hints
+    assert not [h for h in hints if "a negative t was reported" in h or "q/a, c/q" in h], hints
+
+
+def test_a_root_far_behind_the_origin_is_still_a_negative_t(tmp_path):
+    status, out = run("binary64", ["sphere/origin-inside"], driver(tmp_path, """
+        def transform(case, words):     # the root behind the origin kept: (2, t0 < 0, t1)
+            return words
+        """), "--worst", "1")
+    assert status == 0      # the reference itself passes; now the wrong one
+    status, out = run("binary64", ["sphere/origin-inside"], driver(tmp_path, """
+        def transform(case, words):
+            return [words[0], '2', '-1.5', words[2]] if words[1] == '1' else words
+        """))
+    hints = hints_of(out, "sphere/origin-inside")
+    assert "a negative t was reported as a hit" in hints[0], hints

@@ -150,6 +150,24 @@ def sphere_problems(ray, sphere, precision):
     return found
 
 
+def exact_tangent(case):
+    """Whether a sphere case's ray is exactly tangent, ahead of its origin: the line is at
+    distance exactly r from the center, |f × D|² = r² D·D with f = P − C (exact rationals;
+    normalization does not move the line), and the tangent point is at t > 0 (f·D < 0)."""
+    try:
+        ray, sphere = case.input["ray"], case.input["sphere"]
+        P, D, C, r = ray["origin"], ray["direction"], sphere["center"], sphere["radius"]
+        if not _finite(*P, *D, *C, r):
+            return False
+    except (KeyError, TypeError, AttributeError):
+        return False
+    f = [Fraction(p) - Fraction(c) for p, c in zip(P, C)]
+    d = [Fraction(x) for x in D]
+    cross = [f[1] * d[2] - f[2] * d[1], f[2] * d[0] - f[0] * d[2], f[0] * d[1] - f[1] * d[0]]
+    return (sum(x * x for x in cross) == Fraction(r) ** 2 * sum(x * x for x in d)
+            and sum(a * b for a, b in zip(f, d)) < 0)
+
+
 def plane_problems(case, precision):
     """{PLANE_RANGE} if a plane case's D·N or P·N + d (or one of their products) overflows or
     is subnormal at `precision` — spec/04's reason for scaling D — else the empty set."""

@@ -74,8 +74,30 @@ def _graded(case, answer, precision):
         return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
                        set(outcome.get("flags", [])))
     reason, tags = _explain(case, valid, answer, multiple, precision)
-    tags |= diagnose.problems(case, precision)
+    tags |= _provoked(case, valid, answer, tags, precision)
     return Verdict(case, FAIL, answer, reason, multiple, tags)
+
+
+ANSWER_SHOWS = {"zero-root-dropped", "tangent-missed", "tangent-split", "negative-by-ulps"}
+"""What an answer shows that names its cause better than the inputs' problems do: a
+formulation that already has the cure is not told to use it (hints.for_counts)."""
+
+
+def _provoked(case, valid, answer, tags, precision):
+    """The problems of the inputs (diagnose.problems) that may explain this failure, as far as
+    the answer shows: none where the answer shows its own cause (ANSWER_SHOWS); the ray's
+    range whatever it shows; the small root's cancellation (−b + √disc) only where the count
+    (or the object) is right and the small root (the first value measured) is what is off."""
+    found = diagnose.problems(case, precision)
+    if diagnose.RAY_RANGE in found:
+        return found
+    if tags & ANSWER_SHOWS:
+        return set()
+    if diagnose.NEAR_SURFACE in found:
+        values = measured_values(case, answer, valid)     # None: another count or object
+        if not values or values[0][3] is None or inside(values[0][1], values[0][3]):
+            found = found - {diagnose.NEAR_SURFACE}
+    return found
 
 
 # -- measuring ----------------------------------------------------------------
@@ -149,10 +171,14 @@ def explain_hits(case, valid, answer, multiple, precision):
         return (f"count 2 with t1 = t2 = {shown(answer.t[0])}: two equal t are one intersection, "
                 f"(1, t, -1) (decision 1)"), tags
     overflow = _overflow(case, answer.t, precision)
+    if "negative-t" in tags and _negative_by_ulps(case, answer, precision):
+        tags = (tags - {"negative-t"}) | {"negative-by-ulps"}
     if answer.count != valid.get("count"):
-        tags |= overflow or _scaling_tags(case, answer.t)
+        tags |= overflow or _scaling_tags(case, answer.t) or _missing(case, valid, answer, precision)
+        note = _overflow_note(overflow, case, precision) or _MISSING_NOTE.get(
+            next(iter(tags & set(_MISSING_NOTE)), None), "")
         return (f"count {answer.count} ({_list(answer.t, precision)}), expected "
-                f"{valid.get('count')}{_overflow_note(overflow, case, precision)}"), tags
+                f"{valid.get('count')}{note}"), tags
     if list(answer.t) != sorted(answer.t):
         tags.add("t-order")
         return "t1 > t2: the lab stores the smaller root in t1", tags
@@ -163,6 +189,48 @@ def explain_hits(case, valid, answer, multiple, precision):
     tags |= overflow or _scaling_tags(case, answer.t)
     return (_outside("t", answer.t, valid.get("t", []), multiple, precision)
             + _overflow_note(overflow, case, precision)), tags
+
+
+_MISSING_NOTE = {"zero-root-dropped": ": the missing root is exactly 0",
+                 "tangent-missed": ": a miss where the ray is exactly tangent",
+                 "tangent-split": ": two roots where the ray is exactly tangent"}
+
+
+def _missing(case, valid, answer, precision):
+    """What a count that is not the valid one shows: {'zero-root-dropped'} if one root is
+    missing, it is exactly 0 and the others answered are inside their intervals;
+    {'tangent-missed'} for a count 0, {'tangent-split'} for a count 2, where the sphere's
+    tangent is exact (diagnose.exact_tangent); else nothing."""
+    exact = [e for e in case.expected.get("t", []) if isinstance(e, (int, float))]
+    intervals = valid.get("t") or []
+    if answer.count == valid.get("count", 0) - 1 and 0.0 in exact[:valid.get("count", 0)]:
+        zero = exact.index(0.0)
+        others = [iv for i, iv in enumerate(intervals) if i != zero]
+        if len(others) == len(answer.t) and all(inside(t, iv) for t, iv in zip(answer.t, others)):
+            return {"zero-root-dropped"}
+    if answer.count in (0, 2) and valid.get("count") == 1 and diagnose.exact_tangent(case):
+        return {"tangent-missed" if answer.count == 0 else "tangent-split"}
+    return set()
+
+
+def _negative_by_ulps(case, answer, precision):
+    """Every negative t answered is within 4 ulps (at `precision`) of 0 at the scale of the
+    case's roots: an exact 0 (or a tiny root) rounded below 0, not a root behind the origin."""
+    scale = max([abs(t) for t in answer.t if t == t and math.isfinite(t)]
+                + [abs(e) for e in case.expected.get("t", []) if isinstance(e, (int, float))]
+                + [_radius_in_t(case)])
+    room = 4 * BY_NAME[precision].ulp(max(scale, BY_NAME[precision].tiny))
+    return all(-room <= t for t in answer.t if t < 0)
+
+
+def _radius_in_t(case):
+    """A sphere's radius in units of t (r/|D|; 0 for no sphere): the scale of its roots."""
+    try:
+        r, ray = case.input["sphere"]["radius"], case.input["ray"]
+        length = 1.0 if ray["normalize"] else math.hypot(*ray["direction"])
+        return abs(r) / length if length and math.isfinite(r / length) else 0.0
+    except (KeyError, TypeError, ZeroDivisionError, OverflowError):
+        return 0.0
 
 
 def explain_scene(case, valid, answer, multiple, precision):
