@@ -828,7 +828,10 @@ def test_max_ulps_fails_an_answer_one_ulp_off_that_the_tolerance_passes(vector_d
         moved = runner_vectors.off_by_ulps(precision, {"sphere/lab-example/0000": {3: 1}})
         family = ("--family", "sphere/lab-example", "--family", "sphere/tangent")
         status, out = report_of(vector_dir, tmp_path, precision, moved, *family)
-        assert status == 0 and out.splitlines()[-1] == "PASS: 2 passed, 0 acceptable, 0 failed.", out
+        others = len(vectors.load(vector_dir).select(precision)) - 2     # a narrowed run passes no suite
+        assert status == 0 and out.splitlines()[-1] == (
+            f"PASS on the selected cases: 2 passed, 0 acceptable, 0 failed; {others} cases of the suite "
+            f"not graded ({others} of other families (--family sphere/lab-example --family sphere/tangent)).")
         status, out = report_of(vector_dir, tmp_path, precision, moved, *family, "--max-ulps", "0.5")
         assert status == 1, out
         assert out.splitlines()[0].startswith(f"scenery conformance at {precision}, --max-ulps 0.5: 2 cases")

@@ -21,12 +21,14 @@ from ..sections import chapter, chapters, headings, plain, section_text
 from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
 from . import session
 from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
+from .selection import ANSWERED, LeftOut, Selection, SelectionError, qualified, unit_direction
 
 
 EPILOG = """\
 examples:
   {prog} run --precision binary32 -- ./my_driver
-  {prog} run --precision binary64 --family far-sphere -- python my_tracer.py
+  {prog} run --precision binary64 --family sphere/far-sphere -- python my_tracer.py
+  {prog} run --precision binary32 --operation sphere --unit-directions -- ./my_renderer_driver
   {prog} cases > cases.txt; my_tracer < cases.txt > answers.txt
   {prog} grade --precision binary64 answers.txt
   {prog} list
@@ -152,10 +154,18 @@ def parser(prog=None):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
                          help="the floating-point format the implementation computes in "
                               "(the lab's float is binary32); only cases that apply there are graded")
+        sub.add_argument("--operation", action="append", default=[], choices=ANSWERED, metavar="OP",
+                         help=f"grade only the cases of operation OP ({', '.join(ANSWERED)}; its "
+                              f"errors cases included); repeatable")
         sub.add_argument("--family", action="append", default=[], metavar="F",
-                         help="grade only family F ('far-sphere' or 'sphere/far-sphere'); repeatable")
+                         help="grade only family F, named with its operation ('sphere/random'); a "
+                              "bare name ('far-sphere') where one operation has it; repeatable")
         sub.add_argument("--flag", action="append", default=[], metavar="F",
                          help="grade only cases carrying flag F; repeatable")
+        sub.add_argument("--unit-directions", action="store_true",
+                         help="grade only cases whose ray is a unit direction (normalize=1, or "
+                              "|D| = 1 exactly): an implementation whose contract is unit rays; "
+                              "the report counts what it leaves out")
         sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
         sub.add_argument("--worst", type=case_count, default=3, metavar="N",
@@ -211,9 +221,9 @@ def parser(prog=None):
         epilog=GENERATE_EPILOG.format(prog=prog),
         formatter_class=argparse.RawDescriptionHelpFormatter)
     generating.add_argument("--family", action="append", default=[], metavar="F",
-                            help="a family to draw ('far-sphere' or 'sphere/far-sphere'; a bare "
-                                 "name draws every family of that name); repeatable; default: "
-                                 "every family that can be drawn fresh")
+                            help="a family to draw ('sphere/far-sphere', or 'far-sphere' where one "
+                                 "operation has it); repeatable; default: every family that can "
+                                 "be drawn fresh")
     generating.add_argument("--count", type=wanted, default=100, metavar="N",
                             help="cases of each family, 1 or more (default: %(default)s)")
     generating.add_argument("--seed", type=seed, default=0, metavar="S",
@@ -263,14 +273,16 @@ def main(argv=None, prog=None):
     if args.command == "cases":
         sys.stdout.write((args.vectors / "cases.txt").read_text())
         return 0
-    unknown = [f for f in args.family if f not in {c.family for c in suite.cases.values()}
-               and f not in suite.known_families()]
     unknown_flags = [f for f in args.flag if f not in suite.known_flags()]
-    if unknown or unknown_flags:
-        what = ", ".join([f"family '{f}'" for f in unknown] + [f"flag '{f}'" for f in unknown_flags])
-        print(f"error: no such {what}; '{prog} list' shows them", file=sys.stderr)
+    try:
+        families = qualified(args.family, set(suite.known_families()))
+        if unknown_flags:
+            raise SelectionError(", ".join(f"no such flag '{f}'" for f in unknown_flags))
+    except SelectionError as exc:
+        print(f"error: {exc}; '{prog} list' shows them", file=sys.stderr)
         return 2
-    cases = suite.select(args.precision, args.family, args.flag)
+    chosen = Selection(args.operation, families, args.flag, args.unit_directions)
+    cases, left_out = chosen.choose(suite, args.precision)
     if not cases:
         print(f"error: no case applies at {args.precision} with these options", file=sys.stderr)
         return 2
@@ -281,6 +293,8 @@ def main(argv=None, prog=None):
         report = session.grade_command(suite, cases, args.precision, command, args.timeout,
                                        args.save_answers, args.max_ulps, prog, named(args.vectors),
                                        keep_verdicts=False)
+        report.left_out = left_out if left_out.cases else None
+        return finish(report, args, prog)
     else:
         try:
             text = sys.stdin.read() if args.results == "-" else Path(args.results).read_text(errors="replace")
@@ -289,6 +303,7 @@ def main(argv=None, prog=None):
             return 2
         report = session.grade_text(suite, cases, args.precision, text, f"results file {args.results}",
                                     offline=True, max_ulps=args.max_ulps, keep_verdicts=False)
+    report.left_out = left_out if left_out.cases else None
     return finish(report, args, prog)
 
 
@@ -315,8 +330,8 @@ def named(vectors):
 def generate(args, prog):
     """generate: a fresh suite written to --out."""
     try:
-        chosen = fresh.select(args.family)
-    except fresh.FreshError as exc:
+        chosen = fresh.select(qualified(args.family, set(fresh.FRESH), unknown_ok=True))
+    except (fresh.FreshError, SelectionError) as exc:
         return usage(exc)
     if isinstance(DEFAULT_DIR, Path) and args.out.resolve() == DEFAULT_DIR.resolve():
         return usage(f"{args.out} holds the committed vectors ('make vectors' regenerates them); "
@@ -346,18 +361,32 @@ def run_soak(args, command, prog):
     if not command:
         return usage("give the command to test after '--'")
     try:
-        mix = fresh.select(args.family, args.precision)
-    except fresh.FreshError as exc:
+        names = qualified(args.family, set(fresh.FRESH), unknown_ok=True)
+        mix = fresh.select(names, args.precision)
+    except (fresh.FreshError, SelectionError) as exc:
         return usage(exc)
-    report = session.soak(args.soak, args.seed or 0, mix, args.precision, command, args.timeout,
-                          args.max_ulps, prog, keep=max(session.KEPT, args.worst))
+    chosen = Selection(args.operation, names, [], args.unit_directions)
+    drawn = [f for f in mix if not args.operation or f.name.split("/", 1)[0] in args.operation]
+    if not drawn:
+        return usage(f"no family that can be drawn fresh is of {', '.join(args.operation)} "
+                     f"(the families: {', '.join(f.name for f in mix)})")
+    # the families asked for are the draw itself; the operations narrow it
+    left_out = LeftOut(chosen, of="fresh cases drawn", families=len(mix) - len(drawn))
+    source = session.FreshCases(args.soak, args.seed or 0, drawn, args.precision,
+                                keep=unit_direction if args.unit_directions else None)
+    report = session.soak(args.soak, args.seed or 0, drawn, args.precision, command, args.timeout,
+                          args.max_ulps, prog, keep=max(session.KEPT, args.worst), source=source)
+    if source.left_out:
+        left_out.count["unit-directions"] = source.left_out
+    report.left_out = left_out if left_out.cases or left_out.families else None
     return finish(report, args, prog)
 
 
 def run_cases(args, command, prog):
     """run --case ID ...: those cases alone, a fresh id regenerated, any other from --vectors."""
-    if args.family or args.flag:
-        return usage("--case names the cases itself: no --family or --flag with it")
+    if args.family or args.flag or args.operation or args.unit_directions:
+        return usage("--case names the cases itself: no --operation, --family, --flag or "
+                     "--unit-directions with it")
     if not command:
         return usage("give the command to test after '--'")
     chosen, committed = Suite(args.vectors), None

@@ -32,6 +32,8 @@ class Verdict:
     ulps: float = None            # the largest error in ulps of the exact value, when measured (ulps.py)
     unflagged: bool = False       # no flag makes the outcome uncertain: --max-ulps applies
     explained_digits: int = None  # a failure: the most printed digits whose rounding explains it
+    outcome: int = None           # the index, in the case's outcomes, of the one matched, or
+    #                               (a failure) the one it came closest to; None: none comparable
     diagnosable: set = field(default_factory=set)
     """A failure: the diagnoses of the answers as a whole (diagnose.DIAGNOSES) that would
     explain it, if the run shows them (decided at its end: the report's `diagnose`)."""
@@ -68,14 +70,43 @@ def _graded(case, answer, precision):
     multiple = _multiple(case, valid, answer)
     status, outcome = grade_answer(answer, outcomes, case)
     if status == PASS:
-        return Verdict(case, PASS, answer, multiple=multiple)
+        return Verdict(case, PASS, answer, multiple=multiple, outcome=0)
     if status == ACCEPTABLE:
         flags = ", ".join(outcome.get("flags", [])) or "no flags given"
         return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
-                       set(outcome.get("flags", [])))
+                       set(outcome.get("flags", [])),
+                       outcome=next(i for i, o in enumerate(outcomes) if o is outcome))
     reason, tags = _explain(case, valid, answer, multiple, precision)
     tags |= _provoked(case, valid, answer, tags, precision)
-    return Verdict(case, FAIL, answer, reason, multiple, tags)
+    return Verdict(case, FAIL, answer, reason, multiple, tags, outcome=closest(case, answer, outcomes))
+
+
+def _middle(interval):
+    """The middle of an interval, for an outcome value the exact answer has none for (two
+    roots merged at the precision); None if it is unbounded."""
+    lo, hi = interval
+    return None if lo is None or hi is None else (lo + hi) / 2
+
+
+def closest(case, answer, outcomes):
+    """The index of the outcome an answer that matched none came closest to: among those it
+    is comparable with (an error answer with an error outcome; else the same count or
+    object), the one with the smallest error as a multiple of its tolerance, the first among
+    equals; None if it is comparable with none."""
+    best, index = None, None
+    for i, outcome in enumerate(outcomes):
+        if outcome.get("error") or answer.refused:
+            if outcome.get("error") and answer.refused:
+                return i
+            continue
+        values = measured_values(case, answer, outcome)
+        if values is None:
+            continue
+        worst = max((excess(x, _middle(iv) if e is None else e, iv)
+                     for _, x, e, iv in values if iv is not None), default=0.0)
+        if best is None or worst < best:
+            best, index = worst, i
+    return index
 
 
 ANSWER_SHOWS = {"zero-root-dropped", "tangent-missed", "tangent-split", "negative-by-ulps"}

@@ -47,6 +47,8 @@ class Family:
         #                                  -> [failures, tag counts, unexplained]
         self.flags = set()               # the flags of the answered failures
         self.operation = None            # the operation of the first
+        self.matched = Counter()         # outcome index -> answers that matched it (pass, acceptable)
+        self.closest = Counter()         # outcome index -> failures that came closest to it
 
     def row(self):
         return {"cases": self.cases, PASS: self.passed, ACCEPTABLE: self.acceptable, FAIL: self.failed,
@@ -103,6 +105,7 @@ class Report:
         self.carried = None              # the digits that explain failures, when printing says so
         self.skipped = 0                 # fresh cases not given (binary64 inputs at binary32)
         self.fresh = None                # a soak's draw: {'cases', 'seed', 'families', 'regenerated'}
+        self.left_out = None             # selection.LeftOut: what the options left out, if anything
         self.folded = 0
 
     # -- folding --------------------------------------------------------------
@@ -118,6 +121,8 @@ class Report:
         row.cases += 1
         if self.kept_verdicts is not None:
             self.kept_verdicts.append((order, verdict))
+        if verdict.outcome is not None:
+            (row.closest if verdict.status == FAIL else row.matched)[verdict.outcome] += 1
         if verdict.status == PASS:
             row.passed += 1
         elif verdict.status == ACCEPTABLE:
@@ -265,8 +270,11 @@ class Report:
             "max_ulps": self.max_ulps,
             "fresh": self.fresh,
             "cases": self.cases, "skipped": self.skipped,
+            "left_out": self.left_out.as_dict() if self.left_out else None,
             "families": {group: {**row, "ulps": ulps.as_json(row["ulps"]),
-                                 "ulps_unflagged": ulps.as_json(row["ulps_unflagged"])}
+                                 "ulps_unflagged": ulps.as_json(row["ulps_unflagged"]),
+                                 "matched_outcomes": _by_index(self.families[group].matched),
+                                 "closest_outcomes": _by_index(self.families[group].closest)}
                          for group, row in self.rows().items()},
             "ulps": ulps.as_json(self.ulps_total()),
             "ulps_unflagged": ulps.as_json(self.ulps_total(unflagged=True)),
@@ -281,6 +289,7 @@ class Report:
                           "answer": v.answer.text if v.answer else None, "tags": sorted(v.tags),
                           "input": v.case.input, "line": v.case.line,
                           "outcomes": v.case.results[self.precision],
+                          "closest_outcome": _outcome_of(v, self.precision),
                           "reproduce": self.reproduce(v.case.id) if self.reproduce else None}
                          for v in self.failed if v.answer is not None],
         }
@@ -402,8 +411,9 @@ class Report:
         strict = sum(r["failed_max_ulps"] for r in rows.values())
         if strict:
             counts += f" ({strict} of them within the tolerance, by --max-ulps {self.max_ulps:g})"
-        if self.ok:
-            return f"PASS: {counts}."
+        left = f"; {self.left_out.summary()}" if self.left_out else ""
+        if self.ok:     # a run narrowed by its options never passes the suite
+            return f"PASS on the selected cases: {counts}{left}." if left else f"PASS: {counts}."
         if not self.started:
             return "FAIL: the command could not be started; no case was run."
         where = f" in {len(failing)} families ({name_some(failing)})" if failing else ""
@@ -414,6 +424,20 @@ class Report:
 _EXPLAINED = {diagnose.BINARY32: "a binary32 number", diagnose.FIXED_DECIMALS:
               "within the rounding of the decimals printed"}
 """What a failure's reason adds when a diagnosis of the answers as a whole explains it."""
+
+
+def _by_index(counter):
+    """{outcome index as a string (JSON's keys): count}, in index order."""
+    return {str(i): n for i, n in sorted(counter.items())}
+
+
+def _outcome_of(verdict, precision):
+    """A failure's closest outcome for JSON: its index in `outcomes`, its result and flags
+    (None: the answer is comparable with no outcome — another count or object than all)."""
+    if verdict.outcome is None:
+        return None
+    outcome = verdict.case.results[precision][verdict.outcome]
+    return {"index": verdict.outcome, "result": outcome.get("result"), "flags": outcome.get("flags", [])}
 
 
 def _finite(x):

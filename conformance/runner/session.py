@@ -167,8 +167,10 @@ class FreshCases:
     idle = True
     buffered = 64           # blocks of output waiting to be graded: 4 MiB, whatever `n`
 
-    def __init__(self, n, seed, mix, precision, window=WINDOW):
+    def __init__(self, n, seed, mix, precision, window=WINDOW, keep=None):
         self.n, self.seed, self.mix, self.precision, self.window = n, seed, mix, precision, window
+        self.keep = keep                  # case -> whether to give it (None: every one); --unit-directions
+        self.left_out = 0                 # cases drawn and not given: `keep` said no
         self.names = {f.name for f in mix}
         self.pending = OrderedDict()      # id -> Case: written, not yet answered
         self.done = Serials()             # answered, or skipped (binary64 inputs at binary32)
@@ -189,6 +191,10 @@ class FreshCases:
                 if self.precision not in case.results:
                     self.done.add(serial)
                     self.skipped += 1
+                    continue
+                if self.keep is not None and not self.keep(case):
+                    self.done.add(serial)
+                    self.left_out += 1
                     continue
                 self.pending[case.id] = case
                 while len(self.pending) > self.window:
@@ -218,7 +224,8 @@ class FreshCases:
                     self.regenerated += 1
                 return ANSWER, case, serial
         # answered before, or skipped (never asked): only the case itself says which
-        if self.precision not in fresh.case_object(family, seed, serial).results:
+        case = fresh.case_object(family, seed, serial)
+        if self.precision not in case.results or (self.keep is not None and not self.keep(case)):
             return NOT_ASKED, None, 0
         if serial in self.duplicated:
             return REPEAT, None, 0
@@ -364,7 +371,7 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, prog=PR
         def moved(s):
             if s.report.failures:
                 bar.desc = f"soak {command[0]} ({s.report.failures} failed)"
-            bar.update(s.answered + cases.skipped - bar.done)
+            bar.update(s.answered + cases.skipped + cases.left_out - bar.done)
         session.on_answer = moved
         run = run_command(session, command, timeout, reproduce=again, wanted=n)
     rate = session.answered / run.seconds if run.seconds else 0.0
