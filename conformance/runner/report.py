@@ -180,8 +180,8 @@ class Report:
             found.append(diagnose.Diagnosis(
                 diagnose.RAY_RANGE, f"some rays have normalize=1 and D·D past the range of "
                 f"{self.precision} (it overflows, or is subnormal): D/√(D·D) as written is no unit "
-                f"vector there, whatever the object; scale D by a power of two first (spec/02-ray.md, "
-                f"'Normalizing')"))
+                f"vector there, whatever the object; scale D by a power of two first "
+                f"(spec/02-ray.md, 'Normalizing')"))
         for d in found:
             d.explained = sum(n for row in self.families.values()
                               for (_, could), (n, *_) in row.levels.items() if d.tag in could)
