@@ -149,7 +149,7 @@ def test_the_rays_range_is_a_property_of_the_inputs(committed_suite):
     by_precision = {"binary32": set(), "binary64": set()}
     for case in committed_suite.cases.values():
         for precision in case.results:
-            if diagnose.RAY_RANGE in diagnose.problems(case, precision):
+            if diagnose.RAY_RANGE in diagnose.input_problems(case, precision):
                 assert case.input["ray"]["normalize"]
                 by_precision[precision].add(case.group)
     assert {"sphere/huge-radius", "sphere/tiny-radius", "sphere/direction-scale"} <= by_precision["binary32"]

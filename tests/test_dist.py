@@ -65,14 +65,17 @@ def runs(built, installed, cpp_drivers, tmp_path_factory):
     chatty = tmp_path_factory.mktemp("chatty") / "chatty.py"
     chatty.write_text(CHATTY_DRIVER)
     commands = {"wheel": [str(installed[2])], "zipapp": [sys.executable, str(built["zipapp"])]}
+    # every random family, each named with its operation (a bare 'random' names four)
+    random = [arg for family in ("normal_at/random", "plane/random", "point_at/random", "sphere/random")
+              for arg in ("--family", family)]
     scenarios = {
         "version": ["--version"],
         # subsets keep it quick: test_runner_cpp.py grades the builds on every case
-        "stable": ["run", "--precision", "binary32", "--family", "random", "--", *cpp_drivers["stable"]],
+        "stable": ["run", "--precision", "binary32", *random, "--", *cpp_drivers["stable"]],
         "lab": ["run", "--precision", "binary32", "--family", "far-sphere", "--", *cpp_drivers["lab"]],
-        "chatty": ["run", "--precision", "binary32", "--family", "random", "--",
+        "chatty": ["run", "--precision", "binary32", *random, "--",
                    sys.executable, str(chatty), *cpp_drivers["stable"]],
-        "missing": ["run", "--precision", "binary32", "--family", "lab-examples", "--",
+        "missing": ["run", "--precision", "binary32", "--family", "sphere/lab-examples", "--",
                     str(empty / "no-such-driver")],
         "soak": ["run", "--soak", "300", "--seed", "1", "--precision", "binary32", "--",
                  *cpp_drivers["lab"]],

@@ -102,14 +102,16 @@ def ray_problems(case, precision):
     return {RAY_RANGE} if square and _out_of_range([square], precision) else set()
 
 
+def input_problems(case, precision):
+    """The problem tags a failing case's inputs meet at `precision`, for the hints: the ray's
+    normalization out of range alone if it is, else the spheres' (problems) and a plane's
+    range problem (plane_problems)."""
+    return ray_problems(case, precision) or problems(case, precision) | plane_problems(case, precision)
+
+
 def problems(case, precision):
-    """The problem tags a case's inputs meet at `precision`: the ray's normalization out of
-    range alone if it is, else for a sphere or a scene the spheres' (a scene: any of its
-    spheres), for a plane its range problem."""
-    ray = ray_problems(case, precision)
-    if ray:
-        return ray
-    found = set(plane_problems(case, precision))
+    """The problem tags a sphere or scene case's inputs meet at `precision` (a scene: any of its spheres)."""
+    found = set()
     try:
         for sphere in spheres_of(case.input):
             found |= sphere_problems(case.input["ray"], sphere, precision)

@@ -115,11 +115,11 @@ formulation that already has the cure is not told to use it (hints.for_counts)."
 
 
 def _provoked(case, valid, answer, tags, precision):
-    """The problems of the inputs (diagnose.problems) that may explain this failure, as far as
+    """The problems of the inputs (diagnose.input_problems) that may explain this failure, as far as
     the answer shows: none where the answer shows its own cause (ANSWER_SHOWS); the ray's
     range whatever it shows; the small root's cancellation (−b + √disc) only where the count
     (or the object) is right and the small root (the first value measured) is what is off."""
-    found = diagnose.problems(case, precision)
+    found = diagnose.input_problems(case, precision)
     if diagnose.RAY_RANGE in found:
         return found
     if tags & ANSWER_SHOWS:
