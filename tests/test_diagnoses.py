@@ -264,3 +264,24 @@ def test_a_root_far_behind_the_origin_is_still_a_negative_t(tmp_path):
         """))
     hints = hints_of(out, "sphere/origin-inside")
     assert "a negative t was reported as a hit" in hints[0], hints
+
+
+def test_fixed_decimals_are_told_from_significant_digits():
+    """Ten numbers with six decimals are fixed printing, whatever their size (toFixed writes
+    1e+21 and above with an exponent); a %g or %.17g mix is not; hex floats never are."""
+    from conformance.runner.digits import Carried
+
+    def fixed(lines):
+        carried = Carried()
+        for line in lines:
+            carried.see(line.split())
+        return carried.fixed
+
+    toFixed = [f"sphere/x/{i:04d} 2 {0.5 + i:.6f} {123456789.25 * 10 ** i:.6f}" for i in range(5)]
+    assert fixed(toFixed) == 6
+    assert fixed(toFixed + ["plane/x/0009 1e+21"]) == 6
+    assert fixed(toFixed + ["plane/x/0009 1e-07"]) is None
+    assert fixed(toFixed + ["plane/x/0009 0.5"]) is None
+    assert fixed(toFixed[:4]) is None                    # eight numbers: too few to say
+    assert fixed([f"plane/x/{i:04d} {0.1 * (i + 1)!r}" for i in range(12)]) is None
+    assert fixed(toFixed + ["plane/x/0009 0x1.8p+1"]) is None

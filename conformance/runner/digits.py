@@ -27,6 +27,9 @@ from .numbers import DIGITS, significant_digits
 
 _FIXED = re.compile(r"[+-]?\d*\.(\d*)")
 """A decimal number in fixed notation with a point: its digits after the point."""
+FIXED_UP_TO = 1e21
+"""Where JavaScript's toFixed gives up fixed notation: an exponent past it says nothing
+about the decimals printed."""
 FIXED_LEAST = 10
 """Numbers with a point, all with the same digits after it, before the answers are said to
 be printed with a fixed number of decimals."""
@@ -75,7 +78,7 @@ class Carried:
             if digits is not None:
                 here = digits if here is None else max(here, digits)
                 fixed = _FIXED.fullmatch(token)
-                if fixed is None and "e" in token.lower():
+                if fixed is None and "e" in token.lower() and abs(float(token)) < FIXED_UP_TO:
                     self.varied, alike = True, False
                 elif fixed is not None:
                     k = len(fixed.group(1))
