@@ -716,7 +716,7 @@ def test_normal_at_answers_are_graded_like_point_at(suite):
     assert graded("normal_at/plane/0000", "0 0.6 0.8").status == PASS
     assert graded("normal_at/center/0000", "error").status == PASS
     flipped = graded("normal_at/sphere/0000", "-0.6 -0.8 0")
-    assert flipped.status == FAIL and "normal-flipped" in flipped.tags and "is flipped" in flipped.reason
+    assert flipped.status == FAIL and "point-normal-flipped" in flipped.tags and "is flipped" in flipped.reason
     as_given = graded("normal_at/plane/0000", "0 3 4")          # N, not N/|N|
     assert as_given.status == FAIL and as_given.reason == "normal (0, 3, 4) is not unit: |n| = 5"
     assert graded("normal_at/sphere/0000", "3 4 0").reason == "normal (3, 4, 0) is not unit: |n| = 5"
@@ -762,7 +762,7 @@ def test_a_normal_not_of_unit_length_fails_however_wide_its_intervals(committed_
     assert graded("normal_at/off-surface/0003", n, "binary32", case=wide).status == PASS
     doubled = graded("normal_at/off-surface/0003", [2 * x for x in n], "binary32", case=wide)
     assert doubled.status == FAIL and "not unit: |n| = 2" in doubled.reason
-    assert "normal-not-unit" in doubled.tags
+    assert "point-normal-not-unit" in doubled.tags
     for case_id in ("normal_at/pythagorean/0002", "normal_at/pythagorean/0011", "normal_at/off-surface/0002"):
         n = real.cases[case_id].expected["normal"]
         for k in (0.5, 2):
@@ -791,7 +791,7 @@ def test_a_suite_is_graded_with_the_k_of_its_own_header(tmp_path):
 
     assert runner_vectors.MODEL["K"] * BINARY32.u < 100 * BINARY32.u
     eight = verdict()
-    assert eight.status == FAIL and "normal-not-unit" in eight.tags, eight.reason
+    assert eight.status == FAIL and "point-normal-not-unit" in eight.tags, eight.reason
     path = directory / "normal_at.json"
     document = json.loads(path.read_text())
     document["tolerance_model"] = {**runner_vectors.MODEL, "K": 1000}
@@ -909,7 +909,10 @@ def test_max_ulps_fails_an_answer_one_ulp_off_that_the_tolerance_passes(vector_d
         moved = runner_vectors.off_by_ulps(precision, {"sphere/lab-example/0000": {3: 1}})
         family = ("--family", "sphere/lab-example", "--family", "sphere/tangent")
         status, out = report_of(vector_dir, tmp_path, precision, moved, *family)
-        assert status == 0 and out.splitlines()[-1] == "PASS: 2 passed, 0 acceptable, 0 failed.", out
+        others = len(vectors.load(vector_dir).select(precision)) - 2     # a narrowed run passes no suite
+        assert status == 0 and out.splitlines()[-1] == (
+            f"PASS on the selected cases: 2 passed, 0 acceptable, 0 failed; {others} cases of the suite "
+            f"not graded ({others} of other families (--family sphere/lab-example --family sphere/tangent)).")
         status, out = report_of(vector_dir, tmp_path, precision, moved, *family, "--max-ulps", "0.5")
         assert status == 1, out
         assert out.splitlines()[0].startswith(f"scenery conformance at {precision}, --max-ulps 0.5: 2 cases")

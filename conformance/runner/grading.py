@@ -32,6 +32,11 @@ class Verdict:
     ulps: float = None            # the largest error in ulps of the exact value, when measured (ulps.py)
     unflagged: bool = False       # no flag makes the outcome uncertain: --max-ulps applies
     explained_digits: int = None  # a failure: the most printed digits whose rounding explains it
+    outcome: int = None           # the index, in the case's outcomes, of the one matched, or
+    #                               (a failure) the one it came closest to; None: none comparable
+    diagnosable: set = field(default_factory=set)
+    """A failure: the diagnoses of the answers as a whole (diagnose.DIAGNOSES) that would
+    explain it, if the run shows them (decided at its end: the report's `diagnose`)."""
 
 
 def grade(case, answer, precision, max_ulps=None):
@@ -65,14 +70,65 @@ def _graded(case, answer, precision):
     multiple = _multiple(case, valid, answer)
     status, outcome = grade_answer(answer, outcomes, case)
     if status == PASS:
-        return Verdict(case, PASS, answer, multiple=multiple)
+        return Verdict(case, PASS, answer, multiple=multiple, outcome=0)
     if status == ACCEPTABLE:
         flags = ", ".join(outcome.get("flags", [])) or "no flags given"
         return Verdict(case, ACCEPTABLE, answer, f"acceptable ({flags})", multiple,
-                       set(outcome.get("flags", [])))
+                       set(outcome.get("flags", [])),
+                       outcome=next(i for i, o in enumerate(outcomes) if o is outcome))
     reason, tags = _explain(case, valid, answer, multiple, precision)
-    tags |= diagnose.problems(case, precision) | diagnose.plane_problems(case, precision)
-    return Verdict(case, FAIL, answer, reason, multiple, tags)
+    tags |= _provoked(case, valid, answer, tags, precision)
+    return Verdict(case, FAIL, answer, reason, multiple, tags, outcome=closest(case, answer, outcomes))
+
+
+def _middle(interval):
+    """The middle of an interval, for an outcome value the exact answer has none for (two
+    roots merged at the precision); None if it is unbounded."""
+    lo, hi = interval
+    return None if lo is None or hi is None else (lo + hi) / 2
+
+
+def closest(case, answer, outcomes):
+    """The index of the outcome an answer that matched none came closest to: among those it
+    is comparable with (an error answer with an error outcome; else the same count or
+    object), the one with the smallest error as a multiple of its tolerance, the first among
+    equals; None if it is comparable with none."""
+    best, index = None, None
+    for i, outcome in enumerate(outcomes):
+        if outcome.get("error") or answer.refused:
+            if outcome.get("error") and answer.refused:
+                return i
+            continue
+        values = measured_values(case, answer, outcome)
+        if values is None:
+            continue
+        worst = max((excess(x, _middle(iv) if e is None else e, iv)
+                     for _, x, e, iv in values if iv is not None), default=0.0)
+        if best is None or worst < best:
+            best, index = worst, i
+    return index
+
+
+ANSWER_SHOWS = {"zero-root-dropped", "tangent-missed", "tangent-split", "negative-by-ulps"}
+"""What an answer shows that names its cause better than the inputs' problems do: a
+formulation that already has the cure is not told to use it (hints.for_counts)."""
+
+
+def _provoked(case, valid, answer, tags, precision):
+    """The problems of the inputs (diagnose.input_problems) that may explain this failure, as far as
+    the answer shows: none where the answer shows its own cause (ANSWER_SHOWS); the ray's
+    range whatever it shows; the small root's cancellation (−b + √disc) only where the count
+    (or the object) is right and the small root (the first value measured) is what is off."""
+    found = diagnose.input_problems(case, precision)
+    if diagnose.RAY_RANGE in found:
+        return found
+    if tags & ANSWER_SHOWS:
+        return set()
+    if diagnose.NEAR_SURFACE in found:
+        values = measured_values(case, answer, valid)     # None: another count or object
+        if not values or values[0][3] is None or inside(values[0][1], values[0][3]):
+            found = found - {diagnose.NEAR_SURFACE}
+    return found
 
 
 # -- measuring ----------------------------------------------------------------
@@ -146,10 +202,14 @@ def explain_hits(case, valid, answer, multiple, precision):
         return (f"count 2 with t1 = t2 = {shown(answer.t[0])}: two equal t are one intersection, "
                 f"(1, t, -1) (decision 1)"), tags
     overflow = _overflow(case, answer.t, precision)
+    if "negative-t" in tags and _negative_by_ulps(case, answer, precision):
+        tags = (tags - {"negative-t"}) | {"negative-by-ulps"}
     if answer.count != valid.get("count"):
-        tags |= overflow or _scaling_tags(case, answer.t)
+        tags |= overflow or _scaling_tags(case, answer.t) or _missing(case, valid, answer, precision)
+        note = _overflow_note(overflow, case, precision) or _MISSING_NOTE.get(
+            next(iter(tags & set(_MISSING_NOTE)), None), "")
         return (f"count {answer.count} ({_list(answer.t, precision)}), expected "
-                f"{valid.get('count')}{_overflow_note(overflow, case, precision)}"), tags
+                f"{valid.get('count')}{note}"), tags
     if list(answer.t) != sorted(answer.t):
         tags.add("t-order")
         return "t1 > t2: the lab stores the smaller root in t1", tags
@@ -162,6 +222,48 @@ def explain_hits(case, valid, answer, multiple, precision):
             + _overflow_note(overflow, case, precision)), tags
 
 
+_MISSING_NOTE = {"zero-root-dropped": ": the missing root is exactly 0",
+                 "tangent-missed": ": a miss where the ray is exactly tangent",
+                 "tangent-split": ": two roots where the ray is exactly tangent"}
+
+
+def _missing(case, valid, answer, precision):
+    """What a count that is not the valid one shows: {'zero-root-dropped'} if one root is
+    missing, it is exactly 0 and the others answered are inside their intervals;
+    {'tangent-missed'} for a count 0, {'tangent-split'} for a count 2, where the sphere's
+    tangent is exact (diagnose.exact_tangent); else nothing."""
+    exact = [e for e in case.expected.get("t", []) if isinstance(e, (int, float))]
+    intervals = valid.get("t") or []
+    if answer.count == valid.get("count", 0) - 1 and 0.0 in exact[:valid.get("count", 0)]:
+        zero = exact.index(0.0)
+        others = [iv for i, iv in enumerate(intervals) if i != zero]
+        if len(others) == len(answer.t) and all(inside(t, iv) for t, iv in zip(answer.t, others)):
+            return {"zero-root-dropped"}
+    if answer.count in (0, 2) and valid.get("count") == 1 and diagnose.exact_tangent(case):
+        return {"tangent-missed" if answer.count == 0 else "tangent-split"}
+    return set()
+
+
+def _negative_by_ulps(case, answer, precision):
+    """Every negative t answered is within 4 ulps (at `precision`) of 0 at the scale of the
+    case's roots: an exact 0 (or a tiny root) rounded below 0, not a root behind the origin."""
+    scale = max([abs(t) for t in answer.t if t == t and math.isfinite(t)]
+                + [abs(e) for e in case.expected.get("t", []) if isinstance(e, (int, float))]
+                + [_radius_in_t(case)])
+    room = 4 * BY_NAME[precision].ulp(max(scale, BY_NAME[precision].tiny))
+    return all(-room <= t for t in answer.t if t < 0)
+
+
+def _radius_in_t(case):
+    """A sphere's radius in units of t (r/|D|; 0 for no sphere): the scale of its roots."""
+    try:
+        r, ray = case.input["sphere"]["radius"], case.input["ray"]
+        length = 1.0 if ray["normalize"] else math.hypot(*ray["direction"])
+        return abs(r) / length if length and math.isfinite(r / length) else 0.0
+    except (KeyError, TypeError, ZeroDivisionError, OverflowError):
+        return 0.0
+
+
 def explain_scene(case, valid, answer, multiple, precision):
     """(reason, tags) for a scene's answer (object, t and its optional normal) that matched no outcome
     (operations.Operation.explainer names this function)."""
@@ -172,7 +274,8 @@ def explain_scene(case, valid, answer, multiple, precision):
     if other:      # an acceptable object and t: only its normal is wrong
         middles = [(lo + hi) / 2 for lo, hi in other["normal"]]
         reason, tags = _normal_reason(answer.normal, other["normal"], middles, None, precision,
-                                      case.model, "its normal (the middle of its intervals)")
+                                      case.model, _hit_surface(case, answer.index),
+                                      "its normal (the middle of its intervals)")
         flags = ", ".join(other.get("flags", [])) or "acceptable"
         return f"object {answer.index} ({flags}): {reason}", tags
     if answer.index != valid.get("index"):
@@ -195,14 +298,15 @@ def explain_scene(case, valid, answer, multiple, precision):
         return (_outside("t", answer.t, [scene_interval(valid)], multiple, precision)
                 + _overflow_note(overflow, case, precision)), tags
     return _normal_reason(answer.normal, valid.get("normal"), case.expected.get("normal", []),
-                          multiple, precision, case.model)
+                          multiple, precision, case.model, _hit_surface(case, answer.index))
 
 
 def explain_normal(case, valid, answer, multiple, precision):
     """(reason, tags) for normal_at's answer that matched no outcome
     (operations.Operation.explainer names this function)."""
+    plane = "plane" in case.input.get("object", {})
     return _normal_reason(answer.normal, valid.get("normal", []), case.expected.get("normal", []),
-                          multiple, precision, case.model)
+                          multiple, precision, case.model, PLANE if plane else AT_POINT)
 
 
 def explain_point(case, valid, answer, multiple, precision):
@@ -254,9 +358,28 @@ def _overflow_note(overflow, case, precision):
             f"{', '.join(show(e, precision) for e in exact)}, finite)")
 
 
-def _normal_reason(normal, intervals, exact, multiple, precision, model, exact_name="the exact normal"):
+AT_HIT, AT_POINT, PLANE = "", "point-", "plane-"
+"""Whose normal is graded, as the prefix of its tags (the hints say each in its own words): a
+sphere's at a scene's hit (t and the hit point move it), a sphere's at a point given
+(normal_at: no ray, no t), a plane's (N/|N|, wherever it is asked)."""
+
+
+def _hit_surface(case, index):
+    """AT_HIT for a sphere hit, PLANE for a plane hit (object `index` of the case's scene)."""
+    objects = case.input.get("scene", {}).get("objects", [])
+    return PLANE if 0 <= index < len(objects) and "plane" in objects[index] else AT_HIT
+
+
+def _normal_reason(normal, intervals, exact, multiple, precision, model, surface=AT_HIT,
+                   exact_name="the exact normal"):
     """(reason, tags) for a normal outside its intervals: flipped, not unit (K and u of `model`,
-    the case's header's), or off in direction."""
+    the case's header's), or off in direction; each tag prefixed by `surface` (AT_HIT,
+    AT_POINT or PLANE)."""
+    reason, tags = _normal_problems(normal, intervals, exact, multiple, precision, model, exact_name)
+    return reason, {surface + tag for tag in tags}
+
+
+def _normal_problems(normal, intervals, exact, multiple, precision, model, exact_name):
     shown = lambda v: "(" + ", ".join(show(x, precision) for x in v) + ")"
     text, exact_text = f"normal {shown(normal)}", shown(exact)
     intervals = intervals or []

@@ -40,7 +40,7 @@ from ..generator import GENERATOR_VERSION, fresh
 from ..progress import progress
 from ..suite import FAIL, FLAT_HEADER
 from . import answers as answer_protocol
-from . import digits, problems, process
+from . import diagnose, digits, problems, process
 from . import text as output_text
 from .grading import Verdict, grade
 from .report import Report
@@ -168,8 +168,10 @@ class FreshCases:
     idle = True
     buffered = 64           # blocks of output waiting to be graded: 4 MiB, whatever `n`
 
-    def __init__(self, n, seed, mix, precision, window=WINDOW):
+    def __init__(self, n, seed, mix, precision, window=WINDOW, keep=None):
         self.n, self.seed, self.mix, self.precision, self.window = n, seed, mix, precision, window
+        self.keep = keep                  # case -> whether to give it (None: every one); --unit-directions
+        self.left_out = 0                 # cases drawn and not given: `keep` said no
         self.names = {f.name for f in mix}
         self.pending = OrderedDict()      # id -> Case: written, not yet answered
         self.done = Serials()             # answered, or skipped (binary64 inputs at binary32)
@@ -190,6 +192,10 @@ class FreshCases:
                 if self.precision not in case.results:
                     self.done.add(serial)
                     self.skipped += 1
+                    continue
+                if self.keep is not None and not self.keep(case):
+                    self.done.add(serial)
+                    self.left_out += 1
                     continue
                 self.pending[case.id] = case
                 while len(self.pending) > self.window:
@@ -219,7 +225,8 @@ class FreshCases:
                     self.regenerated += 1
                 return ANSWER, case, serial
         # answered before, or skipped (never asked): only the case itself says which
-        if self.precision not in fresh.case_object(family, seed, serial).results:
+        case = fresh.case_object(family, seed, serial)
+        if self.precision not in case.results or (self.keep is not None and not self.keep(case)):
             return NOT_ASKED, None, 0
         if serial in self.duplicated:
             return REPEAT, None, 0
@@ -250,6 +257,7 @@ class Session:
         self.report = report or Report(precision, max_ulps=max_ulps)
         self.output = problems.Output()
         self.carried = digits.Carried()
+        self.binary32 = diagnose.Binary32()
         self.answered = 0
         self.on_answer = None             # called after each answer graded (a progress line)
 
@@ -277,12 +285,20 @@ class Session:
             here = self.carried.see(words)      # the digits of the answers graded
             answer = answer_protocol.parse(case.operation, words[1:], number, stripped)
             verdict = grade(case, answer, self.precision, self.max_ulps)
+            shaped = diagnose.telling_binary32(case, answer, self.precision)
+            self.binary32.see(shaped)
             if "malformed" in verdict.tags:
                 self.output.malformed.note(f"{example}: {answer.problem}")
             if "nan" in verdict.tags:
                 self.output.nan.note(case.id)
             if verdict.status == FAIL:
                 verdict.explained_digits = digits.explained_up_to(verdict, self.precision, here)
+                if diagnose.binary32_explains(case, answer, self.precision, shaped):
+                    verdict.diagnosable.add(diagnose.BINARY32)
+                decimals = self.carried.line_decimals
+                if (decimals is not None and "ulps" not in verdict.tags
+                        and digits.explained_by_decimals(case, answer, self.precision, decimals)):
+                    verdict.diagnosable.add(diagnose.FIXED_DECIMALS)
             self.report.add(verdict, order)
             self.answered += 1
             if self.on_answer:
@@ -296,6 +312,8 @@ class Session:
         report.interrupted = interrupted
         if not interrupted:
             self.source.fold_unanswered(report, self.output)
+        found = [self.binary32.diagnosis(), digits.fixed_decimals(self.carried.fixed, self.precision)]
+        report.diagnose([d for d in found if d])
         printing = digits.printing(self.carried.digits, report, self.precision)
         if printing:
             report.explain_by_digits(printing)
@@ -361,7 +379,7 @@ def soak(n, seed, mix, precision, command, timeout=300.0, max_ulps=None, prog=PR
         def moved(s):
             if s.report.failures:
                 bar.desc = f"soak {command[0]} ({s.report.failures} failed)"
-            bar.update(s.answered + cases.skipped - bar.done)
+            bar.update(s.answered + cases.skipped + cases.left_out - bar.done)
         session.on_answer = moved
         run = run_command(session, command, timeout, reproduce=again, wanted=n)
     rate = session.answered / run.seconds if run.seconds else 0.0
