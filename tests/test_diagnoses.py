@@ -212,11 +212,12 @@ def variant(name, precision="binary64"):
     return [PY, "-m", "conformance.variants.client", "--precision", precision, name]
 
 
-def test_mitsubas_origin_shift_is_told_the_missing_root_is_exactly_0():
-    """Mitsuba 3's sphere (a correct formulation, conformance/variants) already computes the
-    roots as q/a, c/q: it is told what its answer shows, not to use the cure it has."""
-    families = ["sphere/far-sphere", "sphere/origin-on-surface"]
-    status, out = run("binary64", families, variant("origin-shift"))
+def test_a_dropped_zero_root_is_told_the_missing_root_is_exactly_0():
+    """A driver that counts only t > 0 (the mutant sphere-t-gt-0, on the stable formulation,
+    which already computes the roots as q/a, c/q) is told what its answer shows — the missing
+    root is exactly 0 — not to use the cure it has."""
+    families = ["sphere/zero-root"]
+    status, out = run("binary64", families, variant("sphere-t-gt-0"))
     assert status == 1
     for group in families:
         hints = hints_of(out, group)
@@ -225,13 +226,23 @@ def test_mitsubas_origin_shift_is_told_the_missing_root_is_exactly_0():
     assert ": the missing root is exactly 0" in out
 
 
-def test_the_object_space_sphere_is_told_the_tangent_is_exact():
-    status, out = run("binary64", ["sphere/tangent"], variant("object-space"))
+def test_a_missed_exact_tangent_is_told_the_tangent_is_exact():
+    """A zero discriminant taken as a miss (the mutant tangent-miss) is told that the tangent
+    is exact, not that b² − 4ac cancels or that the ray is nearly tangent."""
+    status, out = run("binary64", ["sphere/tangent"], variant("tangent-miss"))
     assert status == 1
     hints = hints_of(out, "sphere/tangent")
     assert any("count 0 where the tangent is exact" in h for h in hints), hints
-    assert any("count 2 where the tangent is exact" in h for h in hints), hints
     assert not [h for h in hints if "b² − 4ac cancels" in h or "nearly tangent" in h], hints
+
+
+def test_the_correct_formulations_pass_where_they_once_were_told_otherwise():
+    """Mitsuba's origin shift and the unit sphere in object space, once failed here (issue 18),
+    now pass: the one right answer is claimed only where every formulation gives it."""
+    for name, families in (("origin-shift", ["sphere/far-sphere", "sphere/origin-on-surface"]),
+                           ("object-space", ["sphere/tangent"])):
+        status, out = run("binary64", families, variant(name))
+        assert status == 0, out[-3000:]
 
 
 def test_a_zero_root_answered_one_ulp_below_0_is_said_so(tmp_path):

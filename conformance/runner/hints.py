@@ -150,19 +150,18 @@ TABLE = [
          "a negative t was reported as a hit: only t ≥ 0 count"),
     Hint("tag:zero-root-dropped", (_decision(2), QUADRATIC),
          "the missing root is exactly 0: the origin is on the surface (c = 0 exactly) and t = 0 is "
-         "a hit; a formulation whose c or root is not exactly 0 there (Mitsuba 3's origin shift, "
-         "t = shift + t'; the unit sphere in object space, c = o·o − 1) gets a rounding error of "
-         "either sign and drops the root when it is negative — the stable form's c/q is exactly 0 "
-         "when its c is"),
+         "a hit, which every formulation of the catalogue computes as exactly 0 on this case "
+         "(spec/13, 'Cases with one right answer'); a test t > 0, or an epsilon, drops it — only "
+         "t < 0 is no hit"),
     Hint("tag:tangent-missed", (_decision(1), _stable("The discriminant without b² − 4ac")),
          "count 0 where the tangent is exact (the ray's line at distance exactly r from the "
-         "center): the discriminant is exactly 0 and came out negative; a transform that rounds "
-         "first (the unit sphere in object space, D/r) or a test that reports only the hits it "
-         "can prove misses it — a tangent is one intersection, (1, t, NO_HIT)"),
+         "center): the discriminant is exactly 0 in every formulation of the catalogue here, and "
+         "a zero discriminant is one intersection, (1, t, NO_HIT), not a miss; a test disc > 0, an "
+         "epsilon, or a test that reports only the hits it can prove misses it"),
     Hint("tag:tangent-split", (_decision(1), _stable("The discriminant without b² − 4ac")),
-         "count 2 where the tangent is exact: the discriminant is exactly 0 and came out positive "
-         "(a transform that rounds first, such as the unit sphere in object space, moves the line "
-         "off the tangent) — a tangent is one intersection, (1, t, NO_HIT)"),
+         "count 2 where the tangent is exact: the discriminant is exactly 0 in every formulation "
+         "of the catalogue here and came out positive — a tangent is one intersection, "
+         "(1, t, NO_HIT)"),
     Hint("tag:negative-by-ulps", (_decision(2), QUADRATIC),
          "a root a few ulps below 0 where the exact root is 0 or tiny: rounding moved it below 0, "
          "and a negative t is no hit; form the small root so that an exact 0 stays 0 (c/q)"),
