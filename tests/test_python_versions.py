@@ -91,10 +91,10 @@ def test_version_list_and_cases_on_310(on_310, how, tmp_path, committed_suite):
 
 @pytest.mark.parametrize("how", ["wheel", "zipapp"])
 def test_a_run_on_310_grades_the_python_client(on_310, how):
-    done = run(on_310[how] + ["run", "--precision", "binary64", "--family", "lab-examples", "--",
+    done = run(on_310[how] + ["run", "--precision", "binary64", "--family", "sphere/lab-examples", "--",
                               sys.executable, "-m", "conformance.clients.python"], cwd=ROOT)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr
-    assert "PASS: " in done.stdout and " 0 failed." in done.stdout
+    assert "PASS on the selected cases: " in done.stdout and " 0 failed; " in done.stdout
 
 
 @pytest.mark.parametrize("minor", [9, 8])

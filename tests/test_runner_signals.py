@@ -141,7 +141,7 @@ def test_ctrl_c_in_a_soak_keeps_the_cases_graded(tmp_path, vector_dir):
     out, err = runner.communicate(timeout=WAIT)
     assert runner.returncode == 130, (out, err)
     assert_gone(driver)
-    assert f"INTERRUPTED: 0 passed, 0 acceptable, {ANSWERED} failed" in out.splitlines()[-1]
+    assert f"INTERRUPTED: 0 passed, 0 acceptable, {ANSWERED} failed" in out.splitlines()[-1], out + err
     data = json.loads(report.read_text())
     assert data["interrupted"] is True and data["fresh"]["cases"] == 1000
     assert data["cases"] == ANSWERED and data["failed"] == ANSWERED

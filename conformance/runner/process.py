@@ -198,12 +198,16 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
         result.interrupted = True       # and grade what it wrote before
         kill(process)
         process.wait()
-        reading, draining, handling = threads[1:]   # those started: it may come at any time
+        reading, draining, handling = threads[1:]
+        for thread in (reading, draining, handling):
+            if thread.ident is None:    # Ctrl-C came before it started: what the command
+                try:                    # wrote is still in the pipe, to be read and graded
+                    thread.start()
+                except RuntimeError:    # it was starting as Ctrl-C came
+                    pass
         for thread in (reading, draining):
-            if thread.ident is not None:
-                thread.join(timeout=5)
-        if handling.ident is not None:
-            handling.join()     # bounded: what was read before the kill (buffered, or the cap)
+            thread.join(timeout=5)
+        handling.join()         # bounded: what was read before the kill (buffered, or the cap)
         stop.set()
     if threads[0].ident is not None:
         threads[0].join(timeout=5)
