@@ -9,7 +9,7 @@ repr, the shortest decimal that round-trips, which strtod reads exactly.
 from typing import NamedTuple
 
 import reference
-# Absolute, not relative: conformance/mutants compiles this file into a package of its own.
+# Absolute, not relative: conformance/variants compiles this file into a package of its own.
 from conformance.operations import read_flat
 
 
