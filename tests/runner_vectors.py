@@ -334,3 +334,27 @@ def write(directory):
             (lines if "binary32" in case["results"] else only64).append(" ".join(words))
     (directory / "cases.txt").write_text("\n".join(lines + only64) + "\n")
     return directory
+
+
+def answer_bits(line):
+    """An answer line's id and its words, each number as its hex float (which keeps the sign of
+    zero; NaN as 'nan'), 'error' as it is: what two answers must share to be bit for bit alike."""
+    from conformance.runner.numbers import parse_number
+    words = line.split()
+
+    def bits(word):
+        x = parse_number(word)
+        return "nan" if x is None or x != x else x.hex()
+    return words[0], [w if w == "error" else bits(w) for w in words[1:]]
+
+
+def bit_differences(output, cases, reference_answers, name):
+    """(how many answers `output` holds, the lines where its answer to one of `cases` is not
+    bit for bit the reference's) — a client held to the reference's own arithmetic."""
+    answered = dict(answer_bits(line) for line in output.splitlines())
+    differ = []
+    for case in cases:
+        _, expected = answer_bits(reference_answers[case.id])
+        if answered.get(case.id) != expected:
+            differ.append(f"{case.id}: {name} {answered.get(case.id)}, reference {expected}")
+    return len(answered), differ

@@ -17,8 +17,9 @@ from pathlib import Path
 
 import pytest
 
+import runner_vectors
 from conformance import suite as vectors
-from conformance.runner.numbers import parse_number
+from conformance.runner import session
 
 ROOT = Path(__file__).resolve().parent.parent
 CLIENT = ROOT / "conformance" / "clients" / "js"
@@ -102,22 +103,9 @@ def test_the_driver_passes_every_binary64_case(node):
     assert re.search(r"^PASS: \d+ passed, \d+ acceptable, 0 failed\.$", done.stdout, re.M), done.stdout[-2000:]
 
 
-def _bits(word):
-    x = parse_number(word)
-    return "nan" if x is None or math.isnan(x) else x.hex()   # hex keeps the sign of zero
-
-
 def test_the_answers_are_the_references_bit_for_bit(node, committed_suite, reference_answers):
     cases = committed_suite.select("binary64")
-    feed = "\n".join([vectors.FLAT_HEADER] + [c.line for c in cases]) + "\n"
-    done = subprocess.run([node, str(DRIVER)], input=feed, capture_output=True, text=True, timeout=120)
+    done = subprocess.run([node, str(DRIVER)], input=session.feed_text(cases), capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    js = {words[0]: [_bits(w) if w != "error" else w for w in words[1:]]
-          for words in map(str.split, done.stdout.splitlines())}
-    differ = []
-    for case in cases:
-        words = reference_answers[case.id].split()
-        expected = [_bits(w) if w != "error" else w for w in words[1:]]
-        if js.get(words[0]) != expected:
-            differ.append(f"{words[0]}: js {js.get(words[0])}, reference {expected}")
-    assert len(js) == len(cases) and not differ, (len(differ), differ[:10])
+    answered, differ = runner_vectors.bit_differences(done.stdout, cases, reference_answers, "js")
+    assert answered == len(cases) and not differ, (len(differ), differ[:10])

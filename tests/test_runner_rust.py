@@ -106,28 +106,16 @@ def test_the_driver_passes_every_case_at_its_precision(drivers, committed_suite,
     assert not report.problems and not failed, (report.problems, len(report.failed), failed)
 
 
-def _bits(word):
-    x = parse_number(word)
-    return "nan" if x is None or math.isnan(x) else x.hex()   # hex keeps the sign of zero
-
-
 def test_the_answers_are_the_references_bit_for_bit(driver, committed_suite, reference_answers):
     cases = committed_suite.select("binary64")
     text = session.feed_text(cases)
     done = subprocess.run(driver, input=text, capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    rust = {words[0]: [_bits(w) if w != "error" else w for w in words[1:]]
-            for words in map(str.split, done.stdout.splitlines())}
-    differ = []
-    for case in cases:
-        words = reference_answers[case.id].split()
-        expected = [_bits(w) if w != "error" else w for w in words[1:]]
-        if rust.get(words[0]) != expected:
-            differ.append(f"{words[0]}: rust {rust.get(words[0])}, reference {expected}")
+    answered, differ = runner_vectors.bit_differences(done.stdout, cases, reference_answers, "rust")
     # Rounding differences (a length by sqrt(v.v) instead of hypot, a fused
     # multiply-add, another order of a sum) show up here first, well inside
     # the tolerances: see spec/14, 'The Rust client'.
-    assert len(rust) == len(cases) and not differ, (len(differ), differ[:10])
+    assert answered == len(cases) and not differ, (len(differ), differ[:10])
 
 
 def _is_binary32(x):
