@@ -2,7 +2,7 @@
 
 For every sphere and plane case and each precision this evaluates four
 implementations — the stable formulation and the lab's formulas, each at
-binary64 (the reference, one ray at a time) and binary32 (bench/batch/, every
+binary64 (the reference, one ray at a time) and binary32 (conformance/bulk/kernels/, every
 operation a binary32 operation) — and measures each root's error as a
 multiple of u kappa, kappa recovered from the valid interval
 (half-width = K u kappa + ulp).  `python -m bench.calibrate`
@@ -27,7 +27,7 @@ from conformance.precision import BY_NAME
 from conformance.suite import ACCEPTABLE, FAIL, PASS
 from reference import Plane, Ray, Sphere
 
-from .batch import intersections_naive, intersections_stable, normalize, plane_intersection
+from conformance.bulk.kernels import intersections_naive, intersections_stable, normalize, plane_intersection
 
 VECTORS = suite.DEFAULT_DIR
 

@@ -116,7 +116,7 @@ def measured(seconds, counts, err, graded, fallback=None):
                                 ("jit-rounded-64", "binary64"), ("jit-stable-64", "binary64"))
         for stream in [f"stream-{precision[-2:]}"] if stream in seconds
     ] + [
-        _record(f"{name}: share of the timed rays answered by numpy (bench.batch.rounds_once)", share)
+        _record(f"{name}: share of the timed rays answered by numpy (conformance.bulk.kernels.rounds_once)", share)
         for name, share in sorted((fallback or {}).items())
     ]
 

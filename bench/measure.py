@@ -6,7 +6,7 @@ import numpy as np
 from conformance import precision
 
 from . import exact
-from .batch.vector import PRECISIONS
+from conformance.bulk.kernels.vector import PRECISIONS
 
 FORWARD_BOUND_FACTOR = 4
 """A benchmark ray's answer is within tolerance if |t_hat - t| <=

@@ -15,8 +15,8 @@ import numpy as np
 
 from reference import Ray, Sphere
 
-from . import batch
-from .batch import jit, jit_rounds_once, rounds_once
+from conformance.bulk import kernels as batch
+from conformance.bulk.kernels import jit, jit_rounds_once, rounds_once
 
 
 class Method:
@@ -86,7 +86,7 @@ class BatchMethod(Method):
 
 
 class Numpy(BatchMethod):
-    engine = "numpy (bench.batch.sphere)"
+    engine = "numpy (conformance.bulk.kernels.sphere)"
     prefix = "numpy"
 
     def __init__(self, formula, precision):
@@ -107,7 +107,7 @@ class Numpy(BatchMethod):
 
 
 class Jit(BatchMethod):
-    engine = "Dr.Jit LLVM (bench.batch.jit)"
+    engine = "Dr.Jit LLVM (conformance.bulk.kernels.jit)"
     prefix = "jit"
 
     def __init__(self, formula, precision):
@@ -131,8 +131,8 @@ class Jit(BatchMethod):
 class JitRounded(Method):
     """The rounds-once kernels (spec/15): every answer the exact root rounded once
     to the precision, the few lanes the compiled rung cannot settle answered by
-    the numpy evaluator (bench.batch.rounds_once) and its exact rung."""
-    engine, formula = "Dr.Jit LLVM (bench.batch.jit_rounds_once)", "rounds-once"
+    the numpy evaluator (conformance.bulk.kernels.rounds_once) and its exact rung."""
+    engine, formula = "Dr.Jit LLVM (conformance.bulk.kernels.jit_rounds_once)", "rounds-once"
     takes_normalize = True
 
     def __init__(self, precision):
@@ -156,8 +156,8 @@ class JitRounded(Method):
 
 
 class NumpyRounded(Method):
-    """bench.batch.rounds_once, the numpy rounds-once evaluator (spec/15)."""
-    engine, formula = "numpy (bench.batch.rounds_once)", "rounds-once"
+    """conformance.bulk.kernels.rounds_once, the numpy rounds-once evaluator (spec/15)."""
+    engine, formula = "numpy (conformance.bulk.kernels.rounds_once)", "rounds-once"
     takes_normalize = True
 
     def __init__(self, precision):

@@ -18,7 +18,7 @@ import numpy as np
 from conformance.files import write_atomically
 
 from . import cases, measure
-from .batch import jit
+from conformance.bulk.kernels import jit
 from .methods import Jit
 
 OUT = Path("build/bench/profile.json")

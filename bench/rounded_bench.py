@@ -2,7 +2,7 @@
 
     python -m bench.rounded_bench [--rays N] [--rounds R] [--error-rays M]
 
-Times bench.batch.rounds_once (spec/15-rounding-once.md) and bench.batch's lab and
+Times conformance.bulk.kernels.rounds_once (spec/15-rounding-once.md) and conformance.bulk.kernels's lab and
 stable evaluators on the benchmark's well-conditioned rays (bench/cases.py),
 interleaved round by round as bench.measure.time_rounds does, and prints each
 method's throughput and the ratios rounds-once / stable at each precision
@@ -16,8 +16,9 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from . import batch, cases, measure
-from .batch import rounds_once
+from conformance.bulk import kernels as batch
+from . import cases, measure
+from conformance.bulk.kernels import rounds_once
 
 
 def methods(group):

@@ -115,7 +115,7 @@ class JitCloud:
 
     def __init__(self, P, D, C, r):
         import drjit as dr
-        from .batch import jit
+        from conformance.bulk.kernels import jit
         self.dr, self.jit = dr, jit
         self.T = jit.types(np.float32)
         self.rays = jit.to_jit(P, D, C[0], r[0], np.float32)[:2]

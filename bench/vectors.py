@@ -17,8 +17,9 @@ import numpy as np
 from conformance import suite
 from conformance.operations import OPERATIONS
 
-from . import batch, measure
-from .batch.vector import PRECISIONS
+from conformance.bulk import kernels as batch
+from . import measure
+from conformance.bulk.kernels.vector import PRECISIONS
 
 SPHERE_VECTORS = suite.DEFAULT_DIR / OPERATIONS["sphere"].file
 ILL_CONDITIONED = {"near-tangent", "root-near-zero"}

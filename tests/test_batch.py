@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 import committed_vectors
-from bench import batch
-from bench.batch import plane as bplane
-from bench.batch import sphere as bsphere
-from bench.batch import vector as bvector
+from conformance.bulk import kernels as batch
+from conformance.bulk.kernels import plane as bplane
+from conformance.bulk.kernels import sphere as bsphere
+from conformance.bulk.kernels import vector as bvector
 from conformance.precision import BINARY32
 from reference import NO_HIT, Plane, Ray, Sphere
 
@@ -396,7 +396,7 @@ def test_bad_dtype():
 def test_slices_and_threads_change_nothing():
     """Over more rays than one slice (batch.chunks), on all threads, the result is
     the whole-array kernel's, and a bad row deep in is reported by its own index."""
-    from bench.batch import chunks
+    from conformance.bulk.kernels import chunks
     n = 3 * chunks.CHUNK + 123
     rng = np.random.default_rng(RNG_SEED)
     P, D, C, r = family_aimed(rng, n)

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 import committed_vectors
-from bench import batch
-from bench.batch import jit
+from conformance.bulk import kernels as batch
+from conformance.bulk.kernels import jit
 from test_batch import FAMILIES, RNG_SEED, bits, family_opposite_ends, family_overflow, \
     family_range, family_tiny_scene_long_direction
 

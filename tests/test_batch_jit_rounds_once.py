@@ -1,4 +1,4 @@
-"""The compiled rounds-once kernels (bench/batch/jit_rounds_once.py) return the numpy
+"""The compiled rounds-once kernels (conformance/bulk/kernels/jit_rounds_once.py) return the numpy
 evaluator's bits, which tests/test_rounded.py proves are the reference's.
 
 Every answer is the exact root rounded once, so any two correct evaluators
@@ -11,7 +11,7 @@ alone, which does not.
 import numpy as np
 import pytest
 
-from bench.batch import jit_rounds_once, rounds_once
+from conformance.bulk.kernels import jit_rounds_once, rounds_once
 from conformance import suite
 from reference import rounded as reference
 

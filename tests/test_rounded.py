@@ -8,7 +8,7 @@ On the committed vectors, every sphere case's exact roots are in `expected`
 * binary32 answers must be within half a binary32 ulp of the exact root:
   measured against the binary64 expected value, whose own rounding adds at
   most 2**-29 of a binary32 ulp;
-* the numpy evaluator (bench/batch/rounds_once.py) returns the reference's bits
+* the numpy evaluator (conformance/bulk/kernels/rounds_once.py) returns the reference's bits
   and settles every ray on the same rung.
 
 The properties (hypothesis) aim at rounding boundaries: roots placed on a
@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from bench.batch import rounds_once as batch
+from conformance.bulk.kernels import rounds_once as batch
 from conformance import suite
 from conformance.operations import hits_answer
 from conformance.precision import NAMES
@@ -136,7 +136,7 @@ def test_the_rung_numbers_chapter_12_quotes(vectors):
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_numpy_evaluator_is_the_reference_bit_for_bit(vectors, precision):
-    """bench/batch/rounds_once.py gives the reference's (count, t1, t2) and settles each ray on its rung."""
+    """conformance/bulk/kernels/rounds_once.py gives the reference's (count, t1, t2) and settles each ray on its rung."""
     cases, _, reference, ((count, t1, t2), codes) = vectors[precision]
     differ = [c.id for i, (c, (answer, rung)) in enumerate(zip(cases, reference))
               if (int(count[i]), float(t1[i]), float(t2[i])) != answer
@@ -148,7 +148,7 @@ def test_numpy_evaluator_is_the_reference_bit_for_bit(vectors, precision):
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_numpy_evaluator_over_many_slices(precision):
-    """More rays than one slice (bench.batch.chunks: threads), normalize mixed per
+    """More rays than one slice (conformance.bulk.kernels.chunks: threads), normalize mixed per
     ray, grazing and origin-on-surface rays among random ones: the reference's bits."""
     rng = np.random.default_rng(15)
     n = 40000

@@ -97,7 +97,7 @@ def fallback(results):
     if not shares:
         return ""
     return ("Rays of the timed run that the rounds-once kernels left to numpy's evaluator "
-            "(bench.batch.rounds_once: the rounding test failed, or a flush could touch them): "
+            "(conformance.bulk.kernels.rounds_once: the rounding test failed, or a flush could touch them): "
             + "; ".join(f"`{n}` {100 * x:.3g} %" for n, x in shares) + ".\n")
 
 

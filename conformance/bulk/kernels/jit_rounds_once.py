@@ -1,7 +1,7 @@
 """Sphere roots that round once (spec/15-rounding-once.md), compiled: Dr.Jit kernels.
 
 Two fused kernels, one per answer precision, each the fast rung of
-bench.batch.rounds_once (and so of reference.rounded) operation for operation:
+conformance.bulk.kernels.rounds_once (and so of reference.rounded) operation for operation:
 
 * binary32 answers: chapter 5's stable formulation carried in binary64
   (Dr.Jit Float64) on the binary32 inputs, its error bound E_64 and the
@@ -14,7 +14,7 @@ bench.batch.rounds_once (and so of reference.rounded) operation for operation:
   t_hi's rounding cell.
 
 A lane whose test fails, or that the kernel does not take (below), is
-answered by bench.batch.rounds_once — the numpy evaluator, which climbs the
+answered by conformance.bulk.kernels.rounds_once — the numpy evaluator, which climbs the
 remaining rungs to the exact one — so every answer is the exact root
 rounded once: the same bits as reference.rounded (tests/test_batch_jit_rounds_once.py).
 The numpy evaluator is IEEE arithmetic throughout; those lanes are few on
@@ -53,7 +53,7 @@ from .vector import hypot_steps
 
 U = 2.0 ** -53
 CODE = {"binary32": 0, "binary64": 1}
-"""The rung the kernel stands for, as a code of bench.batch.rounds_once.RUNGS."""
+"""The rung the kernel stands for, as a code of conformance.bulk.kernels.rounds_once.RUNGS."""
 
 
 # -- error-free transformations (spec/15, "Binary64 answers: one Newton step on an exact residual")
@@ -118,7 +118,7 @@ def _exponent(x):
 
 def hypot3(w):
     """|w| as CPython's math.hypot computes it, for max |w_i| in [1/2, 1) (its
-    scale is then 1): bench.batch.vector.hypot3 step for step."""
+    scale is then 1): conformance.bulk.kernels.vector.hypot3 step for step."""
     return hypot_steps([dr.abs(x) for x in w], 134217729.0, dr.sqrt)
 
 
@@ -220,7 +220,7 @@ def settle32(t, excess, R):
 
 def kernel_binary32(P, D, C, r, normalize):
     """((count, t1, t2), todo) for Float32 inputs: the answers of the lanes the
-    binary64 rung settles, and `todo`, the lanes left to bench.batch.rounds_once.
+    binary64 rung settles, and `todo`, the lanes left to conformance.bulk.kernels.rounds_once.
     normalize: a Python bool (one kernel for all rays) or a Bool array."""
     ok = _at_least((*P, *D, *C, r), 32, 2.0 ** -126)
     P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
@@ -354,7 +354,7 @@ def intersections(precision, P, D, C, r, normalize):
     """((count, t1, t2), (index, rung)) for Dr.Jit inputs (see to_jit), evaluated:
     every answer the exact root rounded once to `precision`; `index` (numpy)
     the lanes numpy answered and `rung` the rung that settled each of them
-    (codes of bench.batch.rounds_once.RUNGS; the kernel settled the others, with
+    (codes of conformance.bulk.kernels.rounds_once.RUNGS; the kernel settled the others, with
     code CODE[precision])."""
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
         result, todo = KERNELS[precision](P, D, C, r, normalize)
@@ -366,7 +366,7 @@ def intersections(precision, P, D, C, r, normalize):
 
 
 def _fallback(result, index, precision, P, D, C, r, normalize):
-    """result with the lanes `index` answered by bench.batch.rounds_once (numpy)."""
+    """result with the lanes `index` answered by conformance.bulk.kernels.rounds_once (numpy)."""
     def take(x):
         x = x if dr.width(x) == 1 else dr.gather(type(x), x, index)
         return np.array(x, dtype=np.float64)
@@ -384,7 +384,7 @@ def _fallback(result, index, precision, P, D, C, r, normalize):
 
 
 def solve(P, D, C, r, normalize, precision):
-    """bench.batch.rounds_once.solve, compiled: ((count, t1, t2), rung) as numpy
+    """conformance.bulk.kernels.rounds_once.solve, compiled: ((count, t1, t2), rung) as numpy
     arrays, the inputs checked as there (binary32 answers: inputs rounded to
     binary32)."""
     from .sphere import check_rays, check_spheres, rays, spheres
@@ -410,10 +410,10 @@ def solve(P, D, C, r, normalize, precision):
 
 
 def intersections_binary32(P, D, C, r, normalize=True):
-    """(count, t1, t2) as numpy arrays: bench.batch.rounds_once.intersections_binary32, compiled."""
+    """(count, t1, t2) as numpy arrays: conformance.bulk.kernels.rounds_once.intersections_binary32, compiled."""
     return solve(P, D, C, r, normalize, "binary32")[0]
 
 
 def intersections_binary64(P, D, C, r, normalize=True):
-    """(count, t1, t2) as numpy arrays: bench.batch.rounds_once.intersections_binary64, compiled."""
+    """(count, t1, t2) as numpy arrays: conformance.bulk.kernels.rounds_once.intersections_binary64, compiled."""
     return solve(P, D, C, r, normalize, "binary64")[0]

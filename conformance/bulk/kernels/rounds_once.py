@@ -7,7 +7,7 @@ bit: the exact root for the inputs, rounded once to binary32 or binary64.
 The rays no fast rung can settle (near tangency, roots at the origin,
 overflowing P - C) are few; for them it calls the reference's exact rung,
 one ray at a time.  Results follow the lab's conventions, as
-bench.batch.sphere's: (count, t1, t2), NO_HIT for an absent root, t >= 0,
+conformance.bulk.kernels.sphere's: (count, t1, t2), NO_HIT for an absent root, t >= 0,
 equal roots one intersection, a root past the answer's largest finite number
 no hit.
 """
@@ -33,7 +33,7 @@ def intersections_binary32(P, D, C, r, normalize=True):
     """(count, t1, t2): every t the exact root for these binary32 inputs, rounded
     once to binary32 (float32 arrays).  P, D: (N, 3); C: (3,) or (N, 3); r:
     scalar or (N,); normalize: a bool or (N,) bools, as Ray's argument.
-    Inputs are converted to binary32 as bench.batch's evaluators convert them
+    Inputs are converted to binary32 as conformance.bulk.kernels's evaluators convert them
     (rounding binary64 numbers), where reference.rounded refuses them."""
     return solve(P, D, C, r, normalize, "binary32")[0]
 
