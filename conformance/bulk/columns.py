@@ -1,0 +1,84 @@
+"""Cases as columns: the bulk checker's one form of a batch of cases (spec/09, "Bulk columns").
+
+A Columns holds one family's cases at one precision as numpy arrays, in the
+operations table's fixed-width layout (operations.Layout): the inputs one row
+per case, the exact answer one row per case in the answer form's columns, and
+the outcomes one row per outcome (`case` its case's row, `rank` 0 the valid
+outcome, then the acceptable ones).  The names and meanings are those of
+operations.py's Column records; nothing here restates a rule of the table.
+
+`from_cases` lays out cases the exact generator built (suite.Case records);
+the bulk draws and the fast path produce the same arrays directly.
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import operations
+from ..generator import fresh
+from ..operations import NO_HIT, OPERATIONS, Answer, hits_answer
+
+_DTYPES = {"d": np.float64, "q": np.int64}
+
+
+@dataclass
+class Columns:
+    """One family's cases at one precision, as arrays (name -> 1-D array, all of one length
+    per table)."""
+    operation: str          # the operations table's name: sphere, plane, scene, ...
+    family: str             # 'operation/family'
+    precision: str          # binary32 or binary64
+    seed: int
+    serials: np.ndarray     # int64, one per case: the case's id is fresh_id(family, seed, serial)
+    inputs: dict            # operations.Layout.input_columns -> arrays, one row per case
+    expected: dict          # the exact answer in the answer form's columns (kind, count, value0, ...)
+    outcomes: dict          # operations.OUTCOME_COLUMNS + the form's outcome columns, one row per outcome
+    ids_of: object = field(default=fresh.fresh_id, repr=False)   # (family, seed, serial) -> id
+
+    def __len__(self):
+        return len(self.serials)
+
+    def ids(self, rows=None):
+        """The ids of the cases at `rows` (all of them by default)."""
+        serials = self.serials if rows is None else self.serials[rows]
+        return [self.ids_of(self.family, self.seed, int(s)) for s in serials]
+
+
+def expected_answer(operation, expected):
+    """The exact answer of a case as an Answer of its operation's form (what a correct
+    implementation that rounds once would answer): a sphere's or plane's hits, a scene's
+    closest hit with its normal."""
+    form = OPERATIONS[operation].layout.form
+    if form.kind == "hits":
+        t = list(expected.get("t", []))
+        return hits_answer(expected["count"], t + [NO_HIT] * (form.slots - len(t)))
+    if form.kind == "scene":
+        hit = expected.get("index", -1) >= 0
+        return Answer("scene", 0, "", index=expected.get("index", -1),
+                      t=(expected["t"],) if hit else (),
+                      normal=tuple(expected["normal"]) if hit else None)
+    raise ValueError(f"operation {operation!r} has no bulk columns")
+
+
+def _numpy(columns):
+    return {name: np.frombuffer(column, dtype=_DTYPES[column.typecode]).copy()
+            for name, column in columns.items()}
+
+
+def from_cases(family, seed, serials, cases, precision, ids_of=fresh.fresh_id):
+    """The Columns of `cases` (suite.Case, each with its flat line), case i being serial
+    serials[i] of `family` ('operation/family') at `seed`."""
+    operation = family.split("/")[0]
+    batch = operations.lay_out(operation, cases, precision)
+    expected = operations.answer_columns(
+        operation, [expected_answer(operation, c.expected) for c in cases])
+    return Columns(operation, family, precision, seed, np.asarray(serials, dtype=np.int64),
+                   _numpy(batch.inputs), _numpy(expected), _numpy(batch.outcomes), ids_of)
+
+
+def fresh_columns(family, seed, serials, precision):
+    """The Columns of fresh cases `serials` of `family` at `seed`, each built by the exact
+    generator (fresh.case_object): the definition every faster path is held to."""
+    drawn = fresh.FRESH[family]
+    cases = [fresh.case_object(drawn, seed, int(s)) for s in serials]
+    return from_cases(family, seed, serials, cases, precision)
