@@ -292,6 +292,12 @@ class HitsForm:
                              f"{len(ends) // 2} t intervals")
         return [outcome.get("count", -1), *ends, *[math.nan] * (2 * self.slots - len(ends))]
 
+    def expected_answer(self, expected):
+        """The exact answer (the expected tree) as an Answer of this form: what an
+        implementation that rounds once answers."""
+        t = list(expected.get("t", []))
+        return hits_answer(expected["count"], t + [NO_HIT] * (self.slots - len(t)))
+
     def answer_row(self, answer):
         values = [*answer.t, *answer.absent]
         if len(values) != self.slots:
@@ -333,6 +339,14 @@ class SceneForm:
         normal = outcome.get("normal")
         ends = [e for iv in normal for e in _ends(iv)] if normal else [math.nan] * 6
         return [index, *t, int(bool(normal)), *ends, unit_room(precision, model)]
+
+    @staticmethod
+    def expected_answer(expected):
+        """The exact answer (the expected tree) as an Answer of this form."""
+        hit = expected.get("index", -1) >= 0
+        return Answer("scene", 0, "", index=expected.get("index", -1),
+                      t=(expected["t"],) if hit else (),
+                      normal=tuple(expected["normal"]) if hit else None)
 
     @staticmethod
     def answer_row(answer):

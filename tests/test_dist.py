@@ -238,10 +238,13 @@ def test_the_file_names_the_docs_quote_carry_the_current_version():
 
 def test_every_installed_module_imports_with_the_standard_library_alone(installed):
     """The venv has nothing but the wheel: a module that needs numpy, tqdm or the
-    repository's reference fails to import here."""
+    repository's reference fails to import here.  scenery.bulk's modules are the bulk
+    extra's (numpy); the package itself imports."""
     python = installed[2].parent / "python"
     script = ("import importlib, pkgutil, scenery\n"
               "for m in pkgutil.walk_packages(scenery.__path__, 'scenery.'):\n"
+              "    if m.name.startswith('scenery.bulk.'):   # the bulk extra: numpy\n"
+              "        continue\n"
               "    if not m.name.endswith('__main__'):   # those run: --help below\n"
               "        importlib.import_module(m.name)\n")
     done = subprocess.run([python, "-c", script], capture_output=True, text=True, cwd=installed[2].parent)

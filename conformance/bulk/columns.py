@@ -1,8 +1,9 @@
-"""Cases as columns: the bulk checker's one form of a batch of cases (spec/09, "Bulk columns").
+"""Cases as columns: the bulk checker's one form of a batch of cases.
 
 A Columns holds one family's cases at one precision as numpy arrays, in the
 operations table's fixed-width layout (operations.Layout): the inputs one row
-per case, the exact answer one row per case in the answer form's columns, and
+per case, the exact answer one row per case in the answer form's columns (the
+form's expected_answer), and
 the outcomes one row per outcome (`case` its case's row, `rank` 0 the valid
 outcome, then the acceptable ones).  The names and meanings are those of
 operations.py's Column records; nothing here restates a rule of the table.
@@ -16,7 +17,7 @@ import numpy as np
 
 from .. import operations
 from ..generator import fresh
-from ..operations import NO_HIT, OPERATIONS, Answer, hits_answer
+from ..operations import OPERATIONS
 
 _DTYPES = {"d": np.float64, "q": np.int64}
 
@@ -44,22 +45,6 @@ class Columns:
         return [self.ids_of(self.family, self.seed, int(s)) for s in serials]
 
 
-def expected_answer(operation, expected):
-    """The exact answer of a case as an Answer of its operation's form (what a correct
-    implementation that rounds once would answer): a sphere's or plane's hits, a scene's
-    closest hit with its normal."""
-    form = OPERATIONS[operation].layout.form
-    if form.kind == "hits":
-        t = list(expected.get("t", []))
-        return hits_answer(expected["count"], t + [NO_HIT] * (form.slots - len(t)))
-    if form.kind == "scene":
-        hit = expected.get("index", -1) >= 0
-        return Answer("scene", 0, "", index=expected.get("index", -1),
-                      t=(expected["t"],) if hit else (),
-                      normal=tuple(expected["normal"]) if hit else None)
-    raise ValueError(f"operation {operation!r} has no bulk columns")
-
-
 def _numpy(columns):
     return {name: np.frombuffer(column, dtype=_DTYPES[column.typecode]).copy()
             for name, column in columns.items()}
@@ -70,8 +55,9 @@ def from_cases(family, seed, serials, cases, precision, ids_of=fresh.fresh_id):
     serials[i] of `family` ('operation/family') at `seed`."""
     operation = family.split("/")[0]
     batch = operations.lay_out(operation, cases, precision)
+    form = OPERATIONS[operation].layout.form
     expected = operations.answer_columns(
-        operation, [expected_answer(operation, c.expected) for c in cases])
+        operation, [form.expected_answer(c.expected) for c in cases])
     return Columns(operation, family, precision, seed, np.asarray(serials, dtype=np.int64),
                    _numpy(batch.inputs), _numpy(expected), _numpy(batch.outcomes), ids_of)
 
