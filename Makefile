@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example summary dist clean-venv help
 
-all: tangle example vectors check-schema variants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, variants (mutants and formulations), cross-validation, C++ check, release files, report, summary
+all: tangle example vectors check-slow variants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, the slow tests (schema, audit, every case), variants (mutants and formulations), cross-validation, C++ check, release files, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -109,7 +109,7 @@ check-js: $(READY) ## run the JavaScript client's own tests (node --test) and gr
 	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema variants mutants soak calibrate
+.PHONY: vectors check-vectors check-schema check-slow variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -121,6 +121,10 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+
+# make test runs samples of these; this, the whole of each (pytest -m slow).
+check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow
 
 variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants

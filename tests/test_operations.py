@@ -123,8 +123,12 @@ def _interval_ends(outcome):
         yield from (e for iv in intervals for e in iv if e is not None)
 
 
+@pytest.mark.parametrize("stride", [pytest.param(1, marks=pytest.mark.slow, id="every"), 6])
 @pytest.mark.parametrize("precision", PRECISIONS)
-def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(committed_suite, precision):
+def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(committed_suite, precision,
+                                                                           stride):
+    """make test takes every sixth case of each operation (every family, in file order);
+    `make check-slow` every case."""
     from conformance.clients.python import adapter, rounds_once
     from conformance.operations import answer_columns, batch_grade, lay_out
     from conformance.runner.answers import parse
@@ -132,7 +136,7 @@ def test_the_batch_match_grades_as_the_scalar_match_on_every_committed_case(comm
     statuses = {}
     for name, op in OPERATIONS.items():
         cases = [c for c in committed_suite.cases.values()
-                 if c.operation == name and precision in c.results]
+                 if c.operation == name and precision in c.results][::stride]
         if op.layout is None:
             assert not cases       # the errors file's lines are the other operations'
             continue
