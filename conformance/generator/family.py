@@ -16,6 +16,11 @@ one record, `Family`, and neither the committed loops nor the fresh draws
 restate a parameter.  A family without a draw is a fixed list (lab examples,
 exact constructions) and cannot be drawn fresh.
 
+A family may also have a bulk draw (`BulkDraw`): the same shapes built from a
+case's Philox4x32-10 words (counter.py) with IEEE basic operations only (no
+libm, no random.gauss), so that numpy draws millions of its cases at once
+bit for bit as this generator draws one (conformance/bulk/draws.py).
+
 Every family draws its random numbers from its own seeded generator
 (`rng(operation/name)`), so adding or changing one family never moves
 another's cases.  Inputs are rounded to binary32 unless the family needs
@@ -164,23 +169,39 @@ class FreshDraw:
 
 
 @dataclass(frozen=True)
+class BulkDraw:
+    """How a bulk case of a family is drawn (its id OPERATION/FAMILY/pSEED-SERIAL, fresh.py):
+    `function(bits)` builds one case's inputs (a Spec) from the case's Philox words
+    (counter.Bits) with IEEE basic operations only, so that the same function over arrays of
+    cases (bulk/philox.ArrayBits) gives the same inputs bit for bit."""
+    description: str        # what a bulk draw is (the generated header's and help's text)
+    function: object        # (bits) -> Spec, every value a bits primitive's result
+    wide: bool = False      # every case has binary64 inputs: none applies at binary32
+
+    def __call__(self, bits):
+        return self.function(bits)
+
+
+@dataclass(frozen=True)
 class Family:
     name: str
     description: str        # the committed header's family description
     build: object           # () -> iterable of Spec: the committed cases, in order
     fresh: FreshDraw = None  # how a fresh case is drawn; None: a fixed list, never drawn fresh
     schedule: object = None  # (rand, *fresh.draws) -> the committed Specs, for a family with draws
+    bulk: BulkDraw = None    # how a bulk case is drawn from Philox bits; None: no bulk draw
 
 
 def registrar(families, operation):
-    """The decorator `family(name, description, *draws, fresh=None, shares=None, wide=False)`
-    that registers a family of `operation` in `families` ({name: Family}).
+    """The decorator `family(name, description, *draws, fresh=None, shares=None, wide=False,
+    bulk=None)` that registers a family of `operation` in `families` ({name: Family}).
 
     Without draws it registers a fixed list: the decorated function takes no argument.
     With draws, the function is the committed schedule, called as schedule(rand, *draws)
     with the family's own generator; `fresh` (the fresh draw's description), `shares`
-    and `wide` make the family's FreshDraw of the same draws."""
-    def family(name, description, *draws, fresh=None, shares=None, wide=False):
+    and `wide` make the family's FreshDraw of the same draws; `bulk` is its BulkDraw, if
+    it has one."""
+    def family(name, description, *draws, fresh=None, shares=None, wide=False, bulk=None):
         if bool(draws) != (fresh is not None):
             raise TypeError(f"family {name}: its draws and the fresh draw's description go "
                             f"together")
@@ -195,7 +216,7 @@ def registrar(families, operation):
             def build():
                 return schedule(rng(f"{operation}/{name}"), *draws)
             families[name] = Family(name, description, build,
-                                    FreshDraw(fresh, draws, shares, wide), schedule)
+                                    FreshDraw(fresh, draws, shares, wide), schedule, bulk)
             return schedule
         return register
     return family

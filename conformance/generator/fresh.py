@@ -13,6 +13,15 @@ random.Random("scenery/fresh/OPERATION/FAMILY/SEED/SERIAL"), so the id alone
 regenerates the case — on any machine, in any order, alone or among
 millions (spec/09, "Fresh cases").
 
+A family with a bulk draw (family.BulkDraw) has bulk cases too, drawn from a
+counter-based generator that numpy runs over millions of serials at once:
+
+    OPERATION/FAMILY/pSEED-SERIAL        e.g. sphere/random/p42-17
+
+is built from the Philox4x32-10 words of key SEED, counter SERIAL
+(counter.py) by the same exact generator, so that id too regenerates its
+case alone (spec/09, "Bulk cases").  BULK is their table.
+
 FRESH is the table of the families that can be drawn fresh: those whose
 record (family.Family, in the operation's generator module) has draws; its
 FreshDraw draws one case's inputs (a family.Spec, or None to draw again from
@@ -27,7 +36,7 @@ from dataclasses import dataclass
 
 from ..operations import OPERATIONS
 from ..suite import Case
-from . import catalog
+from . import catalog, counter
 from .build import families as committed_families
 from .family import Family
 from .flat import line
@@ -68,6 +77,47 @@ class Fresh:
         """One case's inputs (family.Spec), or None: draw again from the same stream."""
         return self.record.fresh(rand)
 
+    def id(self, seed, serial):
+        return fresh_id(self.name, seed, serial)
+
+    def inputs(self, seed, serial):
+        """The inputs (family.Spec) of case `serial` at `seed`."""
+        return spec(self, seed, serial)
+
+
+@dataclass(frozen=True)
+class Bulk:
+    """A family that has a bulk draw (family.BulkDraw): its cases OPERATION/FAMILY/pSEED-SERIAL
+    are built from the Philox4x32-10 words of (seed, serial) (counter.py), so that numpy draws
+    a million of them at once (conformance/bulk/draws.py) as this draws one."""
+    operation: str
+    record: Family
+
+    @property
+    def family(self):
+        return self.record.name
+
+    @property
+    def name(self):
+        return f"{self.operation}/{self.record.name}"
+
+    @property
+    def description(self):
+        """What a bulk draw is (the generated header's family description)."""
+        return self.record.bulk.description
+
+    @property
+    def wide(self):
+        """Every case has binary64 inputs: none applies at binary32."""
+        return self.record.bulk.wide
+
+    def id(self, seed, serial):
+        return bulk_id(self.name, seed, serial)
+
+    def inputs(self, seed, serial):
+        """The inputs (family.Spec) of bulk case `serial` at `seed`: one pass, no retry."""
+        return self.record.bulk(counter.Bits(seed, serial))
+
 
 ORDER = ("sphere/random", "sphere/far-sphere", "sphere/far-from-origin", "sphere/tiny-radius",
          "sphere/huge-radius", "sphere/grazing", "sphere/just-missing", "sphere/origin-inside",
@@ -91,11 +141,14 @@ def _fresh(name):
 FRESH = {name: _fresh(name) for name in ORDER}
 """Every family that can be drawn fresh, by 'operation/family', in the order a soak mixes them."""
 
+BULK = {name: Bulk(f.operation, f.record) for name, f in FRESH.items() if f.record.bulk}
+"""Every family with a bulk draw (pSEED-SERIAL ids), by 'operation/family', in FRESH's order."""
 
-ID = re.compile(r"(?P<operation>[a-z_]+)/(?P<family>[a-z0-9-]+)/s(?P<seed>0|[1-9][0-9]*)"
-                r"-(?P<serial>[1-9][0-9]*)")
-"""A fresh id: operation/family/sSEED-SERIAL, seed and serial decimal without leading zeros
-(serials from 1)."""
+
+ID = re.compile(r"(?P<operation>[a-z_]+)/(?P<family>[a-z0-9-]+)/(?P<stream>[sp])"
+                r"(?P<seed>0|[1-9][0-9]*)-(?P<serial>[1-9][0-9]*)")
+"""A fresh id, operation/family/sSEED-SERIAL, or a bulk one, operation/family/pSEED-SERIAL:
+seed and serial decimal without leading zeros (serials from 1)."""
 
 
 def fresh_id(name, seed, serial):
@@ -103,17 +156,32 @@ def fresh_id(name, seed, serial):
     return f"{name}/s{seed}-{serial}"
 
 
-def parse_id(text):
-    """(Fresh, seed, serial) of a fresh id; None if `text` does not have a fresh id's form.
+def bulk_id(name, seed, serial):
+    """The id of bulk case `serial` (1 ... 2^63 - 1) of family `name` at `seed` (0 ... 2^64 - 1)."""
+    return f"{name}/p{seed}-{serial}"
 
-    FreshError if it has the form but names a family that cannot be drawn fresh."""
+
+def parse_id(text):
+    """(Fresh or Bulk, seed, serial) of a fresh or bulk id; None if `text` has neither form.
+
+    FreshError if it has the form but names a family that cannot be drawn so, or (a bulk id)
+    a seed or serial past the Philox counter's range."""
     match = ID.fullmatch(text)
     if not match:
         return None
-    name = f"{match['operation']}/{match['family']}"
-    if name not in FRESH:
-        raise FreshError(f"{text}: {_not_drawable(name)}")
-    return FRESH[name], int(match["seed"]), int(match["serial"])
+    name, seed, serial = f"{match['operation']}/{match['family']}", int(match["seed"]), \
+        int(match["serial"])
+    if match["stream"] == "s":
+        if name not in FRESH:
+            raise FreshError(f"{text}: {_not_drawable(name)}")
+        return FRESH[name], seed, serial
+    if name not in BULK:
+        raise FreshError(f"{text}: '{name}' has no bulk draw (pSEED-SERIAL ids); the families "
+                         f"that have: {', '.join(BULK)}")
+    if seed >= counter.SEEDS or serial >= counter.SERIALS:
+        raise FreshError(f"{text}: a bulk id's seed is 0 ... 2^64 - 1 and its serial 1 ... "
+                         f"2^63 - 1")
+    return BULK[name], seed, serial
 
 
 def stream(name, seed, serial):
@@ -139,14 +207,15 @@ def spec(fresh, seed, serial):
 
 
 def case(fresh, seed, serial):
-    """The case dict of one fresh case, id first, as the committed build makes one."""
-    drawn = spec(fresh, seed, serial)
+    """The case dict of one fresh or bulk case (`fresh` a Fresh or a Bulk), id first, as the
+    committed build makes one."""
+    drawn = fresh.inputs(seed, serial)
     made = OPERATIONS[fresh.operation].generator_module().build(fresh.family, drawn)
-    return {"id": fresh_id(fresh.name, seed, serial), **made}
+    return {"id": fresh.id(seed, serial), **made}
 
 
 def case_object(fresh, seed, serial):
-    """The suite.Case of one fresh case, equal to the one `suite.load` reads from a written
+    """The suite.Case of one fresh or bulk case, equal to the one `suite.load` reads from a written
     file, with its flat line: the trees as the writer spells them (non-finite numbers by
     name, lists), the outcomes as JSON reads them back (without the hex mirrors, which
     grading does not read)."""
@@ -160,11 +229,12 @@ def case_object(fresh, seed, serial):
 
 
 def regenerate(case_id):
-    """The suite.Case of a fresh id (FreshError if it is none)."""
+    """The suite.Case of a fresh or bulk id (FreshError if it is none)."""
     parsed = parse_id(case_id)
     if parsed is None:
         raise FreshError(f"'{case_id}' is not a fresh id (OPERATION/FAMILY/sSEED-SERIAL, "
-                         f"e.g. sphere/far-sphere/s42-17)")
+                         f"e.g. sphere/far-sphere/s42-17) nor a bulk one "
+                         f"(OPERATION/FAMILY/pSEED-SERIAL, e.g. sphere/random/p42-17)")
     return case_object(*parsed)
 
 

@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
-from .family import (Choice, Coin, Comment, Draw, Exponent, Exponents, Spec, add, f32, registrar,
-                     scale, unit, v32)
+from .family import (BulkDraw, Choice, Coin, Comment, Draw, Exponent, Exponents, Spec, add, f32,
+                     registrar, scale, unit, v32)
 from .exactness import plane_exact, zero_root_certain_plane
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
@@ -62,11 +62,28 @@ def draw_random(rand, comment):
     return case(comment, P, D, N, d, rand.random() < 0.5)
 
 
+def bulk_random(bits):
+    """The bulk draw (family.BulkDraw; sphere_families.bulk_random's model): words 0-2 N's
+    direction, 3 its scale (bits 0-2) and normalize (bit 31), 4 d, 5-7 P, 8-10 D."""
+    s = bits.power(3, 0, -4, 8)
+    N = bits.vector(bits.binary32(bits.uniform(i, -1, 1)) * s for i in range(3))
+    N = bits.nonzero(N, (0.0, s, 0.0))
+    d = bits.binary32(bits.uniform(4, -10, 10))
+    P = bits.vector(bits.binary32(bits.uniform(5 + i, -10, 10)) for i in range(3))
+    D = bits.vector(bits.binary32(bits.uniform(8 + i, -1, 1)) for i in range(3))
+    return case("random case, bulk draw", P, bits.nonzero(D, (1.0, 0.0, 0.0)), N, d,
+                bits.bit(3, 31))
+
+
 @family("random", "well-conditioned random cases: unit-ish N, d in [-10, 10], P in "
         "[-10, 10]^3, D uniform, normalize 50/50",
         Draw(draw_random, Comment("random case")),
         fresh="as the committed family: unit-ish N, d in [-10, 10], P in [-10, 10]^3, D "
-              "uniform, normalize 50/50")
+              "uniform, normalize 50/50",
+        bulk=BulkDraw("from the case's Philox bits: N uniform in [-1, 1]^3 on a 2^-24 grid times "
+                      "2^e, e uniform in -4 ... 3; d, P binary32, uniform on a 2^-24 grid of "
+                      "[-10, 10] and [-10, 10]^3; D uniform in [-1, 1]^3; normalize 50/50",
+                      bulk_random))
 def random_cases(rand, draw):
     for i in range(1500):
         yield draw(rand, f"random case {i}")

@@ -17,7 +17,7 @@ never an acceptable winner.
 """
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
-from .family import Choice, Draw, Spec, f32, registrar, scale, v32
+from .family import BulkDraw, Choice, Draw, Spec, f32, registrar, scale, v32
 from .normal_at import hit_normal_intervals
 from .outcomes import exact_only
 from .tolerance import direction_used
@@ -62,8 +62,13 @@ def _grid(name, P, objects, lights, forward, right, up, spread):
 
 
 def _aimed(comment, P, objects, lights, forward, right, up, spread, gx, gy, normalize):
-    D = v32(forward[k] + spread * (gx * right[k] + gy * up[k]) for k in range(3))
-    return case(comment, P, D, objects, lights, normalize)
+    return case(comment, P, aim(f32, forward, right, up, spread, gx, gy), objects, lights,
+                normalize)
+
+
+def aim(rounded, forward, right, up, spread, gx, gy):
+    """The direction forward + spread (gx right + gy up), each coordinate `rounded`."""
+    return tuple(rounded(forward[k] + spread * (gx * right[k] + gy * up[k])) for k in range(3))
 
 
 def draw_view(rand, view):
@@ -97,10 +102,26 @@ def room_views():
              (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.6)]
 
 
+def bulk_view(view):
+    """The bulk draw of a scene family of one view (_grid's): words 0 and 1 the grid
+    coordinates gx, gy, 2 normalize (75%), as draw_view draws them."""
+    name, P, objects, lights, forward, right, up, spread = view
+
+    def bulk(bits):
+        gx, gy = bits.uniform(0, -1, 1), bits.uniform(1, -1, 1)
+        D = aim(bits.binary32, forward, right, up, spread, gx, gy)
+        return case(f"{name}, a direction across the grid's square, bulk draw", P, D, objects,
+                    lights, bits.below(2, 0.75))
+    return bulk
+
+
 @family("room", "three spheres in front of a floor and two walls, two point lights, "
         "rays from (0, 1, 2) on a 15 x 15 grid",
         Draw(draw_view, Choice(tuple(room_views()))),
-        fresh="the committed room, a ray in a random direction across its grid's square")
+        fresh="the committed room, a ray in a random direction across its grid's square",
+        bulk=BulkDraw("from the case's Philox bits: the committed room, a ray at grid "
+                      "coordinates gx, gy uniform on a 2^-23 grid of [-1, 1) across its grid's "
+                      "square; normalize 75%", bulk_view(room_views()[0])))
 def room(_, draw):
     yield from on_the_grid(draw)
 

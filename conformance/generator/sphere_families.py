@@ -7,7 +7,7 @@ is built by sphere.py.
 """
 import math
 
-from .family import (Coin, Comment, Draw, Exponent, Exponents, Fixed, Spec, add, f32,
+from .family import (BulkDraw, Coin, Comment, Draw, Exponent, Exponents, Fixed, Spec, add, f32,
                      perpendicular, registrar, rng, scale, unit, v32)
 
 FAMILIES = {}
@@ -54,11 +54,35 @@ def draw_random(rand, comment):
     return case(comment, P, D, C, r, rand.random() < 0.5)
 
 
+# The bulk_* functions build one bulk case of a family from its Philox words (counter.Bits,
+# or bulk/philox.ArrayBits for arrays of cases): IEEE basic operations in a fixed order, so
+# that one case and a million give the same bits (family.BulkDraw).
+X = (1.0, 0.0, 0.0)
+"""What a bulk draw's zero vector becomes."""
+
+
+def bulk_random(bits):
+    """Words 0-2 P, 3-5 C, 6 r (mantissa; exponent bits 23-25; normalize bit 26), 7 aimed or
+    not, 8-10 the aim point's offset or the direction."""
+    P = bits.vector(bits.binary32(bits.uniform(i, -10, 10)) for i in range(3))
+    C = bits.vector(bits.binary32(bits.uniform(3 + i, -10, 10)) for i in range(3))
+    r = bits.mantissa(6, bits.field(6, 23, 3) - 4)
+    aimed = bits.below(7, 0.8)
+    D = bits.vector(bits.where(aimed, bits.binary32(C[i] + r * bits.uniform(8 + i, -1.5, 1.5) - P[i]),
+                               bits.binary32(bits.uniform(8 + i, -1, 1)))
+                    for i in range(3))
+    return case("random case, bulk draw", P, bits.nonzero(D, X), C, r, bits.bit(6, 26))
+
+
 @family("random", "well-conditioned random cases: P, C uniform in [-10, 10]^3, "
         "r log-uniform in [0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50",
         Draw(draw_random, Comment("random case")),
         fresh="as the committed family: P, C uniform in [-10, 10]^3, r log-uniform in "
-              "[0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50")
+              "[0.1, 10], D aimed within 1.5 r of C (80%) or uniform, normalize 50/50",
+        bulk=BulkDraw("from the case's Philox bits: P, C binary32, uniform on a 2^-24 grid of "
+                      "[-10, 10]^3; r binary32 of exponent uniform in -4 ... 3 and uniform "
+                      "mantissa ([1/16, 16)); D at a point uniform in the cube of half-side 1.5 r "
+                      "about C (80%) or uniform in [-1, 1]^3; normalize 50/50", bulk_random))
 def random_cases(rand, draw):
     for i in range(3500):
         spec = draw(rand, f"random case {i}")
@@ -76,11 +100,28 @@ def draw_far_sphere(rand, k):
                 (0.0, 0.0, 0.0), v32(target), C, 1.0, rand.random() < 0.8)
 
 
+def bulk_far_sphere(bits):
+    """Word 0 the distance's exponent (bits 0-5), 1-3 the direction (cube, then normalized),
+    4-6 the aim point's offset, 7 normalize."""
+    u = bits.vector(bits.uniform(1 + i, -1, 1) for i in range(3))
+    u = bits.nonzero(u, X)
+    length = bits.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
+    e = bits.field(0, 0, 6)
+    C = bits.vector(bits.binary32(bits.scaled(x / length, e)) for x in u)
+    D = bits.vector(bits.binary32(C[i] + bits.uniform(4 + i, -1.25, 1.25)) for i in range(3))
+    return case("unit sphere 2^0 ... 2^63 away, ray across it, bulk draw", (0.0, 0.0, 0.0),
+                bits.nonzero(D, X), C, 1.0, bits.below(7, 0.8))
+
+
 @family("far-sphere", "a unit sphere at distance 1e0 ... 1e15 from a ray origin at "
         "the world origin, rays on a grid across its silhouette (Ray Tracing Gems ch. 7)",
         Draw(draw_far_sphere, Exponent(0, 15)),
         fresh="a unit sphere 1e0 ... 1e15 from the world origin (exponent uniform) in a random "
-              "direction, a ray from the origin across it")
+              "direction, a ray from the origin across it",
+        bulk=BulkDraw("from the case's Philox bits: a unit sphere 2^e from the world origin, e "
+                      "uniform in 0 ... 63, along a direction uniform in [-1, 1]^3 normalized; a "
+                      "ray from the origin at a point uniform in the cube of half-side 1.25 about "
+                      "the center; normalize 80%", bulk_far_sphere))
 def far_sphere(rand, draw):
     grid = [-1.25, -1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0, 1.25]
     for k in range(16):

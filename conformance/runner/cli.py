@@ -196,8 +196,9 @@ def parser(prog=None):
     run.add_argument("--save-answers", type=output_file, metavar="FILE",
                      help="keep the command's standard output, for 'grade' later")
     run.add_argument("--case", action="append", default=[], metavar="ID",
-                     help="run only case ID: a fresh id (sphere/far-sphere/s42-17) is "
-                          "regenerated, any other is looked up in --vectors; repeatable")
+                     help="run only case ID: a fresh id (sphere/far-sphere/s42-17) or a bulk "
+                          "one (sphere/random/p42-17) is regenerated, any other is looked up in "
+                          "--vectors; repeatable")
     run.add_argument("--soak", type=wanted, metavar="N",
                      help="instead of the vectors, stream N fresh cases (of the --family "
                           "families, or of every one that can be drawn fresh, in turn) and grade "
@@ -420,7 +421,8 @@ def run_cases(args, command, prog):
                     return usage(exc)
             if case_id not in committed.cases:
                 return usage(f"no case {case_id} in {args.vectors}, and it is no fresh id "
-                             f"(OPERATION/FAMILY/sSEED-SERIAL)")
+                             f"(OPERATION/FAMILY/sSEED-SERIAL) nor a bulk one "
+                             f"(OPERATION/FAMILY/pSEED-SERIAL)")
             case = committed.cases[case_id]
         if args.precision not in case.results:
             return usage(f"case {case_id} has binary64 inputs: it applies at binary64 only")
