@@ -44,6 +44,16 @@ def test_the_array_philox_is_the_scalar_one():
             assert tuple(int(w[i]) for w in words) == counter.block(*key, *(int(x[i]) for x in c))
 
 
+def test_the_array_philox_across_its_chunks():
+    n = philox.CHUNK + 3
+    serials = np.arange(n, dtype=np.uint64) + 2 ** 32 - 7
+    words = philox.block(5, 2 ** 32 - 1, serials & 0xFFFFFFFF, serials >> 32, 1, 0)
+    for i in (0, 6, 7, philox.CHUNK - 1, philox.CHUNK, n - 1):
+        s = int(serials[i])
+        assert tuple(int(w[i]) for w in words) == counter.block(5, 2 ** 32 - 1, s & 0xFFFFFFFF,
+                                                                s >> 32, 1, 0)
+
+
 def scalar_inputs(bulk, seed, serials):
     """The input columns of `serials` drawn one case at a time (counter.Bits), laid out."""
     specs = [bulk.record.bulk(counter.Bits(seed, int(s))).inputs for s in serials]

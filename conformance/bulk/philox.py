@@ -21,20 +21,46 @@ _MASK = np.uint64(counter.MASK)
 _SHIFT = np.uint64(32)
 
 
+CHUNK = 1 << 16
+"""Counters per pass: a chunk's four words and two products stay in the cache (twice the
+speed of whole-array passes here)."""
+
+
 def block(key0, key1, c0, c1, c2, c3):
     """counter.block over arrays (or scalars, broadcast): the four words of each counter's
     Philox4x32-10 block, as uint32 arrays."""
-    words = [np.asarray(c, dtype=np.uint64) & _MASK for c in (c0, c1, c2, c3)]
-    c0, c1, c2, c3 = np.broadcast_arrays(*words)
+    words = np.broadcast_arrays(*(np.asarray(c, dtype=np.uint64).reshape(-1) & _MASK
+                                  for c in (c0, c1, c2, c3)))
+    out = [np.empty(words[0].shape, dtype=np.uint32) for _ in range(4)]
+    for at in range(0, len(out[0]), CHUNK):
+        part = slice(at, at + CHUNK)
+        for o, w in zip(out, _rounds(key0, key1, *(w[part] for w in words))):
+            o[part] = w
+    return tuple(out)
+
+
+def _rounds(key0, key1, c0, c1, c2, c3):
+    """counter.block's ten rounds, in place on copies of the counter words (uint64)."""
     k0, k1 = np.uint64(key0 & counter.MASK), np.uint64(key1 & counter.MASK)
     m0, m1 = (np.uint64(m) for m in counter.MULTIPLIERS)
     w0, w1 = (np.uint64(w) for w in counter.WEYL)
+    c0, c1, c2, c3 = c0.copy(), c1.copy(), c2.copy(), c3.copy()
+    p0, p1 = np.empty_like(c0), np.empty_like(c0)
     for r in range(counter.ROUNDS):
         if r:
             k0, k1 = (k0 + w0) & _MASK, (k1 + w1) & _MASK
-        p0, p1 = m0 * c0, m1 * c2
-        c0, c1, c2, c3 = (p1 >> _SHIFT) ^ c1 ^ k0, p1 & _MASK, (p0 >> _SHIFT) ^ c3 ^ k1, p0 & _MASK
-    return tuple(c.astype(np.uint32) for c in (c0, c1, c2, c3))
+        np.multiply(c0, m0, out=p0)
+        np.multiply(c2, m1, out=p1)
+        # (c0, c1, c2, c3) <- (hi(p1) ^ c1 ^ k0, lo(p1), hi(p0) ^ c3 ^ k1, lo(p0))
+        np.right_shift(p1, _SHIFT, out=c0)
+        c0 ^= c1
+        c0 ^= k0
+        np.bitwise_and(p1, _MASK, out=c1)
+        np.right_shift(p0, _SHIFT, out=c2)
+        c2 ^= c3
+        c2 ^= k1
+        np.bitwise_and(p0, _MASK, out=c3)
+    return c0, c1, c2, c3
 
 
 def serial_array(serials):
