@@ -109,7 +109,7 @@ check-js: $(READY) ## run the JavaScript client's own tests (node --test) and gr
 	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema variants mutants soak calibrate
+.PHONY: vectors check-vectors check-schema check-bulk variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -121,6 +121,11 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+
+# make test checks 2,000 bulk cases per family and precision; this, 100,000 (minutes: the
+# exact generator builds every one).
+check-bulk: $(READY) ## the bulk draw against its definition on 100,000 cases per bulk family and precision: the columns the fast path gives equal the exact generator's, record for record
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_bulk_identity.py
 
 variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants

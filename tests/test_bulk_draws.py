@@ -11,7 +11,9 @@ serial back.
 import dataclasses
 import json
 import random
+import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +24,7 @@ from conformance.generator import counter, fresh
 from conformance.generator.writer import case_document
 from conformance.runner import cli, session
 
+ROOT = Path(__file__).resolve().parent.parent
 REFERENCE = [sys.executable, "-m", "conformance.clients.python"]
 
 
@@ -164,3 +167,23 @@ def test_bad_bulk_draws_name_their_argument():
         draws.inputs("sphere/random", 1, [0, 1], "binary64")
     with pytest.raises(TypeError, match="serials: integers expected"):
         draws.inputs("sphere/random", 1, [1.5], "binary64")
+
+
+def run_without_numpy(code):
+    """`code` run by a Python in which `import numpy` fails, from the repository."""
+    return subprocess.run([sys.executable, "-c", "import sys; sys.modules['numpy'] = None\n" + code],
+                          cwd=ROOT, capture_output=True, text=True)
+
+
+def test_the_checker_regenerates_bulk_cases_without_numpy():
+    done = run_without_numpy("from conformance.generator import fresh\n"
+                             "from conformance.runner import cli\n"
+                             "print(fresh.regenerate('scene/room/p18446744073709551615-5').id)")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "scene/room/p18446744073709551615-5"
+
+
+def test_without_numpy_the_bulk_checker_says_what_to_install():
+    done = run_without_numpy("import conformance.bulk")
+    assert done.returncode == 1
+    assert "needs numpy: pip install 'scenery[bulk]'" in done.stderr.splitlines()[-1]

@@ -1,0 +1,107 @@
+"""The bulk checker's entry point for drawing: `draw(family, count, ...)` -> Columns.
+
+    import scenery.bulk
+    columns = scenery.bulk.draw("sphere/random", 10**6, seed=42, precision="binary32")
+
+`count` bulk cases (ids OPERATION/FAMILY/pSEED-SERIAL, serials start ...
+start + count - 1) as numpy arrays: inputs, the exact answer, every
+outcome's intervals, classes and flags (columns.Columns).  Their definition
+is the exact generator, case by case (draws.exact_columns).  A family whose
+operation has a fast path (FAST_PATHS) gets the same arrays computed over
+arrays instead, with the rows the fast path cannot settle with proof rebuilt
+by the exact generator (`settled_columns`); tests/test_bulk_identity.py
+requires the two to be identical, array for array.
+"""
+import importlib
+
+import numpy as np
+
+from ..generator.counter import SEEDS, SERIALS
+from . import draws
+from .columns import Columns
+from .draws import BulkError
+
+FAST_PATHS = {"sphere": "fast_sphere", "plane": "fast_plane"}
+"""Operation -> the module of conformance/bulk whose `columns(family, seed, serials,
+precision, inputs)` returns (Columns, settled): the bulk cases' columns computed over arrays
+(`inputs` their draws.inputs), and the boolean mask of the rows it settled with proof; the
+other rows are rebuilt exactly (settled_columns).  The hook the fast path plugs into: a
+module not (yet) present means no fast path."""
+
+
+def fast_path(family):
+    """The fast path's `columns` function for `family` ('operation/family'), or None."""
+    module = FAST_PATHS.get(family.split("/")[0])
+    if module is None:
+        return None
+    name = f"{__package__}.{module}"
+    try:
+        return importlib.import_module(name).columns
+    except ModuleNotFoundError as exc:
+        if exc.name != name:        # the module is there, something it imports is not
+            raise
+        return None
+
+
+def draw(family, count, seed=0, precision="binary64", start=1, fast=None):
+    """The Columns of bulk cases start ... start + count - 1 of `family` ('operation/family',
+    one of fresh.BULK) at `seed` (0 ... 2^64 - 1) and `precision` ('binary32' or
+    'binary64').
+
+    fast: None, the fast path where the family's operation has one; True, the fast path (a
+    BulkError if it has none); False, the exact generator alone.  Either way the same arrays."""
+    draws.bulk_family(family, precision)
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
+        raise BulkError(f"count {count!r}: a whole number of cases, 1 or more")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or \
+            not 0 <= seed < SEEDS:
+        raise BulkError(f"seed {seed!r}: a whole number, 0 ... 2^64 - 1")
+    if isinstance(start, bool) or not isinstance(start, (int, np.integer)) or start < 1:
+        raise BulkError(f"start {start!r}: the first serial, a whole number 1 or more")
+    if start + count > SERIALS:
+        raise BulkError(f"start {start}, count {count}: the last serial passes 2^63 - 1")
+    if fast not in (None, True, False):
+        raise BulkError(f"fast {fast!r}: None (the fast path where there is one), True or "
+                        f"False")
+    serials = np.arange(int(start), int(start) + int(count), dtype=np.int64)
+    columns_of = fast_path(family) if fast is not False else None
+    if columns_of is None:
+        if fast:
+            raise BulkError(f"fast=True: family {family!r} has no fast path (FAST_PATHS: "
+                            f"none present for its operation)")
+        return draws.exact_columns(family, int(seed), serials, precision)
+    computed, settled = columns_of(family, int(seed), serials, precision,
+                                   draws.inputs(family, int(seed), serials, precision))
+    return settled_columns(computed, settled, precision)
+
+
+def settled_columns(computed, settled, precision):
+    """`computed` (Columns) with every row `settled` does not mark replaced by the exact
+    generator's: the same arrays, the unsettled cases' outcomes laid out in their rows."""
+    settled = np.asarray(settled, dtype=bool)
+    if settled.shape != computed.serials.shape:
+        raise ValueError(f"settled: one truth value per case ({len(computed)}), got shape "
+                         f"{settled.shape}")
+    rows = np.flatnonzero(~settled)
+    if not len(rows):
+        return computed
+    exact = draws.exact_columns(computed.family, computed.seed, computed.serials[rows],
+                                precision)
+    inputs = {name: _replaced(column, rows, exact.inputs[name])
+              for name, column in computed.inputs.items()}
+    expected = {name: _replaced(column, rows, exact.expected[name])
+                for name, column in computed.expected.items()}
+    kept = settled[computed.outcomes["case"]]
+    moved = {**exact.outcomes, "case": rows[exact.outcomes["case"]]}
+    joined = {name: np.concatenate([column[kept], moved[name]])
+              for name, column in computed.outcomes.items()}
+    order = np.lexsort((joined["rank"], joined["case"]))
+    outcomes = {name: column[order] for name, column in joined.items()}
+    return Columns(computed.operation, computed.family, computed.precision, computed.seed,
+                   computed.serials, inputs, expected, outcomes, computed.ids_of)
+
+
+def _replaced(column, rows, values):
+    out = column.copy()
+    out[rows] = values
+    return out
