@@ -238,14 +238,18 @@ def test_the_file_names_the_docs_quote_carry_the_current_version():
 
 def test_every_installed_module_imports_with_the_standard_library_alone(installed):
     """The venv has nothing but the wheel: a module that needs numpy, tqdm or the
-    repository's reference fails to import here."""
+    repository's reference fails to import here.  The bulk checker (scenery.bulk, the
+    `bulk` extra) is the one part that needs numpy: without it, it says what to install."""
     python = installed[2].parent / "python"
     script = ("import importlib, pkgutil, scenery\n"
               "for m in pkgutil.walk_packages(scenery.__path__, 'scenery.'):\n"
-              "    if not m.name.endswith('__main__'):   # those run: --help below\n"
-              "        importlib.import_module(m.name)\n")
+              "    if not m.name.endswith('__main__') and not m.name.startswith('scenery.bulk'):\n"
+              "        importlib.import_module(m.name)   # __main__ runs: --help below\n")
     done = subprocess.run([python, "-c", script], capture_output=True, text=True, cwd=installed[2].parent)
     assert done.returncode == 0, done.stderr[-2000:]
+    done = subprocess.run([python, "-c", "import scenery.bulk"], capture_output=True, text=True,
+                          cwd=installed[2].parent)
+    assert done.returncode == 1 and "pip install 'scenery[bulk]'" in done.stderr, done.stderr[-2000:]
     for main in ("scenery", "scenery.generator"):
         done = subprocess.run([python, "-m", main, "--help"], capture_output=True, text=True,
                               cwd=installed[2].parent)
