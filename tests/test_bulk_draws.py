@@ -11,6 +11,7 @@ serial back.
 import dataclasses
 import json
 import random
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -187,3 +188,20 @@ def test_without_numpy_the_bulk_checker_says_what_to_install():
     done = run_without_numpy("import conformance.bulk")
     assert done.returncode == 1
     assert "needs numpy: pip install 'scenery[bulk]'" in done.stderr.splitlines()[-1]
+
+
+def bulk_section():
+    text = (ROOT / "spec" / "09-conformance.md").read_text()
+    return text.split("\n## Bulk cases\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_spec_09_lists_every_bulk_draw_as_its_record_describes_it():
+    rows = re.findall(r"^\| `([a-z_]+/[a-z0-9-]+)` \| (.*) \|$", bulk_section(), re.M)
+    assert rows == [(b.name, b.description) for b in fresh.BULK.values()]
+
+
+def test_spec_09_states_the_id_ranges_the_code_enforces():
+    section = bulk_section()
+    assert counter.SEEDS == 2 ** 64 and counter.SERIALS == 2 ** 63
+    assert "`SEED` is $`0 \\ldots 2^{64}-1`$ and `SERIAL` $`1 \\ldots 2^{63}-1`$" in section
+    assert "chance below $`2^{-60}`$" in section and counter.UNIT == 2.0 ** -24

@@ -66,6 +66,9 @@ def test_the_readme_and_makefile_say_how_many_cases_each_run_checks():
     for text in (row, target):
         assert f"{SLOW_COUNT:,} cases" in text and "-m slow tests/test_bulk_identity.py" in text
     assert f"`make test` checks {COUNT:,})" in row
+    spec = (ROOT / "spec" / "09-conformance.md").read_text().split("\n## Bulk cases\n")[1]
+    assert (f"`make test` checks {COUNT:,} cases per\nfamily and precision, `make check-bulk` "
+            f"{SLOW_COUNT:,}.") in spec
 
 
 @pytest.mark.parametrize("family", ["sphere/random", "scene/room"])
