@@ -126,8 +126,8 @@ def test_p_ids_parse_beside_s_ids():
     assert fresh.parse_id("sphere/random/p42-17")[0] is fresh.BULK["sphere/random"]
     assert fresh.parse_id("sphere/random/p042-17") is None              # not canonical
     assert fresh.parse_id("sphere/random/p42-0") is None
-    for bad, message in (("sphere/grazing/p1-1", "has no bulk draw .pSEED-SERIAL ids.; the "
-                                                 "families that have: sphere/random"),
+    for bad, message in (("sphere/origin-inside/p1-1", "has no bulk draw .pSEED-SERIAL ids.; "
+                                                       "the families that have: sphere/random"),
                          (f"sphere/random/p{2 ** 64}-1", "seed is 0 ... 2^64 - 1"),
                          (f"sphere/random/p1-{2 ** 63}", "serial 1 ... 2^63 - 1"),
                          ("sphere/lab-examples/p1-1", "has no bulk draw")):
@@ -157,9 +157,9 @@ def test_a_soak_does_not_claim_a_bulk_answer_as_its_own():
 
 
 def test_bad_bulk_draws_name_their_argument():
-    with pytest.raises(draws.BulkError, match="family 'sphere/grazing' has no bulk draw; the "
+    with pytest.raises(draws.BulkError, match="family 'sphere/origin-inside' has no bulk draw; the "
                                               "families that have: sphere/random"):
-        draws.inputs("sphere/grazing", 1, [1], "binary64")
+        draws.inputs("sphere/origin-inside", 1, [1], "binary64")
     with pytest.raises(draws.BulkError, match="precision 'binary16'"):
         draws.inputs("sphere/random", 1, [1], "binary16")
     with pytest.raises(ValueError, match="seed -1"):

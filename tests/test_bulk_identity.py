@@ -98,8 +98,8 @@ def test_the_exact_draw_is_exact_columns():
 
 
 @pytest.mark.parametrize("arguments, message", [
-    (("sphere/grazing", 5), "family 'sphere/grazing' has no bulk draw; the families that "
-                            "have: sphere/random, sphere/far-sphere"),
+    (("sphere/origin-inside", 5), "family 'sphere/origin-inside' has no bulk draw; the "
+                                  "families that have: sphere/random, sphere/far-sphere"),
     (("random", 5), "family 'random' has no bulk draw"),
     (("sphere/random", 0), "count 0: a whole number of cases, 1 or more"),
     (("sphere/random", 2.0), "count 2.0"),

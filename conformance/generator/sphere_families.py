@@ -103,11 +103,9 @@ def draw_far_sphere(rand, k):
 def bulk_far_sphere(bits):
     """Word 0 the distance's exponent (bits 0-5), 1-3 the direction (cube, then normalized),
     4-6 the aim point's offset, 7 normalize."""
-    u = bits.vector(bits.uniform(1 + i, -1, 1) for i in range(3))
-    u = bits.nonzero(u, X)
-    length = bits.sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2])
-    e = bits.field(0, 0, 6)
-    C = bits.vector(bits.binary32(bits.scaled(x / length, e)) for x in u)
+    u = _normalized(bits, bits.nonzero(bits.vector(bits.uniform(1 + i, -1, 1) for i in range(3)),
+                                       X))
+    C = bits.vector(bits.binary32(bits.scaled(x, bits.field(0, 0, 6))) for x in u)
     D = bits.vector(bits.binary32(C[i] + bits.uniform(4 + i, -1.25, 1.25)) for i in range(3))
     return case("unit sphere 2^0 ... 2^63 away, ray across it, bulk draw", (0.0, 0.0, 0.0),
                 bits.nonzero(D, X), C, 1.0, bits.below(7, 0.8))
@@ -233,11 +231,47 @@ def draw_impact(rand, k, side, normalize):
                 f"(before rounding)", P, D, C, r, normalize)
 
 
+def bulk_impact(side):
+    """The bulk draw of a ray at impact parameter r (1 + side 2^-k), as draw_impact draws it
+    (binary32 inputs throughout): words 0-2 the ray's direction u, 3-5 the vector whose part
+    perpendicular to u is the offset's direction, 6-8 C's direction (each uniform in
+    [-1, 1]^3, then normalized), 9 r, 10 k (bits 0-4) and normalize (bit 31)."""
+    def bulk(bits):
+        u = _normalized(bits, bits.vector(bits.uniform(i, -1, 1) for i in range(3)))
+        w = bits.vector(bits.uniform(3 + i, -1, 1) for i in range(3))
+        along = w[0] * u[0] + w[1] * u[1] + w[2] * u[2]
+        e = _normalized(bits, bits.vector(w[i] - along * u[i] for i in range(3)))
+        C = bits.vector(bits.binary32(5 * x) for x in
+                        _normalized(bits, bits.vector(bits.uniform(6 + i, -1, 1) for i in range(3))))
+        r = bits.binary32(bits.uniform(9, 0.5, 2))
+        h = r * (1 + side * bits.scaled(1.0, -1 - bits.field(10, 0, 5)))
+        P = bits.vector(bits.binary32(C[i] + e[i] * h + u[i] * (-6 * r)) for i in range(3))
+        D = bits.vector(bits.binary32(x) for x in u)
+        return case(f"random ray at impact parameter r (1 {'+-'[side < 0]} 2^-k) (before "
+                    f"rounding), bulk draw", P, bits.nonzero(D, X), C, r, bits.bit(10, 31))
+    return bulk
+
+
+def _normalized(bits, v):
+    """v / |v| (a correctly rounded square root and division), or v where it is zero."""
+    length = bits.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    length = bits.where(length == 0, 1.0, length)
+    return bits.vector(x / length for x in v)
+
+
+def _bulk_impact_description(side):
+    return (f"from the case's Philox bits: a ray at impact parameter r (1 {'+-'[side < 0]} "
+            f"2^-k) (before rounding to binary32), k uniform in 1 ... 32, from a sphere of "
+            f"radius uniform in [0.5, 2) 5 from the origin, the ray's direction and offset "
+            f"normalized from [-1, 1]^3; normalize 50/50")
+
+
 @family("grazing", "impact parameter r (1 - 1e-k), k = 1 ... 15: a chord that "
         "shrinks to a point (binary64 inputs past k = 7)",
         Draw(draw_impact, Exponent(1, 15), Fixed(-1), Coin()),
         fresh="a random ray at impact parameter r (1 - 1e-k), k uniform in [1, 15] (binary64 "
-              "inputs past k = 7)")
+              "inputs past k = 7)",
+        bulk=BulkDraw(_bulk_impact_description(-1), bulk_impact(-1)))
 def grazing(rand, draw):
     yield from _impact(rand, draw, -1)
 
@@ -246,7 +280,8 @@ def grazing(rand, draw):
         "hair (binary64 inputs past k = 7)",
         Draw(draw_impact, Exponent(1, 15), Fixed(+1), Coin()),
         fresh="a random ray at impact parameter r (1 + 1e-k), k uniform in [1, 15] (binary64 "
-              "inputs past k = 7)")
+              "inputs past k = 7)",
+        bulk=BulkDraw(_bulk_impact_description(+1), bulk_impact(+1)))
 def just_missing(rand, draw):
     yield from _impact(rand, draw, +1)
 
