@@ -172,8 +172,9 @@ def test_bad_bulk_draws_name_their_argument():
 
 def run_without_numpy(code):
     """`code` run by a Python in which `import numpy` fails, from the repository."""
-    return subprocess.run([sys.executable, "-c", "import sys; sys.modules['numpy'] = None\n" + code],
-                          cwd=ROOT, capture_output=True, text=True)
+    blocked = "import sys; sys.modules['numpy'] = None\n"
+    return subprocess.run([sys.executable, "-c", blocked + code], cwd=ROOT, capture_output=True,
+                          text=True)
 
 
 def test_the_checker_regenerates_bulk_cases_without_numpy():

@@ -61,7 +61,8 @@ def test_the_fast_draw_is_the_exact_generator_on_a_hundred_thousand(family, prec
 
 
 def test_the_readme_and_makefile_say_how_many_cases_each_run_checks():
-    row = next(line for line in README.read_text().splitlines() if line.startswith("| `check-bulk`"))
+    row = next(line for line in README.read_text().splitlines()
+               if line.startswith("| `check-bulk`"))
     target = MAKEFILE.read_text().split("\ncheck-bulk:", 1)[1].split("\n\n", 1)[0]
     for text in (row, target):
         assert f"{SLOW_COUNT:,} cases" in text and "-m slow tests/test_bulk_identity.py" in text

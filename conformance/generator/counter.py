@@ -74,8 +74,9 @@ def case_key(seed):
 
 class BitsBase:
     """The derived reads of a bulk draw, written once over the primitives `word`, `number`,
-    `binary32`, `sqrt`, `scaled`, `where` and `all_of`, which Bits (one case) and bulk/philox.ArrayBits (arrays
-    of cases) supply.  Every one is exact or one IEEE binary64 operation."""
+    `binary32`, `sqrt`, `scaled`, `where` and `all_of`, which Bits (one case) and
+    bulk/philox.ArrayBits (arrays of cases) supply.  Each is exact or IEEE binary64
+    operations in a fixed order."""
 
     def unit(self, i):
         """A number uniform on the 2^24 points k 2^-24 of [0, 1): word i's top 24 bits (exact)."""
@@ -86,7 +87,7 @@ class BitsBase:
         return lo + (hi - lo) * self.unit(i)
 
     def below(self, i, share):
-        """True with chance `share` (a multiple of 2^-32): word i < share 2^32."""
+        """True with chance `share` (to 2^-32): word i < floor(share 2^32)."""
         return self.word(i) < int(share * 2 ** 32)
 
     def bit(self, i, k):
@@ -98,13 +99,13 @@ class BitsBase:
         return (self.word(i) >> shift) & ((1 << width) - 1)
 
     def power(self, i, shift, lo, count):
-        """2^e, e uniform in lo ... lo + count - 1 (count a power of two, `field(i, shift, .)`),
-        as a number (exact)."""
+        """2^e as a number (exact), e = lo + the field of word i from bit `shift` that is
+        uniform in 0 ... count - 1 (count a power of two)."""
         return self.scaled(1.0, self.field(i, shift, count.bit_length() - 1) + lo)
 
     def mantissa(self, i, e):
-        """(1 + m 2^-23) 2^e, m word i's low 23 bits: a binary32 number uniform among those
-        of [2^e, 2^(e+1)) (exact)."""
+        """(1 + m 2^-23) 2^e, m word i's low 23 bits: uniform among the binary32 numbers of
+        [2^e, 2^(e+1)) (exact)."""
         return self.scaled(self.number((self.word(i) & 0x7FFFFF) | 0x800000), e - 23)
 
     def vector(self, values):

@@ -68,9 +68,9 @@ def bulk_random(bits):
     C = bits.vector(bits.binary32(bits.uniform(3 + i, -10, 10)) for i in range(3))
     r = bits.mantissa(6, bits.field(6, 23, 3) - 4)
     aimed = bits.below(7, 0.8)
-    D = bits.vector(bits.where(aimed, bits.binary32(C[i] + r * bits.uniform(8 + i, -1.5, 1.5) - P[i]),
-                               bits.binary32(bits.uniform(8 + i, -1, 1)))
-                    for i in range(3))
+    aim = bits.vector(C[i] + r * bits.uniform(8 + i, -1.5, 1.5) for i in range(3))
+    D = bits.vector(bits.where(aimed, bits.binary32(aim[i] - P[i]),
+                               bits.binary32(bits.uniform(8 + i, -1, 1))) for i in range(3))
     return case("random case, bulk draw", P, bits.nonzero(D, X), C, r, bits.bit(6, 26))
 
 
@@ -241,8 +241,8 @@ def bulk_impact(side):
         w = bits.vector(bits.uniform(3 + i, -1, 1) for i in range(3))
         along = w[0] * u[0] + w[1] * u[1] + w[2] * u[2]
         e = _normalized(bits, bits.vector(w[i] - along * u[i] for i in range(3)))
-        C = bits.vector(bits.binary32(5 * x) for x in
-                        _normalized(bits, bits.vector(bits.uniform(6 + i, -1, 1) for i in range(3))))
+        c = _normalized(bits, bits.vector(bits.uniform(6 + i, -1, 1) for i in range(3)))
+        C = bits.vector(bits.binary32(5 * x) for x in c)
         r = bits.binary32(bits.uniform(9, 0.5, 2))
         h = r * (1 + side * bits.scaled(1.0, -1 - bits.field(10, 0, 5)))
         P = bits.vector(bits.binary32(C[i] + e[i] * h + u[i] * (-6 * r)) for i in range(3))
