@@ -206,3 +206,15 @@ def test_spec_09_states_the_id_ranges_the_code_enforces():
     assert counter.SEEDS == 2 ** 64 and counter.SERIALS == 2 ** 63
     assert "`SEED` is $`0 \\ldots 2^{64}-1`$ and `SERIAL` $`1 \\ldots 2^{63}-1`$" in section
     assert "chance below $`2^{-60}`$" in section and counter.UNIT == 2.0 ** -24
+
+
+def test_the_draw_in_passes_is_the_draw_in_one(monkeypatch):
+    serials = np.arange(3, 2503)
+    whole = draws.inputs("sphere/grazing", 9, serials, "binary32")
+    monkeypatch.setattr(draws, "PASS", 1000)
+    passes = draws.inputs("sphere/grazing", 9, serials, "binary32")
+    assert list(passes) == list(whole)
+    assert all(same_bits(passes[n], whole[n]) for n in whole)
+    empty = draws.inputs("scene/room", 9, np.arange(0), "binary32")
+    assert list(empty) == list(draws.inputs("scene/room", 9, [1], "binary32"))
+    assert all(len(column) == 0 for column in empty.values())

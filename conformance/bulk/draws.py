@@ -19,6 +19,11 @@ from . import columns
 from .philox import ArrayBits, serial_array
 
 
+PASS = 1 << 18
+"""Serials drawn per pass: the draw's temporaries stay bounded (some 100 bytes a case), whatever
+the count."""
+
+
 class BulkError(ValueError):
     """A bulk draw asked of a family, count, seed or precision that has none."""
 
@@ -45,8 +50,12 @@ def inputs(family, seed, serials, precision):
     arrays by the family's bulk draw."""
     bulk = bulk_family(family, precision)
     serials = serial_array(serials)
-    drawn = bulk.record.bulk(ArrayBits(seed, serials)).inputs
-    return input_columns(bulk.operation, drawn, len(serials))
+    parts = []
+    for at in range(0, len(serials), PASS) or [0]:
+        chunk = serials[at:at + PASS]
+        drawn = bulk.record.bulk(ArrayBits(seed, chunk)).inputs
+        parts.append(input_columns(bulk.operation, drawn, len(chunk)))
+    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
 
 
 def input_columns(operation, drawn, count):

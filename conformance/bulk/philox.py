@@ -29,9 +29,16 @@ speed of whole-array passes here)."""
 def block(key0, key1, c0, c1, c2, c3):
     """counter.block over arrays (or scalars, broadcast): the four words of each counter's
     Philox4x32-10 block, as uint32 arrays."""
+    return tuple(w.astype(np.uint32) for w in block64(key0, key1, c0, c1, c2, c3))
+
+
+def block64(key0, key1, c0, c1, c2, c3):
+    """`block`'s words in uint64 arrays (each below 2^32: viewed as int64, the same numbers)."""
     words = np.broadcast_arrays(*(np.asarray(c, dtype=np.uint64).reshape(-1) & _MASK
                                   for c in (c0, c1, c2, c3)))
-    out = [np.empty(words[0].shape, dtype=np.uint32) for _ in range(4)]
+    if len(words[0]) <= CHUNK:
+        return _rounds(key0, key1, *words)
+    out = [np.empty(words[0].shape, dtype=np.uint64) for _ in range(4)]
     for at in range(0, len(out[0]), CHUNK):
         part = slice(at, at + CHUNK)
         for o, w in zip(out, _rounds(key0, key1, *(w[part] for w in words))):
@@ -88,8 +95,8 @@ class ArrayBits(BitsBase):
     def word(self, i):
         number, k = divmod(i, 4)
         if number not in self.blocks:
-            self.blocks[number] = [w.astype(np.int64) for w in
-                                   block(*self.key, self.low, self.high, number, 0)]
+            self.blocks[number] = [w.view(np.int64) for w in
+                                   block64(*self.key, self.low, self.high, number, 0)]
         return self.blocks[number][k]
 
     @staticmethod
