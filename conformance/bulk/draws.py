@@ -13,7 +13,7 @@ for bit.
 import numpy as np
 
 from ..generator import fresh
-from ..operations import OBJECT_KINDS, OPERATIONS
+from ..operations import OBJECT_COLUMNS, OBJECT_KINDS, OPERATIONS
 from ..precision import BY_NAME
 from . import columns
 from .philox import ArrayBits, serial_array
@@ -60,29 +60,19 @@ def inputs(family, seed, serials, precision):
 
 def input_columns(operation, drawn, count):
     """The input columns of `count` cases of `operation` whose Spec inputs `drawn` hold arrays
-    (or numbers, the same in every case)."""
-    layout = OPERATIONS[operation].layout
-    values = [np.asarray(drawn["normalize"]).astype(np.int64), *drawn["P"], *drawn["D"]]
-    if operation == "sphere":
-        values += [*drawn["C"], drawn["r"]]
-    elif operation == "plane":
-        values += [*drawn["N"], drawn["d"]]
-    elif operation == "scene":
-        objects = drawn["objects"]
-        values.append(len(objects))
-        for obj in objects:
-            kind = "sphere" if "sphere" in obj else "plane"
-            shape = obj[kind]
-            values += [OBJECT_KINDS.index(kind),
-                       *(shape["center"] + [shape["radius"]] if kind == "sphere"
-                         else shape["normal"] + [shape["distance"]])]
-    else:
-        raise BulkError(f"operation {operation!r} has no bulk draw")
-    width = len(drawn["objects"]) if layout.objects else 0
-    names = layout.input_columns(width)
+    (or numbers, the same in every case): the case's input tree (its generator module's
+    input_tree), in the flat line's order (the operation's flat_items), as
+    operations.lay_out lays out one case's."""
+    op = OPERATIONS[operation]
+    tree = op.generator_module().input_tree(drawn)
+    ray = tree["ray"]
+    values = [np.asarray(ray["normalize"]).astype(np.int64), *ray["origin"], *ray["direction"],
+              *(OBJECT_KINDS.index(x) if isinstance(x, str) else x for x in op.flat_items(tree))]
+    width = (len(values) - len(op.layout.inputs)) // len(OBJECT_COLUMNS) if op.layout.objects \
+        else 0
     dtypes = {"d": np.float64, "q": np.int64}
     return {c.name: np.broadcast_to(np.asarray(v, dtype=dtypes[c.typecode]), (count,)).copy()
-            for c, v in zip(names, values, strict=True)}
+            for c, v in zip(op.layout.input_columns(width), values, strict=True)}
 
 
 def exact_columns(family, seed, serials, precision):

@@ -227,6 +227,11 @@ def rng(name):
     return random.Random(f"scenery/{name}")
 
 
+def ray_tree(inputs):
+    """The ray of a Spec's inputs (P, D, normalize) as the case's input tree holds it."""
+    return {"origin": [*inputs["P"]], "direction": [*inputs["D"]], "normalize": inputs["normalize"]}
+
+
 def f32(x):
     return to_binary32(float(x))
 

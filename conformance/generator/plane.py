@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
 from .family import (BulkDraw, Choice, Coin, Comment, Draw, Exponent, Exponents, Spec, add, f32,
-                     registrar, scale, unit, v32)
+                     ray_tree, registrar, scale, unit, v32)
 from .exactness import plane_exact, zero_root_certain_plane
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
@@ -399,8 +399,7 @@ def plane_case(family, comment, P, D, normalize, N, d, flags=()):
     hit = sol.valid
     return {
         "family": family, "flags": case_flags, "comment": comment,
-        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
-                  "plane": {"normal": list(N), "distance": d}},
+        "input": input_tree({"P": P, "D": D, "normalize": normalize, "N": N, "d": d}),
         "expected": {"count": 1 if hit else 0, "t": [sol.t] if hit else [],
                      "points": [list(sol.point)] if hit else [],
                      "normals": [list(sol.normal)] if hit else []},
@@ -472,6 +471,11 @@ def _rounded_outcomes(sol, P, D, N, d, normalize, precision, rounding, zero_cert
         iv = [t, t]
     exact = [(sol.valid and t <= precision.max, iv)]
     return root_outcomes(exact, [((), [iv])], precision, zero_certain=zero_certain)
+
+
+def input_tree(inputs):
+    """The case's input tree of a Spec's inputs (numbers; or arrays, a bulk draw's)."""
+    return {"ray": ray_tree(inputs), "plane": {"normal": [*inputs["N"]], "distance": inputs["d"]}}
 
 
 def build(family, spec):

@@ -17,7 +17,7 @@ never an acceptable winner.
 """
 from ..precision import PRECISIONS, is_binary32
 from .exact import compare
-from .family import BulkDraw, Choice, Draw, Spec, f32, registrar, scale, v32
+from .family import BulkDraw, Choice, Draw, Spec, f32, ray_tree, registrar, scale, v32
 from .normal_at import hit_normal_intervals
 from .outcomes import exact_only
 from .tolerance import direction_used
@@ -328,8 +328,8 @@ def scene_case(family, comment, P, D, normalize, objects, lights, flags=()):
                          - set(case_flags))
     return {
         "family": family, "flags": case_flags, "comment": comment,
-        "input": {"ray": {"origin": list(P), "direction": list(D), "normalize": normalize},
-                  "scene": {"objects": objects, "lights": lights}},
+        "input": input_tree({"P": P, "D": D, "normalize": normalize, "objects": objects,
+                             "lights": lights}),
         "expected": expected,
         "results": results,
     }
@@ -408,6 +408,12 @@ def _add_normals(outcomes, objects, P, Du, precision, exact):
             outcome["normal"] = hit_normal_intervals(objects[outcome["index"]], P, Du,
                                                      outcome["t"], exact if k == 0 else None,
                                                      precision)
+
+
+def input_tree(inputs):
+    """The case's input tree of a Spec's inputs (numbers; or arrays, a bulk draw's)."""
+    return {"ray": ray_tree(inputs), "scene": {"objects": inputs["objects"],
+                                               "lights": inputs["lights"]}}
 
 
 def build(family, spec):

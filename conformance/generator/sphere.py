@@ -10,12 +10,13 @@ where it can, bit for bit (tests/test_sphere_fast.py).
 """
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exactness import sphere_exact, zero_root_certain_sphere
+from .family import ray_tree
 from .sphere_exact import solve_sphere
 from .sphere_families import FAMILIES
 from .sphere_fast import whole_case
 from .sphere_tolerance import SphereConditioning, sphere_outcomes
 
-__all__ = ["FAMILIES", "build", "sphere_case"]
+__all__ = ["FAMILIES", "build", "input_tree", "sphere_case"]
 
 
 def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
@@ -39,8 +40,7 @@ def sphere_case(family, comment, P, D, normalize, C, r, flags=(), fast=True):
         "family": family,
         "flags": case_flags,
         "comment": comment,
-        "input": {"ray": {"origin": [*P], "direction": [*D], "normalize": normalize},
-                  "sphere": {"center": [*C], "radius": r}},
+        "input": input_tree({"P": P, "D": D, "normalize": normalize, "C": C, "r": r}),
         "expected": expected,
         "results": results,
     }
@@ -66,6 +66,11 @@ def _general_case(P, D, C, r, normalize):
                 "normals": [list(x.normal) for x in valid]}
     found = {f for outs in results.values() for o in outs for f in o.get("flags", ())}
     return expected, results, narrow, found
+
+
+def input_tree(inputs):
+    """The case's input tree of a Spec's inputs (numbers; or arrays, a bulk draw's)."""
+    return {"ray": ray_tree(inputs), "sphere": {"center": [*inputs["C"]], "radius": inputs["r"]}}
 
 
 def build(family, spec):
