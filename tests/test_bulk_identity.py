@@ -96,6 +96,10 @@ def test_unsettled_rows_are_rebuilt_exactly(family, monkeypatch):
 def test_the_exact_draw_is_exact_columns():
     identical(api.draw("plane/random", 30, seed=7, precision="binary32", start=11, fast=False),
               draws.exact_columns("plane/random", 7, np.arange(11, 41), "binary32"))
+    last = api.draw("scene/room", np.int64(2), seed=np.uint64(2 ** 64 - 1),
+                    start=np.int64(2 ** 63 - 2), fast=False)
+    assert last.ids() == [f"scene/room/p{2 ** 64 - 1}-{2 ** 63 - 2}",
+                          f"scene/room/p{2 ** 64 - 1}-{2 ** 63 - 1}"]
 
 
 @pytest.mark.parametrize("arguments, message", [

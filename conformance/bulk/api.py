@@ -51,28 +51,32 @@ def draw(family, count, seed=0, precision="binary64", start=1, fast=None):
     fast: None, the fast path where the family's operation has one; True, the fast path (a
     BulkError if it has none); False, the exact generator alone.  Either way the same arrays."""
     draws.bulk_family(family, precision)
-    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 1:
-        raise BulkError(f"count {count!r}: a whole number of cases, 1 or more")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or \
-            not 0 <= seed < SEEDS:
-        raise BulkError(f"seed {seed!r}: a whole number, 0 ... 2^64 - 1")
-    if isinstance(start, bool) or not isinstance(start, (int, np.integer)) or start < 1:
-        raise BulkError(f"start {start!r}: the first serial, a whole number 1 or more")
+    count = _whole("count", count, 1, SERIALS, "a whole number of cases, 1 or more")
+    seed = _whole("seed", seed, 0, SEEDS, "a whole number, 0 ... 2^64 - 1")
+    start = _whole("start", start, 1, SERIALS, "the first serial, a whole number 1 or more")
     if start + count > SERIALS:
         raise BulkError(f"start {start}, count {count}: the last serial passes 2^63 - 1")
     if fast not in (None, True, False):
         raise BulkError(f"fast {fast!r}: None (the fast path where there is one), True or "
                         f"False")
-    serials = np.arange(int(start), int(start) + int(count), dtype=np.int64)
+    serials = np.arange(start, start + count, dtype=np.int64)
     columns_of = fast_path(family) if fast is not False else None
     if columns_of is None:
         if fast:
             raise BulkError(f"fast=True: family {family!r} has no fast path (FAST_PATHS: "
                             f"none present for its operation)")
-        return draws.exact_columns(family, int(seed), serials, precision)
-    computed, settled = columns_of(family, int(seed), serials, precision,
-                                   draws.inputs(family, int(seed), serials, precision))
+        return draws.exact_columns(family, seed, serials, precision)
+    computed, settled = columns_of(family, seed, serials, precision,
+                                   draws.inputs(family, seed, serials, precision))
     return settled_columns(computed, settled, precision)
+
+
+def _whole(name, value, lo, end, what):
+    """`value` as an int if it is a whole number in lo ... end - 1, else BulkError naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or \
+            not lo <= value < end:
+        raise BulkError(f"{name} {value!r}: {what}")
+    return int(value)
 
 
 def settled_columns(computed, settled, precision):
