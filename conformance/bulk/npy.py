@@ -86,8 +86,9 @@ def write(path, values, descr=None):
         f.write(data)
 
 
-def read_header(f, name):
-    """(descr, length) of the open .npy file `f` (named `name` in errors), left at its data."""
+def read_header(f, name, want_descr=None):
+    """(descr, length) of the open .npy file `f` (named `name` in errors), left at its data;
+    `want_descr`, if given, is the descr it must have."""
     start = f.read(len(MAGIC) + 2)
     if len(start) < len(MAGIC) + 2 or start[:len(MAGIC)] != MAGIC:
         raise NpyError(f"{name} is not a .npy file (it does not start with numpy's magic "
@@ -111,6 +112,9 @@ def read_header(f, name):
         raise NpyError(f"{name}: the .npy header does not have exactly the keys 'descr', "
                        f"'fortran_order' and 'shape'")
     descr, shape = fields["descr"], fields["shape"]
+    if want_descr is not None and descr != want_descr:
+        raise NpyError(f"{name} holds {descr!r} values, not {want_descr!r} "
+                       f"({'int64' if want_descr == '<i8' else 'float64'})")
     if descr not in DESCRS:
         raise NpyError(f"{name} holds {descr!r} values; a bulk column is little-endian float64 "
                        f"('<f8') or int64 ('<i8')")
@@ -120,10 +124,7 @@ def read_header(f, name):
     return descr, shape[0]
 
 
-def _checked(name, descr, length, want_descr, want_length):
-    if want_descr is not None and descr != want_descr:
-        raise NpyError(f"{name} holds {descr!r} values, not {want_descr!r} "
-                       f"({'int64' if want_descr == '<i8' else 'float64'})")
+def _checked(name, length, want_length):
     if want_length is not None and length != want_length:
         raise NpyError(f"{name} holds {length} values, not {want_length}")
 
@@ -143,8 +144,8 @@ def read(path, descr=None, length=None):
     """The 1-D array in the .npy file `path` as an array.array ('d' for '<f8', 'q' for '<i8');
     `descr` and `length`, if given, are what it must hold (else NpyError, naming the file)."""
     with open(path, "rb") as f:
-        found, n = read_header(f, path)
-        _checked(path, found, n, descr, length)
+        found, n = read_header(f, path, descr)
+        _checked(path, n, length)
         values = array(DESCRS[found])
         values.frombytes(_data(f, path, n))
     if sys.byteorder == "big":
@@ -157,6 +158,6 @@ def read_numpy(path, descr=None, length=None):
     `read` checks it."""
     import numpy as np
     with open(path, "rb") as f:
-        found, n = read_header(f, path)
-        _checked(path, found, n, descr, length)
+        found, n = read_header(f, path, descr)
+        _checked(path, n, length)
         return np.frombuffer(_data(f, path, n), dtype=found).astype(found[1:], copy=False)
