@@ -20,6 +20,7 @@ from ..progress import progress
 from ..sections import (DECISIONS, chapter_candidates, chapters, decision_number, decision_text,
                         headings, plain, section_text)
 from ..suite import DEFAULT_DIR, FORMAT_VERSION, Suite, VectorError, identify, load
+from ..bulk import cli as bulk_cli
 from . import session
 from .junit import junit_xml
 from .problems import OUTPUT_CAP_FLOOR, OUTPUT_CAP_PER_CASE
@@ -152,7 +153,7 @@ def parser(prog=None):
         epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
     top.add_argument("--version", action=PrintVersion)
     commands = top.add_subparsers(dest="command", required=True,
-                                  metavar="{run,grade,list,cases,generate,spec}")
+                                  metavar="{run,grade,list,cases,generate,spec,bulk}")
 
     def common(sub):
         sub.add_argument("--precision", required=True, choices=PRECISIONS,
@@ -250,6 +251,7 @@ def parser(prog=None):
         formatter_class=argparse.RawDescriptionHelpFormatter)
     reading.add_argument("chapter", nargs="?", metavar="CHAPTER")
     reading.add_argument("heading", nargs="?", metavar="HEADING")
+    bulk_cli.add_parser(commands, prog, output_file, wanted, seed, case_count)
     return top
 
 
@@ -265,6 +267,8 @@ def main(argv=None, prog=None):
         return generate(args, prog)
     if args.command == "spec":
         return print_spec(args.chapter, args.heading, prog)
+    if args.command == "bulk":
+        return bulk_cli.main(args, prog)
     if args.command == "run":
         command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
         if args.seed is not None and args.soak is None:

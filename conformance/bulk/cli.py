@@ -1,0 +1,220 @@
+"""scenery bulk export|grade: fresh cases as .npy files for compiled and GPU kernels, and their
+answers graded (spec/09, "Bulk files").
+
+The runner's command line (conformance/runner/cli.py) adds these as its `bulk` command;
+this module imports numpy only when a bulk command runs, so that the rest of scenery
+stays standard library only and a missing numpy is one line saying what to install.
+
+Two functions are the seams the bulk checker's other parts plug into: `draw` (the
+cases of an export) and `grade` (an answers directory's report).
+"""
+import argparse
+import json
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from ..files import write_atomically
+from ..generator import fresh
+from ..precision import NAMES as PRECISIONS
+
+INSTALL = "pip install 'scenery[bulk]'"
+
+
+def add_parser(commands, prog, output_file, wanted, seed, case_count):
+    """The `bulk` command and its two subcommands, under the runner's `commands`; the
+    option types are the runner's (output_file, wanted, seed, case_count)."""
+    bulk = commands.add_parser(
+        "bulk", help="fresh cases as .npy files for array kernels, and their answers graded",
+        description="Write fresh cases as columns of .npy files (numpy's format; C++, Rust, Julia "
+                    "and Go read it) with a manifest of each column's meaning, and grade an "
+                    "implementation's answer columns written the same way (spec/09, 'Bulk "
+                    f"files').  Needs numpy: {INSTALL}.",
+        epilog=EPILOG.format(prog=prog), formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = bulk.add_subparsers(dest="bulk_command", required=True, metavar="{export,grade}")
+    export = sub.add_parser(
+        "export", help="write COUNT fresh cases of a family as .npy columns and a manifest",
+        description="Write COUNT fresh cases of family F at seed S (serials FIRST, FIRST+1, ...) "
+                    "to the directory DIR: inputs/, expected/ and outcomes/ hold one .npy file "
+                    "per column, manifest.json says what each is and which answer columns to "
+                    "write back.",
+        epilog=EPILOG.format(prog=prog), formatter_class=argparse.RawDescriptionHelpFormatter)
+    export.add_argument("--family", required=True, metavar="F",
+                        help="the family ('sphere/random', or 'random' where one operation has it)")
+    export.add_argument("--count", type=wanted, required=True, metavar="N",
+                        help="how many cases, 1 or more")
+    export.add_argument("--seed", type=seed, default=0, metavar="S",
+                        help="the seed, a whole number >= 0 (default: %(default)s)")
+    export.add_argument("--first-serial", type=wanted, default=1, metavar="FIRST",
+                        help="the first case's serial (default: %(default)s): exports of "
+                             "consecutive ranges are shards of one draw")
+    export.add_argument("--precision", choices=PRECISIONS, default="binary64",
+                        help="the precision the implementation computes in; a binary32 "
+                             "export's inputs are binary32 numbers (default: %(default)s)")
+    export.add_argument("--out", type=Path, required=True, metavar="DIR",
+                        help="the directory to write (an export there is replaced; any "
+                             "other existing path is refused)")
+    grading = sub.add_parser(
+        "grade", help="grade an answers directory against the export it answers",
+        description="Grade ANSWERS_DIR (manifest.json and one .npy file per answer column, as "
+                    "DIR's manifest lists them under 'answers') against the export DIR.",
+        epilog=EPILOG.format(prog=prog), formatter_class=argparse.RawDescriptionHelpFormatter)
+    grading.add_argument("export_dir", type=Path, metavar="DIR", help="the export")
+    grading.add_argument("answers_dir", type=Path, metavar="ANSWERS_DIR",
+                         help="the implementation's answers to it")
+    grading.add_argument("--worst", type=case_count, default=3, metavar="N",
+                         help="failed cases shown, 0 or more (default: %(default)s)")
+    grading.add_argument("--json", type=output_file, metavar="FILE",
+                         help="also write the report as JSON")
+    grading.add_argument("--junit", type=output_file, metavar="FILE",
+                         help="also write the report as JUnit XML")
+    return bulk
+
+
+EPILOG = """\
+examples:
+  {prog} bulk export --family sphere/random --count 1000000 --seed 42 --precision binary32 --out cases
+  my_kernel cases answers          # reads cases/inputs/*.npy, writes answers/*.npy + manifest.json
+  {prog} bulk grade cases answers --json report.json
+
+An export directory holds manifest.json (the suite version, family, seed,
+precision, count, first and last serial, id_prefix, and a record per column:
+file, role, meaning, dtype, shape), inputs/NAME.npy (one row per case),
+expected/NAME.npy (the exact answer) and outcomes/NAME.npy (one row per
+valid or acceptable outcome).  Every column is a 1-D little-endian float64
+('<f8') or int64 ('<i8') array.  The answers directory holds manifest.json
+(format 'scenery-bulk-answers' and the export's family, seed, precision,
+count, first_serial and last_serial) and one file per column of the export
+manifest's 'answers' list: for a sphere kind.npy, count.npy, value0.npy,
+value1.npy.  Case i's id is id_prefix followed by first_serial + i;
+'{prog} run --case ID' runs it alone.  The whole layout: spec/09, 'Bulk files'.
+"""
+
+
+def main(args, prog):
+    """The `bulk` command's exit status: 0 done (grade: no case failed), 1 a case failed,
+    2 bad usage or files."""
+    try:
+        import numpy  # noqa: F401  (only to say what is missing before anything runs)
+    except ImportError:
+        return _usage(f"'{prog} bulk' needs numpy: {INSTALL}")
+    from .files import BulkFileError
+    try:
+        if args.bulk_command == "export":
+            return export(args, prog)
+        return grade_command(args, prog)
+    except (BulkFileError, FileExistsError) as exc:
+        return _usage(exc)
+
+
+def _usage(message):
+    print(f"error: {message}", file=sys.stderr)
+    return 2
+
+
+# -- the seams: drawing and grading -------------------------------------------------------
+
+def draw(family, seed, serials, precision):
+    """The Columns of fresh cases `serials` of `family` at `seed` and `precision`: today each
+    built by the exact generator (columns.fresh_columns, the definition)."""
+    from .columns import fresh_columns
+    return fresh_columns(family, seed, serials, precision)
+
+
+def grade(columns, answers):
+    """The report of `answers` ({name: array}, operations.answer_columns' names) to `columns`:
+    each case's status as operations.batch_grade, the runner's scalar rule, gives it."""
+    from .. import operations
+    from ..suite import ACCEPTABLE, FAIL
+    batch = operations.Batch(operations.OPERATIONS[columns.operation], columns.precision,
+                             range(len(columns)), {},
+                             {name: values.tolist() for name, values in columns.outcomes.items()})
+    status = operations.batch_grade(batch, {name: values.tolist() for name, values in answers.items()})
+    return StatusReport(columns, [i for i, s in enumerate(status) if s == FAIL],
+                        sum(s == ACCEPTABLE for s in status))
+
+
+class StatusReport:
+    """A bulk grade's counts: passed, acceptable and failed cases, and the failures' ids."""
+
+    def __init__(self, columns, failed_rows, acceptable):
+        self.family, self.precision = columns.family, columns.precision
+        self.cases, self.acceptable = len(columns), acceptable
+        self.failed = columns.ids(failed_rows) if failed_rows else []
+        self.passed = self.cases - self.acceptable - len(self.failed)
+
+    @property
+    def ok(self):
+        return not self.failed
+
+    def render(self, worst, prog):
+        lines = [f"{self.family} at {self.precision}: {self.cases} cases, {self.passed} passed, "
+                 f"{self.acceptable} acceptable, {len(self.failed)} failed"]
+        for case_id in self.failed[:max(worst, 0)]:
+            lines.append(f"  FAILED {case_id}: {prog} run --case {case_id} "
+                         f"--precision {self.precision} -- CMD")
+        lines.append("ok: every case passed or was acceptable" if self.ok
+                     else f"FAILED: {len(self.failed)} of {self.cases} cases")
+        return "\n".join(lines) + "\n"
+
+    def as_dict(self):
+        return {"family": self.family, "precision": self.precision, "cases": self.cases,
+                "passed": self.passed, "acceptable": self.acceptable,
+                "failed": len(self.failed), "failures": self.failed}
+
+    def junit_xml(self):
+        suites = ET.Element("testsuites", name=f"scenery bulk at {self.precision}")
+        suite = ET.SubElement(suites, "testsuite", name=self.family, tests=str(self.cases),
+                              failures=str(len(self.failed)), errors="0", skipped="0")
+        ET.SubElement(suite, "testcase", classname=self.family,
+                      name=f"{self.passed} passed, {self.acceptable} acceptable, of {self.cases}")
+        for case_id in self.failed:
+            case = ET.SubElement(suite, "testcase", classname=self.family, name=case_id)
+            ET.SubElement(case, "failure", message="wrong answer", type="wrong answer").text = \
+                f"run it alone: scenery run --case {case_id} --precision {self.precision} -- CMD"
+        return ET.tostring(suites, encoding="unicode") + "\n"
+
+
+# -- the commands ---------------------------------------------------------------------------
+
+def export(args, prog):
+    """bulk export: the fresh cases drawn and written to --out."""
+    from ..runner.selection import SelectionError, qualified
+    from . import files
+    try:
+        [family] = qualified([args.family], set(fresh.FRESH), unknown_ok=True)
+        fresh.select([family], args.precision)
+    except (fresh.FreshError, SelectionError) as exc:
+        return _usage(exc)
+    serials = range(args.first_serial, args.first_serial + args.count)
+    try:
+        columns = draw(family, args.seed, serials, args.precision)
+    except ValueError as exc:          # an operation whose cases have no columns
+        return _usage(f"--family {family}: {exc}")
+    try:
+        data = files.export(columns, args.out)
+    except OSError as exc:
+        return _usage(f"cannot write {args.out}: {exc}")
+    print(f"wrote {data['count']} fresh cases of {family} at {args.precision} (seed {args.seed}, "
+          f"serials {data['first_serial']} to {data['last_serial']}) to {args.out}: "
+          f"{len(data['columns'])} columns and {files.MANIFEST}")
+    print(f"answer them in {', '.join(a['file'] for a in data['answers'])} and a "
+          f"{files.MANIFEST}, then: {prog} bulk grade {args.out} ANSWERS_DIR")
+    return 0
+
+
+def grade_command(args, prog):
+    """bulk grade: the answers graded against the export, the report printed (and written)."""
+    from . import files
+    columns = files.read(args.export_dir)
+    answers = files.read_answers(args.answers_dir, columns)
+    report = grade(columns, answers)
+    sys.stdout.write(report.render(worst=args.worst, prog=prog))
+    for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
+                             (args.junit, "JUnit XML", report.junit_xml)):
+        if path:
+            try:
+                write_atomically(path, form(), make_parents=False)
+            except OSError as exc:
+                return _usage(f"cannot write the {what} report {path}: {exc}")
+    return 0 if report.ok else 1
