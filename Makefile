@@ -76,6 +76,27 @@ check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formula
 	    -- $(CPP_BUILD)/rounded/driver || status=1; \
 	exit $$status
 
+# -- the same classes over bulk files (spec/09, 'Bulk files'): the batch driver, batch.cc --
+# Built with the same flags as check-cpp; fresh binary32 exports of the random sphere and
+# plane families, answered by the stable and rounded builds and graded by `bulk grade`.
+BULK_COUNT ?= 20000
+.PHONY: check-cpp-bulk
+check-cpp-bulk: $(READY) ## build the C++ batch client and grade its .npy answers to BULK_COUNT=N fresh binary32 sphere and plane cases (SEED=S)
+	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD) batch
+	@status=0; \
+	for family in sphere/random plane/random; do \
+	    export=$(CPP_BUILD)/bulk/$${family/\//-}; \
+	    $(PY) -m conformance bulk export --family $$family --count $(BULK_COUNT) --seed $(SEED) \
+	        --precision binary32 --out $$export || exit 2; \
+	    for build in stable rounded; do \
+	        echo "== $$build batch build, $$family: must pass every case =="; \
+	        $(CPP_BUILD)/$$build/batch $$export $$export-$$build-answers && \
+	        $(PY) -m conformance bulk grade $$export $$export-$$build-answers \
+	            --json $$export-$$build-report.json || status=1; \
+	    done; \
+	done; \
+	exit $$status
+
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --
 # std only, so it builds offline; cargo's output goes to build/rust (git-ignored).
 RUST_BUILD := build/rust

@@ -26,9 +26,12 @@ BUILD ?= $(abspath $(HERE)../../../build/cpp)
 SOURCES := $(addprefix $(HERE),ray.cc plane.cc sphere.cc scene.cc driver.cc)
 HEADERS := $(wildcard $(HERE)*.h)
 ROUNDED_SOURCES := $(SOURCES) $(HERE)rounded.cc
+# The batch driver (batch.cc): the same classes over bulk files (spec/09, 'Bulk files').
+BATCH_SOURCES := $(addprefix $(HERE),ray.cc plane.cc sphere.cc batch.cc)
 
-.PHONY: all clean
+.PHONY: all batch clean
 all: $(BUILD)/lab/driver $(BUILD)/stable/driver $(BUILD)/rounded/driver
+batch: $(BUILD)/stable/batch $(BUILD)/rounded/batch
 
 $(BUILD)/lab/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
 	@mkdir -p $(@D)
@@ -41,6 +44,14 @@ $(BUILD)/stable/driver: $(SOURCES) $(HEADERS) $(HERE)Makefile
 $(BUILD)/rounded/driver: $(ROUNDED_SOURCES) $(HEADERS) $(HERE)Makefile
 	@mkdir -p $(@D)
 	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=2 -o $@ $(ROUNDED_SOURCES)
+
+$(BUILD)/stable/batch: $(BATCH_SOURCES) $(HEADERS) $(HERE)Makefile
+	@mkdir -p $(@D)
+	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=1 -o $@ $(BATCH_SOURCES)
+
+$(BUILD)/rounded/batch: $(BATCH_SOURCES) $(HEADERS) $(HERE)rounded.cc $(HERE)Makefile
+	@mkdir -p $(@D)
+	$(CXX) $(FPFLAGS) $(CXXFLAGS) $(WARNINGS) -DSCENERY_STABLE=2 -o $@ $(BATCH_SOURCES) $(HERE)rounded.cc
 
 clean:
 	rm -rf $(BUILD)/lab $(BUILD)/stable $(BUILD)/rounded
