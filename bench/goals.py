@@ -153,6 +153,26 @@ def generator(rate, ratio, cases):
     ]
 
 
+BULK_FILES_RATE = 300_000
+"""Issue 20's goal for bulk files: fresh cases per second exported, answered by the C++
+batch client and graded, through .npy files."""
+
+
+def bulk_files(rate, undrawn_rate, line_rate, cases):
+    """The bulk files' goal as bench.bulk_files measures it: fresh cases per second through
+    .npy files against the C++ batch client (export + client + grade), and, unbounded, the
+    same without drawing the cases (what the files, the client and the grade cost) and the
+    line-protocol soak's rate on the same cases against the same classes."""
+    return [
+        _record(f"bulk files: fresh cases per second, export + C++ batch client + grade "
+                f"({cases} cases)", rate, ">=", BULK_FILES_RATE),
+        _record("bulk files: the same, the cases' drawing left out (write + client + grade)",
+                undrawn_rate),
+        _record(f"line protocol: fresh cases per second, run --soak against the C++ line "
+                f"driver ({cases} cases, for comparison)", line_rate),
+    ]
+
+
 def verdict(goal):
     """'met' or 'missed' for a goal with a bound, None for a figure without one.
     A value of None (nothing to measure it on) misses, as does a bound of None
