@@ -2,6 +2,7 @@
 whole, the answers directory read with errors naming the file or column, directories
 written atomically."""
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,6 +11,8 @@ from conformance import operations
 from conformance.bulk import files, npy
 from conformance.bulk.columns import expected_answer, fresh_columns
 from conformance.generator import fresh
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")
@@ -148,3 +151,19 @@ def test_serials_must_be_consecutive(tmp_path):
     columns = fresh_columns("plane/random", 1, [1, 3], "binary32")
     with pytest.raises(ValueError, match="consecutive"):
         files.export(columns, tmp_path / "out")
+
+
+def test_spec_09_names_every_field_and_column_of_the_layout(tmp_path):
+    """spec/09's "Bulk files" documents the layout files.py writes: every manifest field of
+    both directories, and every column of a sphere's and a plane's export and answers."""
+    from conformance.sections import section_text
+    text = section_text((ROOT / "spec" / "09-conformance.md").read_text(), "Bulk files")
+    for field in files.MANIFEST_FIELDS + files.ANSWERS_FIELDS:
+        assert f"`{field}`" in text, field
+    for family in ("sphere/random", "plane/random"):
+        data = files.manifest(fresh_columns(family, 1, range(1, 3), "binary32"))
+        for record in data["columns"] + data["answers"]:
+            name = record["name"]
+            assert f"`{name}`" in text or f"`{name[:-1]}0`..`{name[:-1]}2`" in text, name
+    for role, folder in files.ROLES.items():
+        assert f"`{folder}/NAME.npy` | `{role}`" in text

@@ -28,8 +28,8 @@ def add_parser(commands, prog, output_file, wanted, seed, case_count):
         "bulk", help="fresh cases as .npy files for array kernels, and their answers graded",
         description="Write fresh cases as columns of .npy files (numpy's format; C++, Rust, Julia "
                     "and Go read it) with a manifest of each column's meaning, and grade an "
-                    "implementation's answer columns written the same way (spec/09, 'Bulk "
-                    f"files').  Needs numpy: {INSTALL}.",
+                    "implementation's answer columns written the same way "
+                    f"(spec/09, 'Bulk files').  Needs numpy: {INSTALL}.",
         epilog=EPILOG.format(prog=prog), formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = bulk.add_subparsers(dest="bulk_command", required=True, metavar="{export,grade}")
     export = sub.add_parser(

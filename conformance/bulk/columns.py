@@ -1,4 +1,4 @@
-"""Cases as columns: the bulk checker's one form of a batch of cases (spec/09, "Bulk columns").
+"""Cases as columns: the bulk checker's one form of a batch of cases (spec/09, "Bulk files").
 
 A Columns holds one family's cases at one precision as numpy arrays, in the
 operations table's fixed-width layout (operations.Layout): the inputs one row
