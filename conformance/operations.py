@@ -238,6 +238,8 @@ OBJECT_COLUMNS = (Column("kind", "the object's kind: 0 a sphere, 1 a plane (OBJE
 """One object's columns, in the flat line's order."""
 ANSWER_KINDS = ("hits", "scene", "point", "normal", "error", "malformed")
 """An answer's kind (Answer.kind), as the answer column `kind` codes it: its index here."""
+ANSWER_KIND_COLUMN = Column("kind", "the answer's kind: its index in ANSWER_KINDS", "q")
+"""The first answer column of every form, before its form's (answer_columns)."""
 OUTCOME_COLUMNS = (Column("case", "the row of the outcome's case in the batch", "q"),
                    Column("rank", "0: the valid outcome; 1, 2, ...: the acceptable ones", "q"),
                    Column("error", "1: the outcome is an error answer", "q"),
@@ -1012,7 +1014,7 @@ def answer_columns(operation, answers):
     """{name: array} of `answers` (Answer, one per case of a Batch of `operation`, in its
     order): the answer's kind (ANSWER_KINDS) and its form's values."""
     form = OPERATIONS[operation].layout.form
-    columns = (Column("kind", "the answer's kind: its index in ANSWER_KINDS", "q"), *form.answer)
+    columns = (ANSWER_KIND_COLUMN, *form.answer)
     return _columns(columns, [[ANSWER_KINDS.index(a.kind),
                                *(form.answer_row(a) if a.kind == form.kind else _filler(form.answer))]
                               for a in answers])

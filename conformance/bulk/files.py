@@ -69,9 +69,7 @@ class PrefixedIds:
 
 def answer_records(operation):
     """The answer columns of `operation` (operations.Column): its kind, then its form's."""
-    form = OPERATIONS[operation].layout.form
-    return (operations.Column("kind", "the answer's kind: its index in ANSWER_KINDS "
-                                      f"{operations.ANSWER_KINDS}", "q"), *form.answer)
+    return (operations.ANSWER_KIND_COLUMN, *OPERATIONS[operation].layout.form.answer)
 
 
 def column_records(operation, role, names):
