@@ -110,6 +110,10 @@ def test_the_client_reads_numpys_own_files_and_refuses_what_it_cannot_answer(bui
                                   version=(2, 0))
     assert run_batch(builds, "stable", export, tmp_path / "a").returncode == 0
     assert run_batch(builds, "stable", exports["sphere/random"], tmp_path / "b").returncode == 0
+    (tmp_path / "b" / "stray.npy").write_bytes(b"")
+    done = run_batch(builds, "stable", exports["sphere/random"], tmp_path / "b")     # replaced whole
+    assert done.returncode == 0 and not (tmp_path / "b" / "stray.npy").exists(), done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a", "b", "export"]     # no temporary left
     for name in ("kind", "count", "value0", "value1"):
         assert (tmp_path / "a" / f"{name}.npy").read_bytes() == (tmp_path / "b" / f"{name}.npy").read_bytes()
         assert np.load(tmp_path / "a" / f"{name}.npy").shape == (COUNT,)

@@ -452,7 +452,8 @@ void writeAnswers(const fs::path &out, const Json &manifest, const Answers &a) {
         bool ours = fs::is_directory(out) && fs::exists(out / "manifest.json");
         if (ours) {
             try {
-                const Json *format = readJson(out / "manifest.json").find("format");
+                Json found = readJson(out / "manifest.json");
+                const Json *format = found.find("format");
                 ours = format && format->text == "scenery-bulk-answers";
             } catch (const Failure &) {
                 ours = false;
