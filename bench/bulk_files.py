@@ -34,14 +34,14 @@ from . import goals, measure
 
 ROOT = Path(__file__).resolve().parent.parent
 CPP = ROOT / "conformance" / "clients" / "cpp"
-BUILD = ROOT / "build" / "cpp"
 
 
-def build_clients():
-    """The stable build's batch client and line driver, made as `make check-cpp-bulk` makes them."""
-    subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={BUILD}", "batch",
-                    str(BUILD / "stable" / "driver")], check=True)
-    return BUILD / "stable" / "batch", BUILD / "stable" / "driver"
+def build_clients(build):
+    """The stable build's batch client and line driver under `build`, made as
+    `make check-cpp-bulk` makes them."""
+    subprocess.run(["make", "-s", "-C", str(CPP), f"BUILD={build}", "batch",
+                    str(build / "stable" / "driver")], check=True)
+    return build / "stable" / "batch", build / "stable" / "driver"
 
 
 def through_files(family, count, seed, batch, work):
@@ -80,13 +80,15 @@ def main(argv=None):
     parser.add_argument("--family", action="append", default=[], metavar="F",
                         help="a sphere or plane family, repeatable (default: sphere/random and plane/random)")
     parser.add_argument("--json", type=Path, default=ROOT / "build" / "bench" / "bulk_files.json")
+    parser.add_argument("--build", type=Path, default=ROOT / "build" / "cpp",
+                        help="where the C++ client is built (default: %(default)s)")
     args = parser.parse_args(argv)
     families = args.family or ["sphere/random", "plane/random"]
-    batch, driver = build_clients()
+    batch, driver = build_clients(args.build.resolve())
     rows, ok = [], True
     total_files = total_lines = total_draw = 0.0
     for family in families:
-        with tempfile.TemporaryDirectory(dir=ROOT / "build") as work:
+        with tempfile.TemporaryDirectory() as work:
             seconds, report = through_files(family, args.count, args.seed, batch, Path(work))
         line_seconds, done = through_lines(family, args.count, args.seed, driver)
         files_seconds = sum(seconds.values())

@@ -138,3 +138,17 @@ def test_the_client_reads_numpys_own_files_and_refuses_what_it_cannot_answer(bui
     done = run_batch(builds, "stable", exports["plane/random"], mine)
     assert done.returncode == 2 and "give a new one" in done.stderr
     assert (mine / "notes.txt").read_text() == "keep"
+
+
+def test_the_benchmark_runs_both_paths_and_says_met_or_missed(builds, tmp_path, capsys):
+    """bench/bulk_files.py on a few cases: both paths pass, the goal is printed met or missed
+    (the rate itself is not a test's business)."""
+    from bench import bulk_files, goals
+    out = tmp_path / "bench.json"
+    assert bulk_files.main(["--count", "30", "--family", "plane/random", "--json", str(out),
+                            "--build", str(builds)]) == 0
+    result = json.loads(out.read_text())
+    assert [r["failed"] for r in result["rows"]] == [0] and result["rows"][0]["line_status"] == 0
+    decided = [g for g in result["goals"] if g["op"]]
+    assert len(decided) == 1 and decided[0]["bound"] == goals.BULK_FILES_RATE
+    assert goals.verdict(decided[0]) in capsys.readouterr().out
