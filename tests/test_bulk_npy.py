@@ -120,3 +120,21 @@ def test_the_writer_refuses_what_a_bulk_column_cannot_be(tmp_path):
         npy.write(path, b"1234567", descr="<f8")
     with pytest.raises(ValueError, match="'<f4'"):
         npy.header("<f4", 1)
+
+
+def test_writing_and_reading_needs_no_numpy(tmp_path):
+    """The module is standard library only: with numpy unimportable it writes and reads a
+    column, which numpy (here) loads as written."""
+    import subprocess
+    import sys
+    from pathlib import Path
+    path = tmp_path / "a.npy"
+    code = ("import sys; sys.modules['numpy'] = None\n"
+            "from array import array\n"
+            "from conformance.bulk import npy\n"
+            f"npy.write({str(path)!r}, array('q', [5, -6, 7]))\n"
+            f"assert list(npy.read({str(path)!r}, descr='<i8', length=3)) == [5, -6, 7]\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=Path(__file__).resolve().parent.parent)
+    assert done.returncode == 0, done.stderr
+    assert np.load(path).tolist() == [5, -6, 7]
