@@ -97,3 +97,19 @@ def test_help_explains_the_layout():
     assert done.returncode == 0
     for words in ("manifest.json", "inputs/NAME.npy", "'<f8'", "scenery-bulk-answers", "spec/09"):
         assert words in done.stdout
+
+
+def test_a_scene_export_graded_with_its_exact_answers_passes(tmp_path, capsys):
+    out = tmp_path / "scenes"
+    assert main(["bulk", "export", "--family", "scene/room", "--count", "20", "--out", str(out)],
+                prog="scenery") == 0
+    columns = files.read(out)
+    files.write_answers(answers_of(columns), columns, tmp_path / "answers")
+    assert main(["bulk", "grade", str(out), str(tmp_path / "answers")], prog="scenery") == 0
+    assert "20 cases, 20 passed" in capsys.readouterr().out
+
+
+def test_an_operation_without_columns_is_refused(tmp_path, capsys):
+    assert main(["bulk", "export", "--family", "point_at/random", "--count", "2", "--out",
+                 str(tmp_path / "x")], prog="scenery") == 2
+    assert "--family point_at/random: operation 'point_at' has no bulk columns" in capsys.readouterr().err

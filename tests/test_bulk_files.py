@@ -2,6 +2,7 @@
 whole, the answers directory read with errors naming the file or column, directories
 written atomically."""
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +28,8 @@ def same(a, b):
 
 
 @pytest.mark.parametrize("family, precision", [("sphere/random", "binary32"),
-                                               ("plane/random", "binary64")])
+                                               ("plane/random", "binary64"),
+                                               ("scene/room", "binary64")])
 def test_an_export_reads_back_as_the_same_columns(tmp_path, family, precision):
     columns = fresh_columns(family, 3, range(1, 31), precision)
     files.export(columns, tmp_path / "out")
@@ -160,10 +162,12 @@ def test_spec_09_names_every_field_and_column_of_the_layout(tmp_path):
     text = section_text((ROOT / "spec" / "09-conformance.md").read_text(), "Bulk files")
     for field in files.MANIFEST_FIELDS + files.ANSWERS_FIELDS:
         assert f"`{field}`" in text, field
-    for family in ("sphere/random", "plane/random"):
-        data = files.manifest(fresh_columns(family, 1, range(1, 3), "binary32"))
+    for family in ("sphere/random", "plane/random", "scene/room"):
+        data = files.manifest(fresh_columns(family, 1, range(1, 3), "binary64"))
         for record in data["columns"] + data["answers"]:
-            name = record["name"]
-            assert f"`{name}`" in text or f"`{name[:-1]}0`..`{name[:-1]}2`" in text, name
+            name = re.sub(r"^object\d+_", "objectK_", record["name"])
+            ranged = re.sub(r"\d$", "", name)
+            assert f"`{name}`" in text or f"`{ranged}0`..`{ranged}{2 if 'shape' not in name else 3}`" \
+                in text, name
     for role, folder in files.ROLES.items():
         assert f"`{folder}/NAME.npy` | `{role}`" in text
