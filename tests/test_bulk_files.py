@@ -115,6 +115,12 @@ def test_a_damaged_export_is_named(tmp_path, spheres):
     (tmp_path / "out" / "outcomes" / "t_hi1.npy").unlink()
     with pytest.raises(files.BulkFileError, match="column t_hi1: .*outcomes/t_hi1.npy is missing"):
         files.read(tmp_path / "out")
+    files.export(spheres, tmp_path / "out")
+    data = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    data["columns"] = [r for r in data["columns"] if r["name"] != "radius"]
+    (tmp_path / "out" / "manifest.json").write_text(json.dumps(data))
+    with pytest.raises(files.BulkFileError, match="no record of the input column.s. radius"):
+        files.read(tmp_path / "out")
     (tmp_path / "out" / "manifest.json").write_text("{")
     with pytest.raises(files.BulkFileError, match="cannot be read as JSON"):
         files.read(tmp_path / "out")

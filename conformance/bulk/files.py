@@ -204,6 +204,11 @@ def read(directory):
                                 f"has role {role!r}, not one of {', '.join(ROLES)}")
         length = data["outcome_count"] if role == "outcome" else data["count"]
         arrays[role][record["name"]] = _column(directory, record, length)
+    for role, found in arrays.items():
+        missing = [n for n in column_records(operation, role, list(found)) if n not in found]
+        if missing:
+            raise BulkFileError(f"{Path(directory) / MANIFEST} has no record of the {role} "
+                                f"column(s) {', '.join(missing)}")
     serials = np.arange(data["first_serial"], data["last_serial"] + 1, dtype=np.int64)
     if len(serials) != data["count"]:
         raise BulkFileError(f"{Path(directory) / MANIFEST}: serials {data['first_serial']} to "
