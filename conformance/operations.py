@@ -374,6 +374,11 @@ class PointForm:
     answer = _numbers("point", "the point, coordinate", 3)
 
     @staticmethod
+    def expected_answer(expected):
+        """The exact answer (the expected tree) as an Answer of this form."""
+        return Answer("point", 0, "", point=tuple(expected["point"]))
+
+    @staticmethod
     def outcome_row(outcome, precision, model):
         return [e for iv in outcome["point"] for e in _ends(iv)]
 
@@ -393,6 +398,11 @@ class NormalForm:
     outcome = (*_bounds("normal", "the unit normal, coordinate", 3),
                Column("unit_room", "how far from 1 the normal's length may be (unit_room)", "d"))
     answer = _numbers("normal", "the normal, coordinate", 3)
+
+    @staticmethod
+    def expected_answer(expected):
+        """The exact answer (the expected tree) as an Answer of this form."""
+        return Answer("normal", 0, "", normal=tuple(expected["normal"]))
 
     @staticmethod
     def outcome_row(outcome, precision, model):

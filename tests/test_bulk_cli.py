@@ -29,9 +29,17 @@ def answers_of(columns, change=None):
     return answers
 
 
-def test_the_export_is_the_fresh_cases(exported):
+def test_the_export_is_the_bulk_cases(exported):
+    """A bulk family exports its bulk cases (ids pSEED-SERIAL), the columns bulk.draw gives."""
+    from conformance.bulk import api
     columns = files.read(exported)
-    assert columns.ids()[:2] == ["sphere/random/s9-1", "sphere/random/s9-2"] and len(columns) == 60
+    assert columns.ids()[:2] == ["sphere/random/p9-1", "sphere/random/p9-2"] and len(columns) == 60
+    drawn = api.draw("sphere/random", 60, seed=9, precision=columns.precision, fast=False)
+    for table in ("inputs", "expected", "outcomes"):
+        mine, theirs = getattr(columns, table), getattr(drawn, table)
+        assert mine.keys() == theirs.keys()
+        for name in mine:
+            assert np.array_equal(mine[name], theirs[name], equal_nan=True), (table, name)
 
 
 def test_the_exact_answers_pass(exported, tmp_path, capsys):
@@ -109,7 +117,10 @@ def test_a_scene_export_graded_with_its_exact_answers_passes(tmp_path, capsys):
     assert "20 cases, 20 passed" in capsys.readouterr().out
 
 
-def test_an_operation_without_columns_is_refused(tmp_path, capsys):
-    assert main(["bulk", "export", "--family", "point_at/random", "--count", "2", "--out",
-                 str(tmp_path / "x")], prog="scenery") == 2
-    assert "--family point_at/random: operation 'point_at' has no bulk columns" in capsys.readouterr().err
+def test_every_operation_with_columns_exports(tmp_path, capsys):
+    """point_at and normal_at have no bulk draw: their fresh cases, built exactly, export."""
+    for family in ("point_at/random", "normal_at/random"):
+        assert main(["bulk", "export", "--family", family, "--count", "2", "--out",
+                     str(tmp_path / family.replace("/", "-"))], prog="scenery") == 0
+        columns = files.read(tmp_path / family.replace("/", "-"))
+        assert columns.ids() == [f"{family}/s0-1", f"{family}/s0-2"]

@@ -75,8 +75,7 @@ def test_the_batch_answers_are_the_line_drivers(builds, exports, tmp_path, famil
     assert run_batch(builds, "stable", exports[family], tmp_path / "answers").returncode == 0
     columns = files.read(exports[family])
     answers = files.read_answers(tmp_path / "answers", columns)
-    drawn = fresh.FRESH[family]
-    cases = [fresh.case_object(drawn, 2026, int(s)) for s in columns.serials]
+    cases = [fresh.regenerate(case_id) for case_id in columns.ids()]
     suite = Suite("fresh")
     suite.cases = {c.id: c for c in cases}
     suite.generator_version, suite.suite_version, suite.digest = "", "", "(fresh cases)"

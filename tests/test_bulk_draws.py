@@ -186,7 +186,7 @@ def test_the_checker_regenerates_bulk_cases_without_numpy():
 
 
 def test_without_numpy_the_bulk_checker_says_what_to_install():
-    done = run_without_numpy("import conformance.bulk")
+    done = run_without_numpy("import conformance.bulk; conformance.bulk.draw")
     assert done.returncode == 1
     assert "needs numpy: pip install 'scenery[bulk]'" in done.stderr.splitlines()[-1]
 

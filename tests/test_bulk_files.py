@@ -10,7 +10,7 @@ import pytest
 
 from conformance import operations
 from conformance.bulk import files, npy
-from conformance.bulk.columns import expected_answer, fresh_columns
+from conformance.bulk.columns import fresh_columns
 from conformance.generator import fresh
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -65,7 +65,7 @@ def test_the_manifest_names_every_column_with_its_meaning(tmp_path, spheres):
 
 
 def test_answers_round_trip(tmp_path, spheres):
-    exact = operations.answer_columns("sphere", [expected_answer("sphere", {"count": 0})] * 40)
+    exact = operations.answer_columns("sphere", [operations.OPERATIONS["sphere"].layout.form.expected_answer({"count": 0})] * 40)
     files.write_answers(exact, spheres, tmp_path / "answers", implementation="no hits")
     back = files.read_answers(tmp_path / "answers", spheres)
     assert list(back) == ["kind", "count", "value0", "value1"]

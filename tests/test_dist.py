@@ -247,7 +247,7 @@ def test_every_installed_module_imports_with_the_standard_library_alone(installe
               "        importlib.import_module(m.name)   # __main__ runs: --help below\n")
     done = subprocess.run([python, "-c", script], capture_output=True, text=True, cwd=installed[2].parent)
     assert done.returncode == 0, done.stderr[-2000:]
-    done = subprocess.run([python, "-c", "import scenery.bulk"], capture_output=True, text=True,
+    done = subprocess.run([python, "-c", "import scenery.bulk; scenery.bulk.draw"], capture_output=True, text=True,
                           cwd=installed[2].parent)
     assert done.returncode == 1 and "pip install 'scenery[bulk]'" in done.stderr, done.stderr[-2000:]
     for main in ("scenery", "scenery.generator"):

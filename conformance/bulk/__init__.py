@@ -6,13 +6,12 @@ kernels/ holds the batch evaluators: the reference's equations over arrays
 numpy and compiled with Dr.Jit; the bulk checker's expected values come from
 the rounds-once ones.
 
-draw (api.py) draws a family's bulk cases as columns.Columns.
+draw (api.py) draws a family's bulk cases as columns.Columns.  The package imports
+without numpy (the runner's `bulk` command and the .npy files need none); its entry
+points say what to install where numpy is missing.
 """
-try:
-    import numpy    # only to say, before any module here needs it, what to install
-except ModuleNotFoundError as exc:
-    raise ModuleNotFoundError("scenery's bulk checker needs numpy: pip install 'scenery[bulk]' "
-                              "(Dr.Jit optional)", name=exc.name) from exc
+INSTALL = "pip install 'scenery[bulk]'"
+"""What to run where numpy is missing."""
 
 ENTRY_POINTS = {"draw": "api"}
 """The package's public functions, by the module that defines each: imported when first
@@ -22,5 +21,10 @@ used, so that importing the kernels alone does not import the generator."""
 def __getattr__(name):
     if name in ENTRY_POINTS:
         from importlib import import_module
+        try:
+            import numpy    # noqa: F401  (only to say, before a module here needs it, what to install)
+        except ModuleNotFoundError as exc:
+            raise ModuleNotFoundError(f"scenery's bulk checker needs numpy: {INSTALL} "
+                                      f"(Dr.Jit optional)", name=exc.name) from exc
         return getattr(import_module(f".{ENTRY_POINTS[name]}", __name__), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

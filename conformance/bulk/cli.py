@@ -18,7 +18,7 @@ from ..files import write_atomically
 from ..generator import fresh
 from ..precision import NAMES as PRECISIONS
 
-INSTALL = "pip install 'scenery[bulk]'"
+from . import INSTALL
 
 
 def add_parser(commands, prog, output_file, wanted, seed, case_count):
