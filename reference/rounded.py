@@ -145,6 +145,86 @@ class Scaled:
         return 8 * U * kappa
 
 
+def binary32_stable_roots(P, D, C, r):
+    """(near, far): chapter 5's stable roots for the direction as given, every
+    operation rounded to binary32 (round32 of a binary64 operation on binary32
+    operands is the binary32 operation: 53 >= 2 * 24 + 2), or None for a miss, a
+    tangent or a P - C that overflows binary32."""
+    def dot(u, w):
+        return round32(round32(round32(u[0] * w[0]) + round32(u[1] * w[1]))
+                       + round32(u[2] * w[2]))
+    f = [round32(p - c) for p, c in zip(P, C)]
+    if not all(math.isfinite(x) for x in f):
+        return None
+    e, s = exponent(*D), exponent(*f, r)
+    D = [round32(math.ldexp(x, -e)) for x in D]
+    f, r = [round32(math.ldexp(x, -s)) for x in f], round32(math.ldexp(r, -s))
+    a, b = dot(D, D), round32(2 * dot(f, D))
+    c = round32(dot(f, f) - round32(r * r))
+    h = round32(b / round32(2 * a))
+    l = [round32(x - round32(d * h)) for x, d in zip(f, D)]
+    l_len = round32(math.sqrt(dot(l, l)))
+    discrim = round32(round32(round32(4 * a) * round32(r + l_len)) * round32(r - l_len))
+    if not discrim > 0:
+        return None
+    q = round32(-0.5 * round32(b + math.copysign(round32(math.sqrt(discrim)), b)))
+    t0, t1 = round32(q / a), round32(c / q)
+    return tuple(round32(math.ldexp(t, s - e)) for t in sorted((t0, t1)))
+
+
+def binary32_cell(v):
+    """(m_lo, m_hi): the binary32 midpoints either side of the binary32 v != 0,
+    increasing, as binary64 numbers (25 significant bits: exact)."""
+    bits = struct.unpack("<I", struct.pack("<f", abs(v)))[0]
+    below, above = (struct.unpack("<f", struct.pack("<I", b))[0] for b in (bits - 1, bits + 1))
+    lo, hi = (abs(v) + below) * 0.5, (abs(v) + above) * 0.5
+    return (lo, hi) if v > 0 else (-hi, -lo)
+
+
+def certified_residual(f, x, r_square, m):
+    """(g, bound): g(m) = |f + x m|^2 - r^2 in binary64 and 2**-48 S, a bound of
+    its error there and, for m the cell's end farther from 0, at the other end."""
+    p = [xi * m for xi in x]
+    w = [fi + pi for fi, pi in zip(f, p)]
+    g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+    A = [abs(fi) + abs(pi) for fi, pi in zip(f, p)]
+    return g, 2.0 ** -48 * (((A[0] * A[0] + A[1] * A[1]) + A[2] * A[2]) + r_square)
+
+
+def binary32_roots(P, D, C, r, normalize):
+    """[near, far] each the exact root rounded once to binary32, certified by
+    the signs of the residual at its cell's ends, or None (the next rung)."""
+    stable = binary32_stable_roots(P, D, C, r)
+    if stable is None or not all(math.isfinite(t) for t in stable):
+        return None
+    f = [p - c for p, c in zip(P, C)]
+    r_square = r * r
+    if normalize:
+        n = math.sqrt((D[0] * D[0] + D[1] * D[1]) + D[2] * D[2])
+        x = [d / n for d in D]
+    else:
+        n, x = 1.0, list(D)
+    roots = []
+    for sign, tau in zip((1, -1), stable):        # g falls through the near root
+        w = [fi + di * tau for fi, di in zip(f, D)]
+        g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+        slope = 2 * ((w[0] * D[0] + w[1] * D[1]) + w[2] * D[2])
+        if slope == 0:
+            return None
+        v = round32((tau - g / slope) * n)
+        if not 2.0 ** -125 <= abs(v) < math.inf:
+            return None
+        lo, hi = binary32_cell(v)
+        outer = hi if v > 0 else lo
+        g_outer, bound = certified_residual(f, x, r_square, outer)
+        g_inner, _ = certified_residual(f, x, r_square, lo if v > 0 else hi)
+        g_lo, g_hi = (g_inner, g_outer) if v > 0 else (g_outer, g_inner)
+        if not (sign * g_lo > bound and sign * g_hi < -bound):
+            return None
+        roots.append(v)
+    return roots
+
+
 def residual(f, f_error, D, r, tau):
     """(g, W): g = |f + f_error + D tau|^2 - r^2 in double-word arithmetic, and
     the largest |w_i| of w = f + D tau."""
@@ -323,14 +403,20 @@ def sphere_inputs(center, radius, precision):
     return C, r
 
 
-def rounded_roots(P, D, C, r, normalize, precision):
+def rounded_roots(P, D, C, r, normalize, precision, binary32_rung=True):
     """(roots, rung): the real roots of the checked inputs, increasing, each rounded
-    once to `precision` (-inf for a negative one), and the rung that settled them."""
+    once to `precision` (-inf for a negative one), and the rung that settled them.
+    binary32_rung=False climbs the ladder without the binary32 rung (the C++
+    client's rounded build has not taken it up: its rungs are compared so)."""
     attempts = [("double-word", lambda: refined_roots(P, D, C, r, normalize))]
     if precision == "binary32":
         unit = normalized(D, "direction") if normalize else D
         attempts.insert(0, ("binary64", lambda: binary64_roots(P, unit, C, r)))
     if all(math.isfinite(x) for x in P - C):
+        if precision == "binary32" and binary32_rung:
+            roots = binary32_roots(P, D, C, r, normalize)
+            if roots is not None:
+                return roots, "binary32"
         for rung, attempt in attempts:
             roots = attempt()
             if roots is not None:
@@ -342,7 +428,7 @@ def rounded_roots(P, D, C, r, normalize, precision):
 
 def solve(origin, direction, center, radius, normalize=True, precision="binary64"):
     """((count, t1, t2), rung): the roots rounded once to `precision`, and which
-    rung settled them: "binary64", "double-word" or "exact"."""
+    rung settled them: "binary32", "binary64", "double-word" or "exact"."""
     _precision(precision)
     P, D = _ray_inputs(origin, direction, normalize, precision)
     C, r = sphere_inputs(center, radius, precision)

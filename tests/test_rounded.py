@@ -115,15 +115,18 @@ def test_the_rung_numbers_chapter_12_quotes(vectors):
     closest, every = errors(vectors, "binary32")
     quoted = [f"{closest.max():.4f} ulp", f"p99 {np.percentile(closest, 99):.4f}",
               f"median {np.median(closest):.4f}", f"every root within {every.max():.4f}"]
-    rungs = {}
+    rungs, rungs_unflagged = {}, {}
     for precision in PRECISIONS:
         cases, _, reference, _ = vectors[precision]
         unflagged = [rung for c, (_, rung) in zip(cases, reference) if not ILL_CONDITIONED & set(c.flags)]
+        rungs_unflagged[precision] = unflagged
         every_rung = [rung for _, rung in reference]
         rungs[precision] = (len(unflagged), unflagged.count("exact"), len(every_rung),
                             [every_rung.count(name) for name in batch.RUNGS])
     n, exact, total, counts = rungs["binary32"]
+    first = rungs_unflagged["binary32"].count("binary32")
     quoted += [f"{100 * (n - exact) / n:.1f} % of the unflagged cases ({n - exact:,} of {n:,})",
+               f"tried first, {100 * first / n:.1f} % of them",
                f"the other {100 * exact / n:.1f} %", f"over all {total:,} cases, "
                + " / ".join(f"{k:,}" for k in counts)]
     n, exact, total, counts = rungs["binary64"]
@@ -167,7 +170,7 @@ def test_numpy_evaluator_over_many_slices(precision):
                                bool(normalize[i]), precision)
               != ((int(count[i]), float(t1[i]), float(t2[i])), batch.RUNGS[codes[i]])]
     assert differ == []
-    assert set(codes[list(sample)]) >= {0 if precision == "binary32" else 1, 2}
+    assert set(codes[list(sample)]) >= ({0, 2, 3} if precision == "binary32" else {1, 2})
 
 
 def test_a_tie_rounds_to_even_and_merges():

@@ -134,10 +134,20 @@ def test_rounded_build_is_the_rounds_once_reference(cpp_drivers, committed_suite
     assert differ == [], differ[:5]
     if not exact:
         rungs = dict(line.split()[1:] for line in stderr.splitlines() if line.startswith("rung "))
+        # The C++ build climbs spec/15's ladder without its binary32 rung (not ported)
         wrong = [(c.id, rungs.get(c.id), path) for c, (_, path) in zip(spheres, solved)
-                 if rungs.get(c.id) != path]
+                 if rungs.get(c.id) != (path if path != "binary32" else without_binary32_rung(c))]
         assert wrong == [], wrong[:5]
         assert set(rungs.values()) == {"binary64", "double-word", "exact"}
+
+
+def without_binary32_rung(case):
+    """The rung reference/rounded.py settles a binary32 sphere case on without its binary32 rung."""
+    from reference import rounded
+    ray, sphere = case.input["ray"], case.input["sphere"]
+    P, D = (rounded.binary32_vector(ray[k], k) for k in ("origin", "direction"))
+    C, r = rounded.sphere_inputs(sphere["center"], sphere["radius"], "binary32")
+    return rounded.rounded_roots(P, D, C, r, ray["normalize"], "binary32", binary32_rung=False)[1]
 
 
 def hard_lines(rng):

@@ -289,6 +289,14 @@ def _flush_safe(T, P, D, C, r, D_big, f_big, f, squares):
 def kernel_stable(T, P, D, C, r):
     """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
     rays it does not cover, which _redo_rare recomputes."""
+    near, far, hit, tangent, covered, _ = stable_roots(T, P, D, C, r)
+    return lab_convention(T, near, far, hit, hit & ~tangent), ~covered
+
+
+def stable_roots(T, P, D, C, r):
+    """(near, far, hit, tangent, covered, (e, s)): kernel_stable's roots before
+    the lab's conventions, `covered` where they are the calling thread's bits
+    (the others: see kernel_stable), e and s the scale factors' exponents."""
     f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
     D_big = largest([dr.abs(c) for c in D])
     f_big = largest([dr.abs(c) for c in f] + [r])
@@ -310,7 +318,7 @@ def kernel_stable(T, P, D, C, r):
                                               tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
     safe = _flush_safe(T, P, D, C, r, D_big, f_big, f, squares)
-    return lab_convention(T, near * back, far * back, hit, hit & ~tangent), ~(common & safe)
+    return near * back, far * back, hit, tangent, common & safe, (e, s)
 
 
 def kernel_stable_rare(T, P, D, C, r):

@@ -47,13 +47,16 @@ import drjit as dr
 import numpy as np
 from drjit import llvm
 
-from . import rounds_once as slow
-from .jit import dot, lab_convention, largest, types
+from . import rounds_once as slow, rounds_once32
+from .jit import dot, lab_convention, largest, stable_roots, types
 from .vector import hypot_steps
 
 U = 2.0 ** -53
-CODE = {"binary32": 0, "binary64": 1}
-"""The rung the kernel stands for, as a code of conformance.bulk.kernels.rounds_once.RUNGS."""
+CODE = {"binary32": 3, "binary64": 1}
+"""The rung the kernel stands for, as a code of conformance.bulk.kernels.rounds_once.RUNGS
+(binary32 answers: the binary32 rung; the lanes it leaves take kernel_binary32, the
+binary64 rung, code BINARY64_RUNG, then numpy)."""
+BINARY64_RUNG = 0
 
 
 # -- error-free transformations (spec/15, "Binary64 answers: one Newton step on an exact residual")
@@ -241,6 +244,82 @@ def kernel_binary32(P, D, C, r, normalize):
     return lab_convention(types(np.float32), *answers, hit, hit), ~settled
 
 
+# -- binary32 answers, mostly in binary32 (spec/15, reference.rounded.binary32_roots)
+
+BINARY32_LEAST_EXPONENT = -96
+"""The binary32 rung's lanes have both scale exponents e, s at least this: with
+_flush_safe's 2**-29 spread, every nonzero D_i and r is then a normal binary32
+number, which a flushing thread converts to Float64 as it is."""
+
+
+def _cell(v):
+    """rounds_once32.cell: the binary32 midpoints either side of v, as Float64."""
+    big = dr.abs(v)
+    bits = dr.reinterpret_array(llvm.UInt32, big)
+    below = llvm.Float64(dr.reinterpret_array(llvm.Float32, bits - 1))
+    above = llvm.Float64(dr.reinterpret_array(llvm.Float32, bits + 1))
+    big = llvm.Float64(big)
+    lo, hi = (big + below) * 0.5, (big + above) * 0.5
+    positive = v > 0
+    return dr.select(positive, lo, -hi), dr.select(positive, hi, -lo)
+
+
+def _certified_residual(f, x, r_square, m, with_bound):
+    """rounds_once32.certified_residual: (g, bound), the bound only if asked for."""
+    p = [xi * m for xi in x]
+    w = [fi + pi for fi, pi in zip(f, p)]
+    g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+    if not with_bound:
+        return g, None
+    A = [dr.abs(fi) + dr.abs(pi) for fi, pi in zip(f, p)]
+    return g, rounds_once32.BOUND * (((A[0] * A[0] + A[1] * A[1]) + A[2] * A[2]) + r_square)
+
+
+def kernel_binary32_rung(P, D, C, r, normalize):
+    """((count, t1, t2), settled, covered) for Float32 inputs: the binary32 rung.
+    `covered`: the lanes whose every value is the calling thread's (the stable
+    binary32 roots on jit's common path, inputs normal or 0: see
+    BINARY32_LEAST_EXPONENT; the binary64 values of the rest are never
+    subnormal, spec/12); `settled`: covered lanes the rung settles, whose
+    answers are the reference's."""
+    T = types(np.float32)
+    near, far, hit, tangent, covered, (e, s) = stable_roots(T, P, D, C, r)
+    covered &= (e >= BINARY32_LEAST_EXPONENT) & (s >= BINARY32_LEAST_EXPONENT)
+    ok = hit & ~tangent & dr.isfinite(near) & dr.isfinite(far)
+    P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
+    r = llvm.Float64(r)
+    f = tuple(P[i] - C[i] for i in range(3))
+    r_square = r * r
+    if normalize is False:
+        n, x = None, D
+    else:
+        n = dr.sqrt(dot(D, D))
+        unit = tuple(d / n for d in D)
+        if normalize is True:
+            x = unit
+        else:
+            x = tuple(dr.select(normalize, u, d) for u, d in zip(unit, D))
+            n = dr.select(normalize, n, 1.0)
+    answers = []
+    for sign, tau in ((1.0, near), (-1.0, far)):
+        tau = llvm.Float64(tau)
+        w = [fi + di * tau for fi, di in zip(f, D)]
+        g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+        slope = 2.0 * dot(w, D)
+        t = tau - g / slope
+        v = llvm.Float32(t if n is None else t * n)
+        big = dr.abs(v)
+        ok &= (big >= rounds_once32.LEAST) & (big < np.inf)
+        lo, hi = _cell(v)
+        positive = v > 0
+        g_outer, bound = _certified_residual(f, x, r_square, dr.select(positive, hi, lo), True)
+        g_inner, _ = _certified_residual(f, x, r_square, dr.select(positive, lo, hi), False)
+        g_lo, g_hi = dr.select(positive, g_inner, g_outer), dr.select(positive, g_outer, g_inner)
+        ok &= (sign * g_lo > bound) & (sign * g_hi < -bound)
+        answers.append(v)
+    return lab_convention(T, *answers, ok, ok), ok & covered, covered
+
+
 # -- binary64 answers: one Newton step on a double-word residual ---------------
 
 def residual(f, f_error, D, r_square, tau):
@@ -357,12 +436,49 @@ def intersections(precision, P, D, C, r, normalize):
     (codes of conformance.bulk.kernels.rounds_once.RUNGS; the kernel settled the others, with
     code CODE[precision])."""
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
-        result, todo = KERNELS[precision](P, D, C, r, normalize)
-        dr.eval(*result, todo)
+        if precision == "binary32":
+            result, todo, again = _binary32_ladder(P, D, C, r, normalize)
+        else:
+            result, todo = KERNELS[precision](P, D, C, r, normalize)
+            dr.eval(*result, todo)
+            again = np.zeros(0, np.int64)
     index = dr.compress(todo) if dr.any(todo) else None
     if index is None:
-        return result, (np.zeros(0, np.int64), np.zeros(0, np.int8))
-    return _fallback(result, index, precision, P, D, C, r, normalize)
+        answered = (np.zeros(0, np.int64), np.zeros(0, np.int8))
+    else:
+        result, answered = _fallback(result, index, precision, P, D, C, r, normalize)
+    # the lanes the binary64 rung settled after the binary32 rung left them
+    again = np.setdiff1d(again, answered[0], assume_unique=True)
+    return result, (np.concatenate([answered[0], again]),
+                    np.concatenate([answered[1], np.full(len(again), BINARY64_RUNG, np.int8)]))
+
+
+def _gather(x, index):
+    return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
+
+
+def _binary32_ladder(P, D, C, r, normalize):
+    """(result, todo, again): the binary32 rung on every lane; the binary64 rung
+    (kernel_binary32) on the lanes it covered but did not settle, `again`
+    (numpy indices); todo, the lanes left to numpy: those the binary32 rung
+    did not cover (numpy's binary32 rung may settle them: the reference's rung)
+    and those neither settled."""
+    result, settled, covered = kernel_binary32_rung(P, D, C, r, normalize)
+    retry = covered & ~settled
+    dr.eval(*result, settled, covered, retry)
+    todo = ~covered
+    if not dr.any(retry):
+        return result, todo, np.zeros(0, np.int64)
+    index = dr.compress(retry)
+    flags = normalize if isinstance(normalize, bool) else dr.gather(llvm.Bool, normalize, index)
+    args = tuple(tuple(_gather(c, index) for c in v) for v in (P, D, C))
+    second, left = kernel_binary32(*args, _gather(r, index), flags)
+    dr.eval(*second, left)
+    for target, value in zip(result, second):
+        dr.scatter(target, value, index)
+    dr.scatter(todo, left, index)
+    dr.eval(*result, todo)
+    return result, todo, np.array(index, dtype=np.int64)
 
 
 def _fallback(result, index, precision, P, D, C, r, normalize):

@@ -19,14 +19,15 @@ from reference import rounded as reference
 from reference.sphere import lab_convention as reference_convention
 from reference.vector import Vec3
 
-from . import chunks
+from . import chunks, rounds_once32
 from .sphere import check_rays, check_spheres, lab_convention, rays, spheres
 from .vector import components, dot, exponent, ldexp, normalized, scaled, \
     split_exponent, unscale
 
 U = 2.0 ** -53
-RUNGS = ("binary64", "double-word", "exact")
-"""The rung that settled a ray, by its code in the `rung` array (reference.rounded.solve's names)."""
+RUNGS = ("binary64", "double-word", "exact", "binary32")
+"""The rung that settled a ray, by its code in the `rung` array (reference.rounded.solve's names;
+"binary32", tried first for binary32 answers, came last and took the next code)."""
 
 
 def intersections_binary32(P, D, C, r, normalize=True):
@@ -82,6 +83,7 @@ def kernel(P, D, C, r, normalize, precision):
     Pc, Dc, Cc = components(P), components(D), components(C)
     rungs = []
     if precision == "binary32":
+        rungs.append((3, lambda: rounds_once32.binary32_roots(Pc, Dc, Cc, r, normalize)))
         # (the norm, CPython's hypot step for step, is dear: only where asked for)
         unit = np.where(normalize[:, None], np.stack(normalized(Dc), axis=-1), D) \
             if normalize.any() else D
@@ -90,8 +92,12 @@ def kernel(P, D, C, r, normalize, precision):
     for code, attempt in rungs:
         if not (todo & fast).any():
             break
-        decided, hit, roots = attempt()
-        first, second = (settle(*root, precision) for root in roots)
+        if code == 3:       # the binary32 rung rounds and tests its roots itself
+            decided, (first, second) = attempt()
+            hit = decided
+        else:
+            decided, hit, roots = attempt()
+            first, second = (settle(*root, precision) for root in roots)
         settled = todo & fast & decided & (~hit | (~np.isnan(first) & ~np.isnan(second)))
         with np.errstate(invalid="ignore"):
             c, a, b = lab_convention(first.astype(out), second.astype(out), hit, hit)

@@ -171,6 +171,14 @@ def difference(P, C, f):
 
 def _stable_scaled(D, f, r, e):
     """The stable roots of the scaled problem, unscaled by 2**-e (e None: not scaled)."""
+    near, far, hit, tangent = stable_roots(D, f, r)
+    if e is not None:
+        near, far = unscale(near, e), unscale(far, e)
+    return lab_convention(near, far, hit, hit & ~tangent)
+
+
+def stable_roots(D, f, r):
+    """(near, far, hit, tangent): the stable roots of the scaled problem, increasing."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         # <<Compute the quadratic's coefficients about the center>>
         a = dot(D, D)
@@ -190,6 +198,4 @@ def _stable_scaled(D, f, r, e):
         swap = t1 < t0
         near = np.where(tangent, -b / (2 * a), np.where(swap, t1, t0))
         far = np.where(swap, t0, t1)
-    if e is not None:
-        near, far = unscale(near, e), unscale(far, e)
-    return lab_convention(near, far, hit, hit & ~tangent)
+    return near, far, hit, tangent
