@@ -109,7 +109,7 @@ check-js: $(READY) ## run the JavaScript client's own tests (node --test) and gr
 	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema variants mutants soak calibrate
+.PHONY: vectors check-vectors check-schema check-rounded variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -121,6 +121,9 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+
+check-rounded: $(READY) ## the binary32 rung of spec/15 on 10^7 fresh rays (SCENERY_RUNG32_RAYS): numpy, Dr.Jit on both thread kinds, the reference and the exact roots on a sample
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_rounded_binary32.py
 
 variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants
