@@ -53,9 +53,9 @@ def measured(seconds, counts, err, graded, fallback=None):
             _record("rounds-once binary64 (Dr.Jit) max ulps on vectors not flagged ill-conditioned",
                     r64["max_ulps_regular"], "<=", 1),
             _record("rounds-once binary32 / binary64 (Dr.Jit) vector cases failing",
-                    _failing(r32) + _failing(r64), "==", 0),
+                    failing(r32) + failing(r64), "==", 0),
             _record("stable binary32 (Dr.Jit, worker threads) vector cases failing",
-                    _failing(s32), "==", 0),
+                    failing(s32), "==", 0),
             _record("stable binary32 (Dr.Jit) max ulps on vectors not flagged (for comparison)",
                     s32["max_ulps_regular"]),
             _record("stable binary64 max ulps on vectors not flagged (for comparison)",
@@ -74,6 +74,8 @@ def measured(seconds, counts, err, graded, fallback=None):
     wrong = sum(s["wrong_verdict_well_conditioned"] for s in stable64.values())
     rounded = err["jit-rounded-32"]["well-conditioned"]["max_ulps"]
     mitsuba = err["mitsuba-llvm"]["well-conditioned"]["max_ulps"]
+    # The lab-cost goal (stable <= 1.25 x the lab's cost) is retired (issue 21: spec/12
+    # shows it out of reach for a bit-compatible kernel); its figures stay, unmarked.
     lab_stable = "lab/stable throughput = stable/lab cost"
     return rows + [
         _record("rounds-once binary32 (Dr.Jit) max ulps, well-conditioned bench rays",
@@ -87,21 +89,21 @@ def measured(seconds, counts, err, graded, fallback=None):
         _record("rounds-once binary32 / Mitsuba llvm throughput, Dr.Jit",
                 ratio("jit-rounded-32", "mitsuba-llvm"), ">=", 1.5),
         _record("rounds-once binary64 / stable binary64 throughput, Dr.Jit",
-                ratio("jit-rounded-64", "jit-stable-64"), ">=", 0.25),
+                ratio("jit-rounded-64", "jit-stable-64"), ">=", 0.5),
         _record("rounds-once binary32 / stable binary64 throughput, Dr.Jit (the same steps "
                 "in binary64, and a test)", ratio("jit-rounded-32", "jit-stable-64")),
-        _record(f"{lab_stable}, numpy binary32", ratio("numpy-lab-32", "numpy-stable-32"),
-                "<=", 1.25),
-        _record(f"{lab_stable}, numpy binary64", ratio("numpy-lab-64", "numpy-stable-64"),
-                "<=", 1.25),
-        _record(f"{lab_stable}, Dr.Jit binary32", ratio("jit-lab-32", "jit-stable-32"),
-                "<=", 1.25),
-        _record(f"{lab_stable}, Dr.Jit binary64", ratio("jit-lab-64", "jit-stable-64"),
-                "<=", 1.25),
-        _record(f"{lab_stable}, reference", ratio("reference-lab", "reference-stable"),
-                "<=", 1.25),
+        _record(f"{lab_stable}, numpy binary32", ratio("numpy-lab-32", "numpy-stable-32")),
+        _record(f"{lab_stable}, numpy binary64", ratio("numpy-lab-64", "numpy-stable-64")),
+        _record(f"{lab_stable}, Dr.Jit binary32", ratio("jit-lab-32", "jit-stable-32")),
+        _record(f"{lab_stable}, Dr.Jit binary64", ratio("jit-lab-64", "jit-stable-64")),
+        _record(f"{lab_stable}, reference", ratio("reference-lab", "reference-stable")),
         _record("stable binary32 / Mitsuba llvm throughput, Dr.Jit",
-                ratio("jit-stable-32", "mitsuba-llvm"), ">=", 1.0),
+                ratio("jit-stable-32", "mitsuba-llvm"), ">=", 2),
+    ] + [
+        _record(f"stable binary32 today / the stable binary32 kernel at {name[-7:]}, Dr.Jit",
+                ratio("jit-stable-32", name), ">=", 1.0)
+        for name in seconds if name.startswith("jit-stable-32-")
+    ] + [
         _record("stable binary64 / Mitsuba llvm throughput, Dr.Jit",
                 ratio("jit-stable-64", "mitsuba-llvm"), ">=", 0.5),
         _record("stable binary32 / Mitsuba llvm throughput, numpy",
@@ -116,7 +118,8 @@ def measured(seconds, counts, err, graded, fallback=None):
                                 ("jit-rounded-64", "binary64"), ("jit-stable-64", "binary64"))
         for stream in [f"stream-{precision[-2:]}"] if stream in seconds
     ] + [
-        _record(f"{name}: share of the timed rays answered by numpy (conformance.bulk.kernels.rounds_once)", share)
+        _record(f"{name}: share of the timed rays its first kernel left (to the binary64 rung's "
+                "kernel or to numpy, conformance.bulk.kernels.rounds_once)", share)
         for name, share in sorted((fallback or {}).items())
     ]
 
@@ -131,9 +134,30 @@ def _best(seconds, counts, name):
     return counts[name] / min(seconds[name])
 
 
-def _failing(graded):
+def failing(graded):
     """The number of cases a method fails, from its graded statistics."""
     return int(round(graded["fail"] * graded["n"]))
+
+
+def kernel_goals(seconds, counts, failing_stable32, before):
+    """Issue 21's four goals as bench.kernel_goals measures them in one run: each a
+    ratio of throughputs (median of the per-round ratios, and the range); the
+    stable binary32 one also asks that the kernel fail no vector case (graded on
+    Dr.Jit's worker threads), a row of its own."""
+    def ratio(a, b):
+        return measure.ratio(seconds, counts, a, b)
+    return [
+        _record("rounds-once binary32 / Mitsuba llvm throughput, Dr.Jit",
+                ratio("jit-rounded-32", "mitsuba-llvm"), ">=", 1.5),
+        _record("stable binary32 / Mitsuba llvm throughput, Dr.Jit",
+                ratio("jit-stable-32", "mitsuba-llvm"), ">=", 2),
+        _record("stable binary32 (Dr.Jit, worker threads) vector cases failing",
+                failing_stable32, "==", 0),
+        _record(f"stable binary32 today / the stable binary32 kernel at {before}, Dr.Jit",
+                ratio("jit-stable-32", f"jit-stable-32-{before}"), ">=", 1.0),
+        _record("rounds-once binary64 / stable binary64 throughput, Dr.Jit",
+                ratio("jit-rounded-64", "jit-stable-64"), ">=", 0.5),
+    ]
 
 
 GENERATOR_RATE = 50_000

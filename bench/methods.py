@@ -128,6 +128,55 @@ class Jit(BatchMethod):
         return _closest(np.array(result[0]), np.array(result[1]))
 
 
+BEFORE = "08268bc"
+"""The commit whose stable binary32 kernel today's must be as fast as (issue 21)."""
+
+
+def kernel_at(commit, path="batch/jit.py"):
+    """The module `path` as it was at `commit` (git show), loaded beside today's
+    kernels, its relative imports resolving to today's conformance.bulk.kernels."""
+    import importlib.util
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    text = subprocess.run(["git", "show", f"{commit}:{path}"], cwd=root, check=True,
+                          capture_output=True, text=True).stdout
+    build = root / "build" / "bench"
+    build.mkdir(parents=True, exist_ok=True)
+    file = build / f"jit_{commit}.py"
+    file.write_text(text)
+    name = f"conformance.bulk.kernels.jit_{commit}"
+    spec = importlib.util.spec_from_file_location(name, file)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+class JitBefore(Jit):
+    """The stable kernel as it was at an earlier commit (BEFORE: no flush guard, its
+    rare rays recomputed in Dr.Jit), timed beside today's in the same process."""
+
+    def __init__(self, commit=BEFORE, precision="binary32"):
+        super().__init__("stable", precision)
+        self.commit = commit
+        self.name = f"jit-stable-{precision[-2:]}-{commit}"
+        self.module = None
+
+    def prepare(self, group):
+        if self.module is None:
+            self.module = kernel_at(self.commit)
+        P, D = self.rays(group)
+        return self.module.to_jit(P, D, group.center, group.radius, self.dtype)
+
+    def run(self, state):
+        import drjit as dr
+        result = self.module.intersections("stable", *state, self.dtype)
+        dr.sync_thread()
+        return result
+
+
 class JitRounded(Method):
     """The rounds-once kernels (spec/15): every answer the exact root rounded once
     to the precision, the few lanes the compiled rung cannot settle answered by

@@ -24,7 +24,7 @@ from tqdm import tqdm
 from conformance.files import write_atomically
 
 from . import cases, goals, measure, vectors
-from .methods import MESH_SUBDIVISIONS, Stream, all_methods
+from .methods import MESH_SUBDIVISIONS, JitBefore, Stream, all_methods
 
 OUT = Path("build/bench/results.json")
 CONDITIONING_FORMULAS = ("stable", "rounds-once")
@@ -60,7 +60,7 @@ def throughput(methods, n_rays, rounds):
     """rays/s of each method on the same well-conditioned rays (the memory-bound
     ceilings, bench.methods.Stream, timed in the same rounds)."""
     [group] = cases.family("well-conditioned", n_rays)
-    methods = methods + CEILINGS
+    methods = methods + CEILINGS + BESIDE
     states, counts = {}, {}
     for m in tqdm(methods, desc="prepare (throughput)", leave=False):
         states[m.name] = m.prepare(group)
@@ -74,6 +74,8 @@ def throughput(methods, n_rays, rounds):
 
 
 CEILINGS = [Stream("binary32"), Stream("binary64")]
+BESIDE = [JitBefore()]
+"""Timed with the methods, for a goal only: the stable binary32 kernel at BEFORE."""
 
 
 def ceilings(seconds, counts):
