@@ -129,3 +129,35 @@ def test_jit_committed_vectors_bit_for_bit(dtype, ieee_threads):
     for formula in ("naive", "stable"):
         want = EVALUATORS[formula](P, D, C, r, dtype)
         assert same(want, jit.intersections_numpy(formula, P, D, C, r, dtype)), formula
+
+
+def flush_differences(dtype):
+    """The families and committed vectors on which the stable kernel, on the worker
+    threads, differs from numpy."""
+    from bench import vectors
+    differ = []
+    for family in FAMILIES:
+        P, D, C, r = inputs(family, dtype, n=40000)
+        if len(P) and not same(batch.intersections_stable(P, D, C, r, dtype),
+                               jit.intersections_numpy("stable", P, D, C, r, dtype)):
+            differ.append(family.__name__)
+    precision = "binary32" if dtype == np.float32 else "binary64"
+    cases = vectors.load(precision)
+    D = vectors.directions(cases, precision).astype(dtype)
+    P, C, r = cases.P.astype(dtype), cases.C.astype(dtype), cases.r.astype(dtype)
+    P, D, C, r = (np.tile(x, (6,) + (1,) * (x.ndim - 1)) for x in (P, D, C, r))
+    if not same(batch.intersections_stable(P, D, C, r, dtype),
+                jit.intersections_numpy("stable", P, D, C, r, dtype)):
+        differ.append("committed vectors")
+    return differ
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+def test_without_the_flush_guard_the_worker_threads_differ(dtype, monkeypatch):
+    """The mutant: _flush_safe passing every lane.  The worker threads then give other
+    bits than numpy somewhere (a flushed subnormal), so the tests above can fail, and
+    the guard is what makes them pass."""
+    committed_vectors.require()
+    T = jit.types(dtype)
+    monkeypatch.setattr(jit, "_flush_safe", lambda *args: T.Bool(True))
+    assert flush_differences(dtype) != []

@@ -165,3 +165,32 @@ def test_ten_million_fresh_rays():
                     assert [t if t >= 0 else -math.inf for t in want] == rounded.exact_roots(*args, "binary32")
             seen += len(r)
     assert seen >= 0.99 * total
+
+
+def vector_rays():
+    """The committed binary32 sphere cases' inputs, six copies (many blocks)."""
+    from conformance import suite
+    cases = [c for c in suite.load().cases.values() if c.file == "sphere" and "binary32" in c.results]
+    ray, sphere = [c.input["ray"] for c in cases], [c.input["sphere"] for c in cases]
+    arrays = (np.array([x["origin"] for x in ray]), np.array([x["direction"] for x in ray]),
+              np.array([x["center"] for x in sphere]), np.array([x["radius"] for x in sphere]),
+              np.array([x["normalize"] for x in ray]))
+    return tuple(np.concatenate([x] * 6) for x in arrays)
+
+
+def test_without_its_flush_guard_the_compiled_rung_differs(rays, monkeypatch):
+    """The mutant: every lane covered (jit._flush_safe passing all, no least scale
+    exponent).  On the worker threads the compiled rung then settles some lane
+    numpy's does not, or with other bits: the guard is what makes the tests above pass."""
+    from conformance.bulk.kernels import jit
+    T = jit.types(np.float32)
+    monkeypatch.setattr(jit, "_flush_safe", lambda *args: T.Bool(True))
+    monkeypatch.setattr(jit_rounds_once, "BINARY32_LEAST_EXPONENT", -1000)
+    failed = []
+    for name, arrays in (("fresh", tuple(np.concatenate([x] * 4) for x in rays)),
+                         ("vectors", vector_rays())):
+        try:
+            compare_rung(*arrays)
+        except AssertionError:
+            failed.append(name)
+    assert failed != []
