@@ -361,6 +361,11 @@ def settle64(hi, lo, bound):
     return hi, ok & (dr.abs(lo) + bound < half * (1.0 - 2.0 ** -20))
 
 
+BOUND_MARGIN = 1.0 + 2.0 ** -30
+"""kernel_binary64's bound times this is at least the reference's: the two differ by
+a few roundings of positive terms, each at most 2**-53 relative."""
+
+
 def kernel_binary64(P, D, C, r, normalize):
     """((count, t1, t2), todo) for Float64 inputs, as kernel_binary32."""
     f = tuple(P[i] - C[i] for i in range(3))
@@ -372,7 +377,12 @@ def kernel_binary64(P, D, C, r, normalize):
     down = problem.down
     f_error = tuple(two_sum(p, -c)[1] * down for p, c in zip(P, C))
     rho, a, r = problem.rho, problem.a, problem.r
-    hit, stable = problem.roots()
+    hit, near, far, R = problem.stable_roots()
+    # The bound's three divisions by R per root as products by one reciprocal:
+    # a few roundings apart from the reference's bound, which BOUND_MARGIN
+    # covers, so a lane this accepts the reference accepts (spec/12)
+    to_R = 1.0 / R
+    stable = [(tau, slope, problem.excess(tau) * to_R) for tau, slope in ((near, -R), (far, R))]
     if normalize is not False:
         n, n_lo = norm(problem.D)
     r_square = two_product(-r, r)
@@ -382,11 +392,10 @@ def kernel_binary64(P, D, C, r, normalize):
         g, W = residual(problem.f, f_error, problem.D, r_square, tau)
         delta = -g / slope
         hi, lo = two_sum(tau, delta)
-        R = dr.abs(slope)
         g_error = 2.0 ** -100 * (r * r + 3.0 * W * (3.0 * problem.f_big + 3.0 * dr.abs(tau)
                                                     + 3.0 * W))
-        bound = ((rho * first + 2.0 * a * first * first / R + 2.0 * g_error / R)
-                 * (1.0 + 2.0 * rho) + 2.0 ** -50 * dr.abs(delta) + 2.0 ** -1060)
+        bound = ((rho * first + (2.0 * a * first * first + 2.0 * g_error) * to_R)
+                 * (1.0 + 2.0 * rho) + 2.0 ** -50 * dr.abs(delta) + 2.0 ** -1060) * BOUND_MARGIN
         given = (hi * back, lo * back, bound * back + 2.0 ** -1074)
         if normalize is not False:
             p, p_error = two_product(hi, n)
