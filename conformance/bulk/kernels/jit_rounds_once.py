@@ -1,9 +1,14 @@
 """Sphere roots that round once (spec/15-rounding-once.md), compiled: Dr.Jit kernels.
 
-Two fused kernels, one per answer precision, each the fast rung of
-conformance.bulk.kernels.rounds_once (and so of reference.rounded) operation for operation:
+Fused kernels, each a fast rung of conformance.bulk.kernels.rounds_once (and so of
+reference.rounded) operation for operation:
 
-* binary32 answers: chapter 5's stable formulation carried in binary64
+* binary32 answers, first (kernel_binary32_rung): the binary32 rung — the
+  stable roots in binary32 on conformance.bulk.kernels.jit's common path,
+  one Newton step in binary64 and the test that the residual's signs at
+  the candidate's binary32 cell ends, each certified by its bound, enclose
+  the root; the lanes it covers and leaves go to the next kernel;
+* binary32 answers, then (kernel_binary32): chapter 5's stable formulation carried in binary64
   (Dr.Jit Float64) on the binary32 inputs, its error bound E_64 and the
   rounding test, here without a division: t's distance to the nearest
   binary32 midpoint must exceed E, a test stricter than the reference's
