@@ -467,6 +467,11 @@ def intersections(precision, P, D, C, r, normalize):
                     np.concatenate([answered[1], np.full(len(again), BINARY64_RUNG, np.int8)]))
 
 
+NUMPY_RETRY = 256
+"""Up to this many lanes the binary32 rung covers and leaves go straight to numpy
+(the same rungs: numpy's binary64 rung is kernel_binary32's), not to a second kernel."""
+
+
 def _gather(x, index):
     return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
 
@@ -481,8 +486,11 @@ def _binary32_ladder(P, D, C, r, normalize):
     retry = covered & ~settled
     dr.eval(*result, settled, covered, retry)
     todo = ~covered
-    if not dr.any(retry):
-        return result, todo, np.zeros(0, np.int64)
+    few = dr.count(retry)[0] if dr.width(retry) else 0
+    if few <= NUMPY_RETRY:
+        # a second kernel's tracing, gathers and launch cost more than numpy's
+        # ladder on a few lanes, whose binary64 rung settles them as it would
+        return result, todo | retry, np.zeros(0, np.int64)
     index = dr.compress(retry)
     flags = normalize if isinstance(normalize, bool) else dr.gather(llvm.Bool, normalize, index)
     args = tuple(tuple(_gather(c, index) for c in v) for v in (P, D, C))
