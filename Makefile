@@ -130,7 +130,7 @@ check-js: $(READY) ## run the JavaScript client's own tests (node --test) and gr
 	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema check-slow check-bulk variants mutants soak calibrate
+.PHONY: vectors check-vectors check-schema check-slow check-bulk check-rounded variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -143,14 +143,20 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
 
-# make test runs samples of these; this, the whole of each (pytest -m slow).
-check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case
-	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow
+# make test runs samples of these; this, the whole of each (pytest -m slow).  The binary32
+# rung's 10^7 rays (check-rounded) are not among them: a quarter of an hour.
+SLOW_TESTS := tests/test_vectors_files.py tests/test_interval_audit.py tests/test_operations.py \
+              tests/test_bulk_identity.py
+check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case, the bulk draw against the exact generator on 100,000 cases per family
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow $(SLOW_TESTS)
 
 # make test checks 2,000 bulk cases per family and precision; this, 100,000 (minutes: the
 # exact generator builds every one).
 check-bulk: $(READY) ## the bulk draw against its definition on 100,000 cases per bulk family and precision: the columns the fast path gives equal the exact generator's, record for record
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_bulk_identity.py
+
+check-rounded: $(READY) ## the binary32 rung of spec/15 on 10^7 fresh rays (SCENERY_RUNG32_RAYS): numpy, Dr.Jit on both thread kinds, the reference and the exact roots on a sample
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_rounded_binary32.py
 
 variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants

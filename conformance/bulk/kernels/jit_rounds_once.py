@@ -1,9 +1,14 @@
 """Sphere roots that round once (spec/15-rounding-once.md), compiled: Dr.Jit kernels.
 
-Two fused kernels, one per answer precision, each the fast rung of
-conformance.bulk.kernels.rounds_once (and so of reference.rounded) operation for operation:
+Fused kernels, each a fast rung of conformance.bulk.kernels.rounds_once (and so of
+reference.rounded) operation for operation:
 
-* binary32 answers: chapter 5's stable formulation carried in binary64
+* binary32 answers, first (kernel_binary32_rung): the binary32 rung — the
+  stable roots in binary32 on conformance.bulk.kernels.jit's common path,
+  one Newton step in binary64 and the test that the residual's signs at
+  the candidate's binary32 cell ends, each certified by its bound, enclose
+  the root; the lanes it covers and leaves go to the next kernel;
+* binary32 answers, then (kernel_binary32): chapter 5's stable formulation carried in binary64
   (Dr.Jit Float64) on the binary32 inputs, its error bound E_64 and the
   rounding test, here without a division: t's distance to the nearest
   binary32 midpoint must exceed E, a test stricter than the reference's
@@ -47,13 +52,16 @@ import drjit as dr
 import numpy as np
 from drjit import llvm
 
-from . import rounds_once as slow
-from .jit import dot, lab_convention, largest, types
+from . import rounds_once as slow, rounds_once32
+from .jit import dot, lab_convention, largest, stable_roots, types
 from .vector import hypot_steps
 
 U = 2.0 ** -53
-CODE = {"binary32": 0, "binary64": 1}
-"""The rung the kernel stands for, as a code of conformance.bulk.kernels.rounds_once.RUNGS."""
+CODE = {"binary32": 3, "binary64": 1}
+"""The rung the kernel stands for, as a code of conformance.bulk.kernels.rounds_once.RUNGS
+(binary32 answers: the binary32 rung; the lanes it leaves take kernel_binary32, the
+binary64 rung, code BINARY64_RUNG, then numpy)."""
+BINARY64_RUNG = 0
 
 
 # -- error-free transformations (spec/15, "Binary64 answers: one Newton step on an exact residual")
@@ -241,6 +249,82 @@ def kernel_binary32(P, D, C, r, normalize):
     return lab_convention(types(np.float32), *answers, hit, hit), ~settled
 
 
+# -- binary32 answers, mostly in binary32 (spec/15, reference.rounded.binary32_roots)
+
+BINARY32_LEAST_EXPONENT = -96
+"""The binary32 rung's lanes have both scale exponents e, s at least this: with
+_flush_safe's 2**-29 spread, every nonzero D_i and r is then a normal binary32
+number, which a flushing thread converts to Float64 as it is."""
+
+
+def _cell(v):
+    """rounds_once32.cell: the binary32 midpoints either side of v, as Float64."""
+    big = dr.abs(v)
+    bits = dr.reinterpret_array(llvm.UInt32, big)
+    below = llvm.Float64(dr.reinterpret_array(llvm.Float32, bits - 1))
+    above = llvm.Float64(dr.reinterpret_array(llvm.Float32, bits + 1))
+    big = llvm.Float64(big)
+    lo, hi = (big + below) * 0.5, (big + above) * 0.5
+    positive = v > 0
+    return dr.select(positive, lo, -hi), dr.select(positive, hi, -lo)
+
+
+def _certified_residual(f, x, r_square, m, with_bound):
+    """rounds_once32.certified_residual: (g, bound), the bound only if asked for."""
+    p = [xi * m for xi in x]
+    w = [fi + pi for fi, pi in zip(f, p)]
+    g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+    if not with_bound:
+        return g, None
+    A = [dr.abs(fi) + dr.abs(pi) for fi, pi in zip(f, p)]
+    return g, rounds_once32.BOUND * (((A[0] * A[0] + A[1] * A[1]) + A[2] * A[2]) + r_square)
+
+
+def kernel_binary32_rung(P, D, C, r, normalize):
+    """((count, t1, t2), settled, covered) for Float32 inputs: the binary32 rung.
+    `covered`: the lanes whose every value is the calling thread's (the stable
+    binary32 roots on jit's common path, inputs normal or 0: see
+    BINARY32_LEAST_EXPONENT; the binary64 values of the rest are never
+    subnormal, spec/12); `settled`: covered lanes the rung settles, whose
+    answers are the reference's."""
+    T = types(np.float32)
+    near, far, hit, tangent, covered, (e, s) = stable_roots(T, P, D, C, r)
+    covered &= (e >= BINARY32_LEAST_EXPONENT) & (s >= BINARY32_LEAST_EXPONENT)
+    ok = hit & ~tangent & dr.isfinite(near) & dr.isfinite(far)
+    P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
+    r = llvm.Float64(r)
+    f = tuple(P[i] - C[i] for i in range(3))
+    r_square = r * r
+    if normalize is False:
+        n, x = None, D
+    else:
+        n = dr.sqrt(dot(D, D))
+        unit = tuple(d / n for d in D)
+        if normalize is True:
+            x = unit
+        else:
+            x = tuple(dr.select(normalize, u, d) for u, d in zip(unit, D))
+            n = dr.select(normalize, n, 1.0)
+    answers = []
+    for sign, tau in ((1.0, near), (-1.0, far)):
+        tau = llvm.Float64(tau)
+        w = [fi + di * tau for fi, di in zip(f, D)]
+        g = ((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) - r_square
+        slope = 2.0 * dot(w, D)
+        t = tau - g / slope
+        v = llvm.Float32(t if n is None else t * n)
+        big = dr.abs(v)
+        ok &= (big >= rounds_once32.LEAST) & (big < np.inf)
+        lo, hi = _cell(v)
+        positive = v > 0
+        g_outer, bound = _certified_residual(f, x, r_square, dr.select(positive, hi, lo), True)
+        g_inner, _ = _certified_residual(f, x, r_square, dr.select(positive, lo, hi), False)
+        g_lo, g_hi = dr.select(positive, g_inner, g_outer), dr.select(positive, g_outer, g_inner)
+        ok &= (sign * g_lo > bound) & (sign * g_hi < -bound)
+        answers.append(v)
+    return lab_convention(T, *answers, ok, ok), ok & covered, covered
+
+
 # -- binary64 answers: one Newton step on a double-word residual ---------------
 
 def residual(f, f_error, D, r_square, tau):
@@ -282,6 +366,11 @@ def settle64(hi, lo, bound):
     return hi, ok & (dr.abs(lo) + bound < half * (1.0 - 2.0 ** -20))
 
 
+BOUND_MARGIN = 1.0 + 2.0 ** -30
+"""kernel_binary64's bound times this is at least the reference's: the two differ by
+a few roundings of positive terms, each at most 2**-53 relative."""
+
+
 def kernel_binary64(P, D, C, r, normalize):
     """((count, t1, t2), todo) for Float64 inputs, as kernel_binary32."""
     f = tuple(P[i] - C[i] for i in range(3))
@@ -293,7 +382,12 @@ def kernel_binary64(P, D, C, r, normalize):
     down = problem.down
     f_error = tuple(two_sum(p, -c)[1] * down for p, c in zip(P, C))
     rho, a, r = problem.rho, problem.a, problem.r
-    hit, stable = problem.roots()
+    hit, near, far, R = problem.stable_roots()
+    # The bound's three divisions by R per root as products by one reciprocal:
+    # a few roundings apart from the reference's bound, which BOUND_MARGIN
+    # covers, so a lane this accepts the reference accepts (spec/12)
+    to_R = 1.0 / R
+    stable = [(tau, slope, problem.excess(tau) * to_R) for tau, slope in ((near, -R), (far, R))]
     if normalize is not False:
         n, n_lo = norm(problem.D)
     r_square = two_product(-r, r)
@@ -303,11 +397,10 @@ def kernel_binary64(P, D, C, r, normalize):
         g, W = residual(problem.f, f_error, problem.D, r_square, tau)
         delta = -g / slope
         hi, lo = two_sum(tau, delta)
-        R = dr.abs(slope)
         g_error = 2.0 ** -100 * (r * r + 3.0 * W * (3.0 * problem.f_big + 3.0 * dr.abs(tau)
                                                     + 3.0 * W))
-        bound = ((rho * first + 2.0 * a * first * first / R + 2.0 * g_error / R)
-                 * (1.0 + 2.0 * rho) + 2.0 ** -50 * dr.abs(delta) + 2.0 ** -1060)
+        bound = ((rho * first + (2.0 * a * first * first + 2.0 * g_error) * to_R)
+                 * (1.0 + 2.0 * rho) + 2.0 ** -50 * dr.abs(delta) + 2.0 ** -1060) * BOUND_MARGIN
         given = (hi * back, lo * back, bound * back + 2.0 ** -1074)
         if normalize is not False:
             p, p_error = two_product(hi, n)
@@ -357,12 +450,57 @@ def intersections(precision, P, D, C, r, normalize):
     (codes of conformance.bulk.kernels.rounds_once.RUNGS; the kernel settled the others, with
     code CODE[precision])."""
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
-        result, todo = KERNELS[precision](P, D, C, r, normalize)
-        dr.eval(*result, todo)
+        if precision == "binary32":
+            result, todo, again = _binary32_ladder(P, D, C, r, normalize)
+        else:
+            result, todo = KERNELS[precision](P, D, C, r, normalize)
+            dr.eval(*result, todo)
+            again = np.zeros(0, np.int64)
     index = dr.compress(todo) if dr.any(todo) else None
     if index is None:
-        return result, (np.zeros(0, np.int64), np.zeros(0, np.int8))
-    return _fallback(result, index, precision, P, D, C, r, normalize)
+        answered = (np.zeros(0, np.int64), np.zeros(0, np.int8))
+    else:
+        result, answered = _fallback(result, index, precision, P, D, C, r, normalize)
+    # the lanes the binary64 rung settled after the binary32 rung left them
+    again = np.setdiff1d(again, answered[0], assume_unique=True)
+    return result, (np.concatenate([answered[0], again]),
+                    np.concatenate([answered[1], np.full(len(again), BINARY64_RUNG, np.int8)]))
+
+
+NUMPY_RETRY = 256
+"""Up to this many lanes the binary32 rung covers and leaves go straight to numpy
+(the same rungs: numpy's binary64 rung is kernel_binary32's), not to a second kernel."""
+
+
+def _gather(x, index):
+    return x if dr.width(x) == 1 else dr.gather(type(x), x, index)
+
+
+def _binary32_ladder(P, D, C, r, normalize):
+    """(result, todo, again): the binary32 rung on every lane; the binary64 rung
+    (kernel_binary32) on the lanes it covered but did not settle, `again`
+    (numpy indices); todo, the lanes left to numpy: those the binary32 rung
+    did not cover (numpy's binary32 rung may settle them: the reference's rung)
+    and those neither settled."""
+    result, settled, covered = kernel_binary32_rung(P, D, C, r, normalize)
+    retry = covered & ~settled
+    dr.eval(*result, settled, covered, retry)
+    todo = ~covered
+    few = dr.count(retry)[0] if dr.width(retry) else 0
+    if few <= NUMPY_RETRY:
+        # a second kernel's tracing, gathers and launch cost more than numpy's
+        # ladder on a few lanes, whose binary64 rung settles them as it would
+        return result, todo | retry, np.zeros(0, np.int64)
+    index = dr.compress(retry)
+    flags = normalize if isinstance(normalize, bool) else dr.gather(llvm.Bool, normalize, index)
+    args = tuple(tuple(_gather(c, index) for c in v) for v in (P, D, C))
+    second, left = kernel_binary32(*args, _gather(r, index), flags)
+    dr.eval(*second, left)
+    for target, value in zip(result, second):
+        dr.scatter(target, value, index)
+    dr.scatter(todo, left, index)
+    dr.eval(*result, todo)
+    return result, todo, np.array(index, dtype=np.int64)
 
 
 def _fallback(result, index, precision, P, D, C, r, normalize):
