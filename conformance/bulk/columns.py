@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import operations
+from ..flags import FLAGS
 from ..generator import fresh
 from ..operations import NO_HIT, OPERATIONS, Answer, hits_answer
 
@@ -34,6 +35,10 @@ class Columns:
     expected: dict          # the exact answer in the answer form's columns (kind, count, value0, ...)
     outcomes: dict          # operations.OUTCOME_COLUMNS + the form's outcome columns, one row per outcome
     ids_of: object = field(default=fresh.fresh_id, repr=False)   # (family, seed, serial) -> id
+    flags: np.ndarray = None    # int64, one per case: the case's own flags (suite.Case.flags), bit i
+    #                             for the i-th of flags.FLAGS as in the outcomes' `flags` column (a
+    #                             case's other tags have none); the strict grade's `unflagged`
+    #                             needs them: a case's flags are not all on its outcomes
 
     def __len__(self):
         return len(self.serials)
@@ -72,8 +77,11 @@ def from_cases(family, seed, serials, cases, precision, ids_of=fresh.fresh_id):
     batch = operations.lay_out(operation, cases, precision)
     expected = operations.answer_columns(
         operation, [expected_answer(operation, c.expected) for c in cases])
+    names = list(FLAGS)
+    flags = np.array([sum(1 << names.index(f) for f in c.flags if f in FLAGS) for c in cases],
+                     dtype=np.int64)
     return Columns(operation, family, precision, seed, np.asarray(serials, dtype=np.int64),
-                   _numpy(batch.inputs), _numpy(expected), _numpy(batch.outcomes), ids_of)
+                   _numpy(batch.inputs), _numpy(expected), _numpy(batch.outcomes), ids_of, flags)
 
 
 def fresh_columns(family, seed, serials, precision):

@@ -1,0 +1,143 @@
+"""The bulk grader (conformance/bulk/grade.py) against the runner: the same statuses as
+operations.batch_grade, case by case, and the same report as the runner's."""
+import math
+
+import numpy as np
+import pytest
+
+from conformance.bulk import columns as bulk_columns
+from conformance.bulk import grade as bulk
+from conformance.operations import answer_columns, batch_grade, lay_out
+from conformance.runner.answers import parse
+
+PRECISIONS = ("binary32", "binary64")
+OPERATIONS = ("sphere", "plane", "scene")
+
+
+def reference_lines(cases, precision):
+    """A correct implementation's answer lines: the reference (binary64) or its rounds-once
+    client at binary32."""
+    from conformance.clients.python import adapter, rounds_once
+    return [rounds_once.answer(c.line, precision) if precision == "binary32" else adapter.answer(c.line)
+            for c in cases]
+
+
+def variants(line, outcomes):
+    """Answer lines near `line`: itself, 'error', and each number moved: to its neighbours, NaN,
+    -1 and the interval ends nearest it (and theirs); each count one up and one down."""
+    case_id, *words = line.split()
+    ends = sorted({e for o in outcomes for e in interval_ends(o)})
+    out = [words, ["error"]]
+    for i, word in enumerate(words):
+        if word.lstrip("-").isdigit():
+            swaps = [str(int(word) - 1), str(int(word) + 1)]
+        else:
+            v = float(word)
+            swaps = [repr(x) for x in (math.nextafter(v, -math.inf), math.nextafter(v, math.inf),
+                                       math.nan, -1.0, math.inf)]
+            near = [e for e in (max((e for e in ends if e <= v), default=None),
+                                min((e for e in ends if e >= v), default=None)) if e is not None]
+            swaps += [repr(x) for e in near for x in (e, math.nextafter(e, -math.inf),
+                                                      math.nextafter(e, math.inf))]
+        out += [words[:i] + [w] + words[i + 1:] for w in swaps]
+    return [f"{case_id} {' '.join(w)}" for w in out]
+
+
+def interval_ends(outcome):
+    for key in ("t", "normal"):
+        value = outcome.get(key) or []
+        intervals = value if value and isinstance(value[0], list) else [value] if value else []
+        yield from (e for iv in intervals for e in iv if e is not None)
+
+
+def as_arrays(columns_of_answers, precision):
+    """answer_columns' array.arrays as numpy arrays, the numbers at the graded precision (a
+    binary32 kernel's answers are float32 arrays)."""
+    dtype = np.float32 if precision == "binary32" else np.float64
+    return {name: (np.frombuffer(c, dtype=np.int64) if c.typecode == "q"
+                   else np.frombuffer(c, dtype=np.float64).astype(dtype, copy=False))
+            for name, c in columns_of_answers.items()}
+
+
+def committed(suite, operation, precision):
+    return [c for c in suite.cases.values() if c.operation == operation and precision in c.results
+            and "error" not in c.expected]
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("operation", OPERATIONS)
+def test_statuses_are_batch_grade_on_every_committed_case_and_its_variants(committed_suite, operation,
+                                                                           precision):
+    cases = committed(committed_suite, operation, precision)
+    columns = bulk_columns.from_cases(f"{operation}/committed", 0, range(1, len(cases) + 1), cases,
+                                      precision)
+    batch = lay_out(operation, cases, precision)
+    answers = [[parse(operation, v.split()[1:], 0, v) for v in variants(line, c.results[precision])]
+               for c, line in zip(cases, reference_lines(cases, precision))]
+    seen = set()
+    for n in range(max(map(len, answers))):
+        chosen = [a[min(n, len(a) - 1)] for a in answers]
+        laid = answer_columns(operation, chosen)
+        want = batch_grade(batch, laid)
+        # binary32 answers as float32 arrays lose nothing: every binary32 answer is one, and a
+        # variant that is no binary32 number is graded as a float64 array
+        with np.errstate(over="ignore"):
+            exact32 = all(np.array_equal(np.frombuffer(c, np.float64).astype(np.float32).astype(np.float64),
+                                         np.frombuffer(c, np.float64), equal_nan=True)
+                          for c in laid.values() if c.typecode == "d")
+        got = bulk.statuses(columns, as_arrays(laid, precision if exact32 else "binary64"))
+        assert got == want, (operation, n, [c.id for c, g, w in zip(cases, got, want) if g != w][:5])
+        seen.update(want)
+    # not vacuous: passes and failures, and acceptable answers where the committed cases
+    # have them in reach of these variants (binary64)
+    assert seen >= {"pass", "fail"} | ({"acceptable"} if precision == "binary64" else set()), seen
+
+
+def test_a_missing_short_or_mistyped_answer_column_is_named(committed_suite):
+    cases = committed(committed_suite, "sphere", "binary64")[:10]
+    columns = bulk_columns.from_cases("sphere/committed", 0, range(1, 11), cases, "binary64")
+    good = {"kind": np.zeros(10, np.int64), "count": np.zeros(10, np.int64),
+            "value0": np.full(10, -1.0), "value1": np.full(10, -1.0)}
+    with pytest.raises(ValueError, match="'value1' is missing"):
+        bulk.statuses(columns, {k: v for k, v in good.items() if k != "value1"})
+    with pytest.raises(ValueError, match=r"'count' has shape \(9,\)"):
+        bulk.statuses(columns, {**good, "count": good["count"][:9]})
+    with pytest.raises(ValueError, match="'kind' has dtype float64, expected integers"):
+        bulk.statuses(columns, {**good, "kind": good["kind"].astype(float)})
+    with pytest.raises(ValueError, match="'value0' has dtype int64, expected float32 or float64"):
+        bulk.statuses(columns, {**good, "value0": good["count"]})
+
+
+FRESH = ("sphere/random", "sphere/grazing", "plane/random", "scene/room", "scene/coincident-spheres")
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("family", FRESH)
+def test_statuses_are_batch_grade_on_fresh_columns(family, precision):
+    from conformance.generator import fresh
+    drawn = {s: fresh.case_object(fresh.FRESH[family], 5, s) for s in range(1, 41)}
+    serials = [s for s, c in drawn.items() if precision in c.results]      # binary64-only cases aside
+    cases = [drawn[s] for s in serials]
+    assert len(cases) >= 5, len(cases)
+    columns = bulk_columns.fresh_columns(family, 5, serials, precision)
+    operation = family.split("/")[0]
+    batch = lay_out(operation, cases, precision)
+    lines = reference_lines(cases, precision)
+    for n in range(6):      # the answer itself, 'error', and moved counts and numbers
+        chosen = [parse(operation, v.split()[1:], 0, v)
+                  for v in (variants(line, c.results[precision])[n] for c, line in zip(cases, lines))]
+        laid = answer_columns(operation, chosen)
+        assert bulk.statuses(columns, as_arrays(laid, "binary64")) == batch_grade(batch, laid)
+
+
+def test_dr_jit_arrays_are_graded_as_numpy_arrays(committed_suite):
+    """Answers as Dr.Jit LLVM arrays (np.asarray takes them through __array__)."""
+    dr = pytest.importorskip("drjit")
+    from drjit.llvm import Float64, Int64
+    cases = committed(committed_suite, "sphere", "binary64")
+    columns = bulk_columns.from_cases("sphere/committed", 0, range(1, len(cases) + 1), cases, "binary64")
+    chosen = [parse("sphere", v.split()[1:], 0, v) for v in reference_lines(cases, "binary64")]
+    laid = as_arrays(answer_columns("sphere", chosen), "binary64")
+    jit = {name: (Int64 if c.dtype == np.int64 else Float64)(c) for name, c in laid.items()}
+    assert bulk.statuses(columns, jit) == bulk.statuses(columns, laid)
+    assert set(bulk.statuses(columns, jit)) >= {"pass"}
