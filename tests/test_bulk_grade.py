@@ -141,3 +141,132 @@ def test_dr_jit_arrays_are_graded_as_numpy_arrays(committed_suite):
     jit = {name: (Int64 if c.dtype == np.int64 else Float64)(c) for name, c in laid.items()}
     assert bulk.statuses(columns, jit) == bulk.statuses(columns, laid)
     assert set(bulk.statuses(columns, jit)) >= {"pass"}
+
+
+# -- the report ---------------------------------------------------------------
+
+import json  # noqa: E402
+
+from conformance import suite as vectors  # noqa: E402
+from conformance.runner import cli, junit, session, ulps  # noqa: E402
+from conformance.runner.report import Report  # noqa: E402
+
+SAME = ("families", "ulps", "ulps_unflagged", "output_problems", "digits", "failed", "failures",
+        "ok", "cases", "max_ulps", "report_format", "run_problems", "diagnoses")
+"""What the JSON of the runner's report and of the bulk one must agree on: what the answers decide."""
+
+
+def report_from_table_on(text):
+    lines = text.splitlines()
+    return lines[lines.index(""):]
+
+
+def generated(tmp_path, family, count, seed):
+    """The suite of `count` fresh cases of `family` at `seed`, written by `generate`."""
+    out = tmp_path / "fresh"
+    assert cli.main(["generate", "--family", family, "--count", str(count), "--seed", str(seed),
+                     "--out", str(out)]) == 0
+    loaded = vectors.load(out)
+    return loaded, sorted(loaded.cases.values(), key=lambda c: int(c.id.rsplit("-", 1)[1]))
+
+
+def wrong_answers(columns, seed):
+    """A kernel that is mostly right (the exact answer rounded once) and wrong in many ways: the
+    far root 0.1 % off, a root one ulp out, a refusal, a NaN, a root dropped, two roots swapped."""
+    rng = np.random.default_rng(seed)
+    a = {name: np.array(c) for name, c in columns.expected.items()}
+    n = len(columns)
+    pick = lambda share: rng.random(n) < share
+    hits = a["kind"] == 0
+    a["value0"] = np.where(hits & (a["count"] >= 1) & pick(0.05), np.nextafter(a["value0"], np.inf),
+                           a["value0"])
+    a["value0"] = np.where(hits & (a["count"] >= 1) & pick(0.02), np.nan, a["value0"])
+    if "value1" in a:
+        two = hits & (a["count"] == 2)
+        a["value1"] = np.where(two & pick(0.1), a["value1"] * 1.001, a["value1"])
+        swap = two & pick(0.03)
+        a["value0"], a["value1"] = (np.where(swap, a["value1"], a["value0"]),
+                                    np.where(swap, a["value0"], a["value1"]))
+        drop = two & pick(0.03)
+        a["count"] = np.where(drop, 1, a["count"])
+        a["value1"] = np.where(drop, -1.0, a["value1"])
+    else:
+        a["value0"] = np.where(hits & (a["count"] == 1) & pick(0.05), a["value0"] * 1.001, a["value0"])
+    a["kind"] = np.where(pick(0.02), 4, a["kind"])      # 'error'
+    return a
+
+
+def hex_lines(columns, a):
+    """The answers as the line protocol writes them, numbers as hex floats (written here, apart
+    from the grader's own answer_text)."""
+    lines = []
+    for i, case_id in enumerate(columns.ids()):
+        if a["kind"][i] == 4:
+            lines.append(f"{case_id} error")
+        elif "value1" in a:
+            values = " ".join(float(a[f"value{k}"][i]).hex() for k in range(2))
+            lines.append(f"{case_id} {a['count'][i]} {values}")
+        else:
+            lines.append(f"{case_id} {float(a['value0'][i]).hex()}")
+    return "\n".join(lines) + "\n"
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+@pytest.mark.parametrize("family, max_ulps, in_binary32", [
+    ("sphere/random", None, False), ("sphere/grazing", None, False), ("plane/random", None, False),
+    ("sphere/random", 0.5, False), ("sphere/random", None, True)])
+def test_the_bulk_report_is_the_runners_on_the_same_answers(tmp_path, family, max_ulps, in_binary32,
+                                                            precision):
+    """`in_binary32`: the answers rounded to binary32 (at binary64 the report's diagnosis)."""
+    count, seed = 300, 13
+    loaded, cases = generated(tmp_path, family, count, seed)
+    serials = [int(c.id.rsplit("-", 1)[1]) for c in cases if precision in c.results]
+    cases = [c for c in cases if precision in c.results]
+    columns = bulk_columns.fresh_columns(family, seed, serials, precision)
+    assert columns.ids() == [c.id for c in cases]
+    a = wrong_answers(columns, seed)
+    if in_binary32:
+        a = {k: v.astype(np.float32) if v.dtype == np.float64 else v for k, v in a.items()}
+    by_id = {c.id: c for c in cases}
+    again = lambda case_id: session.reproduce(case_id, precision, ["./kernel"])
+    bulk_report = bulk.grade(columns, a, case_of=lambda s: by_id[columns.ids_of(family, seed, s)],
+                             reproduce=again, max_ulps=max_ulps)
+    runner = session.grade_text(loaded, cases, precision, hex_lines(columns, a), "answers",
+                                keep_verdicts=False, max_ulps=max_ulps)
+    runner.reproduce = again
+    got, want = bulk_report.render(worst=5), runner.render(worst=5)
+    assert "      again:    " in want and "failed" in want      # something to compare
+    assert report_from_table_on(got) == report_from_table_on(want)
+    got_json, want_json = bulk_report.as_dict(), runner.as_dict()
+    assert {k: got_json[k] for k in SAME} == {k: want_json[k] for k in SAME}
+    for title in ("source", "suite_version", "vectors_digest", "generator_version"):
+        setattr(bulk_report, title, getattr(runner, title))     # what was graded differs by design
+    assert junit.junit_xml(bulk_report) == junit.junit_xml(runner)
+    assert runner.failures > 5 and runner.rows()[family]["pass"] > 100
+    assert [d.tag for d in runner.diagnoses] == (["binary32-answers"] if in_binary32 and precision == "binary64"
+                                                 else [])
+
+
+def test_a_spread_counted_on_arrays_is_the_spread_of_its_errors_one_by_one():
+    rng = np.random.default_rng(3)
+    edges = 2.0 ** (np.arange(-640, 640) / 64)          # every bin's edge, and its neighbours
+    errors = np.concatenate([rng.exponential(2.0, 70_000), edges, np.nextafter(edges, 0),
+                             np.nextafter(edges, np.inf), [0.0, 0.0, np.inf, 5e-324]])
+    for some in (errors[:1000], errors):
+        want = ulps.Spread.of(some.tolist())
+        got = bulk.spread(some)
+        assert (got.answers, got.max, got.values, got.bins) == (want.answers, want.max, want.values,
+                                                                 want.bins)
+        assert got.summary() == want.summary()
+    assert not want.exact                                # past EXACT_UP_TO: binned
+
+
+def test_merged_spreads_are_the_spread_of_all_their_errors():
+    rng = np.random.default_rng(4)
+    errors = rng.exponential(1.0, 3 * ulps.EXACT_UP_TO // 2)
+    want = ulps.Spread.of(errors.tolist()).summary()
+    for parts in (1, 2, 8):
+        merged = ulps.Spread()
+        for chunk in np.array_split(errors, parts):
+            merged.merge(bulk.spread(chunk))
+        assert merged.summary() == want

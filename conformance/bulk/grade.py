@@ -159,3 +159,352 @@ def statuses(columns, answers):
     (a dict of answer columns, module docstring): what operations.batch_grade gives."""
     status, _ = graded(columns, answer_arrays(columns, answers))
     return list(STATUS[status])
+
+
+# -- measuring the answers that pass or are acceptable, on arrays --------------------
+# Each is what conformance/runner/grading.py and ulps.py compute for one Verdict, in the
+# same binary64 operations (IEEE arithmetic gives numpy's and Python's the same bits);
+# where the scalar code takes another road (an error in ulps past TwoSum's exact
+# difference, a length near the unit room) the rows go to the scalar code itself.
+
+def _excess(x, exact, lo, hi):
+    """grading.excess on arrays (an unbounded end is -inf or inf)."""
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        bound = np.where(x > exact, hi, lo)
+        clip = (bound == lo) & (lo == 0) & (exact > 0) & np.isfinite(hi)
+        bound = np.where(clip, exact + np.maximum(exact, hi - exact), bound)
+        room = np.abs(bound - exact)
+        out = np.where(room != 0, np.abs(x - exact) / np.where(room != 0, room, 1.0), np.inf)
+    out = np.where((x == exact) | np.isinf(bound), 0.0, out)
+    return np.where(np.isnan(x), np.inf, out)
+
+
+def _ulp(exact, precision):
+    """One ulp of `exact` rounded to `precision` (ulps.ulp_of), NaN where it has none."""
+    p = BY_NAME[precision]
+    a = np.abs(exact)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if precision == "binary32":
+            rounded = np.abs(exact.astype(np.float32).astype(np.float64))
+            _, e = np.frexp(rounded)
+            ulp = np.ldexp(1.0, np.maximum(e - 24, -149))
+            ulp = np.where(rounded == 0, 2.0 ** -149, ulp)
+        else:
+            ulp = np.spacing(a)
+    return np.where(a > p.max, np.nan, ulp)
+
+
+def _ulps_error(x, exact, precision):
+    """ulps.error on arrays: |x − exact| in ulps (NaN: exact past the precision's range);
+    the rows that TwoSum cannot settle (an inexact difference) get ulps.error itself."""
+    x = x.astype(np.float64)
+    ulp = _ulp(exact, precision)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if precision == "binary32":
+            x = np.where(np.isfinite(x), x.astype(np.float32).astype(np.float64), x)
+        difference = x - exact
+        back = difference - x
+        settled = ((x - (difference - back)) + (-exact - back) == 0) & np.isfinite(difference)
+        quotient = np.abs(difference) / ulp
+        settled &= np.isfinite(quotient) & (quotient >= 2.0 ** -1022)
+    out = np.where(np.isfinite(x), np.where(x == exact, 0.0, quotient), np.inf)
+    out = np.where(np.isnan(ulp), np.nan, out)
+    redo = np.flatnonzero(~np.isnan(ulp) & np.isfinite(x) & (x != exact) & ~settled
+                          | (np.abs(exact) == BY_NAME[precision].max))
+    for i in redo:
+        err = ulps.error(float(x[i]), float(exact[i]), precision)
+        out[i] = np.nan if err is None else err
+    return out
+
+
+def _is_binary32(x):
+    with np.errstate(over="ignore", invalid="ignore"):
+        return np.isfinite(x) & (x.astype(np.float32).astype(np.float64) == x)
+
+
+def _binary32_numbers(x):
+    """diagnose.binary32_number on arrays: a binary32 number, or the %.9g decimal of the
+    nearest one (only a number within a 9-digit half-unit of a binary32 number can be: those
+    go to the scalar test)."""
+    out = _is_binary32(x)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        nearest = x.astype(np.float32).astype(np.float64)
+        half = 0.5 * 10.0 ** (np.floor(np.log10(np.abs(nearest))) - 8)
+        maybe = ~out & np.isfinite(x) & np.isfinite(nearest) & (np.abs(x - nearest) <= 1.01 * half)
+    for i in np.flatnonzero(maybe):
+        out[i] = diagnose.binary32_number(float(x[i]))
+    return out
+
+
+@dataclass
+class _Measures:
+    """Per case: the multiple of the tolerance against the valid outcome (NaN: not
+    comparable), the error in ulps (NaN: none measured), the Binary32 diagnosis' telling
+    (None: not telling) as two masks."""
+    multiple: np.ndarray
+    ulps: np.ndarray
+    telling: np.ndarray
+    binary32: np.ndarray
+
+
+def _slots(columns, a, valid):
+    """[(answered, exact, lo, hi, against valid, against the exact answer)] of each measured
+    value's slot: the answered and exact values, the valid outcome's interval, and the masks
+    of the cases where measured_values measures it against the valid outcome and against
+    the exact answer."""
+    o, e, form = columns.outcomes, columns.expected, OPERATIONS[columns.operation].layout.form
+    own = (a["kind"] == ANSWER_KINDS.index(form.kind)) & (o["error"][valid] == 0)
+    out = []
+    if form.kind == "hits":
+        count, vcount, ecount = a["count"], o["count"][valid], e["count"]
+        for i in range(form.slots):
+            x = a[f"value{i}"].astype(np.float64)
+            out.append((x, e[f"value{i}"], o[f"t_lo{i}"][valid], o[f"t_hi{i}"][valid],
+                        own & (count == vcount) & (i < count) & (i < ecount),
+                        (a["kind"] == ANSWER_KINDS.index("hits")) & (count == ecount) & (i < count)))
+        return out
+    index, vindex, eindex = a["index"], o["index"][valid], e["index"]
+    x = a["t"].astype(np.float64)
+    against_valid = own & (index == vindex) & (vindex >= 0)
+    has_exact = eindex >= 0
+    out.append((x, e["t"], o["t_lo0"][valid], o["t_hi0"][valid], against_valid & has_exact,
+                (a["kind"] == ANSWER_KINDS.index("scene")) & (index == eindex) & has_exact))
+    normals = against_valid & (a["normals"] != 0) & (o["normals"][valid] != 0) & has_exact
+    for j in range(3):
+        out.append((a[f"normal{j}"].astype(np.float64), e[f"normal{j}"], o[f"normal_lo{j}"][valid],
+                    o[f"normal_hi{j}"][valid], normals, np.zeros(len(x), dtype=bool)))
+    return out
+
+
+def _measures(columns, a, valid, precision):
+    n = len(columns)
+    multiple = np.where(_comparable(columns, a, valid), 0.0, np.nan)
+    errors = np.full(n, np.nan)
+    telling, binary32 = np.zeros(n, dtype=bool), np.ones(n, dtype=bool)
+    owed = columns.outcomes["error"][valid] == 0
+    for x, exact, lo, hi, versus_valid, versus_exact in _slots(columns, a, valid):
+        if versus_valid.any():
+            multiple = np.where(versus_valid, np.fmax(multiple, _excess(x, exact, lo, hi)), multiple)
+        if versus_exact.any():
+            rows = np.flatnonzero(versus_exact & owed)     # ulps.measured: no error owed
+            errors[rows] = np.fmax(errors[rows], _ulps_error(x[rows], exact[rows], precision))
+            rows = np.flatnonzero(versus_exact)
+            if precision == "binary64":
+                tells = (np.isfinite(exact[rows]) & ~_is_binary32(exact[rows]) & (x[rows] == x[rows]))
+                told = rows[tells]
+                telling[told] = True
+                binary32[told] &= _binary32_numbers(x[told])
+    return _Measures(multiple, errors, telling, binary32 & telling)
+
+
+def _comparable(columns, a, valid):
+    """measured_values against the valid outcome is not None: the same count (or object)."""
+    o, form = columns.outcomes, OPERATIONS[columns.operation].layout.form
+    own = (a["kind"] == ANSWER_KINDS.index(form.kind)) & (o["error"][valid] == 0)
+    if form.kind == "hits":
+        return own & (a["count"] == o["count"][valid])
+    return own & (a["index"] == o["index"][valid]) & (o["index"][valid] >= 0)
+
+
+# -- the answer line an array row is ----------------------------------------------
+
+def answer_text(operation, case_id, a, row):
+    """The answer line the runner would read for row `row` of answer arrays `a`: the same
+    answer, its numbers as hex floats (exact); an index -1 (no hit) with t -1, as the line
+    protocol writes it (batch_grade reads no t there)."""
+    kind = ANSWER_KINDS[a["kind"][row]] if 0 <= a["kind"][row] < len(ANSWER_KINDS) else None
+    number = lambda name: float(a[name][row]).hex()
+    if kind == "error":
+        return f"{case_id} error"
+    form = OPERATIONS[operation].layout.form
+    if kind != form.kind:
+        return f"{case_id} {kind or a['kind'][row]}"
+    if form.kind == "hits":
+        values = " ".join(number(f"value{i}") for i in range(form.slots))
+        return f"{case_id} {a['count'][row]} {values}" if form.slots > 1 else f"{case_id} {values}"
+    if a["index"][row] == -1:
+        return f"{case_id} -1 -1"
+    normal = (" " + " ".join(number(f"normal{j}") for j in range(3))) if a["normals"][row] else ""
+    return f"{case_id} {a['index'][row]} {number('t')}{normal}"
+
+
+# -- the mergeable state and the report ------------------------------------------
+
+@dataclass
+class State:
+    """What grading some cases of one family folds, mergeable (`merge`): the runner's Report
+    of them before its end (counts, errors in ulps, the failures kept: `keep` the worst per
+    family, None every one), the answers that tell binary32 from binary64 and those that
+    are binary32 numbers, the output's problems, and the first serial graded (shards are
+    merged in the order of their serials, as the runner reads the answers)."""
+    precision: str
+    max_ulps: float = None
+    keep: int = None
+    report: Report = None
+    telling: int = 0
+    binary32: int = 0
+    output: problems.Output = field(default_factory=problems.Output)
+    first: int = None
+    fresh: dict = None
+
+    def __post_init__(self):
+        if self.report is None:
+            self.report = Report(self.precision, max_ulps=self.max_ulps, keep=self.keep)
+
+    def render(self, source="", reproduce=None, suite_version=None, generator_version=None,
+               vectors_digest="(fresh cases)"):
+        """The finished Report (a copy: the state can still be merged): the diagnoses of the
+        answers as a whole, the output's problems, the title's fields and `reproduce(id)` the
+        command that runs a case again."""
+        from .. import __version__
+        from ..generator import GENERATOR_VERSION
+        report = copy.deepcopy(self.report)
+        report.source = source
+        report.suite_version = suite_version or __version__
+        report.generator_version = generator_version or GENERATOR_VERSION
+        report.vectors_digest = vectors_digest
+        report.fresh = self.fresh
+        folded = diagnose.Binary32()
+        folded.telling, folded.binary32 = self.telling, self.binary32
+        report.diagnose([d for d in [folded.diagnosis()] if d])
+        report.output_problems = self.output.problems(reproduce)
+        report.reproduce = reproduce
+        return report
+
+
+def _merge_noted(mine, theirs):
+    mine.count += theirs.count
+    mine.examples += theirs.examples[:problems.EXAMPLES - len(mine.examples)]
+
+
+def merge(states):
+    """The State of all the cases of `states` (each a shard's): what grading them all in one
+    state gives, whatever the split — each shard's counts are summed, its errors' spreads
+    merged, its failures' worst kept, in the order of the shards' first serials."""
+    states = sorted((s for s in states if s.first is not None), key=lambda s: s.first) or list(states)[:1]
+    if not states:
+        raise ValueError("states: nothing to merge")
+    head = states[0]
+    out = State(head.precision, head.max_ulps, head.keep, first=head.first, fresh=head.fresh)
+    for state in states:
+        if (state.precision, state.max_ulps, state.keep) != (out.precision, out.max_ulps, out.keep):
+            raise ValueError("states: graded at different precisions, --max-ulps or keep")
+        out.report.merge(state.report)
+        out.telling += state.telling
+        out.binary32 += state.binary32
+        for name in vars(out.output):
+            if isinstance(getattr(out.output, name), problems.Noted):
+                _merge_noted(getattr(out.output, name), getattr(state.output, name))
+    return out
+
+
+def fresh_case(columns):
+    """The case of a serial of `columns`, built again by the exact generator from its id."""
+    from ..generator import fresh
+    drawn = fresh.FRESH[columns.family]
+    return lambda serial: fresh.case_object(drawn, columns.seed, serial)
+
+
+def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None):
+    """Grade `answers` (a dict of answer columns) to the cases of `columns` and fold them into
+    `state` (a new State if None): the State.  The cases that pass or are acceptable are
+    counted on arrays; each failure is graded by the runner (grading.grade) on its case,
+    `case_of(serial)` (by default built again from its id by the exact generator)."""
+    if columns.flags is None:
+        raise ValueError("columns.flags: the cases' own flags are needed (the strict grade's "
+                         "unflagged cases); Columns built by from_cases carry them")
+    state = state or State(columns.precision, max_ulps, keep)
+    if state.precision != columns.precision:
+        raise ValueError(f"columns: at {columns.precision}, the state grades {state.precision}")
+    a = answer_arrays(columns, answers)
+    n = len(columns)
+    if not n:
+        return state
+    precision, o = columns.precision, columns.outcomes
+    status, rank = graded(columns, a)
+    valid = np.empty(n, dtype=np.int64)
+    starts = np.flatnonzero(o["rank"] == 0)
+    valid[o["case"][starts]] = starts
+    m = _measures(columns, a, valid, precision)
+    state.telling += int(m.telling.sum())
+    state.binary32 += int(m.binary32.sum())
+    uncertain = (columns.flags & _UNCERTAIN_BITS) != 0
+    uncertain[o["case"][(o["flags"] & _UNCERTAIN_BITS) != 0]] = True
+    failing = status == FAILED
+    if state.max_ulps is not None:     # a pass past --max-ulps is a failure: the runner says why
+        failing |= ~uncertain & (m.ulps > state.max_ulps)
+    ok = ~failing
+    passed, accepted = ok & (status == PASSED), ok & (status == ACCEPTED)
+    measured = ok & ~np.isnan(m.ulps)
+    errors = m.ulps[measured]
+    multiples = m.multiple[ok & ~np.isnan(m.multiple)]
+    matched_rows = valid[accepted] + rank[accepted]
+    allowed = {}
+    for bit, name in enumerate(_FLAG_NAMES):
+        k = int(np.count_nonzero(o["flags"][matched_rows] & (1 << bit)))
+        if k:
+            allowed[name] = k
+    matched = {int(i): int(k) for i, k in enumerate(np.bincount(rank[ok])) if k}
+    state.report.add_counts(columns.family, int(passed.sum()), int(accepted.sum()),
+                            float(multiples.max()) if len(multiples) else 0.0,
+                            spread(errors), spread(m.ulps[measured & ~uncertain]), matched, allowed)
+    case_of = case_of or fresh_case(columns)
+    serials = columns.serials
+    for row in np.flatnonzero(failing):
+        serial = int(serials[row])
+        case = case_of(serial)
+        text = answer_text(columns.operation, case.id, a, row)
+        answer = _parse(case.operation, text, serial)
+        verdict = grade_one(case, answer, precision, state.max_ulps)
+        if "malformed" in verdict.tags:
+            state.output.malformed.note(f"{problems.line_example(serial, text)}: {answer.problem}")
+        if "nan" in verdict.tags:
+            state.output.nan.note(case.id)
+        if verdict.status == FAIL and diagnose.binary32_explains(
+                case, answer, precision, diagnose.telling_binary32(case, answer, precision)):
+            verdict.diagnosable.add(diagnose.BINARY32)
+        state.report.add(verdict, serial)
+    first = int(serials.min())
+    state.first = first if state.first is None else min(state.first, first)
+    return state
+
+
+def _parse(operation, text, number):
+    from ..runner.answers import parse
+    return parse(operation, text.split()[1:], number, text)
+
+
+def spread(errors):
+    """The ulps.Spread of an array of errors in ulps (the same as adding them one by one)."""
+    if not len(errors):
+        return ulps.Spread()
+    largest = float(errors.max())
+    if len(errors) <= ulps.EXACT_UP_TO:
+        return ulps.Spread.of_parts(len(errors), largest, values=errors.tolist())
+    keys, counts = np.unique(bins(errors), return_counts=True)
+    return ulps.Spread.of_parts(len(errors), largest,
+                                bins={int(k): int(c) for k, c in zip(keys, counts)})
+
+
+def bins(errors):
+    """ulps.bin_of of each error, on arrays: log2 and its bin, and ulps.bin_of itself for
+    the errors near a bin's edge, where the last bits of log2 decide."""
+    b = ulps.BINS_PER_OCTAVE
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mantissa, exponent = np.frexp(errors)
+        position = (np.log2(mantissa) + 1) * b
+        k = (exponent.astype(np.int64) - 1) * b + np.minimum(b - 1, position.astype(np.int64))
+        near = np.abs(position - np.rint(position)) < 1e-6
+    k = np.where(errors == 0, ulps.ZERO_BIN, np.where(np.isinf(errors), ulps.INFINITE_BIN, k))
+    for i in np.flatnonzero(near & (errors != 0) & np.isfinite(errors)):
+        k[i] = ulps.bin_of(float(errors[i]))
+    return k
+
+
+def grade(columns, answers, case_of=None, max_ulps=None, keep=None, source="", reproduce=None):
+    """The runner's Report on `answers` (a dict of answer columns) to the cases of `columns`:
+    its text (`render`), its JSON (`as_dict`) and its JUnit form (runner/junit.py) are the
+    runner's on the same cases and answers (`keep`: the failures kept per family, None every
+    one; `reproduce(id)`: the command that runs one case again, for the `again:` lines)."""
+    state = fold(columns, answers, case_of=case_of, max_ulps=max_ulps, keep=keep)
+    return state.render(source, reproduce)

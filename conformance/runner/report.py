@@ -56,6 +56,23 @@ class Family:
                 "unanswered": self.unanswered, "worst": self.worst, "ulps": self.ulps.summary(),
                 "ulps_unflagged": self.ulps_unflagged.summary(), "failed_max_ulps": self.failed_max_ulps}
 
+    def merge(self, other):
+        """Fold in the row of `other` (the same family, later cases): counts summed, the
+        largest kept, the errors' spreads merged (the failures kept are the Report's)."""
+        for name in ("cases", "passed", "acceptable", "failed", "unanswered", "failed_max_ulps",
+                     "answered_failures"):
+            setattr(self, name, getattr(self, name) + getattr(other, name))
+        self.worst = max(self.worst, other.worst)
+        self.ulps.merge(other.ulps)
+        self.ulps_unflagged.merge(other.ulps_unflagged)
+        for key, (n, tags, lost) in other.levels.items():
+            mine = self.levels.get(key, (0, Counter(), 0))
+            self.levels[key] = (mine[0] + n, mine[1] + tags, mine[2] + lost)
+        self.flags |= other.flags
+        self.operation = self.operation or other.operation
+        self.matched.update(other.matched)
+        self.closest.update(other.closest)
+
     def ranked(self):
         """The failures kept, worst first (the first asked first among equals)."""
         return [v for *_, v in sorted(self.kept, key=lambda k: (-k[0], -k[1]))]
@@ -165,6 +182,49 @@ class Report:
             heapq.heappush(row.kept, entry)
         else:
             heapq.heappushpop(row.kept, entry)
+
+    def add_counts(self, group, passed, acceptable, worst, errors, errors_unflagged, matched, allowed):
+        """Fold in cases of `group` graded elsewhere (a bulk grader's, on arrays) that passed
+        or were acceptable, by what `add` folds of their Verdicts: how many passed and were
+        acceptable, the largest multiple of the tolerance among them (`worst`, 0 if none),
+        their errors in ulps (ulps.Spread, all and the unflagged cases'), the outcomes they
+        matched (index -> answers) and the flags that allowed the acceptable ones (flag ->
+        answers).  The failures are added one by one (`add`)."""
+        row = self.family(group)
+        row.cases += passed + acceptable
+        row.passed += passed
+        row.acceptable += acceptable
+        row.worst = max(row.worst, worst)
+        row.ulps.merge(errors)
+        row.ulps_unflagged.merge(errors_unflagged)
+        self.ulps_all.merge(errors)
+        self.ulps_unflagged.merge(errors_unflagged)
+        row.matched.update(matched)
+        self.allowed.update(allowed)
+
+    def merge(self, other):
+        """Fold in the Report of later cases graded the same way (a shard of a soak): the
+        Report that adding all their verdicts to this one would give, the failures kept being
+        the worst `keep` of both.  Only what the answers fold is merged: the title's fields,
+        the problems, the diagnoses and the digits are the caller's, once the merge is done."""
+        for group, theirs in other.families.items():
+            row = self.family(group)
+            row.merge(theirs)
+            for severity, order, _, verdict in theirs.kept:
+                self.folded += 1
+                entry = (severity, order, self.folded, verdict)
+                if self.keep is None:
+                    row.kept.append(entry)
+                elif len(row.kept) < self.keep:
+                    heapq.heappush(row.kept, entry)
+                else:
+                    heapq.heappushpop(row.kept, entry)
+        if self.kept_verdicts is not None:
+            self.kept_verdicts += other.kept_verdicts or []
+        self.ulps_all.merge(other.ulps_all)
+        self.ulps_unflagged.merge(other.ulps_unflagged)
+        self.allowed.update(other.allowed)
+        self.skipped += other.skipped
 
     def add_unanswered(self, group, count):
         """Count `count` cases of `group` asked and never answered (failures without a Verdict)."""

@@ -112,30 +112,39 @@ EXACT_UP_TO = 1 << 16
 """The answers a Spread keeps one by one: up to this many, its p99 and median are exact."""
 BINS_PER_OCTAVE = 64
 """Past EXACT_UP_TO answers, a Spread counts the errors in bins 2^(1/64) wide (1.1 %)."""
-_ZERO, _INFINITE = -(1 << 30), 1 << 30     # the bins of an error of 0 and of inf
+ZERO_BIN, INFINITE_BIN = -(1 << 30), 1 << 30     # the bins of an error of 0 and of inf
 
 
-def _bin(x):
+def bin_of(x):
     """The log-spaced bin of an error x >= 0: k with 2^(k/B) <= x < 2^((k+1)/B), B bins an octave."""
     if x == 0:
-        return _ZERO
+        return ZERO_BIN
     if math.isinf(x):
-        return _INFINITE
+        return INFINITE_BIN
     mantissa, exponent = math.frexp(x)            # x = mantissa 2^exponent, mantissa in [1/2, 1)
     k = (exponent - 1) * BINS_PER_OCTAVE + min(BINS_PER_OCTAVE - 1,
                                                int((math.log2(mantissa) + 1) * BINS_PER_OCTAVE))
-    while x >= _top(k):         # log2's rounding at a bin's edge: the top must bound x
+    while x >= bin_top(k):         # log2's rounding at a bin's edge: the top must bound x
         k += 1
     return k
 
 
-def _top(k):
+def bin_top(k):
     """The upper edge of bin k: what a binned p99 or median reports (at most 1.1 % above)."""
-    if k == _ZERO:
+    if k == ZERO_BIN:
         return 0.0
-    if k == _INFINITE:
+    if k == INFINITE_BIN:
         return math.inf
     return 2.0 ** ((k + 1) / BINS_PER_OCTAVE)
+
+
+def _binned(values):
+    """{bin: count} of `values` (errors in ulps)."""
+    bins = {}
+    for v in values:
+        k = bin_of(v)
+        bins[k] = bins.get(k, 0) + 1
+    return bins
 
 
 class Spread:
@@ -168,11 +177,39 @@ class Spread:
             if len(self.values) > EXACT_UP_TO:
                 self.bins = {}
                 for v in self.values:
-                    self.bins[_bin(v)] = self.bins.get(_bin(v), 0) + 1
+                    self.bins[bin_of(v)] = self.bins.get(bin_of(v), 0) + 1
                 self.values = []
         else:
-            k = _bin(x)
+            k = bin_of(x)
             self.bins[k] = self.bins.get(k, 0) + 1
+
+    @classmethod
+    def of_parts(cls, answers, largest, values=None, bins=None):
+        """The Spread of `answers` errors whose largest is `largest`, given one by one
+        (`values`, at most EXACT_UP_TO of them) or as bin counts ({bin: count}, binned as `add`
+        bins): for a caller that counts the errors on arrays."""
+        spread = cls()
+        spread.answers, spread.max = answers, largest
+        if values is not None and answers <= EXACT_UP_TO:
+            spread.values = list(values)
+        else:
+            spread.bins = dict(bins) if bins is not None else _binned(values)
+        return spread
+
+    def merge(self, other):
+        """Fold in the errors of `other`: the Spread that adding them one by one would give,
+        in any order (its summary depends on the errors alone, not on their order)."""
+        if not other.answers:
+            return
+        self.max = other.max if self.max is None else max(self.max, other.max)
+        self.answers += other.answers
+        if self.bins is None and other.bins is None and self.answers <= EXACT_UP_TO:
+            self.values += other.values
+            return
+        bins = self.bins if self.bins is not None else _binned(self.values)
+        for k, n in (other.bins if other.bins is not None else _binned(other.values)).items():
+            bins[k] = bins.get(k, 0) + n
+        self.bins, self.values = bins, []
 
     def rank(self, share):
         """The error at the nearest rank of `share` (a binned one as the class says)."""
@@ -182,7 +219,7 @@ class Spread:
         for k in sorted(self.bins):
             seen += self.bins[k]
             if seen >= rank:
-                return min(_top(k), self.max)
+                return min(bin_top(k), self.max)
         return self.max
 
     def summary(self):
