@@ -270,3 +270,33 @@ def test_merged_spreads_are_the_spread_of_all_their_errors():
         for chunk in np.array_split(errors, parts):
             merged.merge(bulk.spread(chunk))
         assert merged.summary() == want
+
+
+def test_binary32_numbers_on_arrays_are_diagnose_binary32_number():
+    from conformance.runner import diagnose
+    rng = np.random.default_rng(1)
+    x32 = (rng.standard_normal(5000).astype(np.float32)
+           * np.float32(10.0) ** rng.integers(-30, 30, 5000).astype(np.float32))
+    printed = np.array([float(f"{float(v):.9g}") for v in x32])      # what %.9g reads back
+    tens = 10.0 ** np.arange(-37, 38)
+    x = np.concatenate([printed, np.nextafter(printed, np.inf), x32.astype(np.float64),
+                        rng.standard_normal(5000) * 10.0 ** rng.integers(-300, 300, 5000),
+                        tens, np.nextafter(tens, 0), np.nextafter(tens, np.inf),
+                        [np.inf, -np.inf, np.nan, 0.0, -0.0, 1e300, 1e39, 3.4028235677973366e38]])
+    want = [diagnose.binary32_number(float(v)) for v in x]
+    assert bulk.binary32_numbers(x).tolist() == want
+    assert 0.3 < sum(want) / len(want) < 0.7
+
+
+def test_errors_in_ulps_on_arrays_are_ulps_error():
+    rng = np.random.default_rng(2)
+    exact = np.concatenate([rng.standard_normal(3000) * 10.0 ** rng.integers(-300, 300, 3000),
+                            [0.0, 1e-310, 3.4e38, 3.5e38, 1.7976931348623157e308]])
+    with np.errstate(over="ignore"):
+        moves = [exact, np.nextafter(exact, np.inf), exact * (1 + 1e-9), -exact, exact + 1.0,
+                 np.full(len(exact), np.inf), np.full(len(exact), np.nan), np.zeros(len(exact))]
+    for precision in PRECISIONS:
+        for x in moves:
+            want = [ulps.error(float(v), float(e), precision) for v, e in zip(x, exact)]
+            got = bulk.ulps_errors(x, exact, precision)
+            assert [None if np.isnan(g) else g for g in got.tolist()] == want

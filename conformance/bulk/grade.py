@@ -194,7 +194,7 @@ def _ulp(exact, precision):
     return np.where(a > p.max, np.nan, ulp)
 
 
-def _ulps_error(x, exact, precision):
+def ulps_errors(x, exact, precision):
     """ulps.error on arrays: |x − exact| in ulps (NaN: exact past the precision's range);
     the rows that TwoSum cannot settle (an inexact difference) get ulps.error itself."""
     x = x.astype(np.float64)
@@ -222,16 +222,27 @@ def _is_binary32(x):
         return np.isfinite(x) & (x.astype(np.float32).astype(np.float64) == x)
 
 
-def _binary32_numbers(x):
+def binary32_numbers(x):
     """diagnose.binary32_number on arrays: a binary32 number, or the %.9g decimal of the
-    nearest one (only a number within a 9-digit half-unit of a binary32 number can be: those
-    go to the scalar test)."""
-    out = _is_binary32(x)
+    nearest one read back.  Only a number within a few ulps of a 9-digit decimal M 10^k next
+    to its nearest binary32 number can be the second (M, k within one of their estimates
+    here): those go to the scalar test."""
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         nearest = x.astype(np.float32).astype(np.float64)
-        half = 0.5 * 10.0 ** (np.floor(np.log10(np.abs(nearest))) - 8)
-        maybe = ~out & np.isfinite(x) & np.isfinite(nearest) & (np.abs(x - nearest) <= 1.01 * half)
-    for i in np.flatnonzero(maybe):
+        out = np.isfinite(x) & (nearest == x)
+        # first: within a 9-digit half-unit of the nearest binary32 number, at most 5e-9 of it
+        rows = np.flatnonzero(~out & np.isfinite(nearest) & (nearest != 0)
+                              & (np.abs(x - nearest) <= 5.1e-9 * np.abs(nearest)))
+        nearest, xs = nearest[rows], x[rows]
+        k0 = np.floor(np.log10(np.abs(nearest))) - 8
+        room = 4 * np.spacing(np.abs(xs))
+        maybe = np.zeros(len(rows), dtype=bool)
+        for k in (k0 - 1, k0, k0 + 1):
+            scale = 10.0 ** k
+            m = np.rint(nearest / scale)
+            for d in (-1.0, 0.0, 1.0):
+                maybe |= np.abs(xs - (m + d) * scale) <= room
+    for i in rows[maybe]:
         out[i] = diagnose.binary32_number(float(x[i]))
     return out
 
@@ -287,13 +298,13 @@ def _measures(columns, a, valid, precision):
             multiple = np.where(versus_valid, np.fmax(multiple, _excess(x, exact, lo, hi)), multiple)
         if versus_exact.any():
             rows = np.flatnonzero(versus_exact & owed)     # ulps.measured: no error owed
-            errors[rows] = np.fmax(errors[rows], _ulps_error(x[rows], exact[rows], precision))
+            errors[rows] = np.fmax(errors[rows], ulps_errors(x[rows], exact[rows], precision))
             rows = np.flatnonzero(versus_exact)
             if precision == "binary64":
                 tells = (np.isfinite(exact[rows]) & ~_is_binary32(exact[rows]) & (x[rows] == x[rows]))
                 told = rows[tells]
                 telling[told] = True
-                binary32[told] &= _binary32_numbers(x[told])
+                binary32[told] &= binary32_numbers(x[told])
     return _Measures(multiple, errors, telling, binary32 & telling)
 
 
