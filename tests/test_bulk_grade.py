@@ -300,3 +300,31 @@ def test_errors_in_ulps_on_arrays_are_ulps_error():
             want = [ulps.error(float(v), float(e), precision) for v, e in zip(x, exact)]
             got = bulk.ulps_errors(x, exact, precision)
             assert [None if np.isnan(g) else g for g in got.tolist()] == want
+
+
+@pytest.mark.parametrize("keep", [None, 3])
+def test_merged_states_render_as_one_whatever_the_split(keep):
+    family, seed, precision = "sphere/grazing", 21, "binary64"
+    serials = np.arange(1, 241)
+
+    def state(part):
+        columns = bulk_columns.fresh_columns(family, seed, part, precision)
+        return bulk.fold(columns, wrong_answers(columns, int(part[0])), keep=keep, max_ulps=0.5)
+
+    whole = bulk_columns.fresh_columns(family, seed, serials, precision)
+    answers = {}
+    for part in np.array_split(serials, 8):     # each part's answers as the splits draw them
+        for name, c in wrong_answers(bulk_columns.fresh_columns(family, seed, part, precision),
+                                     int(part[0])).items():
+            answers.setdefault(name, []).append(c)
+    one = bulk.fold(whole, {k: np.concatenate(v) for k, v in answers.items()}, keep=keep,
+                    max_ulps=0.5)
+    again = lambda case_id: session.reproduce(case_id, precision, ["./kernel"])
+    rendered = lambda s: (json.dumps(s.render("soak", again).as_dict(), sort_keys=True),
+                          s.render("soak", again).render(worst=4))
+    want = rendered(one)
+    assert one.report.failures > 10 and one.report.families[family].failed_max_ulps
+    for parts in (1, 2, 8):
+        states = [state(p) for p in np.array_split(serials, 8)]
+        groups = [bulk.merge(g) for g in np.array_split(np.array(states, dtype=object), parts)]
+        assert rendered(bulk.merge(groups[::-1])) == want, parts     # merged in any order
