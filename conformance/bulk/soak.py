@@ -1,0 +1,156 @@
+"""A soak beyond one machine: fresh cases drawn, answered and graded in shards on Dask.
+
+    scenery bulk soak --family F --count N --seed S --kernel module:function
+                      [--precision P] [--scheduler ADDRESS] [--workers W] [--shards K]
+                      [--max-ulps X] [--json FILE] [--quiet]
+
+A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
+draws those cases (`draw`, by default columns.fresh_columns: the exact generator), calls the
+kernel on their input columns, grades the answers (grade.fold) and sends back the State,
+never the cases.  The states are merged (grade.merge) in the order of their serials, and
+every part of a state merges by sums, maxima, unions and a worst-N chosen by a total order
+(severity, then serial), so the report does not depend on how the serials were split or on
+which worker ran what: 1 shard or 8, 1 worker or 20, give the same bytes.  A shard is a pure
+function of (family, seed, serials, precision, kernel): a worker that dies mid-shard loses
+nothing — the scheduler runs the shard again elsewhere and its State is the same.
+
+With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
+each); with one, the same code on that cluster (its workers must import scenery and the
+kernel's module).  spec/11 "A soak on a cluster" shows a run and its cost.
+"""
+import argparse
+import importlib
+import json
+import logging
+import math
+import sys
+import time
+
+import numpy as np
+
+from . import grade
+from .columns import fresh_columns
+
+CHUNK = 1 << 16
+"""Cases a worker draws, answers and grades at once: its memory is bounded by this."""
+SHARDS_PER_WORKER = 4
+"""The default shards per worker: a slow or lost shard costs a quarter of a worker's part."""
+KEPT = 100
+"""Failures kept per family, the worst (as the line-protocol soak keeps: session.KEPT)."""
+
+
+def named(function, what):
+    """`function` itself, or the function a "module:function" name names (imported now)."""
+    if callable(function):
+        return function
+    module, _, name = str(function).partition(":")
+    if not module or not name:
+        raise ValueError(f"{what}: expected 'module:function', got {function!r}")
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as exc:
+        raise ValueError(f"{what}: cannot import {function!r} ({exc})") from None
+
+
+def shard_ranges(count, shards):
+    """[(lo, hi)] of `shards` contiguous serial ranges covering 1 ... count, as equal as can be."""
+    if count < 1:
+        raise ValueError(f"count: expected at least 1 case, got {count}")
+    if shards < 1:
+        raise ValueError(f"shards: expected at least 1, got {shards}")
+    edges = np.linspace(0, count, min(shards, count) + 1).round().astype(np.int64)
+    return [(int(a) + 1, int(b)) for a, b in zip(edges[:-1], edges[1:])]
+
+
+def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
+    """The State of serials lo ... hi of `family` at `seed` answered by `kernel` (a callable or
+    its "module:function" name, taking the input columns and returning the answer columns),
+    drawn by `draw(family, seed, serials, precision)` (default: columns.fresh_columns)."""
+    answer, draw = named(kernel, "kernel"), named(draw or fresh_columns, "draw")
+    state = grade.State(precision, max_ulps, keep)
+    for start in range(lo, hi + 1, CHUNK):
+        columns = draw(family, seed, np.arange(start, min(start + CHUNK, hi + 1)), precision)
+        grade.fold(columns, answer(columns.inputs), state)
+    return state
+
+
+def soak(family, count, seed, kernel, precision="binary64", shards=None, scheduler=None,
+         progress=True, draw=None, max_ulps=None, workers=2, keep=KEPT):
+    """The Report of `count` fresh cases of `family` at `seed` (serials 1 ... count) answered by
+    `kernel` ("module:function": workers import it), graded in `shards` serial ranges on Dask:
+    a LocalCluster of `workers` processes, or the cluster at `scheduler` (an address, or a
+    distributed.Client).  `draw`: what builds a shard's columns ("module:function" or a
+    module-level function; default columns.fresh_columns).  The report is the same bytes
+    whatever `shards`, `workers` and the cluster (the module's docstring)."""
+    from distributed import Client, LocalCluster, as_completed
+    from ..progress import progress as progress_line
+    named(kernel, "kernel")             # a bad name is said here, not on a worker
+    draw = draw or fresh_columns
+    if not callable(draw):
+        named(draw, "draw")
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+    else:
+        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    try:
+        if shards is None:
+            shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
+        ranges = shard_ranges(count, shards)
+        futures = {client.submit(grade_shard, family, seed, lo, hi, precision, kernel, draw,
+                                 max_ulps, keep, pure=False): hi - lo + 1 for lo, hi in ranges}
+        states = []
+        with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
+            for future in as_completed(futures):
+                states.append(future.result())
+                bar.update(futures[future])
+    finally:
+        if cluster is not None:
+            client.close()
+            cluster.close()
+    merged = grade.merge(states)
+    merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
+    # the title says what was graded, not how it was split or how long it took: the same
+    # bytes whatever the sharding (soak_main says the time beside the report)
+    return merged.render(f"{count} fresh cases of {family}, seed {seed}, kernel {kernel}")
+
+
+def soak_main(argv=None):
+    """`scenery bulk soak ...` (the module's docstring): print the report, write its JSON if
+    asked; the exit status is the runner's (session.exit_status)."""
+    from ..files import write_atomically
+    from ..runner.session import exit_status
+    parser = argparse.ArgumentParser(prog="scenery bulk soak", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--family", required=True, help="a fresh family, e.g. sphere/random")
+    parser.add_argument("--count", type=int, required=True, help="fresh cases: serials 1 ... N")
+    parser.add_argument("--seed", type=int, required=True)
+    parser.add_argument("--kernel", required=True,
+                        help="module:function taking the input columns, returning the answer columns")
+    parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
+    parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
+    parser.add_argument("--workers", type=int, default=2, help="the LocalCluster's processes")
+    parser.add_argument("--shards", type=int, help="serial ranges (default: 4 per worker)")
+    parser.add_argument("--max-ulps", type=float)
+    parser.add_argument("--worst", type=int, default=3, help="failures shown per family")
+    parser.add_argument("--json", help="write the JSON report (report_format 1) here")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+    args = parser.parse_args(argv)
+    from ..generator import fresh
+    if args.family not in fresh.FRESH:
+        parser.error(f"--family {args.family!r} is no fresh family (one of: "
+                     f"{', '.join(sorted(fresh.FRESH))})")
+    started = time.monotonic()
+    try:
+        report = soak(args.family, args.count, args.seed, args.kernel, args.precision, args.shards,
+                      args.scheduler, not args.quiet, max_ulps=args.max_ulps, workers=args.workers)
+    except ValueError as exc:
+        parser.error(str(exc))
+    seconds = time.monotonic() - started
+    sys.stdout.write(report.render(worst=args.worst))
+    rate = args.count / seconds if seconds else math.inf
+    print(f"({seconds:.2f} s, {rate:.0f} cases/s, the cluster's start included)", file=sys.stderr)
+    if args.json:
+        write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+    return exit_status(report)

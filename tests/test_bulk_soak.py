@@ -1,0 +1,61 @@
+"""The bulk soak on Dask (conformance/bulk/soak.py): the same report whatever the sharding and
+the workers, and a worker killed mid-soak loses nothing.  Small counts: each LocalCluster
+(processes, one thread each, no dashboard) starts in a few seconds."""
+import json
+import sys
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("distributed")
+
+from conformance.bulk import soak  # noqa: E402
+
+import bulk_kernels  # noqa: E402
+
+FAMILY, COUNT, SEED = "sphere/random", 96, 7
+KERNEL = "bulk_kernels:far_root_off"
+
+
+@pytest.fixture(scope="module")
+def in_one_process():
+    """The report of the whole soak graded in this process, one shard: what every split must give."""
+    state = soak.grade_shard(FAMILY, SEED, 1, COUNT, "binary64", KERNEL)
+    state.fresh = {"cases": COUNT, "seed": SEED, "families": [FAMILY], "regenerated": 0}
+    return state.render(f"{COUNT} fresh cases of {FAMILY}, seed {SEED}, kernel {KERNEL}")
+
+
+def test_the_shards_are_contiguous_serial_ranges_covering_the_count():
+    assert soak.shard_ranges(10, 3) == [(1, 3), (4, 7), (8, 10)]
+    assert soak.shard_ranges(2, 8) == [(1, 1), (2, 2)]
+    with pytest.raises(ValueError, match="shards"):
+        soak.shard_ranges(10, 0)
+    with pytest.raises(ValueError, match="kernel"):
+        soak.soak(FAMILY, 10, SEED, "no_such_module:kernel", progress=False)
+
+
+def test_one_worker_two_workers_and_eight_shards_give_the_same_report(in_one_process, tmp_path):
+    want = json.dumps(in_one_process.as_dict(), sort_keys=True)
+    assert in_one_process.failures > 10 and "      again:" not in in_one_process.render()
+    one = soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=1, shards=1, progress=False)
+    two = soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=2, shards=2, progress=False)
+    assert json.dumps(one.as_dict(), sort_keys=True) == want
+    assert json.dumps(two.as_dict(), sort_keys=True) == want
+    assert one.render() == two.render() == in_one_process.render()
+    report = tmp_path / "eight.json"       # and through the command line
+    status = soak.soak_main(["--family", FAMILY, "--count", str(COUNT), "--seed", str(SEED),
+                             "--kernel", KERNEL, "--shards", "8", "--json", str(report), "--quiet"])
+    assert status == 1
+    assert json.dumps(json.loads(report.read_text()), sort_keys=True) == want
+
+
+def test_a_worker_killed_mid_soak_loses_nothing(in_one_process, tmp_path, monkeypatch):
+    marker = tmp_path / "killed"
+    monkeypatch.setenv(bulk_kernels.MARKER, str(marker))     # the workers inherit it
+    report = soak.soak(FAMILY, COUNT, SEED, "bulk_kernels:dies_once", workers=2, shards=4,
+                       progress=False)
+    assert marker.exists()          # a worker was killed: its shard was run again
+    got, want = report.as_dict(), in_one_process.as_dict()
+    assert got.pop("source").endswith("kernel bulk_kernels:dies_once")
+    want.pop("source")
+    assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
