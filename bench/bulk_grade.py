@@ -1,7 +1,7 @@
 """How fast the bulk grader grades answer arrays, and what a soak costs per 10^9 cases.
 
     python -m bench.bulk_grade [--family sphere/random] [--sizes 100000 1000000] [--rounds 3]
-                               [--core-hour-cost 0.05]
+                               [--soak 2000] [--core-hour-cost PRICE]
 
 One core, one process: conformance.bulk.grade.fold (the vectorized statuses, the tolerance
 multiples, the errors in ulps and the outcomes matched, folded into a mergeable State) on
@@ -10,8 +10,13 @@ synthetic columns — the fresh cases of `--family` built by the exact generator
 answers that are their exact answers rounded once (every case passes: the grading alone is
 timed, no failure goes to the runner).  The median rate over the rounds is printed, and
 from it the core-hours and the cost of grading 10^9 cases at `--core-hour-cost` (a price
-per core-hour: the reader's, not measured).  Generating the cases is not timed here: it is
-the draw's (bench of the bulk lane); a soak's cost is the draw's plus this.
+per core-hour: the reader's, not measured).
+
+`--soak N` also times one whole shard of a bulk soak in this process (conformance.bulk.soak.
+grade_shard: the draw of N fresh cases, the stable kernel below on their input columns, the
+grading), which is what a worker of a cluster does per case: its rate, one core's, gives the
+core-hours of 10^9 cases on any number of workers (spec/11, "A soak on a cluster").  The draw
+is the soak's default, columns.fresh_columns (the exact generator, case by case).
 """
 import argparse
 import statistics
@@ -20,10 +25,25 @@ import time
 import numpy as np
 
 from conformance.bulk import columns as bulk_columns
-from conformance.bulk import grade
+from conformance.bulk import grade, soak
+from conformance.bulk.kernels import sphere, vector
 
 BASE = 1000
 """Fresh cases drawn by the exact generator, then repeated to each size."""
+
+
+def stable(inputs):
+    """An array kernel on the sphere's input columns: the stable formulation (spec/05) at
+    binary64, through conformance/bulk/kernels (the implementation under test of a soak)."""
+    P = np.stack([inputs[f"origin{i}"] for i in range(3)], axis=1)
+    D = np.stack([inputs[f"direction{i}"] for i in range(3)], axis=1)
+    C = np.stack([inputs[f"center{i}"] for i in range(3)], axis=1)
+    unit = inputs["normalize"] == 1
+    if unit.any():
+        D[unit] = vector.normalize(D[unit])
+    count, t1, t2 = sphere.intersections_stable(P, D, C, inputs["radius"])
+    return {"kind": np.zeros(len(count), dtype=np.int64), "count": np.asarray(count, dtype=np.int64),
+            "value0": np.asarray(t1, dtype=np.float64), "value1": np.asarray(t2, dtype=np.float64)}
 
 
 def synthetic(family, size, seed=1):
@@ -58,16 +78,29 @@ def main(argv=None):
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--core-hour-cost", type=float, default=None,
                         help="a price per core-hour, to print the cost of 10^9 cases")
+    parser.add_argument("--soak", type=int, default=0, metavar="N",
+                        help="also time one soak shard of N sphere/random cases (draw, kernel, grade)")
     args = parser.parse_args(argv)
     for size in args.sizes:
         columns = synthetic(args.family, size)
         answers = {name: np.asarray(c) for name, c in columns.expected.items()}
         r = rate(columns, answers, args.rounds)
-        hours = 1e9 / r / 3600
-        cost = (f", {args.core_hour_cost * hours:.2f} at {args.core_hour_cost:g} a core-hour"
-                if args.core_hour_cost is not None else "")
         print(f"{args.family}: N = {size}: {r / 1e6:.2f} M cases/s graded on one core "
-              f"(median of {args.rounds}); 10^9 cases: {hours:.3f} core-hours{cost}")
+              f"(median of {args.rounds}); {per_billion(r, args.core_hour_cost)}")
+    if args.soak:
+        start = time.perf_counter()
+        soak.grade_shard("sphere/random", 1, 1, args.soak, "binary64", stable)
+        r = args.soak / (time.perf_counter() - start)
+        print(f"soak shard (fresh_columns draw, stable kernel, grading): N = {args.soak}: "
+              f"{r:,.0f} cases/s on one core; {per_billion(r, args.core_hour_cost)}")
+
+
+def per_billion(rate_, core_hour_cost):
+    """What 10^9 cases cost at `rate_` cases a second on one core: core-hours, and a price."""
+    hours = 1e9 / rate_ / 3600
+    cost = (f", {core_hour_cost * hours:,.2f} at {core_hour_cost:g} a core-hour"
+            if core_hour_cost is not None else "")
+    return f"10^9 cases: {hours:,.3f} core-hours{cost}"
 
 
 if __name__ == "__main__":

@@ -328,3 +328,14 @@ def test_merged_states_render_as_one_whatever_the_split(keep):
         states = [state(p) for p in np.array_split(serials, 8)]
         groups = [bulk.merge(g) for g in np.array_split(np.array(states, dtype=object), parts)]
         assert rendered(bulk.merge(groups[::-1])) == want, parts     # merged in any order
+
+
+def test_the_grading_benchmark_runs_on_small_sizes(capsys):
+    """bench/bulk_grade.py on small N (its rates are for a person to read: none is asserted)."""
+    from bench import bulk_grade
+    bulk_grade.main(["--sizes", "2500", "--rounds", "1", "--soak", "30", "--core-hour-cost", "1"])
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("sphere/random: N = 2500: ") and "10^9 cases: " in out[0]
+    assert out[1].startswith("soak shard (fresh_columns draw, stable kernel, grading): N = 30: ")
+    columns = bulk_grade.synthetic("sphere/random", 2500)       # repeated cases, renumbered
+    assert len(columns) == 2500 and set(np.unique(columns.outcomes["case"])) == set(range(2500))

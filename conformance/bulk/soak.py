@@ -16,7 +16,7 @@ nothing — the scheduler runs the shard again elsewhere and its State is the sa
 
 With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
 each); with one, the same code on that cluster (its workers must import scenery and the
-kernel's module).  spec/11 "A soak on a cluster" shows a run and its cost.
+kernel's module).  spec/11, "A soak on a cluster", shows a run and its cost.
 """
 import argparse
 import importlib
