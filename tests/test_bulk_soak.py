@@ -59,3 +59,16 @@ def test_a_worker_killed_mid_soak_loses_nothing(in_one_process, tmp_path, monkey
     assert got.pop("source").endswith("kernel bulk_kernels:dies_once")
     want.pop("source")
     assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
+
+
+def test_the_spec_section_says_the_soaks_constants():
+    """spec/11 "A soak on a cluster" quotes the constants of the code, not pasted numbers."""
+    from conformance.runner import problems, ulps
+    text = (Path(__file__).resolve().parent.parent / "spec" / "11-checking-an-implementation.md").read_text()
+    section = text.split("## A soak on a cluster\n")[1].split("\n## ")[0]
+    words = {2: "two", 3: "three", 4: "four"}
+    assert f"Up to {ulps.EXACT_UP_TO:,} of them are kept" in section
+    assert f"the worst {soak.KEPT} failures" in section and f"the worst {soak.KEPT} under" in section
+    assert f"(by default {words[soak.SHARDS_PER_WORKER]} per worker)" in section
+    assert f"(its first {words[problems.EXAMPLES]})" in section
+    assert f"(`--workers`, {soak.WORKERS} by default" in section

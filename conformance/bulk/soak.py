@@ -37,6 +37,8 @@ SHARDS_PER_WORKER = 4
 """The default shards per worker: a slow or lost shard costs a quarter of a worker's part."""
 KEPT = 100
 """Failures kept per family, the worst (as the line-protocol soak keeps: session.KEPT)."""
+WORKERS = 2
+"""The LocalCluster's worker processes by default: this machine's cores."""
 
 
 def named(function, what):
@@ -75,7 +77,7 @@ def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=Non
 
 
 def soak(family, count, seed, kernel, precision="binary64", shards=None, scheduler=None,
-         progress=True, draw=None, max_ulps=None, workers=2, keep=KEPT):
+         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT):
     """The Report of `count` fresh cases of `family` at `seed` (serials 1 ... count) answered by
     `kernel` ("module:function": workers import it), graded in `shards` serial ranges on Dask:
     a LocalCluster of `workers` processes, or the cluster at `scheduler` (an address, or a
@@ -130,7 +132,7 @@ def soak_main(argv=None):
                         help="module:function taking the input columns, returning the answer columns")
     parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
     parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
-    parser.add_argument("--workers", type=int, default=2, help="the LocalCluster's processes")
+    parser.add_argument("--workers", type=int, default=WORKERS, help="the LocalCluster's processes")
     parser.add_argument("--shards", type=int, help="serial ranges (default: 4 per worker)")
     parser.add_argument("--max-ulps", type=float)
     parser.add_argument("--worst", type=int, default=3, help="failures shown per family")
