@@ -196,6 +196,43 @@ def wrong_answers(columns, seed):
     return a
 
 
+def wrong_scene_answers(columns, seed):
+    """A scene kernel mostly right and wrong in many ways: t 0.1 % off or an ulp out, another
+    object, no hit, a normal left out, flipped or a little long, a refusal, a NaN."""
+    rng = np.random.default_rng(seed)
+    a = {name: np.array(c) for name, c in columns.expected.items()}
+    n = len(columns)
+    pick = lambda share: rng.random(n) < share
+    hit = (a["kind"] == 1) & (a["index"] >= 0)
+    a["t"] = np.where(hit & pick(0.05), a["t"] * 1.001, a["t"])
+    a["t"] = np.where(hit & pick(0.05), np.nextafter(a["t"], np.inf), a["t"])
+    a["t"] = np.where(hit & pick(0.02), np.nan, a["t"])
+    a["index"] = np.where(hit & pick(0.03), a["index"] + 1, a["index"])
+    miss = hit & pick(0.03)
+    a["index"], a["t"] = np.where(miss, -1, a["index"]), np.where(miss, -1.0, a["t"])
+    a["normals"] = np.where(pick(0.2), 0, a["normals"])
+    flip = pick(0.03)
+    long_ = pick(0.05)
+    for j in range(3):
+        a[f"normal{j}"] = np.where(flip, -a[f"normal{j}"], a[f"normal{j}"])
+        a[f"normal{j}"] = np.where(long_, a[f"normal{j}"] * (1 + 1e-6), a[f"normal{j}"])
+    a["kind"] = np.where(pick(0.02), 4, a["kind"])
+    return a
+
+
+def scene_lines(columns, a):
+    lines = []
+    for i, case_id in enumerate(columns.ids()):
+        if a["kind"][i] == 4:
+            lines.append(f"{case_id} error")
+        elif a["index"][i] == -1:
+            lines.append(f"{case_id} -1 -1")
+        else:
+            normal = "".join(f" {float(a[f'normal{j}'][i]).hex()}" for j in range(3)) if a["normals"][i] else ""
+            lines.append(f"{case_id} {a['index'][i]} {float(a['t'][i]).hex()}{normal}")
+    return "\n".join(lines) + "\n"
+
+
 def hex_lines(columns, a):
     """The answers as the line protocol writes them, numbers as hex floats (written here, apart
     from the grader's own answer_text)."""
@@ -214,7 +251,8 @@ def hex_lines(columns, a):
 @pytest.mark.parametrize("precision", PRECISIONS)
 @pytest.mark.parametrize("family, max_ulps, in_binary32", [
     ("sphere/random", None, False), ("sphere/grazing", None, False), ("plane/random", None, False),
-    ("sphere/random", 0.5, False), ("sphere/random", None, True)])
+    ("sphere/random", 0.5, False), ("sphere/random", None, True), ("scene/room", None, False),
+    ("scene/nested-spheres", 0.5, False), ("scene/coincident-spheres", None, False)])
 def test_the_bulk_report_is_the_runners_on_the_same_answers(tmp_path, family, max_ulps, in_binary32,
                                                             precision):
     """`in_binary32`: the answers rounded to binary32 (at binary64 the report's diagnosis)."""
@@ -224,14 +262,16 @@ def test_the_bulk_report_is_the_runners_on_the_same_answers(tmp_path, family, ma
     cases = [c for c in cases if precision in c.results]
     columns = bulk_columns.fresh_columns(family, seed, serials, precision)
     assert columns.ids() == [c.id for c in cases]
-    a = wrong_answers(columns, seed)
+    scene = family.startswith("scene/")
+    a = (wrong_scene_answers if scene else wrong_answers)(columns, seed)
     if in_binary32:
         a = {k: v.astype(np.float32) if v.dtype == np.float64 else v for k, v in a.items()}
     by_id = {c.id: c for c in cases}
     again = lambda case_id: session.reproduce(case_id, precision, ["./kernel"])
     bulk_report = bulk.grade(columns, a, case_of=lambda s: by_id[columns.ids_of(family, seed, s)],
                              reproduce=again, max_ulps=max_ulps)
-    runner = session.grade_text(loaded, cases, precision, hex_lines(columns, a), "answers",
+    runner = session.grade_text(loaded, cases, precision, (scene_lines if scene else hex_lines)(columns, a),
+                                "answers",
                                 keep_verdicts=False, max_ulps=max_ulps)
     runner.reproduce = again
     got, want = bulk_report.render(worst=5), runner.render(worst=5)
