@@ -379,3 +379,18 @@ def test_the_grading_benchmark_runs_on_small_sizes(capsys):
     assert out[1].startswith("soak shard (fresh_columns draw, stable kernel, grading): N = 30: ")
     columns = bulk_grade.synthetic("sphere/random", 2500)       # repeated cases, renumbered
     assert len(columns) == 2500 and set(np.unique(columns.outcomes["case"])) == set(range(2500))
+
+
+def test_unit_normals_on_arrays_are_math_hypots():
+    """grade.is_unit: | |n| - 1 | <= room as operations.is_unit computes it (math.hypot), on
+    normals whose length is at the room's edge, past it, huge and tiny."""
+    rng = np.random.default_rng(5)
+    room = 4 * 2.0 ** -53
+    v = rng.standard_normal((20000, 3))
+    v /= np.sqrt((v * v).sum(axis=1))[:, None]
+    scale = 1 + rng.integers(-8, 9, 20000) * 2.0 ** -53
+    n = np.concatenate([v * scale[:, None], v * 1e200, v * 1e-200, [[np.nan, 0, 0], [np.inf, 0, 0]]])
+    want = [math.isfinite(math.hypot(*row)) and abs(math.hypot(*row) - 1) <= room for row in n.tolist()]
+    got = bulk.is_unit(n[:, 0], n[:, 1], n[:, 2], np.full(len(n), room))
+    assert got.tolist() == want
+    assert 0.2 < sum(want[:20000]) / 20000 < 0.8        # the edge: both sides met

@@ -84,14 +84,15 @@ def _inside(x, lo, hi):
     return (lo <= x) & (x <= hi)        # NaN compares false: inside nothing
 
 
-def _unit(n0, n1, n2, room):
+def is_unit(n0, n1, n2, room):
     """| |n| - 1 | <= room, as operations.is_unit (math.hypot): numpy's length, and math.hypot
     itself on the rows whose verdict its last bits could change."""
     with np.errstate(over="ignore", invalid="ignore"):
         length = np.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
         off = np.abs(length - 1)
         ok = np.isfinite(length) & (off <= room)
-        doubt = ~np.isfinite(length) | (np.abs(off - room) <= 1e-12 + 4e-16 * length)
+        # numpy's length and math.hypot's differ by a few ulps of the length at most
+        doubt = ~np.isfinite(length) | (np.abs(off - room) <= 8 * np.spacing(np.fmax(length, 1.0)))
     doubt &= np.isfinite(n0) & np.isfinite(n1) & np.isfinite(n2)
     for i in np.flatnonzero(doubt):
         h = math.hypot(float(n0[i]), float(n1[i]), float(n2[i]))
@@ -122,7 +123,7 @@ def _scene_match(o, a):
         inside = np.ones(len(rows), dtype=bool)
         for j in range(3):
             inside &= _inside(n[j], o[f"normal_lo{j}"][rows], o[f"normal_hi{j}"][rows])
-        normal[rows] = inside & _unit(*(x.astype(np.float64) for x in n), o["unit_room"][rows])
+        normal[rows] = inside & is_unit(*(x.astype(np.float64) for x in n), o["unit_room"][rows])
     return same & ((a["index"] == -1) | (t & (~given | normal)))
 
 
