@@ -131,7 +131,7 @@ def test_statuses_are_batch_grade_on_fresh_columns(family, precision):
 
 
 def test_dr_jit_arrays_are_graded_as_numpy_arrays(committed_suite):
-    """Answers as Dr.Jit LLVM arrays (np.asarray takes them through __array__)."""
+    """Answers as Dr.Jit LLVM arrays, read through DLPack without a copy."""
     dr = pytest.importorskip("drjit")
     from drjit.llvm import Float64, Int64
     cases = committed(committed_suite, "sphere", "binary64")
@@ -141,6 +141,8 @@ def test_dr_jit_arrays_are_graded_as_numpy_arrays(committed_suite):
     jit = {name: (Int64 if c.dtype == np.int64 else Float64)(c) for name, c in laid.items()}
     assert bulk.statuses(columns, jit) == bulk.statuses(columns, laid)
     assert set(bulk.statuses(columns, jit)) >= {"pass"}
+    taken = bulk.answer_array(jit["value0"], "value0")      # through DLPack: Dr.Jit's memory
+    assert not taken.flags.owndata and np.array_equal(taken, laid["value0"], equal_nan=True)
 
 
 # -- the report ---------------------------------------------------------------

@@ -13,9 +13,9 @@ shards of a soak, merged, render as the one state of all their cases would.
 
 Answers are a dict in operations.answer_columns' names (kind: the index in
 operations.ANSWER_KINDS, then the form's columns: count, value0, value1 for hits; index,
-t, normals, normal0..2 for a scene), each anything np.asarray takes — numpy arrays,
-Dr.Jit arrays (through __array__), DLPack exporters — without a copy where the library
-allows it.
+t, normals, normal0..2 for a scene), each an array numpy can read: through DLPack without
+a copy where it is offered (Dr.Jit, PyTorch, JAX on the CPU), else np.asarray (numpy
+arrays, __array__, lists).  Tested: numpy arrays and Dr.Jit LLVM arrays.
 """
 import copy
 import math
@@ -60,11 +60,7 @@ def answer_arrays(columns, answers):
         if column.name not in answers:
             raise ValueError(f"answer column {column.name!r} is missing (a {columns.operation} "
                              f"answer has {', '.join(c.name for c in answer_column_specs(columns.operation))})")
-        try:
-            array = np.asarray(answers[column.name])
-        except Exception as exc:
-            raise ValueError(f"answer column {column.name!r}: numpy cannot take it as an array "
-                             f"({exc})") from None
+        array = answer_array(answers[column.name], column.name)
         if array.ndim != 1 or len(array) != len(columns):
             raise ValueError(f"answer column {column.name!r} has shape {array.shape}, expected "
                              f"({len(columns)},): one value per case")
@@ -76,6 +72,20 @@ def answer_arrays(columns, answers):
                              f"float32 or float64 ({column.meaning})")
         out[column.name] = array
     return out
+
+
+def answer_array(value, name):
+    """`value` as a numpy array: through DLPack where it offers it (no copy: a Dr.Jit, PyTorch
+    or JAX array on the CPU), else np.asarray (__array__, the buffer protocol, a list)."""
+    if hasattr(value, "__dlpack__") and not isinstance(value, np.ndarray):
+        try:
+            return np.from_dlpack(value)
+        except (BufferError, RuntimeError, TypeError, ValueError):
+            pass        # on a device numpy cannot read, or a dtype DLPack lacks: __array__ may copy
+    try:
+        return np.asarray(value)
+    except Exception as exc:
+        raise ValueError(f"answer column {name!r}: numpy cannot take it as an array ({exc})") from None
 
 
 # -- matching -----------------------------------------------------------------
