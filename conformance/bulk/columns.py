@@ -54,10 +54,10 @@ def expected_answer(operation, expected):
     implementation that rounds once would answer): a sphere's or plane's hits, a scene's
     closest hit with its normal."""
     form = OPERATIONS[operation].layout.form
-    if form.kind == "hits":
+    if isinstance(form, operations.HitsForm):
         t = list(expected.get("t", []))
         return hits_answer(expected["count"], t + [NO_HIT] * (form.slots - len(t)))
-    if form.kind == "scene":
+    if form is operations.SceneForm:
         hit = expected.get("index", -1) >= 0
         return Answer("scene", 0, "", index=expected.get("index", -1),
                       t=(expected["t"],) if hit else (),

@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import operations
 from ..flags import FLAGS, UNCERTAIN
-from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, Answer
+from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, REFUSED
 from ..precision import BY_NAME
 from ..runner import diagnose, digits, problems, ulps
 from ..runner.grading import grade as grade_one
@@ -36,6 +36,8 @@ FAILED, PASSED, ACCEPTED = 0, 1, 2
 """A case's status as a code (statuses' array), in the order of STATUS."""
 STATUS = np.array([FAIL, PASS, ACCEPTABLE], dtype=object)
 
+REFUSED_KIND = ANSWER_KINDS.index(REFUSED)
+"""The `kind` of an answer that refuses the inputs ('ID error')."""
 _UNCERTAIN_BITS = sum(1 << i for i, name in enumerate(FLAGS) if name in UNCERTAIN)
 _FLAG_NAMES = list(FLAGS)
 
@@ -137,12 +139,18 @@ def _scene_match(o, a):
     return same & ((a["index"] == -1) | (t & (~given | normal)))
 
 
-def _form_match(form, o, a):
-    if form.kind == "hits":
-        return _hits_match(form.slots, o, a)
-    if form.kind == "scene":
-        return _scene_match(o, a)
+def hits_form(form):
+    """Whether `form` is answered by hits (operations.HitsForm) — else the scene's — raising
+    for a form with no bulk grading (a point's, a normal's)."""
+    if isinstance(form, operations.HitsForm):
+        return True
+    if form is operations.SceneForm:
+        return False
     raise ValueError(f"the {form.kind} form has no bulk grading")
+
+
+def _form_match(form, o, a):
+    return _hits_match(form.slots, o, a) if hits_form(form) else _scene_match(o, a)
 
 
 def graded(columns, answers):
@@ -154,7 +162,7 @@ def graded(columns, answers):
     a = {name: column[case] for name, column in answers.items()}
     is_error = o["error"] != 0
     kind = a["kind"]
-    matched = np.where(is_error, kind == ANSWER_KINDS.index("error"),
+    matched = np.where(is_error, kind == REFUSED_KIND,
                        (kind == ANSWER_KINDS.index(form.kind)) & _form_match(form, o, a))
     n, none = len(columns), np.iinfo(np.int64).max
     first = np.full(n, none, dtype=np.int64)
@@ -275,22 +283,23 @@ def _slots(columns, a, valid):
     of the cases where measured_values measures it against the valid outcome and against
     the exact answer."""
     o, e, form = columns.outcomes, columns.expected, OPERATIONS[columns.operation].layout.form
-    own = (a["kind"] == ANSWER_KINDS.index(form.kind)) & (o["error"][valid] == 0)
+    answered = a["kind"] == ANSWER_KINDS.index(form.kind)
+    own = answered & (o["error"][valid] == 0)
     out = []
-    if form.kind == "hits":
+    if hits_form(form):
         count, vcount, ecount = a["count"], o["count"][valid], e["count"]
         for i in range(form.slots):
             x = a[f"value{i}"].astype(np.float64)
             out.append((x, e[f"value{i}"], o[f"t_lo{i}"][valid], o[f"t_hi{i}"][valid],
                         own & (count == vcount) & (i < count) & (i < ecount),
-                        (a["kind"] == ANSWER_KINDS.index("hits")) & (count == ecount) & (i < count)))
+                        answered & (count == ecount) & (i < count)))
         return out
     index, vindex, eindex = a["index"], o["index"][valid], e["index"]
     x = a["t"].astype(np.float64)
     against_valid = own & (index == vindex) & (vindex >= 0)
     has_exact = eindex >= 0
     out.append((x, e["t"], o["t_lo0"][valid], o["t_hi0"][valid], against_valid & has_exact,
-                (a["kind"] == ANSWER_KINDS.index("scene")) & (index == eindex) & has_exact))
+                answered & (index == eindex) & has_exact))
     normals = against_valid & (a["normals"] != 0) & (o["normals"][valid] != 0) & has_exact
     for j in range(3):
         out.append((a[f"normal{j}"].astype(np.float64), e[f"normal{j}"], o[f"normal_lo{j}"][valid],
@@ -323,7 +332,7 @@ def _comparable(columns, a, valid):
     """measured_values against the valid outcome is not None: the same count (or object)."""
     o, form = columns.outcomes, OPERATIONS[columns.operation].layout.form
     own = (a["kind"] == ANSWER_KINDS.index(form.kind)) & (o["error"][valid] == 0)
-    if form.kind == "hits":
+    if hits_form(form):
         return own & (a["count"] == o["count"][valid])
     return own & (a["index"] == o["index"][valid]) & (o["index"][valid] >= 0)
 
@@ -334,14 +343,14 @@ def answer_text(operation, case_id, a, row):
     """The answer line the runner would read for row `row` of answer arrays `a`: the same
     answer, its numbers as hex floats (exact); an index -1 (no hit) with t -1, as the line
     protocol writes it (batch_grade reads no t there)."""
-    kind = ANSWER_KINDS[a["kind"][row]] if 0 <= a["kind"][row] < len(ANSWER_KINDS) else None
+    code = a["kind"][row]
     number = lambda name: float(a[name][row]).hex()
-    if kind == "error":
-        return f"{case_id} error"
+    if code == REFUSED_KIND:
+        return f"{case_id} {REFUSED}"
     form = OPERATIONS[operation].layout.form
-    if kind != form.kind:
-        return f"{case_id} {kind or a['kind'][row]}"
-    if form.kind == "hits":
+    if code != ANSWER_KINDS.index(form.kind):       # no answer of the form: the runner's malformed
+        return f"{case_id} {ANSWER_KINDS[code] if 0 <= code < len(ANSWER_KINDS) else code}"
+    if hits_form(form):
         values = " ".join(number(f"value{i}") for i in range(form.slots))
         return f"{case_id} {a['count'][row]} {values}" if form.slots > 1 else f"{case_id} {values}"
     if a["index"][row] == -1:
