@@ -2,7 +2,7 @@
 the workers, and a worker killed mid-soak loses nothing.  Small counts: each LocalCluster
 (processes, one thread each, no dashboard) starts in a few seconds."""
 import json
-import sys
+import logging
 from pathlib import Path
 
 import pytest
@@ -38,7 +38,12 @@ def test_one_worker_two_workers_and_eight_shards_give_the_same_report(in_one_pro
     want = json.dumps(in_one_process.as_dict(), sort_keys=True)
     assert in_one_process.failures > 10 and "      again:" not in in_one_process.render()
     one = soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=1, shards=1, progress=False)
-    two = soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=2, shards=2, progress=False)
+    # two workers of a cluster started apart, named by its scheduler's address
+    from distributed import LocalCluster
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster:
+        two = soak.soak(FAMILY, COUNT, SEED, KERNEL, shards=2, scheduler=cluster.scheduler_address,
+                        progress=False)
     assert json.dumps(one.as_dict(), sort_keys=True) == want
     assert json.dumps(two.as_dict(), sort_keys=True) == want
     assert one.render() == two.render() == in_one_process.render()

@@ -94,9 +94,8 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
     if scheduler is None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR)
-        client = Client(cluster)
-    else:
-        client = scheduler if isinstance(scheduler, Client) else Client(scheduler)
+    given = isinstance(scheduler, Client)
+    client = scheduler if given else Client(cluster or scheduler)
     try:
         if shards is None:
             shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
@@ -109,8 +108,9 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
                 states.append(future.result())
                 bar.update(futures[future])
     finally:
-        if cluster is not None:
+        if not given:           # a Client given is the caller's to close
             client.close()
+        if cluster is not None:
             cluster.close()
     merged = grade.merge(states)
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
