@@ -3,6 +3,7 @@ the workers, and a worker killed mid-soak loses nothing.  Small counts: each Loc
 (processes, one thread each, no dashboard) starts in a few seconds."""
 import json
 import logging
+import shlex
 from pathlib import Path
 
 import pytest
@@ -20,14 +21,13 @@ KERNEL = "bulk_kernels:far_root_off"
 @pytest.fixture(scope="module")
 def in_one_process():
     """The report of the whole soak graded in this process, one shard: what every split must give."""
-    state = soak.grade_shard(FAMILY, SEED, 1, COUNT, "binary64", KERNEL)
-    state.fresh = {"cases": COUNT, "seed": SEED, "families": [FAMILY], "regenerated": 0}
-    return state.render(f"{COUNT} fresh cases of {FAMILY}, seed {SEED}, kernel {KERNEL}")
+    return soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=0, progress=False)
 
 
 def test_the_shards_are_contiguous_serial_ranges_covering_the_count():
     assert soak.shard_ranges(10, 3) == [(1, 3), (4, 7), (8, 10)]
     assert soak.shard_ranges(2, 8) == [(1, 1), (2, 2)]
+    assert soak.shard_ranges(5, 2, first=11) == [(11, 12), (13, 15)]
     with pytest.raises(ValueError, match="shards"):
         soak.shard_ranges(10, 0)
     with pytest.raises(ValueError, match="kernel"):
@@ -36,7 +36,8 @@ def test_the_shards_are_contiguous_serial_ranges_covering_the_count():
 
 def test_one_worker_two_workers_and_eight_shards_give_the_same_report(in_one_process, tmp_path):
     want = json.dumps(in_one_process.as_dict(), sort_keys=True)
-    assert in_one_process.failures > 10 and "      again:" not in in_one_process.render()
+    assert in_one_process.failures > 10 and "      again:    python -m conformance bulk soak" in \
+        in_one_process.render()
     one = soak.soak(FAMILY, COUNT, SEED, KERNEL, workers=1, shards=1, progress=False)
     # two workers of a cluster started apart, named by its scheduler's address
     from distributed import LocalCluster
@@ -60,10 +61,10 @@ def test_a_worker_killed_mid_soak_loses_nothing(in_one_process, tmp_path, monkey
     report = soak.soak(FAMILY, COUNT, SEED, "bulk_kernels:dies_once", workers=2, shards=4,
                        progress=False)
     assert marker.exists()          # a worker was killed: its shard was run again
-    got, want = report.as_dict(), in_one_process.as_dict()
-    assert got.pop("source").endswith("kernel bulk_kernels:dies_once")
-    want.pop("source")
-    assert json.dumps(got, sort_keys=True) == json.dumps(want, sort_keys=True)
+    got = json.dumps(report.as_dict(), sort_keys=True)
+    assert got.count("bulk_kernels:dies_once") > 1      # the title and the commands name it
+    assert got.replace("bulk_kernels:dies_once", KERNEL) == json.dumps(in_one_process.as_dict(),
+                                                                      sort_keys=True)
 
 
 def test_the_spec_section_says_the_soaks_constants():
@@ -77,3 +78,16 @@ def test_the_spec_section_says_the_soaks_constants():
     assert f"(by default {words[soak.SHARDS_PER_WORKER]} per worker)" in section
     assert f"(its first {words[problems.EXAMPLES]})" in section
     assert f"(`--workers`, {soak.WORKERS} by default" in section
+
+
+def test_a_failure_is_graded_again_alone_by_its_command(in_one_process, capsys):
+    """The `again:` command of a failure shown grades that one case, and says the same of it."""
+    text = in_one_process.render()
+    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/s{SEED}-"))
+    command = next(line for line in text.splitlines() if line.startswith("      again:    "))
+    words = shlex.split(command.split("again:    ", 1)[1])
+    assert words[:4] == ["python", "-m", "conformance", "bulk"] and words[4] == "soak"
+    capsys.readouterr()
+    assert soak.soak_main(words[5:] + ["--quiet"]) == 1
+    alone = capsys.readouterr().out
+    assert "1 fresh cases (serials " in alone and shown in alone.splitlines()

@@ -1,8 +1,8 @@
 """A soak beyond one machine: fresh cases drawn, answered and graded in shards on Dask.
 
-    scenery bulk soak --family F --count N --seed S --kernel module:function
+    scenery bulk soak --family F --count N --seed S --kernel module:function [--first SERIAL]
                       [--precision P] [--scheduler ADDRESS] [--workers W] [--shards K]
-                      [--max-ulps X] [--json FILE] [--quiet]
+                      [--max-ulps X] [--worst N] [--json FILE] [--quiet]
 
 A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
 draws those cases (`draw`, by default columns.fresh_columns: the exact generator), calls the
@@ -15,19 +15,22 @@ function of (family, seed, serials, precision, kernel): a worker that dies mid-s
 nothing — the scheduler runs the shard again elsewhere and its State is the same.
 
 With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
-each); with one, the same code on that cluster (its workers must import scenery and the
-kernel's module).  spec/11, "A soak on a cluster", shows a run and its cost.
+each; 0: no cluster, every shard in this process); with one, the same code on that cluster
+(its workers must import scenery and the kernel's module).  Each failure shown comes with
+the command that grades its case alone again (`--first SERIAL --count 1 --workers 0`).  spec/11, "A soak on a cluster", shows a run and its cost.
 """
 import argparse
 import importlib
 import json
 import logging
 import math
+import shlex
 import sys
 import time
 
 import numpy as np
 
+from ..runner.session import PROG
 from . import grade
 from .columns import fresh_columns
 
@@ -54,14 +57,31 @@ def named(function, what):
         raise ValueError(f"{what}: cannot import {function!r} ({exc})") from None
 
 
-def shard_ranges(count, shards):
-    """[(lo, hi)] of `shards` contiguous serial ranges covering 1 ... count, as equal as can be."""
+def shard_ranges(count, shards, first=1):
+    """[(lo, hi)] of `shards` contiguous serial ranges covering first ... first + count - 1, as
+    equal as can be."""
     if count < 1:
         raise ValueError(f"count: expected at least 1 case, got {count}")
     if shards < 1:
         raise ValueError(f"shards: expected at least 1, got {shards}")
+    if first < 1:
+        raise ValueError(f"first: serials start at 1, got {first}")
     edges = np.linspace(0, count, min(shards, count) + 1).round().astype(np.int64)
-    return [(int(a) + 1, int(b)) for a, b in zip(edges[:-1], edges[1:])]
+    return [(int(a) + first, int(b) + first - 1) for a, b in zip(edges[:-1], edges[1:])]
+
+
+def again(kernel, precision, max_ulps=None, prog=PROG):
+    """reproduce(case_id) for a bulk soak's report: the command that grades that one case
+    again, in one process, with `kernel` (its "module:function" name)."""
+    strict = [] if max_ulps is None else ["--max-ulps", f"{max_ulps:g}"]
+
+    def command(case_id):
+        from ..generator import fresh
+        family, seed, serial = fresh.parse_id(case_id)
+        return prog + " " + shlex.join(["bulk", "soak", "--family", family.name, "--seed", str(seed),
+                                        "--first", str(serial), "--count", "1", "--kernel", kernel,
+                                        "--precision", precision, *strict, "--workers", "0"])
+    return command
 
 
 def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
@@ -77,19 +97,27 @@ def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=Non
 
 
 def soak(family, count, seed, kernel, precision="binary64", shards=None, scheduler=None,
-         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT):
-    """The Report of `count` fresh cases of `family` at `seed` (serials 1 ... count) answered by
-    `kernel` ("module:function": workers import it), graded in `shards` serial ranges on Dask:
-    a LocalCluster of `workers` processes, or the cluster at `scheduler` (an address, or a
-    distributed.Client).  `draw`: what builds a shard's columns ("module:function" or a
+         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1):
+    """The Report of `count` fresh cases of `family` at `seed` (serials first ... first + count
+    - 1) answered by `kernel` ("module:function": workers import it), graded in `shards` serial
+    ranges on Dask: a LocalCluster of `workers` processes (0: none, in this process), or the
+    cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a shard's columns ("module:function" or a
     module-level function; default columns.fresh_columns).  The report is the same bytes
     whatever `shards`, `workers` and the cluster (the module's docstring)."""
-    from distributed import Client, LocalCluster, as_completed
     from ..progress import progress as progress_line
     named(kernel, "kernel")             # a bad name is said here, not on a worker
     draw = draw or fresh_columns
     if not callable(draw):
         named(draw, "draw")
+    if scheduler is None and workers == 0:
+        ranges = shard_ranges(count, shards or 1, first)
+        with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
+            states = []
+            for lo, hi in ranges:
+                states.append(grade_shard(family, seed, lo, hi, precision, kernel, draw, max_ulps, keep))
+                bar.update(hi - lo + 1)
+        return _report(states, family, count, seed, kernel, precision, max_ulps, first)
+    from distributed import Client, LocalCluster, as_completed
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
@@ -99,7 +127,7 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
     try:
         if shards is None:
             shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
-        ranges = shard_ranges(count, shards)
+        ranges = shard_ranges(count, shards, first)
         futures = {client.submit(grade_shard, family, seed, lo, hi, precision, kernel, draw,
                                  max_ulps, keep, pure=False): hi - lo + 1 for lo, hi in ranges}
         states = []
@@ -112,11 +140,18 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
             client.close()
         if cluster is not None:
             cluster.close()
+    return _report(states, family, count, seed, kernel, precision, max_ulps, first)
+
+
+def _report(states, family, count, seed, kernel, precision, max_ulps, first):
+    """The Report of the shards' states, merged."""
     merged = grade.merge(states)
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
+    serials = f"serials {first} to {first + count - 1} of " if first != 1 else ""
     # the title says what was graded, not how it was split or how long it took: the same
     # bytes whatever the sharding (soak_main says the time beside the report)
-    return merged.render(f"{count} fresh cases of {family}, seed {seed}, kernel {kernel}")
+    return merged.render(f"{count} fresh cases ({serials}{family}, seed {seed}), kernel {kernel}",
+                         again(kernel, precision, max_ulps) if isinstance(kernel, str) else None)
 
 
 def soak_main(argv=None):
@@ -127,12 +162,14 @@ def soak_main(argv=None):
     parser = argparse.ArgumentParser(prog="scenery bulk soak", description=__doc__.split("\n\n")[0])
     parser.add_argument("--family", required=True, help="a fresh family, e.g. sphere/random")
     parser.add_argument("--count", type=int, required=True, help="fresh cases: serials 1 ... N")
+    parser.add_argument("--first", type=int, default=1, help="the first serial (default 1)")
     parser.add_argument("--seed", type=int, required=True)
     parser.add_argument("--kernel", required=True,
                         help="module:function taking the input columns, returning the answer columns")
     parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
     parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
-    parser.add_argument("--workers", type=int, default=WORKERS, help="the LocalCluster's processes")
+    parser.add_argument("--workers", type=int, default=WORKERS,
+                        help="the LocalCluster's processes (0: no cluster, in this process)")
     parser.add_argument("--shards", type=int, help="serial ranges (default: 4 per worker)")
     parser.add_argument("--max-ulps", type=float)
     parser.add_argument("--worst", type=int, default=3, help="failures shown per family")
@@ -146,7 +183,8 @@ def soak_main(argv=None):
     started = time.monotonic()
     try:
         report = soak(args.family, args.count, args.seed, args.kernel, args.precision, args.shards,
-                      args.scheduler, not args.quiet, max_ulps=args.max_ulps, workers=args.workers)
+                      args.scheduler, not args.quiet, max_ulps=args.max_ulps, workers=args.workers,
+                      first=args.first)
     except ValueError as exc:
         parser.error(str(exc))
     seconds = time.monotonic() - started
