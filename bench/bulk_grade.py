@@ -16,7 +16,7 @@ per core-hour: the reader's, not measured).
 grade_shard: the draw of N fresh cases, the stable kernel below on their input columns, the
 grading), which is what a worker of a cluster does per case: its rate, one core's, gives the
 core-hours of 10^9 cases on any number of workers (spec/11, "A soak on a cluster").  The draw
-is the soak's default, columns.fresh_columns (the exact generator, case by case).
+is the soak's default, soak.fresh_at (the exact generator, case by case).
 """
 import argparse
 import statistics
@@ -91,7 +91,7 @@ def main(argv=None):
         start = time.perf_counter()
         soak.grade_shard("sphere/random", 1, 1, args.soak, "binary64", stable)
         r = args.soak / (time.perf_counter() - start)
-        print(f"soak shard (fresh_columns draw, stable kernel, grading): N = {args.soak}: "
+        print(f"soak shard (exact-generator draw, stable kernel, grading): N = {args.soak}: "
               f"{r:,.0f} cases/s on one core; {per_billion(r, args.core_hour_cost)}")
 
 

@@ -378,7 +378,7 @@ def test_the_grading_benchmark_runs_on_small_sizes(capsys):
     bulk_grade.main(["--sizes", "2500", "--rounds", "1", "--soak", "30", "--core-hour-cost", "1"])
     out = capsys.readouterr().out.splitlines()
     assert out[0].startswith("sphere/random: N = 2500: ") and "10^9 cases: " in out[0]
-    assert out[1].startswith("soak shard (fresh_columns draw, stable kernel, grading): N = 30: ")
+    assert out[1].startswith("soak shard (exact-generator draw, stable kernel, grading): N = 30: ")
     columns = bulk_grade.synthetic("sphere/random", 2500)       # repeated cases, renumbered
     assert len(columns) == 2500 and set(np.unique(columns.outcomes["case"])) == set(range(2500))
 

@@ -91,3 +91,15 @@ def test_a_failure_is_graded_again_alone_by_its_command(in_one_process, capsys):
     assert soak.soak_main(words[5:] + ["--quiet"]) == 1
     alone = capsys.readouterr().out
     assert "1 fresh cases (serials " in alone and shown in alone.splitlines()
+
+
+def test_at_binary32_the_cases_with_binary64_inputs_are_skipped_and_counted():
+    """As `run --soak` skips them: the report counts them under its title and in `skipped`,
+    whatever the shards (a shard may hold none that apply)."""
+    family, count = "sphere/grazing", 40
+    reports = [soak.soak(family, count, SEED, KERNEL, precision="binary32", workers=0, shards=k,
+                         progress=False) for k in (1, 40)]
+    first, *_ = reports
+    assert 0 < first.skipped < count and first.cases == count - first.skipped
+    assert f"  {first.skipped} cases skipped (binary64 inputs)" in first.render().splitlines()
+    assert len({json.dumps(r.as_dict(), sort_keys=True) for r in reports}) == 1

@@ -412,7 +412,7 @@ def merge(states):
     """The State of all the cases of `states` (each a shard's): what grading them all in one
     state gives, whatever the split — each shard's counts are summed, its errors' spreads
     merged, its failures' worst kept, in the order of the shards' first serials."""
-    states = sorted((s for s in states if s.first is not None), key=lambda s: s.first) or list(states)[:1]
+    states = sorted(states, key=lambda s: (s.first is None, s.first or 0))   # empty ones last
     if not states:
         raise ValueError("states: nothing to merge")
     head = states[0]

@@ -5,7 +5,7 @@
                       [--max-ulps X] [--worst N] [--json FILE] [--quiet]
 
 A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
-draws those cases (`draw`, by default columns.fresh_columns: the exact generator), calls the
+draws those cases (`draw`, by default fresh_at: the exact generator), calls the
 kernel on their input columns, grades the answers (grade.fold) and sends back the State,
 never the cases.  The states are merged (grade.merge) in the order of their serials, and
 every part of a state merges by sums, maxima, unions and a worst-N chosen by a total order
@@ -32,7 +32,7 @@ import numpy as np
 
 from ..runner.session import PROG
 from . import grade
-from .columns import fresh_columns
+from .columns import from_cases
 
 CHUNK = 1 << 16
 """Cases a worker draws, answers and grades at once: its memory is bounded by this."""
@@ -84,15 +84,30 @@ def again(kernel, precision, max_ulps=None, prog=PROG):
     return command
 
 
+def fresh_at(family, seed, serials, precision):
+    """The Columns of the fresh cases `serials` of `family` at `seed` that apply at `precision`
+    (a case with binary64 inputs has no binary32 outcomes: a soak skips it, as the runner's
+    does), each built by the exact generator as columns.fresh_columns builds them."""
+    from ..generator import fresh
+    drawn = fresh.FRESH[family]
+    cases = [fresh.case_object(drawn, seed, int(s)) for s in serials]
+    kept = [(int(s), c) for s, c in zip(serials, cases) if precision in c.results]
+    return from_cases(family, seed, [s for s, _ in kept], [c for _, c in kept], precision)
+
+
 def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
     """The State of serials lo ... hi of `family` at `seed` answered by `kernel` (a callable or
     its "module:function" name, taking the input columns and returning the answer columns),
-    drawn by `draw(family, seed, serials, precision)` (default: columns.fresh_columns)."""
-    answer, draw = named(kernel, "kernel"), named(draw or fresh_columns, "draw")
+    drawn by `draw(family, seed, serials, precision)` (default: fresh_at), which leaves out
+    the cases that do not apply at `precision` (the State counts them skipped)."""
+    answer, draw = named(kernel, "kernel"), named(draw or fresh_at, "draw")
     state = grade.State(precision, max_ulps, keep)
     for start in range(lo, hi + 1, CHUNK):
-        columns = draw(family, seed, np.arange(start, min(start + CHUNK, hi + 1)), precision)
-        grade.fold(columns, answer(columns.inputs), state)
+        serials = np.arange(start, min(start + CHUNK, hi + 1))
+        columns = draw(family, seed, serials, precision)
+        state.report.skipped += len(serials) - len(columns)
+        if len(columns):
+            grade.fold(columns, answer(columns.inputs), state)
     return state
 
 
@@ -101,12 +116,13 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
     """The Report of `count` fresh cases of `family` at `seed` (serials first ... first + count
     - 1) answered by `kernel` ("module:function": workers import it), graded in `shards` serial
     ranges on Dask: a LocalCluster of `workers` processes (0: none, in this process), or the
-    cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a shard's columns ("module:function" or a
-    module-level function; default columns.fresh_columns).  The report is the same bytes
-    whatever `shards`, `workers` and the cluster (the module's docstring)."""
+    cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a
+    shard's columns ("module:function" or a module-level function; default fresh_at).  The
+    report is the same bytes whatever `shards`, `workers` and the cluster (the module's
+    docstring)."""
     from ..progress import progress as progress_line
     named(kernel, "kernel")             # a bad name is said here, not on a worker
-    draw = draw or fresh_columns
+    draw = draw or fresh_at
     if not callable(draw):
         named(draw, "draw")
     if scheduler is None and workers == 0:
@@ -147,6 +163,8 @@ def _report(states, family, count, seed, kernel, precision, max_ulps, first):
     """The Report of the shards' states, merged."""
     merged = grade.merge(states)
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
+    if merged.report.skipped:       # as the runner's soak says it, under the title
+        merged.report.notes = [f"{merged.report.skipped} cases skipped (binary64 inputs)"]
     serials = f"serials {first} to {first + count - 1} of " if first != 1 else ""
     # the title says what was graded, not how it was split or how long it took: the same
     # bytes whatever the sharding (soak_main says the time beside the report)
