@@ -8,9 +8,10 @@ multiples, the errors in ulps and the outcomes matched, folded into a mergeable 
 synthetic columns — the fresh cases of `--family` built by the exact generator
 (columns.fresh_columns), repeated to each size with their outcome rows renumbered — and
 answers that are their exact answers rounded once (every case passes: the grading alone is
-timed, no failure goes to the runner).  The median rate over the rounds is printed, and
-from it the core-hours and the cost of grading 10^9 cases at `--core-hour-cost` (a price
-per core-hour: the reader's, not measured).
+timed, no failure goes to the runner).  The median rates over the rounds are printed, by
+the wall clock and by the process's CPU time (a shared machine's wall clock counts the
+other processes' turns), and from the CPU rate the core-hours and the cost of grading 10^9
+cases at `--core-hour-cost` (a price per core-hour: the reader's, not measured).
 
 `--soak N` also times one whole shard of a bulk soak in this process (conformance.bulk.soak.
 grade_shard: the draw of N fresh cases, the stable kernel below on their input columns, the
@@ -62,13 +63,16 @@ def synthetic(family, size, seed=1):
 
 
 def rate(columns, answers, rounds):
-    seconds = []
+    """(cases a second by the wall clock, by this process's CPU time): medians over `rounds`
+    (on a shared machine the wall clock counts the other processes' turns too)."""
+    wall, cpu = [], []
     for _ in range(rounds):
-        start = time.perf_counter()
+        start, started = time.perf_counter(), time.process_time()
         state = grade.fold(columns, answers)
-        seconds.append(time.perf_counter() - start)
+        wall.append(time.perf_counter() - start)
+        cpu.append(time.process_time() - started)
     assert state.report.failures == 0, "the exact answers rounded once must all pass"
-    return len(columns) / statistics.median(seconds)
+    return len(columns) / statistics.median(wall), len(columns) / statistics.median(cpu)
 
 
 def main(argv=None):
@@ -84,15 +88,18 @@ def main(argv=None):
     for size in args.sizes:
         columns = synthetic(args.family, size)
         answers = {name: np.asarray(c) for name, c in columns.expected.items()}
-        r = rate(columns, answers, args.rounds)
+        r, cpu = rate(columns, answers, args.rounds)
         print(f"{args.family}: N = {size}: {r / 1e6:.2f} M cases/s graded on one core "
-              f"(median of {args.rounds}); {per_billion(r, args.core_hour_cost)}")
+              f"({cpu / 1e6:.2f} M/s of CPU time; medians of {args.rounds}); "
+              f"{per_billion(cpu, args.core_hour_cost)}")
     if args.soak:
-        start = time.perf_counter()
+        start, started = time.perf_counter(), time.process_time()
         soak.grade_shard("sphere/random", 1, 1, args.soak, "binary64", stable)
         r = args.soak / (time.perf_counter() - start)
+        cpu = args.soak / (time.process_time() - started)
         print(f"soak shard (exact-generator draw, stable kernel, grading): N = {args.soak}: "
-              f"{r:,.0f} cases/s on one core; {per_billion(r, args.core_hour_cost)}")
+              f"{r:,.0f} cases/s on one core ({cpu:,.0f}/s of CPU time); "
+              f"{per_billion(cpu, args.core_hour_cost)}")
 
 
 def per_billion(rate_, core_hour_cost):
