@@ -308,10 +308,12 @@ def test_merged_spreads_are_the_spread_of_all_their_errors():
     errors = rng.exponential(1.0, 3 * ulps.EXACT_UP_TO // 2)
     want = ulps.Spread.of(errors.tolist()).summary()
     for parts in (1, 2, 8):
-        merged = ulps.Spread()
+        merged, folded = ulps.Spread(), ulps.Spread()
         for chunk in np.array_split(errors, parts):
             merged.merge(bulk.spread(chunk))
-        assert merged.summary() == want
+            bulk.add_errors(folded, chunk)      # a chunk at a time, past EXACT_UP_TO midway
+        assert merged.summary() == folded.summary() == want
+        assert (folded.bins, folded.values) == (ulps.Spread.of(errors.tolist()).bins, [])
 
 
 def test_binary32_numbers_on_arrays_are_diagnose_binary32_number():

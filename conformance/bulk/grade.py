@@ -477,8 +477,12 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None):
             allowed[name] = k
     matched = {int(i): int(k) for i, k in enumerate(np.bincount(rank[ok])) if k}
     state.report.add_counts(columns.family, int(passed.sum()), int(accepted.sum()),
-                            float(multiples.max()) if len(multiples) else 0.0,
-                            spread(errors), spread(m.ulps[measured & ~uncertain]), matched, allowed)
+                            float(multiples.max()) if len(multiples) else 0.0, matched, allowed)
+    every, unflagged = state.report.error_spreads(columns.family)
+    for target in every:
+        add_errors(target, errors)
+    for target in unflagged:
+        add_errors(target, m.ulps[measured & ~uncertain])
     case_of = case_of or fresh_case(columns)
     serials = columns.serials
     for row in np.flatnonzero(failing):
@@ -505,16 +509,33 @@ def _parse(operation, text, number):
     return parse(operation, text.split()[1:], number, text)
 
 
+def add_errors(spread_, errors):
+    """Fold an array of errors in ulps into `spread_` (ulps.Spread): the Spread that adding
+    them one by one gives, binned on arrays once it holds more than ulps.EXACT_UP_TO."""
+    if not len(errors):
+        return
+    largest = float(errors.max())
+    spread_.max = largest if spread_.max is None else max(spread_.max, largest)
+    spread_.answers += len(errors)
+    if spread_.bins is None and spread_.answers <= ulps.EXACT_UP_TO:
+        spread_.values += errors.tolist()
+        return
+    if spread_.bins is None:
+        spread_.bins, spread_.values = _counts(bins(np.asarray(spread_.values, dtype=np.float64))), []
+    for k, n in _counts(bins(errors)).items():
+        spread_.bins[k] = spread_.bins.get(k, 0) + n
+
+
+def _counts(keys):
+    found, counts = np.unique(keys, return_counts=True)
+    return {int(k): int(n) for k, n in zip(found, counts)}
+
+
 def spread(errors):
     """The ulps.Spread of an array of errors in ulps (the same as adding them one by one)."""
-    if not len(errors):
-        return ulps.Spread()
-    largest = float(errors.max())
-    if len(errors) <= ulps.EXACT_UP_TO:
-        return ulps.Spread.of_parts(len(errors), largest, values=errors.tolist())
-    keys, counts = np.unique(bins(errors), return_counts=True)
-    return ulps.Spread.of_parts(len(errors), largest,
-                                bins={int(k): int(c) for k, c in zip(keys, counts)})
+    out = ulps.Spread()
+    add_errors(out, errors)
+    return out
 
 
 def bins(errors):

@@ -183,24 +183,27 @@ class Report:
         else:
             heapq.heappushpop(row.kept, entry)
 
-    def add_counts(self, group, passed, acceptable, worst, errors, errors_unflagged, matched, allowed):
+    def add_counts(self, group, passed, acceptable, worst, matched, allowed):
         """Fold in cases of `group` graded elsewhere (a bulk grader's, on arrays) that passed
         or were acceptable, by what `add` folds of their Verdicts: how many passed and were
         acceptable, the largest multiple of the tolerance among them (`worst`, 0 if none),
-        their errors in ulps (ulps.Spread, all and the unflagged cases'), the outcomes they
-        matched (index -> answers) and the flags that allowed the acceptable ones (flag ->
-        answers).  The failures are added one by one (`add`)."""
+        the outcomes they matched (index -> answers) and the flags that allowed the acceptable
+        ones (flag -> answers).  Their errors in ulps go into the Spreads `error_spreads`
+        names; the failures are added one by one (`add`)."""
         row = self.family(group)
         row.cases += passed + acceptable
         row.passed += passed
         row.acceptable += acceptable
         row.worst = max(row.worst, worst)
-        row.ulps.merge(errors)
-        row.ulps_unflagged.merge(errors_unflagged)
-        self.ulps_all.merge(errors)
-        self.ulps_unflagged.merge(errors_unflagged)
         row.matched.update(matched)
         self.allowed.update(allowed)
+
+    def error_spreads(self, group):
+        """(the ulps.Spreads every measured error of `group` goes into, those an unflagged
+        case's error also goes into): the family's and the whole report's, for a caller that
+        folds the errors of many answers at once."""
+        row = self.family(group)
+        return (row.ulps, self.ulps_all), (row.ulps_unflagged, self.ulps_unflagged)
 
     def merge(self, other):
         """Fold in the Report of later cases graded the same way (a shard of a soak): the

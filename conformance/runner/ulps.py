@@ -183,19 +183,6 @@ class Spread:
             k = bin_of(x)
             self.bins[k] = self.bins.get(k, 0) + 1
 
-    @classmethod
-    def of_parts(cls, answers, largest, values=None, bins=None):
-        """The Spread of `answers` errors whose largest is `largest`, given one by one
-        (`values`, at most EXACT_UP_TO of them) or as bin counts ({bin: count}, binned as `add`
-        bins): for a caller that counts the errors on arrays."""
-        spread = cls()
-        spread.answers, spread.max = answers, largest
-        if values is not None and answers <= EXACT_UP_TO:
-            spread.values = list(values)
-        else:
-            spread.bins = dict(bins) if bins is not None else _binned(values)
-        return spread
-
     def merge(self, other):
         """Fold in the errors of `other`: the Spread that adding them one by one would give,
         in any order (its summary depends on the errors alone, not on their order)."""
