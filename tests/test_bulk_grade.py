@@ -151,7 +151,6 @@ import json  # noqa: E402
 
 from conformance import suite as vectors  # noqa: E402
 from conformance.runner import cli, junit, session, ulps  # noqa: E402
-from conformance.runner.report import Report  # noqa: E402
 
 SAME = ("families", "ulps", "ulps_unflagged", "output_problems", "digits", "failed", "failures",
         "ok", "cases", "max_ulps", "report_format", "run_problems", "diagnoses")
@@ -398,3 +397,17 @@ def test_unit_normals_on_arrays_are_math_hypots():
     got = bulk.is_unit(n[:, 0], n[:, 1], n[:, 2], np.full(len(n), room))
     assert got.tolist() == want
     assert 0.2 < sum(want[:20000]) / 20000 < 0.8        # the edge: both sides met
+
+
+def test_a_plane_answer_whose_count_its_value_contradicts_fails_in_the_report_too():
+    """statuses fails (count 1, t = -1) and (count 0, t > 0); the report's line for them, which
+    has no count for a plane, must not read as a right answer."""
+    serials = list(range(1, 31))
+    columns = bulk_columns.fresh_columns("plane/random", 3, serials, "binary64")
+    a = {name: np.array(c) for name, c in columns.expected.items()}
+    hit = a["count"] == 1
+    assert hit.any() and (~hit).any()
+    a["count"] = np.where(hit, 0, 1)                # every count contradicts its value
+    assert set(bulk.statuses(columns, a)) == {"fail"}
+    report = bulk.grade(columns, a)
+    assert report.failures == 30 and "malformed answer: 2 fields after the id" in report.render()

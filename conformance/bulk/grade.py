@@ -27,7 +27,7 @@ from .. import operations
 from ..flags import FLAGS, UNCERTAIN
 from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, REFUSED
 from ..precision import BY_NAME
-from ..runner import diagnose, digits, problems, ulps
+from ..runner import diagnose, problems, ulps
 from ..runner.grading import grade as grade_one
 from ..runner.report import Report
 from ..suite import ACCEPTABLE, FAIL, PASS
@@ -352,7 +352,12 @@ def answer_text(operation, case_id, a, row):
         return f"{case_id} {ANSWER_KINDS[code] if 0 <= code < len(ANSWER_KINDS) else code}"
     if hits_form(form):
         values = " ".join(number(f"value{i}") for i in range(form.slots))
-        return f"{case_id} {a['count'][row]} {values}" if form.slots > 1 else f"{case_id} {values}"
+        if form.slots > 1:
+            return f"{case_id} {a['count'][row]} {values}"
+        # a plane's line has no count: one that its value contradicts (count 0 with a t,
+        # count 1 with NO_HIT) is written too, which the runner reads as malformed
+        hit = a["value0"][row] != NO_HIT
+        return f"{case_id} {values}" if a["count"][row] == hit else f"{case_id} {a['count'][row]} {values}"
     if a["index"][row] == -1:
         return f"{case_id} -1 -1"
     normal = (" " + " ".join(number(f"normal{j}") for j in range(3))) if a["normals"][row] else ""
@@ -363,7 +368,7 @@ def answer_text(operation, case_id, a, row):
 
 @dataclass
 class State:
-    """What grading some cases of one family folds, mergeable (`merge`): the runner's Report
+    """What grading some cases folds, mergeable (`merge`): the runner's Report
     of them before its end (counts, errors in ulps, the failures kept: `keep` the worst per
     family, None every one), the answers that tell binary32 from binary64 and those that
     are binary32 numbers, the output's problems, and the first serial graded (shards are
