@@ -84,30 +84,43 @@ def again(kernel, precision, max_ulps=None, prog=PROG):
     return command
 
 
-def fresh_at(family, seed, serials, precision):
-    """The Columns of the fresh cases `serials` of `family` at `seed` that apply at `precision`
-    (a case with binary64 inputs has no binary32 outcomes: a soak skips it, as the runner's
-    does), each built by the exact generator as columns.fresh_columns builds them."""
+def fresh_cases(family, seed, serials, precision):
+    """{serial: suite.Case} of the fresh cases `serials` of `family` at `seed` that apply at
+    `precision` (a case with binary64 inputs has no binary32 outcomes: a soak skips it, as the
+    runner's does), each built by the exact generator."""
     from ..generator import fresh
     drawn = fresh.FRESH[family]
-    cases = [fresh.case_object(drawn, seed, int(s)) for s in serials]
-    kept = [(int(s), c) for s, c in zip(serials, cases) if precision in c.results]
-    return from_cases(family, seed, [s for s, _ in kept], [c for _, c in kept], precision)
+    cases = {int(s): fresh.case_object(drawn, seed, int(s)) for s in serials}
+    return {s: c for s, c in cases.items() if precision in c.results}
+
+
+def fresh_at(family, seed, serials, precision):
+    """The Columns of fresh_cases: as columns.fresh_columns builds them, those that do not
+    apply at `precision` left out."""
+    cases = fresh_cases(family, seed, serials, precision)
+    return from_cases(family, seed, list(cases), list(cases.values()), precision)
 
 
 def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
     """The State of serials lo ... hi of `family` at `seed` answered by `kernel` (a callable or
     its "module:function" name, taking the input columns and returning the answer columns),
-    drawn by `draw(family, seed, serials, precision)` (default: fresh_at), which leaves out
-    the cases that do not apply at `precision` (the State counts them skipped)."""
-    answer, draw = named(kernel, "kernel"), named(draw or fresh_at, "draw")
+    drawn by `draw(family, seed, serials, precision)` (default: fresh_at, whose cases the
+    failures are then graded on: not built twice), which leaves out the cases that do not
+    apply at `precision` (the State counts them skipped)."""
+    answer = named(kernel, "kernel")
+    draw = None if draw in (None, fresh_at) else named(draw, "draw")
     state = grade.State(precision, max_ulps, keep)
     for start in range(lo, hi + 1, CHUNK):
         serials = np.arange(start, min(start + CHUNK, hi + 1))
-        columns = draw(family, seed, serials, precision)
+        if draw is None:
+            cases = fresh_cases(family, seed, serials, precision)
+            columns = from_cases(family, seed, list(cases), list(cases.values()), precision)
+            case_of = cases.__getitem__
+        else:
+            columns, case_of = draw(family, seed, serials, precision), None
         state.report.skipped += len(serials) - len(columns)
         if len(columns):
-            grade.fold(columns, answer(columns.inputs), state)
+            grade.fold(columns, answer(columns.inputs), state, case_of=case_of)
     return state
 
 
