@@ -8,7 +8,7 @@ READY := $(VENV)/.ready
 
 .PHONY: all test tangle check-tangle example summary dist clean-venv help
 
-all: tangle example vectors check-schema variants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, schema, variants (mutants and formulations), cross-validation, C++ check, release files, report, summary
+all: tangle example vectors check-slow variants crossval check-cpp dist report summary ## the main job: spec to reference, vectors, the slow tests (schema, audit, every case), variants (mutants and formulations), cross-validation, C++ check, release files, report, summary
 
 help: ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | expand -t 18
@@ -76,6 +76,27 @@ check-cpp: $(READY) ## build the C++ client (lab, stable and rounds-once formula
 	    -- $(CPP_BUILD)/rounded/driver || status=1; \
 	exit $$status
 
+# -- the same classes over bulk files (spec/09, 'Bulk files'): the batch driver, batch.cc --
+# Built with the same flags as check-cpp; fresh binary32 exports of the random sphere and
+# plane families, answered by the stable and rounded builds and graded by `bulk grade`.
+BULK_COUNT ?= 20000
+.PHONY: check-cpp-bulk
+check-cpp-bulk: $(READY) ## build the C++ batch client and grade its .npy answers to BULK_COUNT=N fresh binary32 sphere and plane cases (SEED=S)
+	$(MAKE) --no-print-directory -C conformance/clients/cpp BUILD=$(CURDIR)/$(CPP_BUILD) batch
+	@status=0; \
+	for family in sphere/random plane/random; do \
+	    export=$(CPP_BUILD)/bulk/$${family/\//-}; \
+	    $(PY) -m conformance bulk export --family $$family --count $(BULK_COUNT) --seed $(SEED) \
+	        --precision binary32 --out $$export || exit 2; \
+	    for build in stable rounded; do \
+	        echo "== $$build batch build, $$family: must pass every case =="; \
+	        $(CPP_BUILD)/$$build/batch $$export $$export-$$build-answers && \
+	        $(PY) -m conformance bulk grade $$export $$export-$$build-answers \
+	            --json $$export-$$build-report.json || status=1; \
+	    done; \
+	done; \
+	exit $$status
+
 # -- the lab's classes in Rust through the runner (spec/11, 'A Rust client') --
 # std only, so it builds offline; cargo's output goes to build/rust (git-ignored).
 RUST_BUILD := build/rust
@@ -109,7 +130,7 @@ check-js: $(READY) ## run the JavaScript client's own tests (node --test) and gr
 	$(PY) -m conformance run --precision binary64 --json build/js/report.json -- node $(JS_CLIENT)/driver.js
 
 # -- the conformance vectors (spec/09-conformance.md) --
-.PHONY: vectors check-vectors check-schema variants mutants soak calibrate
+.PHONY: vectors check-vectors check-schema check-slow check-bulk variants mutants soak calibrate
 SOAK ?= 100000
 SEED ?= 0
 vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byte for byte)
@@ -121,6 +142,15 @@ check-vectors: $(READY) check-schema ## fail if the committed vectors differ fro
 # make test validates a sample of every file; this, every case of every file.
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
 	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+
+# make test runs samples of these; this, the whole of each (pytest -m slow).
+check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case
+	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow
+
+# make test checks 2,000 bulk cases per family and precision; this, 100,000 (minutes: the
+# exact generator builds every one).
+check-bulk: $(READY) ## the bulk draw against its definition on 100,000 cases per bulk family and precision: the columns the fast path gives equal the exact generator's, record for record
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_bulk_identity.py
 
 variants: $(READY) ## grade every mutant and every correct formulation (conformance/variants) on every case at both precisions; fail unless each mutant is caught and each formulation passes its contract
 	$(PY) -m conformance.variants

@@ -238,6 +238,8 @@ OBJECT_COLUMNS = (Column("kind", "the object's kind: 0 a sphere, 1 a plane (OBJE
 """One object's columns, in the flat line's order."""
 ANSWER_KINDS = ("hits", "scene", "point", "normal", "error", "malformed")
 """An answer's kind (Answer.kind), as the answer column `kind` codes it: its index here."""
+ANSWER_KIND_COLUMN = Column("kind", "the answer's kind: its index in ANSWER_KINDS", "q")
+"""The first answer column of every form, before its form's (answer_columns)."""
 OUTCOME_COLUMNS = (Column("case", "the row of the outcome's case in the batch", "q"),
                    Column("rank", "0: the valid outcome; 1, 2, ...: the acceptable ones", "q"),
                    Column("error", "1: the outcome is an error answer", "q"),
@@ -292,6 +294,12 @@ class HitsForm:
                              f"{len(ends) // 2} t intervals")
         return [outcome.get("count", -1), *ends, *[math.nan] * (2 * self.slots - len(ends))]
 
+    def expected_answer(self, expected):
+        """The exact answer (the expected tree) as an Answer of this form: what an
+        implementation that rounds once answers."""
+        t = list(expected.get("t", []))
+        return hits_answer(expected["count"], t + [NO_HIT] * (self.slots - len(t)))
+
     def answer_row(self, answer):
         values = [*answer.t, *answer.absent]
         if len(values) != self.slots:
@@ -333,6 +341,14 @@ class SceneForm:
         normal = outcome.get("normal")
         ends = [e for iv in normal for e in _ends(iv)] if normal else [math.nan] * 6
         return [index, *t, int(bool(normal)), *ends, unit_room(precision, model)]
+
+    @staticmethod
+    def expected_answer(expected):
+        """The exact answer (the expected tree) as an Answer of this form."""
+        hit = expected.get("index", -1) >= 0
+        return Answer("scene", 0, "", index=expected.get("index", -1),
+                      t=(expected["t"],) if hit else (),
+                      normal=tuple(expected["normal"]) if hit else None)
 
     @staticmethod
     def answer_row(answer):
@@ -1012,7 +1028,7 @@ def answer_columns(operation, answers):
     """{name: array} of `answers` (Answer, one per case of a Batch of `operation`, in its
     order): the answer's kind (ANSWER_KINDS) and its form's values."""
     form = OPERATIONS[operation].layout.form
-    columns = (Column("kind", "the answer's kind: its index in ANSWER_KINDS", "q"), *form.answer)
+    columns = (ANSWER_KIND_COLUMN, *form.answer)
     return _columns(columns, [[ANSWER_KINDS.index(a.kind),
                                *(form.answer_row(a) if a.kind == form.kind else _filler(form.answer))]
                               for a in answers])
