@@ -103,3 +103,20 @@ def test_at_binary32_the_cases_with_binary64_inputs_are_skipped_and_counted():
     assert 0 < first.skipped < count and first.cases == count - first.skipped
     assert f"  {first.skipped} cases skipped (binary64 inputs)" in first.render().splitlines()
     assert len({json.dumps(r.as_dict(), sort_keys=True) for r in reports}) == 1
+
+
+def test_a_soak_of_bulk_cases_draws_them_by_their_philox_ids(capsys):
+    """draw=bulk_draw: the pSEED-SERIAL cases of conformance.bulk.api.draw, the same report on
+    1 and 3 shards, and a failure's command (which names the draw) grades it alone again."""
+    draw = "conformance.bulk.soak:bulk_draw"
+    reports = [soak.soak(FAMILY, 60, SEED, KERNEL, workers=0, shards=k, draw=draw, progress=False)
+               for k in (1, 3)]
+    text = reports[0].render()
+    assert len({json.dumps(r.as_dict(), sort_keys=True) for r in reports}) == 1
+    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/p{SEED}-"))
+    command = next(line for line in text.splitlines() if line.startswith("      again:    "))
+    words = shlex.split(command.split("again:    ", 1)[1])
+    assert words[words.index("--draw") + 1] == draw
+    capsys.readouterr()
+    assert soak.soak_main(words[5:] + ["--quiet"]) == 1
+    assert shown in capsys.readouterr().out.splitlines()

@@ -435,10 +435,10 @@ def merge(states):
 
 
 def fresh_case(columns):
-    """The case of a serial of `columns`, built again by the exact generator from its id."""
+    """The case of a serial of `columns`, built again by the exact generator from its id (a
+    fresh sSEED-SERIAL one or a bulk pSEED-SERIAL one)."""
     from ..generator import fresh
-    drawn = fresh.FRESH[columns.family]
-    return lambda serial: fresh.case_object(drawn, columns.seed, serial)
+    return lambda serial: fresh.regenerate(columns.ids_of(columns.family, columns.seed, serial))
 
 
 def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None):

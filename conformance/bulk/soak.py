@@ -70,17 +70,19 @@ def shard_ranges(count, shards, first=1):
     return [(int(a) + first, int(b) + first - 1) for a, b in zip(edges[:-1], edges[1:])]
 
 
-def again(kernel, precision, max_ulps=None, prog=PROG):
+def again(kernel, precision, max_ulps=None, draw=None, prog=PROG):
     """reproduce(case_id) for a bulk soak's report: the command that grades that one case
-    again, in one process, with `kernel` (its "module:function" name)."""
+    again, in one process, with `kernel` (its "module:function" name) and `draw` (its name,
+    None for the default)."""
     strict = [] if max_ulps is None else ["--max-ulps", f"{max_ulps:g}"]
+    drawn = [] if draw is None else ["--draw", draw]
 
     def command(case_id):
         from ..generator import fresh
         family, seed, serial = fresh.parse_id(case_id)
         return prog + " " + shlex.join(["bulk", "soak", "--family", family.name, "--seed", str(seed),
                                         "--first", str(serial), "--count", "1", "--kernel", kernel,
-                                        "--precision", precision, *strict, "--workers", "0"])
+                                        *drawn, "--precision", precision, *strict, "--workers", "0"])
     return command
 
 
@@ -99,6 +101,13 @@ def fresh_at(family, seed, serials, precision):
     apply at `precision` left out."""
     cases = fresh_cases(family, seed, serials, precision)
     return from_cases(family, seed, list(cases), list(cases.values()), precision)
+
+
+def bulk_draw(family, seed, serials, precision):
+    """The Columns of the bulk cases (pSEED-SERIAL ids) `serials` (consecutive) of `family` at
+    `seed`: conformance.bulk.api.draw, the fast path where the family's operation has one."""
+    from .api import draw
+    return draw(family, len(serials), seed, precision, start=int(serials[0]))
 
 
 def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
@@ -145,7 +154,7 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
             for lo, hi in ranges:
                 states.append(grade_shard(family, seed, lo, hi, precision, kernel, draw, max_ulps, keep))
                 bar.update(hi - lo + 1)
-        return _report(states, family, count, seed, kernel, precision, max_ulps, first)
+        return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
     from distributed import Client, LocalCluster, as_completed
     cluster = None
     if scheduler is None:
@@ -169,10 +178,10 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
             client.close()
         if cluster is not None:
             cluster.close()
-    return _report(states, family, count, seed, kernel, precision, max_ulps, first)
+    return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
 
 
-def _report(states, family, count, seed, kernel, precision, max_ulps, first):
+def _report(states, family, count, seed, kernel, precision, max_ulps, first, draw):
     """The Report of the shards' states, merged."""
     merged = grade.merge(states)
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
@@ -182,7 +191,19 @@ def _report(states, family, count, seed, kernel, precision, max_ulps, first):
     # the title says what was graded, not how it was split or how long it took: the same
     # bytes whatever the sharding (soak_main says the time beside the report)
     return merged.render(f"{count} fresh cases ({serials}{family}, seed {seed}), kernel {kernel}",
-                         again(kernel, precision, max_ulps) if isinstance(kernel, str) else None)
+                         again(kernel, precision, max_ulps, _name(draw))
+                         if isinstance(kernel, str) and _name(draw) is not False else None)
+
+
+def _name(draw):
+    """The name the command line gives `draw`: None for the default, its "module:function"
+    for a name or a module-level function, False for a function with no such name."""
+    if draw in (None, fresh_at):
+        return None
+    if isinstance(draw, str):
+        return draw
+    name = f"{getattr(draw, '__module__', '')}:{getattr(draw, '__qualname__', '')}"
+    return name if "<" not in name and not name.startswith(":") else False
 
 
 def soak_main(argv=None):
@@ -197,6 +218,9 @@ def soak_main(argv=None):
     parser.add_argument("--seed", type=int, required=True)
     parser.add_argument("--kernel", required=True,
                         help="module:function taking the input columns, returning the answer columns")
+    parser.add_argument("--draw", help="module:function drawing a shard's columns (default: the "
+                        "exact generator's fresh cases; conformance.bulk.soak:bulk_draw: the bulk "
+                        "pSEED-SERIAL cases)")
     parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
     parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
     parser.add_argument("--workers", type=int, default=WORKERS,
@@ -214,8 +238,8 @@ def soak_main(argv=None):
     started = time.monotonic()
     try:
         report = soak(args.family, args.count, args.seed, args.kernel, args.precision, args.shards,
-                      args.scheduler, not args.quiet, max_ulps=args.max_ulps, workers=args.workers,
-                      first=args.first)
+                      args.scheduler, not args.quiet, draw=args.draw, max_ulps=args.max_ulps,
+                      workers=args.workers, first=args.first)
     except ValueError as exc:
         parser.error(str(exc))
     seconds = time.monotonic() - started
