@@ -1,12 +1,14 @@
 """A soak beyond one machine: fresh cases drawn, answered and graded in shards on Dask.
 
     scenery bulk soak --family F --count N --seed S --kernel module:function [--first SERIAL]
-                      [--precision P] [--scheduler ADDRESS] [--workers W] [--shards K]
-                      [--max-ulps X] [--worst N] [--json FILE] [--quiet]
+                      [--draw module:function] [--precision P] [--scheduler ADDRESS]
+                      [--workers W] [--shards K] [--max-ulps X] [--worst N] [--json FILE]
+                      [--quiet]
 
 A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
-draws those cases (`draw`, by default fresh_at: the exact generator), calls the
-kernel on their input columns, grades the answers (grade.fold) and sends back the State,
+draws those cases (`draw`: by default fresh_at, the exact generator's fresh cases;
+bulk_draw, the bulk pSEED-SERIAL cases of bulk.api.draw), calls the kernel on their input
+columns, grades the answers (grade.fold) and sends back the State,
 never the cases.  The states are merged (grade.merge) in the order of their serials, and
 every part of a state merges by sums, maxima, unions and a worst-N chosen by a total order
 (severity, then serial), so the report does not depend on how the serials were split or on
@@ -17,7 +19,8 @@ nothing — the scheduler runs the shard again elsewhere and its State is the sa
 With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
 each; 0: no cluster, every shard in this process); with one, the same code on that cluster
 (its workers must import scenery and the kernel's module).  Each failure shown comes with
-the command that grades its case alone again (`--first SERIAL --count 1 --workers 0`).  spec/11, "A soak on a cluster", shows a run and its cost.
+the command that grades its case alone again (`--first SERIAL --count 1 --workers 0`).
+spec/11, "A soak on a cluster", shows a run and its cost.
 """
 import argparse
 import importlib
