@@ -17,7 +17,8 @@ cases at `--core-hour-cost` (a price per core-hour: the reader's, not measured).
 grade_shard: the draw of N fresh cases, the stable kernel below on their input columns, the
 grading), which is what a worker of a cluster does per case: its rate, one core's, gives the
 core-hours of 10^9 cases on any number of workers (spec/11, "A soak on a cluster").  The draw
-is the soak's default, soak.fresh_at (the exact generator, case by case).
+is the soak's default, soak.fresh_at (the exact generator, case by case), or `--draw`
+(conformance.bulk.soak:bulk_draw: the bulk draw, its fast path where it has one).
 """
 import argparse
 import statistics
@@ -84,6 +85,9 @@ def main(argv=None):
                         help="a price per core-hour, to print the cost of 10^9 cases")
     parser.add_argument("--soak", type=int, default=0, metavar="N",
                         help="also time one soak shard of N sphere/random cases (draw, kernel, grade)")
+    parser.add_argument("--draw", default=None, metavar="MODULE:FUNCTION",
+                        help="the shard's draw (default: the exact generator's fresh cases; "
+                             "conformance.bulk.soak:bulk_draw: the bulk cases)")
     args = parser.parse_args(argv)
     for size in args.sizes:
         columns = synthetic(args.family, size)
@@ -94,10 +98,11 @@ def main(argv=None):
               f"{per_billion(cpu, args.core_hour_cost)}")
     if args.soak:
         start, started = time.perf_counter(), time.process_time()
-        soak.grade_shard("sphere/random", 1, 1, args.soak, "binary64", stable)
+        soak.grade_shard("sphere/random", 1, 1, args.soak, "binary64", stable, args.draw)
         r = args.soak / (time.perf_counter() - start)
         cpu = args.soak / (time.process_time() - started)
-        print(f"soak shard (exact-generator draw, stable kernel, grading): N = {args.soak}: "
+        drawn = args.draw or "exact-generator"
+        print(f"soak shard ({drawn} draw, stable kernel, grading): N = {args.soak}: "
               f"{r:,.0f} cases/s on one core ({cpu:,.0f}/s of CPU time); "
               f"{per_billion(cpu, args.core_hour_cost)}")
 
