@@ -101,8 +101,9 @@ def settled_columns(computed, settled, precision):
               for name, column in computed.outcomes.items()}
     order = np.lexsort((joined["rank"], joined["case"]))
     outcomes = {name: column[order] for name, column in joined.items()}
+    flags = None if computed.flags is None else _replaced(computed.flags, rows, exact.flags)
     return Columns(computed.operation, computed.family, computed.precision, computed.seed,
-                   computed.serials, inputs, expected, outcomes, computed.ids_of)
+                   computed.serials, inputs, expected, outcomes, computed.ids_of, flags)
 
 
 def _replaced(column, rows, values):

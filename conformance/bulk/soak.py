@@ -1,0 +1,254 @@
+"""A soak beyond one machine: fresh cases drawn, answered and graded in shards on Dask.
+
+    scenery bulk soak --family F --count N --seed S --kernel module:function [--first SERIAL]
+                      [--draw module:function] [--precision P] [--scheduler ADDRESS]
+                      [--workers W] [--shards K] [--max-ulps X] [--worst N] [--json FILE]
+                      [--quiet]
+
+A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
+draws those cases (`draw`: by default fresh_at, the exact generator's fresh cases;
+bulk_draw, the bulk pSEED-SERIAL cases of bulk.api.draw), calls the kernel on their input
+columns, grades the answers (grade.fold) and sends back the State,
+never the cases.  The states are merged (grade.merge) in the order of their serials, and
+every part of a state merges by sums, maxima, unions and a worst-N chosen by a total order
+(severity, then serial), so the report does not depend on how the serials were split or on
+which worker ran what: 1 shard or 8, 1 worker or 20, give the same bytes.  A shard is a pure
+function of (family, seed, serials, precision, kernel): a worker that dies mid-shard loses
+nothing — the scheduler runs the shard again elsewhere and its State is the same.
+
+With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
+each; 0: no cluster, every shard in this process); with one, the same code on that cluster
+(its workers must import scenery and the kernel's module).  Each failure shown comes with
+the command that grades its case alone again (`--first SERIAL --count 1 --workers 0`).
+spec/11, "A soak on a cluster", shows a run and its cost.
+"""
+import argparse
+import importlib
+import json
+import logging
+import math
+import shlex
+import sys
+import time
+
+import numpy as np
+
+from ..runner.session import PROG
+from . import grade
+from .columns import from_cases
+
+CHUNK = 1 << 16
+"""Cases a worker draws, answers and grades at once: its memory is bounded by this."""
+SHARDS_PER_WORKER = 4
+"""The default shards per worker: a slow or lost shard costs a quarter of a worker's part."""
+KEPT = 100
+"""Failures kept per family, the worst (as the line-protocol soak keeps: session.KEPT)."""
+WORKERS = 2
+"""The LocalCluster's worker processes by default: this machine's cores."""
+
+
+def named(function, what):
+    """`function` itself, or the function a "module:function" name names (imported now)."""
+    if callable(function):
+        return function
+    module, _, name = str(function).partition(":")
+    if not module or not name:
+        raise ValueError(f"{what}: expected 'module:function', got {function!r}")
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as exc:
+        raise ValueError(f"{what}: cannot import {function!r} ({exc})") from None
+
+
+def shard_ranges(count, shards, first=1):
+    """[(lo, hi)] of `shards` contiguous serial ranges covering first ... first + count - 1, as
+    equal as can be."""
+    if count < 1:
+        raise ValueError(f"count: expected at least 1 case, got {count}")
+    if shards < 1:
+        raise ValueError(f"shards: expected at least 1, got {shards}")
+    if first < 1:
+        raise ValueError(f"first: serials start at 1, got {first}")
+    edges = np.linspace(0, count, min(shards, count) + 1).round().astype(np.int64)
+    return [(int(a) + first, int(b) + first - 1) for a, b in zip(edges[:-1], edges[1:])]
+
+
+def again(kernel, precision, max_ulps=None, draw=None, prog=PROG):
+    """reproduce(case_id) for a bulk soak's report: the command that grades that one case
+    again, in one process, with `kernel` (its "module:function" name) and `draw` (its name,
+    None for the default)."""
+    strict = [] if max_ulps is None else ["--max-ulps", f"{max_ulps:g}"]
+    drawn = [] if draw is None else ["--draw", draw]
+
+    def command(case_id):
+        from ..generator import fresh
+        family, seed, serial = fresh.parse_id(case_id)
+        return prog + " " + shlex.join(["bulk", "soak", "--family", family.name, "--seed", str(seed),
+                                        "--first", str(serial), "--count", "1", "--kernel", kernel,
+                                        *drawn, "--precision", precision, *strict, "--workers", "0"])
+    return command
+
+
+def fresh_cases(family, seed, serials, precision):
+    """{serial: suite.Case} of the fresh cases `serials` of `family` at `seed` that apply at
+    `precision` (a case with binary64 inputs has no binary32 outcomes: a soak skips it, as the
+    runner's does), each built by the exact generator."""
+    from ..generator import fresh
+    drawn = fresh.FRESH[family]
+    cases = {int(s): fresh.case_object(drawn, seed, int(s)) for s in serials}
+    return {s: c for s, c in cases.items() if precision in c.results}
+
+
+def fresh_at(family, seed, serials, precision):
+    """The Columns of fresh_cases: as columns.fresh_columns builds them, those that do not
+    apply at `precision` left out."""
+    cases = fresh_cases(family, seed, serials, precision)
+    return from_cases(family, seed, list(cases), list(cases.values()), precision)
+
+
+def bulk_draw(family, seed, serials, precision):
+    """The Columns of the bulk cases (pSEED-SERIAL ids) `serials` (consecutive) of `family` at
+    `seed`: conformance.bulk.api.draw, the fast path where the family's operation has one."""
+    from .api import draw
+    return draw(family, len(serials), seed, precision, start=int(serials[0]))
+
+
+def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
+    """The State of serials lo ... hi of `family` at `seed` answered by `kernel` (a callable or
+    its "module:function" name, taking the input columns and returning the answer columns),
+    drawn by `draw(family, seed, serials, precision)` (default: fresh_at, whose cases the
+    failures are then graded on: not built twice), which leaves out the cases that do not
+    apply at `precision` (the State counts them skipped)."""
+    answer = named(kernel, "kernel")
+    draw = None if draw in (None, fresh_at) else named(draw, "draw")
+    state = grade.State(precision, max_ulps, keep)
+    for start in range(lo, hi + 1, CHUNK):
+        serials = np.arange(start, min(start + CHUNK, hi + 1))
+        if draw is None:
+            cases = fresh_cases(family, seed, serials, precision)
+            columns = from_cases(family, seed, list(cases), list(cases.values()), precision)
+            case_of = cases.__getitem__
+        else:
+            columns, case_of = draw(family, seed, serials, precision), None
+        state.report.skipped += len(serials) - len(columns)
+        if len(columns):
+            grade.fold(columns, answer(columns.inputs), state, case_of=case_of)
+    return state
+
+
+def soak(family, count, seed, kernel, precision="binary64", shards=None, scheduler=None,
+         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1):
+    """The Report of `count` fresh cases of `family` at `seed` (serials first ... first + count
+    - 1) answered by `kernel` ("module:function": workers import it), graded in `shards` serial
+    ranges on Dask: a LocalCluster of `workers` processes (0: none, in this process), or the
+    cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a
+    shard's columns ("module:function" or a module-level function; default fresh_at).  The
+    report is the same bytes whatever `shards`, `workers` and the cluster (the module's
+    docstring)."""
+    from ..progress import progress as progress_line
+    named(kernel, "kernel")             # a bad name is said here, not on a worker
+    draw = draw or fresh_at
+    if not callable(draw):
+        named(draw, "draw")
+    if scheduler is None and workers == 0:
+        ranges = shard_ranges(count, shards or 1, first)
+        with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
+            states = []
+            for lo, hi in ranges:
+                states.append(grade_shard(family, seed, lo, hi, precision, kernel, draw, max_ulps, keep))
+                bar.update(hi - lo + 1)
+        return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
+    from distributed import Client, LocalCluster, as_completed
+    cluster = None
+    if scheduler is None:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+    given = isinstance(scheduler, Client)
+    client = scheduler if given else Client(cluster or scheduler)
+    try:
+        if shards is None:
+            shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
+        ranges = shard_ranges(count, shards, first)
+        futures = {client.submit(grade_shard, family, seed, lo, hi, precision, kernel, draw,
+                                 max_ulps, keep, pure=False): hi - lo + 1 for lo, hi in ranges}
+        states = []
+        with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
+            for future in as_completed(futures):
+                states.append(future.result())
+                bar.update(futures[future])
+    finally:
+        if not given:           # a Client given is the caller's to close
+            client.close()
+        if cluster is not None:
+            cluster.close()
+    return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
+
+
+def _report(states, family, count, seed, kernel, precision, max_ulps, first, draw):
+    """The Report of the shards' states, merged."""
+    merged = grade.merge(states)
+    merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
+    if merged.report.skipped:       # as the runner's soak says it, under the title
+        merged.report.notes = [f"{merged.report.skipped} cases skipped (binary64 inputs)"]
+    serials = f"serials {first} to {first + count - 1} of " if first != 1 else ""
+    # the title says what was graded, not how it was split or how long it took: the same
+    # bytes whatever the sharding (soak_main says the time beside the report)
+    return merged.render(f"{count} fresh cases ({serials}{family}, seed {seed}), kernel {kernel}",
+                         again(kernel, precision, max_ulps, _name(draw))
+                         if isinstance(kernel, str) and _name(draw) is not False else None)
+
+
+def _name(draw):
+    """The name the command line gives `draw`: None for the default, its "module:function"
+    for a name or a module-level function, False for a function with no such name."""
+    if draw in (None, fresh_at):
+        return None
+    if isinstance(draw, str):
+        return draw
+    name = f"{getattr(draw, '__module__', '')}:{getattr(draw, '__qualname__', '')}"
+    return name if "<" not in name and not name.startswith(":") else False
+
+
+def soak_main(argv=None):
+    """`scenery bulk soak ...` (the module's docstring): print the report, write its JSON if
+    asked; the exit status is the runner's (session.exit_status)."""
+    from ..files import write_atomically
+    from ..runner.session import exit_status
+    parser = argparse.ArgumentParser(prog="scenery bulk soak", description=__doc__.split("\n\n")[0])
+    parser.add_argument("--family", required=True, help="a fresh family, e.g. sphere/random")
+    parser.add_argument("--count", type=int, required=True, help="fresh cases: serials 1 ... N")
+    parser.add_argument("--first", type=int, default=1, help="the first serial (default 1)")
+    parser.add_argument("--seed", type=int, required=True)
+    parser.add_argument("--kernel", required=True,
+                        help="module:function taking the input columns, returning the answer columns")
+    parser.add_argument("--draw", help="module:function drawing a shard's columns (default: the "
+                        "exact generator's fresh cases; conformance.bulk.soak:bulk_draw: the bulk "
+                        "pSEED-SERIAL cases)")
+    parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
+    parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
+    parser.add_argument("--workers", type=int, default=WORKERS,
+                        help="the LocalCluster's processes (0: no cluster, in this process)")
+    parser.add_argument("--shards", type=int, help="serial ranges (default: 4 per worker)")
+    parser.add_argument("--max-ulps", type=float)
+    parser.add_argument("--worst", type=int, default=3, help="failures shown per family")
+    parser.add_argument("--json", help="write the JSON report (report_format 1) here")
+    parser.add_argument("--quiet", action="store_true", help="no progress line")
+    args = parser.parse_args(argv)
+    from ..generator import fresh
+    if args.family not in fresh.FRESH:
+        parser.error(f"--family {args.family!r} is no fresh family (one of: "
+                     f"{', '.join(sorted(fresh.FRESH))})")
+    started = time.monotonic()
+    try:
+        report = soak(args.family, args.count, args.seed, args.kernel, args.precision, args.shards,
+                      args.scheduler, not args.quiet, draw=args.draw, max_ulps=args.max_ulps,
+                      workers=args.workers, first=args.first)
+    except ValueError as exc:
+        parser.error(str(exc))
+    seconds = time.monotonic() - started
+    sys.stdout.write(report.render(worst=args.worst))
+    rate = args.count / seconds if seconds else math.inf
+    print(f"({seconds:.2f} s, {rate:.0f} cases/s, the cluster's start included)", file=sys.stderr)
+    if args.json:
+        write_atomically(args.json, json.dumps(report.as_dict(), indent=1) + "\n")
+    return exit_status(report)
