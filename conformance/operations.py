@@ -245,6 +245,9 @@ OUTCOME_COLUMNS = (Column("case", "the row of the outcome's case in the batch", 
                    Column("error", "1: the outcome is an error answer", "q"),
                    Column("flags", "the outcome's flags, bit i for the i-th of flags.FLAGS", "q"))
 """The columns every outcome has, before its answer form's."""
+CASE_COLUMNS = (Column("flags", "the case's own flags, bit i for the i-th of flags.FLAGS (its "
+                                "outcomes' flags are not all of them)", "q"),)
+"""The columns of a case beside its inputs: what the strict grade's `unflagged` reads."""
 
 
 def _bounds(prefix, meaning, count):

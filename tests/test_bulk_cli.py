@@ -49,9 +49,10 @@ def test_the_exact_answers_pass(exported, tmp_path, capsys):
     assert main(["bulk", "grade", str(exported), str(tmp_path / "answers"), "--json", str(report),
                  "--junit", str(junit)], prog="scenery") == 0
     out = capsys.readouterr().out
-    assert "60 cases, 60 passed, 0 acceptable, 0 failed" in out and "ok:" in out
-    assert json.loads(report.read_text())["failed"] == 0
-    assert 'tests="60" failures="0"' in junit.read_text()
+    assert "PASS: 60 passed, 0 acceptable, 0 failed." in out
+    data = json.loads(report.read_text())
+    assert data["failed"] == 0 and data["cases"] == 60 and data["report_format"] == 1
+    assert 'failures="0"' in junit.read_text() and "sphere/random" in junit.read_text()
 
 
 def test_wrong_answers_fail_by_their_ids(exported, tmp_path, capsys):
@@ -69,8 +70,8 @@ def test_wrong_answers_fail_by_their_ids(exported, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "2 failed" in out
     failures = json.loads(report.read_text())["failures"]
-    assert sorted(failures) == sorted(columns.ids([hit, miss]))
-    assert f"scenery run --case {columns.ids([min(hit, miss)])[0]} --precision binary32" in out
+    assert sorted(f["id"] for f in failures) == sorted(columns.ids([hit, miss]))
+    assert columns.ids([min(hit, miss)])[0] in out
 
 
 def test_bad_usage_says_what_to_do(exported, tmp_path, capsys):
@@ -114,7 +115,7 @@ def test_a_scene_export_graded_with_its_exact_answers_passes(tmp_path, capsys):
     columns = files.read(out)
     files.write_answers(answers_of(columns), columns, tmp_path / "answers")
     assert main(["bulk", "grade", str(out), str(tmp_path / "answers")], prog="scenery") == 0
-    assert "20 cases, 20 passed" in capsys.readouterr().out
+    assert "PASS: 20 passed, 0 acceptable, 0 failed." in capsys.readouterr().out
 
 
 def test_every_operation_with_columns_exports(tmp_path, capsys):

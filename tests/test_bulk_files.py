@@ -56,7 +56,7 @@ def test_the_manifest_names_every_column_with_its_meaning(tmp_path, spheres):
         assert r["meaning"] == meanings[name] and r["file"] == f"inputs/{name}.npy"
         assert r["dtype"] == ("<i8" if name == "normalize" else "<f8") and r["shape"] == [40]
     assert records["outcome", "t_lo0"]["shape"] == [data["outcome_count"]]
-    assert {r["role"] for r in data["columns"]} == {"input", "expected", "outcome"}
+    assert {r["role"] for r in data["columns"]} == {"input", "case", "expected", "outcome"}
     for r in data["columns"]:               # every file is what its record says
         values = np.load(tmp_path / "out" / r["file"])
         assert values.dtype.str == r["dtype"] and list(values.shape) == r["shape"]

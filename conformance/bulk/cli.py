@@ -11,10 +11,10 @@ cases of an export) and `grade` (an answers directory's report).
 import argparse
 import json
 import sys
-import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..files import write_atomically
+from ..runner.junit import junit_xml
 from ..generator import fresh
 from ..precision import NAMES as PRECISIONS
 
@@ -31,7 +31,7 @@ def add_parser(commands, prog, output_file, wanted, seed, case_count):
                     "implementation's answer columns written the same way "
                     f"(spec/09, 'Bulk files').  Needs numpy: {INSTALL}.",
         epilog=EPILOG.format(prog=prog), formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = bulk.add_subparsers(dest="bulk_command", required=True, metavar="{export,grade}")
+    sub = bulk.add_subparsers(dest="bulk_command", required=True, metavar="{export,grade,soak}")
     export = sub.add_parser(
         "export", help="write COUNT fresh cases of a family as .npy columns and a manifest",
         description="Write COUNT fresh cases of family F at seed S (serials FIRST, FIRST+1, ...) "
@@ -68,6 +68,11 @@ def add_parser(commands, prog, output_file, wanted, seed, case_count):
                          help="also write the report as JSON")
     grading.add_argument("--junit", type=output_file, metavar="FILE",
                          help="also write the report as JUnit XML")
+    soaking = sub.add_parser(
+        "soak", add_help=False,
+        help="a soak of an in-process array kernel, sharded on Dask (its own --help)",
+        description="The options are bulk/soak.py's: scenery bulk soak --help.")
+    soaking.add_argument("soak_args", nargs=argparse.REMAINDER)
     return bulk
 
 
@@ -99,6 +104,9 @@ def main(args, prog):
     except ImportError:
         return _usage(f"'{prog} bulk' needs numpy: {INSTALL}")
     from .files import BulkFileError
+    if args.bulk_command == "soak":
+        from .soak import soak_main
+        return soak_main(args.soak_args)
     try:
         if args.bulk_command == "export":
             return export(args, prog)
@@ -127,57 +135,12 @@ def draw(family, seed, serials, precision):
 
 
 def grade(columns, answers):
-    """The report of `answers` ({name: array}, operations.answer_columns' names) to `columns`:
-    each case's status as operations.batch_grade, the runner's scalar rule, gives it."""
-    from .. import operations
-    from ..suite import ACCEPTABLE, FAIL
-    batch = operations.Batch(operations.OPERATIONS[columns.operation], columns.precision,
-                             range(len(columns)), {},
-                             {name: values.tolist() for name, values in columns.outcomes.items()})
-    status = operations.batch_grade(batch, {name: values.tolist() for name, values in answers.items()})
-    return StatusReport(columns, [i for i, s in enumerate(status) if s == FAIL],
-                        sum(s == ACCEPTABLE for s in status))
-
-
-class StatusReport:
-    """A bulk grade's counts: passed, acceptable and failed cases, and the failures' ids."""
-
-    def __init__(self, columns, failed_rows, acceptable):
-        self.family, self.precision = columns.family, columns.precision
-        self.cases, self.acceptable = len(columns), acceptable
-        self.failed = columns.ids(failed_rows) if failed_rows else []
-        self.passed = self.cases - self.acceptable - len(self.failed)
-
-    @property
-    def ok(self):
-        return not self.failed
-
-    def render(self, worst, prog):
-        lines = [f"{self.family} at {self.precision}: {self.cases} cases, {self.passed} passed, "
-                 f"{self.acceptable} acceptable, {len(self.failed)} failed"]
-        for case_id in self.failed[:max(worst, 0)]:
-            lines.append(f"  FAILED {case_id}: {prog} run --case {case_id} "
-                         f"--precision {self.precision} -- CMD")
-        lines.append("ok: every case passed or was acceptable" if self.ok
-                     else f"FAILED: {len(self.failed)} of {self.cases} cases")
-        return "\n".join(lines) + "\n"
-
-    def as_dict(self):
-        return {"family": self.family, "precision": self.precision, "cases": self.cases,
-                "passed": self.passed, "acceptable": self.acceptable,
-                "failed": len(self.failed), "failures": self.failed}
-
-    def junit_xml(self):
-        suites = ET.Element("testsuites", name=f"scenery bulk at {self.precision}")
-        suite = ET.SubElement(suites, "testsuite", name=self.family, tests=str(self.cases),
-                              failures=str(len(self.failed)), errors="0", skipped="0")
-        ET.SubElement(suite, "testcase", classname=self.family,
-                      name=f"{self.passed} passed, {self.acceptable} acceptable, of {self.cases}")
-        for case_id in self.failed:
-            case = ET.SubElement(suite, "testcase", classname=self.family, name=case_id)
-            ET.SubElement(case, "failure", message="wrong answer", type="wrong answer").text = \
-                f"run it alone: scenery run --case {case_id} --precision {self.precision} -- CMD"
-        return ET.tostring(suites, encoding="unicode") + "\n"
+    """The runner's Report (conformance/runner/report.py) of `answers` ({name: array},
+    operations.answer_columns' names) to `columns`, graded on arrays (grade.grade)."""
+    from .grade import grade as graded
+    from .. import __version__
+    return graded(columns, answers, source=f"{len(columns)} cases of {columns.family} "
+                  f"(seed {columns.seed}) in bulk files, suite {__version__}")
 
 
 # -- the commands ---------------------------------------------------------------------------
@@ -217,7 +180,7 @@ def grade_command(args, prog):
     report = grade(columns, answers)
     sys.stdout.write(report.render(worst=args.worst, prog=prog))
     for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
-                             (args.junit, "JUnit XML", report.junit_xml)):
+                             (args.junit, "JUnit XML", lambda: junit_xml(report))):
         if path:
             try:
                 write_atomically(path, form(), make_parents=False)

@@ -76,3 +76,19 @@ def fresh_columns(family, seed, serials, precision):
     drawn = fresh.FRESH[family]
     cases = [fresh.case_object(drawn, seed, int(s)) for s in serials]
     return from_cases(family, seed, serials, cases, precision)
+
+
+def rows_of(columns, rows):
+    """The Columns of the cases at `rows` (row indices, increasing) of `columns`: their
+    outcomes with them, each outcome's `case` its case's new row."""
+    rows = np.asarray(rows, dtype=np.int64)
+    new = np.full(len(columns), -1, dtype=np.int64)
+    new[rows] = np.arange(len(rows))
+    case = columns.outcomes["case"]
+    kept = new[case] >= 0
+    outcomes = {name: values[kept] for name, values in columns.outcomes.items()}
+    outcomes["case"] = new[case[kept]]
+    return Columns(columns.operation, columns.family, columns.precision, columns.seed,
+                   columns.serials[rows], {n: v[rows] for n, v in columns.inputs.items()},
+                   {n: v[rows] for n, v in columns.expected.items()}, outcomes, columns.ids_of,
+                   None if columns.flags is None else columns.flags[rows])

@@ -31,7 +31,7 @@ import numpy as np
 from .. import __version__, operations
 from ..files import write_directory_atomically
 from ..generator import GENERATOR_VERSION
-from ..operations import OPERATIONS, OUTCOME_COLUMNS
+from ..operations import CASE_COLUMNS, OPERATIONS, OUTCOME_COLUMNS
 from . import npy
 from .columns import Columns
 
@@ -39,7 +39,7 @@ MANIFEST = "manifest.json"
 FORMAT = "scenery-bulk"
 ANSWERS_FORMAT = "scenery-bulk-answers"
 FORMAT_VERSION = 1
-ROLES = {"input": "inputs", "expected": "expected", "outcome": "outcomes"}
+ROLES = {"input": "inputs", "case": "cases", "expected": "expected", "outcome": "outcomes"}
 """A column's role -> the subdirectory of an export its file is in."""
 DESCR = {"d": "<f8", "q": "<i8"}
 """operations.Column's typecode -> the .npy descr its file holds."""
@@ -79,6 +79,8 @@ def column_records(operation, role, names):
     if role == "input":
         width = sum(1 for n in names if n.startswith("object") and n.endswith("_kind"))
         records = layout.input_columns(width)
+    elif role == "case":
+        records = CASE_COLUMNS
     elif role == "expected":
         records = answer_records(operation)
     else:
@@ -109,8 +111,8 @@ def manifest(columns):
     if not np.array_equal(serials, np.arange(serials[0], serials[0] + n)):
         raise ValueError("an export's serials are consecutive (first_serial, first_serial + 1, ...)")
     records = []
-    for role, arrays in (("input", columns.inputs), ("expected", columns.expected),
-                         ("outcome", columns.outcomes)):
+    for role, arrays in (("input", columns.inputs), ("case", _case_arrays(columns)),
+                         ("expected", columns.expected), ("outcome", columns.outcomes)):
         known = column_records(columns.operation, role, list(arrays))
         for name, values in arrays.items():
             records.append(_record(known[name], role, f"{ROLES[role]}/{name}.npy", len(values)))
@@ -122,6 +124,12 @@ def manifest(columns):
             "columns": records,
             "answers": [_record(c, "answer", f"{c.name}.npy", n)
                         for c in answer_records(columns.operation)]}
+
+
+def _case_arrays(columns):
+    if columns.flags is None:
+        raise ValueError("columns.flags: an export carries the cases' own flags")
+    return {"flags": columns.flags}
 
 
 def _json(data):
@@ -139,7 +147,8 @@ def export(columns, out_dir):
     """Write `columns` (a Columns) to the directory `out_dir` as .npy files and manifest.json,
     atomically; an existing export there is replaced.  Returns the manifest."""
     data = manifest(columns)
-    arrays = {"input": columns.inputs, "expected": columns.expected, "outcome": columns.outcomes}
+    arrays = {"input": columns.inputs, "case": _case_arrays(columns), "expected": columns.expected,
+              "outcome": columns.outcomes}
 
     def fill(tmp):
         for role, folder in ROLES.items():
@@ -215,7 +224,7 @@ def read(directory):
                             f"{data['last_serial']} are not {data['count']} cases")
     return Columns(operation, data["family"], data["precision"], data["seed"], serials,
                    arrays["input"], arrays["expected"], arrays["outcome"],
-                   PrefixedIds(data["id_prefix"]))
+                   PrefixedIds(data["id_prefix"]), arrays["case"]["flags"])
 
 
 def _same_cases(columns):
