@@ -27,7 +27,7 @@ from .. import operations
 from ..flags import FLAGS, UNCERTAIN
 from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, REFUSED
 from ..precision import BY_NAME
-from ..runner import diagnose, problems, ulps
+from ..runner import diagnose, digits, problems, ulps
 from ..runner.grading import grade as grade_one
 from ..runner.report import Report
 from ..suite import ACCEPTABLE, FAIL, PASS
@@ -388,10 +388,11 @@ class State:
             self.report = Report(self.precision, max_ulps=self.max_ulps, keep=self.keep)
 
     def render(self, source="", reproduce=None, suite_version=None, generator_version=None,
-               vectors_digest="(fresh cases)"):
+               vectors_digest="(fresh cases)", carried=None):
         """The finished Report (a copy: the state can still be merged): the diagnoses of the
         answers as a whole, the output's problems, the title's fields and `reproduce(id)` the
-        command that runs a case again."""
+        command that runs a case again; `carried`, the digits of the answer lines read
+        (digits.Carried), where there were lines."""
         from .. import __version__
         from ..generator import GENERATOR_VERSION
         report = copy.deepcopy(self.report)
@@ -402,7 +403,10 @@ class State:
         report.fresh = self.fresh
         folded = diagnose.Binary32()
         folded.telling, folded.binary32 = self.telling, self.binary32
-        report.diagnose([d for d in [folded.diagnosis()] if d])
+        if carried is None:
+            report.diagnose([d for d in [folded.diagnosis()] if d])
+        else:       # the answers' lines were read: what their digits say too, as the runner
+            digits.diagnose_answers(report, carried, self.precision, [folded.diagnosis()])
         report.output_problems = self.output.problems(reproduce)
         report.reproduce = reproduce
         return report
@@ -441,11 +445,15 @@ def fresh_case(columns):
     return lambda serial: fresh.regenerate(columns.ids_of(columns.family, columns.seed, serial))
 
 
-def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None):
+def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, answer_of=None,
+         explain=None):
     """Grade `answers` (a dict of answer columns) to the cases of `columns` and fold them into
     `state` (a new State if None): the State.  The cases that pass or are acceptable are
     counted on arrays; each failure is graded by the runner (grading.grade) on its case,
-    `case_of(serial)` (by default built again from its id by the exact generator)."""
+    `case_of(serial)` (by default built again from its id by the exact generator), and its
+    answer `answer_of(row)` (an Answer as its line was read; by default rebuilt from the
+    arrays); `explain(verdict, case, answer, row)` adds what else explains a failure (the
+    line soak: the digits its line printed)."""
     if columns.flags is None:
         raise ValueError("columns.flags: the cases' own flags are needed (the strict grade's "
                          "unflagged cases); Columns built by from_cases carry them")
@@ -493,16 +501,23 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None):
     for row in np.flatnonzero(failing):
         serial = int(serials[row])
         case = case_of(serial)
-        text = answer_text(columns.operation, case.id, a, row)
-        answer = _parse(case.operation, text, serial)
+        if answer_of is None:
+            text = answer_text(columns.operation, case.id, a, row)
+            answer = _parse(case.operation, text, serial)
+        else:       # the answer as its line was read (its text and line number)
+            answer = answer_of(row)
+            text = answer.text
         verdict = grade_one(case, answer, precision, state.max_ulps)
         if "malformed" in verdict.tags:
-            state.output.malformed.note(f"{problems.line_example(serial, text)}: {answer.problem}")
+            number = serial if answer_of is None else answer.line_number
+            state.output.malformed.note(f"{problems.line_example(number, text)}: {answer.problem}")
         if "nan" in verdict.tags:
             state.output.nan.note(case.id)
         if verdict.status == FAIL and diagnose.binary32_explains(
                 case, answer, precision, diagnose.telling_binary32(case, answer, precision)):
             verdict.diagnosable.add(diagnose.BINARY32)
+        if verdict.status == FAIL and explain is not None:
+            explain(verdict, case, answer, row)
         state.report.add(verdict, serial)
     first = int(serials.min())
     state.first = first if state.first is None else min(state.first, first)

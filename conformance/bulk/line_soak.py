@@ -12,8 +12,8 @@ families asked for share the N cases, a block of each in turn.
 
 What the runner's soak says of the output — answers for cases not asked, ids
 that are no case, lines with no id, cases answered twice or never — is said
-here too, in the same words; its digit check (which digits a failing answer
-printed) is not made: a block's answers are kept as numbers, not as text.
+here too, in the same words, and so is what the digits of the lines explain:
+the report is the runner's (tests/test_bulk_line_soak.py).
 """
 import shlex
 import threading
@@ -24,7 +24,7 @@ import numpy as np
 from .. import operations
 from ..generator import fresh
 from ..runner import answers as answer_protocol
-from ..runner import problems, process
+from ..runner import digits, problems, process
 from ..suite import FLAT_HEADER
 from . import api, grade
 from .columns import rows_of
@@ -38,6 +38,8 @@ BLOCK = 4096
 class _Block:
     columns: object          # columns.Columns of its cases
     answers: list            # operations.Answer per row, None until answered
+    digits: list             # per row, (the most digits its line carries, the decimals its
+    #                          numbers share): what explains a failure by its digits
     left: int                # rows not yet answered
 
 
@@ -53,6 +55,7 @@ class BulkLines:
         share, extra = divmod(n, len(families))
         self.counts = {f: share + (i < extra) for i, f in enumerate(families)}
         self.state = grade.State(precision, max_ulps, keep)
+        self.carried = digits.Carried()     # the digits of every answer line read
         self.pending = {}        # (family, first serial) -> _Block: written, not all answered
         self.drawn = {f: 0 for f in families}   # serials 1 ... drawn[f] have been written
         self.asked = self.answered = 0
@@ -69,7 +72,7 @@ class BulkLines:
                     continue
                 cols = api.draw(family, size, self.seed, self.precision, start=first)
                 with self.lock:
-                    self.pending[family, first] = _Block(cols, [None] * size, size)
+                    self.pending[family, first] = _Block(cols, [None] * size, [None] * size, size)
                     self.drawn[family] = first + size - 1
                     self.asked += size
                 yield "\n".join(case_lines(cols)) + "\n"
@@ -108,20 +111,26 @@ class BulkLines:
                 output.duplicated.note(words[0])
                 return
             operation = block.columns.operation
+            here = self.carried.see(words)
+            block.digits[row] = here, self.carried.line_decimals
             block.answers[row] = answer_protocol.parse(operation, words[1:], number, stripped)
             block.left -= 1
             self.answered += 1
             if not block.left:
                 del self.pending[family, first]
-                self._fold(block.columns, block.answers)
+                self._fold(block.columns, block.answers, block.digits)
         if self.on_answer:
             self.on_answer(self)
 
-    def _fold(self, cols, answers):
+    def _fold(self, cols, answers, shown):
+        """Grade a block's `answers` (Answer per row) with `shown` (the digits of each line)."""
         columns = operations.answer_columns(cols.operation, answers)
         arrays = {name: np.frombuffer(c, dtype=np.float64 if c.typecode == "d" else np.int64)
                   for name, c in columns.items()}
-        grade.fold(cols, arrays, self.state)
+
+        def explain(verdict, case, answer, row):
+            digits.explain_failure(verdict, case, answer, self.precision, *shown[row])
+        grade.fold(cols, arrays, self.state, answer_of=answers.__getitem__, explain=explain)
 
     def finish(self):
         """Fold the blocks not wholly answered: their answered rows graded, the others each a
@@ -129,7 +138,8 @@ class BulkLines:
         for (family, first), block in sorted(self.pending.items()):
             answered = [i for i, a in enumerate(block.answers) if a is not None]
             if answered:
-                self._fold(rows_of(block.columns, answered), [block.answers[i] for i in answered])
+                self._fold(rows_of(block.columns, answered), [block.answers[i] for i in answered],
+                           [block.digits[i] for i in answered])
             missing = [i for i, a in enumerate(block.answers) if a is None]
             self.state.report.add_unanswered(family, len(missing))
             for i in missing[:problems.EXAMPLES]:
@@ -145,8 +155,10 @@ def soak(n, seed, families, precision, command, timeout=300.0, max_ulps=None, ke
     source = BulkLines(n, seed, families, precision, max_ulps, keep)
     cap = problems.output_cap(n)
     with progress(n, f"soak {command[0]}", "case", enabled=show_progress) as bar:
-        source.on_answer = lambda s: bar.update(s.answered - bar.done) \
-            if s.answered - bar.done >= 1024 or s.answered == n else None
+        def moved(s):
+            if s.answered - bar.done >= 1024 or s.answered == n:     # a drawing per 1,024
+                bar.update(s.answered - bar.done)
+        source.on_answer = moved
         run = process.run(command, source.chunks(), source.read_line, timeout, cap, idle=True,
                           buffered=source.buffered)
     source.state.output.found = run.found
@@ -156,7 +168,7 @@ def soak(n, seed, families, precision, command, timeout=300.0, max_ulps=None, ke
     report = source.state.render(
         f"{n} bulk cases of {len(families)} families, seed {seed}, command: "
         f"{shlex.join(command)} ({run.seconds:.2f} s, {rate:.0f} cases/s)",
-        reproduce if not run.start_error else None)
+        reproduce if not run.start_error else None, carried=source.carried)
     report.fresh = {"cases": n, "seed": seed, "families": list(families), "regenerated": 0}
     report.interrupted = run.interrupted
     report.stderr, report.stderr_bytes = run.stderr, run.stderr_bytes

@@ -207,6 +207,11 @@ def parser(prog=None):
                           "longest the command may neither read a case nor write an answer")
     run.add_argument("--seed", type=seed, metavar="S",
                      help="the seed of --soak's cases, a whole number >= 0 (default 0)")
+    run.add_argument("--bulk", action="store_true",
+                     help="with --soak: the bulk families' cases (ids pSEED-SERIAL, of the --family "
+                          "families or every one with a bulk draw, sharing N), drawn and graded "
+                          "in blocks of 4,096 on arrays: the same protocol and report, many times "
+                          "faster (needs numpy: pip install 'scenery[bulk]')")
     run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
                      help="the implementation under test, after '--'")
 
@@ -274,6 +279,8 @@ def main(argv=None, prog=None):
         command = args.cmd[1:] if args.cmd[:1] == ["--"] else args.cmd
         if args.seed is not None and args.soak is None:
             return usage("--seed goes with --soak (a fresh id in --case says its own seed)")
+        if args.bulk and args.soak is None:
+            return usage("--bulk goes with --soak N")
         if args.soak is not None:
             return run_soak(args, command, prog)
         if args.case:
@@ -380,6 +387,8 @@ def run_soak(args, command, prog):
         return usage(f"{', '.join(clash)} does not go with --soak")
     if not command:
         return usage("give the command to test after '--'")
+    if args.bulk:
+        return run_bulk_soak(args, command, prog)
     try:
         names = qualified(args.family, set(fresh.FRESH), unknown_ok=True)
         mix = fresh.select(names, args.precision)
@@ -399,6 +408,30 @@ def run_soak(args, command, prog):
     if source.left_out:
         left_out.count["unit-directions"] = source.left_out
     report.left_out = left_out if left_out.cases or left_out.families else None
+    return finish(report, args, prog)
+
+
+def run_bulk_soak(args, command, prog):
+    """run --soak N --bulk: bulk cases streamed to the command, graded in blocks
+    (conformance/bulk/line_soak.py)."""
+    if args.operation or args.unit_directions:
+        return usage("--bulk draws whole families: name them with --family, without "
+                     "--operation or --unit-directions")
+    try:
+        import numpy  # noqa: F401  (only to say what is missing before anything runs)
+    except ImportError:
+        return usage("--bulk needs numpy: pip install 'scenery[bulk]'")
+    from ..bulk import draws, line_soak
+    try:
+        names = qualified(args.family, set(fresh.BULK), unknown_ok=True) or [
+            name for name, b in fresh.BULK.items() if not (b.wide and args.precision == "binary32")]
+        for name in names:
+            draws.bulk_family(name, args.precision)
+    except (draws.BulkError, SelectionError) as exc:
+        return usage(exc)
+    again = lambda case_id: session.reproduce(case_id, args.precision, command, args.max_ulps, prog)
+    report = line_soak.soak(args.soak, args.seed or 0, names, args.precision, command, args.timeout,
+                            args.max_ulps, keep=max(session.KEPT, args.worst), reproduce=again)
     return finish(report, args, prog)
 
 

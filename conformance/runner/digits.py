@@ -219,3 +219,23 @@ def _explained(case, answer, precision, rounding):
         if candidate != answer and matches(outcome, candidate, case):
             return True
     return False
+
+
+def explain_failure(verdict, case, answer, precision, here, decimals):
+    """What the digits of a failed answer's line explain (`here`: the most digits it carries,
+    Carried.see's; `decimals`: the digits after the point its numbers share, or None):
+    recorded on the verdict, for the report's hints."""
+    verdict.explained_digits = explained_up_to(verdict, precision, here)
+    if (decimals is not None and "ulps" not in verdict.tags
+            and explained_by_decimals(case, answer, precision, decimals)):
+        verdict.diagnosable.add(FIXED_DECIMALS)
+
+
+def diagnose_answers(report, carried, precision, found=()):
+    """The report's diagnoses of the answers as a whole: `found` (others', e.g. the binary32
+    one) and the digits' (a fixed number of decimals), then what the digits printed explain."""
+    found = [*found, fixed_decimals(carried.fixed, precision)]
+    report.diagnose([d for d in found if d])
+    shown = printing(carried.digits, report, precision)
+    if shown:
+        report.explain_by_digits(shown)

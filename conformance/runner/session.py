@@ -292,13 +292,10 @@ class Session:
             if "nan" in verdict.tags:
                 self.output.nan.note(case.id)
             if verdict.status == FAIL:
-                verdict.explained_digits = digits.explained_up_to(verdict, self.precision, here)
                 if diagnose.binary32_explains(case, answer, self.precision, shaped):
                     verdict.diagnosable.add(diagnose.BINARY32)
-                decimals = self.carried.line_decimals
-                if (decimals is not None and "ulps" not in verdict.tags
-                        and digits.explained_by_decimals(case, answer, self.precision, decimals)):
-                    verdict.diagnosable.add(diagnose.FIXED_DECIMALS)
+                digits.explain_failure(verdict, case, answer, self.precision, here,
+                                       self.carried.line_decimals)
             self.report.add(verdict, order)
             self.answered += 1
             if self.on_answer:
@@ -312,11 +309,7 @@ class Session:
         report.interrupted = interrupted
         if not interrupted:
             self.source.fold_unanswered(report, self.output)
-        found = [self.binary32.diagnosis(), digits.fixed_decimals(self.carried.fixed, self.precision)]
-        report.diagnose([d for d in found if d])
-        printing = digits.printing(self.carried.digits, report, self.precision)
-        if printing:
-            report.explain_by_digits(printing)
+        digits.diagnose_answers(report, self.carried, self.precision, [self.binary32.diagnosis()])
         report.output_problems = self.output.problems(reproduce)
         report.skipped = self.source.skipped
         return report

@@ -1,0 +1,77 @@
+"""run --soak N --bulk (conformance/bulk/line_soak.py): the line protocol with the bulk
+checker's draws and grading, the runner's own report."""
+import json
+import subprocess
+
+import pytest
+
+pytest.importorskip("numpy")
+
+from conformance.generator import fresh                                       # noqa: E402
+from test_fresh import PY, ROOT, SAME, WRONG, report_from_table_on, script     # noqa: E402
+
+FAMILIES = ["sphere/random", "sphere/grazing", "plane/random"]
+
+
+def _run(tmp_path, name, args, command, precision="binary64"):
+    report = tmp_path / f"{name}.json"
+    done = subprocess.run([PY, "-m", "conformance", "run", *args, "--precision", precision,
+                           "--json", str(report), "--", *command],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    return done.returncode, done.stdout, json.loads(report.read_text()), done.stderr
+
+
+def test_the_bulk_soak_reports_as_run_does_on_the_same_cases(tmp_path):
+    """The cases the bulk soak draws, named one by one with --case and graded by `run`, answered
+    by the same wrong driver: the same report from the table on (hints, worst cases, the
+    commands that run them again, the verdict) and the same JSON but for the title's."""
+    count, seed = 30, 5
+    wrong = script(tmp_path, "wrong.py", WRONG)
+    ids = [fresh.bulk_id(f, seed, s) for f in FAMILIES for s in range(1, count // 3 + 1)]
+    run = _run(tmp_path, "run", [a for i in ids for a in ("--case", i)], wrong)
+    soak = _run(tmp_path, "soak", ["--soak", str(count), "--bulk", "--seed", str(seed)]
+                + [a for f in FAMILIES for a in ("--family", f)], wrong)
+    assert run[0] == soak[0] == 1, run[1] + soak[1]
+    assert "      again:    " in run[1] and "sphere/random" in run[1]      # something to compare
+    assert report_from_table_on(run[1]) == report_from_table_on(soak[1])
+    assert {k: run[2][k] for k in SAME} == {k: soak[2][k] for k in SAME}
+    assert soak[2]["fresh"]["cases"] == count and "30 bulk cases of 3 families" in soak[1]
+
+
+BAD = """\
+    import sys
+    from conformance.clients.python.adapter import answer
+    for n, line in enumerate(sys.stdin):
+        reply = answer(line)
+        if reply is None:
+            continue
+        if n == 3:
+            continue                                    # one case never answered
+        if n == 5:
+            print(reply, flush=True)                    # one answered twice
+            print("garbage", flush=True)                # a line with no id
+            print("sphere/random/p5-999999 0 -1 -1", flush=True)   # a case not asked
+        print(reply, flush=True)
+"""
+
+
+def test_the_outputs_problems_are_said_as_the_runner_says_them(tmp_path):
+    bad = script(tmp_path, "bad.py", BAD)
+    status, out, data, _ = _run(tmp_path, "bad", ["--soak", "20", "--bulk", "--seed", "5",
+                                                  "--family", "sphere/random"], bad)
+    assert status == 1
+    problems = "\n".join(data["output_problems"])
+    for said in ("1 cases got no answer: sphere/random/p5-3",
+                 "1 cases answered more than once", "1 lines that are no answer",
+                 "1 answers for cases that were not asked: sphere/random/p5-999999"):
+        assert said in problems, problems
+    assert data["families"]["sphere/random"]["unanswered"] == 1
+
+
+def test_bad_usage_says_what_to_do(tmp_path):
+    for args, said in ((["--soak", "5", "--bulk", "--family", "point_at/random"], "no bulk draw"),
+                       (["--bulk"], "--bulk goes with --soak N"),
+                       (["--soak", "5", "--bulk", "--operation", "sphere"], "--family")):
+        done = subprocess.run([PY, "-m", "conformance", "run", *args, "--precision", "binary64",
+                               "--", "true"], cwd=ROOT, capture_output=True, text=True, timeout=60)
+        assert done.returncode == 2 and said in done.stderr, (args, done.stderr)
