@@ -83,7 +83,7 @@ def test_the_spec_section_says_the_soaks_constants():
 def test_a_failure_is_graded_again_alone_by_its_command(in_one_process, capsys):
     """The `again:` command of a failure shown grades that one case, and says the same of it."""
     text = in_one_process.render()
-    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/s{SEED}-"))
+    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/p{SEED}-"))
     command = next(line for line in text.splitlines() if line.startswith("      again:    "))
     words = shlex.split(command.split("again:    ", 1)[1])
     assert words[:4] == ["python", "-m", "conformance", "bulk"] and words[4] == "soak"
@@ -98,22 +98,23 @@ def test_at_binary32_the_cases_with_binary64_inputs_are_skipped_and_counted():
     whatever the shards (a shard may hold none that apply)."""
     family, count = "sphere/grazing", 40
     reports = [soak.soak(family, count, SEED, KERNEL, precision="binary32", workers=0, shards=k,
-                         progress=False) for k in (1, 40)]
+                         progress=False, draw=soak.fresh_at) for k in (1, 40)]
     first, *_ = reports
     assert 0 < first.skipped < count and first.cases == count - first.skipped
     assert f"  {first.skipped} cases skipped (binary64 inputs)" in first.render().splitlines()
     assert len({json.dumps(r.as_dict(), sort_keys=True) for r in reports}) == 1
 
 
-def test_a_soak_of_bulk_cases_draws_them_by_their_philox_ids(capsys):
-    """draw=bulk_draw: the pSEED-SERIAL cases of conformance.bulk.api.draw, the same report on
-    1 and 3 shards, and a failure's command (which names the draw) grades it alone again."""
-    draw = "conformance.bulk.soak:bulk_draw"
+def test_a_soak_of_fresh_cases_draws_them_by_their_sha_ids(capsys):
+    """draw=fresh_at: a bulk family's fresh sSEED-SERIAL cases of the exact generator, the same
+    report on 1 and 3 shards, and a failure's command (which names the draw) grades it alone
+    again."""
+    draw = "conformance.bulk.soak:fresh_at"
     reports = [soak.soak(FAMILY, 60, SEED, KERNEL, workers=0, shards=k, draw=draw, progress=False)
                for k in (1, 3)]
     text = reports[0].render()
     assert len({json.dumps(r.as_dict(), sort_keys=True) for r in reports}) == 1
-    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/p{SEED}-"))
+    shown = next(line for line in text.splitlines() if line.startswith(f"  {FAMILY}/s{SEED}-"))
     command = next(line for line in text.splitlines() if line.startswith("      again:    "))
     words = shlex.split(command.split("again:    ", 1)[1])
     assert words[words.index("--draw") + 1] == draw

@@ -6,8 +6,9 @@
                       [--quiet]
 
 A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
-draws those cases (`draw`: by default fresh_at, the exact generator's fresh cases;
-bulk_draw, the bulk pSEED-SERIAL cases of bulk.api.draw), calls the kernel on their input
+draws those cases (`draw`: by default bulk_draw, the bulk pSEED-SERIAL cases of
+bulk.api.draw, for a family with a bulk draw, and fresh_at, the exact generator's fresh
+cases, for any other), calls the kernel on their input
 columns, grades the answers (grade.fold) and sends back the State,
 never the cases.  The states are merged (grade.merge) in the order of their serials, and
 every part of a state merges by sums, maxima, unions and a worst-N chosen by a total order
@@ -147,7 +148,7 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
     docstring)."""
     from ..progress import progress as progress_line
     named(kernel, "kernel")             # a bad name is said here, not on a worker
-    draw = draw or fresh_at
+    draw = draw or default_draw(family)
     if not callable(draw):
         named(draw, "draw")
     if scheduler is None and workers == 0:
@@ -194,14 +195,22 @@ def _report(states, family, count, seed, kernel, precision, max_ulps, first, dra
     # the title says what was graded, not how it was split or how long it took: the same
     # bytes whatever the sharding (soak_main says the time beside the report)
     return merged.render(f"{count} fresh cases ({serials}{family}, seed {seed}), kernel {kernel}",
-                         again(kernel, precision, max_ulps, _name(draw))
-                         if isinstance(kernel, str) and _name(draw) is not False else None)
+                         again(kernel, precision, max_ulps, _name(draw, family))
+                         if isinstance(kernel, str) and _name(draw, family) is not False else None)
 
 
-def _name(draw):
-    """The name the command line gives `draw`: None for the default, its "module:function"
-    for a name or a module-level function, False for a function with no such name."""
-    if draw in (None, fresh_at):
+def default_draw(family):
+    """The draw of a soak of `family` that names none: bulk_draw for a family with a bulk
+    draw, fresh_at for any other."""
+    from ..generator.fresh import BULK
+    return bulk_draw if family in BULK else fresh_at
+
+
+def _name(draw, family):
+    """The name the command line gives `draw`: None for the family's default, its
+    "module:function" for a name or a module-level function, False for a function with no
+    such name."""
+    if draw in (None, default_draw(family)):
         return None
     if isinstance(draw, str):
         return draw
@@ -221,9 +230,10 @@ def soak_main(argv=None):
     parser.add_argument("--seed", type=int, required=True)
     parser.add_argument("--kernel", required=True,
                         help="module:function taking the input columns, returning the answer columns")
-    parser.add_argument("--draw", help="module:function drawing a shard's columns (default: the "
-                        "exact generator's fresh cases; conformance.bulk.soak:bulk_draw: the bulk "
-                        "pSEED-SERIAL cases)")
+    parser.add_argument("--draw", help="module:function drawing a shard's columns (default: "
+                        "conformance.bulk.soak:bulk_draw, the bulk pSEED-SERIAL cases, for a family "
+                        "with a bulk draw; conformance.bulk.soak:fresh_at, the exact generator's "
+                        "fresh sSEED-SERIAL cases, for any other)")
     parser.add_argument("--precision", default="binary64", choices=["binary32", "binary64"])
     parser.add_argument("--scheduler", help="a Dask scheduler's address (default: a LocalCluster here)")
     parser.add_argument("--workers", type=int, default=WORKERS,
