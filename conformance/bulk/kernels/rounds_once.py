@@ -237,14 +237,17 @@ def norm(D):
     return n, ((hi - square) - square_error + lo) / (2 * n)
 
 
-def refined_roots(P, D, C, r, normalize):
-    """(decided, hit, roots) as reference.rounded.refined_roots."""
+def refined_scaled_roots(P, D, C, r):
+    """(problem, f_error, hit, [(hi, lo, bound)] * 2): refined_roots' two roots before
+    they leave the scaled problem — each tau of |f + tau D| = r (f, r scaled by 2**-s, D
+    by 2**-e: problem, a Scaled) within `bound` of hi + lo — with f_error, the parts of
+    P - C that f rounded away (scaled too).  The bulk checker's fast path
+    (conformance/bulk/fast_sphere.py) builds its normals on these."""
     problem = Scaled(P, D, C, r)
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         f_error = scaled(tuple(two_sum(p, -c)[1] for p, c in zip(P, C)), -problem.s)
         rho, a, r = problem.rho, problem.a, problem.r
         hit, stable = problem.roots()
-        n, n_lo = norm(problem.D) if normalize.any() else (None, None)
         D_parts = [split(x) for x in problem.D]
         r_square = two_product(-r, r)
         roots = []
@@ -256,6 +259,17 @@ def refined_roots(P, D, C, r, normalize):
             g_error = 2.0 ** -100 * (r * r + 3 * W * (3 * problem.f_big + 3 * np.abs(tau) + 3 * W))
             bound = ((rho * first + 2 * a * first * first / R + 2 * g_error / R) * (1 + 2 * rho)
                      + 2.0 ** -50 * np.abs(delta) + 2.0 ** -1060)
+            roots.append((hi, lo, bound))
+    return problem, f_error, hit, roots
+
+
+def refined_roots(P, D, C, r, normalize):
+    """(decided, hit, roots) as reference.rounded.refined_roots."""
+    problem, _, hit, scaled_roots = refined_scaled_roots(P, D, C, r)
+    with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
+        n, n_lo = norm(problem.D) if normalize.any() else (None, None)
+        roots = []
+        for hi, lo, bound in scaled_roots:
             k = problem.e - problem.s
             if n is not None:
                 p, p_error = two_product(hi, n)

@@ -5,6 +5,8 @@ that at binary64 the results are the same bits; at binary32 every operation
 runs in binary32 (constants are 0-d arrays of the dtype or Python scalars,
 which numpy 2 treats as "weak" and never lets widen an array).
 """
+import sys
+
 import numpy as np
 
 PRECISIONS = {"binary32": np.float32, "binary64": np.float64}
@@ -207,6 +209,55 @@ def hypot_steps(values, split, sqrt):
     frac3 = frac3 + ((oldcsum - csum) + v)
     v = csum - 1.0 + (frac1 + frac2 + frac3)
     return h + v / (2.0 * h)
+
+
+def python_hypot3(x, y, z):
+    """|(x, y, z)| per row as the running Python's math.hypot computes it (binary64).
+
+    CPython's vector_norm changed in 3.12: 3.10 and 3.11 square each scaled component
+    by a Veltkamp-Dekker split, with three accumulators (hypot3, above); 3.12 and later
+    form each square and its exact error with fma (dl_mul) and keep two.  The exact error
+    of a product is the same number whichever way it is formed, so the later algorithm is
+    repeated here with Dekker's product — exactly, where no square of a scaled component
+    underflows (each component 0 or above 2**-480 of the largest: the callers' rows).
+    The two algorithms are each faithful and almost always correctly rounded; where
+    they differ, Python's own answer differs between versions."""
+    if sys.version_info < (3, 12):
+        return hypot3(x, y, z)
+    vec = (np.abs(x), np.abs(y), np.abs(z))
+    big = np.fmax(np.fmax(vec[0], vec[1]), vec[2])
+    max_e = np.frexp(big)[1]
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        scale = np.ldexp(1.0, -max_e)
+        csum, frac1, frac2 = 1.0, 0.0, 0.0
+        for value in vec:
+            v = value * scale
+            square, error = _exact_square(v, v)
+            total = csum + square
+            frac1 = frac1 + error
+            frac2 = frac2 + ((csum - total) + square)
+            csum = total
+        h = np.sqrt(csum - 1.0 + (frac1 + frac2))
+        square, error = _exact_square(-h, h)
+        total = csum + square
+        frac1 = frac1 + error
+        frac2 = frac2 + ((csum - total) + square)
+        csum = total
+        v = csum - 1.0 + (frac1 + frac2)
+        norm = (h + v / (2.0 * h)) / scale
+    norm = np.where(big == 0, big, norm)
+    return np.where(np.isinf(big), big, norm)
+
+
+def _exact_square(x, y):
+    """(x y, its exact error) by Dekker's product: what fma(x, y, -x y) gives."""
+    p = x * y
+    t = 134217729.0 * x
+    xh = t - (t - x)
+    t = 134217729.0 * y
+    yh = t - (t - y)
+    xl, yl = x - xh, y - yh
+    return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
 
 
 def _hypot3_tiny(vec, big):

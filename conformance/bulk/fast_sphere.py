@@ -1,0 +1,375 @@
+"""The sphere's cases on arrays: expected values, intervals and outcomes, settled with proof.
+
+`columns(P, D, C, r, normalize, precision)` gives, for N sphere cases, the
+arrays that conformance/bulk/columns.py's `from_cases` lays out from the
+exact generator's records (conformance/generator/sphere.py) — the expected
+answer (kind, count, value0, value1) and the outcome row of each case
+(case, rank, error, flags, count, t_lo0, t_hi0, t_lo1, t_hi1) — and a mask
+`settled`: on every settled row those arrays are the generator's, bit for
+bit; the others are left for the exact generator (the caller rebuilds
+them, and their outcome rows: a case the generator gives acceptable
+outcomes is never settled, so a settled case has exactly one outcome row,
+rank 0, no flag).
+
+How a row is settled.  The generator's outcome of a case that is off
+tangency, with each root certainly in or certainly out of [0, top] and two
+kept roots whose intervals are apart, is the valid outcome alone
+(sphere_fast.py, the branch `apart or gap > Ku * cond`); its intervals are
+binary64 operations, in a fixed order (spec/13, "The bounds' arithmetic"),
+on operands some of which are exact quantities rounded once — the roots,
+the normals at the hits and r / |w.D| — and the unit direction, which is
+math.hypot's.  Here:
+
+* each exact quantity is computed in double-word arithmetic with a
+  rigorous bound on its error (the roots by kernels/rounds_once.py's
+  refined rung, the rest by the operations below), and the row is kept
+  only where Ziv's test (rounds_once.settle) proves the binary64 rounding;
+* math.hypot is CPython's own algorithm, step for step, on arrays
+  (kernels/vector.python_hypot3);
+* the generator's binary64 operations are then repeated in its order
+  (numpy's + - * / sqrt round as Python's do, correctly);
+* each rule that decides the shape of the outcome is decided only where it
+  is proved on the row: tangency by bounds on discrim / (a r^2) and on the
+  conditioning far from the threshold (the generator's own `apart` test,
+  or for a miss `gap > Ku cond`), the `exact` flag ruled out by a
+  necessary condition of exactness.sphere_exact (a product of the lab's c
+  that is no number of the precision), no root near 0 or past the
+  precision's largest number (its interval on one side), no merged or
+  close roots (two intervals apart), no input near the ends of binary64's
+  range (where sphere_fast hands the case to the general path).
+Everything else is left unsettled.
+"""
+from typing import NamedTuple
+
+import numpy as np
+
+from ..operations import ANSWER_KINDS, NO_HIT
+from ..precision import BINARY32, BY_NAME
+from ..generator.tolerance import K
+from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum
+from .kernels.vector import pow2, python_hypot3
+
+_HITS = ANSWER_KINDS.index("hits")
+_SMALL, _BIG = 2.0 ** -300, 2.0 ** 300     # inputs outside are left to the generator
+_ROOM = 1 + 2.0 ** -46                     # room for a few roundings in the bounds below
+
+
+class FastColumns(NamedTuple):
+    """The fast path's arrays for N cases: `expected` and `outcomes` as columns.from_cases
+    lays them out (one outcome row per case, rank 0), meaningful where `settled`."""
+    expected: dict
+    outcomes: dict
+    settled: np.ndarray
+
+
+# ---- double-word numbers with an error bound: (hi, lo, err), the value within err of
+# hi + lo.  two_sum and two_product are exact (no overflow or underflow: the rows kept
+# have inputs within [2**-300, 2**300], or 0); every other operation rounds once, with
+# an error at most 2**-53 of its result, counted here as 2**-51 of the magnitudes
+# involved (room for the products of (1 + u) factors).
+
+def _exact(x):
+    return x, np.zeros_like(x), np.zeros_like(x)
+
+
+def _product_exact(x, y):
+    p, e = two_product(x, y)
+    return p, e, np.zeros_like(p)
+
+
+def _neg(A):
+    return -A[0], -A[1], A[2]
+
+
+def _add(A, B):
+    s, t = two_sum(A[0], B[0])
+    m = A[1] + B[1]
+    lo = t + m
+    err = A[2] + B[2] + 2.0 ** -51 * (np.abs(m) + np.abs(lo))
+    hi, lo = two_sum(s, lo)
+    return hi, lo, err
+
+
+def _times(A, y):
+    """A times the float y."""
+    p, e = two_product(A[0], y)
+    m = A[1] * y
+    lo = e + m
+    err = A[2] * np.abs(y) + 2.0 ** -51 * (np.abs(m) + np.abs(lo))
+    hi, lo = two_sum(p, lo)
+    return hi, lo, err
+
+
+def _mul(A, B):
+    p, e = two_product(A[0], B[0])
+    x, y = A[0] * B[1], A[1] * B[0]
+    m = x + y
+    lo = e + m
+    size_a = np.abs(A[0]) + np.abs(A[1])
+    size_b = np.abs(B[0]) + np.abs(B[1]) + B[2]
+    err = (A[2] * size_b + B[2] * size_a + np.abs(A[1] * B[1]) * _ROOM
+           + 2.0 ** -51 * (np.abs(x) + np.abs(y) + np.abs(m) + np.abs(lo)))
+    hi, lo = two_sum(p, lo)
+    return hi, lo, err
+
+
+def _div(A, B):
+    """A / B, B bounded away from 0 (|B| > 2 |B's lo and err|, else the error is inf)."""
+    q = A[0] / B[0]
+    p, e = two_product(q, B[0])
+    d = A[0] - p
+    x = q * B[1]
+    rem = ((d - e) + A[1]) - x
+    ql = rem / B[0]
+    rem_err = 2.0 ** -50 * (np.abs(d) + np.abs(e) + np.abs(A[1]) + np.abs(x) + np.abs(rem))
+    b = np.abs(B[0])
+    low = b - np.abs(B[1]) - B[2]               # |B| at least this
+    err = ((rem_err + np.abs(rem) * np.abs(B[1]) / b * _ROOM + A[2]) / low
+           + (np.abs(q) + np.abs(ql)) * B[2] / low * _ROOM + 2.0 ** -51 * np.abs(ql))
+    err = np.where(low > 0.5 * b, err, np.inf)
+    hi, lo = two_sum(q, ql)
+    return hi, lo, err
+
+
+def _sqrt(A):
+    """sqrt(A), A bounded away from 0 (its err below a tenth of it, else the error is inf)."""
+    s = np.sqrt(A[0])
+    p, e = two_product(s, s)
+    d = A[0] - p
+    rem = (d - e) + A[1]
+    sl = rem / (2 * s)
+    rem_err = 2.0 ** -50 * (np.abs(d) + np.abs(e) + np.abs(A[1]) + np.abs(rem))
+    # sqrt(s^2 + R) = s + R / (2 s) - (at most R^2 / (4 s^3)), R = rem exactly
+    err = ((rem_err / (2 * s) + rem * rem / (4 * s * s * s)) * _ROOM
+           + A[2] / (1.9 * s) + 2.0 ** -51 * np.abs(sl))
+    err = np.where((A[0] > 0) & (A[2] + np.abs(A[1]) < 0.1 * A[0]), err, np.inf)
+    hi, lo = two_sum(s, sl)
+    return hi, lo, err
+
+
+def _rounded(A):
+    """A rounded once to binary64 where Ziv's test proves it (NaN elsewhere)."""
+    return settle(A[0], A[1], A[2], "binary64")
+
+
+def _span(A):
+    """(lower, upper) floats with lower <= A <= upper."""
+    size = np.abs(A[1]) + A[2]
+    return (A[0] - size) * (1 - 2.0 ** -50) - 2.0 ** -1070, \
+        (A[0] + size) * (1 + 2.0 ** -50) + 2.0 ** -1070
+
+
+# ---- the generator's binary64 pieces on arrays -----------------------------------
+
+def _exponent(*xs):
+    """math.frexp(max |x|)[1] per row."""
+    big = np.abs(xs[0])
+    for x in xs[1:]:
+        big = np.maximum(big, np.abs(x))
+    return np.frexp(big)[1]
+
+
+def ulp(x):
+    """precision.BINARY64.ulp (math.ulp) of finite x below the largest binary64, per row."""
+    return np.spacing(np.abs(x))
+
+
+def ulp32(x):
+    """precision.ulp32 of finite x, per row (tests/test_bulk_fast_sphere.py ties the two)."""
+    e = np.frexp(np.abs(x))[1]
+    return np.where(x == 0, 2.0 ** -149, np.ldexp(1.0, np.maximum(e - 24, -149)))
+
+
+def unit_direction(D0, D1, D2):
+    """tolerance.unit_direction per row, for |D| within binary64's normal range:
+    (|D|, D0/|D|, D1/|D|, D2/|D|), |D| = hypot(D 2**-e) 2**e."""
+    e = _exponent(D0, D1, D2)
+    down = pow2(-e, np.float64)
+    length = python_hypot3(D0 * down, D1 * down, D2 * down) * pow2(e, np.float64)
+    return length, D0 / length, D1 / length, D2 / length
+
+
+def _exact_ruled_out(P, C, r, precision):
+    """Necessary conditions of exactness.sphere_exact failing, per row, so that the row is
+    not `exact` at the precision: some intermediate that a formulation of the catalogue
+    always forms is no number of the precision — a product of the lab's c (P_i P_i,
+    C_i C_i, P_i C_i, r r: exactness._lab_c), or a coordinate of f = P - C or of
+    o = (P - C) / r (exactness._object_space_c).  The inputs are within [2**-300, 2**300]
+    or 0, so each product, quotient and sum below and its error term are exact in
+    binary64; at binary32 the inputs are binary32 numbers, and an exact binary64 value is
+    a binary32 number exactly when casting it to binary32 keeps it."""
+    narrow = precision is BINARY32
+
+    def inexact(value, error):
+        """The exact value + error is no number of the precision."""
+        if not narrow:
+            return error != 0
+        return (error != 0) | (value.astype(np.float32).astype(np.float64) != value)
+
+    out = np.zeros(len(r), bool)
+    for x, y in [(P[i], P[i]) for i in range(3)] + [(C[i], C[i]) for i in range(3)] + \
+            [(P[i], C[i]) for i in range(3)] + [(r, r)]:
+        out |= inexact(*two_product(x, y))
+    for i in range(3):
+        f, f_error = two_sum(P[i], -C[i])
+        o = f / r
+        p, p_error = two_product(o, r)
+        out |= inexact(f, f_error) | inexact(o, (p - f) + p_error)
+    return out
+
+
+def columns(P, D, C, r, normalize, precision):
+    """FastColumns of the N cases Sphere(C[i], r[i]).intersections(Ray(P[i], D[i],
+    normalize[i])) at `precision` ('binary32' or 'binary64'): P, D, C (N, 3) binary64
+    arrays (binary32 numbers at binary32), r (N,), normalize (N,) bools."""
+    if precision not in BY_NAME:
+        raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
+    grade = BY_NAME[precision]
+    P, D, C = (np.asarray(v, np.float64) for v in (P, D, C))
+    r = np.asarray(r, np.float64)
+    normalize = np.asarray(normalize)
+    n = len(r)
+    for name, v in (("P", P), ("D", D), ("C", C)):
+        if v.shape != (n, 3):
+            raise ValueError(f"{name} must have shape ({n}, 3), got {v.shape}")
+    if r.shape != (n,):
+        raise ValueError(f"r must have shape (N,), got {r.shape}")
+    if normalize.shape != (n,) or normalize.dtype != bool:
+        raise ValueError(f"normalize must be an ({n},) array of bools")
+    with np.errstate(all="ignore"):
+        return _columns(P, D, C, r, normalize, grade, n)
+
+
+def _columns(P, D, C, r, normalize, grade, n):
+    Pc, Dc, Cc = tuple(P.T), tuple(D.T), tuple(C.T)
+    every = np.concatenate([P, D, C, r[:, None]], axis=1)
+    magnitude = np.abs(every)
+    narrow = (every.astype(np.float32).astype(np.float64) == every).all(axis=1)
+    if grade is BINARY32 and not narrow.all():
+        row = int(np.argmin(narrow))
+        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row} is not)")
+    ok = (((magnitude == 0) | ((magnitude >= _SMALL) & (magnitude <= _BIG))).all(axis=1)
+          & (r > 0) & (magnitude[:, 3:6].max(axis=1) > 0))
+    # (the hypot's squares exact as CPython's fma or Veltkamp forms them: no component of
+    # D below 2**-400 of the largest, unless 0)
+    big_d = magnitude[:, 3:6].max(axis=1)
+    ok &= ((magnitude[:, 3:6] == 0) | (magnitude[:, 3:6] >= big_d[:, None] * 2.0 ** -400)).all(axis=1)
+
+    # ---- the exact quantities, in the scaled problem of rounds_once (f, r by 2**-s, D by
+    # 2**-e: every value below is invariant under those scalings or carries them) ----
+    problem, f_error, hit_guess, roots = refined_scaled_roots(Pc, Dc, Cc, r)
+    f = [(problem.f[i], f_error[i], np.zeros(n)) for i in range(3)]
+    d = problem.D
+    rs_problem = _exact(problem.r)
+    a = _add(_add(_product_exact(d[0], d[0]), _product_exact(d[1], d[1])),
+             _product_exact(d[2], d[2]))
+    aR = _mul(a, _product_exact(problem.r, problem.r))
+    # discrim / a^2 ... as Q = a r^2 - |f x D|^2 = (f.D)^2 - a c (Lagrange), |w.D|^2 at a hit
+    cross = [_add(_times(f[i], d[j]), _neg(_times(f[j], d[i]))) for i, j in ((1, 2), (2, 0), (0, 1))]
+    X2 = _add(_add(_mul(cross[0], cross[0]), _mul(cross[1], cross[1])), _mul(cross[2], cross[2]))
+    Q = _add(aR, _neg(X2))
+    Q_lo, Q_hi = _span(Q)
+    hit = Q_lo > 0
+    miss = Q_hi < 0
+    g0 = _div(Q, aR)                            # discrim / (a r^2), exactly: sphere_fast's g0
+    g0_lo, g0_hi = _span(g0)
+
+    # ---- the generator's scalings and sums (sphere_fast, the conditioning) ----
+    aP, aC = np.abs(P), np.abs(C)
+    eS = _exponent(*aP.T, *aC.T, r)
+    down, up = pow2(-eS, np.float64), pow2(eS, np.float64)
+    rs = r * down
+    PC = [aP[:, i] * down + aC[:, i] * down for i in range(3)]
+    PCs = PC[0] + PC[1] + PC[2]
+    narrow_ku = K * BINARY32.u
+    Ku = K * grade.u
+    Ku_max = np.where(narrow, narrow_ku, K * BY_NAME["binary64"].u)
+    top = grade.max
+
+    # A hit off tangency: sphere_fast's `apart`, its left side at its least.
+    apart = (g0_lo * 0.5) * rs > Ku_max * (
+        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689)
+    # A miss off tangency: gap = |g0| / (1 + h/r) rs > Ku cond, gap at its least (h / r at
+    # its most) and cond at its most: cond = (rs + sum PC_i across_i) + |f.Dhat| sum
+    # |Dhat_i| across_i, each across_i <= 1 and |f.Dhat| <= sum PC_i, all to a few
+    # roundings (sphere_fast's own bound, spelt out there).
+    h_rel = _div(_sqrt(_div(X2, a)), rs_problem)
+    h_rel_hi = _span(h_rel)[1]
+    gap_lo = (-g0_hi / (1.0 + h_rel_hi)) * rs
+    cond_hi = ((rs + PCs * _ROOM) + PCs * 1.7320508075689 * _ROOM) * _ROOM + 2.0 ** -1000
+    miss_apart = miss & (gap_lo > Ku * cond_hi) & (-g0_hi > 0)
+
+    # ---- the roots, normals and r / |w.D| of a hit, each rounded once where proved ----
+    decided = problem.decided()
+    length, Dh0, Dh1, Dh2 = unit_direction(*Dc)
+    # t of the ray as given is tau 2**(s - e); of the unit direction tau |D| 2**s, |D|
+    # 2**-e = sqrt(a) (rounds_once.refined_roots' unscalings)
+    to_raw = pow2(problem.s - problem.e, np.float64)
+    to_unit = pow2(problem.s, np.float64)
+    norm_D = _sqrt(a)
+    t_values, normals = [], []
+    for tau in roots:
+        raw = tuple(x * to_raw for x in tau)
+        united = _times(_mul(tau, norm_D), to_unit)
+        t_values.append(_rounded(tuple(np.where(normalize, u, w) for u, w in zip(united, raw))))
+        normal = []
+        for i in range(3):       # n = (f + tau D) / r, sphere_exact's normal
+            w = _add(f[i], _times(tau, d[i]))
+            zero = (w[0] == 0) & (w[1] == 0) & (w[2] == 0)
+            normal.append(np.where(zero, 0.0, _rounded(_div(w, rs_problem))) + 0.0)
+        normals.append(normal)
+    t1, t2 = t_values[0] + 0.0, t_values[1] + 0.0
+    # r / |w.D| = r / sqrt(Q), times |D| for the unit direction (SphereConditioning's ratio)
+    numerator = tuple(np.where(normalize, u, w) for u, w in zip(_times(norm_D, problem.r), rs_problem))
+    ratio = _rounded(_div(numerator, _sqrt(Q)))
+
+    # ---- the intervals, in sphere_fast's binary64 operations and order ----
+    eD = _exponent(*Dc)
+    up_half = np.where(normalize, up, pow2(np.clip(eS - eD, -1000, 1000), np.float64))
+    Du = [np.where(normalize, np.abs(x), np.abs(y)) for x, y in zip((Dh0, Dh1, Dh2), Dc)]
+    T1, T2 = np.abs(t1), np.abs(t2)
+    Du_max = np.maximum(np.maximum(Du[0], Du[1]), Du[2])
+    finite_products = np.maximum(T1, T2) * Du_max < np.inf
+    intervals = []
+    for t, T, nn in ((t1, T1, normals[0]), (t2, T2, normals[1])):
+        X = ratio * (((np.abs(nn[0]) * (PC[0] + T * Du[0] * down)
+                       + np.abs(nn[1]) * (PC[1] + T * Du[1] * down))
+                      + np.abs(nn[2]) * (PC[2] + T * Du[2] * down)) + rs)
+        h = Ku * X * up_half
+        u = ulp(t)
+        if grade is BINARY32:
+            h = h + np.where(np.abs(t) >= 2.0 ** -125, u * 536870912.0, ulp32(t))
+        else:
+            h = h + u
+        intervals.append((np.nextafter(t - h, -np.inf), np.nextafter(t + h, np.inf)))
+    (lo1, hi1), (lo2, hi2) = intervals
+    in1, in2 = (lo1 >= 0) & (hi1 <= top), (lo2 >= 0) & (hi2 <= top)
+    out1, out2 = (hi1 < 0) | (lo1 > top), (hi2 < 0) | (lo2 > top)
+    overlap = np.where(lo2 < lo1, hi2 >= lo1, hi1 >= lo2)
+    finite = np.isfinite(t1) & np.isfinite(t2) & (np.abs(t1) < 2.0 ** 1000) & \
+        (np.abs(t2) < 2.0 ** 1000) & (t1 != 0) & (t2 != 0) & (t1 < t2)
+    for x in (*normals[0], *normals[1], ratio, lo1, hi1, lo2, hi2):
+        finite &= ~np.isnan(x)
+    hits_settled = (hit & decided & apart & finite & finite_products
+                    & (in1 | out1) & (in2 | out2) & ~(in1 & in2 & overlap))
+    settled = ok & _exact_ruled_out(Pc, Cc, r, grade) & (hits_settled | miss_apart)
+    settled &= np.isfinite(length) & (np.abs(eS - eD) < 1000)
+
+    # ---- the arrays, as columns.from_cases lays out the generator's records ----
+    hits = settled & hit
+    valid1, valid2 = t1 >= 0, t2 >= 0
+    count = np.where(hits & valid2, np.where(valid1, 2, 1), 0)
+    value0 = np.where(count == 2, t1, np.where(count == 1, t2, NO_HIT))
+    value1 = np.where(count == 2, t2, NO_HIT)
+    expected = {"kind": np.full(n, _HITS, np.int64), "count": count.astype(np.int64),
+                "value0": value0, "value1": value1}
+    kept = np.where(hits, in1.astype(np.int64) + in2, 0)
+    first_lo = np.where(in1, lo1, lo2)
+    first_hi = np.where(in1, hi1, hi2)
+    nan = np.full(n, np.nan)
+    outcomes = {"case": np.arange(n, dtype=np.int64), "rank": np.zeros(n, np.int64),
+                "error": np.zeros(n, np.int64), "flags": np.zeros(n, np.int64),
+                "count": kept,
+                "t_lo0": np.where(kept >= 1, first_lo, nan), "t_hi0": np.where(kept >= 1, first_hi, nan),
+                "t_lo1": np.where(kept == 2, lo2, nan), "t_hi1": np.where(kept == 2, hi2, nan)}
+    return FastColumns(expected, outcomes, settled)
