@@ -189,11 +189,12 @@ def unit_direction(D0, D1, D2):
     return length, D0 / length, D1 / length, D2 / length
 
 
-def _exact_ruled_out(P, C, r, precision):
+def _exact_ruled_out(P, D, C, r, precision):
     """Necessary conditions of exactness.sphere_exact failing, per row, so that the row is
     not `exact` at the precision: some intermediate that a formulation of the catalogue
-    always forms is no number of the precision — a product of the lab's c (P_i P_i,
-    C_i C_i, P_i C_i, r r: exactness._lab_c), or a coordinate of f = P - C or of
+    always forms is no number of the precision — a product or a partial sum of the
+    lab's quadratic (its dot products, b*b, a*c: exactness._lab_sphere), or a
+    coordinate of f = P - C or of
     o = (P - C) / r (exactness._object_space_c).  The inputs are within [2**-300, 2**300]
     or 0, so each product, quotient and sum below and its error term are exact in
     binary64; at binary32 the inputs are binary32 numbers, and an exact binary64 value is
@@ -207,9 +208,28 @@ def _exact_ruled_out(P, C, r, precision):
         return (error != 0) | (value.astype(np.float32).astype(np.float64) != value)
 
     out = np.zeros(len(r), bool)
-    for x, y in [(P[i], P[i]) for i in range(3)] + [(C[i], C[i]) for i in range(3)] + \
-            [(P[i], C[i]) for i in range(3)] + [(r, r)]:
-        out |= inexact(*two_product(x, y))
+    dots = []
+    for u, v in ((P, P), (C, C), (P, C), (D, D), (P, D), (D, C)):
+        # the lab's dot products: each product, and every partial sum of every order
+        # (exactness.Arithmetic.total; the sum of three given each pair's is exact)
+        x = [two_product(u[i], v[i]) for i in range(3)]
+        for value, error in x:
+            out |= inexact(value, error)
+        x = [value for value, _ in x]
+        for i, j in ((0, 1), (0, 2), (1, 2)):
+            out |= inexact(*two_sum(x[i], x[j]))
+        out |= inexact(*two_sum(x[0] + x[1], x[2]))
+        dots.append((x[0] + x[1]) + x[2])
+    PP, CC, PC, a, PD, DC = dots
+    rr = r * r
+    out |= inexact(*two_product(r, r))
+    # and the lab's b*b and a*c (exactness._lab_sphere).  Each float here is the exact
+    # intermediate unless one of the sums or products it was formed by is inexact —
+    # then a partial sum of the lab's is no number of the precision, and the row is
+    # ruled out by that — so an inexact product of them rules the row out.
+    b = 2 * (PD - DC)
+    c = ((PP + CC) + -2 * PC) + -rr
+    out |= inexact(*two_product(b, b)) | inexact(*two_product(a, c))
     for i in range(3):
         f, f_error = two_sum(P[i], -C[i])
         o = f / r
@@ -269,10 +289,8 @@ def _columns(P, D, C, r, normalize, grade, n):
     X2 = _add(_add(_mul(cross[0], cross[0]), _mul(cross[1], cross[1])), _mul(cross[2], cross[2]))
     Q = _add(aR, _neg(X2))
     Q_lo, Q_hi = _span(Q)
-    hit = Q_lo > 0
+    hit = Q_lo > 0           # discrim > 0, proved
     miss = Q_hi < 0
-    g0 = _div(Q, aR)                            # discrim / (a r^2), exactly: sphere_fast's g0
-    g0_lo, g0_hi = _span(g0)
 
     # ---- the generator's scalings and sums (sphere_fast, the conditioning) ----
     aP, aC = np.abs(P), np.abs(C)
@@ -286,19 +304,6 @@ def _columns(P, D, C, r, normalize, grade, n):
     Ku_max = np.where(narrow, narrow_ku, K * BY_NAME["binary64"].u)
     top = grade.max
 
-    # A hit off tangency: sphere_fast's `apart`, its left side at its least.
-    apart = (g0_lo * 0.5) * rs > Ku_max * (
-        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689)
-    # A miss off tangency: gap = |g0| / (1 + h/r) rs > Ku cond, gap at its least (h / r at
-    # its most) and cond at its most: cond = (rs + sum PC_i across_i) + |f.Dhat| sum
-    # |Dhat_i| across_i, each across_i <= 1 and |f.Dhat| <= sum PC_i, all to a few
-    # roundings (sphere_fast's own bound, spelt out there).
-    h_rel = _div(_sqrt(_div(X2, a)), rs_problem)
-    h_rel_hi = _span(h_rel)[1]
-    gap_lo = (-g0_hi / (1.0 + h_rel_hi)) * rs
-    cond_hi = ((rs + PCs * _ROOM) + PCs * 1.7320508075689 * _ROOM) * _ROOM + 2.0 ** -1000
-    miss_apart = miss & (gap_lo > Ku * cond_hi) & (-g0_hi > 0)
-
     # ---- the roots, normals and r / |w.D| of a hit, each rounded once where proved ----
     decided = problem.decided()
     length, Dh0, Dh1, Dh2 = unit_direction(*Dc)
@@ -307,14 +312,30 @@ def _columns(P, D, C, r, normalize, grade, n):
     to_raw = pow2(problem.s - problem.e, np.float64)
     to_unit = pow2(problem.s, np.float64)
     norm_D = _sqrt(a)
+    # The closest point of the line, l = f - (f.D / a) D, and the half-chord sqrt(Q) / a:
+    # the roots are tau = -f.D / a -+ sqrt(Q) / a, and w = f + tau D = l -+ (sqrt(Q) / a)
+    # D, the normal w / r.  Formed so, w has an error of about 2**-104 |f| (not |tau D|
+    # times the roots' error bound, which a far sphere's cancellation in f + tau D would
+    # leave far above an ulp of the normal).
+    fD = _add(_add(_times(f[0], d[0]), _times(f[1], d[1])), _times(f[2], d[2]))
+    centre = _div(fD, a)
+    line = [_add(f[i], _neg(_times(centre, d[i]))) for i in range(3)]
+    chord = _div(_sqrt(Q), a)
     t_values, normals = [], []
-    for tau in roots:
-        raw = tuple(x * to_raw for x in tau)
-        united = _times(_mul(tau, norm_D), to_unit)
-        t_values.append(_rounded(tuple(np.where(normalize, u, w) for u, w in zip(united, raw))))
+    for tau, sign in zip(roots, (-1, 1)):
+        # the root by the refined rung, else as -f.D / a -+ sqrt(Q) / a
+        chorded = _add(_neg(centre), chord if sign > 0 else _neg(chord))
+        values = []
+        for candidate in (tau, chorded):
+            raw = tuple(x * to_raw for x in candidate)
+            united = _times(_mul(candidate, norm_D), to_unit)
+            values.append(_rounded(tuple(np.where(normalize, u, w) for u, w in zip(united, raw))))
+        refined = np.where(decided, values[0], np.nan)    # its bound holds where decided
+        t_values.append(np.where(np.isnan(refined), values[1], refined))
         normal = []
         for i in range(3):       # n = (f + tau D) / r, sphere_exact's normal
-            w = _add(f[i], _times(tau, d[i]))
+            along = _times(chord, d[i])
+            w = _add(line[i], along if sign > 0 else _neg(along))
             zero = (w[0] == 0) & (w[1] == 0) & (w[2] == 0)
             normal.append(np.where(zero, 0.0, _rounded(_div(w, rs_problem))) + 0.0)
         normals.append(normal)
@@ -322,6 +343,28 @@ def _columns(P, D, C, r, normalize, grade, n):
     # r / |w.D| = r / sqrt(Q), times |D| for the unit direction (SphereConditioning's ratio)
     numerator = tuple(np.where(normalize, u, w) for u, w in zip(_times(norm_D, problem.r), rs_problem))
     ratio = _rounded(_div(numerator, _sqrt(Q)))
+
+    # ---- tangency, as sphere_fast decides it: every operand rounded once where proved,
+    # then its binary64 operations.  `apart` first; where it fails, the conditioning
+    # cond and, unless g0 settles it against cond, the gap (r - h) / r rs ----
+    g0 = _rounded(_div(Q, aR)) + 0.0              # discrim / (a r^2)
+    apart = hit & ((g0 * 0.5) * rs > Ku_max * (
+        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689))
+    aDh = (np.abs(Dh0), np.abs(Dh1), np.abs(Dh2))
+    zeros = np.zeros(n)
+    across = (python_hypot3(Dh1, Dh2, zeros), python_hypot3(Dh0, Dh2, zeros),
+              python_hypot3(Dh0, Dh1, zeros))   # math.hypot of two: the same steps
+    fD_zero = (fD[0] == 0) & (fD[1] == 0) & (fD[2] == 0)
+    fD_scaled = np.where(fD_zero, 0.0, _rounded(_div(fD, norm_D))) * \
+        pow2(np.clip(problem.s - eS, -1000, 1000), np.float64)     # f.Dhat 2**-eS
+    cond = ((rs + (PC[0] * across[0] + PC[1] * across[1] + PC[2] * across[2]))
+            + np.abs(fD_scaled) * (aDh[0] * across[0] + aDh[1] * across[1] + aDh[2] * across[2]))
+    settles = hit & ((g0 * 0.5) * rs > Ku_max * cond)
+    h_rel = _rounded(_div(_sqrt(_div(X2, a)), rs_problem))                  # h / r
+    gap = np.where(settles, np.inf, np.abs(g0 / (1.0 + h_rel)) * rs)
+    off = apart | (gap > Ku * cond)
+    known = ~np.isnan(g0) & (apart | (~np.isnan(cond) & (settles | ~np.isnan(h_rel))))
+    off &= known & (np.abs(problem.s - eS) < 1000)
 
     # ---- the intervals, in sphere_fast's binary64 operations and order ----
     eD = _exponent(*Dc)
@@ -350,9 +393,9 @@ def _columns(P, D, C, r, normalize, grade, n):
         (np.abs(t2) < 2.0 ** 1000) & (t1 != 0) & (t2 != 0) & (t1 < t2)
     for x in (*normals[0], *normals[1], ratio, lo1, hi1, lo2, hi2):
         finite &= ~np.isnan(x)
-    hits_settled = (hit & decided & apart & finite & finite_products
+    hits_settled = (hit & off & finite & finite_products
                     & (in1 | out1) & (in2 | out2) & ~(in1 & in2 & overlap))
-    settled = ok & _exact_ruled_out(Pc, Cc, r, grade) & (hits_settled | miss_apart)
+    settled = ok & _exact_ruled_out(Pc, Dc, Cc, r, grade) & (hits_settled | (miss & off))
     settled &= np.isfinite(length) & (np.abs(eS - eD) < 1000)
 
     # ---- the arrays, as columns.from_cases lays out the generator's records ----
