@@ -153,10 +153,10 @@ def _rounded(A):
 
 
 def _span(A):
-    """(lower, upper) floats with lower <= A <= upper."""
-    size = np.abs(A[1]) + A[2]
-    return (A[0] - size) * (1 - 2.0 ** -50) - 2.0 ** -1070, \
-        (A[0] + size) * (1 + 2.0 ** -50) + 2.0 ** -1070
+    """(lower, upper) floats with lower <= A <= upper (each one rounding of the sum, then
+    one step outward)."""
+    size = (np.abs(A[1]) + A[2]) * (1 + 2.0 ** -50)
+    return np.nextafter(A[0] - size, -np.inf), np.nextafter(A[0] + size, np.inf)
 
 
 # ---- the generator's binary64 pieces on arrays -----------------------------------
@@ -360,10 +360,17 @@ def _columns(P, D, C, r, normalize, grade, n):
     cond = ((rs + (PC[0] * across[0] + PC[1] * across[1] + PC[2] * across[2]))
             + np.abs(fD_scaled) * (aDh[0] * across[0] + aDh[1] * across[1] + aDh[2] * across[2]))
     settles = hit & ((g0 * 0.5) * rs > Ku_max * cond)
-    h_rel = _rounded(_div(_sqrt(_div(X2, a)), rs_problem))                  # h / r
-    gap = np.where(settles, np.inf, np.abs(g0 / (1.0 + h_rel)) * rs)
+    # 1 + h / r: h / r (rounded once) enters only there, so where the ends of a span of
+    # h / r give one sum, that is it (rounding is monotone: h / r rounds to a float
+    # between the two ends); elsewhere h / r rounded once where proved
+    h_r = _div(_sqrt(_div(X2, a)), rs_problem)
+    h_lo, h_hi = _span(h_r)
+    one_plus = np.where(1.0 + h_lo == 1.0 + h_hi, 1.0 + h_hi, 1.0 + _rounded(h_r))
+    through = (X2[0] == 0) & (X2[1] == 0) & (X2[2] == 0)    # h = 0 exactly: the line meets C
+    one_plus = np.where(through, 1.0, one_plus)
+    gap = np.where(settles, np.inf, np.abs(g0 / one_plus) * rs)
     off = apart | (gap > Ku * cond)
-    known = ~np.isnan(g0) & (apart | (~np.isnan(cond) & (settles | ~np.isnan(h_rel))))
+    known = ~np.isnan(g0) & (apart | (~np.isnan(cond) & (settles | ~np.isnan(one_plus))))
     off &= known & (np.abs(problem.s - eS) < 1000)
 
     # ---- the intervals, in sphere_fast's binary64 operations and order ----
