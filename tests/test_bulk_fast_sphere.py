@@ -1,0 +1,255 @@
+"""The sphere's fast path (conformance/bulk/fast_sphere.py) is the exact generator, row for row.
+
+Every row that fast_sphere.columns settles must hold exactly the arrays that
+columns.from_cases lays out from the exact generator's record of the same
+inputs (THE DEFINITION: conformance/generator/sphere.py), bit for bit, and
+that record must have one outcome (the valid one); rows not settled are the
+generator's to build.  Checked on fresh draws of every sphere family at both
+precisions (binary32 where the inputs are binary32 numbers), and on
+adversarial rows: near tangency, a root at or near 0, exact cases, huge and
+tiny scales, directions along an axis or with a tiny component.  The array
+versions of the generator's scalar rules (ulp, ulp32, math.hypot,
+tolerance.unit_direction) are tied to them.
+"""
+import math
+import random
+
+import numpy as np
+import pytest
+
+from conformance.bulk import columns, fast_sphere
+from conformance.bulk.kernels.vector import python_hypot3
+from conformance.generator import fresh
+from conformance.generator.sphere import sphere_case
+from conformance.generator.tolerance import unit_direction
+from conformance.precision import BINARY32, is_binary32, ulp32
+from conformance.suite import Case
+
+SEED = 20261224
+PER_FAMILY = 2000          # 11 families: 22,000 fresh inputs, each at both precisions
+SPHERE_FAMILIES = [name for name in fresh.ORDER if name.startswith("sphere/")]
+
+
+def _arrays(inputs):
+    P = np.array([i["P"] for i in inputs], float)
+    D = np.array([i["D"] for i in inputs], float)
+    C = np.array([i["C"] for i in inputs], float)
+    r = np.array([float(i["r"]) for i in inputs])
+    normalize = np.array([bool(i["normalize"]) for i in inputs])
+    return P, D, C, r, normalize
+
+
+def _same(x, y):
+    """Bit for bit, NaN-aware (any NaN is a filler: equal to any NaN)."""
+    x, y = np.asarray(x), np.asarray(y)
+    if x.dtype.kind != "f":
+        return x == y
+    both_nan = np.isnan(x) & np.isnan(y)
+    return both_nan | (x.view(np.int64) == y.view(np.int64))
+
+
+def _mismatches(fast, definition, rows):
+    """The settled rows (indices into `rows`) where fast and the definition differ; the
+    definition's rows are the cases `rows` in order."""
+    case = definition.outcomes["case"]
+    first = np.searchsorted(case, np.arange(len(rows)))
+    single = np.bincount(case, minlength=len(rows)) == 1
+    bad = ~single
+    for name, column in definition.expected.items():
+        bad |= ~_same(fast.expected[name][rows], column)
+    for name, column in definition.outcomes.items():
+        if name != "case":
+            bad |= ~_same(fast.outcomes[name][rows], column[first])
+    return np.flatnonzero(bad & fast.settled[rows]), single
+
+
+def _check(family, inputs, cases, precision):
+    """(settled fraction, fraction with one outcome) after checking every settled row."""
+    rows = np.arange(len(inputs))
+    if precision == "binary32":
+        rows = np.array([i for i, x in enumerate(inputs)
+                         if all(is_binary32(v) for v in (*x["P"], *x["D"], *x["C"], x["r"]))],
+                        dtype=int)
+        if not len(rows):
+            return None
+    chosen = [inputs[i] for i in rows]
+    fast = fast_sphere.columns(*_arrays(chosen), precision)
+    definition = columns.from_cases(family, SEED, rows + 1, [cases[i] for i in rows], precision)
+    bad, single = _mismatches(fast, definition, np.arange(len(rows)))
+    assert not len(bad), (family, precision, [chosen[i] for i in bad[:3]])
+    # a row settles only with one outcome, the valid one, without a flag
+    assert not (fast.settled & ~single).any()
+    assert (fast.outcomes["flags"][fast.settled] == 0).all()
+    return fast.settled.mean(), single.mean()
+
+
+@pytest.fixture(scope="module")
+def drawn():
+    """{family: (inputs, cases)}: PER_FAMILY fresh draws of each sphere family and the exact
+    generator's record of each."""
+    out = {}
+    for family in SPHERE_FAMILIES:
+        record = fresh.FRESH[family]
+        serials = range(1, PER_FAMILY + 1)
+        out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
+                       [fresh.case_object(record, SEED, s) for s in serials])
+    return out
+
+
+@pytest.mark.parametrize("precision", ["binary64", "binary32"])
+def test_fresh_draws_settled_rows_are_the_generators(drawn, precision, capsys):
+    fractions = {}
+    for family in SPHERE_FAMILIES:
+        checked = _check(family, *drawn[family], precision)
+        if checked is not None:
+            fractions[family] = checked
+    with capsys.disabled():
+        print(f"\nsettled at {precision} (of {PER_FAMILY} fresh draws; with one outcome):")
+        for family, (settled, single) in fractions.items():
+            print(f"  {family:24} {settled:8.2%}  {single:8.2%}")
+    assert fractions["sphere/random"][0] > 0.99
+
+
+def _case(P, D, C, r, normalize):
+    """The exact generator's record of one input, as from_cases reads it."""
+    made = sphere_case("adversarial", "", P, D, normalize, C, r)
+    made = {"id": "sphere/adversarial/s0-1", **made}
+    from conformance.generator import catalog
+    from conformance.generator.flat import line
+    from conformance.generator.trees import decimal_tree
+    import json
+    document = {**made, "input": decimal_tree(made["input"]),
+                "expected": decimal_tree(made["expected"]),
+                "results": json.loads(json.dumps(made["results"], allow_nan=False))}
+    loaded = Case.from_document(document, "sphere", catalog.TOLERANCE_MODEL)
+    loaded.line = line("sphere", made)
+    return loaded
+
+
+def _adversarial(rand):
+    """Inputs where a rule is at its edge, or the arithmetic at the edge of its range."""
+    rows = []
+    for _ in range(60):
+        # near tangency: the line at h = r (1 + eps) from the centre
+        C = [rand.uniform(-4, 4) for _ in range(3)]
+        r = rand.uniform(0.5, 2)
+        eps = rand.choice([0.0, 2.0 ** -60, -2.0 ** -60, 2.0 ** -30, -2.0 ** -30, 2.0 ** -22,
+                           -2.0 ** -22, 2.0 ** -12])
+        D = [1.0, 0.0, 0.0] if rand.random() < 0.3 else [rand.uniform(-1, 1) for _ in range(3)]
+        side = [0.0, 1.0, 0.0] if D == [1.0, 0.0, 0.0] else \
+            list(np.cross(D, [rand.uniform(-1, 1) for _ in range(3)]))
+        length = math.hypot(*side)
+        P = [C[i] + side[i] / length * r * (1 + eps) - 3 * D[i] for i in range(3)]
+        rows.append((P, D, C, r, rand.random() < 0.5))
+        # a root at or near t = 0: the origin on the sphere, or just off it
+        u = [rand.uniform(-1, 1) for _ in range(3)]
+        n = math.hypot(*u)
+        off = rand.choice([0.0, 2.0 ** -50, -2.0 ** -50, 2.0 ** -20])
+        P = [C[i] + u[i] / n * r * (1 + off) for i in range(3)]
+        rows.append((P, [rand.uniform(-1, 1) for _ in range(3)], C, r, rand.random() < 0.5))
+        # huge and tiny scales, to past the fast path's range
+        k = rand.choice([-1000, -600, -310, -290, -150, 150, 290, 310, 600, 1000])
+        scale = 2.0 ** k
+        P0 = [rand.uniform(-3, 3) for _ in range(3)]
+        C0 = [rand.uniform(-1, 1) for _ in range(3)]
+        D0 = [rand.uniform(-1, 1) for _ in range(3)]
+        rows.append(([x * scale for x in P0], D0, [x * scale for x in C0], scale, rand.random() < 0.5))
+        rows.append((P0, [x * scale for x in D0], C0, 1.0, rand.random() < 0.5))
+        # a direction with one tiny component, or along an axis
+        D = [1.0, rand.choice([0.0, 2.0 ** -500, 2.0 ** -300, 1e-9]), rand.uniform(-1, 1)]
+        rows.append((P0, D, C0, 1.5, rand.random() < 0.5))
+    # small integers: exact cases (roots 4 and 12, a root at 0), a tangent ray, the origin
+    # at the centre, and cases that are not exact (o = P / 3)
+    rows += [([0.0, 0.0, -8.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 4.0, True),
+             ([0.0, 0.0, -8.0], [0.0, 0.0, 2.0], [0.0, 0.0, 0.0], 4.0, False),
+             ([0.0, -4.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 4.0, True),
+             ([4.0, 0.0, -8.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 4.0, True),
+             ([1.0, 2.0, 3.0], [0.0, 1.0, 0.0], [1.0, 2.0, 3.0], 0.5, False),
+             ([0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [4.0, 4.0, 4.0], 1.0, True),
+             ([0.0, 0.0, -5.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 3.0, True)]
+    return rows
+
+
+@pytest.mark.parametrize("precision", ["binary64", "binary32"])
+def test_adversarial_rows_are_unsettled_or_the_generators(precision):
+    rand = random.Random(f"adversarial/{precision}")
+    rows = []
+    for P, D, C, r, normalize in _adversarial(rand):
+        if precision == "binary32":
+            P, D, C = ([BINARY32_round(x) for x in v] for v in (P, D, C))
+            r = BINARY32_round(r)
+            if not all(math.isfinite(x) and x == x for x in (*P, *D, *C, r)) or r <= 0 \
+                    or not any(D):
+                continue
+        if r <= 0 or not any(D) or not all(math.isfinite(x) for x in (*P, *D, *C, r)):
+            continue
+        rows.append(([float(x) for x in P], [float(x) for x in D], [float(x) for x in C],
+                     float(r), normalize))
+    inputs = [{"P": P, "D": D, "C": C, "r": r, "normalize": z} for P, D, C, r, z in rows]
+    cases = [_case(*row) for row in rows]
+    fast = fast_sphere.columns(*_arrays(inputs), precision)
+    definition = columns.from_cases("sphere/adversarial", 0, np.arange(len(rows)) + 1, cases,
+                                    precision)
+    bad, single = _mismatches(fast, definition, np.arange(len(rows)))
+    assert not len(bad), [rows[i] for i in bad[:3]]
+    assert not (fast.settled & ~single).any()
+    # the edges are left to the generator: exact cases (the generator's `exact`), a tangent
+    # ray, the ranges past the fast path
+    exact = np.array(["exact" in case.flags for case in cases])
+    assert exact.any() and not fast.settled[exact].any()
+    assert not fast.settled[-4]                  # tangent: one root, -b/a
+    big = np.abs(np.array([[*P, *D, *C, r] for P, D, C, r, _ in rows]))
+    beyond = ((big != 0) & ((big < 2.0 ** -300) | (big > 2.0 ** 300))).any(axis=1)
+    assert not fast.settled[beyond].any()
+    assert beyond.any() or precision == "binary32"   # (binary32 stops short of those ranges)
+    assert fast.settled.any() and not fast.settled.all()
+
+
+def BINARY32_round(x):
+    from conformance.precision import to_binary32
+    try:
+        return to_binary32(x)
+    except OverflowError:
+        return math.inf
+
+
+def test_the_array_rules_are_the_scalar_ones():
+    """ulp, ulp32, math.hypot (three arguments and two) and tolerance.unit_direction on
+    arrays give the generator's scalars, bit for bit, on random and edge values."""
+    rand = random.Random("ties")
+    values = [rand.uniform(-1, 1) * 2.0 ** rand.randint(-200, 200) for _ in range(3000)]
+    values += [2.0 ** -125, -2.0 ** -125, 2.0 ** -126, 2.0 ** -149, 1.5 * 2.0 ** -140, 1.0,
+               float.fromhex("0x1.fffffep+127"), 3e38, 1e-300]
+    x = np.array(values)
+    assert (fast_sphere.ulp(x) == np.array([math.ulp(v) for v in values])).all()
+    assert (fast_sphere.ulp32(x) == np.array([ulp32(v) for v in values])).all()
+    assert fast_sphere.ulp32(np.array([0.0]))[0] == ulp32(0.0) == BINARY32.ulp(0.0)
+    vectors = [[rand.uniform(-1, 1) * 2.0 ** rand.randint(-30, 30) for _ in range(3)]
+               for _ in range(20000)]
+    vectors += [[1.0, 0.0, 0.0], [0.0, -2.0, 0.0], [3.0, 4.0, 12.0], [1.0, 1.0, 1.0],
+                [1.0, 2.0 ** -400, 0.5], [1e-9, 1.0, -1e-9], [0.6, 0.8, 0.0]]
+    V = np.array(vectors)
+    got = python_hypot3(V[:, 0], V[:, 1], V[:, 2])
+    assert (got == np.array([math.hypot(*v) for v in vectors])).all()
+    two = python_hypot3(V[:, 0], V[:, 1], np.zeros(len(V)))
+    assert (two == np.array([math.hypot(v[0], v[1]) for v in vectors])).all()
+    length, *unit = fast_sphere.unit_direction(V[:, 0], V[:, 1], V[:, 2])
+    expected = np.array([unit_direction(*v) for v in vectors])
+    assert (length == expected[:, 0]).all()
+    for i in range(3):
+        assert (unit[i] == expected[:, i + 1]).all()
+
+
+def test_bad_input_names_the_argument():
+    P = np.zeros((2, 3))
+    D = np.ones((2, 3))
+    r = np.ones(2)
+    normalize = np.array([True, False])
+    with pytest.raises(ValueError, match="precision"):
+        fast_sphere.columns(P, D, P, r, normalize, "binary16")
+    with pytest.raises(ValueError, match="C must have shape"):
+        fast_sphere.columns(P, D, np.zeros((3, 3)), r, normalize, "binary64")
+    with pytest.raises(ValueError, match="normalize"):
+        fast_sphere.columns(P, D, P, r, np.array([1, 0]), "binary64")
+    with pytest.raises(ValueError, match="binary32 numbers"):
+        fast_sphere.columns(P + 0.1, D, P, r, normalize, "binary32")
