@@ -253,3 +253,47 @@ def test_bad_input_names_the_argument():
         fast_sphere.columns(P, D, P, r, np.array([1, 0]), "binary64")
     with pytest.raises(ValueError, match="binary32 numbers"):
         fast_sphere.columns(P + 0.1, D, P, r, normalize, "binary32")
+
+
+def test_the_exact_rung_is_the_generators_and_the_references():
+    """rounds_once's exact rung (the generator's exact arithmetic, which the engine may
+    import) gives reference.rounded.exact_roots's roots at both precisions, and rounds
+    once to binary32 where the binary64 rounding lands on a binary32 midpoint."""
+    from reference import rounded as reference
+    from reference.vector import Vec3
+    from conformance.bulk.kernels import rounds_once
+    from conformance.generator.exact import Value
+    from conformance.precision import to_binary32
+    rand = random.Random("exact rung")
+    checked = 0
+    for _ in range(1500):
+        k = rand.choice([0, 0, -60, 60, -130, 120])
+        P = [rand.uniform(-5, 5) * 2.0 ** k for _ in range(3)]
+        D = [rand.uniform(-1, 1) for _ in range(3)]
+        C = [rand.uniform(-2, 2) * 2.0 ** k for _ in range(3)]
+        r = rand.uniform(0.1, 4) * 2.0 ** k
+        if rand.random() < 0.2:       # small integers: exact roots, tangents, a root at 0
+            P, D, C = [-4.0, 0.0, float(rand.choice([3, 4, 5]))], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+            r = rand.choice([3.0, 4.0, 5.0])
+        normalize = rand.random() < 0.5
+        for precision in ("binary64", "binary32"):
+            if precision == "binary32":
+                try:
+                    P, D, C, r = ([to_binary32(x) for x in P], [to_binary32(x) for x in D],
+                                  [to_binary32(x) for x in C], to_binary32(r))
+                except OverflowError:
+                    continue
+            got = rounds_once.exact_roots(tuple(P), tuple(D), tuple(C), r, normalize, precision)
+            assert got == list(reference.exact_roots(Vec3(*P), Vec3(*D), Vec3(*C), r, normalize,
+                                                     precision)), (P, D, C, r, normalize, precision)
+            checked += 1
+    assert checked > 2500
+    # 1 + 2**-24 is the midpoint of binary32's 1 and 1 + 2**-23: a value just above it
+    # rounds to binary64's midpoint, which a cast would take down to 1 (to even)
+    above = Value([((1 << 80) + (1 << 56) + 1, 1)], 1, -80)
+    assert above.to_float() == 1 + 2.0 ** -24
+    assert rounds_once.binary32_of(above, 1 + 2.0 ** -24) == 1 + 2.0 ** -23
+    below = Value([((1 << 80) + (1 << 56) - 1, 1)], 1, -80)
+    assert rounds_once.binary32_of(below, below.to_float()) == 1.0
+    tie = Value([((1 << 24) + 1, 1)], 1, -24)
+    assert rounds_once.binary32_of(tie, tie.to_float()) == 1.0           # to even

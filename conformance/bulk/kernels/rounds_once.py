@@ -5,8 +5,9 @@ in binary64, the rounding test, the Newton step on a double-word residual —
 with each branch a mask, so that every answer is the reference's, bit for
 bit: the exact root for the inputs, rounded once to binary32 or binary64.
 The rays no fast rung can settle (near tangency, roots at the origin,
-overflowing P - C) are few; for them it calls the reference's exact rung,
-one ray at a time.  Results follow the lab's conventions, as
+overflowing P - C) are few; for them it calls the exact rung — the
+generator's exact arithmetic (conformance/generator/sphere_exact.py), the
+definition the vectors are built by — one ray at a time.  Results follow the lab's conventions, as
 conformance.bulk.kernels.sphere's: (count, t1, t2), NO_HIT for an absent root, t >= 0,
 equal roots one intersection, a root past the answer's largest finite number
 no hit.
@@ -15,10 +16,8 @@ import functools
 
 import numpy as np
 
-from reference import rounded as reference
-from reference.sphere import lab_convention as reference_convention
-from reference.vector import Vec3
-
+from ...generator.exact import Value, common_scale
+from ...generator.sphere_exact import solve_sphere
 from . import chunks
 from .sphere import check_rays, check_spheres, lab_convention, rays, spheres
 from .vector import components, dot, exponent, ldexp, normalized, scaled, \
@@ -27,6 +26,7 @@ from .vector import components, dot, exponent, ldexp, normalized, scaled, \
 U = 2.0 ** -53
 RUNGS = ("binary64", "double-word", "exact")
 """The rung that settled a ray, by its code in the `rung` array (reference.rounded.solve's names)."""
+FORMATS = ("binary32", "binary64")
 
 
 def intersections_binary32(P, D, C, r, normalize=True):
@@ -46,7 +46,7 @@ def intersections_binary64(P, D, C, r, normalize=True):
 def solve(P, D, C, r, normalize, precision):
     """((count, t1, t2), rung): the answers and, per ray, the code of the rung
     that settled it (an index into RUNGS)."""
-    if precision not in reference.FORMATS:
+    if precision not in FORMATS:
         raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
     inputs = np.float32 if precision == "binary32" else np.float64
     P, D, n = rays(P, D, inputs)
@@ -99,16 +99,62 @@ def kernel(P, D, C, r, normalize, precision):
         rung[settled] = code
         todo &= ~settled
     for i in np.flatnonzero(todo):
-        roots = _exact_roots(Vec3(*map(float, P[i])), Vec3(*map(float, D[i])),
-                             Vec3(*map(float, C[i])), float(r[i]), bool(normalize[i]), precision)
-        count[i], t1[i], t2[i] = reference_convention(roots)
+        roots = _exact_roots(tuple(map(float, P[i])), tuple(map(float, D[i])),
+                             tuple(map(float, C[i])), float(r[i]), bool(normalize[i]), precision)
+        first = np.array([roots[0] if roots else np.nan], out)
+        second = np.array([roots[1] if len(roots) > 1 else np.nan], out)
+        with np.errstate(invalid="ignore"):
+            c, a, b = lab_convention(first, second, np.array([len(roots) > 0]),
+                                     np.array([len(roots) > 1]))
+        count[i], t1[i], t2[i] = c[0], a[0], b[0]
     return count, t1, t2, rung
+
+
+def exact_roots(P, D, C, r, normalize, precision):
+    """The real roots of |P + D t - C| = r for the binary inputs (tuples, floats), in
+    increasing order, each exact and rounded once to `precision` (-inf for a negative
+    one): the generator's exact solution (sphere_exact.solve_sphere), whose binary64
+    roots the vectors hold, rounded once to binary32 from its exact value there."""
+    found = []
+    for root in solve_sphere(P, D, C, r, normalize, with_points=False).roots:
+        if not root.valid and root.t < np.inf:
+            found.append(-np.inf)                       # t < 0
+        elif precision == "binary64" or root.t == np.inf:
+            found.append(root.t)
+        else:
+            b, s, discrim, a = root.exact
+            # t |D| = (-b sqrt(a) + s sqrt(discrim a)) / a 2**E (solve_sphere's unit t)
+            value = Value([(-b, a), (s, discrim * a)], a, common_scale((*P, *D, *C, r))[1]) \
+                if normalize else root.raw
+            found.append(binary32_of(value, root.t))
+    return found
+
+
+_OVERFLOW32 = float.fromhex("0x1.ffffffp+127")    # binary32's largest + half its ulp
+
+
+def binary32_of(value, t64):
+    """The exact value (an exact.Value >= 0) rounded once to binary32, given t64, its
+    binary64 rounding: casting t64 rounds the same way unless t64 is a binary32 midpoint
+    (binary32's rounding boundaries are binary64 numbers, and rounding is monotone), and
+    there the exact value's side of it decides (a tie: the cast's, to even)."""
+    with np.errstate(over="ignore"):
+        t32 = float(np.float32(t64))
+    if t32 == t64:
+        return t32
+    if t64 == _OVERFLOW32:
+        return t32 if value.compare(t64) >= 0 else float(np.finfo(np.float32).max)
+    other = float(np.nextafter(np.float32(t32), np.float32(np.inf if t64 > t32 else -np.inf)))
+    if (t32 + other) / 2 != t64:
+        return t32
+    side = value.compare(t64)
+    return t32 if side == 0 else max(t32, other) if side > 0 else min(t32, other)
 
 
 # The exact rung is rational arithmetic, a millisecond or so a ray; the same
 # inputs (the benchmark grades the numpy and the compiled evaluators on the
 # same vectors) are answered once.
-_exact_roots = functools.lru_cache(maxsize=1 << 16)(reference.exact_roots)
+_exact_roots = functools.lru_cache(maxsize=1 << 16)(exact_roots)
 
 
 def round32(x):
