@@ -46,7 +46,8 @@ import numpy as np
 from ..operations import ANSWER_KINDS, NO_HIT
 from ..precision import BINARY32, BY_NAME
 from ..generator.tolerance import K
-from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum
+from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum, \
+    unscaled_roots
 from .kernels.vector import pow2, python_hypot3
 
 _HITS = ANSWER_KINDS.index("hits")
@@ -189,7 +190,33 @@ def unit_direction(D0, D1, D2):
     return length, D0 / length, D1 / length, D2 / length
 
 
-def _exact_ruled_out(P, D, C, r, precision):
+def _exact_ruled_out(P, D, C, r, precision, rows):
+    """`rows` where the case is certainly not `exact` at the precision (below): the test of
+    o = (P - C) / r first, which rules out nearly every case, then the rest on the rows
+    it leaves."""
+    out = rows.copy()
+    narrow = precision is BINARY32
+    first = np.zeros(len(r), bool)
+    for i in range(3):
+        f, f_error = two_sum(P[:, i], -C[:, i])
+        o = f / r
+        p, p_error = two_product(o, r)
+        first |= _inexact(f, f_error, narrow) | _inexact(o, (p - f) + p_error, narrow)
+    rest = np.flatnonzero(rows & ~first)
+    out[rest] = _exactness_ruled_out(tuple(P[rest].T), tuple(D[rest].T), tuple(C[rest].T),
+                                     r[rest], precision)
+    return out
+
+
+def _inexact(value, error, narrow):
+    """The exact value + error (a binary64 number and its exact error term) is no number
+    of the precision (binary32 where narrow)."""
+    if not narrow:
+        return error != 0
+    return (error != 0) | (value.astype(np.float32).astype(np.float64) != value)
+
+
+def _exactness_ruled_out(P, D, C, r, precision):
     """Necessary conditions of exactness.sphere_exact failing, per row, so that the row is
     not `exact` at the precision: some intermediate that a formulation of the catalogue
     always forms is no number of the precision — a product or a partial sum of the
@@ -202,10 +229,7 @@ def _exact_ruled_out(P, D, C, r, precision):
     narrow = precision is BINARY32
 
     def inexact(value, error):
-        """The exact value + error is no number of the precision."""
-        if not narrow:
-            return error != 0
-        return (error != 0) | (value.astype(np.float32).astype(np.float64) != value)
+        return _inexact(value, error, narrow)
 
     out = np.zeros(len(r), bool)
     dots = []
@@ -260,8 +284,145 @@ def columns(P, D, C, r, normalize, precision):
         return _columns(P, D, C, r, normalize, grade, n)
 
 
-def _columns(P, D, C, r, normalize, grade, n):
+class Stage(NamedTuple):
+    """What a stage proves of its rows: `settled`, and there whether the ray hits (two
+    real roots), the roots t1 < t2 rounded once, their intervals and whether each is in
+    [0, top]."""
+    settled: np.ndarray
+    hit: np.ndarray
+    t1: np.ndarray
+    t2: np.ndarray
+    lo1: np.ndarray
+    hi1: np.ndarray
+    lo2: np.ndarray
+    hi2: np.ndarray
+    in1: np.ndarray
+    in2: np.ndarray
+
+
+def _conditioning(P, C, r, narrow, grade):
+    """sphere_fast's scalings and sums, the same binary64 operations: (eS, 2**-eS, 2**eS,
+    rs, PC, sum PC, K u, the largest K u graded, the precision's largest number)."""
+    aP, aC = np.abs(P), np.abs(C)
+    eS = _exponent(*aP.T, *aC.T, r)
+    down, up = pow2(-eS, np.float64), pow2(eS, np.float64)
+    rs = r * down
+    PC = [aP[:, i] * down + aC[:, i] * down for i in range(3)]
+    PCs = PC[0] + PC[1] + PC[2]
+    Ku_max = np.where(narrow, K * BINARY32.u, K * BY_NAME["binary64"].u)
+    return eS, down, up, rs, PC, PCs, K * grade.u, Ku_max, grade.max
+
+
+def _interval_ends(t, h_lo, h_hi, grade):
+    """widen(t, h + ulp(t)) for every h in [h_lo, h_hi], as sphere_fast forms it:
+    (lo, hi, known), known where every such h gives the same two ends (each end is
+    monotone in h)."""
+    u = ulp(t)
+    extra = np.where(np.abs(t) >= 2.0 ** -125, u * 536870912.0, ulp32(t)) \
+        if grade is BINARY32 else u
+    wide, narrow = h_hi + extra, h_lo + extra
+    lo, hi = np.nextafter(t - wide, -np.inf), np.nextafter(t + wide, np.inf)
+    known = (lo == np.nextafter(t - narrow, -np.inf)) & (hi == np.nextafter(t + narrow, np.inf))
+    return lo, hi, known
+
+
+def _bounds_stage(P, D, C, r, normalize, narrow, grade):
+    """The first stage: the roots rounded once (rounds_once's refined rung); every other
+    operand of the intervals — the normals, r / |w.D|, the unit direction — only bounded,
+    in binary64 with its rounding errors counted, and the intervals formed by
+    sphere_fast's operations from the low ends and from the high ends (each operation is
+    monotone in them): a row settles where both give the same interval ends, and
+    tangency is ruled out by a bound on discrim / (a r^2) (sphere_fast's `apart`)."""
+    n = len(r)
     Pc, Dc, Cc = tuple(P.T), tuple(D.T), tuple(C.T)
+    problem, f_error, _, scaled = refined_scaled_roots(Pc, Dc, Cc, r)
+    decided = problem.decided()
+    t1, t2 = (settle(hi, lo, bound, "binary64") + 0.0
+              for hi, lo, bound in unscaled_roots(problem, scaled, normalize))
+    f, fe, d, rs_p = problem.f, f_error, problem.D, problem.r
+    eps = 2.0 ** -52                        # a rounding's relative error, with room
+
+    # Q = a r^2 - |f x D|^2 (discrim, scaled), with a bound on its error
+    a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]
+    r2 = rs_p * rs_p
+    aR = a * r2
+    cross, cross_err = [], []
+    for i, j in ((1, 2), (2, 0), (0, 1)):
+        x, y = f[i] * d[j], f[j] * d[i]
+        c = x - y
+        cross.append(c)
+        cross_err.append(eps * (np.abs(x) + np.abs(y) + np.abs(c))
+                         + np.abs(fe[i] * d[j]) + np.abs(fe[j] * d[i]))
+    X2 = (cross[0] * cross[0] + cross[1] * cross[1]) + cross[2] * cross[2]
+    X2_err = sum((2 * np.abs(c) + e) * e for c, e in zip(cross, cross_err)) * _ROOM \
+        + 4 * eps * X2
+    Q = aR - X2
+    Q_err = (4 * eps * aR + X2_err + eps * np.abs(Q)) * _ROOM
+    rel = Q_err / np.abs(Q)
+    hit = (Q > Q_err) & decided
+    miss = Q < -Q_err
+    g0 = Q / aR                              # discrim / (a r^2), to (rel + 3 eps)
+    g0_err = (rel + 4 * eps) * _ROOM
+
+    eS, down, up, rs, PC, PCs, Ku, Ku_max, top = _conditioning(P, C, r, narrow, grade)
+    # apart (sphere_fast): g0 at its least; a miss: gap = |g0| / (1 + h/r) rs at its least
+    g0_low = np.abs(g0) * (1 - g0_err) * (1 - eps)
+    apart = hit & ((g0_low * 0.5) * rs > Ku_max * (
+        rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689))
+    h_rel_hi = np.sqrt((X2 + X2_err) / (a * (1 - 4 * eps))) / rs_p * (1 + 4 * eps)
+    gap_lo = (g0_low / (1.0 + h_rel_hi)) * rs * (1 - 4 * eps)
+    cond_hi = ((rs + PCs * _ROOM) + PCs * 1.7320508075689 * _ROOM) * _ROOM + 2.0 ** -1000
+    miss_off = miss & (gap_lo > Ku * cond_hi) & (g0_err < 0.5)
+
+    # r / |w.D| = r (|D| for a unit direction) / sqrt(Q), within a relative ratio_err
+    length = np.sqrt(a)                      # |D| 2**-e, within 2 eps
+    ratio = np.where(normalize, rs_p * length, rs_p) / np.sqrt(Q)
+    ratio_err = (0.5 * rel + 6 * eps) * _ROOM
+    ratio_lo, ratio_hi = ratio * (1 - ratio_err - eps), ratio * (1 + ratio_err + eps)
+    # |Dhat_i| = |D_i| / hypot(D): CPython's hypot is faithful (spec/13's bounds need no
+    # more), so within 2**-48 of the exact |D| whichever version computes it
+    H_lo, H_hi = length * (1 - 2.0 ** -48), length * (1 + 2.0 ** -48)
+    aD = [np.abs(x) for x in Dc]
+    ad = [np.abs(x) for x in d]
+    Du_lo = [np.where(normalize, x / H_hi, y) for x, y in zip(ad, aD)]
+    Du_hi = [np.where(normalize, x / H_lo, y) for x, y in zip(ad, aD)]
+    eD = _exponent(*Dc)
+    up_half = np.where(normalize, up, pow2(np.clip(eS - eD, -1000, 1000), np.float64))
+
+    ends = []
+    known = hit & apart & np.isfinite(t1) & np.isfinite(t2) & (t1 != 0) & (t2 != 0) & (t1 < t2) \
+        & (np.abs(t1) < 2.0 ** 1000) & (np.abs(t2) < 2.0 ** 1000) & (rel < 2.0 ** -10) \
+        & (np.abs(eS - eD) < 1000)
+    for (hi, lo, bound), t in zip(scaled, (t1, t2)):
+        # the normal (f + tau D) / r, each coordinate within n_err
+        n_lo, n_hi = [], []
+        for i in range(3):
+            x = hi * d[i]
+            w = f[i] + x
+            w_err = np.abs(fe[i]) + np.abs(d[i]) * (np.abs(lo) + bound) + eps * (np.abs(x) + np.abs(w))
+            normal = np.abs(w / rs_p)
+            n_err = w_err / rs_p * _ROOM + eps * normal
+            n_lo.append(np.maximum(normal - n_err * _ROOM, 0) * (1 - eps))
+            n_hi.append((normal + n_err * _ROOM) * (1 + eps))
+        T = np.abs(t)
+        X = []
+        for ratio_b, nb, Du in ((ratio_lo, n_lo, Du_lo), (ratio_hi, n_hi, Du_hi)):
+            X.append(ratio_b * (((nb[0] * (PC[0] + T * Du[0] * down)
+                                  + nb[1] * (PC[1] + T * Du[1] * down))
+                                 + nb[2] * (PC[2] + T * Du[2] * down)) + rs))
+        known &= np.maximum(X[0], X[1]) * 0 == 0        # finite
+        end_lo, end_hi, same = _interval_ends(t, Ku * X[0] * up_half, Ku * X[1] * up_half, grade)
+        known &= same
+        ends.append((end_lo, end_hi))
+    (lo1, hi1), (lo2, hi2) = ends
+    in1, in2 = (lo1 >= 0) & (hi1 <= top), (lo2 >= 0) & (hi2 <= top)
+    out1, out2 = (hi1 < 0) | (lo1 > top), (hi2 < 0) | (lo2 > top)
+    overlap = np.where(lo2 < lo1, hi2 >= lo1, hi1 >= lo2)
+    settled = (known & (in1 | out1) & (in2 | out2) & ~(in1 & in2 & overlap)) | miss_off
+    return Stage(settled, hit & ~miss_off, t1, t2, lo1, hi1, lo2, hi2, in1, in2)
+
+
+def _columns(P, D, C, r, normalize, grade, n):
     every = np.concatenate([P, D, C, r[:, None]], axis=1)
     magnitude = np.abs(every)
     narrow = (every.astype(np.float32).astype(np.float64) == every).all(axis=1)
@@ -274,7 +435,50 @@ def _columns(P, D, C, r, normalize, grade, n):
     # D below 2**-400 of the largest, unless 0)
     big_d = magnitude[:, 3:6].max(axis=1)
     ok &= ((magnitude[:, 3:6] == 0) | (magnitude[:, 3:6] >= big_d[:, None] * 2.0 ** -400)).all(axis=1)
+    ok &= _exact_ruled_out(P, D, C, r, grade, ok)
 
+    # Two stages, as Ziv's: bounds in binary64 first, then, on the rows they leave,
+    # double-word values rounded once; each settles only what it proves.
+    t1, t2, lo1, hi1, lo2, hi2 = (np.full(n, np.nan) for _ in range(6))
+    in1, in2, hit, settled = (np.zeros(n, bool) for _ in range(4))
+    todo = np.flatnonzero(ok)
+    for stage in (_bounds_stage, _exact_stage):
+        if not len(todo):
+            break
+        got = stage(P[todo], D[todo], C[todo], r[todo], normalize[todo], narrow[todo], grade)
+        done = todo[got.settled]
+        for whole, part in ((t1, got.t1), (t2, got.t2), (lo1, got.lo1), (hi1, got.hi1),
+                            (lo2, got.lo2), (hi2, got.hi2), (in1, got.in1), (in2, got.in2),
+                            (hit, got.hit)):
+            whole[done] = part[got.settled]
+        settled[done] = True
+        todo = todo[~got.settled]
+
+    # ---- the arrays, as columns.from_cases lays out the generator's records ----
+    hits = settled & hit
+    valid1, valid2 = t1 >= 0, t2 >= 0
+    count = np.where(hits & valid2, np.where(valid1, 2, 1), 0)
+    value0 = np.where(count == 2, t1, np.where(count == 1, t2, NO_HIT))
+    value1 = np.where(count == 2, t2, NO_HIT)
+    expected = {"kind": np.full(n, _HITS, np.int64), "count": count.astype(np.int64),
+                "value0": value0, "value1": value1}
+    kept = np.where(hits, in1.astype(np.int64) + in2, 0)
+    first_lo = np.where(in1, lo1, lo2)
+    first_hi = np.where(in1, hi1, hi2)
+    nan = np.full(n, np.nan)
+    outcomes = {"case": np.arange(n, dtype=np.int64), "rank": np.zeros(n, np.int64),
+                "error": np.zeros(n, np.int64), "flags": np.zeros(n, np.int64),
+                "count": kept,
+                "t_lo0": np.where(kept >= 1, first_lo, nan), "t_hi0": np.where(kept >= 1, first_hi, nan),
+                "t_lo1": np.where(kept == 2, lo2, nan), "t_hi1": np.where(kept == 2, hi2, nan)}
+    return FastColumns(expected, outcomes, settled)
+
+
+def _exact_stage(P, D, C, r, normalize, narrow, grade):
+    """The second stage: every operand of the intervals rounded once in double-word where
+    Ziv's test proves it, and tangency decided as sphere_fast decides it."""
+    n = len(r)
+    Pc, Dc, Cc = tuple(P.T), tuple(D.T), tuple(C.T)
     # ---- the exact quantities, in the scaled problem of rounds_once (f, r by 2**-s, D by
     # 2**-e: every value below is invariant under those scalings or carries them) ----
     problem, f_error, hit_guess, roots = refined_scaled_roots(Pc, Dc, Cc, r)
@@ -292,17 +496,7 @@ def _columns(P, D, C, r, normalize, grade, n):
     hit = Q_lo > 0           # discrim > 0, proved
     miss = Q_hi < 0
 
-    # ---- the generator's scalings and sums (sphere_fast, the conditioning) ----
-    aP, aC = np.abs(P), np.abs(C)
-    eS = _exponent(*aP.T, *aC.T, r)
-    down, up = pow2(-eS, np.float64), pow2(eS, np.float64)
-    rs = r * down
-    PC = [aP[:, i] * down + aC[:, i] * down for i in range(3)]
-    PCs = PC[0] + PC[1] + PC[2]
-    narrow_ku = K * BINARY32.u
-    Ku = K * grade.u
-    Ku_max = np.where(narrow, narrow_ku, K * BY_NAME["binary64"].u)
-    top = grade.max
+    eS, down, up, rs, PC, PCs, Ku, Ku_max, top = _conditioning(P, C, r, narrow, grade)
 
     # ---- the roots, normals and r / |w.D| of a hit, each rounded once where proved ----
     decided = problem.decided()
@@ -402,24 +596,6 @@ def _columns(P, D, C, r, normalize, grade, n):
         finite &= ~np.isnan(x)
     hits_settled = (hit & off & finite & finite_products
                     & (in1 | out1) & (in2 | out2) & ~(in1 & in2 & overlap))
-    settled = ok & _exact_ruled_out(Pc, Dc, Cc, r, grade) & (hits_settled | (miss & off))
-    settled &= np.isfinite(length) & (np.abs(eS - eD) < 1000)
+    settled = (hits_settled | (miss & off)) & np.isfinite(length) & (np.abs(eS - eD) < 1000)
+    return Stage(settled, hit, t1, t2, lo1, hi1, lo2, hi2, in1, in2)
 
-    # ---- the arrays, as columns.from_cases lays out the generator's records ----
-    hits = settled & hit
-    valid1, valid2 = t1 >= 0, t2 >= 0
-    count = np.where(hits & valid2, np.where(valid1, 2, 1), 0)
-    value0 = np.where(count == 2, t1, np.where(count == 1, t2, NO_HIT))
-    value1 = np.where(count == 2, t2, NO_HIT)
-    expected = {"kind": np.full(n, _HITS, np.int64), "count": count.astype(np.int64),
-                "value0": value0, "value1": value1}
-    kept = np.where(hits, in1.astype(np.int64) + in2, 0)
-    first_lo = np.where(in1, lo1, lo2)
-    first_hi = np.where(in1, hi1, hi2)
-    nan = np.full(n, np.nan)
-    outcomes = {"case": np.arange(n, dtype=np.int64), "rank": np.zeros(n, np.int64),
-                "error": np.zeros(n, np.int64), "flags": np.zeros(n, np.int64),
-                "count": kept,
-                "t_lo0": np.where(kept >= 1, first_lo, nan), "t_hi0": np.where(kept >= 1, first_hi, nan),
-                "t_lo1": np.where(kept == 2, lo2, nan), "t_hi1": np.where(kept == 2, hi2, nan)}
-    return FastColumns(expected, outcomes, settled)

@@ -312,6 +312,12 @@ def refined_scaled_roots(P, D, C, r):
 def refined_roots(P, D, C, r, normalize):
     """(decided, hit, roots) as reference.rounded.refined_roots."""
     problem, _, hit, scaled_roots = refined_scaled_roots(P, D, C, r)
+    return problem.decided(), hit, unscaled_roots(problem, scaled_roots, normalize)
+
+
+def unscaled_roots(problem, scaled_roots, normalize):
+    """refined_scaled_roots' roots as t of the ray: [(hi, lo, bound)], the direction as
+    given or (where normalize) made unit, each t within bound of hi + lo."""
     with np.errstate(over="ignore", under="ignore", invalid="ignore", divide="ignore"):
         n, n_lo = norm(problem.D) if normalize.any() else (None, None)
         roots = []
@@ -326,4 +332,4 @@ def refined_roots(P, D, C, r, normalize):
                 bound = np.where(normalize, unit_bound, bound)
                 k = np.where(normalize, -problem.s, k)
             roots.append((unscale(hi, k), unscale(lo, k), unscale(bound, k) + 2.0 ** -1074))
-    return problem.decided(), hit, roots
+    return roots
