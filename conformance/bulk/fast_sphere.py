@@ -198,12 +198,12 @@ def _exact_ruled_out(P, D, C, r, precision, rows):
     narrow = precision is BINARY32
     first = np.zeros(len(r), bool)
     for i in range(3):
-        f, f_error = two_sum(P[:, i], -C[:, i])
+        f, f_error = two_sum(P[i], -C[i])
         o = f / r
         p, p_error = two_product(o, r)
         first |= _inexact(f, f_error, narrow) | _inexact(o, (p - f) + p_error, narrow)
     rest = np.flatnonzero(rows & ~first)
-    out[rest] = _exactness_ruled_out(tuple(P[rest].T), tuple(D[rest].T), tuple(C[rest].T),
+    out[rest] = _exactness_ruled_out(*(tuple(x[rest] for x in v) for v in (P, D, C)),
                                      r[rest], precision)
     return out
 
@@ -303,11 +303,11 @@ class Stage(NamedTuple):
 def _conditioning(P, C, r, narrow, grade):
     """sphere_fast's scalings and sums, the same binary64 operations: (eS, 2**-eS, 2**eS,
     rs, PC, sum PC, K u, the largest K u graded, the precision's largest number)."""
-    aP, aC = np.abs(P), np.abs(C)
-    eS = _exponent(*aP.T, *aC.T, r)
+    aP, aC = [np.abs(x) for x in P], [np.abs(x) for x in C]
+    eS = _exponent(*aP, *aC, r)
     down, up = pow2(-eS, np.float64), pow2(eS, np.float64)
     rs = r * down
-    PC = [aP[:, i] * down + aC[:, i] * down for i in range(3)]
+    PC = [aP[i] * down + aC[i] * down for i in range(3)]
     PCs = PC[0] + PC[1] + PC[2]
     Ku_max = np.where(narrow, K * BINARY32.u, K * BY_NAME["binary64"].u)
     return eS, down, up, rs, PC, PCs, K * grade.u, Ku_max, grade.max
@@ -334,7 +334,7 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
     monotone in them): a row settles where both give the same interval ends, and
     tangency is ruled out by a bound on discrim / (a r^2) (sphere_fast's `apart`)."""
     n = len(r)
-    Pc, Dc, Cc = tuple(P.T), tuple(D.T), tuple(C.T)
+    Pc, Dc, Cc = P, D, C
     problem, f_error, _, scaled = refined_scaled_roots(Pc, Dc, Cc, r)
     decided = problem.decided()
     t1, t2 = (settle(hi, lo, bound, "binary64") + 0.0
@@ -423,18 +423,26 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
 
 
 def _columns(P, D, C, r, normalize, grade, n):
-    every = np.concatenate([P, D, C, r[:, None]], axis=1)
-    magnitude = np.abs(every)
-    narrow = (every.astype(np.float32).astype(np.float64) == every).all(axis=1)
+    # (the ten inputs as contiguous columns: every operation below is per row)
+    P, D, C = (tuple(np.ascontiguousarray(v[:, i]) for i in range(3)) for v in (P, D, C))
+    every = (*P, *D, *C, r)
+    narrow = np.ones(n, bool)
+    big = np.zeros(n)
+    least = np.full(n, np.inf)
+    for x in every:
+        narrow &= x.astype(np.float32).astype(np.float64) == x
+        m = np.abs(x)
+        big = np.maximum(big, m)
+        least = np.minimum(least, np.where(m == 0, np.inf, m))
     if grade is BINARY32 and not narrow.all():
         row = int(np.argmin(narrow))
         raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row} is not)")
-    ok = (((magnitude == 0) | ((magnitude >= _SMALL) & (magnitude <= _BIG))).all(axis=1)
-          & (r > 0) & (magnitude[:, 3:6].max(axis=1) > 0))
+    big_d = np.maximum(np.maximum(np.abs(D[0]), np.abs(D[1])), np.abs(D[2]))
+    ok = (big <= _BIG) & (least >= _SMALL) & (r > 0) & (big_d > 0)
     # (the hypot's squares exact as CPython's fma or Veltkamp forms them: no component of
     # D below 2**-400 of the largest, unless 0)
-    big_d = magnitude[:, 3:6].max(axis=1)
-    ok &= ((magnitude[:, 3:6] == 0) | (magnitude[:, 3:6] >= big_d[:, None] * 2.0 ** -400)).all(axis=1)
+    for x in D:
+        ok &= (x == 0) | (np.abs(x) >= big_d * 2.0 ** -400)
     ok &= _exact_ruled_out(P, D, C, r, grade, ok)
 
     # Two stages, as Ziv's: bounds in binary64 first, then, on the rows they leave,
@@ -445,7 +453,8 @@ def _columns(P, D, C, r, normalize, grade, n):
     for stage in (_bounds_stage, _exact_stage):
         if not len(todo):
             break
-        got = stage(P[todo], D[todo], C[todo], r[todo], normalize[todo], narrow[todo], grade)
+        got = stage(*(tuple(x[todo] for x in v) for v in (P, D, C)), r[todo], normalize[todo],
+                    narrow[todo], grade)
         done = todo[got.settled]
         for whole, part in ((t1, got.t1), (t2, got.t2), (lo1, got.lo1), (hi1, got.hi1),
                             (lo2, got.lo2), (hi2, got.hi2), (in1, got.in1), (in2, got.in2),
@@ -478,7 +487,7 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     """The second stage: every operand of the intervals rounded once in double-word where
     Ziv's test proves it, and tangency decided as sphere_fast decides it."""
     n = len(r)
-    Pc, Dc, Cc = tuple(P.T), tuple(D.T), tuple(C.T)
+    Pc, Dc, Cc = P, D, C
     # ---- the exact quantities, in the scaled problem of rounds_once (f, r by 2**-s, D by
     # 2**-e: every value below is invariant under those scalings or carries them) ----
     problem, f_error, hit_guess, roots = refined_scaled_roots(Pc, Dc, Cc, r)
