@@ -447,21 +447,24 @@ def _columns(P, D, C, r, normalize, grade, n):
 
     # Two stages, as Ziv's: bounds in binary64 first, then, on the rows they leave,
     # double-word values rounded once; each settles only what it proves.
-    t1, t2, lo1, hi1, lo2, hi2 = (np.full(n, np.nan) for _ in range(6))
-    in1, in2, hit, settled = (np.zeros(n, bool) for _ in range(4))
-    todo = np.flatnonzero(ok)
-    for stage in (_bounds_stage, _exact_stage):
+    # (a stage given every row works on the arrays themselves, not on copies)
+    if ok.all():
+        whole = _bounds_stage(P, D, C, r, normalize, narrow, grade)
+        todo = np.flatnonzero(~whole.settled)
+    else:
+        whole = Stage(np.zeros(n, bool), np.zeros(n, bool), *(np.full(n, np.nan) for _ in range(6)),
+                      np.zeros(n, bool), np.zeros(n, bool))
+        todo = np.flatnonzero(ok)
+    for stage in (_bounds_stage, _exact_stage)[1 if ok.all() else 0:]:
         if not len(todo):
             break
         got = stage(*(tuple(x[todo] for x in v) for v in (P, D, C)), r[todo], normalize[todo],
                     narrow[todo], grade)
         done = todo[got.settled]
-        for whole, part in ((t1, got.t1), (t2, got.t2), (lo1, got.lo1), (hi1, got.hi1),
-                            (lo2, got.lo2), (hi2, got.hi2), (in1, got.in1), (in2, got.in2),
-                            (hit, got.hit)):
-            whole[done] = part[got.settled]
-        settled[done] = True
+        for mine, part in zip(whole, got):
+            mine[done] = part[got.settled]
         todo = todo[~got.settled]
+    settled, hit, t1, t2, lo1, hi1, lo2, hi2, in1, in2 = whole
 
     # ---- the arrays, as columns.from_cases lays out the generator's records ----
     hits = settled & hit
