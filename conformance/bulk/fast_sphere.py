@@ -46,13 +46,13 @@ import numpy as np
 from ..operations import ANSWER_KINDS, NO_HIT
 from ..precision import BINARY32, BY_NAME
 from ..generator.tolerance import K
+from . import fast_double_word as dw
 from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum, \
     unscaled_roots
 from .kernels.vector import pow2, python_hypot3
 
 _HITS = ANSWER_KINDS.index("hits")
 _SMALL, _BIG = 2.0 ** -300, 2.0 ** 300     # inputs outside are left to the generator
-_ROOM = 1 + 2.0 ** -46                     # room for a few roundings in the bounds below
 
 
 class FastColumns(NamedTuple):
@@ -61,103 +61,6 @@ class FastColumns(NamedTuple):
     expected: dict
     outcomes: dict
     settled: np.ndarray
-
-
-# ---- double-word numbers with an error bound: (hi, lo, err), the value within err of
-# hi + lo.  two_sum and two_product are exact (no overflow or underflow: the rows kept
-# have inputs within [2**-300, 2**300], or 0); every other operation rounds once, with
-# an error at most 2**-53 of its result, counted here as 2**-51 of the magnitudes
-# involved (room for the products of (1 + u) factors).
-
-def _exact(x):
-    return x, np.zeros_like(x), np.zeros_like(x)
-
-
-def _product_exact(x, y):
-    p, e = two_product(x, y)
-    return p, e, np.zeros_like(p)
-
-
-def _neg(A):
-    return -A[0], -A[1], A[2]
-
-
-def _add(A, B):
-    s, t = two_sum(A[0], B[0])
-    m = A[1] + B[1]
-    lo = t + m
-    err = A[2] + B[2] + 2.0 ** -51 * (np.abs(m) + np.abs(lo))
-    hi, lo = two_sum(s, lo)
-    return hi, lo, err
-
-
-def _times(A, y):
-    """A times the float y."""
-    p, e = two_product(A[0], y)
-    m = A[1] * y
-    lo = e + m
-    err = A[2] * np.abs(y) + 2.0 ** -51 * (np.abs(m) + np.abs(lo))
-    hi, lo = two_sum(p, lo)
-    return hi, lo, err
-
-
-def _mul(A, B):
-    p, e = two_product(A[0], B[0])
-    x, y = A[0] * B[1], A[1] * B[0]
-    m = x + y
-    lo = e + m
-    size_a = np.abs(A[0]) + np.abs(A[1])
-    size_b = np.abs(B[0]) + np.abs(B[1]) + B[2]
-    err = (A[2] * size_b + B[2] * size_a + np.abs(A[1] * B[1]) * _ROOM
-           + 2.0 ** -51 * (np.abs(x) + np.abs(y) + np.abs(m) + np.abs(lo)))
-    hi, lo = two_sum(p, lo)
-    return hi, lo, err
-
-
-def _div(A, B):
-    """A / B, B bounded away from 0 (|B| > 2 |B's lo and err|, else the error is inf)."""
-    q = A[0] / B[0]
-    p, e = two_product(q, B[0])
-    d = A[0] - p
-    x = q * B[1]
-    rem = ((d - e) + A[1]) - x
-    ql = rem / B[0]
-    rem_err = 2.0 ** -50 * (np.abs(d) + np.abs(e) + np.abs(A[1]) + np.abs(x) + np.abs(rem))
-    b = np.abs(B[0])
-    low = b - np.abs(B[1]) - B[2]               # |B| at least this
-    err = ((rem_err + np.abs(rem) * np.abs(B[1]) / b * _ROOM + A[2]) / low
-           + (np.abs(q) + np.abs(ql)) * B[2] / low * _ROOM + 2.0 ** -51 * np.abs(ql))
-    err = np.where(low > 0.5 * b, err, np.inf)
-    hi, lo = two_sum(q, ql)
-    return hi, lo, err
-
-
-def _sqrt(A):
-    """sqrt(A), A bounded away from 0 (its err below a tenth of it, else the error is inf)."""
-    s = np.sqrt(A[0])
-    p, e = two_product(s, s)
-    d = A[0] - p
-    rem = (d - e) + A[1]
-    sl = rem / (2 * s)
-    rem_err = 2.0 ** -50 * (np.abs(d) + np.abs(e) + np.abs(A[1]) + np.abs(rem))
-    # sqrt(s^2 + R) = s + R / (2 s) - (at most R^2 / (4 s^3)), R = rem exactly
-    err = ((rem_err / (2 * s) + rem * rem / (4 * s * s * s)) * _ROOM
-           + A[2] / (1.9 * s) + 2.0 ** -51 * np.abs(sl))
-    err = np.where((A[0] > 0) & (A[2] + np.abs(A[1]) < 0.1 * A[0]), err, np.inf)
-    hi, lo = two_sum(s, sl)
-    return hi, lo, err
-
-
-def _rounded(A):
-    """A rounded once to binary64 where Ziv's test proves it (NaN elsewhere)."""
-    return settle(A[0], A[1], A[2], "binary64")
-
-
-def _span(A):
-    """(lower, upper) floats with lower <= A <= upper (each one rounding of the sum, then
-    one step outward)."""
-    size = (np.abs(A[1]) + A[2]) * (1 + 2.0 ** -50)
-    return np.nextafter(A[0] - size, -np.inf), np.nextafter(A[0] + size, np.inf)
 
 
 # ---- the generator's binary64 pieces on arrays -----------------------------------
@@ -354,15 +257,15 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
         cross_err.append(eps * (np.abs(x) + np.abs(y) + np.abs(c))
                          + np.abs(fe[i] * d[j]) + np.abs(fe[j] * d[i]))
     X2 = (cross[0] * cross[0] + cross[1] * cross[1]) + cross[2] * cross[2]
-    X2_err = sum((2 * np.abs(c) + e) * e for c, e in zip(cross, cross_err)) * _ROOM \
+    X2_err = sum((2 * np.abs(c) + e) * e for c, e in zip(cross, cross_err)) * dw.ROOM \
         + 4 * eps * X2
     Q = aR - X2
-    Q_err = (4 * eps * aR + X2_err + eps * np.abs(Q)) * _ROOM
+    Q_err = (4 * eps * aR + X2_err + eps * np.abs(Q)) * dw.ROOM
     rel = Q_err / np.abs(Q)
     hit = (Q > Q_err) & decided
     miss = Q < -Q_err
     g0 = Q / aR                              # discrim / (a r^2), to (rel + 3 eps)
-    g0_err = (rel + 4 * eps) * _ROOM
+    g0_err = (rel + 4 * eps) * dw.ROOM
 
     eS, down, up, rs, PC, PCs, Ku, Ku_max, top = _conditioning(P, C, r, narrow, grade)
     # apart (sphere_fast): g0 at its least; a miss: gap = |g0| / (1 + h/r) rs at its least
@@ -371,13 +274,13 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
         rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689))
     h_rel_hi = np.sqrt((X2 + X2_err) / (a * (1 - 4 * eps))) / rs_p * (1 + 4 * eps)
     gap_lo = (g0_low / (1.0 + h_rel_hi)) * rs * (1 - 4 * eps)
-    cond_hi = ((rs + PCs * _ROOM) + PCs * 1.7320508075689 * _ROOM) * _ROOM + 2.0 ** -1000
+    cond_hi = ((rs + PCs * dw.ROOM) + PCs * 1.7320508075689 * dw.ROOM) * dw.ROOM + 2.0 ** -1000
     miss_off = miss & (gap_lo > Ku * cond_hi) & (g0_err < 0.5)
 
     # r / |w.D| = r (|D| for a unit direction) / sqrt(Q), within a relative ratio_err
     length = np.sqrt(a)                      # |D| 2**-e, within 2 eps
     ratio = np.where(normalize, rs_p * length, rs_p) / np.sqrt(Q)
-    ratio_err = (0.5 * rel + 6 * eps) * _ROOM
+    ratio_err = (0.5 * rel + 6 * eps) * dw.ROOM
     ratio_lo, ratio_hi = ratio * (1 - ratio_err - eps), ratio * (1 + ratio_err + eps)
     # |Dhat_i| = |D_i| / hypot(D): CPython's hypot is faithful (spec/13's bounds need no
     # more), so within 2**-48 of the exact |D| whichever version computes it
@@ -401,9 +304,9 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
             w = f[i] + x
             w_err = np.abs(fe[i]) + np.abs(d[i]) * (np.abs(lo) + bound) + eps * (np.abs(x) + np.abs(w))
             normal = np.abs(w / rs_p)
-            n_err = w_err / rs_p * _ROOM + eps * normal
-            n_lo.append(np.maximum(normal - n_err * _ROOM, 0) * (1 - eps))
-            n_hi.append((normal + n_err * _ROOM) * (1 + eps))
+            n_err = w_err / rs_p * dw.ROOM + eps * normal
+            n_lo.append(np.maximum(normal - n_err * dw.ROOM, 0) * (1 - eps))
+            n_hi.append((normal + n_err * dw.ROOM) * (1 + eps))
         T = np.abs(t)
         X = []
         for ratio_b, nb, Du in ((ratio_lo, n_lo, Du_lo), (ratio_hi, n_hi, Du_hi)):
@@ -496,15 +399,15 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     problem, f_error, hit_guess, roots = refined_scaled_roots(Pc, Dc, Cc, r)
     f = [(problem.f[i], f_error[i], np.zeros(n)) for i in range(3)]
     d = problem.D
-    rs_problem = _exact(problem.r)
-    a = _add(_add(_product_exact(d[0], d[0]), _product_exact(d[1], d[1])),
-             _product_exact(d[2], d[2]))
-    aR = _mul(a, _product_exact(problem.r, problem.r))
+    rs_problem = dw.exact(problem.r)
+    a = dw.add(dw.add(dw.product(d[0], d[0]), dw.product(d[1], d[1])),
+             dw.product(d[2], d[2]))
+    aR = dw.mul(a, dw.product(problem.r, problem.r))
     # discrim / a^2 ... as Q = a r^2 - |f x D|^2 = (f.D)^2 - a c (Lagrange), |w.D|^2 at a hit
-    cross = [_add(_times(f[i], d[j]), _neg(_times(f[j], d[i]))) for i, j in ((1, 2), (2, 0), (0, 1))]
-    X2 = _add(_add(_mul(cross[0], cross[0]), _mul(cross[1], cross[1])), _mul(cross[2], cross[2]))
-    Q = _add(aR, _neg(X2))
-    Q_lo, Q_hi = _span(Q)
+    cross = [dw.add(dw.times(f[i], d[j]), dw.neg(dw.times(f[j], d[i]))) for i, j in ((1, 2), (2, 0), (0, 1))]
+    X2 = dw.add(dw.add(dw.mul(cross[0], cross[0]), dw.mul(cross[1], cross[1])), dw.mul(cross[2], cross[2]))
+    Q = dw.add(aR, dw.neg(X2))
+    Q_lo, Q_hi = dw.span(Q)
     hit = Q_lo > 0           # discrim > 0, proved
     miss = Q_hi < 0
 
@@ -517,43 +420,43 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     # 2**-e = sqrt(a) (rounds_once.refined_roots' unscalings)
     to_raw = pow2(problem.s - problem.e, np.float64)
     to_unit = pow2(problem.s, np.float64)
-    norm_D = _sqrt(a)
+    norm_D = dw.sqrt(a)
     # The closest point of the line, l = f - (f.D / a) D, and the half-chord sqrt(Q) / a:
     # the roots are tau = -f.D / a -+ sqrt(Q) / a, and w = f + tau D = l -+ (sqrt(Q) / a)
     # D, the normal w / r.  Formed so, w has an error of about 2**-104 |f| (not |tau D|
     # times the roots' error bound, which a far sphere's cancellation in f + tau D would
     # leave far above an ulp of the normal).
-    fD = _add(_add(_times(f[0], d[0]), _times(f[1], d[1])), _times(f[2], d[2]))
-    centre = _div(fD, a)
-    line = [_add(f[i], _neg(_times(centre, d[i]))) for i in range(3)]
-    chord = _div(_sqrt(Q), a)
+    fD = dw.add(dw.add(dw.times(f[0], d[0]), dw.times(f[1], d[1])), dw.times(f[2], d[2]))
+    centre = dw.div(fD, a)
+    line = [dw.add(f[i], dw.neg(dw.times(centre, d[i]))) for i in range(3)]
+    chord = dw.div(dw.sqrt(Q), a)
     t_values, normals = [], []
     for tau, sign in zip(roots, (-1, 1)):
         # the root by the refined rung, else as -f.D / a -+ sqrt(Q) / a
-        chorded = _add(_neg(centre), chord if sign > 0 else _neg(chord))
+        chorded = dw.add(dw.neg(centre), chord if sign > 0 else dw.neg(chord))
         values = []
         for candidate in (tau, chorded):
             raw = tuple(x * to_raw for x in candidate)
-            united = _times(_mul(candidate, norm_D), to_unit)
-            values.append(_rounded(tuple(np.where(normalize, u, w) for u, w in zip(united, raw))))
+            united = dw.times(dw.mul(candidate, norm_D), to_unit)
+            values.append(dw.rounded(tuple(np.where(normalize, u, w) for u, w in zip(united, raw))))
         refined = np.where(decided, values[0], np.nan)    # its bound holds where decided
         t_values.append(np.where(np.isnan(refined), values[1], refined))
         normal = []
         for i in range(3):       # n = (f + tau D) / r, sphere_exact's normal
-            along = _times(chord, d[i])
-            w = _add(line[i], along if sign > 0 else _neg(along))
+            along = dw.times(chord, d[i])
+            w = dw.add(line[i], along if sign > 0 else dw.neg(along))
             zero = (w[0] == 0) & (w[1] == 0) & (w[2] == 0)
-            normal.append(np.where(zero, 0.0, _rounded(_div(w, rs_problem))) + 0.0)
+            normal.append(np.where(zero, 0.0, dw.rounded(dw.div(w, rs_problem))) + 0.0)
         normals.append(normal)
     t1, t2 = t_values[0] + 0.0, t_values[1] + 0.0
     # r / |w.D| = r / sqrt(Q), times |D| for the unit direction (SphereConditioning's ratio)
-    numerator = tuple(np.where(normalize, u, w) for u, w in zip(_times(norm_D, problem.r), rs_problem))
-    ratio = _rounded(_div(numerator, _sqrt(Q)))
+    numerator = tuple(np.where(normalize, u, w) for u, w in zip(dw.times(norm_D, problem.r), rs_problem))
+    ratio = dw.rounded(dw.div(numerator, dw.sqrt(Q)))
 
     # ---- tangency, as sphere_fast decides it: every operand rounded once where proved,
     # then its binary64 operations.  `apart` first; where it fails, the conditioning
     # cond and, unless g0 settles it against cond, the gap (r - h) / r rs ----
-    g0 = _rounded(_div(Q, aR)) + 0.0              # discrim / (a r^2)
+    g0 = dw.rounded(dw.div(Q, aR)) + 0.0              # discrim / (a r^2)
     apart = hit & ((g0 * 0.5) * rs > Ku_max * (
         rs + PCs + (PCs * (1 + 2.0 ** -48) + 2.0 ** -1000) * 1.7320508075689))
     aDh = (np.abs(Dh0), np.abs(Dh1), np.abs(Dh2))
@@ -561,7 +464,7 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     across = (python_hypot3(Dh1, Dh2, zeros), python_hypot3(Dh0, Dh2, zeros),
               python_hypot3(Dh0, Dh1, zeros))   # math.hypot of two: the same steps
     fD_zero = (fD[0] == 0) & (fD[1] == 0) & (fD[2] == 0)
-    fD_scaled = np.where(fD_zero, 0.0, _rounded(_div(fD, norm_D))) * \
+    fD_scaled = np.where(fD_zero, 0.0, dw.rounded(dw.div(fD, norm_D))) * \
         pow2(np.clip(problem.s - eS, -1000, 1000), np.float64)     # f.Dhat 2**-eS
     cond = ((rs + (PC[0] * across[0] + PC[1] * across[1] + PC[2] * across[2]))
             + np.abs(fD_scaled) * (aDh[0] * across[0] + aDh[1] * across[1] + aDh[2] * across[2]))
@@ -569,9 +472,9 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     # 1 + h / r: h / r (rounded once) enters only there, so where the ends of a span of
     # h / r give one sum, that is it (rounding is monotone: h / r rounds to a float
     # between the two ends); elsewhere h / r rounded once where proved
-    h_r = _div(_sqrt(_div(X2, a)), rs_problem)
-    h_lo, h_hi = _span(h_r)
-    one_plus = np.where(1.0 + h_lo == 1.0 + h_hi, 1.0 + h_hi, 1.0 + _rounded(h_r))
+    h_r = dw.div(dw.sqrt(dw.div(X2, a)), rs_problem)
+    h_lo, h_hi = dw.span(h_r)
+    one_plus = np.where(1.0 + h_lo == 1.0 + h_hi, 1.0 + h_hi, 1.0 + dw.rounded(h_r))
     through = (X2[0] == 0) & (X2[1] == 0) & (X2[2] == 0)    # h = 0 exactly: the line meets C
     one_plus = np.where(through, 1.0, one_plus)
     gap = np.where(settles, np.inf, np.abs(g0 / one_plus) * rs)
