@@ -216,16 +216,21 @@ def _conditioning(P, C, r, narrow, grade):
     return eS, down, up, rs, PC, PCs, K * grade.u, Ku_max, grade.max
 
 
-def _interval_ends(t, h_lo, h_hi, grade):
-    """widen(t, h + ulp(t)) for every h in [h_lo, h_hi], as sphere_fast forms it:
-    (lo, hi, known), known where every such h gives the same two ends (each end is
-    monotone in h)."""
+def ulp_at(t, grade):
+    """The ulp sphere_fast adds to a root's half-width at the precision: math.ulp(t), or at
+    binary32 precision.ulp32(t) (as 2**29 binary64 ulps where t is normal there)."""
     u = ulp(t)
-    extra = np.where(np.abs(t) >= 2.0 ** -125, u * 536870912.0, ulp32(t)) \
-        if grade is BINARY32 else u
-    wide, narrow = h_hi + extra, h_lo + extra
-    lo, hi = np.nextafter(t - wide, -np.inf), np.nextafter(t + wide, np.inf)
-    known = (lo == np.nextafter(t - narrow, -np.inf)) & (hi == np.nextafter(t + narrow, np.inf))
+    if grade is BINARY32:
+        return np.where(np.abs(t) >= 2.0 ** -125, u * 536870912.0, ulp32(t))
+    return u
+
+
+def widen_bounds(t, half_lo, half_hi):
+    """tolerance.widen(t, half) for every half in [half_lo, half_hi] (t finite, not 0):
+    (lo, hi, known), known where every such half gives the same two ends (each end is
+    monotone in half)."""
+    lo, hi = np.nextafter(t - half_hi, -np.inf), np.nextafter(t + half_hi, np.inf)
+    known = (lo == np.nextafter(t - half_lo, -np.inf)) & (hi == np.nextafter(t + half_lo, np.inf))
     return lo, hi, known
 
 
@@ -314,7 +319,9 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
                                   + nb[1] * (PC[1] + T * Du[1] * down))
                                  + nb[2] * (PC[2] + T * Du[2] * down)) + rs))
         known &= np.maximum(X[0], X[1]) * 0 == 0        # finite
-        end_lo, end_hi, same = _interval_ends(t, Ku * X[0] * up_half, Ku * X[1] * up_half, grade)
+        extra = ulp_at(t, grade)
+        end_lo, end_hi, same = widen_bounds(t, Ku * X[0] * up_half + extra,
+                                            Ku * X[1] * up_half + extra)
         known &= same
         ends.append((end_lo, end_hi))
     (lo1, hi1), (lo2, hi2) = ends
@@ -494,12 +501,7 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
         X = ratio * (((np.abs(nn[0]) * (PC[0] + T * Du[0] * down)
                        + np.abs(nn[1]) * (PC[1] + T * Du[1] * down))
                       + np.abs(nn[2]) * (PC[2] + T * Du[2] * down)) + rs)
-        h = Ku * X * up_half
-        u = ulp(t)
-        if grade is BINARY32:
-            h = h + np.where(np.abs(t) >= 2.0 ** -125, u * 536870912.0, ulp32(t))
-        else:
-            h = h + u
+        h = Ku * X * up_half + ulp_at(t, grade)
         intervals.append((np.nextafter(t - h, -np.inf), np.nextafter(t + h, np.inf)))
     (lo1, hi1), (lo2, hi2) = intervals
     in1, in2 = (lo1 >= 0) & (hi1 <= top), (lo2 >= 0) & (hi2 <= top)
