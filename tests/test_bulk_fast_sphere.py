@@ -297,3 +297,27 @@ def test_the_exact_rung_is_the_generators_and_the_references():
     assert rounds_once.binary32_of(below, below.to_float()) == 1.0
     tie = Value([((1 << 24) + 1, 1)], 1, -24)
     assert rounds_once.binary32_of(tie, tie.to_float()) == 1.0           # to even
+
+
+def test_slices_change_nothing(drawn):
+    """Over kernels/chunks.py's slices (on every core) the arrays are those of each row's
+    own call: every operation is per row; and a bad row is named by its place in the whole."""
+    from conformance.bulk.kernels import chunks
+    inputs = [x for family in SPHERE_FAMILIES for x in drawn[family][0][:200]]
+    inputs = (inputs * (2 * chunks.CHUNK // len(inputs) + 1))[:2 * chunks.CHUNK + 5]
+    arrays = _arrays(inputs)
+    whole = fast_sphere.columns(*arrays, "binary64")
+    for lo in (0, chunks.CHUNK - 3, 2 * chunks.CHUNK):
+        part = fast_sphere.columns(*(a[lo:lo + 50] for a in arrays), "binary64")
+        assert _same(whole.settled[lo:lo + 50], part.settled).all()
+        for table, mine in ((whole.expected, part.expected), (whole.outcomes, part.outcomes)):
+            for name in mine:
+                if name != "case":
+                    assert _same(table[name][lo:lo + 50], mine[name]).all(), name
+    assert (whole.outcomes["case"] == np.arange(len(inputs))).all()
+    narrow = [x for x in inputs if all(is_binary32(v) for v in (*x["P"], *x["D"], *x["C"], x["r"]))]
+    P, *rest = _arrays(narrow[:chunks.CHUNK + 100])
+    fast_sphere.columns(P, *rest, "binary32")
+    P[chunks.CHUNK + 7, 0] = 0.1                         # no binary32 number
+    with pytest.raises(ValueError, match=f"row {chunks.CHUNK + 7} is not"):
+        fast_sphere.columns(P, *rest, "binary32")

@@ -23,7 +23,7 @@ not), and its magnitudes within [2**-300, 2**300] (or 0).
 import numpy as np
 
 from . import fast_double_word as dw
-from .fast_sphere import FastColumns, ulp, ulp32, widen_bounds
+from .fast_sphere import FastColumns, in_chunks, ulp, ulp32, widen_bounds
 from ..generator.tolerance import K
 from ..operations import ANSWER_KINDS, NO_HIT
 from ..precision import BINARY32, BY_NAME
@@ -51,8 +51,7 @@ def columns(P, D, N, d, normalize, precision):
         raise ValueError(f"d must have shape (n,), got {d.shape}")
     if normalize.shape != (n,) or normalize.dtype != bool:
         raise ValueError(f"normalize must be an ({n},) array of bools")
-    with np.errstate(all="ignore"):
-        return _columns(P, D, N, d, normalize, grade, n)
+    return in_chunks(_columns, (P, D, N, d, normalize), grade, n, "plane")
 
 
 def _exponent(values):
@@ -63,7 +62,8 @@ def _exponent(values):
     return np.frexp(big)[1]
 
 
-def _columns(P, D, N, d, normalize, grade, n):
+def _columns(P, D, N, d, normalize, grade, offset):
+    n = len(normalize)
     P, D, N = (tuple(np.ascontiguousarray(v[:, i]) for i in range(3)) for v in (P, D, N))
     narrow = np.ones(n, bool)
     big, least = np.zeros(n), np.full(n, np.inf)
@@ -74,7 +74,8 @@ def _columns(P, D, N, d, normalize, grade, n):
         least = np.minimum(least, np.where(m == 0, np.inf, m))
     if grade is BINARY32 and not narrow.all():
         row = int(np.argmin(narrow))
-        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row} is not)")
+        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row + offset} "
+                         "is not)")
     ok = (big <= _BIG) & (least >= _SMALL)
     Ku, top, eps = K * grade.u, grade.max, 2.0 ** -52
 

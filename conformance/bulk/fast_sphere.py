@@ -43,16 +43,45 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..operations import ANSWER_KINDS, NO_HIT
+from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, OUTCOME_COLUMNS
 from ..precision import BINARY32, BY_NAME
 from ..generator.tolerance import K
 from . import fast_double_word as dw
 from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum, \
     unscaled_roots
+from .kernels import chunks
 from .kernels.vector import pow2, python_hypot3
 
 _HITS = ANSWER_KINDS.index("hits")
 _SMALL, _BIG = 2.0 ** -300, 2.0 ** 300     # inputs outside are left to the generator
+
+
+def in_chunks(compute, arrays, grade, n, operation):
+    """FastColumns of compute(*slices, grade, offset) -> FastColumns over slices of the rows
+    (kernels/chunks.py: cache-sized slices, on every core; every operation is per row), in
+    the operations table's columns of `operation`, the outcome rows' `case` numbering the
+    rows of the whole."""
+    form = OPERATIONS[operation].layout.form
+    expected = ("kind", *(c.name for c in form.answer))
+    outcomes = tuple(c.name for c in (*OUTCOME_COLUMNS, *form.outcome))
+    kinds = [np.int64] + [_DTYPES[c.typecode] for c in (*form.answer, *OUTCOME_COLUMNS,
+                                                          *form.outcome)] + [bool]
+
+    def work(*slices):
+        *parts, grade, offset = slices
+        with np.errstate(all="ignore"):
+            got = compute(*parts, grade, offset)
+        return (*(got.expected[k] for k in expected), *(got.outcomes[k] for k in outcomes),
+                got.settled)
+
+    out = chunks.evaluate(work, n, arrays, (grade,), kinds)
+    got = FastColumns(dict(zip(expected, out)), dict(zip(outcomes, out[len(expected):-1])),
+                      out[-1])
+    got.outcomes["case"] = np.arange(n, dtype=np.int64)
+    return got
+
+
+_DTYPES = {"d": np.float64, "q": np.int64}
 
 
 class FastColumns(NamedTuple):
@@ -183,8 +212,7 @@ def columns(P, D, C, r, normalize, precision):
         raise ValueError(f"r must have shape (N,), got {r.shape}")
     if normalize.shape != (n,) or normalize.dtype != bool:
         raise ValueError(f"normalize must be an ({n},) array of bools")
-    with np.errstate(all="ignore"):
-        return _columns(P, D, C, r, normalize, grade, n)
+    return in_chunks(_columns, (P, D, C, r, normalize), grade, n, "sphere")
 
 
 class Stage(NamedTuple):
@@ -332,7 +360,8 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
     return Stage(settled, hit & ~miss_off, t1, t2, lo1, hi1, lo2, hi2, in1, in2)
 
 
-def _columns(P, D, C, r, normalize, grade, n):
+def _columns(P, D, C, r, normalize, grade, offset):
+    n = len(normalize)
     # (the ten inputs as contiguous columns: every operation below is per row)
     P, D, C = (tuple(np.ascontiguousarray(v[:, i]) for i in range(3)) for v in (P, D, C))
     every = (*P, *D, *C, r)
@@ -346,7 +375,8 @@ def _columns(P, D, C, r, normalize, grade, n):
         least = np.minimum(least, np.where(m == 0, np.inf, m))
     if grade is BINARY32 and not narrow.all():
         row = int(np.argmin(narrow))
-        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row} is not)")
+        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row + offset} "
+                         "is not)")
     big_d = np.maximum(np.maximum(np.abs(D[0]), np.abs(D[1])), np.abs(D[2]))
     ok = (big <= _BIG) & (least >= _SMALL) & (r > 0) & (big_d > 0)
     # (the hypot's squares exact as CPython's fma or Veltkamp forms them: no component of
