@@ -16,27 +16,31 @@ tangency, with each root certainly in or certainly out of [0, top] and two
 kept roots whose intervals are apart, is the valid outcome alone
 (sphere_fast.py, the branch `apart or gap > Ku * cond`); its intervals are
 binary64 operations, in a fixed order (spec/13, "The bounds' arithmetic"),
-on operands some of which are exact quantities rounded once — the roots,
-the normals at the hits and r / |w.D| — and the unit direction, which is
-math.hypot's.  Here:
+on the roots and on operands some of which are exact quantities rounded
+once — the normals at the hits, r / |w.D| — and the unit direction, which is
+math.hypot's.  Two stages, as Ziv's, each settling only what it proves:
 
-* each exact quantity is computed in double-word arithmetic with a
-  rigorous bound on its error (the roots by kernels/rounds_once.py's
-  refined rung, the rest by the operations below), and the row is kept
-  only where Ziv's test (rounds_once.settle) proves the binary64 rounding;
-* math.hypot is CPython's own algorithm, step for step, on arrays
-  (kernels/vector.python_hypot3);
-* the generator's binary64 operations are then repeated in its order
-  (numpy's + - * / sqrt round as Python's do, correctly);
-* each rule that decides the shape of the outcome is decided only where it
-  is proved on the row: tangency by bounds on discrim / (a r^2) and on the
-  conditioning far from the threshold (the generator's own `apart` test,
-  or for a miss `gap > Ku cond`), the `exact` flag ruled out by a
-  necessary condition of exactness.sphere_exact (a product of the lab's c
-  that is no number of the precision), no root near 0 or past the
-  precision's largest number (its interval on one side), no merged or
-  close roots (two intervals apart), no input near the ends of binary64's
-  range (where sphere_fast hands the case to the general path).
+* the first (_bounds_stage) rounds the roots once (kernels/rounds_once.py's
+  refined rung and its Ziv test) and only bounds every other operand, in
+  binary64 with its rounding errors counted: the generator's operations,
+  each monotone in those operands, are done from the low ends and from the
+  high ends, and the row settles where both give the same interval ends.
+  A faithful hypot is all it assumes of math.hypot, so its rows are the
+  same under CPython 3.10/3.11's algorithm and 3.12's (which differ);
+* the second (_exact_stage), on the rows the first leaves (far spheres,
+  cases near the threshold of `apart`), rounds every operand once in
+  double-word arithmetic (fast_double_word) where Ziv's test proves it, and
+  repeats the generator's operations on them, hypot as the running
+  Python's (kernels/vector.python_hypot3) — the tangency decision too, as
+  sphere_fast makes it: `apart`, then cond against g0, then the gap.
+
+In both, each rule that decides the shape of the outcome is decided only
+where it is proved on the row: tangency; the `exact` flag, ruled out by a
+necessary condition of exactness.sphere_exact (an intermediate of the lab's
+quadratic or of object space that is no number of the precision); no root
+near 0 or past the precision's largest number (its interval on one side);
+no merged or close roots (two intervals apart); no input outside
+[2**-300, 2**300] (where sphere_fast may hand the case to the general path).
 Everything else is left unsettled.
 """
 from typing import NamedTuple
