@@ -28,11 +28,13 @@ math.hypot's.  Two stages, as Ziv's, each settling only what it proves:
   A faithful hypot is all it assumes of math.hypot, so its rows are the
   same under CPython 3.10/3.11's algorithm and 3.12's (which differ);
 * the second (_exact_stage), on the rows the first leaves (far spheres,
-  cases near the threshold of `apart`), rounds every operand once in
-  double-word arithmetic (fast_double_word) where Ziv's test proves it, and
-  repeats the generator's operations on them, hypot as the running
-  Python's (kernels/vector.python_hypot3) — the tangency decision too, as
-  sphere_fast makes it: `apart`, then cond against g0, then the gap.
+  cases near the threshold of `apart`), works in double-word arithmetic
+  (fast_double_word): the roots again by the chord where the refined rung
+  fails, the normals and r / |w.D| bounded as in the first stage but to
+  about 2**-100, and the tangency decision made as sphere_fast makes it —
+  `apart`, then cond against g0, then the gap — on operands rounded once
+  where Ziv's test proves it, hypot as the running Python's
+  (kernels/vector.python_hypot3).
 
 In both, each rule that decides the shape of the outcome is decided only
 where it is proved on the row: tangency; the `exact` flag, ruled out by a
@@ -430,9 +432,22 @@ def _columns(P, D, C, r, normalize, grade, offset):
     return FastColumns(expected, outcomes, settled)
 
 
+def _magnitudes(A):
+    """(low, high): floats bounding |A rounded once| — that value itself where Ziv's test
+    proves it (an exact value, a coordinate far from a rounding boundary), else floats
+    bounding |A| (rounding is monotone)."""
+    lo, hi = dw.span(A)
+    low = np.where((lo <= 0) & (hi >= 0), 0.0, np.minimum(np.abs(lo), np.abs(hi)))
+    high = np.maximum(np.abs(lo), np.abs(hi))
+    value = np.abs(dw.rounded(A))
+    known = ~np.isnan(value)
+    return np.where(known, value, low), np.where(known, value, high)
+
+
 def _exact_stage(P, D, C, r, normalize, narrow, grade):
-    """The second stage: every operand of the intervals rounded once in double-word where
-    Ziv's test proves it, and tangency decided as sphere_fast decides it."""
+    """The second stage: the roots and the operands of the tangency decision (g0, f.Dhat,
+    1 + h/r) rounded once in double-word where Ziv's test proves it, the normals and
+    r / |w.D| bounded in double-word (the first stage's argument, at about 2**-100)."""
     n = len(r)
     Pc, Dc, Cc = P, D, C
     # ---- the exact quantities, in the scaled problem of rounds_once (f, r by 2**-s, D by
@@ -487,12 +502,12 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
             along = dw.times(chord, d[i])
             w = dw.add(line[i], along if sign > 0 else dw.neg(along))
             zero = (w[0] == 0) & (w[1] == 0) & (w[2] == 0)
-            normal.append(np.where(zero, 0.0, dw.rounded(dw.div(w, rs_problem))) + 0.0)
+            normal.append(_magnitudes(dw.div(w, rs_problem)))
         normals.append(normal)
     t1, t2 = t_values[0] + 0.0, t_values[1] + 0.0
     # r / |w.D| = r / sqrt(Q), times |D| for the unit direction (SphereConditioning's ratio)
     numerator = tuple(np.where(normalize, u, w) for u, w in zip(dw.times(norm_D, problem.r), rs_problem))
-    ratio = dw.rounded(dw.div(numerator, dw.sqrt(Q)))
+    ratio = _magnitudes(dw.div(numerator, dw.sqrt(Q)))
 
     # ---- tangency, as sphere_fast decides it: every operand rounded once where proved,
     # then its binary64 operations.  `apart` first; where it fails, the conditioning
@@ -530,20 +545,27 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     T1, T2 = np.abs(t1), np.abs(t2)
     Du_max = np.maximum(np.maximum(Du[0], Du[1]), Du[2])
     finite_products = np.maximum(T1, T2) * Du_max < np.inf
-    intervals = []
+    # the normals and r / |w.D| enter only through the intervals, each operation monotone in
+    # them: their bounds, low ends and high ends, give the interval where both agree
+    intervals, agree = [], np.ones(n, bool)
     for t, T, nn in ((t1, T1, normals[0]), (t2, T2, normals[1])):
-        X = ratio * (((np.abs(nn[0]) * (PC[0] + T * Du[0] * down)
-                       + np.abs(nn[1]) * (PC[1] + T * Du[1] * down))
-                      + np.abs(nn[2]) * (PC[2] + T * Du[2] * down)) + rs)
-        h = Ku * X * up_half + ulp_at(t, grade)
-        intervals.append((np.nextafter(t - h, -np.inf), np.nextafter(t + h, np.inf)))
+        half = []
+        for end in (0, 1):
+            X = ratio[end] * (((nn[0][end] * (PC[0] + T * Du[0] * down)
+                                + nn[1][end] * (PC[1] + T * Du[1] * down))
+                               + nn[2][end] * (PC[2] + T * Du[2] * down)) + rs)
+            half.append(Ku * X * up_half + ulp_at(t, grade))
+        lo, hi, same = widen_bounds(t, *half)
+        intervals.append((lo, hi))
+        agree &= same
     (lo1, hi1), (lo2, hi2) = intervals
     in1, in2 = (lo1 >= 0) & (hi1 <= top), (lo2 >= 0) & (hi2 <= top)
     out1, out2 = (hi1 < 0) | (lo1 > top), (hi2 < 0) | (lo2 > top)
     overlap = np.where(lo2 < lo1, hi2 >= lo1, hi1 >= lo2)
     finite = np.isfinite(t1) & np.isfinite(t2) & (np.abs(t1) < 2.0 ** 1000) & \
         (np.abs(t2) < 2.0 ** 1000) & (t1 != 0) & (t2 != 0) & (t1 < t2)
-    for x in (*normals[0], *normals[1], ratio, lo1, hi1, lo2, hi2):
+    finite &= agree
+    for x in (*(b for nn in normals for ends in nn for b in ends), *ratio, lo1, hi1, lo2, hi2):
         finite &= ~np.isnan(x)
     hits_settled = (hit & off & finite & finite_products
                     & (in1 | out1) & (in2 | out2) & ~(in1 & in2 & overlap))
