@@ -11,6 +11,7 @@ tiny scales, directions along an axis or with a tiny component.  The array
 versions of the generator's scalar rules (ulp, ulp32, math.hypot,
 tolerance.unit_direction) are tied to them.
 """
+import json
 import math
 import random
 
@@ -19,10 +20,12 @@ import pytest
 
 from conformance.bulk import columns, fast_sphere
 from conformance.bulk.kernels.vector import python_hypot3
-from conformance.generator import fresh
+from conformance.generator import catalog, fresh
+from conformance.generator.flat import line
 from conformance.generator.sphere import sphere_case
+from conformance.generator.trees import decimal_tree
 from conformance.generator.tolerance import unit_direction
-from conformance.precision import BINARY32, is_binary32, ulp32
+from conformance.precision import BINARY32, is_binary32, to_binary32, ulp32
 from conformance.suite import Case
 
 SEED = 20261224
@@ -114,10 +117,6 @@ def _case(P, D, C, r, normalize):
     """The exact generator's record of one input, as from_cases reads it."""
     made = sphere_case("adversarial", "", P, D, normalize, C, r)
     made = {"id": "sphere/adversarial/s0-1", **made}
-    from conformance.generator import catalog
-    from conformance.generator.flat import line
-    from conformance.generator.trees import decimal_tree
-    import json
     document = {**made, "input": decimal_tree(made["input"]),
                 "expected": decimal_tree(made["expected"]),
                 "results": json.loads(json.dumps(made["results"], allow_nan=False))}
@@ -176,8 +175,8 @@ def test_adversarial_rows_are_unsettled_or_the_generators(precision):
     rows = []
     for P, D, C, r, normalize in _adversarial(rand):
         if precision == "binary32":
-            P, D, C = ([BINARY32_round(x) for x in v] for v in (P, D, C))
-            r = BINARY32_round(r)
+            P, D, C = ([_binary32(x) for x in v] for v in (P, D, C))
+            r = _binary32(r)
             if not all(math.isfinite(x) and x == x for x in (*P, *D, *C, r)) or r <= 0 \
                     or not any(D):
                 continue
@@ -205,8 +204,8 @@ def test_adversarial_rows_are_unsettled_or_the_generators(precision):
     assert fast.settled.any() and not fast.settled.all()
 
 
-def BINARY32_round(x):
-    from conformance.precision import to_binary32
+def _binary32(x):
+    """x rounded to binary32, inf past its range."""
     try:
         return to_binary32(x)
     except OverflowError:
@@ -263,7 +262,6 @@ def test_the_exact_rung_is_the_generators_and_the_references():
     from reference.vector import Vec3
     from conformance.bulk.kernels import rounds_once
     from conformance.generator.exact import Value
-    from conformance.precision import to_binary32
     rand = random.Random("exact rung")
     checked = 0
     for _ in range(1500):
@@ -321,3 +319,50 @@ def test_slices_change_nothing(drawn):
     P[chunks.CHUNK + 7, 0] = 0.1                         # no binary32 number
     with pytest.raises(ValueError, match=f"row {chunks.CHUNK + 7} is not"):
         fast_sphere.columns(P, *rest, "binary32")
+
+
+def _vector_norm_312(values):
+    """CPython 3.12's vector_norm (Modules/mathmodule.c) transcribed, for positive finite
+    values with the largest normal: dl_mul's fma as an exact product rounded once
+    (Fraction's float() is correctly rounded)."""
+    from fractions import Fraction
+
+    def dl_mul(x, y):
+        z = x * y
+        return z, float(Fraction(x) * Fraction(y) - Fraction(z))
+
+    big = max(values)
+    if big == 0:
+        return big
+    scale = math.ldexp(1.0, -math.frexp(big)[1])
+    csum, frac1, frac2 = 1.0, 0.0, 0.0
+    for x in values:
+        hi, lo = dl_mul(x * scale, x * scale)
+        total = csum + hi
+        frac2 += (csum - total) + hi
+        csum = total
+        frac1 += lo
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
+    hi, lo = dl_mul(-h, h)
+    total = csum + hi
+    frac2 += (csum - total) + hi
+    csum = total
+    frac1 += lo
+    x = csum - 1.0 + (frac1 + frac2)
+    h += x / (2.0 * h)
+    return h / scale
+
+
+def test_the_hypot_of_python_3_12_is_its_transcription(monkeypatch):
+    """vector.python_hypot3's branch for Python 3.12 and later (fma squares, two
+    accumulators) gives the transcription of CPython 3.12's C code, on any Python; on
+    3.10 and 3.11 the running math.hypot is the other branch's (tested above)."""
+    import types
+    from conformance.bulk.kernels import vector
+    rand = random.Random("hypot 3.12")
+    vectors = [[abs(rand.uniform(-1, 1)) * 2.0 ** rand.randint(-40, 40) for _ in range(3)]
+               for _ in range(3000)] + [[1.0, 0.0, 0.0], [3.0, 4.0, 12.0], [1e-9, 1.0, 1e-9]]
+    V = np.array(vectors)
+    monkeypatch.setattr(vector, "sys", types.SimpleNamespace(version_info=(3, 12)))
+    got = vector.python_hypot3(V[:, 0], V[:, 1], V[:, 2])
+    assert (got == np.array([_vector_norm_312(v) for v in vectors])).all()
