@@ -149,7 +149,7 @@ def _columns(P, D, N, d, normalize, grade, offset):
     if grade is BINARY32:
         not_exact |= t.astype(np.float32).astype(np.float64) != t
     settled = (ok & known & (inside | outside) & not_exact & (t != 0) & np.isfinite(t)
-               & (np.abs(t) < 2.0 ** 1000) & (np.abs(eL - eD) < 1000)
+               & (np.abs(t) < 2.0 ** 1000) & (np.abs(eL - eD) < 1000) & (np.abs(eL) < 1000)
                & (np.abs(eN) < 1000) & (np.abs(eN + eD) < 1000))
     for x in (*aX_hi, am_hi, half[1]):
         settled &= np.isfinite(x)
