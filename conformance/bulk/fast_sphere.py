@@ -116,7 +116,7 @@ def ulp(x):
 def ulp32(x):
     """precision.ulp32 of finite x, per row (tests/test_bulk_fast_sphere.py ties the two)."""
     e = np.frexp(np.abs(x))[1]
-    return np.where(x == 0, 2.0 ** -149, np.ldexp(1.0, np.maximum(e - 24, -149)))
+    return np.where(x == 0, 2.0 ** -149, pow2(np.clip(e - 24, -149, 1000), np.float64))
 
 
 def unit_direction(D0, D1, D2):
