@@ -135,3 +135,28 @@ def test_adversarial_rows_are_unsettled_or_the_generators(precision):
     exact = np.array(["exact" in case.flags for case in cases])
     assert exact.any() and not fast.settled[exact].any()
     assert 0 < settled < 1
+
+
+def test_settled_rows_and_the_generators_rebuilds_are_the_whole():
+    """The fast columns with the exact generator's columns of the rows they leave (the
+    origin on the plane: t = 0) are columns.from_cases of every case, bit for bit."""
+    from conformance.bulk.fast_sphere import with_exact
+    inputs, cases = [], []
+    for family in ("plane/random", "plane/origin-on-plane"):
+        record = fresh.FRESH[family]
+        inputs += [fresh.spec(record, SEED, s).inputs for s in range(1, 201)]
+        cases += [fresh.case_object(record, SEED, s) for s in range(1, 201)]
+    order = random.Random("mixed").sample(range(len(inputs)), len(inputs))
+    inputs, cases = [inputs[i] for i in order], [cases[i] for i in order]
+    fast = fast_plane.columns(*_arrays(inputs), "binary64")
+    rows = np.flatnonzero(~fast.settled)
+    assert 0 < len(rows) < len(inputs)
+    serials = np.arange(len(cases)) + 1
+    exact = columns.from_cases("plane/mixed", SEED, serials[rows], [cases[i] for i in rows],
+                               "binary64")
+    expected, outcomes = with_exact(fast, exact, rows)
+    whole = columns.from_cases("plane/mixed", SEED, serials, cases, "binary64")
+    for mine, theirs in ((expected, whole.expected), (outcomes, whole.outcomes)):
+        assert set(mine) == set(theirs)
+        for name in theirs:
+            assert len(mine[name]) == len(theirs[name]) and _same(mine[name], theirs[name]).all()

@@ -366,3 +366,29 @@ def test_the_hypot_of_python_3_12_is_its_transcription(monkeypatch):
     monkeypatch.setattr(vector, "sys", types.SimpleNamespace(version_info=(3, 12)))
     got = vector.python_hypot3(V[:, 0], V[:, 1], V[:, 2])
     assert (got == np.array([_vector_norm_312(v) for v in vectors])).all()
+
+
+@pytest.mark.parametrize("family", ["sphere/grazing", "sphere/far-sphere"])
+def test_settled_rows_and_the_generators_rebuilds_are_the_whole(drawn, family):
+    """The fast columns with the exact generator's columns of the rows they leave are
+    columns.from_cases of every case, bit for bit (fast_sphere.with_exact)."""
+    inputs, cases = drawn[family]
+    inputs, cases = inputs[:600], cases[:600]
+    for precision in ("binary64", "binary32"):
+        keep = np.arange(len(inputs)) if precision == "binary64" else np.array(
+            [i for i, x in enumerate(inputs)
+             if all(is_binary32(v) for v in (*x["P"], *x["D"], *x["C"], x["r"]))])
+        chosen, made = [inputs[i] for i in keep], [cases[i] for i in keep]
+        fast = fast_sphere.columns(*_arrays(chosen), precision)
+        rows = np.flatnonzero(~fast.settled)
+        assert 0 < len(rows) < len(chosen)
+        exact = columns.from_cases(family, SEED, keep[rows] + 1, [made[i] for i in rows],
+                                   precision)
+        expected, outcomes = fast_sphere.with_exact(fast, exact, rows)
+        whole = columns.from_cases(family, SEED, keep + 1, made, precision)
+        for mine, theirs in ((expected, whole.expected), (outcomes, whole.outcomes)):
+            assert set(mine) == set(theirs)
+            for name in theirs:
+                assert len(mine[name]) == len(theirs[name]) and _same(mine[name], theirs[name]).all(), name
+    with pytest.raises(ValueError, match="unsettled rows"):
+        fast_sphere.with_exact(fast, exact, rows[1:])

@@ -572,3 +572,33 @@ def _exact_stage(P, D, C, r, normalize, narrow, grade):
     settled = (hits_settled | (miss & off)) & np.isfinite(length) & (np.abs(eS - eD) < 1000)
     return Stage(settled, hit, t1, t2, lo1, hi1, lo2, hi2, in1, in2)
 
+
+
+def with_exact(fast, exact, rows):
+    """(expected, outcomes): the columns of all the cases of `fast` (a FastColumns of either
+    operation's fast path), its
+    settled rows as they are and the others from `exact` — the exact generator's columns
+    (columns.from_cases, or a Columns' expected and outcomes) of the cases at `rows`, the
+    unsettled rows in order — laid out as from_cases lays out the whole: outcome rows
+    grouped by case, in case order, `case` numbering the whole."""
+    rows = np.asarray(rows, dtype=np.int64)
+    if not np.array_equal(rows, np.flatnonzero(~fast.settled)):
+        raise ValueError("rows must be the unsettled rows of the fast columns, in order")
+    expected_exact, outcomes_exact = (exact.expected, exact.outcomes) \
+        if hasattr(exact, "expected") else exact
+    expected = {}
+    for name, column in fast.expected.items():
+        whole = column.copy()
+        whole[rows] = expected_exact[name]
+        expected[name] = whole
+    # one row per settled case, then the exact ones; a stable sort by case puts each case's
+    # outcomes together in their ranks' order
+    mine = np.flatnonzero(fast.settled)
+    case = np.concatenate([mine, rows[outcomes_exact["case"]]])
+    order = np.argsort(case, kind="stable")
+    outcomes = {}
+    for name, column in fast.outcomes.items():
+        joined = np.concatenate([column[mine], outcomes_exact[name]])[order]
+        outcomes[name] = joined
+    outcomes["case"] = case[order]
+    return expected, outcomes
