@@ -392,3 +392,29 @@ def test_settled_rows_and_the_generators_rebuilds_are_the_whole(drawn, family):
                 assert len(mine[name]) == len(theirs[name]) and _same(mine[name], theirs[name]).all(), name
     with pytest.raises(ValueError, match="unsettled rows"):
         fast_sphere.with_exact(fast, exact, rows[1:])
+
+
+def test_exactness_is_ruled_out_only_where_the_generator_finds_none():
+    """fast_sphere.exact_ruled_out is a necessary condition of exactness.sphere_exact: on
+    small integers and halves (where exact cases are common) and random values, no row it
+    rules out is exact, and exact rows exist among those it keeps."""
+    from conformance.generator.exactness import sphere_exact
+    from conformance.precision import BY_NAME
+    rand = random.Random("exactness")
+    rows = []
+    for _ in range(1500):
+        pick = (lambda: rand.choice([-4, -3, -2, -1, -0.5, 0, 0.5, 1, 2, 3, 4])) \
+            if rand.random() < 0.8 else (lambda: to_binary32(rand.uniform(-4, 4)))
+        D = [float(pick()) for _ in range(3)]
+        if not any(D):
+            D[0] = 1.0
+        rows.append(([float(pick()) for _ in range(3)], D, [float(pick()) for _ in range(3)],
+                     float(rand.choice([0.5, 1, 2, 3, 4, 5])), rand.random() < 0.5))
+    P, D, C = (tuple(np.array([row[k][i] for row in rows]) for i in range(3)) for k in range(3))
+    r = np.array([row[3] for row in rows])
+    for precision in ("binary64", "binary32"):
+        out = fast_sphere.exact_ruled_out(P, D, C, r, BY_NAME[precision], np.ones(len(rows), bool))
+        exact = np.array([sphere_exact(*row[:2], row[2], row[3], row[4], BY_NAME[precision])
+                          for row in rows])
+        assert not (out & exact).any()
+        assert exact.any() and out.any()

@@ -128,7 +128,7 @@ def unit_direction(D0, D1, D2):
     return length, D0 / length, D1 / length, D2 / length
 
 
-def _exact_ruled_out(P, D, C, r, precision, rows):
+def exact_ruled_out(P, D, C, r, precision, rows):
     """`rows` where the case is certainly not `exact` at the precision (below): the test of
     o = (P - C) / r first, which rules out nearly every case, then the rest on the rows
     it leaves."""
@@ -389,7 +389,7 @@ def _columns(P, D, C, r, normalize, grade, offset):
     # D below 2**-400 of the largest, unless 0)
     for x in D:
         ok &= (x == 0) | (np.abs(x) >= big_d * 2.0 ** -400)
-    ok &= _exact_ruled_out(P, D, C, r, grade, ok)
+    ok &= exact_ruled_out(P, D, C, r, grade, ok)
 
     # Two stages, as Ziv's: bounds in binary64 first, then, on the rows they leave,
     # double-word values rounded once; each settles only what it proves.
