@@ -80,6 +80,11 @@ def in_chunks(compute, arrays, grade, n, operation):
         return (*(got.expected[k] for k in expected), *(got.outcomes[k] for k in outcomes),
                 got.settled)
 
+    if n <= chunks.CHUNK:        # one slice: the arrays as computed, no copies
+        with np.errstate(all="ignore"):
+            got = compute(*arrays, grade, 0)
+        got.outcomes["case"] = np.arange(n, dtype=np.int64)
+        return got
     out = chunks.evaluate(work, n, arrays, (grade,), kinds)
     got = FastColumns(dict(zip(expected, out)), dict(zip(outcomes, out[len(expected):-1])),
                       out[-1])
