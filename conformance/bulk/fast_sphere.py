@@ -340,17 +340,21 @@ def _bounds_stage(P, D, C, r, normalize, narrow, grade):
     known = hit & apart & np.isfinite(t1) & np.isfinite(t2) & (t1 != 0) & (t2 != 0) & (t1 < t2) \
         & (np.abs(t1) < 2.0 ** 1000) & (np.abs(t2) < 2.0 ** 1000) & (rel < 2.0 ** -10) \
         & (np.abs(eS - eD) < 1000)
+    # the largest |f_i| and |f_i's error|; |D_i| < 1 (D is scaled by 2**-e)
+    f_big = np.maximum(np.maximum(np.abs(f[0]), np.abs(f[1])), np.abs(f[2]))
+    fe_big = np.maximum(np.maximum(np.abs(fe[0]), np.abs(fe[1])), np.abs(fe[2]))
     for (hi, lo, bound), t in zip(scaled, (t1, t2)):
-        # the normal (f + tau D) / r, each coordinate within n_err
+        # the normal (f + tau D) / r: w_i = f_i + hi D_i, two roundings, is within
+        # |fe_i| + |D_i| (|lo| + bound) + u (|hi D_i| + |w_i|) of f + tau D — below w_err for
+        # every i — and the quotient by r rounds once more (u |n_i|, the eps term)
+        w_err = (fe_big + (np.abs(lo) + bound) + eps * (f_big + 2 * np.abs(hi))) * dw.ROOM
+        n_err = w_err / rs_p * dw.ROOM
         n_lo, n_hi = [], []
         for i in range(3):
-            x = hi * d[i]
-            w = f[i] + x
-            w_err = np.abs(fe[i]) + np.abs(d[i]) * (np.abs(lo) + bound) + eps * (np.abs(x) + np.abs(w))
-            normal = np.abs(w / rs_p)
-            n_err = w_err / rs_p * dw.ROOM + eps * normal
-            n_lo.append(np.maximum(normal - n_err * dw.ROOM, 0) * (1 - eps))
-            n_hi.append((normal + n_err * dw.ROOM) * (1 + eps))
+            normal = np.abs((f[i] + hi * d[i]) / rs_p)
+            room = n_err + eps * normal
+            n_lo.append(np.maximum(normal - room, 0))
+            n_hi.append(normal + room)
         T = np.abs(t)
         X = []
         for ratio_b, nb, Du in ((ratio_lo, n_lo, Du_lo), (ratio_hi, n_hi, Du_hi)):
