@@ -75,18 +75,21 @@ def test_the_readme_and_makefile_say_how_many_cases_each_run_checks():
 @pytest.mark.parametrize("family", ["sphere/random", "scene/room"])
 def test_unsettled_rows_are_rebuilt_exactly(family, monkeypatch):
     """A stand-in fast path: the exact columns with every unsettled row's values spoiled and
-    its outcomes dropped; settled_columns must give back the exact columns."""
+    its outcomes dropped (a row with flags of its own is never settled: a settled row's
+    outcome has none); settled_columns must give back the exact columns."""
+    from conformance.bulk.fast_sphere import FastColumns
     serials = np.arange(5, 45)
     exact = draws.exact_columns(family, SEED, serials, "binary64")
-    settled = np.arange(len(serials)) % 3 != 1
+    settled = (np.arange(len(serials)) % 3 != 1) & (exact.flags == 0)
+    assert settled.any() and not settled.all()
 
-    def spoiled(family, seed, serials, precision, inputs):
+    def spoiled(inputs, precision):
         assert all(np.array_equal(inputs[n], exact.inputs[n]) for n in inputs)
+        if precision == "binary32":         # the other precision: settled, there is no flag
+            return FastColumns({}, {}, np.ones(len(serials), dtype=bool))
         keep = settled[exact.outcomes["case"]]
-        return dataclasses.replace(
-            exact, inputs={n: np.where(settled, c, c + 1) for n, c in exact.inputs.items()},
-            expected={n: np.where(settled, c, -c - 1) for n, c in exact.expected.items()},
-            outcomes={n: c[keep] for n, c in exact.outcomes.items()}), settled
+        return FastColumns({n: np.where(settled, c, -c - 1) for n, c in exact.expected.items()},
+                           {n: c[keep] for n, c in exact.outcomes.items()}, settled)
 
     monkeypatch.setattr(api, "fast_path", lambda name: spoiled)
     identical(api.draw(family, len(serials), seed=SEED, start=5, fast=True), exact)

@@ -16,17 +16,20 @@ import importlib
 
 import numpy as np
 
+from ..flags import FLAGS
+from ..generator import fresh
 from ..generator.counter import SEEDS, SERIALS
+from ..operations import OPERATIONS
 from . import draws
 from .columns import Columns
 from .draws import BulkError
 
 FAST_PATHS = {"sphere": "fast_sphere", "plane": "fast_plane"}
-"""Operation -> the module of conformance/bulk whose `columns(family, seed, serials,
-precision, inputs)` returns (Columns, settled): the bulk cases' columns computed over arrays
-(`inputs` their draws.inputs), and the boolean mask of the rows it settled with proof; the
-other rows are rebuilt exactly (settled_columns).  The hook the fast path plugs into: a
-module not (yet) present means no fast path."""
+"""Operation -> the module of conformance/bulk whose `of_inputs(inputs, precision)` returns
+the FastColumns of cases given their input columns: their expected and outcome columns
+computed over arrays, and the mask of the rows it settled with proof (the others are
+rebuilt exactly: settled_columns).  The hook a fast path plugs into: a module not present
+means no fast path."""
 
 
 def fast_path(family):
@@ -36,7 +39,7 @@ def fast_path(family):
         return None
     name = f"{__package__}.{module}"
     try:
-        return importlib.import_module(name).columns
+        return importlib.import_module(name).of_inputs
     except ModuleNotFoundError as exc:
         if exc.name != name:        # the module is there, something it imports is not
             raise
@@ -66,9 +69,37 @@ def draw(family, count, seed=0, precision="binary64", start=1, fast=None):
             raise BulkError(f"fast=True: family {family!r} has no fast path (FAST_PATHS: "
                             f"none present for its operation)")
         return draws.exact_columns(family, seed, serials, precision)
-    computed, settled = columns_of(family, seed, serials, precision,
-                                   draws.inputs(family, seed, serials, precision))
+    computed, settled = fast_columns(columns_of, family, seed, serials, precision)
     return settled_columns(computed, settled, precision)
+
+
+def fast_columns(of_inputs, family, seed, serials, precision):
+    """(Columns, settled) of bulk cases `serials` by a fast path's `of_inputs`.  A case's
+    own flags are its outcomes' at both precisions (generator/sphere.py, plane.py), and a
+    settled row's outcome has none: so a row counts as settled where the fast path settles
+    it at `precision` and, if its inputs are binary32 numbers (the case has outcomes at
+    binary32 too), at the other precision; its flags are then the draw's, and
+    binary64-range where an input is no binary32 number."""
+    inputs, drawn_flags = draws.drawn(family, seed, serials, precision)
+    graded = of_inputs(inputs, precision)
+    numbers = [c.name for c in OPERATIONS[family.split("/")[0]].layout.inputs
+               if c.typecode == "d"]
+    narrow = np.ones(len(serials), dtype=bool)
+    with np.errstate(over="ignore"):
+        for name in numbers:
+            narrow &= inputs[name].astype(np.float32).astype(np.float64) == inputs[name]
+    settled = graded.settled.copy()
+    other = "binary32" if precision == "binary64" else "binary64"
+    if narrow.any():
+        rows = np.flatnonzero(narrow)
+        settled[rows] &= of_inputs({k: v[rows] for k, v in inputs.items()}, other).settled
+    names = list(FLAGS)
+    flags = np.full(len(serials), sum(1 << names.index(f) for f in drawn_flags if f in FLAGS),
+                    dtype=np.int64)
+    flags[~narrow] |= 1 << names.index("binary64-range")
+    computed = Columns(family.split("/")[0], family, precision, seed, serials, inputs,
+                       graded.expected, graded.outcomes, fresh.bulk_id, flags)
+    return computed, settled
 
 
 def _whole(name, value, lo, end, what):

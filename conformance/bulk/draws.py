@@ -48,14 +48,23 @@ def inputs(family, seed, serials, precision):
     """{column: array} of bulk cases `serials` of `family` at `seed`: the input columns in
     operations.Layout's names and order (float64 numbers, int64 flags and kinds), drawn over
     arrays by the family's bulk draw."""
+    return drawn(family, seed, serials, precision)[0]
+
+
+def drawn(family, seed, serials, precision):
+    """(the input columns, as `inputs` gives them; the flags the draw gives its cases, a
+    tuple of names — one for every case: a bulk draw's Spec holds arrays of inputs and one
+    tuple of flags)."""
     bulk = bulk_family(family, precision)
     serials = serial_array(serials)
-    parts = []
+    parts, flags = [], set()
     for at in range(0, len(serials), PASS) or [0]:
         chunk = serials[at:at + PASS]
-        drawn = bulk.record.bulk(ArrayBits(seed, chunk)).inputs
-        parts.append(input_columns(bulk.operation, drawn, len(chunk)))
-    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
+        spec = bulk.record.bulk(ArrayBits(seed, chunk))
+        flags.add(tuple(spec.flags))
+        parts.append(input_columns(bulk.operation, spec.inputs, len(chunk)))
+    [flags] = flags
+    return {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}, flags
 
 
 def input_columns(operation, drawn, count):

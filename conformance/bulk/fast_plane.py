@@ -33,6 +33,13 @@ _HITS = ANSWER_KINDS.index("hits")
 _SMALL, _BIG = 2.0 ** -300, 2.0 ** 300
 
 
+def of_inputs(inputs, precision):
+    """`columns` of the plane's input columns (operations.Layout's names)."""
+    vector = lambda name: np.stack([inputs[f"{name}{i}"] for i in range(3)], axis=1)
+    return columns(vector("origin"), vector("direction"), vector("normal"), inputs["distance"],
+                   inputs["normalize"] == 1, precision)
+
+
 def columns(P, D, N, d, normalize, precision):
     """FastColumns of the cases Plane(d[i], N[i]).intersection(Ray(P[i], D[i],
     normalize[i])) at `precision`: P, D, N (n, 3) binary64 arrays (binary32 numbers at

@@ -205,6 +205,13 @@ def _exactness_ruled_out(P, D, C, r, precision):
     return out
 
 
+def of_inputs(inputs, precision):
+    """`columns` of the sphere's input columns (operations.Layout's names)."""
+    vector = lambda name: np.stack([inputs[f"{name}{i}"] for i in range(3)], axis=1)
+    return columns(vector("origin"), vector("direction"), vector("center"), inputs["radius"],
+                   inputs["normalize"] == 1, precision)
+
+
 def columns(P, D, C, r, normalize, precision):
     """FastColumns of the N cases Sphere(C[i], r[i]).intersections(Ray(P[i], D[i],
     normalize[i])) at `precision` ('binary32' or 'binary64'): P, D, C (N, 3) binary64
