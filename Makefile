@@ -174,9 +174,10 @@ calibrate: $(READY) ## stable and lab formulas against the vectors, in units of 
 # Timings differ from run to run, so these write build/ (git-ignored) only;
 # the committed snapshot in spec/figures/numerics/ changes only by publish-report.
 .PHONY: bench sweeps profile report publish-report
-bench: $(READY) ## time and grade every method side by side, and the generator beside its former path; prints each goal, met or missed
+bench: $(READY) ## time and grade every method side by side, the generator beside its former path, and the bulk checker's rates (bench.bulk); prints each goal, met or missed
 	$(PY) -m bench.run
 	$(PY) -m bench.generator --sizes 1000 10000
+	$(PY) -m bench.bulk
 
 sweeps: $(READY) ## error against distance, the far-sphere picture, cost growth
 	$(PY) -m bench.sweeps

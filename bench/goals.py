@@ -197,6 +197,36 @@ def bulk_files(rate, undrawn_rate, line_rate, cases):
     ]
 
 
+BULK_SPHERE_RATE, BULK_OTHER_RATE, BULK_LINE_RATE = 1_000_000, 200_000, 20_000
+BULK_MEMORY = 2 << 30
+"""Issue 20's bounds: fresh sphere cases drawn and graded per second in process, plane and
+scene cases, the line protocol's, and the peak memory of a chunked soak (bytes)."""
+
+
+def bulk(measured, count, files, lines_, memory, small):
+    """The bulk checker's goals as bench.bulk measures them (`measured`: its dict)."""
+    rows = []
+    for name, rate in measured["in_process"].items():
+        sphere = name.startswith("sphere/")
+        what = "exact answers, no fast path" if name.startswith("scene/") else "an array kernel"
+        rows.append(_record(f"bulk in process: {name} cases drawn, answered ({what}) and graded "
+                            f"per second ({count if not name.startswith('scene/') else max(1, count // 1000)} cases)",
+                            rate, ">=", BULK_SPHERE_RATE if sphere else BULK_OTHER_RATE))
+    rows += [
+        _record(f"bulk files: sphere/random cases per second, export + C++ batch client + grade "
+                f"({files} cases)", measured["files"], ">=", BULK_FILES_RATE),
+        _record(f"line protocol at bulk speed: run --soak --bulk against the C++ line driver "
+                f"({lines_} cases)", measured["line_bulk"], ">=", BULK_LINE_RATE),
+        _record(f"line protocol today: run --soak against the same driver ({max(1, lines_ // 10)} "
+                f"cases, for comparison)", measured["line_today"]),
+        _record(f"peak memory (bytes) of a soak of {memory} cases in blocks", measured["memory"],
+                "<", BULK_MEMORY),
+        _record(f"peak memory (bytes) of a soak of {small} cases (for comparison)",
+                measured["memory_small"]),
+    ]
+    return rows
+
+
 def verdict(goal):
     """'met' or 'missed' for a goal with a bound, None for a figure without one.
     A value of None (nothing to measure it on) misses, as does a bound of None
