@@ -254,3 +254,49 @@ def test_every_installed_module_imports_with_the_standard_library_alone(installe
         done = subprocess.run([python, "-m", main, "--help"], capture_output=True, text=True,
                               cwd=installed[2].parent)
         assert done.returncode == 0, done.stderr[-2000:]
+
+
+# -- the bulk extra, as its users meet it ----------------------------------------------
+
+def readme_bulk_example():
+    """The README's bulk example, as a reader copies it."""
+    text = (ROOT / "README.md").read_text()
+    return text.split("<!-- bulk example: tests/test_dist.py runs this block from outside the "
+                      "clone -->\n```python\n", 1)[1].split("```", 1)[0]
+
+
+def _pinned(name):
+    return re.search(rf"^{name}==(\S+)$", (ROOT / "requirements.txt").read_text(), re.M)[0]
+
+
+@pytest.fixture(scope="module")
+def installed_bulk(built, tmp_path_factory):
+    """The python of a fresh venv holding the wheel with its bulk extra and Dr.Jit, installed
+    with no index from wheels pip downloaded first (build/wheels/: the pinned numpy, drjit)."""
+    wheels = ROOT / "build" / "wheels"
+    subprocess.run([sys.executable, "-m", "pip", "download", "--disable-pip-version-check", "-q",
+                    "--only-binary", ":all:", "--dest", str(wheels), _pinned("numpy"),
+                    _pinned("drjit")], check=True)
+    env = tmp_path_factory.mktemp("bulk-venv")
+    venv.create(env, with_pip=False)
+    python = env / "bin" / "python"
+    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
+                    "--find-links", str(wheels), "--disable-pip-version-check", "-q",
+                    f"{built['wheel']}[bulk]", _pinned("drjit")], check=True)
+    return python
+
+
+@pytest.mark.parametrize("cases", [pytest.param(200_000, id="2e5"),
+                                   pytest.param(10 ** 7, id="1e7", marks=pytest.mark.slow)])
+def test_the_readme_bulk_example_grades_numpy_and_drjit_kernels_outside_the_clone(
+        installed_bulk, tmp_path, cases):
+    """The README's lines, run by the wheel installed with its bulk extra, from an empty
+    directory: both kernels pass every case (make test: 2e5 cases; make check-slow: the
+    README's own 10^7)."""
+    code = readme_bulk_example()
+    assert "N = 10**7" in code
+    done = subprocess.run([installed_bulk, "-c", code.replace("N = 10**7", f"N = {cases}")],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=3600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    verdicts = [line for line in done.stdout.splitlines() if line.startswith(("PASS", "FAIL"))]
+    assert verdicts == [f"PASS: {cases} passed, 0 acceptable, 0 failed."] * 2, done.stdout[-3000:]

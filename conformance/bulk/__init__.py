@@ -6,14 +6,15 @@ kernels/ holds the batch evaluators: the reference's equations over arrays
 numpy and compiled with Dr.Jit; the bulk checker's expected values come from
 the rounds-once ones.
 
-draw (api.py) draws a family's bulk cases as columns.Columns.  The package imports
+draw (api.py) draws a family's bulk cases as columns.Columns; grade, fold and merge
+(grade.py) grade answer arrays against them into the runner's Report, or a mergeable State.  The package imports
 without numpy (the runner's `bulk` command and the .npy files need none); its entry
 points say what to install where numpy is missing.
 """
 INSTALL = "pip install 'scenery[bulk]'"
 """What to run where numpy is missing."""
 
-ENTRY_POINTS = {"draw": "api"}
+ENTRY_POINTS = {"draw": "api", "grade": "grade", "fold": "grade", "merge": "grade"}
 """The package's public functions, by the module that defines each: imported when first
 used, so that importing the kernels alone does not import the generator."""
 
