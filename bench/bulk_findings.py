@@ -6,7 +6,8 @@
 
 Every kernel of bench/bulk_kernels.py — the lab's quadratic, the stable formulation and the
 rounds-once one (spec/05, spec/15) at binary32 and binary64, the stable plane — soaked on
-`--count` fresh bulk cases of the random families (conformance/bulk/soak.py: a LocalCluster
+`--count` fresh bulk cases of the random families (the lab's kernels on a tenth of them:
+LAB_SHARE) (conformance/bulk/soak.py: a LocalCluster
 of `--workers` processes, shards of 2^20 serials), each graded exactly.  The JSON keeps,
 per run, the cases, the failures and acceptable answers, the failures per million, and the
 errors in ulps of the answers measured (max, p99, median, as the report gives them); the
@@ -29,6 +30,9 @@ RUNS = (("sphere/random", "binary32", "lab32"), ("sphere/random", "binary32", "s
         ("plane/random", "binary32", "plane32"), ("plane/random", "binary64", "plane64"))
 """(family, precision, kernel of bench.bulk_kernels), in the table's order."""
 SHARD = 1 << 20
+LAB_SHARE = 10
+"""The lab's kernels run on a tenth of the cases: they fail about one case in ten, and each
+failure is graded by the runner itself (its hints in exact arithmetic, about a millisecond)."""
 KERNELS = {"lab": "the lab's quadratic (Dr.Jit)", "stable": "stable (Dr.Jit)",
            "rounded": "rounds once (Dr.Jit)", "plane": "stable plane (numpy)"}
 
@@ -80,7 +84,8 @@ def main(argv=None):
         return 0
     runs = []
     for family, precision, kernel in RUNS:
-        runs.append(run(family, precision, kernel, args.count, args.seed, args.workers))
+        count = args.count // LAB_SHARE if kernel.startswith("lab") else args.count
+        runs.append(run(family, precision, kernel, count, args.seed, args.workers))
         r = runs[-1]
         print(f"{family} {precision} {kernel}: {r['cases']} cases, {r['failed']} failed, "
               f"{r['acceptable']} acceptable, {r['seconds']} s", flush=True)
