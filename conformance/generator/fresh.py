@@ -49,9 +49,8 @@ class FreshError(ValueError):
 
 
 @dataclass(frozen=True)
-class Fresh:
-    """A family that can be drawn fresh: its operation and its record (family.Family),
-    whose FreshDraw draws the case."""
+class _Drawn:
+    """A family with a draw of its own kind (`drawn`: the record's fresh or bulk draw)."""
     operation: str
     record: Family
 
@@ -65,13 +64,23 @@ class Fresh:
 
     @property
     def description(self):
-        """What a fresh draw is (the generated header's family description)."""
-        return self.record.fresh.description
+        """What a draw of this kind is (the generated header's family description)."""
+        return self.drawn.description
 
     @property
     def wide(self):
         """Every case has binary64 inputs: none applies at binary32."""
-        return self.record.fresh.wide
+        return self.drawn.wide
+
+
+@dataclass(frozen=True)
+class Fresh(_Drawn):
+    """A family that can be drawn fresh: its operation and its record (family.Family),
+    whose FreshDraw draws the case."""
+
+    @property
+    def drawn(self):
+        return self.record.fresh
 
     def draw(self, rand):
         """One case's inputs (family.Spec), or None: draw again from the same stream."""
@@ -86,30 +95,14 @@ class Fresh:
 
 
 @dataclass(frozen=True)
-class Bulk:
+class Bulk(_Drawn):
     """A family that has a bulk draw (family.BulkDraw): its cases OPERATION/FAMILY/pSEED-SERIAL
     are built from the Philox4x32-10 words of (seed, serial) (counter.py), so that numpy draws
     a million of them at once (conformance/bulk/draws.py) as this draws one."""
-    operation: str
-    record: Family
 
     @property
-    def family(self):
-        return self.record.name
-
-    @property
-    def name(self):
-        return f"{self.operation}/{self.record.name}"
-
-    @property
-    def description(self):
-        """What a bulk draw is (the generated header's family description)."""
-        return self.record.bulk.description
-
-    @property
-    def wide(self):
-        """Every case has binary64 inputs: none applies at binary32."""
-        return self.record.bulk.wide
+    def drawn(self):
+        return self.record.bulk
 
     def id(self, seed, serial):
         return bulk_id(self.name, seed, serial)

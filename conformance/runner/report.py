@@ -175,7 +175,11 @@ class Report:
         lost += not any(f"tag:{t}" in hints.BY_KEY for t in verdict.tags)
         row.levels[(level, could)] = (n + 1, tags, lost)
         self.folded += 1        # last in the entry: no two compare equal before the verdict
-        entry = (_severity(verdict), -order, self.folded, verdict)
+        self._keep_entry(row, (_severity(verdict), -order, self.folded, verdict))
+
+    def _keep_entry(self, row, entry):
+        """Keep a failure's entry (severity, -order, fold count, Verdict) among the family's
+        worst `keep` (a heap; every one without `keep`)."""
         if self.keep is None:
             row.kept.append(entry)
         elif len(row.kept) < self.keep:
@@ -215,13 +219,7 @@ class Report:
             row.merge(theirs)
             for severity, order, _, verdict in theirs.kept:
                 self.folded += 1
-                entry = (severity, order, self.folded, verdict)
-                if self.keep is None:
-                    row.kept.append(entry)
-                elif len(row.kept) < self.keep:
-                    heapq.heappush(row.kept, entry)
-                else:
-                    heapq.heappushpop(row.kept, entry)
+                self._keep_entry(row, (severity, order, self.folded, verdict))
         if self.kept_verdicts is not None:
             self.kept_verdicts += other.kept_verdicts or []
         self.ulps_all.merge(other.ulps_all)
