@@ -23,10 +23,10 @@ not), and its magnitudes within [2**-300, 2**300] (or 0).
 import numpy as np
 
 from . import fast_double_word as dw
-from .fast_sphere import FastColumns, in_chunks, ulp, ulp32, widen_bounds
+from .fast_sphere import FastColumns, checked, in_chunks, ulp, ulp32, widen_bounds
 from ..generator.tolerance import K
 from ..operations import ANSWER_KINDS, NO_HIT
-from ..precision import BINARY32, BY_NAME
+from ..precision import BINARY32
 from .kernels.vector import pow2
 
 _HITS = ANSWER_KINDS.index("hits")
@@ -44,21 +44,8 @@ def columns(P, D, N, d, normalize, precision):
     """FastColumns of the cases Plane(d[i], N[i]).intersection(Ray(P[i], D[i],
     normalize[i])) at `precision`: P, D, N (n, 3) binary64 arrays (binary32 numbers at
     binary32), d (n,), normalize (n,) bools."""
-    if precision not in BY_NAME:
-        raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
-    grade = BY_NAME[precision]
-    P, D, N = (np.asarray(v, np.float64) for v in (P, D, N))
-    d = np.asarray(d, np.float64)
-    normalize = np.asarray(normalize)
-    n = len(d)
-    for name, v in (("P", P), ("D", D), ("N", N)):
-        if v.shape != (n, 3):
-            raise ValueError(f"{name} must have shape ({n}, 3), got {v.shape}")
-    if d.shape != (n,):
-        raise ValueError(f"d must have shape (n,), got {d.shape}")
-    if normalize.shape != (n,) or normalize.dtype != bool:
-        raise ValueError(f"normalize must be an ({n},) array of bools")
-    return in_chunks(_columns, (P, D, N, d, normalize), grade, n, "plane")
+    grade, arrays = checked(precision, {"P": P, "D": D, "N": N}, "d", d, normalize)
+    return in_chunks(_columns, arrays, grade, len(arrays[-1]), "plane")
 
 
 def _exponent(values):

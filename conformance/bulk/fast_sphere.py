@@ -216,21 +216,30 @@ def columns(P, D, C, r, normalize, precision):
     """FastColumns of the N cases Sphere(C[i], r[i]).intersections(Ray(P[i], D[i],
     normalize[i])) at `precision` ('binary32' or 'binary64'): P, D, C (N, 3) binary64
     arrays (binary32 numbers at binary32), r (N,), normalize (N,) bools."""
+    grade, arrays = checked(precision, {"P": P, "D": D, "C": C}, "r", r, normalize)
+    return in_chunks(_columns, arrays, grade, len(arrays[-1]), "sphere")
+
+
+def checked(precision, vectors, name, numbers, normalize):
+    """(the precision graded, the arrays: `vectors` {name: (n, 3)}, `numbers` (n,) and
+    `normalize` (n,) bools, as binary64 arrays) for a fast path's `columns`, or ValueError
+    naming the argument that has another shape or type."""
     if precision not in BY_NAME:
         raise ValueError(f"precision must be 'binary32' or 'binary64', not {precision!r}")
-    grade = BY_NAME[precision]
-    P, D, C = (np.asarray(v, np.float64) for v in (P, D, C))
-    r = np.asarray(r, np.float64)
+    numbers = np.asarray(numbers, np.float64)
     normalize = np.asarray(normalize)
-    n = len(r)
-    for name, v in (("P", P), ("D", D), ("C", C)):
+    n = len(numbers)
+    arrays = []
+    for key, v in vectors.items():
+        v = np.asarray(v, np.float64)
         if v.shape != (n, 3):
-            raise ValueError(f"{name} must have shape ({n}, 3), got {v.shape}")
-    if r.shape != (n,):
-        raise ValueError(f"r must have shape (N,), got {r.shape}")
+            raise ValueError(f"{key} must have shape ({n}, 3), got {v.shape}")
+        arrays.append(v)
+    if numbers.shape != (n,):
+        raise ValueError(f"{name} must have shape (N,), got {numbers.shape}")
     if normalize.shape != (n,) or normalize.dtype != bool:
         raise ValueError(f"normalize must be an ({n},) array of bools")
-    return in_chunks(_columns, (P, D, C, r, normalize), grade, n, "sphere")
+    return BY_NAME[precision], (*arrays, numbers, normalize)
 
 
 class Stage(NamedTuple):
