@@ -66,6 +66,7 @@ def smoke(tmp_path_factory):
     return result, console.getvalue(), out
 
 
+@pytest.mark.slow    # the benchmark's smoke run: make check-slow (make runs the benchmark itself)
 def test_benchmark_smoke(smoke):
     result, console, out = smoke
     names = {m["name"] for m in result["methods"]}
@@ -82,6 +83,7 @@ def test_benchmark_smoke(smoke):
     assert json.loads((out / "results.json").read_text())["methods"]
 
 
+@pytest.mark.slow    # the benchmark's smoke run: make check-slow (make runs the benchmark itself)
 def test_goals_are_marked_met_or_missed(smoke):
     """Every goal with a bound is met or missed by the number printed beside it,
     in the console as in the summary of `make` (one definition: bench.goals)."""
@@ -100,6 +102,7 @@ def test_goals_are_marked_met_or_missed(smoke):
     assert goals.verdict(dict(wrong, value=None)) == "missed"
 
 
+@pytest.mark.slow    # the benchmark's smoke run: make check-slow (make runs the benchmark itself)
 def test_summary_marks_the_same_goals(smoke, monkeypatch, capsys):
     from tools import summary
     result, _, out = smoke
@@ -110,6 +113,7 @@ def test_summary_marks_the_same_goals(smoke, monkeypatch, capsys):
         assert line in printed
 
 
+@pytest.mark.slow    # the benchmark's smoke run: make check-slow (make runs the benchmark itself)
 def test_console_shows_no_nonsense(smoke):
     """No nan or inf in the console's tables."""
     _, console, _ = smoke
@@ -137,6 +141,7 @@ def test_a_root_at_zero_is_no_infinite_error():
     assert numbers and all(np.isfinite(numbers))
 
 
+@pytest.mark.slow    # the benchmark's smoke run: make check-slow (make runs the benchmark itself)
 def test_report_renders_from_a_smoke_run(smoke, tmp_path):
     from bench.report import figures
     from bench.report.__main__ import main as report

@@ -9,6 +9,7 @@ pytest.importorskip("numpy")
 from bench import bulk, goals          # noqa: E402
 
 
+@pytest.mark.slow    # a benchmark run: make check-slow (make runs the benchmark itself)
 def test_a_tiny_run_prints_every_goal_met_or_missed(tmp_path, capsys):
     out = tmp_path / "bulk.json"
     assert bulk.main(["--count", "3000", "--files", "500", "--lines", "300", "--memory", "3000",
