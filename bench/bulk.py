@@ -57,15 +57,17 @@ def in_process(family, precision, kernel, count, seed=0):
 
 
 def line_soak(family, count, seed, driver, bulk):
-    """Cases per second of `run --soak` (with --bulk or not) against the C++ line driver."""
+    """(cases per second, exit status) of `run --soak` (with --bulk or not) against the C++ line
+    driver, its start included; no rate (None) unless every case passed."""
     extra = ["--bulk"] if bulk else []
     start = time.perf_counter()
     done = subprocess.run([sys.executable, "-m", "conformance", "run", "--soak", str(count), *extra,
                            "--seed", str(seed), "--family", family, "--precision", "binary32",
                            "--", str(driver)], cwd=ROOT, capture_output=True, text=True)
     seconds = time.perf_counter() - start
-    if done.returncode:
+    if done.returncode:         # no rate for a run that did not pass: the goal is missed
         print(done.stdout[-2000:] + done.stderr[-2000:])
+        return None, done.returncode
     return count / seconds, done.returncode
 
 

@@ -75,3 +75,51 @@ def test_bad_usage_says_what_to_do(tmp_path):
         done = subprocess.run([PY, "-m", "conformance", "run", *args, "--precision", "binary64",
                                "--", "true"], cwd=ROOT, capture_output=True, text=True, timeout=60)
         assert done.returncode == 2 and said in done.stderr, (args, done.stderr)
+
+
+def test_unanswered_cases_are_counted_whole_across_blocks_and_old_blocks_are_drawn_again():
+    """A command that answers every other case and reads all its input first: the report
+    counts every unanswered case (not the examples), and the blocks whose columns were let
+    go (KEPT_BLOCKS) are drawn again to grade their answers, as the first draw."""
+    from conformance.bulk import line_soak
+    from conformance.clients.python.adapter import answer
+    source = line_soak.BulkLines(100, 5, ["sphere/random"], "binary64", block=4)
+    text = "".join(source.chunks())
+    assert sum(b.columns is None for b in source.pending.values()) == 25 - line_soak.KEPT_BLOCKS
+    lines = [answer(line) for line in text.splitlines()[1:]]
+    for number, reply in enumerate(lines[::2], 1):
+        source.read_line(number, reply)
+    source.read_line(99, lines[0])                      # twice more: said once
+    source.read_line(100, lines[0])
+    source.finish()
+    report = source.state.render()
+    row = report.families["sphere/random"]
+    assert row.unanswered == 50 and row.passed == 50
+    assert source.state.output.unanswered.count == 50
+    assert source.state.output.duplicated.count == 1
+
+
+def test_an_interrupted_soak_grades_what_was_answered_and_counts_no_unanswered():
+    from conformance.bulk import line_soak
+    from conformance.clients.python.adapter import answer
+    source = line_soak.BulkLines(40, 5, ["plane/random"], "binary64", block=16)
+    text = "".join(source.chunks())
+    for number, line in enumerate(text.splitlines()[1:10], 1):
+        source.read_line(number, answer(line))
+    source.finish(interrupted=True)
+    row = source.state.render().families["plane/random"]
+    assert row.passed == 9 and row.unanswered == 0 and source.state.output.unanswered.count == 0
+
+
+def test_bulk_soak_takes_its_own_options_from_the_command_line(tmp_path):
+    """`scenery bulk soak --family ...` reaches bulk/soak.py's parser whole (argparse would
+    otherwise refuse its options)."""
+    done = subprocess.run([PY, "-m", "conformance", "bulk", "soak", "--family", "plane/random",
+                           "--count", "50", "--seed", "3", "--kernel",
+                           "bench.bulk_kernels:plane64", "--workers", "0", "--quiet"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert "PASS: 50 passed" in done.stdout
+    done = subprocess.run([PY, "-m", "conformance", "bulk", "soak", "--help"], cwd=ROOT,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and "--kernel" in done.stdout and "--scheduler" in done.stdout

@@ -87,7 +87,8 @@ def fast_columns(of_inputs, family, seed, serials, precision):
     narrow = np.ones(len(serials), dtype=bool)
     with np.errstate(over="ignore"):
         for name in numbers:
-            narrow &= inputs[name].astype(np.float32).astype(np.float64) == inputs[name]
+            x = inputs[name]        # a binary32 number (inf is none: is_binary32)
+            narrow &= np.isfinite(x) & (x.astype(np.float32).astype(np.float64) == x)
     settled = graded.settled.copy()
     other = "binary32" if precision == "binary64" else "binary64"
     if narrow.any():

@@ -18,6 +18,7 @@ from ..runner.junit import junit_xml
 from ..generator import fresh
 from ..precision import NAMES as PRECISIONS
 
+from ..runner.session import KEPT
 from . import INSTALL
 
 
@@ -104,15 +105,22 @@ def main(args, prog):
     except ImportError:
         return _usage(f"'{prog} bulk' needs numpy: {INSTALL}")
     from .files import BulkFileError
-    if args.bulk_command == "soak":
-        from .soak import soak_main
-        return soak_main(args.soak_args)
     try:
         if args.bulk_command == "export":
             return export(args, prog)
         return grade_command(args, prog)
     except (BulkFileError, FileExistsError) as exc:
         return _usage(exc)
+
+
+def soak(argv, prog):
+    """`bulk soak ARGS`: conformance/bulk/soak.py's own command line (needs numpy)."""
+    try:
+        import numpy  # noqa: F401  (only to say what is missing before anything runs)
+    except ImportError:
+        return _usage(f"'{prog} bulk soak' needs numpy: {INSTALL}")
+    from .soak import soak_main
+    return soak_main(argv)
 
 
 def _usage(message):
@@ -134,12 +142,13 @@ def draw(family, seed, serials, precision):
     return fresh_columns(family, seed, serials, precision)
 
 
-def grade(columns, answers):
+def grade(columns, answers, keep=None):
     """The runner's Report (conformance/runner/report.py) of `answers` ({name: array},
-    operations.answer_columns' names) to `columns`, graded on arrays (grade.grade)."""
+    operations.answer_columns' names) to `columns`, graded on arrays (grade.grade; `keep`:
+    the failures kept per family, None every one)."""
     from .grade import grade as graded
     from .. import __version__
-    return graded(columns, answers, source=f"{len(columns)} cases of {columns.family} "
+    return graded(columns, answers, keep=keep, source=f"{len(columns)} cases of {columns.family} "
                   f"(seed {columns.seed}) in bulk files, suite {__version__}")
 
 
@@ -177,7 +186,7 @@ def grade_command(args, prog):
     from . import files
     columns = files.read(args.export_dir)
     answers = files.read_answers(args.answers_dir, columns)
-    report = grade(columns, answers)
+    report = grade(columns, answers, keep=max(KEPT, args.worst))
     sys.stdout.write(report.render(worst=args.worst, prog=prog))
     for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
                              (args.junit, "JUnit XML", lambda: junit_xml(report))):

@@ -32,6 +32,10 @@ from .lines import case_lines
 
 BLOCK = 4096
 """Cases drawn, written and graded together: 4,096 at about 1 KiB each, whatever N."""
+KEPT_BLOCKS = 16
+"""Pending blocks whose columns are kept; an older one keeps its answers alone and is drawn
+again when its last answer arrives (a command that reads all its input first, or leaves
+cases unanswered, costs its answers' memory, not its cases')."""
 
 
 @dataclass
@@ -57,6 +61,7 @@ class BulkLines:
         self.state = grade.State(precision, max_ulps, keep)
         self.carried = digits.Carried()     # the digits of every answer line read
         self.pending = {}        # (family, first serial) -> _Block: written, not all answered
+        self.duplicated = set()  # (family, serial) answered more than once: said once each
         self.drawn = {f: 0 for f in families}   # serials 1 ... drawn[f] have been written
         self.asked = self.answered = 0
         self.lock = threading.Lock()
@@ -75,6 +80,9 @@ class BulkLines:
                     self.pending[family, first] = _Block(cols, [None] * size, [None] * size, size)
                     self.drawn[family] = first + size - 1
                     self.asked += size
+                    kept = [b for b in self.pending.values() if b.columns is not None]
+                    for old in kept[:-KEPT_BLOCKS]:      # the oldest first (insertion order)
+                        old.columns = None
                 yield "\n".join(case_lines(cols)) + "\n"
             first += self.block
 
@@ -108,9 +116,11 @@ class BulkLines:
             block = self.pending.get((family, first))
             row = serial - first
             if block is None or block.answers[row] is not None:
-                output.duplicated.note(words[0])
+                if (family, serial) not in self.duplicated:     # said once a case, as the runner
+                    self.duplicated.add((family, serial))
+                    output.duplicated.note(words[0])
                 return
-            operation = block.columns.operation
+            operation = drawn.operation
             here = self.carried.see(words)
             block.digits[row] = here, self.carried.line_decimals
             block.answers[row] = answer_protocol.parse(operation, words[1:], number, stripped)
@@ -118,9 +128,17 @@ class BulkLines:
             self.answered += 1
             if not block.left:
                 del self.pending[family, first]
-                self._fold(block.columns, block.answers, block.digits)
+                self._fold(self._columns(family, first, block), block.answers, block.digits)
         if self.on_answer:
             self.on_answer(self)
+
+    def _columns(self, family, first, block):
+        """The block's Columns: kept, or drawn again (the same arrays: a draw is a function of
+        its family, seed, serials and precision)."""
+        if block.columns is None:
+            block.columns = api.draw(family, len(block.answers), self.seed, self.precision,
+                                     start=first)
+        return block.columns
 
     def _fold(self, cols, answers, shown):
         """Grade a block's `answers` (Answer per row) with `shown` (the digits of each line)."""
@@ -132,19 +150,26 @@ class BulkLines:
             digits.explain_failure(verdict, case, answer, self.precision, *shown[row])
         grade.fold(cols, arrays, self.state, answer_of=answers.__getitem__, explain=explain)
 
-    def finish(self):
-        """Fold the blocks not wholly answered: their answered rows graded, the others each a
-        failure of its family, unanswered."""
+    def finish(self, interrupted=False):
+        """Fold the blocks not wholly answered: their answered rows graded, and (unless the
+        run was interrupted: then the cases not answered are not counted, as not run) the
+        others each a failure of its family, unanswered."""
+        output = self.state.output
         for (family, first), block in sorted(self.pending.items()):
             answered = [i for i, a in enumerate(block.answers) if a is not None]
             if answered:
-                self._fold(rows_of(block.columns, answered), [block.answers[i] for i in answered],
+                cols = self._columns(family, first, block)
+                self._fold(rows_of(cols, answered), [block.answers[i] for i in answered],
                            [block.digits[i] for i in answered])
+            if interrupted:
+                continue
             missing = [i for i, a in enumerate(block.answers) if a is None]
             self.state.report.add_unanswered(family, len(missing))
-            for i in missing[:problems.EXAMPLES]:
-                self.state.output.unanswered.note(block.columns.ids([i])[0])
+            for i in missing[:problems.EXAMPLES - len(output.unanswered.examples)]:
+                output.unanswered.note(fresh.bulk_id(family, self.seed, first + i))
         self.pending.clear()
+        # the examples are noted above; the count is the report's
+        output.unanswered.count = sum(row.unanswered for row in self.state.report.families.values())
 
 
 def soak(n, seed, families, precision, command, timeout=300.0, max_ulps=None, keep=None,
@@ -162,8 +187,7 @@ def soak(n, seed, families, precision, command, timeout=300.0, max_ulps=None, ke
         run = process.run(command, source.chunks(), source.read_line, timeout, cap, idle=True,
                           buffered=source.buffered)
     source.state.output.found = run.found
-    if not run.interrupted:
-        source.finish()
+    source.finish(run.interrupted)
     rate = source.answered / run.seconds if run.seconds else 0.0
     report = source.state.render(
         f"{n} bulk cases of {len(families)} families, seed {seed}, command: "

@@ -268,6 +268,9 @@ def usage(message):
 
 def main(argv=None, prog=None):
     prog = prog or default_prog()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:2] == ["bulk", "soak"]:     # its options are its own (argparse would take them here)
+        return bulk_cli.soak(argv[2:], prog)
     args = parser(prog).parse_args(argv)
     if args.command == "generate":
         return generate(args, prog)
