@@ -123,3 +123,10 @@ def test_bulk_soak_takes_its_own_options_from_the_command_line(tmp_path):
     done = subprocess.run([PY, "-m", "conformance", "bulk", "soak", "--help"], cwd=ROOT,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0 and "--kernel" in done.stdout and "--scheduler" in done.stdout
+
+
+def test_spec_11_says_the_block_size_the_code_uses():
+    from conformance.bulk import line_soak
+    text = (ROOT / "spec" / "11-checking-an-implementation.md").read_text()
+    section = text.split("### The same soak at bulk speed\n", 1)[1].split("\n## ", 1)[0]
+    assert f"blocks of {line_soak.BLOCK:,} as arrays" in section

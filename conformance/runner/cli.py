@@ -210,7 +210,7 @@ def parser(prog=None):
     run.add_argument("--bulk", action="store_true",
                      help="with --soak: the bulk families' cases (ids pSEED-SERIAL, of the --family "
                           "families or every one with a bulk draw, sharing N), drawn and graded "
-                          "in blocks of 4,096 on arrays: the same protocol and report, many times "
+                          "in blocks on arrays: the same protocol and report, many times "
                           "faster (needs numpy: pip install 'scenery[bulk]')")
     run.add_argument("cmd", nargs=argparse.REMAINDER, metavar="-- CMD [ARGS...]",
                      help="the implementation under test, after '--'")
