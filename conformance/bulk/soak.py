@@ -153,12 +153,13 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
         named(draw, "draw")
     if scheduler is None and workers == 0:
         ranges = shard_ranges(count, shards or 1, first)
+        merged = _InOrder([lo for lo, _ in ranges])
         with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
-            states = []
             for lo, hi in ranges:
-                states.append(grade_shard(family, seed, lo, hi, precision, kernel, draw, max_ulps, keep))
+                merged.add(lo, grade_shard(family, seed, lo, hi, precision, kernel, draw,
+                                           max_ulps, keep))
                 bar.update(hi - lo + 1)
-        return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
+        return _report(merged.state, family, count, seed, kernel, precision, max_ulps, first, draw)
     from distributed import Client, LocalCluster, as_completed
     cluster = None
     if scheduler is None:
@@ -171,23 +172,41 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
             shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
         ranges = shard_ranges(count, shards, first)
         futures = {client.submit(grade_shard, family, seed, lo, hi, precision, kernel, draw,
-                                 max_ulps, keep, pure=False): hi - lo + 1 for lo, hi in ranges}
-        states = []
+                                 max_ulps, keep, pure=False): (lo, hi) for lo, hi in ranges}
+        merged = _InOrder([lo for lo, _ in ranges])
         with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
             for future in as_completed(futures):
-                states.append(future.result())
-                bar.update(futures[future])
+                lo, hi = futures.pop(future)
+                merged.add(lo, future.result())
+                bar.update(hi - lo + 1)
     finally:
         if not given:           # a Client given is the caller's to close
             client.close()
         if cluster is not None:
             cluster.close()
-    return _report(states, family, count, seed, kernel, precision, max_ulps, first, draw)
+    return _report(merged.state, family, count, seed, kernel, precision, max_ulps, first, draw)
 
 
-def _report(states, family, count, seed, kernel, precision, max_ulps, first, draw):
-    """The Report of the shards' states, merged."""
-    merged = grade.merge(states)
+class _InOrder:
+    """The shards' states merged as they arrive, in the order of their serials: a state is
+    held only until the shards before it are in (the memory does not grow with the count of
+    shards), and the result is grade.merge of them all (which is the same whatever the
+    grouping: tests/test_bulk_grade.py)."""
+
+    def __init__(self, starts):
+        self.starts, self.next, self.waiting, self.state = list(starts), 0, {}, None
+
+    def add(self, lo, state):
+        self.waiting[lo] = state
+        while self.next < len(self.starts) and self.starts[self.next] in self.waiting:
+            arrived = self.waiting.pop(self.starts[self.next])
+            self.state = arrived if self.state is None else grade.merge([self.state, arrived])
+            self.next += 1
+
+
+def _report(merged, family, count, seed, kernel, precision, max_ulps, first, draw):
+    """The Report of the shards' merged state."""
+    merged = grade.merge([merged])
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
     if merged.report.skipped:       # as the runner's soak says it, under the title
         merged.report.notes = [f"{merged.report.skipped} cases skipped (binary64 inputs)"]
