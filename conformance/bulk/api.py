@@ -23,6 +23,7 @@ from ..operations import OPERATIONS
 from . import draws
 from .columns import Columns
 from .draws import BulkError
+from .columns import binary32_rows
 
 FAST_PATHS = {"sphere": "fast_sphere", "plane": "fast_plane"}
 """Operation -> the module of conformance/bulk whose `of_inputs(inputs, precision)` returns
@@ -84,11 +85,7 @@ def fast_columns(of_inputs, family, seed, serials, precision):
     graded = of_inputs(inputs, precision)
     numbers = [c.name for c in OPERATIONS[family.split("/")[0]].layout.inputs
                if c.typecode == "d"]
-    narrow = np.ones(len(serials), dtype=bool)
-    with np.errstate(over="ignore"):
-        for name in numbers:
-            x = inputs[name]        # a binary32 number (inf is none: is_binary32)
-            narrow &= np.isfinite(x) & (x.astype(np.float32).astype(np.float64) == x)
+    narrow = binary32_rows([inputs[name] for name in numbers])
     settled = graded.settled.copy()
     other = "binary32" if precision == "binary64" else "binary64"
     if narrow.any():

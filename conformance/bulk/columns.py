@@ -92,3 +92,13 @@ def rows_of(columns, rows):
                    columns.serials[rows], {n: v[rows] for n, v in columns.inputs.items()},
                    {n: v[rows] for n, v in columns.expected.items()}, outcomes, columns.ids_of,
                    None if columns.flags is None else columns.flags[rows])
+
+
+def binary32_rows(values):
+    """Per row, whether every one of `values` (arrays of binary64 numbers) is a binary32
+    number: finite and unchanged by rounding to binary32 (precision.is_binary32)."""
+    narrow = np.ones(len(values[0]), bool)
+    with np.errstate(over="ignore"):
+        for x in values:
+            narrow &= np.isfinite(x) & (x.astype(np.float32).astype(np.float64) == x)
+    return narrow

@@ -23,14 +23,13 @@ not), and its magnitudes within [2**-300, 2**300] (or 0).
 import numpy as np
 
 from . import fast_double_word as dw
-from .fast_sphere import FastColumns, checked, in_chunks, ulp, ulp32, widen_bounds
+from .fast_sphere import FastColumns, checked, in_chunks, in_range, ulp, ulp32, widen_bounds
 from ..generator.tolerance import K
 from ..operations import ANSWER_KINDS, NO_HIT
 from ..precision import BINARY32
 from .kernels.vector import pow2
 
 _HITS = ANSWER_KINDS.index("hits")
-_SMALL, _BIG = 2.0 ** -300, 2.0 ** 300
 
 
 def of_inputs(inputs, precision):
@@ -59,18 +58,7 @@ def _exponent(values):
 def _columns(P, D, N, d, normalize, grade, offset):
     n = len(normalize)
     P, D, N = (tuple(np.ascontiguousarray(v[:, i]) for i in range(3)) for v in (P, D, N))
-    narrow = np.ones(n, bool)
-    big, least = np.zeros(n), np.full(n, np.inf)
-    for x in (*P, *D, *N, d):
-        narrow &= x.astype(np.float32).astype(np.float64) == x
-        m = np.abs(x)
-        big = np.maximum(big, m)
-        least = np.minimum(least, np.where(m == 0, np.inf, m))
-    if grade is BINARY32 and not narrow.all():
-        row = int(np.argmin(narrow))
-        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row + offset} "
-                         "is not)")
-    ok = (big <= _BIG) & (least >= _SMALL)
+    ok, _ = in_range((*P, *D, *N, d), grade, offset)
     Ku, top, eps = K * grade.u, grade.max, 2.0 ** -52
 
     # ---- the exact quantities: n = P.N + d, m = D.N, t = -n/m (times |D|), X = P - D n/m

@@ -52,6 +52,7 @@ import numpy as np
 from ..operations import ANSWER_KINDS, NO_HIT, OPERATIONS, OUTCOME_COLUMNS
 from ..precision import BINARY32, BY_NAME
 from ..generator.tolerance import K
+from .columns import binary32_rows
 from . import fast_double_word as dw
 from .kernels.rounds_once import refined_scaled_roots, settle, two_product, two_sum, \
     unscaled_roots
@@ -218,6 +219,23 @@ def columns(P, D, C, r, normalize, precision):
     arrays (binary32 numbers at binary32), r (N,), normalize (N,) bools."""
     grade, arrays = checked(precision, {"P": P, "D": D, "C": C}, "r", r, normalize)
     return in_chunks(_columns, arrays, grade, len(arrays[-1]), "sphere")
+
+
+def in_range(values, grade, offset):
+    """(per row, whether every nonzero one of `values` is within [_SMALL, _BIG], where the
+    fast path's scalings are exact; per row, whether all are binary32 numbers), ValueError at
+    binary32 for a row that is not binary32 numbers (row `offset` + i of the caller's)."""
+    narrow = binary32_rows(values)
+    if grade is BINARY32 and not narrow.all():
+        row = int(np.argmin(narrow))
+        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row + offset} "
+                         "is not)")
+    big, least = np.zeros(len(values[0])), np.full(len(values[0]), np.inf)
+    for x in values:
+        m = np.abs(x)
+        big = np.maximum(big, m)
+        least = np.minimum(least, np.where(m == 0, np.inf, m))
+    return (big <= _BIG) & (least >= _SMALL), narrow
 
 
 def checked(precision, vectors, name, numbers, normalize):
@@ -395,21 +413,9 @@ def _columns(P, D, C, r, normalize, grade, offset):
     n = len(normalize)
     # (the ten inputs as contiguous columns: every operation below is per row)
     P, D, C = (tuple(np.ascontiguousarray(v[:, i]) for i in range(3)) for v in (P, D, C))
-    every = (*P, *D, *C, r)
-    narrow = np.ones(n, bool)
-    big = np.zeros(n)
-    least = np.full(n, np.inf)
-    for x in every:
-        narrow &= x.astype(np.float32).astype(np.float64) == x
-        m = np.abs(x)
-        big = np.maximum(big, m)
-        least = np.minimum(least, np.where(m == 0, np.inf, m))
-    if grade is BINARY32 and not narrow.all():
-        row = int(np.argmin(narrow))
-        raise ValueError(f"at binary32 the inputs must be binary32 numbers (row {row + offset} "
-                         "is not)")
     big_d = np.maximum(np.maximum(np.abs(D[0]), np.abs(D[1])), np.abs(D[2]))
-    ok = (big <= _BIG) & (least >= _SMALL) & (r > 0) & (big_d > 0)
+    ok, narrow = in_range((*P, *D, *C, r), grade, offset)
+    ok &= (r > 0) & (big_d > 0)
     # (the hypot's squares exact as CPython's fma or Veltkamp forms them: no component of
     # D below 2**-400 of the largest, unless 0)
     for x in D:
