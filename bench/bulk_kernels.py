@@ -6,7 +6,8 @@ bench.bulk_kernels:NAME` calls on every worker.  The project's own formulations 
 conformance/bulk/kernels — the lab's quadratic and the stable one (spec/05) compiled with
 Dr.Jit, and the rounds-once one (spec/15) — at each precision; the stable plane.  A
 normalize=True ray's direction is made unit first in the kernel's precision, as the
-reference's Ray does.
+reference's Ray does.  And two peers, driven as spec/09's "A driver for a renderer" says
+(bench/peer_kernels.py): Mitsuba 3's sphere (mitsuba32).
 """
 import numpy as np
 
@@ -69,3 +70,11 @@ def _plane(dtype):
 
 
 plane32, plane64 = _plane(np.float32), _plane(np.float64)
+
+
+def mitsuba32(inputs):
+    """Mitsuba 3's llvm_ad_rgb sphere (bench/peer_kernels.py): its own two-root step on Dr.Jit
+    arrays, each root it would accept, in order.  Mitsuba is imported on the first call only:
+    no other kernel's soak loads it."""
+    from bench import peer_kernels
+    return peer_kernels.mitsuba_sphere(inputs)
