@@ -7,7 +7,8 @@ conformance/bulk/kernels — the lab's quadratic and the stable one (spec/05) co
 Dr.Jit, and the rounds-once one (spec/15) — at each precision; the stable plane.  A
 normalize=True ray's direction is made unit first in the kernel's precision, as the
 reference's Ray does.  And two peers, driven as spec/09's "A driver for a renderer" says
-(bench/peer_kernels.py): Mitsuba 3's sphere (mitsuba32).
+(bench/peer_kernels.py): Mitsuba 3's sphere (mitsuba32), Embree through trimesh on the
+planes of plane/beam (embree32).
 """
 import numpy as np
 
@@ -78,3 +79,10 @@ def mitsuba32(inputs):
     no other kernel's soak loads it."""
     from bench import peer_kernels
     return peer_kernels.mitsuba_sphere(inputs)
+
+
+def embree32(inputs):
+    """Embree through trimesh on plane/beam (bench/peer_kernels.py): one quad exactly on each
+    plane, its rays cast with trimesh's ray_pyembree.  trimesh is imported on the first call."""
+    from bench import peer_kernels
+    return peer_kernels.embree_plane(inputs)

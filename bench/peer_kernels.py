@@ -1,4 +1,5 @@
-"""Peers at array speed: Mitsuba 3's sphere step on Dr.Jit arrays, as a bulk kernel.
+"""Peers at array speed: Mitsuba 3's sphere step on Dr.Jit arrays, and Embree through trimesh
+on the planes of plane/beam, as bulk kernels.
 
 A scene per case costs a millisecond or more (mi.load_dict and a trace), so 10^8 cases
 cannot go through Mitsuba's scene one by one.  spec/09, "A driver for a renderer", gives
@@ -26,13 +27,29 @@ backend, which cannot select the NaN-propagating fminimum; drjit's minimum is
 tests/test_bulk_peers.py ties this kernel to Mitsuba's own code: to solve_quadratic as the
 wheel compiles it (`mitsuba.scalar_rgb`, binary32) and to scene.ray_intersect on one-sphere
 scenes, bit for bit.
+
+Embree through trimesh (`embree_plane`) is given a mesh, which is a plane only where its
+vertices lie exactly on it: the family plane/beam gives 2^16 consecutive cases one plane,
+whose frame (conformance/generator/plane.py, beam_frame) makes quads of binary32 corners
+exactly on it.  The kernel casts each plane's rays at one quad of that frame, the smallest
+(in powers of two) holding every ray's crossing with room to spare, so that the quad's edge
+never decides a case, through trimesh.ray.ray_pyembree's intersects_location — trimesh's
+own frame (its mesh scaled to about 100 units), Embree's binary32 triangle test, and the
+location as the line's crossing of the face's plane in binary64, dropping |d.n| <= 1e-5
+(intersections.planes_lines).  t is the location's distance along trimesh's unit direction
+((X - P).d-hat, in the case's units where normalize is 0).
 """
+import math
+from fractions import Fraction
+
 import numpy as np
+
+from conformance.generator.plane import beam_frame
 
 VARIANT = "llvm_ad_rgb"
 
 
-def _mitsuba():
+def mitsuba_variant():
     """mitsuba, set to VARIANT (its log quiet: the warnings for huge and tiny spheres say
     nothing the grading does not), and drjit."""
     import mitsuba as mi
@@ -56,7 +73,7 @@ def solve_quadratic(a, b, c):
     """Mitsuba's math::solve_quadratic(a, b, c) -> (found, x0, x1) on Dr.Jit arrays, step for
     step: the linear case -c/b, discrim = fmsub(b, b, 4 a c), the larger-magnitude root
     -(b + copysign(sqrt(discrim), b)) / 2 over a and its Vieta partner c / temp, ordered."""
-    mi, dr = _mitsuba()
+    mi, dr = mitsuba_variant()
     linear = a == 0
     valid_linear = linear & (b != 0)
     x_linear = -c / b
@@ -69,7 +86,7 @@ def solve_quadratic(a, b, c):
     return valid_linear | valid_quadratic, x0, x1
 
 
-def _dot(dr, u, w):
+def dot(dr, u, w):
     """drjit's dot of two 3-vectors of arrays: u0 w0, then fmadd of each next product."""
     out = u[0] * w[0]
     for i in (1, 2):
@@ -80,14 +97,14 @@ def _dot(dr, u, w):
 def sphere_roots(o, d, center, r):
     """(found, near_t, far_t) of Sphere::ray_intersect_preliminary_impl for rays (o, d) and
     spheres (center, r) — mi.Point3f, mi.Vector3f, mi.Point3f, mi.Float — in binary32."""
-    mi, dr = _mitsuba()
-    radius = dr.sqrt(_dot(dr, (r, 0.0, 0.0), (r, 0.0, 0.0)))   # norm(to_world (1, 0, 0))
+    mi, dr = mitsuba_variant()
+    radius = dr.sqrt(dot(dr, (r, 0.0, 0.0), (r, 0.0, 0.0)))   # norm(to_world (1, 0, 0))
     l = o - center
-    plane_t = _dot(dr, -l, d) / dr.sqrt(_dot(dr, d, d))
+    plane_t = dot(dr, -l, d) / dr.sqrt(dot(dr, d, d))
     shifted = mi.Ray3f(o, d)(plane_t) - center
-    A = _dot(dr, d, d)
-    B = 2.0 * _dot(dr, shifted, d)
-    C = _dot(dr, shifted, shifted) - radius * radius
+    A = dot(dr, d, d)
+    B = 2.0 * dot(dr, shifted, d)
+    C = dot(dr, shifted, shifted) - radius * radius
     found, near_t, far_t = solve_quadratic(A, B, C)
     return found, near_t + plane_t, far_t + plane_t
 
@@ -96,7 +113,7 @@ def rays(inputs):
     """(o, d) of the input columns as Mitsuba's binary32 Ray3f receives them: a normalize=1
     direction made unit by Dr.Jit's own dr.normalize in binary32 (d rsqrt(|d|^2)), as
     Mitsuba's sensors make theirs."""
-    mi, dr = _mitsuba()
+    mi, dr = mitsuba_variant()
     column = lambda name: np.ascontiguousarray(inputs[name], dtype=np.float32)
     o = mi.Point3f(*(column(f"origin{i}") for i in range(3)))
     d = mi.Vector3f(*(column(f"direction{i}") for i in range(3)))
@@ -107,7 +124,7 @@ def rays(inputs):
 def mitsuba_sphere(inputs):
     """The bulk kernel: the sphere input columns -> kind, count, value0, value1 of the roots
     Mitsuba's llvm_ad_rgb sphere accepts (0 <= t <= maxt), in order."""
-    mi, dr = _mitsuba()
+    mi, dr = mitsuba_variant()
     o, d = rays(inputs)
     center = mi.Point3f(*(np.ascontiguousarray(inputs[f"center{i}"], dtype=np.float32)
                           for i in range(3)))
@@ -122,3 +139,59 @@ def mitsuba_sphere(inputs):
     t2 = np.where(near_ok & far_ok, far_t, -1.0)
     return {"kind": np.zeros(len(count), dtype=np.int64), "count": count,
             "value0": t1.astype(np.float64), "value1": t2.astype(np.float64)}
+
+
+def beam_quad(N, d, P, D):
+    """The corners (4, 3) of the quad of the beam plane (N, d) for the rays (P, D) (m, 3):
+    Q +- 2^i a +- 2^j b of beam_frame, 2^i the least power of two above twice the largest
+    |alpha| of a crossing X = Q + alpha a + beta b (2^j likewise; 1 without crossings), every corner checked to be binary32 and exactly
+    on the plane."""
+    Q, a, b = (np.array(v, dtype=np.float64) for v in beam_frame(N, d))
+    N = np.asarray(N, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = -(P @ N + d) / (D @ N)
+    X = P[np.isfinite(t)] + D[np.isfinite(t)] * t[np.isfinite(t)][:, None]
+    steps = []
+    for v in (a, b):
+        reach = float(np.max(np.abs((X - Q) @ v / (v @ v)), initial=0.0)) or 1.0
+        steps.append(math.ldexp(1.0, math.frexp(2 * reach)[1]))
+    corners = np.array([Q + s * steps[0] * a + r * steps[1] * b
+                        for s, r in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+    exact = [Fraction(float(x)) for x in N]
+    for corner in corners:
+        if not (np.float32(corner).astype(np.float64) == corner).all() or \
+                sum(Fraction(float(c)) * n for c, n in zip(corner, exact)) + Fraction(d) != 0:
+            raise ValueError(f"plane {N.tolist()}, {d}: a quad corner {corner.tolist()} is not a "
+                             f"binary32 point exactly on it (not a plane/beam plane?)")
+    return corners
+
+
+def embree_plane(inputs):
+    """The bulk kernel: the plane input columns -> kind, count, value0 of Embree's hit through
+    trimesh on each case's plane (the module's docstring), the cases grouped by plane."""
+    import trimesh
+    from trimesh.ray import ray_pyembree
+    vector = lambda name: np.stack([inputs[f"{name}{i}"] for i in range(3)], axis=1)
+    P, D, N = vector("origin"), vector("direction"), vector("normal")
+    d = np.asarray(inputs["distance"], dtype=np.float64)
+    unit = np.asarray(inputs["normalize"]) == 1
+    n = len(d)
+    count, t = np.zeros(n, dtype=np.int64), np.full(n, -1.0)
+    planes, which = np.unique(np.column_stack([N, d]), axis=0, return_inverse=True)
+    for k, plane in enumerate(planes):
+        rows = np.flatnonzero(which.reshape(-1) == k)
+        corners = beam_quad(plane[:3], plane[3], P[rows], D[rows])
+        # an exact change of units, the quad near unit size (as the crossval oracle does)
+        e = math.frexp(float(np.max(np.abs(corners[1] - corners[3]))))[1]
+        mesh = trimesh.Trimesh(vertices=np.ldexp(corners, -e), faces=[[0, 1, 2], [0, 2, 3]],
+                               process=False)
+        origins = np.ldexp(P[rows], -e)
+        with np.errstate(all="ignore"):
+            locations, hit, _ = ray_pyembree.RayMeshIntersector(mesh).intersects_location(
+                origins, D[rows], multiple_hits=False)
+        along = trimesh.util.unitize(D[rows[hit]])
+        t_unit = np.ldexp(np.einsum("ij,ij->i", locations - origins[hit], along), e)
+        length = np.linalg.norm(D[rows[hit]], axis=1)
+        count[rows[hit]] = 1
+        t[rows[hit]] = np.where(unit[rows[hit]], t_unit, t_unit / length)
+    return {"kind": np.zeros(n, dtype=np.int64), "count": count, "value0": t}

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.skipif(not LLVM, reason=LLVM_WHY)
 @pytest.fixture(scope="module")
 def peers():
     from bench import peer_kernels
-    mi, dr = peer_kernels._mitsuba()
+    mi, dr = peer_kernels.mitsuba_variant()
     return peer_kernels, mi, dr
 
 
@@ -107,7 +107,7 @@ def test_mitsubas_failures_are_its_foot_point_off_for_a_non_unit_direction(peers
 
     def at_the_foot(o, d, center, r):
         radius = dr.sqrt(r * r)
-        dot = lambda u, w: peer_kernels._dot(dr, u, w)
+        dot = lambda u, w: peer_kernels.dot(dr, u, w)
         plane_t = dot(center - o, d) / dot(d, d)
         shifted = mi.Ray3f(o, d)(plane_t) - center
         found, near_t, far_t = peer_kernels.solve_quadratic(

@@ -99,6 +99,18 @@ class ArrayBits(BitsBase):
                                    block64(*self.key, self.low, self.high, number, 0)]
         return self.blocks[number][k]
 
+    def group_word(self, i):
+        """Word i of each case's group stream (counter.Bits.group_word): one block per group
+        present, spread to its cases."""
+        number, k = divmod(i, 4)
+        if ("group", number) not in self.blocks:
+            groups = (self.high << _SHIFT | self.low) >> np.uint64(counter.GROUP_BITS)
+            present, which = np.unique(groups, return_inverse=True)
+            words = block64(*self.key, present & _MASK, present >> _SHIFT, number,
+                            counter.GROUP_STREAM)
+            self.blocks["group", number] = [w.view(np.int64)[which] for w in words]
+        return self.blocks["group", number][k]
+
     @staticmethod
     def number(k):
         return np.asarray(k).astype(np.float64)

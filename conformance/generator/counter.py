@@ -12,6 +12,15 @@ once (conformance/bulk/philox.py, the same function over arrays, tied to this
 one by tests/test_bulk_draws.py) and this module computes one alone, on any
 machine.  Standard library only.
 
+A family whose cases come in groups sharing some inputs (plane/beam: 2^16
+rays at one plane) reads the shared ones from its group's own stream: word i
+of group g = serial div 2^GROUP_BITS is word i % 4 of the block
+
+    block(seed mod 2^32, seed div 2^32, g mod 2^32, g div 2^32, i div 4, 1)
+
+(the fourth counter word 1, where every case's own stream has 0: the two
+never meet).
+
 `Bits` is what a family's bulk draw (family.BulkDraw) reads its inputs from:
 the case's words, and the few IEEE basic operations the draw may use (exact
 conversions, binary32 rounding, scaling by powers of two, selection).  A
@@ -67,6 +76,13 @@ SERIALS = 1 << 63
 """Its serial, the first two counter words: 1 ... 2^63 - 1 (a signed 64-bit column holds it)."""
 
 
+GROUP_BITS = 16
+"""A group's serials: the 2^16 consecutive serials g 2^16 ... g 2^16 + 2^16 - 1 share the
+words of group g's stream (`BitsBase.shared`)."""
+GROUP_STREAM = 1
+"""The fourth counter word of a group's stream (a case's own stream has 0)."""
+
+
 def case_key(seed):
     """The Philox key (key0, key1) of a bulk seed."""
     return seed & MASK, seed >> 32
@@ -111,11 +127,30 @@ class BitsBase:
     def vector(self, values):
         return tuple(values)
 
+    def shared(self):
+        """The bits of the case's group (serial div 2^GROUP_BITS): the same reads and
+        operations, on the group's stream, whose words every case of the group shares."""
+        return _Shared(self)
+
     def nonzero(self, v, instead):
         """The vector v, or `instead` where v is (0, 0, 0) (the draws' chance of it is below
         2^-60, and a zero direction or normal is a bad input, not a case of the family)."""
         zero = self.all_of(*(x == 0 for x in v))
         return self.vector(self.where(zero, y, x) for x, y in zip(v, instead))
+
+
+class _Shared(BitsBase):
+    """A BitsBase reading the words of its cases' group stream (`group_word`), with the
+    operations of the case bits it was made from."""
+
+    def __init__(self, bits):
+        self.bits = bits
+
+    def word(self, i):
+        return self.bits.group_word(i)
+
+    def __getattr__(self, name):            # number, binary32, sqrt, scaled, where, all_of
+        return getattr(self.bits, name)
 
 
 class Bits(BitsBase):
@@ -137,6 +172,15 @@ class Bits(BitsBase):
             self.blocks[number] = block(*self.key, self.serial & MASK, self.serial >> 32,
                                         number, 0)
         return self.blocks[number][k]
+
+    def group_word(self, i):
+        """Word i of the case's group stream (the module's docstring)."""
+        number, k = divmod(i, 4)
+        if ("group", number) not in self.blocks:
+            group = self.serial >> GROUP_BITS
+            self.blocks["group", number] = block(*self.key, group & MASK, group >> 32, number,
+                                                 GROUP_STREAM)
+        return self.blocks["group", number][k]
 
     @staticmethod
     def number(k):

@@ -134,8 +134,19 @@ def _fresh(name):
 FRESH = {name: _fresh(name) for name in ORDER}
 """Every family that can be drawn fresh, by 'operation/family', in the order a soak mixes them."""
 
-BULK = {name: Bulk(f.operation, f.record) for name, f in FRESH.items() if f.record.bulk}
-"""Every family with a bulk draw (pSEED-SERIAL ids), by 'operation/family', in FRESH's order."""
+def _bulk_only():
+    """The families with a bulk draw and no committed cases: each generator module's
+    BULK_ONLY ({name: Family}), where it has one."""
+    for operation in OPERATIONS:
+        for name, record in getattr(OPERATIONS[operation].generator_module(), "BULK_ONLY",
+                                    {}).items():
+            yield f"{operation}/{name}", Bulk(operation, record)
+
+
+BULK = {**{name: Bulk(f.operation, f.record) for name, f in FRESH.items() if f.record.bulk},
+        **dict(_bulk_only())}
+"""Every family with a bulk draw (pSEED-SERIAL ids), by 'operation/family': FRESH's, in its
+order, then those with bulk cases only (plane/beam)."""
 
 
 ID = re.compile(r"(?P<operation>[a-z_]+)/(?P<family>[a-z0-9-]+)/(?P<stream>[sp])"
@@ -260,6 +271,9 @@ def select(names, precision=None):
 
 
 def _not_drawable(name):
+    if name in BULK:
+        return (f"'{name}' has bulk cases only (pSEED-SERIAL ids), no fresh draw; the families "
+                f"that can be drawn fresh: {', '.join(FRESH)}")
     committed = {f"{op}/{fam}" for op in OPERATIONS for fam in committed_families(op)}
     bare = {n.split("/", 1)[1] for n in committed}
     what = ("is a fixed list of cases, not a random draw, and cannot be drawn fresh"

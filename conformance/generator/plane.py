@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 from ..precision import BINARY32, PRECISIONS, is_binary32
 from .exact import Value, common_scale
-from .family import (BulkDraw, Choice, Coin, Comment, Draw, Exponent, Exponents, Spec, add, f32,
-                     ray_tree, registrar, scale, unit, v32)
+from .family import (BulkDraw, Choice, Coin, Comment, Draw, Exponent, Exponents, Family, Spec,
+                     add, f32, ray_tree, registrar, scale, unit, v32)
 from .exactness import plane_exact, zero_root_certain_plane
 from .outcomes import exact_only, root_outcomes
 from .tolerance import K, direction_used, widen
@@ -87,6 +87,78 @@ def bulk_random(bits):
 def random_cases(rand, draw):
     for i in range(1500):
         yield draw(rand, f"random case {i}")
+
+
+# ---- plane/beam: many rays at one plane, for peers that take a scene ----------------
+# A renderer or a mesh library (Embree through trimesh) is given a scene, at a cost per
+# scene; a plane is given to it as a mesh, which is that plane only if its corners lie
+# exactly on it.  Each group of 2^16 consecutive serials (counter.GROUP_BITS) shares one
+# plane, drawn from the group's stream, whose frame `beam_frame` gives exactly in binary32;
+# each case is one ray at a point well inside the frame's quad.
+
+def beam_frame(N, d):
+    """(Q, a, b) of a plane/beam plane X.N + d = 0: Q = (-d/N0, 0, 0) on it, a = (N1, -N0, 0)
+    and b = N x a across it — N's components small integers times one power of two, so every
+    product here is exact, Q is the exact quotient, and each corner Q +- 2^i a +- 2^j b of a
+    quad in it (i, j near the frame's scale) is a binary32 number exactly on the plane.
+    Numbers or arrays alike (binary64 operations only)."""
+    a = (N[1], -N[0], 0.0 * N[0])
+    b = (N[1] * a[2] - N[2] * a[1], N[2] * a[0] - N[0] * a[2], N[0] * a[1] - N[1] * a[0])
+    return (-d / N[0], 0.0 * N[0], 0.0 * N[0]), a, b
+
+
+BEAM_NEAR_PARALLEL = 0.25
+"""The share of a beam's rays near parallel to its plane: D.n-hat = h, |h| in 2^-k [1/2, 1),
+k uniform in 3 ... 18 (the others k = 0)."""
+
+
+def bulk_beam(bits):
+    """The bulk draw of plane/beam.  The group's word 0: n0 = +-(1 ... 8) (bits 0-3), n1, n2
+    in -8 ... 7 (bits 4-11), N = n 2^e with e in -4 ... 3 (bits 12-14), the scale 2^w, w in
+    -3 ... 4 (bits 15-17), and Q = (c 2^w, 0, 0), c in -8 ... 7 (bits 18-21): d = -Q.N.  The
+    case's words: 0, 1 the aim X = Q + 2^(w+2) (alpha a-hat + beta b-hat), alpha, beta in
+    [-1, 1) (beam_frame's a, b made unit); 2, 3, 4 the direction D = u1 a-hat + u2 b-hat +
+    h n-hat, u1, u2 in [-1, 1); 5 near parallel (BEAM_NEAR_PARALLEL); 6 its k (bits 0-3),
+    the sign of h (bit 4), normalize (bit 5); 7 the aim's t, tau in 2^(w+2) [1/8, 1); 8 the
+    aim behind the origin (20%, tau < 0): P = X - tau D rounded to binary32."""
+    g = bits.shared()
+    n0 = bits.where(g.bit(0, 3), -1.0, 1.0) * bits.number(g.field(0, 0, 3) + 1)
+    n = (n0, bits.number(g.field(0, 4, 4) - 8), bits.number(g.field(0, 8, 4) - 8))
+    e, w = g.field(0, 12, 3) - 4, g.field(0, 15, 3) - 3
+    N = bits.vector(bits.scaled(x, e) for x in n)
+    Qx = bits.scaled(bits.number(g.field(0, 18, 4) - 8), w)
+    d = -(Qx * N[0])
+    Q, a, b = beam_frame(N, d)
+    a_hat, b_hat, n_hat = (_unit(bits, v) for v in (a, b, N))
+    L = bits.scaled(1.0, w + 2)
+    alpha, beta = bits.uniform(0, -1, 1), bits.uniform(1, -1, 1)
+    X = [Q[i] + L * (alpha * a_hat[i] + beta * b_hat[i]) for i in range(3)]
+    k = bits.where(bits.below(5, BEAM_NEAR_PARALLEL), bits.field(6, 0, 4) + 3, 0)
+    h = bits.where(bits.bit(6, 4), -0.5, 0.5) * bits.scaled(1.0 + bits.unit(4), -k)
+    u1, u2 = bits.uniform(2, -1, 1), bits.uniform(3, -1, 1)
+    D = bits.vector(bits.binary32(u1 * a_hat[i] + u2 * b_hat[i] + h * n_hat[i])
+                    for i in range(3))
+    tau = bits.where(bits.below(8, 0.2), -L, L) * bits.uniform(7, 0.125, 1)
+    P = bits.vector(bits.binary32(X[i] - tau * D[i]) for i in range(3))
+    return case("beam case, bulk draw", P, D, N, d, bits.bit(6, 5))
+
+
+def _unit(bits, v):
+    """v / |v| in binary64 (a correctly rounded square root and divisions)."""
+    length = bits.sqrt((v[0] * v[0] + v[1] * v[1]) + v[2] * v[2])
+    return tuple(x / length for x in v)
+
+
+BULK_ONLY = {"beam": Family(
+    "beam", "2^16 rays at each plane", lambda: iter(()),
+    bulk=BulkDraw("from the group's Philox bits (2^16 consecutive serials a group), one plane: "
+                  "N = n 2^e (n small integers, e uniform in -4 ... 3) through (c 2^w, 0, 0), w "
+                  "uniform in -3 ... 4, with binary32 quads exactly on it; from the case's, a ray "
+                  "at a point uniform in a square of half-side 2^(w+2) on it, t 2^(w+2) [1/8, 1) "
+                  "before it (20% behind the origin), a quarter near parallel (D.n-hat down to "
+                  "2^-19); normalize 50/50", bulk_beam))}
+"""The plane's families that have a bulk draw and no committed cases (fresh.BULK lists them
+after the others): no committed file names them."""
 
 
 @family("near-parallel", "D.N = 1e-k (k = 1 ... 40 in binary32), the ray almost "
