@@ -91,18 +91,19 @@ def test_the_kernel_is_mitsubas_scene_path(peers):
     assert min(seen.values()) >= 20, seen
 
 
-def test_mitsubas_failures_are_its_foot_point_off_for_a_non_unit_direction(peers):
-    """The bulk checker fails Mitsuba's sphere on sphere/random only where the direction is
-    not unit (normalize 0), and every failure is one step of Mitsuba's: plane_t =
+@pytest.mark.parametrize("family, least", [("sphere/random", 300), ("sphere/far-sphere", 50)])
+def test_mitsubas_failures_are_its_foot_point_off_for_a_non_unit_direction(peers, family, least):
+    """The bulk checker fails Mitsuba's sphere on sphere/random and far-sphere only where the
+    direction is not unit (normalize 0), and every failure is one step of Mitsuba's: plane_t =
     dot(-l, d) / norm(d) is the foot's distance, not its parameter, so for |d| != 1
     ray(plane_t) is not the foot of the perpendicular its comment intends and the quadratic
     about it cancels.  With plane_t over squared_norm(d) instead, no case fails."""
     peer_kernels, mi, dr = peers
-    columns = api.draw("sphere/random", 4000, seed=11, precision="binary32")
+    columns = api.draw(family, 4000, seed=11, precision="binary32")
     status, _ = grade.graded(columns, grade.answer_arrays(
         columns, peer_kernels.mitsuba_sphere(columns.inputs)))
     failed = status == grade.FAILED
-    assert failed.sum() > 100, failed.sum()
+    assert failed.sum() >= least, failed.sum()
     assert (columns.inputs["normalize"][failed] == 0).all()
 
     def at_the_foot(o, d, center, r):
