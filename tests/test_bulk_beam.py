@@ -62,6 +62,14 @@ def test_a_group_is_one_plane_and_its_frame_is_exact():
         assert sum(Fraction(x) * Fraction(y) for x, y in zip(a, b)) == 0
 
 
+@pytest.mark.parametrize("precision", ["binary32", "binary64"])
+def test_across_a_group_boundary_the_fast_draw_is_the_exact_generator(precision):
+    """tests/test_bulk_identity.py checks serials 1 ... 2,000, one group: here two."""
+    from test_bulk_identity import identical
+    identical(_beam(precision=precision),
+              draws.exact_columns("plane/beam", 42, np.arange(EDGE - 40, EDGE + 40), precision))
+
+
 def test_every_ray_crosses_its_plane_well_inside_the_kernels_quad():
     """The crossing of each ray's line (ahead or behind) lies inside the quad the Embree
     kernel builds for its plane, at most half way to its edge: the quad's extent never
