@@ -123,3 +123,14 @@ def test_mitsubas_failures_are_its_foot_point_off_for_a_non_unit_direction(peers
         peer_kernels.sphere_roots = original
     status, _ = grade.graded(columns, grade.answer_arrays(columns, answers))
     assert not (status == grade.FAILED).any()
+
+
+@pytest.mark.slow    # a benchmark run: make check-slow
+def test_the_peer_rates_print_each_run(capsys):
+    pytest.importorskip("embreex")
+    from bench import peer_rates
+    assert peer_rates.main(["--count", "500"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split(",")[0] for line in lines] == [f"{family} {kernel}" for family, kernel, _
+                                                      in peer_rates.RUNS]
+    assert all("core-hours" in line for line in lines)
