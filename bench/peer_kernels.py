@@ -18,7 +18,10 @@ fmadd chain over the coordinates, include/drjit/array_base.h and array_router.h)
 
 with radius = norm(to_world (1, 0, 0)) = sqrt(fl32(r^2)).  Mitsuba keeps the closest root
 with 0 <= t <= maxt (maxt = the largest binary32 number, Ray3f's default); the kernel keeps
-each root that passes that test, in order (two equal roots are one hit, decision 1).
+each root that passes that test, in order (two equal roots are one hit, decision 1).  A
+normalize 0 direction is given to it as it is, as any Ray3f may hold one: there plane_t, the
+foot's distance, is not its parameter, and Mitsuba's roots lose bits (spec/10, "Where
+Mitsuba's answer is its own defect").
 
 solve_quadratic is transcribed rather than called: mi.math.solve_quadratic on llvm arrays
 (like dr.minimum and dr.maximum, which it uses) aborts the process inside LLVM 15's x86
