@@ -134,6 +134,7 @@ def _fresh(name):
 FRESH = {name: _fresh(name) for name in ORDER}
 """Every family that can be drawn fresh, by 'operation/family', in the order a soak mixes them."""
 
+
 def _bulk_only():
     """The families with a bulk draw and no committed cases: each generator module's
     BULK_ONLY ({name: Family}), where it has one."""
