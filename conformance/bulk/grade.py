@@ -382,6 +382,8 @@ class State:
     output: problems.Output = field(default_factory=problems.Output)
     first: int = None
     fresh: dict = None
+    counted: int = 0
+    """Failures counted on arrays and not graded by the runner (fold's `worst`)."""
 
     def __post_init__(self):
         if self.report is None:
@@ -432,6 +434,7 @@ def merge(states):
         out.report.merge(state.report)
         out.telling += state.telling
         out.binary32 += state.binary32
+        out.counted += state.counted
         for name in vars(out.output):
             if isinstance(getattr(out.output, name), problems.Noted):
                 _merge_noted(getattr(out.output, name), getattr(state.output, name))
@@ -446,14 +449,21 @@ def fresh_case(columns):
 
 
 def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, answer_of=None,
-         explain=None):
+         explain=None, worst=None):
     """Grade `answers` (a dict of answer columns) to the cases of `columns` and fold them into
     `state` (a new State if None): the State.  The cases that pass or are acceptable are
     counted on arrays; each failure is graded by the runner (grading.grade) on its case,
     `case_of(serial)` (by default built again from its id by the exact generator), and its
     answer `answer_of(row)` (an Answer as its line was read; by default rebuilt from the
     arrays); `explain(verdict, case, answer, row)` adds what else explains a failure (the
-    line soak: the digits its line printed)."""
+    line soak: the digits its line printed).
+
+    worst: None, every failure graded by the runner (about a millisecond each); a number,
+    only the `worst` failures of these cases (by the report's order: the error as a
+    multiple of the tolerance, None as the worst, then the serial) and the others counted on
+    arrays — their count, the failures by --max-ulps alone and their errors in ulps, not
+    their reasons or tags (State.counted says how many).  With `worst` >= the state's
+    `keep`, the failures kept are those grading every one keeps, whatever the split."""
     if columns.flags is None:
         raise ValueError("columns.flags: the cases' own flags are needed (the strict grade's "
                          "unflagged cases); Columns built by from_cases carry them")
@@ -498,7 +508,11 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
         add_errors(target, m.ulps[measured & ~uncertain])
     case_of = case_of or fresh_case(columns)
     serials = columns.serials
-    for row in np.flatnonzero(failing):
+    failures = np.flatnonzero(failing)
+    if worst is not None and len(failures) > worst:
+        failures, counted = _worst(failures, m.multiple, serials, worst)
+        _count_failures(state, columns.family, counted, status, m.ulps, uncertain)
+    for row in failures:
         serial = int(serials[row])
         case = case_of(serial)
         if answer_of is None:
@@ -522,6 +536,30 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
     first = int(serials.min())
     state.first = first if state.first is None else min(state.first, first)
     return state
+
+
+def _worst(rows, multiple, serials, n):
+    """(the `n` worst of failures `rows`, the others), each in row order: by the Report's
+    order of its kept failures (report._severity: the multiple, None the worst; then the
+    first asked)."""
+    severity = np.where(np.isnan(multiple[rows]), np.inf, multiple[rows])
+    picked = np.zeros(len(rows), dtype=bool)
+    picked[np.lexsort((serials[rows], -severity))[:n]] = True
+    return rows[picked], rows[~picked]
+
+
+def _count_failures(state, family, rows, status, errors, uncertain):
+    """Fold failures `rows` in by what Report.add folds of their Verdicts' numbers: their
+    count, those failing by --max-ulps alone, their errors in ulps."""
+    state.report.add_counts(family, 0, 0, 0.0, {}, {}, failed=len(rows),
+                            failed_max_ulps=int(np.count_nonzero(status[rows] != FAILED)))
+    state.counted += len(rows)
+    measured = rows[~np.isnan(errors[rows])]
+    every, unflagged = state.report.error_spreads(family)
+    for target in every:
+        add_errors(target, errors[measured])
+    for target in unflagged:
+        add_errors(target, errors[measured[~uncertain[measured]]])
 
 
 def _parse(operation, text, number):

@@ -187,17 +187,21 @@ class Report:
         else:
             heapq.heappushpop(row.kept, entry)
 
-    def add_counts(self, group, passed, acceptable, worst, matched, allowed):
+    def add_counts(self, group, passed, acceptable, worst, matched, allowed, failed=0,
+                   failed_max_ulps=0):
         """Fold in cases of `group` graded elsewhere (a bulk grader's, on arrays) that passed
         or were acceptable, by what `add` folds of their Verdicts: how many passed and were
         acceptable, the largest multiple of the tolerance among them (`worst`, 0 if none),
         the outcomes they matched (index -> answers) and the flags that allowed the acceptable
         ones (flag -> answers).  Their errors in ulps go into the Spreads `error_spreads`
-        names; the failures are added one by one (`add`)."""
+        names; the failures are added one by one (`add`), or counted alone (`failed`, of them
+        `failed_max_ulps` by --max-ulps alone: a bulk count that grades only the worst)."""
         row = self.family(group)
-        row.cases += passed + acceptable
+        row.cases += passed + acceptable + failed
         row.passed += passed
         row.acceptable += acceptable
+        row.failed += failed
+        row.failed_max_ulps += failed_max_ulps
         row.worst = max(row.worst, worst)
         row.matched.update(matched)
         self.allowed.update(allowed)
