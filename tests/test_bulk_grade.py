@@ -415,25 +415,28 @@ def test_a_plane_answer_whose_count_its_value_contradicts_fails_in_the_report_to
 
 @pytest.mark.parametrize("precision", PRECISIONS)
 def test_counting_the_failures_on_arrays_gives_folds_counts_and_worst(precision):
-    """fold(worst=K): the K worst failures of each block graded by the runner, the others
-    counted on arrays — the same counts, failures by --max-ulps and errors in ulps as grading
-    every failure, and the same K failures kept, over several blocks."""
+    """fold(counted=True): the failures counted on arrays, the `keep` worst graded by the runner
+    when the state is rendered — the same counts, failures by --max-ulps, errors in ulps and
+    failures kept as grading every one, whatever the split."""
     family, seed, keep = "sphere/random", 5, 4
     serials = np.arange(1, 4001)
     blocks = np.array_split(serials, 5)
     columns = [bulk_columns.fresh_columns(family, seed, part, precision) for part in blocks]
     answers = [wrong_answers(c, int(c.serials[0])) for c in columns]
     every = bulk.merge([bulk.fold(c, a, keep=keep, max_ulps=0.25) for c, a in zip(columns, answers)])
-    counted = bulk.merge([bulk.fold(c, a, keep=keep, max_ulps=0.25, worst=keep)
-                          for c, a in zip(columns, answers)])
+    states = [bulk.fold(c, a, keep=keep, max_ulps=0.25, counted=True) for c, a in zip(columns, answers)]
+    counted = bulk.merge(states)
     want, got = every.render().as_dict(), counted.render().as_dict()
     row = every.report.families[family]
     assert row.failed > 20 * keep and row.failed_max_ulps and not every.counted
-    assert counted.counted == row.failed - len(blocks) * keep
+    assert counted.counted == row.failed and len(counted.candidates) == keep
     for name in ("cases", "pass", "acceptable", "fail", "failed_max_ulps", "worst", "ulps",
                  "ulps_unflagged", "matched_outcomes"):
         assert got["families"][family][name] == want["families"][family][name], name
     assert (got["ulps"], got["ulps_unflagged"], got["failed"]) == \
         (want["ulps"], want["ulps_unflagged"], want["failed"])
-    assert [f["id"] for f in got["failures"]] == [f["id"] for f in want["failures"]]
     assert got["failures"] == want["failures"]
+    regrouped = bulk.merge([bulk.merge(states[3:]), bulk.merge(states[:3])])
+    assert json.dumps(regrouped.render().as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
+    with pytest.raises(ValueError, match="keep"):
+        bulk.fold(columns[0], answers[0], counted=True)

@@ -121,3 +121,31 @@ def test_a_soak_of_fresh_cases_draws_them_by_their_sha_ids(capsys):
     capsys.readouterr()
     assert soak.soak_main(words[5:] + ["--quiet"]) == 1
     assert shown in capsys.readouterr().out.splitlines()
+
+
+def test_kernels_soaked_together_share_the_cases_and_get_their_own_reports(in_one_process):
+    """soak_kernels: one draw per shard, each kernel's report the bytes its own soak gives."""
+    kernels = [KERNEL, "bench.bulk_kernels:lab64"]
+    both = soak.soak_kernels(FAMILY, COUNT, SEED, kernels, workers=2, shards=3, progress=False)
+    lab = soak.soak(FAMILY, COUNT, SEED, kernels[1], workers=0, progress=False)
+    assert lab.failures and len(both.kernel_seconds) == len(kernels)
+    for report, alone in zip(both.reports, [in_one_process, lab]):
+        assert json.dumps(report.as_dict(), sort_keys=True) == \
+            json.dumps(alone.as_dict(), sort_keys=True)
+    with pytest.raises(ValueError, match="kernels"):
+        soak.soak_kernels(FAMILY, COUNT, SEED, [], workers=0, progress=False)
+
+
+def test_failures_counted_on_arrays_give_the_same_report_whatever_the_shards():
+    """counted=True: every failure counted, the worst `keep` graded — those grading every
+    failure keeps — and the same bytes on 1 and 5 shards."""
+    kernel, count, keep = "bench.bulk_kernels:lab64", 400, 3
+    reports = [soak.soak(FAMILY, count, SEED, kernel, workers=0, shards=k, keep=keep,
+                         counted=True, progress=False) for k in (1, 5)]
+    graded = soak.soak(FAMILY, count, SEED, kernel, workers=0, keep=keep, progress=False)
+    got, want = reports[0].as_dict(), graded.as_dict()
+    assert json.dumps(reports[1].as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
+    assert got["failed"] == want["failed"] > 3 * keep and got["failures"] == want["failures"]
+    assert got["families"][FAMILY]["ulps"] == want["families"][FAMILY]["ulps"]
+    assert f"  {want['failed']} failures counted on arrays, the worst {keep} graded one by one" in \
+        reports[0].render().splitlines()

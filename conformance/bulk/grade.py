@@ -383,7 +383,9 @@ class State:
     first: int = None
     fresh: dict = None
     counted: int = 0
-    """Failures counted on arrays and not graded by the runner (fold's `worst`)."""
+    """Failures counted on arrays, not graded one by one (fold's `counted`)."""
+    candidates: list = field(default_factory=list)
+    """The `keep` worst of them, (-multiple, serial, id, answer line): graded by `render`."""
 
     def __post_init__(self):
         if self.report is None:
@@ -396,8 +398,13 @@ class State:
         command that runs a case again; `carried`, the digits of the answer lines read
         (digits.Carried), where there were lines."""
         from .. import __version__
-        from ..generator import GENERATOR_VERSION
-        report = copy.deepcopy(self.report)
+        from ..generator import GENERATOR_VERSION, fresh
+        report, output = copy.deepcopy(self.report), copy.deepcopy(self.output)
+        for _, serial, case_id, text in self.candidates:     # counted: the worst, graded now
+            case = fresh.regenerate(case_id)
+            answer = _parse(case.operation, text, serial)
+            report.add_kept(_verdict(case, answer, text, serial, self.precision, self.max_ulps,
+                                     output), serial)
         report.source = source
         report.suite_version = suite_version or __version__
         report.generator_version = generator_version or GENERATOR_VERSION
@@ -409,7 +416,7 @@ class State:
             report.diagnose([d for d in [folded.diagnosis()] if d])
         else:       # the answers' lines were read: what their digits say too, as the runner
             digits.diagnose_answers(report, carried, self.precision, [folded.diagnosis()])
-        report.output_problems = self.output.problems(reproduce)
+        report.output_problems = output.problems(reproduce)
         report.reproduce = reproduce
         return report
 
@@ -435,6 +442,7 @@ def merge(states):
         out.telling += state.telling
         out.binary32 += state.binary32
         out.counted += state.counted
+        out.candidates = sorted(out.candidates + state.candidates)[:out.keep]
         for name in vars(out.output):
             if isinstance(getattr(out.output, name), problems.Noted):
                 _merge_noted(getattr(out.output, name), getattr(state.output, name))
@@ -449,7 +457,7 @@ def fresh_case(columns):
 
 
 def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, answer_of=None,
-         explain=None, worst=None):
+         explain=None, counted=False):
     """Grade `answers` (a dict of answer columns) to the cases of `columns` and fold them into
     `state` (a new State if None): the State.  The cases that pass or are acceptable are
     counted on arrays; each failure is graded by the runner (grading.grade) on its case,
@@ -458,18 +466,21 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
     arrays); `explain(verdict, case, answer, row)` adds what else explains a failure (the
     line soak: the digits its line printed).
 
-    worst: None, every failure graded by the runner (about a millisecond each); a number,
-    only the `worst` failures of these cases (by the report's order: the error as a
-    multiple of the tolerance, None as the worst, then the serial) and the others counted on
-    arrays — their count, the failures by --max-ulps alone and their errors in ulps, not
-    their reasons or tags (State.counted says how many).  With `worst` >= the state's
-    `keep`, the failures kept are those grading every one keeps, whatever the split."""
+    counted: the failures counted on arrays too (their count, those failing by --max-ulps
+    alone, their errors in ulps), none graded one by one (about a millisecond each) but the
+    state's `keep` worst, by the report's order (the error as a multiple of the tolerance,
+    none the worst, then the serial), which `State.render` grades: a mergeable choice, the
+    same whatever the split; what the runner's reasons and tags count (the hints, the
+    closest outcomes, the output's problems) is then of those alone."""
     if columns.flags is None:
         raise ValueError("columns.flags: the cases' own flags are needed (the strict grade's "
                          "unflagged cases); Columns built by from_cases carry them")
     state = state or State(columns.precision, max_ulps, keep)
     if state.precision != columns.precision:
         raise ValueError(f"columns: at {columns.precision}, the state grades {state.precision}")
+    if counted and state.keep is None:
+        raise ValueError("keep: counting the failures on arrays keeps the worst `keep` of them "
+                         "to grade, a number; got None (every one)")
     a = answer_arrays(columns, answers)
     n = len(columns)
     if not n:
@@ -506,60 +517,68 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
         add_errors(target, errors)
     for target in unflagged:
         add_errors(target, m.ulps[measured & ~uncertain])
-    case_of = case_of or fresh_case(columns)
     serials = columns.serials
-    failures = np.flatnonzero(failing)
-    if worst is not None and len(failures) > worst:
-        failures, counted = _worst(failures, m.multiple, serials, worst)
-        _count_failures(state, columns.family, counted, status, m.ulps, uncertain)
-    for row in failures:
+    first = int(serials.min())
+    state.first = first if state.first is None else min(state.first, first)
+    if counted:
+        _count_failures(state, columns, a, np.flatnonzero(failing), status, m, uncertain)
+        return state
+    case_of = case_of or fresh_case(columns)
+    for row in np.flatnonzero(failing):
         serial = int(serials[row])
         case = case_of(serial)
         if answer_of is None:
             text = answer_text(columns.operation, case.id, a, row)
             answer = _parse(case.operation, text, serial)
+            number = serial
         else:       # the answer as its line was read (its text and line number)
             answer = answer_of(row)
-            text = answer.text
-        verdict = grade_one(case, answer, precision, state.max_ulps)
-        if "malformed" in verdict.tags:
-            number = serial if answer_of is None else answer.line_number
-            state.output.malformed.note(f"{problems.line_example(number, text)}: {answer.problem}")
-        if "nan" in verdict.tags:
-            state.output.nan.note(case.id)
-        if verdict.status == FAIL and diagnose.binary32_explains(
-                case, answer, precision, diagnose.telling_binary32(case, answer, precision)):
-            verdict.diagnosable.add(diagnose.BINARY32)
+            text, number = answer.text, answer.line_number
+        verdict = _verdict(case, answer, text, number, precision, state.max_ulps, state.output)
         if verdict.status == FAIL and explain is not None:
             explain(verdict, case, answer, row)
         state.report.add(verdict, serial)
-    first = int(serials.min())
-    state.first = first if state.first is None else min(state.first, first)
     return state
 
 
-def _worst(rows, multiple, serials, n):
-    """(the `n` worst of failures `rows`, the others), each in row order: by the Report's
-    order of its kept failures (report._severity: the multiple, None the worst; then the
-    first asked)."""
-    severity = np.where(np.isnan(multiple[rows]), np.inf, multiple[rows])
-    picked = np.zeros(len(rows), dtype=bool)
-    picked[np.lexsort((serials[rows], -severity))[:n]] = True
-    return rows[picked], rows[~picked]
+def _verdict(case, answer, text, number, precision, max_ulps, output):
+    """The runner's Verdict on one failure, its output's problems noted in `output`, and
+    whether the binary32 diagnosis would explain it."""
+    verdict = grade_one(case, answer, precision, max_ulps)
+    if "malformed" in verdict.tags:
+        output.malformed.note(f"{problems.line_example(number, text)}: {answer.problem}")
+    if "nan" in verdict.tags:
+        output.nan.note(case.id)
+    if verdict.status == FAIL and diagnose.binary32_explains(
+            case, answer, precision, diagnose.telling_binary32(case, answer, precision)):
+        verdict.diagnosable.add(diagnose.BINARY32)
+    return verdict
 
 
-def _count_failures(state, family, rows, status, errors, uncertain):
-    """Fold failures `rows` in by what Report.add folds of their Verdicts' numbers: their
-    count, those failing by --max-ulps alone, their errors in ulps."""
+def _count_failures(state, columns, a, rows, status, m, uncertain):
+    """Fold failures `rows` in by what Report.add folds of their Verdicts' numbers (their
+    count, those failing by --max-ulps alone, their errors in ulps), and keep the state's
+    `keep` worst as candidates (fold's `counted`)."""
+    if not len(rows):
+        return
+    family, serials = columns.family, columns.serials
     state.report.add_counts(family, 0, 0, 0.0, {}, {}, failed=len(rows),
                             failed_max_ulps=int(np.count_nonzero(status[rows] != FAILED)))
     state.counted += len(rows)
+    errors = m.ulps
     measured = rows[~np.isnan(errors[rows])]
     every, unflagged = state.report.error_spreads(family)
     for target in every:
         add_errors(target, errors[measured])
     for target in unflagged:
         add_errors(target, errors[measured[~uncertain[measured]]])
+    severity = np.where(np.isnan(m.multiple[rows]), np.inf, m.multiple[rows])
+    for i in np.lexsort((serials[rows], -severity))[:state.keep]:
+        serial = int(serials[rows[i]])
+        case_id = columns.ids_of(family, columns.seed, serial)
+        state.candidates.append((-float(severity[i]), serial, case_id,
+                                 answer_text(columns.operation, case_id, a, rows[i])))
+    state.candidates = sorted(state.candidates)[:state.keep]
 
 
 def _parse(operation, text, number):

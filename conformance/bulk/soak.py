@@ -3,7 +3,7 @@
     scenery bulk soak --family F --count N --seed S --kernel module:function [--first SERIAL]
                       [--draw module:function] [--precision P] [--scheduler ADDRESS]
                       [--workers W] [--shards K] [--max-ulps X] [--worst N] [--json FILE]
-                      [--quiet]
+                      [--count-failures] [--quiet]
 
 A shard is a range of serials [lo, hi] of one family at one seed: the worker that runs it
 draws those cases (`draw`: by default bulk_draw, the bulk pSEED-SERIAL cases of
@@ -16,6 +16,12 @@ every part of a state merges by sums, maxima, unions and a worst-N chosen by a t
 which worker ran what: 1 shard or 8, 1 worker or 20, give the same bytes.  A shard is a pure
 function of (family, seed, serials, precision, kernel): a worker that dies mid-shard loses
 nothing — the scheduler runs the shard again elsewhere and its State is the same.
+
+Several kernels soaked together (soak_kernels) share the cases: each shard is drawn once and
+answered and graded by each kernel in turn, one report per kernel, each the bytes its own
+soak gives.  A kernel that fails often (the lab's quadratic: about one case in ten) is
+soaked with its failures counted on arrays (`counted`, `--count-failures`: grade.fold's),
+only the worst graded one by one by the runner (about a millisecond each).
 
 With no scheduler address, a LocalCluster on this machine (`workers` processes, one thread
 each; 0: no cluster, every shard in this process); with one, the same code on that cluster
@@ -31,6 +37,7 @@ import math
 import shlex
 import sys
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -114,16 +121,29 @@ def bulk_draw(family, seed, serials, precision):
     return draw(family, len(serials), seed, precision, start=int(serials[0]))
 
 
-def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT):
+def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=None, keep=KEPT,
+                counted=False):
     """The State of serials lo ... hi of `family` at `seed` answered by `kernel` (a callable or
     its "module:function" name, taking the input columns and returning the answer columns),
     drawn by `draw(family, seed, serials, precision)` (default: fresh_at, whose cases the
     failures are then graded on: not built twice), which leaves out the cases that do not
-    apply at `precision` (the State counts them skipped)."""
-    answer = named(kernel, "kernel")
+    apply at `precision` (the State counts them skipped); `counted`: grade.fold's (the
+    failures counted on arrays, the `keep` worst graded)."""
+    states, _ = grade_shard_kernels(family, seed, lo, hi, precision, [kernel], draw, max_ulps,
+                                    keep, counted)
+    return states[0]
+
+
+def grade_shard_kernels(family, seed, lo, hi, precision, kernels, draw=None, max_ulps=None,
+                        keep=KEPT, counted=False):
+    """grade_shard of every one of `kernels` on the same cases, drawn once: ([State, one per
+    kernel], {"draw": seconds drawing, index of a kernel: seconds answering and grading})."""
+    answers = [named(kernel, "kernel") for kernel in kernels]
     draw = None if draw in (None, fresh_at) else named(draw, "draw")
-    state = grade.State(precision, max_ulps, keep)
+    states = [grade.State(precision, max_ulps, keep) for _ in answers]
+    seconds = dict.fromkeys(["draw", *range(len(answers))], 0.0)
     for start in range(lo, hi + 1, CHUNK):
+        began = time.perf_counter()
         serials = np.arange(start, min(start + CHUNK, hi + 1))
         if draw is None:
             cases = fresh_cases(family, seed, serials, precision)
@@ -131,35 +151,65 @@ def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=Non
             case_of = cases.__getitem__
         else:
             columns, case_of = draw(family, seed, serials, precision), None
-        state.report.skipped += len(serials) - len(columns)
-        if len(columns):
-            grade.fold(columns, answer(columns.inputs), state, case_of=case_of)
-    return state
+        seconds["draw"] += time.perf_counter() - began
+        for i, (answer, state) in enumerate(zip(answers, states)):
+            began = time.perf_counter()
+            state.report.skipped += len(serials) - len(columns)
+            if len(columns):
+                grade.fold(columns, answer(columns.inputs), state, case_of=case_of,
+                           counted=counted)
+            seconds[i] += time.perf_counter() - began
+    return states, seconds
 
 
 def soak(family, count, seed, kernel, precision="binary64", shards=None, scheduler=None,
-         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1):
+         progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1,
+         counted=False):
     """The Report of `count` fresh cases of `family` at `seed` (serials first ... first + count
     - 1) answered by `kernel` ("module:function": workers import it), graded in `shards` serial
     ranges on Dask: a LocalCluster of `workers` processes (0: none, in this process), or the
     cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a
-    shard's columns ("module:function" or a module-level function; default fresh_at).  The
-    report is the same bytes whatever `shards`, `workers` and the cluster (the module's
-    docstring)."""
+    shard's columns ("module:function" or a module-level function; default fresh_at);
+    `counted`: grade.fold's (the failures counted on arrays, the `keep` worst graded one by
+    one: for a kernel that fails often).  The report is the same
+    bytes whatever `shards`, `workers` and the cluster (the module's docstring)."""
+    return soak_kernels(family, count, seed, [kernel], precision, shards, scheduler, progress,
+                        draw, max_ulps, workers, keep, first, counted).reports[0]
+
+
+@dataclass
+class Soaked:
+    """What soak_kernels gives: a Report per kernel (in their order), and the seconds the
+    workers spent (summed over them: core-seconds on a cluster of one-thread workers) drawing
+    the cases and, per kernel, answering and grading them."""
+    reports: list
+    draw_seconds: float
+    kernel_seconds: list
+
+
+def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None, scheduler=None,
+                 progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1,
+                 counted=False):
+    """soak of every one of `kernels` on the same cases: each shard's cases are drawn once
+    and answered and graded by each kernel in turn (the draw, about a microsecond a case, is
+    most of a fast kernel's cost).  Soaked: each kernel's Report is the one its own soak gives."""
     from ..progress import progress as progress_line
-    named(kernel, "kernel")             # a bad name is said here, not on a worker
+    if not kernels:
+        raise ValueError("kernels: expected at least one")
+    for kernel in kernels:
+        named(kernel, "kernel")         # a bad name is said here, not on a worker
     draw = draw or default_draw(family)
     if not callable(draw):
         named(draw, "draw")
+    arguments = (precision, kernels, draw, max_ulps, keep, counted)
     if scheduler is None and workers == 0:
         ranges = shard_ranges(count, shards or 1, first)
-        merged = _InOrder([lo for lo, _ in ranges])
+        merged = _Merged(ranges, len(kernels))
         with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
             for lo, hi in ranges:
-                merged.add(lo, grade_shard(family, seed, lo, hi, precision, kernel, draw,
-                                           max_ulps, keep))
+                merged.add(lo, grade_shard_kernels(family, seed, lo, hi, *arguments))
                 bar.update(hi - lo + 1)
-        return _report(merged.state, family, count, seed, kernel, precision, max_ulps, first, draw)
+        return merged.soaked(family, count, seed, kernels, precision, max_ulps, first, draw)
     from distributed import Client, LocalCluster, as_completed
     cluster = None
     if scheduler is None:
@@ -171,9 +221,9 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
         if shards is None:
             shards = SHARDS_PER_WORKER * max(1, len(client.scheduler_info()["workers"]))
         ranges = shard_ranges(count, shards, first)
-        futures = {client.submit(grade_shard, family, seed, lo, hi, precision, kernel, draw,
-                                 max_ulps, keep, pure=False): (lo, hi) for lo, hi in ranges}
-        merged = _InOrder([lo for lo, _ in ranges])
+        futures = {client.submit(grade_shard_kernels, family, seed, lo, hi, *arguments,
+                                 pure=False): (lo, hi) for lo, hi in ranges}
+        merged = _Merged(ranges, len(kernels))
         with progress_line(count, f"bulk soak {family}", "case", enabled=progress) as bar:
             for future in as_completed(futures):
                 lo, hi = futures.pop(future)
@@ -184,7 +234,28 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
             client.close()
         if cluster is not None:
             cluster.close()
-    return _report(merged.state, family, count, seed, kernel, precision, max_ulps, first, draw)
+    return merged.soaked(family, count, seed, kernels, precision, max_ulps, first, draw)
+
+
+class _Merged:
+    """Each kernel's shard states merged in serial order (_InOrder), and the seconds summed."""
+
+    def __init__(self, ranges, kernels):
+        self.in_order = [_InOrder([lo for lo, _ in ranges]) for _ in range(kernels)]
+        self.seconds = dict.fromkeys(["draw", *range(kernels)], 0.0)
+
+    def add(self, lo, shard):
+        states, seconds = shard
+        for merged, state in zip(self.in_order, states):
+            merged.add(lo, state)
+        for key, value in seconds.items():
+            self.seconds[key] += value
+
+    def soaked(self, family, count, seed, kernels, precision, max_ulps, first, draw):
+        reports = [_report(merged.state, family, count, seed, kernel, precision, max_ulps, first,
+                           draw) for merged, kernel in zip(self.in_order, kernels)]
+        return Soaked(reports, self.seconds["draw"],
+                      [self.seconds[i] for i in range(len(kernels))])
 
 
 class _InOrder:
@@ -208,8 +279,13 @@ def _report(merged, family, count, seed, kernel, precision, max_ulps, first, dra
     """The Report of the shards' merged state."""
     merged = grade.merge([merged])
     merged.fresh = {"cases": count, "seed": seed, "families": [family], "regenerated": 0}
+    notes = []
     if merged.report.skipped:       # as the runner's soak says it, under the title
-        merged.report.notes = [f"{merged.report.skipped} cases skipped (binary64 inputs)"]
+        notes.append(f"{merged.report.skipped} cases skipped (binary64 inputs)")
+    if merged.counted:
+        notes.append(f"{merged.counted} failures counted on arrays, the worst {merged.keep} "
+                     f"graded one by one")
+    merged.report.notes = notes
     serials = f"serials {first} to {first + count - 1} of " if first != 1 else ""
     # the title says what was graded, not how it was split or how long it took: the same
     # bytes whatever the sharding (soak_main says the time beside the report)
@@ -261,6 +337,9 @@ def soak_main(argv=None):
     parser.add_argument("--max-ulps", type=float)
     parser.add_argument("--worst", type=int, default=3, help="failures shown per family")
     parser.add_argument("--json", help="write the JSON report (report_format 1) here")
+    parser.add_argument("--count-failures", action="store_true",
+                        help=f"count the failures on arrays and grade only the worst {KEPT} one by "
+                        "one (a kernel that fails often: each graded failure costs about a ms)")
     parser.add_argument("--quiet", action="store_true", help="no progress line")
     args = parser.parse_args(argv)
     from ..generator import fresh
@@ -271,7 +350,7 @@ def soak_main(argv=None):
     try:
         report = soak(args.family, args.count, args.seed, args.kernel, args.precision, args.shards,
                       args.scheduler, not args.quiet, draw=args.draw, max_ulps=args.max_ulps,
-                      workers=args.workers, first=args.first)
+                      workers=args.workers, first=args.first, counted=args.count_failures)
     except ValueError as exc:
         parser.error(str(exc))
     seconds = time.monotonic() - started

@@ -206,6 +206,14 @@ class Report:
         row.matched.update(matched)
         self.allowed.update(allowed)
 
+    def add_kept(self, verdict, order=0):
+        """Keep and explain a failure counted by add_counts' `failed` (a bulk count that grades
+        only the worst): what `add` folds of a failed Verdict but its count and errors."""
+        row = self.family(verdict.case.group)
+        if verdict.outcome is not None:
+            row.closest[verdict.outcome] += 1
+        self._keep(row, verdict, order)
+
     def error_spreads(self, group):
         """(the ulps.Spreads every measured error of `group` goes into, those an unflagged
         case's error also goes into): the family's and the whole report's, for a caller that
