@@ -4,7 +4,8 @@ Each takes a bulk case block's input columns (operations.Layout's names) and ret
 answer columns (kind, count, value0, value1): what `scenery bulk soak --kernel
 bench.bulk_kernels:NAME` calls on every worker.  The project's own formulations from
 conformance/bulk/kernels — the lab's quadratic and the stable one (spec/05) compiled with
-Dr.Jit, and the rounds-once one (spec/15) — at each precision; the stable plane.  A
+Dr.Jit, and the rounds-once one (spec/15) — at each precision; the stable plane; a scene of
+them (the stable sphere and plane, the closest hit, no normal).  A
 normalize=True ray's direction is made unit first in the kernel's precision, as the
 reference's Ray does.
 """
@@ -69,3 +70,36 @@ def _plane(dtype):
 
 
 plane32, plane64 = _plane(np.float32), _plane(np.float64)
+
+
+def _scene(dtype):
+    def kernel(inputs):
+        P, D = _rays(inputs, dtype)
+        n = len(P)
+        index, best = np.full(n, -1, dtype=np.int64), np.full(n, np.inf)
+        for j in range(int(inputs["objects"].max(initial=0))):
+            kind = inputs[f"object{j}_kind"]
+            shape = np.stack([inputs[f"object{j}_shape{i}"] for i in range(4)], axis=1).astype(dtype)
+            t = np.full(n, plane.NO_HIT, dtype=np.float64)
+            for code, rows in ((0, np.flatnonzero(kind == 0)), (1, np.flatnonzero(kind == 1))):
+                if not len(rows):
+                    continue
+                if code == 0:       # a sphere: its nearer root t >= 0 (t1), if any
+                    count, t1, _ = jit.intersections_numpy("stable", P[rows], D[rows],
+                                                           shape[rows, :3], shape[rows, 3], dtype)
+                    t[rows] = np.where(count > 0, t1, plane.NO_HIT)
+                else:
+                    t[rows] = plane.intersection(P[rows], D[rows], shape[rows, :3], shape[rows, 3],
+                                                 dtype)
+            closer = (t >= 0) & (t < best)      # strictly: the first object added wins a tie
+            index, best = np.where(closer, j, index), np.where(closer, t, best)
+        zero = np.zeros(n)
+        return {"kind": np.ones(n, dtype=np.int64), "index": index,
+                "t": np.where(index >= 0, best, plane.NO_HIT), "normals": np.zeros(n, dtype=np.int64),
+                "normal0": zero, "normal1": zero, "normal2": zero}
+    kernel.__name__ = f"scene{np.dtype(dtype).itemsize * 8}"
+    return kernel
+
+
+scene32, scene64 = _scene(np.float32), _scene(np.float64)
+"""The closest hit of a scene's spheres (stable, Dr.Jit) and planes (numpy), without a normal."""

@@ -1,7 +1,11 @@
 """spec/14's bulk findings table is bench/bulk_findings.py's rendering of its JSON (the
-numbers are generated, never pasted), and the JSON is of the runs the script makes."""
+numbers are generated, never pasted), the JSON is of the runs the script makes, and what the
+text says of the kernels holds in it."""
 import json
 from pathlib import Path
+
+import numpy as np
+import pytest
 
 from bench import bulk_findings
 
@@ -10,18 +14,81 @@ START = "<!-- bulk findings table: python -m bench.bulk_findings --markdown -->\
 END = "\n<!-- end of the bulk findings table -->"
 
 
-def test_the_spec_table_is_the_json_rendered():
-    data = json.loads(bulk_findings.JSON.read_text())
+@pytest.fixture(scope="module")
+def data():
+    return json.loads(bulk_findings.JSON.read_text())
+
+
+def test_the_spec_table_is_the_json_rendered(data):
     text = (ROOT / "spec" / "14-findings.md").read_text()
     table = text.split(START, 1)[1].split(END, 1)[0]
     assert table == bulk_findings.markdown(data)
 
 
-def test_the_json_holds_every_run_of_the_script():
-    data = json.loads(bulk_findings.JSON.read_text())
+def test_the_json_holds_every_run_of_the_script(data):
     runs = [(r["family"], r["precision"], r["kernel"]) for r in data["runs"]]
     assert runs == list(bulk_findings.RUNS)
     for r in data["runs"]:
-        share = bulk_findings.LAB_SHARE if r["kernel"].startswith("lab") else 1
-        assert r["cases"] == data["count"] // share
+        assert r["cases"] + r["skipped"] == bulk_findings.cases_of(r["family"], r["count"])
         assert r["failures_per_million"] == 1e6 * r["failed"] / r["cases"]
+        assert r["failed"] + r["acceptable"] <= r["cases"] and r["ulps"]["answers"] <= r["cases"]
+        assert len(r["worst"]) == min(r["failed"], bulk_findings.REASONS)
+    # the rows of a family and precision were soaked together: on the same cases
+    for (family, precision), kernels in bulk_findings.blocks(bulk_findings.RUNS).items():
+        rows = [r for r in data["runs"] if (r["family"], r["precision"]) == (family, precision)]
+        assert len({(r["count"], r["seed"], r["cases"]) for r in rows}) == 1, (family, precision)
+
+
+def test_what_the_text_says_of_the_kernels_holds_in_the_json(data):
+    """spec/14 "Fresh cases in bulk": the lab's quadratic fails sphere/random at both
+    precisions; every other kernel passes every case; the rounds-once kernels' errors are
+    at most half an ulp at binary32 and none at binary64.  A row that breaks one is a
+    finding: the text is to say it, not the test to loosen."""
+    for r in data["runs"]:
+        kind = bulk_findings.label(r["kernel"])
+        if kind == bulk_findings.KERNELS["lab"]:
+            assert r["failed"] > 0 or r["family"] != "sphere/random", r
+            continue
+        assert r["failed"] == 0, r
+        if kind == bulk_findings.KERNELS["rounded"]:
+            assert r["ulps"]["max"] <= (0.5 if r["precision"] == "binary32" else 0), r
+
+
+def test_a_subset_of_the_runs_is_named_and_replaces_its_rows(data, tmp_path, capsys):
+    assert bulk_findings.selected(["plane/random"]) == [r for r in bulk_findings.RUNS
+                                                        if r[0] == "plane/random"]
+    assert bulk_findings.selected(kernels=["lab64"]) == [r for r in bulk_findings.RUNS
+                                                         if r[2] == "lab64"]
+    for option, argv in (("--only", ["--only", "sphere/nowhere"]),
+                         ("--kernels", ["--kernels", "lab16"])):
+        with pytest.raises(SystemExit):
+            bulk_findings.main(argv + ["--json", str(tmp_path / "x.json")])
+        assert f"{option}: " in capsys.readouterr().err
+    out = tmp_path / "findings.json"
+    kept = next(r for r in data["runs"] if r["kernel"] == "plane64")
+    out.write_text(json.dumps({"runs": [kept]}))
+    assert bulk_findings.main(["--count", "3000", "--workers", "0", "--only", "sphere/random",
+                               "--kernels", "lab64", "stable64", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())["runs"]
+    assert [(r["family"], r["precision"], r["kernel"]) for r in rows] == [
+        ("sphere/random", "binary64", "lab64"), ("sphere/random", "binary64", "stable64"),
+        ("plane/random", "binary64", "plane64")]
+    lab, stable = rows[:2]
+    assert rows[2] == kept and lab["cases"] == stable["cases"] == 3000
+    assert lab["failed"] > bulk_findings.KEEP and stable["failed"] == 0
+    assert lab["worst"][0]["id"].startswith("sphere/random/p2026-")
+
+
+@pytest.mark.parametrize("precision", ["binary32", "binary64"])
+def test_the_scene_kernel_passes_the_room(precision):
+    """bench.bulk_kernels' scene kernels (the closest hit, no normal) on scene/room: every
+    case passes; one object moved far away is seen to fail."""
+    from bench import bulk_kernels
+    from conformance.bulk import api, grade
+    columns = api.draw("scene/room", 40, 3, precision)
+    kernel = getattr(bulk_kernels, f"scene{precision[-2:]}")
+    answers = kernel(columns.inputs)
+    assert set(grade.statuses(columns, answers)) == {"pass"}
+    assert (answers["index"] >= 0).any() and not answers["normals"].any()
+    wrong = dict(answers, t=np.where(answers["index"] >= 0, answers["t"] * 1.01, answers["t"]))
+    assert "fail" in grade.statuses(columns, wrong)

@@ -210,11 +210,8 @@ def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None
                 merged.add(lo, grade_shard_kernels(family, seed, lo, hi, *arguments))
                 bar.update(hi - lo + 1)
         return merged.soaked(family, count, seed, kernels, precision, max_ulps, first, draw)
-    from distributed import Client, LocalCluster, as_completed
-    cluster = None
-    if scheduler is None:
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+    from distributed import Client, as_completed
+    cluster = local_cluster(workers) if scheduler is None else None
     given = isinstance(scheduler, Client)
     client = scheduler if given else Client(cluster or scheduler)
     try:
@@ -235,6 +232,18 @@ def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None
         if cluster is not None:
             cluster.close()
     return merged.soaked(family, count, seed, kernels, precision, max_ulps, first, draw)
+
+
+def local_cluster(workers):
+    """A LocalCluster of `workers` processes of one thread each, no dashboard, glibc's malloc as
+    it is: Dask's nanny sets MALLOC_TRIM_THRESHOLD_ in its workers (to give memory back), which
+    also turns off glibc's adaptive mmap threshold, so that every array past 128 KiB is mapped
+    and unmapped afresh — the fast path's draw ran five to six times slower in a worker."""
+    import dask
+    from distributed import LocalCluster
+    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
+        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            dashboard_address=None, silence_logs=logging.ERROR)
 
 
 class _Merged:
