@@ -147,5 +147,19 @@ def test_failures_counted_on_arrays_give_the_same_report_whatever_the_shards():
     assert json.dumps(reports[1].as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
     assert got["failed"] == want["failed"] > 3 * keep and got["failures"] == want["failures"]
     assert got["families"][FAMILY]["ulps"] == want["families"][FAMILY]["ulps"]
-    assert f"  {want['failed']} failures counted on arrays, the worst {keep} graded one by one" in \
-        reports[0].render().splitlines()
+    lines = reports[0].render().splitlines()
+    assert f"  {want['failed']} failures counted on arrays, the worst {keep} graded one by one" in lines
+    assert f"{FAMILY}: {keep} failed, the worst of {want['failed']} counted" in lines
+
+
+def test_the_local_cluster_leaves_mallocs_trim_threshold_alone():
+    """Dask's nanny sets MALLOC_TRIM_THRESHOLD_ in its workers, which turns glibc's adaptive
+    mmap threshold off: every large array is then mapped afresh (the draw ran five to six
+    times slower).  soak.local_cluster's workers do not have it."""
+    import os
+
+    from distributed import Client
+    with soak.local_cluster(1) as cluster, Client(cluster) as client:
+        environment = client.run(lambda: dict(os.environ))
+    (worker,) = environment.values()
+    assert "MALLOC_TRIM_THRESHOLD_" not in worker and worker.get("OMP_NUM_THREADS") == "1"

@@ -458,6 +458,9 @@ class Report:
             if not row.answered_failures:
                 continue
             left = f", and {row.unanswered} unanswered" if row.unanswered else ""
+            counted = row.failed - row.unanswered       # more than graded: a bulk count's
+            if counted > row.answered_failures:
+                left += f", the worst of {counted} counted"
             out += ["", f"{group}: {row.answered_failures} failed{left}"]
             counts, unexplained = row.hint_counts(self.carried, self.diagnosed)
             for hint, count in hints.for_counts(group, counts, unexplained, row.answered_failures,
