@@ -292,7 +292,8 @@ def test_a_spread_counted_on_arrays_is_the_spread_of_its_errors_one_by_one():
     rng = np.random.default_rng(3)
     edges = 2.0 ** (np.arange(-640, 640) / 64)          # every bin's edge, and its neighbours
     errors = np.concatenate([rng.exponential(2.0, 70_000), edges, np.nextafter(edges, 0),
-                             np.nextafter(edges, np.inf), [0.0, 0.0, np.inf, 5e-324]])
+                             np.nextafter(edges, np.inf), [0.0, 0.0, np.inf, 5e-324],
+                             rng.permutation(np.repeat(edges[::7], 3))])     # values repeated
     for some in (errors[:1000], errors):
         want = ulps.Spread.of(some.tolist())
         got = bulk.spread(some)

@@ -625,8 +625,10 @@ def bins(errors):
         k = (exponent.astype(np.int64) - 1) * b + np.minimum(b - 1, position.astype(np.int64))
         near = np.abs(position - np.rint(position)) < 1e-6
     k = np.where(errors == 0, ulps.ZERO_BIN, np.where(np.isinf(errors), ulps.INFINITE_BIN, k))
-    for i in np.flatnonzero(near & (errors != 0) & np.isfinite(errors)):
-        k[i] = ulps.bin_of(float(errors[i]))
+    rows = np.flatnonzero(near & (errors != 0) & np.isfinite(errors))
+    if len(rows):       # errors repeat (1, 2, 1/2 ulp ... sit on edges): each value once
+        values, where = np.unique(errors[rows], return_inverse=True)
+        k[rows] = np.array([ulps.bin_of(float(v)) for v in values], dtype=np.int64)[where]
     return k
 
 
