@@ -75,6 +75,7 @@ def test_the_spec_section_says_the_soaks_constants():
     words = {2: "two", 3: "three", 4: "four"}
     assert f"Up to {ulps.EXACT_UP_TO:,} of them are kept" in section
     assert f"the worst {soak.KEPT} failures" in section and f"the worst {soak.KEPT} under" in section
+    assert f"only the worst {soak.KEPT} of them\nare graded one by one" in section
     assert f"(by default {words[soak.SHARDS_PER_WORKER]} per worker)" in section
     assert f"(its first {words[problems.EXAMPLES]})" in section
     assert f"(`--workers`, {soak.WORKERS} by default" in section
