@@ -19,8 +19,9 @@ median, as the report gives them), the worst failures' reasons, and the seconds;
 spec/14 is rendered from it (tests/test_bulk_findings.py checks that it is).
 
 `--only` and `--kernels` run a subset of RUNS (families, kernels as RUNS names them); the rows
-they run replace theirs in the JSON, the others are kept.  On two cores a --count of 10^8
-takes about half an hour: not part of `make`.
+they run replace theirs in the JSON, the others are kept.  A --count of 10^8 takes about half
+an hour to forty minutes on two quiet cores (projected from runs of 10^6): not part of
+`make`.
 """
 import argparse
 import contextlib
@@ -64,7 +65,9 @@ RUNS = (
     ("scene/room", "binary64", "scene64"),
 )
 """(family, precision, kernel: a name in bench.bulk_kernels or a "module:function"), in the
-table's order; the rows of a family and precision share their cases."""
+table's order; the rows of a family and precision share their cases.  A kernel more is a row
+per family and precision it answers (and its table name in KERNELS); a family more, its
+share in SHARE too."""
 SHARE = {"sphere/random": 1, "plane/random": 1, "sphere/far-sphere": 500,
          "sphere/grazing": 500, "sphere/just-missing": 500, "scene/room": 10_000}
 """A family's cases are `--count` // SHARE[family]: the random families draw at a few

@@ -44,14 +44,17 @@ def test_what_the_text_says_of_the_kernels_holds_in_the_json(data):
     precisions; every other kernel passes every case; the rounds-once kernels' errors are
     at most half an ulp at binary32 and none at binary64.  A row that breaks one is a
     finding: the text is to say it, not the test to loosen."""
-    for r in data["runs"]:
+    kernels = bulk_findings.KERNELS
+    passing = {kernels[k] for k in ("stable", "rounded", "plane", "scene")}
+    for r in data["runs"]:         # the project's own kernels (another's rows say their own)
         kind = bulk_findings.label(r["kernel"])
-        if kind == bulk_findings.KERNELS["lab"]:
-            assert r["failed"] > 0 or r["family"] != "sphere/random", r
-            continue
-        assert r["failed"] == 0, r
-        if kind == bulk_findings.KERNELS["rounded"]:
+        if kind == kernels["lab"] and r["family"] == "sphere/random":
+            assert r["failed"] > 0, r
+        if kind in passing:
+            assert r["failed"] == 0, r
+        if kind == kernels["rounded"]:
             assert r["ulps"]["max"] <= (0.5 if r["precision"] == "binary32" else 0), r
+    assert {bulk_findings.label(r["kernel"]) for r in data["runs"]} >= passing | {kernels["lab"]}
 
 
 def test_a_subset_of_the_runs_is_named_and_replaces_its_rows(data, tmp_path, capsys):
