@@ -15,7 +15,9 @@ processes, then answered and graded by each kernel), their failures counted on a
 only the worst KEEP graded one by one by the runner (counted=True: the lab's kernels fail
 about one case in ten).  The JSON keeps per row the cases, the failures and acceptable
 answers, the failures per million, the errors in ulps of the answers measured (max, p99,
-median, as the report gives them), the worst failures' reasons, and the seconds; the table in
+median, as the report gives them), the worst failures' reasons, and the seconds (the CPU
+seconds the workers spent drawing the block and answering and grading it, and the block's
+wall time); the table in
 spec/14 is rendered from it (tests/test_bulk_findings.py checks that it is).
 
 `--only` and `--kernels` run a subset of RUNS (families, kernels as RUNS names them); the rows
@@ -68,8 +70,8 @@ RUNS = (
 table's order; the rows of a family and precision share their cases.  A kernel more is a row
 per family and precision it answers (and its table name in KERNELS); a family more, its
 share in SHARE too."""
-SHARE = {"sphere/random": 1, "plane/random": 1, "sphere/far-sphere": 500,
-         "sphere/grazing": 500, "sphere/just-missing": 500, "scene/room": 10_000}
+SHARE = {"sphere/random": 1, "plane/random": 1, "sphere/far-sphere": 250,
+         "sphere/grazing": 250, "sphere/just-missing": 250, "scene/room": 10_000}
 """A family's cases are `--count` // SHARE[family]: the random families draw at a few
 microseconds a case (the fast path), the other sphere families at a few hundred (most of
 their cases are built by the exact generator), scene/room at a few milliseconds (no fast
@@ -133,8 +135,8 @@ def row(family, precision, kernel, count, seed, report, seconds, draw_seconds, w
             "failures_per_million": 1e6 * family_row["fail"] / cases if cases else 0.0,
             "ulps": {k: family_row["ulps"][k] for k in ("answers", "max", "p99", "median")},
             "worst": [{"id": f["id"], "reason": f["reason"]} for f in data["failures"][:REASONS]],
-            "seconds": {"answer_and_grade": round(seconds, 1), "draw": round(draw_seconds, 1),
-                        "wall": round(wall, 1)}}
+            "seconds": {"answer_and_grade_cpu": round(seconds, 1),
+                        "draw_cpu": round(draw_seconds, 1), "wall": round(wall, 1)}}
 
 
 @contextlib.contextmanager
@@ -222,10 +224,11 @@ def main(argv=None):
             done += soak_block(family, precision, kernels, args.count, args.seed, args.workers,
                                client)
             for r in done[-len(kernels):]:
+                seconds = r["seconds"]
                 print(f"{family} {precision} {r['kernel']}: {r['cases']} cases, {r['failed']} "
-                      f"failed, {r['acceptable']} acceptable, {r['seconds']['answer_and_grade']} s "
-                      f"(the block: {r['seconds']['draw']} s drawing, {r['seconds']['wall']} s "
-                      f"wall)", flush=True)
+                      f"failed, {r['acceptable']} acceptable, {seconds['answer_and_grade_cpu']} "
+                      f"CPU s (the block: {seconds['draw_cpu']} CPU s drawing, "
+                      f"{seconds['wall']} s wall)", flush=True)
     partial = args.only or args.kernels
     old = json.loads(args.json.read_text())["runs"] if partial and args.json.exists() else []
     data = {"runs": merged(old, done)}

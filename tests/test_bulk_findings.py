@@ -41,16 +41,30 @@ def test_the_json_holds_every_run_of_the_script(data):
 
 def test_what_the_text_says_of_the_kernels_holds_in_the_json(data):
     """spec/14 "Fresh cases in bulk": the lab's quadratic fails sphere/random at both
-    precisions; every other kernel passes every case; the rounds-once kernels' errors are
-    at most half an ulp at binary32 and none at binary64.  A row that breaks one is a
-    finding: the text is to say it, not the test to loosen."""
+    precisions; the stable formulation passes every case but some far-sphere ones at
+    binary64, misses of a unit sphere about 2^52 away by a normalized ray at its center;
+    the other kernels pass every case; the rounds-once kernels' errors are at most half an
+    ulp at binary32 and none at binary64.  A row that breaks one is a finding: the text is
+    to say it, not the test to loosen."""
+    from conformance.clients.python import adapter
+    from conformance.generator import fresh
     kernels = bulk_findings.KERNELS
     passing = {kernels[k] for k in ("stable", "rounded", "plane", "scene")}
+    far = ("sphere/far-sphere", "binary64", kernels["stable"])
     for r in data["runs"]:         # the project's own kernels (another's rows say their own)
         kind = bulk_findings.label(r["kernel"])
         if kind == kernels["lab"] and r["family"] == "sphere/random":
             assert r["failed"] > 0, r
-        if kind in passing:
+        if (r["family"], r["precision"], kind) == far:
+            assert r["failed"] > 0 and all(w["reason"] == "count 0 (no t), expected 2"
+                                           for w in r["worst"]), r
+            for w in r["worst"]:    # the sphere 2^52 or so away, the ray at its center
+                case = fresh.regenerate(w["id"])
+                ray, sphere = case.input["ray"], case.input["sphere"]
+                assert ray["normalize"] and sphere["radius"] == 1, w
+                assert 2 ** 51 < max(map(abs, sphere["center"])) < 2 ** 60, w
+                assert adapter.answer(case.line).split()[1] == "0", w   # the reference's too
+        elif kind in passing:
             assert r["failed"] == 0, r
         if kind == kernels["rounded"]:
             assert r["ulps"]["max"] <= (0.5 if r["precision"] == "binary32" else 0), r

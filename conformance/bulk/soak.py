@@ -137,13 +137,15 @@ def grade_shard(family, seed, lo, hi, precision, kernel, draw=None, max_ulps=Non
 def grade_shard_kernels(family, seed, lo, hi, precision, kernels, draw=None, max_ulps=None,
                         keep=KEPT, counted=False):
     """grade_shard of every one of `kernels` on the same cases, drawn once: ([State, one per
-    kernel], {"draw": seconds drawing, index of a kernel: seconds answering and grading})."""
+    kernel], {"draw": CPU seconds drawing, index of a kernel: CPU seconds answering and
+    grading}), the process's CPU time (its threads' too: what the work costs, however loaded
+    the machine)."""
     answers = [named(kernel, "kernel") for kernel in kernels]
     draw = None if draw in (None, fresh_at) else named(draw, "draw")
     states = [grade.State(precision, max_ulps, keep) for _ in answers]
     seconds = dict.fromkeys(["draw", *range(len(answers))], 0.0)
     for start in range(lo, hi + 1, CHUNK):
-        began = time.perf_counter()
+        began = time.process_time()
         serials = np.arange(start, min(start + CHUNK, hi + 1))
         if draw is None:
             cases = fresh_cases(family, seed, serials, precision)
@@ -151,14 +153,14 @@ def grade_shard_kernels(family, seed, lo, hi, precision, kernels, draw=None, max
             case_of = cases.__getitem__
         else:
             columns, case_of = draw(family, seed, serials, precision), None
-        seconds["draw"] += time.perf_counter() - began
+        seconds["draw"] += time.process_time() - began
         for i, (answer, state) in enumerate(zip(answers, states)):
-            began = time.perf_counter()
+            began = time.process_time()
             state.report.skipped += len(serials) - len(columns)
             if len(columns):
                 grade.fold(columns, answer(columns.inputs), state, case_of=case_of,
                            counted=counted)
-            seconds[i] += time.perf_counter() - began
+            seconds[i] += time.process_time() - began
     return states, seconds
 
 
@@ -179,9 +181,9 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
 
 @dataclass
 class Soaked:
-    """What soak_kernels gives: a Report per kernel (in their order), and the seconds the
-    workers spent (summed over them: core-seconds on a cluster of one-thread workers) drawing
-    the cases and, per kernel, answering and grading them."""
+    """What soak_kernels gives: a Report per kernel (in their order), and the CPU seconds the
+    workers spent (summed over them) drawing the cases and, per kernel, answering and grading
+    them."""
     reports: list
     draw_seconds: float
     kernel_seconds: list
