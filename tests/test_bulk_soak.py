@@ -125,9 +125,10 @@ def test_a_soak_of_fresh_cases_draws_them_by_their_sha_ids(capsys):
 
 
 def test_kernels_soaked_together_share_the_cases_and_get_their_own_reports(in_one_process):
-    """soak_kernels: one draw per shard, each kernel's report the bytes its own soak gives."""
+    """soak_kernels: one draw per shard, each kernel's report the bytes its own soak gives
+    (in this process: soak runs on a cluster through soak_kernels, tested above)."""
     kernels = [KERNEL, "bench.bulk_kernels:lab64"]
-    both = soak.soak_kernels(FAMILY, COUNT, SEED, kernels, workers=2, shards=3, progress=False)
+    both = soak.soak_kernels(FAMILY, COUNT, SEED, kernels, workers=0, shards=3, progress=False)
     lab = soak.soak(FAMILY, COUNT, SEED, kernels[1], workers=0, progress=False)
     assert lab.failures and len(both.kernel_seconds) == len(kernels)
     for report, alone in zip(both.reports, [in_one_process, lab]):
