@@ -19,7 +19,7 @@ nothing — the scheduler runs the shard again elsewhere and its State is the sa
 
 Several kernels soaked together (soak_kernels) share the cases: each shard is drawn once and
 answered and graded by each kernel in turn, one report per kernel, each the bytes its own
-soak gives.  A kernel that fails often (the lab's quadratic: about one case in ten) is
+soak gives.  A kernel that fails often (the lab's quadratic on the random families) is
 soaked with its failures counted on arrays (`counted`, `--count-failures`: grade.fold's),
 only the worst graded one by one by the runner (about a millisecond each).
 
@@ -173,8 +173,8 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
     cluster at `scheduler` (an address, or a distributed.Client).  `draw`: what builds a
     shard's columns ("module:function" or a module-level function; default fresh_at);
     `counted`: grade.fold's (the failures counted on arrays, the `keep` worst graded one by
-    one: for a kernel that fails often).  The report is the same
-    bytes whatever `shards`, `workers` and the cluster (the module's docstring)."""
+    one: for a kernel that fails often).  The report is the same bytes whatever `shards`,
+    `workers` and the cluster (the module's docstring)."""
     return soak_kernels(family, count, seed, [kernel], precision, shards, scheduler, progress,
                         draw, max_ulps, workers, keep, first, counted).reports[0]
 
@@ -193,7 +193,7 @@ def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None
                  progress=True, draw=None, max_ulps=None, workers=WORKERS, keep=KEPT, first=1,
                  counted=False):
     """soak of every one of `kernels` on the same cases: each shard's cases are drawn once
-    and answered and graded by each kernel in turn (the draw, about a microsecond a case, is
+    and answered and graded by each kernel in turn (the draw, a few microseconds a case, is
     most of a fast kernel's cost).  Soaked: each kernel's Report is the one its own soak gives."""
     from ..progress import progress as progress_line
     if not kernels:
