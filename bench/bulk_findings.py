@@ -115,8 +115,8 @@ def soak_block(family, precision, kernels, count, seed, workers, client=None):
     start, cases = time.perf_counter(), cases_of(family, count)
     soaked = soak.soak_kernels(family, cases, seed, [kernel_name(k) for k in kernels], precision,
                                shards=max(2 * max(workers, 1), -(-cases // SHARD)),
-                               scheduler=client, workers=workers, progress=False, keep=KEEP,
-                               counted=True)
+                               scheduler=client, workers=workers, progress=True, keep=KEEP,
+                               counted=True)   # the progress line: on a terminal alone
     wall = time.perf_counter() - start
     return [row(family, precision, kernel, count, seed, report, seconds, soaked.draw_seconds, wall)
             for kernel, report, seconds in zip(kernels, soaked.reports, soaked.kernel_seconds)]
