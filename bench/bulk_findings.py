@@ -15,7 +15,8 @@ processes, then answered and graded by each kernel), their failures counted on a
 only the worst KEEP graded one by one by the runner (counted=True: the lab's kernels fail
 about one case in ten).  The JSON keeps per row the cases, the failures and acceptable
 answers, the failures per million, the errors in ulps of the answers measured (max, p99,
-median, as the report gives them), the worst failures' reasons, and the seconds (the CPU
+median, as the report gives them), the failures by how they fail (grade.failure_kinds: the
+count, or a t, ...), the worst failures' reasons, and the seconds (the CPU
 seconds the workers spent drawing the block and answering and grading it, and the block's
 wall time); the table in
 spec/14 is rendered from it (tests/test_bulk_findings.py checks that it is).
@@ -118,11 +119,13 @@ def soak_block(family, precision, kernels, count, seed, workers, client=None):
                                scheduler=client, workers=workers, progress=True, keep=KEEP,
                                counted=True)   # the progress line: on a terminal alone
     wall = time.perf_counter() - start
-    return [row(family, precision, kernel, count, seed, report, seconds, soaked.draw_seconds, wall)
-            for kernel, report, seconds in zip(kernels, soaked.reports, soaked.kernel_seconds)]
+    return [row(family, precision, kernel, count, seed, report, seconds, soaked.draw_seconds, wall,
+                failed_as)
+            for kernel, report, seconds, failed_as in zip(kernels, soaked.reports,
+                                                         soaked.kernel_seconds, soaked.failed_as)]
 
 
-def row(family, precision, kernel, count, seed, report, seconds, draw_seconds, wall):
+def row(family, precision, kernel, count, seed, report, seconds, draw_seconds, wall, failed_as):
     """One row of the JSON: the report of `kernel`, summarized (`count`: the --count)."""
     data = report.as_dict()
     family_row = data["families"].get(family, {"cases": 0, "fail": 0, "acceptable": 0,
@@ -134,6 +137,7 @@ def row(family, precision, kernel, count, seed, report, seconds, draw_seconds, w
             "failed": family_row["fail"], "acceptable": family_row["acceptable"],
             "failures_per_million": 1e6 * family_row["fail"] / cases if cases else 0.0,
             "ulps": {k: family_row["ulps"][k] for k in ("answers", "max", "p99", "median")},
+            "failed_as": failed_as,
             "worst": [{"id": f["id"], "reason": f["reason"]} for f in data["failures"][:REASONS]],
             "seconds": {"answer_and_grade_cpu": round(seconds, 1),
                         "draw_cpu": round(draw_seconds, 1), "wall": round(wall, 1)}}

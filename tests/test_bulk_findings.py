@@ -33,6 +33,7 @@ def test_the_json_holds_every_run_of_the_script(data):
         assert r["failures_per_million"] == 1e6 * r["failed"] / r["cases"]
         assert r["failed"] + r["acceptable"] <= r["cases"] and r["ulps"]["answers"] <= r["cases"]
         assert len(r["worst"]) == min(r["failed"], bulk_findings.REASONS)
+        assert sum(r["failed_as"].values()) == r["failed"]
     # the rows of a family and precision were soaked together: on the same cases
     for (family, precision), kernels in bulk_findings.blocks(bulk_findings.RUNS).items():
         rows = [r for r in data["runs"] if (r["family"], r["precision"]) == (family, precision)]

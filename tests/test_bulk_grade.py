@@ -441,3 +441,35 @@ def test_counting_the_failures_on_arrays_gives_folds_counts_and_worst(precision)
     assert json.dumps(regrouped.render().as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
     with pytest.raises(ValueError, match="keep"):
         bulk.fold(columns[0], answers[0], counted=True)
+
+
+@pytest.mark.parametrize("family, precision", [("sphere/random", "binary32"),
+                                               ("sphere/grazing", "binary64"),
+                                               ("scene/room", "binary64")])
+def test_the_kinds_of_counted_failures_are_what_the_runners_verdicts_say(family, precision):
+    """fold(counted=True)'s failures by kind (failure_kinds) against the runner grading each:
+    a count kind where the answer's count is not the valid outcome's (that count), 'a t' where
+    it is, a refusal, an error owed, a malformed answer and --max-ulps by their tags."""
+    columns = bulk_columns.fresh_columns(family, 9, np.arange(1, 801), precision)
+    answers = (wrong_answers if family.startswith("sphere") else wrong_scene_answers)(columns, 9)
+    state = bulk.fold(columns, answers, keep=3, max_ulps=0.25, counted=True)
+    every = bulk.fold(columns, answers, max_ulps=0.25)
+    want = {}
+    for v in every.report.failed:
+        valid = v.case.results[precision][0]
+        if "ulps" in v.tags:
+            kind = "ulps"
+        elif "malformed" in v.tags:
+            kind = "malformed"
+        elif "refused-valid-input" in v.tags:
+            kind = "refused valid input"
+        elif v.tags & {"accepted-bad-input", "past-range-not-error"}:
+            kind = "expected error"
+        elif family.startswith("scene"):
+            kind = "t or normal" if v.answer.index == valid.get("index") else "object"
+        else:
+            kind = "a t" if v.answer.count == valid["count"] else \
+                f"count {v.answer.count}, expected {valid['count']}"
+        want[kind] = want.get(kind, 0) + 1
+    assert state.failed_as == want and sum(want.values()) == every.report.failures > 10
+    assert len(want) >= 3

@@ -386,6 +386,8 @@ class State:
     """Failures counted on arrays, not graded one by one (fold's `counted`)."""
     candidates: list = field(default_factory=list)
     """The `keep` worst of them, (-multiple, serial, id, answer line): graded by `render`."""
+    failed_as: dict = field(default_factory=dict)
+    """The counted failures by how they fail (failure_kinds), each kind's count."""
 
     def __post_init__(self):
         if self.report is None:
@@ -443,6 +445,8 @@ def merge(states):
         out.binary32 += state.binary32
         out.counted += state.counted
         out.candidates = sorted(out.candidates + state.candidates)[:out.keep]
+        for kind, n in state.failed_as.items():
+            out.failed_as[kind] = out.failed_as.get(kind, 0) + n
         for name in vars(out.output):
             if isinstance(getattr(out.output, name), problems.Noted):
                 _merge_noted(getattr(out.output, name), getattr(state.output, name))
@@ -521,7 +525,7 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
     first = int(serials.min())
     state.first = first if state.first is None else min(state.first, first)
     if counted:
-        _count_failures(state, columns, a, np.flatnonzero(failing), status, m, uncertain)
+        _count_failures(state, columns, a, np.flatnonzero(failing), status, m, uncertain, valid)
         return state
     case_of = case_of or fresh_case(columns)
     for row in np.flatnonzero(failing):
@@ -555,12 +559,15 @@ def _verdict(case, answer, text, number, precision, max_ulps, output):
     return verdict
 
 
-def _count_failures(state, columns, a, rows, status, m, uncertain):
+def _count_failures(state, columns, a, rows, status, m, uncertain, valid):
     """Fold failures `rows` in by what Report.add folds of their Verdicts' numbers (their
-    count, those failing by --max-ulps alone, their errors in ulps), and keep the state's
-    `keep` worst as candidates (fold's `counted`)."""
+    count, those failing by --max-ulps alone, their errors in ulps) and by how they fail
+    (failure_kinds), and keep the state's `keep` worst as candidates (fold's `counted`)."""
     if not len(rows):
         return
+    for kind, n in zip(*np.unique(failure_kinds(columns, a, rows, status, valid),
+                                  return_counts=True)):
+        state.failed_as[str(kind)] = state.failed_as.get(str(kind), 0) + int(n)
     family, serials = columns.family, columns.serials
     state.report.add_counts(family, 0, 0, 0.0, {}, {}, failed=len(rows),
                             failed_max_ulps=int(np.count_nonzero(status[rows] != FAILED)))
@@ -579,6 +586,29 @@ def _count_failures(state, columns, a, rows, status, m, uncertain):
         state.candidates.append((-float(severity[i]), serial, case_id,
                                  answer_text(columns.operation, case_id, a, rows[i])))
     state.candidates = sorted(state.candidates)[:state.keep]
+
+
+def failure_kinds(columns, a, rows, status, valid):
+    """How each failure `rows` of answers `a` (answer_arrays') fails, as the first words of
+    the runner's reason say it (grading._explain): 'expected error' (an error owed, another
+    answer), 'refused valid input', 'malformed' (no answer of the form), for hits
+    'count C, expected V' or 'a t' (the count right, a t outside its interval or out of
+    order), for a scene 'object' (another object) or 't or normal'; 'ulps' for a failure by
+    --max-ulps alone (`status`: graded's, `valid`: each case's valid outcome row)."""
+    o, form = columns.outcomes, OPERATIONS[columns.operation].layout.form
+    kind, owed = a["kind"][rows], o["error"][valid[rows]] != 0
+    own = kind == ANSWER_KINDS.index(form.kind)
+    if hits_form(form):
+        count, expected = a["count"][rows], o["count"][valid[rows]]
+        answered = np.where(count == expected, "a t", np.char.add(np.char.add(
+            "count ", count.astype(str)), np.char.add(", expected ", expected.astype(str))))
+    else:
+        answered = np.where(a["index"][rows] == o["index"][valid[rows]], "t or normal", "object")
+    out = np.where(own, answered, "malformed").astype(object)
+    out[(kind == REFUSED_KIND) & ~owed] = "refused valid input"
+    out[owed & (kind != REFUSED_KIND)] = "expected error"
+    out[status[rows] != FAILED] = "ulps"
+    return out
 
 
 def _parse(operation, text, number):

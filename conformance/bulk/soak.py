@@ -34,6 +34,7 @@ import importlib
 import json
 import logging
 import math
+import os
 import shlex
 import sys
 import time
@@ -181,12 +182,14 @@ def soak(family, count, seed, kernel, precision="binary64", shards=None, schedul
 
 @dataclass
 class Soaked:
-    """What soak_kernels gives: a Report per kernel (in their order), and the CPU seconds the
+    """What soak_kernels gives: a Report per kernel (in their order), the CPU seconds the
     workers spent (summed over them) drawing the cases and, per kernel, answering and grading
-    them."""
+    them, and per kernel its failures counted on arrays by how they fail (`counted`:
+    grade.failure_kinds; empty otherwise)."""
     reports: list
     draw_seconds: float
     kernel_seconds: list
+    failed_as: list
 
 
 def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None, scheduler=None,
@@ -238,14 +241,22 @@ def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None
 
 def local_cluster(workers):
     """A LocalCluster of `workers` processes of one thread each, no dashboard, glibc's malloc as
-    it is: Dask's nanny sets MALLOC_TRIM_THRESHOLD_ in its workers (to give memory back), which
-    also turns off glibc's adaptive mmap threshold, so that every array past 128 KiB is mapped
-    and unmapped afresh — the fast path's draw ran five to six times slower in a worker."""
+    it is: Dask's nanny sets MALLOC_TRIM_THRESHOLD_ for its workers (to give memory back), in
+    this process's environment, which they inherit; it also turns off glibc's adaptive mmap
+    threshold, so that every array past 128 KiB is mapped and unmapped afresh — the fast
+    path's draw ran five to six times slower in a worker.  The variable is left out of the
+    workers' start (a worker the nanny starts again later gets this process's environment)."""
     import dask
     from distributed import LocalCluster
-    with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
-        return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            dashboard_address=None, silence_logs=logging.ERROR)
+    trim = "MALLOC_TRIM_THRESHOLD_"
+    saved = os.environ.pop(trim, None)      # a nanny started before may have put it there
+    try:
+        with dask.config.set({f"distributed.nanny.pre-spawn-environ.{trim}": None}):
+            return LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                dashboard_address=None, silence_logs=logging.ERROR)
+    finally:
+        if saved is not None:
+            os.environ[trim] = saved
 
 
 class _Merged:
@@ -266,7 +277,9 @@ class _Merged:
         reports = [_report(merged.state, family, count, seed, kernel, precision, max_ulps, first,
                            draw) for merged, kernel in zip(self.in_order, kernels)]
         return Soaked(reports, self.seconds["draw"],
-                      [self.seconds[i] for i in range(len(kernels))])
+                      [self.seconds[i] for i in range(len(kernels))],
+                      [dict(sorted(merged.state.failed_as.items(), key=lambda kv: (-kv[1], kv[0])))
+                       for merged in self.in_order])
 
 
 class _InOrder:
