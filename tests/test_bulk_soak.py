@@ -136,6 +136,8 @@ def test_kernels_soaked_together_share_the_cases_and_get_their_own_reports(in_on
             json.dumps(alone.as_dict(), sort_keys=True)
     with pytest.raises(ValueError, match="kernels"):
         soak.soak_kernels(FAMILY, COUNT, SEED, [], workers=0, progress=False)
+    with pytest.raises(ValueError, match="keep"):
+        soak.soak_kernels(FAMILY, COUNT, SEED, kernels, keep=None, counted=True, progress=False)
 
 
 def test_failures_counted_on_arrays_give_the_same_report_whatever_the_shards():

@@ -201,6 +201,9 @@ def soak_kernels(family, count, seed, kernels, precision="binary64", shards=None
     from ..progress import progress as progress_line
     if not kernels:
         raise ValueError("kernels: expected at least one")
+    if counted and keep is None:        # said here, not on a worker
+        raise ValueError("keep: counting the failures keeps the worst `keep` to grade, a "
+                         "number; got None")
     for kernel in kernels:
         named(kernel, "kernel")         # a bad name is said here, not on a worker
     draw = draw or default_draw(family)
