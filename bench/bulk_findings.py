@@ -7,8 +7,8 @@
 
 RUNS is the table of what is graded: one row per (family, precision, kernel), a kernel a name
 of bench/bulk_kernels.py or a "module:function"; SHARE gives each family's cases as a share of
-`--count` (the random families all of it; the others draw most of their cases through the
-exact generator, hundreds of microseconds each, and scene/room has no fast path at all).  The
+`--count` (the random families all of it; the others draw a good part of their cases through
+the exact generator, milliseconds each, and scene/room has no fast path at all).  The
 rows of one family and precision are soaked together (conformance/bulk/soak.py,
 soak_kernels: each shard of 2^20 serials drawn once, on a LocalCluster of `--workers`
 processes, then answered and graded by each kernel), their failures counted on arrays and
@@ -74,8 +74,8 @@ share in SHARE too."""
 SHARE = {"sphere/random": 1, "plane/random": 1, "sphere/far-sphere": 250,
          "sphere/grazing": 250, "sphere/just-missing": 250, "scene/room": 10_000}
 """A family's cases are `--count` // SHARE[family]: the random families draw at a few
-microseconds a case (the fast path), the other sphere families at a few hundred (most of
-their cases are built by the exact generator), scene/room at a few milliseconds (no fast
+microseconds a case (the fast path), the other sphere families at a few hundred (a good part
+of their cases is built by the exact generator), scene/room at a few milliseconds (no fast
 path): at --count 10^8, each of those takes a few minutes."""
 KERNELS = {"lab": "the lab's quadratic (Dr.Jit)", "stable": "stable (Dr.Jit)",
            "rounded": "rounds once (Dr.Jit)", "plane": "stable plane (numpy)",
