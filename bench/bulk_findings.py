@@ -8,7 +8,7 @@
 RUNS is the table of what is graded: one row per (family, precision, kernel), a kernel a name
 of bench/bulk_kernels.py or a "module:function"; SHARE gives each family's cases as a share of
 `--count` (the random families all of it; the others draw a good part of their cases through
-the exact generator, milliseconds each, and scene/room has no fast path at all).  The
+the exact generator, about a millisecond each, and scene/room has no fast path at all).  The
 rows of one family and precision are soaked together (conformance/bulk/soak.py,
 soak_kernels: each shard of 2^20 serials drawn once, on a LocalCluster of `--workers`
 processes, then answered and graded by each kernel), their failures counted on arrays and
