@@ -292,7 +292,8 @@ def test_a_spread_counted_on_arrays_is_the_spread_of_its_errors_one_by_one():
     rng = np.random.default_rng(3)
     edges = 2.0 ** (np.arange(-640, 640) / 64)          # every bin's edge, and its neighbours
     errors = np.concatenate([rng.exponential(2.0, 70_000), edges, np.nextafter(edges, 0),
-                             np.nextafter(edges, np.inf), [0.0, 0.0, np.inf, 5e-324]])
+                             np.nextafter(edges, np.inf), [0.0, 0.0, np.inf, 5e-324],
+                             rng.permutation(np.repeat(edges[::7], 3))])     # values repeated
     for some in (errors[:1000], errors):
         want = ulps.Spread.of(some.tolist())
         got = bulk.spread(some)
@@ -411,3 +412,64 @@ def test_a_plane_answer_whose_count_its_value_contradicts_fails_in_the_report_to
     assert set(bulk.statuses(columns, a)) == {"fail"}
     report = bulk.grade(columns, a)
     assert report.failures == 30 and "malformed answer: 2 fields after the id" in report.render()
+
+
+@pytest.mark.parametrize("precision", PRECISIONS)
+def test_counting_the_failures_on_arrays_gives_folds_counts_and_worst(precision):
+    """fold(counted=True): the failures counted on arrays, the `keep` worst graded by the runner
+    when the state is rendered — the same counts, failures by --max-ulps, errors in ulps and
+    failures kept as grading every one, whatever the split."""
+    family, seed, keep = "sphere/random", 5, 4
+    serials = np.arange(1, 4001)
+    blocks = np.array_split(serials, 5)
+    columns = [bulk_columns.fresh_columns(family, seed, part, precision) for part in blocks]
+    answers = [wrong_answers(c, int(c.serials[0])) for c in columns]
+    every = bulk.merge([bulk.fold(c, a, keep=keep, max_ulps=0.25) for c, a in zip(columns, answers)])
+    states = [bulk.fold(c, a, keep=keep, max_ulps=0.25, counted=True) for c, a in zip(columns, answers)]
+    counted = bulk.merge(states)
+    want, got = every.render().as_dict(), counted.render().as_dict()
+    row = every.report.families[family]
+    assert row.failed > 20 * keep and row.failed_max_ulps and not every.counted
+    assert counted.counted == row.failed and len(counted.candidates) == keep
+    for name in ("cases", "pass", "acceptable", "fail", "failed_max_ulps", "worst", "ulps",
+                 "ulps_unflagged", "matched_outcomes"):
+        assert got["families"][family][name] == want["families"][family][name], name
+    assert (got["ulps"], got["ulps_unflagged"], got["failed"]) == \
+        (want["ulps"], want["ulps_unflagged"], want["failed"])
+    assert got["failures"] == want["failures"]
+    regrouped = bulk.merge([bulk.merge(states[3:]), bulk.merge(states[:3])])
+    assert json.dumps(regrouped.render().as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
+    with pytest.raises(ValueError, match="keep"):
+        bulk.fold(columns[0], answers[0], counted=True)
+
+
+@pytest.mark.parametrize("family, precision", [("sphere/random", "binary32"),
+                                               ("sphere/grazing", "binary64"),
+                                               ("scene/room", "binary64")])
+def test_the_kinds_of_counted_failures_are_what_the_runners_verdicts_say(family, precision):
+    """fold(counted=True)'s failures by kind (failure_kinds) against the runner grading each:
+    a count kind where the answer's count is not the valid outcome's (that count), 'a t' where
+    it is, a refusal, an error owed, a malformed answer and --max-ulps by their tags."""
+    columns = bulk_columns.fresh_columns(family, 9, np.arange(1, 801), precision)
+    answers = (wrong_answers if family.startswith("sphere") else wrong_scene_answers)(columns, 9)
+    state = bulk.fold(columns, answers, keep=3, max_ulps=0.25, counted=True)
+    every = bulk.fold(columns, answers, max_ulps=0.25)
+    want = {}
+    for v in every.report.failed:
+        valid = v.case.results[precision][0]
+        if "ulps" in v.tags:
+            kind = "ulps"
+        elif "malformed" in v.tags:
+            kind = "malformed"
+        elif "refused-valid-input" in v.tags:
+            kind = "refused valid input"
+        elif v.tags & {"accepted-bad-input", "past-range-not-error"}:
+            kind = "expected error"
+        elif family.startswith("scene"):
+            kind = "t or normal" if v.answer.index == valid.get("index") else "object"
+        else:
+            kind = "a t" if v.answer.count == valid["count"] else \
+                f"count {v.answer.count}, expected {valid['count']}"
+        want[kind] = want.get(kind, 0) + 1
+    assert state.failed_as == want and sum(want.values()) == every.report.failures > 10
+    assert len(want) >= 3

@@ -75,6 +75,7 @@ def test_the_spec_section_says_the_soaks_constants():
     words = {2: "two", 3: "three", 4: "four"}
     assert f"Up to {ulps.EXACT_UP_TO:,} of them are kept" in section
     assert f"the worst {soak.KEPT} failures" in section and f"the worst {soak.KEPT} under" in section
+    assert f"only the worst {soak.KEPT} of them\nare graded one by one" in section
     assert f"(by default {words[soak.SHARDS_PER_WORKER]} per worker)" in section
     assert f"(its first {words[problems.EXAMPLES]})" in section
     assert f"(`--workers`, {soak.WORKERS} by default" in section
@@ -121,3 +122,48 @@ def test_a_soak_of_fresh_cases_draws_them_by_their_sha_ids(capsys):
     capsys.readouterr()
     assert soak.soak_main(words[5:] + ["--quiet"]) == 1
     assert shown in capsys.readouterr().out.splitlines()
+
+
+def test_kernels_soaked_together_share_the_cases_and_get_their_own_reports(in_one_process):
+    """soak_kernels: one draw per shard, each kernel's report the bytes its own soak gives
+    (in this process: soak runs on a cluster through soak_kernels, tested above)."""
+    kernels = [KERNEL, "bench.bulk_kernels:lab64"]
+    both = soak.soak_kernels(FAMILY, COUNT, SEED, kernels, workers=0, shards=3, progress=False)
+    lab = soak.soak(FAMILY, COUNT, SEED, kernels[1], workers=0, progress=False)
+    assert lab.failures and len(both.kernel_seconds) == len(kernels)
+    for report, alone in zip(both.reports, [in_one_process, lab]):
+        assert json.dumps(report.as_dict(), sort_keys=True) == \
+            json.dumps(alone.as_dict(), sort_keys=True)
+    with pytest.raises(ValueError, match="kernels"):
+        soak.soak_kernels(FAMILY, COUNT, SEED, [], workers=0, progress=False)
+    with pytest.raises(ValueError, match="keep"):
+        soak.soak_kernels(FAMILY, COUNT, SEED, kernels, keep=None, counted=True, progress=False)
+
+
+def test_failures_counted_on_arrays_give_the_same_report_whatever_the_shards():
+    """counted=True: every failure counted, the worst `keep` graded — those grading every
+    failure keeps — and the same bytes on 1 and 5 shards."""
+    kernel, count, keep = "bench.bulk_kernels:lab64", 400, 3
+    reports = [soak.soak(FAMILY, count, SEED, kernel, workers=0, shards=k, keep=keep,
+                         counted=True, progress=False) for k in (1, 5)]
+    graded = soak.soak(FAMILY, count, SEED, kernel, workers=0, keep=keep, progress=False)
+    got, want = reports[0].as_dict(), graded.as_dict()
+    assert json.dumps(reports[1].as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
+    assert got["failed"] == want["failed"] > 3 * keep and got["failures"] == want["failures"]
+    assert got["families"][FAMILY]["ulps"] == want["families"][FAMILY]["ulps"]
+    lines = reports[0].render().splitlines()
+    assert f"  {want['failed']} failures counted on arrays, the worst {keep} graded one by one" in lines
+    assert f"{FAMILY}: {keep} failed, the worst of {want['failed']} counted" in lines
+
+
+def test_the_local_cluster_leaves_mallocs_trim_threshold_alone():
+    """Dask's nanny sets MALLOC_TRIM_THRESHOLD_ in its workers, which turns glibc's adaptive
+    mmap threshold off: every large array is then mapped afresh (the draw ran five to six
+    times slower).  soak.local_cluster's workers do not have it."""
+    import os
+
+    from distributed import Client
+    with soak.local_cluster(1) as cluster, Client(cluster) as client:
+        environment = client.run(lambda: dict(os.environ))
+    (worker,) = environment.values()
+    assert "MALLOC_TRIM_THRESHOLD_" not in worker and worker.get("OMP_NUM_THREADS") == "1"

@@ -187,20 +187,32 @@ class Report:
         else:
             heapq.heappushpop(row.kept, entry)
 
-    def add_counts(self, group, passed, acceptable, worst, matched, allowed):
+    def add_counts(self, group, passed, acceptable, worst, matched, allowed, failed=0,
+                   failed_max_ulps=0):
         """Fold in cases of `group` graded elsewhere (a bulk grader's, on arrays) that passed
         or were acceptable, by what `add` folds of their Verdicts: how many passed and were
         acceptable, the largest multiple of the tolerance among them (`worst`, 0 if none),
         the outcomes they matched (index -> answers) and the flags that allowed the acceptable
         ones (flag -> answers).  Their errors in ulps go into the Spreads `error_spreads`
-        names; the failures are added one by one (`add`)."""
+        names; the failures are added one by one (`add`), or counted alone (`failed`, of them
+        `failed_max_ulps` by --max-ulps alone: a bulk count that grades only the worst)."""
         row = self.family(group)
-        row.cases += passed + acceptable
+        row.cases += passed + acceptable + failed
         row.passed += passed
         row.acceptable += acceptable
+        row.failed += failed
+        row.failed_max_ulps += failed_max_ulps
         row.worst = max(row.worst, worst)
         row.matched.update(matched)
         self.allowed.update(allowed)
+
+    def add_kept(self, verdict, order=0):
+        """Keep and explain a failure counted by add_counts' `failed` (a bulk count that grades
+        only the worst): what `add` folds of a failed Verdict but its count and errors."""
+        row = self.family(verdict.case.group)
+        if verdict.outcome is not None:
+            row.closest[verdict.outcome] += 1
+        self._keep(row, verdict, order)
 
     def error_spreads(self, group):
         """(the ulps.Spreads every measured error of `group` goes into, those an unflagged
@@ -446,6 +458,9 @@ class Report:
             if not row.answered_failures:
                 continue
             left = f", and {row.unanswered} unanswered" if row.unanswered else ""
+            counted = row.failed - row.unanswered       # more than graded: a bulk count's
+            if counted > row.answered_failures:
+                left += f", the worst of {counted} counted"
             out += ["", f"{group}: {row.answered_failures} failed{left}"]
             counts, unexplained = row.hint_counts(self.carried, self.diagnosed)
             for hint, count in hints.for_counts(group, counts, unexplained, row.answered_failures,
