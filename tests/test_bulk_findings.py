@@ -2,6 +2,8 @@
 numbers are generated, never pasted), the JSON is of the runs the script makes, and what the
 text says of the kernels holds in it."""
 import json
+import math
+from fractions import Fraction
 from pathlib import Path
 
 import numpy as np
@@ -43,10 +45,12 @@ def test_the_json_holds_every_run_of_the_script(data):
 def test_what_the_text_says_of_the_kernels_holds_in_the_json(data):
     """spec/14 "Fresh cases in bulk": the lab's quadratic fails sphere/random at both
     precisions; the stable formulation passes every case but some far-sphere ones at
-    binary64, misses of a unit sphere about 2^52 away by a normalized ray at its center;
-    the other kernels pass every case; the rounds-once kernels' errors are at most half an
-    ulp at binary32 and none at binary64.  A row that breaks one is a finding: the text is
-    to say it, not the test to loosen."""
+    binary64, misses of a unit sphere about 2^52 away that the line, with the direction
+    rounded as the kernel rounds it, passes well inside (the formulation's l, not the
+    rounding, is the cause); the other kernels pass every case; the rounds-once kernels'
+    errors are at most half an ulp at binary32 and none at binary64; Mitsuba fails only
+    directions that are not unit, Embree through trimesh only rays within 1e-5 of parallel.
+    A row that breaks one is a finding: the text is to say it, not the test to loosen."""
     from conformance.clients.python import adapter
     from conformance.generator import fresh
     kernels = bulk_findings.KERNELS
@@ -65,6 +69,14 @@ def test_what_the_text_says_of_the_kernels_holds_in_the_json(data):
                 assert ray["normalize"] and sphere["radius"] == 1, w
                 assert 2 ** 51 < max(map(abs, sphere["center"])) < 2 ** 60, w
                 assert adapter.answer(case.line).split()[1] == "0", w   # the reference's too
+                assert _distance_to_line(ray, sphere) < sphere["radius"] / 4, w
+        elif kind == kernels["mitsuba"]:
+            for w in r["worst"]:    # the foot's distance taken as its parameter
+                assert not fresh.regenerate(w["id"]).input["ray"]["normalize"], w
+        elif kind == kernels["embree"]:
+            for w in r["worst"]:    # trimesh's PARALLEL drop
+                case = fresh.regenerate(w["id"])
+                assert w["reason"].startswith("count 0") and _cosine(case) <= 1e-5, w
         elif kind in passing:
             assert r["failed"] == 0, r
         if kind == kernels["rounded"]:
@@ -110,3 +122,23 @@ def test_the_scene_kernel_passes_the_room(precision):
     assert (answers["index"] >= 0).any() and not answers["normals"].any()
     wrong = dict(answers, t=np.where(answers["index"] >= 0, answers["t"] * 1.01, answers["t"]))
     assert "fail" in grade.statuses(columns, wrong)
+
+
+def _unit(v):
+    """The binary64 unit vector of v, as the kernels' normalization gives it."""
+    length = math.sqrt(sum(x * x for x in v))
+    return [x / length for x in v]
+
+
+def _distance_to_line(ray, sphere):
+    """The exact distance of the center from the ray's line, the direction as rounded."""
+    d = [Fraction(x) for x in _unit(ray["direction"])]
+    f = [Fraction(c) - Fraction(p) for c, p in zip(sphere["center"], ray["origin"])]
+    fd, dd = sum(a * b for a, b in zip(f, d)), sum(x * x for x in d)
+    return math.sqrt(sum(x * x for x in f) - fd * fd / dd)
+
+
+def _cosine(case):
+    """|D.N| / (|D| |N|) of a plane case, in binary64."""
+    d, n = _unit(case.input["ray"]["direction"]), _unit(case.input["plane"]["normal"])
+    return abs(sum(a * b for a, b in zip(d, n)))
