@@ -39,7 +39,7 @@ def _roots_fewer_divisions(T, D, f, r):
 
 
 def _no_guard(T, *args):
-    return True
+    return []
 
 
 CHEAP = {"Types.pow2_normal": _one, "roots": _roots_fewer_divisions}

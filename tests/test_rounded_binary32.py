@@ -179,13 +179,14 @@ def vector_rays():
 
 
 def test_without_its_flush_guard_the_compiled_rung_differs(rays, monkeypatch):
-    """The mutant: every lane covered (jit._flush_safe passing all, no least scale
-    exponent).  On the worker threads the compiled rung then settles some lane
-    numpy's does not, or with other bits: the guard is what makes the tests above pass."""
+    """The mutant: every lane covered (jit._flush_safe passing all, the least scale
+    exponent the common path's own).  On the worker threads the compiled rung then
+    settles some lane numpy's does not, or with other bits: the guard is what makes
+    the tests above pass."""
     from conformance.bulk.kernels import jit
     T = jit.types(np.float32)
-    monkeypatch.setattr(jit, "_flush_safe", lambda *args: T.Bool(True))
-    monkeypatch.setattr(jit_rounds_once, "BINARY32_LEAST_EXPONENT", -1000)
+    monkeypatch.setattr(jit, "_flush_safe", lambda *args: [])
+    monkeypatch.setattr(T, "least_exponent", 2 - T.bias)
     failed = []
     for name, arrays in (("fresh", tuple(np.concatenate([x] * 4) for x in rays)),
                          ("vectors", vector_rays())):

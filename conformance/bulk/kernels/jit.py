@@ -37,6 +37,9 @@ class Types:
         self.least_normal = float(info.tiny)
         # kernel_stable's flush guard: K, the least nonzero |P_i|, |C_i|, the least l.l
         self.flush_guard = (399, 2.0 ** -960, 2.0 ** -960) if wide else (29, 2.0 ** -100, 2.0 ** -98)
+        # the guard's least scale exponents e, s (the largest |D_i|, and of |f_i|, r, at
+        # least 2**(K + 1 - bias)) and least unscaling s - e
+        self.least_exponent = self.flush_guard[0] + 2 - self.bias
         self.least_unscaling = -168 if wide else -40
 
     def frexp_exponent(self, x):
@@ -113,11 +116,13 @@ def dot(u, w):
     return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
 
 
-def largest(values):
+def largest(values, numbers=False):
     """C's `m = 0; if (x > m) m = x;` over the values: skips NaNs.  (Not
-    dr.maximum: LLVM 14's x86 backend cannot select its fmaximum.)"""
-    m = 0.0
-    for x in values:
+    dr.maximum: LLVM 14's x86 backend cannot select its fmaximum.)  numbers:
+    the values are magnitudes none of which is NaN, so m may start as the
+    first (one comparison fewer, the same number)."""
+    m = values[0] if numbers else 0.0
+    for x in values[1 if numbers else 0:]:
         m = dr.select(x > m, x, m)
     return m
 
@@ -248,14 +253,27 @@ def _bits_of(T, x):
     return int(np.array(x, T.dtype).view(np.uint64 if T.dtype == np.float64 else np.uint32))
 
 
-def _flush_safe(T, P, D, C, r, D_big, f_big, f, squares):
-    """<<No flushed subnormal>>: where this holds, no value kernel_stable computes
-    is subnormal, or a subnormal one changes no result bit (spec/12, "Subnormals
-    on Dr.Jit's threads"), so the worker threads, which flush subnormal results
-    to 0 and read subnormal operands as 0, give the calling thread's bits:
+def _shared(T, C):
+    """The center of a sphere shared by every ray (C of width 1) as numpy, else None."""
+    return np.array([x[0] for x in C], T.dtype) if dr.width(C[0]) == 1 else None
 
-    * every nonzero |P_i|, |C_i| at least 2**-100 (2**-960 at binary64), so
-      that f = P - C and its every component are exact, 0 or normal;
+
+def _from_center(P, C, c):
+    """f = P - C, as the kernel forms it (c: _shared's center).  A coordinate +0
+    of a shared center subtracts nothing: P_i - (+0) is P_i exactly."""
+    return tuple(P[i] if c is not None and c[i] == 0 and not np.signbit(c[i]) else P[i] - C[i]
+                 for i in range(3))
+
+
+def _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares):
+    """<<No flushed subnormal>>: margins (integer arrays) that are all >= 0 where
+    no value kernel_stable computes is subnormal, or a subnormal one changes no
+    result bit (spec/12, "Subnormals on Dr.Jit's threads"), so the worker
+    threads, which flush subnormal results to 0 and read subnormal operands as
+    0, give the calling thread's bits.  With stable_roots' least scale
+    exponents (the largest |D_i|, and the largest of the |f_i| and r, at least
+    2**(K + 1 - bias): 2**-97, 2**-623 at binary64) and least unscaling:
+
     * every nonzero |D_i| within 2**-K of the largest, and every nonzero |f_i|
       and r within 2**-K of theirs (K = 29, 399): the scaled problem's nonzero
       values are then at least 2**-(K+1), b and c 0 or at least 2**-83, h,
@@ -264,61 +282,86 @@ def _flush_safe(T, P, D, C, r, D_big, f_big, f, squares):
       the products D_i h may be subnormal at binary64, where flushing one
       changes no l_i but one whose f_i is 0 — whose square is below the next;
     * l.l at least 2**-98 (2**-960): each l_i**2 is then normal or, flushed,
-      lost in a sum it could not change.
+      lost in a sum it could not change;
+    * f = P - C the calling thread's, 0 or normal, on every thread: for
+      spheres of their own, every nonzero |P_i|, |C_i| at least 2**-100
+      (2**-960 at binary64); for a sphere shared by every ray, checked once,
+      here, every nonzero |C_i| at least that (a subnormal P_i is then lost in
+      P_i - C_i, and a normal one leaves a difference 0 or normal), and where
+      C_i is 0 the spread is asked of P_i's bits, not of f_i's (a flushing
+      thread reads a subnormal P_i as 0).
 
-    The unscaled roots, 0 or normal, are kernel_stable's (2**(s - e) at least
-    2**-40 (2**-168)).  C, when one sphere serves every ray, is checked
-    once, here, and not in the kernel."""
+    Every test is on bits (integers, which no thread flushes) or a comparison
+    with a normal number, and where the worker threads pass them the calling
+    thread's D_big, f_big, e and s are theirs: the tests are the calling
+    thread's.  A margin is a difference of integers, all of them combined
+    with one OR: its sign bit is set where any is negative."""
     K, inputs, squares_least = T.flush_guard
-    inputs = _bits_of(T, inputs) - 1
-    magnitudes = [dr.abs(x) for x in P]
-    if dr.width(C[0]) == 1:
-        c = np.abs(np.array([x[0] for x in C], T.dtype))
-        if ((c != 0) & (c < T.dtype(T.flush_guard[1]))).any():
-            return T.Bool(False)
+    spread = (K << T.mant) + 1
+    if c is None:
+        values = f_abs
+        least = _least_bits(T, [dr.abs(x) for x in (*P, *C)]) >= _bits_of(T, inputs) - 1
+        margins = [dr.select(least, T.Int(0), T.Int(-1))]
+    elif ((c != 0) & (np.abs(c) < T.dtype(inputs))).any():
+        return [T.Int(-1)]
     else:
-        magnitudes += [dr.abs(x) for x in C]
-    safe = _least_bits(T, magnitudes) >= inputs
-    for values, big in ((D, D_big), ((*f, r), f_big)):
-        bits = dr.reinterpret_array(T.UInt, big)
-        safe &= (bits >= ((K + 1) << T.mant)) \
-            & (_least_bits(T, [dr.abs(x) for x in values]) >= bits - (K << T.mant) - 1)
-    return safe & ~(squares < squares_least)
+        values = [dr.abs(P[i]) if c[i] == 0 else f_abs[i] for i in range(3)]
+        margins = []
+    for magnitudes, big in ((D_abs, D_big), (values + [r], f_big)):
+        margins.append(T.Int(_least_bits(T, magnitudes))
+                       - T.Int(dr.reinterpret_array(T.UInt, big)) + spread)
+    margins.append(T.Int(dr.reinterpret_array(T.UInt, squares)) - _bits_of(T, squares_least))
+    return margins
+
+
+def _all_nonnegative(margins):
+    """Where every margin (integer arrays, of one width or two) is >= 0: one OR
+    per width, and its sign."""
+    by_type = {}
+    for m in margins:
+        by_type[type(m)] = m if type(m) not in by_type else by_type[type(m)] | m
+    covered = None
+    for m in by_type.values():
+        covered = m >= 0 if covered is None else covered & (m >= 0)
+    return covered
 
 
 def kernel_stable(T, P, D, C, r):
     """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
     rays it does not cover, which _redo_rare recomputes."""
-    near, far, hit, tangent, covered, _ = stable_roots(T, P, D, C, r)
+    near, far, hit, tangent, covered = stable_roots(T, P, D, C, r)
     return lab_convention(T, near, far, hit, hit & ~tangent), ~covered
 
 
 def stable_roots(T, P, D, C, r):
-    """(near, far, hit, tangent, covered, (e, s)): kernel_stable's roots before
-    the lab's conventions, `covered` where they are the calling thread's bits
-    (the others: see kernel_stable), e and s the scale factors' exponents."""
-    f = (P[0] - C[0], P[1] - C[1], P[2] - C[2])
-    D_big = largest([dr.abs(c) for c in D])
-    f_big = largest([dr.abs(c) for c in f] + [r])
+    """(near, far, hit, tangent, covered): kernel_stable's roots before the lab's
+    conventions, `covered` where they are the calling thread's bits (the
+    others: see kernel_stable)."""
+    c = _shared(T, C)
+    f = _from_center(P, C, c)
+    # (checked inputs: no NaN among them, nor in P - C)
+    D_abs, f_abs = [dr.abs(x) for x in D], [dr.abs(x) for x in f]
+    D_big = largest(D_abs, numbers=True)
+    f_big = largest(f_abs + [r], numbers=True)
     e, s = T.exponent_of_normal(D_big), T.exponent_of_normal(f_big)
     # <<The common case>>: both largest magnitudes normal numbers and every
     # scale factor (2**-e, 2**-s, 2**(s - e)) a normal power of two.  Then
     # frexp's exponent is the exponent field, and C's ldexp is one product
     # with the power built from its bits: the very operations of _stable_any,
-    # without its selects for subnormals and infinities.  The unscaling
-    # 2**(s - e) is at least 2**-40 (2**-168 at binary64), so that a root,
+    # without its selects for subnormals and infinities.  The flush guard
+    # asks more: e and s at least T.least_exponent, and the unscaling
+    # 2**(s - e) at least 2**-40 (2**-168 at binary64), so that a root,
     # 0 or at least 2**-86 (2**-854) in the scaled problem, stays 0 or normal
     # (see _flush_safe).  The other rays, and those _flush_safe does not pass,
     # are marked `rare` and recomputed by _redo_rare.
-    lo, hi = 2 - T.bias, T.bias - 1
-    common = (e >= lo) & (e <= hi) & (s >= lo) & (s <= hi) & (s - e >= T.least_unscaling) \
-        & (s - e <= T.bias)
+    lo, hi = T.least_exponent, T.bias - 1
+    common = [e - lo, hi - e, s - lo, hi - s, (s - e) - T.least_unscaling, T.bias - (s - e)]
     to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
     near, far, hit, tangent, squares = roots(T, tuple(c * to_D for c in D),
                                               tuple(c * to_f for c in f), r * to_f)
     back = T.pow2_normal(s - e)
-    safe = _flush_safe(T, P, D, C, r, D_big, f_big, f, squares)
-    return near * back, far * back, hit, tangent, common & safe, (e, s)
+    margins = common + _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares)
+    return near * back, far * back, hit, tangent, _all_nonnegative(margins)
 
 
 def kernel_stable_rare(T, P, D, C, r):

@@ -251,12 +251,6 @@ def kernel_binary32(P, D, C, r, normalize):
 
 # -- binary32 answers, mostly in binary32 (spec/15, reference.rounded.binary32_roots)
 
-BINARY32_LEAST_EXPONENT = -96
-"""The binary32 rung's lanes have both scale exponents e, s at least this: with
-_flush_safe's 2**-29 spread, every nonzero D_i and r is then a normal binary32
-number, which a flushing thread converts to Float64 as it is."""
-
-
 def _cell(v):
     """rounds_once32.cell: the binary32 midpoints either side of v, as Float64."""
     big = dr.abs(v)
@@ -283,13 +277,14 @@ def _certified_residual(f, x, r_square, m, with_bound):
 def kernel_binary32_rung(P, D, C, r, normalize):
     """((count, t1, t2), settled, covered) for Float32 inputs: the binary32 rung.
     `covered`: the lanes whose every value is the calling thread's (the stable
-    binary32 roots on jit's common path, inputs normal or 0: see
-    BINARY32_LEAST_EXPONENT; the binary64 values of the rest are never
-    subnormal, spec/12); `settled`: covered lanes the rung settles, whose
-    answers are the reference's."""
+    binary32 roots on jit's common path; there both scale exponents e, s are
+    at least jit's least_exponent, -96, so that with _flush_safe's 2**-29
+    spread every nonzero D_i and r is a normal binary32 number, which a
+    flushing thread converts to Float64 as it is; the binary64 values of the
+    rest are never subnormal, spec/12); `settled`: covered lanes the rung
+    settles, whose answers are the reference's."""
     T = types(np.float32)
-    near, far, hit, tangent, covered, (e, s) = stable_roots(T, P, D, C, r)
-    covered &= (e >= BINARY32_LEAST_EXPONENT) & (s >= BINARY32_LEAST_EXPONENT)
+    near, far, hit, tangent, covered = stable_roots(T, P, D, C, r)
     ok = hit & ~tangent & dr.isfinite(near) & dr.isfinite(far)
     P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
     r = llvm.Float64(r)
