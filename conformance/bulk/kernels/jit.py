@@ -326,11 +326,20 @@ def _all_nonnegative(margins):
     return covered
 
 
+RARE = -1
+"""kernel_stable's count on the rays it does not cover: marked in the count, which the
+kernel writes anyway, they cost it no mask of their own."""
+
+
 def kernel_stable(T, P, D, C, r):
-    """The stable formula on the common path: ((count, t1, t2), rare), `rare` the
-    rays it does not cover, which _redo_rare recomputes."""
+    """The stable formula on the common path: ((count, t1, t2), rare), the count
+    RARE on the rays it does not cover, which _redo_rare recomputes, and `rare`
+    (count == RARE) those rays: evaluate the result first, and `rare` reads
+    the count it wrote."""
     near, far, hit, tangent, covered = stable_roots(T, P, D, C, r)
-    return lab_convention(T, near, far, hit, hit & ~tangent), ~covered
+    count, t1, t2 = lab_convention(T, near, far, hit, hit & ~tangent)
+    count = dr.select(covered, count, RARE)
+    return (count, t1, t2), count == RARE
 
 
 def stable_roots(T, P, D, C, r):
@@ -422,7 +431,7 @@ def intersections(formula, P, D, C, r, dtype):
     with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
         if formula == "stable":
             result, rare = kernel_stable(T, P, D, C, r)
-            dr.eval(*result, rare)
+            dr.eval(*result)
             result = _redo_rare(T, result, rare, P, D, C, r)
         else:
             result = KERNELS[formula](T, P, D, C, r)
