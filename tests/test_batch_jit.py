@@ -252,3 +252,29 @@ def test_a_zero_center_coordinate_asks_the_spread_of_the_origin(monkeypatch):
     monkeypatch.setattr(jit, "_flush_safe", mutant)
     assert ("subnormal origins", (-0.0, -0.0, -0.0), 0) in \
         shared_sphere_differences(np.float32, [np.array([-0.0, -0.0, -0.0])])
+
+
+def operation_count(dtype):
+    """Dr.Jit's count of IR operations in the stable kernel on the benchmark's rays (one
+    sphere, at the origin), as intersections compiles it."""
+    from bench import cases
+    [group] = cases.family("well-conditioned", 1000)
+    args = jit.to_jit(group.P, group.D, group.center, group.radius, dtype)
+    with dr.scoped_set_flag(dr.JitFlag.KernelHistory, True):
+        dr.kernel_history_clear()
+        with dr.scoped_set_flag(dr.JitFlag.FastMath, False):
+            result, _ = jit.kernel_stable(jit.types(dtype), *args)
+            dr.eval(*result)
+        [count] = [k["operation_count"] for k in dr.kernel_history() if "operation_count" in k]
+    return count
+
+
+def test_spec12_quotes_the_kernels_operation_counts(monkeypatch):
+    from test_spec_numbers import SPEC, quotes
+    total = operation_count(np.float32)
+    monkeypatch.setattr(jit, "_flush_safe", lambda *args: [])
+    guard = total - operation_count(np.float32)
+    assert guard > 0
+    assert quotes((SPEC / "12-numerics.md").read_text(),
+                  f"the stable kernel is {total} operations of Dr.Jit's IR, {guard} of them the "
+                  "flush guard's")
