@@ -192,9 +192,12 @@ def roots(T, D, f, r):
     """Chapter 5's roots of the scaled problem: (near, far, hit, tangent, l.l),
     l.l for the flush guard (see kernel_stable)."""
     a = dot(D, D)
-    b = 2.0 * dot(f, D)
+    half_b = dot(f, D)
+    b = 2.0 * half_b
     c = dot(f, f) - r * r
-    h = b / (2.0 * a)
+    # h = b/2a as (b/2)/a: the same quotient, rounded once (b/2 and 2a are
+    # exact in the scaled problem, where |f.D| <= 3), one product fewer
+    h = half_b / a
     l = (f[0] - D[0] * h, f[1] - D[1] * h, f[2] - D[2] * h)
     squares = dot(l, l)
     return (*finish_roots(a, b, c, h, r, dr.sqrt(squares)), squares)
@@ -307,9 +310,9 @@ def _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares):
     else:
         values = [dr.abs(P[i]) if c[i] == 0 else f_abs[i] for i in range(3)]
         margins = []
-    for magnitudes, big in ((D_abs, D_big), (values + [r], f_big)):
-        margins.append(T.Int(_least_bits(T, magnitudes))
-                       - T.Int(dr.reinterpret_array(T.UInt, big)) + spread)
+    D_spread, f_spread = (T.Int(_least_bits(T, magnitudes)) - T.Int(dr.reinterpret_array(T.UInt, big))
+                          for magnitudes, big in ((D_abs, D_big), (values + [r], f_big)))
+    margins.append(dr.minimum(D_spread, f_spread) + spread)
     margins.append(T.Int(dr.reinterpret_array(T.UInt, squares)) - _bits_of(T, squares_least))
     return margins
 
@@ -364,7 +367,8 @@ def stable_roots(T, P, D, C, r):
     # (see _flush_safe).  The other rays, and those _flush_safe does not pass,
     # are marked `rare` and recomputed by _redo_rare.
     lo, hi = T.least_exponent, T.bias - 1
-    common = [e - lo, hi - e, s - lo, hi - s, (s - e) - T.least_unscaling, T.bias - (s - e)]
+    common = [dr.minimum(e, s) - lo, hi - dr.maximum(e, s), (s - e) - T.least_unscaling,
+              T.bias - (s - e)]
     to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
     near, far, hit, tangent, squares = roots(T, tuple(c * to_D for c in D),
                                               tuple(c * to_f for c in f), r * to_f)
