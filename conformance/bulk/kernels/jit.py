@@ -7,8 +7,10 @@ already brings, traces the same operations and compiles them into a single
 vectorized kernel over both cores: a ray's inputs are read once, its
 results written once, and everything between stays in registers.  The
 operations are those of batch.sphere in the same order — fast-math is off,
-so LLVM neither fuses a*b + c into an fma nor reorders — and the functions
-return the same bits (tests/test_batch_jit.py checks it).
+so LLVM neither fuses a*b + c into an fma nor reorders — but for a few that
+give the same bits by a reason stated where they are (h = (b/2)/a, a +0
+center coordinate not subtracted), and the functions return the same bits
+(tests/test_batch_jit.py checks it).
 
 Dr.Jit has no frexp or ldexp; they are built here from the bits of the
 floats, rounding exactly as the C functions do.
