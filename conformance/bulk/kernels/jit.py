@@ -393,8 +393,10 @@ def _redo_rare(T, result, rare, P, D, C, r):
     calling thread alone (tests/test_batch_jit.py), and on every thread.
     Not a branch inside the kernel: Dr.Jit's symbolic conditional, even when
     no packet takes it, cost a third of the kernel's throughput
-    (bench.profile); the rare rays, compressed, cost nothing without them."""
-    if not dr.any(rare):
+    (bench.profile); the rare rays, compressed, cost nothing without them.
+    Whether there are any is asked of the count (its least is RARE): one
+    reduction over what the kernel wrote, no mask evaluated first."""
+    if dr.min(result[0])[0] > RARE:
         return result
     from .sphere import kernel_stable as numpy_stable
     index = dr.compress(rare)
