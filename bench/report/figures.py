@@ -6,6 +6,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 
+from .front import FLOOR, PANELS, pareto, points  # noqa: E402
+
 plt.rcParams.update({"svg.hashsalt": "scenery-report", "font.size": 9,
                      "axes.grid": True, "grid.alpha": 0.3})
 
@@ -16,7 +18,6 @@ STYLE = {  # engine -> marker; precision -> fill
 FORMULA_COLOR = {"stable": "tab:blue", "lab": "tab:red", "Mitsuba's sphere": "tab:green",
                  "icosphere mesh": "tab:purple", "rounds-once": "tab:orange"}
 CEILING_STYLE = {"binary32": ":", "binary64": "-."}
-FLOOR = 1e-2
 
 
 def save(fig, path):
@@ -33,33 +34,12 @@ def _marker(name):
     return STYLE.get(name.split("-")[0], "o")
 
 
-def pareto(points):
-    """Indices of the points no other point beats in both speed (higher) and error (lower)."""
-    front = []
-    for i, (s, e) in enumerate(points):
-        if not any((s2 >= s and e2 <= e) and (s2 > s or e2 < e) for s2, e2 in points):
-            front.append(i)
-    return sorted(front, key=lambda i: points[i][0])
-
-
 def speed_error(results, path):
     """Throughput against error, log-log, one point per method and precision."""
-    methods = results["methods"]
-    panels = [
-        ("p99 error (ulps at its precision),\nwell-conditioned rays",
-         lambda m: m["errors"]["well-conditioned"]["p99_ulps"]),
-        ("conformance cases failing (%)",
-         lambda m: 100 * m["vectors"]["all"]["fail"] if m.get("vectors") else None),
-    ]
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
-    for ax, (label, error) in zip(axes, panels):
-        pts, names = [], []
-        for m in methods:
-            e = error(m)
-            if e is None:
-                continue
-            e = max(e, FLOOR)
-            s = m["rays_per_second"]
+    for ax, (label, error) in zip(axes, PANELS):
+        pts = []
+        for m, (s, e) in points(results["methods"], error):
             filled = m["precision"] == "binary64"
             color = FORMULA_COLOR.get(m["formula"], "gray")
             ax.scatter(s, e, marker=_marker(m["name"]), s=46, color=color if filled else "white",
@@ -67,7 +47,6 @@ def speed_error(results, path):
             ax.annotate(m["name"], (s, e), fontsize=6.5, xytext=(4, 3),
                         textcoords="offset points")
             pts.append((s, e))
-            names.append(m["name"])
         front = pareto(pts)
         ax.plot([pts[i][0] for i in front], [pts[i][1] for i in front], "k--", lw=0.8,
                 zorder=2, label="Pareto front")

@@ -1,6 +1,7 @@
 """The report's tables, as Markdown."""
 from .. import goals
 from ..measure import number, per_second
+from .front import FLOOR, fronts
 
 
 def main_table(results):
@@ -90,6 +91,18 @@ def ceiling(results):
             + "; ".join(parts) + ".\n")
 
 
+def pareto_front(results):
+    """The speed-against-error figure's Pareto fronts, as a sentence from the numbers: on
+    each panel, the methods no other beats in both throughput and error, slowest first."""
+    parts = []
+    for label, front in fronts(results):
+        cells = [f"`{m['name']}` ({per_second(m['rays_per_second'])} rays/s, "
+                 f"{'none' if error < FLOOR else number(error)})" for m, error in front]
+        parts.append(f"by {' '.join(label.split())}: " + ", ".join(cells))
+    return ("Pareto front of the speed-against-error figure (no other method as fast and as "
+            "accurate, and better in one): " + "; ".join(parts) + ".\n")
+
+
 def fallback(results):
     """The rounds-once kernels' share of the timed rays answered by numpy."""
     shares = [(m["name"], m["fallback_share"]) for m in results["methods"]
@@ -138,7 +151,7 @@ def document(results, profile=None):
         "`build/bench/results.json`.", "",
         f"Machine: {machine(results)}", "",
         "## Throughput and error on the benchmark's rays", "", main_table(results),
-        ceiling(results), fallback(results),
+        ceiling(results), pareto_front(results), fallback(results),
         "## Closest hit graded against the conformance vectors", "", vectors_table(results),
         "## Error by conditioning (the 1-ulp goal)", "", conditioning_table(results),
         "## Goals", "", goals_table(results),
