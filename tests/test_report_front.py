@@ -25,3 +25,22 @@ def test_the_sentence_names_each_front_with_its_numbers():
     assert "by conformance cases failing (%): `middle` (100 M rays/s, none), `fast-bad` " \
            "(300 M rays/s, 26)" in sentence
     assert "slower-worse" not in sentence
+
+
+def test_chapter_12_names_the_published_fronts():
+    """Chapter 12's Pareto bullet names, in order, the methods of each front of the
+    published tables.md's sentence."""
+    import re
+    from pathlib import Path
+    root = Path(__file__).resolve().parent.parent
+    published = (root / "spec/figures/numerics/tables.md").read_text()
+    sentence = published[published.index("Pareto front of the speed-against-error figure"):]
+    sentence = sentence[:sentence.index("\n")]
+    chapter = (root / "spec/12-numerics.md").read_text()
+    bullet = chapter[chapter.index("* **On the Pareto front**"):]
+    bullet = bullet[:bullet.index("\n* ")]
+    by_error, by_fail = sentence.split("; by conformance cases failing")
+    quoted_error, quoted_fail = bullet.split("By failing conformance cases")
+    names = re.compile(r"`((?:jit|numpy|reference|mitsuba|embree|trimesh)-[\w-]+)`")
+    assert names.findall(quoted_error) == names.findall(by_error)
+    assert names.findall(quoted_fail)[:len(names.findall(by_fail))] == names.findall(by_fail)
