@@ -372,8 +372,8 @@ def stable_roots(T, P, D, C, r):
     common = [dr.minimum(e, s) - lo, hi - dr.maximum(e, s), (s - e) - T.least_unscaling,
               T.bias - (s - e)]
     to_D, to_f = T.pow2_normal(-e), T.pow2_normal(-s)
-    near, far, hit, tangent, squares = roots(T, tuple(c * to_D for c in D),
-                                              tuple(c * to_f for c in f), r * to_f)
+    near, far, hit, tangent, squares = roots(T, tuple(x * to_D for x in D),
+                                              tuple(x * to_f for x in f), r * to_f)
     back = T.pow2_normal(s - e)
     margins = common + _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares)
     return near * back, far * back, hit, tangent, _all_nonnegative(margins)
