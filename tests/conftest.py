@@ -9,19 +9,14 @@ A missing committed vector file fails every test that needs the vectors; a sourc
 distribution without them sets SCENERY_NO_VECTORS=1 to skip those tests instead
 (committed_vectors.py).
 """
-import shutil
-import subprocess
-from pathlib import Path
-
 import pytest
 
 import committed_vectors
+import cpp_builds
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
 from conformance.variants.check import answer_lines, report_for
 from conformance.runner import session
-
-CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
 
 
 @pytest.fixture(scope="session")
@@ -51,15 +46,10 @@ def calibration_report(committed_suite):
 
 
 @pytest.fixture(scope="session")
-def cpp_drivers(tmp_path_factory):
+def cpp_drivers():
     """{build: command} for the C++ client's three builds (lab, stable, rounded), compiled once
-    into a temporary directory."""
-    if shutil.which("g++") is None or shutil.which("make") is None:
-        pytest.skip("g++ and make are needed to build the C++ client")
-    build = tmp_path_factory.mktemp("cpp")
-    # the three builds are independent: one per core
-    done = subprocess.run(["make", "-s", "-j2", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
+    into build/cpp-tests/ (cpp_builds.py)."""
+    build = cpp_builds.build("all")
     return {name: [str(build / name / "driver")] for name in ("lab", "stable", "rounded")}
 
 

@@ -2,7 +2,7 @@
 exports answered by the lab's classes and graded with `scenery bulk grade`, with no failure
 where the line-protocol driver passes, and answers bit for bit the line driver's.
 
-Built once per module into a temporary directory (skipped, with the reason, where g++ or make
+Built once, into build/cpp-tests/ (cpp_builds.py; skipped, with the reason, where g++ or make
 is missing).
 """
 import json
@@ -19,22 +19,16 @@ from conformance.runner import session
 from conformance.runner.cli import main
 from conformance.suite import Suite
 
-from conftest import CPP
+import cpp_builds
 
 COUNT = 2000
 FAMILIES = ("sphere/random", "plane/random")
 
 
 @pytest.fixture(scope="module")
-def builds(tmp_path_factory):
-    """{build: (batch command, line driver command)} for the stable and rounded builds."""
-    if shutil.which("g++") is None or shutil.which("make") is None:
-        pytest.skip("g++ and make are needed to build the C++ client")
-    build = tmp_path_factory.mktemp("cpp-bulk")
-    done = subprocess.run(["make", "-s", "-j2", "-C", str(CPP), f"BUILD={build}", "batch",
-                           str(build / "stable" / "driver")], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
-    return build
+def builds():
+    """The folder of the stable and rounded builds' batch clients and the stable line driver."""
+    return cpp_builds.build("batch", "stable/driver")
 
 
 @pytest.fixture(scope="module")
