@@ -63,14 +63,24 @@ def _narrow(x):
     return all(is_binary32(float(v)) for v in (*x["P"], *x["D"], *x["N"], x["d"]))
 
 
-@pytest.mark.parametrize("precision", ["binary64", "binary32"])
-def test_fresh_draws_settled_rows_are_the_generators(precision, capsys):
-    fractions = {}
+@pytest.fixture(scope="module")
+def drawn():
+    """{family: (inputs, cases)}: PER_FAMILY fresh draws of each plane family and the exact
+    generator's record of each, drawn once for both precisions."""
+    out = {}
     for family in PLANE_FAMILIES:
         record = fresh.FRESH[family]
         serials = range(1, PER_FAMILY + 1)
-        inputs = [fresh.spec(record, SEED, s).inputs for s in serials]
-        cases = [fresh.case_object(record, SEED, s) for s in serials]
+        out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
+                       [fresh.case_object(record, SEED, s) for s in serials])
+    return out
+
+
+@pytest.mark.parametrize("precision", ["binary64", "binary32"])
+def test_fresh_draws_settled_rows_are_the_generators(drawn, precision, capsys):
+    fractions = {}
+    for family in PLANE_FAMILIES:
+        inputs, cases = drawn[family]
         if precision == "binary32":
             keep = [i for i, x in enumerate(inputs) if _narrow(x)]
             inputs, cases = [inputs[i] for i in keep], [cases[i] for i in keep]

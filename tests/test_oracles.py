@@ -46,10 +46,14 @@ def _totals(families, check):
     return {k: sum(r[k] for r in rows) for k in ("checked", "agreed", "ambiguous", "disagreed")}
 
 
-def test_sample_both_oracles_agree(vectors):
-    """Over 1,000 cases of every file and family: no oracle disagrees, and
-    most cases are decided (a check that is always 'ambiguous' checks nothing)."""
-    per_file = {"sphere": 600, "plane": 250, "scene": 250, "point_at": 100}
+@pytest.mark.parametrize("per_file, least", [
+    pytest.param({"sphere": 150, "plane": 60, "scene": 60, "point_at": 25}, 250, id="300"),
+    # make's check-slow; make's crossval checks every case
+    pytest.param({"sphere": 600, "plane": 250, "scene": 250, "point_at": 100}, 1000, id="1200",
+                 marks=pytest.mark.slow)])
+def test_sample_both_oracles_agree(vectors, per_file, least):
+    """Over a sample of every file and family (make test: 300 cases; -m slow: 1,200): no oracle
+    disagrees, and most cases are decided (a check that is always 'ambiguous' checks nothing)."""
     families = _run(["trimesh-embree", "mitsuba-scalar_rgb"], vectors, per_file)
     for check in ("trimesh-embree", "mitsuba-scalar_rgb", "reference~trimesh-embree",
                   "reference~mitsuba-scalar_rgb", "mitsuba-scalar_rgb:point",
@@ -58,7 +62,7 @@ def test_sample_both_oracles_agree(vectors):
         assert t["disagreed"] == 0, (check, [d for f in families.values() if check in f
                                               for d in f[check]["disagreements"]][:5])
         assert t["agreed"] >= 0.6 * t["checked"], (check, t)
-    assert _totals(families, "mitsuba-scalar_rgb")["checked"] >= 1000
+    assert _totals(families, "mitsuba-scalar_rgb")["checked"] >= least
     every = {c.family for name in FILES for c in vectors[name]}
     assert {f.split("/", 1)[1] for f in families} >= every
 
