@@ -11,6 +11,7 @@ tiny scales, directions along an axis or with a tiny component.  The array
 versions of the generator's scalar rules (ulp, ulp32, math.hypot,
 tolerance.unit_direction) are tied to them.
 """
+import functools
 import json
 import math
 import random
@@ -29,7 +30,8 @@ from conformance.precision import BINARY32, is_binary32, to_binary32, ulp32
 from conformance.suite import Case
 
 SEED = 20261224
-PER_FAMILY = 2000          # 11 families: 22,000 fresh inputs, each at both precisions
+PER_FAMILY = 600           # 11 families: 6,600 fresh inputs, each at both precisions
+SLOW_PER_FAMILY = 2000     # -m slow (make's check-slow): 22,000
 SPHERE_FAMILIES = [name for name in fresh.ORDER if name.startswith("sphere/")]
 
 
@@ -86,28 +88,36 @@ def _check(family, inputs, cases, precision):
     return fast.settled.mean(), single.mean()
 
 
-@pytest.fixture(scope="module")
-def drawn():
-    """{family: (inputs, cases)}: PER_FAMILY fresh draws of each sphere family and the exact
-    generator's record of each."""
+@functools.cache
+def draws(count):
+    """{family: (inputs, cases)}: `count` fresh draws of each sphere family and the exact
+    generator's record of each, drawn once for every test that asks."""
     out = {}
     for family in SPHERE_FAMILIES:
         record = fresh.FRESH[family]
-        serials = range(1, PER_FAMILY + 1)
+        serials = range(1, count + 1)
         out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
                        [fresh.case_object(record, SEED, s) for s in serials])
     return out
 
 
+@pytest.fixture(scope="module")
+def drawn():
+    """draws(PER_FAMILY)."""
+    return draws(PER_FAMILY)
+
+
+@pytest.mark.parametrize("count", [PER_FAMILY, pytest.param(SLOW_PER_FAMILY, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("precision", ["binary64", "binary32"])
-def test_fresh_draws_settled_rows_are_the_generators(drawn, precision, capsys):
+def test_fresh_draws_settled_rows_are_the_generators(precision, count, capsys):
+    drawn = draws(count)
     fractions = {}
     for family in SPHERE_FAMILIES:
         checked = _check(family, *drawn[family], precision)
         if checked is not None:
             fractions[family] = checked
     with capsys.disabled():
-        print(f"\nsettled at {precision} (of {PER_FAMILY} fresh draws; with one outcome):")
+        print(f"\nsettled at {precision} (of {count} fresh draws; with one outcome):")
         for family, (settled, single) in fractions.items():
             print(f"  {family:24} {settled:8.2%}  {single:8.2%}")
     assert fractions["sphere/random"][0] > 0.99
