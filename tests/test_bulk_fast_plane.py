@@ -7,6 +7,7 @@ fresh draws of every plane family at both precisions (binary32 where the
 inputs are binary32 numbers) and on adversarial rows: near parallel, D.N = 0,
 the origin on the plane, exact cases, huge and tiny scales.
 """
+import functools
 import json
 import math
 import random
@@ -23,7 +24,8 @@ from conformance.precision import is_binary32, to_binary32
 from conformance.suite import Case
 
 SEED = 20261224
-PER_FAMILY = 2000
+PER_FAMILY = 600           # 6 families: 3,600 fresh inputs, each at both precisions (make test)
+SLOW_PER_FAMILY = 2000     # -m slow (make's check-slow): 12,000
 PLANE_FAMILIES = [name for name in fresh.ORDER if name.startswith("plane/")]
 
 
@@ -63,21 +65,23 @@ def _narrow(x):
     return all(is_binary32(float(v)) for v in (*x["P"], *x["D"], *x["N"], x["d"]))
 
 
-@pytest.fixture(scope="module")
-def drawn():
-    """{family: (inputs, cases)}: PER_FAMILY fresh draws of each plane family and the exact
+@functools.cache
+def draws(count):
+    """{family: (inputs, cases)}: `count` fresh draws of each plane family and the exact
     generator's record of each, drawn once for both precisions."""
     out = {}
     for family in PLANE_FAMILIES:
         record = fresh.FRESH[family]
-        serials = range(1, PER_FAMILY + 1)
+        serials = range(1, count + 1)
         out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
                        [fresh.case_object(record, SEED, s) for s in serials])
     return out
 
 
+@pytest.mark.parametrize("count", [PER_FAMILY, pytest.param(SLOW_PER_FAMILY, marks=pytest.mark.slow)])
 @pytest.mark.parametrize("precision", ["binary64", "binary32"])
-def test_fresh_draws_settled_rows_are_the_generators(drawn, precision, capsys):
+def test_fresh_draws_settled_rows_are_the_generators(precision, count, capsys):
+    drawn = draws(count)
     fractions = {}
     for family in PLANE_FAMILIES:
         inputs, cases = drawn[family]
@@ -87,7 +91,7 @@ def test_fresh_draws_settled_rows_are_the_generators(drawn, precision, capsys):
         if inputs:
             fractions[family] = _check(family, inputs, cases, precision)
     with capsys.disabled():
-        print(f"\nplanes settled at {precision} (fresh draws; with one outcome):")
+        print(f"\nplanes settled at {precision} (of {count} fresh draws; with one outcome):")
         for family, (settled, single) in fractions.items():
             print(f"  {family:24} {settled:8.2%}  {single:8.2%}")
     assert fractions["plane/random"][0] > 0.99
