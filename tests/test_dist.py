@@ -272,17 +272,20 @@ def _pinned(name):
 @pytest.fixture(scope="module")
 def installed_bulk(built, tmp_path_factory):
     """The python of a fresh venv holding the wheel with its bulk extra and Dr.Jit, installed
-    with no index from wheels pip downloaded first (build/wheels/: the pinned numpy, drjit)."""
+    with no index from wheels pip downloaded (build/wheels/: the pinned numpy, drjit), the
+    download only where an earlier run's wheels do not install (pip asks the index otherwise)."""
     wheels = ROOT / "build" / "wheels"
-    subprocess.run([sys.executable, "-m", "pip", "download", "--disable-pip-version-check", "-q",
-                    "--only-binary", ":all:", "--dest", str(wheels), _pinned("numpy"),
-                    _pinned("drjit")], check=True)
     env = tmp_path_factory.mktemp("bulk-venv")
     venv.create(env, with_pip=False)
     python = env / "bin" / "python"
-    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
-                    "--find-links", str(wheels), "--disable-pip-version-check", "-q",
-                    f"{built['wheel']}[bulk]", _pinned("drjit")], check=True)
+    install = [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
+               "--find-links", str(wheels), "--disable-pip-version-check", "-q",
+               f"{built['wheel']}[bulk]", _pinned("drjit")]
+    if subprocess.run(install, capture_output=True).returncode:
+        subprocess.run([sys.executable, "-m", "pip", "download", "--disable-pip-version-check", "-q",
+                        "--only-binary", ":all:", "--dest", str(wheels), _pinned("numpy"),
+                        _pinned("drjit")], check=True)
+        subprocess.run(install, check=True)
     return python
 
 
