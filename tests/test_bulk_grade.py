@@ -64,11 +64,17 @@ def committed(suite, operation, precision):
             and "error" not in c.expected]
 
 
+@pytest.mark.parametrize("every", [pytest.param(4, id="every-4th"),
+                                   pytest.param(1, id="all", marks=pytest.mark.slow)])   # make's check-slow
 @pytest.mark.parametrize("precision", PRECISIONS)
 @pytest.mark.parametrize("operation", OPERATIONS)
 def test_statuses_are_batch_grade_on_every_committed_case_and_its_variants(committed_suite, operation,
-                                                                           precision):
-    cases = committed(committed_suite, operation, precision)
+                                                                           precision, every):
+    """make test: every 4th committed case (in the suite's order, so every family is in it) and
+    every case with more than one outcome (where an acceptable answer can be); -m slow: every
+    case; each with all its variants."""
+    cases = [c for i, c in enumerate(committed(committed_suite, operation, precision))
+             if i % every == 0 or len(c.results[precision]) > 1]
     columns = bulk_columns.from_cases(f"{operation}/committed", 0, range(1, len(cases) + 1), cases,
                                       precision)
     batch = lay_out(operation, cases, precision)
