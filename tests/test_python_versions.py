@@ -97,7 +97,7 @@ def test_a_run_on_310_grades_the_python_client(on_310, how):
     assert "PASS on the selected cases: " in done.stdout and " 0 failed; " in done.stdout
 
 
-@pytest.mark.parametrize("minor", [9, 8])
+@pytest.mark.parametrize("minor", [9, pytest.param(8, marks=pytest.mark.slow)])   # 3.8: make's check-slow
 def test_an_older_python_is_refused_on_the_first_line(built, minor, tmp_path):
     python, version = require(minor)
     refusal = REFUSAL.format(version)
