@@ -149,7 +149,7 @@ SLOW_TESTS := tests/test_vectors_files.py tests/test_interval_audit.py tests/tes
               tests/test_bulk_identity.py tests/test_dist.py tests/test_batch_bench.py \
               tests/test_bench_bulk.py tests/test_oracles.py \
               tests/test_bulk_fast_sphere.py tests/test_bulk_fast_plane.py tests/test_bulk_grade.py \
-              tests/test_python_versions.py
+              tests/test_python_versions.py tests/test_variants.py
 check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case, the bulk draw against the exact generator on 100,000 cases per family, the README's bulk example on its 10^7 cases from the installed wheel, the benchmarks' smoke runs
 	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow $(SLOW_TESTS)
 

@@ -43,12 +43,15 @@ def test_the_table_is_the_catalogue():
     assert len(mutants.MUTANTS) >= 25
 
 
+@pytest.mark.parametrize("every", [pytest.param(4, id="every-4th"),
+                                   pytest.param(1, id="all", marks=pytest.mark.slow)])
 @pytest.mark.parametrize("precision", PRECISIONS)
-def test_the_reference_compiled_passes_every_case(committed_suite, precision):
+def test_the_reference_compiled_passes_every_case(committed_suite, precision, every):
     """The reference compiled for binary32 is a correct binary32 implementation (and for binary64,
-    the reference)."""
-    report = report_for(reference(precision).answer, committed_suite, committed_suite.select(precision), precision,
-                        f"the reference at {precision}")
+    the reference): make test on every 4th case, -m slow (make's check-slow) and make variants
+    on every case."""
+    report = report_for(reference(precision).answer, committed_suite, committed_suite.select(precision)[::every],
+                        precision, f"the reference at {precision}")
     failed = [f"{v.case.id}: {v.reason}" for v in report.failed[:10]]
     assert not report.problems, report.problems
     assert not failed, f"the reference compiled for {precision} fails {len(report.failed)} cases: {failed}"
