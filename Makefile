@@ -32,9 +32,10 @@ example: $(READY) ## print the lab's worked example
 	$(PY) -m reference
 
 # Two workers, a file each at a time (pytest-xdist): the machine's two cores, and each
-# file's session fixtures built once per worker.
+# file's module fixtures built once; the files sharing a costly session fixture go to one
+# worker together (tests/conftest.py, SHARED).
 test: $(READY) ## run the test suite (pytest, on two cores)
-	$(PY) -m pytest -q -n 2 --dist loadfile
+	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary

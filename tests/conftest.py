@@ -8,6 +8,10 @@ test_runner_rust.py all need it, so it is done once per session.
 A missing committed vector file fails every test that needs the vectors; a source
 distribution without them sets SCENERY_NO_VECTORS=1 to skip those tests instead
 (committed_vectors.py).
+
+make test hands the two workers whole files (pytest-xdist's --dist loadgroup, a group per
+file), but the files that share a session fixture costing seconds form one group (SHARED),
+so that the fixture is built on one worker only.
 """
 import pytest
 
@@ -17,6 +21,21 @@ from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
 from conformance.variants.check import answer_lines, report_for
 from conformance.runner import session
+
+
+# The files that share one of the costly session fixtures below (rounded_spheres,
+# rounded_answers, cpp_reports, calibration_report, reference_report): one xdist group.
+SHARED = {"session-fixtures": {"test_rounded.py", "test_rounded_operations.py", "test_runner_cpp.py",
+                               "test_spec_numbers.py", "test_vectors_calibration.py",
+                               "test_vectors_reference.py"}}
+
+
+def pytest_collection_modifyitems(items):
+    """Each test in its file's xdist group, or in SHARED's group for its file."""
+    for item in items:
+        name = item.path.name
+        group = next((group for group, files in SHARED.items() if name in files), name)
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture(scope="session")
