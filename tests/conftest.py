@@ -24,10 +24,12 @@ from conformance.runner import session
 
 
 # The files that share one of the costly session fixtures below (rounded_spheres,
-# rounded_answers, cpp_reports, calibration_report, reference_report): one xdist group.
+# rounded_answers, cpp_reports, calibration_report, reference_report; release_files): an
+# xdist group each.
 SHARED = {"session-fixtures": {"test_rounded.py", "test_rounded_operations.py", "test_runner_cpp.py",
                                "test_spec_numbers.py", "test_vectors_calibration.py",
-                               "test_vectors_reference.py"}}
+                               "test_vectors_reference.py"},
+          "release": {"test_dist.py", "test_python_versions.py"}}
 
 
 def pytest_collection_modifyitems(items):
@@ -62,6 +64,21 @@ def calibration_report(committed_suite):
     """bench.calibrate's table: the stable and lab formulas graded against the vectors."""
     from bench import calibrate
     return calibrate.calibrate()
+
+
+@pytest.fixture(scope="session")
+def release_files(tmp_path_factory):
+    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions, as
+    make dist builds them (test_dist.py and test_python_versions.py)."""
+    from conformance import __version__
+    from tools import dist as release
+    out = tmp_path_factory.mktemp("dist")
+    release.hatchling_build(out, "wheel", "sdist")
+    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
+    vectors = out / f"scenery-vectors-{__version__}.tar.gz"
+    release.write_vectors_archive(vectors)
+    return {"wheel": release.wheel_path(out), "sdist": out / f"scenery-{__version__}.tar.gz",
+            "zipapp": release.zipapp_path(out), "vectors": vectors}
 
 
 @pytest.fixture(scope="session")

@@ -20,7 +20,6 @@ from pathlib import Path
 import pytest
 
 from conformance import __version__
-from tools import dist as release
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -38,15 +37,10 @@ sys.stdout.buffer.write(subprocess.run(sys.argv[1:], input=cases, capture_output
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions."""
-    out = tmp_path_factory.mktemp("dist")
-    release.hatchling_build(out, "wheel", "sdist")
-    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
-    vectors = out / f"scenery-vectors-{__version__}.tar.gz"
-    release.write_vectors_archive(vectors)
-    return {"wheel": release.wheel_path(out), "sdist": out / f"scenery-{__version__}.tar.gz",
-            "zipapp": release.zipapp_path(out), "vectors": vectors}
+def built(release_files):
+    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions
+    (conftest.py's release_files, shared with test_python_versions.py)."""
+    return release_files
 
 
 @pytest.fixture(scope="module")

@@ -16,7 +16,6 @@ from pathlib import Path
 import pytest
 
 from conformance import __version__
-from tools import dist as release
 
 ROOT = Path(__file__).resolve().parent.parent
 CLEAN_ENV = {"PATH": "/usr/bin:/bin"}    # no PYTHONPATH, no venv of the clone's
@@ -44,12 +43,10 @@ def require(minor):
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """{'wheel', 'zipapp': paths}, built by tools.dist's own functions."""
-    out = tmp_path_factory.mktemp("dist")
-    release.hatchling_build(out, "wheel")
-    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
-    return {"wheel": release.wheel_path(out), "zipapp": release.zipapp_path(out)}
+def built(release_files):
+    """{'wheel', 'zipapp', ...: paths}, built by tools.dist's own functions (conftest.py's
+    release_files, shared with test_dist.py)."""
+    return release_files
 
 
 def install(wheel, python, where, *pip_options):
