@@ -1,7 +1,8 @@
 """The lab's classes in Rust (conformance/clients/rust) through the runner.
 
-The crate is built once per session, offline, into a temporary target
-directory (skipped, with the reason, where cargo is missing), in binary64
+The crate is built once per session, offline, into build/rust-tests/ (cargo
+rebuilds there what its sources changed, and a later run reuses the rest;
+skipped, with the reason, where cargo is missing), in binary64
 and, with its `binary32` feature, in binary32; its own unit tests — the
 hex-float parser, the exact power-of-two scalings, the length — run from
 here too, in both.  Against the committed vectors each build must pass every
@@ -37,10 +38,10 @@ def cargo(target, precision, *args):
 
 
 @pytest.fixture(scope="session")
-def target(tmp_path_factory):
+def target():
     if shutil.which("cargo") is None:
         pytest.skip("cargo is not installed: the Rust client cannot be built (https://rustup.rs)")
-    target = tmp_path_factory.mktemp("rust")
+    target = ROOT / "build" / "rust-tests"
     for precision in FEATURES:
         done = cargo(target, precision, "build")
         assert done.returncode == 0, done.stdout + done.stderr
