@@ -151,7 +151,7 @@ SLOW_TESTS := tests/test_vectors_files.py tests/test_interval_audit.py tests/tes
               tests/test_bench_bulk.py tests/test_oracles.py \
               tests/test_bulk_fast_sphere.py tests/test_bulk_fast_plane.py tests/test_bulk_grade.py \
               tests/test_python_versions.py tests/test_variants.py
-check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case, the bulk draw against the exact generator on 100,000 cases per family, the README's bulk example on its 10^7 cases from the installed wheel, the benchmarks' smoke runs
+check-slow: $(READY) ## the tests too long for make test: every case against the schema, the whole generator byte for byte, the interval audit, the batch match, bulk statuses and the compiled reference on every case, the bulk draw against the exact generator on 100,000 cases per family, the fast paths and the oracles on larger samples, the refusal on one more older Python, the README's bulk example on its 10^7 cases from the installed wheel, the benchmarks' smoke runs
 	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow $(SLOW_TESTS)
 
 # make test checks 2,000 bulk cases per family and precision; this, 100,000 (minutes: the
