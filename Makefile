@@ -140,9 +140,11 @@ vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byt
 check-vectors: $(READY) check-schema ## fail if the committed vectors differ from a fresh generation or the schema rejects a file
 	$(PY) -m conformance.generator --check --quiet
 
-# make test validates a sample of every file; this, every case of every file.
+# make test validates a sample of every file; this, every case of every file.  (The file's
+# whole regeneration, slow too, is left to check-vectors' own --check.)
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
-	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py \
+	    --deselect tests/test_vectors_files.py::test_regeneration_is_byte_identical
 
 # make test runs samples of these; this, the whole of each (pytest -m slow).  The binary32
 # rung's 10^7 rays (check-rounded) are not among them: a quarter of an hour.
