@@ -32,9 +32,10 @@ example: $(READY) ## print the lab's worked example
 	$(PY) -m reference
 
 # Two workers, a file each at a time (pytest-xdist): the machine's two cores, and each
-# file's session fixtures built once per worker.
+# file's module fixtures built once; the files sharing a costly session fixture go to one
+# worker together (tests/conftest.py, SHARED).
 test: $(READY) ## run the test suite (pytest, on two cores)
-	$(PY) -m pytest -q -n 2 --dist loadfile
+	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 summary: $(READY) ## one screen on what the main job produced
 	$(PY) -m tools.summary
@@ -139,16 +140,20 @@ vectors: $(READY) ## regenerate conformance/vectors/ and its schema (atomic, byt
 check-vectors: $(READY) check-schema ## fail if the committed vectors differ from a fresh generation or the schema rejects a file
 	$(PY) -m conformance.generator --check --quiet
 
-# make test validates a sample of every file; this, every case of every file.
+# make test validates a sample of every file; this, every case of every file.  (The file's
+# whole regeneration, slow too, is left to check-vectors' own --check.)
 check-schema: $(READY) ## validate every case of every vector file against the schema (make test takes a sample)
-	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py
+	$(PY) -m pytest -q -p no:cacheprovider -m slow tests/test_vectors_files.py tests/test_interval_audit.py \
+	    --deselect tests/test_vectors_files.py::test_regeneration_is_byte_identical
 
 # make test runs samples of these; this, the whole of each (pytest -m slow).  The binary32
 # rung's 10^7 rays (check-rounded) are not among them: a quarter of an hour.
 SLOW_TESTS := tests/test_vectors_files.py tests/test_interval_audit.py tests/test_operations.py \
               tests/test_bulk_identity.py tests/test_dist.py tests/test_batch_bench.py \
-              tests/test_bench_bulk.py
-check-slow: $(READY) ## the tests too long for make test: every case against the schema, the interval audit, the batch match on every case, the bulk draw against the exact generator on 100,000 cases per family, the README's bulk example on its 10^7 cases from the installed wheel, the benchmarks' smoke runs
+              tests/test_bench_bulk.py tests/test_oracles.py \
+              tests/test_bulk_fast_sphere.py tests/test_bulk_fast_plane.py tests/test_bulk_grade.py \
+              tests/test_python_versions.py tests/test_variants.py
+check-slow: $(READY) ## the tests too long for make test: every case against the schema, the whole generator byte for byte, the interval audit, the batch match, bulk statuses and the compiled reference on every case, the bulk draw against the exact generator on 100,000 cases per family, the fast paths and the oracles on larger samples, the refusal on one more older Python, the README's bulk example on its 10^7 cases from the installed wheel, the benchmarks' smoke runs
 	$(PY) -m pytest -q -p no:cacheprovider -n 2 -m slow $(SLOW_TESTS)
 
 # make test checks 2,000 bulk cases per family and precision; this, 100,000 (minutes: the

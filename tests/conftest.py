@@ -8,20 +8,36 @@ test_runner_rust.py all need it, so it is done once per session.
 A missing committed vector file fails every test that needs the vectors; a source
 distribution without them sets SCENERY_NO_VECTORS=1 to skip those tests instead
 (committed_vectors.py).
-"""
-import shutil
-import subprocess
-from pathlib import Path
 
+make test hands the two workers whole files (pytest-xdist's --dist loadgroup, a group per
+file), but the files that share a session fixture costing seconds form one group (SHARED),
+so that the fixture is built on one worker only.
+"""
 import pytest
 
 import committed_vectors
+import cpp_builds
 from conformance import suite as vectors
 from conformance.clients.python.adapter import answer
 from conformance.variants.check import answer_lines, report_for
 from conformance.runner import session
 
-CPP = Path(__file__).resolve().parent.parent / "conformance" / "clients" / "cpp"
+
+# The files that share one of the costly session fixtures below (rounded_spheres,
+# rounded_answers, cpp_reports, calibration_report, reference_report; release_files): an
+# xdist group each.
+SHARED = {"session-fixtures": {"test_rounded.py", "test_rounded_operations.py", "test_runner_cpp.py",
+                               "test_spec_numbers.py", "test_vectors_calibration.py",
+                               "test_vectors_reference.py"},
+          "release": {"test_dist.py", "test_python_versions.py"}}
+
+
+def pytest_collection_modifyitems(items):
+    """Each test in its file's xdist group, or in SHARED's group for its file."""
+    for item in items:
+        name = item.path.name
+        group = next((group for group, files in SHARED.items() if name in files), name)
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture(scope="session")
@@ -51,15 +67,25 @@ def calibration_report(committed_suite):
 
 
 @pytest.fixture(scope="session")
-def cpp_drivers(tmp_path_factory):
+def release_files(tmp_path_factory):
+    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions, as
+    make dist builds them (test_dist.py and test_python_versions.py)."""
+    from conformance import __version__
+    from tools import dist as release
+    out = tmp_path_factory.mktemp("dist")
+    release.hatchling_build(out, "wheel", "sdist")
+    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
+    vectors = out / f"scenery-vectors-{__version__}.tar.gz"
+    release.write_vectors_archive(vectors)
+    return {"wheel": release.wheel_path(out), "sdist": out / f"scenery-{__version__}.tar.gz",
+            "zipapp": release.zipapp_path(out), "vectors": vectors}
+
+
+@pytest.fixture(scope="session")
+def cpp_drivers():
     """{build: command} for the C++ client's three builds (lab, stable, rounded), compiled once
-    into a temporary directory."""
-    if shutil.which("g++") is None or shutil.which("make") is None:
-        pytest.skip("g++ and make are needed to build the C++ client")
-    build = tmp_path_factory.mktemp("cpp")
-    # the three builds are independent: one per core
-    done = subprocess.run(["make", "-s", "-j2", "-C", str(CPP), f"BUILD={build}"], capture_output=True, text=True)
-    assert done.returncode == 0, done.stdout + done.stderr
+    into build/cpp-tests/ (cpp_builds.py)."""
+    build = cpp_builds.build("all")
     return {name: [str(build / name / "driver")] for name in ("lab", "stable", "rounded")}
 
 

@@ -20,7 +20,6 @@ from pathlib import Path
 import pytest
 
 from conformance import __version__
-from tools import dist as release
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -38,15 +37,10 @@ sys.stdout.buffer.write(subprocess.run(sys.argv[1:], input=cases, capture_output
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions."""
-    out = tmp_path_factory.mktemp("dist")
-    release.hatchling_build(out, "wheel", "sdist")
-    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
-    vectors = out / f"scenery-vectors-{__version__}.tar.gz"
-    release.write_vectors_archive(vectors)
-    return {"wheel": release.wheel_path(out), "sdist": out / f"scenery-{__version__}.tar.gz",
-            "zipapp": release.zipapp_path(out), "vectors": vectors}
+def built(release_files):
+    """{'wheel', 'sdist', 'zipapp', 'vectors': paths}, built by tools.dist's own functions
+    (conftest.py's release_files, shared with test_python_versions.py)."""
+    return release_files
 
 
 @pytest.fixture(scope="module")
@@ -272,17 +266,20 @@ def _pinned(name):
 @pytest.fixture(scope="module")
 def installed_bulk(built, tmp_path_factory):
     """The python of a fresh venv holding the wheel with its bulk extra and Dr.Jit, installed
-    with no index from wheels pip downloaded first (build/wheels/: the pinned numpy, drjit)."""
+    with no index from wheels pip downloaded (build/wheels/: the pinned numpy, drjit), the
+    download only where an earlier run's wheels do not install (pip asks the index otherwise)."""
     wheels = ROOT / "build" / "wheels"
-    subprocess.run([sys.executable, "-m", "pip", "download", "--disable-pip-version-check", "-q",
-                    "--only-binary", ":all:", "--dest", str(wheels), _pinned("numpy"),
-                    _pinned("drjit")], check=True)
     env = tmp_path_factory.mktemp("bulk-venv")
     venv.create(env, with_pip=False)
     python = env / "bin" / "python"
-    subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
-                    "--find-links", str(wheels), "--disable-pip-version-check", "-q",
-                    f"{built['wheel']}[bulk]", _pinned("drjit")], check=True)
+    install = [sys.executable, "-m", "pip", "--python", str(python), "install", "--no-index",
+               "--find-links", str(wheels), "--disable-pip-version-check", "-q",
+               f"{built['wheel']}[bulk]", _pinned("drjit")]
+    if subprocess.run(install, capture_output=True).returncode:
+        subprocess.run([sys.executable, "-m", "pip", "download", "--disable-pip-version-check", "-q",
+                        "--only-binary", ":all:", "--dest", str(wheels), _pinned("numpy"),
+                        _pinned("drjit")], check=True)
+        subprocess.run(install, check=True)
     return python
 
 

@@ -16,7 +16,6 @@ from pathlib import Path
 import pytest
 
 from conformance import __version__
-from tools import dist as release
 
 ROOT = Path(__file__).resolve().parent.parent
 CLEAN_ENV = {"PATH": "/usr/bin:/bin"}    # no PYTHONPATH, no venv of the clone's
@@ -44,12 +43,10 @@ def require(minor):
 
 
 @pytest.fixture(scope="module")
-def built(tmp_path_factory):
-    """{'wheel', 'zipapp': paths}, built by tools.dist's own functions."""
-    out = tmp_path_factory.mktemp("dist")
-    release.hatchling_build(out, "wheel")
-    release.write_zipapp(release.wheel_path(out), release.zipapp_path(out))
-    return {"wheel": release.wheel_path(out), "zipapp": release.zipapp_path(out)}
+def built(release_files):
+    """{'wheel', 'zipapp', ...: paths}, built by tools.dist's own functions (conftest.py's
+    release_files, shared with test_dist.py)."""
+    return release_files
 
 
 def install(wheel, python, where, *pip_options):
@@ -97,7 +94,7 @@ def test_a_run_on_310_grades_the_python_client(on_310, how):
     assert "PASS on the selected cases: " in done.stdout and " 0 failed; " in done.stdout
 
 
-@pytest.mark.parametrize("minor", [9, 8])
+@pytest.mark.parametrize("minor", [9, pytest.param(8, marks=pytest.mark.slow)])   # 3.8: make's check-slow
 def test_an_older_python_is_refused_on_the_first_line(built, minor, tmp_path):
     python, version = require(minor)
     refusal = REFUSAL.format(version)
