@@ -7,7 +7,6 @@ fresh draws of every plane family at both precisions (binary32 where the
 inputs are binary32 numbers) and on adversarial rows: near parallel, D.N = 0,
 the origin on the plane, exact cases, huge and tiny scales.
 """
-import functools
 import json
 import math
 import random
@@ -22,6 +21,8 @@ from conformance.generator.plane import plane_case
 from conformance.generator.trees import decimal_tree
 from conformance.precision import is_binary32, to_binary32
 from conformance.suite import Case
+
+from fresh_draws import fresh_draws
 
 SEED = 20261224
 PER_FAMILY = 600           # 6 families: 3,600 fresh inputs, each at both precisions (make test)
@@ -65,17 +66,10 @@ def _narrow(x):
     return all(is_binary32(float(v)) for v in (*x["P"], *x["D"], *x["N"], x["d"]))
 
 
-@functools.cache
 def draws(count):
     """{family: (inputs, cases)}: `count` fresh draws of each plane family and the exact
-    generator's record of each, drawn once for both precisions."""
-    out = {}
-    for family in PLANE_FAMILIES:
-        record = fresh.FRESH[family]
-        serials = range(1, count + 1)
-        out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
-                       [fresh.case_object(record, SEED, s) for s in serials])
-    return out
+    generator's record of each, drawn once for every test that asks."""
+    return fresh_draws(tuple(PLANE_FAMILIES), SEED, count)
 
 
 @pytest.mark.parametrize("count", [PER_FAMILY, pytest.param(SLOW_PER_FAMILY, marks=pytest.mark.slow)])

@@ -11,7 +11,6 @@ tiny scales, directions along an axis or with a tiny component.  The array
 versions of the generator's scalar rules (ulp, ulp32, math.hypot,
 tolerance.unit_direction) are tied to them.
 """
-import functools
 import json
 import math
 import random
@@ -28,6 +27,8 @@ from conformance.generator.trees import decimal_tree
 from conformance.generator.tolerance import unit_direction
 from conformance.precision import BINARY32, is_binary32, to_binary32, ulp32
 from conformance.suite import Case
+
+from fresh_draws import fresh_draws
 
 SEED = 20261224
 PER_FAMILY = 600           # 11 families: 6,600 fresh inputs, each at both precisions
@@ -88,17 +89,10 @@ def _check(family, inputs, cases, precision):
     return fast.settled.mean(), single.mean()
 
 
-@functools.cache
 def draws(count):
     """{family: (inputs, cases)}: `count` fresh draws of each sphere family and the exact
     generator's record of each, drawn once for every test that asks."""
-    out = {}
-    for family in SPHERE_FAMILIES:
-        record = fresh.FRESH[family]
-        serials = range(1, count + 1)
-        out[family] = ([fresh.spec(record, SEED, s).inputs for s in serials],
-                       [fresh.case_object(record, SEED, s) for s in serials])
-    return out
+    return fresh_draws(tuple(SPHERE_FAMILIES), SEED, count)
 
 
 @pytest.fixture(scope="module")
