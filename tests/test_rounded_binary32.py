@@ -135,6 +135,29 @@ def test_the_compiled_rung_alone_is_numpys(rays, threads, request):
     assert covered > 0.7      # (far spheres and tiny radii spread past _flush_safe's 2**29)
 
 
+def shared_sphere_subnormal_origins(n=200_000):
+    """Rays at one tiny sphere (center and radius about 2**-90, shared by every ray) from
+    origins whose x is subnormal: binary32's P_x - C_x loses P_x, the rung's binary64 f does
+    not, and a flushing thread reads P_x as 0."""
+    rng = np.random.default_rng(5)
+    s = np.float32(2.0 ** -90)
+    C = np.array([[1.0, 1.3, -0.7]], np.float32) * s
+    P = (C + rng.uniform(-3, 3, (n, 3)).astype(np.float32) * s).astype(np.float32)
+    P[:, 0] = rng.uniform(-1, 1, n).astype(np.float32) * np.float32(2.0 ** -127)
+    aim = (C + rng.uniform(-2.5, 2.5, (n, 3)).astype(np.float32) * s).astype(np.float32)
+    D = ((aim - P) * np.float32(2.0 ** 30)).astype(np.float32)
+    return P, D, C, np.array([2.5 * s], np.float32), np.zeros(n, dtype=bool)
+
+
+@pytest.mark.parametrize("threads", ["worker", "calling"])
+def test_a_shared_sphere_with_subnormal_origins(threads, request):
+    """The rung forms f = P - C again in binary64, where a subnormal P_i is kept: on a
+    shared sphere, whose guard does not ask P, the rung itself leaves such lanes uncovered."""
+    if threads == "calling":
+        request.getfixturevalue("ieee_threads")
+    compare_rung(*shared_sphere_subnormal_origins())
+
+
 @pytest.mark.slow
 def test_ten_million_fresh_rays():
     """SCENERY_RUNG32_RAYS fresh rays (10**7 by default) spread over the families, in blocks:

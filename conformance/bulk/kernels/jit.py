@@ -270,6 +270,12 @@ def _from_center(P, C, c):
                  for i in range(3))
 
 
+def inputs_normal(T, values):
+    """Where every nonzero |v| of `values` is at least the flush guard's least input
+    (2**-100 at binary32): from their bits, as _flush_safe asks it of P and C."""
+    return _least_bits(T, [dr.abs(x) for x in values]) >= _bits_of(T, T.flush_guard[1]) - 1
+
+
 def _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares):
     """<<No flushed subnormal>>: margins (integer arrays) that are all >= 0 where
     no value kernel_stable computes is subnormal, or a subnormal one changes no
@@ -305,8 +311,7 @@ def _flush_safe(T, P, C, c, r, D_abs, f_abs, D_big, f_big, squares):
     spread = (K << T.mant) + 1
     if c is None:
         values = f_abs
-        least = _least_bits(T, [dr.abs(x) for x in (*P, *C)]) >= _bits_of(T, inputs) - 1
-        margins = [dr.select(least, T.Int(0), T.Int(-1))]
+        margins = [dr.select(inputs_normal(T, (*P, *C)), T.Int(0), T.Int(-1))]
     elif ((c != 0) & (np.abs(c) < T.dtype(inputs))).any():
         return [T.Int(-1)]
     else:

@@ -53,7 +53,7 @@ import numpy as np
 from drjit import llvm
 
 from . import rounds_once as slow, rounds_once32
-from .jit import dot, lab_convention, largest, stable_roots, types
+from .jit import dot, inputs_normal, lab_convention, largest, stable_roots, types
 from .vector import hypot_steps
 
 U = 2.0 ** -53
@@ -285,6 +285,11 @@ def kernel_binary32_rung(P, D, C, r, normalize):
     settles, whose answers are the reference's."""
     T = types(np.float32)
     near, far, hit, tangent, covered = stable_roots(T, P, D, C, r)
+    if dr.width(C[0]) == 1:
+        # A shared sphere's guard leaves P unasked (a subnormal P_i is lost in the
+        # binary32 P_i - C_i); f below is formed again in binary64, where it is not
+        # lost and a flushing thread reads it as 0: such lanes are not covered.
+        covered &= inputs_normal(T, P)
     ok = hit & ~tangent & dr.isfinite(near) & dr.isfinite(far)
     P, D, C = (tuple(llvm.Float64(c) for c in v) for v in (P, D, C))
     r = llvm.Float64(r)
