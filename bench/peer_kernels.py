@@ -34,8 +34,9 @@ scenes, bit for bit.
 Embree through trimesh (`embree_plane`) is given a mesh, which is a plane only where its
 vertices lie exactly on it: the family plane/beam gives 2^16 consecutive cases one plane,
 whose frame (conformance/generator/plane.py, beam_frame) makes quads of binary32 corners
-exactly on it.  The kernel casts each plane's rays at one quad of that frame, the smallest
-(in powers of two) holding every ray's crossing with room to spare, so that the quad's edge
+exactly on it.  The kernel casts each plane's rays at one quad of that frame, of a size
+fixed by the plane alone (beam_reach) that holds every crossing with room to spare — so that
+a case's answer does not depend on the rays cast beside it — and so that the quad's edge
 never decides a case, through trimesh.ray.ray_pyembree's intersects_location — trimesh's
 own frame (its mesh scaled to about 100 units), Embree's binary32 triangle test, and the
 location as the line's crossing of the face's plane in binary64, dropping |d.n| <= 1e-5
@@ -144,20 +145,25 @@ def mitsuba_sphere(inputs):
             "value0": t1.astype(np.float64), "value1": t2.astype(np.float64)}
 
 
-def beam_quad(N, d, P, D):
-    """The corners (4, 3) of the quad of the beam plane (N, d) for the rays (P, D) (m, 3):
-    Q +- 2^i a +- 2^j b of beam_frame, 2^i the least power of two above twice the largest
-    |alpha| of a crossing X = Q + alpha a + beta b (2^j likewise; 1 without crossings), every corner checked to be binary32 and exactly
-    on the plane."""
+def beam_reach(Q):
+    """Half the side of a beam quad, in the plane's units along a-hat and b-hat, from the
+    plane's point Q = (c 2^w, 0, 0) alone: a crossing of plane/beam is at most 8 2^w from Q
+    (the aim within 2^(w+2) sqrt 2, and the drift of P's binary32 rounding, 2^-24 |P| sqrt 3
+    with |P| <= 21 2^w, over a cosine >= 2^-19 / sqrt 3, below 2 2^w), and w is at most 4 and,
+    where c is not 0 (1 <= |c| <= 8), at most the exponent of |Q_x|; twice that bound."""
+    w = 4 if Q[0] == 0 else min(4, math.frexp(abs(Q[0]))[1] - 1)
+    return math.ldexp(16.0, w)
+
+
+def beam_quad(N, d):
+    """The corners (4, 3) of the quad of the beam plane (N, d): Q +- 2^i a +- 2^j b of
+    beam_frame, 2^i |a| and 2^j |b| the least powers of two times |a|, |b| at least
+    beam_reach(Q) — a function of the plane alone, so that a case's answer never depends on the rays cast
+    beside it — every corner checked to be binary32 and exactly on the plane."""
     Q, a, b = (np.array(v, dtype=np.float64) for v in beam_frame(N, d))
     N = np.asarray(N, dtype=np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = -(P @ N + d) / (D @ N)
-    X = P[np.isfinite(t)] + D[np.isfinite(t)] * t[np.isfinite(t)][:, None]
-    steps = []
-    for v in (a, b):
-        reach = float(np.max(np.abs((X - Q) @ v / (v @ v)), initial=0.0)) or 1.0
-        steps.append(math.ldexp(1.0, math.frexp(2 * reach)[1]))
+    reach = beam_reach(Q)
+    steps = [math.ldexp(1.0, math.frexp(reach / math.sqrt(v @ v))[1]) for v in (a, b)]
     corners = np.array([Q + s * steps[0] * a + r * steps[1] * b
                         for s, r in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
     exact = [Fraction(float(x)) for x in N]
@@ -183,7 +189,7 @@ def embree_plane(inputs):
     planes, which = np.unique(np.column_stack([N, d]), axis=0, return_inverse=True)
     for k, plane in enumerate(planes):
         rows = np.flatnonzero(which.reshape(-1) == k)
-        corners = beam_quad(plane[:3], plane[3], P[rows], D[rows])
+        corners = beam_quad(plane[:3], plane[3])
         # an exact change of units, the quad near unit size (as the crossval oracle does)
         e = math.frexp(float(np.max(np.abs(corners[1] - corners[3]))))[1]
         mesh = trimesh.Trimesh(vertices=np.ldexp(corners, -e), faces=[[0, 1, 2], [0, 2, 3]],

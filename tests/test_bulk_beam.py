@@ -73,7 +73,7 @@ def test_across_a_group_boundary_the_fast_draw_is_the_exact_generator(precision)
 def test_every_ray_crosses_its_plane_well_inside_the_kernels_quad():
     """The crossing of each ray's line (ahead or behind) lies inside the quad the Embree
     kernel builds for its plane, at most half way to its edge: the quad's extent never
-    decides a case."""
+    decides a case; and a case's answer is the same cast alone or beside other rays."""
     from bench import peer_kernels
     columns = _beam(4000, start=GROUP - 2000)
     I = columns.inputs
@@ -81,7 +81,7 @@ def test_every_ray_crosses_its_plane_well_inside_the_kernels_quad():
     P, D, N = vector("origin"), vector("direction"), vector("normal")
     for rows in (np.arange(2000), np.arange(2000, 4000)):
         n, d = N[rows[0]], I["distance"][rows[0]]
-        corners = peer_kernels.beam_quad(n, d, P[rows], D[rows])
+        corners = peer_kernels.beam_quad(n, d)
         Q, a, b = (np.array(v) for v in beam_frame(n, d))
         t = -(P[rows] @ n + d) / (D[rows] @ n)
         X = P[rows] + D[rows] * t[:, None]
@@ -119,6 +119,20 @@ def test_embree_through_trimesh_fails_only_where_trimesh_drops_a_near_parallel_r
     assert (answers["count"][failed] == 0).all() and (columns.expected["count"][failed] == 1).all()
     assert (status[cosine > PARALLEL * (1 + 1e-6)] != grade.FAILED).all()
     assert (answers["count"] == 1).sum() > 3000           # the hits are graded too
+
+
+def test_a_cases_embree_answer_is_the_same_alone_and_beside_other_rays():
+    """The quad is the plane's alone: each case's answer is the same cast in one call with
+    7,000 others across a group boundary, in slices, and alone (the soak's chunks cut groups,
+    and a kept failure's command grades its case by itself)."""
+    pytest.importorskip("embreex")
+    from bench import peer_kernels
+    columns = _beam(7000, start=GROUP - 3500)
+    whole = peer_kernels.embree_plane(columns.inputs)
+    for rows in (slice(3490, 3510), slice(0, 1), slice(3500, 3501), slice(6999, 7000)):
+        part = peer_kernels.embree_plane({k: v[rows] for k, v in columns.inputs.items()})
+        for name in ("count", "value0"):
+            assert part[name].tobytes() == whole[name][rows].tobytes(), (rows, name)
 
 
 def test_a_beam_case_is_no_fresh_family():
