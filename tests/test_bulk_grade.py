@@ -177,7 +177,7 @@ def generated(tmp_path, family, count, seed):
     return loaded, sorted(loaded.cases.values(), key=lambda c: int(c.id.rsplit("-", 1)[1]))
 
 
-def wrong_answers(columns, seed):
+def wrong_answers(columns, seed, plane_counts=False):
     """A kernel that is mostly right (the exact answer rounded once) and wrong in many ways: the
     far root 0.1 % off, a root one ulp out, a refusal, a NaN, a root dropped, two roots swapped."""
     rng = np.random.default_rng(seed)
@@ -199,6 +199,8 @@ def wrong_answers(columns, seed):
         a["value1"] = np.where(drop, -1.0, a["value1"])
     else:
         a["value0"] = np.where(hits & (a["count"] == 1) & pick(0.05), a["value0"] * 1.001, a["value0"])
+        if plane_counts:    # a count its value contradicts: a plane line the runner calls malformed
+            a["count"] = np.where(hits & pick(0.03), 1 - a["count"], a["count"])
     a["kind"] = np.where(pick(0.02), 4, a["kind"])      # 'error'
     return a
 
@@ -447,17 +449,27 @@ def test_counting_the_failures_on_arrays_gives_folds_counts_and_worst(precision)
     assert json.dumps(regrouped.render().as_dict(), sort_keys=True) == json.dumps(got, sort_keys=True)
     with pytest.raises(ValueError, match="keep"):
         bulk.fold(columns[0], answers[0], counted=True)
+    with pytest.raises(ValueError, match="answer_of, explain"):
+        bulk.fold(columns[0], answers[0], keep=keep, counted=True, explain=print)
+    other = bulk_columns.fresh_columns("sphere/grazing", 9, np.arange(1, 41), columns[0].precision)
+    with pytest.raises(ValueError, match="one family per counted State"):
+        bulk.fold(other, other.expected, states[0], counted=True)
+    with pytest.raises(ValueError, match="different families"):
+        bulk.merge([states[0], bulk.fold(other, other.expected, keep=keep, max_ulps=0.25,
+                                         counted=True)])
 
 
 @pytest.mark.parametrize("family, precision", [("sphere/random", "binary32"),
                                                ("sphere/grazing", "binary64"),
+                                               ("plane/random", "binary32"),
                                                ("scene/room", "binary64")])
 def test_the_kinds_of_counted_failures_are_what_the_runners_verdicts_say(family, precision):
     """fold(counted=True)'s failures by kind (failure_kinds) against the runner grading each:
     a count kind where the answer's count is not the valid outcome's (that count), 'a t' where
     it is, a refusal, an error owed, a malformed answer and --max-ulps by their tags."""
     columns = bulk_columns.fresh_columns(family, 9, np.arange(1, 801), precision)
-    answers = (wrong_answers if family.startswith("sphere") else wrong_scene_answers)(columns, 9)
+    answers = (wrong_scene_answers(columns, 9) if family.startswith("scene") else
+               wrong_answers(columns, 9, plane_counts=family.startswith("plane")))
     state = bulk.fold(columns, answers, keep=3, max_ulps=0.25, counted=True)
     every = bulk.fold(columns, answers, max_ulps=0.25)
     want = {}

@@ -388,6 +388,9 @@ class State:
     """The `keep` worst of them, (-multiple, serial, id, answer line): graded by `render`."""
     failed_as: dict = field(default_factory=dict)
     """The counted failures by how they fail (failure_kinds), each kind's count."""
+    counted_family: str = None
+    """The one family whose failures are counted (candidates and failed_as are not by
+    family, as the report's kept failures are): None until fold(counted=True)."""
 
     def __post_init__(self):
         if self.report is None:
@@ -443,6 +446,10 @@ def merge(states):
         out.report.merge(state.report)
         out.telling += state.telling
         out.binary32 += state.binary32
+        if None not in (out.counted_family, state.counted_family) and \
+                out.counted_family != state.counted_family:
+            raise ValueError("states: failures counted for different families")
+        out.counted_family = out.counted_family or state.counted_family
         out.counted += state.counted
         out.candidates = sorted(out.candidates + state.candidates)[:out.keep]
         for kind, n in state.failed_as.items():
@@ -485,6 +492,15 @@ def fold(columns, answers, state=None, case_of=None, max_ulps=None, keep=None, a
     if counted and state.keep is None:
         raise ValueError("keep: counting the failures on arrays keeps the worst `keep` of them "
                          "to grade, a number; got None (every one)")
+    if counted and (answer_of is not None or explain is not None):
+        raise ValueError("answer_of, explain: a counted failure is graded from the arrays, "
+                         "not from its line; fold every failure (counted=False) to use them")
+    if counted:
+        if state.counted_family not in (None, columns.family):
+            raise ValueError(f"columns: a {columns.family} block, the state counts "
+                             f"{state.counted_family}'s failures (one family per counted "
+                             f"State; merge reports of families apart)")
+        state.counted_family = columns.family
     a = answer_arrays(columns, answers)
     n = len(columns)
     if not n:
@@ -604,6 +620,10 @@ def failure_kinds(columns, a, rows, status, valid):
             "count ", count.astype(str)), np.char.add(", expected ", expected.astype(str))))
     else:
         answered = np.where(a["index"][rows] == o["index"][valid[rows]], "t or normal", "object")
+    if hits_form(form) and form.slots == 1:
+        # a plane's line has no count: one its value contradicts is written as a count and
+        # a value, which the runner reads as malformed (answer_text)
+        own &= a["count"][rows] == (a["value0"][rows] != NO_HIT)
     out = np.where(own, answered, "malformed").astype(object)
     out[(kind == REFUSED_KIND) & ~owed] = "refused valid input"
     out[owed & (kind != REFUSED_KIND)] = "expected error"
