@@ -310,7 +310,9 @@ def _report(merged, family, count, seed, kernel, precision, max_ulps, first, dra
     if merged.report.skipped:       # as the runner's soak says it, under the title
         notes.append(f"{merged.report.skipped} cases skipped (binary64 inputs)")
     if merged.counted:
-        notes.append(f"{merged.counted} failures counted on arrays, the worst {merged.keep} "
+        graded = min(merged.counted, merged.keep)
+        notes.append(f"{merged.counted} failures counted on arrays, "
+                     f"{'the worst ' + str(graded) if graded < merged.counted else 'each'} "
                      f"graded one by one")
     merged.report.notes = notes
     serials = f"serials {first} to {first + count - 1} of " if first != 1 else ""
