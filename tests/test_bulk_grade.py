@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from conformance.bulk import api
 from conformance.bulk import columns as bulk_columns
 from conformance.bulk import grade as bulk
 from conformance.operations import answer_columns, batch_grade, lay_out
@@ -451,7 +452,7 @@ def test_counting_the_failures_on_arrays_gives_folds_counts_and_worst(precision)
         bulk.fold(columns[0], answers[0], counted=True)
     with pytest.raises(ValueError, match="answer_of, explain"):
         bulk.fold(columns[0], answers[0], keep=keep, counted=True, explain=print)
-    other = bulk_columns.fresh_columns("sphere/grazing", 9, np.arange(1, 41), columns[0].precision)
+    other = api.draw("plane/random", 40, seed=9, precision=columns[0].precision)
     with pytest.raises(ValueError, match="one family per counted State"):
         bulk.fold(other, other.expected, states[0], counted=True)
     with pytest.raises(ValueError, match="different families"):
