@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+import answer_variants
 from conformance.bulk import api
 from conformance.bulk import columns as bulk_columns
 from conformance.bulk import grade as bulk
@@ -25,30 +26,8 @@ def reference_lines(cases, precision):
 
 def variants(line, outcomes):
     """Answer lines near `line`: itself, 'error', and each number moved: to its neighbours, NaN,
-    -1 and the interval ends nearest it (and theirs); each count one up and one down."""
-    case_id, *words = line.split()
-    ends = sorted({e for o in outcomes for e in interval_ends(o)})
-    out = [words, ["error"]]
-    for i, word in enumerate(words):
-        if word.lstrip("-").isdigit():
-            swaps = [str(int(word) - 1), str(int(word) + 1)]
-        else:
-            v = float(word)
-            swaps = [repr(x) for x in (math.nextafter(v, -math.inf), math.nextafter(v, math.inf),
-                                       math.nan, -1.0, math.inf)]
-            near = [e for e in (max((e for e in ends if e <= v), default=None),
-                                min((e for e in ends if e >= v), default=None)) if e is not None]
-            swaps += [repr(x) for e in near for x in (e, math.nextafter(e, -math.inf),
-                                                      math.nextafter(e, math.inf))]
-        out += [words[:i] + [w] + words[i + 1:] for w in swaps]
-    return [f"{case_id} {' '.join(w)}" for w in out]
-
-
-def interval_ends(outcome):
-    for key in ("t", "normal"):
-        value = outcome.get(key) or []
-        intervals = value if value and isinstance(value[0], list) else [value] if value else []
-        yield from (e for iv in intervals for e in iv if e is not None)
+    -1, infinity and the interval ends nearest it (and theirs); each count one up and one down."""
+    return answer_variants.variants(line, outcomes, numbers=(math.nan, -1.0, math.inf))
 
 
 def as_arrays(columns_of_answers, precision):

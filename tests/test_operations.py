@@ -7,11 +7,12 @@ again is the committed line, and the tree read is the JSON file's own input
 (its hex form, word for word) less the two things the flat form leaves out.
 """
 import json
-import math
 from collections import Counter
 from pathlib import Path
 
 import pytest
+
+import answer_variants
 
 from conformance.generator import flat
 from conformance.generator.trees import hex_word
@@ -90,37 +91,9 @@ PRECISIONS = ("binary32", "binary64")
 
 
 def _variants(line, outcomes):
-    """Answer lines about `line` (a right answer): itself, `error`, -1 one to five times
-    (some answer of every form, or a malformed one), and each of its words
-    replaced by a neighbour, NaN, NO_HIT, a count or index one off, and the ends of the
-    outcomes' intervals nearest it and the numbers on either side of them — so that the
-    outcomes are met on their edges and missed just past them."""
-    case_id, *words = line.split()
-    ends = sorted({e for o in outcomes for e in _interval_ends(o)})
-    out = [words, ["error"], *(["-1"] * k for k in range(1, 6))]
-    for i, word in enumerate(words):
-        if word == "error":
-            continue
-        if word.lstrip("-").isdigit():
-            swaps = [str(int(word) - 1), str(int(word) + 1)]
-        else:
-            v = float(word)
-            swaps = [repr(x) for x in (math.nextafter(v, -math.inf), math.nextafter(v, math.inf),
-                                       math.nan, -1.0)]
-            # the ends nearest the word, below and above: the edges of its intervals
-            near = [e for e in (max((e for e in ends if e <= v), default=None),
-                                min((e for e in ends if e >= v), default=None)) if e is not None]
-            swaps += [repr(x) for e in near for x in (e, math.nextafter(e, -math.inf),
-                                                      math.nextafter(e, math.inf))]
-        out += [words[:i] + [w] + words[i + 1:] for w in swaps]
-    return [f"{case_id} {' '.join(w)}" for w in out]
-
-
-def _interval_ends(outcome):
-    for key in ("t", "point", "normal"):
-        value = outcome.get(key) or []
-        intervals = value if value and isinstance(value[0], list) else [value] if value else []
-        yield from (e for iv in intervals for e in iv if e is not None)
+    """Answer lines about `line` (a right answer): answer_variants.variants, with -1 one to
+    five times (some answer of every form, or a malformed one)."""
+    return answer_variants.variants(line, outcomes, malformed=5)
 
 
 @pytest.mark.parametrize("stride", [pytest.param(1, marks=pytest.mark.slow, id="every"), 6])

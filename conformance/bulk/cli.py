@@ -22,9 +22,10 @@ from ..runner.session import KEPT
 from . import INSTALL
 
 
-def add_parser(commands, prog, output_file, wanted, seed, case_count):
-    """The `bulk` command and its two subcommands, under the runner's `commands`; the
-    option types are the runner's (output_file, wanted, seed, case_count)."""
+def add_parser(commands, prog, wanted, seed, report_options):
+    """The `bulk` command and its subcommands, under the runner's `commands`; the option
+    types are the runner's (wanted, seed), and so are the report's options
+    (report_options: --worst, --json, --junit)."""
     bulk = commands.add_parser(
         "bulk", help="fresh cases as .npy files for array kernels, and their answers graded",
         description="Write fresh cases as columns of .npy files (numpy's format; C++, Rust, Julia "
@@ -63,12 +64,7 @@ def add_parser(commands, prog, output_file, wanted, seed, case_count):
     grading.add_argument("export_dir", type=Path, metavar="DIR", help="the export")
     grading.add_argument("answers_dir", type=Path, metavar="ANSWERS_DIR",
                          help="the implementation's answers to it")
-    grading.add_argument("--worst", type=case_count, default=3, metavar="N",
-                         help="failed cases shown, 0 or more (default: %(default)s)")
-    grading.add_argument("--json", type=output_file, metavar="FILE",
-                         help="also write the report as JSON")
-    grading.add_argument("--junit", type=output_file, metavar="FILE",
-                         help="also write the report as JUnit XML")
+    report_options(grading)
     soaking = sub.add_parser(
         "soak", add_help=False,
         help="a soak of an in-process array kernel, sharded on Dask (its own --help)",

@@ -116,6 +116,18 @@ def output_file(text):
     return path
 
 
+def report_options(parser):
+    """--worst, --json and --junit: how a report is shown and written (run, grade, bulk grade)."""
+    parser.add_argument("--worst", type=case_count, default=3, metavar="N",
+                        help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
+    parser.add_argument("--json", type=output_file, metavar="FILE",
+                        help="also write the report, every failure included, as JSON")
+    parser.add_argument("--junit", type=output_file, metavar="FILE",
+                        help="also write the report as JUnit XML, for CI systems and graders: "
+                             "a testsuite per family, a testcase per failure with the command "
+                             "that runs it again (spec/11, 'In CI')")
+
+
 def default_prog():
     """The command as the user typed it, for --help and for the commands the report
     suggests: 'scenery' when installed, 'python -m conformance' in the repository."""
@@ -173,14 +185,7 @@ def parser(prog=None):
                               "the report counts what it leaves out")
         sub.add_argument("--vectors", type=Path, default=DEFAULT_DIR, metavar="DIR",
                          help="the vector directory (default: %(default)s)")
-        sub.add_argument("--worst", type=case_count, default=3, metavar="N",
-                         help="failed cases shown per family, worst first, 0 or more (default: %(default)s)")
-        sub.add_argument("--json", type=output_file, metavar="FILE",
-                         help="also write the report, every failure included, as JSON")
-        sub.add_argument("--junit", type=output_file, metavar="FILE",
-                         help="also write the report as JUnit XML, for CI systems and graders: "
-                              "a testsuite per family, a testcase per failure with the command "
-                              "that runs it again (spec/11, 'In CI')")
+        report_options(sub)
         sub.add_argument("--max-ulps", type=ulps_bound, metavar="X",
                          help="the strict grade: also fail an answer to a case with no flag that "
                               "makes the outcome uncertain if it is more than X ulps of the exact "
@@ -257,7 +262,7 @@ def parser(prog=None):
         formatter_class=argparse.RawDescriptionHelpFormatter)
     reading.add_argument("chapter", nargs="?", metavar="CHAPTER")
     reading.add_argument("heading", nargs="?", metavar="HEADING")
-    bulk_cli.add_parser(commands, prog, output_file, wanted, seed, case_count)
+    bulk_cli.add_parser(commands, prog, wanted, seed, report_options)
     return top
 
 
