@@ -9,12 +9,9 @@ Two functions are the seams the bulk checker's other parts plug into: `draw` (th
 cases of an export) and `grade` (an answers directory's report).
 """
 import argparse
-import json
 import sys
 from pathlib import Path
 
-from ..files import write_atomically
-from ..runner.junit import junit_xml
 from ..generator import fresh
 from ..precision import NAMES as PRECISIONS
 
@@ -182,13 +179,5 @@ def grade_command(args, prog):
     from . import files
     columns = files.read(args.export_dir)
     answers = files.read_answers(args.answers_dir, columns)
-    report = grade(columns, answers, keep=max(KEPT, args.worst))
-    sys.stdout.write(report.render(worst=args.worst, prog=prog))
-    for path, what, form in ((args.json, "JSON", lambda: json.dumps(report.as_dict(), indent=1) + "\n"),
-                             (args.junit, "JUnit XML", lambda: junit_xml(report))):
-        if path:
-            try:
-                write_atomically(path, form(), make_parents=False)
-            except OSError as exc:
-                return _usage(f"cannot write the {what} report {path}: {exc}")
-    return 0 if report.ok else 1
+    from ..runner.cli import finish     # here: runner.cli imports this module
+    return finish(grade(columns, answers, keep=max(KEPT, args.worst)), args, prog)
