@@ -1009,6 +1009,33 @@ def test_the_json_report_is_readable_by_all(vector_dir, tmp_path):
     assert (tmp_path / "r.json").stat().st_mode & 0o777 == 0o644
 
 
+def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run():
+    """A KeyboardInterrupt inside Thread.start leaves the thread neither surely started nor
+    surely not (CI once met a second start of one, whose bootstrap printed a traceback):
+    start_all holds SIGINT back until every thread runs, and then raises it.  Here the first
+    thread sends the process a SIGINT as soon as it runs, while the others are being started."""
+    script = textwrap.dedent("""
+        import os, signal, threading, time
+        from conformance.runner.process import start_all
+        ran = []
+        def first():
+            os.kill(os.getpid(), signal.SIGINT)
+        def later():
+            ran.append(1)
+            time.sleep(0.01)
+        threads = [threading.Thread(target=first, daemon=True)]
+        threads += [threading.Thread(target=later, daemon=True) for _ in range(31)]
+        try:
+            start_all(threads)
+            time.sleep(5)
+            print("no interrupt")
+        except KeyboardInterrupt:
+            print("interrupted with", sum(t.ident is not None for t in threads), "started")
+    """)
+    done = subprocess.run([PY, "-c", script], capture_output=True, text=True, timeout=60, cwd=runner_vectors.ROOT)
+    assert done.stdout.strip() == "interrupted with 32 started" and done.stderr == "", done
+
+
 @pytest.mark.parametrize("soak", [[], ["--soak", "100000"]], ids=["run", "soak"])
 def test_ctrl_c_stops_the_command_under_test_and_says_so(vector_dir, tmp_path, soak):
     """The command runs in a session of its own, so a terminal's Ctrl-C reaches the runner alone:

@@ -78,8 +78,12 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
             result.start_error = str(exc)
             return result
         running.append(process)
-        return _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
-                      keep_output, buffered)
+        try:
+            return _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
+                          keep_output, buffered)
+        except BaseException:   # a Ctrl-C before _watch's guard: the command must not outlive us
+            kill(process)
+            raise
 
 
 def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle, keep_output,
@@ -172,8 +176,7 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
 
     threads = [threading.Thread(target=f, daemon=True) for f in (feed, collect, drain, handle)]
     try:
-        for thread in threads:
-            thread.start()
+        start_all(threads)
         reader = threads[1]
         while reader.is_alive():
             reader.join(TICK)
@@ -198,24 +201,31 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
         result.interrupted = True       # and grade what it wrote before
         kill(process)
         process.wait()
-        reading, draining, handling = threads[1:]
-        for thread in (reading, draining, handling):
-            if thread.ident is None:    # Ctrl-C came before it started: what the command
-                try:                    # wrote is still in the pipe, to be read and graded
-                    thread.start()
-                except RuntimeError:    # it was starting as Ctrl-C came
-                    pass
+        reading, draining, handling = threads[1:]      # all started: start_all
         for thread in (reading, draining):
             thread.join(timeout=5)
         handling.join()         # bounded: what was read before the kill (buffered, or the cap)
         stop.set()
-    if threads[0].ident is not None:
-        threads[0].join(timeout=5)
+    threads[0].join(timeout=5)
     result.status = process.returncode
     result.output = b"".join(kept)
     result.stderr = tail.decode("utf-8", errors="replace")
     result.seconds = time.monotonic() - started
     return result
+
+
+def start_all(threads):
+    """Start `threads` with SIGINT held back until every one has started, then let it in.  A
+    KeyboardInterrupt raised inside Thread.start leaves no way to tell whether the thread
+    runs (starting it again runs a second one, whose bootstrap then fails on the first's
+    bookkeeping); held back, a Ctrl-C arrives once all of them run, and only the main thread
+    is left to raise it (the new threads inherit the mask, so it is delivered to it)."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        for thread in threads:
+            thread.start()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)   # a held Ctrl-C is raised here
 
 
 INTERPRETERS = {".js": "node", ".mjs": "node", ".py": "python3", ".sh": "sh", ".rb": "ruby",
