@@ -1017,11 +1017,11 @@ def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run():
     script = textwrap.dedent("""
         import os, signal, threading, time
         from conformance.runner.process import start_all
-        ran = []
+        signal.signal(signal.SIGINT, signal.default_int_handler)   # not the SIG_IGN of a
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # background job's
         def first():
             os.kill(os.getpid(), signal.SIGINT)
         def later():
-            ran.append(1)
             time.sleep(0.01)
         threads = [threading.Thread(target=first, daemon=True)]
         threads += [threading.Thread(target=later, daemon=True) for _ in range(31)]
