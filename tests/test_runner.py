@@ -1009,16 +1009,20 @@ def test_the_json_report_is_readable_by_all(vector_dir, tmp_path):
     assert (tmp_path / "r.json").stat().st_mode & 0o777 == 0o644
 
 
-def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run():
+@pytest.mark.parametrize("before", ["", "threading.Thread(target=time.sleep, args=(60,), daemon=True).start()"],
+                         ids=["alone", "beside-another-thread"])
+def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run(before):
     """A KeyboardInterrupt inside Thread.start leaves the thread neither surely started nor
     surely not (CI once met a second start of one, whose bootstrap printed a traceback):
-    start_all holds SIGINT back until every thread runs, and then raises it.  Here the first
-    thread sends the process a SIGINT as soon as it runs, while the others are being started."""
-    script = textwrap.dedent("""
+    ctrl_c_held holds a Ctrl-C back until every thread runs, and then raises it, also where
+    another thread is there to take the signal (numpy's, in `run --soak --bulk`).  Here the
+    first thread sends the process a SIGINT as soon as it runs, while the others are being
+    started."""
+    script = textwrap.dedent(f"""
         import os, signal, threading, time
-        from conformance.runner.process import start_all
-        signal.signal(signal.SIGINT, signal.default_int_handler)   # not the SIG_IGN of a
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})  # background job's
+        from conformance.runner.process import ctrl_c_held
+        signal.signal(signal.SIGINT, signal.default_int_handler)   # not the SIG_IGN that a
+        {before}                                                  # shell's background job gets
         def first():
             os.kill(os.getpid(), signal.SIGINT)
         def later():
@@ -1026,13 +1030,16 @@ def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run():
         threads = [threading.Thread(target=first, daemon=True)]
         threads += [threading.Thread(target=later, daemon=True) for _ in range(31)]
         try:
-            start_all(threads)
+            with ctrl_c_held():
+                for thread in threads:
+                    thread.start()
             time.sleep(5)
             print("no interrupt")
         except KeyboardInterrupt:
             print("interrupted with", sum(t.ident is not None for t in threads), "started")
     """)
-    done = subprocess.run([PY, "-c", script], capture_output=True, text=True, timeout=60, cwd=runner_vectors.ROOT)
+    done = subprocess.run([PY, "-c", script], capture_output=True, text=True, timeout=60,
+                          cwd=runner_vectors.ROOT)
     assert done.stdout.strip() == "interrupted with 32 started" and done.stderr == "", done
 
 

@@ -69,20 +69,23 @@ def run(command, chunks, on_line, timeout, output_cap, idle=False, keep_output=F
     started = time.monotonic()
     with taken_down_with_us() as running:      # from before it starts: no moment unguarded
         try:
-            process = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                       stderr=subprocess.PIPE, start_new_session=True)
-        except OSError as exc:      # not found, not executable: said with its likely fix
-            result.start_error = start_error(command, exc)
-            return result
-        except ValueError as exc:
-            result.start_error = str(exc)
-            return result
-        running.append(process)
-        try:
+            with ctrl_c_held():     # started and listed whole: never running and unlisted
+                try:
+                    process = subprocess.Popen(command, stdin=subprocess.PIPE,
+                                               stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                               start_new_session=True)
+                except OSError as exc:      # not found, not executable: said with its likely fix
+                    result.start_error = start_error(command, exc)
+                    return result
+                except ValueError as exc:
+                    result.start_error = str(exc)
+                    return result
+                running.append(process)
             return _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
                           keep_output, buffered)
-        except BaseException:   # a Ctrl-C before _watch's guard: the command must not outlive us
-            kill(process)
+        except BaseException:   # whatever ends the run early (a Ctrl-C outside _watch's own
+            for process in running:     # handling, a second one within it): the command
+                kill(process)           # must not outlive us
             raise
 
 
@@ -176,7 +179,9 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
 
     threads = [threading.Thread(target=f, daemon=True) for f in (feed, collect, drain, handle)]
     try:
-        start_all(threads)
+        with ctrl_c_held():     # every thread started once, or (a Ctrl-C after) none missing
+            for thread in threads:
+                thread.start()
         reader = threads[1]
         while reader.is_alive():
             reader.join(TICK)
@@ -201,7 +206,7 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
         result.interrupted = True       # and grade what it wrote before
         kill(process)
         process.wait()
-        reading, draining, handling = threads[1:]      # all started: start_all
+        reading, draining, handling = threads[1:]      # all started: ctrl_c_held
         for thread in (reading, draining):
             thread.join(timeout=5)
         handling.join()         # bounded: what was read before the kill (buffered, or the cap)
@@ -214,18 +219,29 @@ def _watch(process, result, started, chunks, on_line, timeout, output_cap, idle,
     return result
 
 
-def start_all(threads):
-    """Start `threads` with SIGINT held back until every one has started, then let it in.  A
-    KeyboardInterrupt raised inside Thread.start leaves no way to tell whether the thread
-    runs (starting it again runs a second one, whose bootstrap then fails on the first's
-    bookkeeping); held back, a Ctrl-C arrives once all of them run, and only the main thread
-    is left to raise it (the new threads inherit the mask, so it is delivered to it)."""
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+@contextmanager
+def ctrl_c_held():
+    """Hold a Ctrl-C back until the block ends, then raise its KeyboardInterrupt there.  A
+    KeyboardInterrupt raised inside Thread.start or subprocess.Popen leaves no way to tell
+    whether the thread runs (starting it again runs a second one, whose bootstrap fails on
+    the first's bookkeeping) or whether the command was started (it runs on, in its own
+    session, unkilled).  Python runs signal handlers on the main thread whichever thread the
+    signal reaches, so swapping the handler holds it back however many threads the process
+    has (a signal mask would not: numpy's and Dr.Jit's threads would take it), and nothing
+    inherits it.  Only the default handler is swapped: SIG_IGN (a background job) and a
+    caller's own handler are left as they are, and off the main thread nothing changes."""
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield
+        return
+    held = []
+    signal.signal(signal.SIGINT, lambda signum, frame: held.append(signum))
     try:
-        for thread in threads:
-            thread.start()
+        yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)   # a held Ctrl-C is raised here
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+    if held:
+        raise KeyboardInterrupt
 
 
 INTERPRETERS = {".js": "node", ".mjs": "node", ".py": "python3", ".sh": "sh", ".rb": "ruby",
