@@ -1043,6 +1043,38 @@ def test_a_ctrl_c_while_the_runner_starts_its_threads_waits_until_all_run(before
     assert done.stdout.strip() == "interrupted with 32 started" and done.stderr == "", done
 
 
+def test_a_ctrl_c_as_the_command_starts_still_takes_it_down():
+    """A Ctrl-C that lands as subprocess.Popen returns, before the runner has listed the
+    command for killing, must not leave it running on in its own session: here the SIGINT is
+    sent from inside Popen, just after the command has started."""
+    script = textwrap.dedent("""
+        import os, signal, subprocess, sys
+        from conformance.runner import process
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+        started = []
+        class Interrupted(subprocess.Popen):
+            def __init__(self, *args, **kwargs):
+                super().__init__(*args, **kwargs)
+                started.append(self)
+                os.kill(os.getpid(), signal.SIGINT)
+        subprocess.Popen = Interrupted
+        try:
+            process.run([sys.executable, "-c", "import time; time.sleep(60)"], [],
+                        lambda number, line: None, timeout=60, output_cap=1 << 20)
+            print("no interrupt")
+        except KeyboardInterrupt:
+            command = started[0]
+            try:
+                print("interrupted; the command ended by", command.wait(timeout=10))
+            except subprocess.TimeoutExpired:
+                command.kill()
+                print("interrupted; the command was still running")
+    """)
+    done = subprocess.run([PY, "-c", script], capture_output=True, text=True, timeout=60,
+                          cwd=runner_vectors.ROOT)
+    assert done.stdout.strip() == "interrupted; the command ended by -9" and done.stderr == "", done
+
+
 @pytest.mark.parametrize("soak", [[], ["--soak", "100000"]], ids=["run", "soak"])
 def test_ctrl_c_stops_the_command_under_test_and_says_so(vector_dir, tmp_path, soak):
     """The command runs in a session of its own, so a terminal's Ctrl-C reaches the runner alone:
